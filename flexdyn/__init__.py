@@ -1,0 +1,17 @@
+"""flexdyn: elastic bodies in large, non-steady rigid motion (Weng & Greenwood 1992).
+
+The Python API mirrors the command line::
+
+    import flexdyn
+    scene = flexdyn.load_scene("examples/weng1992_ex1.toml", overrides=["time.end=10"])
+    result = flexdyn.run(scene, model="beam", out="out/ex1")
+    result.t, result.probes["tip"], result.summary["status"]
+"""
+
+from .errors import FlexdynError, SceneError, SolverError
+from .scene import load_scene, scene_from_dict
+from .simulation import Result, run
+
+__version__ = "0.1.0"
+
+__all__ = ["load_scene", "scene_from_dict", "run", "Result", "FlexdynError", "SceneError", "SolverError"]

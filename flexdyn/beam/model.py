@@ -1,0 +1,333 @@
+"""Planar Timoshenko beam on a spinning base: the generalized forces of Eq. (67).
+
+The beam lies along the body ``x`` axis from its root, in the plane of
+rotation; ``y = z x x`` is lateral in that plane and ``z`` the rotation axis.
+A point of the centre line at arc length ``s`` from the root sits at
+``X(s) = c R + s`` from the rotation axis along ``x`` (``R`` the root radius,
+``c = +1`` for a beam pointing outward, ``-1`` inward), so the inertia bracket
+of Eq. (67) reads, with ``X + u`` in place of the paper's ``x + u``
+(ERRATA: root off the axis),
+
+    a_x = u'' - w' v - w^2 (X + u) - 2 w v'
+    a_y = v'' + w' (X + u) - w^2 v + 2 w u'
+
+(time derivatives), and the residual is ``-(Q* + Q^E)`` of Eq. (50):
+
+    R_j = int rho A (a_x du/dq_j + a_y dv/dq_j) ds
+        + int I_m (v_b'' + w') dv_b'/dq_j ds                   (rotary inertia)
+        + int EA eps (1 + u') du'/dq_j + EA eps v' dv'/dq_j ds   (Green strain)
+        + int EI v_b'' dv_b''/dq_j + kGA v_s' dv_s'/dq_j ds
+
+with ``eps = u' + u'^2/2 + v'^2/2`` and ``v = v_b + v_s``; the two axial
+brackets are the corrected ones of ERRATA, Eq. (67).  The linear theory
+(``strain = "linear"``) keeps ``eps = u'`` and the inertia terms.
+
+All terms but the axial one are linear in the coordinates; their matrices are
+assembled once and scaled by ``w(t)``, ``w'(t)`` and ``w(t)^2`` each step.
+"""
+
+import numpy as np
+
+from .span import FiniteElementSpan, ModalSpan, support_constraints
+
+__all__ = ["Section", "BeamModel", "TERMS"]
+
+#: Names of the generalized-force terms a beam model can assemble.
+TERMS = (
+    "relative_inertia",
+    "rotary_inertia",
+    "coriolis",
+    "centrifugal_r0",
+    "centrifugal_d",
+    "euler_r0",
+    "euler_d",
+    "elastic_axial",
+    "elastic_bending",
+    "shear",
+    "applied_load",
+)
+
+
+class Section:
+    """Cross-section and material constants of a uniform beam.
+
+    Parameters
+    ----------
+    density, young, shear_modulus : float
+        rho (kg/m^3), E (Pa), G (Pa).
+    area, inertia : float
+        A (m^2) and I_z (m^4), Table 1.
+    shear_coefficient : float
+        Timoshenko k (5/6 for a rectangle).
+    """
+
+    def __init__(self, density, young, shear_modulus, area, inertia, shear_coefficient=5 / 6):
+        self.young, self.shear_modulus = young, shear_modulus
+        self.rhoA = density * area
+        self.rhoI = density * inertia  # I_m of Eq. (67)
+        self.EA = young * area
+        self.EI = young * inertia
+        self.kGA = shear_coefficient * shear_modulus * area
+
+
+class BeamModel:
+    """Residual and tangents of the planar beam, Eq. (67), on an assumed-mode span.
+
+    Parameters
+    ----------
+    span : FiniteElementSpan or ModalSpan
+        The assumed deflection forms and the quadrature.
+    section : Section
+        Section constants.
+    motion : flexdyn.motion.AxisSpin
+        Prescribed spin of the base about ``z``.
+    root_offset : float
+        ``c R``: signed distance of the root from the rotation axis along the beam (m).
+    strain : {"green", "linear"}
+        Green strain (geometric stiffening) or the linear theory.
+    drop : iterable of str
+        Terms to leave out on purpose (names in :data:`TERMS`, or the scene's
+        ``shear``, ``euler_r0`` ...).
+    probes : dict
+        Name -> arc length ``s`` (m) of points whose displacements are reported.
+    tip_force, line_load : (2,) array_like
+        Applied loads in body components (x, y): a force at the tip (N) and a
+        uniform load along the span (N/m), fixed in the body frame; they give the
+        generalized applied forces ``Q_j`` of Eqs. (36) and (39).
+    """
+
+    def __init__(self, span, section, motion, root_offset=0.0, strain="green", drop=(), probes=None,
+                 tip_force=(0.0, 0.0), line_load=(0.0, 0.0)):
+        self.span, self.section, self.motion = span, section, motion
+        self.strain, self.root_offset = strain, float(root_offset)
+        drop = set(drop)
+        sizes = [span.n[f] if f in span.fields else 0 for f in ("u", "vb", "vs")]
+        self.ndof = sum(sizes)
+        self.slices = dict(zip(("u", "vb", "vs"), _slices(sizes)))
+
+        def matrix(field, k):
+            out = np.zeros((span.s.size, self.ndof))
+            if field in span.fields:
+                out[:, self.slices[field]] = span.at_quadrature[field, k]
+            return out
+
+        w, X = span.w, root_offset + span.s
+        Nu, Nv = matrix("u", 0), matrix("vb", 0) + matrix("vs", 0)
+        self._Du, self._Dv = matrix("u", 1), matrix("vb", 1) + matrix("vs", 1)
+        Tb, Cb, Ds = matrix("vb", 1), matrix("vb", 2), matrix("vs", 1)
+        self._Nu, self._Nv, self._w = Nu, Nv, w
+        s = section
+        mass_d = s.rhoA * (_gram(Nu, w, Nu) + _gram(Nv, w, Nv))
+        swirl = s.rhoA * (_gram(Nv, w, Nu) - _gram(Nu, w, Nv))
+
+        active = {
+            "relative_inertia": True,
+            "rotary_inertia": s.rhoI > 0 and "vb" in span.fields,
+            "coriolis": motion.spinning,
+            "centrifugal_r0": motion.spinning,
+            "centrifugal_d": motion.spinning,
+            "euler_r0": motion.accelerating,
+            "euler_d": motion.accelerating,
+            "elastic_axial": "u" in span.fields or "vb" in span.fields,
+            "elastic_bending": "vb" in span.fields,
+            "shear": "vs" in span.fields,
+            "applied_load": any(tip_force) or any(line_load),
+        }
+        self.terms = tuple(t for t in TERMS if active[t] and t not in drop)
+        on = set(self.terms)
+
+        n = self.ndof
+        zero_m, zero_v = np.zeros((n, n)), np.zeros(n)
+        self.mass = (mass_d if "relative_inertia" in on else zero_m) + (
+            s.rhoI * _gram(Tb, w, Tb) if "rotary_inertia" in on else zero_m
+        )
+        self.gyroscopic = 2 * swirl if "coriolis" in on else zero_m  # times w
+        self.softening = mass_d if "centrifugal_d" in on else zero_m  # times -w^2
+        self.centrifugal_load = s.rhoA * Nu.T @ (w * X) if "centrifugal_r0" in on else zero_v
+        self.euler_stiffness = swirl if "euler_d" in on else zero_m  # times w'
+        self.euler_load = (s.rhoA * Nv.T @ (w * X) if "euler_r0" in on else zero_v) + (
+            s.rhoI * Tb.T @ w if "rotary_inertia" in on else zero_v
+        )
+        self.linear_stiffness = (s.EI * _gram(Cb, w, Cb) if "elastic_bending" in on else zero_m) + (
+            s.kGA * _gram(Ds, w, Ds) if "shear" in on else zero_m
+        )
+        self._axial = "elastic_axial" in on
+        if self._axial and strain == "linear":
+            self.linear_stiffness = self.linear_stiffness + s.EA * _gram(self._Du, w, self._Du)
+            self._axial = False
+        self._wEA = w * s.EA
+        tip = np.array([span.length])
+        self.applied_load = zero_v.copy()
+        if "applied_load" in on:
+            self.applied_load = (tip_force[0] * self._field_at("u", tip)[0]
+                                 + tip_force[1] * (self._field_at("vb", tip) + self._field_at("vs", tip))[0]
+                                 + line_load[0] * Nu.T @ w + line_load[1] * Nv.T @ w)
+
+        names = list((probes or {}).keys())
+        at = np.array([probes[k] for k in names], dtype=float)
+        self.probe_names = names
+        self._probe_u = self._field_at("u", at)
+        self._probe_v = self._field_at("vb", at) + self._field_at("vs", at)
+
+    @classmethod
+    def from_scene(cls, scene, motion):
+        """Build the model a scene describes (``[body]``, ``[material]``, ``[beam]``, ``[terms]``)."""
+        b = scene.body
+        drop = set(scene.terms.drop)
+        fields = ("u", "vb") if "shear" in drop else ("u", "vb", "vs")
+        constraints = support_constraints(scene.supports.root, scene.supports.tip, b.length)
+        if scene.beam.basis == "fe":
+            kw = {"intorder": 2 * scene.beam.quadrature - 1} if scene.beam.quadrature else {}
+            span = FiniteElementSpan(b.length, scene.beam.elements, constraints, fields,
+                                     axial_degree=scene.beam.axial_degree, **kw)
+        else:
+            kw = {"points": scene.beam.quadrature} if scene.beam.quadrature else {}
+            span = ModalSpan(b.length, scene.beam.modes, constraints, fields, **kw)
+        section = Section(
+            scene.material.density,
+            scene.material.young,
+            scene.shear_modulus,
+            b.area,
+            b.inertia,
+            b.shear_coefficient,
+        )
+        sign = 1.0 if b.pointing == "outward" else -1.0
+        return cls(span, section, motion, sign * b.root_radius, scene.terms.strain, drop, scene.probes,
+                   scene.loads.tip_force, scene.loads.line_load)
+
+    def _field_at(self, field, s, derivative=0):
+        out = np.zeros((len(s), self.ndof))
+        if field in self.span.fields and len(s):
+            out[:, self.slices[field]] = self.span.evaluate(field, s, derivative)
+        return out
+
+    # -- the model interface used by the integrators ---------------------------------
+
+    def residual(self, t, q, v, a):
+        """Residual ``-(Q* + Q^E)`` of Eq. (50) at time t (N per coordinate)."""
+        return self._evaluate(t, q, v, a, None)[0]
+
+    def evaluate(self, t, q, v, a, cq, cv, ca):
+        """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (a dense matrix)."""
+        return self._evaluate(t, q, v, a, (cq, cv, ca))
+
+    def _evaluate(self, t, q, v, a, coefficients):
+        motion = self.motion
+        w, wd = motion.rate(t), motion.acceleration(t)
+        stiffness = self.linear_stiffness - (w * w) * self.softening + wd * self.euler_stiffness
+        r = (
+            self.mass @ a
+            + w * (self.gyroscopic @ v)
+            + stiffness @ q
+            + wd * self.euler_load
+            - (w * w) * self.centrifugal_load
+            - self.applied_load
+        )
+        if self._axial:
+            du, dv = self._Du @ q, self._Dv @ q
+            stretch = 1.0 + du
+            force = self._wEA * (du + 0.5 * du * du + 0.5 * dv * dv)  # w EA eps
+            r += self._Du.T @ (force * stretch) + self._Dv.T @ (force * dv)
+        if coefficients is None:
+            return r, None
+        cq, cv, ca = coefficients
+        J = cq * stiffness + (cv * w) * self.gyroscopic + ca * self.mass
+        if self._axial:
+            g = stretch[:, None] * self._Du + dv[:, None] * self._Dv
+            J += cq * (g.T @ (self._wEA[:, None] * g)
+                       + self._Du.T @ (force[:, None] * self._Du)
+                       + self._Dv.T @ (force[:, None] * self._Dv))
+        return r, J
+
+    # -- what runs report --------------------------------------------------------------
+
+    def probe(self, q):
+        """Body-frame displacements ``(u, v, w)`` of each probe, shape (n_probes, 3), m."""
+        return np.column_stack([self._probe_u @ q, self._probe_v @ q, np.zeros(len(self.probe_names))])
+
+    def max_displacement(self, q):
+        """Largest displacement magnitude over the quadrature points (m)."""
+        return float(np.sqrt(np.max((self._Nu @ q) ** 2 + (self._Nv @ q) ** 2)))
+
+    def strain_energy(self, q):
+        """Elastic energy ``U`` (J) whose gradient is the elastic part of the residual."""
+        U = 0.5 * q @ self.linear_stiffness @ q
+        if self._axial:
+            du, dv = self._Du @ q, self._Dv @ q
+            U += 0.5 * np.sum(self._wEA * (du + 0.5 * du * du + 0.5 * dv * dv) ** 2)
+        return float(U)
+
+    def jacobi_integral(self, q, v, omega):
+        """Energy in the frame spinning at constant ``omega``: ``T2 - T0 + U`` (J).
+
+        Conserved by the exact motion at constant spin (the Coriolis forces do no
+        work); ``T0`` counts only its part that depends on the coordinates, and the
+        body-fixed applied loads add their potential ``-Q q``.
+        """
+        T2 = 0.5 * v @ self.mass @ v
+        T0 = omega * omega * (0.5 * q @ self.softening @ q + self.centrifugal_load @ q)
+        return float(T2 + self.strain_energy(q) - self.applied_load @ q - T0)
+
+    def vtk_geometry(self, points=None):
+        """Undeformed centre line for VTK: positions (m, axis at the origin) and line cells."""
+        n = points or max(41, 4 * getattr(self.span, "elements", 10) + 1)
+        s = np.linspace(0.0, self.span.length, n)
+        self._vtk = {(f, k): self._field_at(f, s, k) for f, k in
+                     (("u", 0), ("u", 1), ("vb", 0), ("vb", 1), ("vb", 2), ("vs", 0), ("vs", 1))}
+        xyz = np.column_stack([self.root_offset + s, np.zeros(n), np.zeros(n)])
+        return xyz, [("line", np.column_stack([np.arange(n - 1), np.arange(1, n)]))]
+
+    def vtk_fields(self, q, v):
+        """Point data on the centre line: displacement, velocity, Green strain and 2nd P-K stress.
+
+        Strain and stress are the centroid values: ``E_xx = u' + u'^2/2 + v'^2/2``
+        (``u'`` alone for the linear theory), ``2 E_xy = v_s'``; ``S = E E_xx``,
+        ``S_xy = 2 G E_xy``, von Mises ``sqrt(S_xx^2 + 3 S_xy^2)``; and the
+        bending curvature ``v_b''`` (1/m), whose fibre stress is ``-E y v_b''``.
+        """
+        m = self._vtk
+        zeros = np.zeros(m["u", 0].shape[0])
+        d = np.column_stack([m["u", 0] @ q, (m["vb", 0] + m["vs", 0]) @ q, zeros])
+        vel = np.column_stack([m["u", 0] @ v, (m["vb", 0] + m["vs", 0]) @ v, zeros])
+        du, dv, gamma = m["u", 1] @ q, (m["vb", 1] + m["vs", 1]) @ q, m["vs", 1] @ q
+        exx = du + 0.5 * du * du + 0.5 * dv * dv if self.strain == "green" else du
+        E, G = self.section.young, self.section.shear_modulus
+        strain = np.zeros((zeros.size, 3, 3))
+        strain[:, 0, 0] = exx
+        strain[:, 0, 1] = strain[:, 1, 0] = 0.5 * gamma
+        stress = np.zeros_like(strain)
+        stress[:, 0, 0] = E * exx
+        stress[:, 0, 1] = stress[:, 1, 0] = G * gamma
+        return {
+            "displacement": d,
+            "velocity": vel,
+            "green_strain": strain.reshape(-1, 9),
+            "pk2_stress": stress.reshape(-1, 9),
+            "von_mises": np.sqrt(stress[:, 0, 0] ** 2 + 3 * stress[:, 0, 1] ** 2),
+            "curvature": m["vb", 2] @ q,
+        }
+
+    def initial_displacement(self, shape, amplitude):
+        """Coordinates of an initial lateral deflection of ``v_b``.
+
+        ``cantilever``: the static shape under a tip load, ``(3 xi^2 - xi^3)/2``,
+        ``amplitude`` at the tip; ``half-sine``: ``sin(pi xi)``, ``amplitude`` at
+        mid-span (``xi = s/L``).
+        """
+        q = np.zeros(self.ndof)
+        if shape == "none" or amplitude == 0.0:
+            return q
+        xi = self.span.s / self.span.length
+        values = {"cantilever": 0.5 * (3 * xi**2 - xi**3), "half-sine": np.sin(np.pi * xi)}[shape]
+        q[self.slices["vb"]] = self.span.project("vb", amplitude * values)
+        return q
+
+
+def _gram(A, w, B):
+    """``int A^T B ds`` by the quadrature rule ``w``."""
+    return A.T @ (w[:, None] * B)
+
+
+def _slices(sizes):
+    edges = np.concatenate([[0], np.cumsum(sizes)])
+    return [slice(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]

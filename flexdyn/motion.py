@@ -1,0 +1,228 @@
+"""Prescribed rigid motion of the body frame.
+
+A motion gives, at time ``t``, what the inertia forces of Eq. (44) need: the
+body-frame angular velocity ``omega(t)``, its derivative ``omega_dot(t)``, the
+attitude ``A(t)`` (inertial to body components, Eq. 16) and the base
+acceleration ``A r_G''`` in body components.
+
+The motions here turn about one axis fixed both in the body and in inertial
+space, through the body-frame origin, so ``omega(t) = rate(t) * axis``.  The
+scalar methods ``rate``, ``acceleration`` and ``angle`` are the fast path that
+the planar beam model uses; the vector methods are what a 3D model uses.
+"""
+
+import math
+
+import numpy as np
+
+__all__ = [
+    "AxisSpin",
+    "SpinUp",
+    "ConstantSpin",
+    "NoMotion",
+    "TabulatedSpin",
+    "CallableSpin",
+]
+
+
+class AxisSpin:
+    """Rotation about a fixed axis through the body-frame origin.
+
+    Subclasses define ``rate(t)`` (rad/s), ``acceleration(t)`` (rad/s^2) and
+    ``angle(t)`` (rad), and set ``spinning`` (the rate is not identically zero)
+    and ``accelerating`` (the angular acceleration is not identically zero) so
+    that a model can leave out the centrifugal, Coriolis and Euler terms a
+    motion does not drive.
+    """
+
+    spinning = True
+    accelerating = True
+
+    def __init__(self, axis=(0.0, 0.0, 1.0)):
+        axis = np.asarray(axis, dtype=float)
+        norm = np.linalg.norm(axis)
+        if axis.shape != (3,) or norm == 0.0:
+            raise ValueError(f"axis must be a non-zero 3-vector, got {axis!r}")
+        self.axis = axis / norm
+
+    def omega(self, t):
+        """Body-frame angular velocity vector (rad/s), Eq. (13)."""
+        return self.rate(t) * self.axis
+
+    def omega_dot(self, t):
+        """Body-frame angular acceleration vector (rad/s^2)."""
+        return self.acceleration(t) * self.axis
+
+    def attitude(self, t):
+        """Matrix ``A`` of Eq. (16): body components = ``A @`` inertial components."""
+        k = self.axis
+        K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+        th = self.angle(t)
+        rotation = np.eye(3) + math.sin(th) * K + (1.0 - math.cos(th)) * (K @ K)
+        return rotation.T
+
+    def base_acceleration(self, t):
+        """Body components ``A r_G''`` of the origin's acceleration (m/s^2); zero here."""
+        return np.zeros(3)
+
+    def describe(self):
+        """Plain-data description for run summaries."""
+        return {"kind": type(self).__name__, "axis": self.axis.tolist()}
+
+
+class SpinUp(AxisSpin):
+    """Spin-up of Eq. (68): the rate rises smoothly from 0 to ``omega_s`` over ``T_s``.
+
+    ``omega(t) = (omega_s/T_s) (t - (T_s/2 pi) sin(2 pi t/T_s))`` for ``t <= T_s``,
+    ``omega_s`` after.
+    """
+
+    def __init__(self, omega_s, spinup_time, axis=(0.0, 0.0, 1.0)):
+        super().__init__(axis)
+        if spinup_time <= 0:
+            raise ValueError(f"spin-up time must be > 0, got {spinup_time}")
+        self.omega_s = float(omega_s)
+        self.spinup_time = float(spinup_time)
+        self.spinning = self.accelerating = self.omega_s != 0.0
+
+    def rate(self, t):
+        Ts = self.spinup_time
+        if t >= Ts:
+            return self.omega_s
+        return self.omega_s / Ts * (t - Ts / (2 * math.pi) * math.sin(2 * math.pi * t / Ts))
+
+    def acceleration(self, t):
+        Ts = self.spinup_time
+        if t >= Ts:
+            return 0.0
+        return self.omega_s / Ts * (1.0 - math.cos(2 * math.pi * t / Ts))
+
+    def angle(self, t):
+        Ts = self.spinup_time
+        if t >= Ts:
+            return self.omega_s * (Ts / 2 + (t - Ts))
+        c = Ts / (2 * math.pi)
+        return self.omega_s / Ts * (t * t / 2 + c * c * (math.cos(2 * math.pi * t / Ts) - 1.0))
+
+    def describe(self):
+        return {**super().describe(), "omega_s": self.omega_s, "spinup_time": self.spinup_time}
+
+
+class ConstantSpin(AxisSpin):
+    """Constant rate ``omega`` (rad/s) from t = 0 on."""
+
+    accelerating = False
+
+    def __init__(self, omega, axis=(0.0, 0.0, 1.0)):
+        super().__init__(axis)
+        self.omega_s = float(omega)
+        self.spinning = self.omega_s != 0.0
+
+    def rate(self, t):
+        return self.omega_s
+
+    def acceleration(self, t):
+        return 0.0
+
+    def angle(self, t):
+        return self.omega_s * t
+
+    def describe(self):
+        return {**super().describe(), "omega": self.omega_s}
+
+
+class NoMotion(ConstantSpin):
+    """A fixed base: no rotation, no inertia forces from the frame."""
+
+    def __init__(self, axis=(0.0, 0.0, 1.0)):
+        super().__init__(0.0, axis)
+
+
+class TabulatedSpin(AxisSpin):
+    """Rate interpolated from a table ``(t, omega)`` by a C2 cubic spline.
+
+    The angular acceleration is the spline's derivative and the angle its
+    antiderivative, so the three are consistent.  Outside the table the first
+    and last values are held (zero acceleration).
+    """
+
+    def __init__(self, times, rates, axis=(0.0, 0.0, 1.0), source=None):
+        from scipy.interpolate import CubicSpline
+
+        super().__init__(axis)
+        times = np.asarray(times, dtype=float)
+        rates = np.asarray(rates, dtype=float)
+        if times.ndim != 1 or times.shape != rates.shape or times.size < 2:
+            raise ValueError("a spin table needs at least two rows of (t, omega)")
+        if np.any(np.diff(times) <= 0):
+            raise ValueError("spin table times must increase strictly")
+        self.source = source
+        self._spline = CubicSpline(times, rates, bc_type="natural")
+        self._dspline = self._spline.derivative()
+        self._ispline = self._spline.antiderivative()
+        self._t0, self._t1 = times[0], times[-1]
+        self._w0, self._w1 = rates[0], rates[-1]
+        self.spinning = bool(np.any(rates != 0.0))
+        self.accelerating = bool(np.any(rates != rates[0]))
+
+    @classmethod
+    def from_csv(cls, path, axis=(0.0, 0.0, 1.0)):
+        """Read a CSV file with a header naming columns ``t`` and ``omega``."""
+        data = np.genfromtxt(path, delimiter=",", names=True)
+        names = data.dtype.names or ()
+        if "t" not in names or "omega" not in names:
+            raise ValueError(f"{path}: expected a header with columns 't' and 'omega', got {names}")
+        return cls(np.atleast_1d(data["t"]), np.atleast_1d(data["omega"]), axis, source=str(path))
+
+    def rate(self, t):
+        if t <= self._t0:
+            return float(self._w0)
+        if t >= self._t1:
+            return float(self._w1)
+        return float(self._spline(t))
+
+    def acceleration(self, t):
+        if t <= self._t0 or t >= self._t1:
+            return 0.0
+        return float(self._dspline(t))
+
+    def angle(self, t):
+        if t <= self._t0:
+            return float(self._w0 * (t - self._t0))
+        if t >= self._t1:
+            return float(self._ispline(self._t1) + self._w1 * (t - self._t1))
+        return float(self._ispline(t))
+
+    def describe(self):
+        return {**super().describe(), "table": self.source}
+
+
+class CallableSpin(AxisSpin):
+    """Rate given by Python callables (the Python API only; scenes run no code).
+
+    Parameters
+    ----------
+    rate : callable
+        ``rate(t)`` in rad/s.
+    acceleration : callable
+        ``acceleration(t)`` in rad/s^2; it must be the derivative of ``rate``.
+    angle : callable, optional
+        ``angle(t)`` in rad; integrated numerically (adaptive quadrature) when omitted.
+    """
+
+    def __init__(self, rate, acceleration, angle=None, axis=(0.0, 0.0, 1.0)):
+        super().__init__(axis)
+        self._rate, self._acceleration, self._angle = rate, acceleration, angle
+
+    def rate(self, t):
+        return float(self._rate(t))
+
+    def acceleration(self, t):
+        return float(self._acceleration(t))
+
+    def angle(self, t):
+        if self._angle is not None:
+            return float(self._angle(t))
+        from scipy.integrate import quad
+
+        return quad(self._rate, 0.0, t)[0]

@@ -1,0 +1,90 @@
+"""Run outputs: the probe history (CSV), the run facts (JSON) and the history plot (PNG).
+
+Files are written so that an interrupted run leaves valid, readable results:
+history rows are appended and flushed as the run goes, and the summary is
+replaced atomically (written to a temporary file, then renamed).
+"""
+
+import json
+import math
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["HistoryWriter", "write_json", "plot_history", "history_columns"]
+
+
+def history_columns(probe_names):
+    """Header of ``history.csv``: ``t`` then ``<probe>.u, <probe>.v, <probe>.w`` per probe."""
+    return ["t"] + [f"{name}.{c}" for name in probe_names for c in "uvw"]
+
+
+class HistoryWriter:
+    """Appends rows of probe displacements to a CSV file, flushing at least every ``flush_s``."""
+
+    def __init__(self, path, probe_names, flush_s=0.5):
+        self.path = Path(path)
+        self._file = open(self.path, "w", encoding="ascii", newline="\n")
+        self._file.write(",".join(history_columns(probe_names)) + "\n")
+        self._file.flush()
+        self._flush_s, self._last = flush_s, time.perf_counter()
+
+    def write(self, t, displacements):
+        """One row: time (s) and the (n_probes, 3) displacements (m); refuses non-finite values."""
+        values = np.ravel(displacements)
+        if not (math.isfinite(t) and np.all(np.isfinite(values))):
+            raise ValueError(f"refusing to write non-finite values at t = {t}")
+        self._file.write(f"{t:.10g}," + ",".join(f"{x:.12g}" for x in values) + "\n")
+        now = time.perf_counter()
+        if now - self._last >= self._flush_s:
+            self._file.flush()
+            self._last = now
+
+    def close(self):
+        self._file.close()
+
+
+def write_json(path, data):
+    """Write ``data`` as JSON atomically (a reader never sees a half-written file)."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(data, f, indent=2, default=_plain)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
+def _plain(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"cannot write {type(value).__name__} to JSON")
+
+
+def plot_history(path, t, probes, title=""):
+    """PNG of each probe's u and v (and w where it moves) against time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    components = [c for c in range(3) if any(np.any(d[:, c] != 0) for d in probes.values())] or [0, 1]
+    fig, axes = plt.subplots(len(components), 1, sharex=True, figsize=(7, 2.4 * len(components) + 0.6))
+    axes = np.atleast_1d(axes)
+    for ax, c in zip(axes, components):
+        for name, d in probes.items():
+            ax.plot(t, d[:, c], label=name)
+        ax.set_ylabel(f"{'uvw'[c]} (m)")
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="best", fontsize="small")
+    axes[-1].set_xlabel("t (s)")
+    if title:
+        axes[0].set_title(title, fontsize="medium")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,678 @@
+"""Scenes: the declared, validated input of a simulation.
+
+A scene is a TOML file with one table per section (``[material]``,
+``[body]``, ``[time]``, ...).  Every accepted key is declared once, in
+`PARAMETERS`; the same declarations drive validation (`load_scene`,
+`scene_from_dict`), the resolved dictionary (`Scene.to_dict`) and the
+reference documentation (`reference_markdown`, printed by
+``python -m flexdyn.scene``).
+
+Values can be overridden without editing the file, either as
+``"KEY=VALUE"`` strings (the command line's ``--set``; VALUE in TOML syntax,
+a bare word counts as a string) or as keyword arguments with ``__`` for the
+dot (``time__end=30.0``).  Overrides go through the same validation as the
+file.  In the Python API, a value of None means "not given".
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import math
+import numbers
+import os
+import re
+import sys
+from dataclasses import dataclass
+from types import SimpleNamespace
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+from .errors import SceneError
+
+__all__ = [
+    "PARAMETERS",
+    "REQUIRED",
+    "Parameter",
+    "Range",
+    "Scene",
+    "Section",
+    "load_scene",
+    "reference_markdown",
+    "scene_from_dict",
+]
+
+
+class _Required:
+    """Type of the `REQUIRED` sentinel."""
+
+    def __repr__(self) -> str:
+        return "REQUIRED"
+
+
+REQUIRED = _Required()
+"""Default of a parameter that every scene must give."""
+
+
+@dataclass(frozen=True)
+class Range:
+    """Numeric bounds on a value: ``low <(=) value <(=) high``.
+
+    Parameters
+    ----------
+    low : float
+        Lower bound.
+    high : float, optional
+        Upper bound; unbounded by default.
+    low_open, high_open : bool, optional
+        Exclude the bound itself (strict inequality).
+    """
+
+    low: float
+    high: float = math.inf
+    low_open: bool = False
+    high_open: bool = False
+
+    def __call__(self, value: float) -> bool:
+        """Return whether ``value`` lies within the bounds."""
+        above = value > self.low if self.low_open else value >= self.low
+        below = value < self.high if self.high_open else value <= self.high
+        return above and below
+
+    def __str__(self) -> str:
+        if self.high == math.inf:
+            return f"{'>' if self.low_open else '>='} {self.low:g}"
+        opening = "(" if self.low_open else "["
+        closing = ")" if self.high_open else "]"
+        return f"in {opening}{self.low:g}, {self.high:g}{closing}"
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """Declaration of one scene key.
+
+    Parameters
+    ----------
+    key : str
+        Dotted path, e.g. ``"material.density"``; ``<name>`` stands for a
+        table name the user chooses.
+    type : str
+        ``"float"`` (TOML integers accepted, stored as float), ``"int"``,
+        ``"str"``, ``"bool"``, ``"list of str"``, ``"list of float"`` (both
+        stored as tuples) or ``"table"``.
+    default : object
+        Value when the key is not given: `REQUIRED` if it must be given, None
+        if it is optional without a default value.
+    unit : str
+        SI unit; ``"-"`` for dimensionless numbers, ``""`` for non-numbers.
+    meaning : str
+        One or two sentences of documentation.
+    check : Range, optional
+        Bounds a number must satisfy.
+    choices : tuple of str, optional
+        Allowed values (for a list: allowed entries).
+    size : int, optional
+        Required number of entries of a ``"list of float"``.
+    """
+
+    key: str
+    type: str
+    default: object
+    unit: str
+    meaning: str
+    check: Range | None = None
+    choices: tuple[str, ...] | None = None
+    size: int | None = None
+
+    @property
+    def required(self) -> bool:
+        """Whether every scene must give this key."""
+        return self.default is REQUIRED
+
+    @property
+    def section(self) -> str:
+        """Table the key belongs to; ``""`` for top-level keys."""
+        head, dot, _ = self.key.partition(".")
+        return head if dot or self.type == "table" else ""
+
+
+_POSITIVE = Range(0, low_open=True)
+_NON_NEGATIVE = Range(0)
+_COUNT = Range(1)
+_SUPPORTS = ("clamped", "pinned", "free")
+_DROPPABLE = ("relative_inertia", "coriolis", "centrifugal_r0", "centrifugal_d",
+              "euler_r0", "euler_d", "rotary_inertia", "shear")
+
+PARAMETERS = (
+    Parameter("title", "str", "", "", "Free text describing the scene."),
+    Parameter("material.density", "float", REQUIRED, "kg/m^3", "Mass density.", _POSITIVE),
+    Parameter("material.young", "float", REQUIRED, "Pa", "Young's modulus E.", _POSITIVE),
+    Parameter("material.shear", "float", None, "Pa",
+              "Shear modulus G. Give exactly one of material.shear and material.poisson; "
+              "G must imply a Poisson's ratio E/(2G) - 1 in (-1, 0.5).", _POSITIVE),
+    Parameter("material.poisson", "float", None, "-",
+              "Poisson's ratio nu, giving G = E/(2(1 + nu)). "
+              "Give exactly one of material.shear and material.poisson.",
+              Range(-1, 0.5, low_open=True, high_open=True)),
+    Parameter("body.length", "float", REQUIRED, "m", "Length of the undeformed centre line.", _POSITIVE),
+    Parameter("body.area", "float", REQUIRED, "m^2", "Cross-section area.", _POSITIVE),
+    Parameter("body.inertia", "float", REQUIRED, "m^4",
+              "Second moment of area for bending in the plane of rotation.", _POSITIVE),
+    Parameter("body.shear_coefficient", "float", 5 / 6, "-",
+              "Timoshenko shear coefficient k (5/6 for a rectangle).", Range(0, 1, low_open=True)),
+    Parameter("body.root_radius", "float", 0.0, "m",
+              "Distance from the rotation axis to the root.", _NON_NEGATIVE),
+    Parameter("body.pointing", "str", "outward", "",
+              "Whether the body points away from or towards the rotation axis.",
+              choices=("outward", "inward")),
+    Parameter("supports.root", "str", "clamped", "", "Support at the root (s = 0).", choices=_SUPPORTS),
+    Parameter("supports.tip", "str", "free", "",
+              "Support at the tip (s = body.length); root and tip cannot both be free.", choices=_SUPPORTS),
+    Parameter("motion.kind", "str", "spinup", "",
+              "Prescribed rotation of the base: spin-up to motion.omega over motion.spinup_time "
+              "(Eq. 68), constant rate motion.omega, none, or the rate of motion.table.",
+              choices=("spinup", "constant", "none", "table")),
+    Parameter("motion.omega", "float", 0.0, "rad/s", "Steady angular speed (any sign)."),
+    Parameter("motion.spinup_time", "float", 15.0, "s", "Spin-up time T_s of Eq. 68.", _POSITIVE),
+    Parameter("motion.table", "str", "", "",
+              "CSV file with columns t,omega (s, rad/s), relative to the scene file's folder; "
+              'required when motion.kind = "table".'),
+    Parameter("initial.shape", "str", "none", "", "Shape of the initial lateral deflection.",
+              choices=("none", "cantilever", "half-sine")),
+    Parameter("initial.amplitude", "float", 0.0, "m",
+              "Initial lateral displacement at the tip (cantilever) or at mid-span (half-sine)."),
+    Parameter("time.end", "float", REQUIRED, "s", "End of the simulated interval.", _NON_NEGATIVE),
+    Parameter("time.step", "float", REQUIRED, "s", "Time step.", _POSITIVE),
+    Parameter("integrator.kind", "str", "hht", "", "Time integration scheme.",
+              choices=("newmark", "hht", "generalized-alpha")),
+    Parameter("integrator.alpha", "float", 0.05, "-", "Numerical damping of the HHT scheme.", Range(0, 1 / 3)),
+    Parameter("integrator.rho_inf", "float", 0.9, "-",
+              "Spectral radius at infinite frequency of the generalized-alpha scheme.", Range(0, 1)),
+    Parameter("integrator.beta", "float", 0.25, "-", "Newmark beta.", _POSITIVE),
+    Parameter("integrator.gamma", "float", 0.5, "-", "Newmark gamma.", Range(0.5)),
+    Parameter("integrator.tolerance", "float", 1e-10, "m",
+              "Newton iterations stop when the displacement correction is smaller.", _POSITIVE),
+    Parameter("integrator.max_iterations", "int", 10, "", "Newton iterations allowed per step.", _COUNT),
+    Parameter("integrator.max_reductions", "int", 6, "",
+              "Step halvings allowed when Newton fails to converge.", _NON_NEGATIVE),
+    Parameter("terms.strain", "str", "green", "",
+              "Strain measure: Green (with geometric stiffening) or linear.", choices=("green", "linear")),
+    Parameter("terms.drop", "list of str", (), "",
+              "Terms of the equations of motion to leave out, for comparison with simplified models.",
+              choices=_DROPPABLE),
+    Parameter("loads.tip_force", "list of float", (0.0, 0.0), "N",
+              "Force (x, y) at the tip, fixed in the body frame.", size=2),
+    Parameter("loads.line_load", "list of float", (0.0, 0.0), "N/m",
+              "Uniform load (x, y) along the span, fixed in the body frame.", size=2),
+    Parameter("limits.max_displacement", "float", None, "m",
+              "A run stops as diverged when a displacement exceeds this; unset means body.length.",
+              _POSITIVE),
+    Parameter("output.every", "int", 1, "", "Write every n-th step to the history.", _COUNT),
+    Parameter("output.plot", "bool", True, "", "Plot the probe histories."),
+    Parameter("output.vtk_every", "int", 0, "", "Write a VTK snapshot every n-th step; 0 for none.",
+              _NON_NEGATIVE),
+    Parameter("beam.basis", "str", "fe", "",
+              "Discretisation along the span: finite elements or polynomial assumed modes.",
+              choices=("fe", "modes")),
+    Parameter("beam.elements", "int", 8, "", 'Finite elements along the span (beam.basis = "fe").', _COUNT),
+    Parameter("beam.modes", "int", 6, "",
+              'Polynomial assumed modes per field (beam.basis = "modes").', _COUNT),
+    Parameter("beam.axial_degree", "int", 4, "",
+              'Polynomial degree of the axial field u on each element (beam.basis = "fe"); below 4 the '
+              "membrane strain locks.", _COUNT),
+    Parameter("beam.quadrature", "int", 0, "",
+              'Gauss points per element (on the whole span for beam.basis = "modes"); 0 chooses automatically.',
+              _NON_NEGATIVE),
+    Parameter("probes", "table", None, "",
+              "Points whose displacements are recorded, one `[probes.NAME]` table each, NAME matching "
+              '`[A-Za-z_][A-Za-z0-9_]*`. Without a `[probes]` table: a single probe "tip" at s = body.length.'),
+    Parameter("probes.<name>.s", "float", REQUIRED, "m",
+              "Arc length of the probe from the root along the undeformed centre line, "
+              "at most body.length.", _NON_NEGATIVE),
+)
+"""Every scene key, in documentation order."""
+
+_BY_KEY = {p.key: p for p in PARAMETERS}
+_PLAIN = {p.key: p for p in PARAMETERS if p.section != "probes"}
+_PROBE_S = _BY_KEY["probes.<name>.s"]
+_SECTIONS = dict.fromkeys(p.section for p in _PLAIN.values() if p.section)
+_CANDIDATES = [*_PLAIN, *_SECTIONS, "probes"]
+_PROBE_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_BARE_WORD = re.compile(r"[A-Za-z_][\w.-]*")
+_FROM_OVERRIDE = " (value from override)"
+
+
+def _is_number(value):
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+_TYPES = {  # type -> (what is expected, test, conversion)
+    "float": ("a number (float)", _is_number, float),
+    "int": ("an integer (int)",
+            lambda v: isinstance(v, numbers.Integral) and not isinstance(v, bool), int),
+    "str": ("a string (str)", lambda v: isinstance(v, str), str),
+    "bool": ("a boolean (true or false)", lambda v: isinstance(v, bool), bool),
+    "list of str": ("a list of strings",
+                    lambda v: isinstance(v, (list, tuple)) and all(isinstance(x, str) for x in v), tuple),
+    "list of float": ("a list of numbers",
+                      lambda v: isinstance(v, (list, tuple)) and all(map(_is_number, v)),
+                      lambda v: tuple(map(float, v))),
+}
+
+
+def _read_only(self, *args):
+    raise AttributeError("a scene is read-only; use Scene.replace()")
+
+
+class Section(SimpleNamespace):
+    """Read-only attribute access to the parameters of one scene section."""
+
+    __setattr__ = __delattr__ = _read_only
+
+
+class Scene:
+    """A validated scene; build it with `load_scene` or `scene_from_dict`.
+
+    Each section is an attribute holding its parameters (``scene.body.length``,
+    ``scene.terms.drop``, ...); lists are tuples and optional parameters that
+    were not given are None.  A scene is read-only: `replace` returns a
+    modified copy.
+
+    Attributes
+    ----------
+    title : str
+        The scene's free text.
+    source : str
+        Scene file the scene was read from, or ``"<dict>"``.
+    base_dir : str
+        Absolute folder that relative paths in the scene resolve against.
+    """
+
+    def __init__(self, values, probes, *, source, base_dir, data, overrides):
+        sections = {name: {} for name in _SECTIONS}
+        for key, value in values.items():
+            section, _, name = key.rpartition(".")
+            if section:
+                sections[section][name] = value
+            else:
+                self.__dict__[name] = value
+        self.__dict__.update({name: Section(**params) for name, params in sections.items()})
+        self.__dict__.update(source=source, base_dir=base_dir, _values=values, _probes=probes,
+                             _data=data, _overrides=overrides)
+
+    __setattr__ = __delattr__ = _read_only
+
+    def __repr__(self) -> str:
+        return f"Scene(source={self.source!r})"
+
+    @property
+    def probes(self) -> dict[str, float]:
+        """Probe name -> arc length s (m) from the root, in declaration order."""
+        return dict(self._probes)
+
+    @property
+    def poisson(self) -> float:
+        """Poisson's ratio, given or derived from the shear modulus."""
+        m = self.material
+        return m.young / (2 * m.shear) - 1 if m.poisson is None else m.poisson
+
+    @property
+    def shear_modulus(self) -> float:
+        """Shear modulus (Pa), given or derived from Poisson's ratio."""
+        m = self.material
+        return m.young / (2 * (1 + m.poisson)) if m.shear is None else m.shear
+
+    @property
+    def max_displacement(self) -> float:
+        """Displacement limit (m): ``limits.max_displacement``, else ``body.length``."""
+        limit = self.limits.max_displacement
+        return self.body.length if limit is None else limit
+
+    def to_dict(self) -> dict:
+        """Return every parameter, defaults included, as a nested dict.
+
+        Lists become lists, ``motion.table`` is absolute and unset optional
+        parameters are None, so the result can be dumped to JSON and read back
+        with `scene_from_dict`.
+        """
+        out = {}
+        for key, value in self._values.items():
+            *sections, name = key.split(".")
+            node = out
+            for section in sections:
+                node = node.setdefault(section, {})
+            node[name] = list(value) if isinstance(value, tuple) else value
+        out["probes"] = {name: {"s": s} for name, s in self._probes.items()}
+        return out
+
+    def replace(self, *overrides: str, **keywords) -> Scene:
+        """Return a new, validated scene with some values overridden.
+
+        Parameters
+        ----------
+        *overrides : str
+            ``"KEY=VALUE"`` strings, VALUE in TOML syntax.
+        **keywords
+            Values by key, with ``__`` for the dot (``body__length=5.0``) or
+            dotted through a dict (``**{"body.length": 5.0}``); None unsets.
+
+        Returns
+        -------
+        Scene
+            The scene as if it had been loaded with all overrides so far and
+            these; defaults that depend on other values (the default ``tip``
+            probe, the displacement limit) follow them.
+
+        Raises
+        ------
+        SceneError
+            If the result is not a valid scene.
+        """
+        pairs = self._overrides + _override_pairs(overrides, keywords, self.source)
+        return _build(self._data, pairs, self.source, self.base_dir)
+
+
+def load_scene(path, overrides=(), **keywords) -> Scene:
+    """Read and validate a scene file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        TOML scene file; relative paths inside it resolve against its folder.
+    overrides : iterable of str, optional
+        ``"KEY=VALUE"`` strings (the command line's ``--set``), VALUE in TOML
+        syntax; a bare word such as ``newmark`` counts as a string.
+    **keywords
+        More overrides, with ``__`` for the dot: ``time__end=30.0``.
+
+    Returns
+    -------
+    Scene
+
+    Raises
+    ------
+    SceneError
+        If the file cannot be read or parsed, or the scene is invalid.
+    """
+    source = str(path)
+    try:
+        with open(path, "rb") as file:
+            data = tomllib.load(file)
+    except FileNotFoundError:
+        raise SceneError("no such scene file", source=source) from None
+    except OSError as error:
+        raise SceneError(f"cannot read scene file ({error.strerror})", source=source) from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
+        raise SceneError(f"invalid TOML: {error}", source=source) from None
+    pairs = _override_pairs(overrides, keywords, source)
+    return _build(data, pairs, source, os.path.dirname(os.path.abspath(path)))
+
+
+def scene_from_dict(data: dict, source="<dict>", base_dir=".", overrides=()) -> Scene:
+    """Validate a scene given as nested dict, shaped like the TOML file.
+
+    Parameters
+    ----------
+    data : dict
+        ``{"material": {"density": ...}, ...}``; None values count as not
+        given.
+    source : str, optional
+        Name used in error messages and kept as `Scene.source`.
+    base_dir : str or os.PathLike, optional
+        Folder that relative paths resolve against.
+    overrides : iterable of str, optional
+        ``"KEY=VALUE"`` strings, as for `load_scene`.
+
+    Returns
+    -------
+    Scene
+
+    Raises
+    ------
+    SceneError
+        If the scene is invalid.
+    """
+    pairs = _override_pairs(overrides, {}, source)
+    return _build(copy.deepcopy(data), pairs, source, os.path.abspath(base_dir))
+
+
+def reference_markdown() -> str:
+    """Return the Markdown reference of all scene parameters, by section.
+
+    Returns
+    -------
+    str
+        One table per section: key, type, default, unit, meaning, constraint.
+    """
+    lines = [
+        "# Scene file reference",
+        "",
+        "Generated from `flexdyn.scene.PARAMETERS` (`python -m flexdyn.scene`). "
+        "A scene is a TOML file with one table per section. Numbers of type float "
+        "may be written as integers. Any key can be overridden with `--set KEY=VALUE` "
+        "(VALUE in TOML syntax; a bare word counts as a string).",
+    ]
+    for section in dict.fromkeys(p.section for p in PARAMETERS):
+        lines += ["", f"## `[{section}]`" if section else "## Top level", "",
+                  "| Key | Type | Default | Unit | Meaning | Constraint |",
+                  "|---|---|---|---|---|---|"]
+        lines += [f"| `{p.key}` | {p.type} | {_literal(p.default)} | {p.unit} | {p.meaning} "
+                  f"| {_constraint(p)} |" for p in PARAMETERS if p.section == section]
+    return "\n".join(lines) + "\n"
+
+
+def _literal(value):
+    """Default value as shown in the reference."""
+    if value is REQUIRED:
+        return "required"
+    if value is None:
+        return "unset"
+    if isinstance(value, bool):
+        return f"`{str(value).lower()}`"
+    if isinstance(value, str):
+        return f'`"{value}"`'
+    if isinstance(value, tuple):
+        return f"`[{', '.join(map(repr, value))}]`"
+    return f"`{value!r}`"
+
+
+def _constraint(param):
+    """Constraint column of the reference."""
+    parts = [str(param.check)] if param.check else []
+    if param.choices:
+        listed = ", ".join(f"`{choice}`" for choice in param.choices)
+        parts.append(f"each one of {listed}" if param.type == "list of str" else f"one of {listed}")
+    if param.size:
+        parts.append(f"{param.size} entries")
+    return "; ".join(parts)
+
+
+def _show(value):
+    return f"{type(value).__name__} {value!r}"
+
+
+def _did_you_mean(word, candidates):
+    close = difflib.get_close_matches(word, candidates, n=3, cutoff=0.8)
+    return f"; did you mean {' or '.join(map(repr, close))}?" if close else ""
+
+
+def _table(item, key, source):
+    """Return ``item`` if it is a table (dict), else raise `SceneError`."""
+    if not isinstance(item, dict):
+        raise SceneError(f"expected a table, got {_show(item)}", source=source, key=key)
+    return item
+
+
+def _known(key, source):
+    """Return ``key`` if it is a declared parameter, else raise `SceneError`."""
+    if key not in _PLAIN:
+        candidates = [name for name in _CANDIDATES if ("." in name) == ("." in key)]
+        raise SceneError("unknown parameter" + _did_you_mean(key, candidates), source=source, key=key)
+    return key
+
+
+def _flatten(data, source):
+    """Split nested scene data into plain values and probe tables.
+
+    Returns
+    -------
+    values : dict
+        Dotted key -> value as given.
+    probes : dict or None
+        Probe name -> ``{"s": value}``; None without a probes table.
+    """
+    values, probes = {}, None
+    for name, item in _table(data, None, source).items():
+        if name == "probes":
+            probes = _probe_tables(item, source)
+        elif name in _SECTIONS:
+            for field, value in _table(item, name, source).items():
+                values[_known(f"{name}.{field}", source)] = value
+        else:
+            values[_known(name, source)] = item
+    return values, probes
+
+
+def _probe_tables(item, source):
+    """Check probe names and keys; return ``{name: {"s": value}}`` copies."""
+    probes = {}
+    for name, fields in _table(item, "probes", source).items():
+        key = f"probes.{name}"
+        if not _PROBE_NAME.fullmatch(name):
+            raise SceneError(f"invalid probe name {name!r}; names must match {_PROBE_NAME.pattern}",
+                             source=source, key=key)
+        for field in _table(fields, key, source):
+            if field != "s":
+                raise SceneError("unknown probe parameter; a probe has only 's'",
+                                 source=source, key=f"{key}.{field}")
+        probes[name] = dict(fields)
+    return probes
+
+
+def _parse_override(text, source):
+    """Split ``"KEY=VALUE"`` into the key and the TOML (or bare-word) value."""
+    key, equals, raw = text.partition("=")
+    key, raw = key.strip(), raw.strip()
+    if not equals or not key:
+        raise SceneError(f"override {text!r} is not of the form KEY=VALUE", source=source)
+    try:
+        parsed = tomllib.loads("v = " + raw)
+    except tomllib.TOMLDecodeError:
+        parsed = {}
+    if parsed.keys() == {"v"}:
+        return key, parsed["v"]
+    if _BARE_WORD.fullmatch(raw):
+        return key, raw
+    raise SceneError(f"cannot read override value {raw!r}: not TOML and not a bare word "
+                     "(quote strings, e.g. KEY='\"a/b.csv\"')", source=source, key=key)
+
+
+def _override_pairs(overrides, keywords, source):
+    """Return ``((dotted key, value), ...)`` from override strings and keywords."""
+    if isinstance(overrides, str):
+        overrides = (overrides,)
+    pairs = [_parse_override(text, source) for text in overrides]
+    return tuple(pairs + [(name.replace("__", "."), value) for name, value in keywords.items()])
+
+
+def _nest(key, value):
+    """``"a.b", v`` -> ``{"a": {"b": v}}``."""
+    for part in reversed(key.split(".")):
+        value = {part: value}
+    return value
+
+
+def _convert(param, value):
+    """Return ``value`` converted to ``param.type`` and checked.
+
+    Raises
+    ------
+    ValueError
+        Saying what was expected.
+    """
+    expected, accepts, cast = _TYPES[param.type]
+    if param.size:
+        expected += f" with {param.size} entries"
+    if not accepts(value) or (param.size and len(value) != param.size):
+        raise ValueError(f"expected {expected}, got {_show(value)}")
+    value = cast(value)
+    entries = value if isinstance(value, tuple) else (value,)
+    if any(isinstance(x, float) and not math.isfinite(x) for x in entries):
+        raise ValueError(f"must be finite, got {value!r}")
+    if param.choices is not None:
+        for entry in entries:
+            if entry not in param.choices:
+                raise ValueError(f"{entry!r} is not one of: {', '.join(param.choices)}")
+    if param.check is not None and not param.check(value):
+        raise ValueError(f"must be {param.check}, got {value!r}")
+    return value
+
+
+def _build(data, overrides, source, base_dir):
+    """Validate scene data plus ``(key, value)`` overrides into a `Scene`."""
+    given, probes = _flatten(data, source)
+    probe_overrides, overridden = {}, set()
+    for key, value in overrides:
+        try:
+            new_values, new_probes = _flatten(_nest(key, value), source)
+        except SceneError as error:
+            raise SceneError(error.message + _FROM_OVERRIDE, source=source, key=error.key) from None
+        given.update(new_values)
+        overridden.update(new_values)
+        for name, fields in (new_probes or {}).items():
+            probe_overrides.setdefault(name, {}).update(fields)
+            overridden.update(f"probes.{name}.{field}" for field in fields)
+
+    def fail(message, key):
+        return SceneError(message + (_FROM_OVERRIDE if key in overridden else ""), source=source, key=key)
+
+    def resolve(param, key, value):
+        if value is None:
+            if param.required:
+                unit = f" [{param.unit}]" if param.unit else ""
+                raise fail(f"missing required parameter ({param.meaning.rstrip('.')}{unit})", key)
+            return param.default
+        try:
+            return _convert(param, value)
+        except ValueError as error:
+            raise fail(str(error), key) from None
+
+    values = {key: resolve(param, key, given.get(key)) for key, param in _PLAIN.items()}
+
+    shear, poisson = values["material.shear"], values["material.poisson"]
+    if (shear is None) == (poisson is None):
+        raise fail("give exactly one of material.shear and material.poisson"
+                   + (" (both are given)" if shear is not None else ""), "material")
+    if shear is not None:
+        nu, bounds = values["material.young"] / (2 * shear) - 1, _BY_KEY["material.poisson"].check
+        if not bounds(nu):
+            raise fail(f"implies Poisson's ratio E/(2G) - 1 = {nu:g}, which must be {bounds}",
+                       "material.shear")
+    if values["supports.root"] == values["supports.tip"] == "free":
+        raise fail("supports.root and supports.tip cannot both be 'free'", "supports")
+    if values["motion.table"]:
+        values["motion.table"] = os.path.abspath(os.path.join(base_dir, values["motion.table"]))
+    if values["motion.kind"] == "table":
+        if not values["motion.table"]:
+            raise fail("required when motion.kind = 'table' (CSV file with columns t,omega)", "motion.table")
+        if not os.path.isfile(values["motion.table"]):
+            raise fail(f"no such file: {values['motion.table']}", "motion.table")
+
+    length = values["body.length"]
+    tables = {"tip": {"s": length}} if probes is None else probes
+    for name, fields in probe_overrides.items():
+        tables.setdefault(name, {}).update(fields)
+    probe_s = {}
+    for name, fields in tables.items():
+        key = f"probes.{name}.s"
+        probe_s[name] = s = resolve(_PROBE_S, key, fields.get("s"))
+        if s > length:
+            raise fail(f"probe {name!r} at s = {s} m lies outside the body (0 to {length} m)", key)
+    return Scene(values, probe_s, source=source, base_dir=base_dir, data=data, overrides=overrides)
+
+
+if __name__ == "__main__":
+    print(reference_markdown(), end="")

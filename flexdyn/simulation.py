@@ -1,0 +1,226 @@
+"""One entry point for a time simulation: scene -> model -> integrator -> outputs.
+
+``run(scene, model="beam", out=DIR)`` builds the motion and the model a scene
+describes, integrates, and (with ``out``) writes ``history.csv``,
+``summary.json``, ``history.png`` and, with ``vtk``, ``solution.pvd``.
+
+A run ends with one of these statuses:
+
+``ok``
+    reached ``time.end``.
+``diverged``
+    the largest displacement grew past ``limits.max_displacement``: a physical
+    result (buckling past a critical speed), not a crash.
+``failed``
+    Newton did not converge even after step halving; :class:`SolverError` is
+    raised after the outputs are written.
+``interrupted``
+    stopped by Ctrl-C (``KeyboardInterrupt`` propagates after the outputs are
+    closed).
+"""
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import motion as motions
+from .errors import SceneError, SolverError
+from .integrator import Scheme, StepStats, integrate
+from .output import HistoryWriter, plot_history, write_json
+from .progress import Progress
+
+__all__ = ["Result", "run", "build_motion", "build_model", "MODELS"]
+
+MODELS = ("beam", "solid")
+
+
+@dataclass
+class Result:
+    """What a run produced: output times, probe histories and the run facts.
+
+    Attributes
+    ----------
+    t : (n,) array
+        Output times (s), starting at the initial time.
+    probes : dict
+        Probe name -> (n, 3) array of body-frame displacements ``u, v, w`` (m).
+    summary : dict
+        The contents of ``summary.json``.
+    out : Path or None
+        Output folder.
+    """
+
+    t: np.ndarray
+    probes: dict
+    summary: dict
+    out: Path = None
+    final_state: object = field(default=None, repr=False)
+
+    @property
+    def status(self):
+        return self.summary["status"]
+
+
+def build_motion(scene):
+    """The base motion of a scene's ``[motion]`` table."""
+    m = scene.motion
+    if m.kind == "spinup":
+        return motions.SpinUp(m.omega, m.spinup_time)
+    if m.kind == "constant":
+        return motions.ConstantSpin(m.omega)
+    if m.kind == "none":
+        return motions.NoMotion()
+    try:
+        return motions.TabulatedSpin.from_csv(m.table)
+    except (OSError, ValueError) as exc:
+        raise SceneError(f"cannot read the spin table: {exc}", source=scene.source, key="motion.table")
+
+
+def build_model(scene, model, motion):
+    """The discrete model of a scene on the chosen path."""
+    if model == "beam":
+        from .beam import BeamModel
+
+        return BeamModel.from_scene(scene, motion)
+    if model == "solid":
+        raise SceneError("the solid path is not available in this version (see the issue on the 3D path)",
+                         source=scene.source, key="--model")
+    raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}",
+                     source=scene.source, key="--model")
+
+
+def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
+    """Simulate a scene.
+
+    Parameters
+    ----------
+    scene : Scene
+        From :func:`flexdyn.load_scene`.
+    model : {"beam", "solid"}
+        Which path.
+    out : path, optional
+        Folder for the output files; nothing is written when omitted.
+    vtk : bool, optional
+        Write a VTK series (every step, or every ``output.vtk_every`` steps);
+        default: only when ``output.vtk_every > 0``.
+    progress : bool, optional
+        Progress line on stderr; default: when stderr is a terminal.
+    motion : flexdyn.motion.AxisSpin, optional
+        Overrides the scene's ``[motion]`` (the Python API's way to pass a
+        callable motion).
+
+    Returns
+    -------
+    Result
+
+    Raises
+    ------
+    SolverError
+        When Newton fails after all step reductions (outputs are written first).
+    """
+    start = time.perf_counter()
+    motion = motion or build_motion(scene)
+    system = build_model(scene, model, motion)
+    scheme = Scheme.from_scene(scene.integrator)
+    q0 = system.initial_displacement(scene.initial.shape, scene.initial.amplitude)
+    v0 = np.zeros_like(q0)
+    setup_s = time.perf_counter() - start
+
+    summary = {
+        "scene": scene.source,
+        "model": model,
+        "dofs": system.ndof,
+        "steps": 0,
+        "t": 0.0,
+        "wall_s": None,
+        "setup_s": setup_s,
+        "newton_iterations": 0,
+        "step_reductions": 0,
+        "status": "running",
+        "message": "",
+        "terms": list(system.terms),
+        "integrator": scheme.describe(),
+        "motion": motion.describe(),
+        "max_displacement": 0.0,
+        "parameters": scene.to_dict(),
+    }
+    writer = vtk_series = None
+    vtk_every = scene.output.vtk_every or (1 if vtk else 0)
+    if vtk is False:
+        vtk_every = 0
+    if out is not None:
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        writer = HistoryWriter(out / "history.csv", system.probe_names)
+        write_json(out / "summary.json", summary)
+        if vtk_every:
+            from .vtk import VTKSeries
+
+            vtk_series = VTKSeries(out, *system.vtk_geometry())
+
+    times, rows = [0.0], [system.probe(q0)]
+    if writer:
+        writer.write(0.0, rows[0])
+    if vtk_series:
+        vtk_series.write(0.0, system.vtk_fields(q0, v0))
+    stats = StepStats()
+    bar = Progress(scene.time.end, enabled=progress)
+    state = failure = None
+    bound = scene.max_displacement
+    try:
+        steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step,
+                          scene.integrator.tolerance, scene.integrator.max_iterations,
+                          scene.integrator.max_reductions, stats)
+        for state in steps:
+            largest = system.max_displacement(state.q)
+            summary["max_displacement"] = max(summary["max_displacement"], largest)
+            record = stats.steps % scene.output.every == 0
+            if record or largest > bound:
+                times.append(state.t)
+                rows.append(system.probe(state.q))
+                if writer:
+                    writer.write(state.t, rows[-1])
+            if vtk_series and stats.steps % vtk_every == 0:
+                vtk_series.write(state.t, system.vtk_fields(state.q, state.v))
+            bar.update(state.t, stats.steps)
+            if largest > bound:
+                summary["status"] = "diverged"
+                summary["message"] = (
+                    f"the displacement reached {largest:.4g} m at t = {state.t:.6g} s, past the bound "
+                    f"{bound:.4g} m (limits.max_displacement): the solution grows")
+                break
+        else:
+            summary["status"] = "ok"
+            summary["message"] = f"reached t = {scene.time.end:g} s"
+    except SolverError as exc:
+        summary["status"], summary["message"], failure = "failed", str(exc), exc
+    except KeyboardInterrupt as exc:
+        summary["status"], failure = "interrupted", exc
+        summary["message"] = f"interrupted at t = {times[-1]:.6g} s"
+    except Exception as exc:  # an internal error must still leave honest outputs
+        summary["status"], failure = "failed", exc
+        summary["message"] = f"internal error at t = {times[-1]:.6g} s: {type(exc).__name__}: {exc}"
+    finally:
+        bar.close()
+        summary.update(
+            steps=stats.steps,
+            t=times[-1],
+            wall_s=time.perf_counter() - start,
+            newton_iterations=stats.newton_iterations,
+            step_reductions=stats.step_reductions,
+        )
+        result = Result(np.array(times), {name: np.array([r[i] for r in rows])
+                                          for i, name in enumerate(system.probe_names)},
+                        summary, out, state)
+        if out is not None:
+            writer.close()
+            write_json(out / "summary.json", summary)
+            if scene.output.plot and len(times) > 1:
+                plot_history(out / "history.png", result.t, result.probes,
+                             title=f"{Path(scene.source).name} ({model}): {summary['status']}")
+    if failure is not None:
+        failure.result = result
+        raise failure
+    return result
