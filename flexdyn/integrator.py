@@ -29,7 +29,7 @@ accurate when ``gamma = 1/2 + alpha_f - alpha_m``.  Constants:
 Newton solves for ``a_{n+1}`` with the tangent
 ``dR/dq beta' + dR/dv gamma' + dR/da``, ``beta' = h^2 beta (1 - alpha_f)/(1 -
 alpha_m)``, ``gamma' = h gamma (1 - alpha_f)/(1 - alpha_m)``; it stops when the
-displacement correction ``beta' |da|`` falls below the tolerance.  A step whose
+displacement correction ``beta' ||da||_2`` falls below the tolerance.  A step whose
 Newton iterations fail is retried as two half steps, recursively.
 
 The integrator sees only the model interface: ``evaluate(t, q, v, a, cq, cv, ca)``
@@ -40,6 +40,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg import lapack
 
 from .errors import SolverError
 
@@ -113,17 +114,29 @@ class NewtonFailure(Exception):
 
 
 def _solve(J, r):
+    """Solve ``J x = r``: LAPACK ``gesv`` for dense tangents, SuperLU for sparse ones."""
     if isinstance(J, np.ndarray):
-        return np.linalg.solve(J, r)
-    from scipy.sparse.linalg import spsolve
+        x, info = _gesv(J, r)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"singular tangent (LAPACK gesv info {info})")
+        return x
+    from scipy.sparse.linalg import splu
 
-    return spsolve(J.tocsc(), r)
+    return splu(J.tocsc()).solve(r)
+
+
+def _gesv(J, r):
+    _, _, x, info = lapack.dgesv(J, r, overwrite_a=True)
+    return x, info
 
 
 def initial_acceleration(model, t, q, v):
     """Consistent accelerations: the residual is linear in ``a``, so one solve gives R = 0."""
     r, J = model.evaluate(t, q, v, np.zeros_like(q), 0.0, 0.0, 1.0)
-    return -_solve(J, r)
+    try:
+        return -_solve(J, r)
+    except np.linalg.LinAlgError as exc:
+        raise SolverError(f"the mass matrix is singular at t = {t:g} s: {exc}") from exc
 
 
 def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10):
@@ -147,24 +160,26 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10):
     q_pred = state.q + h * state.v + (h * h * (0.5 - beta)) * state.x
     v_pred = state.v + (h * (1.0 - gamma)) * state.x
     x_shift = (af * state.a - am * state.x) / (1.0 - am)
+    # q and v as affine functions of the unknown a: q = q0 + cq a, v = v0 + cv a
+    q0 = q_pred + (h * h * beta) * x_shift
+    v0 = v_pred + (h * gamma) * x_shift
     a = state.a.copy()
     residuals = []
     for iteration in range(1, max_iterations + 1):
-        x = ratio * a + x_shift
-        q = q_pred + (h * h * beta) * x
-        v = v_pred + (h * gamma) * x
-        r, J = model.evaluate(t, q, v, a, cq, cv, 1.0)
-        residuals.append(float(np.linalg.norm(r)))
+        r, J = model.evaluate(t, q0 + cq * a, v0 + cv * a, a, cq, cv, 1.0)
+        residuals.append(math.sqrt(r @ r))
         if not math.isfinite(residuals[-1]):
             raise NewtonFailure(t, h, residuals, "met a non-finite residual")
-        da = _solve(J, -r)
-        a += da
-        correction = cq * float(np.max(np.abs(da))) if da.size else 0.0
+        try:
+            da = _solve(J, r)
+        except np.linalg.LinAlgError as exc:
+            raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
+        a -= da
+        correction = cq * math.sqrt(da @ da)  # the 2-norm bounds the largest entry
         if not math.isfinite(correction):
-            raise NewtonFailure(t, h, residuals, "met a singular or non-finite tangent")
+            raise NewtonFailure(t, h, residuals, "met a non-finite correction")
         if correction <= tolerance:
-            x = ratio * a + x_shift
-            return State(t, q_pred + (h * h * beta) * x, v_pred + (h * gamma) * x, a, x), iteration
+            return State(t, q0 + cq * a, v0 + cv * a, a, ratio * a + x_shift), iteration
     raise NewtonFailure(t, h, residuals, f"did not converge in {max_iterations} iterations")
 
 

@@ -31,7 +31,7 @@ from .integrator import Scheme, StepStats, integrate
 from .output import HistoryWriter, plot_history, write_json
 from .progress import Progress
 
-__all__ = ["Result", "run", "build_motion", "build_model", "MODELS"]
+__all__ = ["Result", "run", "build_motion", "build_model", "model_class", "MODELS"]
 
 MODELS = ("beam", "solid")
 
@@ -78,17 +78,22 @@ def build_motion(scene):
         raise SceneError(f"cannot read the spin table: {exc}", source=scene.source, key="motion.table")
 
 
-def build_model(scene, model, motion):
-    """The discrete model of a scene on the chosen path."""
+def model_class(scene, model):
+    """The class of the chosen path (imported here, so that run timings exclude imports)."""
     if model == "beam":
         from .beam import BeamModel
 
-        return BeamModel.from_scene(scene, motion)
+        return BeamModel
     if model == "solid":
         raise SceneError("the solid path is not available in this version (see the issue on the 3D path)",
                          source=scene.source, key="--model")
     raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}",
                      source=scene.source, key="--model")
+
+
+def build_model(scene, model, motion):
+    """The discrete model of a scene on the chosen path."""
+    return model_class(scene, model).from_scene(scene, motion)
 
 
 def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
@@ -120,9 +125,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     SolverError
         When Newton fails after all step reductions (outputs are written first).
     """
+    cls = model_class(scene, model)
     start = time.perf_counter()
     motion = motion or build_motion(scene)
-    system = build_model(scene, model, motion)
+    system = cls.from_scene(scene, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0 = system.initial_displacement(scene.initial.shape, scene.initial.amplitude)
     v0 = np.zeros_like(q0)

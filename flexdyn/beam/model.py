@@ -26,8 +26,11 @@ All terms but the axial one are linear in the coordinates; their matrices are
 assembled once and scaled by ``w(t)``, ``w'(t)`` and ``w(t)^2`` each step.
 """
 
+import math
+
 import numpy as np
 
+from . import kernels
 from .span import FiniteElementSpan, ModalSpan, support_constraints
 
 __all__ = ["Section", "BeamModel", "TERMS"]
@@ -163,11 +166,19 @@ class BeamModel:
                                  + tip_force[1] * (self._field_at("vb", tip) + self._field_at("vs", tip))[0]
                                  + line_load[0] * Nu.T @ w + line_load[1] * Nv.T @ w)
 
+        self.compiled = kernels.available
+        nu = self.slices["u"].stop
+        Du, Dv = self._Du[:, :nu].copy(), self._Dv[:, nu:].copy()
+        self._packed = (np.stack([self.linear_stiffness, self.softening, self.euler_stiffness,
+                                  self.mass, self.gyroscopic]),
+                        np.stack([self.euler_load, self.centrifugal_load, self.applied_load]),
+                        nu if self._axial else -1, Du, Du.T.copy(), Dv, Dv.T.copy(), self._wEA)
+
         names = list((probes or {}).keys())
         at = np.array([probes[k] for k in names], dtype=float)
         self.probe_names = names
-        self._probe_u = self._field_at("u", at)
-        self._probe_v = self._field_at("vb", at) + self._field_at("vs", at)
+        self._probes = np.vstack([self._field_at("u", at), self._field_at("vb", at) + self._field_at("vs", at)])
+        self._displacements = np.vstack([Nu, Nv])
 
     @classmethod
     def from_scene(cls, scene, motion):
@@ -208,7 +219,20 @@ class BeamModel:
         return self._evaluate(t, q, v, a, None)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca):
-        """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (a dense matrix)."""
+        """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (a dense matrix).
+
+        Runs the compiled kernel when numba is present, else :meth:`evaluate_reference`.
+        """
+        if not self.compiled:
+            return self._evaluate(t, q, v, a, (cq, cv, ca))
+        r, J = np.empty(self.ndof), np.empty((self.ndof, self.ndof))
+        contiguous = np.ascontiguousarray
+        kernels.evaluate(contiguous(q, float), contiguous(v, float), contiguous(a, float), self.motion.rate(t), self.motion.acceleration(t), cq, cv, ca,
+                         *self._packed, r, J)
+        return r, J
+
+    def evaluate_reference(self, t, q, v, a, cq, cv, ca):
+        """The numpy form of :meth:`evaluate`: the readable oracle of the compiled kernel."""
         return self._evaluate(t, q, v, a, (cq, cv, ca))
 
     def _evaluate(self, t, q, v, a, coefficients):
@@ -243,11 +267,14 @@ class BeamModel:
 
     def probe(self, q):
         """Body-frame displacements ``(u, v, w)`` of each probe, shape (n_probes, 3), m."""
-        return np.column_stack([self._probe_u @ q, self._probe_v @ q, np.zeros(len(self.probe_names))])
+        out = np.zeros((len(self.probe_names), 3))
+        out[:, :2] = (self._probes @ q).reshape(2, -1).T
+        return out
 
     def max_displacement(self, q):
         """Largest displacement magnitude over the quadrature points (m)."""
-        return float(np.sqrt(np.max((self._Nu @ q) ** 2 + (self._Nv @ q) ** 2)))
+        d = self._displacements @ q
+        return math.sqrt((d * d).reshape(2, -1).sum(axis=0).max())
 
     def strain_energy(self, q):
         """Elastic energy ``U`` (J) whose gradient is the elastic part of the residual."""

@@ -21,6 +21,8 @@ and at arbitrary points (probes).
 """
 
 import numpy as np
+from scipy.linalg import null_space
+from skfem import Basis, ElementLineHermite, ElementLineP2, ElementLinePp, MeshLine
 
 __all__ = ["FIELDS", "support_constraints", "FiniteElementSpan", "ModalSpan"]
 
@@ -89,8 +91,6 @@ class FiniteElementSpan(_Span):
     """
 
     def __init__(self, length, elements, constraints, fields=("u", "vb", "vs"), intorder=8, axial_degree=4):
-        from skfem import Basis, ElementLineHermite, ElementLineP2, ElementLinePp, MeshLine
-
         super().__init__(length, fields)
         mesh = MeshLine(np.linspace(0.0, self.length, int(elements) + 1))
         self.elements = int(elements)
@@ -130,8 +130,6 @@ class FiniteElementSpan(_Span):
         return out
 
     def evaluate(self, field, s, derivative=0):
-        from skfem import Basis
-
         s = np.atleast_1d(np.asarray(s, dtype=float))
         h = self.length / self.elements
         element = np.clip(np.floor(s / h).astype(int), 0, self.elements - 1)
@@ -166,8 +164,6 @@ class ModalSpan(_Span):
     """
 
     def __init__(self, length, modes, constraints, fields=("u", "vb", "vs"), points=None):
-        from scipy.linalg import null_space
-
         super().__init__(length, fields)
         self.modes = int(modes)
         points = points or 2 * self.modes + 8

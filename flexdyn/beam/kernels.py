@@ -1,0 +1,63 @@
+"""Compiled kernel of the beam residual and tangent (numba), for small systems.
+
+With a few dozen coordinates a step costs microseconds of arithmetic and tens
+of microseconds of Python and numpy call overhead, so the beam path evaluates
+Eq. (67) in one compiled call.  The readable numpy form,
+``BeamModel.evaluate_reference``, is the oracle the tests compare this kernel
+with.
+"""
+
+import numpy as np
+
+try:
+    from numba import njit
+except ImportError:  # the numpy path of BeamModel serves without numba
+    njit = None
+
+__all__ = ["available", "evaluate"]
+
+available = njit is not None
+
+
+def _evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, DuT, Dv, DvT, wEA, r, J):
+    """Residual ``r`` and tangent ``J`` of Eq. (67), written in place.
+
+    ``matrices``: linear stiffness, centrifugal softening, Euler stiffness, mass,
+    gyroscopic; ``loads``: Euler, centrifugal and applied load vectors.  The
+    coordinates are ordered ``u`` (the first ``nu``) then ``v_b, v_s``; ``Du``
+    and ``Dv`` map those blocks to ``u'`` and ``v'`` at the quadrature points
+    (``DuT``, ``DvT`` their contiguous transposes); ``nu = -1`` means no axial
+    nonlinearity (linear strain).
+    """
+    n = q.size
+    w2 = w * w
+    for i in range(n):
+        ri = wd * loads[0, i] - w2 * loads[1, i] - loads[2, i]
+        for j in range(n):
+            kij = matrices[0, i, j] - w2 * matrices[1, i, j] + wd * matrices[2, i, j]
+            ri += kij * q[j] + matrices[3, i, j] * a[j] + w * matrices[4, i, j] * v[j]
+            J[i, j] = cq * kij + cv * w * matrices[4, i, j] + ca * matrices[3, i, j]
+        r[i] = ri
+    if nu < 0:
+        return
+    du = Du @ q[:nu]
+    dv = Dv @ q[nu:]
+    stretch = 1.0 + du
+    force = wEA * (du + 0.5 * du * du + 0.5 * dv * dv)
+    r[:nu] += DuT @ (force * stretch)
+    r[nu:] += DvT @ (force * dv)
+    c11 = cq * (wEA * stretch * stretch + force)
+    c12 = cq * wEA * stretch * dv
+    c22 = cq * (wEA * dv * dv + force)
+    J[:nu, :nu] += DuT @ (c11[:, None] * Du)
+    coupling = DuT @ (c12[:, None] * Dv)
+    J[:nu, nu:] += coupling
+    J[nu:, :nu] += coupling.T
+    J[nu:, nu:] += DvT @ (c22[:, None] * Dv)
+
+
+#: Compiled at import (or loaded from numba's cache) so that runs time only their own work.
+_SIGNATURE = ("void(float64[::1], float64[::1], float64[::1], float64, float64, float64, float64, float64, "
+              "float64[:, :, ::1], float64[:, ::1], int64, float64[:, ::1], float64[:, ::1], "
+              "float64[:, ::1], float64[:, ::1], float64[::1], float64[::1], float64[:, ::1])")
+evaluate = njit(_SIGNATURE, cache=True, nogil=True)(_evaluate) if available else None
