@@ -40,9 +40,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import lapack
-
 from .errors import SolverError
+from .linalg import solve
 
 __all__ = ["Scheme", "State", "StepStats", "NewtonFailure", "initial_acceleration", "newton_step", "integrate"]
 
@@ -113,28 +112,11 @@ class NewtonFailure(Exception):
         super().__init__(f"Newton {reason} at t = {t:.6g} s (step {h:.3g} s); residual norms: {history}")
 
 
-def _solve(J, r):
-    """Solve ``J x = r``: LAPACK ``gesv`` for dense tangents, SuperLU for sparse ones."""
-    if isinstance(J, np.ndarray):
-        x, info = _gesv(J, r)
-        if info != 0:
-            raise np.linalg.LinAlgError(f"singular tangent (LAPACK gesv info {info})")
-        return x
-    from scipy.sparse.linalg import splu
-
-    return splu(J.tocsc()).solve(r)
-
-
-def _gesv(J, r):
-    _, _, x, info = lapack.dgesv(J, r, overwrite_a=True)
-    return x, info
-
-
 def initial_acceleration(model, t, q, v):
     """Consistent accelerations: the residual is linear in ``a``, so one solve gives R = 0."""
     r, J = model.evaluate(t, q, v, np.zeros_like(q), 0.0, 0.0, 1.0)
     try:
-        return -_solve(J, r)
+        return -solve(J, r)
     except np.linalg.LinAlgError as exc:
         raise SolverError(f"the mass matrix is singular at t = {t:g} s: {exc}") from exc
 
@@ -171,7 +153,7 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10):
         if not math.isfinite(residuals[-1]):
             raise NewtonFailure(t, h, residuals, "met a non-finite residual")
         try:
-            da = _solve(J, r)
+            da = solve(J, r)
         except np.linalg.LinAlgError as exc:
             raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
         a -= da
