@@ -121,7 +121,7 @@ class FiniteElementSpan(_Span):
         rows = np.arange(nel * nqp).reshape(nel, nqp)
         for i, (field,) in enumerate(basis.basis):
             if derivative == 0:
-                values = field.value
+                values = np.asarray(field)
             elif derivative == 1:
                 values = field.grad[0]
             else:
