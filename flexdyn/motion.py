@@ -37,6 +37,7 @@ class AxisSpin:
 
     spinning = True
     accelerating = True
+    translating = False  # the origin of the body frame does not accelerate
 
     def __init__(self, axis=(0.0, 0.0, 1.0)):
         axis = np.asarray(axis, dtype=float)

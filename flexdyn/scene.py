@@ -226,6 +226,29 @@ PARAMETERS = (
     Parameter("beam.quadrature", "int", 0, "",
               'Gauss points per element (on the whole span for beam.basis = "modes"); 0 chooses automatically.',
               _NON_NEGATIVE),
+    Parameter("solid.element", "str", "hex2", "",
+              "Finite element of the solid path: 27-node (hex2) or 20-node (hexs2) hexahedra, 10-node "
+              "tetrahedra (tetp2); the linear hex1 and tetp1 lock in bending and the run warns.",
+              choices=("hex2", "hexs2", "tetp2", "hex1", "tetp1")),
+    Parameter("solid.elements", "int", 20, "", "Elements along the span of a generated beam mesh.", _COUNT),
+    Parameter("solid.section_elements", "int", 1, "",
+              "Elements across each direction of the section of a generated beam mesh.", _COUNT),
+    Parameter("solid.section", "str", "square", "",
+              "Section of a generated beam mesh: square, of side (12 I)^(1/4) with the density scaled to "
+              "keep rho A (same EI and rho A as the beam, torsionally stiff), or rectangle, the literal "
+              "section of body.area and body.inertia (depth sqrt(12 I/A) in the plane of rotation).",
+              choices=("square", "rectangle")),
+    Parameter("solid.clamp", "str", "full", "",
+              "A clamped end on the solid: full (every displacement of the face fixed) or sliding (axial "
+              "displacement fixed, the section free to contract laterally, as beam theory assumes).",
+              choices=("full", "sliding")),
+    Parameter("solid.mesh", "str", "", "",
+              "Mesh file read by meshio (gmsh .msh, .vtu, .inp, .xdmf); relative paths resolve against "
+              "the scene's folder. Its boundaries named root and tip carry the supports. Empty: a beam "
+              "mesh generated from [body] and [solid]."),
+    Parameter("solid.quadrature", "int", 0, "",
+              "Exactness order of the quadrature per element; 0 chooses (hex2, hexs2: 5, i.e. 27 points; "
+              "tetp2: 4; hex1: 3; tetp1: 2).", _NON_NEGATIVE),
     Parameter("probes", "table", None, "",
               "Points whose displacements are recorded, one `[probes.NAME]` table each, NAME matching "
               '`[A-Za-z_][A-Za-z0-9_]*`. Without a `[probes]` table: a single probe "tip" at s = body.length.'),
@@ -655,6 +678,10 @@ def _build(data, overrides, source, base_dir):
         raise fail("supports.root and supports.tip cannot both be 'free'", "supports")
     if values["motion.table"]:
         values["motion.table"] = os.path.abspath(os.path.join(base_dir, values["motion.table"]))
+    if values["solid.mesh"]:
+        values["solid.mesh"] = os.path.abspath(os.path.join(base_dir, values["solid.mesh"]))
+        if not os.path.isfile(values["solid.mesh"]):
+            raise fail(f"no such file: {values['solid.mesh']}", "solid.mesh")
     if values["motion.kind"] == "table":
         if not values["motion.table"]:
             raise fail("required when motion.kind = 'table' (CSV file with columns t,omega)", "motion.table")

@@ -85,8 +85,9 @@ def model_class(scene, model):
 
         return BeamModel
     if model == "solid":
-        raise SceneError("the solid path is not available in this version (see the issue on the 3D path)",
-                         source=scene.source, key="--model")
+        from .solid import SolidModel
+
+        return SolidModel
     raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}",
                      source=scene.source, key="--model")
 
@@ -170,7 +171,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     if writer:
         writer.write(0.0, rows[0])
     if vtk_series:
-        vtk_series.write(0.0, system.vtk_fields(q0, v0))
+        vtk_series.write(0.0, *system.vtk_fields(q0, v0))
     stats = StepStats()
     bar = Progress(scene.time.end, enabled=progress)
     state = failure = None
@@ -189,7 +190,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
                 if writer:
                     writer.write(state.t, rows[-1])
             if vtk_series and stats.steps % vtk_every == 0:
-                vtk_series.write(state.t, system.vtk_fields(state.q, state.v))
+                vtk_series.write(state.t, *system.vtk_fields(state.q, state.v))
             bar.update(state.t, stats.steps)
             if largest > bound:
                 summary["status"] = "diverged"

@@ -55,8 +55,9 @@ def linearization(model, q, t=0.0):
 
 def gyroscopic_frequencies(K, C, M):
     """Ascending natural frequencies (rad/s) of M x'' + C x' + K x = 0 (first-order form),
-    and the largest |real part| of the eigenvalues (zero for a stable gyroscopic system)."""
+    and the largest |real part| of the eigenvalues relative to the largest |eigenvalue|
+    (zero for a stable gyroscopic system, round-off in practice)."""
     n = K.shape[0]
     Z, I = np.zeros((n, n)), np.eye(n)
     lam = eig(np.block([[Z, I], [-K, -C]]), np.block([[I, Z], [Z, M]]), right=False)
-    return np.sort(np.abs(lam.imag[lam.imag > 0])), float(np.max(np.abs(lam.real)))
+    return np.sort(np.abs(lam.imag[lam.imag > 0])), float(np.max(np.abs(lam.real)) / np.max(np.abs(lam)))

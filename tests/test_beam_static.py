@@ -10,6 +10,13 @@ bending and shear fields carry EI v_b''^2/2 and kGA v_s'^2/2):
   and with Green strain eps = u' + u'^2/2 under a dead load:
   EA eps (1 + u') = F, i.e. EA (e + 3/2 e^2 + 1/2 e^3) = F for the uniform u' = e.
 
+Bar spinning at a constant rate omega, root at signed distance R from the axis
+(the centrifugal terms on r0 and on d): EA u'' + rho A omega^2 (R + x + u) = 0,
+u(0) = 0, u'(L) = 0, so with kappa = omega sqrt(rho/E)
+u(L) = A sin(kappa L) + R cos(kappa L) - R - L, A = (1 + R kappa sin kappa L)/(kappa cos kappa L);
+with Green strain N = EA eps (1 + u'), N' = -rho A omega^2 (R + x + u), N(L) = 0,
+solved here by shooting (scipy), independently of the model.
+
 Green strain with a lateral dead tip load: the axial equation
 (EA eps (1 + u'))' = 0 with a free, unloaded tip gives eps = 0 on the whole span,
 so the lateral equation is the linear one: the tip deflection is exactly the
@@ -21,12 +28,13 @@ bases.
 
 import numpy as np
 import pytest
-from scipy.integrate import quad
+from scipy.integrate import quad, solve_ivp
+from scipy.optimize import brentq
 
 from flexdyn.beam.model import BeamModel
-from flexdyn.motion import NoMotion
+from flexdyn.motion import ConstantSpin, NoMotion
 
-from beam_helpers import span, static_solve, table1_section
+from beam_helpers import E, RHO, span, static_solve, table1_section
 
 L = 10.0
 SEC = table1_section()
@@ -122,3 +130,45 @@ def test_green_tip_load_converges_under_refinement():
             errors.append(abs(tip(m, static_solve(m))[1] / linear - 1))
         assert all(b < a for a, b in zip(errors, errors[1:])), (basis, errors)
         assert errors[-1] < 1e-9
+
+
+# (omega rad/s, R m): the Example 1 spin (strain 5e-5), a fast spin (strain 12 %, tan
+# kappa L far from linear), an offset root, and a root 10 m out pointing inward
+# (R = -10: compression, as in Example 3).
+SPINS = [(6.0, 0.0), (300.0, 0.0), (300.0, 5.0), (100.0, -10.0)]
+
+
+def _stretch_linear(omega, R):
+    k = omega * np.sqrt(RHO / E)
+    A = (1 + R * k * np.sin(k * L)) / (k * np.cos(k * L))
+    return A * np.sin(k * L) + R * np.cos(k * L) - R - L
+
+
+def _stretch_green(omega, R):
+    def strain(N):  # u' = s - 1 with s^3 - s = 2 N/EA, the root near 1
+        s = 1.0
+        for _ in range(60):
+            s -= (s**3 - s - 2 * N / SEC.EA) / (3 * s * s - 1)
+        return s - 1.0
+
+    def rhs(x, y):
+        return [strain(y[1]), -SEC.rhoA * omega**2 * (R + x + y[0])]
+
+    def root_miss(tip_u):  # integrate from the free tip (N = 0) to the root
+        return solve_ivp(rhs, (L, 0.0), [tip_u, 0.0], method="DOP853", rtol=1e-12, atol=1e-15).y[0, -1]
+
+    guess = _stretch_linear(omega, R)
+    return brentq(root_miss, *sorted((0.5 * guess, 1.5 * guess)), xtol=1e-15, rtol=1e-14)
+
+
+@pytest.mark.parametrize("basis,n", [("fe", 8), ("modes", 12)])
+@pytest.mark.parametrize("omega,R", SPINS)
+def test_spinning_bar_stretch(basis, n, omega, R):
+    out = {}
+    for strain in ("linear", "green"):
+        m = BeamModel(span(basis, n, L), SEC, ConstantSpin(omega), root_offset=R, strain=strain, probes={"tip": L})
+        u, v, _ = tip(m, static_solve(m))
+        assert v == 0.0
+        out[strain] = u
+    assert out["linear"] == pytest.approx(_stretch_linear(omega, R), rel=1e-10)
+    assert out["green"] == pytest.approx(_stretch_green(omega, R), rel=1e-8)

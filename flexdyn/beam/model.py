@@ -305,7 +305,7 @@ class BeamModel:
         return xyz, [("line", np.column_stack([np.arange(n - 1), np.arange(1, n)]))]
 
     def vtk_fields(self, q, v):
-        """Point data on the centre line: displacement, velocity, Green strain and 2nd P-K stress.
+        """Point data (and no cell data) on the centre line: displacement, velocity, Green strain and 2nd P-K stress.
 
         Strain and stress are the centroid values: ``E_xx = u' + u'^2/2 + v'^2/2``
         (``u'`` alone for the linear theory), ``2 E_xy = v_s'``; ``S = E E_xx``,
@@ -332,7 +332,7 @@ class BeamModel:
             "pk2_stress": stress.reshape(-1, 9),
             "von_mises": np.sqrt(stress[:, 0, 0] ** 2 + 3 * stress[:, 0, 1] ** 2),
             "curvature": m["vb", 2] @ q,
-        }
+        }, {}
 
     def initial_displacement(self, shape, amplitude):
         """Coordinates of an initial lateral deflection of ``v_b``.

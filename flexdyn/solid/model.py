@@ -1,0 +1,377 @@
+"""A 3D Saint Venant-Kirchhoff body in a moving frame: Eqs. (14)-(51) on scikit-fem elements.
+
+Generalized coordinates are the nodal displacements ``d`` in the body frame;
+the shape functions are the paper's assumed deflection forms, ``gamma^d_j =
+N_j`` (Eq. 30).  The residual is ``-(Q + Q* + Q^E)`` of Eq. (50):
+
+    R = int rho N^T ( A r_G'' + [w~']r0 + [w~]^2 r0 + [w~']d + [w~]^2 d + 2[w~]d' + d'' ) dV
+        + int P : grad N dV  -  Q,
+
+the inertia bracket of Eq. (44) (ERRATA) and the elastic force of Eq. (46).
+Because ``N = N_a I`` for Lagrange elements, every inertia term is the scalar
+mass ``M_ab = int rho N_a N_b`` (or the moments ``m0_a = int rho N_a``, ``m1_a
+= int rho N_a r0``) times a 3x3 matrix built from ``w``, ``w'`` and
+``A r_G''``: the operators are assembled once, and each evaluation combines
+them with those matrices.  The elastic force and tangent come from the
+vectorized kernel of :mod:`flexdyn.solid.elasticity`, scattered into a fixed
+sparsity pattern of the free coordinates (Dirichlet conditions by elimination).
+"""
+
+import math
+
+import numpy as np
+import scipy.sparse as sp
+from skfem import Basis, BilinearForm, FacetBasis, LinearForm
+
+from ..errors import SceneError
+from .elasticity import ElasticKernel, lame, pk2_stress
+from .mesh import beam_mesh, element_for, load_mesh, section
+
+__all__ = ["SolidModel", "TERMS"]
+
+#: Names of the generalized-force terms a solid model can assemble.
+TERMS = (
+    "relative_inertia",
+    "coriolis",
+    "centrifugal_r0",
+    "centrifugal_d",
+    "euler_r0",
+    "euler_d",
+    "base_translation",
+    "elastic",
+    "applied_load",
+)
+_BEAM_ONLY = ("rotary_inertia", "shear")
+
+
+def _skew(w):
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+class SolidModel:
+    """Residual and tangents of an SVK solid on a moving base.
+
+    Parameters
+    ----------
+    mesh : skfem.Mesh
+        Hexahedral or tetrahedral mesh in body-frame coordinates (m), with the
+        boundaries the supports name.
+    element : str
+        Key of :data:`flexdyn.solid.mesh.ELEMENTS`.
+    density, young, poisson : float
+        rho (kg/m^3), E (Pa), nu.
+    motion : flexdyn.motion.AxisSpin
+        Prescribed motion of the body frame.
+    fixed : dict
+        Boundary name -> support kind (``clamped``, ``sliding``, ``pinned``).
+    strain : {"green", "linear"}
+        Green strain, or the linear theory (small strain, no geometric stiffness).
+    drop : iterable of str
+        Terms to leave out on purpose.
+    probes : dict
+        Name -> ``(points, weights)``: a probe reports the weighted mean of the
+        displacements at its points (one point, or a section).
+    quadrature : int, optional
+        Exactness order of the element quadrature.
+    tractions : dict, optional
+        Boundary name -> traction vector (Pa) in body components, fixed in the
+        body frame (Eq. 39).
+    body_force : (3,) array_like, optional
+        Force per unit volume (N/m^3) in body components.
+    """
+
+    def __init__(self, mesh, element, density, young, poisson, motion, fixed, strain="green", drop=(),
+                 probes=None, quadrature=None, tractions=None, body_force=(0.0, 0.0, 0.0)):
+        elem, order = element_for(element, mesh)
+        basis = Basis(mesh, elem, intorder=quadrature or order)
+        self.mesh, self.basis, self.motion, self.strain = mesh, basis, motion, strain
+        self.nodes = basis.N
+        self.X = basis.doflocs.T.copy()  # undeformed node positions r0 (m)
+        self.density = density
+        lam, mu = lame(young, poisson)
+        self.lame = lam, mu
+
+        drop = set(drop)
+        for name in drop & set(_BEAM_ONLY):
+            raise SceneError(f"the term {name!r} belongs to the beam path; the solid has it built in",
+                             key="terms.drop")
+        has_load = bool(tractions) or any(body_force)
+        active = {
+            "relative_inertia": True,
+            "coriolis": motion.spinning,
+            "centrifugal_r0": motion.spinning,
+            "centrifugal_d": motion.spinning,
+            "euler_r0": motion.accelerating,
+            "euler_d": motion.accelerating,
+            "base_translation": getattr(motion, "translating", False),
+            "elastic": True,
+            "applied_load": has_load,
+        }
+        self.terms = tuple(t for t in TERMS if active[t] and t not in drop)
+        self._on = set(self.terms)
+
+        gradients = np.stack([b[0].grad for b in basis.basis])  # (nloc, 3, nel, nqp)
+        self._elastic = ElasticKernel(np.ascontiguousarray(gradients.transpose(2, 3, 0, 1)), basis.dx,
+                                      basis.element_dofs.T.copy(), lam, mu, linear=strain == "linear")
+
+        @BilinearForm
+        def mass(u, v, w):
+            return density * u * v
+
+        @LinearForm
+        def moment0(v, w):
+            return density * v
+
+        self.scalar_mass = mass.assemble(basis).tocsr()
+        self.m0 = moment0.assemble(basis)
+        self.m1 = np.column_stack([
+            LinearForm(lambda v, w, i=i: density * w.x[i] * v).assemble(basis) for i in range(3)])
+        self.load = self._applied(mesh, elem, basis, tractions or {}, body_force, quadrature or order)
+
+        self._free = self._free_dofs(fixed)
+        self.ndof = self._free.size
+        self._pattern()
+        self.probe_names = list((probes or {}).keys())
+        self._probe = self._probe_matrix(probes or {})
+
+    # -- set-up ------------------------------------------------------------------
+
+    def _applied(self, mesh, elem, basis, tractions, body_force, order):
+        """Generalized applied forces (Eqs. 36, 39) as nodal vectors (nnodes, 3), N."""
+        load = np.outer(self.m0 / self.density, body_force) if any(body_force) else np.zeros((self.nodes, 3))
+        for name, traction in tractions.items():
+            if not any(traction):
+                continue
+            fb = FacetBasis(mesh, elem, facets=self._boundary(name), intorder=order)
+            area = LinearForm(lambda v, w: v).assemble(fb)
+            load += np.outer(area, traction)
+        return load
+
+    def _boundary(self, name):
+        boundaries = self.mesh.boundaries or {}
+        if name not in boundaries:
+            raise SceneError(f"the mesh has no boundary named {name!r} (it has: "
+                             f"{', '.join(boundaries) or 'none'})", key="supports")
+        return boundaries[name]
+
+    def _free_dofs(self, fixed):
+        """Free coordinates (node-major: dof = 3 node + component) after the supports."""
+        is_fixed = np.zeros((self.nodes, 3), dtype=bool)
+        for name, kind in fixed.items():
+            nodes = self.basis.get_dofs(self._boundary(name)).flatten()
+            x = self.X[nodes]
+            centre = x.mean(axis=0)
+            span = np.ptp(self.X, axis=0).max()
+            if kind == "clamped":
+                is_fixed[nodes] = True
+            elif kind == "sliding":  # axial fixed; lateral only on the centre lines of the face
+                is_fixed[nodes, 0] = True
+                is_fixed[nodes[np.abs(x[:, 1] - centre[1]) < 1e-9 * span], 1] = True
+                is_fixed[nodes[np.abs(x[:, 2] - centre[2]) < 1e-9 * span], 2] = True
+            elif kind == "pinned":  # translations on the centre line parallel to the spin axis
+                line = nodes[np.abs(x[:, 1] - centre[1]) < 1e-9 * span]
+                if line.size == 0:
+                    raise SceneError(f"pinned boundary {name!r} has no nodes on its centre line",
+                                     key="supports")
+                is_fixed[line] = True
+            else:
+                raise ValueError(f"unknown support {kind!r}")
+        return np.flatnonzero(~is_fixed.ravel())
+
+    def _pattern(self):
+        """Fixed CSR pattern of the free coordinates and the scatter maps into it."""
+        free_index = np.full(3 * self.nodes, -1)
+        free_index[self._free] = np.arange(self._free.size)
+        elements = self._elastic.nodes  # (nel, nloc)
+        nel, nloc = elements.shape
+        dofs = (3 * elements[:, :, None] + np.arange(3)).reshape(nel, 3 * nloc)  # node-major
+        rows = np.repeat(dofs, 3 * nloc, axis=1).ravel()
+        cols = np.tile(dofs, (1, 3 * nloc)).ravel()
+        self._element_dofs = dofs.ravel()
+        M = self.scalar_mass.tocoo()
+        i = np.arange(3)
+        mrows = np.broadcast_to(3 * M.row[:, None, None] + i[None, :, None], (M.nnz, 3, 3))
+        mcols = np.broadcast_to(3 * M.col[:, None, None] + i[None, None, :], (M.nnz, 3, 3))
+        self._mass_data = M.data
+        n = self.ndof
+
+        def keys(r, c):
+            fr, fc = free_index[r], free_index[c]
+            keep = (fr >= 0) & (fc >= 0)
+            return np.where(keep, fr * n + fc, -1)
+
+        k_el, k_m = keys(rows, cols), keys(mrows.ravel(), mcols.ravel())
+        unique = np.unique(np.concatenate([k_el[k_el >= 0], k_m[k_m >= 0]]))
+        self._indices = (unique % n).astype(np.int32)
+        self._indptr = np.searchsorted(unique // n, np.arange(n + 1)).astype(np.int32)
+        self._nnz = unique.size
+
+        def positions(k):
+            where = np.flatnonzero(k >= 0)
+            return where, np.searchsorted(unique, k[where])
+
+        self._el_map = positions(k_el)
+        self._m_map = positions(k_m)
+
+    def _probe_matrix(self, probes):
+        """(3 n_probes, ndof) matrix of the probes' mean displacements."""
+        rows = []
+        for points, weights in probes.values():
+            P = self.basis.probes(np.asarray(points, float).T).toarray()  # (npts, nodes)
+            mean = np.asarray(weights, float) @ P / np.sum(weights)
+            rows += [np.kron(mean, np.eye(3)[c])[self._free] for c in range(3)]
+        return np.array(rows).reshape(-1, self.ndof) if rows else np.zeros((0, self.ndof))
+
+    @classmethod
+    def from_scene(cls, scene, motion):
+        """The solid of a scene: ``[body]``, ``[material]``, ``[solid]``, ``[supports]``, ``[loads]``."""
+        if scene.solid.mesh:
+            mesh = load_mesh(scene.solid.mesh)
+            density, depth, width = scene.material.density, None, None
+        else:
+            mesh = beam_mesh(scene)
+            depth, width, density = section(scene)
+        x0 = (1.0 if scene.body.pointing == "outward" else -1.0) * scene.body.root_radius
+        fixed = {}
+        for end in ("root", "tip"):
+            kind = getattr(scene.supports, end)
+            if kind == "clamped" and scene.solid.clamp == "sliding":
+                kind = "sliding"
+            if kind != "free":
+                fixed[end] = kind
+        probes = {name: cls.section_probe(x0 + s, depth, width) if depth else ([(x0 + s, 0.0, 0.0)], [1.0])
+                  for name, s in scene.probes.items()}
+        area = depth * width if depth else None
+        tractions, body_force = {}, (0.0, 0.0, 0.0)
+        if any(scene.loads.tip_force):
+            if area is None:
+                raise SceneError("loads.tip_force needs a generated beam mesh (its tip area)", key="loads")
+            tractions["tip"] = (*np.asarray(scene.loads.tip_force) / area, 0.0)
+        if any(scene.loads.line_load):
+            if area is None:
+                raise SceneError("loads.line_load needs a generated beam mesh (its area)", key="loads")
+            body_force = (*np.asarray(scene.loads.line_load) / area, 0.0)
+        return cls(mesh, scene.solid.element, density, scene.material.young, scene.poisson, motion, fixed,
+                   scene.terms.strain, scene.terms.drop, probes, scene.solid.quadrature or None,
+                   tractions, body_force)
+
+    @staticmethod
+    def section_probe(x, depth, width, points=4):
+        """Gauss points and weights over the rectangular section at ``x`` (a section mean)."""
+        xi, wi = np.polynomial.legendre.leggauss(points)
+        y, z = np.meshgrid(xi * depth / 2 * (1 - 1e-12), xi * width / 2 * (1 - 1e-12), indexing="ij")
+        return np.column_stack([np.full(y.size, x), y.ravel(), z.ravel()]), np.outer(wi, wi).ravel()
+
+    # -- the model interface --------------------------------------------------------
+
+    def _full(self, q):
+        out = np.zeros(3 * self.nodes)
+        out[self._free] = q
+        return out.reshape(self.nodes, 3)
+
+    def _frame_matrices(self, t):
+        """The 3x3 factors of Eq. (44) at time t, inactive terms left out.
+
+        Returns ``(2 [w~], [w~'] + [w~]^2 on d, [w~'] + [w~]^2 on r0, A r_G'')``.
+        """
+        on, m = self._on, self.motion
+        W = _skew(m.omega(t))
+        W2, Wd = W @ W, _skew(m.omega_dot(t))
+        zero = np.zeros((3, 3))
+        coriolis = 2.0 * W if "coriolis" in on else zero
+        on_d = (W2 if "centrifugal_d" in on else zero) + (Wd if "euler_d" in on else zero)
+        on_r0 = (W2 if "centrifugal_r0" in on else zero) + (Wd if "euler_r0" in on else zero)
+        base = m.base_acceleration(t) if "base_translation" in on else np.zeros(3)
+        return coriolis, on_d, on_r0, base
+
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """Residual (N per coordinate) and the sparse ``cq dR/dq + cv dR/dv + ca dR/da``."""
+        U, V, Acc = self._full(q), self._full(v), self._full(a)
+        coriolis, on_d, on_r0, base = self._frame_matrices(t)
+        f_e, K_e = self._elastic.force(U, tangent)
+        r = np.bincount(self._element_dofs, weights=f_e.ravel(), minlength=3 * self.nodes).reshape(-1, 3)
+        inertia = Acc if "relative_inertia" in self._on else np.zeros_like(Acc)
+        r += self.scalar_mass @ (inertia + V @ coriolis.T + U @ on_d.T)
+        r += self.m1 @ on_r0.T + np.outer(self.m0, base) - self.load
+        r = r.ravel()[self._free]
+        if not tangent:
+            return r, None
+        block = cv * coriolis + cq * on_d + (ca * np.eye(3) if "relative_inertia" in self._on else 0.0)
+        data = np.bincount(self._el_map[1], weights=cq * K_e.ravel()[self._el_map[0]], minlength=self._nnz)
+        data += np.bincount(self._m_map[1],
+                            weights=(self._mass_data[:, None, None] * block).ravel()[self._m_map[0]],
+                            minlength=self._nnz)
+        return r, sp.csr_matrix((data, self._indices, self._indptr), shape=(self.ndof, self.ndof))
+
+    def residual(self, t, q, v, a):
+        """Residual ``-(Q + Q* + Q^E)`` of Eq. (50)."""
+        return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
+
+    # -- what runs report ---------------------------------------------------------------
+
+    def probe(self, q):
+        """Body-frame displacements ``(u, v, w)`` of each probe (section means), (n_probes, 3), m."""
+        return (self._probe @ q).reshape(-1, 3)
+
+    def max_displacement(self, q):
+        """Largest nodal displacement magnitude (m)."""
+        U = self._full(q)
+        return math.sqrt(float(np.max(np.einsum("ij,ij->i", U, U))))
+
+    def strain_energy(self, q):
+        """Elastic energy ``int S : E / 2 dV`` (J)."""
+        H = self._elastic.displacement_gradient(self._full(q))
+        E = self._elastic.strain(H)
+        S = pk2_stress(E, *self.lame)
+        return 0.5 * float(np.einsum("eg,egij,egij->", self._elastic.w, S, E))
+
+    def jacobi_integral(self, q, v, omega):
+        """``T2 - T0 + U - Q.q`` (J) at a constant rate ``omega`` (rad/s) about the motion's axis.
+
+        Conserved by the exact motion at constant spin (Coriolis forces do no work);
+        ``T0 = int rho |w x r|^2 / 2`` counts only its coordinate-dependent part.
+        """
+        U, V = self._full(q), self._full(v)
+        W = _skew(omega * self.motion.axis)
+        W2 = W @ W
+        T2 = 0.5 * float(np.sum(V * (self.scalar_mass @ V)))
+        T0 = -float(np.sum(U * (self.m1 @ W2.T)) + 0.5 * np.sum(U * (self.scalar_mass @ U @ W2.T)))
+        return T2 - T0 + self.strain_energy(q) - float(np.sum(self.load * U))
+
+    def initial_displacement(self, shape, amplitude):
+        """Nodal coordinates of an initial lateral deflection ``v(s)`` along ``y`` (as on the beam path)."""
+        q = np.zeros(self.ndof)
+        if shape == "none" or amplitude == 0.0:
+            return q
+        x = self.X[:, 0] - self.X[:, 0].min()
+        xi = x / x.max()
+        values = {"cantilever": 0.5 * (3 * xi**2 - xi**3), "half-sine": np.sin(np.pi * xi)}[shape]
+        U = np.zeros((self.nodes, 3))
+        U[:, 1] = amplitude * values
+        return U.ravel()[self._free]
+
+    # -- VTK -------------------------------------------------------------------------------
+
+    def vtk_geometry(self):
+        """Mesh vertices (m) and linear cells in VTK order (quadratic nodes are not drawn)."""
+        from skfem.io.meshio import to_meshio
+
+        m = to_meshio(self.mesh)
+        self._vertices = np.arange(self.mesh.p.shape[1])  # vertex dofs come first in scikit-fem
+        return m.points, [(c.type, c.data) for c in m.cells]
+
+    def vtk_fields(self, q, v):
+        """Point data (displacement, velocity) and cell means of strain and stress."""
+        U, V = self._full(q), self._full(v)
+        H = self._elastic.displacement_gradient(U)
+        E = self._elastic.strain(H)
+        S = pk2_stress(E, *self.lame)
+        w = self._elastic.w / self._elastic.w.sum(axis=1, keepdims=True)
+        Em, Sm = np.einsum("eg,egij->eij", w, E), np.einsum("eg,egij->eij", w, S)
+        dev = Sm - np.trace(Sm, axis1=1, axis2=2)[:, None, None] * np.eye(3) / 3
+        return {"displacement": U[self._vertices], "velocity": V[self._vertices]}, {
+            "green_strain": Em.reshape(-1, 9),
+            "pk2_stress": Sm.reshape(-1, 9),
+            "von_mises": np.sqrt(1.5 * np.einsum("eij,eij->e", dev, dev)),
+        }
+

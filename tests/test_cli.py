@@ -1,0 +1,165 @@
+"""The command line, ``flexdyn run``: outputs, exit codes and messages (DESIGN.md, "Contract")."""
+
+import csv
+import importlib.util
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import meshio
+import numpy as np
+import pytest
+
+from flexdyn.cli import main
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EX1, EX3 = str(EXAMPLES / "weng1992_ex1.toml"), str(EXAMPLES / "weng1992_ex3.toml")
+SUMMARY_KEYS = {"scene", "model", "dofs", "steps", "wall_s", "setup_s", "newton_iterations", "status", "message",
+                "terms"}
+
+
+def history(folder):
+    with open(folder / "history.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+def summary(folder):
+    return json.loads((folder / "summary.json").read_text())
+
+
+def test_run_writes_history_summary_and_plot(tmp_path, capsys):
+    assert main(["run", EX1, "--out", str(tmp_path), "--set", "time.end=0.5"]) == 0
+    header, rows = history(tmp_path)
+    assert header == ["t", "tip.u", "tip.v", "tip.w"]
+    assert rows.shape == (51, 4)  # t = 0 and 50 steps of 0.01 s
+    np.testing.assert_allclose(rows[:, 0], np.linspace(0.0, 0.5, 51), atol=1e-12)
+    np.testing.assert_array_equal(rows[0, 1:], 0.0)
+    s = summary(tmp_path)
+    assert SUMMARY_KEYS <= set(s)
+    assert s["status"] == "ok" and s["model"] == "beam" and s["steps"] == 50
+    assert Path(s["scene"]).resolve() == Path(EX1).resolve()
+    assert s["dofs"] == 24  # 8 modes for each of u, v_b, v_s
+    assert s["wall_s"] >= s["setup_s"] > 0 and s["newton_iterations"] >= s["steps"]
+    assert {"coriolis", "centrifugal_d", "euler_r0", "elastic_axial", "shear"} <= set(s["terms"])
+    assert (tmp_path / "history.png").stat().st_size > 0
+    assert "ok" in capsys.readouterr().out
+
+
+def _input_error(capsys, *argv):
+    code = main(["run", *argv])
+    return code, capsys.readouterr().err
+
+
+def test_unknown_key_is_an_input_error(tmp_path, capsys):
+    code, err = _input_error(capsys, EX1, "--out", str(tmp_path), "--set", "time.ned=1")
+    assert code == 2
+    assert "weng1992_ex1.toml" in err and "time.ned" in err and "unknown" in err
+    assert "time.end" in err  # the suggestion
+
+
+def test_missing_scene_file_is_an_input_error(tmp_path, capsys):
+    missing = tmp_path / "nope.toml"
+    code, err = _input_error(capsys, str(missing), "--out", str(tmp_path / "out"))
+    assert code == 2 and str(missing) in err and "no such" in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_probe_outside_the_body_is_an_input_error(tmp_path, capsys):
+    code, err = _input_error(capsys, EX1, "--out", str(tmp_path), "--set", "probes.tip.s=12")
+    assert code == 2 and "weng1992_ex1.toml" in err and "probes.tip.s" in err and "outside" in err
+
+
+def test_solid_model_not_available(tmp_path, capsys):
+    if importlib.util.find_spec("flexdyn.solid") is not None:
+        pytest.skip("the solid path exists in this tree")
+    code, err = _input_error(capsys, EX1, "--out", str(tmp_path / "out"), "--model", "solid")
+    assert code == 2 and "--model" in err and "solid" in err
+
+
+def test_unknown_model_is_a_usage_error(tmp_path, capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["run", EX1, "--out", str(tmp_path), "--model", "shell"])
+    assert info.value.code == 2 and "shell" in capsys.readouterr().err
+
+
+def test_solver_failure_exit_3(tmp_path, capsys):
+    code = main(["run", EX1, "--out", str(tmp_path), "--set", "time.end=0.2",
+                 "--set", "integrator.max_iterations=1", "--set", "integrator.max_reductions=0",
+                 "--set", "integrator.tolerance=1e-30"])
+    err = capsys.readouterr().err
+    assert code == 3
+    assert re.search(r"t = 0\.01 s \(step 0\.01 s\); residual norms: \d", err), err
+    s = summary(tmp_path)
+    assert s["status"] == "failed" and "residual norms" in s["message"]
+    header, rows = history(tmp_path)
+    assert header[0] == "t" and rows.shape == (1, 4)  # only the initial state
+
+
+def test_diverged_run_exits_0(tmp_path, capsys):
+    """Example 3 well above its critical speed (3.234 rad/s): buckling is a result."""
+    code = main(["run", EX3, "--out", str(tmp_path), "--set", "motion.omega=3.4", "--set", "time.end=10"])
+    assert code == 0
+    s = summary(tmp_path)
+    assert s["status"] == "diverged" and s["t"] < 10.0
+    _, rows = history(tmp_path)
+    assert np.abs(rows[-1, 2]) > 5.0  # the last row is the one past the bound (10 m of displacement)
+    assert "diverged" in capsys.readouterr().out
+
+
+def test_vtk_series(tmp_path):
+    assert main(["run", EX1, "--out", str(tmp_path), "--set", "time.end=0.05", "--vtk", "--quiet"]) == 0
+    frames = ET.parse(tmp_path / "solution.pvd").getroot().findall("./Collection/DataSet")
+    times = [float(f.get("timestep")) for f in frames]
+    np.testing.assert_allclose(times, np.linspace(0.0, 0.05, 6), atol=1e-12)
+    assert len(list((tmp_path / "vtk").glob("*.vtu"))) == 6
+    mesh = meshio.read(tmp_path / frames[-1].get("file"))
+    for name in ("displacement", "velocity", "green_strain", "pk2_stress", "von_mises"):
+        assert name in mesh.point_data, name
+    d = mesh.point_data["displacement"]
+    assert d.shape == (len(mesh.points), 3)
+    np.testing.assert_allclose(mesh.points[[0, -1], 0], [0.0, 10.0])  # the centre line, root to tip
+    np.testing.assert_allclose(d[0], 0.0, atol=1e-15)  # clamped root (modal constraints: to round-off)
+    _, rows = history(tmp_path)
+    np.testing.assert_allclose(d[-1, :2], rows[-1, 1:3], rtol=1e-9, atol=1e-15)  # the tip, as in history.csv
+    S, strain = mesh.point_data["pk2_stress"].reshape(-1, 3, 3), mesh.point_data["green_strain"].reshape(-1, 3, 3)
+    np.testing.assert_allclose(S[:, 0, 0], 7.0e10 * strain[:, 0, 0], rtol=1e-12, atol=1e-9)  # S = E E_xx
+    np.testing.assert_allclose(mesh.point_data["von_mises"], np.sqrt(S[:, 0, 0] ** 2 + 3 * S[:, 0, 1] ** 2))
+
+
+def test_interrupted_run_leaves_readable_outputs(tmp_path):
+    out = tmp_path / "out"
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
+    process = subprocess.Popen([sys.executable, "-m", "flexdyn", "run", EX1, "--out", str(out),
+                                "--set", "time.end=100000", "--quiet"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            csv_file = out / "history.csv"
+            if csv_file.exists() and len(csv_file.read_text().splitlines()) > 5:
+                break
+            assert process.poll() is None, process.communicate()
+            time.sleep(0.05)
+        else:
+            pytest.fail("no history rows within 60 s")
+        process.send_signal(signal.SIGINT)
+        _, err = process.communicate(timeout=30)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert process.returncode == 130, err
+    assert b"interrupted" in err
+    s = summary(out)
+    assert s["status"] == "interrupted" and "interrupted at t =" in s["message"]
+    header, rows = history(out)
+    assert header == ["t", "tip.u", "tip.v", "tip.w"]
+    assert rows.shape[0] > 5 and np.all(np.isfinite(rows))
+    assert s["steps"] >= rows.shape[0] - 1 and s["t"] == pytest.approx(rows[-1, 0])
