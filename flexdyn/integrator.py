@@ -41,9 +41,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from .errors import SolverError
-from .linalg import solve
+from .linalg import factorize, solve
 
-__all__ = ["Scheme", "State", "StepStats", "NewtonFailure", "initial_acceleration", "newton_step", "integrate"]
+__all__ = ["Scheme", "State", "StepStats", "Tangent", "NewtonFailure", "initial_acceleration", "newton_step", "integrate"]
 
 
 @dataclass(frozen=True)
@@ -121,8 +121,47 @@ def initial_acceleration(model, t, q, v):
         raise SolverError(f"the mass matrix is singular at t = {t:g} s: {exc}") from exc
 
 
-def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10):
+class Tangent:
+    """The iteration matrix of Newton's method, optionally factorized once and reused.
+
+    With ``reuse`` the factorization is kept across iterations and steps (a
+    modified Newton method) and renewed when the step changes, when the
+    corrections contract by less than ``REFRESH_RATE`` per iteration, or when
+    they grow; a sparse tangent of a few thousand unknowns costs ten times more
+    to factorize than to assemble a residual.  Without it every iteration
+    solves with a fresh tangent (Newton's method proper).
+    """
+
+    REFRESH_RATE = 0.25
+
+    def __init__(self, reuse=False):
+        self.reuse = reuse
+        self.factors = None
+        self.key = None
+        self.factorizations = 0
+
+    def needs_refresh(self, key):
+        return not self.reuse or self.factors is None or self.key != key
+
+    def solve(self, J, r, key):
+        """Solve with ``J`` (just evaluated; None to use the kept factors)."""
+        if J is None:
+            return self.factors.solve(r)
+        self.factorizations += 1
+        if not self.reuse:
+            return solve(J, r)
+        self.factors, self.key = factorize(J), key
+        return self.factors.solve(r)
+
+    def invalidate(self):
+        self.factors = None
+
+
+def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tangent=None):
     """Advance ``state`` by one step ``h``.
+
+    ``tangent`` (a :class:`Tangent`) decides whether factorizations are reused;
+    by default each iteration uses a fresh tangent.
 
     Returns
     -------
@@ -146,22 +185,29 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10):
     q0 = q_pred + (h * h * beta) * x_shift
     v0 = v_pred + (h * gamma) * x_shift
     a = state.a.copy()
-    residuals = []
+    tangent = tangent or Tangent()
+    key = (cq, cv)
+    residuals, previous = [], None
     for iteration in range(1, max_iterations + 1):
-        r, J = model.evaluate(t, q0 + cq * a, v0 + cv * a, a, cq, cv, 1.0)
+        refresh = tangent.needs_refresh(key)
+        r, J = model.evaluate(t, q0 + cq * a, v0 + cv * a, a, cq, cv, 1.0, tangent=refresh)
         residuals.append(math.sqrt(r @ r))
         if not math.isfinite(residuals[-1]):
             raise NewtonFailure(t, h, residuals, "met a non-finite residual")
         try:
-            da = solve(J, r)
+            da = tangent.solve(J if refresh else None, r, key)
         except np.linalg.LinAlgError as exc:
             raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
         a -= da
         correction = cq * math.sqrt(da @ da)  # the 2-norm bounds the largest entry
         if not math.isfinite(correction):
             raise NewtonFailure(t, h, residuals, "met a non-finite correction")
-        if correction <= tolerance:
+        rate = correction / previous if previous else 0.0
+        if correction <= tolerance and rate <= 0.5:  # with rate <= 1/2 the error is below the correction
             return State(t, q0 + cq * a, v0 + cv * a, a, ratio * a + x_shift), iteration
+        if not refresh and rate > Tangent.REFRESH_RATE:
+            tangent.invalidate()
+        previous = correction
     raise NewtonFailure(t, h, residuals, f"did not converge in {max_iterations} iterations")
 
 
@@ -172,27 +218,35 @@ class StepStats:
     steps: int = 0
     newton_iterations: int = 0
     step_reductions: int = 0
+    factorizations: int = 0
     failures: list = field(default_factory=list)
 
 
 def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
-              max_reductions=6, stats=None):
+              max_reductions=6, stats=None, reuse_tangent=None):
     """Integrate from ``t0`` to ``t_end`` with nominal step ``h``; yield the state after each.
 
     The nominal grid is ``t0 + k h`` with the last step shortened to end at
     ``t_end``.  A step whose Newton iterations fail is split in halves, at most
     ``max_reductions`` times nested; then :class:`flexdyn.errors.SolverError`
     is raised with the time, the step and the residual history.
+
+    ``reuse_tangent`` keeps factorizations across iterations and steps (see
+    :class:`Tangent`); default: when the model's tangent is sparse.
     """
     stats = stats if stats is not None else StepStats()
     a0 = initial_acceleration(model, t0, q0, v0)
+    if reuse_tangent is None:
+        reuse_tangent = not isinstance(model.evaluate(t0, q0, v0, a0, 0.0, 0.0, 1.0)[1], np.ndarray)
+    tangent = Tangent(reuse_tangent)
     state = State(t0, np.array(q0, float), np.array(v0, float), a0, a0.copy())
     n = max(0, math.ceil((t_end - t0) / h - 1e-9))
 
     def advance(state, step, depth):
         try:
-            new, iterations = newton_step(model, scheme, state, step, tolerance, max_iterations)
+            new, iterations = newton_step(model, scheme, state, step, tolerance, max_iterations, tangent)
         except NewtonFailure as failure:
+            tangent.invalidate()
             stats.failures.append(str(failure))
             if depth >= max_reductions:
                 raise SolverError(
@@ -202,6 +256,7 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
             half = advance(state, step / 2, depth + 1)
             return advance(half, step / 2, depth + 1)
         stats.newton_iterations += iterations
+        stats.factorizations = tangent.factorizations
         return new
 
     for k in range(1, n + 1):

@@ -144,6 +144,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         "wall_s": None,
         "setup_s": setup_s,
         "newton_iterations": 0,
+        "factorizations": 0,
         "step_reductions": 0,
         "status": "running",
         "message": "",
@@ -216,6 +217,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
             t=times[-1],
             wall_s=time.perf_counter() - start,
             newton_iterations=stats.newton_iterations,
+            factorizations=stats.factorizations,
             step_reductions=stats.step_reductions,
         )
         result = Result(np.array(times), {name: np.array([r[i] for r in rows])

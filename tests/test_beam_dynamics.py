@@ -1,5 +1,6 @@
 """Dynamic verification of the beam path: energy, spatial convergence, the paper's examples.
 
+* the signs of the Euler, Coriolis and centrifugal terms from rigid-body kinematics;
 * the Jacobi integral T2 - T0 + U at constant spin under the trapezoidal rule;
 * Example 1 converging to one answer on both assumed-mode families;
 * the linear theory diverging on the 6 rad/s spin-up while the full model stays bounded;
@@ -15,8 +16,8 @@ import pytest
 
 import flexdyn
 from flexdyn.beam.model import BeamModel
-from flexdyn.integrator import Scheme, StepStats, integrate
-from flexdyn.motion import ConstantSpin
+from flexdyn.integrator import Scheme, initial_acceleration, integrate
+from flexdyn.motion import CallableSpin, ConstantSpin
 
 from beam_helpers import E, RHO, gyroscopic_frequencies, linearization, span, static_solve, table1_section
 
@@ -28,6 +29,66 @@ SEC = table1_section()
 
 def run(path, *overrides):
     return flexdyn.run(flexdyn.load_scene(path, overrides=list(overrides)), progress=False)
+
+
+@pytest.mark.parametrize("basis,n", [("fe", 4), ("modes", 6)])
+def test_euler_term_is_a_rigid_counter_rotation(basis, n):
+    """A beam pinned on the axis, at rest, when the frame starts to turn (omega = 0,
+    omega' = 1.5 rad/s^2): nothing acts on it in inertial space, so in the body frame it
+    rotates rigidly backwards, v'' = -omega' s (the section rotation too, so rotary inertia
+    and shear do nothing)."""
+    m = BeamModel(span(basis, n, L, "pinned", "free"), SEC, CallableSpin(lambda t: 1.5 * t, lambda t: 1.5),
+                  probes={"tip": L})
+    assert {"euler_r0", "rotary_inertia", "shear"} <= set(m.terms)
+    zero = np.zeros(m.ndof)
+    np.testing.assert_allclose(m.probe(initial_acceleration(m, 0.0, zero, zero))[0], [0.0, -1.5 * L, 0.0],
+                               atol=1e-9)
+
+
+@pytest.mark.parametrize("basis,n", [("fe", 4), ("modes", 6)])
+def test_coriolis_and_centrifugal_accelerations(basis, n):
+    """Pinned on the axis, undeformed, spinning at omega = 2 rad/s: a particle moving with
+    relative velocity (u', v') accelerates (relative to the frame) by
+    (omega^2 s + 2 omega v', -2 omega u') (centrifugal and Coriolis, -omega x (omega x r) -
+    2 omega x r'); the initial velocity fields c s are representable, so the tip values are
+    exact.  (No rotary inertia: a rotating section would need a moment.)"""
+    omega, c = 2.0, 0.3
+    m = BeamModel(span(basis, n, L, "pinned", "free", fields=("u", "vb")), SEC, ConstantSpin(omega),
+                  drop=("rotary_inertia",), probes={"tip": L})
+    zero = np.zeros(m.ndof)
+    for field, expected in (("u", [omega**2 * L, -2 * omega * c * L, 0.0]),
+                            ("vb", [omega**2 * L + 2 * omega * c * L, 0.0, 0.0])):
+        v0 = zero.copy()
+        v0[m.slices[field]] = m.span.project(field, c * m.span.s)
+        np.testing.assert_allclose(m.probe(initial_acceleration(m, 0.0, zero, v0))[0], expected, atol=1e-9)
+
+
+@pytest.mark.parametrize("basis,n", [("fe", 4), ("modes", 6)])
+def test_frame_accelerations_on_a_deflected_beam(basis, n):
+    """At a deflected state u = alpha s, v = beta s (at rest), the frame's rate omega and
+    angular acceleration omega' add the relative accelerations
+    -omega' z x r - omega z x (z x r) = (omega' v + omega^2 (s + u), -omega' (s + u) + omega^2 v)
+    to those of the fixed base (the elastic forces do not depend on the motion): the
+    centrifugal and Euler terms on r0 and on d."""
+    alpha, beta, omega, omega_dot = 0.02, -0.05, 2.0, 1.5
+    probes = {"tip": L}
+
+    def tip_acceleration(rate, acceleration):
+        motion = CallableSpin(lambda t: rate, lambda t: acceleration)
+        m = BeamModel(span(basis, n, L, "pinned", "free", fields=("u", "vb")), SEC, motion,
+                      drop=("rotary_inertia",), probes=probes)
+        q = np.zeros(m.ndof)
+        q[m.slices["u"]] = m.span.project("u", alpha * m.span.s)
+        q[m.slices["vb"]] = m.span.project("vb", beta * m.span.s)
+        np.testing.assert_allclose(m.probe(q)[0, :2], [alpha * L, beta * L], rtol=1e-12)
+        return m.probe(initial_acceleration(m, 0.0, q, np.zeros(m.ndof)))[0, :2]
+
+    base = tip_acceleration(0.0, 0.0)
+    x, y = (1 + alpha) * L, beta * L  # the tip relative to the axis
+    np.testing.assert_allclose(tip_acceleration(0.0, omega_dot) - base, [omega_dot * y, -omega_dot * x],
+                               rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(tip_acceleration(omega, 0.0) - base, [omega**2 * x, omega**2 * y],
+                               rtol=1e-9, atol=1e-9)
 
 
 @pytest.mark.slow

@@ -71,7 +71,7 @@ class Oscillator:
     def __init__(self, m=1.0, c=0.0, k=1.0):
         self.m, self.c, self.k = m, c, k
 
-    def evaluate(self, t, q, v, a, cq, cv, ca):
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         r = np.array([self.m * a[0] + self.c * v[0] + self.k * q[0]])
         return r, np.array([[cq * self.k + cv * self.c + ca * self.m]])  # fresh arrays: gesv may overwrite
 
@@ -177,7 +177,7 @@ class HardeningSpring:
     def __init__(self, m=1.0, k=(2 * math.pi) ** 2, q0=0.3):
         self.m, self.k, self.q0 = m, k, q0
 
-    def evaluate(self, t, q, v, a, cq, cv, ca):
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         r = np.array([self.m * a[0] + self.k * self.q0 * math.sinh(q[0] / self.q0)])
         return r, np.array([[cq * self.k * math.cosh(q[0] / self.q0) + ca * self.m]])
 

@@ -218,10 +218,11 @@ class BeamModel:
         """Residual ``-(Q* + Q^E)`` of Eq. (50) at time t (N per coordinate)."""
         return self._evaluate(t, q, v, a, None)[0]
 
-    def evaluate(self, t, q, v, a, cq, cv, ca):
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (a dense matrix).
 
         Runs the compiled kernel when numba is present, else :meth:`evaluate_reference`.
+        The tangent costs little here, so it is returned even when ``tangent`` is False.
         """
         if not self.compiled:
             return self._evaluate(t, q, v, a, (cq, cv, ca))

@@ -15,7 +15,8 @@ from skfem import (ElementHex1, ElementHex2, ElementHexS2, ElementTetP1, Element
 
 from ..errors import SceneError
 
-__all__ = ["ELEMENTS", "element_for", "section", "beam_mesh", "load_mesh"]
+__all__ = ["ELEMENTS", "element_for", "section", "beam_mesh", "load_mesh", "hex_grid", "disk_mesh",
+           "save_gmsh"]
 
 #: name -> (element class, default quadrature order, mesh family)
 ELEMENTS = {
@@ -74,14 +75,190 @@ def beam_mesh(scene):
 
 
 def load_mesh(path):
-    """Read a mesh with meshio; gmsh physical groups become named boundaries."""
-    from skfem.io.meshio import from_file
+    """Read a hexahedral or tetrahedral mesh with meshio (gmsh ``.msh``, ``.vtu``, ``.inp``, ...).
+
+    Named boundaries come from, in this order: the physical groups of a gmsh
+    file (physical surfaces on the boundary, gmsh 2.2; any physical surface in
+    gmsh 4.1 files with entities), meshio cell sets of facet cells (``quad``,
+    ``triangle``), and the ``skfem:b:NAME`` cell data that scikit-fem writes.
+    Quadratic cells (``hexahedron27``, ``tetra10``) keep their curved geometry.
+
+    Raises
+    ------
+    SceneError
+        If the file cannot be read, holds no volume cells, or mixes hexahedra
+        and tetrahedra (scikit-fem would silently keep one kind).
+    """
+    import meshio
+    from skfem.io.meshio import from_meshio
 
     try:
-        mesh = from_file(path)
+        data = meshio.read(path)
     except Exception as exc:  # meshio raises many kinds
         raise SceneError(f"cannot read the mesh {path}: {exc}", key="solid.mesh") from exc
+    volumes = [kind for kind in data.cells_dict if kind in _VOLUME_CELLS]
+    if not volumes:
+        raise SceneError(f"{path}: expected a hexahedral or tetrahedral mesh, found only cells of type "
+                         f"{', '.join(data.cells_dict) or 'none'}", key="solid.mesh")
+    if len(volumes) > 1:
+        raise SceneError(f"{path}: mixes volume cells of types {', '.join(volumes)}; a solid mesh "
+                         "holds one kind", key="solid.mesh")
+    try:
+        mesh = from_meshio(data)
+    except Exception as exc:
+        raise SceneError(f"cannot convert the mesh {path}: {exc}", key="solid.mesh") from exc
     if not isinstance(mesh, (MeshHex, MeshTet)):
         raise SceneError(f"{path}: expected a hexahedral or tetrahedral mesh, got {type(mesh).__name__}",
                          key="solid.mesh")
     return mesh
+
+
+#: meshio volume cells that scikit-fem reads (wedges have no element here).
+_VOLUME_CELLS = ("hexahedron", "hexahedron27", "tetra", "tetra10", "wedge")
+
+
+# -- building and writing meshes (meshes/make_meshes.py, the tests) ------------------
+
+
+def hex_grid(points, periodic=False):
+    """A trilinear hexahedral mesh of a structured grid of nodes.
+
+    Parameters
+    ----------
+    points : (ni + 1, nj + 1, nk + 1, 3) array
+        Node ``(i, j, k)`` of the grid (m); the cell ``(i, j, k)`` has the nodes
+        ``i..i+1``, ``j..j+1``, ``k..k+1``.  ``(i, j, k)`` should be right-handed
+        (positive Jacobians).
+    periodic : bool
+        The grid closes on itself in ``j`` (a ring): ``points`` then has ``nj``
+        node planes in ``j``, and the cells of the last plane join ``j = 0``.
+
+    Returns
+    -------
+    skfem.MeshHex
+    """
+    from skfem.io.meshio import HEX_MAPPING
+
+    points = np.asarray(points, dtype=float)
+    ni, nj, nk = points.shape[0] - 1, points.shape[1] - (0 if periodic else 1), points.shape[2] - 1
+    index = np.arange(points.shape[0] * points.shape[1] * points.shape[2]).reshape(points.shape[:3])
+    if periodic:
+        index = np.concatenate([index, index[:, :1]], axis=1)
+    i, j, k = (a.ravel() for a in np.meshgrid(np.arange(ni), np.arange(nj), np.arange(nk), indexing="ij"))
+    # VTK/gmsh order: the k face counter-clockwise about +k, then the k+1 face
+    corners = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+    vtk = np.array([index[i + di, j + dj, k + dk] for di, dj, dk in corners])
+    inverse = [HEX_MAPPING.index(n) for n in range(8)]
+    return MeshHex(np.ascontiguousarray(points.reshape(-1, 3).T), np.ascontiguousarray(vtk[inverse]))
+
+
+def disk_mesh(inner, outer, thickness, radial=8, circumferential=64, through=1, grading=1.0,
+              quadratic=True):
+    """A hexahedral annular disk in the ``x-y`` plane, centred on the ``z`` axis.
+
+    Parameters
+    ----------
+    inner, outer : float
+        Radii of the hole and of the rim (m), ``0 < inner < outer``.
+    thickness : float
+        Thickness (m); the mid-plane is ``z = 0``.
+    radial, circumferential, through : int
+        Elements along the radius, around, and through the thickness.
+    grading : float
+        Ratio of the outermost to the innermost radial element size (a geometric
+        progression); above 1 refines towards the hole.
+    quadratic : bool
+        27-node geometry (``MeshHex2``) with every node on its circle; else
+        trilinear cells, a polygonal disk.
+
+    Returns
+    -------
+    skfem.MeshHex
+        With boundaries ``inner`` (the hole), ``outer`` (the rim), ``top``
+        (``z = +thickness/2``) and ``bottom``.
+    """
+    if not 0 < inner < outer:
+        raise ValueError(f"need 0 < inner < outer, got {inner}, {outer}")
+    if grading == 1.0:
+        sizes = np.ones(radial)
+    else:
+        sizes = grading ** (np.arange(radial) / max(radial - 1, 1))
+    r = inner + (outer - inner) * np.concatenate([[0.0], np.cumsum(sizes) / np.sum(sizes)])
+    step = 2 * np.pi / circumferential
+    theta = step * np.arange(circumferential)
+    z = np.linspace(-thickness / 2, thickness / 2, through + 1)
+    R, T, Z = np.meshgrid(r, theta, z, indexing="ij")
+    mesh = hex_grid(np.stack([R * np.cos(T), R * np.sin(T), Z], axis=-1), periodic=True)
+    if quadratic:
+        from skfem import MeshHex2
+
+        mesh = MeshHex2.from_mesh(mesh)
+        x = mesh.doflocs.copy()
+        angle = np.arctan2(x[1], x[0])
+        # nodes half-way round an element are chords' midpoints: put them on the circle
+        half = np.rint(angle / (step / 2)).astype(int) % 2 == 1
+        scale = np.where(half, 1.0 / np.cos(step / 2), 1.0)
+        x[0] *= scale
+        x[1] *= scale
+        mesh = MeshHex2(x, mesh.t)
+    tol = 1e-9 * outer
+    middle = 0.5 * (inner + outer)
+
+    def side(x):
+        return np.abs(x[2]) < thickness / 2 - tol
+
+    return mesh.with_boundaries({
+        "inner": lambda x: side(x) & (np.hypot(x[0], x[1]) < middle),
+        "outer": lambda x: side(x) & (np.hypot(x[0], x[1]) > middle),
+        "top": lambda x: x[2] > thickness / 2 - tol,
+        "bottom": lambda x: x[2] < -thickness / 2 + tol,
+    })
+
+
+def _cyclic(mesh, facets):
+    """Facet vertices (nfacets, nverts) in cyclic order around each facet."""
+    if facets.shape[1] == 3:
+        return facets
+    P = mesh.p[:, facets].transpose(1, 2, 0)  # (nf, 4, 3)
+    c = P.mean(axis=1, keepdims=True)
+    e1 = P[:, 0] - c[:, 0]
+    n = np.cross(P[:, 1] - P[:, 0], P[:, 2] - P[:, 0])
+    e2 = np.cross(n, e1)
+    d = P - c
+    angle = np.arctan2(np.einsum("fvi,fi->fv", d, e2), np.einsum("fvi,fi->fv", d, e1))
+    return np.take_along_axis(facets, np.argsort(angle, axis=1), axis=1)
+
+
+def save_gmsh(mesh, path, volume="body", binary=False):
+    """Write a mesh as a gmsh 2.2 file with its boundaries as named physical surfaces.
+
+    Every boundary of ``mesh.boundaries`` becomes a physical surface group of
+    facet cells (``quad`` or ``triangle``, corner nodes only) with its name, and
+    the cells a physical volume group named ``volume`` -- the form that gmsh
+    writes and :func:`load_mesh` reads back (only facets on the boundary of the
+    mesh; interior facets would be dropped on reading).  Quadratic meshes are
+    written with their 27- or 10-node cells.
+    """
+    import meshio
+    from skfem.io.meshio import to_meshio
+
+    cells = to_meshio(mesh, encode_cell_data=False).cells
+    kind = "quad" if isinstance(mesh, MeshHex) else "triangle"
+    names = list(mesh.boundaries or {})
+    blocks = [(c.type, c.data) for c in cells]
+    physical = [np.full(len(c.data), len(names) + 1) for c in cells]
+    geometrical = [np.full(len(c.data), 1) for c in cells]
+    interior = set(np.flatnonzero(mesh.f2t[1] >= 0))
+    for tag, name in enumerate(names, start=1):
+        facets = np.asarray(mesh.boundaries[name])
+        if interior & set(facets):
+            raise ValueError(f"boundary {name!r} has interior facets, which gmsh files do not carry back")
+        blocks.append((kind, _cyclic(mesh, mesh.facets[:, facets].T)))
+        physical.append(np.full(facets.size, tag))
+        geometrical.append(np.full(facets.size, tag))
+    field_data = {name: np.array([tag, 2]) for tag, name in enumerate(names, start=1)}
+    field_data[volume] = np.array([len(names) + 1, 3])
+    out = meshio.Mesh(mesh.p.T, blocks, cell_data={"gmsh:physical": physical,
+                                                   "gmsh:geometrical": geometrical},
+                      field_data=field_data)
+    meshio.write(path, out, file_format="gmsh22", binary=binary)

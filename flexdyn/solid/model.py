@@ -204,14 +204,16 @@ class SolidModel:
         unique = np.unique(np.concatenate([k_el[k_el >= 0], k_m[k_m >= 0]]))
         self._indices = (unique % n).astype(np.int32)
         self._indptr = np.searchsorted(unique // n, np.arange(n + 1)).astype(np.int32)
-        self._nnz = unique.size
 
-        def positions(k):
+        def assembly(k):
+            """Sparse 0/1 matrix summing the entries of ``k`` into the CSR data."""
             where = np.flatnonzero(k >= 0)
-            return where, np.searchsorted(unique, k[where])
+            ones = np.ones(where.size)
+            return sp.csr_matrix((ones, (np.searchsorted(unique, k[where]), where)), shape=(unique.size, k.size))
 
-        self._el_map = positions(k_el)
-        self._m_map = positions(k_m)
+        self._el_assembly = assembly(k_el)
+        # the 3x3 blocks of kron(M, e_i e_k^T), one data vector per (i, k)
+        self._mass_blocks = (assembly(k_m) @ sp.diags(np.repeat(M.data, 9))).tocsc()
 
     def _probe_matrix(self, probes):
         """(3 n_probes, ndof) matrix of the probes' mean displacements."""
@@ -297,10 +299,8 @@ class SolidModel:
         if not tangent:
             return r, None
         block = cv * coriolis + cq * on_d + (ca * np.eye(3) if "relative_inertia" in self._on else 0.0)
-        data = np.bincount(self._el_map[1], weights=cq * K_e.ravel()[self._el_map[0]], minlength=self._nnz)
-        data += np.bincount(self._m_map[1],
-                            weights=(self._mass_data[:, None, None] * block).ravel()[self._m_map[0]],
-                            minlength=self._nnz)
+        data = self._el_assembly @ (cq * K_e.ravel())
+        data += self._mass_blocks @ np.tile(block.ravel(), self._mass_data.size)
         return r, sp.csr_matrix((data, self._indices, self._indptr), shape=(self.ndof, self.ndof))
 
     def residual(self, t, q, v, a):
