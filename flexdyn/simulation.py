@@ -34,6 +34,7 @@ from .progress import Progress
 __all__ = ["Result", "run", "build_motion", "build_model", "model_class", "MODELS"]
 
 MODELS = ("beam", "solid")
+VTK_FRAMES = 200  #: frames of a VTK series when output.vtk_every is not set
 
 
 @dataclass
@@ -109,8 +110,9 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     out : path, optional
         Folder for the output files; nothing is written when omitted.
     vtk : bool, optional
-        Write a VTK series (every step, or every ``output.vtk_every`` steps);
-        default: only when ``output.vtk_every > 0``.
+        Write a VTK series: every ``output.vtk_every`` steps, or when that is 0
+        about ``VTK_FRAMES`` frames evenly over the run; default: only when
+        ``output.vtk_every > 0``.
     progress : bool, optional
         Progress line on stderr; default: when stderr is a terminal.
     motion : flexdyn.motion.AxisSpin, optional
@@ -155,7 +157,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         "parameters": scene.to_dict(),
     }
     writer = vtk_series = None
-    vtk_every = scene.output.vtk_every or (1 if vtk else 0)
+    steps_planned = max(1, round(scene.time.end / scene.time.step))
+    vtk_every = scene.output.vtk_every or (max(1, steps_planned // VTK_FRAMES) if vtk else 0)
     if vtk is False:
         vtk_every = 0
     if out is not None:
