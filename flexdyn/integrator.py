@@ -32,8 +32,10 @@ alpha_m)``, ``gamma' = h gamma (1 - alpha_f)/(1 - alpha_m)``; it stops when the
 displacement correction ``beta' ||da||_2`` falls below the tolerance.  A step whose
 Newton iterations fail is retried as two half steps, recursively.
 
-The integrator sees only the model interface: ``evaluate(t, q, v, a, cq, cv, ca)``
-returning the residual and the combined tangent (dense or scipy sparse).
+The integrator sees only the model interface: ``evaluate(t, q, v, a, cq, cv, ca,
+tangent=True)`` returning the residual and the combined tangent ``cq dR/dq + cv
+dR/dv + ca dR/da`` (dense or scipy sparse); with ``tangent=False`` a model may
+return None for the tangent (the integrator then reuses a kept factorization).
 """
 
 import math

@@ -59,14 +59,14 @@ _compiled = njit("boolean(float64[:, ::1], float64[::1], float64[::1])", cache=T
 
 
 def solve(J, r):
-    """Solution of ``J x = r`` for a dense ndarray or a scipy sparse ``J``; J may be overwritten."""
+    """Solution of ``J x = r`` for a dense ndarray or a scipy sparse ``J``; neither is modified."""
     if isinstance(J, np.ndarray):
         if _compiled is not None and r.size <= SMALL and J.flags.c_contiguous:
             x = np.empty_like(r)
-            if not _compiled(J, r.copy(), x):
+            if not _compiled(J.copy(), r.copy(), x):
                 raise np.linalg.LinAlgError("singular tangent (zero or non-finite pivot)")
             return x
-        _, _, x, info = lapack.dgesv(J, r, overwrite_a=True)
+        _, _, x, info = lapack.dgesv(J, r)
         if info != 0:
             raise np.linalg.LinAlgError(f"singular tangent (LAPACK gesv info {info})")
         return x

@@ -30,6 +30,7 @@ class HistoryWriter:
         self._file.write(",".join(history_columns(probe_names)) + "\n")
         self._file.flush()
         self._flush_s, self._last = flush_s, time.perf_counter()
+        self.last_t = None  # time of the last row written
 
     def write(self, t, displacements):
         """One row: time (s) and the (n_probes, 3) displacements (m); refuses non-finite values."""
@@ -37,6 +38,7 @@ class HistoryWriter:
         if not (math.isfinite(t) and np.all(np.isfinite(values))):
             raise ValueError(f"refusing to write non-finite values at t = {t}")
         self._file.write(f"{t:.10g}," + ",".join(f"{x:.12g}" for x in values) + "\n")
+        self.last_t = t
         now = time.perf_counter()
         if now - self._last >= self._flush_s:
             self._file.flush()

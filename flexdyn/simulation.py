@@ -171,9 +171,9 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
 
             vtk_series = VTKSeries(out, *system.vtk_geometry())
 
-    times, rows = [0.0], [system.probe(q0)]
+    records = [(0.0, system.probe(q0))]  # (t, probe displacements), one append per output time
     if writer:
-        writer.write(0.0, rows[0])
+        writer.write(*records[0])
     if vtk_series:
         vtk_series.write(0.0, *system.vtk_fields(q0, v0))
     stats = StepStats()
@@ -189,10 +189,9 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
             summary["max_displacement"] = max(summary["max_displacement"], largest)
             record = stats.steps % scene.output.every == 0
             if record or largest > bound:
-                times.append(state.t)
-                rows.append(system.probe(state.q))
+                records.append((state.t, system.probe(state.q)))
                 if writer:
-                    writer.write(state.t, rows[-1])
+                    writer.write(*records[-1])
             if vtk_series and stats.steps % vtk_every == 0:
                 vtk_series.write(state.t, *system.vtk_fields(state.q, state.v))
             bar.update(state.t, stats.steps)
@@ -209,27 +208,28 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         summary["status"], summary["message"], failure = "failed", str(exc), exc
     except KeyboardInterrupt as exc:
         summary["status"], failure = "interrupted", exc
-        summary["message"] = f"interrupted at t = {times[-1]:.6g} s"
+        summary["message"] = f"interrupted at t = {records[-1][0]:.6g} s"
     except Exception as exc:  # an internal error must still leave honest outputs
         summary["status"], failure = "failed", exc
-        summary["message"] = f"internal error at t = {times[-1]:.6g} s: {type(exc).__name__}: {exc}"
+        summary["message"] = f"internal error at t = {records[-1][0]:.6g} s: {type(exc).__name__}: {exc}"
     finally:
         bar.close()
         summary.update(
             steps=stats.steps,
-            t=times[-1],
+            t=writer.last_t if writer else records[-1][0],  # what history.csv holds
             wall_s=time.perf_counter() - start,
             newton_iterations=stats.newton_iterations,
             factorizations=stats.factorizations,
             step_reductions=stats.step_reductions,
         )
-        result = Result(np.array(times), {name: np.array([r[i] for r in rows])
-                                          for i, name in enumerate(system.probe_names)},
+        times = np.array([t for t, _ in records])
+        result = Result(times, {name: np.array([p[i] for _, p in records])
+                                for i, name in enumerate(system.probe_names)},
                         summary, out, state)
         if out is not None:
             writer.close()
             write_json(out / "summary.json", summary)
-            if scene.output.plot and len(times) > 1:
+            if scene.output.plot and times.size > 1:
                 plot_history(out / "history.png", result.t, result.probes,
                              title=f"{Path(scene.source).name} ({model}): {summary['status']}")
     if failure is not None:

@@ -2,11 +2,16 @@
 
 pyvista and ParaView read the ``.pvd`` collection as a time series.  The index is
 rewritten atomically after every frame, so an interrupted run leaves a valid
-series of the frames written so far.
+series of the frames written so far.  Times are written exactly (shortest
+round-trip decimal), and linear cells are put in VTK's positive orientation
+(scikit-fem's tetrahedra come in either), so cell volumes and face normals are
+right in ParaView and pyvista.
 """
 
 import os
 from pathlib import Path
+
+import numpy as np
 
 __all__ = ["VTKSeries"]
 
@@ -21,7 +26,9 @@ class VTKSeries:
     points : (n, 3) array
         Undeformed positions in the body frame (m).
     cells : list of (str, array)
-        meshio cell blocks, for example ``[("line", connectivity)]``.
+        meshio cell blocks, for example ``[("line", connectivity)]``; ``tetra``,
+        ``tetra10`` and ``hexahedron`` cells of negative volume are renumbered
+        (the cell order, and so the cell data, is kept).
     """
 
     def __init__(self, directory, points, cells):
@@ -30,7 +37,8 @@ class VTKSeries:
         self._meshio = meshio
         self.directory = Path(directory)
         (self.directory / "vtk").mkdir(parents=True, exist_ok=True)
-        self.points, self.cells = points, cells
+        self.points = np.asarray(points, dtype=float)
+        self.cells = [(kind, _positive(kind, self.points, np.asarray(data))) for kind, data in cells]
         self.frames = []
 
     def write(self, t, point_data, cell_data=None):
@@ -43,7 +51,7 @@ class VTKSeries:
         self._write_index()
 
     def _write_index(self):
-        rows = "\n".join(f'    <DataSet timestep="{t:.10g}" part="0" file="{name}"/>'
+        rows = "\n".join(f'    <DataSet timestep="{float(t)!r}" part="0" file="{name}"/>'
                          for t, name in self.frames)
         text = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
                 f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
@@ -51,3 +59,25 @@ class VTKSeries:
         tmp = path.with_name(path.name + ".tmp")
         tmp.write_text(text, encoding="ascii")
         os.replace(tmp, path)
+
+
+#: Renumbering that reverses a cell's orientation, by meshio cell type.
+_FLIP = {
+    "tetra": [0, 2, 1, 3],
+    "tetra10": [0, 2, 1, 3, 6, 5, 4, 7, 9, 8],  # edges 01 <-> 02, 13 <-> 23
+    "hexahedron": [4, 5, 6, 7, 0, 1, 2, 3],      # bottom face <-> top face
+}
+
+
+def _positive(kind, points, cells):
+    """``cells`` with those of negative orientation renumbered (tetrahedra, trilinear hexahedra)."""
+    if kind not in _FLIP or cells.size == 0:
+        return cells
+    x = points[cells]
+    # the triple product at node 0 along the edges to nodes 1, 2 (tet) or 1, 3 (hex), and 3 (tet) or 4 (hex)
+    a, b, c = (1, 2, 3) if kind.startswith("tetra") else (1, 3, 4)
+    volume = np.einsum("ij,ij->i", np.cross(x[:, a] - x[:, 0], x[:, b] - x[:, 0]), x[:, c] - x[:, 0])
+    out = cells.copy()
+    flip = volume < 0
+    out[flip] = cells[flip][:, _FLIP[kind]]
+    return out

@@ -76,13 +76,6 @@ def test_probe_outside_the_body_is_an_input_error(tmp_path, capsys):
     assert code == 2 and "weng1992_ex1.toml" in err and "probes.tip.s" in err and "outside" in err
 
 
-def test_solid_model_not_available(tmp_path, capsys):
-    if importlib.util.find_spec("flexdyn.solid") is not None:
-        pytest.skip("the solid path exists in this tree")
-    code, err = _input_error(capsys, EX1, "--out", str(tmp_path / "out"), "--model", "solid")
-    assert code == 2 and "--model" in err and "solid" in err
-
-
 def test_unknown_model_is_a_usage_error(tmp_path, capsys):
     with pytest.raises(SystemExit) as info:
         main(["run", EX1, "--out", str(tmp_path), "--model", "shell"])
