@@ -1,8 +1,11 @@
-"""Command line: ``flexdyn run SCENE.toml [--model beam] [--out DIR] [--set KEY=VALUE]... [--vtk]``.
+"""Command line: ``flexdyn run SCENE.toml [--model beam] [--out DIR] [--set KEY=VALUE]... [--vtk]``
+and ``flexdyn view DIR [--screenshot FILE.png] [--field NAME] [--frame N] [--scale S]``.
 
 Exit codes: 0 when the run finished (``ok``) or the solution grew past the
 scene's bound (``diverged``); 2 for bad input; 3 when the solver failed; 130
-when interrupted.
+when interrupted.  ``view``: 0 when shown or saved; 2 for bad input (no such
+folder, no ``solution.pvd``, an unknown field or frame); 1 when it cannot
+render here (pyvista missing, no display, no off-screen OpenGL).
 """
 
 import argparse
@@ -28,6 +31,18 @@ def _parser():
                      help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
     run.add_argument("--vtk", action="store_true", help="write a VTK series (solution.pvd)")
     run.add_argument("--quiet", action="store_true", help="no progress line and no report")
+    view = commands.add_parser("view", help="show a run's VTK series (needs pyvista: pip install flexdyn[viz])",
+                               description="Show one frame of DIR/solution.pvd: the body deformed by its "
+                               "displacement, coloured by a field.")
+    view.add_argument("directory", type=Path, help="output folder of flexdyn run --vtk (or its solution.pvd)")
+    view.add_argument("--screenshot", type=Path, metavar="FILE.png",
+                      help="render off screen and save a PNG instead of opening a window")
+    view.add_argument("--field", default="displacement",
+                      help="point or cell array to colour by (default: displacement); vectors show their "
+                           "magnitude, tensors their von Mises form; NAME.y or NAME.xy picks a component")
+    view.add_argument("--frame", type=int, default=-1, help="frame index, negative from the end (default: -1)")
+    view.add_argument("--scale", type=float, default=1.0, help="factor on the displacement (default: 1)")
+    view.add_argument("--undeformed", action="store_true", help="draw the body undeformed")
     return parser
 
 
@@ -65,11 +80,25 @@ def _run(args):
     return EXIT_OK
 
 
+def _view(args):
+    from .view import view
+
+    try:
+        path = view(args.directory, field=args.field, frame=args.frame, screenshot=args.screenshot,
+                    scale=args.scale, warp=not args.undeformed)
+    except (ImportError, RuntimeError) as exc:
+        print(f"flexdyn: {exc}", file=sys.stderr)
+        return 1
+    if path is not None:
+        print(f"wrote {path}")
+    return EXIT_OK
+
+
 def main(argv=None):
     """Entry point of the ``flexdyn`` command; returns the exit code."""
     args = _parser().parse_args(argv)
     try:
-        return {"run": _run}[args.command](args)
+        return {"run": _run, "view": _view}[args.command](args)
     except SceneError as exc:
         print(f"flexdyn: {exc}", file=sys.stderr)
         return EXIT_INPUT

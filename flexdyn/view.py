@@ -1,0 +1,299 @@
+"""Look at a run's VTK series: the body deformed by its displacement, coloured by a field.
+
+``view(DIR)`` reads ``DIR/solution.pvd`` (written by ``flexdyn run --vtk``) with
+pyvista, warps the chosen frame by its ``displacement`` and colours it by a point
+or cell array; with ``screenshot=FILE.png`` it renders off screen and saves the
+picture, otherwise it opens a window.  pyvista is optional: ``pip install
+flexdyn[viz]``.
+
+Fields are named as in the files (``displacement``, ``velocity``,
+``green_strain``, ``pk2_stress``, ``von_mises``, and ``curvature`` on the beam
+path).  A vector is shown by its magnitude and a 3x3 tensor (9 components) by
+its von Mises form ``sqrt(3/2 dev:dev)``; a component is chosen with a suffix:
+``displacement.y``, ``pk2_stress.xy``.
+
+Off-screen rendering needs an OpenGL that works without a display: VTK's wheels
+(9.4 and newer) find Mesa's EGL (Debian: ``libegl1 libegl-mesa0
+libgl1-mesa-dri``) or OSMesa (``libosmesa6``) at run time.  Without either VTK
+crashes the process, so :func:`offscreen_problem` tries a tiny render in a
+child process first and :func:`view` raises a clear error instead.
+"""
+
+import functools
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .errors import SceneError
+
+__all__ = ["view", "load_frame", "offscreen_problem", "field_names"]
+
+_AXES = "xyz"
+_VTK_LINES = (3, 4)  # VTK_LINE, VTK_POLY_LINE
+
+
+def _pyvista():
+    try:
+        import pyvista
+    except ImportError as exc:
+        raise ImportError("flexdyn view needs pyvista: pip install flexdyn[viz]") from exc
+    return pyvista
+
+
+def _headless():
+    """True when no display server is known (Linux and the BSDs; macOS and Windows always have one)."""
+    return sys.platform.startswith(("linux", "freebsd")) and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+_PROBE = """
+import vtkmodules.vtkRenderingOpenGL2
+from vtkmodules.vtkRenderingCore import vtkRenderWindow, vtkRenderer
+w = vtkRenderWindow(); w.SetOffScreenRendering(1); w.AddRenderer(vtkRenderer()); w.SetSize(8, 8); w.Render()
+print(w.GetClassName())
+"""
+
+
+def _offscreen_env():
+    env = dict(os.environ)
+    if _headless():  # skip VTK's attempt at an X window (a warning) and go straight to EGL, then OSMesa
+        env.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+    return env
+
+
+@functools.lru_cache(maxsize=None)
+def offscreen_problem(timeout=120.0):
+    """Why off-screen rendering does not work here, or None when it does.
+
+    Renders an 8x8 window in a child process (about a second): where VTK finds
+    no OpenGL (no display, no EGL, no OSMesa) it crashes the process rather than
+    raising, so the test must not run in this one.  The answer is cached.
+    """
+    try:
+        done = subprocess.run([sys.executable, "-c", _PROBE], env=_offscreen_env(), capture_output=True,
+                              text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return f"a test render did not finish in {timeout:g} s"
+    if done.returncode == 0:
+        return None
+    if "No module named" in done.stderr:
+        return "pyvista (VTK) is not installed: pip install flexdyn[viz]"
+    tail = [line.strip() for line in done.stderr.splitlines() if line.strip()][-3:]
+    return (f"a test render failed (exit code {done.returncode}); VTK needs an OpenGL without a display: "
+            "Mesa's EGL (Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri) or OSMesa "
+            "(libosmesa6), or an X server (xvfb-run)" + ("".join(f"\n  {line}" for line in tail)))
+
+
+def _series(directory):
+    path = Path(directory)
+    if path.suffix == ".pvd" and path.is_file():
+        return path
+    if not path.exists():
+        raise SceneError("no such output folder", source=str(path))
+    pvd = path / "solution.pvd"
+    if not pvd.is_file():
+        raise SceneError("no solution.pvd here: write one with flexdyn run --vtk", source=str(path))
+    return pvd
+
+
+def load_frame(directory, frame=-1):
+    """One frame of a series: ``(mesh, time, index, times)``.
+
+    Parameters
+    ----------
+    directory : path
+        An output folder holding ``solution.pvd``, or the ``.pvd`` file itself.
+    frame : int
+        Frame index; negative counts from the end (-1: the last frame).
+
+    Returns
+    -------
+    mesh : pyvista.UnstructuredGrid
+        The undeformed mesh with the frame's point and cell data.
+    time : float
+        The frame's time (s).
+    index : int
+        The frame index, counted from 0.
+    times : list of float
+        Every frame's time (s).
+
+    Raises
+    ------
+    SceneError
+        Missing folder or ``solution.pvd``, an empty or unreadable series, or a
+        frame out of range.
+    """
+    pv = _pyvista()
+    pvd = _series(directory)
+    try:
+        reader = pv.PVDReader(str(pvd))
+        times = list(reader.time_values)
+    except Exception as exc:
+        raise SceneError(f"cannot read the series: {exc}", source=str(pvd)) from exc
+    if not times:
+        raise SceneError("the series has no frames", source=str(pvd))
+    if not -len(times) <= frame < len(times):
+        raise SceneError(f"frame {frame} out of range: the series has {len(times)} frames "
+                         f"(0 to {len(times) - 1}, or -1 for the last)", source=str(pvd))
+    index = frame % len(times)
+    try:
+        reader.set_active_time_value(times[index])
+        blocks = reader.read()
+        mesh = blocks[0] if blocks.n_blocks == 1 else blocks.combine()
+    except Exception as exc:
+        raise SceneError(f"cannot read frame {index}: {exc}", source=str(pvd)) from exc
+    if mesh is None or mesh.n_points == 0:
+        raise SceneError(f"frame {index} holds no points", source=str(pvd))
+    return mesh, float(times[index]), index, times
+
+
+def field_names(mesh):
+    """The arrays a mesh can be coloured by, point data first."""
+    return list(mesh.point_data.keys()) + [k for k in mesh.cell_data.keys() if k not in mesh.point_data]
+
+
+def _von_mises(T):
+    dev = T - np.trace(T, axis1=1, axis2=2)[:, None, None] * np.eye(3) / 3
+    return np.sqrt(1.5 * np.einsum("nij,nij->n", dev, dev))
+
+
+def _scalars(mesh, field, source):
+    """``(values, association, label)`` of ``field`` (``NAME`` or ``NAME.COMPONENT``)."""
+    names = field_names(mesh)
+    name, _, comp = field.partition(".")
+    if name not in names:
+        raise SceneError(f"unknown field {field!r}; available: {', '.join(names)}", source=source)
+    where = "point" if name in mesh.point_data else "cell"
+    a = np.asarray((mesh.point_data if where == "point" else mesh.cell_data)[name], dtype=float)
+    a = a.reshape(a.shape[0], -1)
+    width = a.shape[1]
+    if comp:
+        index = None
+        if width == 3 and len(comp) == 1 and comp in _AXES:
+            index = _AXES.index(comp)
+        elif width == 9 and len(comp) == 2 and set(comp) <= set(_AXES):
+            index = 3 * _AXES.index(comp[0]) + _AXES.index(comp[1])
+        elif comp.isdigit() and int(comp) < width:
+            index = int(comp)
+        if index is None:
+            hint = ("x, y or z" if width == 3 else "xx, xy, ..., zz" if width == 9 else
+                    f"0 to {width - 1}" if width > 1 else "none: it is a scalar")
+            raise SceneError(f"field {field!r}: no component {comp!r} (components of {name}: {hint})",
+                             source=source)
+        return a[:, index], where, field
+    if width == 1:
+        return a[:, 0], where, name
+    if width == 9:
+        return _von_mises(a.reshape(-1, 3, 3)), where, f"von Mises of {name}"
+    return np.linalg.norm(a, axis=1), where, f"{name} magnitude"
+
+
+def _is_line(mesh):
+    return mesh.n_cells > 0 and bool(np.isin(np.asarray(mesh.celltypes), _VTK_LINES).all())
+
+
+def _lines(pv, grid):
+    """A grid of line cells as PolyData (which pyvista can draw as a tube), with its data."""
+    poly = pv.PolyData(np.asarray(grid.points), lines=np.asarray(grid.cells))
+    for name in grid.point_data.keys():
+        poly.point_data[name] = grid.point_data[name]
+    for name in grid.cell_data.keys():
+        poly.cell_data[name] = grid.cell_data[name]
+    return poly
+
+
+def view(directory, field="displacement", frame=-1, screenshot=None, scale=1.0, warp=True,
+         window_size=(1600, 900)):
+    """Show one frame of a run's VTK series, deformed and coloured.
+
+    Parameters
+    ----------
+    directory : path
+        Output folder of ``flexdyn run --vtk`` (or its ``solution.pvd``).
+    field : str
+        Array to colour by: a point or cell array of the files, a vector shown
+        by its magnitude, a 3x3 tensor by its von Mises form; ``NAME.x`` or
+        ``NAME.xy`` picks a component.
+    frame : int
+        Frame index (negative from the end).
+    screenshot : path, optional
+        Render off screen and save a PNG here instead of opening a window.
+    scale : float
+        Factor on the displacement when warping (the deflections of slender
+        bodies are small: try 10 or 100).
+    warp : bool
+        Draw the deformed body (the undeformed one is drawn faintly beside it);
+        False draws the undeformed body only.
+    window_size : (int, int)
+        Pixels (width, height).
+
+    Returns
+    -------
+    Path or None
+        The screenshot written, if any.
+
+    Raises
+    ------
+    SceneError
+        Missing folder or ``solution.pvd``, unknown field or frame out of range.
+    ImportError
+        pyvista is not installed.
+    RuntimeError
+        No way to render here: no display for a window, or no off-screen OpenGL.
+    """
+    pv = _pyvista()
+    mesh, t, index, times = load_frame(directory, frame)
+    source = str(_series(directory))
+    values, where, label = _scalars(mesh, field, source)
+    (mesh.point_data if where == "point" else mesh.cell_data)[label] = values  # named for the bar
+
+    if screenshot is None and _headless():
+        raise RuntimeError("no display to open a window on (DISPLAY is not set): save a picture with "
+                           "--screenshot FILE.png, or run under xvfb-run")
+    if screenshot is not None:
+        problem = offscreen_problem()
+        if problem:
+            raise RuntimeError(f"cannot render off screen: {problem}")
+        for key, value in _offscreen_env().items():
+            os.environ.setdefault(key, value)
+
+    warped = warp and "displacement" in mesh.point_data
+    body = mesh.warp_by_vector("displacement", factor=scale) if warped else mesh
+    lines = _is_line(mesh)
+    extent = np.ptp(np.asarray(mesh.points), axis=0)
+    size = float(extent.max()) or 1.0
+    if lines:  # a centre line: drawn as a tube of a hundredth of the span
+        body = _lines(pv, body).tube(radius=0.01 * size, n_sides=24)
+    # edges only where they leave room for the colours: not on a slender body seen from above
+    edges = bool(not lines and min(extent[:2]) > 0.05 * size)
+
+    plotter = pv.Plotter(off_screen=screenshot is not None, window_size=list(window_size))
+    plotter.set_background("white")
+    if warped:
+        plotter.add_mesh(_lines(pv, mesh) if lines else mesh, color="gray", opacity=0.35,
+                         style="surface" if lines else "wireframe", line_width=3)
+    plotter.add_mesh(body, scalars=label, preference=where, cmap="viridis", show_edges=edges,
+                     edge_color="#303030", smooth_shading=lines,
+                     scalar_bar_args={"title": label, "color": "black", "vertical": True,
+                                      "position_x": 0.86, "position_y": 0.2, "height": 0.6, "width": 0.06,
+                                      "title_font_size": 16, "label_font_size": 14})
+    title = f"{label} at t = {t:.6g} s (frame {index} of {len(times) - 1})"
+    if warped:
+        title += f", displacement x{scale:g}"
+    plotter.add_text(title, position="upper_edge", font_size=12, color="black")
+    plotter.view_xy()  # the plane of rotation, looking down the axis
+    plotter.add_axes(color="black")
+    plotter.reset_camera()
+    if screenshot is None:
+        plotter.show(title=f"flexdyn: {Path(source).parent.name}")
+        return None
+    path = Path(screenshot)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        plotter.show(screenshot=str(path), auto_close=True)
+    finally:
+        plotter.close()
+    return path
