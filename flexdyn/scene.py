@@ -5,7 +5,7 @@ A scene is a TOML file with one table per section (``[material]``,
 `PARAMETERS`; the same declarations drive validation (`load_scene`,
 `scene_from_dict`), the resolved dictionary (`Scene.to_dict`) and the
 reference documentation (`reference_markdown`, printed by
-``python -m flexdyn.scene``).
+``python -m flexdyn.docs``).
 
 Values can be overridden without editing the file, either as
 ``"KEY=VALUE"`` strings (the command line's ``--set``; VALUE in TOML syntax,
@@ -473,7 +473,7 @@ def reference_markdown() -> str:
     lines = [
         "# Scene file reference",
         "",
-        "Generated from `flexdyn.scene.PARAMETERS` (`python -m flexdyn.scene`). "
+        "Generated from `flexdyn.scene.PARAMETERS` (`python -m flexdyn.docs`). "
         "A scene is a TOML file with one table per section. Numbers of type float "
         "may be written as integers. Any key can be overridden with `--set KEY=VALUE` "
         "(VALUE in TOML syntax; a bare word counts as a string).",
@@ -700,6 +700,3 @@ def _build(data, overrides, source, base_dir):
             raise fail(f"probe {name!r} at s = {s} m lies outside the body (0 to {length} m)", key)
     return Scene(values, probe_s, source=source, base_dir=base_dir, data=data, overrides=overrides)
 
-
-if __name__ == "__main__":
-    print(reference_markdown(), end="")

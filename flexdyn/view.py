@@ -126,8 +126,8 @@ def load_frame(directory, frame=-1):
         Missing folder or ``solution.pvd``, an empty or unreadable series, or a
         frame out of range.
     """
-    pv = _pyvista()
     pvd = _series(directory)
+    pv = _pyvista()
     try:
         reader = pv.PVDReader(str(pvd))
         times = list(reader.time_values)
@@ -274,7 +274,7 @@ def view(directory, field="displacement", frame=-1, screenshot=None, scale=1.0, 
     plotter.set_background("white")
     if warped:
         plotter.add_mesh(_lines(pv, mesh) if lines else mesh, color="gray", opacity=0.35,
-                         style="surface" if lines else "wireframe", line_width=3)
+                         style="surface" if lines else "wireframe", line_width=3 if lines else 1)
     plotter.add_mesh(body, scalars=label, preference=where, cmap="viridis", show_edges=edges,
                      edge_color="#303030", smooth_shading=lines,
                      scalar_bar_args={"title": label, "color": "black", "vertical": True,

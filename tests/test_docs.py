@@ -10,4 +10,4 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_scene_reference_is_current():
     text = (ROOT / "docs" / "scenes.md").read_text()
     assert text.strip() == reference_markdown().strip(), (
-        "docs/scenes.md is stale: regenerate it with `python -m flexdyn.scene > docs/scenes.md`")
+        "docs/scenes.md is stale: regenerate it with `python -m flexdyn.docs > docs/scenes.md`")
