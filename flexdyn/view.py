@@ -21,6 +21,7 @@ child process first and :func:`view` raises a clear error instead.
 
 import functools
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -70,7 +71,7 @@ def offscreen_problem(timeout=120.0):
 
     Renders an 8x8 window in a child process (about a second): where VTK finds
     no OpenGL (no display, no EGL, no OSMesa) it crashes the process rather than
-    raising, so the test must not run in this one.  The answer is cached.
+    raising, so the first try must not be made in this one.  The answer is cached.
     """
     try:
         done = subprocess.run([sys.executable, "-c", _PROBE], env=_offscreen_env(), capture_output=True,
@@ -81,8 +82,10 @@ def offscreen_problem(timeout=120.0):
         return None
     if "No module named" in done.stderr:
         return "pyvista (VTK) is not installed: pip install flexdyn[viz]"
-    tail = [line.strip() for line in done.stderr.splitlines() if line.strip()][-3:]
-    return (f"a test render failed (exit code {done.returncode}); VTK needs an OpenGL without a display: "
+    lines = [re.sub(r"\x1b\[[0-9;]*m", "", line).split("| ", 1)[-1].strip() for line in done.stderr.splitlines()]
+    tail = [line for line in lines if line][-3:]
+    how = f"crashed (signal {-done.returncode})" if done.returncode < 0 else f"failed (exit code {done.returncode})"
+    return (f"a test render {how}; VTK needs an OpenGL without a display: "
             "Mesa's EGL (Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri) or OSMesa "
             "(libosmesa6), or an X server (xvfb-run)" + ("".join(f"\n  {line}" for line in tail)))
 
@@ -244,9 +247,9 @@ def view(directory, field="displacement", frame=-1, screenshot=None, scale=1.0, 
     RuntimeError
         No way to render here: no display for a window, or no off-screen OpenGL.
     """
+    source = str(_series(directory))  # input errors first, with or without pyvista
     pv = _pyvista()
     mesh, t, index, times = load_frame(directory, frame)
-    source = str(_series(directory))
     values, where, label = _scalars(mesh, field, source)
     (mesh.point_data if where == "point" else mesh.cell_data)[label] = values  # named for the bar
 

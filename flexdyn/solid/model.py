@@ -354,10 +354,13 @@ class SolidModel:
 
     def vtk_geometry(self):
         """Mesh vertices (m) and linear cells in VTK order (quadratic nodes are not drawn)."""
+        from skfem import MeshHex, MeshTet
         from skfem.io.meshio import to_meshio
 
-        m = to_meshio(self.mesh)
-        self._vertices = np.arange(self.mesh.p.shape[1])  # vertex dofs come first in scikit-fem
+        nv = self.mesh.nvertices  # vertex dofs come first in scikit-fem
+        family = MeshHex if isinstance(self.mesh, MeshHex) else MeshTet
+        m = to_meshio(family(self.mesh.p[:, :nv], self.mesh.t))
+        self._vertices = np.arange(nv)
         return m.points, [(c.type, c.data) for c in m.cells]
 
     def vtk_fields(self, q, v):
