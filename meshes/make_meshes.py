@@ -10,9 +10,10 @@ through the origin; every boundary is a named group, read back by
     ``(12 I)^(1/4)`` with ``I = 2e-7 m^4`` (the beam's ``EI``), centred on the
     ``x`` axis; 10 x 1 x 1 trilinear hexahedra (use ``solid.element = "hex2"``,
     which adds the quadratic nodes).  gmsh 2.2 ASCII, physical surfaces ``root``
-    (``x = 0``) and ``tip`` (``x = L``), physical volume ``beam``.  It is the
-    mesh ``beam_mesh`` generates with ``solid.elements = 10`` (nodes numbered
-    differently); ``tests/test_solid_meshes.py`` checks that the two agree.
+    (``x = 0``) and ``tip`` (``x = L``), physical volume ``beam``.  It is, node
+    for node, the mesh ``beam_mesh`` generates with ``solid.elements = 10`` and
+    ``solid.section_elements = 1``; ``tests/test_solid_meshes.py`` checks that the
+    two give the same solution, and that a renumbered copy agrees to round-off.
 ``ex1_beam_hex.vtu``
     The same mesh as VTK XML; the boundaries travel as scikit-fem's
     ``skfem:b:NAME`` cell data (one bit per cell face), which scikit-fem and
@@ -47,6 +48,8 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
+from skfem import MeshHex  # noqa: E402
+
 from flexdyn.solid.mesh import disk_mesh, hex_grid, save_gmsh  # noqa: E402
 
 #: Example 1 (Table 1): span (m) and second moment of area (m^4).
@@ -54,12 +57,14 @@ EX1_LENGTH, EX1_INERTIA = 10.0, 2.0e-7
 
 
 def ex1_beam(elements=10, section_elements=1):
-    """The Example 1 beam: hexahedra along ``x``, boundaries ``root`` and ``tip``."""
+    """The Example 1 beam: hexahedra along ``x``, boundaries ``root`` and ``tip``.
+
+    Built as ``beam_mesh`` builds it (``MeshHex.init_tensor``), so that the file
+    numbers nodes and cells exactly as the generated mesh does.
+    """
     side = (12.0 * EX1_INERTIA) ** 0.25
-    x = np.linspace(0.0, EX1_LENGTH, elements + 1)
     s = np.linspace(-side / 2, side / 2, section_elements + 1)
-    X, Y, Z = np.meshgrid(x, s, s, indexing="ij")
-    mesh = hex_grid(np.stack([X, Y, Z], axis=-1))
+    mesh = MeshHex.init_tensor(np.linspace(0.0, EX1_LENGTH, elements + 1), s, s)
     tol = 1e-9 * EX1_LENGTH
     return mesh.with_boundaries({
         "root": lambda p: np.abs(p[0]) < tol,

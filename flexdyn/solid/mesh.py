@@ -2,9 +2,15 @@
 
 The body frame has the rotation axis through the origin along ``z``; a beam
 runs along ``x`` from its root at ``x = c R`` (``c = +1`` outward, ``-1``
-inward) to ``x = c R + L``, with the plane of rotation ``x-y``.  Every mesh
-carries boundaries named ``root`` and ``tip`` (from the coordinates for a
-generated mesh, from gmsh physical groups for a file) on which the supports act.
+inward) to ``x = c R + L``, with the plane of rotation ``x-y``.  A generated
+beam mesh carries boundaries named ``root`` and ``tip`` (from the
+coordinates), on which the supports of a scene act; a mesh file carries the
+boundaries its groups name (gmsh physical groups, see :func:`load_mesh`), and
+needs ``root`` (and ``tip``) for a scene's supports.
+
+:func:`hex_grid`, :func:`disk_mesh` and :func:`save_gmsh` build structured
+hexahedral meshes and write them as gmsh files with named boundaries (the files
+of ``meshes/``, written by ``meshes/make_meshes.py``).
 """
 
 import warnings
@@ -77,25 +83,28 @@ def beam_mesh(scene):
 def load_mesh(path):
     """Read a hexahedral or tetrahedral mesh with meshio (gmsh ``.msh``, ``.vtu``, ``.inp``, ...).
 
-    Named boundaries come from, in this order: the physical groups of a gmsh
-    file (physical surfaces on the boundary, gmsh 2.2; any physical surface in
-    gmsh 4.1 files with entities), meshio cell sets of facet cells (``quad``,
-    ``triangle``), and the ``skfem:b:NAME`` cell data that scikit-fem writes.
-    Quadratic cells (``hexahedron27``, ``tetra10``) keep their curved geometry.
+    Named boundaries come from gmsh physical groups of facets (in 2.2 files
+    only facets on the boundary of the mesh count; 4.1 files go through meshio's
+    cell sets, which may also name interior facets), from meshio cell sets of
+    facet cells (``quad``, ``triangle``), or from the ``skfem:b:NAME`` cell data
+    that scikit-fem writes (``Mesh.save``).  Quadratic cells (``hexahedron27``,
+    ``tetra10``) keep their curved geometry.
 
     Raises
     ------
     SceneError
-        If the file cannot be read, holds no volume cells, or mixes hexahedra
-        and tetrahedra (scikit-fem would silently keep one kind).
+        Naming the file, if it cannot be read, holds no hexahedra or tetrahedra,
+        or mixes kinds of volume cells (scikit-fem would silently keep one).
     """
     import meshio
     from skfem.io.meshio import from_meshio
 
     try:
         data = meshio.read(path)
-    except Exception as exc:  # meshio raises many kinds
-        raise SceneError(f"cannot read the mesh {path}: {exc}", key="solid.mesh") from exc
+    except (Exception, SystemExit) as exc:  # meshio raises many kinds, and exits on unreadable files
+        reason = f"{type(exc).__name__}: {exc}" if str(exc) and not isinstance(exc, SystemExit) else \
+            "not a mesh meshio can read"
+        raise SceneError(f"cannot read the mesh {path}: {reason}", key="solid.mesh") from exc
     volumes = [kind for kind in data.cells_dict if kind in _VOLUME_CELLS]
     if not volumes:
         raise SceneError(f"{path}: expected a hexahedral or tetrahedral mesh, found only cells of type "
@@ -104,7 +113,8 @@ def load_mesh(path):
         raise SceneError(f"{path}: mixes volume cells of types {', '.join(volumes)}; a solid mesh "
                          "holds one kind", key="solid.mesh")
     try:
-        mesh = from_meshio(data)
+        # quadrilateral facets cannot be oriented (scikit-fem logs a warning); no support needs it
+        mesh = from_meshio(data, ignore_orientation=True)
     except Exception as exc:
         raise SceneError(f"cannot convert the mesh {path}: {exc}", key="solid.mesh") from exc
     if not isinstance(mesh, (MeshHex, MeshTet)):

@@ -201,7 +201,8 @@ class SolidModel:
             return np.where(keep, fr * n + fc, -1)
 
         k_el, k_m = keys(rows, cols), keys(mrows.ravel(), mcols.ravel())
-        unique = np.unique(np.concatenate([k_el[k_el >= 0], k_m[k_m >= 0]]))
+        keys = np.sort(np.concatenate([k_el[k_el >= 0], k_m[k_m >= 0]]))  # np.unique hashes, 40x slower
+        unique = keys[np.concatenate(([True], keys[1:] != keys[:-1]))]
         self._indices = (unique % n).astype(np.int32)
         self._indptr = np.searchsorted(unique // n, np.arange(n + 1)).astype(np.int32)
 
