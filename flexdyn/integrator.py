@@ -193,7 +193,8 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tan
     for iteration in range(1, max_iterations + 1):
         refresh = tangent.needs_refresh(key)
         r, J = model.evaluate(t, q0 + cq * a, v0 + cv * a, a, cq, cv, 1.0, tangent=refresh)
-        residuals.append(math.sqrt(r @ r))
+        with np.errstate(over="ignore", invalid="ignore"):  # a blown-up residual is reported below
+            residuals.append(math.sqrt(r @ r))
         if not math.isfinite(residuals[-1]):
             raise NewtonFailure(t, h, residuals, "met a non-finite residual")
         try:
@@ -201,7 +202,8 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tan
         except np.linalg.LinAlgError as exc:
             raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
         a -= da
-        correction = cq * math.sqrt(da @ da)  # the 2-norm bounds the largest entry
+        with np.errstate(over="ignore", invalid="ignore"):
+            correction = cq * math.sqrt(da @ da)  # the 2-norm bounds the largest entry
         if not math.isfinite(correction):
             raise NewtonFailure(t, h, residuals, "met a non-finite correction")
         rate = correction / previous if previous else 0.0
