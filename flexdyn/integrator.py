@@ -29,7 +29,7 @@ accurate when ``gamma = 1/2 + alpha_f - alpha_m``.  Constants:
 Newton solves for ``a_{n+1}`` with the tangent
 ``dR/dq beta' + dR/dv gamma' + dR/da``, ``beta' = h^2 beta (1 - alpha_f)/(1 -
 alpha_m)``, ``gamma' = h gamma (1 - alpha_f)/(1 - alpha_m)``; it stops when the
-displacement correction ``beta' ||da||_2`` falls below the tolerance.  A step whose
+displacement correction ``beta' max|da|`` falls below the tolerance.  A step whose
 Newton iterations fail is retried as two half steps, recursively.
 
 The integrator sees only the model interface: ``evaluate(t, q, v, a, cq, cv, ca,
@@ -106,7 +106,7 @@ class State:
 
 
 class NewtonFailure(Exception):
-    """Newton did not converge on one step; carries what happened."""
+    """Newton did not converge on one step; carries the time, the step and the residual max-norms."""
 
     def __init__(self, t, h, residuals, reason):
         self.t, self.h, self.residuals, self.reason = t, h, list(residuals), reason
@@ -193,8 +193,7 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tan
     for iteration in range(1, max_iterations + 1):
         refresh = tangent.needs_refresh(key)
         r, J = model.evaluate(t, q0 + cq * a, v0 + cv * a, a, cq, cv, 1.0, tangent=refresh)
-        with np.errstate(over="ignore", invalid="ignore"):  # a blown-up residual is reported below
-            residuals.append(math.sqrt(r @ r))
+        residuals.append(float(np.abs(r).max()))  # max-norm: cannot overflow, nan/inf propagate
         if not math.isfinite(residuals[-1]):
             raise NewtonFailure(t, h, residuals, "met a non-finite residual")
         try:
@@ -202,8 +201,7 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tan
         except np.linalg.LinAlgError as exc:
             raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
         a -= da
-        with np.errstate(over="ignore", invalid="ignore"):
-            correction = cq * math.sqrt(da @ da)  # the 2-norm bounds the largest entry
+        correction = cq * float(np.abs(da).max())  # the largest displacement correction
         if not math.isfinite(correction):
             raise NewtonFailure(t, h, residuals, "met a non-finite correction")
         rate = correction / previous if previous else 0.0
