@@ -159,11 +159,11 @@ class Tangent:
         self.factors = None
 
 
-def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tangent=None):
+def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tangent=None, fresh=False):
     """Advance ``state`` by one step ``h``.
 
     ``tangent`` (a :class:`Tangent`) decides whether factorizations are reused;
-    by default each iteration uses a fresh tangent.
+    by default, or with ``fresh``, each iteration uses a fresh tangent.
 
     Returns
     -------
@@ -191,7 +191,7 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tan
     key = (cq, cv)
     residuals, previous = [], None
     for iteration in range(1, max_iterations + 1):
-        refresh = tangent.needs_refresh(key)
+        refresh = fresh or tangent.needs_refresh(key)
         r, J = model.evaluate(t, q0 + cq * a, v0 + cv * a, a, cq, cv, 1.0, tangent=refresh)
         residuals.append(float(np.abs(r).max()))  # max-norm: cannot overflow, nan/inf propagate
         if not math.isfinite(residuals[-1]):
@@ -244,11 +244,21 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
     state = State(t0, np.array(q0, float), np.array(v0, float), a0, a0.copy())
     n = max(0, math.ceil((t_end - t0) / h - 1e-9))
 
-    def advance(state, step, depth):
+    def attempt(state, step):
+        """One step; when a kept factorization fails, once more with fresh tangents."""
         try:
-            new, iterations = newton_step(model, scheme, state, step, tolerance, max_iterations, tangent)
+            return newton_step(model, scheme, state, step, tolerance, max_iterations, tangent)
         except NewtonFailure as failure:
             tangent.invalidate()
+            if not tangent.reuse:
+                raise
+            stats.failures.append(f"{failure} (kept tangent; retried with fresh ones)")
+            return newton_step(model, scheme, state, step, tolerance, max_iterations, tangent, fresh=True)
+
+    def advance(state, step, depth):
+        try:
+            new, iterations = attempt(state, step)
+        except NewtonFailure as failure:
             stats.failures.append(str(failure))
             if depth >= max_reductions:
                 raise SolverError(

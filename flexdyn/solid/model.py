@@ -23,7 +23,7 @@ import numpy as np
 import scipy.sparse as sp
 from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 
-from ..errors import SceneError
+from ..errors import SceneError, SolverError
 from .elasticity import ElasticKernel, lame, pk2_stress
 from .mesh import beam_mesh, element_for, load_mesh, section
 
@@ -291,8 +291,10 @@ class SolidModel:
         """Residual (N per coordinate) and the sparse ``cq dR/dq + cv dR/dv + ca dR/da``."""
         U, V, Acc = self._full(q), self._full(v), self._full(a)
         coriolis, on_d, on_r0, base = self._frame_matrices(t)
-        f_e, K_e = self._elastic.force(U, tangent)
-        r = np.bincount(self._element_dofs, weights=f_e.ravel(), minlength=3 * self.nodes).reshape(-1, 3)
+        elastic = "elastic" in self._on
+        f_e, K_e = self._elastic.force(U, tangent) if elastic else (np.zeros((1, 1, 3)), None)
+        r = (np.bincount(self._element_dofs, weights=f_e.ravel(), minlength=3 * self.nodes).reshape(-1, 3)
+             if elastic else np.zeros((self.nodes, 3)))
         inertia = Acc if "relative_inertia" in self._on else np.zeros_like(Acc)
         r += self.scalar_mass @ (inertia + V @ coriolis.T + U @ on_d.T)
         r += self.m1 @ on_r0.T + np.outer(self.m0, base) - self.load
@@ -300,7 +302,7 @@ class SolidModel:
         if not tangent:
             return r, None
         block = cv * coriolis + cq * on_d + (ca * np.eye(3) if "relative_inertia" in self._on else 0.0)
-        data = self._el_assembly @ (cq * K_e.ravel())
+        data = self._el_assembly @ (cq * K_e.ravel()) if elastic else np.zeros(self._indices.size)
         data += self._mass_blocks @ np.tile(block.ravel(), self._mass_data.size)
         return r, sp.csr_matrix((data, self._indices, self._indptr), shape=(self.ndof, self.ndof))
 
@@ -339,17 +341,57 @@ class SolidModel:
         T0 = -float(np.sum(U * (self.m1 @ W2.T)) + 0.5 * np.sum(U * (self.scalar_mass @ U @ W2.T)))
         return T2 - T0 + self.strain_energy(q) - float(np.sum(self.load * U))
 
-    def initial_displacement(self, shape, amplitude):
-        """Nodal coordinates of an initial lateral deflection ``v(s)`` along ``y`` (as on the beam path)."""
+    def _static_elastic(self, q):
+        """Elastic force and tangent on the free coordinates (no inertia, no applied load)."""
+        f_e, K_e = self._elastic.force(self._full(q), True)
+        f = np.bincount(self._element_dofs, weights=f_e.ravel(), minlength=3 * self.nodes)[self._free]
+        K = sp.csr_matrix((self._el_assembly @ K_e.ravel(), self._indices, self._indptr),
+                          shape=(self.ndof, self.ndof))
+        return f, K
+
+    def initial_displacement(self, shape, amplitude, tolerance=1e-12, max_iterations=30):
+        """Coordinates of an initial lateral deflection: a static equilibrium of the body.
+
+        ``cantilever``: the deflection under a uniform lateral traction (along
+        ``y``) on the boundary ``tip``, scaled until the mean ``v`` of the tip face
+        is ``amplitude``; ``half-sine``: under a uniform lateral body force, with
+        ``amplitude`` the mean ``v`` of the node plane nearest mid-span.  Being an
+        equilibrium of the (nonlinear) elastic body, the state has the bending
+        energy of the beam path's initial shape, not the shear of sections
+        shifted without turning.
+        """
         q = np.zeros(self.ndof)
         if shape == "none" or amplitude == 0.0:
             return q
-        x = self.X[:, 0] - self.X[:, 0].min()
-        xi = x / x.max()
-        values = {"cantilever": 0.5 * (3 * xi**2 - xi**3), "half-sine": np.sin(np.pi * xi)}[shape]
-        U = np.zeros((self.nodes, 3))
-        U[:, 1] = amplitude * values
-        return U.ravel()[self._free]
+        load = np.zeros((self.nodes, 3))
+        if shape == "cantilever":
+            fb = FacetBasis(self.mesh, self.basis.elem, facets=self._boundary("tip"), intorder=2)
+            load[:, 1] = LinearForm(lambda v, w: v).assemble(fb)
+            nodes = self.basis.get_dofs(self._boundary("tip")).flatten()
+        else:
+            load[:, 1] = self.m0 / self.density
+            x = self.X[:, 0]
+            plane = np.abs(x - x[np.argmin(np.abs(x - 0.5 * (x.min() + x.max())))])
+            nodes = np.flatnonzero(plane < 1e-9 * np.ptp(x))
+        load = load.ravel()[self._free]
+        probe = np.zeros(3 * self.nodes)
+        probe[3 * nodes + 1] = 1.0 / nodes.size
+        probe = probe[self._free]
+        from ..linalg import factorize, solve
+
+        scale = amplitude / (probe @ solve(self._static_elastic(q)[1], load))
+        for _ in range(max_iterations):  # Newton on q with the load rescaled to the amplitude
+            f, K = self._static_elastic(q)
+            lu = factorize(K)
+            dq, dl = lu.solve(f - scale * load), lu.solve(load)
+            # bordered step: keep probe . q = amplitude while removing the residual
+            change = (amplitude - probe @ (q - dq)) / (probe @ dl)
+            q = q - dq + change * dl
+            scale += change
+            if np.abs(dq - change * dl).max() < tolerance * amplitude:
+                return q
+        raise SolverError(f"the initial {shape} deflection of {amplitude} m found no equilibrium "
+                          f"in {max_iterations} Newton iterations")
 
     # -- VTK -------------------------------------------------------------------------------
 
