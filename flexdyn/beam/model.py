@@ -30,6 +30,7 @@ import math
 
 import numpy as np
 
+from ..equilibrium import deflected_equilibrium
 from . import kernels
 from .span import FiniteElementSpan, ModalSpan, support_constraints
 
@@ -335,20 +336,20 @@ class BeamModel:
             "curvature": m["vb", 2] @ q,
         }, {}
 
-    def initial_displacement(self, shape, amplitude):
-        """Coordinates of an initial lateral deflection of ``v_b``.
+    def initial_displacement(self, shape, amplitude, t=0.0):
+        """Coordinates of an initial lateral deflection: an equilibrium in the frame at time ``t``.
 
-        ``cantilever``: the static shape under a tip load, ``(3 xi^2 - xi^3)/2``,
-        ``amplitude`` at the tip; ``half-sine``: ``sin(pi xi)``, ``amplitude`` at
-        mid-span (``xi = s/L``).
+        The beam is held by a lateral load and released: a tip force for
+        ``cantilever`` (``amplitude`` the tip ``v``), a uniform line load for
+        ``half-sine`` (``amplitude`` the mid-span ``v``).  At speed the state
+        includes the centrifugal stretch.
         """
-        q = np.zeros(self.ndof)
         if shape == "none" or amplitude == 0.0:
-            return q
-        xi = self.span.s / self.span.length
-        values = {"cantilever": 0.5 * (3 * xi**2 - xi**3), "half-sine": np.sin(np.pi * xi)}[shape]
-        q[self.slices["vb"]] = self.span.project("vb", amplitude * values)
-        return q
+            return np.zeros(self.ndof)
+        at = np.array([self.span.length if shape == "cantilever" else 0.5 * self.span.length])
+        probe = (self._field_at("vb", at) + self._field_at("vs", at))[0]
+        load = probe if shape == "cantilever" else self._Nv.T @ self._w
+        return deflected_equilibrium(self, load, probe, amplitude, t)
 
 
 def _gram(A, w, B):

@@ -23,7 +23,8 @@ import numpy as np
 import scipy.sparse as sp
 from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 
-from ..errors import SceneError, SolverError
+from ..equilibrium import deflected_equilibrium
+from ..errors import SceneError
 from .elasticity import ElasticKernel, lame, pk2_stress
 from .mesh import beam_mesh, element_for, load_mesh, section
 
@@ -341,28 +342,18 @@ class SolidModel:
         T0 = -float(np.sum(U * (self.m1 @ W2.T)) + 0.5 * np.sum(U * (self.scalar_mass @ U @ W2.T)))
         return T2 - T0 + self.strain_energy(q) - float(np.sum(self.load * U))
 
-    def _static_elastic(self, q):
-        """Elastic force and tangent on the free coordinates (no inertia, no applied load)."""
-        f_e, K_e = self._elastic.force(self._full(q), True)
-        f = np.bincount(self._element_dofs, weights=f_e.ravel(), minlength=3 * self.nodes)[self._free]
-        K = sp.csr_matrix((self._el_assembly @ K_e.ravel(), self._indices, self._indptr),
-                          shape=(self.ndof, self.ndof))
-        return f, K
+    def initial_displacement(self, shape, amplitude, t=0.0):
+        """Coordinates of an initial lateral deflection: an equilibrium in the frame at time ``t``.
 
-    def initial_displacement(self, shape, amplitude, tolerance=1e-12, max_iterations=30):
-        """Coordinates of an initial lateral deflection: a static equilibrium of the body.
-
-        ``cantilever``: the deflection under a uniform lateral traction (along
-        ``y``) on the boundary ``tip``, scaled until the mean ``v`` of the tip face
-        is ``amplitude``; ``half-sine``: under a uniform lateral body force, with
-        ``amplitude`` the mean ``v`` of the node plane nearest mid-span.  Being an
-        equilibrium of the (nonlinear) elastic body, the state has the bending
-        energy of the beam path's initial shape, not the shear of sections
-        shifted without turning.
+        The body is held by a lateral load (along ``y``) and released: for
+        ``cantilever`` a uniform traction on the boundary ``tip`` with ``amplitude``
+        the mean ``v`` of the tip face; for ``half-sine`` a uniform body force with
+        ``amplitude`` the mean ``v`` of the node plane nearest mid-span.  At speed the
+        state includes the centrifugal stretch, so releasing it starts no axial
+        vibration; sections turn with the bending, as on the beam path.
         """
-        q = np.zeros(self.ndof)
         if shape == "none" or amplitude == 0.0:
-            return q
+            return np.zeros(self.ndof)
         load = np.zeros((self.nodes, 3))
         if shape == "cantilever":
             fb = FacetBasis(self.mesh, self.basis.elem, facets=self._boundary("tip"), intorder=2)
@@ -371,27 +362,11 @@ class SolidModel:
         else:
             load[:, 1] = self.m0 / self.density
             x = self.X[:, 0]
-            plane = np.abs(x - x[np.argmin(np.abs(x - 0.5 * (x.min() + x.max())))])
-            nodes = np.flatnonzero(plane < 1e-9 * np.ptp(x))
-        load = load.ravel()[self._free]
-        probe = np.zeros(3 * self.nodes)
-        probe[3 * nodes + 1] = 1.0 / nodes.size
-        probe = probe[self._free]
-        from ..linalg import factorize, solve
-
-        scale = amplitude / (probe @ solve(self._static_elastic(q)[1], load))
-        for _ in range(max_iterations):  # Newton on q with the load rescaled to the amplitude
-            f, K = self._static_elastic(q)
-            lu = factorize(K)
-            dq, dl = lu.solve(f - scale * load), lu.solve(load)
-            # bordered step: keep probe . q = amplitude while removing the residual
-            change = (amplitude - probe @ (q - dq)) / (probe @ dl)
-            q = q - dq + change * dl
-            scale += change
-            if np.abs(dq - change * dl).max() < tolerance * amplitude:
-                return q
-        raise SolverError(f"the initial {shape} deflection of {amplitude} m found no equilibrium "
-                          f"in {max_iterations} Newton iterations")
+            nearest = x[np.argmin(np.abs(x - 0.5 * (x.min() + x.max())))]
+            nodes = np.flatnonzero(np.abs(x - nearest) < 1e-9 * np.ptp(x))
+        probe = np.zeros((self.nodes, 3))
+        probe[nodes, 1] = 1.0 / nodes.size
+        return deflected_equilibrium(self, load.ravel()[self._free], probe.ravel()[self._free], amplitude, t)
 
     # -- VTK -------------------------------------------------------------------------------
 
