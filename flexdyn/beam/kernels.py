@@ -19,15 +19,14 @@ __all__ = ["available", "evaluate"]
 available = njit is not None
 
 
-def _evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, DuT, Dv, DvT, wEA, r, J):
+def _evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, Dv, wEA, r, J):
     """Residual ``r`` and tangent ``J`` of Eq. (67), written in place.
 
     ``matrices``: linear stiffness, centrifugal softening, Euler stiffness, mass,
     gyroscopic; ``loads``: Euler, centrifugal and applied load vectors.  The
     coordinates are ordered ``u`` (the first ``nu``) then ``v_b, v_s``; ``Du``
-    and ``Dv`` map those blocks to ``u'`` and ``v'`` at the quadrature points
-    (``DuT``, ``DvT`` their contiguous transposes); ``nu = -1`` means no axial
-    nonlinearity (linear strain).
+    and ``Dv`` map those blocks to ``u'`` and ``v'`` at the quadrature points;
+    ``nu = -1`` means no axial nonlinearity (linear strain).
     """
     n = q.size
     w2 = w * w
@@ -40,24 +39,37 @@ def _evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, DuT, Dv, DvT,
         r[i] = ri
     if nu < 0:
         return
-    du = Du @ q[:nu]
-    dv = Dv @ q[nu:]
-    stretch = 1.0 + du
-    force = wEA * (du + 0.5 * du * du + 0.5 * dv * dv)
-    r[:nu] += DuT @ (force * stretch)
-    r[nu:] += DvT @ (force * dv)
-    c11 = cq * (wEA * stretch * stretch + force)
-    c12 = cq * wEA * stretch * dv
-    c22 = cq * (wEA * dv * dv + force)
-    J[:nu, :nu] += DuT @ (c11[:, None] * Du)
-    coupling = DuT @ (c12[:, None] * Dv)
-    J[:nu, nu:] += coupling
-    J[nu:, :nu] += coupling.T
-    J[nu:, nu:] += DvT @ (c22[:, None] * Dv)
+    nq, nv = Du.shape[0], Dv.shape[1]
+    for g in range(nq):  # explicit loops: BLAS calls cost more than the arithmetic at this size
+        du = 0.0
+        for j in range(nu):
+            du += Du[g, j] * q[j]
+        dv = 0.0
+        for j in range(nv):
+            dv += Dv[g, j] * q[nu + j]
+        stretch = 1.0 + du
+        force = wEA[g] * (du + 0.5 * du * du + 0.5 * dv * dv)
+        c11 = cq * (wEA[g] * stretch * stretch + force)
+        c12 = cq * wEA[g] * stretch * dv
+        c22 = cq * (wEA[g] * dv * dv + force)
+        for i in range(nu):
+            bi = Du[g, i]
+            r[i] += bi * force * stretch
+            for j in range(nu):
+                J[i, j] += bi * c11 * Du[g, j]
+            for j in range(nv):
+                J[i, nu + j] += bi * c12 * Dv[g, j]
+        for i in range(nv):
+            bi = Dv[g, i]
+            r[nu + i] += bi * force * dv
+            for j in range(nu):
+                J[nu + i, j] += bi * c12 * Du[g, j]
+            for j in range(nv):
+                J[nu + i, nu + j] += bi * c22 * Dv[g, j]
 
 
 #: Compiled at import (or loaded from numba's cache) so that runs time only their own work.
 _SIGNATURE = ("void(float64[::1], float64[::1], float64[::1], float64, float64, float64, float64, float64, "
               "float64[:, :, ::1], float64[:, ::1], int64, float64[:, ::1], float64[:, ::1], "
-              "float64[:, ::1], float64[:, ::1], float64[::1], float64[::1], float64[:, ::1])")
+              "float64[::1], float64[::1], float64[:, ::1])")
 evaluate = njit(_SIGNATURE, cache=True, nogil=True)(_evaluate) if available else None

@@ -173,7 +173,7 @@ class BeamModel:
         self._packed = (np.stack([self.linear_stiffness, self.softening, self.euler_stiffness,
                                   self.mass, self.gyroscopic]),
                         np.stack([self.euler_load, self.centrifugal_load, self.applied_load]),
-                        nu if self._axial else -1, Du, Du.T.copy(), Dv, Dv.T.copy(), self._wEA)
+                        nu if self._axial else -1, Du, Dv, self._wEA)
 
         names = list((probes or {}).keys())
         at = np.array([probes[k] for k in names], dtype=float)
