@@ -45,6 +45,13 @@ class AxisSpin:
         if axis.shape != (3,) or norm == 0.0:
             raise ValueError(f"axis must be a non-zero 3-vector, got {axis!r}")
         self.axis = axis / norm
+        self._origin_acceleration = np.zeros(3)
+
+    def with_base_acceleration(self, acceleration):
+        """Give the body-frame origin a constant acceleration (inertial components, m/s^2); returns self."""
+        self._origin_acceleration = np.asarray(acceleration, dtype=float).reshape(3)
+        self.translating = bool(np.any(self._origin_acceleration))
+        return self
 
     def omega(self, t):
         """Body-frame angular velocity vector (rad/s), Eq. (13)."""
@@ -63,12 +70,15 @@ class AxisSpin:
         return rotation.T
 
     def base_acceleration(self, t):
-        """Body components ``A r_G''`` of the origin's acceleration (m/s^2); zero here."""
-        return np.zeros(3)
+        """Body components ``A r_G''`` of the origin's acceleration (m/s^2), Eq. (44)."""
+        if not self.translating:
+            return np.zeros(3)
+        return self.attitude(t) @ self._origin_acceleration
 
     def describe(self):
         """Plain-data description for run summaries."""
-        return {"kind": type(self).__name__, "axis": self.axis.tolist()}
+        return {"kind": type(self).__name__, "axis": self.axis.tolist(),
+                "base_acceleration": self._origin_acceleration.tolist()}
 
 
 class SpinUp(AxisSpin):

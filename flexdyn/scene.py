@@ -177,6 +177,9 @@ PARAMETERS = (
               choices=("spinup", "constant", "none", "table")),
     Parameter("motion.omega", "float", 0.0, "rad/s", "Steady angular speed (any sign)."),
     Parameter("motion.spinup_time", "float", 15.0, "s", "Spin-up time T_s of Eq. 68.", _POSITIVE),
+    Parameter("motion.base_acceleration", "list of float", (0.0, 0.0, 0.0), "m/s^2",
+              "Acceleration r_G'' of the body-frame origin in inertial components (X, Y, Z), constant; "
+              "the base-translation term A r_G'' of Eq. (44).", size=3),
     Parameter("motion.table", "str", "", "",
               "CSV file with columns t,omega (s, rad/s), relative to the scene file's folder; "
               'required when motion.kind = "table".'),
@@ -207,6 +210,9 @@ PARAMETERS = (
               "Force (x, y) at the tip, fixed in the body frame.", size=2),
     Parameter("loads.line_load", "list of float", (0.0, 0.0), "N/m",
               "Uniform load (x, y) along the span, fixed in the body frame.", size=2),
+    Parameter("loads.gravity", "list of float", (0.0, 0.0, 0.0), "m/s^2",
+              "Gravitational acceleration in inertial components (X, Y, Z), mapped into the turning body "
+              "frame by A(t) (Eq. 36); the planar beam path takes its in-plane part.", size=3),
     Parameter("limits.max_displacement", "float", None, "m",
               "A run stops as diverged when a displacement exceeds this; unset means body.length.",
               _POSITIVE),

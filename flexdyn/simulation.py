@@ -68,15 +68,17 @@ def build_motion(scene):
     """The base motion of a scene's ``[motion]`` table."""
     m = scene.motion
     if m.kind == "spinup":
-        return motions.SpinUp(m.omega, m.spinup_time)
-    if m.kind == "constant":
-        return motions.ConstantSpin(m.omega)
-    if m.kind == "none":
-        return motions.NoMotion()
-    try:
-        return motions.TabulatedSpin.from_csv(m.table)
-    except (OSError, ValueError) as exc:
-        raise SceneError(f"cannot read the spin table: {exc}", source=scene.source, key="motion.table")
+        motion = motions.SpinUp(m.omega, m.spinup_time)
+    elif m.kind == "constant":
+        motion = motions.ConstantSpin(m.omega)
+    elif m.kind == "none":
+        motion = motions.NoMotion()
+    else:
+        try:
+            motion = motions.TabulatedSpin.from_csv(m.table)
+        except (OSError, ValueError) as exc:
+            raise SceneError(f"cannot read the spin table: {exc}", source=scene.source, key="motion.table")
+    return motion.with_base_acceleration(m.base_acceleration)
 
 
 def model_class(scene, model):

@@ -49,6 +49,8 @@ TERMS = (
     "elastic_bending",
     "shear",
     "applied_load",
+    "base_translation",
+    "gravity",
 )
 
 
@@ -98,10 +100,14 @@ class BeamModel:
         Applied loads in body components (x, y): a force at the tip (N) and a
         uniform load along the span (N/m), fixed in the body frame; they give the
         generalized applied forces ``Q_j`` of Eqs. (36) and (39).
+    gravity : (3,) array_like
+        Gravitational acceleration (m/s^2), inertial components, turned into the
+        body frame by ``A(t)``; with the base acceleration ``A r_G''`` of the motion
+        it loads the beam by ``rho A (A r_G'' - A g)`` (its in-plane part).
     """
 
     def __init__(self, span, section, motion, root_offset=0.0, strain="green", drop=(), probes=None,
-                 tip_force=(0.0, 0.0), line_load=(0.0, 0.0)):
+                 tip_force=(0.0, 0.0), line_load=(0.0, 0.0), gravity=(0.0, 0.0, 0.0)):
         self.span, self.section, self.motion = span, section, motion
         self.strain, self.root_offset = strain, float(root_offset)
         drop = set(drop)
@@ -136,6 +142,8 @@ class BeamModel:
             "elastic_bending": "vb" in span.fields,
             "shear": "vs" in span.fields,
             "applied_load": any(tip_force) or any(line_load),
+            "base_translation": motion.translating,
+            "gravity": any(gravity),
         }
         self.terms = tuple(t for t in TERMS if active[t] and t not in drop)
         on = set(self.terms)
@@ -160,6 +168,9 @@ class BeamModel:
             self.linear_stiffness = self.linear_stiffness + s.EA * _gram(self._Du, w, self._Du)
             self._axial = False
         self._wEA = w * s.EA
+        self.gravity = np.asarray(gravity, dtype=float)
+        self._frame_loads = "base_translation" in on or "gravity" in on
+        self._translation = np.stack([s.rhoA * Nu.T @ w, s.rhoA * Nv.T @ w])  # times (a_x, a_y)
         tip = np.array([span.length])
         self.applied_load = zero_v.copy()
         if "applied_load" in on:
@@ -205,7 +216,7 @@ class BeamModel:
         )
         sign = 1.0 if b.pointing == "outward" else -1.0
         return cls(span, section, motion, sign * b.root_radius, scene.terms.strain, drop, scene.probes,
-                   scene.loads.tip_force, scene.loads.line_load)
+                   scene.loads.tip_force, scene.loads.line_load, scene.loads.gravity)
 
     def _field_at(self, field, s, derivative=0):
         out = np.zeros((len(s), self.ndof))
@@ -229,9 +240,18 @@ class BeamModel:
             return self._evaluate(t, q, v, a, (cq, cv, ca))
         r, J = np.empty(self.ndof), np.empty((self.ndof, self.ndof))
         contiguous = np.ascontiguousarray
-        kernels.evaluate(contiguous(q, float), contiguous(v, float), contiguous(a, float), self.motion.rate(t), self.motion.acceleration(t), cq, cv, ca,
-                         *self._packed, r, J)
+        kernels.evaluate(contiguous(q, float), contiguous(v, float), contiguous(a, float),
+                         self.motion.rate(t), self.motion.acceleration(t), cq, cv, ca, *self._packed, r, J)
+        if self._frame_loads:
+            r += self.frame_acceleration(t) @ self._translation
         return r, J
+
+    def frame_acceleration(self, t):
+        """In-plane body components of ``A r_G'' - A g`` (m/s^2): the base's translation and gravity."""
+        e = self.motion.base_acceleration(t) if "base_translation" in self.terms else np.zeros(3)
+        if "gravity" in self.terms:
+            e = e - self.motion.attitude(t) @ self.gravity
+        return e[:2]
 
     def evaluate_reference(self, t, q, v, a, cq, cv, ca):
         """The numpy form of :meth:`evaluate`: the readable oracle of the compiled kernel."""
@@ -249,6 +269,8 @@ class BeamModel:
             - (w * w) * self.centrifugal_load
             - self.applied_load
         )
+        if self._frame_loads:
+            r += self.frame_acceleration(t) @ self._translation
         if self._axial:
             du, dv = self._Du @ q, self._Dv @ q
             stretch = 1.0 + du

@@ -39,6 +39,7 @@ TERMS = (
     "euler_r0",
     "euler_d",
     "base_translation",
+    "gravity",
     "elastic",
     "applied_load",
 )
@@ -79,16 +80,21 @@ class SolidModel:
         body frame (Eq. 39).
     body_force : (3,) array_like, optional
         Force per unit volume (N/m^3) in body components.
+    gravity : (3,) array_like, optional
+        Gravitational acceleration (m/s^2) in inertial components, mapped into the
+        body frame by the motion's ``A(t)`` each evaluation (Eq. 36).
     """
 
     def __init__(self, mesh, element, density, young, poisson, motion, fixed, strain="green", drop=(),
-                 probes=None, quadrature=None, tractions=None, body_force=(0.0, 0.0, 0.0)):
+                 probes=None, quadrature=None, tractions=None, body_force=(0.0, 0.0, 0.0),
+                 gravity=(0.0, 0.0, 0.0)):
         elem, order = element_for(element, mesh)
         basis = Basis(mesh, elem, intorder=quadrature or order)
         self.mesh, self.basis, self.motion, self.strain = mesh, basis, motion, strain
         self.nodes = basis.N
         self.X = basis.doflocs.T.copy()  # undeformed node positions r0 (m)
         self.density = density
+        self.gravity = np.asarray(gravity, dtype=float)
         lam, mu = lame(young, poisson)
         self.lame = lam, mu
 
@@ -104,7 +110,8 @@ class SolidModel:
             "centrifugal_d": motion.spinning,
             "euler_r0": motion.accelerating,
             "euler_d": motion.accelerating,
-            "base_translation": getattr(motion, "translating", False),
+            "base_translation": motion.translating,
+            "gravity": any(gravity),
             "elastic": True,
             "applied_load": has_load,
         }
@@ -257,7 +264,7 @@ class SolidModel:
             body_force = (*np.asarray(scene.loads.line_load) / area, 0.0)
         return cls(mesh, scene.solid.element, density, scene.material.young, scene.poisson, motion, fixed,
                    scene.terms.strain, scene.terms.drop, probes, scene.solid.quadrature or None,
-                   tractions, body_force)
+                   tractions, body_force, scene.loads.gravity)
 
     @staticmethod
     def section_probe(x, depth, width, points=4):
@@ -276,7 +283,7 @@ class SolidModel:
     def _frame_matrices(self, t):
         """The 3x3 factors of Eq. (44) at time t, inactive terms left out.
 
-        Returns ``(2 [w~], [w~'] + [w~]^2 on d, [w~'] + [w~]^2 on r0, A r_G'')``.
+        Returns ``(2 [w~], [w~'] + [w~]^2 on d, [w~'] + [w~]^2 on r0, A (r_G'' - g))``.
         """
         on, m = self._on, self.motion
         W = _skew(m.omega(t))
@@ -286,6 +293,8 @@ class SolidModel:
         on_d = (W2 if "centrifugal_d" in on else zero) + (Wd if "euler_d" in on else zero)
         on_r0 = (W2 if "centrifugal_r0" in on else zero) + (Wd if "euler_r0" in on else zero)
         base = m.base_acceleration(t) if "base_translation" in on else np.zeros(3)
+        if "gravity" in on:  # gravity acts as a base acceleration of -g
+            base = base - m.attitude(t) @ self.gravity
         return coriolis, on_d, on_r0, base
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
