@@ -20,6 +20,7 @@ from flexdyn.beam.model import BeamModel, Section
 from flexdyn.errors import SolverError
 from flexdyn.integrator import Scheme, State, StepStats, integrate, newton_step
 from flexdyn.motion import SpinUp
+from helpers import fd_jacobian
 
 from beam_helpers import span, table1_section
 
@@ -50,12 +51,7 @@ def test_tangent_matches_finite_differences(section, strain, basis, n):
         # q: nonlinear (cubic), small step; v, a: the residual is affine in them, so a larger
         # step only cuts the cancellation error of the large (K q) residual.
         h = (1e-6 if k == 0 else 1e-2) * max(1.0, np.max(np.abs(state[k])))
-        fd = np.empty((size, size))
-        for j in range(size):
-            plus, minus = [x.copy() for x in state], [x.copy() for x in state]
-            plus[k][j] += h
-            minus[k][j] -= h
-            fd[:, j] = (model.residual(t, *plus) - model.residual(t, *minus)) / (2 * h)
+        fd = fd_jacobian(model, t, state, k, h)
         error = np.linalg.norm(fd - J) / np.linalg.norm(J)
         assert error < 1e-6, ("qva"[k], error)
 

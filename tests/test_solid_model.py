@@ -37,6 +37,7 @@ from flexdyn.motion import NoMotion, SpinUp
 from flexdyn.simulation import build_model, build_motion
 from flexdyn.solid import SolidModel, internal_force_form, lame, tangent_form
 from flexdyn.solid.mesh import ELEMENTS, beam_mesh, section
+from helpers import fd_jacobian
 
 EX1 = "examples/weng1992_ex1.toml"
 QUADRATIC = ["hex2", "hexs2", "tetp2"]
@@ -209,18 +210,6 @@ def spinning_beam(element, young=None):
         return build_model(scene, "solid", motion)
     _, _, density = section(scene)
     return SolidModel(beam_mesh(scene), element, density, young, scene.poisson, motion, {"root": "clamped"})
-
-
-def fd_jacobian(model, t, state, which, h):
-    """Central differences of the residual in state[which] (0: q, 1: v, 2: a), column by column."""
-    n = model.ndof
-    D = np.empty((n, n))
-    for j in range(n):
-        plus, minus = [s.copy() for s in state], [s.copy() for s in state]
-        plus[which][j] += h
-        minus[which][j] -= h
-        D[:, j] = (model.residual(t, *plus) - model.residual(t, *minus)) / (2 * h)
-    return D
 
 
 T_MID = 7.5  # mid spin-up of Example 1: omega = 3 rad/s, omega' = 0.8 rad/s^2
