@@ -252,21 +252,29 @@ PARAMETERS = (
               "Mesh file read by meshio (gmsh .msh, .vtu, .inp, .xdmf); relative paths resolve against "
               "the scene's folder. Its boundaries named root and tip carry the supports. Empty: a beam "
               "mesh generated from [body] and [solid]."),
+    Parameter("solid.fix", "list of str", (), "",
+              'More Dirichlet conditions on named mesh boundaries, each "BOUNDARY:WHAT", WHAT one of '
+              "clamped, sliding, pinned, or the displacement components to fix on every node of the "
+              'boundary (x, y, z, xy, xz, yz, xyz): for example ["cut:x", "hole:clamped"].'),
     Parameter("solid.quadrature", "int", 0, "",
               "Exactness order of the quadrature per element; 0 chooses (hex2, hexs2: 5, i.e. 27 points; "
               "tetp2: 4; hex1: 3; tetp1: 2).", _NON_NEGATIVE),
     Parameter("probes", "table", None, "",
               "Points whose displacements are recorded, one `[probes.NAME]` table each, NAME matching "
               '`[A-Za-z_][A-Za-z0-9_]*`. Without a `[probes]` table: a single probe "tip" at s = body.length.'),
-    Parameter("probes.<name>.s", "float", REQUIRED, "m",
-              "Arc length of the probe from the root along the undeformed centre line, "
-              "at most body.length.", _NON_NEGATIVE),
+    Parameter("probes.<name>.s", "float", None, "m",
+              "Arc length of the probe from the root along the undeformed centre line, at most "
+              "body.length (the section mean on the solid path). Give s or point.", _NON_NEGATIVE),
+    Parameter("probes.<name>.point", "list of float", None, "m",
+              "Body-frame position (x, y, z) of a material point of the undeformed solid (solid path "
+              "only; it must lie in the mesh). Give s or point.", size=3),
 )
 """Every scene key, in documentation order."""
 
 _BY_KEY = {p.key: p for p in PARAMETERS}
 _PLAIN = {p.key: p for p in PARAMETERS if p.section != "probes"}
 _PROBE_S = _BY_KEY["probes.<name>.s"]
+_PROBE_POINT = _BY_KEY["probes.<name>.point"]
 _SECTIONS = dict.fromkeys(p.section for p in _PLAIN.values() if p.section)
 _CANDIDATES = [*_PLAIN, *_SECTIONS, "probes"]
 _PROBE_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
@@ -338,8 +346,8 @@ class Scene:
         return f"Scene(source={self.source!r})"
 
     @property
-    def probes(self) -> dict[str, float]:
-        """Probe name -> arc length s (m) from the root, in declaration order."""
+    def probes(self) -> dict:
+        """Probe name -> arc length s (m, a float) or body-frame point (x, y, z), in declaration order."""
         return dict(self._probes)
 
     @property
@@ -374,7 +382,8 @@ class Scene:
             for section in sections:
                 node = node.setdefault(section, {})
             node[name] = list(value) if isinstance(value, tuple) else value
-        out["probes"] = {name: {"s": s} for name, s in self._probes.items()}
+        out["probes"] = {name: {"point": list(at)} if isinstance(at, tuple) else {"s": at}
+                         for name, at in self._probes.items()}
         return out
 
     def replace(self, *overrides: str, **keywords) -> Scene:
@@ -574,8 +583,8 @@ def _probe_tables(item, source):
             raise SceneError(f"invalid probe name {name!r}; names must match {_PROBE_NAME.pattern}",
                              source=source, key=key)
         for field in _table(fields, key, source):
-            if field != "s":
-                raise SceneError("unknown probe parameter; a probe has only 's'",
+            if field not in ("s", "point"):
+                raise SceneError("unknown probe parameter; a probe has 's' or 'point'",
                                  source=source, key=f"{key}.{field}")
         probes[name] = dict(fields)
     return probes
@@ -680,8 +689,9 @@ def _build(data, overrides, source, base_dir):
         if not bounds(nu):
             raise fail(f"implies Poisson's ratio E/(2G) - 1 = {nu:g}, which must be {bounds}",
                        "material.shear")
-    if values["supports.root"] == values["supports.tip"] == "free":
-        raise fail("supports.root and supports.tip cannot both be 'free'", "supports")
+    if values["supports.root"] == values["supports.tip"] == "free" and not values["solid.fix"]:
+        raise fail("supports.root and supports.tip cannot both be 'free' (unless solid.fix holds the body)",
+                   "supports")
     if values["motion.table"]:
         values["motion.table"] = os.path.abspath(os.path.join(base_dir, values["motion.table"]))
     if values["solid.mesh"]:
@@ -698,11 +708,16 @@ def _build(data, overrides, source, base_dir):
     tables = {"tip": {"s": length}} if probes is None else probes
     for name, fields in probe_overrides.items():
         tables.setdefault(name, {}).update(fields)
-    probe_s = {}
+    probe_at = {}  # name -> s (float) or point (tuple of 3)
     for name, fields in tables.items():
+        if ("s" in fields) == ("point" in fields):
+            raise fail("give exactly one of s (arc length) and point (x, y, z)", f"probes.{name}")
+        if "point" in fields:
+            probe_at[name] = tuple(resolve(_PROBE_POINT, f"probes.{name}.point", fields["point"]))
+            continue
         key = f"probes.{name}.s"
-        probe_s[name] = s = resolve(_PROBE_S, key, fields.get("s"))
+        probe_at[name] = s = resolve(_PROBE_S, key, fields["s"])
         if s > length:
             raise fail(f"probe {name!r} at s = {s} m lies outside the body (0 to {length} m)", key)
-    return Scene(values, probe_s, source=source, base_dir=base_dir, data=data, overrides=overrides)
+    return Scene(values, probe_at, source=source, base_dir=base_dir, data=data, overrides=overrides)
 

@@ -31,6 +31,7 @@ import math
 import numpy as np
 
 from ..equilibrium import deflected_equilibrium
+from ..errors import SceneError
 from . import kernels
 from .span import FiniteElementSpan, ModalSpan, support_constraints
 
@@ -215,6 +216,10 @@ class BeamModel:
             b.shear_coefficient,
         )
         sign = 1.0 if b.pointing == "outward" else -1.0
+        for name, at in scene.probes.items():
+            if isinstance(at, tuple):
+                raise SceneError("a point probe needs the solid path; the beam path has probes at s",
+                                 source=scene.source, key=f"probes.{name}.point")
         return cls(span, section, motion, sign * b.root_radius, scene.terms.strain, drop, scene.probes,
                    scene.loads.tip_force, scene.loads.line_load, scene.loads.gravity)
 

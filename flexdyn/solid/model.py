@@ -44,6 +44,8 @@ TERMS = (
     "applied_load",
 )
 _BEAM_ONLY = ("rotary_inertia", "shear")
+#: What a support can fix on a named boundary (``fixed`` values, ``solid.fix`` entries).
+FIXES = ("clamped", "sliding", "pinned", "x", "y", "z", "xy", "xz", "yz", "xyz")
 
 
 def _skew(w):
@@ -65,7 +67,8 @@ class SolidModel:
     motion : flexdyn.motion.AxisSpin
         Prescribed motion of the body frame.
     fixed : dict
-        Boundary name -> support kind (``clamped``, ``sliding``, ``pinned``).
+        Boundary name -> support (one of :data:`FIXES`: ``clamped``, ``sliding``,
+        ``pinned``, or the components to fix on every node, such as ``"x"``).
     strain : {"green", "linear"}
         Green strain, or the linear theory (small strain, no geometric stiffness).
     drop : iterable of str
@@ -176,6 +179,9 @@ class SolidModel:
                 is_fixed[nodes, 0] = True
                 is_fixed[nodes[np.abs(x[:, 1] - centre[1]) < 1e-9 * span], 1] = True
                 is_fixed[nodes[np.abs(x[:, 2] - centre[2]) < 1e-9 * span], 2] = True
+            elif set(kind) <= set("xyz"):  # the named components on every node
+                for c in kind:
+                    is_fixed[nodes, "xyz".index(c)] = True
             elif kind == "pinned":  # translations on the centre line parallel to the spin axis
                 line = nodes[np.abs(x[:, 1] - centre[1]) < 1e-9 * span]
                 if line.size == 0:
@@ -227,8 +233,13 @@ class SolidModel:
     def _probe_matrix(self, probes):
         """(3 n_probes, ndof) matrix of the probes' mean displacements."""
         rows = []
-        for points, weights in probes.values():
-            P = self.basis.probes(np.asarray(points, float).T).toarray()  # (npts, nodes)
+        for name, (points, weights) in probes.items():
+            points = np.asarray(points, float)
+            try:
+                P = self.basis.probes(points.T).toarray()  # (npts, nodes)
+            except ValueError as exc:
+                raise SceneError(f"probe {name!r} at {points.tolist()} is not inside the mesh ({exc})",
+                                 key=f"probes.{name}") from exc
             mean = np.asarray(weights, float) @ P / np.sum(weights)
             rows += [np.kron(mean, np.eye(3)[c])[self._free] for c in range(3)]
         return np.array(rows).reshape(-1, self.ndof) if rows else np.zeros((0, self.ndof))
@@ -250,8 +261,20 @@ class SolidModel:
                 kind = "sliding"
             if kind != "free":
                 fixed[end] = kind
-        probes = {name: cls.section_probe(x0 + s, depth, width) if depth else ([(x0 + s, 0.0, 0.0)], [1.0])
-                  for name, s in scene.probes.items()}
+        for entry in scene.solid.fix:
+            name, _, what = entry.partition(":")
+            if not name or what not in FIXES:
+                raise SceneError(f"expected 'BOUNDARY:WHAT' with WHAT one of {', '.join(FIXES)}, got {entry!r}",
+                                 source=scene.source, key="solid.fix")
+            fixed[name] = what
+        probes = {}
+        for name, at in scene.probes.items():
+            if isinstance(at, tuple):
+                probes[name] = ([at], [1.0])
+            elif depth:
+                probes[name] = cls.section_probe(x0 + at, depth, width)
+            else:
+                probes[name] = ([(x0 + at, 0.0, 0.0)], [1.0])
         area = depth * width if depth else None
         tractions, body_force = {}, (0.0, 0.0, 0.0)
         if any(scene.loads.tip_force):

@@ -1,0 +1,54 @@
+"""Scene-level supports and probes of the solid path: solid.fix, point probes."""
+
+import numpy as np
+import pytest
+
+import flexdyn
+from flexdyn.equilibrium import static_equilibrium
+from flexdyn.simulation import build_model, build_motion
+
+EX1 = "examples/weng1992_ex1.toml"
+DISK = "examples/spinning_disk.toml"
+
+
+def test_fix_components_on_a_named_boundary():
+    """'root:x' fixes only the axial displacement of the root face: 9 nodes of one hex2 face."""
+    scene = flexdyn.load_scene(EX1, overrides=["solid.elements=2", 'supports.root="free"', 'solid.fix=["root:x"]',
+                                               'supports.tip="clamped"'])
+    m = build_model(scene, "solid", build_motion(scene))
+    assert 3 * m.nodes - m.ndof == 9 + 27  # root: x of 9 nodes; tip: all of 9 nodes
+
+
+@pytest.mark.parametrize("entry", ["root", "root:q", ":x", "nowhere:x"])
+def test_bad_fix_entries_are_scene_errors(entry):
+    scene = flexdyn.load_scene(EX1, overrides=["solid.elements=2", f'solid.fix=["{entry}"]'])
+    with pytest.raises(flexdyn.SceneError, match="solid.fix|nowhere"):
+        build_model(scene, "solid", build_motion(scene))
+
+
+def test_point_probe_matches_the_nodal_displacement():
+    """A point probe at a mesh node reports that node's displacement (tip corner, tip load)."""
+    L, half = 10.0, (12 * 2e-7) ** 0.25 / 2
+    scene = flexdyn.load_scene(EX1, overrides=["solid.elements=4", "loads.tip_force=[0.0, 1.0]", "motion.kind='none'",
+                                               f"probes.corner.point=[{L}, {half}, {half}]"])
+    m = build_model(scene, "solid", build_motion(scene))
+    q = static_equilibrium(m)
+    node = np.argmin(np.linalg.norm(m.X - [L, half, half], axis=1))
+    assert np.allclose(m.probe(q)[1], m._full(q)[node], rtol=1e-12, atol=1e-15)
+
+
+def test_point_probes_outside_the_mesh_or_on_the_beam_path_are_errors():
+    scene = flexdyn.load_scene(EX1, overrides=["solid.elements=2", "probes.out.point=[11.0, 0.0, 0.0]"])
+    with pytest.raises(flexdyn.SceneError, match="not inside the mesh"):
+        build_model(scene, "solid", build_motion(scene))
+    with pytest.raises(flexdyn.SceneError, match="point probe needs the solid path"):
+        build_model(scene, "beam", build_motion(scene))
+    with pytest.raises(flexdyn.SceneError, match="exactly one of s"):
+        flexdyn.load_scene(EX1, overrides=["probes.tip.point=[10.0, 0.0, 0.0]"])
+
+
+def test_disk_scene_clamped_on_its_hub():
+    """The shipped disk scene builds from its mesh file, hub clamped by solid.fix."""
+    scene = flexdyn.load_scene(DISK)
+    m = build_model(scene, "solid", build_motion(scene))
+    assert m.probe_names == ["rim", "mid_radius"] and 3 * m.nodes - m.ndof > 0
