@@ -237,6 +237,10 @@ PARAMETERS = (
               "tetrahedra (tetp2); the linear hex1 and tetp1 lock in bending and the run warns.",
               choices=("hex2", "hexs2", "tetp2", "hex1", "tetp1")),
     Parameter("solid.elements", "int", 20, "", "Elements along the span of a generated beam mesh.", _COUNT),
+    Parameter("solid.grading", "float", 1.0, "-",
+              "Length of the last element along the span over the first (root) one, in geometric "
+              "progression: a fully clamped root converges faster on a mesh graded towards it.",
+              Range(1.0)),
     Parameter("solid.section_elements", "int", 1, "",
               "Elements across each direction of the section of a generated beam mesh.", _COUNT),
     Parameter("solid.section", "str", "square", "",

@@ -307,12 +307,12 @@ def test_frame_loads_on_the_undeformed_body():
 # -- 5. static cantilever vs Timoshenko -------------------------------------------------
 
 
-def cantilever_tip(element, n, clamp, P=1.0):
+def cantilever_tip(element, n, clamp, P=1.0, extra=()):
     """Linear static tip deflection (section mean) of Example 1's square cantilever under a
     tip shear P (N), and Timoshenko's value P L^3/(3 EI) + P L/(k G A)."""
     scene = flexdyn.load_scene(EX1, overrides=[
         f"solid.elements={n}", f"solid.element={element}", "terms.strain=linear",
-        f"solid.clamp={clamp}", f"loads.tip_force=[0.0, {P}]", "motion.kind=none"])
+        f"solid.clamp={clamp}", f"loads.tip_force=[0.0, {P}]", "motion.kind=none", *extra])
     model = build_model(scene, "solid", build_motion(scene))
     z = np.zeros(model.ndof)
     r, K = model.evaluate(0.0, z, z, z, 1.0, 0.0, 0.0)
@@ -528,3 +528,17 @@ def test_torsion_frequency():
     errors = [torsion_frequency(10, m)[0] / w_sv - 1 for m in (2, 3)]
     assert 0 < errors[1] < errors[0]
     assert errors[1] < 5e-3
+
+
+def test_a_mesh_graded_towards_the_full_clamp_converges_faster():
+    """Full clamp, linear strain, tip load, 20 hex2: uniform -1.76 %, graded 20:1 -0.62 % (measured).
+
+    The error of the fully clamped face lives in a boundary layer about one element long
+    (the Poisson contraction the clamp prevents), so a shorter first element cuts it.
+    Bounds: graded error below half the uniform one, and of the same (negative) sign.
+    """
+    errors = []
+    for grading in (1.0, 20.0):
+        tip, reference = cantilever_tip("hex2", 20, "full", extra=[f"solid.grading={grading}"])
+        errors.append(tip[1] / reference - 1)
+    assert errors[0] < errors[1] < 0 and abs(errors[1]) < 0.5 * abs(errors[0]), errors

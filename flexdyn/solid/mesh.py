@@ -71,7 +71,9 @@ def beam_mesh(scene):
     n, m = scene.solid.elements, scene.solid.section_elements
     family = ELEMENTS[scene.solid.element][2]
     cls = MeshHex if family == "hex" else MeshTet
-    mesh = cls.init_tensor(np.linspace(x0, x0 + L, n + 1), np.linspace(-depth / 2, depth / 2, m + 1),
+    ratio = scene.solid.grading ** (1.0 / max(n - 1, 1))  # geometric growth from root to tip
+    lengths = np.cumsum(np.r_[0.0, ratio ** np.arange(n)])
+    mesh = cls.init_tensor(x0 + L * lengths / lengths[-1], np.linspace(-depth / 2, depth / 2, m + 1),
                            np.linspace(-width / 2, width / 2, m + 1))
     tol = 1e-9 * L
     return mesh.with_boundaries({
