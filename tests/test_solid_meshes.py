@@ -104,7 +104,7 @@ def test_beam_file_matches_generated_beam():
 
 def test_beam_file_through_a_scene():
     """``solid.mesh`` in a scene: the resolved path reads, the root clamp finds its boundary."""
-    scene = ex1_scene("solid.mesh = '../meshes/ex1_beam_hex.msh'")
+    scene = ex1_scene("solid.mesh = '../meshes/ex1_beam_hex.msh'").replace(solid__clamp="full")
     assert scene.solid.mesh == BEAM
     model = SolidModel.from_scene(scene, NoMotion())
     assert model.ndof == 3 * (21 * 3 * 3 - 9)  # 27-node hexes: 21 x 3 x 3 nodes, the root face fixed

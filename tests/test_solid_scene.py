@@ -14,7 +14,7 @@ DISK = "examples/spinning_disk.toml"
 def test_fix_components_on_a_named_boundary():
     """'root:x' fixes only the axial displacement of the root face: 9 nodes of one hex2 face."""
     scene = flexdyn.load_scene(EX1, overrides=["solid.elements=2", 'supports.root="free"', 'solid.fix=["root:x"]',
-                                               'supports.tip="clamped"'])
+                                               'supports.tip="clamped"', 'solid.clamp="full"'])
     m = build_model(scene, "solid", build_motion(scene))
     assert 3 * m.nodes - m.ndof == 9 + 27  # root: x of 9 nodes; tip: all of 9 nodes
 

@@ -15,7 +15,7 @@ from flexdyn.vtk import VTKSeries
 
 EX1 = Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex1.toml"
 L = 10.0  # the Example 1 span (m)
-SHORT = ["time.end=0.3", "time.step=0.05"]  # 6 steps: the beam bends in v from the first one
+SHORT = ["time.end=0.3", "time.step=0.05", "solid.clamp=\"full\""]  # 6 steps; the root face fixed
 
 
 def _run(folder, model, *overrides):
