@@ -324,10 +324,10 @@ class SolidModel:
         """Residual (N per coordinate) and the sparse ``cq dR/dq + cv dR/dv + ca dR/da``."""
         U, V, Acc = self._full(q), self._full(v), self._full(a)
         coriolis, on_d, on_r0, base = self._frame_matrices(t)
-        elastic = "elastic" in self._on
-        f_e, K_e = self._elastic.force(U, tangent) if elastic else (np.zeros((1, 1, 3)), None)
-        r = (np.bincount(self._element_dofs, weights=f_e.ravel(), minlength=3 * self.nodes).reshape(-1, 3)
-             if elastic else np.zeros((self.nodes, 3)))
+        r = np.zeros((self.nodes, 3))
+        if "elastic" in self._on:
+            f_e, K_e = self._elastic.force(U, tangent)
+            r += np.bincount(self._element_dofs, weights=f_e.ravel(), minlength=r.size).reshape(-1, 3)
         inertia = Acc if "relative_inertia" in self._on else np.zeros_like(Acc)
         r += self.scalar_mass @ (inertia + V @ coriolis.T + U @ on_d.T)
         r += self.m1 @ on_r0.T + np.outer(self.m0, base) - self.load
@@ -335,8 +335,9 @@ class SolidModel:
         if not tangent:
             return r, None
         block = cv * coriolis + cq * on_d + (ca * np.eye(3) if "relative_inertia" in self._on else 0.0)
-        data = self._el_assembly @ (cq * K_e.ravel()) if elastic else np.zeros(self._indices.size)
-        data += self._mass_blocks @ np.tile(block.ravel(), self._mass_data.size)
+        data = self._mass_blocks @ np.tile(block.ravel(), self._mass_data.size)
+        if "elastic" in self._on:
+            data += self._el_assembly @ (cq * K_e.ravel())
         return r, sp.csr_matrix((data, self._indices, self._indptr), shape=(self.ndof, self.ndof))
 
     def residual(self, t, q, v, a):
