@@ -6,12 +6,15 @@ The Python API mirrors the command line::
     scene = flexdyn.load_scene("examples/weng1992_ex1.toml", overrides=["time.end=10"])
     result = flexdyn.run(scene, model="beam", out="out/ex1")
     result.t, result.probes["tip"], result.summary["status"]
+    sweep = flexdyn.modes(scene, model="beam", omegas="0:6:16", count=4, out="out/ex1-modes")
+    sweep.omegas, sweep.frequencies, sweep.critical["critical_omega"]
 """
 
 from .errors import FlexdynError, SceneError, SolverError
 from .scene import load_scene, scene_from_dict
+from .modes import ModesResult, modes
 from .simulation import Result, run
 
 __version__ = "0.1.0"
 
-__all__ = ["load_scene", "scene_from_dict", "run", "Result", "FlexdynError", "SceneError", "SolverError"]
+__all__ = ["load_scene", "scene_from_dict", "run", "Result", "modes", "ModesResult", "FlexdynError", "SceneError", "SolverError"]

@@ -1,11 +1,16 @@
-"""Command line: ``flexdyn run SCENE.toml [--model beam] [--out DIR] [--set KEY=VALUE]... [--vtk]``
+"""Command line: ``flexdyn run SCENE.toml [--model beam] [--out DIR] [--set KEY=VALUE]... [--vtk]``,
+``flexdyn compare SCENE.toml [--out DIR] [--set ...]``,
+``flexdyn study SCENE.toml --model beam|solid [--ladder time|space] [--workers N] [--out DIR]``,
+``flexdyn modes SCENE.toml [--model beam|solid] [--omega A:B:N] [--count N] [--out DIR] [--set ...]``
 and ``flexdyn view DIR [--screenshot FILE.png] [--field NAME] [--frame N] [--scale S]``.
 
 Exit codes: 0 when the run finished (``ok``) or the solution grew past the
 scene's bound (``diverged``); 2 for bad input; 3 when the solver failed; 130
-when interrupted.  ``view``: 0 when shown or saved; 2 for bad input (no such
+when interrupted (``compare`` and ``study`` likewise).  ``view``: 0 when shown or saved; 2 for bad input (no such
 folder, no ``solution.pvd``, an unknown field or frame); 1 when it cannot
-render here (pyvista missing, no display, no off-screen OpenGL).
+render here (pyvista missing, no display, no off-screen OpenGL).  ``modes``: 0 when
+the sweep finished (a critical speed found or not); 2 for bad input (a malformed
+``--omega``); 3 when a steady state or an eigen solve failed.
 """
 
 import argparse
@@ -31,6 +36,36 @@ def _parser():
                      help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
     run.add_argument("--vtk", action="store_true", help="write a VTK series (solution.pvd)")
     run.add_argument("--quiet", action="store_true", help="no progress line and no report")
+    modes = commands.add_parser("modes", help="natural frequencies about the steady spinning state against spin "
+                                "speed (Campbell diagram) and the critical speed",
+                                description="Linearize about the steady state at constant spin, solve the "
+                                "gyroscopic eigenproblem at each speed and locate the critical speed (brentq).")
+    modes.add_argument("scene", type=Path, help="scene file (TOML)")
+    modes.add_argument("--model", choices=("beam", "solid"), default="beam", help="which path (default: beam)")
+    modes.add_argument("--omega", metavar="A:B:N",
+                       help="N evenly spaced speeds from A to B rad/s, both included "
+                            "(default: 0 to 1.5 motion.omega, 16 speeds)")
+    modes.add_argument("--count", type=int, default=6, help="frequencies per speed (default: 6)")
+    modes.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>-modes)")
+    modes.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                       help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
+    modes.add_argument("--quiet", action="store_true", help="no report")
+    compare = commands.add_parser("compare", help="run the beam and the solid path on one scene and compare them")
+    compare.add_argument("scene", type=Path, help="scene file (TOML)")
+    compare.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-compare)")
+    compare.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                         help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
+    compare.add_argument("--quiet", action="store_true", help="no progress line and no report")
+    study = commands.add_parser("study", help="error against run time over a ladder of refinements")
+    study.add_argument("scene", type=Path, help="scene file (TOML)")
+    study.add_argument("--model", choices=("beam", "solid"), required=True, help="which path")
+    study.add_argument("--ladder", choices=("time", "space"), default="time",
+                       help="refine the step (default) or the span")
+    study.add_argument("--workers", type=int, help="worker processes (default: the cores)")
+    study.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>-study)")
+    study.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                       help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
+    study.add_argument("--quiet", action="store_true", help="no progress line and no report")
     view = commands.add_parser("view", help="show a run's VTK series (needs pyvista: pip install flexdyn[viz])",
                                description="Show one frame of DIR/solution.pvd: the body deformed by its "
                                "displacement, coloured by a field.")
@@ -80,6 +115,85 @@ def _run(args):
     return EXIT_OK
 
 
+def _modes(args):
+    from .modes import modes, parse_omegas
+    from .scene import load_scene
+
+    omegas = None
+    if args.omega is not None:
+        try:
+            omegas = parse_omegas(args.omega)
+        except ValueError as exc:
+            print(f"flexdyn: --omega: {exc}", file=sys.stderr)
+            return EXIT_INPUT
+    if args.count < 1:
+        print(f"flexdyn: --count: expected a positive integer, got {args.count}", file=sys.stderr)
+        return EXIT_INPUT
+    scene = load_scene(args.scene, overrides=args.overrides)
+    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-modes"
+    try:
+        result = modes(scene, model=args.model, omegas=omegas, count=args.count, out=out)
+    except SolverError as exc:
+        print(f"flexdyn: solver failed: {exc}", file=sys.stderr)
+        return EXIT_SOLVER
+    except KeyboardInterrupt:
+        print("\nflexdyn: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    if not args.quiet:
+        c = result.critical
+        wc = c["critical_omega"]
+        print(f"model {result.model}, {result.dofs} dofs, {result.omegas.size} speeds from "
+              f"{result.omegas[0]:g} to {result.omegas[-1]:g} rad/s, {result.timings['total_s']:.3f} s")
+        found = "none in the range" if wc is None else f"{wc:.9g} rad/s (xtol {c['tolerance']:g} rad/s)"
+        print(f"  critical speed: {found}")
+        print(f"  wrote {out}/")
+    return EXIT_OK
+
+
+def _compare(args):
+    from .compare import compare
+    from .scene import load_scene
+
+    scene = load_scene(args.scene, overrides=args.overrides)
+    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare"
+    try:
+        result = compare(scene, out=out, progress=False if args.quiet else None)
+    except SolverError as exc:
+        print(f"flexdyn: solver failed: {exc}\n  partial results in {out}/", file=sys.stderr)
+        return EXIT_SOLVER
+    if not args.quiet:
+        s = result.summary
+        for path in ("beam", "solid"):
+            print(f"{path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.2f} s")
+        for name, c in s["components"].items():
+            if c["beam_peak"] > 0:
+                print(f"  {name}: max |solid - beam| {c['max_abs']:.4g} m, {c['rel_peak']:.3%} of the beam's peak")
+        print(f"  wrote {out}/")
+    return EXIT_OK
+
+
+def _study(args):
+    from .scene import load_scene
+    from .study import study
+
+    scene = load_scene(args.scene, overrides=args.overrides)
+    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-study"
+    try:
+        result = study(scene, args.model, args.ladder, workers=args.workers, out=out,
+                       progress=False if args.quiet else None)
+    except SolverError as exc:
+        print(f"flexdyn: solver failed: {exc}", file=sys.stderr)
+        return EXIT_SOLVER
+    if not args.quiet:
+        print(f"reference: {result.reference}")
+        for row, order in zip(result.rows, [None, *result.orders]):
+            shown = f", order {order:.2f}" if order else ""
+            print(f"  {row['level']}: {row['dofs']} dofs, dt {row['dt']:g} s, {row['wall_s']:.3f} s, "
+                  f"error {row['error']:.3e} m{shown}")
+        print(f"  wrote {out}/")
+    return EXIT_OK
+
+
 def _view(args):
     from .view import view
 
@@ -98,7 +212,8 @@ def main(argv=None):
     """Entry point of the ``flexdyn`` command; returns the exit code."""
     args = _parser().parse_args(argv)
     try:
-        return {"run": _run, "view": _view}[args.command](args)
+        return {"run": _run, "compare": _compare, "study": _study, "modes": _modes,
+                "view": _view}[args.command](args)
     except SceneError as exc:
         print(f"flexdyn: {exc}", file=sys.stderr)
         return EXIT_INPUT

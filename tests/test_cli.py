@@ -156,3 +156,14 @@ def test_interrupted_run_leaves_readable_outputs(tmp_path):
     assert header == ["t", "tip.u", "tip.v", "tip.w"]
     assert rows.shape[0] > 5 and np.all(np.isfinite(rows))
     assert s["steps"] >= rows.shape[0] - 1 and s["t"] == pytest.approx(rows[-1, 0])
+
+
+def test_compare_and_study_commands(tmp_path, capsys):
+    code = main(["compare", EX1, "--out", str(tmp_path / "c"), "--set", "time.end=0.5", "--set", "solid.elements=4",
+                 "--quiet"])
+    assert code == 0 and (tmp_path / "c" / "compare.json").exists()
+    code = main(["study", EX1, "--model", "beam", "--out", str(tmp_path / "s"), "--set", "time.end=0.5",
+                 "--workers", "1"])
+    out = capsys.readouterr().out
+    assert code == 0 and "order" in out and (tmp_path / "s" / "study.csv").exists()
+    assert main(["study", EX1, "--model", "beam", "--set", "nope=1"]) == 2

@@ -1,0 +1,423 @@
+"""Linearized dynamics about the steady spinning state: frequencies, Campbell diagram, critical speed.
+
+At a constant spin ``omega`` the body rests in its frame at ``q_s``, the static
+equilibrium ``R(t, q_s, 0, 0) = 0`` of Eq. (50) under the centrifugal load
+(:func:`steady_state`, Newton with a residual test, warm-started from the previous speed).  The model's own tangents at
+``(q_s, 0, 0)`` give the linearization
+
+    M x'' + C x' + K x = 0,   M = dR/da,  C = dR/dv (Coriolis, 2 w),  K = dR/dq,
+
+(the same code that runs time simulations).  With ``x = X e^{lambda t}`` the
+quadratic eigenproblem ``(lambda^2 M + lambda C + K) X = 0`` is solved in
+first-order form
+
+    [[0, I], [-K, -C]] z = lambda [[I, 0], [0, M]] z,
+
+densely (``scipy.linalg.eig``) for the beam path and by shift-invert Arnoldi
+about ``sigma = 0`` (``scipy.sparse.linalg.eigs``, only ``K`` is factorized) for
+the solid path.
+
+Reported frequencies ("signed frequencies", rad/s, ascending):
+
+* an oscillatory mode ``lambda = mu +- i w`` (``w > 0``) reports ``w``;
+* a divergent (buckling) mode, a real pair ``lambda = +-mu``, reports ``-mu``:
+  negative marks the instability and its growth rate, so the lowest frequency
+  passes continuously through zero at the critical speed.
+
+The critical speed is where ``K`` loses definiteness (a zero root ``lambda = 0``
+of the quadratic problem): the lowest eigenvalue of the symmetric part of ``K``
+against ``M`` (``K_s X = kappa M X``, densely for the beam, by ``eigsh`` with
+``sigma = 0`` for the solid) changes sign.  It is bracketed by the speed grid
+and located by ``scipy.optimize.brentq`` with tolerance ``xtol`` (rad/s), not
+read off the grid.
+"""
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import scipy.sparse as sp
+
+from .linalg import factorize
+from .motion import ConstantSpin
+from .simulation import MODELS, build_model, build_motion
+from .errors import SceneError, SolverError
+
+__all__ = ["ModesResult", "modes", "steady_state", "linearize", "signed_frequencies", "stiffness_indicator",
+           "default_omegas", "parse_omegas", "DEFAULT_COUNT", "DEFAULT_XTOL"]
+
+DEFAULT_COUNT = 6  #: frequencies per speed
+DEFAULT_XTOL = 1e-6  #: rad/s, absolute tolerance on the critical speed
+DEFAULT_SPEEDS = 16  #: speeds of the default grid, 0 to 1.5 motion.omega
+
+
+@dataclass
+class ModesResult:
+    """What a modes sweep produced.
+
+    Attributes
+    ----------
+    omegas : (n,) array
+        Spin speeds (rad/s).
+    frequencies : (n, count) array
+        Signed natural frequencies (rad/s) at each speed, ascending; negative
+        values are growth rates of divergent modes; NaN where fewer were found.
+    critical : dict
+        ``critical_omega`` (rad/s or None), ``model``, ``tolerance``, ``method``,
+        ``bracket``, ``indicator`` ... (the contents of ``critical.json``).
+    model : str
+    dofs : int
+    timings : dict
+        Seconds spent in the static Newton solves, the eigen solves and overall.
+    """
+
+    omegas: np.ndarray
+    frequencies: np.ndarray
+    critical: dict
+    model: str = "beam"
+    dofs: int = 0
+    timings: dict = field(default_factory=dict)
+    indicator: np.ndarray = None
+    out: Path = None
+
+
+def default_omegas(scene):
+    """``DEFAULT_SPEEDS`` speeds from 0 to 1.5 |motion.omega| (rad/s)."""
+    top = 1.5 * abs(scene.motion.omega)
+    if top == 0.0:
+        raise SceneError("motion.omega is 0: give the speeds with --omega A:B:N", source=scene.source,
+                         key="--omega")
+    return np.linspace(0.0, top, DEFAULT_SPEEDS)
+
+
+def parse_omegas(text):
+    """``"A:B:N"`` -> N evenly spaced speeds from A to B, both included; ValueError when malformed."""
+    parts = str(text).split(":")
+    if len(parts) != 3:
+        raise ValueError(f"expected A:B:N (rad/s, rad/s, count), got {text!r}")
+    try:
+        a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise ValueError(f"expected A:B:N with numbers A, B and an integer N, got {text!r}") from None
+    if not (np.isfinite(a) and np.isfinite(b)) or n < 1 or (n == 1 and a != b) or (n > 1 and a >= b):
+        raise ValueError(f"expected A:B:N with A < B finite and N >= 2 (or A:A:1), got {text!r}")
+    return np.linspace(a, b, n)
+
+
+def _system(scene, model, omega):
+    spun = scene.replace(**{"motion.kind": "constant", "motion.omega": float(omega)})
+    return build_model(spun, model, build_motion(spun))
+
+
+def steady_state(system, q=None, tolerance=1e-10, max_iterations=30):
+    """The steady state ``q_s``: ``R(0, q_s, 0, 0) = 0`` by Newton (Eq. 50 at rest in the frame).
+
+    Converged when ``|R(q)| <= tolerance |R(0)|`` (``R(0)`` is the centrifugal load).  A
+    residual test rather than a correction test: near the critical speed ``K`` is nearly
+    singular and round-off in the residual makes corrections of order ``eps |K| |q| / kappa``
+    along the buckling mode, so a test on corrections never passes there while the residual
+    is at its floor after two iterations.
+    """
+    return _newton(system, q, tolerance, max_iterations)[0]
+
+
+def _newton(system, q, tolerance=1e-10, max_iterations=30):
+    """:func:`steady_state` and the tangent ``K`` at it."""
+    z = np.zeros(system.ndof)
+    q = z.copy() if q is None else np.array(q, float)
+    load = float(np.linalg.norm(system.evaluate(0.0, z, z, z, 0.0, 0.0, 0.0, tangent=False)[0]))
+    history = []
+    for _ in range(max_iterations + 1):
+        r, K = system.evaluate(0.0, q, z, z, 1.0, 0.0, 0.0)
+        size = float(np.linalg.norm(r))
+        history.append(size)
+        if size <= tolerance * load or size == 0.0:
+            return q, K
+        if not np.isfinite(size):
+            break
+        q = q - factorize(K).solve(r)
+    raise SolverError(f"no steady state at {system.motion.rate(0.0):g} rad/s: residual norms "
+                      + ", ".join(f"{h:.3e}" for h in history) + f" (load {load:.3e} N)")
+
+
+def linearize(system, q, K=None):
+    """``(K, C, M)``: the model's tangents dR/dq, dR/dv, dR/da at ``(q, 0, 0)`` (dense or sparse).
+
+    ``K``: the stiffness when already evaluated at ``q`` (by the steady-state Newton).
+    """
+    z = np.zeros(system.ndof)
+    if K is None:
+        K = system.evaluate(0.0, q, z, z, 1.0, 0.0, 0.0)[1]
+    C = system.evaluate(0.0, q, z, z, 0.0, 1.0, 0.0)[1]
+    M = system.evaluate(0.0, q, z, z, 0.0, 0.0, 1.0)[1]
+    return K, C, M
+
+
+def _eigenvalues_dense(K, C, M):
+    from scipy.linalg import eig
+
+    n = K.shape[0]
+    Z, I = np.zeros((n, n)), np.eye(n)
+    lam = eig(np.block([[Z, I], [-K, -C]]), np.block([[I, Z], [Z, M]]), right=False)
+    return lam[np.isfinite(lam)]
+
+
+def _start(n):
+    """A fixed pseudo-random Arnoldi start vector: reproducible results (ARPACK's default is random)."""
+    return np.random.default_rng(12345).standard_normal(n)
+
+
+def _eigenvalues_sparse(K, C, M, count, lu=None):
+    """Roots of det(lambda^2 M + lambda C + K) nearest 0: Arnoldi on (A - 0 B)^-1 B, factorizing K only.
+
+    With ``A = [[0, I], [-K, -C]]`` and ``B = diag(I, M)``, ``A^-1 B (x, y) = (-K^-1 (M y + C x), x)``,
+    whose eigenvalues are ``1 / lambda``.  ``lu``: a factorization of ``K`` to reuse.
+    """
+    from scipy.sparse.linalg import LinearOperator, eigs
+
+    n = K.shape[0]
+    lu = lu or factorize(sp.csc_matrix(K))
+    K, C, M = sp.csr_matrix(K), sp.csr_matrix(C), sp.csr_matrix(M)
+
+    def op(z):
+        z = np.asarray(z).ravel()
+        x, y = z[:n], z[n:]
+        return np.concatenate([-lu.solve(M @ y + C @ x), x])
+
+    k = min(2 * count + 4, 2 * n - 2)
+    nu = eigs(LinearOperator((2 * n, 2 * n), matvec=op, dtype=float), k=k, which="LM",
+              return_eigenvectors=False, ncv=min(2 * n, max(2 * k + 1, 40)), tol=1e-12, v0=_start(2 * n))
+    nu = nu[np.abs(nu) > 0]
+    return 1.0 / nu
+
+
+def signed_frequencies(lam, count=None, rtol=1e-7):
+    """Signed frequencies (rad/s, ascending) from eigenvalues ``lambda`` of the quadratic problem.
+
+    ``Im lambda > 0`` -> ``Im lambda``; a real ``lambda = +mu`` (``mu > 0``, divergence) -> ``-mu``;
+    the conjugates and the real ``-mu`` of each pair are dropped.  ``|Im| <= rtol |lambda|`` counts as real.
+    """
+    lam = np.asarray(lam, complex)
+    scale = np.abs(lam)
+    real = np.abs(lam.imag) <= rtol * np.maximum(scale, 1e-300)
+    out = np.concatenate([lam.imag[~real & (lam.imag > 0)], -lam.real[real & (lam.real > 0)]])
+    out = np.sort(out)
+    if count is not None:
+        out = np.concatenate([out[:count], np.full(max(0, count - out.size), np.nan)])
+    return out
+
+
+def stiffness_indicator(K, M, lu=None):
+    """Lowest eigenvalue ``kappa`` of ``K_s X = kappa M X``, ``K_s = (K + K^T)/2`` ((rad/s)^2).
+
+    Negative when the steady state is statically unstable; zero at the critical speed.
+    Dense: all eigenvalues; sparse: the lowest of the three nearest zero (``eigsh``, ``sigma = 0``;
+    a mode far below zero, well past a second critical speed, can be missed), reusing
+    ``lu`` (a factorization of ``K``) when ``K`` is symmetric, as it is at a steady state.
+    """
+    if sp.issparse(K):
+        from scipy.sparse.linalg import LinearOperator, eigsh
+
+        K = sp.csr_matrix(K)
+        Ks = (0.5 * (K + K.T)).tocsc()
+        k = min(3, K.shape[0] - 1)  # the lowest of the few nearest zero: robust past a second crossing
+        symmetric = abs(K - K.T).max() <= 1e-13 * abs(K).max()
+        if lu is None or not symmetric:
+            lu = factorize(Ks)
+        inverse = LinearOperator(K.shape, matvec=lambda b: lu.solve(np.asarray(b).ravel()), dtype=float)
+        vals = eigsh(Ks, k=k, M=sp.csc_matrix(M), sigma=0.0, which="LM", return_eigenvectors=False, tol=1e-12,
+                     OPinv=inverse, v0=_start(K.shape[0]))
+        return float(np.min(vals))
+    from scipy.linalg import eigh
+
+    return float(eigh(0.5 * (K + K.T), M, eigvals_only=True, subset_by_index=(0, 0))[0])
+
+
+class _Sweep:
+    """One model of the scene for a whole sweep; each speed swaps in ``ConstantSpin(omega)``.
+
+    The model is built once, at a non-zero reference speed so that the Coriolis and
+    centrifugal terms are assembled (they scale with the motion's rate at each evaluation);
+    ``fresh=True`` builds a new model at every speed instead (the reference for tests).
+    """
+
+    def __init__(self, scene, model, reference, fresh=False):
+        self.scene, self.model, self.fresh = scene, model, fresh
+        self.system = None if fresh else _system(scene, model, reference or 1.0)
+
+    def at(self, omega):
+        if self.fresh:
+            return _system(self.scene, self.model, omega)
+        # what build_motion makes of the scene with motion.kind = "constant", motion.omega = omega
+        self.system.motion = ConstantSpin(float(omega)).with_base_acceleration(self.scene.motion.base_acceleration)
+        return self.system
+
+    def analyse(self, omega, q, count, eigen=True):
+        """Steady state, stiffness indicator and (with ``eigen``) signed frequencies at ``omega``."""
+        t0 = time.perf_counter()
+        system = self.at(omega)
+        q, K = _newton(system, q if q is not None and len(q) == system.ndof else None)
+        t1 = time.perf_counter()
+        K, C, M = linearize(system, q, K)
+        lu = None
+        try:
+            if sp.issparse(K):
+                lu = factorize(sp.csc_matrix(K))
+            kappa = stiffness_indicator(K, M, lu)
+        except (np.linalg.LinAlgError, RuntimeError, ValueError) as exc:
+            raise SolverError(f"stiffness eigenvalue failed at omega = {omega:g} rad/s: {exc}") from exc
+        freqs = None
+        if eigen:
+            try:
+                lam = _eigenvalues_sparse(K, C, M, count, lu) if sp.issparse(K) else _eigenvalues_dense(K, C, M)
+            except (np.linalg.LinAlgError, RuntimeError, ValueError) as exc:  # ArpackError is a RuntimeError
+                raise SolverError(f"eigen solve failed at omega = {omega:g} rad/s: {exc}") from exc
+            freqs = signed_frequencies(lam, count)
+        t2 = time.perf_counter()
+        return system, q, kappa, freqs, t1 - t0, t2 - t1
+
+
+def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=DEFAULT_XTOL, plot=True,
+          fresh=False):
+    """Frequencies about the steady spinning state against spin speed, and the critical speed.
+
+    Parameters
+    ----------
+    scene : Scene
+        Its motion is replaced by a constant spin at each speed.
+    model : {"beam", "solid"}
+    omegas : array_like or str, optional
+        Speeds (rad/s), or ``"A:B:N"``; default :func:`default_omegas`.
+    count : int
+        Frequencies kept per speed.
+    out : path, optional
+        Folder for ``modes.csv``, ``critical.json`` and ``campbell.png``.
+    xtol : float
+        Absolute tolerance of the critical speed (rad/s, brentq).
+    plot : bool
+        Write ``campbell.png`` (with ``out``).
+    fresh : bool
+        Build the model anew at each speed (slower; the default builds it once and
+        swaps the constant spin).
+
+    Returns
+    -------
+    ModesResult
+    """
+    if model not in MODELS:
+        raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}", source=scene.source,
+                         key="--model")
+    if omegas is None:
+        omegas = default_omegas(scene)
+    elif isinstance(omegas, str):
+        try:
+            omegas = parse_omegas(omegas)
+        except ValueError as exc:
+            raise SceneError(str(exc), source=scene.source, key="--omega") from None
+    omegas = np.atleast_1d(np.asarray(omegas, float))
+    start = time.perf_counter()
+    freqs, kappa, states = np.full((omegas.size, count), np.nan), np.zeros(omegas.size), []
+    static_s = eigen_s = 0.0
+    q, dofs = None, 0
+    t_setup = time.perf_counter()
+    sweep = _Sweep(scene, model, float(np.max(np.abs(omegas))), fresh)
+    setup_s = time.perf_counter() - t_setup
+    for i, w in enumerate(omegas):
+        if q is not None and omegas[i - 1] != 0.0:  # the centrifugal state grows like omega^2
+            q = q * (w / omegas[i - 1]) ** 2
+        system, q, kappa[i], freqs[i], ts, te = sweep.analyse(w, q, count)
+        static_s, eigen_s, dofs = static_s + ts, eigen_s + te, system.ndof
+        states.append(q)
+
+    critical = {"critical_omega": None, "model": model, "tolerance": xtol, "unit": "rad/s",
+                "method": "brentq on the lowest eigenvalue of (K + K^T)/2 against M at the steady state, "
+                          "bracketed by the speed grid",
+                "indicator": "lowest eigenvalue kappa of K_s X = kappa M X ((rad/s)^2), negative when unstable",
+                "frequencies": "modes.csv: Im(lambda) of oscillatory modes; a divergent mode (real lambda = +-mu) "
+                               "as -mu, its growth rate (rad/s)",
+                "bracket": None, "evaluations": 0, "all_critical": [],
+                "range": [float(omegas.min()), float(omegas.max())], "speeds": int(omegas.size)}
+    t_root = time.perf_counter()
+    roots = []
+    for i in range(omegas.size - 1):
+        a, b = kappa[i], kappa[i + 1]
+        if a == 0.0:
+            roots.append((omegas[i], omegas[i], omegas[i], 0))
+            continue
+        if np.sign(a) * np.sign(b) < 0:
+            from scipy.optimize import brentq
+
+            calls = []
+            start_q = states[i]
+
+            def f(w):
+                calls.append((w, sweep.analyse(w, start_q, count, eigen=False)[2]))
+                return calls[-1][1]
+
+            root = brentq(f, omegas[i], omegas[i + 1], xtol=xtol, rtol=4 * np.finfo(float).eps)
+            # a continuous indicator is ~0 next to the root; a jump (e.g. the sparse indicator
+            # switching to another eigenvalue) keeps |kappa| large on both sides: not a root
+            near = min(abs(k) for w, k in calls if abs(w - root) <= 4 * xtol) if calls else 0.0
+            if near <= 1e-3 * max(abs(a), abs(b)):
+                roots.append((root, omegas[i], omegas[i + 1], len(calls)))
+            else:
+                critical.setdefault("rejected", []).append(
+                    {"omega": float(root), "bracket": [float(omegas[i]), float(omegas[i + 1])],
+                     "reason": f"the indicator jumps (|kappa| >= {near:.3g} next to it): not a zero crossing"})
+    if kappa[-1] == 0.0 and omegas.size:
+        roots.append((omegas[-1], omegas[-1], omegas[-1], 0))
+    if roots:
+        first = min(roots, key=lambda r: abs(r[0]))
+        critical.update(critical_omega=float(first[0]), bracket=[float(first[1]), float(first[2])],
+                        evaluations=int(first[3]), all_critical=[float(r[0]) for r in roots])
+    root_s = time.perf_counter() - t_root
+    timings = {"setup_s": setup_s, "static_s": static_s, "eigen_s": eigen_s, "critical_s": root_s,
+               "total_s": time.perf_counter() - start}
+    critical["dofs"] = dofs
+    critical["wall_s"] = timings["total_s"]
+    result = ModesResult(omegas, freqs, critical, model, dofs, timings, kappa)
+    if out is not None:
+        result.out = write_outputs(result, out, title=f"{Path(str(scene.source)).name} ({model})", plot=plot)
+    return result
+
+
+def write_outputs(result, out, title="", plot=True):
+    """``modes.csv``, ``critical.json`` and (with ``plot``) ``campbell.png`` in folder ``out``."""
+    from .output import write_json
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    count = result.frequencies.shape[1]
+    header = "omega," + ",".join(f"w{k + 1}" for k in range(count))
+    np.savetxt(out / "modes.csv", np.column_stack([result.omegas, result.frequencies]), delimiter=",",
+               header=header, comments="", fmt="%.12g")
+    write_json(out / "critical.json", result.critical)
+    if plot:
+        plot_campbell(out / "campbell.png", result, title)
+    return out
+
+
+def plot_campbell(path, result, title=""):
+    """PNG of the signed frequencies against spin speed, the critical speed marked."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for k in range(result.frequencies.shape[1]):
+        ax.plot(result.omegas, result.frequencies[:, k], "o-", ms=3, label=f"w{k + 1}")
+    ax.axhline(0.0, color="k", lw=0.6)
+    wc = result.critical.get("critical_omega")
+    if wc is not None:
+        ax.axvline(wc, color="r", ls="--", label=f"critical {wc:.6g} rad/s")
+        ax.plot([wc], [0.0], "r*", ms=12)
+    ax.set_xlabel("spin speed omega (rad/s)")
+    ax.set_ylabel("frequency (rad/s); < 0: divergence rate")
+    ax.set_title(title or "Campbell diagram")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -1,0 +1,321 @@
+"""Linearized dynamics about the steady spinning state (flexdyn.modes, ``flexdyn modes``).
+
+Every number checked comes from outside the code:
+
+* non-rotating Euler-Bernoulli frequencies, closed form (cantilever beta_n L, pinned-pinned n pi),
+  on the beam path and on a solid mesh;
+* the rotating cantilever of Hodges & Rutkowski (1981): the planar beam moves in the plane of
+  rotation, so an inextensible Euler-Bernoulli beam has omega_in^2 = omega_flap^2 - Omega^2
+  exactly (same tension, same shapes); the solid also has the flapwise (z) motion, compared with
+  the table directly;
+* the critical speeds of Examples 2 and 3 against divergence speeds computed by shooting on the
+  Euler-Bernoulli buckling ODE with the centrifugal axial force (scipy, independent of the model),
+  the gap to the full Timoshenko model bounded by the shear-flexibility estimate N/kGA.
+"""
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+import flexdyn
+from flexdyn.cli import main
+from flexdyn.modes import parse_omegas, signed_frequencies
+
+from beam_helpers import AREA, E, G, INERTIA, KAPPA, RHO
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EX1, EX2, EX3 = (str(EXAMPLES / f"weng1992_ex{k}.toml") for k in (1, 2, 3))
+RHOA, EI, EA, KGA = RHO * AREA, E * INERTIA, E * AREA, KAPPA * G * AREA
+EULER_BERNOULLI = {"terms.drop": ["shear", "rotary_inertia"]}
+#: E A raised 1e4 times with rho A and E I kept (area x 1e4, density / 1e4): the inextensible limit.
+INEXTENSIBLE = {"body.area": AREA * 1e4, "material.density": RHO * 1e-4}
+XTOL = 1e-6  # rad/s, the brentq tolerance of the critical speed
+
+#: Hodges & Rutkowski (1981), flapwise frequencies of a uniform rotating cantilever, root on
+#: the axis: eta = Omega sqrt(rho A L^4/EI) -> omega sqrt(rho A L^4/EI), modes 1 and 2.
+ETA = np.array([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0])
+FLAP1 = np.array([3.5160, 3.6816, 4.1373, 4.7973, 5.5850, 6.4495, 7.3604, 9.2568, 11.2023, 13.1702])
+FLAP2 = np.array([22.0345, 22.1810, 22.6149, 23.3203, 24.2733, 25.4461, 26.8091, 29.9954, 33.6404, 37.6031])
+BETA_L = np.array([1.8751040687, 4.6940911330, 7.8547574382])
+
+
+def scene(path, **overrides):
+    return flexdyn.load_scene(path).replace(**overrides)
+
+
+def nondimensional(length):
+    return np.sqrt(RHOA * length**4 / EI)
+
+
+# -- non-rotating closed forms ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("basis,rtol", [({"beam.modes": 12}, 1e-6),
+                                        ({"beam.basis": "fe", "beam.elements": 32}, 3e-6)])
+def test_beam_cantilever_at_rest_is_euler_bernoulli(basis, rtol):
+    """12 assumed modes: converged to 1e-6. 32 cubic Hermite elements: the O(h^4) discretization
+    error of the third mode is 2.5e-6 (test_beam_modes checks the rate), hence 3e-6."""
+    r = flexdyn.modes(scene(EX1, **EULER_BERNOULLI, **basis), omegas=[0.0], count=3)
+    exact = BETA_L**2 / 10.0**2 * np.sqrt(EI / RHOA)
+    np.testing.assert_allclose(r.frequencies[0], exact, rtol=rtol)
+    assert r.critical["critical_omega"] is None
+
+
+def test_beam_pinned_pinned_at_rest_is_euler_bernoulli():
+    r = flexdyn.modes(scene(EX2, **EULER_BERNOULLI, **{"beam.modes": 12}), omegas=[0.0], count=3)
+    exact = (np.arange(1, 4) * np.pi / 20.0) ** 2 * np.sqrt(EI / RHOA)
+    np.testing.assert_allclose(r.frequencies[0], exact, rtol=1e-6)
+
+
+def _solid_cantilever(elements):
+    return scene(EX1, **{"solid.elements": elements, "solid.clamp": "sliding"})
+
+
+def test_solid_cantilever_bending_at_rest_is_euler_bernoulli():
+    """Square section of the same EI and rho A (side 0.039 m, L/side = 254), sliding clamp.
+
+    The first bending pair (y and z, equal by symmetry) converges to beta_1^2 from above at about
+    O(h^2) on hex2 (error 0.13 % on 20 elements, 0.036 % on 40, 0.013 % on 80; shear and rotary
+    inertia add (side/L)^2 ~ 2e-5): the tolerance is 0.05 % on 40 elements, and the error must
+    fall at least 2.5 times from 20 to 40 elements.  The y and z pair agree only to ~1e-5: the
+    stiffness of a slender solid has cond(K) ~ 5e11 (axial EA/h against bending), so the lowest
+    eigenvalues carry relative errors up to eps cond(K) whatever the solver."""
+    exact = BETA_L[0] ** 2 / 10.0**2 * np.sqrt(EI / RHOA)
+    errors = []
+    for n in (20, 40):
+        w = flexdyn.modes(_solid_cantilever(n), model="solid", omegas=[0.0], count=2).frequencies[0]
+        assert w[1] == pytest.approx(w[0], rel=2e-5)  # y and z bending: equal up to the conditioning floor
+        errors.append(w[0] / exact - 1)
+    assert 0 < errors[1] < 5e-4
+    assert errors[0] / errors[1] > 2.5
+
+
+# -- the rotating cantilever (Hodges & Rutkowski 1981) -------------------------------------------
+
+
+def test_rotating_cantilever_in_plane_inextensible_table():
+    """Inextensible Euler-Bernoulli beam in the plane of rotation, 12 assumed modes: modes 1 and 2
+    equal sqrt(table^2 - eta^2) within the rounding of the 4-decimal table, at all ten speeds."""
+    scale = nondimensional(10.0)
+    r = flexdyn.modes(scene(EX1, **EULER_BERNOULLI, **INEXTENSIBLE, **{"beam.modes": 12}),
+                      omegas=ETA / scale, count=2)
+    for k, flap in enumerate((FLAP1, FLAP2)):
+        expected = np.sqrt(flap**2 - ETA**2)
+        rounding = flap * 0.5e-4 / expected  # |d in-plane| from |d flap| <= 0.5e-4
+        assert np.all(np.abs(r.frequencies[:, k] * scale - expected) <= rounding + 1e-9), k
+    assert r.critical["critical_omega"] is None
+
+
+def test_rotating_cantilever_in_plane_table1_coriolis():
+    """Table 1 beam (Timoshenko, finite EA), mode 1: the Coriolis coupling with axial motion and the
+    shear flexibility lower it slightly; tolerance: rounding + 2 rho Omega^2 L^2 / E (coupling,
+    test_beam_modes) + 2 (r/L)^2 (1 + E/kG) (shear and rotary inertia, r^2 = I/A)."""
+    scale = nondimensional(10.0)
+    eta = ETA[:5]
+    r = flexdyn.modes(scene(EX1, **{"beam.modes": 12}), omegas=eta / scale, count=1)
+    expected = np.sqrt(FLAP1[:5] ** 2 - eta**2)
+    Omega = eta / scale
+    tol = (FLAP1[:5] * 0.5e-4 / expected + 2 * RHO * Omega**2 * 100.0 / E * expected
+           + 2 * INERTIA / AREA / 100.0 * (1 + E / (KAPPA * G)) * expected)
+    assert np.all(np.abs(r.frequencies[:, 0] * scale - expected) <= tol)
+
+
+def test_rotating_cantilever_flapwise_on_the_solid():
+    """Solid square-section cantilever, 40 hex2 elements, sliding clamp: the out-of-plane (z) mode
+    is the second frequency (the in-plane one is softened by Omega^2). Against the table at eta = 2
+    and 4; tolerance 0.05 %, the discretization error of the non-rotating check, plus the rounding."""
+    scale = nondimensional(10.0)
+    eta = np.array([2.0, 4.0])
+    r = flexdyn.modes(_solid_cantilever(40), model="solid", omegas=eta / scale, count=2)
+    for i, k in enumerate((2, 4)):
+        flap = FLAP1[k]
+        assert r.frequencies[i, 1] * scale == pytest.approx(flap, rel=5e-4 + 0.5e-4 / flap)
+        in_plane = np.sqrt(flap**2 - eta[i] ** 2)  # plus the Coriolis shift, 1e-4 relative here
+        assert r.frequencies[i, 0] * scale == pytest.approx(in_plane, rel=6e-4 + 0.5e-4 / in_plane)
+
+
+# -- critical speeds --------------------------------------------------------------------------------
+
+
+def _shooting_critical_speed(N, dN, length, v0s, ends, bracket):
+    """Divergence speed of EI v'''' - (N v')' - rho A omega^2 v = 0 (inextensible Euler-Bernoulli, in the
+    plane of rotation) by shooting: two starts ``v0s`` at x = 0, the 2x2 determinant of ``ends``."""
+    def determinant(omega):
+        c = RHOA * omega**2
+
+        def f(x, y):
+            return [y[1], y[2], y[3], (dN(x, c) * y[1] + N(x, c) * y[2] + c * y[0]) / EI]
+
+        rows = [ends(solve_ivp(f, (0.0, length), y0, method="DOP853", rtol=1e-12, atol=1e-14).y[:, -1], c)
+                for y0 in v0s]
+        return np.linalg.det(np.array(rows))
+
+    return brentq(determinant, *bracket, xtol=1e-12)
+
+
+def example2_euler_bernoulli():
+    """Pinned-pinned, L = 20 m, root on the axis, both ends held axially: EA u'' = -rho A omega^2 x
+    with u(0) = u(L) = 0 gives N = rho A omega^2 (L^2/6 - x^2/2); pinned: v = v'' = 0 at both ends."""
+    L = 20.0
+    return _shooting_critical_speed(lambda x, c: c * (L * L / 6 - x * x / 2), lambda x, c: -c * x, L,
+                                    ([0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]),
+                                    lambda y, c: [y[0], y[2]], (1.5, 2.6))
+
+
+def example3_euler_bernoulli(R=10.0):
+    """Clamped at radius R, pointing inward (distance R - x): N = -rho A omega^2 int_x^L (R - s) ds;
+    clamped v = v' = 0 at x = 0, free v'' = 0, EI v''' - N v' = 0 at x = L (as test_beam_modes)."""
+    L = 10.0
+
+    def N(x, c):
+        return -c * ((R * L - L * L / 2) - (R * x - x * x / 2))
+
+    return _shooting_critical_speed(N, lambda x, c: c * (R - x), L,
+                                    ([0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]),
+                                    lambda y, c: [y[2], EI * y[3] - N(L, c) * y[1]], (3.0, 3.5))
+
+
+@pytest.fixture(scope="module")
+def critical_eb():
+    return {2: example2_euler_bernoulli(), 3: example3_euler_bernoulli()}
+
+
+@pytest.mark.parametrize("example,path,grid", [(2, EX2, "1.5:3:7"), (3, EX3, "2.5:4:7")])
+def test_critical_speed_inextensible_euler_bernoulli(example, path, grid, critical_eb):
+    """The model reduced to inextensible Euler-Bernoulli (12 modes) buckles where the shooting does."""
+    r = flexdyn.modes(scene(path, **EULER_BERNOULLI, **INEXTENSIBLE, **{"beam.modes": 12}), omegas=grid, count=2)
+    assert r.critical["critical_omega"] == pytest.approx(critical_eb[example], abs=2 * XTOL)
+
+
+@pytest.mark.parametrize("example,path,grid,model_value",
+                         [(2, EX2, "0:3.3285:16", 2.18177), (3, EX3, None, 3.23365)])
+def test_example_critical_speeds(example, path, grid, model_value, critical_eb):
+    """The shipped scenes (8 modes, Timoshenko, Green strain): shear flexibility lowers the speed by about
+    N/(2 kGA) relative, N the largest axial compression (Example 2: rho A w^2 L^2/3 at the tip; Example 3:
+    rho A w^2 (R L - L^2/2) at the root); tolerance twice N/kGA against the shooting value. The lowest
+    frequency falls through zero at the bracketed root: positive below it, a growth rate (< 0) above."""
+    r = flexdyn.modes(flexdyn.load_scene(path), omegas=grid, count=3)
+    c = r.critical
+    wc = c["critical_omega"]
+    assert c["model"] == "beam" and c["tolerance"] == XTOL
+    lo, hi = c["bracket"]
+    assert lo < wc < hi and (wc - lo) > 1e-3 and (hi - wc) > 1e-3  # found by brentq, not read off the grid
+    L, R = (20.0, 0.0) if example == 2 else (10.0, 10.0)
+    N = RHOA * wc**2 * (L * L / 3 if example == 2 else R * L - L * L / 2)
+    assert wc < critical_eb[example]
+    assert wc == pytest.approx(critical_eb[example], rel=2 * N / KGA)
+    assert wc == pytest.approx(model_value, abs=1e-5)
+    below, above = r.omegas < wc, r.omegas > wc
+    assert np.all(r.frequencies[below, 0] > 0) and np.all(r.frequencies[above, 0] < 0)
+    assert np.all(np.diff(r.frequencies, axis=1) >= 0)
+
+
+def test_solid_example3_critical_speed(critical_eb):
+    """Example 3 on the solid (20 hex2 elements, square section, sliding clamp), the shift-invert
+    indicator: 3.2380 rad/s, against the Euler-Bernoulli shooting 3.2338; the solid converges from
+    above (10 elements: +0.47 %, 20: +0.13 %), so the tolerance is 0.2 % on 20 elements."""
+    r = flexdyn.modes(scene(EX3, **{"solid.elements": 20, "solid.clamp": "sliding"}), model="solid",
+                      omegas="3:3.5:2", count=2)
+    wc = r.critical["critical_omega"]
+    assert r.critical["model"] == "solid" and r.critical["bracket"] == [3.0, 3.5]
+    assert 0 < wc / critical_eb[3] - 1 < 2e-3
+    assert r.frequencies[0, 0] > 0 > r.frequencies[1, 0]
+
+
+@pytest.mark.parametrize("model,path,overrides", [("beam", EX3, {}), ("solid", EX1, {"solid.elements": 6})])
+def test_one_model_per_sweep_equals_a_fresh_model_per_speed(model, path, overrides):
+    """The sweep builds one model and swaps the constant spin; building it anew at each speed
+    (the scene with motion.kind = "constant", motion.omega = w) gives the same numbers (the solid
+    up to its conditioning floor, ~eps cond(K) ~ 1e-5, see the sparse/dense test)."""
+    sc = scene(path, **overrides)
+    a = flexdyn.modes(sc, model=model, omegas="0:4:3", count=4)
+    b = flexdyn.modes(sc, model=model, omegas="0:4:3", count=4, fresh=True)
+    rtol = 1e-9 if model == "beam" else 2e-5
+    np.testing.assert_allclose(a.frequencies, b.frequencies, rtol=rtol)
+    np.testing.assert_allclose(a.indicator, b.indicator, rtol=rtol, atol=1e-9)
+
+
+def test_critical_speed_is_grid_independent():
+    coarse = flexdyn.modes(flexdyn.load_scene(EX3), omegas="0:5:6", count=1).critical["critical_omega"]
+    fine = flexdyn.modes(flexdyn.load_scene(EX3), omegas="3.2:3.3:3", count=1).critical["critical_omega"]
+    assert coarse == pytest.approx(fine, abs=2 * XTOL)
+
+
+# -- pieces ---------------------------------------------------------------------------------------
+
+
+def test_signed_frequencies():
+    lam = np.array([2j, -2j, 1.5, -1.5, 0.1 + 5j, 0.1 - 5j, 7j, -7j])
+    np.testing.assert_allclose(signed_frequencies(lam), [-1.5, 2.0, 5.0, 7.0])
+    np.testing.assert_allclose(signed_frequencies(lam, 6)[:4], [-1.5, 2.0, 5.0, 7.0])
+    assert np.isnan(signed_frequencies(lam, 6)[4:]).all()
+
+
+@pytest.mark.parametrize("text", ["1:2", "a:2:3", "2:1:4", "0:1:0", "0:1:1.5", "0:inf:3", ""])
+def test_parse_omegas_rejects(text):
+    with pytest.raises(ValueError):
+        parse_omegas(text)
+
+
+def test_parse_omegas():
+    np.testing.assert_allclose(parse_omegas("0:3:4"), [0.0, 1.0, 2.0, 3.0])
+    np.testing.assert_allclose(parse_omegas("2:2:1"), [2.0])
+
+
+def test_sparse_and_dense_eigen_solvers_agree():
+    """The solid's shift-invert Arnoldi against a dense eig of the same (small) pencil, at speed.
+
+    Tolerance 2e-5 relative: cond(K) ~ 5e11 on this slender mesh, so the low eigenvalues of either
+    solver are determined only to about eps cond(K) (the dense QZ is the less accurate of the two)."""
+    import scipy.sparse as sp
+    from flexdyn.modes import _eigenvalues_dense, _eigenvalues_sparse, _system, linearize, steady_state
+
+    system = _system(_solid_cantilever(6), "solid", 3.0)
+    K, C, M = linearize(system, steady_state(system))
+    assert sp.issparse(K)
+    dense = signed_frequencies(_eigenvalues_dense(K.toarray(), C.toarray(), M.toarray()), 6)
+    sparse = signed_frequencies(_eigenvalues_sparse(K, C, M, 6), 6)
+    np.testing.assert_allclose(sparse, dense, rtol=2e-5)
+
+
+# -- command line ---------------------------------------------------------------------------------
+
+
+def test_cli_modes_writes_files(tmp_path, capsys):
+    assert main(["modes", EX3, "--omega", "2:4:5", "--count", "3", "--out", str(tmp_path)]) == 0
+    with open(tmp_path / "modes.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["omega", "w1", "w2", "w3"]
+    data = np.array(rows[1:], float)
+    np.testing.assert_allclose(data[:, 0], [2.0, 2.5, 3.0, 3.5, 4.0])
+    assert np.all(np.diff(data[:, 1:], axis=1) >= 0)
+    critical = json.loads((tmp_path / "critical.json").read_text())
+    assert {"critical_omega", "model", "tolerance", "method", "bracket"} <= set(critical)
+    assert critical["model"] == "beam" and critical["bracket"] == [3.0, 3.5]
+    assert critical["critical_omega"] == pytest.approx(3.23365, abs=1e-5)
+    assert (tmp_path / "campbell.png").stat().st_size > 0
+    assert "3.2336" in capsys.readouterr().out
+
+
+def test_cli_modes_without_critical_speed(tmp_path):
+    assert main(["modes", EX3, "--omega", "0:2:3", "--out", str(tmp_path), "--quiet",
+                 "--set", "beam.modes=4"]) == 0
+    assert json.loads((tmp_path / "critical.json").read_text())["critical_omega"] is None
+
+
+@pytest.mark.parametrize("bad", ["1:2", "x:2:3", "3:1:5", "0:1:0"])
+def test_cli_modes_bad_omega_exits_2(tmp_path, capsys, bad):
+    assert main(["modes", EX3, "--omega", bad, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "--omega" in err and bad in err
+    assert not (tmp_path / "modes.csv").exists()
+
+
+def test_cli_modes_unknown_key_exits_2(tmp_path, capsys):
+    assert main(["modes", EX3, "--omega", "0:1:2", "--set", "motion.nope=1", "--out", str(tmp_path)]) == 2
+    assert "motion.nope" in capsys.readouterr().err
