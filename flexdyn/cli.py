@@ -95,29 +95,40 @@ def _report(result):
         print(f"  wrote {result.out}/")
 
 
-def _run(args):
+def _guarded(work, out):
+    """``(work(), 0)``, or ``(None, code)`` with a message: 3 for a solver failure, 130 for Ctrl-C."""
+    where = f"; partial results in {out}/"
+    try:
+        return work(), EXIT_OK
+    except SolverError as exc:
+        print(f"flexdyn: solver failed: {exc}{where}", file=sys.stderr)
+        return None, EXIT_SOLVER
+    except KeyboardInterrupt:
+        print(f"\nflexdyn: interrupted{where}", file=sys.stderr)
+        return None, EXIT_INTERRUPTED
+
+
+def _scene(args):
     from .scene import load_scene
+
+    return load_scene(args.scene, overrides=args.overrides)
+
+
+def _run(args):
     from .simulation import run
 
-    scene = load_scene(args.scene, overrides=args.overrides)
+    scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}"
     progress = False if args.quiet else None
-    try:
-        result = run(scene, model=args.model, out=out, vtk=args.vtk or None, progress=progress)
-    except SolverError as exc:
-        print(f"flexdyn: solver failed: {exc}\n  partial results in {out}/", file=sys.stderr)
-        return EXIT_SOLVER
-    except KeyboardInterrupt:
-        print(f"\nflexdyn: interrupted; partial results in {out}/", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    if not args.quiet:
+    result, code = _guarded(lambda: run(scene, model=args.model, out=out, vtk=args.vtk or None,
+                                        progress=progress), out)
+    if result is not None and not args.quiet:
         _report(result)
-    return EXIT_OK
+    return code
 
 
 def _modes(args):
     from .modes import modes, parse_omegas
-    from .scene import load_scene
 
     omegas = None
     if args.omega is not None:
@@ -129,17 +140,10 @@ def _modes(args):
     if args.count < 1:
         print(f"flexdyn: --count: expected a positive integer, got {args.count}", file=sys.stderr)
         return EXIT_INPUT
-    scene = load_scene(args.scene, overrides=args.overrides)
+    scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-modes"
-    try:
-        result = modes(scene, model=args.model, omegas=omegas, count=args.count, out=out)
-    except SolverError as exc:
-        print(f"flexdyn: solver failed: {exc}", file=sys.stderr)
-        return EXIT_SOLVER
-    except KeyboardInterrupt:
-        print("\nflexdyn: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    if not args.quiet:
+    result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out), out)
+    if result is not None and not args.quiet:
         c = result.critical
         wc = c["critical_omega"]
         print(f"model {result.model}, {result.dofs} dofs, {result.omegas.size} speeds from "
@@ -147,21 +151,16 @@ def _modes(args):
         found = "none in the range" if wc is None else f"{wc:.9g} rad/s (xtol {c['tolerance']:g} rad/s)"
         print(f"  critical speed: {found}")
         print(f"  wrote {out}/")
-    return EXIT_OK
+    return code
 
 
 def _compare(args):
     from .compare import compare
-    from .scene import load_scene
 
-    scene = load_scene(args.scene, overrides=args.overrides)
+    scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare"
-    try:
-        result = compare(scene, out=out, progress=False if args.quiet else None)
-    except SolverError as exc:
-        print(f"flexdyn: solver failed: {exc}\n  partial results in {out}/", file=sys.stderr)
-        return EXIT_SOLVER
-    if not args.quiet:
+    result, code = _guarded(lambda: compare(scene, out=out, progress=False if args.quiet else None), out)
+    if result is not None and not args.quiet:
         s = result.summary
         for path in ("beam", "solid"):
             print(f"{path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.2f} s")
@@ -169,29 +168,24 @@ def _compare(args):
             if c["beam_peak"] > 0:
                 print(f"  {name}: max |solid - beam| {c['max_abs']:.4g} m, {c['rel_peak']:.3%} of the beam's peak")
         print(f"  wrote {out}/")
-    return EXIT_OK
+    return code
 
 
 def _study(args):
-    from .scene import load_scene
     from .study import study
 
-    scene = load_scene(args.scene, overrides=args.overrides)
+    scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-study"
-    try:
-        result = study(scene, args.model, args.ladder, workers=args.workers, out=out,
-                       progress=False if args.quiet else None)
-    except SolverError as exc:
-        print(f"flexdyn: solver failed: {exc}", file=sys.stderr)
-        return EXIT_SOLVER
-    if not args.quiet:
+    result, code = _guarded(lambda: study(scene, args.model, args.ladder, workers=args.workers, out=out,
+                                          progress=False if args.quiet else None), out)
+    if result is not None and not args.quiet:
         print(f"reference: {result.reference}")
         for row, order in zip(result.rows, [None, *result.orders]):
             shown = f", order {order:.2f}" if order else ""
             print(f"  {row['level']}: {row['dofs']} dofs, dt {row['dt']:g} s, {row['wall_s']:.3f} s, "
                   f"error {row['error']:.3e} m{shown}")
         print(f"  wrote {out}/")
-    return EXIT_OK
+    return code
 
 
 def _view(args):
