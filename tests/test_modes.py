@@ -319,3 +319,16 @@ def test_cli_modes_bad_omega_exits_2(tmp_path, capsys, bad):
 def test_cli_modes_unknown_key_exits_2(tmp_path, capsys):
     assert main(["modes", EX3, "--omega", "0:1:2", "--set", "motion.nope=1", "--out", str(tmp_path)]) == 2
     assert "motion.nope" in capsys.readouterr().err
+
+
+def test_time_domain_agrees_with_the_linear_critical_speed():
+    """Example 3 on the beam path, 60 s from a 1 cm deflection: 4 mrad/s below the critical
+    speed that modes() brackets (3.2336478) the tip stays within its start (measured 0.0100 m
+    at 3.2296), 4 mrad/s above it grows (measured: past the 10 m bound at 30.9 s at 3.2376)."""
+    scene = flexdyn.load_scene("examples/weng1992_ex3.toml", overrides=["output.plot=false"])
+    critical = flexdyn.modes(scene, omegas=np.linspace(3.2, 3.27, 3), count=2, plot=False).critical
+    wc = critical["critical_omega"]
+    below = flexdyn.run(scene.replace(motion__omega=wc - 0.004), progress=False)
+    above = flexdyn.run(scene.replace(motion__omega=wc + 0.004), progress=False)
+    assert below.status == "ok" and np.abs(below.probes["tip"][:, 1]).max() < 0.0101
+    assert np.abs(above.probes["tip"][:, 1]).max() > 1.0
