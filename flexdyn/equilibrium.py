@@ -21,9 +21,36 @@ def _residual(model, t, q):
     return model.evaluate(t, q, z, z, 1.0, 0.0, 0.0)
 
 
-def static_equilibrium(model, t=0.0, q=None, tolerance=1e-12, max_iterations=50):
-    """Coordinates with ``R(t, q, 0, 0) = 0`` by Newton's method, from ``q`` (default zero)."""
-    return deflected_equilibrium(model, None, None, None, t, q, tolerance, max_iterations)
+def static_equilibrium(model, t=0.0, q=None, tolerance=1e-10, max_iterations=30, tangent=False,
+                       step_tolerance=1e-12):
+    """Coordinates with ``R(t, q, 0, 0) = 0`` by Newton's method, from ``q`` (default zero).
+
+    Converged when either test passes, since each fails where the other holds:
+    the residual, ``|R(q)| <= tolerance |R(0)|`` (``R(0)`` is the load:
+    centrifugal, applied, gravity), which near a critical speed is at its floor
+    after two iterations while round-off keeps corrections along the nearly
+    singular buckling mode large; or the last correction,
+    ``max|dq| <= step_tolerance max|q|``, which holds on an ill-conditioned solid
+    (condition number 5e11) whose residual floor is 1e-6 of the load.  With
+    ``tangent``, returns ``(q, K)``, the tangent at the solution as well.
+    """
+    z = np.zeros(model.ndof)
+    q = z.copy() if q is None else np.array(q, float)
+    load = float(np.linalg.norm(model.evaluate(t, z, z, z, 0.0, 0.0, 0.0, tangent=False)[0]))
+    history, step = [], np.inf
+    for _ in range(max_iterations + 1):
+        r, K = _residual(model, t, q)
+        size = float(np.linalg.norm(r))
+        history.append(size)
+        if size <= tolerance * load or size == 0.0 or step <= step_tolerance * float(np.abs(q).max()):
+            return (q, K) if tangent else q
+        if not np.isfinite(size):
+            break
+        dq = factorize(K).solve(r)
+        step = float(np.abs(dq).max())
+        q = q - dq
+    raise SolverError(f"no static equilibrium at t = {t:g} s: residual norms "
+                      + ", ".join(f"{h:.3e}" for h in history) + f" (load {load:.3e} N)")
 
 
 def deflected_equilibrium(model, load, probe, amplitude, t=0.0, q=None, tolerance=1e-12, max_iterations=50):
@@ -33,14 +60,14 @@ def deflected_equilibrium(model, load, probe, amplitude, t=0.0, q=None, toleranc
     ----------
     model
         Anything with the model interface (``evaluate``, ``ndof``).
-    load, probe : (ndof,) arrays or None
-        The shape of the holding load and the row that measures the deflection;
-        None for a plain static equilibrium.
+    load, probe : (ndof,) arrays
+        The shape of the holding load and the row that measures the deflection.
     amplitude : float
         The prescribed value of ``probe . q`` (m).
     tolerance : float
         Stop when the largest correction is below ``tolerance`` times the
-        largest displacement (or ``amplitude``).
+        largest displacement (or ``amplitude``); the amplitude constraint keeps
+        the bordered system regular, so corrections are a sound test here.
 
     Raises
     ------
@@ -48,23 +75,22 @@ def deflected_equilibrium(model, load, probe, amplitude, t=0.0, q=None, toleranc
         When Newton does not converge.
     """
     q = np.zeros(model.ndof) if q is None else np.array(q, float)
-    bordered = load is not None
     lam, history = 0.0, []
     for _ in range(max_iterations):
         r, K = _residual(model, t, q)
         lu = factorize(K)
-        step = -lu.solve(r - lam * load if bordered else r)
-        if bordered:  # K dq - dlam load = -(R - lam load), probe . (q + dq) = amplitude
-            along = lu.solve(load)
-            change = (amplitude - probe @ (q + step)) / (probe @ along)
-            step += change * along
-            lam += change
+        # K dq - dlam load = -(R - lam load), probe . (q + dq) = amplitude
+        step = -lu.solve(r - lam * load)
+        along = lu.solve(load)
+        change = (amplitude - probe @ (q + step)) / (probe @ along)
+        step += change * along
+        lam += change
         q = q + step
         largest = float(np.abs(step).max())
         history.append(largest)
         if not np.isfinite(largest):
             break
-        if largest <= tolerance * max(float(np.abs(q).max()), abs(amplitude) if bordered else 0.0, 1e-300):
+        if largest <= tolerance * max(float(np.abs(q).max()), abs(amplitude)):
             return q
-    raise SolverError(f"no static equilibrium at t = {t:g} s: Newton corrections "
+    raise SolverError(f"no deflected equilibrium at t = {t:g} s: Newton corrections "
                       + ", ".join(f"{s:.3e}" for s in history))

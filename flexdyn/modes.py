@@ -39,6 +39,7 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 
+from .equilibrium import static_equilibrium
 from .linalg import factorize
 from .motion import ConstantSpin
 from .simulation import MODELS, build_model, build_motion
@@ -111,34 +112,12 @@ def _system(scene, model, omega):
 
 
 def steady_state(system, q=None, tolerance=1e-10, max_iterations=30):
-    """The steady state ``q_s``: ``R(0, q_s, 0, 0) = 0`` by Newton (Eq. 50 at rest in the frame).
+    """The steady state ``q_s``: ``R(0, q_s, 0, 0) = 0`` (Eq. 50 at rest in the frame).
 
-    Converged when ``|R(q)| <= tolerance |R(0)|`` (``R(0)`` is the centrifugal load).  A
-    residual test rather than a correction test: near the critical speed ``K`` is nearly
-    singular and round-off in the residual makes corrections of order ``eps |K| |q| / kappa``
-    along the buckling mode, so a test on corrections never passes there while the residual
-    is at its floor after two iterations.
+    :func:`flexdyn.equilibrium.static_equilibrium`, whose residual test holds near the
+    critical speed too.
     """
-    return _newton(system, q, tolerance, max_iterations)[0]
-
-
-def _newton(system, q, tolerance=1e-10, max_iterations=30):
-    """:func:`steady_state` and the tangent ``K`` at it."""
-    z = np.zeros(system.ndof)
-    q = z.copy() if q is None else np.array(q, float)
-    load = float(np.linalg.norm(system.evaluate(0.0, z, z, z, 0.0, 0.0, 0.0, tangent=False)[0]))
-    history = []
-    for _ in range(max_iterations + 1):
-        r, K = system.evaluate(0.0, q, z, z, 1.0, 0.0, 0.0)
-        size = float(np.linalg.norm(r))
-        history.append(size)
-        if size <= tolerance * load or size == 0.0:
-            return q, K
-        if not np.isfinite(size):
-            break
-        q = q - factorize(K).solve(r)
-    raise SolverError(f"no steady state at {system.motion.rate(0.0):g} rad/s: residual norms "
-                      + ", ".join(f"{h:.3e}" for h in history) + f" (load {load:.3e} N)")
+    return static_equilibrium(system, 0.0, q, tolerance, max_iterations)
 
 
 def linearize(system, q, K=None):
@@ -257,7 +236,11 @@ class _Sweep:
         """Steady state, stiffness indicator and (with ``eigen``) signed frequencies at ``omega``."""
         t0 = time.perf_counter()
         system = self.at(omega)
-        q, K = _newton(system, q if q is not None and len(q) == system.ndof else None)
+        try:
+            q, K = static_equilibrium(system, 0.0, q if q is not None and len(q) == system.ndof else None,
+                                      tangent=True)
+        except SolverError as exc:
+            raise SolverError(f"no steady state at omega = {omega:g} rad/s: {exc}") from exc
         t1 = time.perf_counter()
         K, C, M = linearize(system, q, K)
         lu = None
