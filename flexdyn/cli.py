@@ -1,7 +1,7 @@
 """Command line: ``flexdyn run SCENE.toml [--model beam] [--out DIR] [--set KEY=VALUE]... [--vtk]``,
 ``flexdyn compare SCENE.toml [--out DIR] [--set ...]``,
 ``flexdyn study SCENE.toml --model beam|solid [--ladder time|space] [--workers N] [--out DIR]``,
-``flexdyn modes SCENE.toml [--model beam|solid] [--omega A:B:N] [--count N] [--out DIR] [--set ...]``
+``flexdyn modes SCENE.toml [--model beam|solid] [--omega A:B:N] [--count N] [--vtk] [--out DIR] [--set ...]``
 and ``flexdyn view DIR [--screenshot FILE.png] [--field NAME] [--frame N] [--scale S]``.
 
 Exit codes: 0 when the run finished (``ok``) or the solution grew past the
@@ -46,6 +46,9 @@ def _parser():
                        help="N evenly spaced speeds from A to B rad/s, both included "
                             "(default: 0 to 1.5 motion.omega, 16 speeds)")
     modes.add_argument("--count", type=int, default=6, help="frequencies per speed (default: 6)")
+    modes.add_argument("--vtk", action="store_true",
+                       help="write the mode shapes as a VTK series, one frame per speed (DIR/shapes/solution.pvd; "
+                            "look at it with: flexdyn view DIR/shapes --field mode1)")
     modes.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>-modes)")
     modes.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                        help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
@@ -142,7 +145,8 @@ def _modes(args):
         return EXIT_INPUT
     scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-modes"
-    result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out), out)
+    result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out,
+                                          shapes=args.vtk), out)
     if result is not None and not args.quiet:
         c = result.critical
         wc = c["critical_omega"]
@@ -150,6 +154,9 @@ def _modes(args):
               f"{result.omegas[0]:g} to {result.omegas[-1]:g} rad/s, {result.timings['total_s']:.3f} s")
         found = "none in the range" if wc is None else f"{wc:.9g} rad/s (xtol {c['tolerance']:g} rad/s)"
         print(f"  critical speed: {found}")
+        if c["flutter"]["first_omega"] is not None:
+            print(f"  flutter from {c['flutter']['first_omega']:g} rad/s on the grid "
+                  f"(largest growth rate {c['flutter']['max_growth']:.4g} 1/s)")
         print(f"  wrote {out}/")
     return code
 

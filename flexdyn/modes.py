@@ -24,6 +24,12 @@ Reported frequencies ("signed frequencies", rad/s, ascending):
   negative marks the instability and its growth rate, so the lowest frequency
   passes continuously through zero at the critical speed.
 
+Each mode also has a growth rate ``Re lambda`` (:func:`spectrum`): zero for the
+neutral oscillations of a conservative gyroscopic system, ``mu`` for divergence,
+and positive with a positive frequency for flutter (two frequencies merging,
+``lambda = +-mu +- i w``); ``critical.json`` lists the speeds where flutter occurs.
+The mode shapes can be written as a VTK series, one frame per speed.
+
 The critical speed is where ``K`` loses definiteness (a zero root ``lambda = 0``
 of the quadratic problem): the lowest eigenvalue of the symmetric part of ``K``
 against ``M`` (``K_s X = kappa M X``, densely for the beam, by ``eigsh`` with
@@ -45,7 +51,7 @@ from .motion import ConstantSpin
 from .simulation import MODELS, build_model, build_motion
 from .errors import SceneError, SolverError
 
-__all__ = ["ModesResult", "modes", "steady_state", "linearize", "signed_frequencies", "stiffness_indicator",
+__all__ = ["ModesResult", "modes", "steady_state", "linearize", "spectrum", "stiffness_indicator",
            "default_omegas", "parse_omegas", "DEFAULT_COUNT", "DEFAULT_XTOL"]
 
 DEFAULT_COUNT = 6  #: frequencies per speed
@@ -71,6 +77,11 @@ class ModesResult:
     dofs : int
     timings : dict
         Seconds spent in the static Newton solves, the eigen solves and overall.
+    indicator : (n,) array
+        The stiffness indicator ``kappa`` at each speed ((rad/s)^2, see :func:`stiffness_indicator`).
+    growth : (n, count) array
+        Growth rate ``Re lambda`` (1/s) of each mode in ``frequencies``: 0 for a neutrally stable
+        oscillation, ``-frequency`` for a divergent mode, positive with a positive frequency for flutter.
     """
 
     omegas: np.ndarray
@@ -80,6 +91,7 @@ class ModesResult:
     dofs: int = 0
     timings: dict = field(default_factory=dict)
     indicator: np.ndarray = None
+    growth: np.ndarray = None
     out: Path = None
 
 
@@ -133,13 +145,17 @@ def linearize(system, q, K=None):
     return K, C, M
 
 
-def _eigenvalues_dense(K, C, M):
+def _eigen_dense(K, C, M, vectors=False):
+    """All roots ``lambda`` of the quadratic problem (and, with ``vectors``, the displacement parts
+    ``X`` of the eigenvectors as columns)."""
     from scipy.linalg import eig
 
     n = K.shape[0]
     Z, I = np.zeros((n, n)), np.eye(n)
-    lam = eig(np.block([[Z, I], [-K, -C]]), np.block([[I, Z], [Z, M]]), right=False)
-    return lam[np.isfinite(lam)]
+    out = eig(np.block([[Z, I], [-K, -C]]), np.block([[I, Z], [Z, M]]), right=vectors)
+    lam, X = (out[0], out[1][:n]) if vectors else (out, None)
+    finite = np.isfinite(lam)
+    return lam[finite], (X[:, finite] if vectors else None)
 
 
 def _start(n):
@@ -147,11 +163,12 @@ def _start(n):
     return np.random.default_rng(12345).standard_normal(n)
 
 
-def _eigenvalues_sparse(K, C, M, count, lu=None):
+def _eigen_sparse(K, C, M, count, lu=None, vectors=False):
     """Roots of det(lambda^2 M + lambda C + K) nearest 0: Arnoldi on (A - 0 B)^-1 B, factorizing K only.
 
     With ``A = [[0, I], [-K, -C]]`` and ``B = diag(I, M)``, ``A^-1 B (x, y) = (-K^-1 (M y + C x), x)``,
-    whose eigenvalues are ``1 / lambda``.  ``lu``: a factorization of ``K`` to reuse.
+    whose eigenvalues are ``1 / lambda`` (the eigenvectors are the pencil's).  ``lu``: a factorization of
+    ``K`` to reuse.  Returns ``(lambda, X)`` as :func:`_eigen_dense`.
     """
     from scipy.sparse.linalg import LinearOperator, eigs
 
@@ -165,26 +182,51 @@ def _eigenvalues_sparse(K, C, M, count, lu=None):
         return np.concatenate([-lu.solve(M @ y + C @ x), x])
 
     k = min(2 * count + 4, 2 * n - 2)
-    nu = eigs(LinearOperator((2 * n, 2 * n), matvec=op, dtype=float), k=k, which="LM",
-              return_eigenvectors=False, ncv=min(2 * n, max(2 * k + 1, 40)), tol=1e-12, v0=_start(2 * n))
-    nu = nu[np.abs(nu) > 0]
-    return 1.0 / nu
+    out = eigs(LinearOperator((2 * n, 2 * n), matvec=op, dtype=float), k=k, which="LM",
+               return_eigenvectors=vectors, ncv=min(2 * n, max(2 * k + 1, 40)), tol=1e-12, v0=_start(2 * n))
+    nu, X = (out[0], out[1][:n]) if vectors else (out, None)
+    nonzero = np.abs(nu) > 0
+    return 1.0 / nu[nonzero], (X[:, nonzero] if vectors else None)
 
 
-def signed_frequencies(lam, count=None, rtol=1e-7):
-    """Signed frequencies (rad/s, ascending) from eigenvalues ``lambda`` of the quadratic problem.
+def spectrum(lam, count=None, rtol=1e-7):
+    """Signed frequencies and growth rates (rad/s) from the roots ``lambda`` of the quadratic problem.
 
-    ``Im lambda > 0`` -> ``Im lambda``; a real ``lambda = +mu`` (``mu > 0``, divergence) -> ``-mu``;
-    the conjugates and the real ``-mu`` of each pair are dropped.  ``|Im| <= rtol |lambda|`` counts as real.
+    * an oscillatory root ``mu + i w`` (``w > 0``): frequency ``w``, growth rate ``mu`` (0 when
+      ``|mu| <= rtol |lambda|``, the neutral stability of a conservative gyroscopic system;
+      ``mu > 0`` is flutter);
+    * a real root ``+mu`` (``mu > 0``, divergence): frequency ``-mu``, growth rate ``mu``.
+
+    Conjugates and the real ``-mu`` of each divergent pair are dropped, and so is the decaying mirror
+    ``-mu + i w`` of a flutter root (the gyroscopic spectrum is symmetric under ``lambda -> -conj
+    lambda``).  ``|Im| <= rtol |lambda|`` counts as real.
+
+    Returns
+    -------
+    (frequencies, growth, index)
+        Ascending by frequency; ``index`` points into ``lam``.  With ``count``: the first ``count``,
+        padded with NaN (index -1).
     """
     lam = np.asarray(lam, complex)
-    scale = np.abs(lam)
-    real = np.abs(lam.imag) <= rtol * np.maximum(scale, 1e-300)
-    out = np.concatenate([lam.imag[~real & (lam.imag > 0)], -lam.real[real & (lam.real > 0)]])
-    out = np.sort(out)
+    scale = np.maximum(np.abs(lam), 1e-300)
+    real = np.abs(lam.imag) <= rtol * scale
+    growth = np.where(np.abs(lam.real) <= rtol * scale, 0.0, lam.real)
+    oscillatory = np.flatnonzero(~real & (lam.imag > 0))
+    kept = []
+    for i in oscillatory[np.argsort(-growth[oscillatory])]:  # growing roots first, then their mirrors
+        if not any(growth[j] > 0 and abs(lam[i] + np.conj(lam[j])) <= rtol * scale[j] for j in kept):
+            kept.append(i)
+    divergent = np.flatnonzero(real & (lam.real > 0))
+    index = np.concatenate([np.array(kept, int), divergent])
+    freqs = np.concatenate([lam.imag[kept], -lam.real[divergent]])
+    order = np.argsort(freqs, kind="stable")
+    freqs, growth, index = freqs[order], growth[index[order]], index[order]
     if count is not None:
-        out = np.concatenate([out[:count], np.full(max(0, count - out.size), np.nan)])
-    return out
+        pad = max(0, count - freqs.size)
+        freqs = np.concatenate([freqs[:count], np.full(pad, np.nan)])
+        growth = np.concatenate([growth[:count], np.full(pad, np.nan)])
+        index = np.concatenate([index[:count], np.full(pad, -1, int)])
+    return freqs, growth, index
 
 
 def stiffness_indicator(K, M, lu=None):
@@ -232,8 +274,8 @@ class _Sweep:
         self.system.motion = ConstantSpin(float(omega)).with_base_acceleration(self.scene.motion.base_acceleration)
         return self.system
 
-    def analyse(self, omega, q, count, eigen=True):
-        """Steady state, stiffness indicator and (with ``eigen``) signed frequencies at ``omega``."""
+    def analyse(self, omega, q, count, eigen=True, vectors=False):
+        """Steady state, stiffness indicator and (with ``eigen``) the spectrum at ``omega``."""
         t0 = time.perf_counter()
         system = self.at(omega)
         try:
@@ -250,19 +292,36 @@ class _Sweep:
             kappa = stiffness_indicator(K, M, lu)
         except (np.linalg.LinAlgError, RuntimeError, ValueError) as exc:
             raise SolverError(f"stiffness eigenvalue failed at omega = {omega:g} rad/s: {exc}") from exc
-        freqs = None
+        point = _Point(system, q, kappa)
         if eigen:
             try:
-                lam = _eigenvalues_sparse(K, C, M, count, lu) if sp.issparse(K) else _eigenvalues_dense(K, C, M)
+                lam, X = (_eigen_sparse(K, C, M, count, lu, vectors) if sp.issparse(K)
+                          else _eigen_dense(K, C, M, vectors))
             except (np.linalg.LinAlgError, RuntimeError, ValueError) as exc:  # ArpackError is a RuntimeError
                 raise SolverError(f"eigen solve failed at omega = {omega:g} rad/s: {exc}") from exc
-            freqs = signed_frequencies(lam, count)
-        t2 = time.perf_counter()
-        return system, q, kappa, freqs, t1 - t0, t2 - t1
+            point.frequencies, point.growth, index = spectrum(lam, count)
+            if vectors:
+                point.shapes = [X[:, i] if i >= 0 else None for i in index]
+        point.static_s, point.eigen_s = t1 - t0, time.perf_counter() - t1
+        return point
+
+
+@dataclass
+class _Point:
+    """The analysis at one speed: steady state ``q``, indicator ``kappa``, spectrum and mode shapes."""
+
+    system: object
+    q: np.ndarray
+    kappa: float
+    frequencies: np.ndarray = None
+    growth: np.ndarray = None
+    shapes: list = None
+    static_s: float = 0.0
+    eigen_s: float = 0.0
 
 
 def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=DEFAULT_XTOL, plot=True,
-          fresh=False):
+          fresh=False, shapes=False):
     """Frequencies about the steady spinning state against spin speed, and the critical speed.
 
     Parameters
@@ -283,6 +342,9 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     fresh : bool
         Build the model anew at each speed (slower; the default builds it once and
         swaps the constant spin).
+    shapes : bool
+        With ``out``: write the mode shapes as a VTK series ``out/shapes/solution.pvd``, one
+        frame per speed (its "time" is the speed in rad/s), see :func:`write_shapes`.
 
     Returns
     -------
@@ -301,24 +363,34 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     omegas = np.atleast_1d(np.asarray(omegas, float))
     start = time.perf_counter()
     freqs, kappa, states = np.full((omegas.size, count), np.nan), np.zeros(omegas.size), []
+    growth = np.full((omegas.size, count), np.nan)
     static_s = eigen_s = 0.0
     q, dofs = None, 0
     t_setup = time.perf_counter()
     sweep = _Sweep(scene, model, float(np.max(np.abs(omegas))), fresh)
     setup_s = time.perf_counter() - t_setup
+    series = None
+    if shapes and out is not None:
+        from .vtk import VTKSeries
+
+        series = VTKSeries(Path(out) / "shapes", *sweep.at(omegas[0]).vtk_geometry())
     for i, w in enumerate(omegas):
         if q is not None and omegas[i - 1] != 0.0:  # the centrifugal state grows like omega^2
             q = q * (w / omegas[i - 1]) ** 2
-        system, q, kappa[i], freqs[i], ts, te = sweep.analyse(w, q, count)
-        static_s, eigen_s, dofs = static_s + ts, eigen_s + te, system.ndof
+        point = sweep.analyse(w, q, count, vectors=series is not None)
+        q, kappa[i], freqs[i], growth[i] = point.q, point.kappa, point.frequencies, point.growth
+        static_s, eigen_s, dofs = static_s + point.static_s, eigen_s + point.eigen_s, point.system.ndof
         states.append(q)
+        if series is not None:
+            write_shapes(series, w, point)
 
     critical = {"critical_omega": None, "model": model, "tolerance": xtol, "unit": "rad/s",
                 "method": "brentq on the lowest eigenvalue of (K + K^T)/2 against M at the steady state, "
                           "bracketed by the speed grid",
                 "indicator": "lowest eigenvalue kappa of K_s X = kappa M X ((rad/s)^2), negative when unstable",
                 "frequencies": "modes.csv: Im(lambda) of oscillatory modes; a divergent mode (real lambda = +-mu) "
-                               "as -mu, its growth rate (rad/s)",
+                               "as -mu, its growth rate (rad/s); g1.. the growth rates Re(lambda) (1/s), "
+                               "positive with a positive frequency for flutter",
                 "bracket": None, "evaluations": 0, "all_critical": [],
                 "range": [float(omegas.min()), float(omegas.max())], "speeds": int(omegas.size)}
     t_root = time.perf_counter()
@@ -335,7 +407,7 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
             start_q = states[i]
 
             def f(w):
-                calls.append((w, sweep.analyse(w, start_q, count, eigen=False)[2]))
+                calls.append((w, sweep.analyse(w, start_q, count, eigen=False).kappa))
                 return calls[-1][1]
 
             root = brentq(f, omegas[i], omegas[i + 1], xtol=xtol, rtol=4 * np.finfo(float).eps)
@@ -354,15 +426,49 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
         first = min(roots, key=lambda r: abs(r[0]))
         critical.update(critical_omega=float(first[0]), bracket=[float(first[1]), float(first[2])],
                         evaluations=int(first[3]), all_critical=[float(r[0]) for r in roots])
+    critical["flutter"] = _flutter(omegas, freqs, growth)
     root_s = time.perf_counter() - t_root
     timings = {"setup_s": setup_s, "static_s": static_s, "eigen_s": eigen_s, "critical_s": root_s,
                "total_s": time.perf_counter() - start}
     critical["dofs"] = dofs
     critical["wall_s"] = timings["total_s"]
-    result = ModesResult(omegas, freqs, critical, model, dofs, timings, kappa)
+    result = ModesResult(omegas, freqs, critical, model, dofs, timings, kappa, growth)
     if out is not None:
         result.out = write_outputs(result, out, title=f"{Path(str(scene.source)).name} ({model})", plot=plot)
     return result
+
+
+def _flutter(omegas, freqs, growth):
+    """Where on the speed grid an oscillatory mode grows (``critical.json["flutter"]``)."""
+    flutter = (freqs > 0) & (growth > 0)
+    rows = np.flatnonzero(flutter.any(axis=1))
+    if rows.size == 0:
+        return {"first_omega": None, "speeds": [], "max_growth": 0.0,
+                "note": "no oscillatory mode grows at any speed of the grid"}
+    return {"first_omega": float(omegas[rows[0]]), "speeds": [float(w) for w in omegas[rows]],
+            "max_growth": float(growth[flutter].max()),
+            "note": "speeds of the grid where an oscillatory mode grows (Re lambda > 0); not root-located"}
+
+
+def write_shapes(series, omega, point):
+    """One VTK frame (its time = ``omega``) of the steady state and the mode shapes at one speed.
+
+    Point data: ``steady`` (the steady displacement, m), ``mode{k}`` and ``mode{k}_imag`` (the real and
+    imaginary displacement of mode k, phase-rotated to make the real part largest and scaled so that
+    the largest displacement magnitude is 1; a gyroscopic mode is a travelling shape, real part at
+    phase 0, imaginary part a quarter period later).  Mode k is column ``w{k}``/``g{k}`` of ``modes.csv``.
+    """
+    system = point.system
+    data = {"steady": system.vtk_fields(point.q, point.q)[0]["displacement"]}
+    for k, X in enumerate(point.shapes or [], start=1):
+        if X is None:
+            continue
+        X = X * np.exp(-0.5j * np.angle(np.sum(X * X)))  # the phase that maximizes |Re X|
+        fields = system.vtk_fields(X.real, X.imag)[0]
+        re, im = fields["displacement"], fields["velocity"]  # the displacement maps of Re X and Im X
+        size = np.sqrt((re**2 + im**2).sum(axis=1)).max()
+        data[f"mode{k}"], data[f"mode{k}_imag"] = re / size, im / size
+    series.write(float(omega), data)
 
 
 def write_outputs(result, out, title="", plot=True):
@@ -372,9 +478,9 @@ def write_outputs(result, out, title="", plot=True):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     count = result.frequencies.shape[1]
-    header = "omega," + ",".join(f"w{k + 1}" for k in range(count))
-    np.savetxt(out / "modes.csv", np.column_stack([result.omegas, result.frequencies]), delimiter=",",
-               header=header, comments="", fmt="%.12g")
+    header = ",".join(["omega", *(f"w{k + 1}" for k in range(count)), *(f"g{k + 1}" for k in range(count))])
+    table = np.column_stack([result.omegas, result.frequencies, result.growth])
+    np.savetxt(out / "modes.csv", table, delimiter=",", header=header, comments="", fmt="%.12g")
     write_json(out / "critical.json", result.critical)
     if plot:
         plot_campbell(out / "campbell.png", result, title)
@@ -392,6 +498,10 @@ def plot_campbell(path, result, title=""):
     for k in range(result.frequencies.shape[1]):
         ax.plot(result.omegas, result.frequencies[:, k], "o-", ms=3, label=f"w{k + 1}")
     ax.axhline(0.0, color="k", lw=0.6)
+    flutter = (result.frequencies > 0) & (result.growth > 0)
+    if flutter.any():
+        rows, cols = np.nonzero(flutter)
+        ax.plot(result.omegas[rows], result.frequencies[rows, cols], "kx", ms=7, label="flutter (Re lambda > 0)")
     wc = result.critical.get("critical_omega")
     if wc is not None:
         ax.axvline(wc, color="r", ls="--", label=f"critical {wc:.6g} rad/s")

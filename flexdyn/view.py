@@ -10,7 +10,9 @@ Fields are named as in the files (``displacement``, ``velocity``,
 ``green_strain``, ``pk2_stress``, ``von_mises``, and ``curvature`` on the beam
 path).  A vector is shown by its magnitude and a 3x3 tensor (9 components) by
 its von Mises form ``sqrt(3/2 dev:dev)``; a component is chosen with a suffix:
-``displacement.y``, ``pk2_stress.xy``.
+``displacement.y``, ``pk2_stress.xy``.  A mode-shape series of ``flexdyn modes
+--vtk`` (``DIR/shapes``: ``steady``, ``mode1``, ``mode1_imag``, ... one frame per
+spin speed) is warped by the mode shown.
 
 Off-screen rendering needs an OpenGL that works without a display: VTK's wheels
 (9.4 and newer) find Mesa's EGL (Debian: ``libegl1 libegl-mesa0
@@ -263,8 +265,13 @@ def view(directory, field="displacement", frame=-1, screenshot=None, scale=1.0, 
         for key, value in _offscreen_env().items():
             os.environ.setdefault(key, value)
 
-    warped = warp and "displacement" in mesh.point_data
-    body = mesh.warp_by_vector("displacement", factor=scale) if warped else mesh
+    # a run's series warps by its displacement; a mode-shape series (flexdyn modes --vtk, no
+    # displacement, one frame per spin speed) by the mode shown
+    modal = "displacement" not in mesh.point_data
+    shape = field.split(".")[0]
+    warp_by = shape if modal and np.shape(mesh.point_data.get(shape, ()))[1:] == (3,) else "displacement"
+    warped = warp and warp_by in mesh.point_data
+    body = mesh.warp_by_vector(warp_by, factor=scale) if warped else mesh
     lines = _is_line(mesh)
     extent = np.ptp(np.asarray(mesh.points), axis=0)
     size = float(extent.max()) or 1.0
@@ -283,9 +290,10 @@ def view(directory, field="displacement", frame=-1, screenshot=None, scale=1.0, 
                      scalar_bar_args={"title": label, "color": "black", "vertical": True,
                                       "position_x": 0.86, "position_y": 0.2, "height": 0.6, "width": 0.06,
                                       "title_font_size": 16, "label_font_size": 14})
-    title = f"{label} at t = {t:.6g} s (frame {index} of {len(times) - 1})"
+    at = f"omega = {t:.6g} rad/s" if modal else f"t = {t:.6g} s"
+    title = f"{label} at {at} (frame {index} of {len(times) - 1})"
     if warped:
-        title += f", displacement x{scale:g}"
+        title += f", {warp_by} x{scale:g}"
     plotter.add_text(title, position="upper_edge", font_size=12, color="black")
     plotter.view_xy()  # the plane of rotation, looking down the axis
     plotter.add_axes(color="black")

@@ -24,7 +24,7 @@ from scipy.optimize import brentq
 
 import flexdyn
 from flexdyn.cli import main
-from flexdyn.modes import parse_omegas, signed_frequencies
+from flexdyn.modes import _eigen_dense, parse_omegas, spectrum
 
 from beam_helpers import AREA, E, G, INERTIA, KAPPA, RHO
 
@@ -93,6 +93,38 @@ def test_solid_cantilever_bending_at_rest_is_euler_bernoulli():
         errors.append(w[0] / exact - 1)
     assert 0 < errors[1] < 5e-4
     assert errors[0] / errors[1] > 2.5
+
+
+def _cantilever_shape(x, length=10.0):
+    """The first Euler-Bernoulli cantilever mode, |phi_1(x)| / max |phi_1|."""
+    b = BETA_L[0]
+    k, s = b / length, (np.cosh(b) + np.cos(b)) / (np.sinh(b) + np.sin(b))
+    phi = np.cosh(k * x) - np.cos(k * x) - s * (np.sinh(k * x) - np.sin(k * x))
+    return np.abs(phi) / np.abs(phi).max()
+
+
+def test_solid_mode_shapes_as_vtk(tmp_path):
+    """``shapes=True`` writes one VTK frame per speed.  At rest the first bending shape (a y-z mix of
+    the degenerate pair: its magnitude is the shape) approaches the Euler-Bernoulli phi_1 at about
+    O(h^2): measured largest deviation 1.9e-3 on 10 elements, 5.1e-4 on 20.  At 3 rad/s the pair
+    splits: mode 1 in the plane of rotation (y, softened), mode 2 flapwise (z)."""
+    import meshio
+
+    deviation = []
+    for n in (10, 20):
+        out = tmp_path / f"n{n}"
+        flexdyn.modes(_solid_cantilever(n), model="solid", omegas=[0.0, 3.0], count=2, out=out, shapes=True)
+        frames = sorted((out / "shapes" / "vtk").glob("*.vtu"))
+        assert len(frames) == 2 and (out / "shapes" / "solution.pvd").exists()
+        rest = meshio.read(frames[0])
+        size = np.linalg.norm(rest.point_data["mode1"], axis=1)
+        assert size.max() == pytest.approx(1.0, abs=1e-6)  # the imaginary part is ~1e-5 at rest
+        deviation.append(np.abs(size - _cantilever_shape(rest.points[:, 0])).max())
+    assert deviation[0] < 2.5e-3 and deviation[0] / deviation[1] > 3.0
+    spun = meshio.read(frames[1]).point_data
+    lateral, flap = np.abs(spun["mode1"]).max(axis=0), np.abs(spun["mode2"]).max(axis=0)
+    assert lateral[1] > 0.999 and lateral[2] < 1e-4 and flap[2] > 0.999 and flap[1] < 1e-4
+    assert np.abs(spun["steady"][:, 0]).max() > 0  # the centrifugal stretch
 
 
 # -- the rotating cantilever (Hodges & Rutkowski 1981) -------------------------------------------
@@ -249,11 +281,40 @@ def test_critical_speed_is_grid_independent():
 # -- pieces ---------------------------------------------------------------------------------------
 
 
-def test_signed_frequencies():
-    lam = np.array([2j, -2j, 1.5, -1.5, 0.1 + 5j, 0.1 - 5j, 7j, -7j])
-    np.testing.assert_allclose(signed_frequencies(lam), [-1.5, 2.0, 5.0, 7.0])
-    np.testing.assert_allclose(signed_frequencies(lam, 6)[:4], [-1.5, 2.0, 5.0, 7.0])
-    assert np.isnan(signed_frequencies(lam, 6)[4:]).all()
+def test_spectrum_signed_frequencies():
+    lam = np.array([2j, -2j, 1.5, -1.5, 5j, -5j, 7j, -7j])
+    w, g, index = spectrum(lam)
+    np.testing.assert_allclose(w, [-1.5, 2.0, 5.0, 7.0])
+    np.testing.assert_allclose(g, [1.5, 0.0, 0.0, 0.0])
+    np.testing.assert_allclose(lam[index], [1.5, 2j, 5j, 7j])
+    w6, g6, index6 = spectrum(lam, 6)
+    np.testing.assert_allclose(w6[:4], w)
+    assert np.isnan(w6[4:]).all() and np.isnan(g6[4:]).all() and list(index6[4:]) == [-1, -1]
+
+
+def _gyroscopic_pair(a, b, g):
+    """M = I, C = g [[0, -1], [1, 0]], K = -diag(a, b): lambda^4 + (g^2 - a - b) lambda^2 + a b = 0."""
+    return -np.diag([a, b]), g * np.array([[0.0, -1.0], [1.0, 0.0]]), np.eye(2)
+
+
+def test_spectrum_flutter_of_a_gyroscopic_pair():
+    """Gyroscopic stabilization of two negative stiffnesses (a, b) = (1, 4): stable for g > sqrt(a) + sqrt(b)
+    = 3, flutter below.  Closed form: lambda^2 = (-p +- sqrt(p^2 - 4ab)) / 2, p = g^2 - a - b; in flutter
+    (p^2 < 4ab) lambda = (ab)^(1/4) exp(i theta / 2), theta = arg(lambda^2), a growing root mu + i w."""
+    a, b = 1.0, 4.0
+    g = 3.5  # stable: two neutral frequencies
+    p = g * g - a - b
+    exact = np.sqrt([(p - np.sqrt(p * p - 4 * a * b)) / 2, (p + np.sqrt(p * p - 4 * a * b)) / 2])
+    w, growth, _ = spectrum(_eigen_dense(*_gyroscopic_pair(a, b, g))[0])
+    np.testing.assert_allclose(w, exact, rtol=1e-12)
+    assert np.all(growth == 0.0)
+    g = 2.8  # flutter: one growing oscillation (its decaying mirror dropped)
+    p = g * g - a - b
+    lam2 = complex(-p, np.sqrt(4 * a * b - p * p)) / 2
+    root = (a * b) ** 0.25 * np.exp(0.5j * np.angle(lam2))
+    w, growth, _ = spectrum(_eigen_dense(*_gyroscopic_pair(a, b, g))[0])
+    assert w.size == 1 and root.real > 0.1
+    assert w[0] == pytest.approx(root.imag, rel=1e-12) and growth[0] == pytest.approx(root.real, rel=1e-12)
 
 
 @pytest.mark.parametrize("text", ["1:2", "a:2:3", "2:1:4", "0:1:0", "0:1:1.5", "0:inf:3", ""])
@@ -273,13 +334,13 @@ def test_sparse_and_dense_eigen_solvers_agree():
     Tolerance 2e-5 relative: cond(K) ~ 5e11 on this slender mesh, so the low eigenvalues of either
     solver are determined only to about eps cond(K) (the dense QZ is the less accurate of the two)."""
     import scipy.sparse as sp
-    from flexdyn.modes import _eigenvalues_dense, _eigenvalues_sparse, _system, linearize, steady_state
+    from flexdyn.modes import _eigen_sparse, _system, linearize, steady_state
 
     system = _system(_solid_cantilever(6), "solid", 3.0)
     K, C, M = linearize(system, steady_state(system))
     assert sp.issparse(K)
-    dense = signed_frequencies(_eigenvalues_dense(K.toarray(), C.toarray(), M.toarray()), 6)
-    sparse = signed_frequencies(_eigenvalues_sparse(K, C, M, 6), 6)
+    dense = spectrum(_eigen_dense(K.toarray(), C.toarray(), M.toarray())[0], 6)[0]
+    sparse = spectrum(_eigen_sparse(K, C, M, 6)[0], 6)[0]
     np.testing.assert_allclose(sparse, dense, rtol=2e-5)
 
 
@@ -290,14 +351,19 @@ def test_cli_modes_writes_files(tmp_path, capsys):
     assert main(["modes", EX3, "--omega", "2:4:5", "--count", "3", "--out", str(tmp_path)]) == 0
     with open(tmp_path / "modes.csv", newline="") as f:
         rows = list(csv.reader(f))
-    assert rows[0] == ["omega", "w1", "w2", "w3"]
+    assert rows[0] == ["omega", "w1", "w2", "w3", "g1", "g2", "g3"]
     data = np.array(rows[1:], float)
     np.testing.assert_allclose(data[:, 0], [2.0, 2.5, 3.0, 3.5, 4.0])
-    assert np.all(np.diff(data[:, 1:], axis=1) >= 0)
+    assert np.all(np.diff(data[:, 1:4], axis=1) >= 0)
+    # below the critical speed all modes are neutral; above it mode 1 diverges at rate -w1
+    np.testing.assert_array_equal(data[:3, 4:], 0.0)
+    np.testing.assert_allclose(data[3:, 4], -data[3:, 1], rtol=1e-12)
+    np.testing.assert_array_equal(data[3:, 5:], 0.0)
     critical = json.loads((tmp_path / "critical.json").read_text())
     assert {"critical_omega", "model", "tolerance", "method", "bracket"} <= set(critical)
     assert critical["model"] == "beam" and critical["bracket"] == [3.0, 3.5]
     assert critical["critical_omega"] == pytest.approx(3.23365, abs=1e-5)
+    assert critical["flutter"]["first_omega"] is None
     assert (tmp_path / "campbell.png").stat().st_size > 0
     assert "3.2336" in capsys.readouterr().out
 

@@ -252,3 +252,21 @@ def test_screenshot_of_undeformed_frame_zero(beam, tmp_path):
     assert png == tmp_path / "sub" / "zero.png"
     image, background = _picture(png)
     assert image.std() > 5
+
+
+def test_screenshot_of_a_mode_shape(tmp_path):
+    """``modes --vtk`` then ``view DIR/shapes``: the frame is warped by the mode shown.  The first
+    cantilever mode scaled so that its tip moves 1 m, x 2, on a 10 m span: the tip 20 % of the span
+    off the root's line (the sign of an eigenvector is arbitrary)."""
+    _offscreen()
+    ex3 = str(Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex3.toml")
+    assert main(["modes", ex3, "--omega", "0:3:2", "--count", "2", "--vtk", "--out", str(tmp_path), "--quiet"]) == 0
+    png = tmp_path / "mode1.png"
+    assert main(["view", str(tmp_path / "shapes"), "--field", "mode1", "--frame", "0", "--scale", "2",
+                 "--screenshot", str(png)]) == 0
+    image, _ = _picture(png)
+    coloured = (image.max(axis=2) - image.min(axis=2) > 60)[80:700, :1300]
+    rows, columns = np.nonzero(coloured)
+    left, right = columns < columns.min() + 50, columns > columns.max() - 50
+    drop, span = abs(rows[right].mean() - rows[left].mean()), np.ptp(columns)
+    assert 0.12 * span < drop < 0.3 * span, (drop, span)
