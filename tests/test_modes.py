@@ -398,3 +398,18 @@ def test_time_domain_agrees_with_the_linear_critical_speed():
     above = flexdyn.run(scene.replace(motion__omega=wc + 0.004), progress=False)
     assert below.status == "ok" and np.abs(below.probes["tip"][:, 1]).max() < 0.0101
     assert np.abs(above.probes["tip"][:, 1]).max() > 1.0
+
+
+def test_time_domain_grows_at_the_linearized_rate():
+    """Example 3 at 3.239 rad/s from a 0.1 mm deflection at rest: the tip grows like exp(mu t) with the
+    growth rate ``modes`` gives (g1 = 0.21871 1/s).  Fit of log|v| over 16-24 s, where the tip is still
+    below 1 cm (linear): the decaying twin exp(-mu t) is down to 1e-3 of the growing part by 16 s and
+    the oscillatory modes wobble the fit by a few 1e-4; measured 0.21862, tolerance 2e-3 relative."""
+    speed = 3.239
+    mu = flexdyn.modes(flexdyn.load_scene(EX3), omegas=[speed], count=1).growth[0, 0]
+    r = flexdyn.run(flexdyn.load_scene(EX3, **{"motion.omega": speed, "initial.amplitude": 1e-4, "time.end": 24.0}))
+    window = r.t >= 16.0
+    v = np.abs(r.probes["tip"][window, 1])
+    assert v.max() < 0.01
+    rate = np.polyfit(r.t[window], np.log(v), 1)[0]
+    assert rate == pytest.approx(mu, rel=2e-3)
