@@ -96,8 +96,13 @@ def model_class(scene, model):
 
 
 def build_model(scene, model, motion):
-    """The discrete model of a scene on the chosen path."""
-    return model_class(scene, model).from_scene(scene, motion)
+    """The discrete model of a scene on the chosen path; its input errors name the scene file."""
+    try:
+        return model_class(scene, model).from_scene(scene, motion)
+    except SceneError as exc:
+        if exc.source is not None:
+            raise
+        raise SceneError(exc.message, source=scene.source, key=exc.key) from exc
 
 
 def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
@@ -130,10 +135,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     SolverError
         When Newton fails after all step reductions (outputs are written first).
     """
-    cls = model_class(scene, model)
+    model_class(scene, model)  # imports the path's modules before the clock starts
     start = time.perf_counter()
     motion = motion or build_motion(scene)
-    system = cls.from_scene(scene, motion)
+    system = build_model(scene, model, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0 = system.initial_displacement(scene.initial.shape, scene.initial.amplitude)
     v0 = np.zeros_like(q0)

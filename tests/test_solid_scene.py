@@ -22,8 +22,9 @@ def test_fix_components_on_a_named_boundary():
 @pytest.mark.parametrize("entry", ["root", "root:q", ":x", "nowhere:x"])
 def test_bad_fix_entries_are_scene_errors(entry):
     scene = flexdyn.load_scene(EX1, overrides=["solid.elements=2", f'solid.fix=["{entry}"]'])
-    with pytest.raises(flexdyn.SceneError, match="solid.fix|nowhere"):
+    with pytest.raises(flexdyn.SceneError, match="solid.fix|nowhere") as info:
         build_model(scene, "solid", build_motion(scene))
+    assert info.value.source == scene.source and str(info.value).startswith(str(scene.source))
 
 
 def test_point_probe_matches_the_nodal_displacement():
