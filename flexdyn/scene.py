@@ -54,6 +54,9 @@ class _Required:
 
 
 REQUIRED = _Required()
+
+#: The beam's geometry: required unless the scene meshes the body (solid.mesh; the beam path checks them).
+MESH_GEOMETRY = ("body.length", "body.area", "body.inertia")
 """Default of a parameter that every scene must give."""
 
 
@@ -157,7 +160,9 @@ PARAMETERS = (
               "Poisson's ratio nu, giving G = E/(2(1 + nu)). "
               "Give exactly one of material.shear and material.poisson.",
               Range(-1, 0.5, low_open=True, high_open=True)),
-    Parameter("body.length", "float", REQUIRED, "m", "Length of the undeformed centre line.", _POSITIVE),
+    Parameter("body.length", "float", REQUIRED, "m",
+              "Length of the undeformed centre line (a scene with solid.mesh may leave the body.length, "
+              "body.area and body.inertia out: then it runs on the solid path only).", _POSITIVE),
     Parameter("body.area", "float", REQUIRED, "m^2", "Cross-section area.", _POSITIVE),
     Parameter("body.inertia", "float", REQUIRED, "m^4",
               "Second moment of area for bending in the plane of rotation.", _POSITIVE),
@@ -214,7 +219,8 @@ PARAMETERS = (
               "Gravitational acceleration in inertial components (X, Y, Z), mapped into the turning body "
               "frame by A(t) (Eq. 36); the planar beam path takes its in-plane part.", size=3),
     Parameter("limits.max_displacement", "float", None, "m",
-              "A run stops as diverged when a displacement exceeds this; unset means body.length.",
+              "A run stops as diverged when a displacement exceeds this; unset means body.length "
+              "(on a mesh without body.length: the mesh's largest extent).",
               _POSITIVE),
     Parameter("output.every", "int", 1, "", "Write every n-th step to the history.", _COUNT),
     Parameter("output.plot", "bool", True, "", "Plot the probe histories."),
@@ -367,8 +373,9 @@ class Scene:
         return m.young / (2 * (1 + m.poisson)) if m.shear is None else m.shear
 
     @property
-    def max_displacement(self) -> float:
-        """Displacement limit (m): ``limits.max_displacement``, else ``body.length``."""
+    def max_displacement(self):
+        """Displacement limit (m): ``limits.max_displacement``, else ``body.length`` (None on a mesh
+        scene without it: the model's size then)."""
         limit = self.limits.max_displacement
         return self.body.length if limit is None else limit
 
@@ -671,12 +678,14 @@ def _build(data, overrides, source, base_dir):
     def fail(message, key):
         return SceneError(message + (_FROM_OVERRIDE if key in overridden else ""), source=source, key=key)
 
+    mesh_scene = bool(given.get("solid.mesh"))
+
     def resolve(param, key, value):
         if value is None:
-            if param.required:
+            if param.required and not (mesh_scene and key in MESH_GEOMETRY):
                 unit = f" [{param.unit}]" if param.unit else ""
                 raise fail(f"missing required parameter ({param.meaning.rstrip('.')}{unit})", key)
-            return param.default
+            return None if param.required else param.default  # a mesh scene's beam geometry
         try:
             return _convert(param, value)
         except ValueError as error:
@@ -709,6 +718,8 @@ def _build(data, overrides, source, base_dir):
             raise fail(f"no such file: {values['motion.table']}", "motion.table")
 
     length = values["body.length"]
+    if probes is None and length is None and not probe_overrides:
+        raise fail("a scene on a mesh without body.length needs a [probes] table (point = [x, y, z])", "probes")
     tables = {"tip": {"s": length}} if probes is None else probes
     for name, fields in probe_overrides.items():
         tables.setdefault(name, {}).update(fields)
@@ -721,7 +732,7 @@ def _build(data, overrides, source, base_dir):
             continue
         key = f"probes.{name}.s"
         probe_at[name] = s = resolve(_PROBE_S, key, fields["s"])
-        if s > length:
+        if length is not None and s > length:
             raise fail(f"probe {name!r} at s = {s} m lies outside the body (0 to {length} m)", key)
     return Scene(values, probe_at, source=source, base_dir=base_dir, data=data, overrides=overrides)
 

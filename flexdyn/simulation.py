@@ -186,7 +186,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     stats = StepStats()
     bar = Progress(scene.time.end, enabled=progress)
     state = failure = None
-    bound = scene.max_displacement
+    bound = scene.max_displacement or system.size
     try:
         steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step,
                           scene.integrator.tolerance, scene.integrator.max_iterations,

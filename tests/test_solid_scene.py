@@ -1,10 +1,14 @@
 """Scene-level supports and probes of the solid path: solid.fix, point probes."""
 
+import tomllib
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import flexdyn
 from flexdyn.equilibrium import static_equilibrium
+from flexdyn.scene import scene_from_dict
 from flexdyn.simulation import build_model, build_motion
 
 EX1 = "examples/weng1992_ex1.toml"
@@ -53,3 +57,34 @@ def test_disk_scene_clamped_on_its_hub():
     scene = flexdyn.load_scene(DISK)
     m = build_model(scene, "solid", build_motion(scene))
     assert m.probe_names == ["rim", "mid_radius"] and 3 * m.nodes - m.ndof > 0
+
+
+def test_tip_force_on_a_mesh_file_equals_the_generated_mesh():
+    """loads.tip_force on a mesh file is spread over its boundary "tip" by that boundary's area: the
+    10-element Example 1 mesh file deflects as the generated mesh of the same geometry (1e-10), both
+    0.6 % under Euler-Bernoulli's P L^3 / 3 EI = 0.02381 m (sliding clamp, 10 hex2 elements)."""
+    common = ["loads.tip_force=[0.0, 1.0]", "motion.kind='none'", "solid.clamp='sliding'", "terms.strain='linear'",
+              "solid.elements=10"]
+    tips = []
+    for extra in ([], ["solid.mesh='../meshes/ex1_beam_hex.msh'"]):
+        scene = flexdyn.load_scene(EX1, overrides=common + extra)
+        m = build_model(scene, "solid", build_motion(scene))
+        tips.append(m.probe(static_equilibrium(m))[0, 1])
+    assert tips[1] == pytest.approx(tips[0], rel=1e-10)
+    assert tips[1] == pytest.approx(1.0 * 10.0**3 / (3 * 7e10 * 2e-7), rel=1e-2)
+
+
+def test_mesh_scenes_need_no_beam_geometry():
+    """The disk scene has no [body]: the solid path builds it and bounds displacements by the mesh's
+    extent (its 2 m diameter); the beam path says what it misses and where."""
+    scene = flexdyn.load_scene(DISK)
+    assert scene.body.length is None and scene.max_displacement is None
+    m = build_model(scene, "solid", build_motion(scene))
+    assert m.size == pytest.approx(2.0, rel=1e-9)
+    with pytest.raises(flexdyn.SceneError, match="needs body.length, body.area, body.inertia") as info:
+        build_model(scene, "beam", build_motion(scene))
+    assert info.value.source == scene.source
+    data = tomllib.loads(Path(scene.source).read_text())
+    data.pop("probes")
+    with pytest.raises(flexdyn.SceneError, match="needs a \\[probes\\] table"):
+        scene_from_dict(data, base_dir=scene.base_dir)

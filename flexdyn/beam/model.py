@@ -197,6 +197,10 @@ class BeamModel:
     def from_scene(cls, scene, motion):
         """Build the model a scene describes (``[body]``, ``[material]``, ``[beam]``, ``[terms]``)."""
         b = scene.body
+        missing = [f"body.{name}" for name in ("length", "area", "inertia") if getattr(b, name) is None]
+        if missing:
+            raise SceneError(f"the beam path needs {', '.join(missing)} (this scene gives only a solid.mesh: "
+                             "run it with --model solid)", source=scene.source, key=missing[0])
         drop = set(scene.terms.drop)
         fields = ("u", "vb") if "shear" in drop else ("u", "vb", "vs")
         constraints = support_constraints(scene.supports.root, scene.supports.tip, b.length)
@@ -299,6 +303,11 @@ class BeamModel:
         out = np.zeros((len(self.probe_names), 3))
         out[:, :2] = (self._probes @ q).reshape(2, -1).T
         return out
+
+    @property
+    def size(self):
+        """The span (m): the default displacement bound."""
+        return self.span.length
 
     def max_displacement(self, q):
         """Largest displacement magnitude over the quadrature points (m)."""

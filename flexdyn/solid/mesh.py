@@ -16,12 +16,12 @@ of ``meshes/``, written by ``meshes/make_meshes.py``).
 import warnings
 
 import numpy as np
-from skfem import (ElementHex1, ElementHex2, ElementHexS2, ElementTetP1, ElementTetP2, MeshHex,
+from skfem import (ElementHex1, ElementHex2, ElementHexS2, ElementTetP1, ElementTetP2, FacetBasis, MeshHex,
                    MeshTet)
 
 from ..errors import SceneError
 
-__all__ = ["ELEMENTS", "element_for", "section", "beam_mesh", "load_mesh", "hex_grid", "disk_mesh",
+__all__ = ["ELEMENTS", "boundary_area", "element_for", "section", "beam_mesh", "load_mesh", "hex_grid", "disk_mesh",
            "save_gmsh"]
 
 #: name -> (element class, default quadrature order, mesh family)
@@ -32,6 +32,18 @@ ELEMENTS = {
     "hex1": (ElementHex1, 3, "hex"),
     "tetp1": (ElementTetP1, 2, "tet"),
 }
+
+
+def boundary_area(mesh, name, key):
+    """Area (m^2) of the boundary ``name`` of ``mesh``, on the mesh's own (possibly curved) geometry.
+
+    ``key``: the scene key to name when the boundary does not exist.
+    """
+    facets = (mesh.boundaries or {}).get(name)
+    if facets is None:
+        raise SceneError(f"the mesh has no boundary named {name!r} (it has: "
+                         f"{', '.join(mesh.boundaries or {}) or 'none'})", key=key)
+    return float(FacetBasis(mesh, mesh.elem(), facets=facets).dx.sum())
 
 
 def element_for(name, mesh):

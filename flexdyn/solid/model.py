@@ -26,7 +26,7 @@ from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 from ..equilibrium import deflected_equilibrium
 from ..errors import SceneError
 from .elasticity import ElasticKernel, lame, pk2_stress
-from .mesh import beam_mesh, element_for, load_mesh, section
+from .mesh import beam_mesh, boundary_area, element_for, load_mesh, section
 
 __all__ = ["SolidModel", "TERMS"]
 
@@ -275,16 +275,16 @@ class SolidModel:
                 probes[name] = cls.section_probe(x0 + at, depth, width)
             else:
                 probes[name] = ([(x0 + at, 0.0, 0.0)], [1.0])
-        area = depth * width if depth else None
         tractions, body_force = {}, (0.0, 0.0, 0.0)
-        if any(scene.loads.tip_force):
-            if area is None:
-                raise SceneError("loads.tip_force needs a generated beam mesh (its tip area)", key="loads")
+        if any(scene.loads.tip_force):  # spread evenly over the boundary "tip"
+            area = boundary_area(mesh, "tip", "loads.tip_force")
             tractions["tip"] = (*np.asarray(scene.loads.tip_force) / area, 0.0)
         if any(scene.loads.line_load):
-            if area is None:
-                raise SceneError("loads.line_load needs a generated beam mesh (its area)", key="loads")
-            body_force = (*np.asarray(scene.loads.line_load) / area, 0.0)
+            if depth is None:
+                raise SceneError("loads.line_load (force per unit length of a beam) needs a generated beam "
+                                 "mesh; on a mesh file give a body force through the Python API (SolidModel "
+                                 "body_force, N/m^3)", key="loads.line_load")
+            body_force = (*np.asarray(scene.loads.line_load) / (depth * width), 0.0)
         return cls(mesh, scene.solid.element, density, scene.material.young, scene.poisson, motion, fixed,
                    scene.terms.strain, scene.terms.drop, probes, scene.solid.quadrature or None,
                    tractions, body_force, scene.loads.gravity)
@@ -349,6 +349,11 @@ class SolidModel:
     def probe(self, q):
         """Body-frame displacements ``(u, v, w)`` of each probe (section means), (n_probes, 3), m."""
         return (self._probe @ q).reshape(-1, 3)
+
+    @property
+    def size(self):
+        """The largest extent of the undeformed body (m): the default displacement bound."""
+        return float(np.ptp(self.X, axis=0).max())
 
     def max_displacement(self, q):
         """Largest nodal displacement magnitude (m)."""
