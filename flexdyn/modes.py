@@ -51,7 +51,7 @@ from .motion import ConstantSpin
 from .simulation import MODELS, build_model, build_motion
 from .errors import SceneError, SolverError
 
-__all__ = ["ModesResult", "modes", "steady_state", "linearize", "spectrum", "stiffness_indicator",
+__all__ = ["ModesResult", "modes", "steady_state", "linearize", "frozen_modes", "spectrum", "stiffness_indicator",
            "default_omegas", "parse_omegas", "DEFAULT_COUNT", "DEFAULT_XTOL"]
 
 DEFAULT_COUNT = 6  #: frequencies per speed
@@ -132,17 +132,39 @@ def steady_state(system, q=None, tolerance=1e-10, max_iterations=30):
     return static_equilibrium(system, 0.0, q, tolerance, max_iterations)
 
 
-def linearize(system, q, K=None):
-    """``(K, C, M)``: the model's tangents dR/dq, dR/dv, dR/da at ``(q, 0, 0)`` (dense or sparse).
+def linearize(system, q, K=None, t=0.0, v=None, a=None):
+    """``(K, C, M)``: the model's tangents dR/dq, dR/dv, dR/da at ``(t, q, v, a)`` (dense or sparse).
 
-    ``K``: the stiffness when already evaluated at ``q`` (by the steady-state Newton).
+    ``v`` and ``a`` default to zero (a steady state); ``K``: the stiffness when already evaluated
+    there (by the steady-state Newton).
     """
     z = np.zeros(system.ndof)
+    v, a = (z if v is None else v), (z if a is None else a)
     if K is None:
-        K = system.evaluate(0.0, q, z, z, 1.0, 0.0, 0.0)[1]
-    C = system.evaluate(0.0, q, z, z, 0.0, 1.0, 0.0)[1]
-    M = system.evaluate(0.0, q, z, z, 0.0, 0.0, 1.0)[1]
+        K = system.evaluate(t, q, v, a, 1.0, 0.0, 0.0)[1]
+    C = system.evaluate(t, q, v, a, 0.0, 1.0, 0.0)[1]
+    M = system.evaluate(t, q, v, a, 0.0, 0.0, 1.0)[1]
     return K, C, M
+
+
+def frozen_modes(system, state, count=DEFAULT_COUNT):
+    """The spectrum of the linearization about one state of a run, its coefficients frozen in time.
+
+    ``state`` (a :class:`flexdyn.integrator.State`, e.g. ``Result.final_state``) need not be an
+    equilibrium: ``M dx'' + C dx' + K dx = 0`` with the tangents at ``(t, q, v, a)`` describes small
+    perturbations over times short against those on which the state and the motion change.  A positive
+    growth rate then says the run's own solution grows, and how fast: the evidence that a divergence
+    is physical, not numerical.
+
+    Returns
+    -------
+    (frequencies, growth, shapes)
+        As :func:`spectrum`; ``shapes``: the eigenvector (complex coordinates) of each mode, or None.
+    """
+    K, C, M = linearize(system, state.q, None, state.t, state.v, state.a)
+    lam, X = _eigen_sparse(K, C, M, count, vectors=True) if sp.issparse(K) else _eigen_dense(K, C, M, True)
+    freqs, growth, index = spectrum(lam, count)
+    return freqs, growth, [X[:, i] if i >= 0 else None for i in index]
 
 
 def _eigen_dense(K, C, M, vectors=False):

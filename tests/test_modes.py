@@ -413,3 +413,28 @@ def test_time_domain_grows_at_the_linearized_rate():
     assert v.max() < 0.01
     rate = np.polyfit(r.t[window], np.log(v), 1)[0]
     assert rate == pytest.approx(mu, rel=2e-3)
+
+
+@pytest.mark.slow
+def test_frozen_modes_explain_the_strip_buckling():
+    """Example 1 on the literal strip (10 hex2 elements) buckles out of plane during the spin-up.  The
+    linearization about the run's own state at t = 5.1 s (``frozen_modes``) has one fast-growing mode,
+    root-heavy like the run's growing motion (w / w_tip at L/4 below -5 in both; measured -7.7 and
+    -6.8 at 5.0 s), and its growth rate is the run's: measured 10.0 against the slope 9.2 1/s of
+    ln|w_tip| over 5.0-5.1 s.  Tolerance 15 %: the rate itself rises by 37 % over 4.5-5.5 s
+    (8.4 -> 11.5 1/s on 20 elements), which the frozen coefficients leave out."""
+    from flexdyn.modes import frozen_modes
+    from flexdyn.simulation import build_model, build_motion
+
+    scene = flexdyn.load_scene(EXAMPLES / "weng1992_ex1_strip.toml", **{"time.end": 5.1, "solid.elements": 10})
+    r = flexdyn.run(scene, model="solid")
+    system = build_model(scene, "solid", build_motion(scene))
+    freqs, growth, shapes = frozen_modes(system, r.final_state, 3)
+    assert freqs[0] == -growth[0] and growth[0] > 2 * growth[1] > 0  # one dominant divergent mode
+    window = r.t >= 5.0
+    observed = np.polyfit(r.t[window], np.log(np.abs(r.probes["tip"][window, 2])), 1)[0]
+    assert growth[0] == pytest.approx(observed, rel=0.15)
+    mode = system.probe(shapes[0].real)[:, 2]  # probes quarter, mid, three_quarter, tip
+    run = np.array([r.probes[name][-1, 2] for name in ("quarter", "mid", "three_quarter", "tip")])
+    assert mode[0] / mode[-1] < -5 and run[0] / run[-1] < -5
+    assert np.all(np.sign(mode / mode[-1]) == np.sign(run / run[-1]))
