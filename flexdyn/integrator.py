@@ -235,12 +235,18 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
 
     ``reuse_tangent`` keeps factorizations across iterations and steps (see
     :class:`Tangent`); default: when the model's tangent is sparse.
+
+    A model that defines ``accept(state)`` sees every accepted (sub)step and
+    returns the state to continue from: a model on a Lie group moves its
+    reference attitude by the step's rotation increment and zeroes that
+    increment there (see :mod:`flexdyn.rigid`).
     """
     stats = stats if stats is not None else StepStats()
     a0 = initial_acceleration(model, t0, q0, v0)
     if reuse_tangent is None:
         reuse_tangent = not isinstance(model.evaluate(t0, q0, v0, a0, 0.0, 0.0, 1.0)[1], np.ndarray)
     tangent = Tangent(reuse_tangent)
+    accept = getattr(model, "accept", lambda state: state)
     state = State(t0, np.array(q0, float), np.array(v0, float), a0, a0.copy())
     n = max(0, math.ceil((t_end - t0) / h - 1e-9))
 
@@ -269,7 +275,7 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
             return advance(half, step / 2, depth + 1)
         stats.newton_iterations += iterations
         stats.factorizations = tangent.factorizations
-        return new
+        return accept(new)
 
     for k in range(1, n + 1):
         t_next = min(t0 + k * h, t_end)

@@ -1,0 +1,237 @@
+"""The rigid-body special case, Eq. (59): six coordinates and the inertia dyadic only.
+
+A rigid body of mass ``m`` has a reference point G fixed in it, its centre of
+mass at ``c`` (body components, the paper's ``rho_C``) and the inertia dyadic
+``I`` about G (body components).  Eq. (59) with the generalized speeds
+``u = (r_G', omega)`` (inertial velocity of G, body-frame angular velocity),
+whose velocity coefficients are ``gamma^G_j = e_j, beta_j = 0`` for the first
+three and ``gamma^G_j = 0, beta_j = e_j`` for the last three, reads
+
+    m (r_G'' + A^T (omega' x c + omega x (omega x c))) = m g + F
+    I omega' + omega x I omega + m c x (A r_G'') = c x (A m g) + tau
+
+(``A`` inertial to body components, Eq. 16; ``g`` gravity and ``F`` a
+constant force, inertial components; ``tau`` a constant torque about G, body
+components).  A pin at G (``pinned=True``) is the constraint ``r_G'' = 0``;
+eliminating it through the generalized speeds (Eqs. 52-57, with ``Phi``
+selecting ``omega``) leaves the last three rows and columns.
+
+Rotation parametrization: the attitude lives on the rotation group.  The model
+keeps a reference rotation ``R_n = A^T`` (body to inertial) of the last
+accepted step, and its rotational unknown is an incremental rotation vector
+``psi`` with ``R = R_n exp(psi~)``; velocities and accelerations are the body
+angular velocity and its derivative.  Because the integrator's ``q`` then
+starts each step at ``psi = 0``, its update ``psi_{n+1} = h v_n + h^2 ((1/2 -
+beta) x_n + beta x_{n+1})`` is the Lie-group generalized-alpha method of
+Bruls & Cardona (2010) / Arnold, Bruls & Cardona (2012), second-order
+accurate, and after the step :meth:`RigidBody.accept` moves ``R_n`` by
+``exp(psi)`` and sets ``psi`` back to 0.  Why not quaternions: a unit
+quaternion needs a normalization constraint (an index-3 algebraic equation
+and a multiplier) and a kinematic equation for its derivative; the rotation
+vector increment needs neither, never meets a singularity (``|psi|`` is one
+step's rotation), and keeps any number of turns and any attitude valid.  The
+tangent ``T(psi)`` of the exponential map (``exp(psi + dpsi) = exp(psi)
+exp(T(psi) dpsi)``) enters the derivatives with respect to ``psi``.
+"""
+
+import math
+
+import numpy as np
+
+__all__ = ["RigidBody", "skew", "rotation", "tangent_operator", "simulate"]
+
+
+def skew(x):
+    """The matrix ``x~`` of ``x~ y = x cross y``."""
+    return np.array([[0.0, -x[2], x[1]], [x[2], 0.0, -x[0]], [-x[1], x[0], 0.0]])
+
+
+def rotation(psi):
+    """``exp(psi~)``: rotation by ``|psi|`` about ``psi`` (Rodrigues)."""
+    phi = math.sqrt(psi @ psi)
+    K = skew(psi)
+    if phi < 1e-8:
+        return np.eye(3) + K + 0.5 * K @ K
+    return np.eye(3) + (math.sin(phi) / phi) * K + ((1.0 - math.cos(phi)) / phi ** 2) * K @ K
+
+
+def tangent_operator(psi):
+    """``T(psi)`` with ``exp(psi + dpsi) = exp(psi) exp(T(psi) dpsi)`` to first order."""
+    phi = math.sqrt(psi @ psi)
+    K = skew(psi)
+    if phi < 1e-5:
+        return np.eye(3) - 0.5 * K + K @ K / 6.0
+    return np.eye(3) - ((1.0 - math.cos(phi)) / phi ** 2) * K + ((phi - math.sin(phi)) / phi ** 3) * K @ K
+
+
+class RigidBody:
+    """Residual and tangent of Eq. (59) for one rigid body, on the rotation group.
+
+    Parameters
+    ----------
+    mass : float
+        ``m`` (kg).
+    inertia : (3, 3) array_like
+        Inertia dyadic about the reference point G, body components (kg m^2).
+    center : (3,) array_like
+        Centre of mass relative to G, body components (m).
+    attitude : (3, 3) array_like
+        Initial rotation body -> inertial (``A^T``).
+    position : (3,) array_like
+        Initial position of G, inertial components (m).
+    gravity, force : (3,) array_like
+        Gravitational acceleration (m/s^2) and a constant force at the centre
+        of mass (N), inertial components.
+    torque : (3,) array_like
+        Constant torque about G, body components (N m).
+    pinned : bool
+        G held fixed in inertial space: three coordinates (the rotation) only.
+
+    Coordinates ``q``: ``(r_G, psi)``, or ``psi`` when pinned; velocities
+    ``(r_G', omega)``, or ``omega``.
+    """
+
+    terms = ("rigid_body",)
+
+    def __init__(self, mass, inertia, center=(0.0, 0.0, 0.0), attitude=None, position=(0.0, 0.0, 0.0),
+                 gravity=(0.0, 0.0, 0.0), force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0), pinned=False):
+        self.mass = float(mass)
+        self.inertia = np.asarray(inertia, dtype=float).reshape(3, 3)
+        self.center = np.asarray(center, dtype=float)
+        self.reference = np.eye(3) if attitude is None else np.asarray(attitude, dtype=float).copy()
+        self.position = np.asarray(position, dtype=float).copy()  # r_G of a pinned body
+        self.gravity = np.asarray(gravity, dtype=float)
+        self.force = np.asarray(force, dtype=float)
+        self.torque = np.asarray(torque, dtype=float)
+        self.pinned = bool(pinned)
+        self.ndof = 3 if self.pinned else 6
+        self._rows = slice(3, 6) if self.pinned else slice(0, 6)
+
+    # -- the state on the group ---------------------------------------------------------
+
+    def _full(self, x, position=False):
+        """A 6-vector ``(translation, rotation)`` from the model's coordinates."""
+        if not self.pinned:
+            return np.asarray(x, dtype=float)
+        return np.concatenate([self.position if position else np.zeros(3), x])
+
+    def attitude(self, q):
+        """Rotation body -> inertial at coordinates ``q`` (``A^T`` of Eq. 16)."""
+        return self.reference @ rotation(self._full(q)[3:])
+
+    def accept(self, state):
+        """Move the reference attitude by the step's increment ``psi`` and zero it (integrator hook)."""
+        psi = state.q[-3:]
+        self.reference = self.reference @ rotation(psi)
+        state.q = state.q.copy()
+        state.q[-3:] = 0.0
+        return state
+
+    # -- the model interface used by the integrators ------------------------------------
+
+    def residual(self, t, q, v, a):
+        """Residual of Eq. (59): inertia forces minus applied forces (N, N m)."""
+        return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0)[0]
+
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (dense, 6x6 or 3x3 when pinned)."""
+        q, v, a = self._full(q, True), self._full(v), self._full(a)
+        m, I, c = self.mass, self.inertia, self.center
+        psi, w, wd, rdd = q[3:], v[3:], a[3:], a[:3]
+        R = self.reference @ rotation(psi)
+        T = tangent_operator(psi)
+        spin = np.cross(wd, c) + np.cross(w, np.cross(w, c))  # body-frame acceleration of the centre rel. G
+        load = R.T @ (m * (rdd - self.gravity) - self.force)  # body components
+        r = np.concatenate([
+            m * (rdd + R @ spin) - m * self.gravity - self.force,
+            I @ wd + np.cross(w, I @ w) + np.cross(c, load) - self.torque,
+        ])
+        J = np.zeros((6, 6))
+        J[:3, 3:] = cq * (-m * R @ skew(spin) @ T) + m * R @ (
+            cv * ((w @ c) * np.eye(3) + np.outer(w, c) - 2.0 * np.outer(c, w)) - ca * skew(c))
+        J[:3, :3] = ca * m * np.eye(3)
+        J[3:, 3:] = cq * skew(c) @ skew(load) @ T + cv * (skew(w) @ I - skew(I @ w)) + ca * I
+        J[3:, :3] = ca * m * skew(c) @ R.T
+        rows = self._rows
+        return r[rows], J[rows, rows]
+
+    # -- what runs report ---------------------------------------------------------------
+
+    def kinetic_energy(self, q, v):
+        """``T = m |r_G'|^2 / 2 + m r_G' . A^T (omega x c) + omega . I omega / 2`` (J)."""
+        v = self._full(v)
+        R = self.attitude(q)
+        return float(0.5 * self.mass * v[:3] @ v[:3] + self.mass * v[:3] @ R @ np.cross(v[3:], self.center)
+                     + 0.5 * v[3:] @ self.inertia @ v[3:])
+
+    def potential_energy(self, q):
+        """``-m g . r_C`` (J): gravity on the centre of mass, zero at the inertial origin."""
+        return float(-self.mass * self.gravity @ self.centre_of_mass(q))
+
+    def centre_of_mass(self, q):
+        """Inertial position of the centre of mass (m)."""
+        return self._full(q, True)[:3] + self.attitude(q) @ self.center
+
+    def angular_momentum(self, q, v):
+        """Angular momentum about the inertial origin, inertial components (N m s)."""
+        v = self._full(v)
+        R, m, c = self.attitude(q), self.mass, self.center
+        rG = self._full(q, True)[:3]
+        velocity_c = v[:3] + R @ np.cross(v[3:], c)
+        central = self.inertia - m * ((c @ c) * np.eye(3) - np.outer(c, c))  # about the centre of mass
+        return m * np.cross(rG + R @ c, velocity_c) + R @ central @ v[3:]
+
+    def linear_momentum(self, q, v):
+        """``m r_C'`` (N s), inertial components."""
+        v = self._full(v)
+        return self.mass * (v[:3] + self.attitude(q) @ np.cross(v[3:], self.center))
+
+    def strain_energy(self, q):
+        """A rigid body stores no elastic energy."""
+        return 0.0
+
+
+def simulate(body, velocity, t_end, step, scheme=None, tolerance=1e-12, every=1):
+    """Integrate a rigid body from rest position with the given initial speeds; sampled histories.
+
+    Parameters
+    ----------
+    body : RigidBody
+        The body, at its initial attitude and position (its reference moves as it runs).
+    velocity : array_like
+        Initial speeds ``(r_G', omega)``, or ``omega`` when pinned.
+    t_end, step : float
+        End time and step (s).
+    scheme : flexdyn.integrator.Scheme, optional
+        Default: the trapezoidal rule (Newmark beta = 1/4, gamma = 1/2).
+    every : int
+        Keep every n-th step.
+
+    Returns
+    -------
+    dict
+        ``t`` (n,), ``attitude`` (n, 3, 3), ``omega`` (n, 3) body angular
+        velocity, ``energy`` (n,) kinetic plus potential, ``momentum`` and
+        ``angular_momentum`` (n, 3) inertial components (about the origin).
+    """
+    from .integrator import Scheme, integrate
+
+    scheme = scheme or Scheme.newmark()
+    q0, v0 = np.zeros(body.ndof), np.asarray(velocity, dtype=float)
+    if not body.pinned:
+        q0[:3] = body.position
+    out = {key: [] for key in ("t", "attitude", "omega", "energy", "momentum", "angular_momentum")}
+
+    def record(t, q, v):
+        out["t"].append(t)
+        out["attitude"].append(body.attitude(q))
+        out["omega"].append(v[-3:].copy())
+        out["energy"].append(body.kinetic_energy(q, v) + body.potential_energy(q))
+        out["momentum"].append(body.linear_momentum(q, v))
+        out["angular_momentum"].append(body.angular_momentum(q, v))
+
+    record(0.0, q0, v0)
+    for k, state in enumerate(integrate(body, scheme, q0, v0, 0.0, t_end, step, tolerance), start=1):
+        if k % every == 0:
+            record(state.t, state.q, state.v)
+    return {key: np.array(value) for key, value in out.items()}
