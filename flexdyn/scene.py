@@ -183,6 +183,25 @@ PARAMETERS = (
     Parameter("motion.table", "str", "", "",
               "CSV file with columns t,omega (s, rad/s), relative to the scene file's folder; "
               'required when motion.kind = "table".'),
+    Parameter("hub.torque", "str", "prescribed", "",
+              "How the hub turns (beam path): prescribed spin from [motion] (the default), or a hub with "
+              "its own inertia driven by a constant torque, a torque table, or a PD law tracking the "
+              "rotation of [motion]; the hub angle is then a coordinate (flexdyn.hub).",
+              choices=("prescribed", "constant", "table", "pd")),
+    Parameter("hub.inertia", "float", 0.0, "kg m^2",
+              "Moment of inertia of the hub about the rotation axis, without the beam.", _NON_NEGATIVE),
+    Parameter("hub.initial_speed", "float", 0.0, "rad/s", "Hub rate at t = 0 (torque-driven hub)."),
+    Parameter("hub.torque_value", "float", 0.0, "N m", 'Hub torque when hub.torque = "constant".'),
+    Parameter("hub.torque_table", "str", "", "",
+              "CSV file with columns t,torque (s, N m), linearly interpolated and held at the ends, "
+              'relative to the scene file\'s folder; required when hub.torque = "table".'),
+    Parameter("hub.kp", "float", 0.0, "N m/rad",
+              'Angle gain of the PD law (hub.torque = "pd"): kp (theta_ref - theta).', _NON_NEGATIVE),
+    Parameter("hub.kd", "float", 0.0, "N m s/rad",
+              'Rate gain of the PD law (hub.torque = "pd"): kd (omega_ref - omega).', _NON_NEGATIVE),
+    Parameter("hub.feedforward", "bool", True, "",
+              "Add the feed-forward torque (hub.inertia + inertia of the undeformed beam about the axis) "
+              "times the reference acceleration to the PD law."),
     Parameter("initial.shape", "str", "none", "", "Shape of the initial lateral deflection.",
               choices=("none", "cantilever", "half-sine")),
     Parameter("initial.amplitude", "float", 0.0, "m",
@@ -702,6 +721,12 @@ def _build(data, overrides, source, base_dir):
         values["solid.mesh"] = os.path.abspath(os.path.join(base_dir, values["solid.mesh"]))
         if not os.path.isfile(values["solid.mesh"]):
             raise fail(f"no such file: {values['solid.mesh']}", "solid.mesh")
+    if values["hub.torque_table"]:
+        values["hub.torque_table"] = os.path.abspath(os.path.join(base_dir, values["hub.torque_table"]))
+    if values["hub.torque"] == "table" and not os.path.isfile(values["hub.torque_table"] or ""):
+        raise fail("required when hub.torque = 'table': an existing CSV file with columns t,torque"
+                   + (f" (no such file: {values['hub.torque_table']})" if values["hub.torque_table"] else ""),
+                   "hub.torque_table")
     if values["motion.kind"] == "table":
         if not values["motion.table"]:
             raise fail("required when motion.kind = 'table' (CSV file with columns t,omega)", "motion.table")

@@ -83,10 +83,17 @@ def build_motion(scene):
 
 def model_class(scene, model):
     """The class of the chosen path (imported here, so that run timings exclude imports)."""
+    if model == "beam" and scene.hub.torque != "prescribed":
+        from .hub import HubBeamModel
+
+        return HubBeamModel
     if model == "beam":
         from .beam import BeamModel
 
         return BeamModel
+    if model == "solid" and scene.hub.torque != "prescribed":
+        raise SceneError("a torque-driven hub needs the beam path (--model beam)", source=scene.source,
+                         key="hub.torque")
     if model == "solid":
         from .solid import SolidModel
 
@@ -136,7 +143,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     system = cls.from_scene(scene, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0 = system.initial_displacement(scene.initial.shape, scene.initial.amplitude)
-    v0 = np.zeros_like(q0)
+    v0 = system.initial_velocity() if hasattr(system, "initial_velocity") else np.zeros_like(q0)
     setup_s = time.perf_counter() - start
 
     summary = {

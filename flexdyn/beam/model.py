@@ -241,12 +241,17 @@ class BeamModel:
         Runs the compiled kernel when numba is present, else :meth:`evaluate_reference`.
         The tangent costs little here, so it is returned even when ``tangent`` is False.
         """
+        return self.evaluate_spin(t, self.motion.rate(t), self.motion.acceleration(t), q, v, a, cq, cv, ca)
+
+    def evaluate_spin(self, t, w, wd, q, v, a, cq, cv, ca):
+        """:meth:`evaluate` at a frame rate ``w`` (rad/s) and acceleration ``wd`` (rad/s^2) given
+        rather than prescribed: what a hub whose speed is an unknown (:mod:`flexdyn.hub`) needs."""
         if not self.compiled:
-            return self._evaluate(t, q, v, a, (cq, cv, ca))
+            return self._evaluate(t, q, v, a, (cq, cv, ca), (w, wd))
         r, J = np.empty(self.ndof), np.empty((self.ndof, self.ndof))
         contiguous = np.ascontiguousarray
         kernels.evaluate(contiguous(q, float), contiguous(v, float), contiguous(a, float),
-                         self.motion.rate(t), self.motion.acceleration(t), cq, cv, ca, *self._packed, r, J)
+                         w, wd, cq, cv, ca, *self._packed, r, J)
         if self._frame_loads:
             r += self.frame_acceleration(t) @ self._translation
         return r, J
@@ -262,9 +267,8 @@ class BeamModel:
         """The numpy form of :meth:`evaluate`: the readable oracle of the compiled kernel."""
         return self._evaluate(t, q, v, a, (cq, cv, ca))
 
-    def _evaluate(self, t, q, v, a, coefficients):
-        motion = self.motion
-        w, wd = motion.rate(t), motion.acceleration(t)
+    def _evaluate(self, t, q, v, a, coefficients, spin=None):
+        w, wd = spin or (self.motion.rate(t), self.motion.acceleration(t))
         stiffness = self.linear_stiffness - (w * w) * self.softening + wd * self.euler_stiffness
         r = (
             self.mass @ a

@@ -1,0 +1,259 @@
+"""A hub with its own inertia, driven by a torque law, carrying the planar beam (Eq. 51).
+
+The hub angle ``theta`` joins the beam's elastic coordinates ``q`` as the
+last generalized coordinate; the body frame turns with the hub, so the frame
+rate of Eq. (67) is ``w = theta'`` and its derivative ``w' = theta''``.  The
+angular velocity coefficient of ``theta`` is ``beta = k`` (Eqs. 33, 57) and
+its velocity coefficient in the body frame is ``k x (r0 + d)``: Eq. (51) for
+that coordinate is the balance of the angular momentum about the axis,
+
+    d/dt [ w (J_hub + J(q)) + g(q) . q' ] = tau(t, theta, w),
+
+with the beam's inertia about the axis ``J(q) = int rho A ((X + u)^2 + v^2) ds
++ int I_m ds = J_0 + 2 c . q + q . S q``, its coupling ``g(q) = e + E q``
+(``c``, ``S``, ``e``, ``E``: the beam model's centrifugal load, softening
+matrix, Euler load and Euler stiffness, so that the coupling is exactly the
+transpose of the Euler terms in the elastic rows), i.e.
+
+    R_theta = w' (J_hub + J(q)) + 2 w (c + S q) . q' + g(q) . q'' - tau.
+
+The elastic rows are Eq. (67) with ``w = theta'`` and ``w' = theta''``.  The
+motion conserves ``E = T + U`` up to the work of the hub torque,
+``T = q'.M q'/2 + w g(q).q' + w^2 (J_hub + J(q))/2`` (:meth:`HubBeamModel.energy`).
+
+Torque laws (:class:`TorqueLaw`): a constant, a table ``t, torque`` (linear
+interpolation, ends held), or a PD law tracking a reference rotation (the
+scene's ``[motion]``: the spin-up of Eq. 68, a table or a constant rate),
+``tau = J_ff w_ref' + k_d (w_ref - w) + k_p (theta_ref - theta)``, with the
+feed-forward inertia ``J_ff = J_hub + J_0`` of the undeformed assembly.
+"""
+
+import numpy as np
+
+from . import motion as motions
+from .errors import SceneError
+
+__all__ = ["TorqueLaw", "HubBeamModel", "simulate_hub"]
+
+
+class TorqueLaw:
+    """Hub torque ``tau(t, theta, w)`` (N m) and its derivatives in ``theta`` and ``w``.
+
+    Parameters
+    ----------
+    kind : {"constant", "table", "pd"}
+    value : float
+        The constant torque (N m).
+    times, torques : array_like
+        The table (s, N m).
+    reference : flexdyn.motion.AxisSpin
+        The rotation a PD law tracks.
+    kp, kd : float
+        PD gains (N m/rad, N m s/rad).
+    feedforward : float
+        ``J_ff`` (kg m^2) multiplying the reference acceleration.
+    """
+
+    def __init__(self, kind, value=0.0, times=None, torques=None, reference=None, kp=0.0, kd=0.0,
+                 feedforward=0.0):
+        if kind not in ("constant", "table", "pd"):
+            raise ValueError(f"unknown torque law {kind!r}")
+        self.kind, self.value = kind, float(value)
+        self.times = None if times is None else np.asarray(times, dtype=float)
+        self.torques = None if torques is None else np.asarray(torques, dtype=float)
+        self.reference, self.kp, self.kd, self.feedforward = reference, float(kp), float(kd), float(feedforward)
+
+    def __call__(self, t, theta, w):
+        """``(tau, dtau/dtheta, dtau/dw)``."""
+        if self.kind == "constant":
+            return self.value, 0.0, 0.0
+        if self.kind == "table":
+            return float(np.interp(t, self.times, self.torques)), 0.0, 0.0
+        ref = self.reference
+        tau = (self.feedforward * ref.acceleration(t) + self.kd * (ref.rate(t) - w)
+               + self.kp * (ref.angle(t) - theta))
+        return tau, -self.kp, -self.kd
+
+    def describe(self):
+        out = {"kind": self.kind}
+        if self.kind == "constant":
+            out["value"] = self.value
+        elif self.kind == "pd":
+            out.update(kp=self.kp, kd=self.kd, feedforward=self.feedforward, reference=self.reference.describe())
+        return out
+
+
+class HubBeamModel:
+    """Beam of :class:`flexdyn.beam.BeamModel` on a hub whose angle is a coordinate (the last).
+
+    Parameters
+    ----------
+    beam : flexdyn.beam.BeamModel
+        Built with every spin and Euler term (its motion only gives the initial rate).
+    inertia : float
+        ``J_hub`` (kg m^2), the hub's own moment of inertia about the axis.
+    torque : TorqueLaw
+        The applied hub torque.
+    initial_speed : float
+        Hub rate at t = 0 (rad/s).
+    """
+
+    def __init__(self, beam, inertia, torque, initial_speed=0.0):
+        self.beam, self.hub_inertia, self.torque = beam, float(inertia), torque
+        self.initial_speed = float(initial_speed)
+        self.ndof = beam.ndof + 1
+        self.terms = beam.terms + ("hub",)
+        self.probe_names = beam.probe_names
+        span, section = beam.span, beam.section
+        X = beam.root_offset + span.s
+        rotary = section.rhoI * span.w.sum() if "rotary_inertia" in beam.terms else 0.0
+        self.beam_inertia = float(section.rhoA * span.w @ (X * X) + rotary)  # J_0
+
+    @classmethod
+    def from_scene(cls, scene, motion):
+        """The hub model of a scene with ``hub.torque`` other than ``"prescribed"``; ``motion`` is the PD target."""
+        from .beam import BeamModel
+
+        hub = scene.hub
+        for key, given in (("loads.gravity", any(scene.loads.gravity)),
+                           ("loads.tip_force", any(scene.loads.tip_force)),
+                           ("loads.line_load", any(scene.loads.line_load)),
+                           ("motion.base_acceleration", any(scene.motion.base_acceleration))):
+            if given:
+                raise SceneError(f"not supported with a torque-driven hub (hub.torque = {hub.torque!r}); "
+                                 "the hub path has no applied loads yet", source=scene.source, key=key)
+        frame = motions.ConstantSpin(hub.initial_speed)
+        frame.spinning = frame.accelerating = True  # the rate is an unknown: every inertia term is needed
+        beam = BeamModel.from_scene(scene, frame)
+        model = cls(beam, hub.inertia, None, hub.initial_speed)
+        if hub.torque == "constant":
+            law = TorqueLaw("constant", hub.torque_value)
+        elif hub.torque == "table":
+            try:
+                data = np.genfromtxt(hub.torque_table, delimiter=",", names=True)
+                law = TorqueLaw("table", times=np.atleast_1d(data["t"]), torques=np.atleast_1d(data["torque"]))
+            except (OSError, ValueError, TypeError) as exc:
+                raise SceneError(f"cannot read the torque table (columns t,torque): {exc}",
+                                 source=scene.source, key="hub.torque_table") from None
+        else:
+            law = TorqueLaw("pd", reference=motion, kp=hub.kp, kd=hub.kd,
+                            feedforward=(hub.inertia + model.beam_inertia) if hub.feedforward else 0.0)
+        model.torque = law
+        return model
+
+    # -- pieces of the hub row ----------------------------------------------------------
+
+    def _split(self, x):
+        return x[:-1], x[-1]
+
+    def axis_inertia(self, q):
+        """``J_hub + J(q)`` (kg m^2): moment of inertia of hub and deformed beam about the axis."""
+        b = self.beam
+        return self.hub_inertia + self.beam_inertia + 2.0 * b.centrifugal_load @ q + q @ b.softening @ q
+
+    def coupling(self, q):
+        """``g(q) = e + E q``: the hub-beam inertia coupling (kg m, per coordinate)."""
+        return self.beam.euler_load + self.beam.euler_stiffness @ q
+
+    # -- the model interface ------------------------------------------------------------
+
+    def residual(self, t, q, v, a):
+        return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0)[0]
+
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """Residual (Eq. 67 rows, then the hub row) and ``cq dR/dq + cv dR/dv + ca dR/da`` (dense)."""
+        b = self.beam
+        qe, theta = self._split(q)
+        ve, w = self._split(v)
+        ae, wd = self._split(a)
+        re, Jee = b.evaluate_spin(t, w, wd, qe, ve, ae, cq, cv, ca)
+        g = self.coupling(qe)
+        p = b.centrifugal_load + b.softening @ qe
+        inertia = self.axis_inertia(qe)
+        tau, dtau_dtheta, dtau_dw = self.torque(t, theta, w)
+        n = self.ndof
+        r = np.empty(n)
+        r[:-1] = re
+        r[-1] = wd * inertia + 2.0 * w * (p @ ve) + g @ ae - tau
+        J = np.empty((n, n))
+        J[:-1, :-1] = Jee
+        J[:-1, -1] = cv * (b.gyroscopic @ ve - 2.0 * w * p) + ca * g
+        J[-1, :-1] = (cq * (2.0 * wd * p + 2.0 * w * (b.softening @ ve) + b.euler_stiffness.T @ ae)
+                      + cv * 2.0 * w * p + ca * g)
+        J[-1, -1] = -cq * dtau_dtheta + cv * (2.0 * (p @ ve) - dtau_dw) + ca * inertia
+        return r, J
+
+    # -- what runs report ---------------------------------------------------------------
+
+    def energy(self, q, v):
+        """Kinetic energy of hub and beam plus the beam's elastic energy (J)."""
+        qe, _ = self._split(q)
+        ve, w = self._split(v)
+        T = 0.5 * ve @ self.beam.mass @ ve + w * (self.coupling(qe) @ ve) + 0.5 * w * w * self.axis_inertia(qe)
+        return float(T + self.beam.strain_energy(qe))
+
+    def angular_momentum(self, q, v):
+        """``H = w (J_hub + J(q)) + g(q) . q'`` (N m s) about the axis: ``H' = tau`` is the hub row."""
+        qe, _ = self._split(q)
+        ve, w = self._split(v)
+        return float(w * self.axis_inertia(qe) + self.coupling(qe) @ ve)
+
+    def strain_energy(self, q):
+        return self.beam.strain_energy(self._split(q)[0])
+
+    def probe(self, q):
+        return self.beam.probe(self._split(q)[0])
+
+    def max_displacement(self, q):
+        return self.beam.max_displacement(self._split(q)[0])
+
+    def initial_displacement(self, shape, amplitude, t=0.0):
+        """The beam's initial deflection (at the initial hub speed) and ``theta = 0``."""
+        return np.append(self.beam.initial_displacement(shape, amplitude, t), 0.0)
+
+    def initial_velocity(self):
+        """Zero elastic velocities and the initial hub speed."""
+        v = np.zeros(self.ndof)
+        v[-1] = self.initial_speed
+        return v
+
+    def vtk_geometry(self, points=None):
+        return self.beam.vtk_geometry(points)
+
+    def vtk_fields(self, q, v):
+        return self.beam.vtk_fields(self._split(q)[0], self._split(v)[0])
+
+
+def simulate_hub(model, scheme, t_end, step, q0=None, tolerance=1e-10):
+    """Integrate a hub model; histories of the hub and the energy balance.
+
+    Returns
+    -------
+    dict
+        ``t``, ``theta`` (rad), ``omega`` (rad/s), ``torque`` (N m), ``probes``
+        (n, n_probes, 3 body-frame displacements, m), ``energy`` (J, kinetic plus
+        elastic), ``work`` (J, of the hub torque, by the trapezoidal rule on the
+        step's end points, the quadrature of the trapezoidal scheme),
+        ``angular_momentum`` (N m s, about the axis).
+    """
+    from .integrator import integrate
+
+    q0 = np.zeros(model.ndof) if q0 is None else np.asarray(q0, dtype=float)
+    v0 = model.initial_velocity()
+    out = {key: [] for key in ("t", "theta", "omega", "torque", "probes", "energy", "work", "angular_momentum")}
+
+    def record(t, q, v):
+        tau = model.torque(t, q[-1], v[-1])[0]
+        if out["t"]:
+            h = t - out["t"][-1]
+            work = out["work"][-1] + 0.5 * h * (tau * v[-1] + out["torque"][-1] * out["omega"][-1])
+        else:
+            work = 0.0
+        values = (t, q[-1], v[-1], tau, model.probe(q), model.energy(q, v), work, model.angular_momentum(q, v))
+        for key, value in zip(out, values):
+            out[key].append(value)
+
+    record(0.0, q0, v0)
+    for state in integrate(model, scheme, q0, v0, 0.0, t_end, step, tolerance):
+        record(state.t, state.q, state.v)
+    return {key: np.array(value) for key, value in out.items()}

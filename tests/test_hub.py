@@ -1,0 +1,157 @@
+"""A hub with its own inertia and a torque law on the beam path (flexdyn.hub).
+
+Checks: the coupled tangent against finite differences; the rigid limit of a
+stiff beam under a constant torque against ``theta = tau t^2 / (2 J)``; the
+energy balance (work of the hub torque = change of kinetic plus elastic
+energy) and, torque-free, the conservation of energy and angular momentum, at
+the trapezoidal rule's second order; the beam's response to the hub's own
+speed history prescribed through the existing path; scenes and the example.
+"""
+
+import numpy as np
+import pytest
+from beam_helpers import AREA, E, G, INERTIA, KAPPA, RHO, span, table1_section
+from helpers import fd_jacobian
+from test_examples import ROOT, load
+
+import flexdyn
+from flexdyn import motion as motions
+from flexdyn.beam.model import BeamModel, Section
+from flexdyn.errors import SceneError
+from flexdyn.hub import HubBeamModel, TorqueLaw, simulate_hub
+from flexdyn.integrator import Scheme, integrate
+
+EX1 = motions.SpinUp(6.0, 15.0)
+SCENE = ROOT / "examples" / "hub_torque_spinup.toml"
+
+
+def hub_model(basis="modes", n=8, section=None, torque=None, hub_inertia=10.0, initial_speed=0.0, root=0.0):
+    """Example 1's beam on a 10 kg m^2 hub; by default the PD law of hub_torque_spinup.toml."""
+    frame = motions.ConstantSpin(initial_speed)
+    frame.spinning = frame.accelerating = True
+    beam = BeamModel(span(basis, n, 10.0), section or table1_section(), frame, root_offset=root,
+                     probes={"tip": 10.0})
+    model = HubBeamModel(beam, hub_inertia, torque, initial_speed)
+    if torque is None:
+        model.torque = TorqueLaw("pd", reference=EX1, kp=1.6e4, kd=5e3, feedforward=hub_inertia + model.beam_inertia)
+    return model
+
+
+@pytest.mark.parametrize("basis", ["fe", "modes"])
+def test_coupled_tangent_matches_finite_differences(basis):
+    """Every block, the hub row and column included, at a deflected, moving state off the axis."""
+    model = hub_model(basis, 4, root=0.5)
+    rng = np.random.default_rng(0)
+    state = [0.01 * rng.normal(size=model.ndof) for _ in range(3)]
+    state[0][-1], state[1][-1], state[2][-1] = 0.3, 3.0, 0.5
+    h = 1e-5
+    roundoff = 10 * np.finfo(float).eps * np.abs(model.residual(2.0, *state)).max() / h  # of the differences
+    for which, coefficients in enumerate(np.eye(3)):
+        J = model.evaluate(2.0, *state, *coefficients)[1]
+        D = fd_jacobian(model, 2.0, state, which, h)
+        assert np.abs(J[-1] - D[-1]).max() < 1e-9 * np.abs(J[-1]).max()  # the hub row
+        assert np.abs(J - D).max() < 1e-9 * np.abs(J).max() + roundoff
+
+
+def test_stiff_beam_turns_like_a_rigid_body():
+    """Constant torque on a beam 10^4 times stiffer: ``theta(5 s) = tau t^2 / (2 (J_hub + rho A L^3/3 + rho I L))``.
+
+    Measured relative error 7.5e-3 with Table 1's stiffness (the beam lags
+    behind the hub), 1.4e-5 at 100 times and 7.6e-7 at 10^4 times the stiffness.
+    """
+    stiff = Section(RHO, 1e4 * E, 1e4 * G, AREA, INERTIA, KAPPA)
+    model = hub_model(n=6, section=stiff, torque=TorqueLaw("constant", 50.0))
+    run = simulate_hub(model, Scheme.newmark(), 5.0, 0.005)
+    rigid = 10.0 + RHO * AREA * 10.0 ** 3 / 3 + RHO * INERTIA * 10.0
+    assert run["theta"][-1] == pytest.approx(50.0 * 5.0 ** 2 / (2 * rigid), rel=2e-6)
+
+
+def test_energy_balance_of_the_torque_driven_spin_up():
+    """``E(t) - E(0) = W(t)`` along the PD spin-up of Example 1, to second order in the step.
+
+    Measured max |E - E(0) - W| = 1.33e-2 J and 3.32e-3 J at h = 0.02 and 0.01 s
+    (E reaches 7383 J); the hub speed follows Eq. (68) within 2.8e-4 rad/s.
+    """
+    errors = []
+    for step in (0.02, 0.01):
+        run = simulate_hub(hub_model(), Scheme.newmark(), 20.0, step)
+        errors.append(np.abs(run["energy"] - run["energy"][0] - run["work"]).max())
+        reference = np.array([EX1.rate(t) for t in run["t"]])
+        assert np.abs(run["omega"] - reference).max() < 5e-4
+    assert errors[1] < 1e-6 * run["energy"].max()
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.05)
+
+
+def test_torque_free_hub_conserves_energy_and_angular_momentum():
+    """A hub spinning at 2 rad/s with no torque and the beam released from a 0.2 m tip deflection.
+
+    The hub speed swings between 1.68 and 2.32 rad/s; energy and ``H`` drift by
+    2.5e-5 and 1.2e-5 (h = 0.02), 6.4e-6 and 3.3e-6 (h = 0.01).
+    """
+    model = hub_model(n=6, torque=TorqueLaw("constant", 0.0), initial_speed=2.0)
+    q0 = model.initial_displacement("cantilever", 0.2)
+    drift = []
+    for step in (0.02, 0.01):
+        run = simulate_hub(model, Scheme.newmark(), 10.0, step, q0=q0)
+        assert run["omega"].max() - run["omega"].min() > 0.5  # the beam really drives the hub
+        drift.append([np.abs(x - x[0]).max() / x[0] for x in (run["energy"], run["angular_momentum"])])
+    for coarse, fine in zip(*drift):
+        assert fine < 1e-5
+        assert coarse / fine == pytest.approx(4.0, rel=0.15)
+
+
+def test_beam_rows_match_the_prescribed_path_with_the_hubs_speed_history():
+    """The hub run's omega(t), splined and prescribed to a plain BeamModel, gives the same tip v (2e-7 m)."""
+    from scipy.interpolate import CubicSpline
+
+    run = simulate_hub(hub_model(), Scheme.newmark(), 20.0, 0.005)
+    rate = CubicSpline(run["t"], run["omega"])
+    beam = BeamModel(span("modes", 8, 10.0), table1_section(),
+                     motions.CallableSpin(rate, rate.derivative(), rate.antiderivative()), probes={"tip": 10.0})
+    zero = np.zeros(beam.ndof)
+    tip = [0.0] + [beam.probe(s.q)[0, 1] for s in integrate(beam, Scheme.newmark(), zero, zero, 0.0, 20.0, 0.005)]
+    assert np.abs(np.array(tip) - run["probes"][:, 0, 1]).max() < 1e-6
+
+
+def test_scene_runs_through_the_common_entry_point():
+    result = flexdyn.run(flexdyn.load_scene(SCENE))
+    assert result.status == "ok" and "hub" in result.summary["terms"]
+    assert result.summary["dofs"] == hub_model().ndof
+    assert np.abs(result.probes["tip"][:, 1]).max() == pytest.approx(0.5736, abs=2e-4)
+
+
+@pytest.mark.parametrize("override, key", [
+    (["loads.gravity=[0.0, -9.81, 0.0]"], "loads.gravity"),
+    (["hub.torque=\"table\""], "hub.torque_table"),
+    (["hub.torque=\"table\"", "hub.torque_table=\"missing.csv\""], "hub.torque_table"),
+])
+def test_bad_hub_scenes_name_the_key(override, key):
+    with pytest.raises(SceneError) as error:
+        flexdyn.run(flexdyn.load_scene(SCENE, override))
+    assert error.value.key == key
+
+
+def test_solid_path_refuses_a_torque_driven_hub():
+    with pytest.raises(SceneError) as error:
+        flexdyn.run(flexdyn.load_scene(SCENE), model="solid")
+    assert error.value.key == "hub.torque"
+
+
+def test_torque_table(tmp_path):
+    """A table of a constant torque turns the hub as the constant law does."""
+    table = tmp_path / "torque.csv"
+    table.write_text("t,torque\n0,100\n5,100\n")
+    overrides = ["time.end=2.0", "hub.torque=\"table\"", f"hub.torque_table=\"{table}\""]
+    tabled = flexdyn.run(flexdyn.load_scene(SCENE, overrides))
+    constant = flexdyn.run(flexdyn.load_scene(SCENE, overrides[:1] + ["hub.torque=\"constant\"", "hub.torque_value=100.0"]))
+    assert np.abs(tabled.probes["tip"] - constant.probes["tip"]).max() < 1e-12
+    assert np.abs(constant.probes["tip"][:, 1]).max() > 1e-3
+
+
+def test_example_script(tmp_path):
+    """Hub and prescribed peak tip v within 2 mm (the PD hub lags by 2e-4 rad), energy balance to 1e-6."""
+    summary = load("hub_spinup").main(["--out", str(tmp_path)])
+    assert (tmp_path / "hub_spinup.png").stat().st_size > 10_000
+    assert summary["peak_tip_v_hub"] == pytest.approx(summary["peak_tip_v_prescribed"], abs=2e-3)
+    assert summary["max_angle_lag"] < 5e-4
+    assert summary["energy_balance_max"] < 1e-6 * summary["energy_max"]
