@@ -33,7 +33,7 @@ import numpy as np
 from . import motion as motions
 from .errors import SceneError
 
-__all__ = ["TorqueLaw", "HubBeamModel", "simulate_hub"]
+__all__ = ["TorqueLaw", "HubBeamModel", "FreeBeamModel", "simulate_hub"]
 
 
 class TorqueLaw:
@@ -257,3 +257,131 @@ def simulate_hub(model, scheme, t_end, step, q0=None, tolerance=1e-10):
     for state in integrate(model, scheme, q0, v0, 0.0, t_end, step, tolerance):
         record(state.t, state.q, state.v)
     return {key: np.array(value) for key, value in out.items()}
+
+
+_TURN = np.array([[0.0, -1.0], [1.0, 0.0]])  # k x, in the plane
+
+
+def _planar(theta):
+    """Rotation body -> inertial by ``theta`` about ``z``, in the plane."""
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s], [s, c]])
+
+
+def _cross(a, b):
+    return a[0] * b[1] - a[1] * b[0]
+
+
+class FreeBeamModel:
+    """A free-floating planar body: a rigid hub at G with the beam clamped to it, G free in the plane.
+
+    Coordinates: the beam's, the hub angle ``theta`` (as in
+    :class:`HubBeamModel`), then ``r_G = (X, Y)`` (inertial, m).  With the
+    velocity coefficients ``gamma^G`` of ``X`` and ``Y`` (Eq. 27) Eq. (51) adds
+    the base-translation load ``rho A (A r_G'')`` to the elastic rows (the
+    beam's own term), the moment ``(k x s) . A r_G''`` of the first moment
+    ``s = int rho A (X + u, v) ds`` to the hub row, and two rows of linear
+    momentum,
+
+        m r_G'' + A^T (s'' + 2 w k x s' + w' k x s - w^2 s) = 0,
+
+    ``m`` the hub's mass plus the beam's.  A rigid body is the limit of an
+    infinitely stiff beam (compare :class:`flexdyn.rigid.RigidBody`, Eq. 59).
+    """
+
+    def __init__(self, hub, hub_mass=0.0, velocity=(0.0, 0.0)):
+        self.hub = hub
+        beam = hub.beam
+        self.ndof = hub.ndof + 2
+        self.terms = hub.terms + ("free_translation",)
+        self.probe_names = beam.probe_names
+        self.first = beam._translation  # (2, n): s = s0 + B q
+        self.s0 = np.array([beam.section.rhoA * beam.span.w @ (beam.root_offset + beam.span.s), 0.0])
+        self.mass = float(hub_mass + beam.section.rhoA * beam.span.w.sum())
+        self.velocity = np.asarray(velocity, dtype=float)
+
+    @classmethod
+    def from_scene(cls, scene, motion):
+        """The free body of a scene with ``hub.free = true`` (``hub.mass``, ``hub.initial_velocity``)."""
+        return cls(HubBeamModel.from_scene(scene, motion), scene.hub.mass, scene.hub.initial_velocity)
+
+    def _parts(self, x):
+        return x[:-2], x[-2:]
+
+    def residual(self, t, q, v, a):
+        return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0)[0]
+
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """Residual (elastic rows, hub row, the two momentum rows) and the combined tangent (dense)."""
+        (qh, _), (vh, _), (ah, rdd) = self._parts(q), self._parts(v), self._parts(a)
+        rh, Jh = self.hub.evaluate(t, qh, vh, ah, cq, cv, ca)
+        B, S, m = self.first, _TURN, self.mass
+        qe, ve, ae = qh[:-1], vh[:-1], ah[:-1]
+        theta, w, wd = qh[-1], vh[-1], ah[-1]
+        R = _planar(theta)
+        s = self.s0 + B @ qe
+        e = R.T @ rdd  # body components of r_G''
+        moment = B @ ae + 2.0 * w * S @ (B @ ve) + wd * S @ s - w * w * s
+        n, ne = self.ndof, qe.size
+        r = np.empty(n)
+        r[:-2] = rh
+        r[:ne] += B.T @ e
+        r[ne] += (S @ s) @ e
+        r[-2:] = m * rdd + R @ moment
+        J = np.zeros((n, n))
+        J[:-2, :-2] = Jh
+        J[:ne, ne] += cq * (-B.T @ (S @ e))
+        J[:ne, -2:] = ca * B.T @ R.T
+        J[ne, :ne] += cq * (B.T @ (S.T @ e))
+        J[ne, ne] += cq * (-(s @ e))
+        J[ne, -2:] = ca * R @ S @ s
+        J[-2:, :ne] = R @ (cq * (wd * S @ B - w * w * B) + cv * 2.0 * w * S @ B + ca * B)
+        J[-2:, ne] = cq * R @ S @ moment + cv * R @ (2.0 * S @ (B @ ve) - 2.0 * w * s) + ca * R @ S @ s
+        J[-2:, -2:] = ca * m * np.eye(2)
+        return r, J
+
+    def momentum(self, q, v):
+        """Linear momentum ``m r_G' + A^T (s' + w k x s)`` (N s), inertial components."""
+        (qh, _), (vh, rd) = self._parts(q), self._parts(v)
+        return self.mass * rd + _planar(qh[-1]) @ self._relative_momentum(qh, vh)
+
+    def _relative_momentum(self, qh, vh):
+        return self.first @ vh[:-1] + vh[-1] * _TURN @ (self.s0 + self.first @ qh[:-1])
+
+    def angular_momentum(self, q, v):
+        """Angular momentum about the inertial origin, about ``z`` (N m s)."""
+        (qh, rG), (vh, rd) = self._parts(q), self._parts(v)
+        R = _planar(qh[-1])
+        s = self.s0 + self.first @ qh[:-1]
+        return float(self.hub.angular_momentum(qh, vh) + self.mass * _cross(rG, rd)
+                     + _cross(rG, R @ self._relative_momentum(qh, vh)) + _cross(R @ s, rd))
+
+    def energy(self, q, v):
+        """Kinetic plus elastic energy (J)."""
+        (qh, _), (vh, rd) = self._parts(q), self._parts(v)
+        R = _planar(qh[-1])
+        return float(self.hub.energy(qh, vh) + 0.5 * self.mass * rd @ rd
+                     + rd @ R @ self._relative_momentum(qh, vh))
+
+    def initial_velocity(self):
+        """The hub's initial velocities and ``r_G'``."""
+        return np.concatenate([self.hub.initial_velocity(), self.velocity])
+
+    def initial_displacement(self, shape, amplitude, t=0.0):
+        """The hub model's initial coordinates and ``r_G = 0``."""
+        return np.append(self.hub.initial_displacement(shape, amplitude, t), [0.0, 0.0])
+
+    def vtk_geometry(self, points=None):
+        return self.hub.vtk_geometry(points)
+
+    def vtk_fields(self, q, v):
+        return self.hub.vtk_fields(q[:-2], v[:-2])
+
+    def probe(self, q):
+        return self.hub.probe(q[:-2])
+
+    def max_displacement(self, q):
+        return self.hub.max_displacement(q[:-2])
+
+    def strain_energy(self, q):
+        return self.hub.strain_energy(q[:-2])

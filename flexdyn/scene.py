@@ -199,6 +199,13 @@ PARAMETERS = (
               'Angle gain of the PD law (hub.torque = "pd"): kp (theta_ref - theta).', _NON_NEGATIVE),
     Parameter("hub.kd", "float", 0.0, "N m s/rad",
               'Rate gain of the PD law (hub.torque = "pd"): kd (omega_ref - omega).', _NON_NEGATIVE),
+    Parameter("hub.free", "bool", False, "",
+              "Free-floating body: the hub's centre G moves freely in the plane (two more coordinates, "
+              "flexdyn.hub.FreeBeamModel); needs a torque-driven hub (hub.torque = \"constant\" with "
+              "hub.torque_value = 0 for a torque-free body)."),
+    Parameter("hub.mass", "float", 0.0, "kg", "Mass of the hub, at G (hub.free = true).", _NON_NEGATIVE),
+    Parameter("hub.initial_velocity", "list of float", (0.0, 0.0), "m/s",
+              "Velocity of G at t = 0, inertial components (X, Y) (hub.free = true).", size=2),
     Parameter("hub.feedforward", "bool", True, "",
               "Add the feed-forward torque (hub.inertia + inertia of the undeformed beam about the axis) "
               "times the reference acceleration to the PD law."),
@@ -721,6 +728,9 @@ def _build(data, overrides, source, base_dir):
         values["solid.mesh"] = os.path.abspath(os.path.join(base_dir, values["solid.mesh"]))
         if not os.path.isfile(values["solid.mesh"]):
             raise fail(f"no such file: {values['solid.mesh']}", "solid.mesh")
+    if values["hub.free"] and values["hub.torque"] == "prescribed":
+        raise fail("a free-floating body (hub.free = true) needs a torque-driven hub: set hub.torque "
+                   "(\"constant\" with hub.torque_value = 0 for a torque-free body)", "hub.free")
     if values["hub.torque_table"]:
         values["hub.torque_table"] = os.path.abspath(os.path.join(base_dir, values["hub.torque_table"]))
     if values["hub.torque"] == "table" and not os.path.isfile(values["hub.torque_table"] or ""):

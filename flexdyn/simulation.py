@@ -84,9 +84,9 @@ def build_motion(scene):
 def model_class(scene, model):
     """The class of the chosen path (imported here, so that run timings exclude imports)."""
     if model == "beam" and scene.hub.torque != "prescribed":
-        from .hub import HubBeamModel
+        from .hub import FreeBeamModel, HubBeamModel
 
-        return HubBeamModel
+        return FreeBeamModel if scene.hub.free else HubBeamModel
     if model == "beam":
         from .beam import BeamModel
 
