@@ -3,11 +3,13 @@
     python examples/hub_spinup.py [--out DIR] [--set KEY=VALUE]...
 
 Runs ``hub_torque_spinup.toml`` (the hub angle a coordinate, a PD torque
-tracking the Eq. 68 spin-up) with :func:`flexdyn.hub.simulate_hub`, and
-``weng1992_ex1.toml`` (the same spin-up prescribed), and writes
-``hub_spinup.png`` (hub speed and its lag behind the reference, hub torque,
-tip deflection of both runs, the energy balance ``E(t) - E(0) - W(t)``) and
-``hub_spinup.json``.
+tracking the Eq. 68 spin-up) with :func:`flexdyn.hub.simulate_hub`, and the
+same model with the hub angle prescribed to follow Eq. (68) exactly, a
+constraint (:mod:`flexdyn.constraints`) whose reaction is the torque the
+prescribed spin-up needs (its beam motion is that of ``weng1992_ex1.toml``).
+Writes ``hub_spinup.png`` (hub speed and its lag behind the reference, hub
+torque of both runs, tip deflection of both runs, the energy balance
+``E(t) - E(0) - W(t)`` of the driven run) and ``hub_spinup.json``.
 """
 
 import argparse
@@ -17,8 +19,9 @@ from pathlib import Path
 import numpy as np
 
 import flexdyn
-from flexdyn.hub import HubBeamModel, simulate_hub
-from flexdyn.integrator import Scheme
+from flexdyn.constraints import PrescribedCoordinates
+from flexdyn.hub import HubBeamModel, TorqueLaw, simulate_hub
+from flexdyn.integrator import Scheme, integrate
 from flexdyn.simulation import build_motion
 
 HERE = Path(__file__).resolve().parent
@@ -35,27 +38,45 @@ def hub_run(scene):
     return out
 
 
+def prescribed_run(scene):
+    """The hub angle held to the scene's ``[motion]``: time, tip ``v`` and the constraint's torque."""
+    reference = build_motion(scene)
+    model = HubBeamModel.from_scene(scene, reference)
+    model.torque = TorqueLaw("constant", 0.0)  # the constraint supplies the whole hub torque
+    spun = PrescribedCoordinates(model, {-1: reference})
+    zero = np.zeros(spun.ndof)
+    t, tip, torque = [0.0], [0.0], [0.0]
+    for s in integrate(spun, Scheme.from_scene(scene.integrator), zero, zero, 0.0, scene.time.end,
+                       scene.time.step, scene.integrator.tolerance):
+        t.append(s.t)
+        tip.append(spun.model.probe(spun.full(s.t, s.q))[0, 1])
+        torque.append(spun.reactions(s.t, s.q, s.v, s.a)[0])
+    return np.array(t), np.array(tip), np.array(torque)
+
+
 def main(argv=None):
     """Run both, write the figure and the JSON; return the JSON's contents."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="hub_spinup_out", help="output folder")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                        help="override a scene entry of both scenes")
+                        help="override a scene entry")
     args = parser.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
 
-    hub = hub_run(flexdyn.load_scene(HERE / "hub_torque_spinup.toml", args.set))
-    prescribed = flexdyn.run(flexdyn.load_scene(HERE / "weng1992_ex1.toml", args.set), "beam")
-    tip_hub, tip_prescribed = hub["probes"][:, 0, 1], prescribed.probes["tip"][:, 1]
+    scene = flexdyn.load_scene(HERE / "hub_torque_spinup.toml", args.set)
+    hub = hub_run(scene)
+    t_prescribed, tip_prescribed, torque_prescribed = prescribed_run(scene)
+    tip_hub = hub["probes"][:, 0, 1]
     balance = hub["energy"] - hub["energy"][0] - hub["work"]
     summary = {
         "peak_tip_v_hub": float(tip_hub[np.argmax(np.abs(tip_hub))]),
         "peak_tip_v_prescribed": float(tip_prescribed[np.argmax(np.abs(tip_prescribed))]),
-        "max_tip_v_difference": float(np.abs(np.interp(hub["t"], prescribed.t, tip_prescribed) - tip_hub).max()),
+        "max_tip_v_difference": float(np.abs(np.interp(hub["t"], t_prescribed, tip_prescribed) - tip_hub).max()),
         "max_speed_lag": float(np.abs(hub["omega"] - hub["omega_ref"]).max()),
         "max_angle_lag": float(np.abs(hub["theta"] - hub["theta_ref"]).max()),
         "peak_torque": float(np.abs(hub["torque"]).max()),
+        "peak_torque_prescribed": float(np.abs(torque_prescribed).max()),
         "final_theta": float(hub["theta"][-1]),
         "energy_balance_max": float(np.abs(balance).max()),
         "energy_max": float(np.abs(hub["energy"]).max()),
@@ -77,10 +98,12 @@ def main(argv=None):
     lag.plot(t, hub["theta_ref"] - hub["theta"], "C3", lw=0.8)
     lag.set_ylabel("angle lag theta_ref - theta (rad)", color="C3")
     ax.legend(loc="center right")
-    axes[0, 1].plot(t, hub["torque"])
+    axes[0, 1].plot(t, hub["torque"], label="PD law")
+    axes[0, 1].plot(t_prescribed, torque_prescribed, "--", label="prescribed spin-up (constraint reaction)")
     axes[0, 1].set(ylabel="hub torque (N m)")
+    axes[0, 1].legend()
     axes[1, 0].plot(t, tip_hub, label="torque-driven hub")
-    axes[1, 0].plot(prescribed.t, tip_prescribed, "--", label="prescribed spin-up")
+    axes[1, 0].plot(t_prescribed, tip_prescribed, "--", label="prescribed spin-up")
     axes[1, 0].set(xlabel="t (s)", ylabel="tip v (m)")
     axes[1, 0].legend()
     axes[1, 1].plot(t, balance)

@@ -149,9 +149,11 @@ def test_torque_table(tmp_path):
 
 
 def test_example_script(tmp_path):
-    """Hub and prescribed peak tip v within 2 mm (the PD hub lags by 2e-4 rad), energy balance to 1e-6."""
+    """Hub and prescribed peak tip v within 2 mm (the PD hub lags by 2e-4 rad), energy balance to 1e-6,
+    peak torques 329.9 (PD) and 328.6 N m (prescribed: the constraint's reaction)."""
     summary = load("hub_spinup").main(["--out", str(tmp_path)])
     assert (tmp_path / "hub_spinup.png").stat().st_size > 10_000
     assert summary["peak_tip_v_hub"] == pytest.approx(summary["peak_tip_v_prescribed"], abs=2e-3)
     assert summary["max_angle_lag"] < 5e-4
     assert summary["energy_balance_max"] < 1e-6 * summary["energy_max"]
+    assert summary["peak_torque"] == pytest.approx(summary["peak_torque_prescribed"], rel=0.01)
