@@ -10,7 +10,7 @@ and inertia (and which turns at exactly its initial rate).
 import numpy as np
 import pytest
 from beam_helpers import AREA, E, G, INERTIA, KAPPA, RHO
-from helpers import fd_jacobian
+from helpers import assert_tangent
 from test_examples import ROOT
 from test_hub import hub_model
 
@@ -50,13 +50,7 @@ def test_tangent_matches_finite_differences(basis):
     state = [0.01 * rng.normal(size=model.ndof) for _ in range(3)]
     for x in state:
         x[-3:] = rng.normal(size=3)
-    h = 1e-5
-    roundoff = 10 * np.finfo(float).eps * np.abs(model.residual(2.0, *state)).max() / h
-    for which, coefficients in enumerate(np.eye(3)):
-        J = model.evaluate(2.0, *state, *coefficients)[1]
-        D = fd_jacobian(model, 2.0, state, which, h)
-        assert np.abs(J[-3:] - D[-3:]).max() < 1e-9 * np.abs(J).max()  # hub and momentum rows
-        assert np.abs(J - D).max() < 1e-9 * np.abs(J).max() + roundoff
+    assert_tangent(model, 2.0, state, 1e-5, slice(-3, None))
 
 
 def test_free_body_conserves_momentum_and_energy_at_second_order():

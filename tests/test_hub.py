@@ -11,7 +11,7 @@ speed history prescribed through the existing path; scenes and the example.
 import numpy as np
 import pytest
 from beam_helpers import AREA, E, G, INERTIA, KAPPA, RHO, span, table1_section
-from helpers import fd_jacobian
+from helpers import assert_tangent
 from test_examples import ROOT, load
 
 import flexdyn
@@ -44,13 +44,7 @@ def test_coupled_tangent_matches_finite_differences(basis):
     rng = np.random.default_rng(0)
     state = [0.01 * rng.normal(size=model.ndof) for _ in range(3)]
     state[0][-1], state[1][-1], state[2][-1] = 0.3, 3.0, 0.5
-    h = 1e-5
-    roundoff = 10 * np.finfo(float).eps * np.abs(model.residual(2.0, *state)).max() / h  # of the differences
-    for which, coefficients in enumerate(np.eye(3)):
-        J = model.evaluate(2.0, *state, *coefficients)[1]
-        D = fd_jacobian(model, 2.0, state, which, h)
-        assert np.abs(J[-1] - D[-1]).max() < 1e-9 * np.abs(J[-1]).max()  # the hub row
-        assert np.abs(J - D).max() < 1e-9 * np.abs(J).max() + roundoff
+    assert_tangent(model, 2.0, state, 1e-5, slice(-1, None))
 
 
 def test_stiff_beam_turns_like_a_rigid_body():

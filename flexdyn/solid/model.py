@@ -304,26 +304,34 @@ class SolidModel:
         return out.reshape(self.nodes, 3)
 
     def _frame_matrices(self, t):
-        """The 3x3 factors of Eq. (44) at time t, inactive terms left out.
+        """The 3x3 factors of Eq. (44) at time t, inactive terms left out: see :meth:`frame_factors`."""
+        m = self.motion
+        base = m.base_acceleration(t) if "base_translation" in self._on else np.zeros(3)
+        if "gravity" in self._on:  # gravity acts as a base acceleration of -g
+            base = base - m.attitude(t) @ self.gravity
+        return self.frame_factors(m.omega(t), m.omega_dot(t), base)
 
-        Returns ``(2 [w~], [w~'] + [w~]^2 on d, [w~'] + [w~]^2 on r0, A (r_G'' - g))``.
-        """
-        on, m = self._on, self.motion
-        W = _skew(m.omega(t))
-        W2, Wd = W @ W, _skew(m.omega_dot(t))
+    def frame_factors(self, omega, omega_dot, base):
+        """``(2 [w~], [w~'] + [w~]^2 on d, [w~'] + [w~]^2 on r0, base)`` of Eq. (44), inactive terms left out;
+        ``base`` (m/s^2, body components) is the frame origin's ``A r_G''`` less ``A g``."""
+        on = self._on
+        W = _skew(omega)
+        W2, Wd = W @ W, _skew(omega_dot)
         zero = np.zeros((3, 3))
         coriolis = 2.0 * W if "coriolis" in on else zero
         on_d = (W2 if "centrifugal_d" in on else zero) + (Wd if "euler_d" in on else zero)
         on_r0 = (W2 if "centrifugal_r0" in on else zero) + (Wd if "euler_r0" in on else zero)
-        base = m.base_acceleration(t) if "base_translation" in on else np.zeros(3)
-        if "gravity" in on:  # gravity acts as a base acceleration of -g
-            base = base - m.attitude(t) @ self.gravity
-        return coriolis, on_d, on_r0, base
+        return coriolis, on_d, on_r0, np.asarray(base, dtype=float)
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual (N per coordinate) and the sparse ``cq dR/dq + cv dR/dv + ca dR/da``."""
+        return self.evaluate_frame(self._frame_matrices(t), q, v, a, cq, cv, ca, tangent)
+
+    def evaluate_frame(self, factors, q, v, a, cq, cv, ca, tangent=True):
+        """:meth:`evaluate` with the frame's factors (:meth:`frame_factors`) given rather than prescribed:
+        what a frame whose motion is an unknown (:mod:`flexdyn.solid.free`) needs."""
         U, V, Acc = self._full(q), self._full(v), self._full(a)
-        coriolis, on_d, on_r0, base = self._frame_matrices(t)
+        coriolis, on_d, on_r0, base = factors
         r = np.zeros((self.nodes, 3))
         if "elastic" in self._on:
             f_e, K_e = self._elastic.force(U, tangent)
