@@ -291,6 +291,9 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     if model not in MODELS:
         raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}", source=scene.source,
                          key="--model")
+    if scene.hub.torque != "prescribed":
+        raise SceneError("modes linearize about a prescribed steady spin; a torque-driven hub has no "
+                         "such state here (set hub.torque = 'prescribed')", source=scene.source, key="hub.torque")
     if omegas is None:
         omegas = default_omegas(scene)
     elif isinstance(omegas, str):

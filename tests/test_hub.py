@@ -151,3 +151,12 @@ def test_example_script(tmp_path):
     assert summary["max_angle_lag"] < 5e-4
     assert summary["energy_balance_max"] < 1e-6 * summary["energy_max"]
     assert summary["peak_torque"] == pytest.approx(summary["peak_torque_prescribed"], rel=0.01)
+
+
+def test_modes_refuse_a_torque_driven_hub():
+    """No silent answer: the steady state that modes linearize about is a prescribed spin."""
+    from flexdyn.modes import modes
+
+    with pytest.raises(SceneError) as error:
+        modes(flexdyn.load_scene(SCENE), omegas="0:2:3")
+    assert error.value.key == "hub.torque"
