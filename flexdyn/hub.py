@@ -192,6 +192,12 @@ class HubBeamModel:
         T = 0.5 * ve @ self.beam.mass @ ve + w * (self.coupling(qe) @ ve) + 0.5 * w * w * self.axis_inertia(qe)
         return float(T + self.beam.strain_energy(qe))
 
+    rigid_columns = ("theta", "omega", "torque", "energy")
+
+    def rigid_history(self, t, q, v):
+        """A row of ``rigid.csv``: hub angle (rad), rate (rad/s), torque (N m), kinetic plus elastic energy (J)."""
+        return [q[-1], v[-1], self.torque(t, q[-1], v[-1])[0], self.energy(q, v)]
+
     def angular_momentum(self, q, v):
         """``H = w (J_hub + J(q)) + g(q) . q'`` (N m s) about the axis: ``H' = tau`` is the hub row."""
         qe, _ = self._split(q)
@@ -362,6 +368,14 @@ class FreeBeamModel:
         R = _planar(qh[-1])
         return float(self.hub.energy(qh, vh) + 0.5 * self.mass * rd @ rd
                      + rd @ R @ self._relative_momentum(qh, vh))
+
+    rigid_columns = HubBeamModel.rigid_columns + ("X", "Y", "Xdot", "Ydot")
+
+    def rigid_history(self, t, q, v):
+        """A row of ``rigid.csv``: the hub's, with the energy of the free body, then ``r_G`` and ``r_G'``."""
+        row = self.hub.rigid_history(t, q[:-2], v[:-2])
+        row[-1] = self.energy(q, v)
+        return [*row, *q[-2:], *v[-2:]]
 
     def initial_velocity(self):
         """The hub's initial velocities and ``r_G'``."""

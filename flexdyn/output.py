@@ -22,12 +22,15 @@ def history_columns(probe_names):
 
 
 class HistoryWriter:
-    """Appends rows of probe displacements to a CSV file, flushing at least every ``flush_s``."""
+    """Appends rows of probe displacements to a CSV file, flushing at least every ``flush_s``.
 
-    def __init__(self, path, probe_names, flush_s=0.5):
+    ``columns`` replaces the probe header (``t`` first) for other histories (``rigid.csv``).
+    """
+
+    def __init__(self, path, probe_names, flush_s=0.5, columns=None):
         self.path = Path(path)
         self._file = open(self.path, "w", encoding="ascii", newline="\n")
-        self._file.write(",".join(history_columns(probe_names)) + "\n")
+        self._file.write(",".join(columns or history_columns(probe_names)) + "\n")
         self._file.flush()
         self._flush_s, self._last = flush_s, time.perf_counter()
         self.last_t = None  # time of the last row written

@@ -165,7 +165,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         "max_displacement": 0.0,
         "parameters": scene.to_dict(),
     }
-    writer = vtk_series = None
+    writer = vtk_series = rigid_writer = None
     steps_planned = max(1, round(scene.time.end / scene.time.step))
     vtk_every = scene.output.vtk_every or (max(1, steps_planned // VTK_FRAMES) if vtk else 0)
     if vtk is False:
@@ -174,6 +174,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         writer = HistoryWriter(out / "history.csv", system.probe_names)
+        if hasattr(system, "rigid_history"):  # hub angle, speed, torque ... of a model with rigid coordinates
+            rigid_writer = HistoryWriter(out / "rigid.csv", (), columns=["t", *system.rigid_columns])
         write_json(out / "summary.json", summary)
         if vtk_every:
             from .vtk import VTKSeries
@@ -183,6 +185,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     records = [(0.0, system.probe(q0))]  # (t, probe displacements), one append per output time
     if writer:
         writer.write(*records[0])
+    if rigid_writer:
+        rigid_writer.write(0.0, system.rigid_history(0.0, q0, v0))
     if vtk_series:
         vtk_series.write(0.0, *system.vtk_fields(q0, v0))
     stats = StepStats()
@@ -201,6 +205,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
                 records.append((state.t, system.probe(state.q)))
                 if writer:
                     writer.write(*records[-1])
+                if rigid_writer:
+                    rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
             if vtk_series and stats.steps % vtk_every == 0:
                 vtk_series.write(state.t, *system.vtk_fields(state.q, state.v))
             bar.update(state.t, stats.steps)
@@ -237,6 +243,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
                         summary, out, state)
         if out is not None:
             writer.close()
+            if rigid_writer:
+                rigid_writer.close()
             write_json(out / "summary.json", summary)
             if scene.output.plot and times.size > 1:
                 plot_history(out / "history.png", result.t, result.probes,

@@ -107,11 +107,17 @@ def test_beam_rows_match_the_prescribed_path_with_the_hubs_speed_history():
     assert np.abs(np.array(tip) - run["probes"][:, 0, 1]).max() < 1e-6
 
 
-def test_scene_runs_through_the_common_entry_point():
-    result = flexdyn.run(flexdyn.load_scene(SCENE))
+def test_scene_runs_through_the_common_entry_point(tmp_path):
+    """``flexdyn.run`` on the scene: the tip as the hub run gives it, and ``rigid.csv`` with the hub's history:
+    at 20 s the hub angle is Eq. (68)'s ``omega_s (T_s/2 + 5 s)`` = 75 rad to the PD law's lag."""
+    result = flexdyn.run(flexdyn.load_scene(SCENE), out=tmp_path)
     assert result.status == "ok" and "hub" in result.summary["terms"]
     assert result.summary["dofs"] == hub_model().ndof
     assert np.abs(result.probes["tip"][:, 1]).max() == pytest.approx(0.5736, abs=2e-4)
+    rigid = np.genfromtxt(tmp_path / "rigid.csv", delimiter=",", names=True)
+    assert rigid.dtype.names == ("t", "theta", "omega", "torque", "energy")
+    assert rigid["theta"][-1] == pytest.approx(75.0, abs=1e-4)
+    assert rigid["torque"].max() == pytest.approx(329.9, abs=0.1)
 
 
 @pytest.mark.parametrize("override, key", [
