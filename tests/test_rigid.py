@@ -12,6 +12,7 @@ import pytest
 from helpers import fd_jacobian
 from test_examples import load
 
+from flexdyn.integrator import Scheme
 from flexdyn.rigid import RigidBody, rotation, simulate, tangent_operator
 
 ATTITUDE = rotation(np.array([0.7, -1.9, 2.4]))  # an arbitrary starting attitude (a 3.2 rad turn)
@@ -168,3 +169,42 @@ def test_pinned_body_with_offset_centre_is_a_compound_pendulum():
     t = run["t"][crossings]
     period = 2 * np.mean(np.diff(t))
     assert period == pytest.approx(2 * np.pi * np.sqrt(J / (m * g * l)), rel=1e-3)
+
+
+@pytest.mark.parametrize("scheme", [Scheme.hht(0.05), Scheme.generalized_alpha(0.9), Scheme.generalized_alpha(0.5)],
+                         ids=["hht-0.05", "genalpha-0.9", "genalpha-0.5"])
+def test_damped_schemes_on_the_group_are_second_order(scheme):
+    """HHT and generalized-alpha through the same Lie-group update: the drift of L and E over
+    10 turns falls by 4 when the step halves, and the flip period is the closed form's to 2e-5
+    (measured at h = 0.005 s: 9.3e-6 HHT, 7.0e-6 and 1.3e-5 generalized-alpha 0.9 and 0.5, over 20 s)."""
+    example = load("rigid_dzhanibekov")
+    closed = example.flip_period(example.MOMENTS, example.OMEGA0)
+    drift, period = [], None
+    for step in (0.01, 0.005):
+        run = simulate(RigidBody(1.0, np.diag(example.MOMENTS), pinned=True), example.OMEGA0, 10.0, step,
+                       scheme=scheme)
+        L, E = run["angular_momentum"], run["energy"]
+        drift.append((np.abs(L - L[0]).max() / np.linalg.norm(L[0]), np.abs(E - E[0]).max() / E[0]))
+        period = np.mean(np.diff(example.flip_times(run["t"], run["omega"][:, 1])))
+    assert period == pytest.approx(closed, rel=2e-5)
+    for coarse, fine in zip(*drift):
+        assert coarse / fine == pytest.approx(4.0, rel=0.1)
+
+
+def test_step_halving_moves_the_reference_after_every_substep():
+    """Newton held to 2 iterations at h = 0.04 s halves most steps; the attitude after 2 s agrees
+    with uniform 0.02 s steps to the discretization error (4.4e-3; a substep whose rotation were
+    lost would be off by its 0.1-0.2 rad)."""
+    from flexdyn.integrator import StepStats, integrate
+
+    def final(step, iterations, stats):
+        body = RigidBody(1.0, np.diag([1.0, 2.0, 3.0]), pinned=True)
+        for state in integrate(body, Scheme.newmark(), np.zeros(3), [0.06, 6.28, 0.0], 0.0, 2.0, step, 1e-12,
+                               iterations, 6, stats):
+            pass
+        return body.attitude(state.q)
+
+    halved, uniform = StepStats(), StepStats()
+    R1, R2 = final(0.04, 2, halved), final(0.02, 10, uniform)
+    assert halved.step_reductions > 100 and uniform.step_reductions == 0
+    assert np.abs(R1 - R2).max() < 1e-2
