@@ -115,7 +115,7 @@ class HubBeamModel:
         from .beam import BeamModel
 
         hub = scene.hub
-        for key, given in (("loads.gravity", any(scene.loads.gravity)),
+        for key, given in (("loads.gravity", any(scene.loads.gravity) and not hub.free),
                            ("loads.tip_force", any(scene.loads.tip_force)),
                            ("loads.line_load", any(scene.loads.line_load)),
                            ("motion.base_acceleration", any(scene.motion.base_acceleration))):
@@ -291,11 +291,14 @@ class FreeBeamModel:
 
         m r_G'' + A^T (s'' + 2 w k x s' + w' k x s - w^2 s) = 0,
 
-    ``m`` the hub's mass plus the beam's.  A rigid body is the limit of an
-    infinitely stiff beam (compare :class:`flexdyn.rigid.RigidBody`, Eq. 59).
+    ``m`` the hub's mass plus the beam's.  Gravity ``g`` (in the plane,
+    inertial) enters as ``r_G'' - g`` in place of ``r_G''`` (Eq. 36: its
+    generalized forces are those of a base acceleration ``-g``).  A rigid body is
+    the limit of an infinitely stiff beam (compare :class:`flexdyn.rigid.RigidBody`,
+    Eq. 59); pinning G (:mod:`flexdyn.constraints`) gives the hub, under gravity too.
     """
 
-    def __init__(self, hub, hub_mass=0.0, velocity=(0.0, 0.0)):
+    def __init__(self, hub, hub_mass=0.0, velocity=(0.0, 0.0), gravity=(0.0, 0.0)):
         self.hub = hub
         beam = hub.beam
         self.ndof = hub.ndof + 2
@@ -305,11 +308,19 @@ class FreeBeamModel:
         self.s0 = np.array([beam.section.rhoA * beam.span.w @ (beam.root_offset + beam.span.s), 0.0])
         self.mass = float(hub_mass + beam.section.rhoA * beam.span.w.sum())
         self.velocity = np.asarray(velocity, dtype=float)
+        self.gravity = np.asarray(gravity, dtype=float)
+        if any(self.gravity):
+            self.terms += ("gravity",)
 
     @classmethod
     def from_scene(cls, scene, motion):
-        """The free body of a scene with ``hub.free = true`` (``hub.mass``, ``hub.initial_velocity``)."""
-        return cls(HubBeamModel.from_scene(scene, motion), scene.hub.mass, scene.hub.initial_velocity)
+        """The free body of a scene with ``hub.free = true`` (``hub.mass``, ``hub.initial_velocity``,
+        the in-plane ``loads.gravity``)."""
+        if scene.loads.gravity[2]:
+            raise SceneError("the planar free body takes gravity in its plane (X, Y); the Z component must be 0",
+                             source=scene.source, key="loads.gravity")
+        return cls(HubBeamModel.from_scene(scene, motion), scene.hub.mass, scene.hub.initial_velocity,
+                   scene.loads.gravity[:2])
 
     def _parts(self, x):
         return x[:-2], x[-2:]
@@ -326,14 +337,14 @@ class FreeBeamModel:
         theta, w, wd = qh[-1], vh[-1], ah[-1]
         R = _planar(theta)
         s = self.s0 + B @ qe
-        e = R.T @ rdd  # body components of r_G''
+        e = R.T @ (rdd - self.gravity)  # body components of r_G'' - g
         moment = B @ ae + 2.0 * w * S @ (B @ ve) + wd * S @ s - w * w * s
         n, ne = self.ndof, qe.size
         r = np.empty(n)
         r[:-2] = rh
         r[:ne] += B.T @ e
         r[ne] += (S @ s) @ e
-        r[-2:] = m * rdd + R @ moment
+        r[-2:] = m * (rdd - self.gravity) + R @ moment
         J = np.zeros((n, n))
         J[:-2, :-2] = Jh
         J[:ne, ne] += cq * (-B.T @ (S @ e))
@@ -363,11 +374,12 @@ class FreeBeamModel:
                      + _cross(rG, R @ self._relative_momentum(qh, vh)) + _cross(R @ s, rd))
 
     def energy(self, q, v):
-        """Kinetic plus elastic energy (J)."""
-        (qh, _), (vh, rd) = self._parts(q), self._parts(v)
+        """Kinetic plus elastic energy, plus the potential ``-g . (m r_G + A^T s)`` of gravity (J)."""
+        (qh, rG), (vh, rd) = self._parts(q), self._parts(v)
         R = _planar(qh[-1])
+        potential = -self.gravity @ (self.mass * rG + R @ (self.s0 + self.first @ qh[:-1]))
         return float(self.hub.energy(qh, vh) + 0.5 * self.mass * rd @ rd
-                     + rd @ R @ self._relative_momentum(qh, vh))
+                     + rd @ R @ self._relative_momentum(qh, vh) + potential)
 
     rigid_columns = HubBeamModel.rigid_columns + ("X", "Y", "Xdot", "Ydot")
 

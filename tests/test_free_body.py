@@ -94,3 +94,69 @@ def test_scene_runs_and_is_checked():
     with pytest.raises(SceneError) as error:
         flexdyn.load_scene(SCENE, ['hub.torque="prescribed"'])
     assert error.value.key == "hub.free"
+    falling = flexdyn.run(flexdyn.load_scene(SCENE, ["time.end=1.0", "loads.gravity=[0.0, -9.81, 0.0]"]))
+    assert "gravity" in falling.summary["terms"]
+    with pytest.raises(SceneError) as error:
+        flexdyn.run(flexdyn.load_scene(SCENE, ["loads.gravity=[0.0, 0.0, -9.81]"]))
+    assert error.value.key == "loads.gravity"
+
+
+def falling_body(stiffening=1.0, gravity=9.81):
+    """Example 1's beam (4 modes) on a massless hub at G, gravity -Y in the plane."""
+    section = Section(RHO, stiffening * E, stiffening * G, AREA, INERTIA, KAPPA)
+    hub = hub_model("modes", 4, section=section, torque=TorqueLaw("constant", 0.0), hub_inertia=0.0)
+    return FreeBeamModel(hub, 0.0, gravity=(0.0, -gravity))
+
+
+def test_tangent_with_gravity():
+    model = falling_body()
+    rng = np.random.default_rng(3)
+    state = [0.01 * rng.normal(size=model.ndof) for _ in range(3)]
+    for x in state:
+        x[-3:] = rng.normal(size=3)
+    assert_tangent(model, 1.0, state, 1e-5, slice(-3, None))
+
+
+def test_pinned_stiff_beam_swings_as_a_compound_pendulum():
+    """G pinned (flexdyn.constraints), the beam hanging and released 0.01 rad from the vertical.
+
+    The period of the uniform rod about its end, ``2 pi / w`` with
+    ``w^2 = m g (L/2) / (rho A L^3/3 + rho I L)``, times the amplitude correction
+    ``1 + theta0^2/16`` and the trapezoidal rule's elongation ``(w h/2) / atan(w h/2)``:
+    5.1797766 s predicted, 5.1797768 s measured (the beam 10^4 times stiffer than Table 1's).
+    """
+    from flexdyn.constraints import Held, PrescribedCoordinates
+
+    g, L, h, theta0 = 9.81, 10.0, 0.01, 0.01
+    free = falling_body(1e4, g)
+    pinned = PrescribedCoordinates(free, {-2: Held(), -1: Held()})
+    q0 = np.zeros(pinned.ndof)
+    q0[-1] = -np.pi / 2 + theta0
+    t, swing = [0.0], [theta0]
+    for s in integrate(pinned, Scheme.newmark(), q0, np.zeros(pinned.ndof), 0.0, 16.0, h):
+        t.append(s.t)
+        swing.append(s.q[-1] + np.pi / 2)
+    t, swing = np.array(t), np.array(swing)
+    i = np.nonzero(np.sign(swing[:-1]) != np.sign(swing[1:]))[0]
+    crossings = t[i] - swing[i] * (t[i + 1] - t[i]) / (swing[i + 1] - swing[i])
+    w = np.sqrt(RHO * AREA * L * g * L / 2 / (RHO * AREA * L ** 3 / 3 + RHO * INERTIA * L))
+    predicted = 2 * np.pi / w * (1 + theta0 ** 2 / 16) * (w * h / 2) / np.arctan(w * h / 2)
+    assert 2 * np.mean(np.diff(crossings)) == pytest.approx(predicted, rel=1e-6)
+
+
+def test_free_fall_gains_momentum_m_g_t():
+    """A spinning flexible body thrown in gravity: ``P(t) = P(0) + m g t`` (to 6e-7 of m g t_end) while
+    it tumbles and vibrates; kinetic, elastic and potential energy together stay within 1e-4."""
+    model = falling_body()
+    model.velocity = np.array([1.0, 2.0])
+    model.hub.initial_speed = 0.5
+    q0, v0 = np.zeros(model.ndof), model.initial_velocity()
+    t, P, energy = [0.0], [model.momentum(q0, v0)], [model.energy(q0, v0)]
+    for s in integrate(model, Scheme.newmark(), q0, v0, 0.0, 5.0, 0.01):
+        t.append(s.t)
+        P.append(model.momentum(s.q, s.v))
+        energy.append(model.energy(s.q, s.v))
+    t, P, energy = np.array(t), np.array(P), np.array(energy)
+    gained = model.mass * np.outer(t, model.gravity)
+    assert np.abs(P - P[0] - gained).max() < 2e-6 * model.mass * 9.81 * 5.0
+    assert np.ptp(energy) < 1e-4 * np.abs(energy).max()
