@@ -166,3 +166,16 @@ def test_modes_refuse_a_torque_driven_hub():
     with pytest.raises(SceneError) as error:
         modes(flexdyn.load_scene(SCENE), omegas="0:2:3")
     assert error.value.key == "hub.torque"
+
+
+def test_numpy_form_of_the_hub_model_matches_the_compiled_kernel():
+    """``BeamModel.evaluate_spin`` through numba and through the numpy oracle, at a hub state."""
+    model = hub_model("fe", 4, root=0.5)
+    rng = np.random.default_rng(0)
+    state = [0.01 * rng.normal(size=model.ndof) for _ in range(3)]
+    state[1][-1] = 3.0
+    r1, J1 = model.evaluate(2.0, *state, 0.3, 0.2, 1.0)
+    model.beam.compiled = False
+    r2, J2 = model.evaluate(2.0, *state, 0.3, 0.2, 1.0)
+    assert np.abs(r1 - r2).max() < 1e-13 * np.abs(r1).max()
+    assert np.abs(J1 - J2).max() < 1e-13 * np.abs(J1).max()
