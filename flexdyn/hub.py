@@ -115,13 +115,12 @@ class HubBeamModel:
         from .beam import BeamModel
 
         hub = scene.hub
-        for key, given in (("loads.gravity", any(scene.loads.gravity) and not hub.free),
-                           ("loads.tip_force", any(scene.loads.tip_force)),
-                           ("loads.line_load", any(scene.loads.line_load)),
-                           ("motion.base_acceleration", any(scene.motion.base_acceleration))):
+        for key, given, why in (
+                ("loads.gravity", any(scene.loads.gravity) and not hub.free, "gravity needs hub.free = true"),
+                ("motion.base_acceleration", any(scene.motion.base_acceleration), "G moves only with hub.free")):
             if given:
-                raise SceneError(f"not supported with a torque-driven hub (hub.torque = {hub.torque!r}); "
-                                 "the hub path has no applied loads yet", source=scene.source, key=key)
+                raise SceneError(f"not supported with a torque-driven hub (hub.torque = {hub.torque!r}): {why}",
+                                 source=scene.source, key=key)
         frame = motions.ConstantSpin(hub.initial_speed)
         frame.spinning = frame.accelerating = True  # the rate is an unknown: every inertia term is needed
         beam = BeamModel.from_scene(scene, frame)
@@ -174,11 +173,12 @@ class HubBeamModel:
         n = self.ndof
         r = np.empty(n)
         r[:-1] = re
-        r[-1] = wd * inertia + 2.0 * w * (p @ ve) + g @ ae - tau
+        moment, arm = b.load_moment  # of the body-fixed loads (Eqs. 36, 39) about the axis
+        r[-1] = wd * inertia + 2.0 * w * (p @ ve) + g @ ae - tau - moment - arm @ qe
         J = np.empty((n, n))
         J[:-1, :-1] = Jee
         J[:-1, -1] = cv * (b.gyroscopic @ ve - 2.0 * w * p) + ca * g
-        J[-1, :-1] = (cq * (2.0 * wd * p + 2.0 * w * (b.softening @ ve) + b.euler_stiffness.T @ ae)
+        J[-1, :-1] = (cq * (2.0 * wd * p + 2.0 * w * (b.softening @ ve) + b.euler_stiffness.T @ ae - arm)
                       + cv * 2.0 * w * p + ca * g)
         J[-1, -1] = -cq * dtau_dtheta + cv * (2.0 * (p @ ve) - dtau_dw) + ca * inertia
         return r, J
@@ -198,8 +198,15 @@ class HubBeamModel:
         """A row of ``rigid.csv``: hub angle (rad), rate (rad/s), torque (N m), kinetic plus elastic energy (J)."""
         return [q[-1], v[-1], self.torque(t, q[-1], v[-1])[0], self.energy(q, v)]
 
+    def load_power(self, q, v):
+        """Power of the body-fixed loads (W): ``Q . q'`` on the beam and their moment times ``w``."""
+        qe, _ = self._split(q)
+        ve, w = self._split(v)
+        moment, arm = self.beam.load_moment
+        return float(self.beam.applied_load @ ve + w * (moment + arm @ qe))
+
     def angular_momentum(self, q, v):
-        """``H = w (J_hub + J(q)) + g(q) . q'`` (N m s) about the axis: ``H' = tau`` is the hub row."""
+        """``H = w (J_hub + J(q)) + g(q) . q'`` (N m s) about the axis: ``H' = tau + M`` is the hub row."""
         qe, _ = self._split(q)
         ve, w = self._split(v)
         return float(w * self.axis_inertia(qe) + self.coupling(qe) @ ve)
@@ -238,8 +245,8 @@ def simulate_hub(model, scheme, t_end, step, q0=None, tolerance=1e-10):
     dict
         ``t``, ``theta`` (rad), ``omega`` (rad/s), ``torque`` (N m), ``probes``
         (n, n_probes, 3 body-frame displacements, m), ``energy`` (J, kinetic plus
-        elastic), ``work`` (J, of the hub torque, by the trapezoidal rule on the
-        step's end points, the quadrature of the trapezoidal scheme),
+        elastic), ``work`` (J, of the hub torque and the body-fixed loads, by the
+        trapezoidal rule on the step's end points, the quadrature of the trapezoidal scheme),
         ``angular_momentum`` (N m s, about the axis).
     """
     from .integrator import integrate
@@ -247,14 +254,12 @@ def simulate_hub(model, scheme, t_end, step, q0=None, tolerance=1e-10):
     q0 = np.zeros(model.ndof) if q0 is None else np.asarray(q0, dtype=float)
     v0 = model.initial_velocity()
     out = {key: [] for key in ("t", "theta", "omega", "torque", "probes", "energy", "work", "angular_momentum")}
+    power = []
 
     def record(t, q, v):
         tau = model.torque(t, q[-1], v[-1])[0]
-        if out["t"]:
-            h = t - out["t"][-1]
-            work = out["work"][-1] + 0.5 * h * (tau * v[-1] + out["torque"][-1] * out["omega"][-1])
-        else:
-            work = 0.0
+        power.append(tau * v[-1] + model.load_power(q, v))
+        work = out["work"][-1] + 0.5 * (t - out["t"][-1]) * (power[-1] + power[-2]) if out["t"] else 0.0
         values = (t, q[-1], v[-1], tau, model.probe(q), model.energy(q, v), work, model.angular_momentum(q, v))
         for key, value in zip(out, values):
             out[key].append(value)
@@ -338,13 +343,14 @@ class FreeBeamModel:
         R = _planar(theta)
         s = self.s0 + B @ qe
         e = R.T @ (rdd - self.gravity)  # body components of r_G'' - g
+        force = self.hub.beam.load_resultant  # body-fixed loads, body components
         moment = B @ ae + 2.0 * w * S @ (B @ ve) + wd * S @ s - w * w * s
         n, ne = self.ndof, qe.size
         r = np.empty(n)
         r[:-2] = rh
         r[:ne] += B.T @ e
         r[ne] += (S @ s) @ e
-        r[-2:] = m * (rdd - self.gravity) + R @ moment
+        r[-2:] = m * (rdd - self.gravity) + R @ (moment - force)
         J = np.zeros((n, n))
         J[:-2, :-2] = Jh
         J[:ne, ne] += cq * (-B.T @ (S @ e))
@@ -353,7 +359,7 @@ class FreeBeamModel:
         J[ne, ne] += cq * (-(s @ e))
         J[ne, -2:] = ca * R @ S @ s
         J[-2:, :ne] = R @ (cq * (wd * S @ B - w * w * B) + cv * 2.0 * w * S @ B + ca * B)
-        J[-2:, ne] = cq * R @ S @ moment + cv * R @ (2.0 * S @ (B @ ve) - 2.0 * w * s) + ca * R @ S @ s
+        J[-2:, ne] = cq * R @ S @ (moment - force) + cv * R @ (2.0 * S @ (B @ ve) - 2.0 * w * s) + ca * R @ S @ s
         J[-2:, -2:] = ca * m * np.eye(2)
         return r, J
 

@@ -25,11 +25,11 @@ SCENE = ROOT / "examples" / "free_spinning_beam.toml"
 SPIN, DRIFT = 2.0, (1.0, -2.0)
 
 
-def free_body(stiffening=1.0, basis="modes", n=6, root=0.0, torque=0.0):
+def free_body(stiffening=1.0, basis="modes", n=6, root=0.0, torque=0.0, **loads):
     """The body of free_spinning_beam.toml: 100 kg, 50 kg m^2 hub; the beam ``stiffening`` times stiffer."""
     section = Section(RHO, stiffening * E, stiffening * G, AREA, INERTIA, KAPPA)
     hub = hub_model(basis, n, section=section, torque=TorqueLaw("constant", torque), hub_inertia=50.0,
-                    initial_speed=SPIN, root=root)
+                    initial_speed=SPIN, root=root, **loads)
     return FreeBeamModel(hub, 100.0, DRIFT)
 
 
@@ -45,7 +45,7 @@ def histories(model, t_end, step):
 
 @pytest.mark.parametrize("basis", ["fe", "modes"])
 def test_tangent_matches_finite_differences(basis):
-    model = free_body(basis=basis, n=4, root=0.5, torque=3.0)
+    model = free_body(basis=basis, n=4, root=0.5, torque=3.0, tip_force=(30.0, -20.0), line_load=(2.0, 5.0))
     rng = np.random.default_rng(0)
     state = [0.01 * rng.normal(size=model.ndof) for _ in range(3)]
     for x in state:

@@ -25,12 +25,13 @@ EX1 = motions.SpinUp(6.0, 15.0)
 SCENE = ROOT / "examples" / "hub_torque_spinup.toml"
 
 
-def hub_model(basis="modes", n=8, section=None, torque=None, hub_inertia=10.0, initial_speed=0.0, root=0.0):
+def hub_model(basis="modes", n=8, section=None, torque=None, hub_inertia=10.0, initial_speed=0.0, root=0.0,
+              tip_force=(0.0, 0.0), line_load=(0.0, 0.0)):
     """Example 1's beam on a 10 kg m^2 hub; by default the PD law of hub_torque_spinup.toml."""
     frame = motions.ConstantSpin(initial_speed)
     frame.spinning = frame.accelerating = True
     beam = BeamModel(span(basis, n, 10.0), section or table1_section(), frame, root_offset=root,
-                     probes={"tip": 10.0})
+                     probes={"tip": 10.0}, tip_force=tip_force, line_load=line_load)
     model = HubBeamModel(beam, hub_inertia, torque, initial_speed)
     if torque is None:
         model.torque = TorqueLaw("pd", reference=EX1, kp=1.6e4, kd=5e3, feedforward=hub_inertia + model.beam_inertia)
@@ -40,7 +41,7 @@ def hub_model(basis="modes", n=8, section=None, torque=None, hub_inertia=10.0, i
 @pytest.mark.parametrize("basis", ["fe", "modes"])
 def test_coupled_tangent_matches_finite_differences(basis):
     """Every block, the hub row and column included, at a deflected, moving state off the axis."""
-    model = hub_model(basis, 4, root=0.5)
+    model = hub_model(basis, 4, root=0.5, tip_force=(30.0, -20.0), line_load=(2.0, 5.0))
     rng = np.random.default_rng(0)
     state = [0.01 * rng.normal(size=model.ndof) for _ in range(3)]
     state[0][-1], state[1][-1], state[2][-1] = 0.3, 3.0, 0.5
@@ -179,3 +180,25 @@ def test_numpy_form_of_the_hub_model_matches_the_compiled_kernel():
     r2, J2 = model.evaluate(2.0, *state, 0.3, 0.2, 1.0)
     assert np.abs(r1 - r2).max() < 1e-13 * np.abs(r1).max()
     assert np.abs(J1 - J2).max() < 1e-13 * np.abs(J1).max()
+
+
+def test_follower_loads_turn_a_stiff_beam_like_a_rigid_body_and_do_the_work():
+    """A body-fixed tip force ``F_y = 20 N`` (a follower load, Eqs. 36, 39) and a 5 N/m line load on a
+    free hub, root 0.5 m off the axis.  With the beam 10^4 times stiffer than Table 1's the moment
+    ``F_y (R + L) + f_y ((R + L)^2 - R^2)/2`` turns it as a rigid body, ``theta = M t^2 / (2 J)``
+    (to 1e-6 at 5 s).  With Table 1's beam, set vibrating by the suddenly applied loads, the work
+    of the loads balances the energy: max |E - E(0) - W| = 5.1e-3 J and 1.06e-3 J at h = 0.01 and
+    0.005 s (of 6216 J; 3.5e-2 J at 0.02 s: the under-resolved vibration converges faster than h^2)."""
+    root, L, F, f = 0.5, 10.0, 20.0, 5.0
+    loads = {"tip_force": (0.0, F), "line_load": (0.0, f), "root": root, "torque": TorqueLaw("constant", 0.0)}
+    stiff = Section(RHO, 1e4 * E, 1e4 * G, AREA, INERTIA, KAPPA)
+    run = simulate_hub(hub_model(n=6, section=stiff, **loads), Scheme.newmark(), 5.0, 0.005)
+    J = 10.0 + RHO * AREA * ((root + L) ** 3 - root ** 3) / 3 + RHO * INERTIA * L
+    moment = F * (root + L) + f * ((root + L) ** 2 - root ** 2) / 2
+    assert run["theta"][-1] == pytest.approx(moment * 5.0 ** 2 / (2 * J), rel=1e-5)
+    errors = []
+    for step in (0.01, 0.005):
+        run = simulate_hub(hub_model(n=6, **loads), Scheme.newmark(), 5.0, step)
+        errors.append(np.abs(run["energy"] - run["energy"][0] - run["work"]).max())
+    assert errors[1] < 3e-7 * run["energy"].max()
+    assert errors[0] / errors[1] > 3.5

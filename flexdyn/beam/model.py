@@ -174,10 +174,17 @@ class BeamModel:
         self._translation = np.stack([s.rhoA * Nu.T @ w, s.rhoA * Nv.T @ w])  # times (a_x, a_y)
         tip = np.array([span.length])
         self.applied_load = zero_v.copy()
+        # the loads' resultant (N, body x and y) and moment about z through the frame origin, c + d . q (N m):
+        # what a hub or a free frame carries (flexdyn.hub)
+        self.load_resultant, self.load_moment = np.zeros(2), (0.0, zero_v.copy())
         if "applied_load" in on:
-            self.applied_load = (tip_force[0] * self._field_at("u", tip)[0]
-                                 + tip_force[1] * (self._field_at("vb", tip) + self._field_at("vs", tip))[0]
+            tip_u, tip_v = self._field_at("u", tip)[0], (self._field_at("vb", tip) + self._field_at("vs", tip))[0]
+            self.applied_load = (tip_force[0] * tip_u + tip_force[1] * tip_v
                                  + line_load[0] * Nu.T @ w + line_load[1] * Nv.T @ w)
+            self.load_resultant = np.asarray(tip_force, dtype=float) + np.asarray(line_load, dtype=float) * w.sum()
+            self.load_moment = (tip_force[1] * (root_offset + span.length) + line_load[1] * w @ X,
+                                tip_force[1] * tip_u - tip_force[0] * tip_v
+                                + line_load[1] * Nu.T @ w - line_load[0] * Nv.T @ w)
 
         self.compiled = kernels.available
         nu = self.slices["u"].stop
