@@ -7,7 +7,7 @@ angular velocity coefficient of ``theta`` is ``beta = k`` (Eqs. 33, 57) and
 its velocity coefficient in the body frame is ``k x (r0 + d)``: Eq. (51) for
 that coordinate is the balance of the angular momentum about the axis,
 
-    d/dt [ w (J_hub + J(q)) + g(q) . q' ] = tau(t, theta, w),
+    d/dt [ w (J_hub + J(q)) + g(q) . q' ] = tau(t, theta, w) + M(q),
 
 with the beam's inertia about the axis ``J(q) = int rho A ((X + u)^2 + v^2) ds
 + int I_m ds = J_0 + 2 c . q + q . S q``, its coupling ``g(q) = e + E q``
@@ -15,11 +15,15 @@ with the beam's inertia about the axis ``J(q) = int rho A ((X + u)^2 + v^2) ds
 matrix, Euler load and Euler stiffness, so that the coupling is exactly the
 transpose of the Euler terms in the elastic rows), i.e.
 
-    R_theta = w' (J_hub + J(q)) + 2 w (c + S q) . q' + g(q) . q'' - tau.
+    R_theta = w' (J_hub + J(q)) + 2 w (c + S q) . q' + g(q) . q'' - tau - M(q),
+
+``M(q)`` the moment about the axis of the body-fixed loads (Eqs. 36, 39; the
+beam model's ``load_moment``).
 
 The elastic rows are Eq. (67) with ``w = theta'`` and ``w' = theta''``.  The
 motion conserves ``E = T + U`` up to the work of the hub torque,
-``T = q'.M q'/2 + w g(q).q' + w^2 (J_hub + J(q))/2`` (:meth:`HubBeamModel.energy`).
+``T = q'.M q'/2 + w g(q).q' + w^2 (J_hub + J(q))/2`` (:meth:`HubBeamModel.energy`), and
+of the loads (:meth:`HubBeamModel.load_power`).
 
 Torque laws (:class:`TorqueLaw`): a constant, a table ``t, torque`` (linear
 interpolation, ends held), or a PD law tracking a reference rotation (the
