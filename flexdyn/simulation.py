@@ -83,10 +83,17 @@ def build_motion(scene):
 
 def model_class(scene, model):
     """The class of the chosen path (imported here, so that run timings exclude imports)."""
+    if model == "beam" and scene.hub.torque != "prescribed":
+        from .hub import FreeBeamModel, HubBeamModel
+
+        return FreeBeamModel if scene.hub.free else HubBeamModel
     if model == "beam":
         from .beam import BeamModel
 
         return BeamModel
+    if model == "solid" and scene.hub.torque != "prescribed":
+        raise SceneError("a torque-driven hub needs the beam path (--model beam)", source=scene.source,
+                         key="hub.torque")
     if model == "solid":
         from .solid import SolidModel
 
@@ -141,7 +148,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     system = build_model(scene, model, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0 = system.initial_displacement(scene.initial.shape, scene.initial.amplitude)
-    v0 = np.zeros_like(q0)
+    v0 = system.initial_velocity() if hasattr(system, "initial_velocity") else np.zeros_like(q0)
     setup_s = time.perf_counter() - start
 
     summary = {
@@ -163,7 +170,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         "max_displacement": 0.0,
         "parameters": scene.to_dict(),
     }
-    writer = vtk_series = None
+    writer = vtk_series = rigid_writer = None
     steps_planned = max(1, round(scene.time.end / scene.time.step))
     vtk_every = scene.output.vtk_every or (max(1, steps_planned // VTK_FRAMES) if vtk else 0)
     if vtk is False:
@@ -172,6 +179,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         writer = HistoryWriter(out / "history.csv", system.probe_names)
+        if hasattr(system, "rigid_history"):  # hub angle, speed, torque ... of a model with rigid coordinates
+            rigid_writer = HistoryWriter(out / "rigid.csv", (), columns=["t", *system.rigid_columns])
         write_json(out / "summary.json", summary)
         if vtk_every:
             from .vtk import VTKSeries
@@ -181,6 +190,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     records = [(0.0, system.probe(q0))]  # (t, probe displacements), one append per output time
     if writer:
         writer.write(*records[0])
+    if rigid_writer:
+        rigid_writer.write(0.0, system.rigid_history(0.0, q0, v0))
     if vtk_series:
         vtk_series.write(0.0, *system.vtk_fields(q0, v0))
     stats = StepStats()
@@ -199,6 +210,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
                 records.append((state.t, system.probe(state.q)))
                 if writer:
                     writer.write(*records[-1])
+                if rigid_writer:
+                    rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
             if vtk_series and stats.steps % vtk_every == 0:
                 vtk_series.write(state.t, *system.vtk_fields(state.q, state.v))
             bar.update(state.t, stats.steps)
@@ -235,6 +248,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
                         summary, out, state)
         if out is not None:
             writer.close()
+            if rigid_writer:
+                rigid_writer.close()
             write_json(out / "summary.json", summary)
             if scene.output.plot and times.size > 1:
                 plot_history(out / "history.png", result.t, result.probes,

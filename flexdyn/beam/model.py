@@ -174,10 +174,17 @@ class BeamModel:
         self._translation = np.stack([s.rhoA * Nu.T @ w, s.rhoA * Nv.T @ w])  # times (a_x, a_y)
         tip = np.array([span.length])
         self.applied_load = zero_v.copy()
+        # the loads' resultant (N, body x and y) and moment about z through the frame origin, c + d . q (N m):
+        # what a hub or a free frame carries (flexdyn.hub)
+        self.load_resultant, self.load_moment = np.zeros(2), (0.0, zero_v.copy())
         if "applied_load" in on:
-            self.applied_load = (tip_force[0] * self._field_at("u", tip)[0]
-                                 + tip_force[1] * (self._field_at("vb", tip) + self._field_at("vs", tip))[0]
+            tip_u, tip_v = self._field_at("u", tip)[0], (self._field_at("vb", tip) + self._field_at("vs", tip))[0]
+            self.applied_load = (tip_force[0] * tip_u + tip_force[1] * tip_v
                                  + line_load[0] * Nu.T @ w + line_load[1] * Nv.T @ w)
+            self.load_resultant = np.asarray(tip_force, dtype=float) + np.asarray(line_load, dtype=float) * w.sum()
+            self.load_moment = (tip_force[1] * (root_offset + span.length) + line_load[1] * w @ X,
+                                tip_force[1] * tip_u - tip_force[0] * tip_v
+                                + line_load[1] * Nu.T @ w - line_load[0] * Nv.T @ w)
 
         self.compiled = kernels.available
         nu = self.slices["u"].stop
@@ -245,12 +252,17 @@ class BeamModel:
         Runs the compiled kernel when numba is present, else :meth:`evaluate_reference`.
         The tangent costs little here, so it is returned even when ``tangent`` is False.
         """
+        return self.evaluate_spin(t, self.motion.rate(t), self.motion.acceleration(t), q, v, a, cq, cv, ca)
+
+    def evaluate_spin(self, t, w, wd, q, v, a, cq, cv, ca):
+        """:meth:`evaluate` at a frame rate ``w`` (rad/s) and acceleration ``wd`` (rad/s^2) given
+        rather than prescribed: what a hub whose speed is an unknown (:mod:`flexdyn.hub`) needs."""
         if not self.compiled:
-            return self._evaluate(t, q, v, a, (cq, cv, ca))
+            return self._evaluate(t, q, v, a, (cq, cv, ca), (w, wd))
         r, J = np.empty(self.ndof), np.empty((self.ndof, self.ndof))
         contiguous = np.ascontiguousarray
         kernels.evaluate(contiguous(q, float), contiguous(v, float), contiguous(a, float),
-                         self.motion.rate(t), self.motion.acceleration(t), cq, cv, ca, *self._packed, r, J)
+                         w, wd, cq, cv, ca, *self._packed, r, J)
         if self._frame_loads:
             r += self.frame_acceleration(t) @ self._translation
         return r, J
@@ -266,9 +278,8 @@ class BeamModel:
         """The numpy form of :meth:`evaluate`: the readable oracle of the compiled kernel."""
         return self._evaluate(t, q, v, a, (cq, cv, ca))
 
-    def _evaluate(self, t, q, v, a, coefficients):
-        motion = self.motion
-        w, wd = motion.rate(t), motion.acceleration(t)
+    def _evaluate(self, t, q, v, a, coefficients, spin=None):
+        w, wd = spin or (self.motion.rate(t), self.motion.acceleration(t))
         stiffness = self.linear_stiffness - (w * w) * self.softening + wd * self.euler_stiffness
         r = (
             self.mass @ a
