@@ -1,4 +1,5 @@
-"""Constraints eliminated through generalized speeds (Eqs. 52-57): prescribed coordinates.
+"""Constraints eliminated through generalized speeds (Eqs. 52-57): prescribed coordinates and
+constraints on the velocities (nonholonomic ones included).
 
 The constraints ``q_k = f_k(t)`` on a subset ``k`` of a model's coordinates
 (holonomic, Eq. 53: a pin holding ``r_G``, a prescribed hub angle) leave the
@@ -15,7 +16,7 @@ torque of a prescribed spin, the pin force.
 
 import numpy as np
 
-__all__ = ["Held", "PrescribedCoordinates"]
+__all__ = ["Held", "PrescribedCoordinates", "VelocityConstraints", "KnifeEdge"]
 
 
 class Held:
@@ -80,3 +81,109 @@ class PrescribedCoordinates:
         """Generalized constraint forces: the fixed rows of the residual (N or N m), which the constraint supplies."""
         r = self.model.residual(t, *self._full_state(t, q, v, a))
         return r[self._fixed]
+
+
+class VelocityConstraints:
+    """A model under ``m`` constraints on its velocities, ``A(q) v + b(t) = 0`` (Eq. 52).
+
+    Kane's form (Eqs. 54-57) writes ``v = Phi u + Phi_t`` with ``A Phi = 0`` and keeps the
+    ``n - m`` equations ``Phi^T R = 0``.  The same equations follow from
+
+        R(t, q, v, a) + A^T lambda = 0,   A(q) v + b(t) = 0,
+
+    since ``Phi^T A^T = 0`` removes the multipliers ``lambda`` (the generalized constraint
+    forces, :meth:`reactions`), and ``Phi`` never has to be formed.  The wrapped model's unknowns
+    are the model's coordinates followed by ``m`` entries whose accelerations carry ``lambda``
+    (their coordinates and velocities are not used).  A step enforces the constraint on the
+    velocities it ends with, so there is no drift; the consistent initial accelerations (the
+    integrator's call with ``cq = cv = 0``) use its time derivative ``A a + d(A v)/dq v + b' = 0``.
+    Tangents are dense.
+
+    Parameters
+    ----------
+    model
+        Any model of the integrator's interface.
+    constraint
+        An object with ``count``, ``matrix(t, q)`` (A, (m, n)), ``rhs(t)`` and ``rhs_rate(t)`` (b and
+        b', (m,)), ``velocity_gradient(t, q, v)`` (d(A(q) v)/dq, (m, n)) and
+        ``force_gradient(t, q, lam)`` (d(A(q)^T lam)/dq, (n, n)); e.g. :class:`KnifeEdge`.
+    """
+
+    def __init__(self, model, constraint):
+        self.model, self.constraint = model, constraint
+        self.n = model.ndof
+        self.ndof = self.n + constraint.count
+        self.terms = model.terms
+
+    def _split(self, x):
+        return x[:self.n], x[self.n:]
+
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """Residual rows ``R + A^T lambda`` and the constraint rows, and their combined tangent."""
+        c, n = self.constraint, self.n
+        (qm, _), (vm, _), (am, lam) = self._split(q), self._split(v), self._split(a)
+        r, J = self.model.evaluate(t, qm, vm, am, cq, cv, ca)
+        J = J.toarray() if hasattr(J, "toarray") else np.asarray(J)
+        A = c.matrix(t, qm)
+        D = c.velocity_gradient(t, qm, vm)
+        if cq == 0.0 and cv == 0.0:  # consistent initial accelerations: the constraint's time derivative
+            g, G = A @ am + D @ vm + c.rhs_rate(t), ca * A
+        else:
+            g, G = A @ vm + c.rhs(t), cq * D + cv * A
+        out = np.zeros((self.ndof, self.ndof))
+        out[:n, :n] = J + cq * c.force_gradient(t, qm, lam)
+        out[:n, n:] = ca * A.T
+        out[n:, :n] = G
+        return np.concatenate([r + A.T @ lam, g]), out
+
+    def residual(self, t, q, v, a):
+        return self.evaluate(t, q, v, a, 1.0, 1.0, 1.0, tangent=False)[0]
+
+    def reactions(self, t, q, a):
+        """The generalized constraint forces ``-A^T lambda`` on the model's coordinates (N, N m)."""
+        (qm, _), (_, lam) = self._split(q), self._split(a)
+        return -self.constraint.matrix(t, qm).T @ lam
+
+    def initial_velocity(self, v):
+        """``v`` of the model with zeros for the multipliers' entries."""
+        return np.concatenate([v, np.zeros(self.constraint.count)])
+
+
+class KnifeEdge:
+    """A knife edge (skate) at the reference point G of a planar body: no velocity across the blade.
+
+    The blade lies along the body's x axis, turned by ``theta`` from the inertial X axis, so
+    ``-sin(theta) X' + cos(theta) Y' = 0``: nonholonomic (the body reaches any ``X, Y, theta``).
+    With the mass centre a distance ``c`` ahead of G this is Chaplygin's sleigh.  ``indices``: the
+    coordinates ``theta, X, Y`` of the model (default: the last three, as in
+    :class:`flexdyn.hub.FreeBeamModel`).
+    """
+
+    count = 1
+
+    def __init__(self, ndof, indices=(-3, -2, -1)):
+        self.ndof = ndof
+        self.theta, self.x, self.y = (k % ndof for k in indices)
+
+    def matrix(self, t, q):
+        A = np.zeros((1, self.ndof))
+        A[0, self.x], A[0, self.y] = -np.sin(q[self.theta]), np.cos(q[self.theta])
+        return A
+
+    def rhs(self, t):
+        return np.zeros(1)
+
+    def rhs_rate(self, t):
+        return np.zeros(1)
+
+    def velocity_gradient(self, t, q, v):
+        D = np.zeros((1, self.ndof))
+        th = q[self.theta]
+        D[0, self.theta] = -np.cos(th) * v[self.x] - np.sin(th) * v[self.y]
+        return D
+
+    def force_gradient(self, t, q, lam):
+        F = np.zeros((self.ndof, self.ndof))
+        th = q[self.theta]
+        F[self.x, self.theta], F[self.y, self.theta] = -np.cos(th) * lam[0], -np.sin(th) * lam[0]
+        return F

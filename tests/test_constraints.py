@@ -83,3 +83,47 @@ def test_pinned_rigid_body_through_the_constraint():
     steady = (np.zeros(3), np.array([0.0, 0.0, w]), np.zeros(3))
     pin_force = held.reactions(0.0, *steady)
     assert np.allclose(pin_force, -m * w * w * (body.reference @ c), atol=1e-12)
+
+
+def _sleigh(step, t_end=10.0):
+    """The free body of test_free_body (beam 10^4 times stiffer) on a knife edge at its hub G, sliding
+    at 1 m/s along the blade and turning at 2 rad/s: Chaplygin's sleigh, mass centre c ahead of G."""
+    from flexdyn.constraints import KnifeEdge, VelocityConstraints
+
+    body = free_body(stiffening=1e4)
+    body.velocity = np.array([1.0, 0.0])
+    model = VelocityConstraints(body, KnifeEdge(body.ndof))
+    q0, v0 = np.zeros(model.ndof), model.initial_velocity(body.initial_velocity())
+    rows = []
+    for s in integrate(model, Scheme.newmark(), q0, v0, 0.0, t_end, step):
+        q, v = s.q[:body.ndof], s.v[:body.ndof]
+        theta, w = q[-3], v[-3]
+        along, across = (np.cos(theta) * v[-2] + np.sin(theta) * v[-1], -np.sin(theta) * v[-2] + np.cos(theta) * v[-1])
+        R = model.reactions(s.t, s.q, s.a)
+        rows.append((s.t, along, across, w, body.energy(q, v), -np.sin(theta) * R[-2] + np.cos(theta) * R[-1]))
+    return body, np.array(rows)
+
+
+def test_knife_edge_is_chaplygins_sleigh():
+    """Nonholonomic constraint: with I_P the inertia about G and E = (m u0^2 + I_P w0^2)/2 conserved,
+    the speed along the blade is u(t) = V tanh(m c V t / I_P + atanh(u0 / V)), V = sqrt(2E/m), and the
+    lateral force m u w (1 - m c^2 / I_P).  Measured over 10 s: u within 2.2e-4 and 3.4e-5 m/s at
+    h = 0.01 and 0.005 s (order >= 2), no velocity across the blade (1e-14: the step enforces it),
+    energy to 8.6e-5 and 1.0e-5, and the lateral impulse to 6e-6 relative (the stiff beam's own
+    vibration, excited by the start, makes the instantaneous force swing by +-60 N about it)."""
+    errors, energy = [], []
+    for step in (0.01, 0.005):
+        body, rows = _sleigh(step)
+        t, along, across, w, E, lateral = rows.T
+        m, c = body.mass, body.s0[0] / body.mass
+        inertia = body.hub.hub_inertia + body.hub.beam_inertia
+        E0 = 0.5 * m * 1.0**2 + 0.5 * inertia * 2.0**2
+        V = np.sqrt(2 * E0 / m)
+        errors.append(np.abs(along - V * np.tanh(m * c * V * t / inertia + np.arctanh(1.0 / V))).max())
+        energy.append(np.abs(E / E0 - 1).max())
+        assert np.abs(across).max() < 1e-12
+    assert errors[1] < 5e-5 and errors[0] / errors[1] > 3.5
+    assert energy[1] < 2e-5 and energy[0] / energy[1] > 3.5
+    impulse = np.trapezoid(lateral, t)
+    assert impulse == pytest.approx(np.trapezoid(m * along * w * (1 - m * c * c / inertia), t), rel=1e-4)
+    assert along[-1] > 4.0 and abs(w[-1]) < 0.02  # the sleigh lines up with its path: u -> V, w -> 0
