@@ -1,6 +1,8 @@
 """Command line: ``flexdyn run SCENE.toml [--model beam] [--out DIR] [--set KEY=VALUE]... [--vtk]``,
 ``flexdyn compare SCENE.toml [--out DIR] [--set ...]``,
-``flexdyn study SCENE.toml --model beam|solid [--ladder time|space] [--workers N] [--out DIR]``,
+``flexdyn study SCENE.toml --model beam|solid [--ladder time|space|element|integrator|section] [--levels N]
+[--steps DT,...] [--counts N,...] [--elements NAME,...] [--integrators KIND,...] [--probe NAME]
+[--component u|v|w] [--reference FILE.csv] [--workers N] [--out DIR]``,
 ``flexdyn modes SCENE.toml [--model beam|solid] [--omega A:B:N] [--count N] [--out DIR] [--set ...]``
 and ``flexdyn view DIR [--screenshot FILE.png] [--field NAME] [--frame N] [--scale S]``.
 
@@ -18,6 +20,7 @@ import sys
 from pathlib import Path
 
 from .errors import SceneError, SolverError
+from .ladders import LADDERS
 
 EXIT_OK, EXIT_INPUT, EXIT_SOLVER, EXIT_INTERRUPTED = 0, 2, 3, 130
 
@@ -59,8 +62,15 @@ def _parser():
     study = commands.add_parser("study", help="error against run time over a ladder of refinements")
     study.add_argument("scene", type=Path, help="scene file (TOML)")
     study.add_argument("--model", choices=("beam", "solid"), required=True, help="which path")
-    study.add_argument("--ladder", choices=("time", "space"), default="time",
-                       help="refine the step (default) or the span")
+    study.add_argument("--ladder", choices=LADDERS,
+                       help="what to refine (default: the scene's study.ladder, else time)")
+    for flag, key, what in (("--levels", "levels", "N"), ("--steps", "steps", "DT,DT,..."),
+                            ("--counts", "counts", "N,N,..."), ("--elements", "elements", "NAME,NAME,..."),
+                            ("--integrators", "integrators", "KIND,KIND,..."), ("--probe", "probe", "NAME"),
+                            ("--component", "component", "u|v|w")):
+        study.add_argument(flag, dest=f"study_{key}", metavar=what, help=f"overrides study.{key} (docs/scenes.md)")
+    study.add_argument("--reference", type=Path, metavar="FILE.csv",
+                       help="reference history (t and PROBE.COMPONENT columns; overrides study.reference)")
     study.add_argument("--workers", type=int, help="worker processes (default: the cores)")
     study.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>-study)")
     study.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
@@ -174,18 +184,39 @@ def _compare(args):
 def _study(args):
     from .study import study
 
+    args.overrides += _study_overrides(args)
     scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-study"
     result, code = _guarded(lambda: study(scene, args.model, args.ladder, workers=args.workers, out=out,
                                           progress=False if args.quiet else None), out)
     if result is not None and not args.quiet:
-        print(f"reference: {result.reference}")
-        for row, order in zip(result.rows, [None, *result.orders]):
-            shown = f", order {order:.2f}" if order else ""
-            print(f"  {row['level']}: {row['dofs']} dofs, dt {row['dt']:g} s, {row['wall_s']:.3f} s, "
-                  f"error {row['error']:.3e} m{shown}")
+        for series, label in result.reference.items():
+            rows = [r for r in result.rows if r["series"] == series]
+            print(f"{series}: reference {label}")
+            for row, order in zip(rows, [None, *result.orders[series]]):
+                shown = f", order {order:.2f}" if order else ""
+                error = "reference" if row["error"] is None else f"{row['error']:.3e} m"
+                print(f"  {row['level']}: {row['dofs']} dofs, dt {row['dt']:g} s, {row['wall_s']:.3f} s, "
+                      f"{row['status']}, error {error}{shown}")
         print(f"  wrote {out}/")
     return code
+
+
+def _study_overrides(args):
+    """The study flags as ``study.KEY=VALUE`` overrides (validated with the scene)."""
+    pairs = []
+    for key in ("levels", "probe", "component"):
+        value = getattr(args, f"study_{key}")
+        if value is not None:
+            pairs.append(f"study.{key}={value}")
+    for key, quote in (("steps", False), ("counts", False), ("elements", True), ("integrators", True)):
+        value = getattr(args, f"study_{key}")
+        if value is not None:
+            entries = [f'"{x.strip()}"' if quote else x.strip() for x in value.split(",")]
+            pairs.append(f"study.{key}=[{', '.join(entries)}]")
+    if args.reference is not None:
+        pairs.append(f'study.reference="{args.reference.resolve().as_posix()}"')
+    return pairs
 
 
 def _view(args):

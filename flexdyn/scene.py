@@ -101,8 +101,8 @@ class Parameter:
         table name the user chooses.
     type : str
         ``"float"`` (TOML integers accepted, stored as float), ``"int"``,
-        ``"str"``, ``"bool"``, ``"list of str"``, ``"list of float"`` (both
-        stored as tuples) or ``"table"``.
+        ``"str"``, ``"bool"``, ``"list of str"``, ``"list of float"``,
+        ``"list of int"`` (all three stored as tuples) or ``"table"``.
     default : object
         Value when the key is not given: `REQUIRED` if it must be given, None
         if it is optional without a default value.
@@ -263,6 +263,32 @@ PARAMETERS = (
     Parameter("solid.quadrature", "int", 0, "",
               "Exactness order of the quadrature per element; 0 chooses (hex2, hexs2: 5, i.e. 27 points; "
               "tetp2: 4; hex1: 3; tetp1: 2).", _NON_NEGATIVE),
+    Parameter("study.ladder", "str", "time", "",
+              "What `flexdyn study` refines: the step (time), the span (space: beam modes or elements, "
+              "solid elements along the span), the solid's element type (element), the solid's section "
+              "(section: solid.section_elements) or each integrator's step (integrator: one time ladder "
+              "per study.integrators entry, each with its own order).",
+              choices=("time", "space", "element", "integrator", "section")),
+    Parameter("study.levels", "int", 4, "",
+              "Levels of a time, space, section or integrator ladder: the step halved from 2 time.step, "
+              "the count doubled from half the scene's (section: from the scene's).", Range(3)),
+    Parameter("study.steps", "list of float", (), "s",
+              "Explicit steps of a time or integrator ladder, coarse to fine (replaces study.levels).",
+              check=_POSITIVE),
+    Parameter("study.counts", "list of int", (), "",
+              "Explicit counts of a space ladder (beam modes or elements, solid elements along the span) "
+              "or a section ladder (section elements), coarse to fine.", check=_COUNT),
+    Parameter("study.elements", "list of str", ("hexs2", "tetp2", "hex2"), "",
+              "Element types of an element ladder; without study.reference the last one is the reference.",
+              choices=("hex2", "hexs2", "tetp2", "hex1", "tetp1")),
+    Parameter("study.integrators", "list of str", ("newmark", "hht", "generalized-alpha"), "",
+              "Integrators of an integrator ladder.", choices=("newmark", "hht", "generalized-alpha")),
+    Parameter("study.probe", "str", "", "", "Probe whose history is measured; empty: the first probe."),
+    Parameter("study.component", "str", "v", "", "Displacement component measured.", choices=("u", "v", "w")),
+    Parameter("study.reference", "str", "", "",
+              "CSV reference history (a header row with t and the column PROBE.COMPONENT, e.g. a run's "
+              "history.csv or a study's reference.csv), relative to the scene file's folder; empty: "
+              "Richardson extrapolation of the finest levels."),
     Parameter("probes", "table", None, "",
               "Points whose displacements are recorded, one `[probes.NAME]` table each, NAME matching "
               '`[A-Za-z_][A-Za-z0-9_]*`. Without a `[probes]` table: a single probe "tip" at s = body.length.'),
@@ -301,6 +327,10 @@ _TYPES = {  # type -> (what is expected, test, conversion)
     "list of float": ("a list of numbers",
                       lambda v: isinstance(v, (list, tuple)) and all(map(_is_number, v)),
                       lambda v: tuple(map(float, v))),
+    "list of int": ("a list of integers",
+                    lambda v: isinstance(v, (list, tuple)) and all(
+                        isinstance(x, numbers.Integral) and not isinstance(x, bool) for x in v),
+                    lambda v: tuple(map(int, v))),
 }
 
 
@@ -648,8 +678,9 @@ def _convert(param, value):
         for entry in entries:
             if entry not in param.choices:
                 raise ValueError(f"{entry!r} is not one of: {', '.join(param.choices)}")
-    if param.check is not None and not param.check(value):
-        raise ValueError(f"must be {param.check}, got {value!r}")
+    if param.check is not None and not all(map(param.check, entries)):
+        every = "every entry " if isinstance(value, tuple) else ""
+        raise ValueError(f"{every}must be {param.check}, got {value!r}")
     return value
 
 
@@ -698,6 +729,10 @@ def _build(data, overrides, source, base_dir):
                    "supports")
     if values["motion.table"]:
         values["motion.table"] = os.path.abspath(os.path.join(base_dir, values["motion.table"]))
+    if values["study.reference"]:
+        values["study.reference"] = os.path.abspath(os.path.join(base_dir, values["study.reference"]))
+        if not os.path.isfile(values["study.reference"]):
+            raise fail(f"no such file: {values['study.reference']}", "study.reference")
     if values["solid.mesh"]:
         values["solid.mesh"] = os.path.abspath(os.path.join(base_dir, values["solid.mesh"]))
         if not os.path.isfile(values["solid.mesh"]):
@@ -723,5 +758,8 @@ def _build(data, overrides, source, base_dir):
         probe_at[name] = s = resolve(_PROBE_S, key, fields["s"])
         if s > length:
             raise fail(f"probe {name!r} at s = {s} m lies outside the body (0 to {length} m)", key)
+    if values["study.probe"] and values["study.probe"] not in probe_at:
+        raise fail(f"no probe {values['study.probe']!r}; the scene's probes: {', '.join(probe_at)}",
+                   "study.probe")
     return Scene(values, probe_at, source=source, base_dir=base_dir, data=data, overrides=overrides)
 

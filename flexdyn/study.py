@@ -1,21 +1,27 @@
 """Error against run time over a ladder of refinements: what accuracy each setting buys.
 
-``study(scene, model, ladder="time")`` runs the scene at a sequence of
-refinements, in parallel worker processes:
+``study(scene, model, ladder)`` runs the levels of a ladder (see
+:mod:`flexdyn.ladders`: time, space, section, element, integrator; default the
+scene's ``[study]`` table) in parallel worker processes and measures each
+level's error: the largest difference of a probe component's history (default:
+the first probe's ``v``) from a reference, on the coarsest level's time base.
+The reference is, per series of levels,
 
-``time``
-    the step halved three times from ``2 * time.step`` (the integrator's order);
-``space``
-    the span refined: modes (or elements) doubled on the beam, elements along
-    the span doubled on the solid, from half the scene's value.
+- a history the caller gives (``reference``, or the CSV of ``study.reference``),
+- else the finest level improved by Richardson extrapolation,
+  ``y_3 + (y_3 - y_2) / (r^p - 1)``, with the refinement ratio ``r`` of the
+  three finest levels and the order ``p`` observed on them (kept in [1, 8]),
+- else (levels not in one constant ratio, or element types) the last level.
 
-The error of each level is the largest difference of a probe component's
-history (default: the first probe's ``v``) from a reference: the finest level
-improved by Richardson extrapolation with the order observed on the two finest
-steps of the ladder (kept between 1 and 8), or a reference history the caller
-gives.  ``study.csv`` has the columns ``level,dofs,dt,wall_s,newton_iterations,
-error``; ``study.png`` plots error against wall time (log-log); ``study.json``
-records the observed orders and the reference.
+Observed orders between neighbouring levels are ``log(e_k / e_k+1) /
+log(h_k / h_k+1)`` with ``h`` the step or one over the count.  Outputs:
+``study.csv`` (``series,level,dofs,dt,wall_s,newton_iterations,status,error``;
+the error empty for the level that is the reference itself, or a level that did
+not finish ``ok``), ``study.json`` (orders and reference per series),
+``reference.csv`` (the reference history, ``t,PROBE.COMPONENT``, per series; a
+later study can take it as ``--reference``) and ``study.png``, error against
+wall time (log-log).  Wall times are measured inside the workers, so they
+include any contention between them.
 """
 
 import math
@@ -27,37 +33,49 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import SceneError, SolverError
+from .ladders import ladder_levels
 from .output import write_json
 from .simulation import run
 
-__all__ = ["StudyResult", "study", "ladder_levels"]
+__all__ = ["StudyResult", "study", "read_reference"]
+
+COLUMNS = ["series", "level", "dofs", "dt", "wall_s", "newton_iterations", "status", "error"]
 
 
 @dataclass
 class StudyResult:
-    """One row per level, and the observed orders of convergence."""
+    """One row per level; per series the observed orders, the reference's label and history."""
 
     rows: list
-    orders: list
-    reference: str
+    orders: dict
+    reference: dict
+    targets: dict
+    probe: str
 
 
-def ladder_levels(scene, model, ladder):
-    """``(label, dt, overrides)`` for each level, coarse to fine."""
-    dt = scene.time.step
-    if ladder == "time":
-        return [(f"dt {dt * 2.0 ** (1 - k):g}", dt * 2.0 ** (1 - k), [f"time.step={dt * 2.0 ** (1 - k)!r}"])
-                for k in range(4)]
-    if ladder != "space":
-        raise ValueError(f"unknown ladder {ladder!r}; expected 'time' or 'space'")
-    if model == "solid":
-        key, base = "solid.elements", scene.solid.elements
-    elif scene.beam.basis == "modes":
-        key, base = "beam.modes", scene.beam.modes
-    else:
-        key, base = "beam.elements", scene.beam.elements
-    counts = [max(1, base // 2) * 2**k for k in range(4)]
-    return [(f"{key.split('.')[1]} {n}", dt, [f"{key}={n}"]) for n in counts]
+def read_reference(path, probe, component):
+    """``(t, values)`` of column ``PROBE.COMPONENT`` (or the second of two columns) of a CSV file.
+
+    Raises
+    ------
+    SceneError
+        When the file cannot be read, lacks the columns, or holds non-finite values.
+    """
+    column = f"{probe}.{component}"
+    try:
+        with open(path) as file:
+            header = [name.strip() for name in file.readline().split(",")]
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    except (OSError, ValueError) as exc:
+        raise SceneError(f"cannot read the reference history: {exc}", source=str(path), key="study.reference")
+    if "t" not in header or (column not in header and len(header) != 2):
+        raise SceneError(f"expected a header with t and {column} (or t and one column), got {','.join(header)}",
+                         source=str(path), key="study.reference")
+    t, values = data[:, header.index("t")], data[:, header.index(column) if column in header else 1 - header.index("t")]
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(values)) and np.all(np.diff(t) > 0)):
+        raise SceneError("expected finite values and increasing times", source=str(path), key="study.reference")
+    return t, values
 
 
 def _run_level(args):
@@ -68,27 +86,7 @@ def _run_level(args):
         key: s[key] for key in ("dofs", "wall_s", "newton_iterations", "status")}
 
 
-def study(scene, model="beam", ladder="time", probe=None, component="v", reference=None, workers=None,
-          out=None, progress=None):
-    """Run a ladder of refinements and measure each level's error against a reference.
-
-    Parameters
-    ----------
-    reference : (t, values) tuple, optional
-        A reference history of the probe component; default: Richardson
-        extrapolation of the two finest levels.
-    workers : int, optional
-        Worker processes (default: the machine's cores).
-
-    Returns
-    -------
-    StudyResult
-    """
-    probe = probe or next(iter(scene.probes))
-    c = "uvw".index(component)
-    levels = ladder_levels(scene, model, ladder)
-    jobs = [(scene, model, overrides, probe, c) for _, _, overrides in levels]
-    show = sys.stderr.isatty() if progress is None else progress
+def _run_all(jobs, workers, show):
     results = []
     with ProcessPoolExecutor(max_workers=workers or os.cpu_count()) as pool:
         for i, item in enumerate(pool.map(_run_level, jobs), 1):
@@ -97,54 +95,121 @@ def study(scene, model="beam", ladder="time", probe=None, component="v", referen
                 print(f"\rstudy: {i}/{len(jobs)} runs done", end="", file=sys.stderr, flush=True)
     if show:
         print(file=sys.stderr)
-    t0 = results[0][0]  # the coarsest time base
+    return results
 
-    def on_base(i):
-        return np.interp(t0, results[i][0], results[i][1])
 
-    if reference is None:
-        fine, finer = on_base(-2), on_base(-1)
-        coarse = on_base(-3)
+def _own_reference(levels, histories):
+    """``(target, label, index of the level that is the target or None)`` from the levels themselves."""
+    h = [level.h for level in levels]
+    if len(levels) >= 3 and None not in h and math.isclose(h[-3] / h[-2], h[-2] / h[-1], rel_tol=1e-9):
+        r = h[-2] / h[-1]
+        coarse, fine, finer = histories[-3:]
         ratio = np.abs(fine - coarse).max() / max(np.abs(finer - fine).max(), 1e-300)
-        p = min(max(math.log2(ratio), 1.0), 8.0) if ratio > 0 else 2.0
-        target = finer + (finer - fine) / (2.0**p - 1.0)  # every level refines its predecessor by 2
-        label = f"Richardson extrapolation of the two finest levels, observed order {p:.2f}"
-    else:
-        target = np.interp(t0, *reference)
-        label = "the given reference history"
-    rows = [{"level": name, "dt": dt, **facts, "error": float(np.abs(on_base(i) - target).max())}
-            for i, ((name, dt, _), (_, _, facts)) in enumerate(zip(levels, results))]
-    errors = [r["error"] for r in rows]
-    orders = [math.log2(a / b) if a > 0 and b > 0 else None for a, b in zip(errors, errors[1:])]
-    result = StudyResult(rows, orders, label)
+        p = min(max(math.log(ratio) / math.log(r), 1.0), 8.0) if ratio > 0 else 2.0
+        return (finer + (finer - fine) / (r**p - 1.0),
+                f"Richardson extrapolation of the three finest levels, observed order {p:.2f}", None)
+    return histories[-1], f"the last level ({levels[-1].label})", len(levels) - 1
+
+
+def study(scene, model="beam", ladder=None, probe=None, component=None, reference=None, workers=None,
+          out=None, progress=None):
+    """Run a ladder of refinements and measure each level's error against a reference.
+
+    Parameters
+    ----------
+    ladder, probe, component : str, optional
+        Default: the scene's ``study.ladder``, ``study.probe`` (else the first
+        probe) and ``study.component``.
+    reference : (t, values) tuple or path, optional
+        A reference history of the probe component (a path: a CSV for
+        :func:`read_reference`); default ``study.reference``, else the levels'
+        own reference (module docstring).
+    workers : int, optional
+        Worker processes (default: the machine's cores).
+
+    Returns
+    -------
+    StudyResult
+
+    Raises
+    ------
+    SolverError
+        When a level that the reference is made of did not finish ``ok``.
+    """
+    settings = scene.study
+    probe = probe or settings.probe or next(iter(scene.probes))
+    component = component or settings.component
+    if probe not in scene.probes:
+        raise SceneError(f"no probe {probe!r}; the scene's probes: {', '.join(scene.probes)}",
+                         source=scene.source, key="study.probe")
+    reference = reference if reference is not None else (settings.reference or None)
+    if isinstance(reference, (str, os.PathLike)):
+        reference = read_reference(reference, probe, component)
+    levels = ladder_levels(scene, model, ladder)
+    jobs = [(scene, model, level.overrides, probe, "uvw".index(component)) for level in levels]
+    results = _run_all(jobs, workers, sys.stderr.isatty() if progress is None else progress)
+    rows, orders, labels, targets = [], {}, {}, {}
+    for series in dict.fromkeys(level.series for level in levels):
+        index = [i for i, level in enumerate(levels) if level.series == series]
+        t0 = results[index[0]][0]  # the coarsest time base of the series
+        histories = [np.interp(t0, *results[i][:2]) for i in index]
+        ok = [results[i][2]["status"] == "ok" for i in index]
+        if reference is not None:
+            if reference[0][0] > t0[0] + 1e-9 or reference[0][-1] < t0[-1] - 1e-9:
+                raise SceneError(f"the reference history spans t = {reference[0][0]:g} to {reference[0][-1]:g} s, "
+                                 f"the runs {t0[0]:g} to {t0[-1]:g} s", source=scene.source, key="study.reference")
+            target, label, itself = np.interp(t0, *reference), "the given reference history", None
+        else:
+            if not all(ok[-3:]):
+                bad = [levels[i].label for i, good in zip(index, ok) if not good]
+                raise SolverError(f"study: no reference for series {series!r}: level(s) {', '.join(bad)} did not "
+                                  "finish ok; give a reference history or a gentler ladder")
+            target, label, itself = _own_reference([levels[i] for i in index], histories)
+        errors = [float(np.abs(y - target).max()) if good and k != itself else None
+                  for k, (y, good) in enumerate(zip(histories, ok))]
+        for i, error in zip(index, errors):
+            rows.append({"series": series, "level": levels[i].label, "dt": levels[i].dt, **results[i][2],
+                         "error": error})
+        hs = [levels[i].h for i in index]
+        orders[series] = [math.log(a / b) / math.log(ha / hb) if a and b and ha and hb else None
+                          for a, b, ha, hb in zip(errors, errors[1:], hs, hs[1:])]
+        labels[series], targets[series] = label, (t0, target)
+    result = StudyResult(rows, orders, labels, targets, f"{probe}.{component}")
     if out is not None:
-        _write(Path(out), scene, model, ladder, probe, component, result)
+        _write(Path(out), scene, model, ladder or settings.ladder, result)
     return result
 
 
-def _write(out, scene, model, ladder, probe, component, result):
+def _write(out, scene, model, ladder, result):
     out.mkdir(parents=True, exist_ok=True)
-    columns = ["level", "dofs", "dt", "wall_s", "newton_iterations", "error"]
-    lines = [",".join(columns)] + [",".join(str(r[c]) for c in columns) for r in result.rows]
+    lines = [",".join(COLUMNS)] + [",".join("" if r[c] is None else str(r[c]) for c in COLUMNS)
+                                   for r in result.rows]
     (out / "study.csv").write_text("\n".join(lines) + "\n")
     write_json(out / "study.json", {"scene": scene.source, "model": model, "ladder": ladder,
-                                    "probe": f"{probe}.{component}", "reference": result.reference,
+                                    "probe": result.probe, "reference": result.reference,
                                     "orders": result.orders, "levels": result.rows})
+    for series, (t, values) in result.targets.items():
+        name = "reference.csv" if len(result.targets) == 1 else f"reference-{series}.csv"
+        np.savetxt(out / name, np.column_stack([t, values]), delimiter=",", header=f"t,{result.probe}",
+                   comments="", fmt="%.12g")
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    wall = [r["wall_s"] for r in result.rows]
-    err = [max(r["error"], 1e-300) for r in result.rows]
-    ax.loglog(wall, err, "o-")
-    for r, x, y in zip(result.rows, wall, err):
-        ax.annotate(r["level"], (x, y), textcoords="offset points", xytext=(4, 4), fontsize="small")
+    for series in result.orders:
+        rows = [r for r in result.rows if r["series"] == series and r["error"]]
+        ax.loglog([r["wall_s"] for r in rows], [r["error"] for r in rows], "o-", label=series)
+        for r in rows:
+            ax.annotate(r["level"], (r["wall_s"], r["error"]), textcoords="offset points", xytext=(4, 4),
+                        fontsize="small")
     ax.set_xlabel("wall time (s)")
-    ax.set_ylabel(f"max error in {probe}.{component} (m)")
+    ax.set_ylabel(f"max error in {result.probe} (m)")
     ax.set_title(f"{Path(scene.source).name} ({model}, {ladder} ladder)", fontsize="medium")
     ax.grid(True, which="both", alpha=0.3)
+    if len(result.orders) > 1:
+        ax.legend(fontsize="small")
     fig.tight_layout()
     fig.savefig(out / "study.png", dpi=110)
     plt.close(fig)

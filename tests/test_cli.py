@@ -167,3 +167,21 @@ def test_compare_and_study_commands(tmp_path, capsys):
     out = capsys.readouterr().out
     assert code == 0 and "order" in out and (tmp_path / "s" / "study.csv").exists()
     assert main(["study", EX1, "--model", "beam", "--set", "nope=1"]) == 2
+
+
+def test_study_flags_override_the_study_table(tmp_path, capsys):
+    """--ladder, --steps, --integrators and --reference reach the study; bad values exit 2 naming the key."""
+    ref = tmp_path / "ref.csv"
+    ref.write_text("t,tip.v\n0,0\n1,0\n")
+    code = main(["study", EX1, "--model", "beam", "--out", str(tmp_path / "s"), "--set", "time.end=0.5",
+                 "--ladder", "integrator", "--integrators", "hht,newmark", "--steps", "0.05,0.025",
+                 "--reference", str(ref), "--workers", "1"])
+    out = capsys.readouterr().out
+    assert code == 0 and "hht: reference the given reference history" in out
+    rows = (tmp_path / "s" / "study.csv").read_text().splitlines()[1:]
+    assert [r.split(",")[:2] for r in rows] == [["hht", "dt 0.05"], ["hht", "dt 0.025"],
+                                                ["newmark", "dt 0.05"], ["newmark", "dt 0.025"]]
+    assert main(["study", EX1, "--model", "beam", "--steps", "0.1,x"]) == 2
+    assert main(["study", EX1, "--model", "beam", "--ladder", "section"]) == 2
+    err = capsys.readouterr().err
+    assert "study.steps" in err and "study.ladder: the section ladder refines the solid path" in err
