@@ -45,9 +45,11 @@ COLUMNS = ["series", "level", "dofs", "dt", "wall_s", "newton_iterations", "stat
 
 @dataclass
 class StudyResult:
-    """One row per level; per series the observed orders, the reference's label and history."""
+    """One row per level (and its history on the series' time base); per series the observed orders,
+    the reference's label and its history ``(t, values)``."""
 
     rows: list
+    histories: list
     orders: dict
     reference: dict
     targets: dict
@@ -148,7 +150,7 @@ def study(scene, model="beam", ladder=None, probe=None, component=None, referenc
     levels = ladder_levels(scene, model, ladder)
     jobs = [(scene, model, level.overrides, probe, "uvw".index(component)) for level in levels]
     results = _run_all(jobs, workers, sys.stderr.isatty() if progress is None else progress)
-    rows, orders, labels, targets = [], {}, {}, {}
+    rows, kept, orders, labels, targets = [], [], {}, {}, {}
     for series in dict.fromkeys(level.series for level in levels):
         index = [i for i, level in enumerate(levels) if level.series == series]
         t0 = results[index[0]][0]  # the coarsest time base of the series
@@ -167,6 +169,7 @@ def study(scene, model="beam", ladder=None, probe=None, component=None, referenc
             target, label, itself = _own_reference([levels[i] for i in index], histories)
         errors = [float(np.abs(y - target).max()) if good and k != itself else None
                   for k, (y, good) in enumerate(zip(histories, ok))]
+        kept += histories
         for i, error in zip(index, errors):
             rows.append({"series": series, "level": levels[i].label, "dt": levels[i].dt, **results[i][2],
                          "error": error})
@@ -174,7 +177,7 @@ def study(scene, model="beam", ladder=None, probe=None, component=None, referenc
         orders[series] = [math.log(a / b) / math.log(ha / hb) if a and b and ha and hb else None
                           for a, b, ha, hb in zip(errors, errors[1:], hs, hs[1:])]
         labels[series], targets[series] = label, (t0, target)
-    result = StudyResult(rows, orders, labels, targets, f"{probe}.{component}")
+    result = StudyResult(rows, kept, orders, labels, targets, f"{probe}.{component}")
     if out is not None:
         _write(Path(out), scene, model, ladder or settings.ladder, result)
     return result
