@@ -132,9 +132,11 @@ def comparisons(out, cfg, workers):
     mid = cfg["compare_elements"][1][-2]
     jobs[f"ex1-sliding-{mid}-section{cfg['section_elements']}"] = (
         1, ["solid.clamp=sliding", f"solid.elements={mid}", f"solid.section_elements={cfg['section_elements']}"])
-    for example in (2, 3):
-        for n in cfg["compare_elements"][example]:
-            jobs[f"ex{example}-{n}"] = (example, [f"solid.elements={n}"])
+    for n in cfg["compare_elements"][2]:
+        jobs[f"ex2-{n}"] = (2, [f"solid.elements={n}"])
+    for clamp in ("full", "sliding"):
+        for n in cfg["compare_elements"][3]:
+            jobs[f"ex3-{clamp}-{n}"] = (3, [f"solid.clamp={clamp}", f"solid.elements={n}"])
     args = [(ex, [f"time.end={cfg['solid_end'][ex]}", *dt, *o], out / name) for name, (ex, o) in jobs.items()]
     with ProcessPoolExecutor(max_workers=workers) as pool:
         summaries = dict(zip(jobs, pool.map(_compare_job, args)))
@@ -149,7 +151,20 @@ def comparisons(out, cfg, workers):
                        "peak_gap": _peak_gap(out / name, probe)}
     sliding = [facts[f"ex1-sliding-{n}"]["peak_gap"] for n in cfg["compare_elements"][1]]
     limit, order = _levelled(sliding) if len(sliding) >= 3 else (None, None)
-    return {"runs": facts, "sliding_limit": limit, "sliding_order": order, "beam_effects": _beam_effects(cfg)}
+    return {"runs": facts, "sliding_limit": limit, "sliding_order": order, "beam_effects": _beam_effects(cfg),
+            "ex3_modes": _slow_swing()}
+
+
+def _slow_swing():
+    """Example 3's lowest frequency at rest and at the compared speed, and the critical speed (beam)."""
+    from flexdyn.modes import modes
+
+    scene = _scene(3)
+    speeds = [0.0, scene.motion.omega, 3.2, 3.4]
+    result = modes(scene, omegas=np.array(speeds), count=1)
+    w0, w = result.frequencies[:2, 0]
+    return {"omega": scene.motion.omega, "w_rest": float(w0), "w": float(w),
+            "critical": result.critical["critical_omega"], "amplification": float(w0**2 / (2 * w**2))}
 
 
 def _peak_gap(folder, probe):
@@ -186,13 +201,21 @@ def studies(out, cfg, workers):
                            workers=workers, out=folder / f"beam-modes{n}")
             grid += _grid_rows(result, f"modes {n}")
         beam_floor = [r["error"] for r in ref.rows if r["error"] is not None][-1]
-        # the solid: its reference from the space ladder at the scene's step, the grid around it
+        # the solid: Richardson in the element length at the scene's step, plus the step's error measured
+        # by Richardson in time on the coarsest mesh; the grid around it against that reference
         step = _scene(example).time.step
         counts = f"study.counts={list(cfg['elements'])}"
         sref = study(_scene(example, solid_end, f"time.step={step}", counts), "solid", "space", workers=workers,
-                     out=folder / "solid-reference")
-        solid_ref = folder / "solid-reference" / "reference.csv"
-        sgrid = _grid_rows(sref, f"dt {step:g}")
+                     out=folder / "solid-space")
+        stime = study(_scene(example, solid_end, f"solid.elements={cfg['elements'][0]}", "study.levels=3"),
+                      "solid", "time", workers=workers, out=folder / "solid-time")
+        t, reference = _solid_reference(sref, stime)
+        solid_ref = folder / "solid-reference.csv"
+        np.savetxt(solid_ref, np.column_stack([t, reference]), delimiter=",", header=f"t,{probe}.v", comments="",
+                   fmt="%.12g")
+        sgrid = [{**row, "setting": f"dt {step:g}, {row['level']}",
+                  "error": float(np.abs(np.interp(t, sref.targets["space"][0], y) - reference).max())}
+                 for row, y in zip(sref.rows, sref.histories)]
         coarse = study(_scene(example, solid_end, f"time.step={2 * step}", counts), "solid", "space",
                        reference=solid_ref, workers=workers, out=folder / "solid-space-2dt")
         sgrid += _grid_rows(coarse, f"dt {2 * step:g}")
@@ -201,17 +224,19 @@ def studies(out, cfg, workers):
                                 'study.elements=["hexs2", "tetp2"]'), "solid", "element", reference=solid_ref,
                          workers=workers, out=folder / "solid-elements")
         sgrid += _grid_rows(elements, f"elements {mid}, dt {2 * step:g}")
-        stime = study(_scene(example, solid_end, f"solid.elements={cfg['elements'][0]}", "study.levels=3"),
-                      "solid", "time", workers=workers, out=folder / "solid-time")
-        # the time error the solid reference carries: its step's error on the coarsest mesh
-        solid_floor = [r["error"] for r in stime.rows if r["error"] is not None][-2]
+        # what the reference cannot know: how much the step's error changes from the coarsest mesh to the
+        # finest, a third of the change of y(2 dt) - y(dt) (second order)
+        change = [np.interp(t, sref.targets["space"][0], y) - yc for y, yc in zip(sref.histories, coarse.histories)]
+        solid_floor = float(np.abs(change[-1] - change[0]).max() / 3.0)
         if example == 3:  # the released deflection without rotation: the time orders of a linear system
             released = study(_scene(example, beam_end, "motion.kind=none", "terms.strain=linear", "beam.modes=2",
                                     steps), "beam", "time", workers=workers, out=folder / "beam-released")
         facts[example] = {
             "probe": probe, "beam_end": cfg["beam_end"][example], "solid_end": cfg["solid_end"][example],
             "beam_orders": orders.orders, "beam_reference": ref.reference["time"], "beam_floor": beam_floor,
-            "beam_grid": grid, "solid_reference": sref.reference["space"], "solid_floor": solid_floor,
+            "beam_grid": grid, "solid_reference": f"{sref.reference['space']} (elements), plus the step's error from the "
+                               f"{stime.reference['time']} (dt) on {cfg['elements'][0]} elements",
+            "solid_floor": solid_floor,
             "solid_space_orders": sref.orders["space"], "solid_time_orders": stime.orders["time"],
             "solid_time_rows": stime.rows, "solid_grid": sgrid,
             "cheapest": {path: {str(target): _cheapest(rows, target, floor) for target in TARGETS}
@@ -221,6 +246,14 @@ def studies(out, cfg, workers):
             facts[example]["released"] = released.orders["time"]
         _plot(folder.with_suffix(".png"), example, grid, sgrid, probe)
     return facts
+
+
+def _solid_reference(space, time):
+    """The space ladder's Richardson limit at its step plus the step's error on the coarsest mesh:
+    ``R_h(dt) + (R_dt(coarse) - y_coarse(dt))``, on the time ladder's base (every second step)."""
+    t, time_limit = time.targets["time"]
+    at_step = time.histories[1]  # the coarsest mesh at the space ladder's step
+    return t, np.interp(t, *space.targets["space"]) + (time_limit - at_step)
 
 
 def _cheapest(rows, target, floor):

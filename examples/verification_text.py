@@ -101,9 +101,25 @@ def _compare(facts, img):
                  "(relative), where the solid's Green strain keeps every power of the rotation. This is an "
                  "order-of-magnitude argument, not a separate measurement.")
     lines += ["", f"![compare]({img['compare']})", "",
-              "Examples 2 (2.0 rad/s, below the critical 2.18) and 3 (3.0 rad/s, below 3.2336) on the default "
-              "solid (full clamp for Example 3, both ends pinned for Example 2): see the table above "
-              "(rows ex2-, ex3-).", ""]
+              "Examples 2 (2.0 rad/s, below the critical 2.18 rad/s; both ends pinned) and 3 (3.0 rad/s, below "
+              "3.2336 rad/s; rows ex3-full with the whole root face clamped, ex3-sliding with the sliding "
+              "clamp), rows ex2- and ex3- of the table:", ""]
+    for prefix in sorted({k.rsplit("-", 1)[0] for k, v in runs.items() if v["example"] != 1}):
+        series = sorted((int(k.rsplit("-", 1)[1]), v) for k, v in runs.items() if k.rsplit("-", 1)[0] == prefix)
+        text = ", ".join(f"{v['max_abs']:.2e} m ({100 * v['rel_peak']:.1f} % of the beam's peak) at {n} elements"
+                         for n, v in series)
+        if len(series) >= 2:
+            text += f"; {series[-2][1]['max_abs'] / series[-1][1]['max_abs']:.2f} times smaller per doubling"
+        lines.append(f"- {prefix}: largest difference {text}.")
+    m = c.get("ex3_modes")
+    if m:
+        lines += ["", f"Example 3 at {m['omega']:g} rad/s is {100 * (1 - m['omega'] / m['critical']):.1f} % below the "
+                  f"beam's critical speed {m['critical']:.4f} rad/s, where its lowest frequency has fallen from "
+                  f"{m['w_rest']:.3f} rad/s at rest to {m['w']:.3f} rad/s: a relative change d of the bending "
+                  f"stiffness moves that frequency by about w_rest^2 / (2 w^2) d = {m['amplification']:.1f} d. So a "
+                  "stiffness difference of a few per cent (the full clamp's layer, section 2 above) shifts the "
+                  "phase of the slow swing by a good part of a radian over the run, and the histories part; the "
+                  "sliding clamp rows show how much of the difference that is.", ""]
     return lines
 
 
@@ -115,13 +131,17 @@ def _cheap(entry):
 
 def _study(facts, img):
     lines = ["## 3. Work-precision: error against wall time", "",
-             "Each path against its own converged reference, on the probe's v. Beam reference: 16 modes, "
-             "Richardson of the finest steps; its *floor* is the finest reference level's own estimated error "
-             "(a bound on the reference's). Solid reference: Richardson extrapolation of 10, 20, 40 elements at "
-             "the scene's step (0.01 s); its floor is the time error of that step (measured on the 10-element "
-             "time ladder); the spatial extrapolation's own remainder is not in it. A target is only claimed "
-             "when the floor is below a third of it. Wall times come from two worker processes sharing the "
-             "machine with other jobs: read them as ratios.", ""]
+             "Each path against its own converged reference, on the probe's v (the largest difference over the "
+             f"run). Beam reference: {facts['config']['reference_modes']} modes, Richardson extrapolation of the "
+             "three finest steps; its *floor* is the finest of those runs' own estimated error (a bound on the "
+             "reference's). Solid reference: Richardson extrapolation in the element length at the scene's step, "
+             "plus that step's error measured by Richardson extrapolation in dt on the coarsest mesh, "
+             "`R_h(dt) + (R_dt - y(dt))` on the coarsest mesh; its floor is how much the step's error changes "
+             "from the coarsest to the finest mesh (a third of the change of y(2 dt) - y(dt)), which that sum "
+             "leaves out; the remainder of the extrapolation in the element length is not in it. A target is "
+             "claimed only when the floor is below a third of it. Wall times come from two worker processes "
+             "sharing the machine with other jobs (and the first run in each worker carries its warm-up): read "
+             "them as ratios.", ""]
     for example, s in facts["study"].items():
         lines += [f"### Example {example} (probe {s['probe']}; beam 0-{s['beam_end']:g} s, solid "
                   f"0-{s['solid_end']:g} s)", "",
@@ -129,7 +149,7 @@ def _study(facts, img):
                   f"- Solid reference: {s['solid_reference']}; floor {s['solid_floor']:.1e} m.",
                   "- Observed orders in dt, each integrator on 8 modes against its own Richardson limit: "
                   + "; ".join(f"{kind} {_orders(o)}" for kind, o in s["beam_orders"].items()) + ".",
-                  f"- Solid: orders in dt (10 elements) {_orders(s['solid_time_orders'])}; in the element length "
+                  f"- Solid: orders in dt ({facts['config']['elements'][0]} elements) {_orders(s['solid_time_orders'])}; in the element length "
                   f"{_orders(s['solid_space_orders'])}.", "",
                   ]
         off = [kind for kind, o in s["beam_orders"].items() if any(p is None or abs(p - 2) > 0.3 for p in o)]
@@ -154,16 +174,18 @@ def _study(facts, img):
         end, send = f"--set time.end={s['beam_end']:g}", f"--set time.end={s['solid_end']:g}"
         counts = ",".join(map(str, cfg["elements"]))
         lines += ["", "Commands (one study each; the grid is one study per modes count, and the solid's rows "
-                  "come from the space ladder at the scene's step and twice it, and the element ladder):", "",
+                  "come from the space ladder at the scene's step and twice it, and the element ladder; "
+                  f"SOLID_REFERENCE.csv is the run's `study/ex{example}/solid-reference.csv`, the sum above):", "",
                   f"    flexdyn study {scene} --model beam --ladder integrator --set beam.modes=8 {end} "
                   f"--steps {steps}",
                   f"    flexdyn study {scene} --model beam --set beam.modes={cfg['reference_modes']} {end} "
                   f"--steps {ref_steps} --out ref",
                   f"    flexdyn study {scene} --model beam --set beam.modes=6 {end} --steps {steps} "
                   "--reference ref/reference.csv",
-                  f"    flexdyn study {scene} --model solid --ladder space --counts {counts} {send} --out sref",
+                  f"    flexdyn study {scene} --model solid --ladder space --counts {counts} {send}",
+                  f"    flexdyn study {scene} --model solid --set solid.elements={cfg['elements'][0]} --levels 3 {send}",
                   f"    flexdyn study {scene} --model solid --ladder element --elements hexs2,tetp2 "
-                  f"--set solid.elements={cfg['elements'][1]} {send} --set time.step=0.02 --reference sref/reference.csv",
+                  f"--set solid.elements={cfg['elements'][1]} {send} --set time.step=0.02 --reference SOLID_REFERENCE.csv",
                   "", f"![Example {example}]({img[f'study{example}']})", ""]
     return lines
 
