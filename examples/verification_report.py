@@ -11,9 +11,10 @@ runs, into ``OUT/``:
    the shear coefficient and rotary inertia change on the beam;
 3. ``study/``: ``flexdyn.study`` ladders for both paths on each example: each integrator's
    time ladder (observed orders), and a grid of settings against one converged reference per
-   path (the beam: 16 modes, Richardson of dt 5, 2.5, 1.25 ms; the solid: Richardson of 10,
-   20, 40 elements at the scene's step), from which the cheapest setting that reaches 1e-3 m
-   and 1e-5 m comes; ``ex<N>.png`` plots error against wall time;
+   path (the beam: 16 modes, Richardson extrapolation of its three finest steps; the solid:
+   Richardson of 10, 20, 40 elements at the scene's step plus that step's error, Richardson in
+   dt on 10 elements), from which the cheapest setting that reaches 1e-3 m and 1e-5 m comes;
+   ``ex<N>.png`` plots error against wall time;
 4. ``verification.json`` with every number, and ``verification.md`` written from it (also to
    ``--docs``, with its figures copied next to it into ``img/verification/``).
 
@@ -52,10 +53,10 @@ FULL = {
     "figure_scale": 1.0,
     "beam_end": {1: 20.0, 2: 20.0, 3: 10.0}, "solid_end": {1: 8.0, 2: 10.0, 3: 5.0},
     "modes": (4, 6, 8, 12), "reference_modes": 16,
-    "steps": {1: (0.04, 0.02, 0.01, 0.005), 2: (0.005, 0.0025, 0.00125, 0.000625),
+    "steps": {1: (0.04, 0.02, 0.01, 0.005, 0.0025), 2: (0.005, 0.0025, 0.00125, 0.000625),
               3: (0.01, 0.005, 0.0025, 0.00125)},
     "reference_steps": {1: (0.005, 0.0025, 0.00125), 2: (0.00125, 0.000625, 0.0003125),
-                        3: (0.00125, 0.000625, 0.0003125)},
+                        3: (0.000625, 0.0003125, 0.00015625)},
     "elements": (10, 20, 40), "compare_elements": {1: (10, 20, 40), 2: (10, 20), 3: (10, 20)},
     "section_elements": 2,
 }

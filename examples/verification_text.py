@@ -18,8 +18,17 @@ NOT_ASYMPTOTIC = (
     "dt. A spin-up from rest (Example 1) hardly excites those modes: there the order is 2.")
 
 
-def _pct(x):
-    return "n/a" if x is None else f"{100 * x:+.2f} %"
+def _pct(x, digits=2):
+    return "n/a" if x is None else f"{100 * x:+.{digits}f} %"
+
+
+def _clamp(example):
+    """The solid clamp of the example's scene (read, not run)."""
+    from pathlib import Path
+
+    import flexdyn
+
+    return flexdyn.load_scene(Path(__file__).resolve().parents[1] / SCENES[example]).solid.clamp
 
 
 def _orders(values):
@@ -67,7 +76,7 @@ def _compare(facts, img):
                   f"off at **{_pct(limit)}** (Richardson limit of the three meshes).", ""]
     lines += ["What the beam itself changes on that section (peak tip v, relative to the beam as run):", "",
               "| beam variant | peak tip v (m) | change |", "|---|---|---|"]
-    lines += [f"| {name} | {r['peak_v']:.6f} | {_pct(r['relative_change'])} |" for name, r in fx.items()]
+    lines += [f"| {name} | {r['peak_v']:.6f} | {_pct(r['relative_change'], 4)} |" for name, r in fx.items()]
     peak = next(iter(fx.values()))["peak_v"]
     theta = 4 * abs(peak) / 30.0  # tip slope of a cantilever under a uniform load, 4 v / (3 L), L = 10 m
     full = sorted((int(k.split("-")[2]), v["peak_gap"]) for k, v in ex1.items() if k.startswith("ex1-full-"))
@@ -91,15 +100,17 @@ def _compare(facts, img):
                      "and warping freedom moves the peak by "
                      f"{100 * abs(section['peak_gap'] - base):.3f} points.")
     lines.append(f"- **Rotary inertia and shear.** On the beam, dropping rotary inertia changes the peak by "
-                 f"{_pct(fx['rotary inertia dropped']['relative_change'])}, dropping shear deformation by "
-                 f"{_pct(fx['shear deformation dropped (Euler-Bernoulli)']['relative_change'])}, and the shear "
+                 f"{_pct(fx['rotary inertia dropped']['relative_change'], 4)}, dropping shear deformation by "
+                 f"{_pct(fx['shear deformation dropped (Euler-Bernoulli)']['relative_change'], 4)}, and the shear "
                  "coefficient's choice (5/6 against Cowper's value for a square) by "
-                 f"{_pct(next(v for k, v in fx.items() if k.startswith('Cowper'))['relative_change'])}: at this "
-                 "slenderness all three are far below the remaining gap.")
-    lines.append(f"- **What remains** ({_pct(limit)}) is of the size of the moderate-rotation truncation of "
-                 f"Eq. (67): the tip slope is about 4 v / 3 L = {theta:.3f} rad, and theta^2 = {theta**2:.1e} "
-                 "(relative), where the solid's Green strain keeps every power of the rotation. This is an "
-                 "order-of-magnitude argument, not a separate measurement.")
+                 f"{_pct(next(v for k, v in fx.items() if k.startswith('Cowper'))['relative_change'], 4)}"
+                 + (": at this slenderness all three are far below the remaining gap." if limit is not None and
+                    max(abs(v["relative_change"]) for v in fx.values()) < 0.2 * abs(limit) else "."))
+    similar = limit is not None and 1 / 3 < abs(limit) / theta**2 < 3
+    lines.append(f"- **What remains** ({_pct(limit)}) is {'of' if similar else 'not of'} the size of the "
+                 f"moderate-rotation truncation of Eq. (67): the tip slope is about 4 v / 3 L = {theta:.3f} rad, "
+                 f"and theta^2 = {theta**2:.1e} (relative), where the solid's Green strain keeps every power of "
+                 "the rotation. This is an order-of-magnitude argument, not a separate measurement.")
     lines += ["", f"![compare]({img['compare']})", "",
               "Examples 2 (2.0 rad/s, below the critical 2.18 rad/s; both ends pinned) and 3 (3.0 rad/s, below "
               "3.2336 rad/s; rows ex3-full with the whole root face clamped, ex3-sliding with the sliding "
@@ -158,9 +169,17 @@ def _study(facts, img):
             if "released" in s:
                 lines[-1] += (" The same beam released without any rotation, with linear strain, on 2 modes "
                               f"(`--set motion.kind=none --set terms.strain=linear --set beam.modes=2`), a linear "
-                              f"system of 4 unknowns: orders {_orders(s['released'])}, so it is not the rotating "
-                              "terms.")
-        lines += ["", "| path | target | cheapest setting that reaches it |", "|---|---|---|"]
+                              f"system of 4 unknowns, on the same steps: orders {_orders(s['released'])}, low while "
+                              "its second mode's phase error is past a radian and about 2 once the steps resolve "
+                              "it; the loss of order comes from the release, not from the rotating terms.")
+        clamp = _clamp(example)
+        if min(o for o in s["solid_space_orders"] if o is not None) < 1.5 and clamp == "full":
+            lines += ["", f"The solid's order in the element length is about 1 here "
+                      f"({_orders(s['solid_space_orders'])}): this scene clamps the whole root face "
+                      "(`solid.clamp = \"full\"`), whose Poisson layer converges at first order (section 2)."]
+        lines += ["", "A row's error is the sum of its span and its time error, which can cancel in part, so it "
+                  "need not fall with each refinement of one of them.",
+                  "", "| path | target | cheapest setting that reaches it |", "|---|---|---|"]
         for path, entries in s["cheapest"].items():
             for target, entry in entries.items():
                 lines.append(f"| {path} | {float(target):.0e} m | {_cheap(entry)} |")
