@@ -33,7 +33,8 @@ def _parser():
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     run = commands.add_parser("run", help="simulate a scene and write its history, summary and plot")
     run.add_argument("scene", type=Path, help="scene file (TOML)")
-    run.add_argument("--model", choices=("beam", "solid"), default="beam", help="which path (default: beam)")
+    run.add_argument("--model", choices=("beam", "solid", "rigid"), default="beam",
+                     help="which path (default: beam); rigid: the scene's body as a rigid body (Eq. 59)")
     run.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>)")
     run.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                      help="override a scene entry by its dotted path, the value read as TOML (repeatable)")

@@ -107,6 +107,35 @@ class RigidBody:
         self.ndof = 3 if self.pinned else 6
         self._rows = slice(3, 6) if self.pinned else slice(0, 6)
 
+    @classmethod
+    def from_scene(cls, scene, motion):
+        """The scene's body declared rigid (``flexdyn run --model rigid``).
+
+        Mass, centre of mass and inertia dyadic come from the solid path's mesh of the body (generated
+        from ``[body]`` and ``[solid]``, or ``solid.mesh``; :meth:`SolidModel.mass_properties`), G at
+        the frame origin.  It flies free, or turns about a pin at G (``rigid.pinned``), under
+        ``loads.gravity``, from ``rigid.velocity`` and ``rigid.angular_velocity``.  Its motion is its
+        own: the scene's ``motion.kind`` must be ``"none"``.  Probes report the displacement of their
+        material point (a probe at ``s``: the centre line's point) in inertial components.
+        """
+        from .errors import SceneError
+        from .solid import SolidModel
+
+        if scene.motion.kind != "none":
+            raise SceneError(f"the rigid path moves under its own inertia, got motion.kind = "
+                             f"{scene.motion.kind!r}: set it to 'none' and give rigid.angular_velocity",
+                             source=scene.source, key="motion.kind")
+        solid = SolidModel.from_scene(scene, motion)
+        mass, center, inertia = solid.mass_properties()
+        body = cls(mass, inertia, center, gravity=scene.loads.gravity, pinned=scene.rigid.pinned)
+        x0 = (1.0 if scene.body.pointing == "outward" else -1.0) * (scene.body.root_radius or 0.0)
+        body.probe_names = list(scene.probes)
+        body._probes = np.array([at if isinstance(at, tuple) else (x0 + at, 0.0, 0.0)
+                                 for at in scene.probes.values()], dtype=float).reshape(-1, 3)
+        body._geometry, body.size = solid.vtk_geometry(), solid.size
+        body._speeds = np.concatenate([[] if body.pinned else scene.rigid.velocity, scene.rigid.angular_velocity])
+        return body
+
     # -- the state on the group ---------------------------------------------------------
 
     def _full(self, x, position=False):
@@ -189,6 +218,46 @@ class RigidBody:
     def strain_energy(self, q):
         """A rigid body stores no elastic energy."""
         return 0.0
+
+    # -- what flexdyn run needs of a scene's rigid body (see from_scene) ---------------------
+
+    def _displaced(self, q, points):
+        """Displacements (m, inertial components) of body points given by their undeformed positions."""
+        return (self._full(q, True)[:3] - self.position) + points @ (self.attitude(q).T - np.eye(3))
+
+    def probe(self, q):
+        """Displacements of the probes' material points, inertial components, (n_probes, 3), m."""
+        return self._displaced(q, self._probes)
+
+    def max_displacement(self, q):
+        """How far G has moved (m): rotation is no divergence of a rigid body."""
+        return float(np.linalg.norm(self._full(q, True)[:3] - self.position))
+
+    def initial_displacement(self, shape, amplitude, t=0.0):
+        """The body at its initial attitude: a rigid body has no deflected shape."""
+        return np.zeros(self.ndof)
+
+    def initial_velocity(self):
+        """``(r_G', omega)`` at t = 0 from ``rigid.velocity`` and ``rigid.angular_velocity`` (``omega`` if pinned)."""
+        return self._speeds.copy()
+
+    rigid_columns = ("omega_x", "omega_y", "omega_z", "H_X", "H_Y", "H_Z", "energy")
+
+    def rigid_history(self, t, q, v):
+        """A row of ``rigid.csv``: body angular velocity (rad/s), angular momentum about the inertial origin
+        (N m s) and kinetic plus potential energy (J)."""
+        return [*self._full(v)[3:], *self.angular_momentum(q, v), self.kinetic_energy(q, v) + self.potential_energy(q)]
+
+    def vtk_geometry(self):
+        """The solid mesh of the body (undeformed)."""
+        return self._geometry
+
+    def vtk_fields(self, q, v):
+        """Point data: displacement and velocity (inertial components) of the mesh's vertices."""
+        points = np.asarray(self._geometry[0], dtype=float)
+        w = self._full(v)
+        velocity = w[:3] + np.cross(w[3:], points) @ self.attitude(q).T
+        return {"displacement": self._displaced(q, points), "velocity": velocity}, {}
 
 
 def simulate(body, velocity, t_end, step, scheme=None, tolerance=1e-12, every=1):

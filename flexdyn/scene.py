@@ -211,6 +211,13 @@ PARAMETERS = (
     Parameter("hub.mass", "float", 0.0, "kg", "Mass of the hub, at G (hub.free = true).", _NON_NEGATIVE),
     Parameter("hub.initial_velocity", "list of float", (0.0, 0.0), "m/s",
               "Velocity of G at t = 0, inertial components (X, Y) (hub.free = true).", size=2),
+    Parameter("rigid.pinned", "bool", False, "",
+              "The body declared rigid (--model rigid, Eq. 59) turns about a pin at the frame origin G "
+              "instead of flying free."),
+    Parameter("rigid.velocity", "list of float", (0.0, 0.0, 0.0), "m/s",
+              "Velocity of G at t = 0 (--model rigid), inertial components.", size=3),
+    Parameter("rigid.angular_velocity", "list of float", (0.0, 0.0, 0.0), "rad/s",
+              "Angular velocity at t = 0 (--model rigid), body components.", size=3),
     Parameter("hub.feedforward", "bool", True, "",
               "Add the feed-forward torque (hub.inertia + inertia of the undeformed beam about the axis) "
               "times the reference acceleration to the PD law."),

@@ -91,6 +91,10 @@ def model_class(scene, model):
         from .beam import BeamModel
 
         return BeamModel
+    if model == "rigid":
+        from .rigid import RigidBody
+
+        return RigidBody
     if model == "solid" and scene.hub.torque != "prescribed":
         raise SceneError("a torque-driven hub needs the beam path (--model beam)", source=scene.source,
                          key="hub.torque")
@@ -98,7 +102,7 @@ def model_class(scene, model):
         from .solid import SolidModel
 
         return SolidModel
-    raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}",
+    raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)} or rigid",
                      source=scene.source, key="--model")
 
 
@@ -119,7 +123,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     ----------
     scene : Scene
         From :func:`flexdyn.load_scene`.
-    model : {"beam", "solid"}
+    model : {"beam", "solid", "rigid"}
         Which path.
     out : path, optional
         Folder for the output files; nothing is written when omitted.

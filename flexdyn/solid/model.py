@@ -358,6 +358,17 @@ class SolidModel:
         """Body-frame displacements ``(u, v, w)`` of each probe (section means), (n_probes, 3), m."""
         return (self._probe @ q).reshape(-1, 3)
 
+    def mass_properties(self):
+        """``(m, c, I)``: mass (kg), centre of mass (m) and inertia dyadic about the frame origin (kg m^2)
+        of the undeformed body, body components: the data of the rigid special case, Eq. (59).
+
+        Exact for the mesh's geometry: the positions are interpolated by the element (isoparametric),
+        so ``int rho x_a x_b dV = X_a . M X_b`` with ``M`` the scalar consistent mass.
+        """
+        m = float(self.m0.sum())
+        second = self.X.T @ (self.scalar_mass @ self.X)  # int rho x x^T dV
+        return m, self.m1.sum(axis=0) / m, np.trace(second) * np.eye(3) - second
+
     @property
     def size(self):
         """The largest extent of the undeformed body (m): the default displacement bound."""
