@@ -42,10 +42,14 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from . import newton
 from .errors import SolverError
-from .linalg import factorize, solve
+from .linalg import solve as linear_solve
+from .newton import NewtonFailure, State, Tangent
+from .stepcontrol import StepController
 
-__all__ = ["Scheme", "State", "StepStats", "Tangent", "NewtonFailure", "initial_acceleration", "newton_step", "integrate"]
+__all__ = ["Scheme", "State", "StepStats", "Tangent", "NewtonFailure", "initial_acceleration", "newton_step",
+           "integrate"]
 
 
 @dataclass(frozen=True)
@@ -81,89 +85,54 @@ class Scheme:
         return cls("generalized-alpha", am, af, (gamma + 0.5) ** 2 / 4.0, gamma)
 
     @classmethod
+    def energy(cls):
+        """The energy-conserving average-vector-field scheme of :mod:`flexdyn.avf`.
+
+        Its constants are the trapezoidal rule's, which it equals on linear
+        problems: ``beta`` enters the local error estimate of adaptive steps.
+        """
+        return cls("energy", 0.0, 0.0, 0.25, 0.5)
+
+    @classmethod
     def from_scene(cls, integrator):
         """The scheme of a scene's ``[integrator]`` table."""
+        if integrator.kind == "energy":
+            return cls.energy()
         if integrator.kind == "newmark":
             return cls.newmark(integrator.beta, integrator.gamma)
         if integrator.kind == "hht":
             return cls.hht(integrator.alpha)
         return cls.generalized_alpha(integrator.rho_inf)
 
+    def stepper(self):
+        """The one-step function: :func:`newton_step`, or :func:`flexdyn.avf.avf_step` for ``energy``."""
+        if self.name == "energy":
+            from .avf import avf_step
+
+            return avf_step
+        return newton_step
+
     def describe(self):
         return {"name": self.name, "alpha_m": self.alpha_m, "alpha_f": self.alpha_f,
                 "beta": self.beta, "gamma": self.gamma}
-
-
-@dataclass
-class State:
-    """Time, coordinates, velocities, accelerations and the auxiliary acceleration ``x``."""
-
-    t: float
-    q: np.ndarray
-    v: np.ndarray
-    a: np.ndarray
-    x: np.ndarray
-
-
-class NewtonFailure(Exception):
-    """Newton did not converge on one step; carries the time, the step and the residual max-norms."""
-
-    def __init__(self, t, h, residuals, reason):
-        self.t, self.h, self.residuals, self.reason = t, h, list(residuals), reason
-        history = ", ".join(f"{r:.3e}" for r in self.residuals)
-        super().__init__(f"Newton {reason} at t = {t:.6g} s (step {h:.3g} s); residual norms: {history}")
 
 
 def initial_acceleration(model, t, q, v):
     """Consistent accelerations: the residual is linear in ``a``, so one solve gives R = 0."""
     r, J = model.evaluate(t, q, v, np.zeros_like(q), 0.0, 0.0, 1.0)
     try:
-        return -solve(J, r)
+        return -linear_solve(J, r)
     except np.linalg.LinAlgError as exc:
         raise SolverError(f"the mass matrix is singular at t = {t:g} s: {exc}") from exc
 
 
-class Tangent:
-    """The iteration matrix of Newton's method, optionally factorized once and reused.
-
-    With ``reuse`` the factorization is kept across iterations and steps (a
-    modified Newton method) and renewed when the step changes, when the
-    corrections contract by less than ``REFRESH_RATE`` per iteration, or when
-    they grow; a sparse tangent of a few thousand unknowns costs ten times more
-    to factorize than to assemble a residual.  Without it every iteration
-    solves with a fresh tangent (Newton's method proper).
-    """
-
-    REFRESH_RATE = 0.25
-
-    def __init__(self, reuse=False):
-        self.reuse = reuse
-        self.factors = None
-        self.key = None
-        self.factorizations = 0
-
-    def needs_refresh(self, key):
-        return not self.reuse or self.factors is None or self.key != key
-
-    def solve(self, J, r, key):
-        """Solve with ``J`` (just evaluated; None to use the kept factors)."""
-        if J is None:
-            return self.factors.solve(r)
-        self.factorizations += 1
-        if not self.reuse:
-            return solve(J, r)
-        self.factors, self.key = factorize(J), key
-        return self.factors.solve(r)
-
-    def invalidate(self):
-        self.factors = None
-
-
-def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tangent=None, fresh=False):
-    """Advance ``state`` by one step ``h``.
+def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tangent=None, fresh=False,
+                line_search=False):
+    """Advance ``state`` by one generalized-alpha step ``h``.
 
     ``tangent`` (a :class:`Tangent`) decides whether factorizations are reused;
-    by default, or with ``fresh``, each iteration uses a fresh tangent.
+    by default, or with ``fresh``, each iteration uses a fresh tangent;
+    ``line_search`` backtracks each Newton correction (:func:`flexdyn.newton.solve`).
 
     Returns
     -------
@@ -186,36 +155,22 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tan
     # q and v as affine functions of the unknown a: q = q0 + cq a, v = v0 + cv a
     q0 = q_pred + (h * h * beta) * x_shift
     v0 = v_pred + (h * gamma) * x_shift
-    a = state.a.copy()
-    tangent = tangent or Tangent()
-    key = (cq, cv)
-    residuals, previous = [], None
-    for iteration in range(1, max_iterations + 1):
-        refresh = fresh or tangent.needs_refresh(key)
-        r, J = model.evaluate(t, q0 + cq * a, v0 + cv * a, a, cq, cv, 1.0, tangent=refresh)
-        residuals.append(float(np.abs(r).max()))  # max-norm: cannot overflow, nan/inf propagate
-        if not math.isfinite(residuals[-1]):
-            raise NewtonFailure(t, h, residuals, "met a non-finite residual")
-        try:
-            da = tangent.solve(J if refresh else None, r, key)
-        except np.linalg.LinAlgError as exc:
-            raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
-        a -= da
-        correction = cq * float(np.abs(da).max())  # the largest displacement correction
-        if not math.isfinite(correction):
-            raise NewtonFailure(t, h, residuals, "met a non-finite correction")
-        rate = correction / previous if previous else 0.0
-        if correction <= tolerance and rate <= 0.5:  # with rate <= 1/2 the error is below the correction
-            return State(t, q0 + cq * a, v0 + cv * a, a, ratio * a + x_shift), iteration
-        if not refresh and rate > Tangent.REFRESH_RATE:
-            tangent.invalidate()
-        previous = correction
-    raise NewtonFailure(t, h, residuals, f"did not converge in {max_iterations} iterations")
+
+    def evaluate(a, refresh):
+        return model.evaluate(t, q0 + cq * a, v0 + cv * a, a, cq, cv, 1.0, tangent=refresh)
+
+    a, iterations = newton.solve(evaluate, state.a.copy(), cq, (cq, cv), t, h, tolerance, max_iterations,
+                                 tangent, fresh, line_search)
+    return State(t, q0 + cq * a, v0 + cv * a, a, ratio * a + x_shift), iterations
 
 
 @dataclass
 class StepStats:
-    """Counters of an integration, updated as it goes."""
+    """Counters of an integration, updated as it goes.
+
+    ``step_reductions`` counts both the halvings after a Newton failure and, with
+    adaptive stepping, the steps rejected by the local error estimate.
+    """
 
     steps: int = 0
     newton_iterations: int = 0
@@ -225,7 +180,7 @@ class StepStats:
 
 
 def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
-              max_reductions=6, stats=None, reuse_tangent=None):
+              max_reductions=6, stats=None, reuse_tangent=None, line_search=False, error_tolerance=None):
     """Integrate from ``t0`` to ``t_end`` with nominal step ``h``; yield the state after each.
 
     The nominal grid is ``t0 + k h`` with the last step shortened to end at
@@ -235,6 +190,9 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
 
     ``reuse_tangent`` keeps factorizations across iterations and steps (see
     :class:`Tangent`); default: when the model's tangent is sparse.
+    ``line_search`` backtracks Newton corrections.  ``error_tolerance`` (m)
+    replaces the fixed grid by adaptive steps that keep the local error estimate
+    below it (:class:`flexdyn.stepcontrol.StepController`), ``h`` the first step.
     """
     stats = stats if stats is not None else StepStats()
     a0 = initial_acceleration(model, t0, q0, v0)
@@ -242,20 +200,22 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
         reuse_tangent = not isinstance(model.evaluate(t0, q0, v0, a0, 0.0, 0.0, 1.0)[1], np.ndarray)
     tangent = Tangent(reuse_tangent)
     state = State(t0, np.array(q0, float), np.array(v0, float), a0, a0.copy())
-    n = max(0, math.ceil((t_end - t0) / h - 1e-9))
+    stepper = scheme.stepper()
 
     def attempt(state, step):
         """One step; when a kept factorization fails, once more with fresh tangents."""
         try:
-            return newton_step(model, scheme, state, step, tolerance, max_iterations, tangent)
+            return stepper(model, scheme, state, step, tolerance, max_iterations, tangent,
+                           line_search=line_search)
         except NewtonFailure as failure:
             tangent.invalidate()
             if not tangent.reuse:
                 raise
             stats.failures.append(f"{failure} (kept tangent; retried with fresh ones)")
-            return newton_step(model, scheme, state, step, tolerance, max_iterations, tangent, fresh=True)
+            return stepper(model, scheme, state, step, tolerance, max_iterations, tangent, fresh=True,
+                           line_search=line_search)
 
-    def advance(state, step, depth):
+    def advance(state, step, depth=0):
         try:
             new, iterations = attempt(state, step)
         except NewtonFailure as failure:
@@ -271,9 +231,13 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
         stats.factorizations = tangent.factorizations
         return new
 
+    if error_tolerance is not None:
+        yield from StepController(error_tolerance, scheme.beta).run(advance, state, t_end, h, stats)
+        return
+    n = max(0, math.ceil((t_end - t0) / h - 1e-9))
     for k in range(1, n + 1):
         t_next = min(t0 + k * h, t_end)
-        state = advance(state, t_next - state.t, 0)
+        state = advance(state, t_next - state.t)
         state.t = t_next
         stats.steps += 1
         yield state

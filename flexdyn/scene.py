@@ -189,8 +189,16 @@ PARAMETERS = (
               "Initial lateral displacement at the tip (cantilever) or at mid-span (half-sine)."),
     Parameter("time.end", "float", REQUIRED, "s", "End of the simulated interval.", _NON_NEGATIVE),
     Parameter("time.step", "float", REQUIRED, "s", "Time step.", _POSITIVE),
-    Parameter("integrator.kind", "str", "hht", "", "Time integration scheme.",
-              choices=("newmark", "hht", "generalized-alpha")),
+    Parameter("time.adaptive", "bool", False, "",
+              "Adaptive steps from the local error estimate h^2 |beta - 1/6| |a_{n+1} - a_n| "
+              "(Zienkiewicz-Xie), time.step the first step; steps are rejected above time.tolerance.",),
+    Parameter("time.tolerance", "float", 1e-6, "m",
+              "Bound on the local error estimate per step when time.adaptive = true.", _POSITIVE),
+    Parameter("integrator.kind", "str", "hht", "",
+              "Time integration scheme: Newmark, HHT-alpha, generalized-alpha, or energy: the "
+              "average-vector-field scheme that conserves the Jacobi integral at constant spin to the "
+              "Newton tolerance (flexdyn.avf).",
+              choices=("newmark", "hht", "generalized-alpha", "energy")),
     Parameter("integrator.alpha", "float", 0.05, "-", "Numerical damping of the HHT scheme.", Range(0, 1 / 3)),
     Parameter("integrator.rho_inf", "float", 0.9, "-",
               "Spectral radius at infinite frequency of the generalized-alpha scheme.", Range(0, 1)),
@@ -201,6 +209,9 @@ PARAMETERS = (
     Parameter("integrator.max_iterations", "int", 10, "", "Newton iterations allowed per step.", _COUNT),
     Parameter("integrator.max_reductions", "int", 6, "",
               "Step halvings allowed when Newton fails to converge.", _NON_NEGATIVE),
+    Parameter("integrator.line_search", "bool", False, "",
+              "Backtrack each Newton correction (halving it up to 6 times) until the residual max-norm "
+              "decreases."),
     Parameter("terms.strain", "str", "green", "",
               "Strain measure: Green (with geometric stiffening) or linear.", choices=("green", "linear")),
     Parameter("terms.drop", "list of str", (), "",

@@ -185,7 +185,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     try:
         steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step,
                           scene.integrator.tolerance, scene.integrator.max_iterations,
-                          scene.integrator.max_reductions, stats)
+                          scene.integrator.max_reductions, stats, line_search=scene.integrator.line_search,
+                          error_tolerance=scene.time.tolerance if scene.time.adaptive else None)
         for state in steps:
             largest = system.max_displacement(state.q)
             summary["max_displacement"] = max(summary["max_displacement"], largest)

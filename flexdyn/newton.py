@@ -1,0 +1,165 @@
+"""Newton's method on one time step, shared by every time integrator.
+
+A stepper (:func:`flexdyn.integrator.newton_step`, :func:`flexdyn.avf.avf_step`)
+writes its step as ``R(a) = 0`` for one unknown vector ``a`` with the state
+affine in ``a``, and hands :func:`solve` a function ``evaluate(a, tangent) ->
+(r, J)`` returning the residual and ``dR/da``.  :func:`solve` iterates until the
+displacement correction ``scale max|da|`` falls below the tolerance with a
+contraction rate of at most 1/2 (then the remaining error is below the last
+correction), optionally with a backtracking line search on the residual's
+max-norm, and raises :class:`NewtonFailure` with the residual history otherwise.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .linalg import factorize, solve as linear_solve
+
+__all__ = ["State", "Tangent", "NewtonFailure", "solve", "BACKTRACKS", "ARMIJO"]
+
+BACKTRACKS = 6  #: halvings of a Newton correction the line search tries
+ARMIJO = 1e-4  #: sufficient decrease: accept ``lam`` when |r(a - lam da)| <= (1 - ARMIJO lam) |r(a)|
+
+
+@dataclass
+class State:
+    """Time, coordinates, velocities, accelerations and the auxiliary acceleration ``x``."""
+
+    t: float
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    x: np.ndarray
+
+
+class NewtonFailure(Exception):
+    """Newton did not converge on one step; carries the time, the step and the residual max-norms."""
+
+    def __init__(self, t, h, residuals, reason):
+        self.t, self.h, self.residuals, self.reason = t, h, list(residuals), reason
+        history = ", ".join(f"{r:.3e}" for r in self.residuals)
+        super().__init__(f"Newton {reason} at t = {t:.6g} s (step {h:.3g} s); residual norms: {history}")
+
+
+class Tangent:
+    """The iteration matrix of Newton's method, optionally factorized once and reused.
+
+    With ``reuse`` the factorization is kept across iterations and steps (a
+    modified Newton method) and renewed when the step changes, when the
+    corrections contract by less than ``REFRESH_RATE`` per iteration, or when
+    they grow; a sparse tangent of a few thousand unknowns costs ten times more
+    to factorize than to assemble a residual.  Without it every iteration
+    solves with a fresh tangent (Newton's method proper).
+    """
+
+    REFRESH_RATE = 0.25
+
+    def __init__(self, reuse=False):
+        self.reuse = reuse
+        self.factors = None
+        self.key = None
+        self.factorizations = 0
+
+    def needs_refresh(self, key):
+        return not self.reuse or self.factors is None or self.key != key
+
+    def solve(self, J, r, key):
+        """Solve with ``J`` (just evaluated; None to use the kept factors)."""
+        if J is None:
+            return self.factors.solve(r)
+        self.factorizations += 1
+        if not self.reuse:
+            return linear_solve(J, r)
+        self.factors, self.key = factorize(J), key
+        return self.factors.solve(r)
+
+    def invalidate(self):
+        self.factors = None
+
+
+def _norm(r):
+    return float(np.abs(r).max())  # max-norm: cannot overflow, nan/inf propagate
+
+
+def _backtrack(evaluate, a, da, norm):
+    """Largest ``lam`` in 1, 1/2, ... 2^-BACKTRACKS with sufficient decrease of the residual.
+
+    Returns ``(lam, (r, J))`` at ``a - lam da``; when none decreases enough, the
+    trial with the smallest finite residual (the full step if none is finite).
+    """
+    best = None
+    lam = 1.0
+    for _ in range(BACKTRACKS + 1):
+        trial = evaluate(a - lam * da, False)
+        value = _norm(trial[0])
+        if value <= (1.0 - ARMIJO * lam) * norm:
+            return lam, trial
+        if math.isfinite(value) and (best is None or value < best[0]):
+            best = (value, lam, trial)
+        lam *= 0.5
+    if best is None:
+        return 1.0, None
+    return best[1], best[2]
+
+
+def solve(evaluate, a, scale, key, t, h, tolerance=1e-10, max_iterations=10, tangent=None, fresh=False,
+          line_search=False):
+    """Solve ``R(a) = 0`` for one step; return ``(a, iterations)``.
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(a, tangent) -> (r, J)``; ``J`` = dR/da, or None when
+        ``tangent`` is False and the model does not return it anyway.
+    a : array
+        Start (modified in place and returned).
+    scale : float
+        Displacement per unit of ``a`` (m): the tolerance is on ``scale max|da|``.
+    key : hashable
+        Identifies the iteration matrix (a kept factorization is reused while it matches).
+    t, h : float
+        End time and length of the step, for messages.
+    tangent : Tangent, optional
+        Decides whether factorizations are reused; default: a fresh tangent each iteration.
+    fresh : bool
+        Fresh tangents even when ``tangent`` could reuse one.
+    line_search : bool
+        Backtrack each correction until the residual max-norm decreases (:func:`_backtrack`).
+
+    Raises
+    ------
+    NewtonFailure
+        When the corrections do not fall below ``tolerance`` within
+        ``max_iterations``, or a residual or correction is not finite.
+    """
+    tangent = tangent or Tangent()
+    residuals, previous = [], None
+    refresh = fresh or tangent.needs_refresh(key)
+    r, J = evaluate(a, refresh)
+    for iteration in range(1, max_iterations + 1):
+        residuals.append(_norm(r))
+        if not math.isfinite(residuals[-1]):
+            raise NewtonFailure(t, h, residuals, "met a non-finite residual")
+        try:
+            da = tangent.solve(J if refresh else None, r, key)
+        except np.linalg.LinAlgError as exc:
+            raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
+        lam, trial = _backtrack(evaluate, a, da, residuals[-1]) if line_search else (1.0, None)
+        a -= lam * da
+        correction = lam * scale * float(np.abs(da).max())  # the largest displacement correction
+        if not math.isfinite(correction):
+            raise NewtonFailure(t, h, residuals, "met a non-finite correction")
+        rate = correction / previous if previous else 0.0
+        if correction <= tolerance and rate <= 0.5:  # with rate <= 1/2 the error is below the correction
+            return a, iteration
+        if not refresh and rate > Tangent.REFRESH_RATE:
+            tangent.invalidate()
+        previous = correction
+        refresh = fresh or tangent.needs_refresh(key)
+        if trial is not None and (trial[1] is not None or not refresh):
+            r, J = trial
+        else:
+            r, J = evaluate(a, refresh)
+    raise NewtonFailure(t, h, residuals, f"did not converge in {max_iterations} iterations")
