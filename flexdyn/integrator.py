@@ -30,7 +30,13 @@ Newton solves for ``a_{n+1}`` with the tangent
 ``dR/dq beta' + dR/dv gamma' + dR/da``, ``beta' = h^2 beta (1 - alpha_f)/(1 -
 alpha_m)``, ``gamma' = h gamma (1 - alpha_f)/(1 - alpha_m)``; it stops when the
 displacement correction ``beta' max|da|`` falls below the tolerance.  A step whose
-Newton iterations fail is retried as two half steps, recursively.
+Newton iterations fail is retried as two half steps, recursively.  The Newton
+loop itself (tangent reuse, optional line search) is :func:`flexdyn.newton.solve`.
+
+Two more options: ``Scheme.energy()``, the average-vector-field step of
+:mod:`flexdyn.avf` that conserves the Jacobi integral at constant spin (it is
+the trapezoidal rule on linear problems: spectral radius 1, no damping), and
+adaptive steps from a local error estimate (:mod:`flexdyn.stepcontrol`).
 
 The integrator sees only the model interface: ``evaluate(t, q, v, a, cq, cv, ca,
 tangent=True)`` returning the residual and the combined tangent ``cq dR/dq + cv
