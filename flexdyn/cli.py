@@ -2,6 +2,7 @@
 ``flexdyn compare SCENE.toml [--out DIR] [--set ...]``,
 ``flexdyn study SCENE.toml --model beam|solid [--ladder time|space] [--workers N] [--out DIR]``,
 ``flexdyn modes SCENE.toml [--model beam|solid] [--omega A:B:N] [--count N] [--out DIR] [--set ...]``
+``flexdyn stress [--out DIR] [--quick] [--case NAME]...``
 and ``flexdyn view DIR [--screenshot FILE.png] [--field NAME] [--frame N] [--scale S]``.
 
 Exit codes: 0 when the run finished (``ok``) or the solution grew past the
@@ -10,7 +11,8 @@ when interrupted (``compare`` and ``study`` likewise).  ``view``: 0 when shown o
 folder, no ``solution.pvd``, an unknown field or frame); 1 when it cannot
 render here (pyvista missing, no display, no off-screen OpenGL).  ``modes``: 0 when
 the sweep finished (a critical speed found or not); 2 for bad input (a malformed
-``--omega``); 3 when a steady state or an eigen solve failed.
+``--omega``); 3 when a steady state or an eigen solve failed.  ``stress``: 0 when
+every case ran (its rows carry the statuses, failed ones included); 2 for an unknown ``--case``.
 """
 
 import argparse
@@ -66,6 +68,14 @@ def _parser():
     study.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                        help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
     study.add_argument("--quiet", action="store_true", help="no progress line and no report")
+    stress = commands.add_parser("stress", help="run the suite of stiff and extreme cases and tabulate them",
+                                 description="Run the named stress cases (flexdyn.stress.CASES) on each path "
+                                 "and integrator; write stress.csv and stress.json and print the table.")
+    stress.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/stress)")
+    stress.add_argument("--quick", action="store_true", help="the cases with a short variant only (under a minute)")
+    stress.add_argument("--case", dest="cases", action="append", default=[], metavar="NAME",
+                        help="run only this case (repeatable)")
+    stress.add_argument("--quiet", action="store_true", help="no table")
     view = commands.add_parser("view", help="show a run's VTK series (needs pyvista: pip install flexdyn[viz])",
                                description="Show one frame of DIR/solution.pvd: the body deformed by its "
                                "displacement, coloured by a field.")
@@ -188,6 +198,24 @@ def _study(args):
     return code
 
 
+def _stress(args):
+    from .stress import COLUMNS, stress
+
+    out = args.out or Path("flexdyn-out") / "stress"
+    if not args.quiet:
+        print("  ".join(COLUMNS))
+
+    def report(row):
+        if not args.quiet:
+            print("  ".join(str(row[c]) for c in COLUMNS))
+            print(f"    {row['message']}", *(f"\n    warning: {w}" for w in row["warnings"]), sep="")
+
+    result, code = _guarded(lambda: stress(out, quick=args.quick, cases=args.cases, report=report), out)
+    if result is not None and not args.quiet:
+        print(f"wrote {out}/stress.csv")
+    return code
+
+
 def _view(args):
     from .view import view
 
@@ -207,7 +235,7 @@ def main(argv=None):
     args = _parser().parse_args(argv)
     try:
         return {"run": _run, "compare": _compare, "study": _study, "modes": _modes,
-                "view": _view}[args.command](args)
+                "view": _view, "stress": _stress}[args.command](args)
     except SceneError as exc:
         print(f"flexdyn: {exc}", file=sys.stderr)
         return EXIT_INPUT

@@ -271,6 +271,10 @@ PARAMETERS = (
               'More Dirichlet conditions on named mesh boundaries, each "BOUNDARY:WHAT", WHAT one of '
               "clamped, sliding, pinned, or the displacement components to fix on every node of the "
               'boundary (x, y, z, xy, xz, yz, xyz): for example ["cut:x", "hole:clamped"].'),
+    Parameter("solid.volumetric", "str", "full", "",
+              "Quadrature of the volumetric stress lambda tr(E) I: the element's full rule, or reduced "
+              "(selective reduced integration, 2x2x2 points on hex2): the remedy for volumetric locking, "
+              "which a run warns of from material.poisson >= 0.45.", choices=("full", "reduced")),
     Parameter("solid.quadrature", "int", 0, "",
               "Exactness order of the quadrature per element; 0 chooses (hex2, hexs2: 5, i.e. 27 points; "
               "tetp2: 4; hex1: 3; tetp1: 2).", _NON_NEGATIVE),

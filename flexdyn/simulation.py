@@ -22,6 +22,7 @@ A run ends with one of these statuses:
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -100,7 +101,7 @@ def build_model(scene, model, motion):
     return model_class(scene, model).from_scene(scene, motion)
 
 
-def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
+def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None):
     """Simulate a scene.
 
     Parameters
@@ -120,6 +121,9 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     motion : flexdyn.motion.AxisSpin, optional
         Overrides the scene's ``[motion]`` (the Python API's way to pass a
         callable motion).
+    monitor : callable, optional
+        ``monitor(system, state)`` after the initial state (``state.t = 0``) and
+        after every step (how :mod:`flexdyn.stress` follows the Jacobi integral).
 
     Returns
     -------
@@ -153,6 +157,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         "status": "running",
         "message": "",
         "terms": list(system.terms),
+        "warnings": list(getattr(system, "warnings", [])),
         "integrator": scheme.describe(),
         "motion": motion.describe(),
         "max_displacement": 0.0,
@@ -178,6 +183,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         writer.write(*records[0])
     if vtk_series:
         vtk_series.write(0.0, *system.vtk_fields(q0, v0))
+    if monitor:
+        monitor(system, SimpleNamespace(t=0.0, q=q0, v=v0))
     stats = StepStats()
     bar = Progress(scene.time.end, enabled=progress)
     state = failure = None
@@ -189,6 +196,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
                           error_tolerance=scene.time.tolerance if scene.time.adaptive else None)
         for state in steps:
             largest = system.max_displacement(state.q)
+            if monitor:
+                monitor(system, state)
             summary["max_displacement"] = max(summary["max_displacement"], largest)
             record = stats.steps % scene.output.every == 0
             if record or largest > bound:
@@ -217,6 +226,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         summary["message"] = f"internal error at t = {records[-1][0]:.6g} s: {type(exc).__name__}: {exc}"
     finally:
         bar.close()
+        summary["message"] += "".join(f"; warning: {w}" for w in summary["warnings"])
         summary.update(
             steps=stats.steps,
             t=writer.last_t if writer else records[-1][0],  # what history.csv holds

@@ -14,7 +14,12 @@ nodes ``a`` and ``b`` (components ``i``, ``k``) is
                     + lambda Phi_ai Phi_bk + mu Phi_ak Phi_bi dV.
 
 ``ElasticKernel`` evaluates force and tangent vectorized over all elements and
-quadrature points (the time loop's kernel); ``internal_force_form`` and
+quadrature points (the time loop's kernel); ``SelectiveKernel`` is the
+selective reduced integration of near-incompressible bodies: the stress is
+linear in the Lame constants, so the force splits exactly into a ``mu`` part,
+integrated with the full rule, and a volumetric ``lambda tr(E) I`` part,
+integrated with a lower one (2x2x2 Gauss points on 27-node hexahedra, Hughes
+1980), which removes the volumetric locking of displacement elements as nu -> 1/2; ``internal_force_form`` and
 ``tangent_form`` are the same physics as scikit-fem forms, kept as the oracle
 the tests compare the kernel with.
 """
@@ -23,7 +28,7 @@ import numpy as np
 from skfem import BilinearForm, LinearForm
 from skfem.helpers import ddot, grad, mul, transpose
 
-__all__ = ["lame", "ElasticKernel", "internal_force_form", "tangent_form", "green_strain", "pk2_stress"]
+__all__ = ["lame", "ElasticKernel", "SelectiveKernel", "internal_force_form", "tangent_form", "green_strain", "pk2_stress"]
 
 
 def lame(young, poisson):
@@ -70,6 +75,11 @@ class ElasticKernel:
         """Green strain, or ``sym(H)`` for the linear theory."""
         return 0.5 * (H + np.swapaxes(H, -1, -2)) if self.linear else green_strain(H)
 
+    def energy(self, U):
+        """Strain energy ``int S : E / 2 dV`` (J)."""
+        E = self.strain(self.displacement_gradient(U))
+        return 0.5 * float(np.einsum("eg,egij,egij->", self.w, pk2_stress(E, self.lam, self.mu), E))
+
     def force(self, U, tangent=False):
         """Element forces ``int P g_a`` (nel, nloc, 3) and, if asked, element tangents.
 
@@ -102,6 +112,35 @@ class ElasticKernel:
         ggFF = (np.swapaxes(gg, 1, 2) @ FFt).reshape(nel, nloc, nloc, 3, 3)
         K += self.mu * ggFF.transpose(0, 1, 3, 2, 4)
         return f, K
+
+
+class SelectiveKernel:
+    """Selective reduced integration: the ``mu`` part on the full rule, the ``lambda`` part on a reduced one.
+
+    Parameters
+    ----------
+    full : ElasticKernel
+        With the body's Lame constants on the full quadrature; it also serves the
+        strain and stress fields for output.
+    gradients, weights
+        Shape-function gradients and weights of the reduced quadrature (as for
+        :class:`ElasticKernel`, same elements).
+    """
+
+    def __init__(self, full, gradients, weights):
+        self.full = full
+        self.parts = (ElasticKernel(full.g, full.w, full.nodes, 0.0, full.mu, full.linear),
+                      ElasticKernel(gradients, weights, full.nodes, full.lam, 0.0, full.linear))
+        self.g, self.w, self.nodes = full.g, full.w, full.nodes
+        self.lam, self.mu, self.linear = full.lam, full.mu, full.linear
+        self.displacement_gradient, self.strain = full.displacement_gradient, full.strain
+
+    def energy(self, U):
+        return sum(part.energy(U) for part in self.parts)
+
+    def force(self, U, tangent=False):
+        (f0, K0), (f1, K1) = (part.force(U, tangent) for part in self.parts)
+        return f0 + f1, None if K0 is None else K0 + K1
 
 
 def internal_force_form(lam, mu):

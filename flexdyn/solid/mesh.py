@@ -21,7 +21,7 @@ from skfem import (ElementHex1, ElementHex2, ElementHexS2, ElementTetP1, Element
 
 from ..errors import SceneError
 
-__all__ = ["ELEMENTS", "element_for", "section", "beam_mesh", "load_mesh", "hex_grid", "disk_mesh",
+__all__ = ["ELEMENTS", "REDUCED_ORDER", "element_for", "section", "beam_mesh", "load_mesh", "hex_grid", "disk_mesh",
            "save_gmsh"]
 
 #: name -> (element class, default quadrature order, mesh family)
@@ -32,6 +32,10 @@ ELEMENTS = {
     "hex1": (ElementHex1, 3, "hex"),
     "tetp1": (ElementTetP1, 2, "tet"),
 }
+
+#: name -> exactness order of the reduced rule for the volumetric term (solid.volumetric = "reduced"):
+#: 2x2x2 Gauss points on hexahedra of order 2, one point on hex1 and on tetrahedra of order 1, 4 on tetp2.
+REDUCED_ORDER = {"hex2": 3, "hexs2": 3, "tetp2": 2, "hex1": 1, "tetp1": 1}
 
 
 def element_for(name, mesh):

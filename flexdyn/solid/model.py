@@ -18,6 +18,7 @@ sparsity pattern of the free coordinates (Dirichlet conditions by elimination).
 """
 
 import math
+import warnings
 
 import numpy as np
 import scipy.sparse as sp
@@ -25,8 +26,8 @@ from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 
 from ..equilibrium import deflected_equilibrium
 from ..errors import SceneError
-from .elasticity import ElasticKernel, lame, pk2_stress
-from .mesh import beam_mesh, element_for, load_mesh, section
+from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress
+from .mesh import REDUCED_ORDER, beam_mesh, element_for, load_mesh, section
 
 __all__ = ["SolidModel", "TERMS"]
 
@@ -46,6 +47,25 @@ TERMS = (
 _BEAM_ONLY = ("rotary_inertia", "shear")
 #: What a support can fix on a named boundary (``fixed`` values, ``solid.fix`` entries).
 FIXES = ("clamped", "sliding", "pinned", "x", "y", "z", "xy", "xz", "yz", "xyz")
+#: Poisson's ratio from which a fully integrated displacement element locks volumetrically (lambda/mu >= 9).
+NEAR_INCOMPRESSIBLE = 0.45
+
+
+def locking_warning(element, poisson, volumetric):
+    """The volumetric-locking warning for ``poisson`` on ``element``, or None.
+
+    At ``nu >= NEAR_INCOMPRESSIBLE`` the fully integrated volumetric term ``lambda
+    tr(E)`` imposes near-incompressibility at every quadrature point, more
+    constraints than a displacement element can meet: it locks (the measured
+    static tip deflection of a hex2 cantilever at nu = 0.49 is 2.6 % short, 0.4 %
+    at nu = 0.3).  The remedy is ``solid.volumetric = "reduced"``.
+    """
+    if poisson < NEAR_INCOMPRESSIBLE or volumetric == "reduced":
+        return None
+    lam, mu = lame(1.0, poisson)
+    return (f"near-incompressible material (nu = {poisson:g}, lambda/mu = {lam / mu:.3g}): the fully "
+            f"integrated {element} element locks volumetrically; set solid.volumetric = \"reduced\" "
+            "(selective reduced integration of the volumetric term)")
 
 
 def _skew(w):
@@ -86,12 +106,29 @@ class SolidModel:
     gravity : (3,) array_like, optional
         Gravitational acceleration (m/s^2) in inertial components, mapped into the
         body frame by the motion's ``A(t)`` each evaluation (Eq. 36).
+    volumetric : {"full", "reduced"}
+        Quadrature of the volumetric stress ``lambda tr(E) I``: the element's, or the
+        reduced rule of :data:`flexdyn.solid.mesh.REDUCED_ORDER` (selective reduced
+        integration, :class:`flexdyn.solid.elasticity.SelectiveKernel`).
+
+    Attributes
+    ----------
+    warnings : list of str
+        What the set-up warned about (linear elements, volumetric locking); each is
+        also issued as a Python warning and lands in a run's summary.
     """
 
     def __init__(self, mesh, element, density, young, poisson, motion, fixed, strain="green", drop=(),
                  probes=None, quadrature=None, tractions=None, body_force=(0.0, 0.0, 0.0),
-                 gravity=(0.0, 0.0, 0.0)):
-        elem, order = element_for(element, mesh)
+                 gravity=(0.0, 0.0, 0.0), volumetric="full"):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            elem, order = element_for(element, mesh)
+        self.warnings = [str(w.message) for w in caught]
+        locking = locking_warning(element, poisson, volumetric)
+        self.warnings += [locking] if locking else []
+        for text in self.warnings:
+            warnings.warn(text, stacklevel=2)
         basis = Basis(mesh, elem, intorder=quadrature or order)
         self.mesh, self.basis, self.motion, self.strain = mesh, basis, motion, strain
         self.nodes = basis.N
@@ -124,6 +161,11 @@ class SolidModel:
         gradients = np.stack([b[0].grad for b in basis.basis])  # (nloc, 3, nel, nqp)
         self._elastic = ElasticKernel(np.ascontiguousarray(gradients.transpose(2, 3, 0, 1)), basis.dx,
                                       basis.element_dofs.T.copy(), lam, mu, linear=strain == "linear")
+        if volumetric == "reduced":
+            reduced = Basis(mesh, elem, intorder=REDUCED_ORDER[element])
+            g = np.stack([b[0].grad for b in reduced.basis])
+            self._elastic = SelectiveKernel(self._elastic, np.ascontiguousarray(g.transpose(2, 3, 0, 1)),
+                                            reduced.dx)
 
         @BilinearForm
         def mass(u, v, w):
@@ -287,7 +329,7 @@ class SolidModel:
             body_force = (*np.asarray(scene.loads.line_load) / area, 0.0)
         return cls(mesh, scene.solid.element, density, scene.material.young, scene.poisson, motion, fixed,
                    scene.terms.strain, scene.terms.drop, probes, scene.solid.quadrature or None,
-                   tractions, body_force, scene.loads.gravity)
+                   tractions, body_force, scene.loads.gravity, scene.solid.volumetric)
 
     @staticmethod
     def section_probe(x, depth, width, points=4):
@@ -357,10 +399,7 @@ class SolidModel:
 
     def strain_energy(self, q):
         """Elastic energy ``int S : E / 2 dV`` (J)."""
-        H = self._elastic.displacement_gradient(self._full(q))
-        E = self._elastic.strain(H)
-        S = pk2_stress(E, *self.lame)
-        return 0.5 * float(np.einsum("eg,egij,egij->", self._elastic.w, S, E))
+        return self._elastic.energy(self._full(q))
 
     def jacobi_integral(self, q, v, omega):
         """``T2 - T0 + U - Q.q`` (J) at a constant rate ``omega`` (rad/s) about the motion's axis.

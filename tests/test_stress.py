@@ -1,0 +1,91 @@
+"""``flexdyn stress`` and the failure paths of the stress cases (exit codes and messages).
+
+* the quick suite writes stress.csv with the contract's columns, no NaN or inf anywhere,
+  a status for every row, and classifies the supercritical divergence as physical by the
+  linearized growth rate (flexdyn.modes);
+* the trapezoidal rule's numerical failure on the stiff nonlinear case exits 3 through
+  ``flexdyn run`` with time, step and residual history; the energy scheme passes it;
+* an adaptive run that cannot meet its tolerance exits 3 and says so;
+* degenerate input: zero time span and zero spin are correct trivial runs (exit 0);
+* an unknown case is an input error (exit 2).
+"""
+
+import csv
+import json
+import math
+import re
+
+import pytest
+
+from flexdyn.cli import main
+from flexdyn.stress import CASES, COLUMNS, example_path
+
+EX3 = str(example_path("weng1992_ex3.toml"))
+
+
+def _summary(folder):
+    return json.loads((folder / "summary.json").read_text())
+
+
+@pytest.mark.slow
+def test_quick_suite_writes_an_honest_table(tmp_path, capsys):
+    assert main(["stress", "--quick", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    with open(tmp_path / "stress.csv") as f:
+        reader = csv.DictReader(f)
+        assert tuple(reader.fieldnames) == COLUMNS
+        rows = list(reader)
+    assert len(rows) == sum(len(c.integrators) for c in CASES if c.quick is not None and "beam" in c.models)
+    for row in rows:
+        assert row["status"] in ("ok", "diverged", "failed")
+        for key in ("energy_drift", "max_disp", "wall_s"):
+            assert row[key] == "n/a" or math.isfinite(float(row[key])), row
+        assert "nan" not in ",".join(row.values()).lower() and "inf" not in ",".join(row.values()).lower()
+    by = {(r["case"], r["integrator"]): r for r in rows}
+    assert float(by["long_run", "energy"]["energy_drift"]) < 1e-9
+    assert float(by["long_run", "hht"]["energy_drift"]) > 1e-5  # HHT's numerical damping
+    assert by["trapezoidal", "newmark"]["status"] == "failed"
+    assert by["trapezoidal", "energy"]["status"] == "ok"
+    assert by["supercritical", "hht"]["status"] == "diverged"
+    details = json.loads((tmp_path / "stress.json").read_text())
+    supercritical = next(d for d in details if d["case"] == "supercritical")
+    assert re.search(r"physical: the linearization at 6 rad/s grows at 5\.9\d* 1/s", supercritical["message"])
+    assert "stress.csv" in out
+
+
+STIFF = ["--set", "motion.omega=3.0", "--set", "body.root_radius=0", "--set", "body.pointing=outward",
+         "--set", "initial.amplitude=1.0", "--set", "time.step=0.02", "--set", "time.end=30",
+         "--set", "integrator.line_search=true", "--quiet"]
+
+
+def test_trapezoidal_failure_exits_3_and_the_energy_scheme_passes(tmp_path, capsys):
+    code = main(["run", EX3, "--out", str(tmp_path / "trap"), "--set", "integrator.kind=newmark", *STIFF])
+    err = capsys.readouterr().err
+    assert code == 3
+    assert re.search(r"Newton did not converge in 10 iterations at t = 2\d\.\d+ s \(step [0-9.e-]+ s\); "
+                     r"residual norms: [0-9]", err), err
+    assert "gave up after 6 step halvings" in err
+    assert _summary(tmp_path / "trap")["status"] == "failed"
+    assert main(["run", EX3, "--out", str(tmp_path / "avf"), "--set", "integrator.kind=energy", *STIFF]) == 0
+    assert _summary(tmp_path / "avf")["status"] == "ok"
+
+
+def test_unreachable_adaptive_tolerance_exits_3(tmp_path, capsys):
+    code = main(["run", EX3, "--out", str(tmp_path), "--set", "time.adaptive=true", "--set", "time.tolerance=1e-25",
+                 "--set", "time.end=1", "--quiet"])
+    assert code == 3
+    assert "stays above time.tolerance 1e-25 m at t = 0 s" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("overrides, steps", [(["time.end=0"], 0), (["motion.omega=0", "time.end=1"], 100)])
+def test_degenerate_input_runs_trivially(tmp_path, overrides, steps):
+    args = [a for o in overrides for a in ("--set", o)]
+    assert main(["run", EX3, "--out", str(tmp_path), *args, "--quiet"]) == 0
+    s = _summary(tmp_path)
+    assert s["status"] == "ok" and s["steps"] == steps
+    assert "nan" not in (tmp_path / "history.csv").read_text().lower()
+
+
+def test_unknown_case_is_an_input_error(tmp_path, capsys):
+    assert main(["stress", "--case", "nosuch", "--out", str(tmp_path)]) == 2
+    assert "unknown stress case 'nosuch'" in capsys.readouterr().err
