@@ -1,0 +1,49 @@
+"""Saint Venant-Kirchhoff's known weakness in compression, shown, not hidden.
+
+A unit cube (one hex2 element, sliding root: a homogeneous uniaxial state) under a nominal
+compressive tip traction N/A.  SVK's uniaxial stress is S11 = E E11 with the Green strain
+E11 = (l^2 - 1)/2, so the nominal stress is P11 = E l (l^2 - 1)/2: it peaks in compression at
+the stretch l = 1/sqrt(3), at |P11| = E/(3 sqrt 3) = 0.192 E, and then falls to zero as
+l -> 0.  Below the peak the static solution matches that closed form to round-off; past it
+no physical equilibrium exists, and Newton converges to the spurious root l = -1.16: the
+element turned inside out (det F < 0), which an SVK body admits.
+"""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+import flexdyn
+from flexdyn.equilibrium import static_equilibrium
+from flexdyn.simulation import build_model, build_motion
+
+EX1 = str(Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex1.toml")
+E = 7.0e10
+
+
+def _cube(nominal):
+    scene = flexdyn.load_scene(EX1, overrides=["motion.kind=none", "body.length=1", "body.area=1",
+                                               f"body.inertia={1 / 12}", "solid.elements=1", "solid.clamp=sliding",
+                                               "probes.tip.s=1.0", f"loads.tip_force=[{nominal * E}, 0.0]"])
+    system = build_model(scene, "solid", build_motion(scene))
+    q = static_equilibrium(system, 0.0, None, 1e-12, 50)
+    return 1.0 + system.probe(q)[0, 0]  # the stretch of the unit cube
+
+
+@pytest.mark.parametrize("nominal", [-0.05, -0.15, -0.19])
+def test_compression_below_the_limit_matches_the_closed_form(nominal):
+    exact = brentq(lambda s: s * (s * s - 1) / 2 - nominal, 1 / math.sqrt(3), 1.0)
+    assert _cube(nominal) == pytest.approx(exact, rel=1e-9)
+
+
+def test_past_the_limit_the_only_equilibrium_is_inverted():
+    limit = 1 / (3 * math.sqrt(3))
+    assert limit == pytest.approx(0.19245, rel=1e-4)
+    stretch = _cube(-0.2)
+    roots = np.roots([0.5, 0.0, -0.5, 0.2])  # l^3/2 - l/2 + 0.2 = 0: one real root, negative
+    real = roots[np.abs(roots.imag) < 1e-12].real
+    assert real.size == 1 and real[0] < 0
+    assert stretch == pytest.approx(real[0], rel=1e-9)  # measured -1.1597: the cube turned inside out
