@@ -111,10 +111,10 @@ CASES = (
          "Example 3 at 3.230 rad/s, 4 mrad/s below this model's critical speed", quick=("time.end=20",)),
     Case("ex3_above", EX3, ("motion.omega=3.245",),
          "Example 3 at 3.245 rad/s, 11 mrad/s above it"),
-    Case("large_rotation", EX1, ("motion.kind=none", "loads.tip_force=[0.0, 150.0]", "time.end=3",
-                                 "time.step=0.01", *COARSE),
-         "a suddenly applied tip load of 150 N (linear static tip rotation 31 degrees, twice that at the "
-         "first peak)", BOTH, quick=("time.end=1",)),
+    Case("large_rotation", EX1, ("motion.kind=none", "loads.tip_force=[0.0, 300.0]", "time.end=1",
+                                 "time.step=0.01", "solid.elements=20"),
+         "a suddenly applied tip load of 300 N (static elastica: tip rotation 46.8 degrees, v = 5.13 m) "
+         "up to the first peak", BOTH, quick=("time.end=0.5",)),
     Case("trapezoidal", EX3, (*STABLE, *OUTWARD, "initial.amplitude=1.0",
                               "time.step=0.02", "time.end=50", "integrator.line_search=true"),
          "Example 3's beam outward at 3 rad/s from a 1 m deflection at h = 0.02 s: the trapezoidal "

@@ -1,4 +1,4 @@
-"""Saint Venant-Kirchhoff's known weakness in compression, shown, not hidden.
+"""Saint Venant-Kirchhoff's known weakness in compression, and large rotation, shown, not hidden.
 
 A unit cube (one hex2 element, sliding root: a homogeneous uniaxial state) under a nominal
 compressive tip traction N/A.  SVK's uniaxial stress is S11 = E E11 with the Green strain
@@ -47,3 +47,33 @@ def test_past_the_limit_the_only_equilibrium_is_inverted():
     real = roots[np.abs(roots.imag) < 1e-12].real
     assert real.size == 1 and real[0] < 0
     assert stretch == pytest.approx(real[0], rel=1e-9)  # measured -1.1597: the cube turned inside out
+
+
+def _elastica(P, EI, L):
+    """Tip displacements (u, v) and rotation of the inextensible elastica under a fixed-direction tip load."""
+    from scipy.integrate import solve_bvp
+
+    s = np.linspace(0.0, L, 201)
+    f = lambda s, y: np.vstack([y[1], -(P / EI) * np.cos(y[0]), np.sin(y[0]), np.cos(y[0]) - 1.0])
+    bc = lambda a, b: np.array([a[0], b[1], a[2], a[3]])
+    sol = solve_bvp(f, bc, s, np.zeros((4, s.size)), tol=1e-10)
+    assert sol.success
+    return sol.y[3, -1], sol.y[2, -1], sol.y[0, -1]
+
+
+@pytest.mark.slow
+def test_large_rotation_against_the_elastica():
+    """Example 1's cantilever under a 300 N tip load: the elastica turns the tip by 46.8 degrees
+    (v = 5.130 m, u = -1.752 m).  The solid on 20 hex2 elements is within 1.5 % in v and 3 % in u
+    (measured -1.4 %, -2.9 %): bending keeps the fibre strains near 0.2 %, far from the SVK limit
+    above.  The beam of Eq. (67) is a moderate-rotation model and is 32 % long in v (u 2.3 times
+    the elastica's): this is where it stops being valid."""
+    u, v, theta = _elastica(300.0, 7e10 * 2e-7, 10.0)
+    assert math.degrees(theta) > 45.0
+    tips = {}
+    for model, extra in (("beam", []), ("solid", ["solid.elements=20"])):
+        scene = flexdyn.load_scene(EX1, overrides=["motion.kind=none", "loads.tip_force=[0.0, 300.0]", *extra])
+        system = build_model(scene, model, build_motion(scene))
+        tips[model] = system.probe(static_equilibrium(system, 0.0, None, 1e-10, 100))[0]
+    assert tips["solid"][1] == pytest.approx(v, rel=0.015) and tips["solid"][0] == pytest.approx(u, rel=0.03)
+    assert tips["beam"][1] > 1.2 * v and tips["beam"][0] < 2 * u
