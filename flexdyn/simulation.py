@@ -101,6 +101,16 @@ def build_model(scene, model, motion):
     return model_class(scene, model).from_scene(scene, motion)
 
 
+def _step_warnings(scene):
+    """Warn when the step cannot resolve a spin-up (Eq. 68 has omega' = 0 at both ends of it)."""
+    m, h = scene.motion, scene.time.step
+    if m.kind == "spinup" and m.omega and m.spinup_time < 4 * h:
+        return [f"time.step = {h:g} s does not resolve the spin-up of motion.spinup_time = {m.spinup_time:g} s: "
+                "a scheme that samples the Euler force only at step ends misses most of the impulse; "
+                "take time.step <= spinup_time / 10"]
+    return []
+
+
 def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None):
     """Simulate a scene.
 
@@ -157,7 +167,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         "status": "running",
         "message": "",
         "terms": list(system.terms),
-        "warnings": list(getattr(system, "warnings", [])),
+        "warnings": list(getattr(system, "warnings", [])) + _step_warnings(scene),
         "integrator": scheme.describe(),
         "motion": motion.describe(),
         "max_displacement": 0.0,

@@ -8,11 +8,12 @@ shipped paper scenes (``examples/weng1992_ex*.toml``, found by
 message and evidence), and returns the rows.
 
 Columns: ``status`` is the run's (``ok``, ``diverged``, ``failed``);
-``energy_drift`` is ``max |J - J_c| / |J_c|`` of the Jacobi integral ``J``
-(:meth:`jacobi_integral`) over the part of the run at constant spin, ``J_c``
-its value where that part starts (``t_c = 0`` for a constant spin, the end of
-the spin-up ``motion.spinup_time`` for Eq. 68); over ``max |J|`` when ``J_c = 0``,
-``0`` when ``J`` is identically zero, and ``n/a`` when the spin never becomes
+``energy_drift`` is ``max |J - J_c| / max(|J_c|, U_c)`` of the Jacobi integral
+``J`` (:meth:`jacobi_integral`) over the part of the run at constant spin,
+``J_c`` and the strain energy ``U_c`` taken where that part starts (``t_c = 0``
+for a constant spin, the end of the spin-up ``motion.spinup_time`` for Eq. 68);
+over the largest strain energy of the run when both are zero (a start from
+rest), ``0`` when that is zero too, and ``n/a`` when the spin never becomes
 constant in the run; ``max_disp`` the largest displacement (m);
 ``wall_s`` the run's wall time (s).  No field is ever NaN or infinite.
 
@@ -151,25 +152,25 @@ class _Jacobi:
 
     def __init__(self, scene):
         self.window = _constant_from(scene)
-        self.start = None
-        self.largest = self.deviation = 0.0
+        self.start = self.scale = None
+        self.largest_strain = self.deviation = 0.0
 
     def __call__(self, system, state):
         if self.window is None or state.t < self.window[0] - 1e-12:
             return
-        J = system.jacobi_integral(state.q, state.v, self.window[1])
+        J, U = system.jacobi_integral(state.q, state.v, self.window[1]), system.strain_energy(state.q)
         if self.start is None:
-            self.start = J
-        self.largest = max(self.largest, abs(J))
+            self.start, self.scale = J, max(abs(J), U)
+        self.largest_strain = max(self.largest_strain, U)
         self.deviation = max(self.deviation, abs(J - self.start))
 
     def drift(self):
         """The ``energy_drift`` field: a number as text, or ``n/a``."""
         if self.window is None or self.start is None:
             return "n/a"
-        if not (math.isfinite(self.largest) and math.isfinite(self.deviation)):
+        scale = self.scale or self.largest_strain
+        if not (math.isfinite(scale) and math.isfinite(self.deviation)):
             return "n/a"
-        scale = abs(self.start) or self.largest
         return f"{self.deviation / scale:.3g}" if scale > 0 else "0"
 
 
