@@ -174,9 +174,10 @@ class _Jacobi:
         return f"{self.deviation / scale:.3g}" if scale > 0 else "0"
 
 
-def _evidence(scene, model, result):
+def _evidence(scene, model):
     """Why a diverged run diverged: the linearized growth rate, else the same run at half the step."""
     window = _constant_from(scene)
+    note = "the spin is not constant" if window is None else "without spin there is no speed to linearize at"
     if window is not None and window[1] != 0.0:
         from .modes import modes
 
@@ -189,8 +190,6 @@ def _evidence(scene, model, result):
             return f"physical: the linearization at {window[1]:g} rad/s grows at {-lowest:.4g} 1/s"
         if lowest is not None:
             note = f"the linearization at {window[1]:g} rad/s is stable (lowest frequency {lowest:.4g} rad/s)"
-    else:
-        note = "the spin is not constant"
     halved = scene.replace(**{"time.step": scene.time.step / 2})
     try:
         again = run(halved, model=model, progress=False).status
@@ -215,7 +214,7 @@ def _run_case(case, model, kind, extra=()):
     summary = result.summary
     message = summary["message"]
     if summary["status"] == "diverged":
-        message += "; " + _evidence(scene, model, result)
+        message += "; " + _evidence(scene, model)
     notes = sorted({str(w.message) for w in caught})
     return {
         "case": case.name, "model": model, "integrator": kind, "status": summary["status"],
