@@ -30,14 +30,14 @@ import math
 import sys
 import sysconfig
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import SceneError, SolverError
 from .scene import load_scene
 from .simulation import run
 
-__all__ = ["Case", "CASES", "COLUMNS", "INTEGRATORS", "example_path", "stress", "format_table"]
+__all__ = ["Case", "CASES", "COLUMNS", "INTEGRATORS", "example_path", "stress"]
 
 COLUMNS = ("case", "model", "integrator", "status", "energy_drift", "max_disp", "newton_iterations",
            "step_reductions", "wall_s")
@@ -275,11 +275,3 @@ def stress(out=None, quick=False, cases=None, report=None):
             (out / "stress.json").write_text(json.dumps(rows, indent=1) + "\n")
     return rows
 
-
-def format_table(rows):
-    """The rows as an aligned text table with each run's message below it."""
-    widths = {c: max(len(c), *(len(str(r[c])) for r in rows)) for c in COLUMNS} if rows else {}
-    lines = ["  ".join(c.ljust(widths[c]) for c in COLUMNS)] if rows else []
-    for r in rows:
-        lines.append("  ".join(str(r[c]).ljust(widths[c]) for c in COLUMNS))
-    return "\n".join(lines)
