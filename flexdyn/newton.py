@@ -135,6 +135,12 @@ def solve(evaluate, a, scale, key, t, h, tolerance=1e-10, max_iterations=10, tan
         ``max_iterations``, or a residual or correction is not finite.
     """
     tangent = tangent or Tangent()
+    with np.errstate(over="ignore", invalid="ignore"):  # a diverging iterate is reported, not warned about
+        return _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, fresh, line_search)
+
+
+def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, fresh, line_search):
+    """The loop of :func:`solve`."""
     residuals, previous = [], None
     refresh = fresh or tangent.needs_refresh(key)
     r, J = evaluate(a, refresh)
