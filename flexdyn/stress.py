@@ -113,7 +113,7 @@ CASES = (
     Case("ex3_above", EX3, ("motion.omega=3.245",),
          "Example 3 at 3.245 rad/s, 11 mrad/s above it"),
     Case("large_rotation", EX1, ("motion.kind=none", "loads.tip_force=[0.0, 300.0]", "time.end=1",
-                                 "time.step=0.01", "solid.elements=20", "integrator.max_iterations=25"),
+                                 "time.step=0.01", "solid.elements=20"),
          "a suddenly applied tip load of 300 N (static elastica: tip rotation 46.8 degrees, v = 5.13 m) "
          "up to the first peak", BOTH, quick=("time.end=0.5",)),
     Case("trapezoidal", EX3, (*STABLE, *OUTWARD, "initial.amplitude=1.0",
