@@ -22,6 +22,7 @@ A run ends with one of these statuses:
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -116,7 +117,17 @@ def build_model(scene, model, motion):
         raise SceneError(exc.message, source=scene.source, key=exc.key) from exc
 
 
-def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
+def _step_warnings(scene):
+    """Warn when the step cannot resolve a spin-up (Eq. 68 has omega' = 0 at both ends of it)."""
+    m, h = scene.motion, scene.time.step
+    if m.kind == "spinup" and m.omega and m.spinup_time < 4 * h:
+        return [f"time.step = {h:g} s does not resolve the spin-up of motion.spinup_time = {m.spinup_time:g} s: "
+                "a scheme that samples the Euler force only at step ends misses most of the impulse; "
+                "take time.step <= spinup_time / 10"]
+    return []
+
+
+def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None):
     """Simulate a scene.
 
     Parameters
@@ -136,6 +147,9 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     motion : flexdyn.motion.AxisSpin, optional
         Overrides the scene's ``[motion]`` (the Python API's way to pass a
         callable motion).
+    monitor : callable, optional
+        ``monitor(system, state)`` after the initial state (``state.t = 0``) and
+        after every step (how :mod:`flexdyn.stress` follows the Jacobi integral).
 
     Returns
     -------
@@ -169,6 +183,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         "status": "running",
         "message": "",
         "terms": list(system.terms),
+        "warnings": list(getattr(system, "warnings", [])) + _step_warnings(scene),
         "integrator": scheme.describe(),
         "motion": motion.describe(),
         "max_displacement": 0.0,
@@ -198,6 +213,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         rigid_writer.write(0.0, system.rigid_history(0.0, q0, v0))
     if vtk_series:
         vtk_series.write(0.0, *system.vtk_fields(q0, v0))
+    if monitor:
+        monitor(system, SimpleNamespace(t=0.0, q=q0, v=v0))
     stats = StepStats()
     bar = Progress(scene.time.end, enabled=progress)
     state = failure = None
@@ -205,9 +222,12 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
     try:
         steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step,
                           scene.integrator.tolerance, scene.integrator.max_iterations,
-                          scene.integrator.max_reductions, stats)
+                          scene.integrator.max_reductions, stats, line_search=scene.integrator.line_search,
+                          error_tolerance=scene.time.tolerance if scene.time.adaptive else None)
         for state in steps:
             largest = system.max_displacement(state.q)
+            if monitor:
+                monitor(system, state)
             summary["max_displacement"] = max(summary["max_displacement"], largest)
             record = stats.steps % scene.output.every == 0
             if record or largest > bound:
@@ -238,6 +258,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None):
         summary["message"] = f"internal error at t = {records[-1][0]:.6g} s: {type(exc).__name__}: {exc}"
     finally:
         bar.close()
+        summary["message"] += "".join(f"; warning: {w}" for w in summary["warnings"])
         summary.update(
             steps=stats.steps,
             t=writer.last_t if writer else records[-1][0],  # what history.csv holds
