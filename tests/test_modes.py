@@ -438,3 +438,28 @@ def test_frozen_modes_explain_the_strip_buckling():
     run = np.array([r.probes[name][-1, 2] for name in ("quarter", "mid", "three_quarter", "tip")])
     assert mode[0] / mode[-1] < -5 and run[0] / run[-1] < -5
     assert np.all(np.sign(mode / mode[-1]) == np.sign(run / run[-1]))
+
+
+def test_example2_buckles_supercritically():
+    """Past Example 2's critical speed the straight beam diverges, but a buckled equilibrium takes over,
+    held by the membrane stretch of the pinned ends (why the runs just above it stay bounded, and the
+    paper's residual lateral displacement at 6 rad/s).  Near the bifurcation its amplitude follows the
+    pitchfork's square-root law, v ~ sqrt(omega^2 - omega_c^2): the ratio between 2.25 and 2.20 rad/s
+    is sqrt(0.302/0.0797) = 1.947, measured 1.946.  Far past it, one-term Galerkin (sine mode, the
+    stretch tension EA A^2 k^2 / 4 against the excess centrifugal load (5/4) rho A (w^2 - w_c^2) / k^2)
+    gives A = 0.1049 m at 6 rad/s; the model 0.1008 m (-3.9 %, the one-term shape's error)."""
+    from flexdyn.equilibrium import static_equilibrium
+    from flexdyn.simulation import build_model, build_motion
+
+    wc = flexdyn.modes(flexdyn.load_scene(EX2), omegas="2.1:2.3:3", count=1).critical["critical_omega"]
+    amplitude = {}
+    for w in (2.20, 2.25, 6.0):
+        s = flexdyn.load_scene(EX2, **{"motion.kind": "constant", "motion.omega": w})
+        m = build_model(s, "beam", build_motion(s))
+        q = static_equilibrium(m, 0.0, m.initial_displacement("half-sine", 0.02))
+        amplitude[w] = abs(m.probe(q)[0, 1])
+    ratio = np.sqrt((2.25**2 - wc**2) / (2.20**2 - wc**2))
+    assert amplitude[2.25] / amplitude[2.20] == pytest.approx(ratio, rel=5e-3)
+    k = np.pi / 20.0
+    galerkin = np.sqrt(4 * 1.25 * RHOA * (6.0**2 - wc**2) / (EA * k**4))
+    assert amplitude[6.0] == pytest.approx(galerkin, rel=0.06)
