@@ -12,8 +12,9 @@ A run ends with one of these statuses:
     the largest displacement grew past ``limits.max_displacement``: a physical
     result (buckling past a critical speed), not a crash.
 ``failed``
-    Newton did not converge even after step halving; :class:`SolverError` is
-    raised after the outputs are written.
+    Newton did not converge even after step halving, or (solid path, Green strain) an
+    element turned inside out (det F <= 0: Saint Venant-Kirchhoff past its compression
+    limit); :class:`SolverError` is raised after the outputs are written.
 ``interrupted``
     stopped by Ctrl-C (``KeyboardInterrupt`` propagates after the outputs are
     closed).
@@ -219,6 +220,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     bar = Progress(scene.time.end, enabled=progress)
     state = failure = None
     bound = scene.max_displacement or system.size
+    inverted = getattr(system, "smallest_jacobian", None)
     try:
         steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step,
                           scene.integrator.tolerance, scene.integrator.max_iterations,
@@ -226,6 +228,12 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
                           error_tolerance=scene.time.tolerance if scene.time.adaptive else None)
         for state in steps:
             largest = system.max_displacement(state.q)
+            jacobian = inverted(state.q) if inverted else None
+            if jacobian is not None and jacobian <= 0.0:
+                raise SolverError(
+                    f"an element turned inside out at t = {state.t:.6g} s (smallest det F = {jacobian:.3g}): "
+                    "Saint Venant-Kirchhoff's stress falls past its compression limit (E/(3 sqrt 3) nominal), "
+                    "so the solution from here on is not physical; the history ends at the step before")
             if monitor:
                 monitor(system, state)
             summary["max_displacement"] = max(summary["max_displacement"], largest)

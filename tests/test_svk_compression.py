@@ -77,3 +77,29 @@ def test_large_rotation_against_the_elastica():
         tips[model] = system.probe(static_equilibrium(system, 0.0, None, 1e-10, 100))[0]
     assert tips["solid"][1] == pytest.approx(v, rel=0.015) and tips["solid"][0] == pytest.approx(u, rel=0.03)
     assert tips["beam"][1] > 1.2 * v and tips["beam"][0] < 2 * u
+
+
+def _suddenly_compressed_cube(nominal, tmp_path):
+    """The unit cube loaded suddenly at its tip by the nominal stress ``nominal E``, 2 ms in time."""
+    from flexdyn.cli import main
+
+    return main(["run", EX1, "--model", "solid", "--out", str(tmp_path), "--quiet",
+                 "--set", "motion.kind='none'", "--set", "body.length=1", "--set", "body.area=1",
+                 "--set", f"body.inertia={1 / 12}", "--set", "solid.elements=1", "--set", "solid.clamp='sliding'",
+                 "--set", "probes.tip.s=1.0", "--set", f"loads.tip_force=[{nominal * E}, 0.0]",
+                 "--set", "time.end=0.002", "--set", "time.step=1e-5", "--set", "limits.max_displacement=5"])
+
+
+def test_a_run_that_turns_an_element_inside_out_fails(tmp_path):
+    """Past the compression limit (0.3 E > 0.192 E, suddenly applied) the cube collapses through zero
+    stretch: without the check the run reported ``ok`` with the tip at -2.7 m on a 1 m cube.  It now
+    fails (exit 3) at the step where det F first drops to or below zero, saying why; the history
+    keeps the steps before it.  At 0.05 E, below the limit, the same run is ``ok``."""
+    import json
+
+    assert _suddenly_compressed_cube(-0.3, tmp_path / "past") == 3
+    summary = json.loads((tmp_path / "past" / "summary.json").read_text())
+    assert summary["status"] == "failed" and "inside out" in summary["message"]
+    history = np.loadtxt(tmp_path / "past" / "history.csv", delimiter=",", skiprows=1)
+    assert history[:, 1].min() > -1.0  # the recorded stretch 1 + u stayed positive
+    assert _suddenly_compressed_cube(-0.05, tmp_path / "below") == 0

@@ -400,6 +400,15 @@ class SolidModel:
         """Body-frame displacements ``(u, v, w)`` of each probe (section means), (n_probes, 3), m."""
         return (self._probe @ q).reshape(-1, 3)
 
+    def smallest_jacobian(self, q):
+        """The smallest ``det F`` over the quadrature points: not positive once an element has turned
+        inside out, which Saint Venant-Kirchhoff admits past its compression limit (its nominal
+        stress peaks at E/(3 sqrt 3) at the stretch 1/sqrt 3).  None for the linear theory."""
+        if self.strain == "linear":
+            return None
+        F = self._elastic.displacement_gradient(self._full(q)) + np.eye(3)
+        return float(np.linalg.det(F).min())
+
     def mass_properties(self):
         """``(m, c, I)``: mass (kg), centre of mass (m) and inertia dyadic about the frame origin (kg m^2)
         of the undeformed body, body components: the data of the rigid special case, Eq. (59).
