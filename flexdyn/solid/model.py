@@ -407,7 +407,11 @@ class SolidModel:
         if self.strain == "linear":
             return None
         F = self._elastic.displacement_gradient(self._full(q)) + np.eye(3)
-        return float(np.linalg.det(F).min())
+        a, b, c = F[..., 0, :], F[..., 1, :], F[..., 2, :]
+        det = (a[..., 0] * (b[..., 1] * c[..., 2] - b[..., 2] * c[..., 1])
+               - a[..., 1] * (b[..., 0] * c[..., 2] - b[..., 2] * c[..., 0])
+               + a[..., 2] * (b[..., 0] * c[..., 1] - b[..., 1] * c[..., 0]))
+        return float(det.min())
 
     def mass_properties(self):
         """``(m, c, I)``: mass (kg), centre of mass (m) and inertia dyadic about the frame origin (kg m^2)
