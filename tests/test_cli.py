@@ -127,10 +127,12 @@ def test_vtk_series(tmp_path):
 
 
 def test_interrupted_run_leaves_readable_outputs(tmp_path):
+    """Ctrl-C: exit 130, status interrupted, a readable history.  Without the plot: in a fresh venv the
+    first matplotlib import builds its font cache, which on a loaded machine outlasted the 30 s wait."""
     out = tmp_path / "out"
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
     process = subprocess.Popen([sys.executable, "-m", "flexdyn", "run", EX1, "--out", str(out),
-                                "--set", "time.end=100000", "--quiet"],
+                                "--set", "time.end=100000", "--set", "output.plot=false", "--quiet"],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     try:
         deadline = time.monotonic() + 60
