@@ -2,24 +2,16 @@
 solid path's mesh, and the run against Euler's equations."""
 
 import csv
-import importlib.util
 
 import numpy as np
 import pytest
-from test_examples import ROOT
+from test_examples import ROOT, load
 
 import flexdyn
 from flexdyn.cli import main
 from flexdyn.simulation import build_model, build_motion
 
 SCENE = ROOT / "examples" / "rigid_box_flip.toml"
-
-
-def _example(name):
-    spec = importlib.util.spec_from_file_location(name, ROOT / "examples" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def test_mass_properties_of_a_box_are_the_closed_forms():
@@ -47,7 +39,7 @@ def test_rigid_box_flips_with_the_closed_form_period(tmp_path):
     wy = np.array([float(r["omega_y"]) for r in rows])
     H = np.array([[float(r[k]) for k in ("H_X", "H_Y", "H_Z")] for r in rows])
     E = np.array([float(r["energy"]) for r in rows])
-    example = _example("rigid_dzhanibekov")
+    example = load("rigid_dzhanibekov")
     scene = flexdyn.load_scene(SCENE)
     m = 375.0
     moments = m * np.array([(0.25 + 0.0625) / 12, 1 / 3 + 0.0625 / 12, 1 / 3 + 0.25 / 12])
