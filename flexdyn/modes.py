@@ -161,10 +161,15 @@ def frozen_modes(system, state, count=DEFAULT_COUNT):
     (frequencies, growth, shapes)
         As :func:`spectrum`; ``shapes``: the eigenvector (complex coordinates) of each mode, or None.
     """
-    K, C, M = linearize(system, state.q, None, state.t, state.v, state.a)
-    lam, X = _eigen_sparse(K, C, M, count, vectors=True) if sp.issparse(K) else _eigen_dense(K, C, M, True)
+    lam, X = _eigen(*linearize(system, state.q, None, state.t, state.v, state.a), count, vectors=True)
     freqs, growth, index = spectrum(lam, count)
     return freqs, growth, [X[:, i] if i >= 0 else None for i in index]
+
+
+def _eigen(K, C, M, count, lu=None, vectors=False):
+    """Roots (and with ``vectors`` the displacement eigenvectors) of the quadratic problem: all of them
+    densely for a dense ``K``, the ``2 count + 4`` nearest zero by shift-invert for a sparse one."""
+    return _eigen_sparse(K, C, M, count, lu, vectors) if sp.issparse(K) else _eigen_dense(K, C, M, vectors)
 
 
 def _eigen_dense(K, C, M, vectors=False):
@@ -317,8 +322,7 @@ class _Sweep:
         point = _Point(system, q, kappa)
         if eigen:
             try:
-                lam, X = (_eigen_sparse(K, C, M, count, lu, vectors) if sp.issparse(K)
-                          else _eigen_dense(K, C, M, vectors))
+                lam, X = _eigen(K, C, M, count, lu, vectors)
             except (np.linalg.LinAlgError, RuntimeError, ValueError) as exc:  # ArpackError is a RuntimeError
                 raise SolverError(f"eigen solve failed at omega = {omega:g} rad/s: {exc}") from exc
             point.frequencies, point.growth, index = spectrum(lam, count)

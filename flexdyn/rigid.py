@@ -128,7 +128,7 @@ class RigidBody:
         solid = SolidModel.from_scene(scene, motion)
         mass, center, inertia = solid.mass_properties()
         body = cls(mass, inertia, center, gravity=scene.loads.gravity, pinned=scene.rigid.pinned)
-        x0 = (1.0 if scene.body.pointing == "outward" else -1.0) * (scene.body.root_radius or 0.0)
+        x0 = scene.root_x
         body.probe_names = list(scene.probes)
         body._probes = np.array([at if isinstance(at, tuple) else (x0 + at, 0.0, 0.0)
                                  for at in scene.probes.values()], dtype=float).reshape(-1, 3)

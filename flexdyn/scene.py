@@ -451,6 +451,12 @@ class Scene:
         return m.young / (2 * (1 + m.poisson)) if m.shear is None else m.shear
 
     @property
+    def root_x(self) -> float:
+        """Body-frame x of the root (m): ``body.root_radius``, negative when the body points inward."""
+        b = self.body
+        return (1.0 if b.pointing == "outward" else -1.0) * b.root_radius
+
+    @property
     def max_displacement(self):
         """Displacement limit (m): ``limits.max_displacement``, else ``body.length`` (None on a mesh
         scene without it: the model's size then)."""

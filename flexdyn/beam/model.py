@@ -226,12 +226,11 @@ class BeamModel:
             b.inertia,
             b.shear_coefficient,
         )
-        sign = 1.0 if b.pointing == "outward" else -1.0
         for name, at in scene.probes.items():
             if isinstance(at, tuple):
                 raise SceneError("a point probe needs the solid path; the beam path has probes at s",
                                  source=scene.source, key=f"probes.{name}.point")
-        return cls(span, section, motion, sign * b.root_radius, scene.terms.strain, drop, scene.probes,
+        return cls(span, section, motion, scene.root_x, scene.terms.strain, drop, scene.probes,
                    scene.loads.tip_force, scene.loads.line_load, scene.loads.gravity)
 
     def _field_at(self, field, s, derivative=0):

@@ -84,7 +84,7 @@ def beam_mesh(scene):
     """A structured mesh of the beam of ``[body]``, with boundaries ``root`` and ``tip``."""
     depth, width, _ = section(scene)
     L = scene.body.length
-    x0 = (1.0 if scene.body.pointing == "outward" else -1.0) * scene.body.root_radius
+    x0 = scene.root_x
     n, m = scene.solid.elements, scene.solid.section_elements
     family = ELEMENTS[scene.solid.element][2]
     cls = MeshHex if family == "hex" else MeshTet

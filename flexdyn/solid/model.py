@@ -295,7 +295,7 @@ class SolidModel:
         else:
             mesh = beam_mesh(scene)
             depth, width, density = section(scene)
-        x0 = (1.0 if scene.body.pointing == "outward" else -1.0) * scene.body.root_radius
+        x0 = scene.root_x
         fixed = {}
         for end in ("root", "tip"):
             kind = getattr(scene.supports, end)
