@@ -17,9 +17,9 @@ import timeit
 import numpy as np
 
 import flexdyn
-from flexdyn.integrator import Scheme, State, newton_step
-from flexdyn.linalg import solve
-from flexdyn.simulation import build_model, build_motion
+from flexdyn.solvers.integrator import Scheme, State, newton_step
+from flexdyn.solvers.linalg import solve
+from flexdyn.analysis.simulate import build_model, build_motion
 
 SCENE = "examples/weng1992_ex1.toml"
 # Exudyn (geometrically exact 2D beam, 4 quadratic elements) on this machine, from the issue.

@@ -16,9 +16,9 @@ import timeit
 import numpy as np
 
 import flexdyn
-from flexdyn.linalg import factorize
-from flexdyn.simulation import build_model, build_motion
-from flexdyn.solid.mesh import section
+from flexdyn.solvers.linalg import factorize
+from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.models.solid.mesh import section
 
 SCENE = "examples/weng1992_ex1.toml"
 

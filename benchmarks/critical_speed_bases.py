@@ -5,7 +5,7 @@ converged model gives 2.1818 and 3.2336?  A Rayleigh-Ritz model coarse enough is
 critical speed lies higher.  This script prints, for N = 1, 2, 3, 4, 6, 10 assumed modes:
 
 * flexdyn's beam path with N constrained Legendre modes per field (``beam.modes = N``; Timoshenko,
-  Green strain), the critical speed located by ``flexdyn.modes``;
+  Green strain), the critical speed located by ``flexdyn.analysis.modes``;
 * an independent Ritz model written here: inextensible Euler-Bernoulli bending in the plane of
   rotation under the closed-form centrifugal axial force N(x), the classical comparison functions
   of 1992 (Example 2: sin(k pi x / L), pinned-pinned; Example 3: the non-rotating cantilever

@@ -17,10 +17,10 @@ from pathlib import Path
 import numpy as np
 
 import flexdyn
-from flexdyn.hub import HubBeamModel, simulate_hub
-from flexdyn.integrator import Scheme
-from flexdyn.rigid import RigidBody, simulate
-from flexdyn.simulation import build_motion
+from flexdyn.models.hub import HubBeamModel, simulate_hub
+from flexdyn.solvers.integrator import Scheme
+from flexdyn.models.rigid import RigidBody, simulate
+from flexdyn.analysis.simulate import build_motion
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -3,9 +3,9 @@
     python examples/hub_spinup.py [--out DIR] [--set KEY=VALUE]...
 
 Runs ``hub_torque_spinup.toml`` (the hub angle a coordinate, a PD torque
-tracking the Eq. 68 spin-up) with :func:`flexdyn.hub.simulate_hub`, and the
+tracking the Eq. 68 spin-up) with :func:`flexdyn.models.hub.simulate_hub`, and the
 same model with the hub angle prescribed to follow Eq. (68) exactly, a
-constraint (:mod:`flexdyn.constraints`) whose reaction is the torque the
+constraint (:mod:`flexdyn.models.constraints`) whose reaction is the torque the
 prescribed spin-up needs (its beam motion is that of ``weng1992_ex1.toml``).
 Writes ``hub_spinup.png`` (hub speed and its lag behind the reference, hub
 torque of both runs, tip deflection of both runs, the energy balance
@@ -19,16 +19,16 @@ from pathlib import Path
 import numpy as np
 
 import flexdyn
-from flexdyn.constraints import PrescribedCoordinates
-from flexdyn.hub import HubBeamModel, TorqueLaw, simulate_hub
-from flexdyn.integrator import Scheme, integrate
-from flexdyn.simulation import build_motion
+from flexdyn.models.constraints import PrescribedCoordinates
+from flexdyn.models.hub import HubBeamModel, TorqueLaw, simulate_hub
+from flexdyn.solvers.integrator import Scheme, integrate
+from flexdyn.analysis.simulate import build_motion
 
 HERE = Path(__file__).resolve().parent
 
 
 def hub_run(scene):
-    """Histories of the torque-driven run of a scene (see :func:`flexdyn.hub.simulate_hub`) and its reference."""
+    """Histories of the torque-driven run of a scene (see :func:`flexdyn.models.hub.simulate_hub`) and its reference."""
     reference = build_motion(scene)
     model = HubBeamModel.from_scene(scene, reference)
     out = simulate_hub(model, Scheme.from_scene(scene.integrator), scene.time.end, scene.time.step,

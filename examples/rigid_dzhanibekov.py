@@ -11,7 +11,7 @@ the kinetic energy, indices 1 and 3 exchanged when ``L^2 < 2 E J2``)
     lambda = sqrt((J3 - J2)(L^2 - 2 E J1) / (J1 J2 J3)),
     k^2    = (J2 - J1)(2 E J3 - L^2) / ((J3 - J2)(L^2 - 2 E J1)).
 
-The script integrates the body with :mod:`flexdyn.rigid` (trapezoidal rule on
+The script integrates the body with :mod:`flexdyn.models.rigid` (trapezoidal rule on
 the rotation group), measures the flip times from the sign changes of
 ``omega_2``, and writes ``dzhanibekov.png`` (the body angular velocity) and
 ``dzhanibekov.json`` (measured and closed-form flip period, drift of the
@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 from scipy.special import ellipk
 
-from flexdyn.rigid import RigidBody, simulate
+from flexdyn.models.rigid import RigidBody, simulate
 
 #: Principal moments (kg m^2) and the initial body angular velocity (rad/s): one turn a second
 #: about the intermediate axis, 1 % of it about the smallest.

@@ -5,9 +5,9 @@
 A 1 m x 0.6 m x 0.3 m block (density 1000 kg/m^3, two Hex2 elements), its
 body frame attached at the face x = 0, turns at one revolution a second about
 its intermediate principal axis (y) with 1 % about the smallest (x), and no
-load: :class:`flexdyn.solid.free.FreeSolidModel`, the frame's position and
+load: :class:`flexdyn.models.solid.free.FreeSolidModel`, the frame's position and
 attitude being coordinates.  The same body as a rigid body (Eq. 59,
-:class:`flexdyn.rigid.RigidBody`, with the box's closed-form inertia) runs
+:class:`flexdyn.models.rigid.RigidBody`, with the box's closed-form inertia) runs
 alongside.  Writes ``solid_dzhanibekov.json``: the flip periods of both
 against the closed form of ``examples/rigid_dzhanibekov.py``, the largest
 attitude difference between them (rad), and the drifts of linear and angular
@@ -22,10 +22,10 @@ from pathlib import Path
 import numpy as np
 from skfem import MeshHex
 
-from flexdyn.integrator import Scheme, integrate
-from flexdyn.rigid import RigidBody, simulate
-from flexdyn.solid import SolidModel
-from flexdyn.solid.free import FreeSolidModel
+from flexdyn.solvers.integrator import Scheme, integrate
+from flexdyn.models.rigid import RigidBody, simulate
+from flexdyn.models.solid import SolidModel
+from flexdyn.models.solid.free import FreeSolidModel
 
 HERE = Path(__file__).resolve().parent
 SIZE, DENSITY, POISSON = (1.0, 0.6, 0.3), 1000.0, 0.3

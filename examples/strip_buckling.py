@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 import flexdyn
-from flexdyn.motion import SpinUp
+from flexdyn.kinematics.motion import SpinUp
 
 HERE = Path(__file__).resolve().parent
 

@@ -6,10 +6,10 @@
 runs, into ``OUT/``:
 
 1. ``figures/``: the paper's Figs. 6-12 (``examples/paper_figures.py``);
-2. ``compare/``: ``flexdyn.compare`` on Examples 1, 2 and 3, on Example 1 against the solid's
+2. ``compare/``: ``flexdyn.analysis.compare`` on Examples 1, 2 and 3, on Example 1 against the solid's
    refinement (elements along the span, both clamps, section elements) next to what shear,
    the shear coefficient and rotary inertia change on the beam;
-3. ``study/``: ``flexdyn.study`` ladders for both paths on each example: each integrator's
+3. ``study/``: ``flexdyn.analysis.study`` ladders for both paths on each example: each integrator's
    time ladder (observed orders), and a grid of settings against one converged reference per
    path (the beam: 16 modes, Richardson extrapolation of its three finest steps; the solid:
    Richardson of 10, 20, 40 elements at the scene's step plus that step's error, Richardson in
@@ -35,8 +35,8 @@ from pathlib import Path
 import numpy as np
 
 import flexdyn
-from flexdyn.compare import compare
-from flexdyn.study import study
+from flexdyn.analysis.compare import compare
+from flexdyn.analysis.study import study
 
 HERE = Path(__file__).resolve().parent
 TARGETS = (1e-3, 1e-5)
@@ -97,7 +97,7 @@ def _peak(values):
 
 def _beam_effects(cfg):
     """Example 1's beam on the solid's square section with one effect changed: relative change of peak tip v."""
-    from flexdyn.compare import beam_scene_for
+    from flexdyn.analysis.compare import beam_scene_for
 
     base = beam_scene_for(_scene(1, f"time.end={cfg['solid_end'][1]}", "time.step=0.02"))
     nu = base.poisson
@@ -124,7 +124,7 @@ def _levelled(values, ratio=2.0):
 
 
 def comparisons(out, cfg, workers):
-    """``flexdyn.compare`` on the three examples; on Example 1 against the solid's refinement."""
+    """``flexdyn.analysis.compare`` on the three examples; on Example 1 against the solid's refinement."""
     dt = ["time.step=0.02"]
     jobs = {}
     for clamp in ("sliding", "full"):
@@ -158,7 +158,7 @@ def comparisons(out, cfg, workers):
 
 def _slow_swing():
     """Example 3's lowest frequency at rest and at the compared speed, and the critical speed (beam)."""
-    from flexdyn.modes import modes
+    from flexdyn.analysis.modes import modes
 
     scene = _scene(3)
     speeds = [0.0, scene.motion.omega, 3.2, 3.4]

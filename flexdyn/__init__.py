@@ -11,9 +11,9 @@ The Python API mirrors the command line::
 """
 
 from .errors import FlexdynError, SceneError, SolverError
-from .scene import load_scene, scene_from_dict
-from .modes import ModesResult, modes
-from .simulation import Result, run
+from .scene.scene import load_scene, scene_from_dict
+from .analysis.modes import ModesResult, modes
+from .analysis.simulate import Result, run
 
 __version__ = "0.1.0"
 

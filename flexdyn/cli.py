@@ -22,7 +22,7 @@ import sys
 from pathlib import Path
 
 from .errors import SceneError, SolverError
-from .ladders import LADDERS
+from .analysis.ladders import LADDERS
 
 EXIT_OK, EXIT_INPUT, EXIT_SOLVER, EXIT_INTERRUPTED = 0, 2, 3, 130
 
@@ -83,7 +83,7 @@ def _parser():
                        help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
     study.add_argument("--quiet", action="store_true", help="no progress line and no report")
     stress = commands.add_parser("stress", help="run the suite of stiff and extreme cases and tabulate them",
-                                 description="Run the named stress cases (flexdyn.stress.CASES) on each path "
+                                 description="Run the named stress cases (flexdyn.analysis.stress.CASES) on each path "
                                  "and integrator; write stress.csv and stress.json and print the table.")
     stress.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/stress)")
     stress.add_argument("--quick", action="store_true", help="the cases with a short variant only (under a minute)")
@@ -133,13 +133,13 @@ def _guarded(work, out):
 
 
 def _scene(args):
-    from .scene import load_scene
+    from .scene.scene import load_scene
 
     return load_scene(args.scene, overrides=args.overrides)
 
 
 def _run(args):
-    from .simulation import run
+    from .analysis.simulate import run
 
     scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}"
@@ -152,7 +152,7 @@ def _run(args):
 
 
 def _modes(args):
-    from .modes import modes, parse_omegas
+    from .analysis.modes import modes, parse_omegas
 
     omegas = None
     if args.omega is not None:
@@ -183,7 +183,7 @@ def _modes(args):
 
 
 def _compare(args):
-    from .compare import compare
+    from .analysis.compare import compare
 
     scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare"
@@ -200,7 +200,7 @@ def _compare(args):
 
 
 def _study(args):
-    from .study import study
+    from .analysis.study import study
 
     args.overrides += _study_overrides(args)
     scene = _scene(args)
@@ -238,7 +238,7 @@ def _study_overrides(args):
 
 
 def _stress(args):
-    from .stress import COLUMNS, stress
+    from .analysis.stress import COLUMNS, stress
 
     out = args.out or Path("flexdyn-out") / "stress"
     if not args.quiet:
@@ -256,7 +256,7 @@ def _stress(args):
 
 
 def _view(args):
-    from .view import view
+    from .io.view import view
 
     try:
         path = view(args.directory, field=args.field, frame=args.frame, screenshot=args.screenshot,

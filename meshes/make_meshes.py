@@ -2,7 +2,7 @@
 
 Every mesh is in body-frame coordinates (m), the rotation axis being ``z``
 through the origin; every boundary is a named group, read back by
-:func:`flexdyn.solid.load_mesh` (``solid.mesh`` in a scene):
+:func:`flexdyn.models.solid.load_mesh` (``solid.mesh`` in a scene):
 
 ``ex1_beam_hex.msh``
     The beam of Weng & Greenwood's Example 1 as the solid path models it: L = 10 m
@@ -50,7 +50,7 @@ sys.path.insert(0, os.path.dirname(HERE))
 
 from skfem import MeshHex  # noqa: E402
 
-from flexdyn.solid.mesh import disk_mesh, hex_grid, save_gmsh  # noqa: E402
+from flexdyn.models.solid.mesh import disk_mesh, hex_grid, save_gmsh  # noqa: E402
 
 #: Example 1 (Table 1): span (m) and second moment of area (m^4).
 EX1_LENGTH, EX1_INERTIA = 10.0, 2.0e-7

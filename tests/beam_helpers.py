@@ -8,8 +8,8 @@ Only the model's public interface is used: ``evaluate(t, q, v, a, cq, cv, ca)``,
 import numpy as np
 from scipy.linalg import eig
 
-from flexdyn.beam.model import Section
-from flexdyn.beam.span import FiniteElementSpan, ModalSpan, support_constraints
+from flexdyn.models.beam.model import Section
+from flexdyn.models.beam.span import FiniteElementSpan, ModalSpan, support_constraints
 
 #: Weng & Greenwood (1992), Table 1: rho, E, G, A, I, k.
 RHO, E, G, AREA, INERTIA, KAPPA = 3000.0, 7e10, 2.5e10, 4e-4, 2e-7, 5 / 6

@@ -18,8 +18,8 @@ from scipy.integrate import solve_ivp
 
 import flexdyn
 from flexdyn.errors import SolverError
-from flexdyn.integrator import Scheme, StepStats, integrate
-from flexdyn.simulation import build_model, build_motion
+from flexdyn.solvers.integrator import Scheme, StepStats, integrate
+from flexdyn.analysis.simulate import build_model, build_motion
 
 EX3 = str(Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex3.toml")
 

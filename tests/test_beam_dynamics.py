@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 import flexdyn
-from flexdyn.beam.model import BeamModel
-from flexdyn.integrator import Scheme, initial_acceleration, integrate
-from flexdyn.motion import CallableSpin, ConstantSpin
+from flexdyn.models.beam.model import BeamModel
+from flexdyn.solvers.integrator import Scheme, initial_acceleration, integrate
+from flexdyn.kinematics.motion import CallableSpin, ConstantSpin
 
 from beam_helpers import E, RHO, gyroscopic_frequencies, linearization, span, static_solve, table1_section
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from flexdyn.beam import BeamModel, FiniteElementSpan, ModalSpan, Section, kernels, support_constraints
-from flexdyn.motion import SpinUp
+from flexdyn.models.beam import BeamModel, FiniteElementSpan, ModalSpan, Section, kernels, support_constraints
+from flexdyn.kinematics.motion import SpinUp
 
 pytestmark = pytest.mark.skipif(not kernels.available, reason="numba is not installed")
 

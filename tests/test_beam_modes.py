@@ -19,8 +19,8 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import eigh
 from scipy.optimize import brentq
 
-from flexdyn.beam.model import BeamModel, Section
-from flexdyn.motion import ConstantSpin, NoMotion
+from flexdyn.models.beam.model import BeamModel, Section
+from flexdyn.kinematics.motion import ConstantSpin, NoMotion
 
 from beam_helpers import RHO, E, G, KAPPA, gyroscopic_frequencies, linearization, span, static_solve, table1_section
 
@@ -239,7 +239,10 @@ def _model_critical_speed(section, fields=("u", "vb", "vs"), drop=(), R=10.0):
         K, _, _ = linearization(m, static_solve(m))
         return np.linalg.eigvalsh(0.5 * (K + K.T))[0]
 
-    return brentq(smallest, 3.0, 3.5, xtol=1e-12)
+    # xtol 1e-9: the smallest eigenvalue's round-off (~3e-9 against a slope of ~10 per rad/s) makes
+    # its sign random within ~3e-10 rad/s of the root, and there K is singular; a tighter xtol walks
+    # brentq into that band (the assertion below asks for 3e-8 rad/s)
+    return brentq(smallest, 3.0, 3.5, xtol=1e-9)
 
 
 @pytest.fixture(scope="module")

@@ -31,8 +31,8 @@ import pytest
 from scipy.integrate import quad, solve_ivp
 from scipy.optimize import brentq
 
-from flexdyn.beam.model import BeamModel
-from flexdyn.motion import ConstantSpin, NoMotion
+from flexdyn.models.beam.model import BeamModel
+from flexdyn.kinematics.motion import ConstantSpin, NoMotion
 
 from beam_helpers import E, RHO, span, static_solve, table1_section
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import flexdyn
-from flexdyn.compare import compare
+from flexdyn.analysis.compare import compare
 
 EX1 = "examples/weng1992_ex1.toml"
 

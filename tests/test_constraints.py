@@ -13,11 +13,11 @@ from beam_helpers import span, table1_section
 from test_free_body import free_body
 from test_hub import EX1, hub_model
 
-from flexdyn.beam.model import BeamModel
-from flexdyn.constraints import Held, PrescribedCoordinates
-from flexdyn.hub import TorqueLaw
-from flexdyn.integrator import Scheme, integrate
-from flexdyn.rigid import RigidBody, rotation
+from flexdyn.models.beam.model import BeamModel
+from flexdyn.models.constraints import Held, PrescribedCoordinates
+from flexdyn.models.hub import TorqueLaw
+from flexdyn.solvers.integrator import Scheme, integrate
+from flexdyn.models.rigid import RigidBody, rotation
 
 
 def trajectory(model, q0, v0, t_end, step):
@@ -88,7 +88,7 @@ def test_pinned_rigid_body_through_the_constraint():
 def _sleigh(step, t_end=10.0):
     """The free body of test_free_body (beam 10^4 times stiffer) on a knife edge at its hub G, sliding
     at 1 m/s along the blade and turning at 2 rad/s: Chaplygin's sleigh, mass centre c ahead of G."""
-    from flexdyn.constraints import KnifeEdge, VelocityConstraints
+    from flexdyn.models.constraints import KnifeEdge, VelocityConstraints
 
     body = free_body(stiffening=1e4)
     body.velocity = np.array([1.0, 0.0])

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import flexdyn
-from flexdyn.equilibrium import static_equilibrium
-from flexdyn.simulation import build_model, build_motion
+from flexdyn.solvers.equilibrium import static_equilibrium
+from flexdyn.analysis.simulate import build_model, build_motion
 
 EX1 = "examples/weng1992_ex1.toml"
 RHO_A, EI, L = 1.2, 1.4e4, 10.0

@@ -1,9 +1,9 @@
-"""A free-floating planar flexible body (flexdyn.hub.FreeBeamModel) against conservation laws and Eq. (59).
+"""A free-floating planar flexible body (flexdyn.models.hub.FreeBeamModel) against conservation laws and Eq. (59).
 
 The torque- and force-free body conserves linear and angular momentum and
 energy (to the trapezoidal rule's second order); with a stiffer and stiffer
 beam its attitude approaches that of the rigid special case, which
-:class:`flexdyn.rigid.RigidBody` integrates with the same mass, centre of mass
+:class:`flexdyn.models.rigid.RigidBody` integrates with the same mass, centre of mass
 and inertia (and which turns at exactly its initial rate).
 """
 
@@ -15,11 +15,11 @@ from test_examples import ROOT
 from test_hub import hub_model
 
 import flexdyn
-from flexdyn.beam.model import Section
+from flexdyn.models.beam.model import Section
 from flexdyn.errors import SceneError
-from flexdyn.hub import FreeBeamModel, TorqueLaw
-from flexdyn.integrator import Scheme, integrate
-from flexdyn.rigid import RigidBody, simulate
+from flexdyn.models.hub import FreeBeamModel, TorqueLaw
+from flexdyn.solvers.integrator import Scheme, integrate
+from flexdyn.models.rigid import RigidBody, simulate
 
 SCENE = ROOT / "examples" / "free_spinning_beam.toml"
 SPIN, DRIFT = 2.0, (1.0, -2.0)
@@ -125,7 +125,7 @@ def test_pinned_stiff_beam_swings_as_a_compound_pendulum():
     ``1 + theta0^2/16`` and the trapezoidal rule's elongation ``(w h/2) / atan(w h/2)``:
     5.1797766 s predicted, 5.1797768 s measured (the beam 10^4 times stiffer than Table 1's).
     """
-    from flexdyn.constraints import Held, PrescribedCoordinates
+    from flexdyn.models.constraints import Held, PrescribedCoordinates
 
     g, L, h, theta0 = 9.81, 10.0, 0.01, 0.01
     free = falling_body(1e4, g)

@@ -15,11 +15,11 @@ from helpers import assert_tangent
 from test_examples import ROOT, load
 
 import flexdyn
-from flexdyn import motion as motions
-from flexdyn.beam.model import BeamModel, Section
+from flexdyn.kinematics import motion as motions
+from flexdyn.models.beam.model import BeamModel, Section
 from flexdyn.errors import SceneError
-from flexdyn.hub import HubBeamModel, TorqueLaw, simulate_hub
-from flexdyn.integrator import Scheme, integrate
+from flexdyn.models.hub import HubBeamModel, TorqueLaw, simulate_hub
+from flexdyn.solvers.integrator import Scheme, integrate
 
 EX1 = motions.SpinUp(6.0, 15.0)
 SCENE = ROOT / "examples" / "hub_torque_spinup.toml"
@@ -162,7 +162,7 @@ def test_example_script(tmp_path):
 
 def test_modes_refuse_a_torque_driven_hub():
     """No silent answer: the steady state that modes linearize about is a prescribed spin."""
-    from flexdyn.modes import modes
+    from flexdyn.analysis.modes import modes
 
     with pytest.raises(SceneError) as error:
         modes(flexdyn.load_scene(SCENE), omegas="0:2:3")

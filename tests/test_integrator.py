@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-import flexdyn.integrator as integrator
-from flexdyn.beam.model import BeamModel, Section
+import flexdyn.solvers.integrator as integrator
+from flexdyn.models.beam.model import BeamModel, Section
 from flexdyn.errors import SolverError
-from flexdyn.integrator import Scheme, State, StepStats, integrate, newton_step
-from flexdyn.motion import SpinUp
+from flexdyn.solvers.integrator import Scheme, State, StepStats, integrate, newton_step
+from flexdyn.kinematics.motion import SpinUp
 from helpers import fd_jacobian
 
 from beam_helpers import span, table1_section

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from flexdyn.linalg import SMALL, solve
+from flexdyn.solvers.linalg import SMALL, solve
 
 
 @pytest.mark.parametrize("n", [1, 5, SMALL, SMALL + 20])

@@ -24,7 +24,7 @@ from scipy.optimize import brentq
 
 import flexdyn
 from flexdyn.cli import main
-from flexdyn.modes import _eigen_dense, parse_omegas, spectrum
+from flexdyn.analysis.modes import _eigen_dense, parse_omegas, spectrum
 
 from beam_helpers import AREA, E, G, INERTIA, KAPPA, RHO
 
@@ -334,7 +334,7 @@ def test_sparse_and_dense_eigen_solvers_agree():
     Tolerance 2e-5 relative: cond(K) ~ 5e11 on this slender mesh, so the low eigenvalues of either
     solver are determined only to about eps cond(K) (the dense QZ is the less accurate of the two)."""
     import scipy.sparse as sp
-    from flexdyn.modes import _eigen_sparse, _system, linearize, steady_state
+    from flexdyn.analysis.modes import _eigen_sparse, _system, linearize, steady_state
 
     system = _system(_solid_cantilever(6), "solid", 3.0)
     K, C, M = linearize(system, steady_state(system))
@@ -423,8 +423,8 @@ def test_frozen_modes_explain_the_strip_buckling():
     -6.8 at 5.0 s), and its growth rate is the run's: measured 10.0 against the slope 9.2 1/s of
     ln|w_tip| over 5.0-5.1 s.  Tolerance 15 %: the rate itself rises by 37 % over 4.5-5.5 s
     (8.4 -> 11.5 1/s on 20 elements), which the frozen coefficients leave out."""
-    from flexdyn.modes import frozen_modes
-    from flexdyn.simulation import build_model, build_motion
+    from flexdyn.analysis.modes import frozen_modes
+    from flexdyn.analysis.simulate import build_model, build_motion
 
     scene = flexdyn.load_scene(EXAMPLES / "weng1992_ex1_strip.toml", **{"time.end": 5.1, "solid.elements": 10})
     r = flexdyn.run(scene, model="solid")
@@ -448,8 +448,8 @@ def test_example2_buckles_supercritically():
     is sqrt(0.302/0.0797) = 1.947, measured 1.946.  Far past it, one-term Galerkin (sine mode, the
     stretch tension EA A^2 k^2 / 4 against the excess centrifugal load (5/4) rho A (w^2 - w_c^2) / k^2)
     gives A = 0.1049 m at 6 rad/s; the model 0.1008 m (-3.9 %, the one-term shape's error)."""
-    from flexdyn.equilibrium import static_equilibrium
-    from flexdyn.simulation import build_model, build_motion
+    from flexdyn.solvers.equilibrium import static_equilibrium
+    from flexdyn.analysis.simulate import build_model, build_motion
 
     wc = flexdyn.modes(flexdyn.load_scene(EX2), omegas="2.1:2.3:3", count=1).critical["critical_omega"]
     amplitude = {}

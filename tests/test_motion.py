@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from flexdyn.motion import CallableSpin, ConstantSpin, NoMotion, SpinUp, TabulatedSpin
+from flexdyn.kinematics.motion import CallableSpin, ConstantSpin, NoMotion, SpinUp, TabulatedSpin
 
 
 def central(f, t, h=1e-5):

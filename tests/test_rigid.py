@@ -12,8 +12,8 @@ import pytest
 from helpers import fd_jacobian
 from test_examples import load
 
-from flexdyn.integrator import Scheme
-from flexdyn.rigid import RigidBody, rotation, simulate, tangent_operator
+from flexdyn.solvers.integrator import Scheme
+from flexdyn.models.rigid import RigidBody, rotation, simulate, tangent_operator
 
 ATTITUDE = rotation(np.array([0.7, -1.9, 2.4]))  # an arbitrary starting attitude (a 3.2 rad turn)
 
@@ -195,7 +195,7 @@ def test_step_halving_moves_the_reference_after_every_substep():
     """Newton held to 2 iterations at h = 0.04 s halves most steps; the attitude after 2 s agrees
     with uniform 0.02 s steps to the discretization error (4.4e-3; a substep whose rotation were
     lost would be off by its 0.1-0.2 rad)."""
-    from flexdyn.integrator import StepStats, integrate
+    from flexdyn.solvers.integrator import StepStats, integrate
 
     def final(step, iterations, stats):
         body = RigidBody(1.0, np.diag([1.0, 2.0, 3.0]), pinned=True)

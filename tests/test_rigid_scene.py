@@ -9,7 +9,7 @@ from test_examples import ROOT, load
 
 import flexdyn
 from flexdyn.cli import main
-from flexdyn.simulation import build_model, build_motion
+from flexdyn.analysis.simulate import build_model, build_motion
 
 SCENE = ROOT / "examples" / "rigid_box_flip.toml"
 

@@ -55,11 +55,11 @@ import pytest
 from scipy.special import j1, jvp, y1, yvp
 from skfem import Basis, ElementHex2, ElementVector, FacetBasis
 
-from flexdyn.linalg import solve
-from flexdyn.motion import ConstantSpin
-from flexdyn.solid import SolidModel, load_mesh
-from flexdyn.solid.elasticity import pk2_stress
-from flexdyn.solid.mesh import disk_mesh
+from flexdyn.solvers.linalg import solve
+from flexdyn.kinematics.motion import ConstantSpin
+from flexdyn.models.solid import SolidModel, load_mesh
+from flexdyn.models.solid.elasticity import pk2_stress
+from flexdyn.models.solid.mesh import disk_mesh
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DISK = os.path.join(ROOT, "meshes", "disk_hex.msh")

@@ -15,9 +15,9 @@ import pytest
 from scipy.sparse.linalg import eigsh, spsolve
 
 import flexdyn
-from flexdyn.integrator import Scheme, StepStats, initial_acceleration, integrate
-from flexdyn.simulation import build_model, build_motion
-from flexdyn.solid.mesh import section
+from flexdyn.solvers.integrator import Scheme, StepStats, initial_acceleration, integrate
+from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.models.solid.mesh import section
 
 EX1 = "examples/weng1992_ex1.toml"
 

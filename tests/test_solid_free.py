@@ -1,4 +1,4 @@
-"""A free-floating 3D solid (flexdyn.solid.free): the frame's position and attitude as coordinates.
+"""A free-floating 3D solid (flexdyn.models.solid.free): the frame's position and attitude as coordinates.
 
 Checks: the coupled tangent against finite differences; undeformed, the rigid
 rows are the rigid body's Eq. (59) with the block's closed-form mass, centre
@@ -12,10 +12,10 @@ import pytest
 from helpers import assert_tangent
 from test_examples import load
 
-from flexdyn.integrator import Scheme, integrate
-from flexdyn.rigid import rotation
-from flexdyn.solid import SolidModel
-from flexdyn.solid.free import FreeSolidModel
+from flexdyn.solvers.integrator import Scheme, integrate
+from flexdyn.models.rigid import rotation
+from flexdyn.models.solid import SolidModel
+from flexdyn.models.solid.free import FreeSolidModel
 
 example = load("solid_dzhanibekov")
 

@@ -18,11 +18,11 @@ import pytest
 from skfem import Basis, ElementHex2
 
 from flexdyn.errors import SceneError
-from flexdyn.linalg import solve
-from flexdyn.motion import NoMotion
+from flexdyn.solvers.linalg import solve
+from flexdyn.kinematics.motion import NoMotion
 from flexdyn.scene import load_scene
-from flexdyn.solid import SolidModel, beam_mesh, load_mesh
-from flexdyn.solid.mesh import hex_grid, save_gmsh, section
+from flexdyn.models.solid import SolidModel, beam_mesh, load_mesh
+from flexdyn.models.solid.mesh import hex_grid, save_gmsh, section
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MESHES = os.path.join(ROOT, "meshes")

@@ -1,4 +1,4 @@
-"""Verification of the solid model's statics, kernel and tangents (flexdyn.solid).
+"""Verification of the solid model's statics, kernel and tangents (flexdyn.models.solid).
 
 Every check is against a number the model does not produce itself:
 
@@ -10,7 +10,7 @@ Every check is against a number the model does not produce itself:
   closed form ``(cos t - 1)(I - n n^T)``, whose energy is ``2 (lambda + mu)
   (1 - cos t)^2 V``;
 * the vectorized kernel (scattered by ``evaluate``) against the scikit-fem
-  forms of :mod:`flexdyn.solid.elasticity` and, for the linear theory,
+  forms of :mod:`flexdyn.models.solid.elasticity` and, for the linear theory,
   ``skfem.models.elasticity.linear_elasticity``;
 * the tangent of ``evaluate`` against central finite differences in q, v, a
   during a spin-up (Coriolis, Euler and centrifugal terms all active);
@@ -33,10 +33,10 @@ from skfem import Basis, ElementVector, LinearForm, MeshHex, MeshTet, asm
 from skfem.models.elasticity import linear_elasticity
 
 import flexdyn
-from flexdyn.motion import NoMotion, SpinUp
-from flexdyn.simulation import build_model, build_motion
-from flexdyn.solid import SolidModel, internal_force_form, lame, tangent_form
-from flexdyn.solid.mesh import ELEMENTS, beam_mesh, section
+from flexdyn.kinematics.motion import NoMotion, SpinUp
+from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.models.solid import SolidModel, internal_force_form, lame, tangent_form
+from flexdyn.models.solid.mesh import ELEMENTS, beam_mesh, section
 from helpers import fd_jacobian
 
 EX1 = "examples/weng1992_ex1.toml"

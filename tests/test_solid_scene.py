@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import flexdyn
-from flexdyn.equilibrium import static_equilibrium
+from flexdyn.solvers.equilibrium import static_equilibrium
 from flexdyn.scene import scene_from_dict
-from flexdyn.simulation import build_model, build_motion
+from flexdyn.analysis.simulate import build_model, build_motion
 
 EX1 = "examples/weng1992_ex1.toml"
 DISK = "examples/spinning_disk.toml"

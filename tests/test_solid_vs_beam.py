@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import flexdyn
-from flexdyn.solid.mesh import section
+from flexdyn.models.solid.mesh import section
 
 EX2 = "examples/weng1992_ex2.toml"
 

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from flexdyn.errors import SolverError
-from flexdyn.integrator import Scheme, StepStats, integrate
-from flexdyn.newton import NewtonFailure, solve
+from flexdyn.solvers.integrator import Scheme, StepStats, integrate
+from flexdyn.solvers.newton import NewtonFailure, solve
 
 from test_integrator import HardeningSpring, _reference
 

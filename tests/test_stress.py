@@ -18,7 +18,7 @@ import re
 import pytest
 
 from flexdyn.cli import main
-from flexdyn.stress import CASES, COLUMNS, example_path
+from flexdyn.analysis.stress import CASES, COLUMNS, example_path
 
 EX3 = str(example_path("weng1992_ex3.toml"))
 

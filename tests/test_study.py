@@ -7,8 +7,8 @@ import pytest
 
 import flexdyn
 from flexdyn.errors import SceneError
-from flexdyn.ladders import ladder_levels
-from flexdyn.study import read_reference, study
+from flexdyn.analysis.ladders import ladder_levels
+from flexdyn.analysis.study import read_reference, study
 
 EX1 = "examples/weng1992_ex1.toml"
 SHORT = ["time.end=10.0", "time.step=0.02", "beam.modes=6"]

@@ -10,8 +10,8 @@ import pytest
 from flexdyn.cli import main
 from flexdyn.errors import SceneError
 from flexdyn.scene import load_scene
-from flexdyn.simulation import run
-from flexdyn.vtk import VTKSeries
+from flexdyn.analysis.simulate import run
+from flexdyn.io.vtk import VTKSeries
 
 EX1 = Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex1.toml"
 L = 10.0  # the Example 1 span (m)
@@ -150,7 +150,7 @@ def test_partial_series_is_valid_after_every_frame(tmp_path):
 
 
 def test_tetra10_and_hexahedron_orientation(tmp_path):
-    from flexdyn.vtk import _positive
+    from flexdyn.io.vtk import _positive
 
     tet = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
     edges = [(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)]  # VTK's tetra10 mid-edge nodes 4..9
@@ -186,7 +186,7 @@ def test_pyvista_reads_the_time_series(path, request):
 
 
 def test_view_input_errors(beam, tmp_path, capsys):
-    from flexdyn.view import view
+    from flexdyn.io.view import view
 
     with pytest.raises(SceneError, match="no such output folder"):
         view(tmp_path / "missing", screenshot=tmp_path / "x.png")
@@ -208,7 +208,7 @@ def test_view_input_errors(beam, tmp_path, capsys):
 
 def _offscreen():
     pytest.importorskip("pyvista")
-    from flexdyn.view import offscreen_problem
+    from flexdyn.io.view import offscreen_problem
 
     problem = offscreen_problem()
     if problem:
@@ -246,7 +246,7 @@ def test_screenshot(path, field, request, tmp_path):
 
 def test_screenshot_of_undeformed_frame_zero(beam, tmp_path):
     _offscreen()
-    from flexdyn.view import view
+    from flexdyn.io.view import view
 
     png = view(beam.out, field="curvature", frame=0, screenshot=tmp_path / "sub" / "zero.png", warp=False)
     assert png == tmp_path / "sub" / "zero.png"

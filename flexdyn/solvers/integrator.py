@@ -31,12 +31,12 @@ Newton solves for ``a_{n+1}`` with the tangent
 alpha_m)``, ``gamma' = h gamma (1 - alpha_f)/(1 - alpha_m)``; it stops when the
 displacement correction ``beta' max|da|`` falls below the tolerance.  A step whose
 Newton iterations fail is retried as two half steps, recursively.  The Newton
-loop itself (tangent reuse, optional line search) is :func:`flexdyn.newton.solve`.
+loop itself (tangent reuse, optional line search) is :func:`flexdyn.solvers.newton.solve`.
 
 Two more options: ``Scheme.energy()``, the average-vector-field step of
-:mod:`flexdyn.avf` that conserves the Jacobi integral at constant spin (it is
+:mod:`flexdyn.solvers.avf` that conserves the Jacobi integral at constant spin (it is
 the trapezoidal rule on linear problems: spectral radius 1, no damping), and
-adaptive steps from a local error estimate (:mod:`flexdyn.stepcontrol`).
+adaptive steps from a local error estimate (:mod:`flexdyn.solvers.stepcontrol`).
 
 The integrator sees only the model interface: ``evaluate(t, q, v, a, cq, cv, ca,
 tangent=True)`` returning the residual and the combined tangent ``cq dR/dq + cv
@@ -49,7 +49,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from . import newton
-from .errors import SolverError
+from ..errors import SolverError
 from .linalg import solve as linear_solve
 from .newton import NewtonFailure, State, Tangent
 from .stepcontrol import StepController
@@ -92,7 +92,7 @@ class Scheme:
 
     @classmethod
     def energy(cls):
-        """The energy-conserving average-vector-field scheme of :mod:`flexdyn.avf`.
+        """The energy-conserving average-vector-field scheme of :mod:`flexdyn.solvers.avf`.
 
         Its constants are the trapezoidal rule's, which it equals on linear
         problems: ``beta`` enters the local error estimate of adaptive steps.
@@ -111,7 +111,7 @@ class Scheme:
         return cls.generalized_alpha(integrator.rho_inf)
 
     def stepper(self):
-        """The one-step function: :func:`newton_step`, or :func:`flexdyn.avf.avf_step` for ``energy``."""
+        """The one-step function: :func:`newton_step`, or :func:`flexdyn.solvers.avf.avf_step` for ``energy``."""
         if self.name == "energy":
             from .avf import avf_step
 
@@ -138,7 +138,7 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tan
 
     ``tangent`` (a :class:`Tangent`) decides whether factorizations are reused;
     by default, or with ``fresh``, each iteration uses a fresh tangent;
-    ``line_search`` backtracks each Newton correction (:func:`flexdyn.newton.solve`).
+    ``line_search`` backtracks each Newton correction (:func:`flexdyn.solvers.newton.solve`).
 
     Returns
     -------
@@ -200,11 +200,11 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
     A model that defines ``accept(state)`` sees every accepted (sub)step and
     returns the state to continue from: a model on a Lie group moves its
     reference attitude by the step's rotation increment and zeroes that
-    increment there (see :mod:`flexdyn.rigid`).
+    increment there (see :mod:`flexdyn.models.rigid`).
 
     ``line_search`` backtracks Newton corrections.  ``error_tolerance`` (m)
     replaces the fixed grid by adaptive steps that keep the local error estimate
-    below it (:class:`flexdyn.stepcontrol.StepController`), ``h`` the first step.
+    below it (:class:`flexdyn.solvers.stepcontrol.StepController`), ``h`` the first step.
     """
     stats = stats if stats is not None else StepStats()
     a0 = initial_acceleration(model, t0, q0, v0)

@@ -45,7 +45,7 @@ class PrescribedCoordinates:
     prescribed : dict
         Coordinate index (negative counts from the end) -> an object with
         ``angle(t)``, ``rate(t)``, ``acceleration(t)`` (a :class:`Held` value or
-        a :mod:`flexdyn.motion` rotation for an angle).
+        a :mod:`flexdyn.kinematics.motion` rotation for an angle).
     """
 
     def __init__(self, model, prescribed):
@@ -156,7 +156,7 @@ class KnifeEdge:
     ``-sin(theta) X' + cos(theta) Y' = 0``: nonholonomic (the body reaches any ``X, Y, theta``).
     With the mass centre a distance ``c`` ahead of G this is Chaplygin's sleigh.  ``indices``: the
     coordinates ``theta, X, Y`` of the model (default: the last three, as in
-    :class:`flexdyn.hub.FreeBeamModel`).
+    :class:`flexdyn.models.hub.FreeBeamModel`).
     """
 
     count = 1

@@ -27,11 +27,11 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from . import motion as motions
-from .errors import SceneError, SolverError
-from .integrator import Scheme, StepStats, integrate
-from .output import HistoryWriter, plot_history, write_json
-from .progress import Progress
+from ..kinematics import motion as motions
+from ..errors import SceneError, SolverError
+from ..solvers.integrator import Scheme, StepStats, integrate
+from ..io.history import HistoryWriter, plot_history, write_json
+from ..io.progress import Progress
 
 __all__ = ["Result", "run", "build_motion", "build_model", "model_class", "MODELS"]
 
@@ -86,22 +86,22 @@ def build_motion(scene):
 def model_class(scene, model):
     """The class of the chosen path (imported here, so that run timings exclude imports)."""
     if model == "beam" and scene.hub.torque != "prescribed":
-        from .hub import FreeBeamModel, HubBeamModel
+        from ..models.hub import FreeBeamModel, HubBeamModel
 
         return FreeBeamModel if scene.hub.free else HubBeamModel
     if model == "beam":
-        from .beam import BeamModel
+        from ..models.beam import BeamModel
 
         return BeamModel
     if model == "rigid":
-        from .rigid import RigidBody
+        from ..models.rigid import RigidBody
 
         return RigidBody
     if model == "solid" and scene.hub.torque != "prescribed":
         raise SceneError("a torque-driven hub needs the beam path (--model beam)", source=scene.source,
                          key="hub.torque")
     if model == "solid":
-        from .solid import SolidModel
+        from ..models.solid import SolidModel
 
         return SolidModel
     raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)} or rigid",
@@ -145,12 +145,12 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         ``output.vtk_every > 0``.
     progress : bool, optional
         Progress line on stderr; default: when stderr is a terminal.
-    motion : flexdyn.motion.AxisSpin, optional
+    motion : flexdyn.kinematics.motion.AxisSpin, optional
         Overrides the scene's ``[motion]`` (the Python API's way to pass a
         callable motion).
     monitor : callable, optional
         ``monitor(system, state)`` after the initial state (``state.t = 0``) and
-        after every step (how :mod:`flexdyn.stress` follows the Jacobi integral).
+        after every step (how :mod:`flexdyn.analysis.stress` follows the Jacobi integral).
 
     Returns
     -------
@@ -203,7 +203,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
             rigid_writer = HistoryWriter(out / "rigid.csv", (), columns=["t", *system.rigid_columns])
         write_json(out / "summary.json", summary)
         if vtk_every:
-            from .vtk import VTKSeries
+            from ..io.vtk import VTKSeries
 
             vtk_series = VTKSeries(out, *system.vtk_geometry())
 

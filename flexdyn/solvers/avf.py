@@ -39,7 +39,7 @@ GAUSS = (0.5 - math.sqrt(3.0) / 6.0, 0.5 + math.sqrt(3.0) / 6.0)
 
 def avf_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tangent=None, fresh=False,
              line_search=False):
-    """Advance ``state`` by one AVF step ``h``; the signature of :func:`flexdyn.integrator.newton_step`.
+    """Advance ``state`` by one AVF step ``h``; the signature of :func:`flexdyn.solvers.integrator.newton_step`.
 
     ``scheme`` is not used (the scheme has no constants); the returned state's
     ``a`` (and ``x``) is the step's mean acceleration ``(v1 - v0)/h``.

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from .errors import SolverError
+from ..errors import SolverError
 
 __all__ = ["StepController"]
 

@@ -13,7 +13,7 @@ mass ``M_ab = int rho N_a N_b`` (or the moments ``m0_a = int rho N_a``, ``m1_a
 = int rho N_a r0``) times a 3x3 matrix built from ``w``, ``w'`` and
 ``A r_G''``: the operators are assembled once, and each evaluation combines
 them with those matrices.  The elastic force and tangent come from the
-vectorized kernel of :mod:`flexdyn.solid.elasticity`, scattered into a fixed
+vectorized kernel of :mod:`flexdyn.models.solid.elasticity`, scattered into a fixed
 sparsity pattern of the free coordinates (Dirichlet conditions by elimination).
 """
 
@@ -24,8 +24,8 @@ import numpy as np
 import scipy.sparse as sp
 from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 
-from ..equilibrium import deflected_equilibrium
-from ..errors import SceneError
+from ...solvers.equilibrium import deflected_equilibrium
+from ...errors import SceneError
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress
 from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, load_mesh, section
 
@@ -81,10 +81,10 @@ class SolidModel:
         Hexahedral or tetrahedral mesh in body-frame coordinates (m), with the
         boundaries the supports name.
     element : str
-        Key of :data:`flexdyn.solid.mesh.ELEMENTS`.
+        Key of :data:`flexdyn.models.solid.mesh.ELEMENTS`.
     density, young, poisson : float
         rho (kg/m^3), E (Pa), nu.
-    motion : flexdyn.motion.AxisSpin
+    motion : flexdyn.kinematics.motion.AxisSpin
         Prescribed motion of the body frame.
     fixed : dict
         Boundary name -> support (one of :data:`FIXES`: ``clamped``, ``sliding``,
@@ -108,8 +108,8 @@ class SolidModel:
         body frame by the motion's ``A(t)`` each evaluation (Eq. 36).
     volumetric : {"full", "reduced"}
         Quadrature of the volumetric stress ``lambda tr(E) I``: the element's, or the
-        reduced rule of :data:`flexdyn.solid.mesh.REDUCED_ORDER` (selective reduced
-        integration, :class:`flexdyn.solid.elasticity.SelectiveKernel`).
+        reduced rule of :data:`flexdyn.models.solid.mesh.REDUCED_ORDER` (selective reduced
+        integration, :class:`flexdyn.models.solid.elasticity.SelectiveKernel`).
 
     Attributes
     ----------
@@ -371,7 +371,7 @@ class SolidModel:
 
     def evaluate_frame(self, factors, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` with the frame's factors (:meth:`frame_factors`) given rather than prescribed:
-        what a frame whose motion is an unknown (:mod:`flexdyn.solid.free`) needs."""
+        what a frame whose motion is an unknown (:mod:`flexdyn.models.solid.free`) needs."""
         U, V, Acc = self._full(q), self._full(v), self._full(a)
         coriolis, on_d, on_r0, base = factors
         r = np.zeros((self.nodes, 3))

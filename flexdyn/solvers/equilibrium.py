@@ -10,7 +10,7 @@ deflected at speed and released.
 
 import numpy as np
 
-from .errors import SolverError
+from ..errors import SolverError
 from .linalg import factorize
 
 __all__ = ["static_equilibrium", "deflected_equilibrium"]

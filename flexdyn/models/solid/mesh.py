@@ -19,7 +19,7 @@ import numpy as np
 from skfem import (ElementHex1, ElementHex2, ElementHexS2, ElementTetP1, ElementTetP2, FacetBasis, MeshHex,
                    MeshTet)
 
-from ..errors import SceneError
+from ...errors import SceneError
 
 __all__ = ["ELEMENTS", "REDUCED_ORDER", "boundary_area", "element_for", "section", "beam_mesh", "load_mesh",
            "hex_grid", "disk_mesh",

@@ -45,11 +45,11 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 
-from .equilibrium import static_equilibrium
-from .linalg import factorize
-from .motion import ConstantSpin
-from .simulation import MODELS, build_model, build_motion
-from .errors import SceneError, SolverError
+from ..solvers.equilibrium import static_equilibrium
+from ..solvers.linalg import factorize
+from ..kinematics.motion import ConstantSpin
+from .simulate import MODELS, build_model, build_motion
+from ..errors import SceneError, SolverError
 
 __all__ = ["ModesResult", "modes", "steady_state", "linearize", "frozen_modes", "spectrum", "stiffness_indicator",
            "default_omegas", "parse_omegas", "DEFAULT_COUNT", "DEFAULT_XTOL"]
@@ -126,7 +126,7 @@ def _system(scene, model, omega):
 def steady_state(system, q=None, tolerance=1e-10, max_iterations=30):
     """The steady state ``q_s``: ``R(0, q_s, 0, 0) = 0`` (Eq. 50 at rest in the frame).
 
-    :func:`flexdyn.equilibrium.static_equilibrium`, whose residual test holds near the
+    :func:`flexdyn.solvers.equilibrium.static_equilibrium`, whose residual test holds near the
     critical speed too.
     """
     return static_equilibrium(system, 0.0, q, tolerance, max_iterations)
@@ -150,7 +150,7 @@ def linearize(system, q, K=None, t=0.0, v=None, a=None):
 def frozen_modes(system, state, count=DEFAULT_COUNT):
     """The spectrum of the linearization about one state of a run, its coefficients frozen in time.
 
-    ``state`` (a :class:`flexdyn.integrator.State`, e.g. ``Result.final_state``) need not be an
+    ``state`` (a :class:`flexdyn.solvers.integrator.State`, e.g. ``Result.final_state``) need not be an
     equilibrium: ``M dx'' + C dx' + K dx = 0`` with the tangents at ``(t, q, v, a)`` describes small
     perturbations over times short against those on which the state and the motion change.  A positive
     growth rate then says the run's own solution grows, and how fast: the evidence that a divergence
@@ -400,7 +400,7 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     setup_s = time.perf_counter() - t_setup
     series = None
     if shapes and out is not None:
-        from .vtk import VTKSeries
+        from ..io.vtk import VTKSeries
 
         series = VTKSeries(Path(out) / "shapes", *sweep.at(omegas[0]).vtk_geometry())
     for i, w in enumerate(omegas):
@@ -502,7 +502,7 @@ def write_shapes(series, omega, point):
 
 def write_outputs(result, out, title="", plot=True):
     """``modes.csv``, ``critical.json`` and (with ``plot``) ``campbell.png`` in folder ``out``."""
-    from .output import write_json
+    from ..io.history import write_json
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

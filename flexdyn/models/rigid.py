@@ -118,7 +118,7 @@ class RigidBody:
         own: the scene's ``motion.kind`` must be ``"none"``.  Probes report the displacement of their
         material point (a probe at ``s``: the centre line's point) in inertial components.
         """
-        from .errors import SceneError
+        from ..errors import SceneError
         from .solid import SolidModel
 
         if scene.motion.kind != "none":
@@ -271,7 +271,7 @@ def simulate(body, velocity, t_end, step, scheme=None, tolerance=1e-12, every=1)
         Initial speeds ``(r_G', omega)``, or ``omega`` when pinned.
     t_end, step : float
         End time and step (s).
-    scheme : flexdyn.integrator.Scheme, optional
+    scheme : flexdyn.solvers.integrator.Scheme, optional
         Default: the trapezoidal rule (Newmark beta = 1/4, gamma = 1/2).
     every : int
         Keep every n-th step.
@@ -283,7 +283,7 @@ def simulate(body, velocity, t_end, step, scheme=None, tolerance=1e-12, every=1)
         velocity, ``energy`` (n,) kinetic plus potential, ``momentum`` and
         ``angular_momentum`` (n, 3) inertial components (about the origin).
     """
-    from .integrator import Scheme, integrate
+    from ..solvers.integrator import Scheme, integrate
 
     scheme = scheme or Scheme.newmark()
     q0, v0 = np.zeros(body.ndof), np.asarray(velocity, dtype=float)

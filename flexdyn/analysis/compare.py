@@ -3,7 +3,7 @@
 ``compare(scene)`` runs both paths and puts their probe histories on one time
 base.  The beam is given the section the solid is meshed with (for a generated
 mesh: the square's or the rectangle's area and density, see
-:func:`flexdyn.solid.mesh.section`), so that the difference is the reduction's,
+:func:`flexdyn.models.solid.mesh.section`), so that the difference is the reduction's,
 not the section's.  Outputs: ``compare.csv`` (both histories), ``compare.json``
 (per probe component the largest difference ``max_abs`` in m and ``rel_peak``,
 that difference over the beam's peak magnitude; each run's status, wall time and
@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import write_json
-from .simulation import run
+from ..io.history import write_json
+from .simulate import run
 
 __all__ = ["Comparison", "compare"]
 
@@ -35,7 +35,7 @@ def beam_scene_for(scene):
     """The scene the beam runs: the solid's generated section when the solid meshes one."""
     if scene.solid.mesh:
         return scene
-    from .solid.mesh import section
+    from ..models.solid.mesh import section
 
     depth, width, density = section(scene)
     return scene.replace(body__area=depth * width, material__density=density)

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SceneError
+from ..errors import SceneError
 
 __all__ = ["view", "load_frame", "offscreen_problem", "field_names"]
 

@@ -1,6 +1,6 @@
 """Newton's method on one time step, shared by every time integrator.
 
-A stepper (:func:`flexdyn.integrator.newton_step`, :func:`flexdyn.avf.avf_step`)
+A stepper (:func:`flexdyn.solvers.integrator.newton_step`, :func:`flexdyn.solvers.avf.avf_step`)
 writes its step as ``R(a) = 0`` for one unknown vector ``a`` with the state
 affine in ``a``, and hands :func:`solve` a function ``evaluate(a, tangent) ->
 (r, J)`` returning the residual and ``dR/da``.  :func:`solve` iterates until the

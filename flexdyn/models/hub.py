@@ -34,8 +34,8 @@ feed-forward inertia ``J_ff = J_hub + J_0`` of the undeformed assembly.
 
 import numpy as np
 
-from . import motion as motions
-from .errors import SceneError
+from ..kinematics import motion as motions
+from ..errors import SceneError
 
 __all__ = ["TorqueLaw", "HubBeamModel", "FreeBeamModel", "simulate_hub"]
 
@@ -50,7 +50,7 @@ class TorqueLaw:
         The constant torque (N m).
     times, torques : array_like
         The table (s, N m).
-    reference : flexdyn.motion.AxisSpin
+    reference : flexdyn.kinematics.motion.AxisSpin
         The rotation a PD law tracks.
     kp, kd : float
         PD gains (N m/rad, N m s/rad).
@@ -88,11 +88,11 @@ class TorqueLaw:
 
 
 class HubBeamModel:
-    """Beam of :class:`flexdyn.beam.BeamModel` on a hub whose angle is a coordinate (the last).
+    """Beam of :class:`flexdyn.models.beam.BeamModel` on a hub whose angle is a coordinate (the last).
 
     Parameters
     ----------
-    beam : flexdyn.beam.BeamModel
+    beam : flexdyn.models.beam.BeamModel
         Built with every spin and Euler term (its motion only gives the initial rate).
     inertia : float
         ``J_hub`` (kg m^2), the hub's own moment of inertia about the axis.
@@ -253,7 +253,7 @@ def simulate_hub(model, scheme, t_end, step, q0=None, tolerance=1e-10):
         trapezoidal rule on the step's end points, the quadrature of the trapezoidal scheme),
         ``angular_momentum`` (N m s, about the axis).
     """
-    from .integrator import integrate
+    from ..solvers.integrator import integrate
 
     q0 = np.zeros(model.ndof) if q0 is None else np.asarray(q0, dtype=float)
     v0 = model.initial_velocity()
@@ -303,8 +303,8 @@ class FreeBeamModel:
     ``m`` the hub's mass plus the beam's.  Gravity ``g`` (in the plane,
     inertial) enters as ``r_G'' - g`` in place of ``r_G''`` (Eq. 36: its
     generalized forces are those of a base acceleration ``-g``).  A rigid body is
-    the limit of an infinitely stiff beam (compare :class:`flexdyn.rigid.RigidBody`,
-    Eq. 59); pinning G (:mod:`flexdyn.constraints`) gives the hub, under gravity too.
+    the limit of an infinitely stiff beam (compare :class:`flexdyn.models.rigid.RigidBody`,
+    Eq. 59); pinning G (:mod:`flexdyn.models.constraints`) gives the hub, under gravity too.
     """
 
     def __init__(self, hub, hub_mass=0.0, velocity=(0.0, 0.0), gravity=(0.0, 0.0)):

@@ -18,7 +18,7 @@ constant in the run; ``max_disp`` the largest displacement (m);
 ``wall_s`` the run's wall time (s).  No field is ever NaN or infinite.
 
 A diverged run is classified by evidence, written into its message: at constant
-spin the lowest signed frequency of :func:`flexdyn.modes.modes` at that speed
+spin the lowest signed frequency of :func:`flexdyn.analysis.modes.modes` at that speed
 (negative: a real growth rate, the divergence is physical); otherwise, or when
 the linearization is stable, the same run at half the step (diverging again:
 physical; ``ok``: numerical).
@@ -33,9 +33,9 @@ import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import SceneError, SolverError
-from .scene import load_scene
-from .simulation import run
+from ..errors import SceneError, SolverError
+from ..scene.scene import load_scene
+from .simulate import run
 
 __all__ = ["Case", "CASES", "COLUMNS", "INTEGRATORS", "example_path", "stress"]
 
@@ -128,7 +128,7 @@ CASES = (
 
 def example_path(name):
     """Path of a shipped scene: the source tree's ``examples/``, or ``share/flexdyn/examples`` when installed."""
-    for folder in (Path(__file__).resolve().parents[1] / "examples",
+    for folder in (Path(__file__).resolve().parents[2] / "examples",
                    Path(sysconfig.get_path("data")) / "share" / "flexdyn" / "examples",
                    Path(sys.prefix) / "share" / "flexdyn" / "examples"):
         if (folder / name).is_file():

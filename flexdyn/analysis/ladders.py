@@ -23,7 +23,7 @@ observed orders follow, None when the levels are no sequence (element types).
 
 from dataclasses import dataclass
 
-from .errors import SceneError
+from ..errors import SceneError
 
 __all__ = ["Level", "ladder_levels"]
 

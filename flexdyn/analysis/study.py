@@ -1,7 +1,7 @@
 """Error against run time over a ladder of refinements: what accuracy each setting buys.
 
 ``study(scene, model, ladder)`` runs the levels of a ladder (see
-:mod:`flexdyn.ladders`: time, space, section, element, integrator; default the
+:mod:`flexdyn.analysis.ladders`: time, space, section, element, integrator; default the
 scene's ``[study]`` table) in parallel worker processes and measures each
 level's error: the largest difference of a probe component's history (default:
 the first probe's ``v``) from a reference, on the coarsest level's time base.
@@ -33,10 +33,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SceneError, SolverError
+from ..errors import SceneError, SolverError
 from .ladders import ladder_levels
-from .output import write_json
-from .simulation import run
+from ..io.history import write_json
+from .simulate import run
 
 __all__ = ["StudyResult", "study", "read_reference"]
 

@@ -30,8 +30,8 @@ import math
 
 import numpy as np
 
-from ..equilibrium import deflected_equilibrium
-from ..errors import SceneError
+from ...solvers.equilibrium import deflected_equilibrium
+from ...errors import SceneError
 from . import kernels
 from .span import FiniteElementSpan, ModalSpan, support_constraints
 
@@ -86,7 +86,7 @@ class BeamModel:
         The assumed deflection forms and the quadrature.
     section : Section
         Section constants.
-    motion : flexdyn.motion.AxisSpin
+    motion : flexdyn.kinematics.motion.AxisSpin
         Prescribed spin of the base about ``z``.
     root_offset : float
         ``c R``: signed distance of the root from the rotation axis along the beam (m).
@@ -255,7 +255,7 @@ class BeamModel:
 
     def evaluate_spin(self, t, w, wd, q, v, a, cq, cv, ca):
         """:meth:`evaluate` at a frame rate ``w`` (rad/s) and acceleration ``wd`` (rad/s^2) given
-        rather than prescribed: what a hub whose speed is an unknown (:mod:`flexdyn.hub`) needs."""
+        rather than prescribed: what a hub whose speed is an unknown (:mod:`flexdyn.models.hub`) needs."""
         if not self.compiled:
             return self._evaluate(t, q, v, a, (cq, cv, ca), (w, wd))
         r, J = np.empty(self.ndof), np.empty((self.ndof, self.ndof))

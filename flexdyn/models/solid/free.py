@@ -3,7 +3,7 @@
 The body frame is attached to the solid where it is clamped (its supports fix
 the frame, so that the elastic displacements ``d`` exclude rigid motion); its
 origin G has the inertial position ``r_G`` and its attitude ``R = A^T`` is
-kept on the rotation group as in :mod:`flexdyn.rigid` (a reference rotation
+kept on the rotation group as in :mod:`flexdyn.models.rigid` (a reference rotation
 times ``exp(psi~)``, rebased after each step by :meth:`FreeSolidModel.accept`).
 Coordinates: the solid's nodal ``d``, then ``r_G`` (3) and ``psi`` (3);
 speeds ``d'``, ``r_G'`` (inertial) and ``omega`` (body).
@@ -27,14 +27,14 @@ the solid's scalar mass ``M`` and moments ``m0 = int rho N``, ``m1 = int rho N r
 
 import numpy as np
 
-from .. import motion as motions
+from ...kinematics import motion as motions
 from ..rigid import rotation, skew, tangent_operator
 
 __all__ = ["FreeSolidModel"]
 
 
 class FreeSolidModel:
-    """A :class:`flexdyn.solid.SolidModel` whose frame moves freely (no loads, no gravity).
+    """A :class:`flexdyn.models.solid.SolidModel` whose frame moves freely (no loads, no gravity).
 
     Parameters
     ----------
