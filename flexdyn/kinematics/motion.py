@@ -12,10 +12,12 @@ the planar beam model uses; the vector methods are what a 3D model uses.
 """
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 __all__ = [
+    "FrameState",
     "AxisSpin",
     "SpinUp",
     "ConstantSpin",
@@ -23,6 +25,29 @@ __all__ = [
     "TabulatedSpin",
     "CallableSpin",
 ]
+
+
+@dataclass(frozen=True)
+class FrameState:
+    """The body frame's rigid motion at one instant: all a model needs of the base motion (Eq. 44).
+
+    Attributes
+    ----------
+    t : float
+        Time (s).
+    omega, omega_dot : (3,) arrays
+        Angular velocity (rad/s, Eq. 13) and its rate (rad/s^2), body components.
+    attitude : (3, 3) array
+        ``A`` of Eq. (16): body components = ``A @`` inertial components.
+    base_acceleration : (3,) array
+        The origin's acceleration ``A r_G''`` in body components (m/s^2).
+    """
+
+    t: float
+    omega: np.ndarray
+    omega_dot: np.ndarray
+    attitude: np.ndarray
+    base_acceleration: np.ndarray
 
 
 class AxisSpin:
@@ -74,6 +99,10 @@ class AxisSpin:
         if not self.translating:
             return np.zeros(3)
         return self.attitude(t) @ self._origin_acceleration
+
+    def frame(self, t):
+        """The frame's state at ``t`` (:class:`FrameState`)."""
+        return FrameState(t, self.omega(t), self.omega_dot(t), self.attitude(t), self.base_acceleration(t))
 
     def describe(self):
         """Plain-data description for run summaries."""

@@ -243,7 +243,8 @@ class BeamModel:
 
     def residual(self, t, q, v, a):
         """Residual ``-(Q* + Q^E)`` of Eq. (50) at time t (N per coordinate)."""
-        return self._evaluate(t, q, v, a, None)[0]
+        load = self.frame_acceleration(t) if self._frame_loads else None
+        return self._evaluate(q, v, a, None, self.motion.rate(t), self.motion.acceleration(t), load)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (a dense matrix).
@@ -251,34 +252,52 @@ class BeamModel:
         Runs the compiled kernel when numba is present, else :meth:`evaluate_reference`.
         The tangent costs little here, so it is returned even when ``tangent`` is False.
         """
-        return self.evaluate_spin(t, self.motion.rate(t), self.motion.acceleration(t), q, v, a, cq, cv, ca)
+        load = self.frame_acceleration(t) if self._frame_loads else None
+        return self._evaluate_at(self.motion.rate(t), self.motion.acceleration(t), load, q, v, a, cq, cv, ca)
+
+    def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """:meth:`evaluate` in a frame state given rather than prescribed (a
+        :class:`flexdyn.kinematics.motion.FrameState`): a frozen speed for the modes, or a hub
+        whose speed is an unknown. The planar beam turns about ``z``: it reads ``omega[2]`` and
+        ``omega_dot[2]``."""
+        load = self._frame_load(frame.base_acceleration, frame.attitude) if self._frame_loads else None
+        return self._evaluate_at(frame.omega[2], frame.omega_dot[2], load, q, v, a, cq, cv, ca)
 
     def evaluate_spin(self, t, w, wd, q, v, a, cq, cv, ca):
         """:meth:`evaluate` at a frame rate ``w`` (rad/s) and acceleration ``wd`` (rad/s^2) given
         rather than prescribed: what a hub whose speed is an unknown (:mod:`flexdyn.models.hub`) needs."""
+        load = self.frame_acceleration(t) if self._frame_loads else None
+        return self._evaluate_at(w, wd, load, q, v, a, cq, cv, ca)
+
+    def _evaluate_at(self, w, wd, load, q, v, a, cq, cv, ca):
+        """Residual and tangent at spin rate ``w``, its rate ``wd`` and the in-plane frame load
+        ``load`` (:meth:`frame_acceleration`, None when the scene has none)."""
         if not self.compiled:
-            return self._evaluate(t, q, v, a, (cq, cv, ca), (w, wd))
+            return self._evaluate(q, v, a, (cq, cv, ca), w, wd, load)
         r, J = np.empty(self.ndof), np.empty((self.ndof, self.ndof))
         contiguous = np.ascontiguousarray
         kernels.evaluate(contiguous(q, float), contiguous(v, float), contiguous(a, float),
                          w, wd, cq, cv, ca, *self._packed, r, J)
-        if self._frame_loads:
-            r += self.frame_acceleration(t) @ self._translation
+        if load is not None:
+            r += load @ self._translation
         return r, J
 
     def frame_acceleration(self, t):
         """In-plane body components of ``A r_G'' - A g`` (m/s^2): the base's translation and gravity."""
-        e = self.motion.base_acceleration(t) if "base_translation" in self.terms else np.zeros(3)
+        return self._frame_load(self.motion.base_acceleration(t), self.motion.attitude(t))
+
+    def _frame_load(self, base_acceleration, attitude):
+        e = base_acceleration if "base_translation" in self.terms else np.zeros(3)
         if "gravity" in self.terms:
-            e = e - self.motion.attitude(t) @ self.gravity
+            e = e - attitude @ self.gravity
         return e[:2]
 
     def evaluate_reference(self, t, q, v, a, cq, cv, ca):
         """The numpy form of :meth:`evaluate`: the readable oracle of the compiled kernel."""
-        return self._evaluate(t, q, v, a, (cq, cv, ca))
+        load = self.frame_acceleration(t) if self._frame_loads else None
+        return self._evaluate(q, v, a, (cq, cv, ca), self.motion.rate(t), self.motion.acceleration(t), load)
 
-    def _evaluate(self, t, q, v, a, coefficients, spin=None):
-        w, wd = spin or (self.motion.rate(t), self.motion.acceleration(t))
+    def _evaluate(self, q, v, a, coefficients, w, wd, load):
         stiffness = self.linear_stiffness - (w * w) * self.softening + wd * self.euler_stiffness
         r = (
             self.mass @ a
@@ -288,8 +307,8 @@ class BeamModel:
             - (w * w) * self.centrifugal_load
             - self.applied_load
         )
-        if self._frame_loads:
-            r += self.frame_acceleration(t) @ self._translation
+        if load is not None:
+            r += load @ self._translation
         if self._axial:
             du, dv = self._Du @ q, self._Dv @ q
             stretch = 1.0 + du

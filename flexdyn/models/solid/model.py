@@ -348,10 +348,13 @@ class SolidModel:
     def _frame_matrices(self, t):
         """The 3x3 factors of Eq. (44) at time t, inactive terms left out: see :meth:`frame_factors`."""
         m = self.motion
-        base = m.base_acceleration(t) if "base_translation" in self._on else np.zeros(3)
+        return self._factors_of(m.omega(t), m.omega_dot(t), m.base_acceleration(t), m.attitude(t))
+
+    def _factors_of(self, omega, omega_dot, base_acceleration, attitude):
+        base = base_acceleration if "base_translation" in self._on else np.zeros(3)
         if "gravity" in self._on:  # gravity acts as a base acceleration of -g
-            base = base - m.attitude(t) @ self.gravity
-        return self.frame_factors(m.omega(t), m.omega_dot(t), base)
+            base = base - attitude @ self.gravity
+        return self.frame_factors(omega, omega_dot, base)
 
     def frame_factors(self, omega, omega_dot, base):
         """``(2 [w~], [w~'] + [w~]^2 on d, [w~'] + [w~]^2 on r0, base)`` of Eq. (44), inactive terms left out;
@@ -368,6 +371,12 @@ class SolidModel:
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual (N per coordinate) and the sparse ``cq dR/dq + cv dR/dv + ca dR/da``."""
         return self.evaluate_frame(self._frame_matrices(t), q, v, a, cq, cv, ca, tangent)
+
+    def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """:meth:`evaluate` in a frame state given rather than prescribed (a
+        :class:`flexdyn.kinematics.motion.FrameState`): a frozen speed for the modes."""
+        factors = self._factors_of(frame.omega, frame.omega_dot, frame.base_acceleration, frame.attitude)
+        return self.evaluate_frame(factors, q, v, a, cq, cv, ca, tangent)
 
     def evaluate_frame(self, factors, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` with the frame's factors (:meth:`frame_factors`) given rather than prescribed:
