@@ -17,7 +17,8 @@ from flexdyn.models.beam.model import BeamModel
 from flexdyn.models.constraints import Held, PrescribedCoordinates
 from flexdyn.models.hub import TorqueLaw
 from flexdyn.solvers.integrator import Scheme, integrate
-from flexdyn.models.rigid import RigidBody, rotation
+from flexdyn.kinematics.rotations import rotation
+from flexdyn.models.rigid import RigidBody
 
 
 def trajectory(model, q0, v0, t_end, step):

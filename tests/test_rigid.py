@@ -13,7 +13,8 @@ from helpers import fd_jacobian
 from test_examples import load
 
 from flexdyn.solvers.integrator import Scheme
-from flexdyn.models.rigid import RigidBody, rotation, simulate, tangent_operator
+from flexdyn.kinematics.rotations import rotation, tangent_operator
+from flexdyn.models.rigid import RigidBody, simulate
 
 ATTITUDE = rotation(np.array([0.7, -1.9, 2.4]))  # an arbitrary starting attitude (a 3.2 rad turn)
 

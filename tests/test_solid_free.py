@@ -13,7 +13,7 @@ from helpers import assert_tangent
 from test_examples import load
 
 from flexdyn.solvers.integrator import Scheme, integrate
-from flexdyn.models.rigid import rotation
+from flexdyn.kinematics.rotations import rotation
 from flexdyn.models.solid import SolidModel
 from flexdyn.models.solid.free import FreeSolidModel
 

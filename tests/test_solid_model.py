@@ -36,6 +36,7 @@ import flexdyn
 from flexdyn.kinematics.motion import NoMotion, SpinUp
 from flexdyn.analysis.simulate import build_model, build_motion
 from flexdyn.models.solid import SolidModel, internal_force_form, lame, tangent_form
+from flexdyn.kinematics.rotations import skew
 from flexdyn.models.solid.mesh import ELEMENTS, beam_mesh, section
 from helpers import fd_jacobian
 
@@ -273,10 +274,6 @@ def test_inertia_tangent_in_q_against_finite_differences():
         J = model.evaluate(T_MID, *state, *c)[1].toarray()
         expected = sp.kron(model.scalar_mass, block).toarray()[free]
         assert np.abs(J - expected).max() <= 1e-12 * np.abs(expected).max()
-
-
-def skew(x):
-    return np.array([[0, -x[2], x[1]], [x[2], 0, -x[0]], [-x[1], x[0], 0]])
 
 
 def test_frame_loads_on_the_undeformed_body():

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .rotations import skew
+
 __all__ = [
     "FrameState",
     "AxisSpin",
@@ -88,8 +90,7 @@ class AxisSpin:
 
     def attitude(self, t):
         """Matrix ``A`` of Eq. (16): body components = ``A @`` inertial components."""
-        k = self.axis
-        K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+        K = skew(self.axis)
         th = self.angle(t)
         rotation = np.eye(3) + math.sin(th) * K + (1.0 - math.cos(th)) * (K @ K)
         return rotation.T

@@ -34,34 +34,11 @@ tangent ``T(psi)`` of the exponential map (``exp(psi + dpsi) = exp(psi)
 exp(T(psi) dpsi)``) enters the derivatives with respect to ``psi``.
 """
 
-import math
-
 import numpy as np
 
-__all__ = ["RigidBody", "skew", "rotation", "tangent_operator", "simulate"]
+from ..kinematics.rotations import rotation, skew, tangent_operator
 
-
-def skew(x):
-    """The matrix ``x~`` of ``x~ y = x cross y``."""
-    return np.array([[0.0, -x[2], x[1]], [x[2], 0.0, -x[0]], [-x[1], x[0], 0.0]])
-
-
-def rotation(psi):
-    """``exp(psi~)``: rotation by ``|psi|`` about ``psi`` (Rodrigues)."""
-    phi = math.sqrt(psi @ psi)
-    K = skew(psi)
-    if phi < 1e-8:
-        return np.eye(3) + K + 0.5 * K @ K
-    return np.eye(3) + (math.sin(phi) / phi) * K + ((1.0 - math.cos(phi)) / phi ** 2) * K @ K
-
-
-def tangent_operator(psi):
-    """``T(psi)`` with ``exp(psi + dpsi) = exp(psi) exp(T(psi) dpsi)`` to first order."""
-    phi = math.sqrt(psi @ psi)
-    K = skew(psi)
-    if phi < 1e-5:
-        return np.eye(3) - 0.5 * K + K @ K / 6.0
-    return np.eye(3) - ((1.0 - math.cos(phi)) / phi ** 2) * K + ((phi - math.sin(phi)) / phi ** 3) * K @ K
+__all__ = ["RigidBody", "simulate"]
 
 
 class RigidBody:

@@ -28,7 +28,7 @@ the solid's scalar mass ``M`` and moments ``m0 = int rho N``, ``m1 = int rho N r
 import numpy as np
 
 from ...kinematics import motion as motions
-from ..rigid import rotation, skew, tangent_operator
+from ...kinematics.rotations import rotation, skew, skews, tangent_operator
 
 __all__ = ["FreeSolidModel"]
 
@@ -124,12 +124,12 @@ class FreeSolidModel:
             """(nodes, 3, 3) blocks, 3 rigid rows by node b's 3 columns -> (3, ne)."""
             return blocks.transpose(1, 0, 2).reshape(3, 3 * n_nodes)[:, free]
 
-        skew_rho = _skews(rho)
+        skew_rho = skews(rho)
         m0 = s.m0[:, None, None]
         # elastic rows: by r_G (through e), by psi, by omega, by omega'
         wr = (rho @ w)[:, None, None] * I3 + w[None, :, None] * rho[:, None, :] - 2.0 * rho[:, :, None] * w[None, None, :]
         J_e_psi = cq * m0 * (skew(e) @ T)
-        J_e_w = cv * (-2.0 * _skews(MV) + wr)
+        J_e_w = cv * (-2.0 * skews(MV) + wr)
         J_e_wd = ca * (-skew_rho)
         J_e_r = ca * m0 * R.T
         # rigid columns: r_G enters through r_G'' (ca); the rotation through psi (cq), omega (cv), omega' (ca)
@@ -149,7 +149,7 @@ class FreeSolidModel:
 
         by_u = (-skew(e)[None] * m0 + G(wd) + W[None] @ G(w) + 2.0 * (w[None, :, None] * MV[:, None, :]
                                                                        - MV[:, :, None] * w[None, None, :])
-                - _skews(MA))
+                - skews(MA))
         by_v = 2.0 * (w[None, :, None] * rho[:, None, :] - (rho @ w)[:, None, None] * I3)
         J_r_e = rows(cq * by_u + cv * by_v + ca * skew_rho)
         J_r_r = ca * skew(first) @ R.T
@@ -204,10 +204,3 @@ def _axial(M):
     """The vector ``eps_kij M_ij``: ``int rho rho x y`` from ``M = int rho rho y^T``."""
     return np.array([M[1, 2] - M[2, 1], M[2, 0] - M[0, 2], M[0, 1] - M[1, 0]])
 
-
-def _skews(x):
-    """Stacked ``x~`` of the rows of ``x`` (n, 3) -> (n, 3, 3)."""
-    out = np.zeros((x.shape[0], 3, 3))
-    out[:, 0, 1], out[:, 0, 2], out[:, 1, 2] = -x[:, 2], x[:, 1], -x[:, 0]
-    out[:, 1, 0], out[:, 2, 0], out[:, 2, 1] = x[:, 2], -x[:, 1], x[:, 0]
-    return out

@@ -26,6 +26,7 @@ from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
+from ...kinematics.rotations import skew
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress
 from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, load_mesh, section
 
@@ -66,10 +67,6 @@ def locking_warning(element, poisson, volumetric):
     return (f"near-incompressible material (nu = {poisson:g}, lambda/mu = {lam / mu:.3g}): the fully "
             f"integrated {element} element locks volumetrically; set solid.volumetric = \"reduced\" "
             "(selective reduced integration of the volumetric term)")
-
-
-def _skew(w):
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
 
 
 class SolidModel:
@@ -360,8 +357,8 @@ class SolidModel:
         """``(2 [w~], [w~'] + [w~]^2 on d, [w~'] + [w~]^2 on r0, base)`` of Eq. (44), inactive terms left out;
         ``base`` (m/s^2, body components) is the frame origin's ``A r_G''`` less ``A g``."""
         on = self._on
-        W = _skew(omega)
-        W2, Wd = W @ W, _skew(omega_dot)
+        W = skew(omega)
+        W2, Wd = W @ W, skew(omega_dot)
         zero = np.zeros((3, 3))
         coriolis = 2.0 * W if "coriolis" in on else zero
         on_d = (W2 if "centrifugal_d" in on else zero) + (Wd if "euler_d" in on else zero)
@@ -454,7 +451,7 @@ class SolidModel:
         ``T0 = int rho |w x r|^2 / 2`` counts only its coordinate-dependent part.
         """
         U, V = self._full(q), self._full(v)
-        W = _skew(omega * self.motion.axis)
+        W = skew(omega * self.motion.axis)
         W2 = W @ W
         T2 = 0.5 * float(np.sum(V * (self.scalar_mass @ V)))
         T0 = -float(np.sum(U * (self.m1 @ W2.T)) + 0.5 * np.sum(U * (self.scalar_mass @ U @ W2.T)))
