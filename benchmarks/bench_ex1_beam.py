@@ -19,7 +19,8 @@ import numpy as np
 import flexdyn
 from flexdyn.solvers.integrator import Scheme, State, newton_step
 from flexdyn.solvers.linalg import solve
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.analysis.simulate import build_motion
+from flexdyn.models.registry import build_model
 
 SCENE = "examples/weng1992_ex1.toml"
 # Exudyn (geometrically exact 2D beam, 4 quadratic elements) on this machine, from the issue.

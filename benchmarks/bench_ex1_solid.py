@@ -17,7 +17,8 @@ import numpy as np
 
 import flexdyn
 from flexdyn.solvers.linalg import factorize
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.analysis.simulate import build_motion
+from flexdyn.models.registry import build_model
 from flexdyn.models.solid.mesh import section
 
 SCENE = "examples/weng1992_ex1.toml"

@@ -17,9 +17,10 @@ from pathlib import Path
 import numpy as np
 
 import flexdyn
-from flexdyn.models.hub import HubBeamModel, simulate_hub
+from flexdyn.analysis.drivers import simulate_hub, simulate_rigid
+from flexdyn.models.hub import HubBeamModel
 from flexdyn.solvers.integrator import Scheme
-from flexdyn.models.rigid import RigidBody, simulate
+from flexdyn.models.rigid import RigidBody
 from flexdyn.analysis.simulate import build_motion
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -62,7 +63,7 @@ def rigid_table(steps=(0.02, 0.01, 0.005, 0.0025)):
     rows = []
     for h in steps:
         start = time.perf_counter()
-        run = simulate(RigidBody(1.0, np.diag(example.MOMENTS), pinned=True), example.OMEGA0, 20.0, h)
+        run = simulate_rigid(RigidBody(1.0, np.diag(example.MOMENTS), pinned=True), example.OMEGA0, 20.0, h)
         wall = time.perf_counter() - start
         L, E = run["angular_momentum"], run["energy"]
         flips = example.flip_times(run["t"], run["omega"][:, 1])

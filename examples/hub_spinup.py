@@ -3,7 +3,7 @@
     python examples/hub_spinup.py [--out DIR] [--set KEY=VALUE]...
 
 Runs ``hub_torque_spinup.toml`` (the hub angle a coordinate, a PD torque
-tracking the Eq. 68 spin-up) with :func:`flexdyn.models.hub.simulate_hub`, and the
+tracking the Eq. 68 spin-up) with :func:`flexdyn.analysis.drivers.simulate_hub`, and the
 same model with the hub angle prescribed to follow Eq. (68) exactly, a
 constraint (:mod:`flexdyn.models.constraints`) whose reaction is the torque the
 prescribed spin-up needs (its beam motion is that of ``weng1992_ex1.toml``).
@@ -20,7 +20,9 @@ import numpy as np
 
 import flexdyn
 from flexdyn.models.constraints import PrescribedCoordinates
-from flexdyn.models.hub import HubBeamModel, TorqueLaw, simulate_hub
+from flexdyn.analysis.drivers import simulate_hub
+from flexdyn.models.hub import HubBeamModel
+from flexdyn.models.torque import TorqueLaw
 from flexdyn.solvers.integrator import Scheme, integrate
 from flexdyn.analysis.simulate import build_motion
 
@@ -28,7 +30,7 @@ HERE = Path(__file__).resolve().parent
 
 
 def hub_run(scene):
-    """Histories of the torque-driven run of a scene (see :func:`flexdyn.models.hub.simulate_hub`) and its reference."""
+    """Histories of the torque-driven run of a scene (see :func:`flexdyn.analysis.drivers.simulate_hub`) and its reference."""
     reference = build_motion(scene)
     model = HubBeamModel.from_scene(scene, reference)
     out = simulate_hub(model, Scheme.from_scene(scene.integrator), scene.time.end, scene.time.step,

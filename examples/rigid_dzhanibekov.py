@@ -25,7 +25,8 @@ from pathlib import Path
 import numpy as np
 from scipy.special import ellipk
 
-from flexdyn.models.rigid import RigidBody, simulate
+from flexdyn.analysis.drivers import simulate_rigid
+from flexdyn.models.rigid import RigidBody
 
 #: Principal moments (kg m^2) and the initial body angular velocity (rad/s): one turn a second
 #: about the intermediate axis, 1 % of it about the smallest.
@@ -63,7 +64,7 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
 
     body = RigidBody(1.0, np.diag(MOMENTS), pinned=True)
-    run = simulate(body, OMEGA0, args.end, args.step)
+    run = simulate_rigid(body, OMEGA0, args.end, args.step)
     flips = flip_times(run["t"], run["omega"][:, 1])
     L, E = run["angular_momentum"], run["energy"]
     summary = {

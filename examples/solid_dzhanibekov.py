@@ -23,7 +23,8 @@ import numpy as np
 from skfem import MeshHex
 
 from flexdyn.solvers.integrator import Scheme, integrate
-from flexdyn.models.rigid import RigidBody, simulate
+from flexdyn.analysis.drivers import simulate_rigid
+from flexdyn.models.rigid import RigidBody
 from flexdyn.models.solid import SolidModel
 from flexdyn.models.solid.free import FreeSolidModel
 
@@ -78,7 +79,7 @@ def run(young, end, step):
     for s in integrate(flexible, Scheme.newmark(), q0, v0, 0.0, end, step):
         record(s.t, s.q, s.v)
     t, omega_y, attitude, P, H, E = (np.array(x) for x in zip(*rows))
-    rigid = simulate(rigid_twin(), np.concatenate([v0[-6:-3], OMEGA0]), end, step)
+    rigid = simulate_rigid(rigid_twin(), np.concatenate([v0[-6:-3], OMEGA0]), end, step)
     turn = np.einsum("nji,njk->nik", attitude, rigid["attitude"])  # R_flex^T R_rigid
     angle = np.arccos(np.clip((np.trace(turn, axis1=1, axis2=2) - 1) / 2, -1.0, 1.0))
     example = _rigid_example()

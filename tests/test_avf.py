@@ -19,12 +19,14 @@ from scipy.integrate import solve_ivp
 import flexdyn
 from flexdyn.errors import SolverError
 from flexdyn.solvers.integrator import Scheme, StepStats, integrate
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.analysis.simulate import build_motion
+from flexdyn.models.registry import build_model
+from flexdyn.models.protocol import DisplacementCoordinates
 
 EX3 = str(Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex3.toml")
 
 
-class Duffing:
+class Duffing(DisplacementCoordinates):
     """m a + k q + k3 q^3 = 0; energy m v^2/2 + k q^2/2 + k3 q^4/4."""
 
     ndof = 1

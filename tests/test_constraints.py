@@ -15,7 +15,7 @@ from test_hub import EX1, hub_model
 
 from flexdyn.models.beam.model import BeamModel
 from flexdyn.models.constraints import Held, PrescribedCoordinates
-from flexdyn.models.hub import TorqueLaw
+from flexdyn.models.torque import TorqueLaw
 from flexdyn.solvers.integrator import Scheme, integrate
 from flexdyn.kinematics.rotations import rotation
 from flexdyn.models.rigid import RigidBody

@@ -5,7 +5,8 @@ import pytest
 
 import flexdyn
 from flexdyn.solvers.equilibrium import static_equilibrium
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.analysis.simulate import build_motion
+from flexdyn.models.registry import build_model
 
 EX1 = "examples/weng1992_ex1.toml"
 RHO_A, EI, L = 1.2, 1.4e4, 10.0

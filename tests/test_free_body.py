@@ -17,9 +17,11 @@ from test_hub import hub_model
 import flexdyn
 from flexdyn.models.beam.model import Section
 from flexdyn.errors import SceneError
-from flexdyn.models.hub import FreeBeamModel, TorqueLaw
+from flexdyn.models.free_beam import FreeBeamModel
+from flexdyn.models.torque import TorqueLaw
 from flexdyn.solvers.integrator import Scheme, integrate
-from flexdyn.models.rigid import RigidBody, simulate
+from flexdyn.analysis.drivers import simulate_rigid as simulate
+from flexdyn.models.rigid import RigidBody
 
 SCENE = ROOT / "examples" / "free_spinning_beam.toml"
 SPIN, DRIFT = 2.0, (1.0, -2.0)

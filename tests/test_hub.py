@@ -18,7 +18,9 @@ import flexdyn
 from flexdyn.kinematics import motion as motions
 from flexdyn.models.beam.model import BeamModel, Section
 from flexdyn.errors import SceneError
-from flexdyn.models.hub import HubBeamModel, TorqueLaw, simulate_hub
+from flexdyn.analysis.drivers import simulate_hub
+from flexdyn.models.hub import HubBeamModel
+from flexdyn.models.torque import TorqueLaw
 from flexdyn.solvers.integrator import Scheme, integrate
 
 EX1 = motions.SpinUp(6.0, 15.0)

@@ -20,6 +20,7 @@ from flexdyn.models.beam.model import BeamModel, Section
 from flexdyn.errors import SolverError
 from flexdyn.solvers.integrator import Scheme, State, StepStats, integrate, newton_step
 from flexdyn.kinematics.motion import SpinUp
+from flexdyn.models.protocol import DisplacementCoordinates
 from helpers import fd_jacobian
 
 from beam_helpers import span, table1_section
@@ -59,7 +60,7 @@ def test_tangent_matches_finite_differences(section, strain, basis, n):
 # -- a one-degree-of-freedom oscillator ---------------------------------------------
 
 
-class Oscillator:
+class Oscillator(DisplacementCoordinates):
     """m a + c v + k q = 0, the model interface of the integrators."""
 
     ndof = 1
@@ -165,7 +166,7 @@ def test_trapezoidal_conserves_energy_exactly():
 # -- (d) step reduction and failure -------------------------------------------------------
 
 
-class HardeningSpring:
+class HardeningSpring(DisplacementCoordinates):
     """m a + k q0 sinh(q/q0) = 0: stiffness grows 27-fold at q = 1 (q0 = 0.3)."""
 
     ndof = 1

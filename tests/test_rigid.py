@@ -14,7 +14,8 @@ from test_examples import load
 
 from flexdyn.solvers.integrator import Scheme
 from flexdyn.kinematics.rotations import rotation, tangent_operator
-from flexdyn.models.rigid import RigidBody, simulate
+from flexdyn.analysis.drivers import simulate_rigid as simulate
+from flexdyn.models.rigid import RigidBody
 
 ATTITUDE = rotation(np.array([0.7, -1.9, 2.4]))  # an arbitrary starting attitude (a 3.2 rad turn)
 

@@ -16,7 +16,8 @@ from scipy.sparse.linalg import eigsh, spsolve
 
 import flexdyn
 from flexdyn.solvers.integrator import Scheme, StepStats, initial_acceleration, integrate
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.analysis.simulate import build_motion
+from flexdyn.models.registry import build_model
 from flexdyn.models.solid.mesh import section
 
 EX1 = "examples/weng1992_ex1.toml"

@@ -14,7 +14,8 @@ import pytest
 
 import flexdyn
 from flexdyn.solvers.equilibrium import static_equilibrium
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.analysis.simulate import build_motion
+from flexdyn.models.registry import build_model
 
 EX1 = str(Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex1.toml")
 E, I, L = 7.0e10, 2.0e-7, 10.0

@@ -9,7 +9,8 @@ import pytest
 import flexdyn
 from flexdyn.solvers.equilibrium import static_equilibrium
 from flexdyn.scene import scene_from_dict
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.analysis.simulate import build_motion
+from flexdyn.models.registry import build_model
 
 EX1 = "examples/weng1992_ex1.toml"
 DISK = "examples/spinning_disk.toml"

@@ -48,7 +48,8 @@ import scipy.sparse as sp
 from ..solvers.equilibrium import static_equilibrium
 from ..solvers.linalg import factorize
 from ..kinematics.motion import ConstantSpin
-from .simulate import MODELS, build_model, build_motion
+from ..models.registry import MODELS, build_model
+from .simulate import build_motion
 from ..errors import SceneError, SolverError
 
 __all__ = ["ModesResult", "modes", "steady_state", "linearize", "frozen_modes", "spectrum", "stiffness_indicator",

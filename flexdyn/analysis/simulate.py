@@ -32,10 +32,9 @@ from ..errors import SceneError, SolverError
 from ..solvers.integrator import Scheme, StepStats, integrate
 from ..io.history import HistoryWriter, plot_history, write_json
 from ..io.progress import Progress
+from ..models.registry import build_model, model_class
 
-__all__ = ["Result", "run", "build_motion", "build_model", "model_class", "MODELS"]
-
-MODELS = ("beam", "solid")
+__all__ = ["Result", "run", "build_motion"]
 VTK_FRAMES = 200  #: frames of a VTK series when output.vtk_every is not set
 
 
@@ -81,41 +80,6 @@ def build_motion(scene):
         except (OSError, ValueError) as exc:
             raise SceneError(f"cannot read the spin table: {exc}", source=scene.source, key="motion.table")
     return motion.with_base_acceleration(m.base_acceleration)
-
-
-def model_class(scene, model):
-    """The class of the chosen path (imported here, so that run timings exclude imports)."""
-    if model == "beam" and scene.hub.torque != "prescribed":
-        from ..models.hub import FreeBeamModel, HubBeamModel
-
-        return FreeBeamModel if scene.hub.free else HubBeamModel
-    if model == "beam":
-        from ..models.beam import BeamModel
-
-        return BeamModel
-    if model == "rigid":
-        from ..models.rigid import RigidBody
-
-        return RigidBody
-    if model == "solid" and scene.hub.torque != "prescribed":
-        raise SceneError("a torque-driven hub needs the beam path (--model beam)", source=scene.source,
-                         key="hub.torque")
-    if model == "solid":
-        from ..models.solid import SolidModel
-
-        return SolidModel
-    raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)} or rigid",
-                     source=scene.source, key="--model")
-
-
-def build_model(scene, model, motion):
-    """The discrete model of a scene on the chosen path; its input errors name the scene file."""
-    try:
-        return model_class(scene, model).from_scene(scene, motion)
-    except SceneError as exc:
-        if exc.source is not None:
-            raise
-        raise SceneError(exc.message, source=scene.source, key=exc.key) from exc
 
 
 def _step_warnings(scene):
@@ -166,8 +130,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
     scheme = Scheme.from_scene(scene.integrator)
-    q0 = system.initial_displacement(scene.initial.shape, scene.initial.amplitude)
-    v0 = system.initial_velocity() if hasattr(system, "initial_velocity") else np.zeros_like(q0)
+    q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)
     setup_s = time.perf_counter() - start
 
     summary = {
@@ -184,7 +147,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         "status": "running",
         "message": "",
         "terms": list(system.terms),
-        "warnings": list(getattr(system, "warnings", [])) + _step_warnings(scene),
+        "warnings": list(system.warnings) + _step_warnings(scene),
         "integrator": scheme.describe(),
         "motion": motion.describe(),
         "max_displacement": 0.0,
@@ -199,7 +162,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         writer = HistoryWriter(out / "history.csv", system.probe_names)
-        if hasattr(system, "rigid_history"):  # hub angle, speed, torque ... of a model with rigid coordinates
+        if system.rigid_columns:  # hub angle, speed, torque ... of a model with rigid coordinates
             rigid_writer = HistoryWriter(out / "rigid.csv", (), columns=["t", *system.rigid_columns])
         write_json(out / "summary.json", summary)
         if vtk_every:
@@ -220,7 +183,6 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     bar = Progress(scene.time.end, enabled=progress)
     state = failure = None
     bound = scene.max_displacement or system.size
-    inverted = getattr(system, "smallest_jacobian", None)
     try:
         steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step,
                           scene.integrator.tolerance, scene.integrator.max_iterations,
@@ -228,12 +190,9 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
                           error_tolerance=scene.time.tolerance if scene.time.adaptive else None)
         for state in steps:
             largest = system.max_displacement(state.q)
-            jacobian = inverted(state.q) if inverted else None
-            if jacobian is not None and jacobian <= 0.0:
-                raise SolverError(
-                    f"an element turned inside out at t = {state.t:.6g} s (smallest det F = {jacobian:.3g}): "
-                    "Saint Venant-Kirchhoff's stress falls past its compression limit (E/(3 sqrt 3) nominal), "
-                    "so the solution from here on is not physical; the history ends at the step before")
+            inadmissible = system.check_state(state.t, state.q)
+            if inadmissible:
+                raise SolverError(inadmissible)
             if monitor:
                 monitor(system, state)
             summary["max_displacement"] = max(summary["max_displacement"], largest)

@@ -14,7 +14,10 @@ constraint must supply (:meth:`PrescribedCoordinates.reactions`): the hub
 torque of a prescribed spin, the pin force.
 """
 
+import dataclasses
+
 import numpy as np
+import scipy.sparse as sp
 
 __all__ = ["Held", "PrescribedCoordinates", "VelocityConstraints", "KnifeEdge"]
 
@@ -46,6 +49,12 @@ class PrescribedCoordinates:
         Coordinate index (negative counts from the end) -> an object with
         ``angle(t)``, ``rate(t)``, ``acceleration(t)`` (a :class:`Held` value or
         a :mod:`flexdyn.kinematics.motion` rotation for an angle).
+
+    The model interface (:class:`flexdyn.models.protocol.Model`) is the model's on the free
+    coordinates.  What reads coordinates without a time (probes, VTK, the state check) fills
+    the prescribed ones at the time of the last accepted step (:meth:`accept`; at first that
+    of :meth:`initial_state`).  A prescribed coordinate must not be one that the model's own
+    ``accept`` changes (a rotation increment on the rotation group).
     """
 
     def __init__(self, model, prescribed):
@@ -55,7 +64,11 @@ class PrescribedCoordinates:
         self.free = np.array([i for i in range(n) if i not in self.fixed])
         self._fixed = np.array(sorted(self.fixed))
         self.ndof = self.free.size
-        self.terms = model.terms
+        self.terms, self.warnings, self.probe_names = model.terms, model.warnings, model.probe_names
+        self.size, self.rigid_columns = model.size, model.rigid_columns
+        self.coordinate_kinds = tuple(model.coordinate_kinds[i] for i in self.free)
+        self.coordinate_scales = np.asarray(model.coordinate_scales)[self.free]
+        self.time = 0.0  # of the last accepted step
 
     def full(self, t, u, derivative=0):
         """The model's coordinates (``derivative`` 0), velocities (1) or accelerations (2) from the free ones."""
@@ -72,15 +85,51 @@ class PrescribedCoordinates:
         return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
-        """The free rows and columns of the model's residual and tangent, Eq. (56)."""
-        r, J = self.model.evaluate(t, *self._full_state(t, q, v, a), cq, cv, ca)
+        """The free rows and columns of the model's residual and tangent, Eq. (56) (the tangent is
+        None when ``tangent`` is False)."""
+        r, J = self.model.evaluate(t, *self._full_state(t, q, v, a), cq, cv, ca, tangent)
         free = self.free
-        return r[free], J[np.ix_(free, free)]
+        return r[free], (None if J is None or not tangent else J[np.ix_(free, free)])
 
     def reactions(self, t, q, v, a):
         """Generalized constraint forces: the fixed rows of the residual (N or N m), which the constraint supplies."""
         r = self.model.residual(t, *self._full_state(t, q, v, a))
         return r[self._fixed]
+
+    # -- the rest of the model interface, on the free coordinates ---------------------------
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """The model's initial state on the free coordinates."""
+        self.time = t
+        q0, v0 = self.model.initial_state(shape, amplitude, t)
+        return q0[self.free], v0[self.free]
+
+    def accept(self, state):
+        """The model's ``accept`` on the full state; remembers the step's time."""
+        t, free = state.t, self.free
+        full = dataclasses.replace(state, q=self.full(t, state.q, 0), v=self.full(t, state.v, 1),
+                                   a=self.full(t, state.a, 2), x=self.full(t, state.x, 2))
+        new = self.model.accept(full)
+        self.time = t
+        return dataclasses.replace(new, q=new.q[free], v=new.v[free], a=new.a[free], x=new.x[free])
+
+    def probe(self, q):
+        return self.model.probe(self.full(self.time, q))
+
+    def max_displacement(self, q):
+        return self.model.max_displacement(self.full(self.time, q))
+
+    def check_state(self, t, q):
+        return self.model.check_state(t, self.full(t, q))
+
+    def vtk_geometry(self):
+        return self.model.vtk_geometry()
+
+    def vtk_fields(self, q, v):
+        return self.model.vtk_fields(self.full(self.time, q), self.full(self.time, v, 1))
+
+    def rigid_history(self, t, q, v):
+        return self.model.rigid_history(t, self.full(t, q), self.full(t, v, 1))
 
 
 class VelocityConstraints:
@@ -107,13 +156,30 @@ class VelocityConstraints:
         An object with ``count``, ``matrix(t, q)`` (A, (m, n)), ``rhs(t)`` and ``rhs_rate(t)`` (b and
         b', (m,)), ``velocity_gradient(t, q, v)`` (d(A(q) v)/dq, (m, n)) and
         ``force_gradient(t, q, lam)`` (d(A(q)^T lam)/dq, (n, n)); e.g. :class:`KnifeEdge`.
+
+    The multipliers' entries are coordinates of kind ``"multiplier"``: the scale of
+    ``lambda_k`` (:attr:`coordinate_scales`, N per m/s^2) is the force whose acceleration
+    ``M^-1 A^T e_k`` (``M`` the model's mass matrix at its initial state) moves the model's
+    scaled coordinates by one unit, so that Newton's convergence test on ``lambda`` does not
+    depend on how the constraint rows are scaled.  The rest of the model interface is the model's.
     """
 
     def __init__(self, model, constraint):
         self.model, self.constraint = model, constraint
         self.n = model.ndof
         self.ndof = self.n + constraint.count
-        self.terms = model.terms
+        self.terms, self.warnings, self.probe_names = model.terms, model.warnings, model.probe_names
+        self.size, self.rigid_columns = model.size, model.rigid_columns
+        self.coordinate_kinds = tuple(model.coordinate_kinds) + ("multiplier",) * constraint.count
+        self.coordinate_scales = np.concatenate([model.coordinate_scales, self._multiplier_scales()])
+
+    def _multiplier_scales(self):
+        """``1 / max_i |(M^-1 A^T)_ik| / s_i`` per multiplier ``k`` (``s`` the model's scales)."""
+        q0, v0 = self.model.initial_state()
+        M = self.model.evaluate(0.0, q0, v0, np.zeros(self.n), 0.0, 0.0, 1.0)[1]
+        M = M.toarray() if sp.issparse(M) else np.asarray(M)
+        reach = np.linalg.solve(M, self.constraint.matrix(0.0, q0).T)  # (n, m): acceleration per unit lambda
+        return 1.0 / (np.abs(reach) / np.asarray(self.model.coordinate_scales)[:, None]).max(axis=0)
 
     def _split(self, x):
         return x[:self.n], x[self.n:]
@@ -122,14 +188,16 @@ class VelocityConstraints:
         """Residual rows ``R + A^T lambda`` and the constraint rows, and their combined tangent."""
         c, n = self.constraint, self.n
         (qm, _), (vm, _), (am, lam) = self._split(q), self._split(v), self._split(a)
-        r, J = self.model.evaluate(t, qm, vm, am, cq, cv, ca)
-        J = J.toarray() if hasattr(J, "toarray") else np.asarray(J)
+        r, J = self.model.evaluate(t, qm, vm, am, cq, cv, ca, tangent)
         A = c.matrix(t, qm)
         D = c.velocity_gradient(t, qm, vm)
         if cq == 0.0 and cv == 0.0:  # consistent initial accelerations: the constraint's time derivative
             g, G = A @ am + D @ vm + c.rhs_rate(t), ca * A
         else:
             g, G = A @ vm + c.rhs(t), cq * D + cv * A
+        if not tangent:
+            return np.concatenate([r + A.T @ lam, g]), None
+        J = J.toarray() if sp.issparse(J) else np.asarray(J)
         out = np.zeros((self.ndof, self.ndof))
         out[:n, :n] = J + cq * c.force_gradient(t, qm, lam)
         out[:n, n:] = ca * A.T
@@ -148,6 +216,39 @@ class VelocityConstraints:
         """``v`` of the model with zeros for the multipliers' entries."""
         return np.concatenate([v, np.zeros(self.constraint.count)])
 
+    # -- the rest of the model interface: the model's, on its own coordinates ----------------
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """The model's initial state, zeros in the multipliers' entries."""
+        q0, v0 = self.model.initial_state(shape, amplitude, t)
+        return np.concatenate([q0, np.zeros(self.constraint.count)]), self.initial_velocity(v0)
+
+    def accept(self, state):
+        """The model's ``accept`` on its own coordinates."""
+        n = self.n
+        own = self.model.accept(dataclasses.replace(state, q=state.q[:n], v=state.v[:n], a=state.a[:n],
+                                                    x=state.x[:n]))
+        return dataclasses.replace(own, **{k: np.concatenate([getattr(own, k), getattr(state, k)[n:]])
+                                           for k in ("q", "v", "a", "x")})
+
+    def probe(self, q):
+        return self.model.probe(q[:self.n])
+
+    def max_displacement(self, q):
+        return self.model.max_displacement(q[:self.n])
+
+    def check_state(self, t, q):
+        return self.model.check_state(t, q[:self.n])
+
+    def vtk_geometry(self):
+        return self.model.vtk_geometry()
+
+    def vtk_fields(self, q, v):
+        return self.model.vtk_fields(q[:self.n], v[:self.n])
+
+    def rigid_history(self, t, q, v):
+        return self.model.rigid_history(t, q[:self.n], v[:self.n])
+
 
 class KnifeEdge:
     """A knife edge (skate) at the reference point G of a planar body: no velocity across the blade.
@@ -156,7 +257,7 @@ class KnifeEdge:
     ``-sin(theta) X' + cos(theta) Y' = 0``: nonholonomic (the body reaches any ``X, Y, theta``).
     With the mass centre a distance ``c`` ahead of G this is Chaplygin's sleigh.  ``indices``: the
     coordinates ``theta, X, Y`` of the model (default: the last three, as in
-    :class:`flexdyn.models.hub.FreeBeamModel`).
+    :class:`flexdyn.models.free_beam.FreeBeamModel`).
     """
 
     count = 1

@@ -25,69 +25,26 @@ motion conserves ``E = T + U`` up to the work of the hub torque,
 ``T = q'.M q'/2 + w g(q).q' + w^2 (J_hub + J(q))/2`` (:meth:`HubBeamModel.energy`), and
 of the loads (:meth:`HubBeamModel.load_power`).
 
-Torque laws (:class:`TorqueLaw`): a constant, a table ``t, torque`` (linear
-interpolation, ends held), or a PD law tracking a reference rotation (the
-scene's ``[motion]``: the spin-up of Eq. 68, a table or a constant rate),
-``tau = J_ff w_ref' + k_d (w_ref - w) + k_p (theta_ref - theta)``, with the
-feed-forward inertia ``J_ff = J_hub + J_0`` of the undeformed assembly.
+The torque laws are :class:`flexdyn.models.torque.TorqueLaw`; the free-floating
+variant is :class:`flexdyn.models.free_beam.FreeBeamModel`; the driver that
+integrates a hub and records its energy balance is
+:func:`flexdyn.analysis.drivers.simulate_hub`.
 """
+
+import math
 
 import numpy as np
 
-from ..kinematics import motion as motions
 from ..errors import SceneError
+from ..kinematics import motion as motions
+from .beam import BeamModel
+from .protocol import ROTATION_TERMS, VectorSpaceDefaults
+from .torque import TorqueLaw
 
-__all__ = ["TorqueLaw", "HubBeamModel", "FreeBeamModel", "simulate_hub"]
-
-
-class TorqueLaw:
-    """Hub torque ``tau(t, theta, w)`` (N m) and its derivatives in ``theta`` and ``w``.
-
-    Parameters
-    ----------
-    kind : {"constant", "table", "pd"}
-    value : float
-        The constant torque (N m).
-    times, torques : array_like
-        The table (s, N m).
-    reference : flexdyn.kinematics.motion.AxisSpin
-        The rotation a PD law tracks.
-    kp, kd : float
-        PD gains (N m/rad, N m s/rad).
-    feedforward : float
-        ``J_ff`` (kg m^2) multiplying the reference acceleration.
-    """
-
-    def __init__(self, kind, value=0.0, times=None, torques=None, reference=None, kp=0.0, kd=0.0,
-                 feedforward=0.0):
-        if kind not in ("constant", "table", "pd"):
-            raise ValueError(f"unknown torque law {kind!r}")
-        self.kind, self.value = kind, float(value)
-        self.times = None if times is None else np.asarray(times, dtype=float)
-        self.torques = None if torques is None else np.asarray(torques, dtype=float)
-        self.reference, self.kp, self.kd, self.feedforward = reference, float(kp), float(kd), float(feedforward)
-
-    def __call__(self, t, theta, w):
-        """``(tau, dtau/dtheta, dtau/dw)``."""
-        if self.kind == "constant":
-            return self.value, 0.0, 0.0
-        if self.kind == "table":
-            return float(np.interp(t, self.times, self.torques)), 0.0, 0.0
-        ref = self.reference
-        tau = (self.feedforward * ref.acceleration(t) + self.kd * (ref.rate(t) - w)
-               + self.kp * (ref.angle(t) - theta))
-        return tau, -self.kp, -self.kd
-
-    def describe(self):
-        out = {"kind": self.kind}
-        if self.kind == "constant":
-            out["value"] = self.value
-        elif self.kind == "pd":
-            out.update(kp=self.kp, kd=self.kd, feedforward=self.feedforward, reference=self.reference.describe())
-        return out
+__all__ = ["HubBeamModel"]
 
 
-class HubBeamModel:
+class HubBeamModel(VectorSpaceDefaults):
     """Beam of :class:`flexdyn.models.beam.BeamModel` on a hub whose angle is a coordinate (the last).
 
     Parameters
@@ -100,6 +57,9 @@ class HubBeamModel:
         The applied hub torque.
     initial_speed : float
         Hub rate at t = 0 (rad/s).
+
+    The hub angle's coordinate scale is ``1 / reach`` (rad), ``reach`` (m) the largest
+    distance of the centre line from the axis: the rotation that moves it by 1 m.
     """
 
     def __init__(self, beam, inertia, torque, initial_speed=0.0):
@@ -112,11 +72,14 @@ class HubBeamModel:
         X = beam.root_offset + span.s
         rotary = section.rhoI * span.w.sum() if "rotary_inertia" in beam.terms else 0.0
         self.beam_inertia = float(section.rhoA * span.w @ (X * X) + rotary)  # J_0
+        reach = max(abs(beam.root_offset), abs(beam.root_offset + span.length))
+        self.coordinate_kinds = beam.coordinate_kinds + ("angle",)
+        self.coordinate_scales = np.append(beam.coordinate_scales, 1.0 / reach)
+        self.warnings, self.size = beam.warnings, beam.size
 
     @classmethod
     def from_scene(cls, scene, motion):
         """The hub model of a scene with ``hub.torque`` other than ``"prescribed"``; ``motion`` is the PD target."""
-        from .beam import BeamModel
 
         hub = scene.hub
         for key, given, why in (
@@ -125,23 +88,9 @@ class HubBeamModel:
             if given:
                 raise SceneError(f"not supported with a torque-driven hub (hub.torque = {hub.torque!r}): {why}",
                                  source=scene.source, key=key)
-        frame = motions.ConstantSpin(hub.initial_speed)
-        frame.spinning = frame.accelerating = True  # the rate is an unknown: every inertia term is needed
-        beam = BeamModel.from_scene(scene, frame)
+        beam = BeamModel.from_scene(scene, motions.ConstantSpin(hub.initial_speed), frame_terms=ROTATION_TERMS)
         model = cls(beam, hub.inertia, None, hub.initial_speed)
-        if hub.torque == "constant":
-            law = TorqueLaw("constant", hub.torque_value)
-        elif hub.torque == "table":
-            try:
-                data = np.genfromtxt(hub.torque_table, delimiter=",", names=True)
-                law = TorqueLaw("table", times=np.atleast_1d(data["t"]), torques=np.atleast_1d(data["torque"]))
-            except (OSError, ValueError, TypeError) as exc:
-                raise SceneError(f"cannot read the torque table (columns t,torque): {exc}",
-                                 source=scene.source, key="hub.torque_table") from None
-        else:
-            law = TorqueLaw("pd", reference=motion, kp=hub.kp, kd=hub.kd,
-                            feedforward=(hub.inertia + model.beam_inertia) if hub.feedforward else 0.0)
-        model.torque = law
+        model.torque = TorqueLaw.from_scene(scene, motion, hub.inertia + model.beam_inertia)
         return model
 
     # -- pieces of the hub row ----------------------------------------------------------
@@ -164,12 +113,13 @@ class HubBeamModel:
         return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
-        """Residual (Eq. 67 rows, then the hub row) and ``cq dR/dq + cv dR/dv + ca dR/da`` (dense)."""
+        """Residual (Eq. 67 rows, then the hub row) and ``cq dR/dq + cv dR/dv + ca dR/da`` (dense;
+        None when ``tangent`` is False)."""
         b = self.beam
         qe, theta = self._split(q)
         ve, w = self._split(v)
         ae, wd = self._split(a)
-        re, Jee = b.evaluate_spin(t, w, wd, qe, ve, ae, cq, cv, ca)
+        re, Jee = b.evaluate_in_frame(turning(t, theta, w, wd), qe, ve, ae, cq, cv, ca, tangent)
         g = self.coupling(qe)
         p = b.centrifugal_load + b.softening @ qe
         inertia = self.axis_inertia(qe)
@@ -179,6 +129,8 @@ class HubBeamModel:
         r[:-1] = re
         moment, arm = b.load_moment  # of the body-fixed loads (Eqs. 36, 39) about the axis
         r[-1] = wd * inertia + 2.0 * w * (p @ ve) + g @ ae - tau - moment - arm @ qe
+        if not tangent:
+            return r, None
         J = np.empty((n, n))
         J[:-1, :-1] = Jee
         J[:-1, -1] = cv * (b.gyroscopic @ ve - 2.0 * w * p) + ca * g
@@ -224,6 +176,10 @@ class HubBeamModel:
     def max_displacement(self, q):
         return self.beam.max_displacement(self._split(q)[0])
 
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """``(q0, v0)``: :meth:`initial_displacement` and :meth:`initial_velocity`."""
+        return self.initial_displacement(shape, amplitude, t), self.initial_velocity()
+
     def initial_displacement(self, shape, amplitude, t=0.0):
         """The beam's initial deflection (at the initial hub speed) and ``theta = 0``."""
         return np.append(self.beam.initial_displacement(shape, amplitude, t), 0.0)
@@ -234,190 +190,16 @@ class HubBeamModel:
         v[-1] = self.initial_speed
         return v
 
-    def vtk_geometry(self, points=None):
-        return self.beam.vtk_geometry(points)
+    def vtk_geometry(self):
+        return self.beam.vtk_geometry()
 
     def vtk_fields(self, q, v):
         return self.beam.vtk_fields(self._split(q)[0], self._split(v)[0])
 
 
-def simulate_hub(model, scheme, t_end, step, q0=None, tolerance=1e-10):
-    """Integrate a hub model; histories of the hub and the energy balance.
-
-    Returns
-    -------
-    dict
-        ``t``, ``theta`` (rad), ``omega`` (rad/s), ``torque`` (N m), ``probes``
-        (n, n_probes, 3 body-frame displacements, m), ``energy`` (J, kinetic plus
-        elastic), ``work`` (J, of the hub torque and the body-fixed loads, by the
-        trapezoidal rule on the step's end points, the quadrature of the trapezoidal scheme),
-        ``angular_momentum`` (N m s, about the axis).
-    """
-    from ..solvers.integrator import integrate
-
-    q0 = np.zeros(model.ndof) if q0 is None else np.asarray(q0, dtype=float)
-    v0 = model.initial_velocity()
-    out = {key: [] for key in ("t", "theta", "omega", "torque", "probes", "energy", "work", "angular_momentum")}
-    power = []
-
-    def record(t, q, v):
-        tau = model.torque(t, q[-1], v[-1])[0]
-        power.append(tau * v[-1] + model.load_power(q, v))
-        work = out["work"][-1] + 0.5 * (t - out["t"][-1]) * (power[-1] + power[-2]) if out["t"] else 0.0
-        values = (t, q[-1], v[-1], tau, model.probe(q), model.energy(q, v), work, model.angular_momentum(q, v))
-        for key, value in zip(out, values):
-            out[key].append(value)
-
-    record(0.0, q0, v0)
-    for state in integrate(model, scheme, q0, v0, 0.0, t_end, step, tolerance):
-        record(state.t, state.q, state.v)
-    return {key: np.array(value) for key, value in out.items()}
-
-
-_TURN = np.array([[0.0, -1.0], [1.0, 0.0]])  # k x, in the plane
-
-
-def _planar(theta):
-    """Rotation body -> inertial by ``theta`` about ``z``, in the plane."""
-    c, s = np.cos(theta), np.sin(theta)
-    return np.array([[c, -s], [s, c]])
-
-
-def _cross(a, b):
-    return a[0] * b[1] - a[1] * b[0]
-
-
-class FreeBeamModel:
-    """A free-floating planar body: a rigid hub at G with the beam clamped to it, G free in the plane.
-
-    Coordinates: the beam's, the hub angle ``theta`` (as in
-    :class:`HubBeamModel`), then ``r_G = (X, Y)`` (inertial, m).  With the
-    velocity coefficients ``gamma^G`` of ``X`` and ``Y`` (Eq. 27) Eq. (51) adds
-    the base-translation load ``rho A (A r_G'')`` to the elastic rows (the
-    beam's own term), the moment ``(k x s) . A r_G''`` of the first moment
-    ``s = int rho A (X + u, v) ds`` to the hub row, and two rows of linear
-    momentum,
-
-        m r_G'' + A^T (s'' + 2 w k x s' + w' k x s - w^2 s) = 0,
-
-    ``m`` the hub's mass plus the beam's.  Gravity ``g`` (in the plane,
-    inertial) enters as ``r_G'' - g`` in place of ``r_G''`` (Eq. 36: its
-    generalized forces are those of a base acceleration ``-g``).  A rigid body is
-    the limit of an infinitely stiff beam (compare :class:`flexdyn.models.rigid.RigidBody`,
-    Eq. 59); pinning G (:mod:`flexdyn.models.constraints`) gives the hub, under gravity too.
-    """
-
-    def __init__(self, hub, hub_mass=0.0, velocity=(0.0, 0.0), gravity=(0.0, 0.0)):
-        self.hub = hub
-        beam = hub.beam
-        self.ndof = hub.ndof + 2
-        self.terms = hub.terms + ("free_translation",)
-        self.probe_names = beam.probe_names
-        self.first = beam._translation  # (2, n): s = s0 + B q
-        self.s0 = np.array([beam.section.rhoA * beam.span.w @ (beam.root_offset + beam.span.s), 0.0])
-        self.mass = float(hub_mass + beam.section.rhoA * beam.span.w.sum())
-        self.velocity = np.asarray(velocity, dtype=float)
-        self.gravity = np.asarray(gravity, dtype=float)
-        if any(self.gravity):
-            self.terms += ("gravity",)
-
-    @classmethod
-    def from_scene(cls, scene, motion):
-        """The free body of a scene with ``hub.free = true`` (``hub.mass``, ``hub.initial_velocity``,
-        the in-plane ``loads.gravity``)."""
-        if scene.loads.gravity[2]:
-            raise SceneError("the planar free body takes gravity in its plane (X, Y); the Z component must be 0",
-                             source=scene.source, key="loads.gravity")
-        return cls(HubBeamModel.from_scene(scene, motion), scene.hub.mass, scene.hub.initial_velocity,
-                   scene.loads.gravity[:2])
-
-    def _parts(self, x):
-        return x[:-2], x[-2:]
-
-    def residual(self, t, q, v, a):
-        return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0)[0]
-
-    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
-        """Residual (elastic rows, hub row, the two momentum rows) and the combined tangent (dense)."""
-        (qh, _), (vh, _), (ah, rdd) = self._parts(q), self._parts(v), self._parts(a)
-        rh, Jh = self.hub.evaluate(t, qh, vh, ah, cq, cv, ca)
-        B, S, m = self.first, _TURN, self.mass
-        qe, ve, ae = qh[:-1], vh[:-1], ah[:-1]
-        theta, w, wd = qh[-1], vh[-1], ah[-1]
-        R = _planar(theta)
-        s = self.s0 + B @ qe
-        e = R.T @ (rdd - self.gravity)  # body components of r_G'' - g
-        force = self.hub.beam.load_resultant  # body-fixed loads, body components
-        moment = B @ ae + 2.0 * w * S @ (B @ ve) + wd * S @ s - w * w * s
-        n, ne = self.ndof, qe.size
-        r = np.empty(n)
-        r[:-2] = rh
-        r[:ne] += B.T @ e
-        r[ne] += (S @ s) @ e
-        r[-2:] = m * (rdd - self.gravity) + R @ (moment - force)
-        J = np.zeros((n, n))
-        J[:-2, :-2] = Jh
-        J[:ne, ne] += cq * (-B.T @ (S @ e))
-        J[:ne, -2:] = ca * B.T @ R.T
-        J[ne, :ne] += cq * (B.T @ (S.T @ e))
-        J[ne, ne] += cq * (-(s @ e))
-        J[ne, -2:] = ca * R @ S @ s
-        J[-2:, :ne] = R @ (cq * (wd * S @ B - w * w * B) + cv * 2.0 * w * S @ B + ca * B)
-        J[-2:, ne] = cq * R @ S @ (moment - force) + cv * R @ (2.0 * S @ (B @ ve) - 2.0 * w * s) + ca * R @ S @ s
-        J[-2:, -2:] = ca * m * np.eye(2)
-        return r, J
-
-    def momentum(self, q, v):
-        """Linear momentum ``m r_G' + A^T (s' + w k x s)`` (N s), inertial components."""
-        (qh, _), (vh, rd) = self._parts(q), self._parts(v)
-        return self.mass * rd + _planar(qh[-1]) @ self._relative_momentum(qh, vh)
-
-    def _relative_momentum(self, qh, vh):
-        return self.first @ vh[:-1] + vh[-1] * _TURN @ (self.s0 + self.first @ qh[:-1])
-
-    def angular_momentum(self, q, v):
-        """Angular momentum about the inertial origin, about ``z`` (N m s)."""
-        (qh, rG), (vh, rd) = self._parts(q), self._parts(v)
-        R = _planar(qh[-1])
-        s = self.s0 + self.first @ qh[:-1]
-        return float(self.hub.angular_momentum(qh, vh) + self.mass * _cross(rG, rd)
-                     + _cross(rG, R @ self._relative_momentum(qh, vh)) + _cross(R @ s, rd))
-
-    def energy(self, q, v):
-        """Kinetic plus elastic energy, plus the potential ``-g . (m r_G + A^T s)`` of gravity (J)."""
-        (qh, rG), (vh, rd) = self._parts(q), self._parts(v)
-        R = _planar(qh[-1])
-        potential = -self.gravity @ (self.mass * rG + R @ (self.s0 + self.first @ qh[:-1]))
-        return float(self.hub.energy(qh, vh) + 0.5 * self.mass * rd @ rd
-                     + rd @ R @ self._relative_momentum(qh, vh) + potential)
-
-    rigid_columns = HubBeamModel.rigid_columns + ("X", "Y", "Xdot", "Ydot")
-
-    def rigid_history(self, t, q, v):
-        """A row of ``rigid.csv``: the hub's, with the energy of the free body, then ``r_G`` and ``r_G'``."""
-        row = self.hub.rigid_history(t, q[:-2], v[:-2])
-        row[-1] = self.energy(q, v)
-        return [*row, *q[-2:], *v[-2:]]
-
-    def initial_velocity(self):
-        """The hub's initial velocities and ``r_G'``."""
-        return np.concatenate([self.hub.initial_velocity(), self.velocity])
-
-    def initial_displacement(self, shape, amplitude, t=0.0):
-        """The hub model's initial coordinates and ``r_G = 0``."""
-        return np.append(self.hub.initial_displacement(shape, amplitude, t), [0.0, 0.0])
-
-    def vtk_geometry(self, points=None):
-        return self.hub.vtk_geometry(points)
-
-    def vtk_fields(self, q, v):
-        return self.hub.vtk_fields(q[:-2], v[:-2])
-
-    def probe(self, q):
-        return self.hub.probe(q[:-2])
-
-    def max_displacement(self, q):
-        return self.hub.max_displacement(q[:-2])
-
-    def strain_energy(self, q):
-        return self.hub.strain_energy(q[:-2])
+def turning(t, theta, w, wd):
+    """The frame state of a body frame at angle ``theta`` (rad), rate ``w`` (rad/s) and its rate
+    ``wd`` (rad/s^2) about ``z``, its origin at rest (:class:`flexdyn.kinematics.motion.FrameState`)."""
+    c, s = math.cos(theta), math.sin(theta)
+    attitude = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])  # A: inertial -> body
+    return motions.FrameState(t, np.array([0.0, 0.0, w]), np.array([0.0, 0.0, wd]), attitude, np.zeros(3))

@@ -38,7 +38,7 @@ import numpy as np
 
 from ..kinematics.rotations import rotation, skew, tangent_operator
 
-__all__ = ["RigidBody", "simulate"]
+__all__ = ["RigidBody"]
 
 
 class RigidBody:
@@ -63,15 +63,20 @@ class RigidBody:
         Constant torque about G, body components (N m).
     pinned : bool
         G held fixed in inertial space: three coordinates (the rotation) only.
+    size : float, optional
+        A length of the body (m): the divergence bound of a run and the reach that scales the
+        rotation coordinates (``1 / size`` rad); default: the radius of gyration about G,
+        ``sqrt(tr I / 2 m)``.
 
-    Coordinates ``q``: ``(r_G, psi)``, or ``psi`` when pinned; velocities
-    ``(r_G', omega)``, or ``omega``.
+    Coordinates ``q``: ``(r_G, psi)``, or ``psi`` when pinned (kinds ``"displacement"`` and
+    ``"angle"``); velocities ``(r_G', omega)``, or ``omega``.
     """
 
     terms = ("rigid_body",)
+    warnings = ()
 
     def __init__(self, mass, inertia, center=(0.0, 0.0, 0.0), attitude=None, position=(0.0, 0.0, 0.0),
-                 gravity=(0.0, 0.0, 0.0), force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0), pinned=False):
+                 gravity=(0.0, 0.0, 0.0), force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0), pinned=False, size=None):
         self.mass = float(mass)
         self.inertia = np.asarray(inertia, dtype=float).reshape(3, 3)
         self.center = np.asarray(center, dtype=float)
@@ -83,6 +88,12 @@ class RigidBody:
         self.pinned = bool(pinned)
         self.ndof = 3 if self.pinned else 6
         self._rows = slice(3, 6) if self.pinned else slice(0, 6)
+        self.size = float(size) if size else float(np.sqrt(np.trace(self.inertia) / (2.0 * self.mass)))
+        self.coordinate_kinds = ("displacement",) * (self.ndof - 3) + ("angle",) * 3
+        self.coordinate_scales = np.concatenate([np.ones(self.ndof - 3), np.full(3, 1.0 / self.size)])
+        self.probe_names, self._probes = [], np.zeros((0, 3))
+        self._geometry = (self.position[None, :].copy(), [("vertex", np.zeros((1, 1), dtype=int))])  # G
+        self._speeds = np.zeros(self.ndof)
 
     @classmethod
     def from_scene(cls, scene, motion):
@@ -104,12 +115,12 @@ class RigidBody:
                              source=scene.source, key="motion.kind")
         solid = SolidModel.from_scene(scene, motion)
         mass, center, inertia = solid.mass_properties()
-        body = cls(mass, inertia, center, gravity=scene.loads.gravity, pinned=scene.rigid.pinned)
+        body = cls(mass, inertia, center, gravity=scene.loads.gravity, pinned=scene.rigid.pinned, size=solid.size)
         x0 = scene.root_x
         body.probe_names = list(scene.probes)
         body._probes = np.array([at if isinstance(at, tuple) else (x0 + at, 0.0, 0.0)
                                  for at in scene.probes.values()], dtype=float).reshape(-1, 3)
-        body._geometry, body.size = solid.vtk_geometry(), solid.size
+        body._geometry = solid.vtk_geometry()
         body._speeds = np.concatenate([[] if body.pinned else scene.rigid.velocity, scene.rigid.angular_velocity])
         return body
 
@@ -210,9 +221,17 @@ class RigidBody:
         """How far G has moved (m): rotation is no divergence of a rigid body."""
         return float(np.linalg.norm(self._full(q, True)[:3] - self.position))
 
-    def initial_displacement(self, shape, amplitude, t=0.0):
-        """The body at its initial attitude: a rigid body has no deflected shape."""
-        return np.zeros(self.ndof)
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """``(q0, v0)``: the body at its initial position and attitude (a rigid body has no deflected
+        shape) with :meth:`initial_velocity`."""
+        q0 = np.zeros(self.ndof)
+        if not self.pinned:
+            q0[:3] = self.position
+        return q0, self.initial_velocity()
+
+    def check_state(self, t, q):
+        """Every attitude is admissible."""
+        return None
 
     def initial_velocity(self):
         """``(r_G', omega)`` at t = 0 from ``rigid.velocity`` and ``rigid.angular_velocity`` (``omega`` if pinned)."""
@@ -236,48 +255,3 @@ class RigidBody:
         velocity = w[:3] + np.cross(w[3:], points) @ self.attitude(q).T
         return {"displacement": self._displaced(q, points), "velocity": velocity}, {}
 
-
-def simulate(body, velocity, t_end, step, scheme=None, tolerance=1e-12, every=1):
-    """Integrate a rigid body from rest position with the given initial speeds; sampled histories.
-
-    Parameters
-    ----------
-    body : RigidBody
-        The body, at its initial attitude and position (its reference moves as it runs).
-    velocity : array_like
-        Initial speeds ``(r_G', omega)``, or ``omega`` when pinned.
-    t_end, step : float
-        End time and step (s).
-    scheme : flexdyn.solvers.integrator.Scheme, optional
-        Default: the trapezoidal rule (Newmark beta = 1/4, gamma = 1/2).
-    every : int
-        Keep every n-th step.
-
-    Returns
-    -------
-    dict
-        ``t`` (n,), ``attitude`` (n, 3, 3), ``omega`` (n, 3) body angular
-        velocity, ``energy`` (n,) kinetic plus potential, ``momentum`` and
-        ``angular_momentum`` (n, 3) inertial components (about the origin).
-    """
-    from ..solvers.integrator import Scheme, integrate
-
-    scheme = scheme or Scheme.newmark()
-    q0, v0 = np.zeros(body.ndof), np.asarray(velocity, dtype=float)
-    if not body.pinned:
-        q0[:3] = body.position
-    out = {key: [] for key in ("t", "attitude", "omega", "energy", "momentum", "angular_momentum")}
-
-    def record(t, q, v):
-        out["t"].append(t)
-        out["attitude"].append(body.attitude(q))
-        out["omega"].append(v[-3:].copy())
-        out["energy"].append(body.kinetic_energy(q, v) + body.potential_energy(q))
-        out["momentum"].append(body.linear_momentum(q, v))
-        out["angular_momentum"].append(body.angular_momentum(q, v))
-
-    record(0.0, q0, v0)
-    for k, state in enumerate(integrate(body, scheme, q0, v0, 0.0, t_end, step, tolerance), start=1):
-        if k % every == 0:
-            record(state.t, state.q, state.v)
-    return {key: np.array(value) for key, value in out.items()}

@@ -29,7 +29,8 @@ accurate when ``gamma = 1/2 + alpha_f - alpha_m``.  Constants:
 Newton solves for ``a_{n+1}`` with the tangent
 ``dR/dq beta' + dR/dv gamma' + dR/da``, ``beta' = h^2 beta (1 - alpha_f)/(1 -
 alpha_m)``, ``gamma' = h gamma (1 - alpha_f)/(1 - alpha_m)``; it stops when the
-displacement correction ``beta' max|da|`` falls below the tolerance.  A step whose
+scaled correction ``beta' max|da_i / s_i|`` falls below the tolerance (``s_i`` the
+model's coordinate scales, 1 m for a displacement: :mod:`flexdyn.solvers.newton`).  A step whose
 Newton iterations fail is retried as two half steps, recursively.  The Newton
 loop itself (tangent reuse, optional line search) is :func:`flexdyn.solvers.newton.solve`.
 
@@ -38,10 +39,11 @@ Two more options: ``Scheme.energy()``, the average-vector-field step of
 the trapezoidal rule on linear problems: spectral radius 1, no damping), and
 adaptive steps from a local error estimate (:mod:`flexdyn.solvers.stepcontrol`).
 
-The integrator sees only the model interface: ``evaluate(t, q, v, a, cq, cv, ca,
-tangent=True)`` returning the residual and the combined tangent ``cq dR/dq + cv
-dR/dv + ca dR/da`` (dense or scipy sparse); with ``tangent=False`` a model may
-return None for the tangent (the integrator then reuses a kept factorization).
+The integrator sees only the model interface (:class:`flexdyn.models.protocol.Model`):
+``evaluate(t, q, v, a, cq, cv, ca, tangent=True)`` returning the residual and the
+combined tangent ``cq dR/dq + cv dR/dv + ca dR/da`` (dense or scipy sparse; with
+``tangent=False`` a model may return None for it, and the integrator then reuses a
+kept factorization), ``coordinate_scales`` and ``accept``.
 """
 
 import math
@@ -133,12 +135,13 @@ def initial_acceleration(model, t, q, v):
 
 
 def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tangent=None, fresh=False,
-                line_search=False):
+                line_search=False, weights=None):
     """Advance ``state`` by one generalized-alpha step ``h``.
 
     ``tangent`` (a :class:`Tangent`) decides whether factorizations are reused;
     by default, or with ``fresh``, each iteration uses a fresh tangent;
-    ``line_search`` backtracks each Newton correction (:func:`flexdyn.solvers.newton.solve`).
+    ``line_search`` backtracks each Newton correction and ``weights`` scales the convergence
+    test (:func:`flexdyn.solvers.newton.solve`, :func:`flexdyn.solvers.newton.weights`).
 
     Returns
     -------
@@ -166,7 +169,7 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tan
         return model.evaluate(t, q0 + cq * a, v0 + cv * a, a, cq, cv, 1.0, tangent=refresh)
 
     a, iterations = newton.solve(evaluate, state.a.copy(), cq, (cq, cv), t, h, tolerance, max_iterations,
-                                 tangent, fresh, line_search)
+                                 tangent, fresh, line_search, weights)
     return State(t, q0 + cq * a, v0 + cv * a, a, ratio * a + x_shift), iterations
 
 
@@ -197,10 +200,11 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
     ``reuse_tangent`` keeps factorizations across iterations and steps (see
     :class:`Tangent`); default: when the model's tangent is sparse.
 
-    A model that defines ``accept(state)`` sees every accepted (sub)step and
-    returns the state to continue from: a model on a Lie group moves its
-    reference attitude by the step's rotation increment and zeroes that
-    increment there (see :mod:`flexdyn.models.rigid`).
+    The model's ``accept(state)`` sees every accepted (sub)step and returns the
+    state to continue from: a model on a Lie group moves its reference attitude
+    by the step's rotation increment and zeroes that increment there (see
+    :mod:`flexdyn.models.rigid`).  Newton's test is on the model's scaled
+    coordinates (``coordinate_scales``, :mod:`flexdyn.solvers.newton`).
 
     ``line_search`` backtracks Newton corrections.  ``error_tolerance`` (m)
     replaces the fixed grid by adaptive steps that keep the local error estimate
@@ -211,7 +215,8 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
     if reuse_tangent is None:
         reuse_tangent = not isinstance(model.evaluate(t0, q0, v0, a0, 0.0, 0.0, 1.0)[1], np.ndarray)
     tangent = Tangent(reuse_tangent)
-    accept = getattr(model, "accept", lambda state: state)
+    accept = model.accept
+    weights = newton.weights(model.coordinate_scales)
     state = State(t0, np.array(q0, float), np.array(v0, float), a0, a0.copy())
     stepper = scheme.stepper()
 
@@ -219,14 +224,14 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
         """One step; when a kept factorization fails, once more with fresh tangents."""
         try:
             return stepper(model, scheme, state, step, tolerance, max_iterations, tangent,
-                           line_search=line_search)
+                           line_search=line_search, weights=weights)
         except NewtonFailure as failure:
             tangent.invalidate()
             if not tangent.reuse:
                 raise
             stats.failures.append(f"{failure} (kept tangent; retried with fresh ones)")
             return stepper(model, scheme, state, step, tolerance, max_iterations, tangent, fresh=True,
-                           line_search=line_search)
+                           line_search=line_search, weights=weights)
 
     def advance(state, step, depth=0):
         try:

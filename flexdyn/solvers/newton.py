@@ -4,10 +4,25 @@ A stepper (:func:`flexdyn.solvers.integrator.newton_step`, :func:`flexdyn.solver
 writes its step as ``R(a) = 0`` for one unknown vector ``a`` with the state
 affine in ``a``, and hands :func:`solve` a function ``evaluate(a, tangent) ->
 (r, J)`` returning the residual and ``dR/da``.  :func:`solve` iterates until the
-displacement correction ``scale max|da|`` falls below the tolerance with a
-contraction rate of at most 1/2 (then the remaining error is below the last
-correction), optionally with a backtracking line search on the residual's
-max-norm, and raises :class:`NewtonFailure` with the residual history otherwise.
+correction falls below the tolerance with a contraction rate of at most 1/2 (then
+the remaining error is below the last correction), optionally with a backtracking
+line search on the residual's max-norm, and raises :class:`NewtonFailure` with the
+residual history otherwise.
+
+The convergence test is on scaled coordinates, so that one tolerance means the same
+on every model.  The correction of an iteration is
+
+    lam scale max_i |da_i| / s_i        (m)
+
+with ``scale`` the change of the coordinates per unit of ``a`` (``beta' = h^2 beta
+(1 - alpha_f)/(1 - alpha_m)`` for generalized-alpha, ``h^2/2`` for the AVF step),
+``lam`` the line search's step, and ``s_i`` the model's coordinate scale
+(:attr:`flexdyn.models.protocol.Model.coordinate_scales`): the change of coordinate ``i``
+that counts as 1 m.  A displacement has ``s = 1`` (so a pure-displacement model is
+tested on its largest displacement correction in metres, as always); an angle
+``1/reach`` (the rotation that moves the body's farthest point by 1 m); a multiplier the
+force whose acceleration moves the coordinates by one unit.  The stepper passes
+``weights = 1/s`` (:func:`weights`; None when every scale is 1).
 """
 
 import math
@@ -17,7 +32,7 @@ import numpy as np
 
 from .linalg import factorize, solve as linear_solve
 
-__all__ = ["State", "Tangent", "NewtonFailure", "solve", "BACKTRACKS", "ARMIJO"]
+__all__ = ["State", "Tangent", "NewtonFailure", "solve", "weights", "BACKTRACKS", "ARMIJO"]
 
 BACKTRACKS = 6  #: halvings of a Newton correction the line search tries
 ARMIJO = 1e-4  #: sufficient decrease: accept ``lam`` when |r(a - lam da)| <= (1 - ARMIJO lam) |r(a)|
@@ -79,6 +94,12 @@ class Tangent:
         self.factors = None
 
 
+def weights(scales):
+    """``1 / scales`` for the convergence test, or None when every scale is 1 (the plain test)."""
+    scales = np.asarray(scales, dtype=float)
+    return None if np.all(scales == 1.0) else 1.0 / scales
+
+
 def _norm(r):
     return float(np.abs(r).max())  # max-norm: cannot overflow, nan/inf propagate
 
@@ -105,7 +126,7 @@ def _backtrack(evaluate, a, da, norm):
 
 
 def solve(evaluate, a, scale, key, t, h, tolerance=1e-10, max_iterations=10, tangent=None, fresh=False,
-          line_search=False):
+          line_search=False, weights=None):
     """Solve ``R(a) = 0`` for one step; return ``(a, iterations)``.
 
     Parameters
@@ -116,7 +137,7 @@ def solve(evaluate, a, scale, key, t, h, tolerance=1e-10, max_iterations=10, tan
     a : array
         Start (modified in place and returned).
     scale : float
-        Displacement per unit of ``a`` (m): the tolerance is on ``scale max|da|``.
+        Change of the coordinates per unit of ``a``: the tolerance is on ``scale max|weights da|``.
     key : hashable
         Identifies the iteration matrix (a kept factorization is reused while it matches).
     t, h : float
@@ -127,6 +148,8 @@ def solve(evaluate, a, scale, key, t, h, tolerance=1e-10, max_iterations=10, tan
         Fresh tangents even when ``tangent`` could reuse one.
     line_search : bool
         Backtrack each correction until the residual max-norm decreases (:func:`_backtrack`).
+    weights : (n,) array, optional
+        ``1 / coordinate scale`` per unknown (:func:`weights`); default: all 1 (displacements in m).
 
     Raises
     ------
@@ -136,10 +159,11 @@ def solve(evaluate, a, scale, key, t, h, tolerance=1e-10, max_iterations=10, tan
     """
     tangent = tangent or Tangent()
     with np.errstate(over="ignore", invalid="ignore"):  # a diverging iterate is reported, not warned about
-        return _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, fresh, line_search)
+        return _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, fresh, line_search,
+                        weights)
 
 
-def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, fresh, line_search):
+def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, fresh, line_search, weights):
     """The loop of :func:`solve`."""
     residuals, previous = [], None
     refresh = fresh or tangent.needs_refresh(key)
@@ -154,7 +178,8 @@ def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, 
             raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
         lam, trial = _backtrack(evaluate, a, da, residuals[-1]) if line_search else (1.0, None)
         a -= lam * da
-        correction = lam * scale * float(np.abs(da).max())  # the largest displacement correction
+        scaled = da if weights is None else weights * da
+        correction = lam * scale * float(np.abs(scaled).max())  # the largest scaled correction (m)
         if not math.isfinite(correction):
             raise NewtonFailure(t, h, residuals, "met a non-finite correction")
         rate = correction / previous if previous else 0.0

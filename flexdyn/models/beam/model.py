@@ -32,6 +32,7 @@ import numpy as np
 
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
+from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from . import kernels
 from .span import FiniteElementSpan, ModalSpan, support_constraints
 
@@ -77,7 +78,7 @@ class Section:
         self.kGA = shear_coefficient * shear_modulus * area
 
 
-class BeamModel:
+class BeamModel(DisplacementCoordinates):
     """Residual and tangents of the planar beam, Eq. (67), on an assumed-mode span.
 
     Parameters
@@ -105,10 +106,18 @@ class BeamModel:
         Gravitational acceleration (m/s^2), inertial components, turned into the
         body frame by ``A(t)``; with the base acceleration ``A r_G''`` of the motion
         it loads the beam by ``rho A (A r_G'' - A g)`` (its in-plane part).
+    frame_terms : iterable of str, optional
+        The frame's inertia terms to assemble (names in
+        :data:`flexdyn.models.protocol.FRAME_TERMS`); default: those the motion drives
+        (:func:`flexdyn.models.protocol.driven_terms`).  A frame whose motion is an
+        unknown (a hub) names them.
+
+    The coordinates are the amplitudes of the assumed forms (kind ``"displacement"``,
+    scale 1 m, the finite elements' slope coordinates included).
     """
 
     def __init__(self, span, section, motion, root_offset=0.0, strain="green", drop=(), probes=None,
-                 tip_force=(0.0, 0.0), line_load=(0.0, 0.0), gravity=(0.0, 0.0, 0.0)):
+                 tip_force=(0.0, 0.0), line_load=(0.0, 0.0), gravity=(0.0, 0.0, 0.0), frame_terms=None):
         self.span, self.section, self.motion = span, section, motion
         self.strain, self.root_offset = strain, float(root_offset)
         drop = set(drop)
@@ -131,19 +140,15 @@ class BeamModel:
         mass_d = s.rhoA * (_gram(Nu, w, Nu) + _gram(Nv, w, Nv))
         swirl = s.rhoA * (_gram(Nv, w, Nu) - _gram(Nu, w, Nv))
 
+        frame = driven_terms(motion) if frame_terms is None else {t: t in frame_terms for t in FRAME_TERMS}
         active = {
+            **frame,
             "relative_inertia": True,
             "rotary_inertia": s.rhoI > 0 and "vb" in span.fields,
-            "coriolis": motion.spinning,
-            "centrifugal_r0": motion.spinning,
-            "centrifugal_d": motion.spinning,
-            "euler_r0": motion.accelerating,
-            "euler_d": motion.accelerating,
             "elastic_axial": "u" in span.fields or "vb" in span.fields,
             "elastic_bending": "vb" in span.fields,
             "shear": "vs" in span.fields,
             "applied_load": any(tip_force) or any(line_load),
-            "base_translation": motion.translating,
             "gravity": any(gravity),
         }
         self.terms = tuple(t for t in TERMS if active[t] and t not in drop)
@@ -201,8 +206,9 @@ class BeamModel:
         self._displacements = np.vstack([Nu, Nv])
 
     @classmethod
-    def from_scene(cls, scene, motion):
-        """Build the model a scene describes (``[body]``, ``[material]``, ``[beam]``, ``[terms]``)."""
+    def from_scene(cls, scene, motion, frame_terms=None):
+        """Build the model a scene describes (``[body]``, ``[material]``, ``[beam]``, ``[terms]``);
+        ``frame_terms`` as in the constructor."""
         b = scene.body
         missing = [f"body.{name}" for name in ("length", "area", "inertia") if getattr(b, name) is None]
         if missing:
@@ -231,7 +237,7 @@ class BeamModel:
                 raise SceneError("a point probe needs the solid path; the beam path has probes at s",
                                  source=scene.source, key=f"probes.{name}.point")
         return cls(span, section, motion, scene.root_x, scene.terms.strain, drop, scene.probes,
-                   scene.loads.tip_force, scene.loads.line_load, scene.loads.gravity)
+                   scene.loads.tip_force, scene.loads.line_load, scene.loads.gravity, frame_terms)
 
     def _field_at(self, field, s, derivative=0):
         out = np.zeros((len(s), self.ndof))
@@ -247,13 +253,13 @@ class BeamModel:
         return self._evaluate(q, v, a, None, self.motion.rate(t), self.motion.acceleration(t), load)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
-        """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (a dense matrix).
+        """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (a dense matrix; None when ``tangent`` is False).
 
         Runs the compiled kernel when numba is present, else :meth:`evaluate_reference`.
-        The tangent costs little here, so it is returned even when ``tangent`` is False.
         """
         load = self.frame_acceleration(t) if self._frame_loads else None
-        return self._evaluate_at(self.motion.rate(t), self.motion.acceleration(t), load, q, v, a, cq, cv, ca)
+        r, J = self._evaluate_at(self.motion.rate(t), self.motion.acceleration(t), load, q, v, a, cq, cv, ca)
+        return r, (J if tangent else None)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a frame state given rather than prescribed (a
@@ -261,13 +267,8 @@ class BeamModel:
         whose speed is an unknown. The planar beam turns about ``z``: it reads ``omega[2]`` and
         ``omega_dot[2]``."""
         load = self._frame_load(frame.base_acceleration, frame.attitude) if self._frame_loads else None
-        return self._evaluate_at(frame.omega[2], frame.omega_dot[2], load, q, v, a, cq, cv, ca)
-
-    def evaluate_spin(self, t, w, wd, q, v, a, cq, cv, ca):
-        """:meth:`evaluate` at a frame rate ``w`` (rad/s) and acceleration ``wd`` (rad/s^2) given
-        rather than prescribed: what a hub whose speed is an unknown (:mod:`flexdyn.models.hub`) needs."""
-        load = self.frame_acceleration(t) if self._frame_loads else None
-        return self._evaluate_at(w, wd, load, q, v, a, cq, cv, ca)
+        r, J = self._evaluate_at(frame.omega[2], frame.omega_dot[2], load, q, v, a, cq, cv, ca)
+        return r, (J if tangent else None)
 
     def _evaluate_at(self, w, wd, load, q, v, a, cq, cv, ca):
         """Residual and tangent at spin rate ``w``, its rate ``wd`` and the in-plane frame load
@@ -400,6 +401,10 @@ class BeamModel:
             "von_mises": np.sqrt(stress[:, 0, 0] ** 2 + 3 * stress[:, 0, 1] ** 2),
             "curvature": m["vb", 2] @ q,
         }, {}
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """``(q0, v0)``: :meth:`initial_displacement` and zero velocities."""
+        return self.initial_displacement(shape, amplitude, t), np.zeros(self.ndof)
 
     def initial_displacement(self, shape, amplitude, t=0.0):
         """Coordinates of an initial lateral deflection: an equilibrium in the frame at time ``t``.

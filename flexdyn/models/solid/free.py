@@ -29,6 +29,7 @@ import numpy as np
 
 from ...kinematics import motion as motions
 from ...kinematics.rotations import rotation, skew, skews, tangent_operator
+from ..protocol import FRAME_TERMS
 
 __all__ = ["FreeSolidModel"]
 
@@ -39,10 +40,15 @@ class FreeSolidModel:
     Parameters
     ----------
     solid : SolidModel
-        Built with a frame motion whose every inertia term is active (see :meth:`build`).
+        Built with every frame term (``frame_terms=FRAME_TERMS``, see :meth:`build`).
     attitude : (3, 3) array_like, optional
         Initial rotation body -> inertial.
+
+    Coordinate kinds: the solid's displacements, ``r_G`` (displacements, 1 m) and ``psi``
+    (angles, scale ``1 / size`` rad with ``size`` the solid's largest extent).
     """
+
+    rigid_columns = ("X", "Y", "Z", "H_X", "H_Y", "H_Z", "energy")
 
     def __init__(self, solid, attitude=None):
         self.solid = solid
@@ -53,13 +59,14 @@ class FreeSolidModel:
         self.probe_names = solid.probe_names
         self.mass = float(solid.m0.sum())
         self._second = solid.m1.T @ solid.X  # int rho r0 r0^T
+        self.coordinate_kinds = solid.coordinate_kinds + ("displacement",) * 3 + ("angle",) * 3
+        self.coordinate_scales = np.concatenate([solid.coordinate_scales, np.ones(3), np.full(3, 1.0 / solid.size)])
+        self.warnings, self.size = solid.warnings, solid.size
 
     @classmethod
     def build(cls, solid_class, *args, attitude=None, **kwargs):
-        """``solid_class(*args, motion=<a frame with every term>, **kwargs)`` on a free frame."""
-        frame = motions.ConstantSpin(0.0).with_base_acceleration((1.0, 0.0, 0.0))
-        frame.spinning = frame.accelerating = True
-        return cls(solid_class(*args, motion=frame, **kwargs), attitude)
+        """``solid_class(*args, motion=<a frame at rest>, frame_terms=FRAME_TERMS, **kwargs)`` on a free frame."""
+        return cls(solid_class(*args, motion=motions.NoMotion(), frame_terms=FRAME_TERMS, **kwargs), attitude)
 
     # -- state on the group (as flexdyn.rigid) ---------------------------------------------
 
@@ -92,13 +99,15 @@ class FreeSolidModel:
         return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
-        """Residual (elastic, translation, rotation rows) and the combined tangent (dense)."""
+        """Residual (elastic, translation, rotation rows) and the combined tangent (dense; None when
+        ``tangent`` is False)."""
         s, ne = self.solid, self.ne
         w, wd, rdd, psi = v[-3:], a[-3:], a[ne:ne + 3], q[-3:]
         R = self.reference @ rotation(psi)
         T = tangent_operator(psi)
         e = R.T @ rdd
-        re, Jee = s.evaluate_frame(s.frame_factors(w, wd, e), q[:ne], v[:ne], a[:ne], cq, cv, ca)
+        frame = motions.FrameState(t, w, wd, R.T, e)
+        re, Jee = s.evaluate_in_frame(frame, q[:ne], v[:ne], a[:ne], cq, cv, ca, tangent)
         U, V, Acc = self._fields(q), self._fields(v), self._fields(a)
         rho, first, P = self._moments(U)
         MV, MA = s.scalar_mass @ V, s.scalar_mass @ Acc
@@ -193,11 +202,32 @@ class FreeSolidModel:
              + w @ spin + 0.5 * w @ inertia @ w)
         return float(T + self.solid.strain_energy(q[:self.ne]))
 
+    def rigid_history(self, t, q, v):
+        """A row of ``rigid.csv``: ``r_G`` (m), the angular momentum about the inertial origin (N m s)
+        and the kinetic plus elastic energy (J)."""
+        return [*q[self.ne:self.ne + 3], *self.angular_momentum(q, v), self.energy(q, v)]
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """``(q0, v0)``: the solid's initial deflection with ``r_G = psi = 0`` and zero speeds."""
+        q0 = np.concatenate([self.solid.initial_displacement(shape, amplitude, t), np.zeros(6)])
+        return q0, np.zeros(self.ndof)
+
+    def check_state(self, t, q):
+        return self.solid.check_state(t, q[:self.ne])
+
     def probe(self, q):
         return self.solid.probe(q[:self.ne])
 
     def max_displacement(self, q):
         return self.solid.max_displacement(q[:self.ne])
+
+    def vtk_geometry(self):
+        """The solid's mesh in the body frame (undeformed)."""
+        return self.solid.vtk_geometry()
+
+    def vtk_fields(self, q, v):
+        """The solid's fields of the elastic coordinates (body frame)."""
+        return self.solid.vtk_fields(q[:self.ne], v[:self.ne])
 
 
 def _axial(M):

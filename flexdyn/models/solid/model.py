@@ -27,6 +27,7 @@ from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
 from ...kinematics.rotations import skew
+from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress
 from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, load_mesh, section
 
@@ -69,7 +70,7 @@ def locking_warning(element, poisson, volumetric):
             "(selective reduced integration of the volumetric term)")
 
 
-class SolidModel:
+class SolidModel(DisplacementCoordinates):
     """Residual and tangents of an SVK solid on a moving base.
 
     Parameters
@@ -107,6 +108,13 @@ class SolidModel:
         Quadrature of the volumetric stress ``lambda tr(E) I``: the element's, or the
         reduced rule of :data:`flexdyn.models.solid.mesh.REDUCED_ORDER` (selective reduced
         integration, :class:`flexdyn.models.solid.elasticity.SelectiveKernel`).
+    frame_terms : iterable of str, optional
+        The frame's inertia terms to assemble (names in
+        :data:`flexdyn.models.protocol.FRAME_TERMS`); default: those the motion drives
+        (:func:`flexdyn.models.protocol.driven_terms`).  A frame whose motion is an
+        unknown (:mod:`flexdyn.models.solid.free`) names them.
+
+    The coordinates are the free nodal displacements (kind ``"displacement"``, scale 1 m).
 
     Attributes
     ----------
@@ -117,7 +125,7 @@ class SolidModel:
 
     def __init__(self, mesh, element, density, young, poisson, motion, fixed, strain="green", drop=(),
                  probes=None, quadrature=None, tractions=None, body_force=(0.0, 0.0, 0.0),
-                 gravity=(0.0, 0.0, 0.0), volumetric="full"):
+                 gravity=(0.0, 0.0, 0.0), volumetric="full", frame_terms=None):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             elem, order = element_for(element, mesh)
@@ -140,14 +148,10 @@ class SolidModel:
             raise SceneError(f"the term {name!r} belongs to the beam path; the solid has it built in",
                              key="terms.drop")
         has_load = bool(tractions) or any(body_force)
+        frame = driven_terms(motion) if frame_terms is None else {t: t in frame_terms for t in FRAME_TERMS}
         active = {
+            **frame,
             "relative_inertia": True,
-            "coriolis": motion.spinning,
-            "centrifugal_r0": motion.spinning,
-            "centrifugal_d": motion.spinning,
-            "euler_r0": motion.accelerating,
-            "euler_d": motion.accelerating,
-            "base_translation": motion.translating,
             "gravity": any(gravity),
             "elastic": True,
             "applied_load": has_load,
@@ -284,8 +288,9 @@ class SolidModel:
         return np.array(rows).reshape(-1, self.ndof) if rows else np.zeros((0, self.ndof))
 
     @classmethod
-    def from_scene(cls, scene, motion):
-        """The solid of a scene: ``[body]``, ``[material]``, ``[solid]``, ``[supports]``, ``[loads]``."""
+    def from_scene(cls, scene, motion, frame_terms=None):
+        """The solid of a scene: ``[body]``, ``[material]``, ``[solid]``, ``[supports]``, ``[loads]``;
+        ``frame_terms`` as in the constructor."""
         if scene.solid.mesh:
             mesh = load_mesh(scene.solid.mesh)
             density, depth, width = scene.material.density, None, None
@@ -326,7 +331,7 @@ class SolidModel:
             body_force = (*np.asarray(scene.loads.line_load) / (depth * width), 0.0)
         return cls(mesh, scene.solid.element, density, scene.material.young, scene.poisson, motion, fixed,
                    scene.terms.strain, scene.terms.drop, probes, scene.solid.quadrature or None,
-                   tractions, body_force, scene.loads.gravity, scene.solid.volumetric)
+                   tractions, body_force, scene.loads.gravity, scene.solid.volumetric, frame_terms)
 
     @staticmethod
     def section_probe(x, depth, width, points=4):
@@ -367,17 +372,17 @@ class SolidModel:
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual (N per coordinate) and the sparse ``cq dR/dq + cv dR/dv + ca dR/da``."""
-        return self.evaluate_frame(self._frame_matrices(t), q, v, a, cq, cv, ca, tangent)
+        return self._evaluate_factors(self._frame_matrices(t), q, v, a, cq, cv, ca, tangent)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a frame state given rather than prescribed (a
-        :class:`flexdyn.kinematics.motion.FrameState`): a frozen speed for the modes."""
+        :class:`flexdyn.kinematics.motion.FrameState`): a frozen speed for the modes, or a frame
+        whose motion is an unknown (:mod:`flexdyn.models.solid.free`)."""
         factors = self._factors_of(frame.omega, frame.omega_dot, frame.base_acceleration, frame.attitude)
-        return self.evaluate_frame(factors, q, v, a, cq, cv, ca, tangent)
+        return self._evaluate_factors(factors, q, v, a, cq, cv, ca, tangent)
 
-    def evaluate_frame(self, factors, q, v, a, cq, cv, ca, tangent=True):
-        """:meth:`evaluate` with the frame's factors (:meth:`frame_factors`) given rather than prescribed:
-        what a frame whose motion is an unknown (:mod:`flexdyn.models.solid.free`) needs."""
+    def _evaluate_factors(self, factors, q, v, a, cq, cv, ca, tangent=True):
+        """:meth:`evaluate` with the frame's factors (:meth:`frame_factors`)."""
         U, V, Acc = self._full(q), self._full(v), self._full(a)
         coriolis, on_d, on_r0, base = factors
         r = np.zeros((self.nodes, 3))
@@ -405,6 +410,15 @@ class SolidModel:
     def probe(self, q):
         """Body-frame displacements ``(u, v, w)`` of each probe (section means), (n_probes, 3), m."""
         return (self._probe @ q).reshape(-1, 3)
+
+    def check_state(self, t, q):
+        """None, or the message that an element has turned inside out (:meth:`smallest_jacobian`)."""
+        jacobian = self.smallest_jacobian(q)
+        if jacobian is None or jacobian > 0.0:
+            return None
+        return (f"an element turned inside out at t = {t:.6g} s (smallest det F = {jacobian:.3g}): "
+                "Saint Venant-Kirchhoff's stress falls past its compression limit (E/(3 sqrt 3) nominal), "
+                "so the solution from here on is not physical; the history ends at the step before")
 
     def smallest_jacobian(self, q):
         """The smallest ``det F`` over the quadrature points: not positive once an element has turned
@@ -456,6 +470,10 @@ class SolidModel:
         T2 = 0.5 * float(np.sum(V * (self.scalar_mass @ V)))
         T0 = -float(np.sum(U * (self.m1 @ W2.T)) + 0.5 * np.sum(U * (self.scalar_mass @ U @ W2.T)))
         return T2 - T0 + self.strain_energy(q) - float(np.sum(self.load * U))
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """``(q0, v0)``: :meth:`initial_displacement` and zero velocities."""
+        return self.initial_displacement(shape, amplitude, t), np.zeros(self.ndof)
 
     def initial_displacement(self, shape, amplitude, t=0.0):
         """Coordinates of an initial lateral deflection: an equilibrium in the frame at time ``t``.

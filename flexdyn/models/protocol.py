@@ -1,0 +1,193 @@
+"""The model interface: all that integrators, analyses and outputs know about a model.
+
+A model is the discrete form of Eq. (50), ``R(t, q, v, a) = -(Q + Q* + Q^E) = 0``,
+in ``ndof`` generalized coordinates ``q`` with velocities ``v`` and accelerations
+``a`` (the generalized speeds of Eq. 54: for a rotation on the rotation group
+``v`` is the body angular velocity, see :mod:`flexdyn.models.rigid`).  Every
+model in :mod:`flexdyn.models` implements :class:`Model`: the beam, the hub, the
+free beam, the solid, the free solid, the rigid body and the constraint wrappers
+of :mod:`flexdyn.models.constraints`.  Nothing else is asked of a model, and
+nothing probes one with ``hasattr``.
+
+Models whose body frame moves as given (the beam and the solid) are also
+:class:`FrameModel`: they evaluate in a frame state handed in
+(:class:`flexdyn.kinematics.motion.FrameState`), which is how the hub, the free
+beam and the free solid drive them with a frame motion that is an unknown, and
+how the modes freeze a speed.
+
+:class:`VectorSpaceDefaults` gives the members whose value is the same for most
+models (no state check, no rigid history, no warnings, ``accept`` the identity), and
+:class:`DisplacementCoordinates` adds the kinds and scales of a model whose coordinates
+are all displacements.
+"""
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+__all__ = ["Model", "FrameModel", "VectorSpaceDefaults", "DisplacementCoordinates", "COORDINATE_KINDS", "FRAME_TERMS",
+           "ROTATION_TERMS", "driven_terms"]
+
+#: What a coordinate is; its kind says in what unit :attr:`Model.coordinate_scales` measures it.
+COORDINATE_KINDS = (
+    "displacement",  # m (also the beam's assumed-mode amplitudes and Hermite slopes: scale 1)
+    "angle",  # rad (a hub angle, a rotation vector increment): scale 1 / (the body's reach, m)
+    "multiplier",  # N or N m (a constraint force in the acceleration unknowns): scale in kg per unit
+)
+
+
+@runtime_checkable
+class Model(Protocol):
+    """The members every model has.  Arrays are float64; ``n = ndof``.
+
+    Attributes
+    ----------
+    ndof : int
+        Number of generalized coordinates ``n``.
+    coordinate_kinds : tuple of str, length n
+        The kind of each coordinate, one of :data:`COORDINATE_KINDS`.
+    coordinate_scales : (n,) array
+        What "one unit of change" of each coordinate is for Newton's convergence
+        test (:func:`flexdyn.solvers.newton.solve`): the change of coordinate ``i``
+        that counts as much as a displacement of 1 m.  1 for a displacement (so the
+        test on a pure-displacement model is the plain ``cq max|da|`` in metres);
+        ``1 / reach`` rad for an angle (the rotation that moves the farthest
+        material point by 1 m); for a multiplier ``lambda_k`` (N) whose unknown is
+        its acceleration entry, the force (per m/s^2 of acceleration, kg) whose
+        acceleration ``M^-1 A^T`` moves the scaled coordinates by one unit.
+    terms : tuple of str
+        Names of the generalized-force terms the model assembles (``summary.json``'s ``terms``).
+    warnings : sequence of str
+        What the set-up warned about (``summary.json``'s ``warnings``).
+    probe_names : list of str
+        Names of the probes, in the order of :meth:`probe`'s rows.
+    size : float
+        A length of the undeformed body (m): the default divergence bound of a run.
+    rigid_columns : tuple of str
+        Column names of ``rigid.csv`` (the rigid coordinates' history, :meth:`rigid_history`);
+        empty for a model without rigid coordinates (then no ``rigid.csv`` is written).
+    """
+
+    ndof: int
+    coordinate_kinds: tuple
+    coordinate_scales: np.ndarray
+    terms: tuple
+    warnings: tuple
+    probe_names: list
+    size: float
+    rigid_columns: tuple
+
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """Residual and combined tangent at time ``t`` (s).
+
+        Parameters
+        ----------
+        t : float
+        q, v, a : (n,) arrays
+            Coordinates, velocities, accelerations.
+        cq, cv, ca : float
+            Coefficients of the combined tangent.
+        tangent : bool
+            When False the model may skip the tangent and return None for it (the
+            integrator then solves with a kept factorization).
+
+        Returns
+        -------
+        r : (n,) array
+            ``R(t, q, v, a)`` (N per displacement, N m per angle, m/s per velocity constraint).
+        J : (n, n) ndarray or scipy sparse matrix or None
+            ``cq dR/dq + cv dR/dv + ca dR/da``; None only when ``tangent`` is False.
+        """
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """``(q0, v0)``, two (n,) arrays: the state at ``t`` (s) that a run starts from.
+
+        ``shape`` (``"none"``, ``"cantilever"``, ``"half-sine"``) and ``amplitude`` (m) are
+        the scene's ``[initial]`` deflection (an equilibrium under a lateral load; models
+        without a deflected shape ignore them); ``v0`` holds the model's own initial speeds
+        (a hub's rate, a free body's velocities), zero otherwise.
+        """
+
+    def probe(self, q):
+        """Displacements of the probes (m): an (n_probes, 3) array, body-frame ``u, v, w``
+        (inertial components for the rigid body)."""
+
+    def max_displacement(self, q):
+        """The largest displacement (m, a float) that a run compares with its divergence bound."""
+
+    def check_state(self, t, q):
+        """None while the state at ``t`` is admissible; else a message saying why it is not
+        (the solid: an element turned inside out).  A run fails with that message."""
+
+    def vtk_geometry(self):
+        """``(points, cells)``: (n_points, 3) undeformed positions (m) and a list of
+        ``(vtk cell type, (n_cells, k) connectivity)`` for :class:`flexdyn.io.vtk.VTKSeries`."""
+
+    def vtk_fields(self, q, v):
+        """``(point_data, cell_data)``: dicts of arrays on :meth:`vtk_geometry`'s points and cells
+        (displacement and velocity in m and m/s, strains, stresses in Pa ...)."""
+
+    def rigid_history(self, t, q, v):
+        """A row of ``rigid.csv``: ``len(rigid_columns)`` floats (an empty list when there are none)."""
+
+    def accept(self, state):
+        """See each accepted (sub)step's :class:`flexdyn.solvers.newton.State`; return the state to
+        continue from.  The identity on a vector space; a model on the rotation group moves its
+        reference attitude by the step's rotation and zeroes the increment."""
+
+
+@runtime_checkable
+class FrameModel(Model, Protocol):
+    """A model in a body frame whose motion is given (Eq. 44): the beam and the solid."""
+
+    def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """:meth:`Model.evaluate` in the frame state ``frame``
+        (:class:`flexdyn.kinematics.motion.FrameState`: time, angular velocity and its rate,
+        attitude, base acceleration) rather than in the model's prescribed motion."""
+
+
+class VectorSpaceDefaults:
+    """Members with the common value: coordinates in a vector space, no state check,
+    no rigid coordinates, no set-up warnings."""
+
+    warnings = ()
+    rigid_columns = ()
+
+    def check_state(self, t, q):
+        """Every state is admissible."""
+        return None
+
+    def rigid_history(self, t, q, v):
+        """No rigid coordinates: an empty row."""
+        return []
+
+    def accept(self, state):
+        """The identity: the coordinates live in a vector space."""
+        return state
+
+
+class DisplacementCoordinates(VectorSpaceDefaults):
+    """:class:`VectorSpaceDefaults` for a model whose ``ndof`` coordinates are all displacements
+    (scale 1 m): the beam, the solid, a test's oscillator."""
+
+    @property
+    def coordinate_kinds(self):
+        return ("displacement",) * self.ndof
+
+    @property
+    def coordinate_scales(self):
+        return np.ones(self.ndof)
+
+
+#: The frame's inertia terms of Eq. (44) (the beam's and the solid's names).
+FRAME_TERMS = ("coriolis", "centrifugal_r0", "centrifugal_d", "euler_r0", "euler_d", "base_translation")
+#: Those of a frame turning about a fixed point: what a hub whose speed is an unknown needs.
+ROTATION_TERMS = FRAME_TERMS[:5]
+
+
+def driven_terms(motion):
+    """The frame terms a prescribed motion drives, from its ``spinning``, ``accelerating`` and
+    ``translating`` flags (:class:`flexdyn.kinematics.motion.AxisSpin`)."""
+    return {"coriolis": motion.spinning, "centrifugal_r0": motion.spinning, "centrifugal_d": motion.spinning,
+            "euler_r0": motion.accelerating, "euler_d": motion.accelerating,
+            "base_translation": motion.translating}
