@@ -1,4 +1,4 @@
-"""A free-floating planar flexible body (flexdyn.models.hub.FreeBeamModel) against conservation laws and Eq. (59).
+"""A free-floating planar flexible body (flexdyn.models.free_beam.FreeBeamModel) against conservation laws and Eq. (59).
 
 The torque- and force-free body conserves linear and angular momentum and
 energy (to the trapezoidal rule's second order); with a stiffer and stiffer

@@ -172,7 +172,7 @@ def test_modes_refuse_a_torque_driven_hub():
 
 
 def test_numpy_form_of_the_hub_model_matches_the_compiled_kernel():
-    """``BeamModel.evaluate_spin`` through numba and through the numpy oracle, at a hub state."""
+    """``BeamModel.evaluate_in_frame`` through numba and through the numpy oracle, at a hub state."""
     model = hub_model("fe", 4, root=0.5)
     rng = np.random.default_rng(0)
     state = [0.01 * rng.normal(size=model.ndof) for _ in range(3)]

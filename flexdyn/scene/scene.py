@@ -206,7 +206,7 @@ PARAMETERS = (
               'Rate gain of the PD law (hub.torque = "pd"): kd (omega_ref - omega).', _NON_NEGATIVE),
     Parameter("hub.free", "bool", False, "",
               "Free-floating body: the hub's centre G moves freely in the plane (two more coordinates, "
-              "flexdyn.models.hub.FreeBeamModel); needs a torque-driven hub (hub.torque = \"constant\" with "
+              "flexdyn.models.free_beam.FreeBeamModel); needs a torque-driven hub (hub.torque = \"constant\" with "
               "hub.torque_value = 0 for a torque-free body)."),
     Parameter("hub.mass", "float", 0.0, "kg", "Mass of the hub, at G (hub.free = true).", _NON_NEGATIVE),
     Parameter("hub.initial_velocity", "list of float", (0.0, 0.0), "m/s",

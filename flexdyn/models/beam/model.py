@@ -180,7 +180,7 @@ class BeamModel(DisplacementCoordinates):
         tip = np.array([span.length])
         self.applied_load = zero_v.copy()
         # the loads' resultant (N, body x and y) and moment about z through the frame origin, c + d . q (N m):
-        # what a hub or a free frame carries (flexdyn.hub)
+        # what a hub or a free frame carries (flexdyn.models.hub)
         self.load_resultant, self.load_moment = np.zeros(2), (0.0, zero_v.copy())
         if "applied_load" in on:
             tip_u, tip_v = self._field_at("u", tip)[0], (self._field_at("vb", tip) + self._field_at("vs", tip))[0]
