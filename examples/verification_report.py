@@ -1,7 +1,7 @@
 """Verification report: the paper's figures, the solid against the beam, work-precision, in one folder.
 
     python examples/verification_report.py [--out verification] [--quick] [--workers 2]
-                                           [--docs docs/verification.md]
+                                           [--scheduler ADDRESS] [--docs docs/verification.md]
 
 runs, into ``OUT/``:
 
@@ -20,22 +20,25 @@ runs, into ``OUT/``:
 
 ``--quick`` shortens every span and ladder (seconds instead of many minutes; the numbers then
 verify the machinery, not the physics).  Wall times come from worker processes that share
-the machine's cores: they carry that contention.
+the machine's cores: they carry that contention.  ``--scheduler ADDRESS`` (or
+``FLEXDYN_SCHEDULER``) sends the comparisons and the studies' levels to a dask.distributed
+cluster instead (:mod:`flexdyn.analysis.executors`; the output folder must be one the workers share).
 """
 
 import argparse
 import datetime
+import functools
 import importlib.util
 import json
 import math
 import shutil
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
 import flexdyn
 from flexdyn.analysis.compare import compare
+from flexdyn.analysis.executors import InProcessExecutor, executor_for, owned_executor, run_jobs
 from flexdyn.analysis.study import study
 
 HERE = Path(__file__).resolve().parent
@@ -86,7 +89,7 @@ def _sibling(name):
 
 def _compare_job(args):
     example, overrides, out = args
-    result = compare(_scene(example, *overrides), out=out, progress=False)
+    result = compare(_scene(example, *overrides), out=out, progress=False, executor=InProcessExecutor())
     return result.summary
 
 
@@ -123,7 +126,7 @@ def _levelled(values, ratio=2.0):
     return c + (c - b) / (ratio**p - 1.0), p
 
 
-def comparisons(out, cfg, workers):
+def comparisons(out, cfg, workers, executor=None):
     """``flexdyn.analysis.compare`` on the three examples; on Example 1 against the solid's refinement."""
     dt = ["time.step=0.02"]
     jobs = {}
@@ -138,9 +141,10 @@ def comparisons(out, cfg, workers):
     for clamp in ("full", "sliding"):
         for n in cfg["compare_elements"][3]:
             jobs[f"ex3-{clamp}-{n}"] = (3, [f"solid.clamp={clamp}", f"solid.elements={n}"])
-    args = [(ex, [f"time.end={cfg['solid_end'][ex]}", *dt, *o], out / name) for name, (ex, o) in jobs.items()]
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        summaries = dict(zip(jobs, pool.map(_compare_job, args)))
+    args = [(ex, [f"time.end={cfg['solid_end'][ex]}", *dt, *o], (out / name).resolve())
+            for name, (ex, o) in jobs.items()]
+    with owned_executor(executor, workers) as pool:
+        summaries = dict(zip(jobs, run_jobs(pool, _compare_job, args, "comparisons")))
     facts = {}
     for name, s in summaries.items():
         example = jobs[name][0]
@@ -181,8 +185,9 @@ def _grid_rows(result, setting):
     return [{**row, "setting": f"{setting}, {row['level']}"} for row in result.rows]
 
 
-def studies(out, cfg, workers):
+def studies(out, cfg, workers, executor=None):
     """Per example and path: orders of each integrator, and a grid of settings against one reference."""
+    measure = functools.partial(study, workers=workers, executor=executor)
     facts = {}
     for example in EXAMPLES:
         probe = EXAMPLES[example][1]
@@ -190,26 +195,26 @@ def studies(out, cfg, workers):
         steps = f"study.steps={list(cfg['steps'][example])}"
         folder = out / f"ex{example}"
         # the beam: each integrator's time ladder, then the grid against 16 modes at Richardson-refined dt
-        orders = study(_scene(example, beam_end, "beam.modes=8", steps), "beam", "integrator", workers=workers,
-                       out=folder / "beam-integrators")
-        ref = study(_scene(example, beam_end, f"beam.modes={cfg['reference_modes']}",
-                           f"study.steps={list(cfg['reference_steps'][example])}"), "beam", "time", workers=workers,
-                    out=folder / "beam-reference")
+        orders = measure(_scene(example, beam_end, "beam.modes=8", steps), "beam", "integrator",
+                         out=folder / "beam-integrators")
+        ref = measure(_scene(example, beam_end, f"beam.modes={cfg['reference_modes']}",
+                             f"study.steps={list(cfg['reference_steps'][example])}"), "beam", "time",
+                      out=folder / "beam-reference")
         beam_ref = folder / "beam-reference" / "reference.csv"
         grid = []
         for n in cfg["modes"]:
-            result = study(_scene(example, beam_end, f"beam.modes={n}", steps), "beam", "time", reference=beam_ref,
-                           workers=workers, out=folder / f"beam-modes{n}")
+            result = measure(_scene(example, beam_end, f"beam.modes={n}", steps), "beam", "time", reference=beam_ref,
+                             out=folder / f"beam-modes{n}")
             grid += _grid_rows(result, f"modes {n}")
         beam_floor = [r["error"] for r in ref.rows if r["error"] is not None][-1]
         # the solid: Richardson in the element length at the scene's step, plus the step's error measured
         # by Richardson in time on the coarsest mesh; the grid around it against that reference
         step = _scene(example).time.step
         counts = f"study.counts={list(cfg['elements'])}"
-        sref = study(_scene(example, solid_end, f"time.step={step}", counts), "solid", "space", workers=workers,
-                     out=folder / "solid-space")
-        stime = study(_scene(example, solid_end, f"solid.elements={cfg['elements'][0]}", "study.levels=3"),
-                      "solid", "time", workers=workers, out=folder / "solid-time")
+        sref = measure(_scene(example, solid_end, f"time.step={step}", counts), "solid", "space",
+                       out=folder / "solid-space")
+        stime = measure(_scene(example, solid_end, f"solid.elements={cfg['elements'][0]}", "study.levels=3"),
+                        "solid", "time", out=folder / "solid-time")
         t, reference = _solid_reference(sref, stime)
         solid_ref = folder / "solid-reference.csv"
         np.savetxt(solid_ref, np.column_stack([t, reference]), delimiter=",", header=f"t,{probe}.v", comments="",
@@ -217,21 +222,21 @@ def studies(out, cfg, workers):
         sgrid = [{**row, "setting": f"dt {step:g}, {row['level']}",
                   "error": float(np.abs(np.interp(t, sref.targets["space"][0], y) - reference).max())}
                  for row, y in zip(sref.rows, sref.histories)]
-        coarse = study(_scene(example, solid_end, f"time.step={2 * step}", counts), "solid", "space",
-                       reference=solid_ref, workers=workers, out=folder / "solid-space-2dt")
+        coarse = measure(_scene(example, solid_end, f"time.step={2 * step}", counts), "solid", "space",
+                         reference=solid_ref, out=folder / "solid-space-2dt")
         sgrid += _grid_rows(coarse, f"dt {2 * step:g}")
         mid = cfg["elements"][1]
-        elements = study(_scene(example, solid_end, f"time.step={2 * step}", f"solid.elements={mid}",
-                                'study.elements=["hexs2", "tetp2"]'), "solid", "element", reference=solid_ref,
-                         workers=workers, out=folder / "solid-elements")
+        elements = measure(_scene(example, solid_end, f"time.step={2 * step}", f"solid.elements={mid}",
+                                  'study.elements=["hexs2", "tetp2"]'), "solid", "element",
+                           reference=solid_ref, out=folder / "solid-elements")
         sgrid += _grid_rows(elements, f"elements {mid}, dt {2 * step:g}")
         # what the reference cannot know: how much the step's error changes from the coarsest mesh to the
         # finest, a third of the change of y(2 dt) - y(dt) (second order)
         change = [np.interp(t, sref.targets["space"][0], y) - yc for y, yc in zip(sref.histories, coarse.histories)]
         solid_floor = float(np.abs(change[-1] - change[0]).max() / 3.0)
         if example == 3:  # the released deflection without rotation: the time orders of a linear system
-            released = study(_scene(example, beam_end, "motion.kind=none", "terms.strain=linear", "beam.modes=2",
-                                    steps), "beam", "time", workers=workers, out=folder / "beam-released")
+            released = measure(_scene(example, beam_end, "motion.kind=none", "terms.strain=linear",
+                                      "beam.modes=2", steps), "beam", "time", out=folder / "beam-released")
         facts[example] = {
             "probe": probe, "beam_end": cfg["beam_end"][example], "solid_end": cfg["solid_end"][example],
             "beam_orders": orders.orders, "beam_reference": ref.reference["time"], "beam_floor": beam_floor,
@@ -302,6 +307,8 @@ def main(argv=None):
     parser.add_argument("--out", type=Path, default=Path("verification"))
     parser.add_argument("--quick", action="store_true", help="short spans and ladders (a smoke run)")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="a dask.distributed scheduler for the runs (default: $FLEXDYN_SCHEDULER, else local)")
     parser.add_argument("--docs", type=Path, help="also write the report here (e.g. docs/verification.md)")
     parser.add_argument("--render", action="store_true",
                         help="only write the report again from OUT/verification.json (no runs)")
@@ -316,9 +323,10 @@ def main(argv=None):
         figures = _sibling("paper_figures").main(["--out", str(args.out / "figures"),
                                                    "--scale", str(cfg["figure_scale"])])
         date = f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC"
-        facts = {"quick": args.quick, "date": date, "config": cfg, "figures": figures,
-                 "compare": comparisons(args.out / "compare", cfg, args.workers),
-                 "study": studies(args.out / "study", cfg, args.workers)}
+        with executor_for(args.scheduler) as executor:
+            facts = {"quick": args.quick, "date": date, "config": cfg, "figures": figures,
+                     "compare": comparisons(args.out / "compare", cfg, args.workers, executor),
+                     "study": studies(args.out / "study", cfg, args.workers, executor)}
         (args.out / "verification.json").write_text(json.dumps(facts, indent=1, default=float) + "\n")
     write_report(facts, args.out, args.docs)
     return facts

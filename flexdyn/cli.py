@@ -3,7 +3,8 @@
 ``flexdyn study SCENE.toml --model beam|solid [--ladder time|space|element|integrator|section] [--levels N]
 [--steps DT,...] [--counts N,...] [--elements NAME,...] [--integrators KIND,...] [--probe NAME]
 [--component u|v|w] [--reference FILE.csv] [--workers N] [--out DIR]``,
-``flexdyn modes SCENE.toml [--model beam|solid] [--omega A:B:N] [--count N] [--vtk] [--out DIR] [--set ...]``,
+``flexdyn modes SCENE.toml [--model beam|solid] [--omega A:B:N] [--count N] [--chunks N] [--vtk] [--out DIR]
+[--set ...]``,
 ``flexdyn stress [--out DIR] [--quick] [--case NAME]...``
 and ``flexdyn view DIR [--screenshot FILE.png] [--field NAME] [--frame N] [--scale S]``.
 
@@ -15,6 +16,10 @@ render here (pyvista missing, no display, no off-screen OpenGL).  ``modes``: 0 w
 the sweep finished (a critical speed found or not); 2 for bad input (a malformed
 ``--omega``); 3 when a steady state or an eigen solve failed.  ``stress``: 0 when
 every case ran (its rows carry the statuses, failed ones included); 2 for an unknown ``--case``.
+
+``study``, ``modes``, ``stress`` and ``compare`` take ``--scheduler ADDRESS`` (default: the
+environment variable ``FLEXDYN_SCHEDULER``): their independent runs go to that dask.distributed
+scheduler (:mod:`flexdyn.analysis.executors`); a scheduler that does not answer is bad input (2).
 """
 
 import argparse
@@ -22,6 +27,7 @@ import sys
 from pathlib import Path
 
 from .errors import SceneError, SolverError
+from .analysis.executors import SCHEDULER_ENV, executor_for
 from .analysis.ladders import LADDERS
 
 EXIT_OK, EXIT_INPUT, EXIT_SOLVER, EXIT_INTERRUPTED = 0, 2, 3, 130
@@ -52,6 +58,9 @@ def _parser():
                        help="N evenly spaced speeds from A to B rad/s, both included "
                             "(default: 0 to 1.5 motion.omega, 16 speeds)")
     modes.add_argument("--count", type=int, default=6, help="frequencies per speed (default: 6)")
+    modes.add_argument("--chunks", type=int, default=1,
+                       help="cut the sweep into N runs of neighbouring speeds, each continued on its own, run "
+                            "side by side (default: 1, one continuation)")
     modes.add_argument("--vtk", action="store_true",
                        help="write the mode shapes as a VTK series, one frame per speed (DIR/shapes/solution.pvd; "
                             "look at it with: flexdyn view DIR/shapes --field mode1)")
@@ -102,6 +111,10 @@ def _parser():
     view.add_argument("--frame", type=int, default=-1, help="frame index, negative from the end (default: -1)")
     view.add_argument("--scale", type=float, default=1.0, help="factor on the displacement (default: 1)")
     view.add_argument("--undeformed", action="store_true", help="draw the body undeformed")
+    for command in (modes, compare, study, stress):
+        command.add_argument("--scheduler", metavar="ADDRESS",
+                             help="run the independent runs on this dask.distributed scheduler (tcp://HOST:8786; "
+                                  f"default: ${SCHEDULER_ENV}, else local processes; needs flexdyn[dask])")
     return parser
 
 
@@ -166,8 +179,10 @@ def _modes(args):
         return EXIT_INPUT
     scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-modes"
-    result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out,
-                                          shapes=args.vtk), out)
+    with executor_for(args.scheduler) as executor:
+        result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out,
+                                              shapes=args.vtk, chunks=args.chunks, executor=executor,
+                                              progress=False if args.quiet else None), out)
     if result is not None and not args.quiet:
         c = result.critical
         wc = c["critical_omega"]
@@ -187,7 +202,9 @@ def _compare(args):
 
     scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare"
-    result, code = _guarded(lambda: compare(scene, out=out, progress=False if args.quiet else None), out)
+    with executor_for(args.scheduler) as executor:
+        result, code = _guarded(lambda: compare(scene, out=out, progress=False if args.quiet else None,
+                                                executor=executor), out)
     if result is not None and not args.quiet:
         s = result.summary
         for path in ("beam", "solid"):
@@ -205,8 +222,9 @@ def _study(args):
     args.overrides += _study_overrides(args)
     scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-study"
-    result, code = _guarded(lambda: study(scene, args.model, args.ladder, workers=args.workers, out=out,
-                                          progress=False if args.quiet else None), out)
+    with executor_for(args.scheduler) as executor:
+        result, code = _guarded(lambda: study(scene, args.model, args.ladder, workers=args.workers, out=out,
+                                              progress=False if args.quiet else None, executor=executor), out)
     if result is not None and not args.quiet:
         for series, label in result.reference.items():
             rows = [r for r in result.rows if r["series"] == series]
@@ -249,7 +267,9 @@ def _stress(args):
             print("  ".join(str(row[c]) for c in COLUMNS))
             print(f"    {row['message']}", *(f"\n    warning: {w}" for w in row["warnings"]), sep="")
 
-    result, code = _guarded(lambda: stress(out, quick=args.quick, cases=args.cases, report=report), out)
+    with executor_for(args.scheduler) as executor:
+        result, code = _guarded(lambda: stress(out, quick=args.quick, cases=args.cases, report=report,
+                                               executor=executor), out)
     if result is not None and not args.quiet:
         print(f"wrote {out}/stress.csv")
     return code

@@ -1,6 +1,7 @@
 """The 3D solid against the beam reduction on one scene.
 
-``compare(scene)`` runs both paths and puts their probe histories on one time
+``compare(scene)`` runs both paths (side by side, in worker processes or on the ``executor``
+given, see :mod:`flexdyn.analysis.executors`) and puts their probe histories on one time
 base.  The beam is given the section the solid is meshed with (for a generated
 mesh: the square's or the rectangle's area and density, see
 :func:`flexdyn.models.solid.mesh.section`), so that the difference is the reduction's,
@@ -16,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io.history import write_json
+from .executors import owned_executor, run_jobs
 from .simulate import run
 
 __all__ = ["Comparison", "compare"]
@@ -41,13 +43,23 @@ def beam_scene_for(scene):
     return scene.replace(body__area=depth * width, material__density=density)
 
 
-def compare(scene, out=None, progress=None):
-    """Run the beam and the solid path on ``scene``; write the comparison into ``out`` if given."""
-    out = Path(out) if out is not None else None
+def _run_path(args):
+    """One of the two runs (a job of :func:`compare`)."""
+    scene, model, out = args
+    return run(scene, model=model, out=out, progress=False)
+
+
+def compare(scene, out=None, progress=None, executor=None):
+    """Run the beam and the solid path on ``scene``; write the comparison into ``out`` if given.
+
+    ``executor``: where the two runs go (a :class:`concurrent.futures.Executor`; default two local
+    worker processes); ``progress``: a counter of finished runs on stderr (default: on a terminal).
+    """
+    out = Path(out).resolve() if out is not None else None  # absolute: the runs may write from elsewhere
     beam_scene = beam_scene_for(scene)
-    runs = {}
-    for model, sc in (("beam", beam_scene), ("solid", scene)):
-        runs[model] = run(sc, model=model, out=out / model if out else None, progress=progress)
+    jobs = [(sc, model, out / model if out else None) for model, sc in (("beam", beam_scene), ("solid", scene))]
+    with owned_executor(executor, len(jobs)) as pool:
+        runs = dict(zip(("beam", "solid"), run_jobs(pool, _run_path, jobs, "compare", progress)))
     end = min(r.t[-1] for r in runs.values())
     t = runs["beam"].t[runs["beam"].t <= end + 1e-12]
     on_base = {model: {name: np.column_stack([np.interp(t, r.t, d[:, c]) for c in range(3)])

@@ -36,10 +36,17 @@ against ``M`` (``K_s X = kappa M X``, densely for the beam, by ``eigsh`` with
 ``sigma = 0`` for the solid) changes sign.  It is bracketed by the speed grid
 and located by ``scipy.optimize.brentq`` with tolerance ``xtol`` (rad/s), not
 read off the grid.
+
+The sweep continues the steady state from one speed to the next.  With ``chunks = k`` it is
+cut into ``k`` runs of neighbouring speeds, each continued on its own from a start at rest,
+which run side by side (worker processes, or the ``executor`` given, see
+:mod:`flexdyn.analysis.executors`).  A chunked sweep gives the same numbers on any executor;
+against the unchunked one the steady state of each chunk's first speed comes from another
+start, so its frequencies agree to the static solver's tolerance, not to the last bit.
 """
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -50,6 +57,7 @@ from ..solvers.linalg import factorize
 from ..kinematics.motion import ConstantSpin
 from .simulate import MODELS, build_model, build_motion
 from ..errors import SceneError, SolverError
+from .executors import owned_executor, run_jobs
 
 __all__ = ["ModesResult", "modes", "steady_state", "linearize", "frozen_modes", "spectrum", "stiffness_indicator",
            "default_omegas", "parse_omegas", "DEFAULT_COUNT", "DEFAULT_XTOL"]
@@ -347,7 +355,7 @@ class _Point:
 
 
 def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=DEFAULT_XTOL, plot=True,
-          fresh=False, shapes=False):
+          fresh=False, shapes=False, chunks=1, executor=None, progress=None):
     """Frequencies about the steady spinning state against spin speed, and the critical speed.
 
     Parameters
@@ -371,6 +379,13 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     shapes : bool
         With ``out``: write the mode shapes as a VTK series ``out/shapes/solution.pvd``, one
         frame per speed (its "time" is the speed in rad/s), see :func:`write_shapes`.
+    chunks : int
+        Runs of neighbouring speeds, each continued on its own (module docstring); with more than
+        one, or an ``executor``, they are jobs.
+    executor : concurrent.futures.Executor, optional
+        Where the chunks run; default local worker processes (with ``chunks > 1``).
+    progress : bool, optional
+        A counter of finished chunks on stderr; default: when stderr is a terminal.
 
     Returns
     -------
@@ -390,28 +405,36 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
         except ValueError as exc:
             raise SceneError(str(exc), source=scene.source, key="--omega") from None
     omegas = np.atleast_1d(np.asarray(omegas, float))
+    if not (isinstance(chunks, (int, np.integer)) and chunks >= 1):
+        raise SceneError(f"expected a positive integer number of chunks, got {chunks!r}", source=scene.source,
+                         key="--chunks")
     start = time.perf_counter()
     freqs, kappa, states = np.full((omegas.size, count), np.nan), np.zeros(omegas.size), []
     growth = np.full((omegas.size, count), np.nan)
     static_s = eigen_s = 0.0
-    q, dofs = None, 0
+    dofs = 0
     t_setup = time.perf_counter()
-    sweep = _Sweep(scene, model, float(np.max(np.abs(omegas))), fresh)
+    reference = float(np.max(np.abs(omegas)))
+    sweep = _Sweep(scene, model, reference, fresh)
     setup_s = time.perf_counter() - t_setup
     series = None
     if shapes and out is not None:
         from ..io.vtk import VTKSeries
 
         series = VTKSeries(Path(out) / "shapes", *sweep.at(omegas[0]).vtk_geometry())
-    for i, w in enumerate(omegas):
-        if q is not None and omegas[i - 1] != 0.0:  # the centrifugal state grows like omega^2
-            q = q * (w / omegas[i - 1]) ** 2
-        point = sweep.analyse(w, q, count, vectors=series is not None)
-        q, kappa[i], freqs[i], growth[i] = point.q, point.kappa, point.frequencies, point.growth
-        static_s, eigen_s, dofs = static_s + point.static_s, eigen_s + point.eigen_s, point.system.ndof
-        states.append(q)
+    if chunks == 1 and executor is None:
+        points = _continuation(sweep, omegas, count, series is not None)
+    else:
+        jobs = [(scene, model, reference, fresh, part, count, series is not None)
+                for part in np.array_split(omegas, min(chunks, omegas.size))]
+        with owned_executor(executor, len(jobs)) as pool:
+            points = [point for part in run_jobs(pool, _chunk_job, jobs, "modes", progress) for point in part]
+    for i, (w, point) in enumerate(zip(omegas, points)):
+        kappa[i], freqs[i], growth[i] = point.kappa, point.frequencies, point.growth
+        static_s, eigen_s, dofs = static_s + point.static_s, eigen_s + point.eigen_s, point.q.size
+        states.append(point.q)
         if series is not None:
-            write_shapes(series, w, point)
+            write_shapes(series, w, point if point.system is not None else replace(point, system=sweep.at(w)))
 
     critical = {"critical_omega": None, "model": model, "tolerance": xtol, "unit": "rad/s",
                 "method": "brentq on the lowest eigenvalue of (K + K^T)/2 against M at the steady state, "
@@ -465,6 +488,24 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     if out is not None:
         result.out = write_outputs(result, out, title=f"{Path(str(scene.source)).name} ({model})", plot=plot)
     return result
+
+
+def _continuation(sweep, omegas, count, vectors):
+    """The analyses (:class:`_Point`) along ``omegas``, each steady state started from the one before it."""
+    points, q = [], None
+    for i, w in enumerate(omegas):
+        if q is not None and omegas[i - 1] != 0.0:  # the centrifugal state grows like omega^2
+            q = q * (w / omegas[i - 1]) ** 2
+        points.append(sweep.analyse(w, q, count, vectors=vectors))
+        q = points[-1].q
+    return points
+
+
+def _chunk_job(args):
+    """One chunk of a sweep (a job of :func:`modes`): its own model, continued from a start at rest."""
+    scene, model, reference, fresh, omegas, count, vectors = args
+    return [replace(point, system=None)  # the model stays where it was built
+            for point in _continuation(_Sweep(scene, model, reference, fresh), omegas, count, vectors)]
 
 
 def _flutter(omegas, freqs, growth):

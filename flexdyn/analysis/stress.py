@@ -3,9 +3,10 @@
 Each :class:`Case` is a small set of scene overrides on top of one of the
 shipped paper scenes (``examples/weng1992_ex*.toml``, found by
 :func:`example_path`), run on the paths and with the integrators it lists.
-:func:`stress` runs them one after the other, writes ``stress.csv`` row by row
-(columns :data:`COLUMNS`) and ``stress.json`` (the same rows with each run's
-message and evidence), and returns the rows.
+:func:`stress` runs them side by side (in worker processes, or on the ``executor`` given,
+see :mod:`flexdyn.analysis.executors`), writes ``stress.csv`` row by row in the suite's
+order as the rows come in (columns :data:`COLUMNS`) and ``stress.json`` (the same rows with
+each run's message and evidence), and returns the rows.
 
 Columns: ``status`` is the run's (``ok``, ``diverged``, ``failed``);
 ``energy_drift`` is ``max |J - J_c| / max(|J_c|, U_c)`` of the Jacobi integral
@@ -35,6 +36,7 @@ from pathlib import Path
 
 from ..errors import SceneError, SolverError
 from ..scene.scene import load_scene
+from .executors import completed_jobs, owned_executor
 from .simulate import run
 
 __all__ = ["Case", "CASES", "COLUMNS", "INTEGRATORS", "example_path", "stress"]
@@ -200,8 +202,9 @@ def _evidence(scene, model):
     return f"numerical: {note}, and at half the step the run is {again}"
 
 
-def _run_case(case, model, kind, extra=()):
-    """One row (dict) of the table, with the run's message and evidence."""
+def _run_case(job):
+    """One row (dict) of the table, with the run's message and evidence; ``job = (case, model, kind, extra)``."""
+    case, model, kind, extra = job
     scene = load_scene(example_path(case.example), overrides=[*case.overrides, *extra,
                                                                f"integrator.kind={kind}", "output.plot=false"])
     jacobi = _Jacobi(scene)
@@ -235,7 +238,7 @@ def _select(names, quick):
     return [by_name[n] for n in names]
 
 
-def stress(out=None, quick=False, cases=None, report=None):
+def stress(out=None, quick=False, cases=None, report=None, executor=None):
     """Run the stress cases; return the rows (dicts with :data:`COLUMNS` and ``message``).
 
     Parameters
@@ -247,10 +250,14 @@ def stress(out=None, quick=False, cases=None, report=None):
     cases : list of str, optional
         Case names; default all.
     report : callable, optional
-        ``report(row)`` after each row (the command line prints it).
+        ``report(row)`` as each row finishes (the command line prints it).
+    executor : concurrent.futures.Executor, optional
+        Where the rows run; default local worker processes.
     """
     selected = _select(cases or [], quick)
-    rows = []
+    jobs = [(case, model, kind, case.quick if quick else ()) for case in selected
+            for model in case.models if model == "beam" or not quick for kind in case.integrators]
+    rows, finished = [], {}
     writer = file = None
     if out is not None:
         out = Path(out)
@@ -259,16 +266,16 @@ def stress(out=None, quick=False, cases=None, report=None):
         writer = csv.DictWriter(file, COLUMNS, extrasaction="ignore", lineterminator="\n")
         writer.writeheader()
     try:
-        for case in selected:
-            for model in [m for m in case.models if m == "beam" or not quick]:
-                for kind in case.integrators:
-                    row = _run_case(case, model, kind, case.quick if quick else ())
-                    rows.append(row)
+        with owned_executor(executor) as pool:
+            for index, row in completed_jobs(pool, _run_case, jobs, "stress", progress=False):
+                finished[index] = row
+                if report:
+                    report(row)
+                while len(rows) in finished:  # the suite's order: the rows done so far without a gap
+                    rows.append(finished.pop(len(rows)))
                     if writer:
-                        writer.writerow(row)
+                        writer.writerow(rows[-1])
                         file.flush()
-                    if report:
-                        report(row)
     finally:
         if file:
             file.close()

@@ -2,7 +2,8 @@
 
 ``study(scene, model, ladder)`` runs the levels of a ladder (see
 :mod:`flexdyn.analysis.ladders`: time, space, section, element, integrator; default the
-scene's ``[study]`` table) in parallel worker processes and measures each
+scene's ``[study]`` table) in parallel (worker processes, or the ``executor`` given, see
+:mod:`flexdyn.analysis.executors`) and measures each
 level's error: the largest difference of a probe component's history (default:
 the first probe's ``v``) from a reference, on the coarsest level's time base.
 The reference is, per series of levels,
@@ -26,14 +27,13 @@ include any contention between them.
 
 import math
 import os
-import sys
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import SceneError, SolverError
+from .executors import owned_executor, run_jobs
 from .ladders import ladder_levels
 from ..io.history import write_json
 from .simulate import run
@@ -88,18 +88,6 @@ def _run_level(args):
         key: s[key] for key in ("dofs", "wall_s", "newton_iterations", "status")}
 
 
-def _run_all(jobs, workers, show):
-    results = []
-    with ProcessPoolExecutor(max_workers=workers or os.cpu_count()) as pool:
-        for i, item in enumerate(pool.map(_run_level, jobs), 1):
-            results.append(item)
-            if show:
-                print(f"\rstudy: {i}/{len(jobs)} runs done", end="", file=sys.stderr, flush=True)
-    if show:
-        print(file=sys.stderr)
-    return results
-
-
 def _own_reference(levels, histories):
     """``(target, label, index of the level that is the target or None)`` from the levels themselves."""
     h = [level.h for level in levels]
@@ -114,7 +102,7 @@ def _own_reference(levels, histories):
 
 
 def study(scene, model="beam", ladder=None, probe=None, component=None, reference=None, workers=None,
-          out=None, progress=None):
+          out=None, progress=None, executor=None):
     """Run a ladder of refinements and measure each level's error against a reference.
 
     Parameters
@@ -127,7 +115,10 @@ def study(scene, model="beam", ladder=None, probe=None, component=None, referenc
         :func:`read_reference`); default ``study.reference``, else the levels'
         own reference (module docstring).
     workers : int, optional
-        Worker processes (default: the machine's cores).
+        Worker processes (default: the machine's cores) when no ``executor`` is given.
+    executor : concurrent.futures.Executor, optional
+        Where the levels run (e.g. :func:`flexdyn.analysis.executors.dask_executor`); default local
+        worker processes.
 
     Returns
     -------
@@ -149,7 +140,8 @@ def study(scene, model="beam", ladder=None, probe=None, component=None, referenc
         reference = read_reference(reference, probe, component)
     levels = ladder_levels(scene, model, ladder)
     jobs = [(scene, model, level.overrides, probe, "uvw".index(component)) for level in levels]
-    results = _run_all(jobs, workers, sys.stderr.isatty() if progress is None else progress)
+    with owned_executor(executor, workers) as pool:
+        results = run_jobs(pool, _run_level, jobs, "study", progress)
     rows, kept, orders, labels, targets = [], [], {}, {}, {}
     for series in dict.fromkeys(level.series for level in levels):
         index = [i for i, level in enumerate(levels) if level.series == series]
