@@ -7,7 +7,7 @@ the verification report's comparisons) takes an ``executor`` with the
 :class:`concurrent.futures.Executor` interface and hands its jobs to :func:`run_jobs`.
 Without one it uses :func:`local_executor`, worker processes on this machine.
 The results do not depend on the executor: each job is a pure function of its arguments,
-evaluated with one BLAS thread (:func:`limit_blas_threads`) wherever it runs.
+evaluated with one BLAS thread (:func:`one_blas_thread`) wherever it runs.
 
 :func:`executor_for` is what the command line uses: a dask cluster when ``--scheduler ADDRESS``
 or the environment variable ``FLEXDYN_SCHEDULER`` names one (:func:`dask_executor`, needs
@@ -21,12 +21,13 @@ output folder must be on a file system the workers share, as on a batch system's
 import os
 import sys
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager, nullcontext
 
 from ..errors import SceneError, SolverError
 
-__all__ = ["SCHEDULER_ENV", "CONNECT_TIMEOUT_S", "InProcessExecutor", "limit_blas_threads", "local_executor",
-           "dask_executor", "executor_for", "owned_executor", "run_jobs", "completed_jobs"]
+__all__ = ["SCHEDULER_ENV", "CONNECT_TIMEOUT_S", "InProcessExecutor", "limit_blas_threads", "one_blas_thread",
+           "local_executor", "dask_executor", "executor_for", "owned_executor", "run_jobs", "completed_jobs"]
 
 SCHEDULER_ENV = "FLEXDYN_SCHEDULER"  #: environment variable with a dask scheduler's address
 CONNECT_TIMEOUT_S = 10.0  #: how long to wait for a dask scheduler to answer (s)
@@ -34,11 +35,12 @@ BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THR
 
 
 def limit_blas_threads():
-    """One BLAS/OpenMP thread in this process (a worker's initializer, and the wrapper of each job).
+    """One BLAS/OpenMP thread in this process from now on (the initializer of a local worker process).
 
     Sets ``OMP_NUM_THREADS``, ``OPENBLAS_NUM_THREADS`` and ``MKL_NUM_THREADS`` to 1 for libraries
     loaded later, and, with threadpoolctl installed, limits the libraries already loaded (numpy's
-    and scipy's OpenBLAS are loaded before any job runs in a forked or dask worker).
+    and scipy's OpenBLAS are loaded before any job runs in a forked worker).  A dask worker's nanny
+    sets the same variables before it starts the worker.
     """
     for name in BLAS_THREAD_VARIABLES:
         os.environ[name] = "1"
@@ -47,6 +49,19 @@ def limit_blas_threads():
     except ImportError:
         return
     threadpool_limits(limits=1)
+
+
+@contextmanager
+def one_blas_thread():
+    """One BLAS/OpenMP thread for the block, the limits restored after it (needs threadpoolctl; without
+    it, a no-op: the loaded libraries keep the threads the environment gave them)."""
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:
+        yield
+        return
+    with threadpool_limits(limits=1):
+        yield
 
 
 class InProcessExecutor(Executor):
@@ -146,19 +161,30 @@ def owned_executor(executor, workers=None):
         yield pool
 
 
-def _limited(function, job):
-    """``function(job)`` with one BLAS thread (the wrapper every job runs in, wherever it runs)."""
-    limit_blas_threads()
-    return function(job)
+class _OneBlasThread:
+    """``function(job)`` with one BLAS thread: the wrapper every job runs in, wherever it runs
+    (in this process too, so that an in-process run computes what a worker computes).
+
+    A class, not a closure, so that the standard pickle of a process pool carries it; it keeps the
+    function's name, which dask shows as the task's.
+    """
+
+    def __init__(self, function):
+        self.function, self.__name__ = function, function.__name__
+
+    def __call__(self, job):
+        with one_blas_thread():
+            return self.function(job)
 
 
 def _lost_worker_errors():
-    """The exception types that say a job's worker died more often than the scheduler allows."""
+    """The exception types that say a job's worker died: a local worker process, or a dask worker
+    more often than the scheduler allows."""
     try:
         from distributed.scheduler import KilledWorker
     except ImportError:
-        return ()
-    return (KilledWorker,)
+        return (BrokenProcessPool,)
+    return (BrokenProcessPool, KilledWorker)
 
 
 def completed_jobs(executor, function, jobs, label="jobs", progress=None):
@@ -179,18 +205,19 @@ def completed_jobs(executor, function, jobs, label="jobs", progress=None):
     Raises
     ------
     SolverError
-        When a job's worker died more often than the dask scheduler allows.  Any other exception
+        When a job's local worker process died, or its dask worker more often than the scheduler allows.  Any other exception
         of a job is raised as it is, after the jobs not yet started are cancelled.
     """
     show = sys.stderr.isatty() if progress is None else progress
-    futures = {executor.submit(_limited, function, job): i for i, job in enumerate(jobs)}
+    wrapped = _OneBlasThread(function)
+    futures = {executor.submit(wrapped, job): i for i, job in enumerate(jobs)}
     try:
         for done, future in enumerate(as_completed(futures), 1):
             try:
                 result = future.result()
             except _lost_worker_errors() as exc:
-                raise SolverError(f"{label}: job {futures[future] + 1} of {len(jobs)} lost its worker too "
-                                  f"often: {exc}") from exc
+                raise SolverError(f"{label}: job {futures[future] + 1} of {len(jobs)} lost its worker (killed, "
+                                  f"out of memory?): {exc}") from exc
             if show:
                 print(f"\r{label}: {done}/{len(jobs)} done", end="", file=sys.stderr, flush=True)
             yield futures[future], result
