@@ -11,7 +11,8 @@ solid, space ladder of 5, 10 and 20 elements, ``time.end = --end``.  Each runs
 - ``dask, 2 workers``: a ``distributed.LocalCluster`` on 127.0.0.1 (two worker processes, one thread
   each) started by this script, or the scheduler at ``--scheduler``.
 
-The modes sweep also runs unchunked in this process (today's default, one continuation).  Prints
+The modes sweep also runs unchunked in this process (today's default, one continuation), and on
+the cluster twice (its first use includes the workers' imports and kernel loading).  Prints
 the wall time of each (the cluster's start-up not included) and whether its numbers equal the
 in-process run's bit for bit (frequencies, growth rates, indicator and critical speed; the
 study's histories and errors), else their largest relative difference.
@@ -96,7 +97,8 @@ def main(argv=None):
         with local_executor(2) as pool:
             _row("modes, 2 chunks", "2 local workers", sweep(pool), reference)
         with dask_executor(address) as executor:
-            _row("modes, 2 chunks", "dask, 2 workers", sweep(executor), reference)
+            _row("modes, 2 chunks", "dask, 2 workers, first use", sweep(executor), reference)
+            _row("modes, 2 chunks", "dask, 2 workers, again", sweep(executor), reference)
         reference = _row("study, 3 levels", "in process", levels(InProcessExecutor()))
         with local_executor(2) as pool:
             _row("study, 3 levels", "2 local workers", levels(pool), reference)
