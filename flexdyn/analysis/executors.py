@@ -75,9 +75,7 @@ class InProcessExecutor(Executor):
         future = Future()
         try:
             future.set_result(fn(*args, **kwargs))
-        except BaseException as exc:  # a pool hands every exception to the future, Ctrl-C included
-            if isinstance(exc, KeyboardInterrupt):
-                raise
+        except Exception as exc:  # as a pool would; Ctrl-C and SystemExit pass through
             future.set_exception(exc)
         return future
 
@@ -115,7 +113,8 @@ def dask_executor(address, timeout=None):
         client = Client(address, timeout=f"{timeout}s", set_as_default=False)
     except Exception as exc:  # refused, timed out, a malformed address, or a peer that is not a scheduler
         raise SceneError(f"no dask scheduler answers at {address!r} within {timeout:g} s "
-                         f"({type(exc).__name__}: {str(exc) or 'no answer'})", key=f"--scheduler (or {SCHEDULER_ENV})") from None
+                         f"({type(exc).__name__}: {str(exc) or 'no answer'})",
+                         key=f"--scheduler (or {SCHEDULER_ENV})") from None
     try:
         yield client.get_executor(pure=False)
     finally:
@@ -126,17 +125,20 @@ def _probe(address, timeout):
     """Ask the server at ``address`` who it is; raise unless a dask scheduler answers within ``timeout`` s.
 
     (A failed :class:`distributed.Client` start leaves a client behind that takes another 20 s to
-    close; this probe fails fast and clean.)
+    close; this probe fails fast and clean.)  It runs its own event loop in a thread of its own, so
+    that it works where a loop already runs (a notebook).
     """
     import asyncio
+    from concurrent.futures import ThreadPoolExecutor
 
     from distributed.core import rpc
 
     async def identity():
         async with rpc(address, timeout=timeout) as server:
-            return await server.identity()
+            return await asyncio.wait_for(server.identity(), timeout)
 
-    kind = asyncio.run(asyncio.wait_for(identity(), timeout)).get("type")
+    with ThreadPoolExecutor(1) as thread:
+        kind = thread.submit(asyncio.run, identity()).result().get("type")
     if kind != "Scheduler":
         raise ValueError(f"a dask {kind} answers there, not a scheduler")
 
