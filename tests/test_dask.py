@@ -93,6 +93,21 @@ def test_cli_stress_through_the_environment_variable(cluster, tmp_path, monkeypa
     assert rows[0] == rows[1]  # every column but the last, wall_s
 
 
+def test_cli_compare_with_a_scheduler_writes_what_the_local_compare_writes(cluster, tmp_path):
+    """flexdyn compare (Example 1, 0.1 s, 2 solid elements): the same compare.json differences and
+    histories; the two runs' folders written by the workers."""
+    local, watcher = cluster
+    argv = ["compare", EX1, "--set", "time.end=0.1", "--set", "solid.elements=2", "--set", "output.plot=false",
+            "--quiet"]
+    assert main([*argv, "--out", str(tmp_path / "here")]) == 0
+    code, workers = _ran_on(watcher, lambda: main([*argv, "--out", str(tmp_path / "there"), "--scheduler",
+                                                   local.scheduler_address]))
+    assert code == 0 and workers
+    here, there = (json.loads((tmp_path / d / "compare.json").read_text()) for d in ("here", "there"))
+    assert here["components"] == there["components"]
+    assert (tmp_path / "here" / "compare.csv").read_text() == (tmp_path / "there" / "compare.csv").read_text()
+
+
 def _thread_counts(_):
     from threadpoolctl import threadpool_info
 
