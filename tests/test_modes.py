@@ -24,7 +24,8 @@ from scipy.optimize import brentq
 
 import flexdyn
 from flexdyn.cli import main
-from flexdyn.analysis.modes import _eigen_dense, parse_omegas, spectrum
+from flexdyn.analysis.modes import parse_omegas
+from flexdyn.solvers.eigen import eigen_dense, spectrum
 
 from beam_helpers import AREA, E, G, INERTIA, KAPPA, RHO
 
@@ -261,7 +262,7 @@ def test_solid_example3_critical_speed(critical_eb):
 
 @pytest.mark.parametrize("model,path,overrides", [("beam", EX3, {}), ("solid", EX1, {"solid.elements": 6})])
 def test_one_model_per_sweep_equals_a_fresh_model_per_speed(model, path, overrides):
-    """The sweep builds one model and swaps the constant spin; building it anew at each speed
+    """The sweep builds one model and evaluates it in each speed's frame; building it anew at each speed
     (the scene with motion.kind = "constant", motion.omega = w) gives the same numbers (the solid
     up to its conditioning floor, ~eps cond(K) ~ 1e-5, see the sparse/dense test)."""
     sc = scene(path, **overrides)
@@ -270,6 +271,21 @@ def test_one_model_per_sweep_equals_a_fresh_model_per_speed(model, path, overrid
     rtol = 1e-9 if model == "beam" else 2e-5
     np.testing.assert_allclose(a.frequencies, b.frequencies, rtol=rtol)
     np.testing.assert_allclose(a.indicator, b.indicator, rtol=rtol, atol=1e-9)
+
+
+@pytest.mark.parametrize("model,path,overrides", [("beam", EX3, {}), ("solid", EX1, {"solid.elements": 4})])
+def test_the_sweep_never_changes_its_model(model, path, overrides):
+    """Issue 11: an analysis never mutates the model it analyses.  The sweep's one model keeps its
+    motion (the object and its rate) through steady states and spectra at three other speeds; each
+    speed is a frame state handed to evaluate_in_frame, and gives what a model built at that speed
+    gives (the test above)."""
+    from flexdyn.analysis.modes import _Sweep
+
+    sweep = _Sweep(scene(path, **overrides), model, 4.0)
+    motion = sweep.system.motion
+    for w in (0.5, 2.0, 3.0):
+        sweep.analyse(w, None, 2)
+    assert sweep.system.motion is motion and motion.rate(0.0) == 4.0
 
 
 def test_critical_speed_is_grid_independent():
@@ -305,14 +321,14 @@ def test_spectrum_flutter_of_a_gyroscopic_pair():
     g = 3.5  # stable: two neutral frequencies
     p = g * g - a - b
     exact = np.sqrt([(p - np.sqrt(p * p - 4 * a * b)) / 2, (p + np.sqrt(p * p - 4 * a * b)) / 2])
-    w, growth, _ = spectrum(_eigen_dense(*_gyroscopic_pair(a, b, g))[0])
+    w, growth, _ = spectrum(eigen_dense(*_gyroscopic_pair(a, b, g))[0])
     np.testing.assert_allclose(w, exact, rtol=1e-12)
     assert np.all(growth == 0.0)
     g = 2.8  # flutter: one growing oscillation (its decaying mirror dropped)
     p = g * g - a - b
     lam2 = complex(-p, np.sqrt(4 * a * b - p * p)) / 2
     root = (a * b) ** 0.25 * np.exp(0.5j * np.angle(lam2))
-    w, growth, _ = spectrum(_eigen_dense(*_gyroscopic_pair(a, b, g))[0])
+    w, growth, _ = spectrum(eigen_dense(*_gyroscopic_pair(a, b, g))[0])
     assert w.size == 1 and root.real > 0.1
     assert w[0] == pytest.approx(root.imag, rel=1e-12) and growth[0] == pytest.approx(root.real, rel=1e-12)
 
@@ -334,13 +350,14 @@ def test_sparse_and_dense_eigen_solvers_agree():
     Tolerance 2e-5 relative: cond(K) ~ 5e11 on this slender mesh, so the low eigenvalues of either
     solver are determined only to about eps cond(K) (the dense QZ is the less accurate of the two)."""
     import scipy.sparse as sp
-    from flexdyn.analysis.modes import _eigen_sparse, _system, linearize, steady_state
+    from flexdyn.analysis.modes import _system, linearize, steady_state
+    from flexdyn.solvers.eigen import eigen_sparse
 
     system = _system(_solid_cantilever(6), "solid", 3.0)
     K, C, M = linearize(system, steady_state(system))
     assert sp.issparse(K)
-    dense = spectrum(_eigen_dense(K.toarray(), C.toarray(), M.toarray())[0], 6)[0]
-    sparse = spectrum(_eigen_sparse(K, C, M, 6)[0], 6)[0]
+    dense = spectrum(eigen_dense(K.toarray(), C.toarray(), M.toarray())[0], 6)[0]
+    sparse = spectrum(eigen_sparse(K, C, M, 6)[0], 6)[0]
     np.testing.assert_allclose(sparse, dense, rtol=2e-5)
 
 

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io.history import write_json
+from ..io.plots import plot_compare
 from .simulate import run
 
 __all__ = ["Comparison", "compare"]
@@ -81,31 +82,4 @@ def _write(out, result):
                                          for name in result.beam])
     np.savetxt(out / "compare.csv", data, delimiter=",", header=",".join(columns), comments="", fmt="%.12g")
     write_json(out / "compare.json", result.summary)
-    _plot(out / "compare.png", result)
-
-
-def _plot(path, result):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    names = list(result.beam)
-    fig, axes = plt.subplots(2, 2 * len(names), figsize=(6.5 * len(names), 5.5), squeeze=False)
-    for i, name in enumerate(names):
-        for j, letter in enumerate("uv"):
-            col = 2 * i + j
-            b, s = result.beam[name][:, j], result.solid[name][:, j]
-            axes[0, col].plot(result.t, b, label="beam")
-            axes[0, col].plot(result.t, s, "--", label="solid")
-            axes[0, col].set_title(f"{name}.{letter}", fontsize="medium")
-            axes[1, col].plot(result.t, s - b, color="k")
-            axes[1, col].set_xlabel("t (s)")
-            axes[0, col].legend(fontsize="small")
-            for ax in axes[:, col]:
-                ax.grid(True, alpha=0.3)
-        axes[0, 2 * i].set_ylabel("displacement (m)")
-        axes[1, 2 * i].set_ylabel("solid - beam (m)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    plot_compare(out / "compare.png", result)

@@ -1,4 +1,4 @@
-"""Linearized dynamics about the steady spinning state: frequencies, Campbell diagram, critical speed.
+"""Linearized dynamics about the steady spinning state: the sweep over speeds and the critical speed.
 
 At a constant spin ``omega`` the body rests in its frame at ``q_s``, the static
 equilibrium ``R(t, q_s, 0, 0) = 0`` of Eq. (50) under the centrifugal load
@@ -7,15 +7,11 @@ equilibrium ``R(t, q_s, 0, 0) = 0`` of Eq. (50) under the centrifugal load
 
     M x'' + C x' + K x = 0,   M = dR/da,  C = dR/dv (Coriolis, 2 w),  K = dR/dq,
 
-(the same code that runs time simulations).  With ``x = X e^{lambda t}`` the
-quadratic eigenproblem ``(lambda^2 M + lambda C + K) X = 0`` is solved in
-first-order form
-
-    [[0, I], [-K, -C]] z = lambda [[I, 0], [0, M]] z,
-
-densely (``scipy.linalg.eig``) for the beam path and by shift-invert Arnoldi
-about ``sigma = 0`` (``scipy.sparse.linalg.eigs``, only ``K`` is factorized) for
-the solid path.
+(the same code that runs time simulations).  The quadratic eigenproblem
+``(lambda^2 M + lambda C + K) X = 0`` is solved by :mod:`flexdyn.solvers.eigen`: densely for
+the beam path, by shift-invert Arnoldi about ``sigma = 0`` for the solid path.  The model is
+never changed: each speed is a frozen frame state ``ConstantSpin(omega).frame(t)`` handed to
+the model's ``evaluate_in_frame`` (:class:`FrozenSpin`).
 
 Reported frequencies ("signed frequencies", rad/s, ascending):
 
@@ -24,18 +20,18 @@ Reported frequencies ("signed frequencies", rad/s, ascending):
   negative marks the instability and its growth rate, so the lowest frequency
   passes continuously through zero at the critical speed.
 
-Each mode also has a growth rate ``Re lambda`` (:func:`spectrum`): zero for the
+Each mode also has a growth rate ``Re lambda`` (:func:`flexdyn.solvers.eigen.spectrum`): zero for the
 neutral oscillations of a conservative gyroscopic system, ``mu`` for divergence,
 and positive with a positive frequency for flutter (two frequencies merging,
 ``lambda = +-mu +- i w``); ``critical.json`` lists the speeds where flutter occurs.
-The mode shapes can be written as a VTK series, one frame per speed.
+The files (``modes.csv``, ``critical.json``, the mode shapes as VTK) are written by
+:mod:`flexdyn.io.modes_output`, the Campbell diagram by :mod:`flexdyn.io.plots`.
 
 The critical speed is where ``K`` loses definiteness (a zero root ``lambda = 0``
 of the quadratic problem): the lowest eigenvalue of the symmetric part of ``K``
-against ``M`` (``K_s X = kappa M X``, densely for the beam, by ``eigsh`` with
-``sigma = 0`` for the solid) changes sign.  It is bracketed by the speed grid
-and located by ``scipy.optimize.brentq`` with tolerance ``xtol`` (rad/s), not
-read off the grid.
+against ``M`` (:func:`flexdyn.solvers.eigen.stiffness_indicator`) changes sign.  It is
+bracketed by the speed grid and located by ``scipy.optimize.brentq`` with tolerance
+``xtol`` (rad/s), not read off the grid.
 """
 
 import time
@@ -45,13 +41,15 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 
+from ..solvers.eigen import eigen, spectrum, stiffness_indicator
 from ..solvers.equilibrium import static_equilibrium
 from ..solvers.linalg import factorize
 from ..kinematics.motion import ConstantSpin
+from ..io.modes_output import write_outputs, write_shapes
 from .simulate import MODELS, build_model, build_motion
 from ..errors import SceneError, SolverError
 
-__all__ = ["ModesResult", "modes", "steady_state", "linearize", "frozen_modes", "spectrum", "stiffness_indicator",
+__all__ = ["ModesResult", "modes", "steady_state", "linearize", "frozen_modes", "FrozenSpin",
            "default_omegas", "parse_omegas", "DEFAULT_COUNT", "DEFAULT_XTOL"]
 
 DEFAULT_COUNT = 6  #: frequencies per speed
@@ -161,150 +159,65 @@ def frozen_modes(system, state, count=DEFAULT_COUNT):
     (frequencies, growth, shapes)
         As :func:`spectrum`; ``shapes``: the eigenvector (complex coordinates) of each mode, or None.
     """
-    lam, X = _eigen(*linearize(system, state.q, None, state.t, state.v, state.a), count, vectors=True)
+    lam, X = eigen(*linearize(system, state.q, None, state.t, state.v, state.a), count, vectors=True)
     freqs, growth, index = spectrum(lam, count)
     return freqs, growth, [X[:, i] if i >= 0 else None for i in index]
 
 
-def _eigen(K, C, M, count, lu=None, vectors=False):
-    """Roots (and with ``vectors`` the displacement eigenvectors) of the quadratic problem: all of them
-    densely for a dense ``K``, the ``2 count + 4`` nearest zero by shift-invert for a sparse one."""
-    return _eigen_sparse(K, C, M, count, lu, vectors) if sp.issparse(K) else _eigen_dense(K, C, M, vectors)
+#: model kinds that evaluate in a given frame state (``evaluate_in_frame``): one model serves a sweep
+FRAMED = ("beam", "solid")
 
 
-def _eigen_dense(K, C, M, vectors=False):
-    """All roots ``lambda`` of the quadratic problem (and, with ``vectors``, the displacement parts
-    ``X`` of the eigenvectors as columns)."""
-    from scipy.linalg import eig
+class FrozenSpin:
+    """A model seen at a frozen constant spin, read only: what the steady state and the linearization evaluate.
 
-    n = K.shape[0]
-    Z, I = np.zeros((n, n)), np.eye(n)
-    out = eig(np.block([[Z, I], [-K, -C]]), np.block([[I, Z], [Z, M]]), right=vectors)
-    lam, X = (out[0], out[1][:n]) if vectors else (out, None)
-    finite = np.isfinite(lam)
-    return lam[finite], (X[:, finite] if vectors else None)
+    ``evaluate(t, ...)`` is the model's ``evaluate_in_frame(motion.frame(t), ...)``; the model itself,
+    its motion included, is never changed.
 
-
-def _start(n):
-    """A fixed pseudo-random Arnoldi start vector: reproducible results (ARPACK's default is random)."""
-    return np.random.default_rng(12345).standard_normal(n)
-
-
-def _eigen_sparse(K, C, M, count, lu=None, vectors=False):
-    """Roots of det(lambda^2 M + lambda C + K) nearest 0: Arnoldi on (A - 0 B)^-1 B, factorizing K only.
-
-    With ``A = [[0, I], [-K, -C]]`` and ``B = diag(I, M)``, ``A^-1 B (x, y) = (-K^-1 (M y + C x), x)``,
-    whose eigenvalues are ``1 / lambda`` (the eigenvectors are the pencil's).  ``lu``: a factorization of
-    ``K`` to reuse.  Returns ``(lambda, X)`` as :func:`_eigen_dense`.
+    Parameters
+    ----------
+    model : BeamModel or SolidModel
+        Built with the spin terms assembled (at a non-zero speed).
+    motion : flexdyn.kinematics.motion.ConstantSpin
+        The frozen spin.
     """
-    from scipy.sparse.linalg import LinearOperator, eigs
 
-    n = K.shape[0]
-    lu = lu or factorize(sp.csc_matrix(K))
-    K, C, M = sp.csr_matrix(K), sp.csr_matrix(C), sp.csr_matrix(M)
+    def __init__(self, model, motion):
+        self.model, self.motion, self.ndof = model, motion, model.ndof
 
-    def op(z):
-        z = np.asarray(z).ravel()
-        x, y = z[:n], z[n:]
-        return np.concatenate([-lu.solve(M @ y + C @ x), x])
-
-    k = min(2 * count + 4, 2 * n - 2)
-    out = eigs(LinearOperator((2 * n, 2 * n), matvec=op, dtype=float), k=k, which="LM",
-               return_eigenvectors=vectors, ncv=min(2 * n, max(2 * k + 1, 40)), tol=1e-12, v0=_start(2 * n))
-    nu, X = (out[0], out[1][:n]) if vectors else (out, None)
-    nonzero = np.abs(nu) > 0
-    return 1.0 / nu[nonzero], (X[:, nonzero] if vectors else None)
-
-
-def spectrum(lam, count=None, rtol=1e-7):
-    """Signed frequencies and growth rates (rad/s) from the roots ``lambda`` of the quadratic problem.
-
-    * an oscillatory root ``mu + i w`` (``w > 0``): frequency ``w``, growth rate ``mu`` (0 when
-      ``|mu| <= rtol |lambda|``, the neutral stability of a conservative gyroscopic system;
-      ``mu > 0`` is flutter);
-    * a real root ``+mu`` (``mu > 0``, divergence): frequency ``-mu``, growth rate ``mu``.
-
-    Conjugates and the real ``-mu`` of each divergent pair are dropped, and so is the decaying mirror
-    ``-mu + i w`` of a flutter root (the gyroscopic spectrum is symmetric under ``lambda -> -conj
-    lambda``).  ``|Im| <= rtol |lambda|`` counts as real.
-
-    Returns
-    -------
-    (frequencies, growth, index)
-        Ascending by frequency; ``index`` points into ``lam``.  With ``count``: the first ``count``,
-        padded with NaN (index -1).
-    """
-    lam = np.asarray(lam, complex)
-    scale = np.maximum(np.abs(lam), 1e-300)
-    real = np.abs(lam.imag) <= rtol * scale
-    growth = np.where(np.abs(lam.real) <= rtol * scale, 0.0, lam.real)
-    oscillatory = np.flatnonzero(~real & (lam.imag > 0))
-    kept = []
-    for i in oscillatory[np.argsort(-growth[oscillatory])]:  # growing roots first, then their mirrors
-        if not any(growth[j] > 0 and abs(lam[i] + np.conj(lam[j])) <= rtol * scale[j] for j in kept):
-            kept.append(i)
-    divergent = np.flatnonzero(real & (lam.real > 0))
-    index = np.concatenate([np.array(kept, int), divergent])
-    freqs = np.concatenate([lam.imag[kept], -lam.real[divergent]])
-    order = np.argsort(freqs, kind="stable")
-    freqs, growth, index = freqs[order], growth[index[order]], index[order]
-    if count is not None:
-        pad = max(0, count - freqs.size)
-        freqs = np.concatenate([freqs[:count], np.full(pad, np.nan)])
-        growth = np.concatenate([growth[:count], np.full(pad, np.nan)])
-        index = np.concatenate([index[:count], np.full(pad, -1, int)])
-    return freqs, growth, index
-
-
-def stiffness_indicator(K, M, lu=None):
-    """Lowest eigenvalue ``kappa`` of ``K_s X = kappa M X``, ``K_s = (K + K^T)/2`` ((rad/s)^2).
-
-    Negative when the steady state is statically unstable; zero at the critical speed.
-    Dense: all eigenvalues; sparse: the lowest of the three nearest zero (``eigsh``, ``sigma = 0``;
-    a mode far below zero, well past a second critical speed, can be missed), reusing
-    ``lu`` (a factorization of ``K``) when ``K`` is symmetric, as it is at a steady state.
-    """
-    if sp.issparse(K):
-        from scipy.sparse.linalg import LinearOperator, eigsh
-
-        K = sp.csr_matrix(K)
-        Ks = (0.5 * (K + K.T)).tocsc()
-        k = min(3, K.shape[0] - 1)  # the lowest of the few nearest zero: robust past a second crossing
-        symmetric = abs(K - K.T).max() <= 1e-13 * abs(K).max()
-        if lu is None or not symmetric:
-            lu = factorize(Ks)
-        inverse = LinearOperator(K.shape, matvec=lambda b: lu.solve(np.asarray(b).ravel()), dtype=float)
-        vals = eigsh(Ks, k=k, M=sp.csc_matrix(M), sigma=0.0, which="LM", return_eigenvectors=False, tol=1e-12,
-                     OPinv=inverse, v0=_start(K.shape[0]))
-        return float(np.min(vals))
-    from scipy.linalg import eigh
-
-    return float(eigh(0.5 * (K + K.T), M, eigvals_only=True, subset_by_index=(0, 0))[0])
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """Residual and tangent of Eq. (50) at ``(t, q, v, a)`` in the frozen spin's frame state."""
+        return self.model.evaluate_in_frame(self.motion.frame(t), q, v, a, cq, cv, ca, tangent)
 
 
 class _Sweep:
-    """One model of the scene for a whole sweep; each speed swaps in ``ConstantSpin(omega)``.
+    """The model of the scene for a whole sweep, seen at each speed through :class:`FrozenSpin`.
 
     The model is built once, at a non-zero reference speed so that the Coriolis and
-    centrifugal terms are assembled (they scale with the motion's rate at each evaluation);
-    ``fresh=True`` builds a new model at every speed instead (the reference for tests).
+    centrifugal terms are assembled (they scale with the frame's rate at each evaluation).
+    ``fresh=True``, or a model kind without ``evaluate_in_frame`` (not in :data:`FRAMED`, or a
+    torque-driven hub), builds a new model at every speed instead (the reference for tests).
     """
 
     def __init__(self, scene, model, reference, fresh=False):
-        self.scene, self.model, self.fresh = scene, model, fresh
-        self.system = None if fresh else _system(scene, model, reference or 1.0)
+        self.scene, self.model = scene, model
+        self.fresh = fresh or model not in FRAMED or scene.hub.torque != "prescribed"
+        self.system = None if self.fresh else _system(scene, model, reference or 1.0)
 
     def at(self, omega):
+        """``(evaluator, model)`` at ``omega``: what Newton and the tangents evaluate, and the model
+        whose VTK geometry and fields describe the state."""
         if self.fresh:
-            return _system(self.scene, self.model, omega)
+            system = _system(self.scene, self.model, omega)
+            return system, system
         # what build_motion makes of the scene with motion.kind = "constant", motion.omega = omega
-        self.system.motion = ConstantSpin(float(omega)).with_base_acceleration(self.scene.motion.base_acceleration)
-        return self.system
+        motion = ConstantSpin(float(omega)).with_base_acceleration(self.scene.motion.base_acceleration)
+        return FrozenSpin(self.system, motion), self.system
 
-    def analyse(self, omega, q, count, eigen=True, vectors=False):
-        """Steady state, stiffness indicator and (with ``eigen``) the spectrum at ``omega``."""
+    def analyse(self, omega, q, count, with_spectrum=True, vectors=False):
+        """Steady state, stiffness indicator and (with ``with_spectrum``) the spectrum at ``omega``."""
         t0 = time.perf_counter()
-        system = self.at(omega)
+        system, model = self.at(omega)
         try:
             q, K = static_equilibrium(system, 0.0, q if q is not None and len(q) == system.ndof else None,
                                       tangent=True)
@@ -319,10 +232,10 @@ class _Sweep:
             kappa = stiffness_indicator(K, M, lu)
         except (np.linalg.LinAlgError, RuntimeError, ValueError) as exc:
             raise SolverError(f"stiffness eigenvalue failed at omega = {omega:g} rad/s: {exc}") from exc
-        point = _Point(system, q, kappa)
-        if eigen:
+        point = _Point(model, q, kappa)
+        if with_spectrum:
             try:
-                lam, X = _eigen(K, C, M, count, lu, vectors)
+                lam, X = eigen(K, C, M, count, lu, vectors)
             except (np.linalg.LinAlgError, RuntimeError, ValueError) as exc:  # ArpackError is a RuntimeError
                 raise SolverError(f"eigen solve failed at omega = {omega:g} rad/s: {exc}") from exc
             point.frequencies, point.growth, index = spectrum(lam, count)
@@ -334,7 +247,8 @@ class _Sweep:
 
 @dataclass
 class _Point:
-    """The analysis at one speed: steady state ``q``, indicator ``kappa``, spectrum and mode shapes."""
+    """The analysis at one speed: steady state ``q``, indicator ``kappa``, spectrum and mode shapes
+    (``system``: the model, for its VTK fields)."""
 
     system: object
     q: np.ndarray
@@ -367,7 +281,7 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
         Write ``campbell.png`` (with ``out``).
     fresh : bool
         Build the model anew at each speed (slower; the default builds it once and
-        swaps the constant spin).
+        evaluates it in each speed's frame state, :class:`FrozenSpin`).
     shapes : bool
         With ``out``: write the mode shapes as a VTK series ``out/shapes/solution.pvd``, one
         frame per speed (its "time" is the speed in rad/s), see :func:`write_shapes`.
@@ -402,7 +316,7 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     if shapes and out is not None:
         from ..io.vtk import VTKSeries
 
-        series = VTKSeries(Path(out) / "shapes", *sweep.at(omegas[0]).vtk_geometry())
+        series = VTKSeries(Path(out) / "shapes", *sweep.at(omegas[0])[1].vtk_geometry())
     for i, w in enumerate(omegas):
         if q is not None and omegas[i - 1] != 0.0:  # the centrifugal state grows like omega^2
             q = q * (w / omegas[i - 1]) ** 2
@@ -436,7 +350,7 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
             start_q = states[i]
 
             def f(w):
-                calls.append((w, sweep.analyse(w, start_q, count, eigen=False).kappa))
+                calls.append((w, sweep.analyse(w, start_q, count, with_spectrum=False).kappa))
                 return calls[-1][1]
 
             root = brentq(f, omegas[i], omegas[i + 1], xtol=xtol, rtol=4 * np.finfo(float).eps)
@@ -477,69 +391,3 @@ def _flutter(omegas, freqs, growth):
     return {"first_omega": float(omegas[rows[0]]), "speeds": [float(w) for w in omegas[rows]],
             "max_growth": float(growth[flutter].max()),
             "note": "speeds of the grid where an oscillatory mode grows (Re lambda > 0); not root-located"}
-
-
-def write_shapes(series, omega, point):
-    """One VTK frame (its time = ``omega``) of the steady state and the mode shapes at one speed.
-
-    Point data: ``steady`` (the steady displacement, m), ``mode{k}`` and ``mode{k}_imag`` (the real and
-    imaginary displacement of mode k, phase-rotated to make the real part largest and scaled so that
-    the largest displacement magnitude is 1; a gyroscopic mode is a travelling shape, real part at
-    phase 0, imaginary part a quarter period later).  Mode k is column ``w{k}``/``g{k}`` of ``modes.csv``.
-    """
-    system = point.system
-    data = {"steady": system.vtk_fields(point.q, point.q)[0]["displacement"]}
-    for k, X in enumerate(point.shapes or [], start=1):
-        if X is None:
-            continue
-        X = X * np.exp(-0.5j * np.angle(np.sum(X * X)))  # the phase that maximizes |Re X|
-        fields = system.vtk_fields(X.real, X.imag)[0]
-        re, im = fields["displacement"], fields["velocity"]  # the displacement maps of Re X and Im X
-        size = np.sqrt((re**2 + im**2).sum(axis=1)).max()
-        data[f"mode{k}"], data[f"mode{k}_imag"] = re / size, im / size
-    series.write(float(omega), data)
-
-
-def write_outputs(result, out, title="", plot=True):
-    """``modes.csv``, ``critical.json`` and (with ``plot``) ``campbell.png`` in folder ``out``."""
-    from ..io.history import write_json
-
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    count = result.frequencies.shape[1]
-    header = ",".join(["omega", *(f"w{k + 1}" for k in range(count)), *(f"g{k + 1}" for k in range(count))])
-    table = np.column_stack([result.omegas, result.frequencies, result.growth])
-    np.savetxt(out / "modes.csv", table, delimiter=",", header=header, comments="", fmt="%.12g")
-    write_json(out / "critical.json", result.critical)
-    if plot:
-        plot_campbell(out / "campbell.png", result, title)
-    return out
-
-
-def plot_campbell(path, result, title=""):
-    """PNG of the signed frequencies against spin speed, the critical speed marked."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for k in range(result.frequencies.shape[1]):
-        ax.plot(result.omegas, result.frequencies[:, k], "o-", ms=3, label=f"w{k + 1}")
-    ax.axhline(0.0, color="k", lw=0.6)
-    flutter = (result.frequencies > 0) & (result.growth > 0)
-    if flutter.any():
-        rows, cols = np.nonzero(flutter)
-        ax.plot(result.omegas[rows], result.frequencies[rows, cols], "kx", ms=7, label="flutter (Re lambda > 0)")
-    wc = result.critical.get("critical_omega")
-    if wc is not None:
-        ax.axvline(wc, color="r", ls="--", label=f"critical {wc:.6g} rad/s")
-        ax.plot([wc], [0.0], "r*", ms=12)
-    ax.set_xlabel("spin speed omega (rad/s)")
-    ax.set_ylabel("frequency (rad/s); < 0: divergence rate")
-    ax.set_title(title or "Campbell diagram")
-    ax.legend(fontsize=7, ncol=2)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)

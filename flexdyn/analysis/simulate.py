@@ -30,7 +30,8 @@ import numpy as np
 from ..kinematics import motion as motions
 from ..errors import SceneError, SolverError
 from ..solvers.integrator import Scheme, StepStats, integrate
-from ..io.history import HistoryWriter, plot_history, write_json
+from ..io.history import HistoryWriter, write_json
+from ..io.plots import plot_history
 from ..io.progress import Progress
 
 __all__ = ["Result", "run", "build_motion", "build_model", "model_class", "MODELS"]

@@ -36,6 +36,7 @@ import numpy as np
 from ..errors import SceneError, SolverError
 from .ladders import ladder_levels
 from ..io.history import write_json
+from ..io.plots import plot_study
 from .simulate import run
 
 __all__ = ["StudyResult", "study", "read_reference"]
@@ -195,24 +196,4 @@ def _write(out, scene, model, ladder, result):
         name = "reference.csv" if len(result.targets) == 1 else f"reference-{series}.csv"
         np.savetxt(out / name, np.column_stack([t, values]), delimiter=",", header=f"t,{result.probe}",
                    comments="", fmt="%.12g")
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6, 4.2))
-    for series in result.orders:
-        rows = [r for r in result.rows if r["series"] == series and r["error"]]
-        ax.loglog([r["wall_s"] for r in rows], [r["error"] for r in rows], "o-", label=series)
-        for r in rows:
-            ax.annotate(r["level"], (r["wall_s"], r["error"]), textcoords="offset points", xytext=(4, 4),
-                        fontsize="small")
-    ax.set_xlabel("wall time (s)")
-    ax.set_ylabel(f"max error in {result.probe} (m)")
-    ax.set_title(f"{Path(scene.source).name} ({model}, {ladder} ladder)", fontsize="medium")
-    ax.grid(True, which="both", alpha=0.3)
-    if len(result.orders) > 1:
-        ax.legend(fontsize="small")
-    fig.tight_layout()
-    fig.savefig(out / "study.png", dpi=110)
-    plt.close(fig)
+    plot_study(out / "study.png", result, f"{Path(scene.source).name} ({model}, {ladder} ladder)")

@@ -1,4 +1,4 @@
-"""Run outputs: the probe history (CSV), the run facts (JSON) and the history plot (PNG).
+"""Run outputs: the probe history (CSV) and the run facts (JSON); the history plot is :mod:`flexdyn.io.plots`.
 
 Files are written so that an interrupted run leaves valid, readable results:
 history rows are appended and flushed as the run goes, and the summary is
@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["HistoryWriter", "write_json", "plot_history", "history_columns"]
+__all__ = ["HistoryWriter", "write_json", "history_columns"]
 
 
 def history_columns(probe_names):
@@ -69,27 +69,3 @@ def _plain(value):
     if isinstance(value, Path):
         return str(value)
     raise TypeError(f"cannot write {type(value).__name__} to JSON")
-
-
-def plot_history(path, t, probes, title=""):
-    """PNG of each probe's u and v (and w where it moves) against time."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    components = [c for c in range(3) if any(np.any(d[:, c] != 0) for d in probes.values())] or [0, 1]
-    fig, axes = plt.subplots(len(components), 1, sharex=True, figsize=(7, 2.4 * len(components) + 0.6))
-    axes = np.atleast_1d(axes)
-    for ax, c in zip(axes, components):
-        for name, d in probes.items():
-            ax.plot(t, d[:, c], label=name)
-        ax.set_ylabel(f"{'uvw'[c]} (m)")
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(loc="best", fontsize="small")
-    axes[-1].set_xlabel("t (s)")
-    if title:
-        axes[0].set_title(title, fontsize="medium")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)

@@ -1,0 +1,126 @@
+"""Every plot flexdyn draws: the probe history, the comparison, the study, the Campbell diagram.
+
+The only module that touches matplotlib.  Figures are made with the object-oriented API
+(:class:`matplotlib.figure.Figure`, saved by ``fig.savefig``, which renders through Agg for a
+PNG): no pyplot and no backend switch, so a notebook user's backend is never changed.  Each
+``*_figure`` function returns the Figure (what the result objects' ``plot()`` hands to a
+notebook); each ``plot_*`` function writes it as a PNG.
+"""
+
+import numpy as np
+
+__all__ = ["history_figure", "plot_history", "compare_figure", "plot_compare", "study_figure", "plot_study",
+           "campbell_figure", "plot_campbell"]
+
+
+def _figure(width, height):
+    """A Figure laid out tightly when drawn, with no pyplot and no backend behind it."""
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=(width, height), layout="tight")
+
+
+def _save(fig, path, dpi):
+    fig.savefig(path, dpi=dpi)
+    return path
+
+
+def history_figure(t, probes, title=""):
+    """Each probe's u and v (and w where it moves) against time (s)."""
+    components = [c for c in range(3) if any(np.any(d[:, c] != 0) for d in probes.values())] or [0, 1]
+    fig = _figure(7, 2.4 * len(components) + 0.6)
+    axes = np.atleast_1d(fig.subplots(len(components), 1, sharex=True))
+    for ax, c in zip(axes, components):
+        for name, d in probes.items():
+            ax.plot(t, d[:, c], label=name)
+        ax.set_ylabel(f"{'uvw'[c]} (m)")
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="best", fontsize="small")
+    axes[-1].set_xlabel("t (s)")
+    if title:
+        axes[0].set_title(title, fontsize="medium")
+    return fig
+
+
+def plot_history(path, t, probes, title=""):
+    """``history.png``: :func:`history_figure` as a PNG."""
+    return _save(history_figure(t, probes, title), path, 110)
+
+
+def compare_figure(result):
+    """Both paths' u and v of each probe (top) and their difference (bottom) against time."""
+    names = list(result.beam)
+    fig = _figure(6.5 * len(names), 5.5)
+    axes = fig.subplots(2, 2 * len(names), squeeze=False)
+    for i, name in enumerate(names):
+        for j, letter in enumerate("uv"):
+            col = 2 * i + j
+            b, s = result.beam[name][:, j], result.solid[name][:, j]
+            axes[0, col].plot(result.t, b, label="beam")
+            axes[0, col].plot(result.t, s, "--", label="solid")
+            axes[0, col].set_title(f"{name}.{letter}", fontsize="medium")
+            axes[1, col].plot(result.t, s - b, color="k")
+            axes[1, col].set_xlabel("t (s)")
+            axes[0, col].legend(fontsize="small")
+            for ax in axes[:, col]:
+                ax.grid(True, alpha=0.3)
+        axes[0, 2 * i].set_ylabel("displacement (m)")
+        axes[1, 2 * i].set_ylabel("solid - beam (m)")
+    return fig
+
+
+def plot_compare(path, result):
+    """``compare.png``: :func:`compare_figure` as a PNG."""
+    return _save(compare_figure(result), path, 110)
+
+
+def study_figure(result, title=""):
+    """Error against wall time (log-log) for each series of a study, each level labelled."""
+    fig = _figure(6, 4.2)
+    ax = fig.subplots()
+    for series in result.orders:
+        rows = [r for r in result.rows if r["series"] == series and r["error"]]
+        ax.loglog([r["wall_s"] for r in rows], [r["error"] for r in rows], "o-", label=series)
+        for r in rows:
+            ax.annotate(r["level"], (r["wall_s"], r["error"]), textcoords="offset points", xytext=(4, 4),
+                        fontsize="small")
+    ax.set_xlabel("wall time (s)")
+    ax.set_ylabel(f"max error in {result.probe} (m)")
+    ax.set_title(title, fontsize="medium")
+    ax.grid(True, which="both", alpha=0.3)
+    if len(result.orders) > 1:
+        ax.legend(fontsize="small")
+    return fig
+
+
+def plot_study(path, result, title=""):
+    """``study.png``: :func:`study_figure` as a PNG."""
+    return _save(study_figure(result, title), path, 110)
+
+
+def campbell_figure(result, title=""):
+    """The signed frequencies against spin speed, the critical speed marked."""
+    fig = _figure(7, 4.5)
+    ax = fig.subplots()
+    for k in range(result.frequencies.shape[1]):
+        ax.plot(result.omegas, result.frequencies[:, k], "o-", ms=3, label=f"w{k + 1}")
+    ax.axhline(0.0, color="k", lw=0.6)
+    flutter = (result.frequencies > 0) & (result.growth > 0)
+    if flutter.any():
+        rows, cols = np.nonzero(flutter)
+        ax.plot(result.omegas[rows], result.frequencies[rows, cols], "kx", ms=7, label="flutter (Re lambda > 0)")
+    wc = result.critical.get("critical_omega")
+    if wc is not None:
+        ax.axvline(wc, color="r", ls="--", label=f"critical {wc:.6g} rad/s")
+        ax.plot([wc], [0.0], "r*", ms=12)
+    ax.set_xlabel("spin speed omega (rad/s)")
+    ax.set_ylabel("frequency (rad/s); < 0: divergence rate")
+    ax.set_title(title or "Campbell diagram")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def plot_campbell(path, result, title=""):
+    """``campbell.png``: :func:`campbell_figure` as a PNG."""
+    return _save(campbell_figure(result, title), path, 120)
