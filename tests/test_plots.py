@@ -32,3 +32,29 @@ def test_writing_plots_keeps_the_backend_and_never_imports_pyplot(tmp_path):
     assert done.stdout.strip() == "template"
     for name in ("run/history.png", "modes/campbell.png", "compare/compare.png"):
         assert (tmp_path / name).stat().st_size > 10_000, name
+
+
+def test_campbell_shows_the_lowest_branch_crossing_zero_and_marks_the_critical_speed():
+    """Issue 15 item 4: a branch w1 = sqrt(a - b omega^2) (negative past the root: the divergence rate,
+    flexdyn's signed frequency) has a vertical tangent at the critical speed sqrt(a/b); the lower panel
+    draws w1 |w1| = a - b omega^2, which crosses zero with the finite slope -2 sqrt(a b), and both
+    panels carry a vertical line at the critical speed, its value written on the plot."""
+    import numpy as np
+
+    from flexdyn.analysis.modes import ModesResult
+    from flexdyn.io.plots import campbell_figure
+
+    a, b = 7.0, 1.5
+    wc = np.sqrt(a / b)
+    omegas = np.linspace(0.0, 3.0, 16)
+    square = a - b * omegas**2
+    lowest = np.sign(square) * np.sqrt(np.abs(square))
+    freqs = np.column_stack([lowest, 10.0 + 0.0 * omegas])
+    result = ModesResult(omegas, freqs, {"critical_omega": wc}, indicator=square, growth=np.zeros_like(freqs))
+    top, bottom = campbell_figure(result).axes
+    branch = next(line for line in bottom.lines if line.get_label() == "w1 |w1|")
+    np.testing.assert_allclose(branch.get_ydata(), square, rtol=1e-12, atol=1e-12)
+    for ax in (top, bottom):
+        assert any(np.allclose(line.get_xdata(), wc) and len(set(line.get_xdata())) == 1 for line in ax.lines)
+    assert any(f"{wc:.6g} rad/s" in text.get_text() for text in bottom.texts)
+    assert bottom.get_ylim()[0] < 0 < bottom.get_ylim()[1]

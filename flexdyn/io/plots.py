@@ -99,25 +99,39 @@ def plot_study(path, result, title=""):
 
 
 def campbell_figure(result, title=""):
-    """The signed frequencies against spin speed, the critical speed marked."""
-    fig = _figure(7, 4.5)
-    ax = fig.subplots()
+    """The Campbell diagram: the signed frequencies against spin speed (top) and, so that the lowest
+    branch's fall to zero shows, its signed square ``w1 |w1|`` with the stiffness indicator ``kappa``
+    (bottom; both cross zero with a finite slope at the critical speed, where ``w1`` itself has a
+    vertical tangent).  The critical speed is a vertical line labelled with its value."""
+    fig = _figure(7, 7)
+    top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     for k in range(result.frequencies.shape[1]):
-        ax.plot(result.omegas, result.frequencies[:, k], "o-", ms=3, label=f"w{k + 1}")
-    ax.axhline(0.0, color="k", lw=0.6)
+        top.plot(result.omegas, result.frequencies[:, k], "o-", ms=3, label=f"w{k + 1}")
     flutter = (result.frequencies > 0) & (result.growth > 0)
     if flutter.any():
         rows, cols = np.nonzero(flutter)
-        ax.plot(result.omegas[rows], result.frequencies[rows, cols], "kx", ms=7, label="flutter (Re lambda > 0)")
+        top.plot(result.omegas[rows], result.frequencies[rows, cols], "kx", ms=7, label="flutter (Re lambda > 0)")
+    lowest = result.frequencies[:, 0]
+    bottom.plot(result.omegas, lowest * np.abs(lowest), "o-", ms=3, color="C0", label="w1 |w1|")
+    if result.indicator is not None:
+        bottom.plot(result.omegas, result.indicator, "--", color="C7", label="kappa (stiffness indicator)")
     wc = result.critical.get("critical_omega")
+    for ax in (top, bottom):
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.grid(alpha=0.3)
+        if wc is not None:
+            ax.axvline(wc, color="r", ls="--", lw=1.0)
+            ax.plot([wc], [0.0], "r*", ms=11)
     if wc is not None:
-        ax.axvline(wc, color="r", ls="--", label=f"critical {wc:.6g} rad/s")
-        ax.plot([wc], [0.0], "r*", ms=12)
-    ax.set_xlabel("spin speed omega (rad/s)")
-    ax.set_ylabel("frequency (rad/s); < 0: divergence rate")
-    ax.set_title(title or "Campbell diagram")
-    ax.legend(fontsize=7, ncol=2)
-    ax.grid(alpha=0.3)
+        bottom.annotate(f"critical speed {wc:.6g} rad/s", (wc, 0.0), xytext=(-8, -14), textcoords="offset points",
+                        ha="right", color="r", fontsize="small",
+                        bbox={"boxstyle": "round", "fc": "white", "ec": "r", "alpha": 0.9})
+    top.set_ylabel("frequency (rad/s); < 0: divergence rate")
+    top.set_title(title or "Campbell diagram", fontsize="medium")
+    top.legend(fontsize=7, ncol=2, loc="best")
+    bottom.set_ylabel("lowest branch ((rad/s)^2)")
+    bottom.set_xlabel("spin speed omega (rad/s)")
+    bottom.legend(fontsize=7, loc="best")
     return fig
 
 
