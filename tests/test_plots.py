@@ -58,3 +58,21 @@ def test_campbell_shows_the_lowest_branch_crossing_zero_and_marks_the_critical_s
         assert any(np.allclose(line.get_xdata(), wc) and len(set(line.get_xdata())) == 1 for line in ax.lines)
     assert any(f"{wc:.6g} rad/s" in text.get_text() for text in bottom.texts)
     assert bottom.get_ylim()[0] < 0 < bottom.get_ylim()[1]
+
+
+def test_history_draws_a_component_at_round_off_as_zero_with_its_scale():
+    """Issue 15 item 7: a solid's out-of-plane w of 1e-12 m beside a 0.1 m in-plane motion (what
+    Example 1's solid writes: its planar load cannot move w, so w is round-off) is drawn as zero with
+    a note giving its peak; a component of 1e-6 of the largest (a small but real signal) is drawn as is."""
+    import numpy as np
+
+    from flexdyn.io.plots import history_figure, roundoff_components
+
+    t = np.linspace(0.0, 1.0, 101)
+    tip = np.column_stack([1e-7 * np.sin(3 * t), 0.1 * np.sin(t), 1e-12 * np.cos(40 * t)])
+    assert roundoff_components({"tip": tip}) == {2: 1e-12}
+    u, v, w = history_figure(t, {"tip": tip}).axes
+    assert np.all(w.lines[0].get_ydata() == 0.0)
+    assert any("round-off" in text.get_text() and "1e-12 m" in text.get_text() for text in w.texts)
+    np.testing.assert_array_equal(u.lines[0].get_ydata(), tip[:, 0])
+    assert not u.texts and not v.texts

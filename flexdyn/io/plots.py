@@ -9,7 +9,7 @@ notebook); each ``plot_*`` function writes it as a PNG.
 
 import numpy as np
 
-__all__ = ["history_figure", "plot_history", "compare_figure", "plot_compare", "study_figure", "plot_study",
+__all__ = ["ROUNDOFF", "roundoff_components", "history_figure", "plot_history", "compare_figure", "plot_compare", "study_figure", "plot_study",
            "campbell_figure", "plot_campbell"]
 
 
@@ -25,14 +25,39 @@ def _save(fig, path, dpi):
     return path
 
 
+ROUNDOFF = 1e-9  #: a component whose peak stays below this fraction of the largest displacement is round-off
+
+
+def roundoff_components(probes, ratio=ROUNDOFF):
+    """``{component: peak}`` (0 u, 1 v, 2 w; peak in m) of the components that never rise above round-off.
+
+    A component is round-off when it moves at all but its peak over every probe stays below ``ratio``
+    times the largest displacement component of the run (a solid's out-of-plane ``w`` of 1e-11 m
+    beside a 1 m in-plane motion).
+    """
+    peaks = np.array([max((float(np.abs(d[:, c]).max(initial=0.0)) for d in probes.values()), default=0.0)
+                      for c in range(3)])
+    largest = peaks.max(initial=0.0)
+    return {c: float(peaks[c]) for c in range(3) if 0.0 < peaks[c] < ratio * largest}
+
+
 def history_figure(t, probes, title=""):
-    """Each probe's u and v (and w where it moves) against time (s)."""
+    """Each probe's u and v (and w where it moves) against time (s).
+
+    A component at round-off level (:func:`roundoff_components`) is drawn as zero, its panel noting
+    its peak, so that noise is not read as a signal.
+    """
     components = [c for c in range(3) if any(np.any(d[:, c] != 0) for d in probes.values())] or [0, 1]
+    noise = roundoff_components(probes)
     fig = _figure(7, 2.4 * len(components) + 0.6)
     axes = np.atleast_1d(fig.subplots(len(components), 1, sharex=True))
     for ax, c in zip(axes, components):
         for name, d in probes.items():
-            ax.plot(t, d[:, c], label=name)
+            ax.plot(t, np.zeros_like(t) if c in noise else d[:, c], label=name)
+        if c in noise:
+            ax.text(0.5, 0.75, f"round-off, drawn as 0: |{'uvw'[c]}| <= {noise[c]:.2g} m, below "
+                    f"{ROUNDOFF:g} of the largest displacement", transform=ax.transAxes, ha="center",
+                    va="center", fontsize="small", color="0.3", bbox={"fc": "white", "ec": "0.6"})
         ax.set_ylabel(f"{'uvw'[c]} (m)")
         ax.grid(True, alpha=0.3)
     axes[0].legend(loc="best", fontsize="small")
