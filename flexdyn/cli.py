@@ -183,7 +183,7 @@ def _modes(args):
 
 
 def _compare(args):
-    from .analysis.compare import compare
+    from .analysis.compare import compare, headline
 
     scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare"
@@ -194,7 +194,7 @@ def _compare(args):
             print(f"{path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.2f} s")
         for name, c in s["components"].items():
             if c["beam_peak"] > 0:
-                print(f"  {name}: max |solid - beam| {c['max_abs']:.4g} m, {c['rel_peak']:.3%} of the beam's peak")
+                print(headline(name, c, s["free_from"]))
         print(f"  wrote {out}/")
     return code
 

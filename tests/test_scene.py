@@ -87,6 +87,17 @@ def test_poisson_from_shear(tmp_path):
     assert scene.shear_modulus == 2.5e10
 
 
+def test_an_override_of_poisson_replaces_the_files_shear(tmp_path):
+    """``--set material.poisson=0.49`` on a scene that gives material.shear states the material by nu:
+    G = E / (2 (1 + nu)); and the other way round.  Overriding both is still an error."""
+    path = write_scene(tmp_path, {"material.poisson": None, "material.shear": "2.5e10"})
+    scene = load_scene(path, overrides=["material.poisson=0.49"])
+    assert scene.material.shear is None and scene.shear_modulus == pytest.approx(7e10 / 2.98, rel=1e-15)
+    assert load_scene(write_scene(tmp_path), overrides=["material.shear=2.5e10"]).poisson == pytest.approx(0.4)
+    with pytest.raises(SceneError, match="both are given"):
+        load_scene(path, overrides=["material.poisson=0.49", "material.shear=2e10"])
+
+
 @pytest.mark.parametrize("changes, fragment", [
     ({"material.shear": "2.5e10"}, "(both are given)"),
     ({"material.poisson": None}, "give exactly one"),

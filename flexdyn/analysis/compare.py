@@ -5,11 +5,18 @@ base.  The beam is given the section the solid is meshed with (for a generated
 mesh: the square's or the rectangle's area and density, see
 :func:`flexdyn.models.solid.mesh.section`), so that the difference is the reduction's,
 not the section's.  Outputs: ``compare.csv`` (both histories), ``compare.json``
-(per probe component the largest difference ``max_abs`` in m and ``rel_peak``,
-that difference over the beam's peak magnitude; each run's status, wall time and
-dofs) and ``compare.png``.
+and ``compare.png``.
+
+``compare.json`` holds, per probe component (:func:`agreement`), the largest difference
+``max_abs`` (m) and ``rel_peak``, that difference over the beam's peak magnitude; and what a
+user means by agreement: each path's peak magnitude and its time, ``peak_gap`` (relative
+difference of the peak magnitudes, solid against beam) and ``peak_time_gap`` (s), the free
+vibration's frequency on each path after the spin-up (:func:`free_frequency`, from zero
+crossings), and which of the two differences, peak amplitude or phase drift of the free
+vibration, accounts for ``max_abs`` (``dominant``).  Then each run's status, wall time and dofs.
 """
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,7 +26,7 @@ from ..io.history import write_json
 from ..io.plots import plot_compare
 from .simulate import run
 
-__all__ = ["Comparison", "compare"]
+__all__ = ["Comparison", "compare", "agreement", "free_frequency", "headline"]
 
 
 @dataclass
@@ -42,6 +49,96 @@ def beam_scene_for(scene):
     return scene.replace(body__area=depth * width, material__density=density)
 
 
+FREQUENCY_METHOD = ("zero crossings of the probe component less its mean, after free_from (the end of the "
+                    "spin-up), linearly interpolated: 2 pi times the periods spanned by the up-crossings and "
+                    "by the down-crossings over the sum of their spans")
+
+
+def free_from(scene):
+    """When the free vibration at constant spin starts (s): the end of the spin-up, 0 for a constant
+    spin or none; None for a tabulated spin (no free vibration is measured)."""
+    m = scene.motion
+    if m.kind == "spinup":
+        return float(m.spinup_time)
+    return 0.0 if m.kind in ("constant", "none") else None
+
+
+def free_frequency(t, x, start=0.0):
+    """The angular frequency (rad/s) of the oscillation ``x(t)`` after ``start``, from its zero crossings.
+
+    The crossings of ``x - mean(x)`` are located by linear interpolation.  Up-crossings are a period
+    apart, and so are down-crossings, whatever the offset of the mean from the oscillation's centre (a
+    steady deflection, a window of no whole number of periods): the frequency is ``2 pi`` times the
+    number of periods spanned by each kind over the sum of their spans.  None when either kind has
+    fewer than two crossings (less than a period).
+    """
+    keep = t >= start
+    t, x = t[keep], x[keep]
+    if t.size < 4:
+        return None
+    x = x - np.mean(x)
+    sign = np.signbit(x)
+    i = np.flatnonzero(sign[1:] != sign[:-1])
+    crossings = t[i] - x[i] * (t[i + 1] - t[i]) / (x[i + 1] - x[i])
+    up, down = crossings[sign[i]], crossings[~sign[i]]
+    if up.size < 2 or down.size < 2:
+        return None
+    return float(2.0 * math.pi * (up.size + down.size - 2) / (up[-1] - up[0] + down[-1] - down[0]))
+
+
+def agreement(t, beam, solid, t_free=0.0):
+    """How two histories of one probe component (m, on the time base ``t``) agree: the compare.json entry.
+
+    ``max_abs`` (m) and ``rel_peak`` (over the beam's peak magnitude); ``beam_peak``/``solid_peak``
+    (m) and their times ``beam_peak_t``/``solid_peak_t`` (s); ``peak_gap``, the relative difference of
+    the peak magnitudes (solid - beam over beam); ``peak_time_gap`` (s, solid - beam); with ``t_free``
+    the free vibration's frequency on each path (rad/s, :func:`free_frequency`, None when it does not
+    oscillate), ``frequency_gap`` (relative) and ``phase_drift`` (rad, the frequency difference over
+    the free vibration's span).  ``dominant`` names the difference that accounts for ``max_abs``: a
+    phase drift ``phi`` of a free vibration of amplitude ``A`` explains a difference of up to
+    ``2 A sin(phi / 2)``, a peak gap ``|peak_gap| beam_peak``; the larger wins.
+    """
+    i, j = int(np.abs(beam).argmax()), int(np.abs(solid).argmax())
+    peak, solid_peak = float(abs(beam[i])), float(abs(solid[j]))
+    gap = float(np.abs(beam - solid).max())
+    entry = {"max_abs": gap, "rel_peak": gap / peak if peak > 0 else None,
+             "beam_peak": peak, "beam_peak_t": float(t[i]), "solid_peak": solid_peak, "solid_peak_t": float(t[j]),
+             "peak_gap": (solid_peak - peak) / peak if peak > 0 else None, "peak_time_gap": float(t[j] - t[i]),
+             "beam_frequency": None, "solid_frequency": None, "frequency_gap": None, "phase_drift": None,
+             "dominant": None}
+    if peak == 0.0:
+        return entry
+    by_amplitude = abs(solid_peak - peak)
+    by_phase = 0.0
+    if t_free is not None:
+        wb, ws = free_frequency(t, beam, t_free), free_frequency(t, solid, t_free)
+        entry.update(beam_frequency=wb, solid_frequency=ws)
+        if wb and ws:
+            free = t >= t_free
+            drift = abs(ws - wb) * float(t[-1] - t_free)
+            amplitude = 0.5 * float(beam[free].max() - beam[free].min())
+            by_phase = 2.0 * amplitude * math.sin(min(drift, math.pi) / 2.0)
+            entry.update(frequency_gap=(ws - wb) / wb, phase_drift=drift)
+    entry["dominant"] = "phase drift of the free vibration" if by_phase > by_amplitude else "peak amplitude"
+    return entry
+
+
+def headline(name, entry, t_free=None):
+    """The printed lines of one probe component: the largest difference and what dominates it, the
+    peaks with their times, and the free vibration's frequencies (after ``t_free``, s)."""
+    lines = [f"  {name}: max |solid - beam| {entry['max_abs']:.4g} m ({entry['rel_peak']:.3%} of the beam's peak), "
+             f"mostly {entry['dominant']}",
+             f"    peaks {entry['beam_peak']:.6g} m (beam, t = {entry['beam_peak_t']:.5g} s) and "
+             f"{entry['solid_peak']:.6g} m (solid, t = {entry['solid_peak_t']:.5g} s): "
+             f"gap {entry['peak_gap']:+.3%}, {entry['peak_time_gap']:+.3g} s"]
+    if entry["frequency_gap"] is not None:
+        after = "" if t_free is None else f" after t = {t_free:g} s"
+        lines.append(f"    free vibration{after}: {entry['beam_frequency']:.6g} rad/s (beam) and "
+                     f"{entry['solid_frequency']:.6g} rad/s (solid), {entry['frequency_gap']:+.3%}: "
+                     f"phase drift {entry['phase_drift']:.3g} rad by the end")
+    return "\n".join(lines)
+
+
 def compare(scene, out=None, progress=None):
     """Run the beam and the solid path on ``scene``; write the comparison into ``out`` if given."""
     out = Path(out) if out is not None else None
@@ -53,17 +150,15 @@ def compare(scene, out=None, progress=None):
     t = runs["beam"].t[runs["beam"].t <= end + 1e-12]
     on_base = {model: {name: np.column_stack([np.interp(t, r.t, d[:, c]) for c in range(3)])
                        for name, d in r.probes.items()} for model, r in runs.items()}
-    components = {}
-    for name in on_base["beam"]:
-        for c, letter in enumerate("uvw"):
-            b, s = on_base["beam"][name][:, c], on_base["solid"][name][:, c]
-            peak = float(np.abs(b).max())
-            gap = float(np.abs(b - s).max())
-            components[f"{name}.{letter}"] = {"max_abs": gap, "rel_peak": gap / peak if peak > 0 else None,
-                                              "beam_peak": peak}
+    t_free = free_from(scene)
+    components = {f"{name}.{letter}": agreement(t, on_base["beam"][name][:, c], on_base["solid"][name][:, c],
+                                                t_free)
+                  for name in on_base["beam"] for c, letter in enumerate("uvw")}
     summary = {
         "scene": scene.source,
         "t_end": float(t[-1]),
+        "free_from": t_free,
+        "frequency_method": FREQUENCY_METHOD,
         "components": components,
         "beam_section": {"area": beam_scene.body.area, "density": beam_scene.material.density},
         **{model: {key: r.summary[key] for key in ("status", "message", "wall_s", "dofs", "steps")}

@@ -154,11 +154,13 @@ PARAMETERS = (
     Parameter("material.density", "float", REQUIRED, "kg/m^3", "Mass density.", _POSITIVE),
     Parameter("material.young", "float", REQUIRED, "Pa", "Young's modulus E.", _POSITIVE),
     Parameter("material.shear", "float", None, "Pa",
-              "Shear modulus G. Give exactly one of material.shear and material.poisson; "
+              "Shear modulus G. Give exactly one of material.shear and material.poisson (an override of "
+              "one replaces the other given in the file); "
               "G must imply a Poisson's ratio E/(2G) - 1 in (-1, 0.5).", _POSITIVE),
     Parameter("material.poisson", "float", None, "-",
               "Poisson's ratio nu, giving G = E/(2(1 + nu)). "
-              "Give exactly one of material.shear and material.poisson.",
+              "Give exactly one of material.shear and material.poisson (an override of one replaces "
+              "the other given in the file).",
               Range(-1, 0.5, low_open=True, high_open=True)),
     Parameter("body.length", "float", REQUIRED, "m",
               "Length of the undeformed centre line (a scene with solid.mesh may leave the body.length, "
@@ -759,6 +761,10 @@ def _build(data, overrides, source, base_dir):
         for name, fields in (new_probes or {}).items():
             probe_overrides.setdefault(name, {}).update(fields)
             overridden.update(f"probes.{name}.{field}" for field in fields)
+
+    for key, other in (("material.poisson", "material.shear"), ("material.shear", "material.poisson")):
+        if key in overridden and other not in overridden:  # an override of one restates the material
+            given.pop(other, None)
 
     def fail(message, key):
         return SceneError(message + (_FROM_OVERRIDE if key in overridden else ""), source=source, key=key)
