@@ -238,15 +238,15 @@ def _study_overrides(args):
 
 
 def _stress(args):
-    from .analysis.stress import COLUMNS, stress
+    from .analysis.stress import COLUMNS, stress, table_line
 
     out = args.out or Path("flexdyn-out") / "stress"
     if not args.quiet:
-        print("  ".join(COLUMNS))
+        print(table_line({c: c for c in COLUMNS}))
 
     def report(row):
         if not args.quiet:
-            print("  ".join(str(row[c]) for c in COLUMNS))
+            print(table_line(row))
             print(f"    {row['message']}", *(f"\n    warning: {w}" for w in row["warnings"]), sep="")
 
     result, code = _guarded(lambda: stress(out, quick=args.quick, cases=args.cases, report=report), out)

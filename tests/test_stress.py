@@ -18,7 +18,7 @@ import re
 import pytest
 
 from flexdyn.cli import main
-from flexdyn.analysis.stress import CASES, COLUMNS, example_path
+from flexdyn.analysis.stress import CASES, COLUMNS, case_scene, critical_speed, example_path, table_line
 
 EX3 = str(example_path("weng1992_ex3.toml"))
 
@@ -89,3 +89,45 @@ def test_degenerate_input_runs_trivially(tmp_path, overrides, steps):
 def test_unknown_case_is_an_input_error(tmp_path, capsys):
     assert main(["stress", "--case", "nosuch", "--out", str(tmp_path)]) == 2
     assert "unknown stress case 'nosuch'" in capsys.readouterr().err
+
+
+def test_cases_around_a_critical_speed_take_it_from_the_modes():
+    """Issue 11 item 7: the cases that sit around a critical speed are built from the one flexdyn.modes
+    finds for the shipped scene (its value is checked against the Euler-Bernoulli shooting in
+    test_modes), computed once per process; the stable spin of the Example 3 cases is below it; the
+    nearly incompressible cases state nu = 0.49 itself."""
+    import flexdyn
+
+    by = {c.name: c for c in CASES}
+    found = {ex: flexdyn.modes(flexdyn.load_scene(example_path(ex)), count=1, plot=False).critical["critical_omega"]
+             for ex in ("weng1992_ex2.toml", "weng1992_ex3.toml")}
+    for name, offset in (("ex2_below", -0.022), ("ex2_above", 0.018), ("ex3_below", -0.004), ("ex3_above", 0.011)):
+        case = by[name]
+        wc = found[case.example]
+        assert critical_speed(case.example) == wc
+        assert case_scene(case, "beam", "hht").motion.omega == pytest.approx(wc + offset, abs=1e-12)
+        assert f"{wc:.4f} rad/s" in case.describe() or "above it" in case.describe()
+    assert critical_speed("weng1992_ex3.toml") is critical_speed("weng1992_ex3.toml")  # cached
+    for name in ("stiff", "thin", "big_step", "long_run"):
+        assert case_scene(by[name], "beam", "hht").motion.omega < found["weng1992_ex3.toml"]
+    assert case_scene(by["supercritical"], "beam", "hht").motion.omega > 1.5 * found["weng1992_ex3.toml"]
+    for name in ("incompressible", "incompressible_sri"):
+        material = case_scene(by[name], "solid", "hht").material
+        assert material.poisson == 0.49 and material.shear is None
+
+
+def test_the_printed_table_is_column_aligned():
+    """Issue 15 item 5: in the header and every row, each text column starts at one offset and each
+    number column ends at one offset, whatever the values' lengths."""
+    rows = [{c: c for c in COLUMNS},
+            {"case": "zero_span", "model": "beam", "integrator": "hht", "status": "ok", "energy_drift": "0",
+             "max_disp": "0", "newton_iterations": 0, "step_reductions": 0, "wall_s": "0.043"},
+            {"case": "incompressible_sri", "model": "solid", "integrator": "generalized-alpha",
+             "status": "diverged", "energy_drift": "2.99e-11", "max_disp": "1.234e-05", "newton_iterations": 40757,
+             "step_reductions": 767, "wall_s": "53.875"}]
+    spans = [[m.span() for m in re.finditer(r"\S+", table_line(row))] for row in rows]
+    assert all(len(s) == len(COLUMNS) for s in spans)
+    numeric = {"energy_drift", "max_disp", "newton_iterations", "step_reductions", "wall_s"}
+    for k, column in enumerate(COLUMNS):
+        edge = 1 if column in numeric else 0
+        assert len({s[k][edge] for s in spans}) == 1, column

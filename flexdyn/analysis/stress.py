@@ -3,6 +3,10 @@
 Each :class:`Case` is a small set of scene overrides on top of one of the
 shipped paper scenes (``examples/weng1992_ex*.toml``, found by
 :func:`example_path`), run on the paths and with the integrators it lists.
+A case that sits around a critical speed states its spin as an offset from
+that speed, which :func:`critical_speed` computes with :func:`flexdyn.analysis.modes.modes`
+when the case is built (once per process): the cases follow the model when it changes.
+Material cases state nu (``material.poisson``), not a shear modulus worked out from it.
 :func:`stress` runs them one after the other, writes ``stress.csv`` row by row
 (columns :data:`COLUMNS`) and ``stress.json`` (the same rows with each run's
 message and evidence), and returns the rows.
@@ -31,17 +35,21 @@ import sys
 import sysconfig
 import warnings
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 from ..errors import SceneError, SolverError
 from ..scene.scene import load_scene
 from .simulate import run
 
-__all__ = ["Case", "CASES", "COLUMNS", "INTEGRATORS", "example_path", "stress"]
+__all__ = ["Case", "CASES", "COLUMNS", "INTEGRATORS", "example_path", "critical_speed", "case_scene", "stress",
+           "table_line", "table_widths"]
 
 COLUMNS = ("case", "model", "integrator", "status", "energy_drift", "max_disp", "newton_iterations",
            "step_reductions", "wall_s")
 INTEGRATORS = ("hht", "generalized-alpha", "energy")  #: the default three
+#: columns of numbers, right-aligned in the printed table
+NUMERIC = ("energy_drift", "max_disp", "newton_iterations", "step_reductions", "wall_s")
 
 
 @dataclass(frozen=True)
@@ -56,12 +64,16 @@ class Case:
     overrides : tuple of str
         ``KEY=VALUE`` scene overrides.
     what : str
-        One sentence: what the case exercises.
+        One sentence: what the case exercises; ``{critical}`` and ``{omega}`` stand for the
+        example's critical speed and the case's spin (rad/s, see :meth:`describe`).
     models : tuple of str
     integrators : tuple of str
         Values of ``integrator.kind`` (``newmark`` is the trapezoidal rule).
     quick : tuple of str or None
         Extra overrides for ``--quick`` (shorter spans, beam path only); None leaves the case out of it.
+    spin_offset : float or None
+        ``motion.omega`` is the example's critical speed on the case's path (:func:`critical_speed`)
+        plus this (rad/s); None: the overrides give the spin.
     """
 
     name: str
@@ -71,14 +83,28 @@ class Case:
     models: tuple = ("beam",)
     integrators: tuple = INTEGRATORS
     quick: tuple = None
+    spin_offset: float = None
+
+    def spin(self, model):
+        """The ``motion.omega`` override (a tuple of none or one ``KEY=VALUE``) on path ``model``."""
+        if self.spin_offset is None:
+            return ()
+        return (f"motion.omega={critical_speed(self.example, model) + self.spin_offset!r}",)
+
+    def describe(self, model="beam"):
+        """:attr:`what` with the critical speed and the spin filled in (computed only when it asks)."""
+        if "{" not in self.what:
+            return self.what
+        critical = critical_speed(self.example, model)
+        return self.what.format(critical=critical, omega=critical + (self.spin_offset or 0.0))
 
 
 EX1, EX2, EX3 = "weng1992_ex1.toml", "weng1992_ex2.toml", "weng1992_ex3.toml"
-#: Example 3 below its critical speed (3.234 rad/s for this model): a stable constant spin.
+#: Example 3 below its critical speed (:func:`critical_speed`; tests/test_stress.py checks it): a stable spin.
 STABLE = ("motion.omega=3.0",)
 OUTWARD = ("body.root_radius=0", "body.pointing=outward")  # a cantilever on the axis: stiffened by spin
 COARSE = ("solid.elements=4",)  # keep the solid cases affordable
-NU049 = ("material.shear=2.348993288590604e10",)  # E / (2 (1 + 0.49)): nu = 0.49
+NU049 = ("material.poisson=0.49",)  # nearly incompressible
 BOTH = ("beam", "solid")
 
 CASES = (
@@ -101,17 +127,19 @@ CASES = (
     Case("long_run", EX3, (*STABLE, "time.step=0.05", "time.end=1000"),
          "1000 s (225 periods) at constant spin", quick=("time.end=100",)),
     Case("supercritical", EX3, ("motion.omega=6.0", "time.end=30"),
-         "constant spin at 6 rad/s, far above the critical speed 3.234 rad/s", quick=()),
+         "constant spin at 6 rad/s, far above the critical speed {critical:.4f} rad/s", quick=()),
     Case("impulsive", EX1, ("motion.spinup_time=0.01", "time.end=5"),
          "a step in omega: Example 1 spun up to 6 rad/s in 0.01 s", quick=("time.end=1",)),
-    Case("ex2_below", EX2, ("motion.omega=2.16",),
-         "Example 2 spun up to 2.16 rad/s, just below this model's critical speed 2.1818 rad/s (paper 2.219)"),
-    Case("ex2_above", EX2, ("motion.omega=2.20",),
-         "Example 2 spun up to 2.20 rad/s, just above it"),
-    Case("ex3_below", EX3, ("motion.omega=3.230",),
-         "Example 3 at 3.230 rad/s, 4 mrad/s below this model's critical speed", quick=("time.end=20",)),
-    Case("ex3_above", EX3, ("motion.omega=3.245",),
-         "Example 3 at 3.245 rad/s, 11 mrad/s above it"),
+    Case("ex2_below", EX2, (),
+         "Example 2 spun up to {omega:.4f} rad/s, 22 mrad/s below this model's critical speed {critical:.4f} "
+         "rad/s (paper 2.219)", spin_offset=-0.022),
+    Case("ex2_above", EX2, (),
+         "Example 2 spun up to {omega:.4f} rad/s, 18 mrad/s above it", spin_offset=0.018),
+    Case("ex3_below", EX3, (),
+         "Example 3 at {omega:.4f} rad/s, 4 mrad/s below this model's critical speed {critical:.4f} rad/s",
+         quick=("time.end=20",), spin_offset=-0.004),
+    Case("ex3_above", EX3, (),
+         "Example 3 at {omega:.4f} rad/s, 11 mrad/s above it", spin_offset=0.011),
     Case("large_rotation", EX1, ("motion.kind=none", "loads.tip_force=[0.0, 300.0]", "time.end=1",
                                  "time.step=0.01", "solid.elements=20"),
          "a suddenly applied tip load of 300 N (static elastica: tip rotation 46.8 degrees, v = 5.13 m) "
@@ -135,6 +163,30 @@ def example_path(name):
             return folder / name
     raise SceneError(f"the shipped scene {name} is not installed (looked beside the package and in "
                      f"{sys.prefix}/share/flexdyn/examples)")
+
+
+@lru_cache(maxsize=None)
+def critical_speed(example, model="beam"):
+    """The critical speed (rad/s) of the shipped scene ``example`` on path ``model``, from
+    :func:`flexdyn.analysis.modes.modes` on the scene's default speed grid; cached per process.
+
+    Raises
+    ------
+    SolverError
+        When the grid holds no critical speed.
+    """
+    from .modes import modes
+
+    found = modes(load_scene(example_path(example)), model=model, count=1, plot=False).critical["critical_omega"]
+    if found is None:
+        raise SolverError(f"{example}: no critical speed on the {model} path between 0 and 1.5 motion.omega")
+    return found
+
+
+def case_scene(case, model, kind, extra=()):
+    """The scene of one row: the example with the case's spin and overrides, ``extra`` and the integrator."""
+    return load_scene(example_path(case.example), overrides=[*case.spin(model), *case.overrides, *extra,
+                                                             f"integrator.kind={kind}", "output.plot=false"])
 
 
 def _constant_from(scene):
@@ -202,8 +254,7 @@ def _evidence(scene, model):
 
 def _run_case(case, model, kind, extra=()):
     """One row (dict) of the table, with the run's message and evidence."""
-    scene = load_scene(example_path(case.example), overrides=[*case.overrides, *extra,
-                                                               f"integrator.kind={kind}", "output.plot=false"])
+    scene = case_scene(case, model, kind, extra)
     jacobi = _Jacobi(scene)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -220,8 +271,25 @@ def _run_case(case, model, kind, extra=()):
         "case": case.name, "model": model, "integrator": kind, "status": summary["status"],
         "energy_drift": jacobi.drift(), "max_disp": f"{summary['max_displacement']:.4g}",
         "newton_iterations": summary["newton_iterations"], "step_reductions": summary["step_reductions"],
-        "wall_s": f"{summary['wall_s']:.3f}", "message": message, "warnings": notes, "what": case.what,
+        "wall_s": f"{summary['wall_s']:.3f}", "message": message, "warnings": notes, "what": case.describe(model),
     }
+
+
+def table_widths():
+    """Width of each column of the printed table: the header, or the widest value the column takes
+    (case names, integrators, statuses, ``%.3g``/``%.4g`` numbers such as ``-1.234e-05``, seconds)."""
+    values = {"case": [c.name for c in CASES], "model": ["beam", "solid"],
+              "integrator": [k for c in CASES for k in c.integrators], "status": ["diverged"],
+              "energy_drift": ["-1.23e-05"], "max_disp": ["1.234e-05"], "wall_s": ["1000.000"]}
+    return {c: max([len(c), *(len(v) for v in values.get(c, ()))]) for c in COLUMNS}
+
+
+def table_line(row, widths=None):
+    """One line of the printed table: the :data:`COLUMNS` of ``row`` padded to ``widths`` (default
+    :func:`table_widths`), text left-aligned, numbers right-aligned; a wider value widens only its line."""
+    widths = widths or table_widths()
+    return "  ".join(f"{row[c]!s:>{widths[c]}}" if c in NUMERIC else f"{row[c]!s:<{widths[c]}}"
+                     for c in COLUMNS).rstrip()
 
 
 def _select(names, quick):
