@@ -22,8 +22,7 @@ def test_writing_plots_keeps_the_backend_and_never_imports_pyplot(tmp_path):
         out = {str(tmp_path)!r}
         flexdyn.run(scene, out=out + "/run", progress=False)
         flexdyn.modes(scene, omegas="0:4:3", count=2, out=out + "/modes")
-        from flexdyn.analysis.compare import compare
-        compare(scene, out=out + "/compare", progress=False)
+        flexdyn.compare(scene, out=out + "/compare", progress=False)
         assert "matplotlib.pyplot" not in sys.modules, "pyplot imported"
         print(matplotlib.get_backend())
     """)

@@ -23,20 +23,42 @@ from pathlib import Path
 import numpy as np
 
 from ..io.history import write_json
-from ..io.plots import plot_compare
+from ..io.plots import compare_figure, plot_compare
 from .simulate import run
 
-__all__ = ["Comparison", "compare", "agreement", "free_frequency", "headline"]
+__all__ = ["CompareResult", "compare", "agreement", "free_frequency", "headline"]
 
 
-@dataclass
-class Comparison:
-    """Both runs on one time base, and the differences."""
+@dataclass(repr=False)
+class CompareResult:
+    """Both runs on one time base, and the differences.
+
+    Attributes
+    ----------
+    t : (n,) array
+        The common time base (s): the beam's output times up to the earlier end.
+    beam, solid : dict
+        Probe name -> (n, 3) array of displacements (m) on ``t``.
+    summary : dict
+        The contents of ``compare.json``.
+    """
 
     t: np.ndarray
-    beam: dict  # probe -> (n, 3)
+    beam: dict
     solid: dict
     summary: dict
+
+    def __repr__(self):
+        s = self.summary
+        lines = [f"CompareResult({Path(str(s['scene'])).name}, t_end = {s['t_end']:g} s)"]
+        lines += [f"  {path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.3g} s"
+                  for path in ("beam", "solid")]
+        lines += [headline(name, c).splitlines()[0] for name, c in s["components"].items() if c["beam_peak"] > 0]
+        return "\n".join(lines)
+
+    def plot(self):
+        """Both paths' histories and their difference (a matplotlib Figure)."""
+        return compare_figure(self)
 
 
 def beam_scene_for(scene):
@@ -164,7 +186,7 @@ def compare(scene, out=None, progress=None):
         **{model: {key: r.summary[key] for key in ("status", "message", "wall_s", "dofs", "steps")}
            for model, r in runs.items()},
     }
-    result = Comparison(t, on_base["beam"], on_base["solid"], summary)
+    result = CompareResult(t, on_base["beam"], on_base["solid"], summary)
     if out is not None:
         _write(out, result)
     return result

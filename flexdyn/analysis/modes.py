@@ -46,6 +46,7 @@ from ..solvers.equilibrium import static_equilibrium
 from ..solvers.linalg import factorize
 from ..kinematics.motion import ConstantSpin
 from ..io.modes_output import write_outputs, write_shapes
+from ..io.plots import campbell_figure
 from .simulate import MODELS, build_model, build_motion
 from ..errors import SceneError, SolverError
 
@@ -57,7 +58,7 @@ DEFAULT_XTOL = 1e-6  #: rad/s, absolute tolerance on the critical speed
 DEFAULT_SPEEDS = 16  #: speeds of the default grid, 0 to 1.5 motion.omega
 
 
-@dataclass
+@dataclass(repr=False)
 class ModesResult:
     """What a modes sweep produced.
 
@@ -91,6 +92,25 @@ class ModesResult:
     indicator: np.ndarray = None
     growth: np.ndarray = None
     out: Path = None
+    title: str = ""
+
+    def __repr__(self):
+        c = self.critical
+        wc = c.get("critical_omega")
+        lines = [f"ModesResult({self.title or self.model}: {self.dofs} dofs, {self.omegas.size} speeds from "
+                 f"{self.omegas[0]:g} to {self.omegas[-1]:g} rad/s)",
+                 "  critical speed: " + ("none in the range" if wc is None else
+                                         f"{wc:.9g} rad/s (bracket {c.get('bracket')})"),
+                 f"  frequencies at {self.omegas[0]:g} rad/s: "
+                 + ", ".join(f"{w:.5g}" for w in self.frequencies[0] if np.isfinite(w)) + " rad/s"]
+        flutter = c.get("flutter") or {}
+        if flutter.get("first_omega") is not None:
+            lines.append(f"  flutter from {flutter['first_omega']:g} rad/s on the grid")
+        return "\n".join(lines)
+
+    def plot(self):
+        """The Campbell diagram (a matplotlib Figure, :func:`flexdyn.io.plots.campbell_figure`)."""
+        return campbell_figure(self, self.title)
 
 
 def default_omegas(scene):
@@ -375,9 +395,10 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
                "total_s": time.perf_counter() - start}
     critical["dofs"] = dofs
     critical["wall_s"] = timings["total_s"]
-    result = ModesResult(omegas, freqs, critical, model, dofs, timings, kappa, growth)
+    result = ModesResult(omegas, freqs, critical, model, dofs, timings, kappa, growth,
+                         title=f"{Path(str(scene.source)).name} ({model})")
     if out is not None:
-        result.out = write_outputs(result, out, title=f"{Path(str(scene.source)).name} ({model})", plot=plot)
+        result.out = write_outputs(result, out, title=result.title, plot=plot)
     return result
 
 

@@ -31,7 +31,7 @@ from ..kinematics import motion as motions
 from ..errors import SceneError, SolverError
 from ..solvers.integrator import Scheme, StepStats, integrate
 from ..io.history import HistoryWriter, write_json
-from ..io.plots import plot_history
+from ..io.plots import history_figure, plot_history
 from ..io.progress import Progress
 
 __all__ = ["Result", "run", "build_motion", "build_model", "model_class", "MODELS"]
@@ -40,7 +40,7 @@ MODELS = ("beam", "solid")
 VTK_FRAMES = 200  #: frames of a VTK series when output.vtk_every is not set
 
 
-@dataclass
+@dataclass(repr=False)
 class Result:
     """What a run produced: output times, probe histories and the run facts.
 
@@ -65,6 +65,28 @@ class Result:
     @property
     def status(self):
         return self.summary["status"]
+
+    @property
+    def title(self):
+        """``scene file (model): status``, the plot's title."""
+        s = self.summary
+        return f"{Path(str(s['scene'])).name} ({s['model']}): {s['status']}"
+
+    def __repr__(self):
+        s = self.summary
+        lines = [f"Result({self.title})", f"  {s['message']}",
+                 f"  {s['dofs']} dofs, {s['steps']} steps, {s['newton_iterations']} Newton iterations, "
+                 f"{s['wall_s']:.3g} s"]
+        for name, d in self.probes.items():
+            i = int(abs(d[:, 1]).argmax())
+            lines.append(f"  {name}: peak |v| {abs(d[i, 1]):.6g} m at t = {self.t[i]:.6g} s")
+        if self.out is not None:
+            lines.append(f"  out: {self.out}")
+        return "\n".join(lines)
+
+    def plot(self):
+        """The probe histories (a matplotlib Figure, :func:`flexdyn.io.plots.history_figure`)."""
+        return history_figure(self.t, self.probes, self.title)
 
 
 def build_motion(scene):
@@ -286,8 +308,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
                 rigid_writer.close()
             write_json(out / "summary.json", summary)
             if scene.output.plot and times.size > 1:
-                plot_history(out / "history.png", result.t, result.probes,
-                             title=f"{Path(scene.source).name} ({model}): {summary['status']}")
+                plot_history(out / "history.png", result.t, result.probes, title=result.title)
     if failure is not None:
         failure.result = result
         raise failure

@@ -39,10 +39,11 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..errors import SceneError, SolverError
+from ..io.plots import stress_figure
 from ..scene.scene import load_scene
 from .simulate import run
 
-__all__ = ["Case", "CASES", "COLUMNS", "INTEGRATORS", "example_path", "critical_speed", "case_scene", "stress",
+__all__ = ["Case", "CASES", "StressResult", "COLUMNS", "INTEGRATORS", "example_path", "critical_speed", "case_scene", "stress",
            "table_line", "table_widths"]
 
 COLUMNS = ("case", "model", "integrator", "status", "energy_drift", "max_disp", "newton_iterations",
@@ -303,8 +304,34 @@ def _select(names, quick):
     return [by_name[n] for n in names]
 
 
+@dataclass(repr=False)
+class StressResult:
+    """The rows of a stress run (dicts with :data:`COLUMNS`, ``message``, ``warnings`` and ``what``)
+    and the output folder."""
+
+    rows: list
+    out: Path = None
+
+    def __repr__(self):
+        statuses = {}
+        for row in self.rows:
+            statuses[row["status"]] = statuses.get(row["status"], 0) + 1
+        counts = ", ".join(f"{n} {status}" for status, n in statuses.items())
+        cases = len(dict.fromkeys(row["case"] for row in self.rows))
+        lines = [f"StressResult({len(self.rows)} runs of {cases} cases: {counts})"]
+        lines += [f"  {row['case']} {row['model']} {row['integrator']}: {row['status']}, "
+                  f"{row['message'].split(';')[0]}" for row in self.rows if row["status"] == "failed"]
+        if self.out is not None:
+            lines.append(f"  out: {self.out}")
+        return "\n".join(lines)
+
+    def plot(self):
+        """Energy drift and wall time of each run, coloured by status (a matplotlib Figure)."""
+        return stress_figure(self.rows)
+
+
 def stress(out=None, quick=False, cases=None, report=None):
-    """Run the stress cases; return the rows (dicts with :data:`COLUMNS` and ``message``).
+    """Run the stress cases.
 
     Parameters
     ----------
@@ -316,6 +343,10 @@ def stress(out=None, quick=False, cases=None, report=None):
         Case names; default all.
     report : callable, optional
         ``report(row)`` after each row (the command line prints it).
+
+    Returns
+    -------
+    StressResult
     """
     selected = _select(cases or [], quick)
     rows = []
@@ -341,5 +372,5 @@ def stress(out=None, quick=False, cases=None, report=None):
         if file:
             file.close()
             (out / "stress.json").write_text(json.dumps(rows, indent=1) + "\n")
-    return rows
+    return StressResult(rows, out)
 

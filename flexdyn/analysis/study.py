@@ -36,7 +36,7 @@ import numpy as np
 from ..errors import SceneError, SolverError
 from .ladders import ladder_levels
 from ..io.history import write_json
-from ..io.plots import plot_study
+from ..io.plots import plot_study, study_figure
 from .simulate import run
 
 __all__ = ["StudyResult", "study", "read_reference"]
@@ -44,10 +44,10 @@ __all__ = ["StudyResult", "study", "read_reference"]
 COLUMNS = ["series", "level", "dofs", "dt", "wall_s", "newton_iterations", "status", "error"]
 
 
-@dataclass
+@dataclass(repr=False)
 class StudyResult:
     """One row per level (and its history on the series' time base); per series the observed orders,
-    the reference's label and its history ``(t, values)``."""
+    the reference's label and its history ``(t, values)``; ``title`` names the scene, model and ladder."""
 
     rows: list
     histories: list
@@ -55,6 +55,22 @@ class StudyResult:
     reference: dict
     targets: dict
     probe: str
+    title: str = ""
+
+    def __repr__(self):
+        lines = [f"StudyResult({self.title or self.probe}: error in {self.probe})"]
+        for series, label in self.reference.items():
+            rows = [r for r in self.rows if r["series"] == series]
+            errors = [r["error"] for r in rows if r["error"] is not None]
+            orders = ", ".join(f"{p:.2f}" for p in self.orders[series] if p is not None) or "none"
+            smallest = f"{min(errors):.3g} m" if errors else "none"
+            lines.append(f"  {series}: {len(rows)} levels, smallest error {smallest}, observed orders {orders}; "
+                         f"reference {label}")
+        return "\n".join(lines)
+
+    def plot(self):
+        """Error against wall time, log-log (a matplotlib Figure)."""
+        return study_figure(self, self.title)
 
 
 def read_reference(path, probe, component):
@@ -178,7 +194,8 @@ def study(scene, model="beam", ladder=None, probe=None, component=None, referenc
         orders[series] = [math.log(a / b) / math.log(ha / hb) if a and b and ha and hb else None
                           for a, b, ha, hb in zip(errors, errors[1:], hs, hs[1:])]
         labels[series], targets[series] = label, (t0, target)
-    result = StudyResult(rows, kept, orders, labels, targets, f"{probe}.{component}")
+    result = StudyResult(rows, kept, orders, labels, targets, f"{probe}.{component}",
+                         f"{Path(scene.source).name} ({model}, {ladder or settings.ladder} ladder)")
     if out is not None:
         _write(Path(out), scene, model, ladder or settings.ladder, result)
     return result
@@ -196,4 +213,4 @@ def _write(out, scene, model, ladder, result):
         name = "reference.csv" if len(result.targets) == 1 else f"reference-{series}.csv"
         np.savetxt(out / name, np.column_stack([t, values]), delimiter=",", header=f"t,{result.probe}",
                    comments="", fmt="%.12g")
-    plot_study(out / "study.png", result, f"{Path(scene.source).name} ({model}, {ladder} ladder)")
+    plot_study(out / "study.png", result, result.title)

@@ -9,8 +9,8 @@ notebook); each ``plot_*`` function writes it as a PNG.
 
 import numpy as np
 
-__all__ = ["ROUNDOFF", "roundoff_components", "history_figure", "plot_history", "compare_figure", "plot_compare", "study_figure", "plot_study",
-           "campbell_figure", "plot_campbell"]
+__all__ = ["ROUNDOFF", "roundoff_components", "history_figure", "plot_history", "compare_figure", "plot_compare",
+           "study_figure", "plot_study", "campbell_figure", "plot_campbell", "stress_figure"]
 
 
 def _figure(width, height):
@@ -163,3 +163,28 @@ def campbell_figure(result, title=""):
 def plot_campbell(path, result, title=""):
     """``campbell.png``: :func:`campbell_figure` as a PNG."""
     return _save(campbell_figure(result, title), path, 120)
+
+
+def stress_figure(rows):
+    """Each stress run's energy drift and wall time (log scales), one bar a run, coloured by status."""
+    colours = {"ok": "C2", "diverged": "C1", "failed": "C3"}
+    labels = [f"{r['case']} {r['model']} {r['integrator']}" for r in rows]
+    fig = _figure(9, 1.2 + 0.18 * len(rows))
+    drift_ax, wall_ax = fig.subplots(1, 2, sharey=True)
+    y = np.arange(len(rows))
+    colour = [colours.get(r["status"], "0.5") for r in rows]
+    drift = [float(r["energy_drift"]) if r["energy_drift"] not in ("n/a", "0") else np.nan for r in rows]
+    drift_ax.barh(y, drift, color=colour)
+    wall_ax.barh(y, [float(r["wall_s"]) for r in rows], color=colour)
+    drift_ax.set_yticks(y, labels, fontsize="x-small")
+    drift_ax.invert_yaxis()
+    drift_ax.set_xscale("log")
+    wall_ax.set_xscale("log")
+    drift_ax.set_xlabel("energy drift (relative; none: n/a or 0)")
+    wall_ax.set_xlabel("wall time (s)")
+    for status, c in colours.items():
+        wall_ax.barh([], [], color=c, label=status)
+    wall_ax.legend(fontsize="small", loc="lower right")
+    for ax in (drift_ax, wall_ax):
+        ax.grid(True, axis="x", alpha=0.3)
+    return fig
