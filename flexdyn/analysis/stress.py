@@ -43,8 +43,8 @@ from ..io.plots import stress_figure
 from ..scene.scene import load_scene
 from .simulate import run
 
-__all__ = ["Case", "CASES", "StressResult", "COLUMNS", "INTEGRATORS", "example_path", "critical_speed", "case_scene", "stress",
-           "table_line", "table_widths"]
+__all__ = ["Case", "CASES", "StressResult", "COLUMNS", "INTEGRATORS", "example_path", "critical_speed", "case_scene",
+           "stress", "table_line", "table_widths"]
 
 COLUMNS = ("case", "model", "integrator", "status", "energy_drift", "max_disp", "newton_iterations",
            "step_reductions", "wall_s")
