@@ -198,7 +198,7 @@ def _modes(args):
 
 
 def _compare(args):
-    from .analysis.compare import compare
+    from .analysis.compare import compare, headline
 
     scene = _scene(args)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare"
@@ -211,7 +211,7 @@ def _compare(args):
             print(f"{path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.2f} s")
         for name, c in s["components"].items():
             if c["beam_peak"] > 0:
-                print(f"  {name}: max |solid - beam| {c['max_abs']:.4g} m, {c['rel_peak']:.3%} of the beam's peak")
+                print(headline(name, c, s["free_from"]))
         print(f"  wrote {out}/")
     return code
 
@@ -256,15 +256,15 @@ def _study_overrides(args):
 
 
 def _stress(args):
-    from .analysis.stress import COLUMNS, stress
+    from .analysis.stress import COLUMNS, stress, table_line
 
     out = args.out or Path("flexdyn-out") / "stress"
     if not args.quiet:
-        print("  ".join(COLUMNS))
+        print(table_line({c: c for c in COLUMNS}))
 
     def report(row):
         if not args.quiet:
-            print("  ".join(str(row[c]) for c in COLUMNS))
+            print(table_line(row))
             print(f"    {row['message']}", *(f"\n    warning: {w}" for w in row["warnings"]), sep="")
 
     with executor_for(args.scheduler) as executor:
