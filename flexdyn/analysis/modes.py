@@ -46,7 +46,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..solvers.equilibrium import static_equilibrium
-from ..solvers.linalg import factorize
+from ..solvers.linear import factorize
 from ..kinematics.motion import ConstantSpin
 from .simulate import MODELS, build_model, build_motion
 from ..errors import SceneError, SolverError

@@ -29,6 +29,7 @@ import numpy as np
 
 from ..kinematics import motion as motions
 from ..errors import SceneError, SolverError
+from ..solvers import linear
 from ..solvers.integrator import Scheme, StepStats, integrate
 from ..io.history import HistoryWriter, plot_history, write_json
 from ..io.progress import Progress
@@ -118,6 +119,18 @@ def build_model(scene, model, motion):
         raise SceneError(exc.message, source=scene.source, key=exc.key) from exc
 
 
+def linear_backend(scene):
+    """The scene's ``solver.linear`` as a name for :func:`flexdyn.solvers.linear.make`, or a back end
+    whose package is missing as a :class:`SceneError` naming the key and the install command."""
+    name = scene.solver.linear
+    if name == "auto":
+        return name
+    try:
+        return linear.make(name, None)
+    except linear.NotInstalled as exc:
+        raise SceneError(str(exc), source=scene.source, key="solver.linear") from exc
+
+
 def _step_warnings(scene):
     """Warn when the step cannot resolve a spin-up (Eq. 68 has omega' = 0 at both ends of it)."""
     m, h = scene.motion, scene.time.step
@@ -128,7 +141,7 @@ def _step_warnings(scene):
     return []
 
 
-def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None):
+def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None, linear_solver=None):
     """Simulate a scene.
 
     Parameters
@@ -151,6 +164,9 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     monitor : callable, optional
         ``monitor(system, state)`` after the initial state (``state.t = 0``) and
         after every step (how :mod:`flexdyn.analysis.stress` follows the Jacobi integral).
+    linear_solver : flexdyn.solvers.linear.LinearSolver, optional
+        Overrides the scene's ``solver.linear`` with a solver object (the
+        Python API's way to pass one of its own).
 
     Returns
     -------
@@ -162,6 +178,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         When Newton fails after all step reductions (outputs are written first).
     """
     model_class(scene, model)  # imports the path's modules before the clock starts
+    solver = linear_solver or linear_backend(scene)
     start = time.perf_counter()
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
@@ -225,7 +242,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step,
                           scene.integrator.tolerance, scene.integrator.max_iterations,
                           scene.integrator.max_reductions, stats, line_search=scene.integrator.line_search,
-                          error_tolerance=scene.time.tolerance if scene.time.adaptive else None)
+                          error_tolerance=scene.time.tolerance if scene.time.adaptive else None, linear=solver)
         for state in steps:
             largest = system.max_displacement(state.q)
             jacobian = inverted(state.q) if inverted else None
@@ -274,6 +291,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
             newton_iterations=stats.newton_iterations,
             factorizations=stats.factorizations,
             step_reductions=stats.step_reductions,
+            linear_solver=stats.linear_solver,
         )
         times = np.array([t for t, _ in records])
         result = Result(times, {name: np.array([p[i] for _, p in records])

@@ -250,6 +250,13 @@ PARAMETERS = (
     Parameter("integrator.line_search", "bool", False, "",
               "Backtrack each Newton correction (halving it up to 6 times) until the residual max-norm "
               "decreases."),
+    Parameter("solver.linear", "str", "auto", "",
+              "Linear solver of Newton's tangents, the equilibria and the modes: auto (dense LAPACK for dense "
+              "tangents, SuperLU below 20,000 unknowns, PARDISO above when pypardiso is installed), dense, "
+              "superlu, pardiso (pip install 'flexdyn[pardiso]'), or gmres (preconditioned with the kept "
+              "factors of an earlier tangent, refreshed when its iterations grow; Newton then takes a fresh "
+              "tangent each iteration).",
+              choices=("auto", "dense", "superlu", "pardiso", "gmres")),
     Parameter("terms.strain", "str", "green", "",
               "Strain measure: Green (with geometric stiffening) or linear.", choices=("green", "linear")),
     Parameter("terms.drop", "list of str", (), "",

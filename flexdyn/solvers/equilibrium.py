@@ -11,7 +11,7 @@ deflected at speed and released.
 import numpy as np
 
 from ..errors import SolverError
-from .linalg import factorize
+from .linear import factorize
 
 __all__ = ["static_equilibrium", "deflected_equilibrium"]
 

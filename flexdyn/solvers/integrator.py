@@ -50,7 +50,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from . import newton
 from ..errors import SolverError
-from .linalg import solve as linear_solve
+from .linear import factorize, make
 from .newton import NewtonFailure, State, Tangent
 from .stepcontrol import StepController
 
@@ -123,11 +123,20 @@ class Scheme:
                 "beta": self.beta, "gamma": self.gamma}
 
 
-def initial_acceleration(model, t, q, v):
-    """Consistent accelerations: the residual is linear in ``a``, so one solve gives R = 0."""
-    r, J = model.evaluate(t, q, v, np.zeros_like(q), 0.0, 0.0, 1.0)
+def initial_acceleration(model, t, q, v, linear=None):
+    """Consistent accelerations: the residual is linear in ``a``, so one solve gives R = 0.
+
+    ``linear``: the :class:`flexdyn.solvers.linear.LinearSolver` to solve with;
+    default :func:`flexdyn.solvers.linear.choose`'s.
+    """
+    r, M = model.evaluate(t, q, v, np.zeros_like(q), 0.0, 0.0, 1.0)
+    return _accelerations(r, M, linear, t)
+
+
+def _accelerations(r, M, linear, t):
+    """``-M^-1 r``: :func:`initial_acceleration` from the evaluated residual and mass matrix."""
     try:
-        return -linear_solve(J, r)
+        return -factorize(M, linear).solve(r)
     except np.linalg.LinAlgError as exc:
         raise SolverError(f"the mass matrix is singular at t = {t:g} s: {exc}") from exc
 
@@ -183,10 +192,12 @@ class StepStats:
     step_reductions: int = 0
     factorizations: int = 0
     failures: list = field(default_factory=list)
+    linear_solver: dict = field(default_factory=dict)
 
 
 def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
-              max_reductions=6, stats=None, reuse_tangent=None, line_search=False, error_tolerance=None):
+              max_reductions=6, stats=None, reuse_tangent=None, line_search=False, error_tolerance=None,
+              linear=None):
     """Integrate from ``t0`` to ``t_end`` with nominal step ``h``; yield the state after each.
 
     The nominal grid is ``t0 + k h`` with the last step shortened to end at
@@ -195,7 +206,12 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
     is raised with the time, the step and the residual history.
 
     ``reuse_tangent`` keeps factorizations across iterations and steps (see
-    :class:`Tangent`); default: when the model's tangent is sparse.
+    :class:`Tangent`); default: when the model's tangent is sparse and the
+    linear solver keeps factors (a direct one: modified Newton; GMRES takes a
+    fresh tangent every iteration and keeps its preconditioner instead).
+    ``linear`` solves with the tangents: a back end's name or a
+    :class:`flexdyn.solvers.linear.LinearSolver` (:func:`flexdyn.solvers.linear.make`);
+    its statistics land in ``stats.linear_solver``.
 
     A model that defines ``accept(state)`` sees every accepted (sub)step and
     returns the state to continue from: a model on a Lie group moves its
@@ -207,10 +223,13 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
     below it (:class:`flexdyn.solvers.stepcontrol.StepController`), ``h`` the first step.
     """
     stats = stats if stats is not None else StepStats()
-    a0 = initial_acceleration(model, t0, q0, v0)
+    r0, M = model.evaluate(t0, q0, v0, np.zeros_like(q0), 0.0, 0.0, 1.0)
+    solver = make(linear, M)
+    a0 = _accelerations(r0, M, solver, t0)
+    solver.refresh()  # the mass matrix is no preconditioner for a step's tangent
     if reuse_tangent is None:
-        reuse_tangent = not isinstance(model.evaluate(t0, q0, v0, a0, 0.0, 0.0, 1.0)[1], np.ndarray)
-    tangent = Tangent(reuse_tangent)
+        reuse_tangent = not isinstance(M, np.ndarray) and solver.reuse_tangents
+    tangent = Tangent(reuse_tangent, solver)
     accept = getattr(model, "accept", lambda state: state)
     state = State(t0, np.array(q0, float), np.array(v0, float), a0, a0.copy())
     stepper = scheme.stepper()
@@ -221,7 +240,7 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
             return stepper(model, scheme, state, step, tolerance, max_iterations, tangent,
                            line_search=line_search)
         except NewtonFailure as failure:
-            tangent.invalidate()
+            tangent.restart()
             if not tangent.reuse:
                 raise
             stats.failures.append(f"{failure} (kept tangent; retried with fresh ones)")
@@ -242,6 +261,7 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
             return advance(half, step / 2, depth + 1)
         stats.newton_iterations += iterations
         stats.factorizations = tangent.factorizations
+        stats.linear_solver = solver.summary()
         return accept(new)
 
     if error_tolerance is not None:

@@ -5,8 +5,9 @@
 * dense, larger: LAPACK ``gesv``;
 * scipy sparse: SuperLU.
 
-A singular matrix raises :class:`numpy.linalg.LinAlgError`.  A distributed
-solver can replace this module without touching the physics.
+A singular matrix raises :class:`numpy.linalg.LinAlgError`.  Factorizations
+kept over several solves, and the choice among back ends, are the linear-solver
+seam's: :mod:`flexdyn.solvers.linear`.
 """
 
 import numpy as np
@@ -17,7 +18,7 @@ try:
 except ImportError:
     njit = None
 
-__all__ = ["solve", "factorize", "SMALL"]
+__all__ = ["solve", "SMALL"]
 
 #: Largest dense system solved by the compiled LU.
 SMALL = 64
@@ -70,34 +71,6 @@ def solve(J, r):
         if info != 0:
             raise np.linalg.LinAlgError(f"singular tangent (LAPACK gesv info {info})")
         return x
-    return factorize(J).solve(r)
+    from .linear import SuperLU  # imported here: linear's dense back end builds on this module
 
-
-class _DenseLU:
-    """LAPACK ``getrf`` factors of a dense matrix, for repeated solves."""
-
-    def __init__(self, J):
-        self.lu, self.piv, info = lapack.dgetrf(J)
-        if info != 0:
-            raise np.linalg.LinAlgError(f"singular tangent (LAPACK getrf info {info})")
-
-    def solve(self, r):
-        x, info = lapack.dgetrs(self.lu, self.piv, r)
-        return x
-
-
-def factorize(J):
-    """A factorization of ``J`` with a ``solve(r)`` method, to reuse over several right-hand sides.
-
-    Sparse matrices go to SuperLU with the minimum-degree ordering of ``J^T + J``
-    (the tangents are structurally symmetric; it factors Example 1's Hex2 mesh
-    about 30 % faster than the default COLAMD).
-    """
-    if isinstance(J, np.ndarray):
-        return _DenseLU(J)
-    from scipy.sparse.linalg import splu
-
-    try:
-        return splu(J.tocsc(), permc_spec="MMD_AT_PLUS_A")
-    except RuntimeError as exc:  # SuperLU reports a singular matrix this way
-        raise np.linalg.LinAlgError(f"singular tangent ({exc})") from exc
+    return SuperLU().factorize(J).solve(r)

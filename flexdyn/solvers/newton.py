@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .linalg import factorize, solve as linear_solve
+from .linear import choose
 
 __all__ = ["State", "Tangent", "NewtonFailure", "solve", "BACKTRACKS", "ARMIJO"]
 
@@ -52,31 +52,44 @@ class Tangent:
     they grow; a sparse tangent of a few thousand unknowns costs ten times more
     to factorize than to assemble a residual.  Without it every iteration
     solves with a fresh tangent (Newton's method proper).
+
+    ``linear`` (a :class:`flexdyn.solvers.linear.LinearSolver`) solves with the
+    tangents; default: :func:`flexdyn.solvers.linear.choose` on the first one.
+    ``factorizations`` counts the fresh tangents handed to it.
     """
 
     REFRESH_RATE = 0.25
 
-    def __init__(self, reuse=False):
+    def __init__(self, reuse=False, linear=None):
         self.reuse = reuse
-        self.factors = None
+        self.linear = linear
+        self.kept = False
         self.key = None
         self.factorizations = 0
 
     def needs_refresh(self, key):
-        return not self.reuse or self.factors is None or self.key != key
+        return not self.reuse or not self.kept or self.key != key
 
     def solve(self, J, r, key):
         """Solve with ``J`` (just evaluated; None to use the kept factors)."""
         if J is None:
-            return self.factors.solve(r)
+            return self.linear.solve(r)
         self.factorizations += 1
-        if not self.reuse:
-            return linear_solve(J, r)
-        self.factors, self.key = factorize(J), key
-        return self.factors.solve(r)
+        self.linear = self.linear or choose(J)
+        self.kept = False  # until the factorization has succeeded
+        self.linear.factorize(J)
+        self.kept, self.key = self.reuse, key
+        return self.linear.solve(r)
 
     def invalidate(self):
-        self.factors = None
+        """The next iteration takes a fresh tangent."""
+        self.kept = False
+
+    def restart(self):
+        """After a failed step: a fresh tangent, and nothing kept by the solver either."""
+        self.invalidate()
+        if self.linear is not None:
+            self.linear.refresh()
 
 
 def _norm(r):

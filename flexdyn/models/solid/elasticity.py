@@ -67,6 +67,11 @@ class ElasticKernel:
         self.g, self.w, self.nodes = gradients, weights, element_nodes
         self.lam, self.mu, self.linear = lam, mu, linear
 
+    def subset(self, elements):
+        """The same kernel on some of the elements (a slice: views, no copies)."""
+        return ElasticKernel(self.g[elements], self.w[elements], self.nodes[elements], self.lam, self.mu,
+                             self.linear)
+
     def displacement_gradient(self, U):
         """``H = grad d`` (nel, nqp, 3, 3) from nodal displacements ``U`` (nnodes, 3)."""
         return np.einsum("eai,egaj->egij", U[self.nodes], self.g, optimize=True)
@@ -134,6 +139,11 @@ class SelectiveKernel:
         self.g, self.w, self.nodes = full.g, full.w, full.nodes
         self.lam, self.mu, self.linear = full.lam, full.mu, full.linear
         self.displacement_gradient, self.strain = full.displacement_gradient, full.strain
+
+    def subset(self, elements):
+        """The same kernel on some of the elements (a slice: views, no copies)."""
+        reduced = self.parts[1]
+        return SelectiveKernel(self.full.subset(elements), reduced.g[elements], reduced.w[elements])
 
     def energy(self, U):
         return sum(part.energy(U) for part in self.parts)

@@ -26,6 +26,7 @@ from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
+from .assembly import chunks, scatter_add
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress
 from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, load_mesh, section
 
@@ -235,14 +236,14 @@ class SolidModel:
         return np.flatnonzero(~is_fixed.ravel())
 
     def _pattern(self):
-        """Fixed CSR pattern of the free coordinates and the scatter maps into it."""
+        """Fixed CSR pattern of the free coordinates and the scatter maps into it, built a chunk of
+        elements at a time (:mod:`flexdyn.models.solid.assembly`)."""
         free_index = np.full(3 * self.nodes, -1)
         free_index[self._free] = np.arange(self._free.size)
         elements = self._elastic.nodes  # (nel, nloc)
         nel, nloc = elements.shape
-        dofs = (3 * elements[:, :, None] + np.arange(3)).reshape(nel, 3 * nloc)  # node-major
-        rows = np.repeat(dofs, 3 * nloc, axis=1).ravel()
-        cols = np.tile(dofs, (1, 3 * nloc)).ravel()
+        size = 3 * nloc
+        dofs = (3 * elements[:, :, None] + np.arange(3)).reshape(nel, size)  # node-major
         self._element_dofs = dofs.ravel()
         M = self.scalar_mass.tocoo()
         i = np.arange(3)
@@ -250,27 +251,38 @@ class SolidModel:
         mcols = np.broadcast_to(3 * M.col[:, None, None] + i[None, None, :], (M.nnz, 3, 3))
         self._mass_data = M.data
         n = self.ndof
+        # element groups of bounded size: peak memory follows the matrix, not the element tangents
+        self._chunks, self._element_size = chunks(nel, size * size), size
+        self._kernels = [self._elastic.subset(c) for c in self._chunks]
 
         def keys(r, c):
             fr, fc = free_index[r], free_index[c]
             keep = (fr >= 0) & (fc >= 0)
             return np.where(keep, fr * n + fc, -1)
 
-        k_el, k_m = keys(rows, cols), keys(mrows.ravel(), mcols.ravel())
-        keys = np.sort(np.concatenate([k_el[k_el >= 0], k_m[k_m >= 0]]))  # np.unique hashes, 40x slower
-        unique = keys[np.concatenate(([True], keys[1:] != keys[:-1]))]
+        def element_keys(chunk):  # row-major over each element's (3 nloc)^2 entries, as the kernel's K
+            d = dofs[chunk]
+            return keys(np.repeat(d, size, axis=1).ravel(), np.tile(d, (1, size)).ravel())
+
+        def distinct(k):
+            k = np.sort(k[k >= 0])  # np.unique hashes, 40x slower
+            return k[np.concatenate(([True], k[1:] != k[:-1]))]
+
+        k_m = keys(mrows.ravel(), mcols.ravel())
+        unique = distinct(np.concatenate([distinct(element_keys(c)) for c in self._chunks] + [k_m]))
         self._indices = (unique % n).astype(np.int32)
         self._indptr = np.searchsorted(unique // n, np.arange(n + 1)).astype(np.int32)
-
-        def assembly(k):
-            """Sparse 0/1 matrix summing the entries of ``k`` into the CSR data."""
-            where = np.flatnonzero(k >= 0)
-            ones = np.ones(where.size)
-            return sp.csr_matrix((ones, (np.searchsorted(unique, k[where]), where)), shape=(unique.size, k.size))
-
-        self._el_assembly = assembly(k_el)
+        self._nnz = unique.size
+        self._el_positions = np.empty(nel * size * size, dtype=np.int32)
+        for c in self._chunks:
+            k = element_keys(c)
+            self._el_positions[c.start * size * size:c.stop * size * size] = np.where(
+                k >= 0, np.searchsorted(unique, k), -1)
         # the 3x3 blocks of kron(M, e_i e_k^T), one data vector per (i, k)
-        self._mass_blocks = (assembly(k_m) @ sp.diags(np.repeat(M.data, 9))).tocsc()
+        where = np.flatnonzero(k_m >= 0)
+        blocks = sp.csr_matrix((np.repeat(M.data, 9)[where], (np.searchsorted(unique, k_m[where]), where)),
+                               shape=(unique.size, k_m.size))
+        self._mass_blocks = blocks.tocsc()
 
     def _probe_matrix(self, probes):
         """(3 n_probes, ndof) matrix of the probes' mean displacements."""
@@ -384,9 +396,15 @@ class SolidModel:
         U, V, Acc = self._full(q), self._full(v), self._full(a)
         coriolis, on_d, on_r0, base = factors
         r = np.zeros((self.nodes, 3))
+        data = np.zeros(self._nnz) if tangent else None
         if "elastic" in self._on:
-            f_e, K_e = self._elastic.force(U, tangent)
-            r += np.bincount(self._element_dofs, weights=f_e.ravel(), minlength=r.size).reshape(-1, 3)
+            n = self._element_size
+            for chunk, kernel in zip(self._chunks, self._kernels):
+                f_e, K_e = kernel.force(U, tangent)
+                dofs = self._element_dofs[chunk.start * n:chunk.stop * n]
+                r += np.bincount(dofs, weights=f_e.ravel(), minlength=r.size).reshape(-1, 3)
+                if tangent:
+                    scatter_add(data, self._el_positions[chunk.start * n * n:chunk.stop * n * n], K_e, cq)
         inertia = Acc if "relative_inertia" in self._on else np.zeros_like(Acc)
         r += self.scalar_mass @ (inertia + V @ coriolis.T + U @ on_d.T)
         r += self.m1 @ on_r0.T + np.outer(self.m0, base) - self.load
@@ -394,9 +412,7 @@ class SolidModel:
         if not tangent:
             return r, None
         block = cv * coriolis + cq * on_d + (ca * np.eye(3) if "relative_inertia" in self._on else 0.0)
-        data = self._mass_blocks @ np.tile(block.ravel(), self._mass_data.size)
-        if "elastic" in self._on:
-            data += self._el_assembly @ (cq * K_e.ravel())
+        data += self._mass_blocks @ np.tile(block.ravel(), self._mass_data.size)
         return r, sp.csr_matrix((data, self._indices, self._indptr), shape=(self.ndof, self.ndof))
 
     def residual(self, t, q, v, a):

@@ -1,0 +1,327 @@
+"""The linear-solver seam: one interface for every system Newton, the equilibria and the modes solve.
+
+A :class:`LinearSolver` keeps the factors (or the preconditioner) of the last
+matrix it was given:
+
+``factorize(A)``
+    makes ``A`` the matrix of the following solves (a direct back end factors
+    it; GMRES takes it as its operator and keeps its preconditioner); returns
+    the solver, so ``solver.factorize(A).solve(b)`` reads as before;
+``solve(b)``
+    the solution of ``A x = b`` with the last ``A``;
+``refresh()``
+    drops what is kept beyond the last ``A`` (GMRES's preconditioner), so that
+    the next ``factorize`` starts afresh: after a failed step, or after a solve
+    with a matrix of another kind (the mass matrix of the initial accelerations).
+
+Each solver counts its work in :attr:`LinearSolver.stats` (factorizations,
+solves, Krylov iterations, refreshes of a preconditioner whose iterations grew,
+and their times); :meth:`LinearSolver.summary`
+is what a run writes to ``summary.json``.
+
+Back ends (``solver.linear`` in a scene): ``dense`` (LAPACK, with a compiled LU
+below :data:`flexdyn.solvers.linalg.SMALL` unknowns), ``superlu`` (scipy),
+``pardiso`` (MKL PARDISO through the optional pypardiso), ``gmres`` (scipy's
+GMRES, for the tangent is not symmetric through the Coriolis block,
+preconditioned with the kept factors of an earlier matrix and refactored when
+the iterations grow past a threshold), and ``auto``: :func:`choose`.
+"""
+
+import time
+from abc import ABC, abstractmethod
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.linalg import lapack
+
+from . import linalg
+
+__all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "GMRES", "BACKENDS", "NotInstalled",
+           "make", "choose", "factorize", "AUTO_DIRECT"]
+
+#: From this many unknowns ``auto`` takes PARDISO (when installed) over SuperLU; below it
+#: SuperLU is within 1.5x of it and every run stays on today's solver (benchmarks/bench_scale.py).
+AUTO_DIRECT = 20000
+
+
+class NotInstalled(ImportError):
+    """A back end named explicitly whose package is missing; the message says how to install it."""
+
+
+@dataclass
+class Statistics:
+    """What a solver did: counts and wall times (s)."""
+
+    factorizations: int = 0
+    solves: int = 0
+    iterations: int = 0
+    refreshes: int = 0
+    factorize_s: float = 0.0
+    solve_s: float = 0.0
+
+
+class LinearSolver(ABC):
+    """Factors of one matrix at a time, reused over any number of right-hand sides.
+
+    Subclasses implement ``_factorize(A)`` and ``_solve(b)``; a singular matrix
+    raises :class:`numpy.linalg.LinAlgError`.
+    """
+
+    name = "abstract"
+    #: Newton keeps a factorized tangent over iterations and steps with this solver (modified Newton).
+    reuse_tangents = True
+
+    def __init__(self):
+        self.stats = Statistics()
+        self.matrix = None
+
+    def factorize(self, A):
+        """Make ``A`` the matrix of the following solves; return the solver."""
+        start = time.perf_counter()
+        self.matrix = A
+        self._factorize(A)
+        self.stats.factorizations += 1
+        self.stats.factorize_s += time.perf_counter() - start
+        return self
+
+    def solve(self, b):
+        """Solution of ``A x = b`` with the last factorized ``A``."""
+        start = time.perf_counter()
+        x = self._solve(np.asarray(b, dtype=float))
+        self.stats.solves += 1
+        self.stats.solve_s += time.perf_counter() - start
+        return x
+
+    def refresh(self):
+        """Forget what is kept beyond the last matrix; the next :meth:`factorize` starts afresh."""
+
+    def summary(self):
+        """``{"name": ..., "factorizations": ..., ...}`` for ``summary.json``."""
+        return {"name": self.name, **asdict(self.stats)}
+
+    @abstractmethod
+    def _factorize(self, A):
+        """Factor ``A`` (or take it as the operator)."""
+
+    @abstractmethod
+    def _solve(self, b):
+        """Solve with the kept factors."""
+
+
+class Dense(LinearSolver):
+    """LAPACK ``getrf``/``getrs``; below ``linalg.SMALL`` unknowns the compiled LU of :mod:`linalg`.
+
+    A sparse matrix is densified (meant for the small tangents of the beam paths).
+    """
+
+    name = "dense"
+
+    def _factorize(self, A):
+        A = A.toarray() if sp.issparse(A) else np.ascontiguousarray(A, dtype=float)
+        if A.shape[0] <= linalg.SMALL:
+            self.lu = A  # the compiled LU factors on each solve: cheaper than LAPACK's calls at this size
+            return
+        self.lu, self.piv, info = lapack.dgetrf(A)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"singular tangent (LAPACK getrf info {info})")
+
+    def _solve(self, b):
+        if self.lu.shape[0] <= linalg.SMALL:
+            return linalg.solve(self.lu, b)
+        x, _ = lapack.dgetrs(self.lu, self.piv, b)
+        return x
+
+
+class SuperLU(LinearSolver):
+    """scipy's SuperLU with a column ordering (``permc_spec``).
+
+    The default ``MMD_AT_PLUS_A``, minimum degree on ``A^T + A``, suits the
+    structurally symmetric tangents of the solid (measured against COLAMD in
+    benchmarks/bench_scale.py).
+    """
+
+    name = "superlu"
+
+    def __init__(self, ordering="MMD_AT_PLUS_A"):
+        super().__init__()
+        self.ordering = ordering
+
+    def _factorize(self, A):
+        from scipy.sparse.linalg import splu
+
+        try:
+            self.lu = splu(sp.csc_matrix(A), permc_spec=self.ordering)
+        except RuntimeError as exc:  # SuperLU reports a singular matrix this way
+            raise np.linalg.LinAlgError(f"singular tangent ({exc})") from exc
+
+    def _solve(self, b):
+        return self.lu.solve(b)
+
+
+class Pardiso(LinearSolver):
+    """MKL PARDISO (pypardiso): nested-dissection ordering, supernodal LU with static pivoting.
+
+    Static pivoting (perturbed tiny pivots, then iterative refinement) does not
+    fill in on a badly deformed tangent the way partial pivoting can.
+    """
+
+    name = "pardiso"
+    #: Relative residual a solve must reach when pivots were perturbed (else the matrix counts as singular).
+    TOLERANCE = 1e-8
+
+    def __init__(self):
+        super().__init__()
+        try:
+            import pypardiso
+        except ImportError as exc:
+            raise NotInstalled("the PARDISO back end needs pypardiso: pip install 'flexdyn[pardiso]' "
+                               "(or pip install pypardiso)") from exc
+        self.solver = pypardiso.PyPardisoSolver(mtype=11)  # real, nonsymmetric; MKL's default parameters
+
+    def _factorize(self, A):
+        import pypardiso
+
+        self.csr = sp.csr_matrix(A)
+        try:
+            self.solver.factorize(self.csr)
+        except pypardiso.pardiso_wrapper.PyPardisoError as exc:
+            raise np.linalg.LinAlgError(f"singular tangent (PARDISO: {exc})") from exc
+
+    def _solve(self, b):
+        x = self.solver.solve(self.csr, b)
+        perturbed = int(self.solver.get_iparm(14))
+        if not np.isfinite(x).all() or perturbed and (np.linalg.norm(self.csr @ x - b)
+                                                      > self.TOLERANCE * np.linalg.norm(b)):
+            raise np.linalg.LinAlgError(f"singular tangent (PARDISO perturbed {perturbed} pivots and "
+                                        "the solution does not satisfy the system)")
+        return x
+
+
+class GMRES(LinearSolver):
+    """Restarted GMRES preconditioned with the kept factors of an earlier matrix.
+
+    ``factorize(A)`` takes ``A`` as the operator; the preconditioner (a direct
+    factorization, by default :func:`choose`'s) is built from the first matrix
+    and kept.  A solve that needs more than ``threshold`` iterations (or does
+    not converge) refactors the preconditioner from the current matrix, so the
+    next solves start from a fresh one: the preconditioner follows the tangent
+    at the pace its quality needs, not at every Newton iteration.
+
+    Parameters
+    ----------
+    rtol : float
+        Relative residual ``|b - A x| / |b|`` a solve reaches: an inexact Newton
+        method with this forcing term converges as Newton's does, and it stays
+        above the floor of a direct solve on these tangents (1e-9 at 78k unknowns,
+        condition numbers past 1e9).
+    threshold : int
+        Iterations past which the preconditioner is refreshed.
+    direct : LinearSolver, optional
+        The factorization used as preconditioner.
+    """
+
+    name = "gmres"
+    reuse_tangents = False  # Newton-Krylov: a fresh tangent each iteration, the preconditioner kept
+
+    def __init__(self, rtol=1e-8, threshold=20, direct=None, restart=40):
+        super().__init__()
+        self.rtol, self.threshold, self.restart = rtol, threshold, restart
+        self.direct = direct
+        self.stale = True
+
+    def factorize(self, A):
+        """Take ``A`` as the operator; factor it only when the preconditioner is missing or stale."""
+        self.matrix = sp.csr_matrix(A)
+        if self.stale:
+            super().factorize(self.matrix)  # counted and timed as a factorization
+        return self
+
+    def _factorize(self, A):
+        self.direct = self.direct or choose(A)
+        self.direct.factorize(A)
+        self.stale = False
+
+    def refresh(self):
+        self.stale = True
+
+    def _krylov(self, b):
+        from scipy.sparse.linalg import LinearOperator, gmres
+
+        n = b.size
+        count = [0]
+
+        def counted(r):
+            count[0] += 1
+
+        M = LinearOperator((n, n), matvec=self.direct.solve, dtype=float)
+        x, info = gmres(self.matrix, b, rtol=self.rtol, atol=0.0, restart=self.restart, maxiter=5,
+                        M=M, callback=counted, callback_type="pr_norm")
+        self.stats.iterations += count[0]
+        return x, info == 0 and np.isfinite(x).all(), count[0]
+
+    def _solve(self, b):
+        if not np.any(b):
+            return np.zeros_like(b)
+        x, converged, iterations = self._krylov(b)
+        if converged and iterations <= self.threshold:
+            return x
+        self.stats.refreshes += 1  # the kept preconditioner has gone stale: refactor the current matrix
+        self.stale = True
+        self.factorize(self.matrix)
+        if converged:
+            return x
+        x, converged, _ = self._krylov(b)
+        if not converged:
+            raise np.linalg.LinAlgError("GMRES did not converge with a fresh preconditioner")
+        return x
+
+    def summary(self):
+        return {**super().summary(), "preconditioner": getattr(self.direct, "name", None)}
+
+
+def _pardiso_installed():
+    try:
+        import pypardiso  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+BACKENDS = {"dense": Dense, "superlu": SuperLU, "pardiso": Pardiso, "gmres": GMRES}
+
+
+def choose(A):
+    """The ``auto`` back end for a matrix like ``A``.
+
+    Dense ndarrays: :class:`Dense`; sparse below :data:`AUTO_DIRECT` unknowns:
+    :class:`SuperLU` (today's solver); larger: :class:`Pardiso` when pypardiso
+    is installed, else SuperLU.
+    """
+    if not sp.issparse(A):
+        return Dense()
+    return Pardiso() if A.shape[0] >= AUTO_DIRECT and _pardiso_installed() else SuperLU()
+
+
+def make(spec, A):
+    """A solver from a scene's ``solver.linear`` value (a name) or a :class:`LinearSolver` given as is.
+
+    Raises
+    ------
+    NotInstalled
+        When a back end named explicitly needs a package that is missing.
+    ValueError
+        For an unknown name.
+    """
+    if isinstance(spec, LinearSolver):
+        return spec
+    if spec in (None, "auto"):
+        return choose(A)
+    if spec not in BACKENDS:
+        raise ValueError(f"unknown linear solver {spec!r}; expected auto or one of {', '.join(BACKENDS)}")
+    return BACKENDS[spec]()
+
+
+def factorize(A, solver=None):
+    """``solver`` (default :func:`choose`'s for ``A``) with ``A`` factorized, ready to ``solve``."""
+    return (solver or choose(A)).factorize(A)

@@ -1,0 +1,141 @@
+"""The linear-solver seam: each back end on a tangent of the solid, GMRES's kept preconditioner,
+the ``auto`` choice and the missing-package error."""
+
+import json
+import sys
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+import flexdyn
+from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.cli import main
+from flexdyn.solvers import linear
+
+EX1 = "examples/weng1992_ex1.toml"
+STEP = 0.01  #: Example 1's time step: the tangent's coefficients cq = h^2/4, cv = h/2 (Newmark)
+
+
+def _installed(module):
+    try:
+        __import__(module)
+    except ImportError:
+        return False
+    return True
+
+
+BACKENDS = ["dense", "superlu", "gmres"] + (["pardiso"] if _installed("pypardiso") else [])
+
+
+@pytest.fixture(scope="module")
+def solid():
+    """Example 1's solid (8 Hex2 elements, 444 unknowns) spinning at 4 rad/s, deflected 1 mm at random."""
+    scene = flexdyn.load_scene(EX1, overrides=["solid.elements=8", 'motion.kind="constant"', "motion.omega=4.0"])
+    model = build_model(scene, "solid", build_motion(scene))
+    rng = np.random.default_rng(1)
+    q, v = rng.normal(scale=1e-3, size=(2, model.ndof))
+    return model, q, v
+
+
+def tangent(solid, h=STEP):
+    model, q, v = solid
+    r, J = model.evaluate(1.0, q, v, np.zeros_like(q), h * h / 4, h / 2, 1.0)
+    return r, J
+
+
+def relative_residual(J, x, b):
+    return np.linalg.norm(J @ x - b) / np.linalg.norm(b)
+
+
+@pytest.mark.parametrize("name", BACKENDS)
+def test_each_backend_solves_a_tangent_of_the_solid(solid, name):
+    """Relative residual at round-off, GMRES's at its tolerance (the tangent is nonsymmetric through
+    Coriolis: check it is)."""
+    r, J = tangent(solid)
+    assert abs(J - J.T).max() > 1e-10 * abs(J).max()  # well above round-off
+    solver = linear.make(name, J).factorize(J)
+    x = solver.solve(r)
+    assert relative_residual(J, x, r) < getattr(solver, "rtol", 1e-10)  # GMRES: to its tolerance
+    y = solver.solve(2 * r)  # the kept factors serve another right-hand side
+    assert np.allclose(y, 2 * x, rtol=1e-8, atol=1e-12 * np.abs(x).max())
+    assert solver.summary()["name"] == name and solver.stats.factorizations == 1 and solver.stats.solves == 2
+
+
+def test_gmres_with_a_stale_preconditioner_converges(solid):
+    """Preconditioned by the factors of the tangent of a step twice as long (the step before a
+    halving), GMRES reaches the tolerance on the new tangent in a few iterations, no new factorization."""
+    model, q, v = solid
+    _, old = tangent(solid, 2 * STEP)
+    r, J = tangent(solid)
+    solver = linear.GMRES(rtol=1e-11).factorize(old).factorize(J)
+    x = solver.solve(r)
+    assert relative_residual(J, x, r) < 1e-10
+    assert solver.stats.factorizations == 1 and 1 < solver.stats.iterations <= solver.threshold
+    assert solver.stats.refreshes == 0
+
+
+def test_gmres_refreshes_its_preconditioner_when_the_iterations_grow(solid):
+    """The undeformed tangent preconditions the one at a random 1 mm deformation (strains of some
+    per cent across the 15 mm section) badly: past the threshold the current tangent is factorized."""
+    model, q, v = solid
+    _, old = model.evaluate(1.0, 0 * q, 0 * v, 0 * q, STEP ** 2 / 4, STEP / 2, 1.0)
+    r, J = tangent(solid)
+    solver = linear.GMRES(rtol=1e-11).factorize(old).factorize(J)
+    x = solver.solve(r)
+    assert relative_residual(J, x, r) < 1e-10
+    assert solver.stats.refreshes == 1 and solver.stats.factorizations == 2
+    before = solver.stats.iterations
+    solver.solve(r)  # now preconditioned by J's own factors: one or two iterations, no refresh
+    assert solver.stats.refreshes == 1 and solver.stats.iterations - before <= 2
+
+
+def test_auto_choice(monkeypatch):
+    dense = np.eye(3)
+    small = sp.identity(10, format="csr")
+    assert isinstance(linear.choose(dense), linear.Dense)
+    assert isinstance(linear.choose(small), linear.SuperLU)
+    monkeypatch.setattr(linear, "AUTO_DIRECT", 5)
+    expected = linear.Pardiso if _installed("pypardiso") else linear.SuperLU
+    assert isinstance(linear.choose(small), expected)
+    monkeypatch.setitem(sys.modules, "pypardiso", None)  # not installed: SuperLU at any size
+    assert isinstance(linear.choose(small), linear.SuperLU)
+
+
+def test_singular_matrix_raises_for_every_direct_backend():
+    J = sp.csr_matrix(np.array([[1.0, 1.0], [1.0, 1.0]]))
+    for name in [n for n in BACKENDS if n != "gmres"]:
+        with pytest.raises(np.linalg.LinAlgError, match="singular"):
+            linear.make(name, J).factorize(J).solve(np.array([1.0, 2.0]))  # not in the range of J
+
+
+def test_missing_package_is_an_input_error(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pypardiso", None)
+    code = main(["run", EX1, "--model", "solid", "--out", str(tmp_path), "--set", "time.end=0.02",
+                 "--set", "solid.elements=2", "--set", 'solver.linear="pardiso"'])
+    err = capsys.readouterr().err
+    assert code == 2 and "solver.linear" in err and "pip install" in err and "pypardiso" in err
+
+
+def test_runs_report_the_solver_and_agree_across_backends(tmp_path):
+    """The same 10 steps of Example 1's solid with SuperLU (modified Newton) and GMRES (Newton-Krylov):
+    tip histories equal to well inside the Newton tolerance's effect, statistics in summary.json."""
+    overrides = ["solid.elements=4", "time.end=0.1", "motion.spinup_time=1.0", "output.plot=false"]
+    runs = {}
+    for name in ("superlu", "gmres"):
+        scene = flexdyn.load_scene(EX1, overrides=[*overrides, f'solver.linear="{name}"'])
+        runs[name] = flexdyn.run(scene, model="solid", out=tmp_path / name, progress=False)
+    stats = {name: json.loads((tmp_path / name / "summary.json").read_text())["linear_solver"] for name in runs}
+    assert stats["superlu"]["name"] == "superlu" and stats["gmres"]["name"] == "gmres"
+    assert stats["superlu"]["iterations"] == 0 and stats["gmres"]["iterations"] > 0
+    assert stats["gmres"]["factorizations"] < runs["gmres"].summary["newton_iterations"]
+    tip = {name: r.probes["tip"][:, 1] for name, r in runs.items()}
+    assert np.abs(tip["superlu"]).max() > 1e-6
+    np.testing.assert_allclose(tip["gmres"], tip["superlu"], rtol=0, atol=1e-9)
+
+
+def test_a_solver_object_passed_through_the_api():
+    scene = flexdyn.load_scene(EX1, overrides=["solid.elements=2", "time.end=0.03", "output.plot=false"])
+    solver = linear.SuperLU(ordering="COLAMD")
+    result = flexdyn.run(scene, model="solid", progress=False, linear_solver=solver)
+    assert result.summary["linear_solver"]["name"] == "superlu" and solver.stats.solves > 0
