@@ -37,7 +37,7 @@ from scipy.linalg import lapack
 
 from . import linalg
 
-__all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "GMRES", "BACKENDS", "NotInstalled",
+__all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "GMRES", "BACKENDS", "NotInstalled",
            "make", "choose", "factorize", "AUTO_DIRECT"]
 
 #: From this many unknowns ``auto`` takes PARDISO (when installed) over SuperLU; below it
@@ -198,6 +198,38 @@ class Pardiso(LinearSolver):
         return x
 
 
+class SymmetricPart(Pardiso):
+    """PARDISO's Cholesky factors of the symmetric part ``(A + A^T)/2``: a preconditioner, not a solver.
+
+    The solid's tangent is ``M + cq (K + centrifugal) + cv 2[w~] M`` with a
+    skew Coriolis (and Euler) block that is a few per cent of ``M`` at
+    Example 1's steps, so the symmetric part's factors (half the work and
+    memory of an LU) precondition GMRES to a few iterations.  An indefinite
+    symmetric part (past a critical speed) takes the symmetric indefinite
+    factorization instead.
+    """
+
+    name = "pardiso-symmetric"
+
+    def _factorize(self, A):
+        import pypardiso
+
+        upper = sp.triu(sp.csr_matrix(A) + sp.csr_matrix(A).T, format="csr") * 0.5
+        for mtype in (2, -2):  # positive definite; else symmetric indefinite
+            self.solver.set_matrix_type(mtype)
+            try:
+                self.solver.factorize(upper)
+                break
+            except pypardiso.pardiso_wrapper.PyPardisoError as exc:
+                if mtype == -2:
+                    raise np.linalg.LinAlgError(f"singular tangent (PARDISO: {exc})") from exc
+                self.solver.free_memory(everything=True)
+        self.csr = upper
+
+    def _solve(self, b):
+        return self.solver.solve(self.csr, b)
+
+
 class GMRES(LinearSolver):
     """Restarted GMRES preconditioned with the kept factors of an earlier matrix.
 
@@ -223,6 +255,7 @@ class GMRES(LinearSolver):
 
     name = "gmres"
     reuse_tangents = False  # Newton-Krylov: a fresh tangent each iteration, the preconditioner kept
+    BACKWARD = 1e-13  #: normwise backward error at which a solve counts as converged whatever rtol says
 
     def __init__(self, rtol=1e-8, threshold=20, direct=None, restart=40):
         super().__init__()
@@ -233,6 +266,7 @@ class GMRES(LinearSolver):
     def factorize(self, A):
         """Take ``A`` as the operator; factor it only when the preconditioner is missing or stale."""
         self.matrix = sp.csr_matrix(A)
+        self.norm = float(abs(self.matrix).sum(axis=1).max())  # |A|_inf, for the backward error
         if self.stale:
             super().factorize(self.matrix)  # counted and timed as a factorization
         return self
@@ -246,6 +280,7 @@ class GMRES(LinearSolver):
         self.stale = True
 
     def _krylov(self, b):
+        """GMRES from the preconditioned right-hand side; ``(x, converged, iterations)``."""
         from scipy.sparse.linalg import LinearOperator, gmres
 
         n = b.size
@@ -254,8 +289,13 @@ class GMRES(LinearSolver):
         def counted(r):
             count[0] += 1
 
+        x0 = self.direct.solve(b)
+        # stop at rtol, or where x is as good as a direct solve can make it: a normwise backward
+        # error |b - A x| / (|A| |x| + |b|) of BACKWARD (a right-hand side at the round-off of the
+        # residual's evaluation, the last Newton iterations', has no relative digits to gain)
+        floor = self.BACKWARD * (self.norm * np.linalg.norm(x0) + np.linalg.norm(b))
         M = LinearOperator((n, n), matvec=self.direct.solve, dtype=float)
-        x, info = gmres(self.matrix, b, rtol=self.rtol, atol=0.0, restart=self.restart, maxiter=5,
+        x, info = gmres(self.matrix, b, x0=x0, rtol=self.rtol, atol=floor, restart=self.restart, maxiter=5,
                         M=M, callback=counted, callback_type="pr_norm")
         self.stats.iterations += count[0]
         return x, info == 0 and np.isfinite(x).all(), count[0]
@@ -288,7 +328,8 @@ def _pardiso_installed():
     return True
 
 
-BACKENDS = {"dense": Dense, "superlu": SuperLU, "pardiso": Pardiso, "gmres": GMRES}
+BACKENDS = {"dense": Dense, "superlu": SuperLU, "pardiso": Pardiso, "gmres": GMRES,
+            "gmres-symmetric": lambda: GMRES(direct=SymmetricPart())}
 
 
 def choose(A):
