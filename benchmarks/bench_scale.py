@@ -1,12 +1,16 @@
 """Solid runs as the mesh grows: a ladder of Example 1's beam refined (Hex2, full clamp).
 
-    python benchmarks/bench_scale.py [--levels 80x3x3 160x4x4 160x6x6] [--run 160x4x4] [--plot benchmarks/scale.png]
+    python benchmarks/bench_scale.py [--levels 80x3x3 160x4x4 160x6x6] [--run 160x4x4] [--manoeuvre 20x1x1]
+                                     [--plot benchmarks/scale.png]
 
 For each level, in a fresh subprocess (so that its peak memory is its own): the
 set-up, one residual, one residual with its tangent (at the undeformed state,
 with the coefficients of a dt = 0.01 s Newmark step at t = 5 s of the spin-up),
 and each linear back end's factorization (or preconditioner build) and solve,
 with the relative residual it reaches; then the peak resident memory (VmHWM).
+``--manoeuvre LEVEL`` counts the same a step over the whole 0-20 s run on a
+small level and estimates the full run on the ladder's largest level from
+those counts (the 20 s run on 150k+ unknowns itself is not run).
 ``--run`` adds "set-up plus five steps" of Example 1 on that level with each
 back end, counting residual evaluations, tangents, solves and factorizations,
 and compares the wall time with the cost model
@@ -27,7 +31,7 @@ import numpy as np
 
 SCENE = "examples/weng1992_ex1.toml"
 STEP = 0.01
-BACKENDS = ("superlu", "superlu-colamd", "pardiso", "gmres-symmetric")
+BACKENDS = ("superlu", "superlu-colamd", "superlu-rcm", "pardiso", "gmres-symmetric")
 
 
 def peak_gb():
@@ -50,8 +54,8 @@ def load(level, extra=()):
 def solver(name):
     from flexdyn.solvers import linear
 
-    if name == "superlu-colamd":
-        return linear.SuperLU(ordering="COLAMD")
+    if name.startswith("superlu-"):
+        return linear.SuperLU(ordering={"colamd": "COLAMD", "rcm": "RCM"}[name.split("-")[1]])
     return linear.make(name, None)
 
 
@@ -112,13 +116,13 @@ class Counted:
         return self.model.evaluate(*args, tangent=tangent)
 
 
-def five_steps(level, name):
-    """Set-up plus five steps of Example 1 from rest (run in its own process)."""
+def five_steps(level, name, end=0.05):
+    """Set-up plus five steps of Example 1 from rest (or up to ``end``; run in its own process)."""
     from flexdyn.analysis.simulate import build_model, build_motion
     from flexdyn.solvers.integrator import Scheme, StepStats, integrate
 
     start = time.perf_counter()
-    scene = load(level, ["time.end=0.05", f"time.step={STEP}"])
+    scene = load(level, [f"time.end={end}", f"time.step={STEP}"])
     model = Counted(build_model(scene, "solid", build_motion(scene)))
     setup = time.perf_counter() - start
     stats, s = StepStats(), solver(name)
@@ -128,6 +132,7 @@ def five_steps(level, name):
         pass
     wall = time.perf_counter() - start
     return {"level": level, "solver": name, "setup_s": setup, "steps_s": wall - setup, "wall_s": wall,
+            "steps": stats.steps, "step_reductions": stats.step_reductions,
             "newton_iterations": stats.newton_iterations, "residuals": model.residuals,
             "tangents": model.tangents, "peak_gb": peak_gb(), **s.summary()}
 
@@ -176,13 +181,16 @@ def main():
     parser.add_argument("--solvers", nargs="+", default=["superlu", "pardiso", "gmres-symmetric"],
                         help="back ends of the five-step runs")
     parser.add_argument("--superlu-limit", type=int, default=200_000)
+    parser.add_argument("--manoeuvre", default=None, metavar="LEVEL",
+                        help="count residuals, tangents, solves and factorizations a step over Example 1's "
+                             "0-20 s on this (small) level, and estimate the full run on the ladder's largest")
     parser.add_argument("--plot", default=None)
     parser.add_argument("--child", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
         job = json.loads(args.child)
-        out = operations(job["level"], job["limit"]) if job["kind"] == "ops" else five_steps(job["level"],
-                                                                                             job["solver"])
+        out = operations(job["level"], job["limit"]) if job["kind"] == "ops" else five_steps(
+            job["level"], job["solver"], job.get("end", 0.05))
         print(json.dumps(out))
         return
     print(f"# {time.strftime('%Y-%m-%d %H:%M')}, {platform.machine()}, {os.cpu_count()} cores (shared), "
@@ -207,6 +215,8 @@ def main():
     if args.plot:
         plot(rows, args.plot)
     costs = {r["level"]: r for r in rows}
+    if args.manoeuvre:
+        manoeuvre(args.manoeuvre, args.solvers, max(rows, key=lambda r: r["dofs"]))
     for level in args.run:
         print(f"\nSet-up plus five steps of Example 1 (dt = {STEP} s, from rest) at {level}:\n")
         print("| solver | set-up s | five steps s | total s | Newton its | residuals | tangents | solves | "
@@ -232,3 +242,26 @@ def main():
 
 if __name__ == "__main__":
     main()
+
+
+def manoeuvre(level, solvers, largest):
+    """Per-step counts over 0-20 s on a small level, and the full run's estimate on the largest level."""
+    print(f"\nExample 1, 0-20 s (dt = {STEP} s) on {level}: counts a step, and the estimate at "
+          f"{largest['level']} ({largest['dofs']:,} unknowns) from its per-operation costs above:\n")
+    print("| solver | steps | halvings | residuals/step | tangents/step | solves/step | factorizations/step | "
+          "GMRES its/solve | estimate at the largest level h |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for name in solvers:
+        if not installed(name):
+            continue
+        s = child({"kind": "run", "level": level, "solver": name, "end": 20.0})
+        n = s["steps"]
+        est = float("nan")
+        if name in largest["backends"]:
+            b = largest["backends"][name]
+            per_solve = b["solve_s"] / max(1, b["iterations"]) * max(1, s["iterations"] / max(1, s["solves"]))
+            est = ((s["residuals"] - s["tangents"]) * largest["residual_s"] + s["tangents"] * largest["tangent_s"]
+                   + s["solves"] * per_solve + s["factorizations"] * b["factorize_s"]) / 3600
+        print(f"| {name} | {n} | {s['step_reductions']} | {s['residuals'] / n:.2f} | {s['tangents'] / n:.2f} | "
+              f"{s['solves'] / n:.2f} | {s['factorizations'] / n:.3f} | "
+              f"{s['iterations'] / max(1, s['solves']):.1f} | {est:.2f} |", flush=True)

@@ -253,10 +253,11 @@ PARAMETERS = (
     Parameter("solver.linear", "str", "auto", "",
               "Linear solver of Newton's tangents, the equilibria and the modes: auto (dense LAPACK for dense "
               "tangents, SuperLU below 20,000 unknowns, PARDISO above when pypardiso is installed), dense, "
-              "superlu, pardiso (pip install 'flexdyn[pardiso]'), or gmres (preconditioned with the kept "
+              "superlu, pardiso (pip install 'flexdyn[pardiso]'), gmres (preconditioned with the kept "
               "factors of an earlier tangent, refreshed when its iterations grow; Newton then takes a fresh "
-              "tangent each iteration).",
-              choices=("auto", "dense", "superlu", "pardiso", "gmres")),
+              "tangent each iteration), or gmres-symmetric (the same, preconditioned with PARDISO's "
+              "Cholesky factors of the tangent's symmetric part).",
+              choices=("auto", "dense", "superlu", "pardiso", "gmres", "gmres-symmetric")),
     Parameter("terms.strain", "str", "green", "",
               "Strain measure: Green (with geometric stiffening) or linear.", choices=("green", "linear")),
     Parameter("terms.drop", "list of str", (), "",

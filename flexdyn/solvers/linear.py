@@ -134,7 +134,7 @@ class Dense(LinearSolver):
 
 
 class SuperLU(LinearSolver):
-    """scipy's SuperLU with a column ordering (``permc_spec``).
+    """scipy's SuperLU with a column ordering (``permc_spec``, or ``"RCM"``: reverse Cuthill-McKee).
 
     The default ``MMD_AT_PLUS_A``, minimum degree on ``A^T + A``, suits the
     structurally symmetric tangents of the solid (measured against COLAMD in
@@ -146,17 +146,27 @@ class SuperLU(LinearSolver):
     def __init__(self, ordering="MMD_AT_PLUS_A"):
         super().__init__()
         self.ordering = ordering
+        self.permutation = None
 
     def _factorize(self, A):
+        from scipy.sparse.csgraph import reverse_cuthill_mckee
         from scipy.sparse.linalg import splu
 
+        A = sp.csc_matrix(A)
+        if self.ordering == "RCM":  # a symmetric band-reducing pre-permutation, then SuperLU's natural order
+            self.permutation = reverse_cuthill_mckee(A, symmetric_mode=True)
+            A = A[self.permutation][:, self.permutation].tocsc()
         try:
-            self.lu = splu(sp.csc_matrix(A), permc_spec=self.ordering)
+            self.lu = splu(A, permc_spec="NATURAL" if self.ordering == "RCM" else self.ordering)
         except RuntimeError as exc:  # SuperLU reports a singular matrix this way
             raise np.linalg.LinAlgError(f"singular tangent ({exc})") from exc
 
     def _solve(self, b):
-        return self.lu.solve(b)
+        if self.permutation is None:
+            return self.lu.solve(b)
+        x = np.empty_like(b)
+        x[self.permutation] = self.lu.solve(b[self.permutation])
+        return x
 
 
 class Pardiso(LinearSolver):
@@ -167,6 +177,11 @@ class Pardiso(LinearSolver):
     """
 
     name = "pardiso"
+    MTYPE = 11  #: real, nonsymmetric
+    #: PARDISO's parameters (1-based): set here (1), METIS nested dissection (2), no iterative refinement
+    #: unless pivots were perturbed (8 = 0; MKL's defaults refine twice on every solve, tripling its
+    #: cost), pivots perturbed at 1e-13 (10), scaling and matching for nonsymmetric matrices (11, 13)
+    IPARM = {1: 1, 2: 2, 8: 0, 10: 13, 11: 1, 13: 1}
     #: Relative residual a solve must reach when pivots were perturbed (else the matrix counts as singular).
     TOLERANCE = 1e-8
 
@@ -177,7 +192,9 @@ class Pardiso(LinearSolver):
         except ImportError as exc:
             raise NotInstalled("the PARDISO back end needs pypardiso: pip install 'flexdyn[pardiso]' "
                                "(or pip install pypardiso)") from exc
-        self.solver = pypardiso.PyPardisoSolver(mtype=11)  # real, nonsymmetric; MKL's default parameters
+        self.solver = pypardiso.PyPardisoSolver(mtype=self.MTYPE)
+        for key, value in self.IPARM.items():
+            self.solver.set_iparm(key, value)
 
     def _factorize(self, A):
         import pypardiso
@@ -210,12 +227,14 @@ class SymmetricPart(Pardiso):
     """
 
     name = "pardiso-symmetric"
+    MTYPE = 2  #: real, symmetric positive definite
+    IPARM = {1: 1, 2: 2, 8: 0, 10: 8}  #: as :class:`Pardiso`'s; pivots perturbed at 1e-8 if indefinite
 
     def _factorize(self, A):
         import pypardiso
 
         upper = sp.triu(sp.csr_matrix(A) + sp.csr_matrix(A).T, format="csr") * 0.5
-        for mtype in (2, -2):  # positive definite; else symmetric indefinite
+        for mtype in (2, -2):  # positive definite; else symmetric indefinite (Bunch-Kaufman)
             self.solver.set_matrix_type(mtype)
             try:
                 self.solver.factorize(upper)
@@ -255,7 +274,8 @@ class GMRES(LinearSolver):
 
     name = "gmres"
     reuse_tangents = False  # Newton-Krylov: a fresh tangent each iteration, the preconditioner kept
-    BACKWARD = 1e-13  #: normwise backward error at which a solve counts as converged whatever rtol says
+    BACKWARD = 1e-15  #: normwise backward error at which a solve counts as converged whatever rtol says
+    # (|A|_inf |x| overestimates; SuperLU reaches 5e-17 in this measure on the solid's tangents)
 
     def __init__(self, rtol=1e-8, threshold=20, direct=None, restart=40):
         super().__init__()
