@@ -21,9 +21,10 @@ __all__ = ["CHUNK_ENTRIES", "chunks", "scatter_add"]
 CHUNK_ENTRIES = 4_000_000
 
 
-def chunks(elements, entries_per_element, size=CHUNK_ENTRIES):
-    """Slices of ``range(elements)`` with at most ``size`` entries each (at least one element)."""
-    step = max(1, size // entries_per_element)
+def chunks(elements, entries_per_element, size=None):
+    """Slices of ``range(elements)`` with at most ``size`` (default :data:`CHUNK_ENTRIES`) entries each,
+    at least one element."""
+    step = max(1, (size or CHUNK_ENTRIES) // entries_per_element)
     return [slice(start, min(start + step, elements)) for start in range(0, elements, step)]
 
 
