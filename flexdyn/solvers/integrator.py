@@ -134,7 +134,13 @@ def initial_acceleration(model, t, q, v, linear=None):
 
 
 def _accelerations(r, M, linear, t):
-    """``-M^-1 r``: :func:`initial_acceleration` from the evaluated residual and mass matrix."""
+    """``-M^-1 r``: :func:`initial_acceleration` from the evaluated residual and mass matrix.
+
+    A start at rest and unloaded (``r = 0``) needs no factorization, which on a large
+    mesh costs as much as a step; a singular ``M`` then shows in the first step's tangent.
+    """
+    if not np.any(r):
+        return np.zeros_like(r)
     try:
         return -factorize(M, linear).solve(r)
     except np.linalg.LinAlgError as exc:
