@@ -15,7 +15,7 @@ try:
 except ImportError:  # the numpy form below serves without numba
     njit = None
 
-__all__ = ["CHUNK_ENTRIES", "chunks", "scatter_add"]
+__all__ = ["CHUNK_ENTRIES", "chunks", "scatter_add", "positions"]
 
 #: Element-tangent entries evaluated at once (32 MB of float64; about 600 Hex2 elements).
 CHUNK_ENTRIES = 4_000_000
@@ -47,3 +47,58 @@ def scatter_add(data, positions, values, scale=1.0):
         return
     keep = positions >= 0
     data += scale * np.bincount(positions[keep], weights=values[keep], minlength=data.size)
+
+
+def _positions(dofs, free_index, indptr, indices, out):
+    """``out`` (int32, row-major over each element's entries): where the entry (a, b) of each
+    element's matrix lands in the CSR data, -1 for a fixed dof; a binary search in the row."""
+    nel, size = dofs.shape
+    j = 0
+    for e in range(nel):
+        for a in range(size):
+            row = free_index[dofs[e, a]]
+            for b in range(size):
+                col = free_index[dofs[e, b]]
+                if row < 0 or col < 0:
+                    out[j] = -1
+                else:
+                    lo, hi = indptr[row], indptr[row + 1]
+                    while lo < hi:
+                        mid = (lo + hi) // 2
+                        if indices[mid] < col:
+                            lo = mid + 1
+                        else:
+                            hi = mid
+                    out[j] = lo
+                j += 1
+
+
+_compiled_positions = njit("void(int64[:, ::1], int64[::1], int32[::1], int32[::1], int32[::1])",
+                           cache=True)(_positions) if njit else None
+
+
+def positions(dofs, free_index, indptr, indices):
+    """CSR data positions of the entries of element matrices (row-major over each element's
+    ``(a, b)``), -1 where a row or column is a fixed dof (``free_index`` -1).
+
+    Parameters
+    ----------
+    dofs : (nel, size) int array
+        The element's dofs (before elimination of the fixed ones).
+    free_index : (n,) int array
+        Free coordinate of each dof, -1 for a fixed one.
+    indptr, indices : int32 arrays
+        The CSR pattern, holding every entry (sorted column indices in each row).
+    """
+    out = np.empty(dofs.size * dofs.shape[1], dtype=np.int32)
+    if _compiled_positions is not None:
+        _compiled_positions(np.ascontiguousarray(dofs, dtype=np.int64), np.asarray(free_index, dtype=np.int64),
+                            indptr, indices, out)
+        return out
+    size = dofs.shape[1]
+    rows = free_index[np.repeat(dofs, size, axis=1).ravel()]
+    cols = free_index[np.tile(dofs, (1, size)).ravel()]
+    n = indptr.size - 1
+    stored = np.repeat(np.arange(n, dtype=np.int64), np.diff(indptr)) * n + indices  # sorted row-major keys
+    out[:] = np.where((rows >= 0) & (cols >= 0), np.searchsorted(stored, rows * n + cols), -1)
+    return out

@@ -26,7 +26,7 @@ from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
-from .assembly import chunks, scatter_add
+from .assembly import chunks, positions, scatter_add
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress
 from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, load_mesh, section
 
@@ -273,11 +273,8 @@ class SolidModel:
         self._indices = (unique % n).astype(np.int32)
         self._indptr = np.searchsorted(unique // n, np.arange(n + 1)).astype(np.int32)
         self._nnz = unique.size
-        self._el_positions = np.empty(nel * size * size, dtype=np.int32)
-        for c in self._chunks:
-            k = element_keys(c)
-            self._el_positions[c.start * size * size:c.stop * size * size] = np.where(
-                k >= 0, np.searchsorted(unique, k), -1)
+        self._el_positions = np.concatenate([positions(dofs[c], free_index, self._indptr, self._indices)
+                                             for c in self._chunks])
         # the 3x3 blocks of kron(M, e_i e_k^T), one data vector per (i, k)
         where = np.flatnonzero(k_m >= 0)
         blocks = sp.csr_matrix((np.repeat(M.data, 9)[where], (np.searchsorted(unique, k_m[where]), where)),
