@@ -3,6 +3,7 @@ assembly of the SVK forms, whatever the chunk size (:mod:`flexdyn.models.solid.a
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 from skfem import asm
 
 from flexdyn.kinematics.motion import NoMotion
@@ -46,3 +47,23 @@ def test_scatter_add_drops_negative_positions():
     data = np.zeros(3)
     assembly.scatter_add(data, np.array([0, -1, 2, 0], dtype=np.int32), np.array([1.0, 5.0, 2.0, 3.0]), 2.0)
     assert data.tolist() == [8.0, 0.0, 4.0]
+
+
+@pytest.mark.parametrize("compiled", [True, False], ids=["numba", "numpy"])
+def test_positions_address_the_pattern(monkeypatch, compiled):
+    """Each element entry's position holds its own (row, column) in the CSR pattern: checked against
+    scipy's CSR indexing of a matrix whose data are the positions themselves; fixed dofs give -1."""
+    if not compiled:
+        monkeypatch.setattr(assembly, "_compiled_positions", None)
+    dofs = np.array([[0, 1, 3], [1, 2, 3]])
+    free_index = np.array([0, -1, 1, 2])  # dof 1 fixed
+    indptr = np.array([0, 2, 5, 8], dtype=np.int32)  # every entry the elements touch
+    indices = np.array([0, 2, 0, 1, 2, 0, 1, 2], dtype=np.int32)
+    out = assembly.positions(dofs, free_index, indptr, indices)
+    marker = sp.csr_matrix((np.arange(8.0), indices, indptr), shape=(3, 3))
+    for e in range(2):
+        for a in range(3):
+            for b in range(3):
+                r, c = free_index[dofs[e, a]], free_index[dofs[e, b]]
+                expected = -1 if r < 0 or c < 0 else int(marker[r, c])
+                assert out[9 * e + 3 * a + b] == expected
