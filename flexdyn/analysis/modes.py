@@ -50,7 +50,7 @@ import scipy.sparse as sp
 
 from ..solvers.eigen import eigen, spectrum, stiffness_indicator
 from ..solvers.equilibrium import static_equilibrium
-from ..solvers.linalg import factorize
+from ..solvers.linear import factorize
 from ..kinematics.motion import ConstantSpin
 from ..models.registry import MODELS, build_model
 from .simulate import build_motion

@@ -15,7 +15,7 @@ speeds that uses them is :mod:`flexdyn.analysis.modes`.
 import numpy as np
 import scipy.sparse as sp
 
-from .linalg import factorize
+from .linear import factorize
 
 __all__ = ["eigen", "eigen_dense", "eigen_sparse", "spectrum", "stiffness_indicator"]
 
