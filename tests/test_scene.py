@@ -135,7 +135,7 @@ def test_malformed_toml(tmp_path):
     ({"terms.drop": '["coriolis", "coriolsi"]'}, "terms.drop",
      "'coriolsi' is not one of: relative_inertia, coriolis, centrifugal_r0"),
     ({"loads.tip_force": "[1.0]"}, "loads.tip_force",
-     "expected a list of numbers with 2 entries, got list [1.0]"),
+     "expected a list of numbers with 2 or 3 entries, got list [1.0]"),
 ])
 def test_value_errors_name_file_key_and_expectation(tmp_path, changes, key, expected):
     path = write_scene(tmp_path, changes)

@@ -27,7 +27,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..kinematics import motion as motions
+from ..kinematics.scene_motion import build_motion
 from ..errors import SceneError, SolverError
 from ..solvers.integrator import Scheme, StepStats, integrate
 from ..io.history import HistoryWriter, plot_history, write_json
@@ -64,23 +64,6 @@ class Result:
     @property
     def status(self):
         return self.summary["status"]
-
-
-def build_motion(scene):
-    """The base motion of a scene's ``[motion]`` table."""
-    m = scene.motion
-    if m.kind == "spinup":
-        motion = motions.SpinUp(m.omega, m.spinup_time)
-    elif m.kind == "constant":
-        motion = motions.ConstantSpin(m.omega)
-    elif m.kind == "none":
-        motion = motions.NoMotion()
-    else:
-        try:
-            motion = motions.TabulatedSpin.from_csv(m.table)
-        except (OSError, ValueError) as exc:
-            raise SceneError(f"cannot read the spin table: {exc}", source=scene.source, key="motion.table")
-    return motion.with_base_acceleration(m.base_acceleration)
 
 
 def model_class(scene, model):

@@ -5,20 +5,29 @@ body-frame angular velocity ``omega(t)``, its derivative ``omega_dot(t)``, the
 attitude ``A(t)`` (inertial to body components, Eq. 16) and the base
 acceleration ``A r_G''`` in body components.
 
-The motions here turn about one axis fixed both in the body and in inertial
+Every motion is a :class:`RigidMotion`: a rotation (``omega``, ``omega_dot``,
+``attitude``) and a path of the origin (:mod:`flexdyn.kinematics.translation`),
+``r_G(t)``, ``r_G'(t)``, ``r_G''(t)`` in inertial components, all exact.  The
+motions here turn about one axis fixed both in the body and in inertial
 space, through the body-frame origin, so ``omega(t) = rate(t) * axis``.  The
 scalar methods ``rate``, ``acceleration`` and ``angle`` are the fast path that
-the planar beam model uses; the vector methods are what a 3D model uses.
+the planar beam model uses; the vector methods are what a 3D model uses.  The
+general rotations (precession, a tabulated angular velocity, callables) are in
+:mod:`flexdyn.kinematics.rotation`.
 """
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from .translation import ConstantAcceleration, PathSum
+
 __all__ = [
     "FrameState",
+    "RigidMotion",
     "AxisSpin",
+    "Slew",
     "SpinUp",
     "ConstantSpin",
     "NoMotion",
@@ -41,6 +50,8 @@ class FrameState:
         ``A`` of Eq. (16): body components = ``A @`` inertial components.
     base_acceleration : (3,) array
         The origin's acceleration ``A r_G''`` in body components (m/s^2).
+    origin, origin_velocity : (3,) arrays
+        ``r_G`` (m) and ``r_G'`` (m/s), inertial components; zero by default.
     """
 
     t: float
@@ -48,9 +59,86 @@ class FrameState:
     omega_dot: np.ndarray
     attitude: np.ndarray
     base_acceleration: np.ndarray
+    origin: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    origin_velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
 
-class AxisSpin:
+def skew(w):
+    """``[w~]``: the matrix with ``[w~] x = w x x``."""
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+def axis_rotation(axis, angle):
+    """Rotation matrix (Rodrigues) by ``angle`` (rad) about the unit vector ``axis``."""
+    K = skew(axis)
+    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
+
+
+def unit(vector, what="axis"):
+    """``vector`` normalized; ValueError for a zero or malformed one."""
+    vector = np.asarray(vector, dtype=float)
+    norm = np.linalg.norm(vector) if vector.shape == (3,) else 0.0
+    if norm == 0.0:
+        raise ValueError(f"{what} must be a non-zero 3-vector, got {vector.tolist()!r}")
+    return vector / norm
+
+
+class RigidMotion:
+    """A prescribed rigid motion of the body frame: rotation and the path of its origin.
+
+    Subclasses define ``omega(t)``, ``omega_dot(t)`` (body components) and
+    ``attitude(t)`` (``A`` of Eq. 16, inertial to body components, ``A(0) = I`` for the
+    motions of scenes) consistent with ``A' = -[w~] A``, and set ``spinning`` (omega
+    not identically zero) and ``accelerating`` (omega' not identically zero) so that a
+    model leaves out the terms a motion does not drive.  The origin path is none
+    (at rest) until :meth:`with_base` or :meth:`with_base_acceleration` gives one.
+    """
+
+    spinning = True
+    accelerating = True
+    translating = False  # the origin of the body frame does not accelerate
+    path = None  #: the origin's path (flexdyn.kinematics.translation), None: at rest at the inertial origin
+
+    def with_base(self, path):
+        """Add a path of the body-frame origin (:mod:`flexdyn.kinematics.translation`); returns self."""
+        if path is None or not path.moving:
+            return self
+        self.path = path if self.path is None else PathSum([self.path, path])
+        self.translating = True
+        return self
+
+    def with_base_acceleration(self, acceleration):
+        """Give the body-frame origin a constant acceleration (inertial components, m/s^2); returns self."""
+        return self.with_base(ConstantAcceleration(acceleration))
+
+    def base_acceleration(self, t):
+        """Body components ``A r_G''`` of the origin's acceleration (m/s^2), Eq. (44)."""
+        if not self.translating:
+            return np.zeros(3)
+        return self.attitude(t) @ self.path.acceleration(t)
+
+    def origin(self, t):
+        """``(r_G, r_G', r_G'')`` at ``t``: the origin's position (m), velocity, acceleration, inertial."""
+        if self.path is None:
+            return np.zeros(3), np.zeros(3), np.zeros(3)
+        return self.path.position(t), self.path.velocity(t), self.path.acceleration(t)
+
+    def to_inertial(self, t, points):
+        """Inertial positions ``r_G + A^T x`` (m) of body-frame positions ``x`` (rows, m)."""
+        r = self.path.position(t) if self.path is not None else np.zeros(3)
+        return r + np.asarray(points) @ self.attitude(t)
+
+    def frame(self, t):
+        """The frame's state at ``t`` (:class:`FrameState`)."""
+        r, v, _ = self.origin(t)
+        return FrameState(t, self.omega(t), self.omega_dot(t), self.attitude(t), self.base_acceleration(t), r, v)
+
+    def describe(self):
+        """Plain-data description for run summaries."""
+        return {"kind": type(self).__name__, "base": self.path.describe() if self.path is not None else None}
+
+
+class AxisSpin(RigidMotion):
     """Rotation about a fixed axis through the body-frame origin.
 
     Subclasses define ``rate(t)`` (rad/s), ``acceleration(t)`` (rad/s^2) and
@@ -60,23 +148,8 @@ class AxisSpin:
     motion does not drive.
     """
 
-    spinning = True
-    accelerating = True
-    translating = False  # the origin of the body frame does not accelerate
-
     def __init__(self, axis=(0.0, 0.0, 1.0)):
-        axis = np.asarray(axis, dtype=float)
-        norm = np.linalg.norm(axis)
-        if axis.shape != (3,) or norm == 0.0:
-            raise ValueError(f"axis must be a non-zero 3-vector, got {axis!r}")
-        self.axis = axis / norm
-        self._origin_acceleration = np.zeros(3)
-
-    def with_base_acceleration(self, acceleration):
-        """Give the body-frame origin a constant acceleration (inertial components, m/s^2); returns self."""
-        self._origin_acceleration = np.asarray(acceleration, dtype=float).reshape(3)
-        self.translating = bool(np.any(self._origin_acceleration))
-        return self
+        self.axis = unit(axis)
 
     def omega(self, t):
         """Body-frame angular velocity vector (rad/s), Eq. (13)."""
@@ -88,26 +161,11 @@ class AxisSpin:
 
     def attitude(self, t):
         """Matrix ``A`` of Eq. (16): body components = ``A @`` inertial components."""
-        k = self.axis
-        K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-        th = self.angle(t)
-        rotation = np.eye(3) + math.sin(th) * K + (1.0 - math.cos(th)) * (K @ K)
-        return rotation.T
-
-    def base_acceleration(self, t):
-        """Body components ``A r_G''`` of the origin's acceleration (m/s^2), Eq. (44)."""
-        if not self.translating:
-            return np.zeros(3)
-        return self.attitude(t) @ self._origin_acceleration
-
-    def frame(self, t):
-        """The frame's state at ``t`` (:class:`FrameState`)."""
-        return FrameState(t, self.omega(t), self.omega_dot(t), self.attitude(t), self.base_acceleration(t))
+        return axis_rotation(self.axis, self.angle(t)).T
 
     def describe(self):
         """Plain-data description for run summaries."""
-        return {"kind": type(self).__name__, "axis": self.axis.tolist(),
-                "base_acceleration": self._origin_acceleration.tolist()}
+        return {**super().describe(), "axis": self.axis.tolist()}
 
 
 class SpinUp(AxisSpin):
@@ -169,6 +227,47 @@ class ConstantSpin(AxisSpin):
 
     def describe(self):
         return {**super().describe(), "omega": self.omega_s}
+
+
+class Slew(AxisSpin):
+    """Rest-to-rest rotation by ``angle`` about a fixed axis in ``duration``, then at rest.
+
+    The angle follows the versine profile of Eq. (68) integrated once more:
+    ``theta = angle/T (t - (T/2 pi) sin(2 pi t/T))`` for ``t <= T``, so the rate
+    ``angle/T (1 - cos(2 pi t/T))`` and the acceleration ``(2 pi angle/T^2) sin(2 pi t/T)``
+    start and end at zero (the acceleration is continuous).  With ``A(0) = I`` the axis
+    has the same components in the body and in inertial space.
+    """
+
+    def __init__(self, angle, duration, axis=(0.0, 0.0, 1.0)):
+        super().__init__(axis)
+        if duration <= 0:
+            raise ValueError(f"slew time must be > 0, got {duration}")
+        self.slew_angle, self.duration = float(angle), float(duration)
+        self.spinning = self.accelerating = self.slew_angle != 0.0
+
+    def rate(self, t):
+        T = self.duration
+        if t <= 0.0 or t >= T:
+            return 0.0
+        return self.slew_angle / T * (1.0 - math.cos(2 * math.pi * t / T))
+
+    def acceleration(self, t):
+        T = self.duration
+        if t <= 0.0 or t >= T:
+            return 0.0
+        return 2 * math.pi * self.slew_angle / (T * T) * math.sin(2 * math.pi * t / T)
+
+    def angle(self, t):
+        T = self.duration
+        if t <= 0.0:
+            return 0.0
+        if t >= T:
+            return self.slew_angle
+        return self.slew_angle / T * (t - T / (2 * math.pi) * math.sin(2 * math.pi * t / T))
+
+    def describe(self):
+        return {**super().describe(), "slew_angle": self.slew_angle, "slew_time": self.duration}
 
 
 class NoMotion(ConstantSpin):

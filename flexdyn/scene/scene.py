@@ -117,8 +117,8 @@ class Parameter:
         Bounds a number must satisfy.
     choices : tuple of str, optional
         Allowed values (for a list: allowed entries).
-    size : int, optional
-        Required number of entries of a ``"list of float"``.
+    size : int or tuple of int, optional
+        Required number of entries of a ``"list of float"`` (a tuple: the numbers allowed).
     """
 
     key: str
@@ -128,7 +128,7 @@ class Parameter:
     meaning: str
     check: Range | None = None
     choices: tuple[str, ...] | None = None
-    size: int | None = None
+    size: int | tuple[int, ...] | None = None
 
     @property
     def required(self) -> bool:
@@ -178,16 +178,53 @@ PARAMETERS = (
               "Support at the tip (s = body.length); root and tip cannot both be free.", choices=_SUPPORTS),
     Parameter("motion.kind", "str", "spinup", "",
               "Prescribed rotation of the base: spin-up to motion.omega over motion.spinup_time "
-              "(Eq. 68), constant rate motion.omega, none, or the rate of motion.table.",
-              choices=("spinup", "constant", "none", "table")),
+              "(Eq. 68), constant rate motion.omega, none, or the rate of motion.table, each about "
+              "motion.axis; precession (the spin about motion.axis while that axis turns about "
+              "motion.precession_axis); table3 (body-frame angular velocity of motion.table); slew "
+              "(rest to rest by motion.slew_angle about motion.slew_axis in motion.slew_time). "
+              "The planar beam path takes only rotations about body z.",
+              choices=("spinup", "constant", "none", "table", "precession", "table3", "slew")),
     Parameter("motion.omega", "float", 0.0, "rad/s", "Steady angular speed (any sign)."),
-    Parameter("motion.spinup_time", "float", 15.0, "s", "Spin-up time T_s of Eq. 68.", _POSITIVE),
+    Parameter("motion.spinup_time", "float", 15.0, "s",
+              "Spin-up time T_s of Eq. 68; with motion.kind = \"precession\" the spin is spun up only "
+              "when this key is given (else constant from t = 0).", _POSITIVE),
+    Parameter("motion.axis", "list of float", (0.0, 0.0, 1.0), "-",
+              "Spin axis in body-frame components (normalized) of the kinds spinup, constant, table "
+              "and precession; the planar beam path takes only [0, 0, 1] and [0, 0, -1].", size=3),
+    Parameter("motion.precession_axis", "list of float", None, "-",
+              "Inertial axis (normalized) about which the spin axis turns; required when "
+              "motion.kind = \"precession\".", size=3),
+    Parameter("motion.precession_rate", "float", 0.0, "rad/s",
+              "Steady rate of the precession (a rotor's yaw rate)."),
+    Parameter("motion.precession_ramp", "float", 0.0, "s",
+              "The precession rate rises from 0 over this time with Eq. 68's profile; 0 for a sudden start.",
+              _NON_NEGATIVE),
+    Parameter("motion.slew_angle", "float", 0.0, "rad",
+              'Angle of the rest-to-rest rotation of motion.kind = "slew".'),
+    Parameter("motion.slew_axis", "list of float", (0.0, 0.0, 1.0), "-",
+              "Inertial axis (normalized) of the slew; it starts aligned with the body frame, so the "
+              "same components in the body.", size=3),
+    Parameter("motion.slew_time", "float", 10.0, "s",
+              "Duration T of the slew: angle theta/T (t - (T/2 pi) sin(2 pi t/T)), rate and acceleration "
+              "zero at both ends; at rest after.", _POSITIVE),
     Parameter("motion.base_acceleration", "list of float", (0.0, 0.0, 0.0), "m/s^2",
               "Acceleration r_G'' of the body-frame origin in inertial components (X, Y, Z), constant; "
               "the base-translation term A r_G'' of Eq. (44).", size=3),
     Parameter("motion.table", "str", "", "",
-              "CSV file with columns t,omega (s, rad/s), relative to the scene file's folder; "
-              'required when motion.kind = "table".'),
+              "CSV file with columns t,omega (s, rad/s; motion.kind = \"table\") or t,wx,wy,wz (s, rad/s, "
+              "body components; motion.kind = \"table3\", the attitude integrated from A(0) = I), C2 "
+              "cubic splines held at the ends, relative to the scene file's folder; required by both kinds."),
+    Parameter("base.kind", "str", "none", "",
+              "Prescribed path r_G(t) of the body-frame origin: none, harmonic (base.amplitude, "
+              "base.frequency) or the positions of base.table; it adds to motion.base_acceleration.",
+              choices=("none", "harmonic", "table")),
+    Parameter("base.amplitude", "list of float", (0.0, 0.0, 0.0), "m",
+              "Amplitudes (X, Y, Z), inertial, of the harmonic path X_i = a_i sin(2 pi f_i t).", size=3),
+    Parameter("base.frequency", "list of float", (0.0, 0.0, 0.0), "Hz",
+              "Frequencies (X, Y, Z) of the harmonic path.", size=3, check=_NON_NEGATIVE),
+    Parameter("base.table", "str", "", "",
+              "CSV file with columns t,X,Y,Z (s, m, inertial), C2 cubic splines, the end positions held, "
+              'relative to the scene file\'s folder; required when base.kind = "table".'),
     Parameter("hub.torque", "str", "prescribed", "",
               "How the hub turns (beam path): prescribed spin from [motion] (the default), or a hub with "
               "its own inertia driven by a constant torque, a torque table, or a PD law tracking the "
@@ -256,12 +293,22 @@ PARAMETERS = (
               "Terms of the equations of motion to leave out, for comparison with simplified models.",
               choices=_DROPPABLE),
     Parameter("loads.tip_force", "list of float", (0.0, 0.0), "N",
-              "Force (x, y) at the tip, fixed in the body frame.", size=2),
+              "Force (x, y) or (x, y, z) at the tip (on the solid: spread evenly over the boundary tip), "
+              "in the components of loads.frame; the planar beam path takes no z component.", size=(2, 3)),
     Parameter("loads.line_load", "list of float", (0.0, 0.0), "N/m",
-              "Uniform load (x, y) along the span, fixed in the body frame.", size=2),
+              "Uniform load (x, y) or (x, y, z) along the span, in the components of loads.frame; the planar "
+              "beam path takes no z component.", size=(2, 3)),
+    Parameter("loads.frame", "str", "body", "",
+              "Components of loads.tip_force, loads.line_load and loads.traction: body (a follower load, "
+              "fixed in the body frame) or inertial (a dead load, turned into the body frame by A(t) at "
+              "each evaluation; solid path).", choices=("body", "inertial")),
+    Parameter("loads.traction", "table of vectors", None, "Pa",
+              "Tractions on named mesh boundaries (solid path), a table BOUNDARY = [tx, ty, tz], in the "
+              "components of loads.frame: for example `[loads.traction]` with `top = [0, 0, -1e3]`."),
     Parameter("loads.gravity", "list of float", (0.0, 0.0, 0.0), "m/s^2",
               "Gravitational acceleration in inertial components (X, Y, Z), mapped into the turning body "
-              "frame by A(t) (Eq. 36); the planar beam path takes its in-plane part.", size=3),
+              "frame by A(t) (Eq. 36), any direction on the solid; the planar beam path refuses a "
+              "component along its rotation axis Z.", size=3),
     Parameter("limits.max_displacement", "float", None, "m",
               "A run stops as diverged when a displacement exceeds this; unset means body.length "
               "(on a mesh without body.length: the mesh's largest extent).",
@@ -270,6 +317,10 @@ PARAMETERS = (
     Parameter("output.plot", "bool", True, "", "Plot the probe histories."),
     Parameter("output.vtk_every", "int", 0, "", "Write a VTK snapshot every n-th step; 0 for none.",
               _NON_NEGATIVE),
+    Parameter("output.vtk_frame", "str", "body", "",
+              "Components of the VTK displacement: body (relative to the body frame), or inertial "
+              "(r_G + A^T (X + u) - X, so that ParaView's warp shows the body turning and moving).",
+              choices=("body", "inertial")),
     Parameter("beam.basis", "str", "fe", "",
               "Discretisation along the span: finite elements or polynomial assumed modes.",
               choices=("fe", "modes")),
@@ -381,6 +432,11 @@ _TYPES = {  # type -> (what is expected, test, conversion)
     "list of float": ("a list of numbers",
                       lambda v: isinstance(v, (list, tuple)) and all(map(_is_number, v)),
                       lambda v: tuple(map(float, v))),
+    "table of vectors": ("a table of NAME = [x, y, z]",
+                         lambda v: isinstance(v, dict) and all(
+                             isinstance(x, (list, tuple)) and len(x) == 3 and all(map(_is_number, x))
+                             for x in v.values()),
+                         lambda v: {name: tuple(map(float, x)) for name, x in v.items()}),
     "list of int": ("a list of integers",
                     lambda v: isinstance(v, (list, tuple)) and all(
                         isinstance(x, numbers.Integral) and not isinstance(x, bool) for x in v),
@@ -619,7 +675,8 @@ def _constraint(param):
         listed = ", ".join(f"`{choice}`" for choice in param.choices)
         parts.append(f"each one of {listed}" if param.type == "list of str" else f"one of {listed}")
     if param.size:
-        parts.append(f"{param.size} entries")
+        sizes = (param.size,) if isinstance(param.size, int) else param.size
+        parts.append(f"{' or '.join(map(str, sizes))} entries")
     return "; ".join(parts)
 
 
@@ -727,12 +784,15 @@ def _convert(param, value):
         Saying what was expected.
     """
     expected, accepts, cast = _TYPES[param.type]
-    if param.size:
-        expected += f" with {param.size} entries"
-    if not accepts(value) or (param.size and len(value) != param.size):
+    sizes = (param.size,) if isinstance(param.size, int) else param.size
+    if sizes:
+        expected += f" with {' or '.join(map(str, sizes))} entries"
+    if not accepts(value) or (sizes and len(value) not in sizes):
         raise ValueError(f"expected {expected}, got {_show(value)}")
     value = cast(value)
     entries = value if isinstance(value, tuple) else (value,)
+    if isinstance(value, dict):
+        entries = tuple(x for vector in value.values() for x in vector)
     if any(isinstance(x, float) and not math.isfinite(x) for x in entries):
         raise ValueError(f"must be finite, got {value!r}")
     if param.choices is not None:
@@ -809,11 +869,26 @@ def _build(data, overrides, source, base_dir):
         raise fail("required when hub.torque = 'table': an existing CSV file with columns t,torque"
                    + (f" (no such file: {values['hub.torque_table']})" if values["hub.torque_table"] else ""),
                    "hub.torque_table")
-    if values["motion.kind"] == "table":
+    kind = values["motion.kind"]
+    if kind in ("table", "table3"):
+        columns = "t,omega" if kind == "table" else "t,wx,wy,wz"
         if not values["motion.table"]:
-            raise fail("required when motion.kind = 'table' (CSV file with columns t,omega)", "motion.table")
+            raise fail(f"required when motion.kind = '{kind}' (CSV file with columns {columns})", "motion.table")
         if not os.path.isfile(values["motion.table"]):
             raise fail(f"no such file: {values['motion.table']}", "motion.table")
+    if kind == "precession" and values["motion.precession_axis"] is None:
+        raise fail("required when motion.kind = 'precession': the inertial axis [X, Y, Z] the spin axis "
+                   "turns about", "motion.precession_axis")
+    if kind == "precession" and given.get("motion.spinup_time") is None:
+        values["motion.spinup_time"] = None  # a constant spin: the spin-up only when asked for
+    for key in ("motion.axis", "motion.precession_axis", "motion.slew_axis"):
+        if values[key] is not None and not any(values[key]):
+            raise fail(f"an axis must have a non-zero length, got {list(values[key])}", key)
+    if values["base.table"]:
+        values["base.table"] = os.path.abspath(os.path.join(base_dir, values["base.table"]))
+    if values["base.kind"] == "table" and not os.path.isfile(values["base.table"] or ""):
+        raise fail("required when base.kind = 'table': an existing CSV file with columns t,X,Y,Z"
+                   + (f" (no such file: {values['base.table']})" if values["base.table"] else ""), "base.table")
 
     length = values["body.length"]
     if probes is None and length is None and not probe_overrides:
