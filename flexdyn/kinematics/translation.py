@@ -82,7 +82,7 @@ class TabulatedBase:
             raise ValueError("a base table needs at least two rows of (t, X, Y, Z)")
         if np.any(np.diff(times) <= 0):
             raise ValueError("base table times must increase strictly")
-        self.source = source
+        self.source, self.positions = source, positions
         self._spline = CubicSpline(times, positions, bc_type="natural", axis=0)
         self._d1, self._d2 = self._spline.derivative(1), self._spline.derivative(2)
         self._t0, self._t1 = times[0], times[-1]

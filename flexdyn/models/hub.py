@@ -121,7 +121,9 @@ class HubBeamModel:
         hub = scene.hub
         for key, given, why in (
                 ("loads.gravity", any(scene.loads.gravity) and not hub.free, "gravity needs hub.free = true"),
-                ("motion.base_acceleration", any(scene.motion.base_acceleration), "G moves only with hub.free")):
+                ("motion.base_acceleration", any(scene.motion.base_acceleration), "G moves only with hub.free"),
+                ("base.kind", scene.base.kind != "none", "G moves only with hub.free"),
+                ("motion.axis", tuple(scene.motion.axis) != (0.0, 0.0, 1.0), "the hub turns about +z")):
             if given:
                 raise SceneError(f"not supported with a torque-driven hub (hub.torque = {hub.torque!r}): {why}",
                                  source=scene.source, key=key)

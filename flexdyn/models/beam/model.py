@@ -33,6 +33,7 @@ import numpy as np
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
 from . import kernels
+from .planar import refuse_non_planar
 from .span import FiniteElementSpan, ModalSpan, support_constraints
 
 __all__ = ["Section", "BeamModel", "TERMS"]
@@ -87,7 +88,8 @@ class BeamModel:
     section : Section
         Section constants.
     motion : flexdyn.kinematics.motion.AxisSpin
-        Prescribed spin of the base about ``z``.
+        Prescribed spin of the base about ``z`` (its axis plus or minus z: the rate about +z is
+        ``axis[2] rate(t)``).
     root_offset : float
         ``c R``: signed distance of the root from the rotation axis along the beam (m).
     strain : {"green", "linear"}
@@ -110,6 +112,7 @@ class BeamModel:
     def __init__(self, span, section, motion, root_offset=0.0, strain="green", drop=(), probes=None,
                  tip_force=(0.0, 0.0), line_load=(0.0, 0.0), gravity=(0.0, 0.0, 0.0)):
         self.span, self.section, self.motion = span, section, motion
+        self._turn = float(motion.axis[2])  # +1 or -1: the motion's rate about +z per unit of its rate
         self.strain, self.root_offset = strain, float(root_offset)
         drop = set(drop)
         sizes = [span.n[f] if f in span.fields else 0 for f in ("u", "vb", "vs")]
@@ -230,8 +233,9 @@ class BeamModel:
             if isinstance(at, tuple):
                 raise SceneError("a point probe needs the solid path; the beam path has probes at s",
                                  source=scene.source, key=f"probes.{name}.point")
+        refuse_non_planar(scene, motion)
         return cls(span, section, motion, scene.root_x, scene.terms.strain, drop, scene.probes,
-                   scene.loads.tip_force, scene.loads.line_load, scene.loads.gravity)
+                   scene.loads.tip_force[:2], scene.loads.line_load[:2], scene.loads.gravity)
 
     def _field_at(self, field, s, derivative=0):
         out = np.zeros((len(s), self.ndof))
@@ -244,7 +248,8 @@ class BeamModel:
     def residual(self, t, q, v, a):
         """Residual ``-(Q* + Q^E)`` of Eq. (50) at time t (N per coordinate)."""
         load = self.frame_acceleration(t) if self._frame_loads else None
-        return self._evaluate(q, v, a, None, self.motion.rate(t), self.motion.acceleration(t), load)[0]
+        m, c = self.motion, self._turn
+        return self._evaluate(q, v, a, None, c * m.rate(t), c * m.acceleration(t), load)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (a dense matrix).
@@ -253,7 +258,8 @@ class BeamModel:
         The tangent costs little here, so it is returned even when ``tangent`` is False.
         """
         load = self.frame_acceleration(t) if self._frame_loads else None
-        return self._evaluate_at(self.motion.rate(t), self.motion.acceleration(t), load, q, v, a, cq, cv, ca)
+        m, c = self.motion, self._turn
+        return self._evaluate_at(c * m.rate(t), c * m.acceleration(t), load, q, v, a, cq, cv, ca)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a frame state given rather than prescribed (a
@@ -295,7 +301,8 @@ class BeamModel:
     def evaluate_reference(self, t, q, v, a, cq, cv, ca):
         """The numpy form of :meth:`evaluate`: the readable oracle of the compiled kernel."""
         load = self.frame_acceleration(t) if self._frame_loads else None
-        return self._evaluate(q, v, a, (cq, cv, ca), self.motion.rate(t), self.motion.acceleration(t), load)
+        m, c = self.motion, self._turn
+        return self._evaluate(q, v, a, (cq, cv, ca), c * m.rate(t), c * m.acceleration(t), load)
 
     def _evaluate(self, q, v, a, coefficients, w, wd, load):
         stiffness = self.linear_stiffness - (w * w) * self.softening + wd * self.euler_stiffness
