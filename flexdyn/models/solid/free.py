@@ -45,6 +45,8 @@ class FreeSolidModel:
     """
 
     def __init__(self, solid, attitude=None):
+        if solid.dead_load is not None:
+            raise ValueError("a free frame's attitude is an unknown: dead (inertial) loads are not supported")
         self.solid = solid
         self.reference = np.eye(3) if attitude is None else np.asarray(attitude, dtype=float).copy()
         self.ne = solid.ndof

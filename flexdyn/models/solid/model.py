@@ -68,6 +68,11 @@ def locking_warning(element, poisson, volumetric):
             "(selective reduced integration of the volumetric term)")
 
 
+def _vector(components):
+    """A load of two (x, y) or three components as a 3-vector."""
+    return np.concatenate([np.asarray(components, dtype=float), np.zeros(3 - len(components))])
+
+
 def _skew(w):
     return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
 
@@ -100,9 +105,14 @@ class SolidModel:
         Exactness order of the element quadrature.
     tractions : dict, optional
         Boundary name -> traction vector (Pa) in body components, fixed in the
-        body frame (Eq. 39).
+        body frame (Eq. 39): follower loads.
     body_force : (3,) array_like, optional
         Force per unit volume (N/m^3) in body components.
+    dead_tractions : dict, optional
+        Boundary name -> traction vector (Pa) in inertial components: a dead load,
+        turned into body components by the motion's ``A(t)`` at each evaluation.
+    dead_body_force : (3,) array_like, optional
+        Force per unit volume (N/m^3) in inertial components, likewise.
     gravity : (3,) array_like, optional
         Gravitational acceleration (m/s^2) in inertial components, mapped into the
         body frame by the motion's ``A(t)`` each evaluation (Eq. 36).
@@ -120,7 +130,8 @@ class SolidModel:
 
     def __init__(self, mesh, element, density, young, poisson, motion, fixed, strain="green", drop=(),
                  probes=None, quadrature=None, tractions=None, body_force=(0.0, 0.0, 0.0),
-                 gravity=(0.0, 0.0, 0.0), volumetric="full"):
+                 gravity=(0.0, 0.0, 0.0), volumetric="full", dead_tractions=None,
+                 dead_body_force=(0.0, 0.0, 0.0)):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             elem, order = element_for(element, mesh)
@@ -142,7 +153,7 @@ class SolidModel:
         for name in drop & set(_BEAM_ONLY):
             raise SceneError(f"the term {name!r} belongs to the beam path; the solid has it built in",
                              key="terms.drop")
-        has_load = bool(tractions) or any(body_force)
+        has_load = bool(tractions) or any(body_force) or bool(dead_tractions) or any(dead_body_force)
         active = {
             "relative_inertia": True,
             "coriolis": motion.spinning,
@@ -180,6 +191,8 @@ class SolidModel:
         self.m1 = np.column_stack([
             LinearForm(lambda v, w, i=i: density * w.x[i] * v).assemble(basis) for i in range(3)])
         self.load = self._applied(mesh, elem, basis, tractions or {}, body_force, quadrature or order)
+        dead = self._applied(mesh, elem, basis, dead_tractions or {}, dead_body_force, quadrature or order)
+        self.dead_load = dead if np.any(dead) else None  # (nodes, 3), inertial components
 
         self._free = self._free_dofs(fixed)
         self.ndof = self._free.size
@@ -317,19 +330,37 @@ class SolidModel:
                 probes[name] = cls.section_probe(x0 + at, depth, width)
             else:
                 probes[name] = ([(x0 + at, 0.0, 0.0)], [1.0])
-        tractions, body_force = {}, (0.0, 0.0, 0.0)
-        if any(scene.loads.tip_force):  # spread evenly over the boundary "tip"
+        tractions, body_force = cls.scene_loads(scene, mesh, depth, width)
+        follower = scene.loads.frame == "body"
+        none = ({}, (0.0, 0.0, 0.0))
+        return cls(mesh, scene.solid.element, density, scene.material.young, scene.poisson, motion, fixed,
+                   scene.terms.strain, scene.terms.drop, probes, scene.solid.quadrature or None,
+                   *((tractions, body_force) if follower else none), scene.loads.gravity, scene.solid.volumetric,
+                   *(none if follower else (tractions, body_force)))
+
+    @staticmethod
+    def scene_loads(scene, mesh, depth, width):
+        """``(tractions, body_force)`` of ``[loads]`` in the components of ``loads.frame`` (Pa, N/m^3):
+        ``tip_force`` spread evenly over the boundary ``tip``, ``line_load`` over a generated beam's
+        section, ``traction`` on its named boundaries."""
+        loads = scene.loads
+        tractions = {}
+        for name, traction in (loads.traction or {}).items():
+            if name not in (mesh.boundaries or {}):
+                raise SceneError(f"the mesh has no boundary named {name!r} (it has: "
+                                 f"{', '.join(mesh.boundaries or {}) or 'none'})", key=f"loads.traction.{name}")
+            tractions[name] = np.asarray(traction, dtype=float)
+        if any(loads.tip_force):
             area = boundary_area(mesh, "tip", "loads.tip_force")
-            tractions["tip"] = (*np.asarray(scene.loads.tip_force) / area, 0.0)
-        if any(scene.loads.line_load):
+            tractions["tip"] = tractions.get("tip", 0.0) + _vector(loads.tip_force) / area
+        body_force = (0.0, 0.0, 0.0)
+        if any(loads.line_load):
             if depth is None:
                 raise SceneError("loads.line_load (force per unit length of a beam) needs a generated beam "
                                  "mesh; on a mesh file give a body force through the Python API (SolidModel "
                                  "body_force, N/m^3)", key="loads.line_load")
-            body_force = (*np.asarray(scene.loads.line_load) / (depth * width), 0.0)
-        return cls(mesh, scene.solid.element, density, scene.material.young, scene.poisson, motion, fixed,
-                   scene.terms.strain, scene.terms.drop, probes, scene.solid.quadrature or None,
-                   tractions, body_force, scene.loads.gravity, scene.solid.volumetric)
+            body_force = tuple(_vector(loads.line_load) / (depth * width))
+        return tractions, body_force
 
     @staticmethod
     def section_probe(x, depth, width, points=4):
@@ -370,17 +401,24 @@ class SolidModel:
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual (N per coordinate) and the sparse ``cq dR/dq + cv dR/dv + ca dR/da``."""
-        return self.evaluate_frame(self._frame_matrices(t), q, v, a, cq, cv, ca, tangent)
+        load = self.load if self.dead_load is None else self.applied_load(self.motion.attitude(t))
+        return self.evaluate_frame(self._frame_matrices(t), q, v, a, cq, cv, ca, tangent, load)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a frame state given rather than prescribed (a
         :class:`flexdyn.kinematics.motion.FrameState`): a frozen speed for the modes."""
         factors = self._factors_of(frame.omega, frame.omega_dot, frame.base_acceleration, frame.attitude)
-        return self.evaluate_frame(factors, q, v, a, cq, cv, ca, tangent)
+        return self.evaluate_frame(factors, q, v, a, cq, cv, ca, tangent, self.applied_load(frame.attitude))
 
-    def evaluate_frame(self, factors, q, v, a, cq, cv, ca, tangent=True):
+    def applied_load(self, attitude):
+        """Nodal applied forces (nodes, 3), N, body components: the follower loads plus the dead loads
+        turned by ``attitude`` (``A``: body components = ``A @`` inertial ones)."""
+        return self.load if self.dead_load is None else self.load + self.dead_load @ attitude.T
+
+    def evaluate_frame(self, factors, q, v, a, cq, cv, ca, tangent=True, load=None):
         """:meth:`evaluate` with the frame's factors (:meth:`frame_factors`) given rather than prescribed:
-        what a frame whose motion is an unknown (:mod:`flexdyn.models.solid.free`) needs."""
+        what a frame whose motion is an unknown (:mod:`flexdyn.models.solid.free`) needs.  ``load``:
+        the nodal applied forces (:meth:`applied_load`), the follower loads when omitted."""
         U, V, Acc = self._full(q), self._full(v), self._full(a)
         coriolis, on_d, on_r0, base = factors
         r = np.zeros((self.nodes, 3))
@@ -389,7 +427,7 @@ class SolidModel:
             r += np.bincount(self._element_dofs, weights=f_e.ravel(), minlength=r.size).reshape(-1, 3)
         inertia = Acc if "relative_inertia" in self._on else np.zeros_like(Acc)
         r += self.scalar_mass @ (inertia + V @ coriolis.T + U @ on_d.T)
-        r += self.m1 @ on_r0.T + np.outer(self.m0, base) - self.load
+        r += self.m1 @ on_r0.T + np.outer(self.m0, base) - (self.load if load is None else load)
         r = r.ravel()[self._free]
         if not tangent:
             return r, None
