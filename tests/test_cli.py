@@ -37,10 +37,10 @@ def summary(folder):
 def test_run_writes_history_summary_and_plot(tmp_path, capsys):
     assert main(["run", EX1, "--out", str(tmp_path), "--set", "time.end=0.5"]) == 0
     header, rows = history(tmp_path)
-    assert header == ["t", "tip.u", "tip.v", "tip.w"]
-    assert rows.shape == (51, 4)  # t = 0 and 50 steps of 0.01 s
+    assert header == ["t", "tip.u", "tip.v", "tip.w", "tip.X", "tip.Y", "tip.Z"]
+    assert rows.shape == (51, 7)  # t = 0 and 50 steps of 0.01 s
     np.testing.assert_allclose(rows[:, 0], np.linspace(0.0, 0.5, 51), atol=1e-12)
-    np.testing.assert_array_equal(rows[0, 1:], 0.0)
+    np.testing.assert_array_equal(rows[0, 1:], [0.0, 0.0, 0.0, 10.0, 0.0, 0.0])  # at rest, the tip at X = L
     s = summary(tmp_path)
     assert SUMMARY_KEYS <= set(s)
     assert s["status"] == "ok" and s["model"] == "beam" and s["steps"] == 50
@@ -92,7 +92,7 @@ def test_solver_failure_exit_3(tmp_path, capsys):
     s = summary(tmp_path)
     assert s["status"] == "failed" and "residual norms" in s["message"]
     header, rows = history(tmp_path)
-    assert header[0] == "t" and rows.shape == (1, 4)  # only the initial state
+    assert header[0] == "t" and rows.shape == (1, 7)  # only the initial state
 
 
 def test_diverged_run_exits_0(tmp_path, capsys):
@@ -155,7 +155,7 @@ def test_interrupted_run_leaves_readable_outputs(tmp_path):
     s = summary(out)
     assert s["status"] == "interrupted" and "interrupted at t =" in s["message"]
     header, rows = history(out)
-    assert header == ["t", "tip.u", "tip.v", "tip.w"]
+    assert header == ["t", "tip.u", "tip.v", "tip.w", "tip.X", "tip.Y", "tip.Z"]
     assert rows.shape[0] > 5 and np.all(np.isfinite(rows))
     assert s["steps"] >= rows.shape[0] - 1 and s["t"] == pytest.approx(rows[-1, 0])
 

@@ -298,7 +298,8 @@ class _Sweep:
         if self.fresh:
             return _system(self.scene, self.model, omega)
         # what build_motion makes of the scene with motion.kind = "constant", motion.omega = omega
-        self.system.motion = ConstantSpin(float(omega)).with_base_acceleration(self.scene.motion.base_acceleration)
+        self.system.motion = ConstantSpin(float(omega), self.scene.motion.axis).with_base_acceleration(
+            self.scene.motion.base_acceleration)
         return self.system
 
     def analyse(self, omega, q, count, eigen=True, vectors=False):

@@ -28,9 +28,10 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..kinematics.scene_motion import build_motion
+from .frame_output import InertialView
 from ..errors import SceneError, SolverError
 from ..solvers.integrator import Scheme, StepStats, integrate
-from ..io.history import HistoryWriter, plot_history, write_json
+from ..io.history import HistoryWriter, history_columns, plot_history, write_json
 from ..io.progress import Progress
 
 __all__ = ["Result", "run", "build_motion", "build_model", "model_class", "MODELS"]
@@ -49,6 +50,9 @@ class Result:
         Output times (s), starting at the initial time.
     probes : dict
         Probe name -> (n, 3) array of body-frame displacements ``u, v, w`` (m).
+    inertial : dict
+        Probe name -> (n, 3) array of inertial positions ``X, Y, Z`` (m); empty when the
+        path's frame is not the prescribed motion (hub, rigid).
     summary : dict
         The contents of ``summary.json``.
     out : Path or None
@@ -60,6 +64,7 @@ class Result:
     summary: dict
     out: Path = None
     final_state: object = field(default=None, repr=False)
+    inertial: dict = field(default_factory=dict, repr=False)
 
     @property
     def status(self):
@@ -148,6 +153,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     start = time.perf_counter()
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
+    view = InertialView(scene, system, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0 = system.initial_displacement(scene.initial.shape, scene.initial.amplitude)
     v0 = system.initial_velocity() if hasattr(system, "initial_velocity") else np.zeros_like(q0)
@@ -181,22 +187,24 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
-        writer = HistoryWriter(out / "history.csv", system.probe_names)
+        writer = HistoryWriter(out / "history.csv", system.probe_names,
+                               columns=history_columns(system.probe_names) + view.columns)
         if hasattr(system, "rigid_history"):  # hub angle, speed, torque ... of a model with rigid coordinates
             rigid_writer = HistoryWriter(out / "rigid.csv", (), columns=["t", *system.rigid_columns])
         write_json(out / "summary.json", summary)
         if vtk_every:
             from ..io.vtk import VTKSeries
 
-            vtk_series = VTKSeries(out, *system.vtk_geometry())
+            geometry = system.vtk_geometry()
+            vtk_series = VTKSeries(out, *geometry)
 
     records = [(0.0, system.probe(q0))]  # (t, probe displacements), one append per output time
     if writer:
-        writer.write(*records[0])
+        writer.write(0.0, view.row(*records[0]))
     if rigid_writer:
         rigid_writer.write(0.0, system.rigid_history(0.0, q0, v0))
     if vtk_series:
-        vtk_series.write(0.0, *system.vtk_fields(q0, v0))
+        vtk_series.write(0.0, *view.vtk_fields(0.0, geometry[0], system.vtk_fields(q0, v0)))
     if monitor:
         monitor(system, SimpleNamespace(t=0.0, q=q0, v=v0))
     stats = StepStats()
@@ -224,11 +232,12 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
             if record or largest > bound:
                 records.append((state.t, system.probe(state.q)))
                 if writer:
-                    writer.write(*records[-1])
+                    writer.write(state.t, view.row(*records[-1]))
                 if rigid_writer:
                     rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
             if vtk_series and stats.steps % vtk_every == 0:
-                vtk_series.write(state.t, *system.vtk_fields(state.q, state.v))
+                fields = system.vtk_fields(state.q, state.v)
+                vtk_series.write(state.t, *view.vtk_fields(state.t, geometry[0], fields))
             bar.update(state.t, stats.steps)
             if largest > bound:
                 summary["status"] = "diverged"
@@ -262,6 +271,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         result = Result(times, {name: np.array([p[i] for _, p in records])
                                 for i, name in enumerate(system.probe_names)},
                         summary, out, state)
+        if view.active:
+            positions = [view.positions(t, p) for t, p in records]
+            result.inertial = {name: np.array([x[i] for x in positions])
+                               for i, name in enumerate(system.probe_names)}
         if out is not None:
             writer.close()
             if rigid_writer:
