@@ -71,15 +71,16 @@ def test_shaken_cantilever_against_the_modal_base_excitation_response(frequency,
     assert np.abs(result.probes["tip"][:, 1] - exact).max() < bound * np.abs(exact).max()
 
 
-def slew_modal_model(slew, t_end, modes=2):
-    """The slewing cantilever on its first ``modes`` Euler-Bernoulli modes, integrated by solve_ivp:
-    ``q'' + (w^2 - theta'^2) q = -theta'' int rho A x phi / int rho A phi^2`` (the Euler load and the
-    centrifugal softening of the linear theory).  Returns the dense solution, the modal masses and
+def slew_modal_model(slew, t_end, modes=2, length=L, rho_a=RHO_A, ei=EI, root=0.0):
+    """The slewing cantilever (root at ``root`` from the axis, the axis normal to the span) on its first
+    ``modes`` Euler-Bernoulli modes, integrated by solve_ivp:
+    ``q'' + (w^2 - theta'^2) q = -theta'' int rho A (R + x) phi / int rho A phi^2`` (the Euler load and
+    the centrifugal softening of the linear theory).  Returns the dense solution, the modal masses and
     frequencies and the tip values of the shapes."""
-    shapes = [cantilever_mode(n, L) for n in range(modes)]
-    mass = np.array([RHO_A * quad(lambda x: phi(x) ** 2, 0, L)[0] for _, phi in shapes])
-    load = np.array([RHO_A * quad(lambda x: x * phi(x), 0, L)[0] for _, phi in shapes]) / mass
-    w2 = np.array([b ** 4 * EI / RHO_A for b, _ in shapes])
+    shapes = [cantilever_mode(n, length) for n in range(modes)]
+    mass = np.array([rho_a * quad(lambda x: phi(x) ** 2, 0, length)[0] for _, phi in shapes])
+    load = np.array([rho_a * quad(lambda x: (root + x) * phi(x), 0, length)[0] for _, phi in shapes]) / mass
+    w2 = np.array([b ** 4 * ei / rho_a for b, _ in shapes])
 
     def rhs(t, y):
         q, p = y[:modes], y[modes:]
@@ -87,7 +88,7 @@ def slew_modal_model(slew, t_end, modes=2):
 
     sol = solve_ivp(rhs, (0.0, t_end), np.zeros(2 * modes), method="DOP853", rtol=1e-11, atol=1e-13,
                     dense_output=True)
-    return sol.sol, mass, w2, np.array([phi(L) for _, phi in shapes])
+    return sol.sol, mass, w2, np.array([phi(length) for _, phi in shapes])
 
 
 def test_slew_residual_vibration_against_an_independent_modal_model():
@@ -117,3 +118,26 @@ def test_slew_residual_vibration_against_an_independent_modal_model():
     assert np.abs(tip - modal_tip).max() < 2e-3 * np.abs(modal_tip).max()  # measured 5.2e-4
     assert np.ptp(energy[after]) < 1e-8 * energy[after].mean()  # measured 1e-12
     assert energy[after].mean() / modal_energy[after].mean() - 1 == pytest.approx(0.0, abs=1e-3)  # -1.1e-4
+
+
+@pytest.mark.slow
+def test_satellite_slew_about_a_skew_axis_against_the_modal_model():
+    """The example's slew about (0, 1, 1)/sqrt 2 on the solid: the axis is normal to the boom, so the
+    boom bends along n x e_x = (0, 1, -1)/sqrt 2 as the planar modal model (root 1 m off the axis)
+    predicts, with v = -w to round-off.  Measured: the residual amplitude after the slew 0.85 % above
+    the modal model's, the history within 2.5 % of the peak at 12 s -- a phase drift: 16 hex2 elements
+    put the first frequency 0.13 % above Euler-Bernoulli's (3.1449 rad/s at 12 elements, 3.1398 at 24,
+    3.1378 the beam's), 0.05 rad after 12 s."""
+    scene = load_scene(EXAMPLES / "satellite_slew.toml", ["output.plot=false"])
+    result = run(scene, model="solid")
+    b = scene.body
+    rho_a, ei = scene.material.density * b.area, scene.material.young * b.inertia
+    sol, _, _, at_tip = slew_modal_model(build_motion(scene), scene.time.end, length=b.length, rho_a=rho_a,
+                                         ei=ei, root=b.root_radius)
+    modal = at_tip @ sol(result.t)[:2]
+    tip = result.probes["tip"]
+    along = (tip[:, 1] - tip[:, 2]) / math.sqrt(2)  # the component along (0, 1, -1)/sqrt 2
+    np.testing.assert_allclose(tip[:, 1], -tip[:, 2], atol=1e-9 * np.abs(tip).max())
+    after = result.t > scene.motion.slew_time
+    assert np.abs(along[after]).max() / np.abs(modal[after]).max() - 1 == pytest.approx(0.0, abs=2e-2)
+    assert np.abs(along - modal).max() < 3e-2 * np.abs(modal).max()
