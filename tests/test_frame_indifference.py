@@ -73,3 +73,17 @@ def test_modes_about_body_y_equal_those_about_z():
     assert resolution < 1e-5
     np.testing.assert_allclose(y, z, rtol=2 * resolution)
     assert abs(z[1, 0] - z[0, 0]) > 1e-2 * z[0, 0]
+
+
+def test_a_shaft_spun_about_its_own_axis_splits_into_forward_and_backward_whirl():
+    """The square-section cantilever spun about its own axis x at Omega: in the rotating frame each pair
+    of equal bending frequencies w splits into w - Omega and w + Omega (backward and forward whirl,
+    zeta = v + i w obeys zeta'' + 2 i Omega zeta' + (w^2 - Omega^2) zeta = 0), the same w in inertial
+    space -- up to the section's polar inertia, (r/L)^2 ~ 1e-6 here.  Measured: 8e-7 and 4e-6 of w,
+    the eigensolver's resolution (it splits the pair at rest by 1.4e-6)."""
+    scene = load_scene(EX1, SHORT + ["motion.axis=[1.0, 0.0, 0.0]"])
+    omega = 1.5
+    f = modes(scene, "solid", omegas=[0.0, omega], count=4).frequencies
+    pair = f[0, 0]
+    assert f[0, 1] == pytest.approx(pair, rel=1e-5)
+    np.testing.assert_allclose(f[1, :2], [pair - omega, pair + omega], rtol=1e-5)

@@ -125,6 +125,10 @@ class RigidBody:
             raise SceneError(f"the rigid path moves under its own inertia, got motion.kind = "
                              f"{scene.motion.kind!r}: set it to 'none' and give rigid.angular_velocity",
                              source=scene.source, key="motion.kind")
+        for key, given in (("base.kind", scene.base.kind != "none"), ("loads.traction", bool(scene.loads.traction))):
+            if given:
+                raise SceneError("the rigid path moves under its own inertia and gravity only", source=scene.source,
+                                 key=key)
         solid = SolidModel.from_scene(scene, motion)
         mass, center, inertia = solid.mass_properties()
         body = cls(mass, inertia, center, gravity=scene.loads.gravity, pinned=scene.rigid.pinned)
