@@ -6,7 +6,8 @@ Main's package is exported with ``git archive BASE flexdyn`` into a temporary fo
 runs in its own subprocess (PYTHONPATH set to the tree) the same cases, best of ``--repeat`` after a
 warm-up:
 
-* ``beam ex1``: Example 1 on the beam path, 0-20 s (``summary.json``'s ``wall_s``);
+* ``beam ex1``: Example 1 on the beam path, 0-20 s (``summary.json``'s ``wall_s``), without and with
+  the outputs written (``history.csv`` now carries the inertial positions too);
 * ``solid ex1``: Example 1 on the solid path, 4 hex2 elements, 0-2 s;
 * ``beam eval`` and ``solid eval``: one ``model.evaluate`` (residual and tangent) at t = 7 s, the per-step
   work the motion enters (its ``omega``, ``omega_dot``, ``attitude``, base acceleration).
@@ -25,7 +26,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 CASES = textwrap.dedent("""
-    import json, sys, timeit
+    import json, sys, tempfile, timeit
     import numpy as np
     import flexdyn
     from flexdyn.analysis.simulate import build_model, build_motion
@@ -37,6 +38,9 @@ CASES = textwrap.dedent("""
     ex1 = flexdyn.load_scene(scene_file, overrides=["output.plot=false"])
     solid = ex1.replace("time.end=2.0", "solid.elements=4")
     out["beam ex1"] = min(flexdyn.run(ex1, progress=False).summary["wall_s"] for _ in range(repeat + 1))
+    with tempfile.TemporaryDirectory() as folder:
+        out["beam ex1, history.csv"] = min(flexdyn.run(ex1, out=folder, progress=False).summary["wall_s"]
+                                           for _ in range(repeat + 1))
     out["solid ex1"] = min(flexdyn.run(solid, model="solid", progress=False).summary["wall_s"]
                            for _ in range(repeat + 1))
     for name, scene, model in (("beam eval", ex1, "beam"), ("solid eval", solid, "solid")):

@@ -64,11 +64,21 @@ class Result:
     summary: dict
     out: Path = None
     final_state: object = field(default=None, repr=False)
-    inertial: dict = field(default_factory=dict, repr=False)
+    positions: object = field(default=None, repr=False)  # (t, displacements) -> inertial positions, or None
 
     @property
     def status(self):
         return self.summary["status"]
+
+    @property
+    def inertial(self):
+        """Probe name -> (n, 3) inertial positions (m), computed when asked for (a run does not pay for
+        it); empty for a frame that is not the prescribed motion."""
+        if self.positions is None:
+            return {}
+        x = np.array([self.positions(t, np.array([p[i] for p in self.probes.values()]))
+                      for i, t in enumerate(self.t)])
+        return {name: x[:, k] for k, name in enumerate(self.probes)}
 
 
 def model_class(scene, model):
@@ -270,11 +280,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         times = np.array([t for t, _ in records])
         result = Result(times, {name: np.array([p[i] for _, p in records])
                                 for i, name in enumerate(system.probe_names)},
-                        summary, out, state)
-        if view.active:
-            positions = [view.positions(t, p) for t, p in records]
-            result.inertial = {name: np.array([x[i] for x in positions])
-                               for i, name in enumerate(system.probe_names)}
+                        summary, out, state, view.positions if view.active else None)
         if out is not None:
             writer.close()
             if rigid_writer:

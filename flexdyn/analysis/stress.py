@@ -140,6 +140,8 @@ def example_path(name):
 def _constant_from(scene):
     """``(t_c, omega)``: from when the spin is constant and at what rate; None when it never is."""
     m = scene.motion
+    if scene.base.kind != "none":  # a moving base does work on the body
+        return None
     if m.kind in ("constant", "none"):
         return 0.0, (m.omega if m.kind == "constant" else 0.0)
     if m.kind == "spinup" and m.spinup_time <= scene.time.end:

@@ -69,9 +69,14 @@ def skew(w):
 
 
 def axis_rotation(axis, angle):
-    """Rotation matrix (Rodrigues) by ``angle`` (rad) about the unit vector ``axis``."""
-    K = skew(axis)
-    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
+    """Rotation matrix (Rodrigues) by ``angle`` (rad) about the unit vector ``axis``:
+    ``I + sin(angle) [k~] + (1 - cos(angle)) [k~]^2``, written out (a run evaluates it every step)."""
+    x, y, z = float(axis[0]), float(axis[1]), float(axis[2])
+    s, c = math.sin(angle), math.cos(angle)
+    v = 1.0 - c
+    return np.array([[c + v * x * x, v * x * y - s * z, v * x * z + s * y],
+                     [v * x * y + s * z, c + v * y * y, v * y * z - s * x],
+                     [v * x * z - s * y, v * y * z + s * x, c + v * z * z]])
 
 
 def unit(vector, what="axis"):
