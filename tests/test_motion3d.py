@@ -78,6 +78,8 @@ def test_callable_motion_integrates_its_attitude():
     exact = Precession(6.0, (0, 0, 1), (0, 1, 0), 0.5, ramp=1.0, spinup_time=1.5)
     m = CallableMotion(exact.omega, exact.omega_dot, horizon=3.0)
     assert max(np.abs(m.attitude(a) - exact.attitude(a)).max() for a in (0.5, 1.7, 3.0)) < 1e-9
+    with pytest.raises(ValueError, match="integrated up to"):
+        m.attitude(3.5)
     with pytest.raises(ValueError, match="horizon"):
         CallableMotion(exact.omega, exact.omega_dot)
 

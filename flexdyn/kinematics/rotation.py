@@ -99,16 +99,17 @@ class AttitudeIntegral:
     The unit quaternion of the body-to-inertial rotation obeys ``q' = q (0, omega) / 2``;
     it is integrated once over ``[0, horizon]`` by the 8th-order Dormand-Prince scheme
     (scipy's DOP853) with relative and absolute tolerances :data:`ATTITUDE_TOLERANCE`, and
-    read back from its 7th-order dense output, normalized.  The attitude is then exact to
-    about 1e-10 rad over runs of thousands of radians (``test_motion3d`` measures it
-    against :class:`Precession`'s closed form).  Beyond ``horizon`` the last angular
-    velocity is held: ``R(t) = R(horizon) Rot(w, |w| (t - horizon))``.
+    read back from its 7th-order dense output, normalized.  Measured against
+    :class:`Precession`'s closed form (``tests/test_motion3d.py``: a spin-up to 6 rad/s with a
+    ramped precession, 18 rad in 3 s): within 3e-10 in every entry of ``A``.  Beyond ``horizon``, with ``hold``, the last
+    angular velocity is held: ``R(t) = R(horizon) Rot(w, |w| (t - horizon))``; without, asking
+    for it is an error.
     """
 
-    def __init__(self, omega, horizon):
+    def __init__(self, omega, horizon, hold=True):
         from scipy.integrate import solve_ivp
 
-        self.horizon = float(horizon)
+        self.horizon, self.hold = float(horizon), hold
         if self.horizon > 0:
             solution = solve_ivp(lambda t, q: _quaternion_rate(q, omega(t)), (0.0, self.horizon),
                                  np.array([1.0, 0.0, 0.0, 0.0]), method="DOP853", dense_output=True,
@@ -127,6 +128,8 @@ class AttitudeIntegral:
             return np.eye(3)
         if t <= self.horizon:
             return _rotation_of(self._dense(t))
+        if not self.hold:
+            raise ValueError(f"the attitude was integrated up to t = {self.horizon:g} s only, asked at {t:g} s")
         if self._last is None:
             return self._end
         k, rate = self._last
@@ -141,7 +144,9 @@ class TabulatedRotation(RigidMotion):
     """Body-frame angular velocity from a table ``(t, wx, wy, wz)`` by C2 cubic splines (natural ends).
 
     ``omega_dot`` is the splines' derivative; outside the table the end values are held.
-    The attitude is integrated from ``A(0) = I`` by :class:`AttitudeIntegral` (to 1e-10 rad).
+    The attitude is integrated from ``A(0) = I`` by :class:`AttitudeIntegral`; the splines'
+    interpolation error in ``omega`` then dominates (measured 7e-10 in ``A`` from samples every 5 ms
+    of a coning motion, 5e-8 within the last samples, where the natural end condition bites).
     """
 
     def __init__(self, times, rates, source=None):
@@ -200,7 +205,7 @@ class CallableMotion(RigidMotion):
         ``omega(t)`` (rad/s) and its derivative ``omega_dot(t)`` (rad/s^2), body components.
     attitude : callable, optional
         ``attitude(t)``, ``A`` of Eq. (16), consistent with ``omega``; when omitted it is
-        integrated by :class:`AttitudeIntegral` over ``[0, horizon]``.
+        integrated by :class:`AttitudeIntegral` over ``[0, horizon]`` (and refused past it).
     horizon : float, optional
         End of the attitude integration (s); required without ``attitude``.
     """
@@ -210,7 +215,7 @@ class CallableMotion(RigidMotion):
         if attitude is None:
             if horizon is None:
                 raise ValueError("a callable motion without attitude needs the horizon to integrate it over")
-            attitude = AttitudeIntegral(self.omega, horizon).attitude
+            attitude = AttitudeIntegral(self.omega, horizon, hold=False).attitude
         self._attitude = attitude
 
     def omega(self, t):
