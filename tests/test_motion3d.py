@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from flexdyn.errors import SceneError
-from flexdyn.kinematics.motion import Slew, SpinUp, skew
+from flexdyn.kinematics.motion import ConstantSpin, Slew, SpinUp, skew
 from flexdyn.kinematics.rotation import CallableMotion, Precession, TabulatedRotation
 from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.kinematics.translation import HarmonicBase, TabulatedBase
@@ -116,6 +116,9 @@ def test_scene_builds_each_kind(tmp_path):
     assert np.allclose(m.omega(1.0), [0, 2.0, 0]) and m.translating
     assert np.allclose(m.frame(0.1).origin, [0, 0.01 * math.sin(0.6 * math.pi), 0])
     assert isinstance(build_motion(scene(motion={"kind": "slew", "slew_angle": 1.0})), Slew)
+    (tmp_path / "w.csv").write_text("t,wx,wy,wz\n0,0,0,1\n1,0,0,1\n2,0,0,1\n")
+    m = build_motion(scene(tmp_path, motion={"kind": "table3", "table": "w.csv"}))
+    assert isinstance(m, TabulatedRotation) and np.allclose(m.attitude(1.5), ConstantSpin(1.0).attitude(1.5), atol=1e-10)
     m = build_motion(scene(motion={"base_acceleration": [1.0, 0, 0], "kind": "none"},
                            base={"kind": "harmonic", "amplitude": [0, 0.01, 0], "frequency": [0, 3, 0]}))
     assert m.path.acceleration(0.0)[0] == 1.0  # the constant acceleration and the shaking add

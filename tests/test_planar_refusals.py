@@ -56,3 +56,16 @@ def test_in_plane_drivers_still_run_and_a_minus_z_spin_mirrors_the_plus_z_one():
     assert np.abs(tip_a[-1, 1]) > 1e-3
     np.testing.assert_allclose(tip_b[:, 0], tip_a[:, 0], atol=1e-12)
     np.testing.assert_allclose(tip_b[:, 1], -tip_a[:, 1], atol=1e-12)
+
+
+def test_beam_refuses_a_base_table_along_z_and_takes_one_in_plane(tmp_path):
+    t = np.linspace(0.0, 1.0, 11)
+    for name, z in (("plane.csv", 0 * t), ("lift.csv", 0.01 * t * t)):
+        np.savetxt(tmp_path / name, np.column_stack([t, 0 * t, 0.01 * t * t, z]), delimiter=",",
+                   header="t,X,Y,Z", comments="")
+    scene = load_scene(EX1, ["base.kind=table", f"base.table='{tmp_path / 'plane.csv'}'"])
+    assert "base_translation" in build_model(scene, "beam", build_motion(scene)).terms
+    scene = scene.replace(f"base.table='{tmp_path / 'lift.csv'}'")
+    with pytest.raises(SceneError) as error:
+        build_model(scene, "beam", build_motion(scene))
+    assert error.value.key == "base.table"
