@@ -118,7 +118,8 @@ def test_scene_builds_each_kind(tmp_path):
     assert isinstance(build_motion(scene(motion={"kind": "slew", "slew_angle": 1.0})), Slew)
     (tmp_path / "w.csv").write_text("t,wx,wy,wz\n0,0,0,1\n1,0,0,1\n2,0,0,1\n")
     m = build_motion(scene(tmp_path, motion={"kind": "table3", "table": "w.csv"}))
-    assert isinstance(m, TabulatedRotation) and np.allclose(m.attitude(1.5), ConstantSpin(1.0).attitude(1.5), atol=1e-10)
+    assert isinstance(m, TabulatedRotation)
+    assert np.allclose(m.attitude(1.5), ConstantSpin(1.0).attitude(1.5), atol=1e-10)
     m = build_motion(scene(motion={"base_acceleration": [1.0, 0, 0], "kind": "none"},
                            base={"kind": "harmonic", "amplitude": [0, 0.01, 0], "frequency": [0, 3, 0]}))
     assert m.path.acceleration(0.0)[0] == 1.0  # the constant acceleration and the shaking add

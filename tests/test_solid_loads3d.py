@@ -41,8 +41,8 @@ def test_three_component_tip_force_and_a_named_traction():
 
 def test_dead_load_stays_put_while_the_body_turns():
     """After a rest-to-rest slew of 90 degrees about z the body's x axis lies along inertial Y: a dead
-    force F along inertial Y pulls the tip axially (u = F L / EA of the square section, no bending) while the same follower
-    force bends it (v = F L^3 / (3 EI))."""
+    force F along inertial Y pulls the tip axially (u = F L / EA of the square section, no bending) while
+    the same follower force bends it (v = F L^3 / (3 EI))."""
     F = 0.01
     slew = ["motion.kind='slew'", f"motion.slew_angle={np.pi / 2}", "motion.slew_time=1.0",
             f"loads.tip_force=[0.0, {F}, 0.0]"]

@@ -101,9 +101,9 @@ class AttitudeIntegral:
     (scipy's DOP853) with relative and absolute tolerances :data:`ATTITUDE_TOLERANCE`, and
     read back from its 7th-order dense output, normalized.  Measured against
     :class:`Precession`'s closed form (``tests/test_motion3d.py``: a spin-up to 6 rad/s with a
-    ramped precession, 18 rad in 3 s): within 3e-10 in every entry of ``A``.  Beyond ``horizon``, with ``hold``, the last
-    angular velocity is held: ``R(t) = R(horizon) Rot(w, |w| (t - horizon))``; without, asking
-    for it is an error.
+    ramped precession, 18 rad in 3 s): within 3e-10 in every entry of ``A``.  Beyond
+    ``horizon``, with ``hold``, the last angular velocity is held:
+    ``R(t) = R(horizon) Rot(w, |w| (t - horizon))``; without, asking for it is an error.
     """
 
     def __init__(self, omega, horizon, hold=True):

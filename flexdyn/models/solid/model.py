@@ -89,8 +89,8 @@ class SolidModel:
         Key of :data:`flexdyn.models.solid.mesh.ELEMENTS`.
     density, young, poisson : float
         rho (kg/m^3), E (Pa), nu.
-    motion : flexdyn.kinematics.motion.AxisSpin
-        Prescribed motion of the body frame.
+    motion : flexdyn.kinematics.motion.RigidMotion
+        Prescribed motion of the body frame: any rotation and origin path.
     fixed : dict
         Boundary name -> support (one of :data:`FIXES`: ``clamped``, ``sliding``,
         ``pinned``, or the components to fix on every node, such as ``"x"``).
