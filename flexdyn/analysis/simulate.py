@@ -143,9 +143,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         ``output.vtk_every > 0``.
     progress : bool, optional
         Progress line on stderr; default: when stderr is a terminal.
-    motion : flexdyn.kinematics.motion.AxisSpin, optional
-        Overrides the scene's ``[motion]`` (the Python API's way to pass a
-        callable motion).
+    motion : flexdyn.kinematics.motion.RigidMotion, optional
+        Overrides the scene's ``[motion]`` and ``[base]`` (the Python API's way to pass a
+        callable motion, :class:`flexdyn.kinematics.rotation.CallableMotion`; the planar
+        beam takes an :class:`~flexdyn.kinematics.motion.AxisSpin` about z).
     monitor : callable, optional
         ``monitor(system, state)`` after the initial state (``state.t = 0``) and
         after every step (how :mod:`flexdyn.analysis.stress` follows the Jacobi integral).
