@@ -240,7 +240,8 @@ class _Sweep:
             system = _system(self.scene, self.model, omega)
             return system, system
         # what build_motion makes of the scene with motion.kind = "constant", motion.omega = omega
-        motion = ConstantSpin(float(omega)).with_base_acceleration(self.scene.motion.base_acceleration)
+        motion = ConstantSpin(float(omega), self.scene.motion.axis).with_base_acceleration(
+            self.scene.motion.base_acceleration)
         return FrozenSpin(self.system, motion), self.system
 
     def analyse(self, omega, q, count, with_spectrum=True, vectors=False):

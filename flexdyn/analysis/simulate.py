@@ -27,11 +27,12 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..kinematics import motion as motions
+from ..kinematics.scene_motion import build_motion
+from .frame_output import InertialView
 from ..errors import SceneError, SolverError
 from ..solvers import linear
 from ..solvers.integrator import Scheme, StepStats, integrate
-from ..io.history import HistoryWriter, write_json
+from ..io.history import HistoryWriter, history_columns, write_json
 from ..io.plots import history_figure, plot_history
 from ..io.progress import Progress
 from ..models.registry import build_model, model_class
@@ -50,6 +51,9 @@ class Result:
         Output times (s), starting at the initial time.
     probes : dict
         Probe name -> (n, 3) array of body-frame displacements ``u, v, w`` (m).
+    inertial : dict
+        Probe name -> (n, 3) array of inertial positions ``X, Y, Z`` (m); empty when the
+        path's frame is not the prescribed motion (hub, rigid).
     summary : dict
         The contents of ``summary.json``.
     out : Path or None
@@ -61,10 +65,21 @@ class Result:
     summary: dict
     out: Path = None
     final_state: object = field(default=None, repr=False)
+    positions: object = field(default=None, repr=False)  # (t, displacements) -> inertial positions, or None
 
     @property
     def status(self):
         return self.summary["status"]
+
+    @property
+    def inertial(self):
+        """Probe name -> (n, 3) inertial positions (m), computed when asked for (a run does not pay for
+        it); empty for a frame that is not the prescribed motion."""
+        if self.positions is None:
+            return {}
+        x = np.array([self.positions(t, np.array([p[i] for p in self.probes.values()]))
+                      for i, t in enumerate(self.t)])
+        return {name: x[:, k] for k, name in enumerate(self.probes)}
 
     @property
     def title(self):
@@ -87,23 +102,6 @@ class Result:
     def plot(self):
         """The probe histories (a matplotlib Figure, :func:`flexdyn.io.plots.history_figure`)."""
         return history_figure(self.t, self.probes, self.title)
-
-
-def build_motion(scene):
-    """The base motion of a scene's ``[motion]`` table."""
-    m = scene.motion
-    if m.kind == "spinup":
-        motion = motions.SpinUp(m.omega, m.spinup_time)
-    elif m.kind == "constant":
-        motion = motions.ConstantSpin(m.omega)
-    elif m.kind == "none":
-        motion = motions.NoMotion()
-    else:
-        try:
-            motion = motions.TabulatedSpin.from_csv(m.table)
-        except (OSError, ValueError) as exc:
-            raise SceneError(f"cannot read the spin table: {exc}", source=scene.source, key="motion.table")
-    return motion.with_base_acceleration(m.base_acceleration)
 
 
 def linear_backend(scene):
@@ -145,9 +143,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         ``output.vtk_every > 0``.
     progress : bool, optional
         Progress line on stderr; default: when stderr is a terminal.
-    motion : flexdyn.kinematics.motion.AxisSpin, optional
-        Overrides the scene's ``[motion]`` (the Python API's way to pass a
-        callable motion).
+    motion : flexdyn.kinematics.motion.RigidMotion, optional
+        Overrides the scene's ``[motion]`` and ``[base]`` (the Python API's way to pass a
+        callable motion, :class:`flexdyn.kinematics.rotation.CallableMotion`; the planar
+        beam takes an :class:`~flexdyn.kinematics.motion.AxisSpin` about z).
     monitor : callable, optional
         ``monitor(system, state)`` after the initial state (``state.t = 0``) and
         after every step (how :mod:`flexdyn.analysis.stress` follows the Jacobi integral).
@@ -169,6 +168,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     start = time.perf_counter()
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
+    view = InertialView(scene, system, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)
     setup_s = time.perf_counter() - start
@@ -201,22 +201,24 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
-        writer = HistoryWriter(out / "history.csv", system.probe_names)
+        writer = HistoryWriter(out / "history.csv", system.probe_names,
+                               columns=history_columns(system.probe_names) + view.columns)
         if system.rigid_columns:  # hub angle, speed, torque ... of a model with rigid coordinates
             rigid_writer = HistoryWriter(out / "rigid.csv", (), columns=["t", *system.rigid_columns])
         write_json(out / "summary.json", summary)
         if vtk_every:
             from ..io.vtk import VTKSeries
 
-            vtk_series = VTKSeries(out, *system.vtk_geometry())
+            geometry = system.vtk_geometry()
+            vtk_series = VTKSeries(out, *geometry)
 
     records = [(0.0, system.probe(q0))]  # (t, probe displacements), one append per output time
     if writer:
-        writer.write(*records[0])
+        writer.write(0.0, view.row(*records[0]))
     if rigid_writer:
         rigid_writer.write(0.0, system.rigid_history(0.0, q0, v0))
     if vtk_series:
-        vtk_series.write(0.0, *system.vtk_fields(q0, v0))
+        vtk_series.write(0.0, *view.vtk_fields(0.0, geometry[0], system.vtk_fields(q0, v0)))
     if monitor:
         monitor(system, SimpleNamespace(t=0.0, q=q0, v=v0))
     stats = StepStats()
@@ -240,11 +242,12 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
             if record or largest > bound:
                 records.append((state.t, system.probe(state.q)))
                 if writer:
-                    writer.write(*records[-1])
+                    writer.write(state.t, view.row(*records[-1]))
                 if rigid_writer:
                     rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
             if vtk_series and stats.steps % vtk_every == 0:
-                vtk_series.write(state.t, *system.vtk_fields(state.q, state.v))
+                fields = system.vtk_fields(state.q, state.v)
+                vtk_series.write(state.t, *view.vtk_fields(state.t, geometry[0], fields))
             bar.update(state.t, stats.steps)
             if largest > bound:
                 summary["status"] = "diverged"
@@ -278,7 +281,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         times = np.array([t for t, _ in records])
         result = Result(times, {name: np.array([p[i] for _, p in records])
                                 for i, name in enumerate(system.probe_names)},
-                        summary, out, state)
+                        summary, out, state, view.positions if view.active else None)
         if out is not None:
             writer.close()
             if rigid_writer:

@@ -51,6 +51,8 @@ class FreeSolidModel:
     rigid_columns = ("X", "Y", "Z", "H_X", "H_Y", "H_Z", "energy")
 
     def __init__(self, solid, attitude=None):
+        if solid.dead_load is not None:
+            raise ValueError("a free frame's attitude is an unknown: dead (inertial) loads are not supported")
         self.solid = solid
         self.reference = np.eye(3) if attitude is None else np.asarray(attitude, dtype=float).copy()
         self.ne = solid.ndof
