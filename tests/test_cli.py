@@ -113,7 +113,7 @@ def test_vtk_series(tmp_path):
     np.testing.assert_allclose(times, np.linspace(0.0, 0.05, 6), atol=1e-12)
     assert len(list((tmp_path / "vtk").glob("*.vtu"))) == 6
     mesh = meshio.read(tmp_path / frames[-1].get("file"))
-    for name in ("displacement", "velocity", "green_strain", "pk2_stress", "von_mises"):
+    for name in ("displacement", "velocity", "green_strain_centreline", "pk2_stress_centreline", "von_mises"):
         assert name in mesh.point_data, name
     d = mesh.point_data["displacement"]
     assert d.shape == (len(mesh.points), 3)
@@ -121,9 +121,11 @@ def test_vtk_series(tmp_path):
     np.testing.assert_allclose(d[0], 0.0, atol=1e-15)  # clamped root (modal constraints: to round-off)
     _, rows = history(tmp_path)
     np.testing.assert_allclose(d[-1, :2], rows[-1, 1:3], rtol=1e-9, atol=1e-15)  # the tip, as in history.csv
-    S, strain = mesh.point_data["pk2_stress"].reshape(-1, 3, 3), mesh.point_data["green_strain"].reshape(-1, 3, 3)
+    S = mesh.point_data["pk2_stress_centreline"].reshape(-1, 3, 3)
+    strain = mesh.point_data["green_strain_centreline"].reshape(-1, 3, 3)
     np.testing.assert_allclose(S[:, 0, 0], 7.0e10 * strain[:, 0, 0], rtol=1e-12, atol=1e-9)  # S = E E_xx
-    np.testing.assert_allclose(mesh.point_data["von_mises"], np.sqrt(S[:, 0, 0] ** 2 + 3 * S[:, 0, 1] ** 2))
+    top, bottom = mesh.point_data["fibre_stress_top"], mesh.point_data["fibre_stress_bottom"]
+    np.testing.assert_allclose(0.5 * (top + bottom), S[:, 0, 0], rtol=1e-12, atol=1e-9)  # N/A between them
 
 
 def test_interrupted_run_leaves_readable_outputs(tmp_path):

@@ -72,16 +72,24 @@ def test_beam_arrays_and_tip(beam):
         np.testing.assert_array_equal(mesh.points, points)
         assert [(c.type, c.data.shape) for c in mesh.cells] == [("line", (n - 1, 2))]
         shapes = {name: a.shape for name, a in mesh.point_data.items()}
-        assert shapes == {"displacement": (n, 3), "velocity": (n, 3), "green_strain": (n, 9),
-                          "pk2_stress": (n, 9), "von_mises": (n,), "curvature": (n,)}
+        assert shapes == {"displacement": (n, 3), "velocity": (n, 3), "green_strain_centreline": (n, 9),
+                          "pk2_stress_centreline": (n, 9), "curvature": (n,), "fibre_stress_top": (n,),
+                          "fibre_stress_bottom": (n,), "shear_stress_mean": (n,), "shear_stress_peak": (n,),
+                          "von_mises": (n,)}
         assert not mesh.cell_data
         d = mesh.point_data["displacement"]
         # the last point is the tip probe (s = L): the same field, evaluated by another matrix
         np.testing.assert_allclose(d[-1], beam.probes["tip"][k], rtol=1e-9, atol=1e-15)
         np.testing.assert_allclose(d[0], 0.0, atol=1e-15)  # clamped root
-        S = mesh.point_data["pk2_stress"].reshape(-1, 3, 3)
+        S = mesh.point_data["pk2_stress_centreline"].reshape(-1, 3, 3)
         np.testing.assert_array_equal(S, S.transpose(0, 2, 1))
-        np.testing.assert_allclose(mesh.point_data["von_mises"], _von_mises(S), rtol=1e-12, atol=1e-6)
+        # the extreme fibres: the centre line's stress -+ E c v_b'' (the square of side (12 I)^(1/4))
+        c, young = (12 * 2.0e-7) ** 0.25 / 2, 7.0e10
+        bending = young * c * mesh.point_data["curvature"]
+        np.testing.assert_allclose(mesh.point_data["fibre_stress_top"], S[:, 0, 0] - bending, rtol=1e-12, atol=1e-6)
+        np.testing.assert_allclose(mesh.point_data["fibre_stress_bottom"], S[:, 0, 0] + bending, rtol=1e-12, atol=1e-6)
+        extreme = np.maximum(np.abs(mesh.point_data["fibre_stress_top"]), np.abs(mesh.point_data["fibre_stress_bottom"]))
+        assert np.all(mesh.point_data["von_mises"] >= extreme * (1 - 1e-12))
     assert abs(series[-1][1].point_data["displacement"][-1, 1]) > 1e-4  # it did bend
     np.testing.assert_array_equal(series[0][1].point_data["velocity"], 0.0)  # starts at rest
 
@@ -111,17 +119,18 @@ def test_solid_arrays_and_tip(path, rel, request):
     for k, (t, mesh) in enumerate(series):
         np.testing.assert_array_equal(mesh.points, points)
         assert [(c.type, c.data.shape) for c in mesh.cells] == [("hexahedron", (6, 8))]
-        assert {n: a.shape for n, a in mesh.point_data.items()} == {"displacement": (28, 3), "velocity": (28, 3)}
-        assert {n: [b.shape for b in a] for n, a in mesh.cell_data.items()} == {
-            "green_strain": [(6, 9)], "pk2_stress": [(6, 9)], "von_mises": [(6,)]}
+        assert {n: a.shape for n, a in mesh.point_data.items()} == {
+            "displacement": (28, 3), "velocity": (28, 3), "green_strain": (28, 9), "cauchy_stress": (28, 9),
+            "von_mises": (28,)}
+        assert {n: [b.shape for b in a] for n, a in mesh.cell_data.items()} == {"von_mises_max_qp": [(6,)]}
         tip, mean = _tip_face_mean(mesh)
         assert tip.sum() == 4
         np.testing.assert_allclose(mean, probe[k], rtol=0, atol=rel * scale)
         root = np.abs(mesh.points[:, 0]) < 1e-9 * L
         np.testing.assert_array_equal(mesh.point_data["displacement"][root], 0.0)  # clamped
-        S = mesh.cell_data["pk2_stress"][0].reshape(-1, 3, 3)
+        S = mesh.point_data["cauchy_stress"].reshape(-1, 3, 3)
         np.testing.assert_allclose(S, S.transpose(0, 2, 1), atol=1e-9 * max(np.abs(S).max(), 1.0))
-        np.testing.assert_allclose(mesh.cell_data["von_mises"][0], _von_mises(S), rtol=1e-9, atol=1e-6)
+        np.testing.assert_allclose(mesh.point_data["von_mises"], _von_mises(S), rtol=1e-9, atol=1e-6)
     # positively oriented hexahedra: the triple product at node 0
     x = points[series[0][1].cells[0].data]
     volume = np.einsum("ij,ij->i", np.cross(x[:, 1] - x[:, 0], x[:, 3] - x[:, 0]), x[:, 4] - x[:, 0])
@@ -196,7 +205,7 @@ def test_view_input_errors(beam, tmp_path, capsys):
     assert "missing: no such output folder" in capsys.readouterr().err
     pytest.importorskip("pyvista")
     with pytest.raises(SceneError, match=r"unknown field 'strain'; available: displacement, velocity, "
-                                         r"green_strain, pk2_stress, von_mises, curvature"):
+                                         r"green_strain_centreline, pk2_stress_centreline, curvature"):
         view(beam.out, field="strain", screenshot=tmp_path / "x.png")
     with pytest.raises(SceneError, match="frame 7 out of range: the series has 7 frames"):
         view(beam.out, frame=7, screenshot=tmp_path / "x.png")

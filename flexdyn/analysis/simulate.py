@@ -128,6 +128,15 @@ def _step_warnings(scene):
     return []
 
 
+def _peak_stress(system, summary, t, q):
+    """Raise ``max_von_mises`` (Pa) and ``max_von_mises_at`` (t, and the undeformed position in the body
+    frame) of ``summary`` to the model's peak stress at ``q``, if it is larger (models with ``peak_stress``)."""
+    peak = system.peak_stress(q) if "max_von_mises" in summary else None
+    if peak is not None and peak[0] > summary["max_von_mises"]:
+        summary["max_von_mises"] = peak[0]
+        summary["max_von_mises_at"] = {"t": float(t), "position": [float(x) for x in peak[1]]}
+
+
 def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None):
     """Simulate a scene.
 
@@ -188,6 +197,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         "integrator": scheme.describe(),
         "motion": motion.describe(),
         "max_displacement": 0.0,
+        **({"max_von_mises": 0.0, "max_von_mises_at": None, "stress_measure": system.stress_measure}
+           if hasattr(system, "peak_stress") else {}),
         "parameters": scene.to_dict(),
     }
     writer = vtk_series = rigid_writer = None
@@ -216,6 +227,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         vtk_series.write(0.0, *system.vtk_fields(q0, v0))
     if monitor:
         monitor(system, SimpleNamespace(t=0.0, q=q0, v=v0))
+    _peak_stress(system, summary, 0.0, q0)
     stats = StepStats()
     bar = Progress(scene.time.end, enabled=progress)
     state = failure = None
@@ -244,6 +256,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
                     writer.write(*records[-1])
                 if rigid_writer:
                     rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
+                _peak_stress(system, summary, state.t, state.q)
             if vtk_series and stats.steps % vtk_every == 0:
                 vtk_series.write(state.t, *system.vtk_fields(state.q, state.v))
             bar.update(state.t, stats.steps)

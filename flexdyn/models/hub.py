@@ -240,6 +240,13 @@ class HubBeamModel:
     def vtk_fields(self, q, v):
         return self.beam.vtk_fields(self._split(q)[0], self._split(v)[0])
 
+    def peak_stress(self, q):
+        return self.beam.peak_stress(self._split(q)[0])
+
+    @property
+    def stress_measure(self):
+        return self.beam.stress_measure
+
 
 def simulate_hub(model, scheme, t_end, step, q0=None, tolerance=1e-10):
     """Integrate a hub model; histories of the hub and the energy balance.
@@ -412,6 +419,13 @@ class FreeBeamModel:
 
     def vtk_fields(self, q, v):
         return self.hub.vtk_fields(q[:-2], v[:-2])
+
+    def peak_stress(self, q):
+        return self.hub.peak_stress(q[:-2])
+
+    @property
+    def stress_measure(self):
+        return self.hub.stress_measure
 
     def probe(self, q):
         return self.hub.probe(q[:-2])

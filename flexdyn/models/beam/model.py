@@ -33,6 +33,7 @@ import numpy as np
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
 from . import kernels
+from ..solid.mesh import section
 from .span import FiniteElementSpan, ModalSpan, support_constraints
 
 __all__ = ["Section", "BeamModel", "TERMS"]
@@ -66,10 +67,16 @@ class Section:
         A (m^2) and I_z (m^4), Table 1.
     shear_coefficient : float
         Timoshenko k (5/6 for a rectangle).
+    depth : float, optional
+        Depth of the section in the plane of rotation (m): the extreme fibres lie at ``y = +-depth/2``.
+    depth_from : str
+        Where ``depth`` comes from (it goes into a run's summary beside the stresses).
     """
 
-    def __init__(self, density, young, shear_modulus, area, inertia, shear_coefficient=5 / 6):
+    def __init__(self, density, young, shear_modulus, area, inertia, shear_coefficient=5 / 6, depth=None,
+                 depth_from="given"):
         self.young, self.shear_modulus = young, shear_modulus
+        self.shear_coefficient, self.depth, self.depth_from = shear_coefficient, depth, depth_from
         self.rhoA = density * area
         self.rhoI = density * inertia  # I_m of Eq. (67)
         self.EA = young * area
@@ -218,19 +225,23 @@ class BeamModel:
         else:
             kw = {"points": scene.beam.quadrature} if scene.beam.quadrature else {}
             span = ModalSpan(b.length, scene.beam.modes, constraints, fields, **kw)
-        section = Section(
+        depth = section(scene)[0]
+        rule = "(12 I)^(1/4), a square" if scene.solid.section == "square" else "sqrt(12 I/A), a rectangle"
+        section_ = Section(
             scene.material.density,
             scene.material.young,
             scene.shear_modulus,
             b.area,
             b.inertia,
             b.shear_coefficient,
+            depth,
+            f"solid.section = {scene.solid.section!r}: depth {rule}",
         )
         for name, at in scene.probes.items():
             if isinstance(at, tuple):
                 raise SceneError("a point probe needs the solid path; the beam path has probes at s",
                                  source=scene.source, key=f"probes.{name}.point")
-        return cls(span, section, motion, scene.root_x, scene.terms.strain, drop, scene.probes,
+        return cls(span, section_, motion, scene.root_x, scene.terms.strain, drop, scene.probes,
                    scene.loads.tip_force, scene.loads.line_load, scene.loads.gravity)
 
     def _field_at(self, field, s, derivative=0):
@@ -368,23 +379,27 @@ class BeamModel:
         s = np.linspace(0.0, self.span.length, n)
         self._vtk = {(f, k): self._field_at(f, s, k) for f, k in
                      (("u", 0), ("u", 1), ("vb", 0), ("vb", 1), ("vb", 2), ("vs", 0), ("vs", 1))}
-        xyz = np.column_stack([self.root_offset + s, np.zeros(n), np.zeros(n)])
+        self._vtk_x = self.root_offset + s
+        xyz = np.column_stack([self._vtk_x, np.zeros(n), np.zeros(n)])
         return xyz, [("line", np.column_stack([np.arange(n - 1), np.arange(1, n)]))]
 
     def vtk_fields(self, q, v):
-        """Point data (and no cell data) on the centre line: displacement, velocity, Green strain and 2nd P-K stress.
+        """Point data (and no cell data) on the centre line: displacement, velocity, the section's stresses.
 
-        Strain and stress are the centroid values: ``E_xx = u' + u'^2/2 + v'^2/2``
-        (``u'`` alone for the linear theory), ``2 E_xy = v_s'``; ``S = E E_xx``,
-        ``S_xy = 2 G E_xy``, von Mises ``sqrt(S_xx^2 + 3 S_xy^2)``; and the
-        bending curvature ``v_b''`` (1/m), whose fibre stress is ``-E y v_b''``.
+        On the centre line: the Green strain ``E_xx = u' + u'^2/2 + v'^2/2`` (``u'`` alone for the
+        linear theory), ``2 E_xy = v_s'``, and its 2nd Piola-Kirchhoff stress ``S_xx = E E_xx``,
+        ``S_xy = G v_s'`` (``*_centreline``), and the bending curvature ``v_b''`` (1/m).  The section's
+        stresses, from :meth:`section_stresses`: the extreme-fibre axial stresses ``N/A -+ M c/I`` at
+        ``y = +c`` (``fibre_stress_top``) and ``y = -c`` (``fibre_stress_bottom``), the shear stress
+        ``V/A`` (``shear_stress_mean``) and its parabolic peak ``1.5 V/A`` on the neutral axis of a
+        rectangle (``shear_stress_peak``), and ``von_mises``, the largest over the section's depth (for a
+        section of no known depth, none of these).
         """
         m = self._vtk
         zeros = np.zeros(m["u", 0].shape[0])
         d = np.column_stack([m["u", 0] @ q, (m["vb", 0] + m["vs", 0]) @ q, zeros])
         vel = np.column_stack([m["u", 0] @ v, (m["vb", 0] + m["vs", 0]) @ v, zeros])
-        du, dv, gamma = m["u", 1] @ q, (m["vb", 1] + m["vs", 1]) @ q, m["vs", 1] @ q
-        exx = du + 0.5 * du * du + 0.5 * dv * dv if self.strain == "green" else du
+        exx, gamma, curvature = self._centre_line_strains(q, m)
         E, G = self.section.young, self.section.shear_modulus
         strain = np.zeros((zeros.size, 3, 3))
         strain[:, 0, 0] = exx
@@ -392,14 +407,73 @@ class BeamModel:
         stress = np.zeros_like(strain)
         stress[:, 0, 0] = E * exx
         stress[:, 0, 1] = stress[:, 1, 0] = G * gamma
-        return {
+        fields = {
             "displacement": d,
             "velocity": vel,
-            "green_strain": strain.reshape(-1, 9),
-            "pk2_stress": stress.reshape(-1, 9),
-            "von_mises": np.sqrt(stress[:, 0, 0] ** 2 + 3 * stress[:, 0, 1] ** 2),
-            "curvature": m["vb", 2] @ q,
-        }, {}
+            "green_strain_centreline": strain.reshape(-1, 9),
+            "pk2_stress_centreline": stress.reshape(-1, 9),
+            "curvature": curvature,
+        }
+        top, bottom, mean, peak, vm = self.section_stresses(exx, gamma, curvature)
+        if top is not None:
+            fields.update(fibre_stress_top=top, fibre_stress_bottom=bottom, shear_stress_mean=mean,
+                          shear_stress_peak=peak, von_mises=vm.max(axis=1))
+        return fields, {}
+
+    def _centre_line_strains(self, q, m):
+        """``(E_xx, v_s', v_b'')`` on the centre line at the points of the field matrices ``m``."""
+        du, dv = m["u", 1] @ q, (m["vb", 1] + m["vs", 1]) @ q
+        exx = du + 0.5 * du * du + 0.5 * dv * dv if self.strain == "green" else du
+        return exx, m["vs", 1] @ q, m["vb", 2] @ q
+
+    #: Heights across the depth (in half depths) at which :meth:`section_stresses` takes von Mises.
+    _DEPTH = np.linspace(-1.0, 1.0, 21)
+
+    def section_stresses(self, exx, gamma, curvature):
+        """The section's stresses (Pa) from the centre line's strain, shear strain and curvature.
+
+        With the axial force ``N = EA E_xx``, the bending moment ``M = EI v_b''`` and the shear force
+        ``V = k G A v_s'`` (Timoshenko), the fibre at height ``y`` carries ``S_xx(y) = N/A - M y/I =
+        E (E_xx - y v_b'')`` (2nd Piola-Kirchhoff, equal to Cauchy's to the order of the strain) and,
+        on a rectangle, the parabolic shear stress ``tau(y) = 1.5 V/A (1 - (y/c)^2)``, ``c`` the half
+        depth.
+
+        Returns
+        -------
+        top, bottom, mean, peak : (n,) arrays or None
+            ``S_xx`` at ``y = +c`` and ``y = -c``, ``V/A`` and ``1.5 V/A``; None when the section
+            has no depth.
+        von_mises : (n, 21) array or None
+            ``sqrt(S_xx^2 + 3 tau^2)`` at the heights ``c`` :attr:`_DEPTH` across the depth.
+        """
+        if self.section.depth is None:
+            return None, None, None, None, None
+        mean = self.section.shear_coefficient * self.section.shear_modulus * gamma
+        y = 0.5 * self.section.depth * self._DEPTH
+        S = self.section.young * (exx[:, None] - y * curvature[:, None])
+        tau = 1.5 * mean[:, None] * (1 - self._DEPTH**2)
+        return S[:, -1], S[:, 0], mean, 1.5 * mean, np.sqrt(S * S + 3 * tau * tau)
+
+    @property
+    def stress_measure(self):
+        """What :meth:`peak_stress` is (written into a run's summary)."""
+        if self.section.depth is None:
+            return "none: the section's depth is not known"
+        return ("2nd Piola-Kirchhoff S_xx = N/A - M y/I with the Timoshenko shear 1.5 V/A (1 - (y/c)^2) of a "
+                f"rectangle, section depth {self.section.depth:g} m from {self.section.depth_from}")
+
+    def peak_stress(self, q):
+        """The largest von Mises stress of the section (Pa) over the span and where: ``(value,
+        (x, y, 0))``, the undeformed position in the body frame (m), at the VTK points (``s`` from
+        the root, which it includes, to the tip) and 21 heights across the depth; None for a section
+        of no known depth."""
+        if self.section.depth is None:
+            return None
+        if not hasattr(self, "_vtk"):
+            self.vtk_geometry()
+        vm = self.section_stresses(*self._centre_line_strains(q, self._vtk))[-1]
+        i, j = np.unravel_index(int(np.argmax(vm)), vm.shape)
+        return float(vm[i, j]), np.array([self._vtk_x[i], 0.5 * self.section.depth * self._DEPTH[j], 0.0])
 
     def initial_displacement(self, shape, amplitude, t=0.0):
         """Coordinates of an initial lateral deflection: an equilibrium in the frame at time ``t``.

@@ -28,7 +28,8 @@ import numpy as np
 from skfem import BilinearForm, LinearForm
 from skfem.helpers import ddot, grad, mul, transpose
 
-__all__ = ["lame", "ElasticKernel", "SelectiveKernel", "internal_force_form", "tangent_form", "green_strain", "pk2_stress"]
+__all__ = ["lame", "ElasticKernel", "SelectiveKernel", "internal_force_form", "tangent_form", "green_strain", "pk2_stress",
+           "von_mises"]
 
 
 def lame(young, poisson):
@@ -44,6 +45,12 @@ def green_strain(H):
 def pk2_stress(E, lam, mu):
     """Second Piola-Kirchhoff stress of Eq. (9) from Green strain ``E`` (..., 3, 3)."""
     return lam * np.trace(E, axis1=-2, axis2=-1)[..., None, None] * np.eye(3) + 2 * mu * E
+
+
+def von_mises(T):
+    """``sqrt(3/2 dev T : dev T)`` of stresses ``T`` (..., 3, 3)."""
+    dev = T - np.trace(T, axis1=-2, axis2=-1)[..., None, None] * np.eye(3) / 3
+    return np.sqrt(1.5 * np.einsum("...ij,...ij->...", dev, dev))
 
 
 class ElasticKernel:

@@ -26,7 +26,7 @@ from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
-from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress
+from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress, von_mises
 from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, load_mesh, section
 
 __all__ = ["SolidModel", "TERMS"]
@@ -117,6 +117,9 @@ class SolidModel:
         What the set-up warned about (linear elements, volumetric locking); each is
         also issued as a Python warning and lands in a run's summary.
     """
+
+    #: What :meth:`peak_stress` and the VTK stress fields are (written into a run's summary).
+    stress_measure = "Cauchy stress sigma = F S F^T / det F (linear theory: S); nodal values by L2 projection"
 
     def __init__(self, mesh, element, density, young, poisson, motion, fixed, strain="green", drop=(),
                  probes=None, quadrature=None, tractions=None, body_force=(0.0, 0.0, 0.0),
@@ -500,17 +503,66 @@ class SolidModel:
         return m.points, [(c.type, c.data) for c in m.cells]
 
     def vtk_fields(self, q, v):
-        """Point data (displacement, velocity) and cell means of strain and stress."""
+        """Point data: displacement, velocity, and the recovered nodal Green strain, Cauchy stress and
+        its von Mises value; cell data: the largest quadrature-point von Mises of each cell.
+
+        Recovery (:meth:`recovered`) is the L2 projection of the quadrature-point field onto the
+        nodal basis.  The stress is Cauchy's, ``sigma = F S F^T / det F`` (:meth:`cauchy_stress`).
+        """
         U, V = self._full(q), self._full(v)
-        H = self._elastic.displacement_gradient(U)
-        E = self._elastic.strain(H)
-        S = pk2_stress(E, *self.lame)
-        w = self._elastic.w / self._elastic.w.sum(axis=1, keepdims=True)
-        Em, Sm = np.einsum("eg,egij->eij", w, E), np.einsum("eg,egij->eij", w, S)
-        dev = Sm - np.trace(Sm, axis1=1, axis2=2)[:, None, None] * np.eye(3) / 3
-        return {"displacement": U[self._vertices], "velocity": V[self._vertices]}, {
-            "green_strain": Em.reshape(-1, 9),
-            "pk2_stress": Sm.reshape(-1, 9),
-            "von_mises": np.sqrt(1.5 * np.einsum("eij,eij->e", dev, dev)),
+        E, sigma = self._qp_fields(U)
+        nodal = self.recovered(np.concatenate([E.reshape(*E.shape[:2], 9), sigma.reshape(*E.shape[:2], 9)],
+                                              axis=-1))[self._vertices]
+        return {"displacement": U[self._vertices], "velocity": V[self._vertices],
+                "green_strain": nodal[:, :9], "cauchy_stress": nodal[:, 9:],
+                "von_mises": von_mises(nodal[:, 9:].reshape(-1, 3, 3))}, {
+            "von_mises_max_qp": von_mises(sigma).max(axis=1),
         }
 
+    def peak_stress(self, q):
+        """The largest von Mises stress of the Cauchy stress (Pa) and where (undeformed position, m,
+        body frame): over the quadrature points and the recovered nodal values, whichever is larger
+        (the nodes reach the surface, where bending peaks; the quadrature points lie inside)."""
+        sigma = self._qp_fields(self._full(q))[1]
+        at_qp = von_mises(sigma)
+        at_nodes = von_mises(self.recovered(sigma.reshape(*sigma.shape[:2], 9)).reshape(-1, 3, 3))
+        if at_nodes.max() >= at_qp.max():
+            k = int(np.argmax(at_nodes))
+            return float(at_nodes[k]), self.X[k].copy()
+        e, g = np.unravel_index(int(np.argmax(at_qp)), at_qp.shape)
+        return float(at_qp[e, g]), self._qp_positions[e, g].copy()
+
+    def _qp_fields(self, U):
+        """Green strain and Cauchy stress at the quadrature points, each (nel, nqp, 3, 3)."""
+        H = self._elastic.displacement_gradient(U)
+        E = self._elastic.strain(H)
+        return E, self.cauchy_stress(H, pk2_stress(E, *self.lame))
+
+    def cauchy_stress(self, H, S):
+        """``sigma = F S F^T / det F`` (Pa) from displacement gradients ``H`` and 2nd Piola-Kirchhoff
+        stresses ``S`` (Eq. 9), each (..., 3, 3); ``S`` itself for the linear theory."""
+        if self.strain == "linear":
+            return S
+        F = H + np.eye(3)
+        return F @ S @ np.swapaxes(F, -1, -2) / np.linalg.det(F)[..., None, None]
+
+    def recovered(self, values):
+        """Nodal values (nnodes, k) of a quadrature-point field (nel, nqp, k): the L2 projection
+        ``M X = int N^T f dV`` with the consistent scalar mass ``M = int N_a N_b dV``
+        (factorized once)."""
+        if not hasattr(self, "_projection"):
+            from scipy.sparse.linalg import splu
+
+            weighted = self._elastic.w[:, :, None] * np.stack([np.asarray(b[0]) for b in self.basis.basis], axis=-1)
+            nel, nqp, nloc = weighted.shape
+            rows = np.broadcast_to(self._elastic.nodes[:, None, :], weighted.shape).ravel()
+            cols = np.broadcast_to(np.arange(nel * nqp).reshape(nel, nqp, 1), weighted.shape).ravel()
+            moments = sp.csr_matrix((weighted.ravel(), (rows, cols)), shape=(self.nodes, nel * nqp))
+            self._projection = splu((self.scalar_mass / self.density).tocsc()), moments
+        lu, moments = self._projection
+        return lu.solve(moments @ values.reshape(-1, values.shape[-1]))
+
+    @property
+    def _qp_positions(self):
+        """Undeformed positions of the quadrature points (nel, nqp, 3), m."""
+        return np.moveaxis(np.asarray(self.basis.global_coordinates()), 0, -1)
