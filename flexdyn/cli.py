@@ -5,7 +5,7 @@
 [--component u|v|w] [--reference FILE.csv] [--workers N] [--out DIR]``,
 ``flexdyn modes SCENE.toml [--model beam|solid] [--omega A:B:N] [--count N] [--vtk] [--out DIR] [--set ...]``,
 ``flexdyn stress [--out DIR] [--quick] [--case NAME]...``
-and ``flexdyn view DIR [--screenshot FILE.png] [--field NAME] [--frame N] [--scale S]``.
+and ``flexdyn view DIR [--screenshot FILE.png] [--movie FILE.mp4|FILE.gif] [--field NAME] [--frame N] [--scale S]``.
 
 Exit codes: 0 when the run finished (``ok``) or the solution grew past the
 scene's bound (``diverged``); 2 for bad input; 3 when the solver failed; 130
@@ -100,7 +100,11 @@ def _parser():
                       help="point or cell array to colour by (default: displacement); vectors show their "
                            "magnitude, tensors their von Mises form; NAME.y or NAME.xy picks a component")
     view.add_argument("--frame", type=int, default=-1, help="frame index, negative from the end (default: -1)")
-    view.add_argument("--scale", type=float, default=1.0, help="factor on the displacement (default: 1)")
+    view.add_argument("--scale", type=float, default=None,
+                      help="factor on the displacement (default: the largest displacement drawn as a tenth of "
+                           "the body's size, written on the picture)")
+    view.add_argument("--movie", type=Path, metavar="FILE",
+                      help="render every frame into a movie, FILE.mp4 (imageio-ffmpeg) or FILE.gif")
     view.add_argument("--undeformed", action="store_true", help="draw the body undeformed")
     return parser
 
@@ -260,7 +264,7 @@ def _view(args):
 
     try:
         path = view(args.directory, field=args.field, frame=args.frame, screenshot=args.screenshot,
-                    scale=args.scale, warp=not args.undeformed)
+                    scale=args.scale, warp=not args.undeformed, movie=args.movie)
     except (ImportError, RuntimeError) as exc:
         print(f"flexdyn: {exc}", file=sys.stderr)
         return 1

@@ -279,3 +279,60 @@ def test_screenshot_of_a_mode_shape(tmp_path):
     left, right = columns < columns.min() + 50, columns > columns.max() - 50
     drop, span = abs(rows[right].mean() - rows[left].mean()), np.ptp(columns)
     assert 0.12 * span < drop < 0.3 * span, (drop, span)
+
+
+def test_deformation_scale():
+    """The largest displacement drawn as about a tenth of the body, rounded down to 1, 2 or 5 x 10^k."""
+    from flexdyn.io.view import deformation_scale
+
+    assert deformation_scale(2.6e-4, 10.0) == 2000.0  # 0.52 m on the 10 m span (exactly 3846)
+    assert deformation_scale(0.05, 1.0) == 2.0
+    assert deformation_scale(0.02, 1.0) == 5.0
+    assert deformation_scale(0.1, 1.0) == 1.0
+    assert deformation_scale(0.0, 1.0) == 1.0  # nothing moved: drawn as it is
+
+
+def test_colour_bar_units(solid):
+    pytest.importorskip("pyvista")
+    from flexdyn.io.view import _scalars, load_frame
+
+    mesh = load_frame(solid.out)[0]
+    values, where, label = _scalars(mesh, "von_mises", "x")
+    assert (where, label) == ("point", "von_mises (MPa)")
+    np.testing.assert_allclose(values, 1e-6 * np.asarray(mesh.point_data["von_mises"]))
+    assert _scalars(mesh, "displacement", "x")[2] == "displacement magnitude (m)"
+    assert _scalars(mesh, "von_mises_max_qp", "x")[1:] == ("cell", "von_mises_max_qp (MPa)")
+    assert _scalars(mesh, "green_strain.xx", "x")[2] == "green_strain.xx"  # no unit
+
+
+def test_default_scale_shows_the_deflection(beam, tmp_path):
+    """Without --scale the tip's 2.6e-4 m is drawn x2000: 5 % of the span, visible."""
+    _offscreen()
+    png = tmp_path / "shot.png"
+    assert main(["view", str(beam.out), "--screenshot", str(png)]) == 0
+    image, _ = _picture(png)
+    coloured = (image.max(axis=2) - image.min(axis=2) > 60)[80:700, :1300]
+    rows, columns = np.nonzero(coloured)
+    left, right = columns < columns.min() + 50, columns > columns.max() - 50
+    drop, span = rows[right].mean() - rows[left].mean(), np.ptp(columns)
+    assert 0.03 * span < drop < 0.08 * span, (drop, span)
+
+
+@pytest.mark.slow
+def test_movie(solid, tmp_path):
+    """--movie: every frame of the series, as an animated GIF (Pillow) or an mp4 (imageio-ffmpeg)."""
+    _offscreen()
+    from PIL import Image
+
+    from flexdyn.io.view import view
+
+    assert main(["view", str(solid.out), "--movie", str(tmp_path / "solid.avi")]) == 2
+    gif = view(solid.out, field="von_mises", movie=tmp_path / "solid.gif", window_size=(400, 240))
+    with Image.open(gif) as movie:
+        assert movie.n_frames == 7 and movie.size == (400, 240)
+    pytest.importorskip("imageio_ffmpeg")
+    import imageio.v2 as imageio
+
+    mp4 = view(solid.out, movie=tmp_path / "solid.mp4", window_size=(400, 240))
+    with imageio.get_reader(mp4) as reader:
+        assert reader.count_frames() == 7

@@ -165,8 +165,21 @@ def _von_mises(T):
     return np.sqrt(1.5 * np.einsum("nij,nij->n", dev, dev))
 
 
+#: Colour-bar units by field name: ``(factor on the values, unit)``; stresses in MPa.
+_UNITS = {"displacement": (1.0, "m"), "velocity": (1.0, "m/s"), "curvature": (1.0, "1/m")}
+_STRESSES = ("stress", "von_mises")
+
+
+def _unit(name):
+    """``(factor, unit)`` of the field ``name`` on the colour bar ("" for strains and mode shapes)."""
+    if any(word in name for word in _STRESSES):
+        return 1e-6, "MPa"
+    return _UNITS.get(name, (1.0, ""))
+
+
 def _scalars(mesh, field, source):
-    """``(values, association, label)`` of ``field`` (``NAME`` or ``NAME.COMPONENT``)."""
+    """``(values, association, label)`` of ``field`` (``NAME`` or ``NAME.COMPONENT``), in the
+    colour bar's unit (:func:`_unit`), which the label names."""
     names = field_names(mesh)
     name, _, comp = field.partition(".")
     if name not in names:
@@ -175,6 +188,7 @@ def _scalars(mesh, field, source):
     a = np.asarray((mesh.point_data if where == "point" else mesh.cell_data)[name], dtype=float)
     a = a.reshape(a.shape[0], -1)
     width = a.shape[1]
+    factor, unit = _unit(name)
     if comp:
         index = None
         if width == 3 and len(comp) == 1 and comp in _AXES:
@@ -188,12 +202,24 @@ def _scalars(mesh, field, source):
                     f"0 to {width - 1}" if width > 1 else "none: it is a scalar")
             raise SceneError(f"field {field!r}: no component {comp!r} (components of {name}: {hint})",
                              source=source)
-        return a[:, index], where, field
-    if width == 1:
-        return a[:, 0], where, name
-    if width == 9:
-        return _von_mises(a.reshape(-1, 3, 3)), where, f"von Mises of {name}"
-    return np.linalg.norm(a, axis=1), where, f"{name} magnitude"
+        values, label = a[:, index], field
+    elif width == 1:
+        values, label = a[:, 0], name
+    elif width == 9:
+        values, label = _von_mises(a.reshape(-1, 3, 3)), f"von Mises of {name}"
+    else:
+        values, label = np.linalg.norm(a, axis=1), f"{name} magnitude"
+    return factor * values, where, f"{label} ({unit})" if unit else label
+
+
+def deformation_scale(largest, size, share=0.1):
+    """The factor that draws the largest displacement ``largest`` (m) as about ``share`` of the body's
+    largest dimension ``size`` (m), rounded down to 1, 2 or 5 times a power of ten; 1 when nothing moved."""
+    if not largest > 0.0:
+        return 1.0
+    exact = share * size / largest
+    power = 10.0 ** np.floor(np.log10(exact))
+    return float(max(m for m in (1.0, 2.0, 5.0, 10.0) if m * power <= exact * (1 + 1e-9)) * power)
 
 
 def _is_line(mesh):
@@ -210,9 +236,9 @@ def _lines(pv, grid):
     return poly
 
 
-def view(directory, field="displacement", frame=-1, screenshot=None, scale=1.0, warp=True,
-         window_size=(1600, 900)):
-    """Show one frame of a run's VTK series, deformed and coloured.
+def view(directory, field="displacement", frame=-1, screenshot=None, scale=None, warp=True,
+         window_size=(1600, 900), movie=None):
+    """Show one frame of a run's VTK series, deformed and coloured; or make a movie of the series.
 
     Parameters
     ----------
@@ -221,57 +247,96 @@ def view(directory, field="displacement", frame=-1, screenshot=None, scale=1.0, 
     field : str
         Array to colour by: a point or cell array of the files, a vector shown
         by its magnitude, a 3x3 tensor by its von Mises form; ``NAME.x`` or
-        ``NAME.xy`` picks a component.
+        ``NAME.xy`` picks a component.  Stresses are shown in MPa.
     frame : int
         Frame index (negative from the end).
     screenshot : path, optional
         Render off screen and save a PNG here instead of opening a window.
-    scale : float
-        Factor on the displacement when warping (the deflections of slender
-        bodies are small: try 10 or 100).
+    scale : float, optional
+        Factor on the displacement when warping; default: :func:`deformation_scale`, the largest
+        displacement (of the frame, or of the whole series for a movie) drawn as about a tenth of
+        the body's largest dimension.  The factor is written on the picture.
     warp : bool
         Draw the deformed body (the undeformed one is drawn faintly beside it);
         False draws the undeformed body only.
     window_size : (int, int)
         Pixels (width, height).
+    movie : path, optional
+        Render every frame off screen into a movie: ``.mp4`` (needs imageio-ffmpeg) or ``.gif``
+        (Pillow); the scale, the colour range and the camera are those of the whole series.
 
     Returns
     -------
     Path or None
-        The screenshot written, if any.
+        The screenshot or movie written, if any.
 
     Raises
     ------
     SceneError
-        Missing folder or ``solution.pvd``, unknown field or frame out of range.
+        Missing folder or ``solution.pvd``, unknown field, frame out of range, or a movie
+        file of another kind.
     ImportError
-        pyvista is not installed.
+        pyvista is not installed (or imageio-ffmpeg, for an mp4).
     RuntimeError
         No way to render here: no display for a window, or no off-screen OpenGL.
     """
     source = str(_series(directory))  # input errors first, with or without pyvista
+    if movie is not None and Path(movie).suffix.lower() not in (".mp4", ".gif"):
+        raise SceneError(f"a movie is an .mp4 or a .gif file, got {Path(movie).name!r}", source=str(movie))
     pv = _pyvista()
     mesh, t, index, times = load_frame(directory, frame)
-    values, where, label = _scalars(mesh, field, source)
-    (mesh.point_data if where == "point" else mesh.cell_data)[label] = values  # named for the bar
-
-    if screenshot is None and _headless():
+    _scalars(mesh, field, source)  # an unknown field fails before any rendering
+    offscreen = screenshot is not None or movie is not None
+    if not offscreen and _headless():
         raise RuntimeError("no display to open a window on (DISPLAY is not set): save a picture with "
                            "--screenshot FILE.png, or run under xvfb-run")
-    if screenshot is not None:
+    if offscreen:
         problem = offscreen_problem()
         if problem:
             raise RuntimeError(f"cannot render off screen: {problem}")
         for key, value in _offscreen_env().items():
             os.environ.setdefault(key, value)
-
-    # a run's series warps by its displacement; a mode-shape series (flexdyn modes --vtk, no
-    # displacement, one frame per spin speed) by the mode shown
-    modal = "displacement" not in mesh.point_data
-    shape = field.split(".")[0]
-    warp_by = shape if modal and np.shape(mesh.point_data.get(shape, ()))[1:] == (3,) else "displacement"
+    frames = [load_frame(directory, k)[0] for k in range(len(times))] if movie is not None else [mesh]
+    warp_by = _warp_field(mesh, field)
     warped = warp and warp_by in mesh.point_data
-    body = mesh.warp_by_vector(warp_by, factor=scale) if warped else mesh
+    size = float(np.ptp(np.asarray(mesh.points), axis=0).max()) or 1.0
+    if scale is None:
+        largest = max(float(np.linalg.norm(np.asarray(m.point_data[warp_by]), axis=1).max()) for m in frames) \
+            if warped else 0.0
+        scale = deformation_scale(largest, size)
+    plotter = pv.Plotter(off_screen=offscreen, window_size=list(window_size))
+    try:
+        if movie is None:
+            _draw(pv, plotter, mesh, field, source, warp_by if warped else None, scale, t, index, len(times))
+            return _show(plotter, screenshot, source)
+        values = [_scalars(m, field, source)[0] for m in frames]
+        clim = (min(float(v.min()) for v in values), max(float(v.max()) for v in values))
+        images = []
+        for k, m in enumerate(frames):
+            plotter.clear()
+            _draw(pv, plotter, m, field, source, warp_by if warped else None, scale, times[k], k, len(times),
+                  clim, fit=k == 0)
+            plotter.render()
+            images.append(plotter.screenshot(return_img=True))
+        return _write_movie(movie, images)
+    finally:
+        plotter.close()
+
+
+def _warp_field(mesh, field):
+    """The vector a frame is warped by: a run's ``displacement``; a mode-shape series (``flexdyn modes
+    --vtk``, no displacement, one frame per spin speed) the mode shown."""
+    shape = field.split(".")[0]
+    modal = "displacement" not in mesh.point_data
+    return shape if modal and np.shape(mesh.point_data.get(shape, ()))[1:] == (3,) else "displacement"
+
+
+def _draw(pv, plotter, mesh, field, source, warp_by, scale, t, index, count, clim=None, fit=True):
+    """Add one frame to ``plotter``: the body warped by ``warp_by`` x ``scale`` (None: undeformed),
+    coloured by ``field``, the undeformed body faintly behind, a title and a colour bar."""
+    values, where, label = _scalars(mesh, field, source)
+    (mesh.point_data if where == "point" else mesh.cell_data)[label] = values  # named for the bar
+    body = mesh.warp_by_vector(warp_by, factor=scale) if warp_by else mesh
     lines = _is_line(mesh)
     extent = np.ptp(np.asarray(mesh.points), axis=0)
     size = float(extent.max()) or 1.0
@@ -279,32 +344,58 @@ def view(directory, field="displacement", frame=-1, screenshot=None, scale=1.0, 
         body = _lines(pv, body).tube(radius=0.01 * size, n_sides=24)
     # edges only where they leave room for the colours: not on a slender body seen from above
     edges = bool(not lines and min(extent[:2]) > 0.05 * size)
-
-    plotter = pv.Plotter(off_screen=screenshot is not None, window_size=list(window_size))
     plotter.set_background("white")
-    if warped:
+    if warp_by:
         plotter.add_mesh(_lines(pv, mesh) if lines else mesh, color="gray", opacity=0.35,
                          style="surface" if lines else "wireframe", line_width=3 if lines else 1)
     plotter.add_mesh(body, scalars=label, preference=where, cmap="viridis", show_edges=edges,
-                     edge_color="#303030", smooth_shading=lines,
+                     edge_color="#303030", smooth_shading=lines, clim=clim,
                      scalar_bar_args={"title": label, "color": "black", "vertical": True,
                                       "position_x": 0.86, "position_y": 0.2, "height": 0.6, "width": 0.06,
                                       "title_font_size": 16, "label_font_size": 14})
+    if not lines and not edges:  # a slender solid seen from above: its outline, thick, in the same colours
+        outline = body.extract_feature_edges(boundary_edges=False, non_manifold_edges=False, manifold_edges=False)
+        if outline.n_points and label in outline.point_data:
+            plotter.add_mesh(outline, scalars=label, cmap="viridis", clim=clim or (values.min(), values.max()),
+                             line_width=6, render_lines_as_tubes=True, show_scalar_bar=False)
+    modal = "displacement" not in mesh.point_data
     at = f"omega = {t:.6g} rad/s" if modal else f"t = {t:.6g} s"
-    title = f"{label} at {at} (frame {index} of {len(times) - 1})"
-    if warped:
-        title += f", {warp_by} x{scale:g}"
+    title = f"{label} at {at} (frame {index + 1} of {count})"
+    title += f"\n{warp_by} drawn x{scale:g}" if warp_by else "\nundeformed"
     plotter.add_text(title, position="upper_edge", font_size=12, color="black")
-    plotter.view_xy()  # the plane of rotation, looking down the axis
+    if fit:
+        plotter.view_xy()  # the plane of rotation, looking down the axis
+        plotter.reset_camera(bounds=body.bounds)  # fitted to the deformed body
     plotter.add_axes(color="black")
-    plotter.reset_camera()
+
+
+def _show(plotter, screenshot, source):
+    """Open the window, or save the screenshot; the path written, or None."""
     if screenshot is None:
         plotter.show(title=f"flexdyn: {Path(source).parent.name}")
         return None
     path = Path(screenshot)
     path.parent.mkdir(parents=True, exist_ok=True)
+    plotter.show(screenshot=str(path), auto_close=False)
+    return path
+
+
+def _write_movie(movie, images, fps=20):
+    """Write the rendered frames (RGB arrays) as an mp4 (imageio-ffmpeg) or an animated GIF (Pillow)."""
+    path = Path(movie)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix.lower() == ".gif":
+        from PIL import Image
+
+        first, *rest = [Image.fromarray(np.asarray(image)[..., :3]) for image in images]
+        first.save(path, save_all=True, append_images=rest, duration=round(1000 / fps), loop=0)
+        return path
     try:
-        plotter.show(screenshot=str(path), auto_close=True)
-    finally:
-        plotter.close()
+        import imageio.v2 as imageio
+        import imageio_ffmpeg  # noqa: F401  (the mp4 writer's backend)
+    except ImportError as exc:
+        raise ImportError("an mp4 movie needs imageio-ffmpeg: pip install flexdyn[viz]; or write a .gif") from exc
+    with imageio.get_writer(path, fps=fps, codec="libx264", macro_block_size=8) as writer:
+        for image in images:
+            writer.append_data(np.asarray(image)[..., :3])
     return path
