@@ -136,10 +136,10 @@ def _guarded(work, out):
         return None, EXIT_INTERRUPTED
 
 
-def _scene(args):
+def _scene(args, needs_time=True):
     from .scene.scene import load_scene
 
-    return load_scene(args.scene, overrides=args.overrides)
+    return load_scene(args.scene, overrides=args.overrides, needs_time=needs_time)
 
 
 def _run(args):
@@ -168,7 +168,7 @@ def _modes(args):
     if args.count < 1:
         print(f"flexdyn: --count: expected a positive integer, got {args.count}", file=sys.stderr)
         return EXIT_INPUT
-    scene = _scene(args)
+    scene = _scene(args, needs_time=False)  # the modes need no time span
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-modes"
     result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out,
                                           shapes=args.vtk), out)

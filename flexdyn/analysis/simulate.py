@@ -20,6 +20,7 @@ A run ends with one of these statuses:
     closed).
 """
 
+import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -36,7 +37,6 @@ from ..io.progress import Progress
 __all__ = ["Result", "run", "build_motion", "build_model", "model_class", "MODELS"]
 
 MODELS = ("beam", "solid")
-VTK_FRAMES = 200  #: frames of a VTK series when output.vtk_every is not set
 
 
 @dataclass
@@ -128,6 +128,26 @@ def _step_warnings(scene):
     return []
 
 
+class VTKCadence:
+    """When a VTK series takes a frame: ``count`` frames evenly spaced in time over ``(0, end]``.
+
+    A step takes a frame when it reaches the next of the times ``k end / count`` (to ``1e-9``
+    of the step ``step``), so that a fixed step gives exactly ``count`` frames (every step when
+    there are fewer), the last at ``end``; an adaptive step the first step past each time.
+    """
+
+    def __init__(self, end, count, step):
+        self.end, self.count, self.slack = end, count, 1e-9 * step
+        self.next = 1  # the next frame, counted from 1
+
+    def due(self, t):
+        """Whether the step that ended at ``t`` takes a frame."""
+        if t < self.end * self.next / self.count - self.slack:
+            return False
+        self.next = math.floor((t + self.slack) / self.end * self.count) + 1
+        return True
+
+
 def _peak_stress(system, summary, t, q):
     """Raise ``max_von_mises`` (Pa) and ``max_von_mises_at`` (t, and the undeformed position in the body
     frame) of ``summary`` to the model's peak stress at ``q``, if it is larger (models with ``peak_stress``)."""
@@ -149,9 +169,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     out : path, optional
         Folder for the output files; nothing is written when omitted.
     vtk : bool, optional
-        Write a VTK series: every ``output.vtk_every`` steps, or when that is 0
-        about ``VTK_FRAMES`` frames evenly over the run; default: only when
-        ``output.vtk_every > 0``.
+        Write a VTK series: the initial state and then every ``output.vtk_every`` steps, or when
+        that is 0 ``output.vtk_frames`` frames evenly spaced in time, the first step at or past
+        each ``k time.end / vtk_frames`` (every step when the steps are fewer); default: only
+        when ``output.vtk_every > 0``.
     progress : bool, optional
         Progress line on stderr; default: when stderr is a terminal.
     motion : flexdyn.kinematics.motion.AxisSpin, optional
@@ -170,6 +191,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     SolverError
         When Newton fails after all step reductions (outputs are written first).
     """
+    for key in ("time.end", "time.step"):  # left out of a scene loaded for the modes (needs_time=False)
+        if getattr(scene.time, key[5:]) is None:
+            raise SceneError("missing required parameter: a time simulation needs time.end and time.step",
+                             source=scene.source, key=key)
     model_class(scene, model)  # imports the path's modules before the clock starts
     start = time.perf_counter()
     motion = motion or build_motion(scene)
@@ -202,10 +227,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         "parameters": scene.to_dict(),
     }
     writer = vtk_series = rigid_writer = None
-    steps_planned = max(1, round(scene.time.end / scene.time.step))
-    vtk_every = scene.output.vtk_every or (max(1, steps_planned // VTK_FRAMES) if vtk else 0)
-    if vtk is False:
-        vtk_every = 0
+    vtk_every = 0 if vtk is False else scene.output.vtk_every
+    frames = VTKCadence(scene.time.end, scene.output.vtk_frames, scene.time.step) if vtk and not vtk_every else None
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
@@ -213,7 +236,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         if hasattr(system, "rigid_history"):  # hub angle, speed, torque ... of a model with rigid coordinates
             rigid_writer = HistoryWriter(out / "rigid.csv", (), columns=["t", *system.rigid_columns])
         write_json(out / "summary.json", summary)
-        if vtk_every:
+        if vtk_every or frames:
             from ..io.vtk import VTKSeries
 
             vtk_series = VTKSeries(out, *system.vtk_geometry())
@@ -257,7 +280,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
                 if rigid_writer:
                     rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
                 _peak_stress(system, summary, state.t, state.q)
-            if vtk_series and stats.steps % vtk_every == 0:
+            if vtk_series and (frames.due(state.t) if frames else stats.steps % vtk_every == 0):
                 vtk_series.write(state.t, *system.vtk_fields(state.q, state.v))
             bar.update(state.t, stats.steps)
             if largest > bound:

@@ -57,6 +57,8 @@ REQUIRED = _Required()
 
 #: The beam's geometry: required unless the scene meshes the body (solid.mesh; the beam path checks them).
 MESH_GEOMETRY = ("body.length", "body.area", "body.inertia")
+#: Keys only a time simulation needs: a scene loaded with ``needs_time=False`` (for the modes) may leave them out.
+TIME_SPAN = ("time.end", "time.step")
 """Default of a parameter that every scene must give."""
 
 
@@ -268,6 +270,10 @@ PARAMETERS = (
               _POSITIVE),
     Parameter("output.every", "int", 1, "", "Write every n-th step to the history.", _COUNT),
     Parameter("output.plot", "bool", True, "", "Plot the probe histories."),
+    Parameter("output.vtk_frames", "int", 200, "",
+              "Frames of a VTK series written with --vtk, besides the initial state: evenly spaced in time, "
+              "the first step at or past each k time.end / vtk_frames (every step when there are fewer "
+              "steps); output.vtk_every > 0 takes precedence.", _COUNT),
     Parameter("output.vtk_every", "int", 0, "", "Write a VTK snapshot every n-th step; 0 for none.",
               _NON_NEGATIVE),
     Parameter("beam.basis", "str", "fe", "",
@@ -416,7 +422,7 @@ class Scene:
         Absolute folder that relative paths in the scene resolve against.
     """
 
-    def __init__(self, values, probes, *, source, base_dir, data, overrides):
+    def __init__(self, values, probes, *, source, base_dir, data, overrides, needs_time=True):
         sections = {name: {} for name in _SECTIONS}
         for key, value in values.items():
             section, _, name = key.rpartition(".")
@@ -426,7 +432,7 @@ class Scene:
                 self.__dict__[name] = value
         self.__dict__.update({name: Section(**params) for name, params in sections.items()})
         self.__dict__.update(source=source, base_dir=base_dir, _values=values, _probes=probes,
-                             _data=data, _overrides=overrides)
+                             _data=data, _overrides=overrides, _needs_time=needs_time)
 
     __setattr__ = __delattr__ = _read_only
 
@@ -505,10 +511,10 @@ class Scene:
             If the result is not a valid scene.
         """
         pairs = self._overrides + _override_pairs(overrides, keywords, self.source)
-        return _build(self._data, pairs, self.source, self.base_dir)
+        return _build(self._data, pairs, self.source, self.base_dir, self._needs_time)
 
 
-def load_scene(path, overrides=(), **keywords) -> Scene:
+def load_scene(path, overrides=(), *, needs_time=True, **keywords) -> Scene:
     """Read and validate a scene file.
 
     Parameters
@@ -518,6 +524,9 @@ def load_scene(path, overrides=(), **keywords) -> Scene:
     overrides : iterable of str, optional
         ``"KEY=VALUE"`` strings (the command line's ``--set``), VALUE in TOML
         syntax; a bare word such as ``newmark`` counts as a string.
+    needs_time : bool, optional
+        False for a scene that is not simulated in time (the modes): ``time.end`` and ``time.step``
+        may then be left out (None).
     **keywords
         More overrides, with ``__`` for the dot: ``time__end=30.0``.
 
@@ -541,7 +550,7 @@ def load_scene(path, overrides=(), **keywords) -> Scene:
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
         raise SceneError(f"invalid TOML: {error}", source=source) from None
     pairs = _override_pairs(overrides, keywords, source)
-    return _build(data, pairs, source, os.path.dirname(os.path.abspath(path)))
+    return _build(data, pairs, source, os.path.dirname(os.path.abspath(path)), needs_time)
 
 
 def scene_from_dict(data: dict, source="<dict>", base_dir=".", overrides=()) -> Scene:
@@ -745,7 +754,7 @@ def _convert(param, value):
     return value
 
 
-def _build(data, overrides, source, base_dir):
+def _build(data, overrides, source, base_dir, needs_time=True):
     """Validate scene data plus ``(key, value)`` overrides into a `Scene`."""
     given, probes = _flatten(data, source)
     probe_overrides, overridden = {}, set()
@@ -767,7 +776,7 @@ def _build(data, overrides, source, base_dir):
 
     def resolve(param, key, value):
         if value is None:
-            if param.required and not (mesh_scene and key in MESH_GEOMETRY):
+            if param.required and not (mesh_scene and key in MESH_GEOMETRY) and (needs_time or key not in TIME_SPAN):
                 unit = f" [{param.unit}]" if param.unit else ""
                 raise fail(f"missing required parameter ({param.meaning.rstrip('.')}{unit})", key)
             return None if param.required else param.default  # a mesh scene's beam geometry
@@ -835,5 +844,6 @@ def _build(data, overrides, source, base_dir):
     if values["study.probe"] and values["study.probe"] not in probe_at:
         raise fail(f"no probe {values['study.probe']!r}; the scene's probes: {', '.join(probe_at)}",
                    "study.probe")
-    return Scene(values, probe_at, source=source, base_dir=base_dir, data=data, overrides=overrides)
+    return Scene(values, probe_at, source=source, base_dir=base_dir, data=data, overrides=overrides,
+                 needs_time=needs_time)
 

@@ -13,6 +13,8 @@ hexahedral meshes and write them as gmsh files with named boundaries (the files
 of ``meshes/``, written by ``meshes/make_meshes.py``).
 """
 
+import contextlib
+import io
 import warnings
 
 import numpy as np
@@ -118,11 +120,14 @@ def load_mesh(path):
     import meshio
     from skfem.io.meshio import from_meshio
 
-    try:
-        data = meshio.read(path)
+    said = io.StringIO()
+    try:  # meshio prints (blank lines, its own "Error: ..."): keep it for the message, off the terminal
+        with contextlib.redirect_stdout(said), contextlib.redirect_stderr(said):
+            data = meshio.read(path)
     except (Exception, SystemExit) as exc:  # meshio raises many kinds, and exits on unreadable files
+        told = " ".join(said.getvalue().split()).removeprefix("Error: ")
         reason = f"{type(exc).__name__}: {exc}" if str(exc) and not isinstance(exc, SystemExit) else \
-            "not a mesh meshio can read"
+            f"not a mesh meshio can read ({told})" if told else "not a mesh meshio can read"
         raise SceneError(f"cannot read the mesh {path}: {reason}", key="solid.mesh") from exc
     volumes = [kind for kind in data.cells_dict if kind in _VOLUME_CELLS]
     if not volumes:
