@@ -376,7 +376,8 @@ def _show(plotter, screenshot, source):
         return None
     path = Path(screenshot)
     path.parent.mkdir(parents=True, exist_ok=True)
-    plotter.show(screenshot=str(path), auto_close=False)
+    plotter.render()  # not show(): in a notebook that would display a picture of its own
+    plotter.screenshot(str(path))
     return path
 
 
