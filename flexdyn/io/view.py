@@ -3,14 +3,19 @@
 ``view(DIR)`` reads ``DIR/solution.pvd`` (written by ``flexdyn run --vtk``) with
 pyvista, warps the chosen frame by its ``displacement`` and colours it by a point
 or cell array; with ``screenshot=FILE.png`` it renders off screen and saves the
-picture, otherwise it opens a window.  pyvista is optional: ``pip install
-flexdyn[viz]``.
+picture, otherwise it opens a window; with ``movie=FILE.mp4`` (or ``.gif``) it
+renders every frame into a movie.  Without a ``scale`` the displacement is drawn
+magnified, its largest value as about a tenth of the body (:func:`deformation_scale`),
+and the picture says by how much.  pyvista is optional: ``pip install flexdyn[viz]``.
 
-Fields are named as in the files (``displacement``, ``velocity``,
-``green_strain``, ``pk2_stress``, ``von_mises``, and ``curvature`` on the beam
-path).  A vector is shown by its magnitude and a 3x3 tensor (9 components) by
+Fields are named as in the files (``displacement``, ``velocity``; on the solid
+path the recovered nodal ``green_strain``, ``cauchy_stress`` and ``von_mises`` and
+the cell data ``von_mises_max_qp``; on the beam path ``fibre_stress_top``,
+``fibre_stress_bottom``, ``shear_stress_mean``, ``shear_stress_peak``,
+``von_mises``, ``curvature`` and the ``*_centreline`` tensors).  Stresses are
+shown in MPa, the unit on the colour bar.  A vector is shown by its magnitude and a 3x3 tensor (9 components) by
 its von Mises form ``sqrt(3/2 dev:dev)``; a component is chosen with a suffix:
-``displacement.y``, ``pk2_stress.xy``.  A mode-shape series of ``flexdyn modes
+``displacement.y``, ``cauchy_stress.xy``.  A mode-shape series of ``flexdyn modes
 --vtk`` (``DIR/shapes``: ``steady``, ``mode1``, ``mode1_imag``, ... one frame per
 spin speed) is warped by the mode shown.
 
