@@ -20,6 +20,7 @@ A run ends with one of these statuses:
     closed).
 """
 
+import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -38,7 +39,6 @@ from ..io.progress import Progress
 from ..models.registry import build_model, model_class
 
 __all__ = ["Result", "run", "build_motion"]
-VTK_FRAMES = 200  #: frames of a VTK series when output.vtk_every is not set
 
 
 @dataclass(repr=False)
@@ -126,6 +126,35 @@ def _step_warnings(scene):
     return []
 
 
+class VTKCadence:
+    """When a VTK series takes a frame: ``count`` frames evenly spaced in time over ``(0, end]``.
+
+    A step takes a frame when it reaches the next of the times ``k end / count`` (to ``1e-9``
+    of the step ``step``), so that a fixed step gives exactly ``count`` frames (every step when
+    there are fewer), the last at ``end``; an adaptive step the first step past each time.
+    """
+
+    def __init__(self, end, count, step):
+        self.end, self.count, self.slack = end, count, 1e-9 * step
+        self.next = 1  # the next frame, counted from 1
+
+    def due(self, t):
+        """Whether the step that ended at ``t`` takes a frame."""
+        if t < self.end * self.next / self.count - self.slack:
+            return False
+        self.next = math.floor((t + self.slack) / self.end * self.count) + 1
+        return True
+
+
+def _peak_stress(system, summary, t, q):
+    """Raise ``max_von_mises`` (Pa) and ``max_von_mises_at`` (t, and the undeformed position in the body
+    frame) of ``summary`` to the model's peak stress at ``q``, if it is larger (models with a ``stress_measure``)."""
+    peak = system.peak_stress(q) if "max_von_mises" in summary else None
+    if peak is not None and peak[0] > summary["max_von_mises"]:
+        summary["max_von_mises"] = peak[0]
+        summary["max_von_mises_at"] = {"t": float(t), "position": [float(x) for x in peak[1]]}
+
+
 def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None, linear_solver=None):
     """Simulate a scene.
 
@@ -138,9 +167,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     out : path, optional
         Folder for the output files; nothing is written when omitted.
     vtk : bool, optional
-        Write a VTK series: every ``output.vtk_every`` steps, or when that is 0
-        about ``VTK_FRAMES`` frames evenly over the run; default: only when
-        ``output.vtk_every > 0``.
+        Write a VTK series: the initial state and then every ``output.vtk_every`` steps, or when
+        that is 0 ``output.vtk_frames`` frames evenly spaced in time, the first step at or past
+        each ``k time.end / vtk_frames`` (every step when the steps are fewer); default: only
+        when ``output.vtk_every > 0``.
     progress : bool, optional
         Progress line on stderr; default: when stderr is a terminal.
     motion : flexdyn.kinematics.motion.RigidMotion, optional
@@ -163,6 +193,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     SolverError
         When Newton fails after all step reductions (outputs are written first).
     """
+    for key in ("time.end", "time.step"):  # left out of a scene loaded for the modes (needs_time=False)
+        if getattr(scene.time, key[5:]) is None:
+            raise SceneError("missing required parameter: a time simulation needs time.end and time.step",
+                             source=scene.source, key=key)
     model_class(scene, model)  # imports the path's modules before the clock starts
     solver = linear_solver or linear_backend(scene)
     start = time.perf_counter()
@@ -191,13 +225,13 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         "integrator": scheme.describe(),
         "motion": motion.describe(),
         "max_displacement": 0.0,
+        **({"max_von_mises": 0.0, "max_von_mises_at": None, "stress_measure": system.stress_measure}
+           if system.stress_measure is not None else {}),
         "parameters": scene.to_dict(),
     }
     writer = vtk_series = rigid_writer = None
-    steps_planned = max(1, round(scene.time.end / scene.time.step))
-    vtk_every = scene.output.vtk_every or (max(1, steps_planned // VTK_FRAMES) if vtk else 0)
-    if vtk is False:
-        vtk_every = 0
+    vtk_every = 0 if vtk is False else scene.output.vtk_every
+    frames = VTKCadence(scene.time.end, scene.output.vtk_frames, scene.time.step) if vtk and not vtk_every else None
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
@@ -206,7 +240,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         if system.rigid_columns:  # hub angle, speed, torque ... of a model with rigid coordinates
             rigid_writer = HistoryWriter(out / "rigid.csv", (), columns=["t", *system.rigid_columns])
         write_json(out / "summary.json", summary)
-        if vtk_every:
+        if vtk_every or frames:
             from ..io.vtk import VTKSeries
 
             geometry = system.vtk_geometry()
@@ -221,6 +255,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         vtk_series.write(0.0, *view.vtk_fields(0.0, geometry[0], system.vtk_fields(q0, v0)))
     if monitor:
         monitor(system, SimpleNamespace(t=0.0, q=q0, v=v0))
+    _peak_stress(system, summary, 0.0, q0)
     stats = StepStats()
     bar = Progress(scene.time.end, enabled=progress)
     state = failure = None
@@ -245,7 +280,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
                     writer.write(state.t, view.row(*records[-1]))
                 if rigid_writer:
                     rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
-            if vtk_series and stats.steps % vtk_every == 0:
+                _peak_stress(system, summary, state.t, state.q)
+            if vtk_series and (frames.due(state.t) if frames else stats.steps % vtk_every == 0):
                 fields = system.vtk_fields(state.q, state.v)
                 vtk_series.write(state.t, *view.vtk_fields(state.t, geometry[0], fields))
             bar.update(state.t, stats.steps)

@@ -122,6 +122,13 @@ class PrescribedCoordinates:
     def check_state(self, t, q):
         return self.model.check_state(t, self.full(t, q))
 
+    @property
+    def stress_measure(self):
+        return self.model.stress_measure
+
+    def peak_stress(self, q):
+        return self.model.peak_stress(self.full(self.time, q))
+
     def vtk_geometry(self):
         return self.model.vtk_geometry()
 
@@ -239,6 +246,13 @@ class VelocityConstraints:
 
     def check_state(self, t, q):
         return self.model.check_state(t, q[:self.n])
+
+    @property
+    def stress_measure(self):
+        return self.model.stress_measure
+
+    def peak_stress(self, q):
+        return self.model.peak_stress(q[:self.n])
 
     def vtk_geometry(self):
         return self.model.vtk_geometry()

@@ -164,6 +164,13 @@ class FreeBeamModel(VectorSpaceDefaults):
     def vtk_fields(self, q, v):
         return self.hub.vtk_fields(q[:-2], v[:-2])
 
+    @property
+    def stress_measure(self):
+        return self.hub.stress_measure
+
+    def peak_stress(self, q):
+        return self.hub.peak_stress(q[:-2])
+
     def probe(self, q):
         return self.hub.probe(q[:-2])
 

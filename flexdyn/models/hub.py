@@ -198,6 +198,13 @@ class HubBeamModel(VectorSpaceDefaults):
     def vtk_fields(self, q, v):
         return self.beam.vtk_fields(self._split(q)[0], self._split(v)[0])
 
+    def peak_stress(self, q):
+        return self.beam.peak_stress(self._split(q)[0])
+
+    @property
+    def stress_measure(self):
+        return self.beam.stress_measure
+
 
 def turning(t, theta, w, wd):
     """The frame state of a body frame at angle ``theta`` (rad), rate ``w`` (rad/s) and its rate

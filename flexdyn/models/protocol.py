@@ -66,6 +66,10 @@ class Model(Protocol):
     rigid_columns : tuple of str
         Column names of ``rigid.csv`` (the rigid coordinates' history, :meth:`rigid_history`);
         empty for a model without rigid coordinates (then no ``rigid.csv`` is written).
+    stress_measure : str or None
+        What :meth:`peak_stress` and the VTK stress fields are (``summary.json``'s
+        ``stress_measure``); None for a model without stresses (then ``summary.json`` has no
+        ``max_von_mises``).
     """
 
     ndof: int
@@ -76,6 +80,7 @@ class Model(Protocol):
     probe_names: list
     size: float
     rigid_columns: tuple
+    stress_measure: object
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual and combined tangent at time ``t`` (s).
@@ -130,6 +135,10 @@ class Model(Protocol):
     def rigid_history(self, t, q, v):
         """A row of ``rigid.csv``: ``len(rigid_columns)`` floats (an empty list when there are none)."""
 
+    def peak_stress(self, q):
+        """``(von Mises (Pa), undeformed body-frame position (m))`` of the largest stress at ``q``, or
+        None for a model without stresses (``stress_measure`` None)."""
+
     def accept(self, state):
         """See each accepted (sub)step's :class:`flexdyn.solvers.newton.State`; return the state to
         continue from.  The identity on a vector space; a model on the rotation group moves its
@@ -152,6 +161,7 @@ class VectorSpaceDefaults:
 
     warnings = ()
     rigid_columns = ()
+    stress_measure = None
 
     def check_state(self, t, q):
         """Every state is admissible."""
@@ -160,6 +170,10 @@ class VectorSpaceDefaults:
     def rigid_history(self, t, q, v):
         """No rigid coordinates: an empty row."""
         return []
+
+    def peak_stress(self, q):
+        """No stresses."""
+        return None
 
     def accept(self, state):
         """The identity: the coordinates live in a vector space."""

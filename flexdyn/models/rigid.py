@@ -237,6 +237,11 @@ class RigidBody:
         """Every attitude is admissible."""
         return None
 
+    stress_measure = None  #: a rigid body has no stresses
+
+    def peak_stress(self, q):
+        return None
+
     def initial_velocity(self):
         """``(r_G', omega)`` at t = 0 from ``rigid.velocity`` and ``rigid.angular_velocity`` (``omega`` if pinned)."""
         return self._speeds.copy()

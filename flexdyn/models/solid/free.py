@@ -217,6 +217,13 @@ class FreeSolidModel:
     def check_state(self, t, q):
         return self.solid.check_state(t, q[:self.ne])
 
+    @property
+    def stress_measure(self):
+        return self.solid.stress_measure
+
+    def peak_stress(self, q):
+        return self.solid.peak_stress(q[:self.ne])
+
     def probe(self, q):
         return self.solid.probe(q[:self.ne])
 
