@@ -4,7 +4,8 @@
 [--steps DT,...] [--counts N,...] [--elements NAME,...] [--integrators KIND,...] [--probe NAME]
 [--component u|v|w] [--reference FILE.csv] [--workers N] [--out DIR]``,
 ``flexdyn modes SCENE.toml [--model beam|solid] [--omega A:B:N] [--count N] [--vtk] [--out DIR] [--set ...]``,
-``flexdyn stress [--out DIR] [--quick] [--case NAME]...``
+``flexdyn stress [--out DIR] [--quick] [--case NAME]...``,
+``flexdyn reduce SCENE.toml [--modes N] [--out FILE] [--set ...]``
 and ``flexdyn view DIR [--screenshot FILE.png] [--field NAME] [--frame N] [--scale S]``.
 
 Exit codes: 0 when the run finished (``ok``) or the solution grew past the
@@ -15,6 +16,8 @@ render here (pyvista missing, no display, no off-screen OpenGL).  ``modes``: 0 w
 the sweep finished (a critical speed found or not); 2 for bad input (a malformed
 ``--omega``); 3 when a steady state or an eigen solve failed.  ``stress``: 0 when
 every case ran (its rows carry the statuses, failed ones included); 2 for an unknown ``--case``.
+``reduce``: 0 when written; 2 for bad input (more modes than the mesh has, no solid); 3 when the steady
+state about ``reduced.speed`` failed.
 """
 
 import argparse
@@ -35,8 +38,9 @@ def _parser():
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     run = commands.add_parser("run", help="simulate a scene and write its history, summary and plot")
     run.add_argument("scene", type=Path, help="scene file (TOML)")
-    run.add_argument("--model", choices=("beam", "solid", "rigid"), default="beam",
-                     help="which path (default: beam); rigid: the scene's body as a rigid body (Eq. 59)")
+    run.add_argument("--model", choices=("beam", "solid", "reduced", "rigid"), default="beam",
+                     help="which path (default: beam); reduced: the solid on a few modes ([reduced]); "
+                          "rigid: the scene's body as a rigid body (Eq. 59)")
     run.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>)")
     run.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                      help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
@@ -47,7 +51,8 @@ def _parser():
                                 description="Linearize about the steady state at constant spin, solve the "
                                 "gyroscopic eigenproblem at each speed and locate the critical speed (brentq).")
     modes.add_argument("scene", type=Path, help="scene file (TOML)")
-    modes.add_argument("--model", choices=("beam", "solid"), default="beam", help="which path (default: beam)")
+    modes.add_argument("--model", choices=("beam", "solid", "reduced"), default="beam",
+                       help="which path (default: beam)")
     modes.add_argument("--omega", metavar="A:B:N",
                        help="N evenly spaced speeds from A to B rad/s, both included "
                             "(default: 0 to 1.5 motion.omega, 16 speeds)")
@@ -90,6 +95,15 @@ def _parser():
     stress.add_argument("--case", dest="cases", action="append", default=[], metavar="NAME",
                         help="run only this case (repeatable)")
     stress.add_argument("--quiet", action="store_true", help="no table")
+    reduce = commands.add_parser("reduce", help="build and save a reduced model of the scene's solid",
+                                 description="Build the reduced basis, inertia operators and elastic tensors of "
+                                 "the scene's solid mesh ([reduced] keys) and save them for --model reduced.")
+    reduce.add_argument("scene", type=Path, help="scene file (TOML)")
+    reduce.add_argument("--modes", type=int, help="vibration modes (overrides reduced.modes)")
+    reduce.add_argument("--out", type=Path, help="file to write (default: SCENE.reduced.npz next to the scene)")
+    reduce.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
+    reduce.add_argument("--quiet", action="store_true", help="no report")
     view = commands.add_parser("view", help="show a run's VTK series (needs pyvista: pip install flexdyn[viz])",
                                description="Show one frame of DIR/solution.pvd: the body deformed by its "
                                "displacement, coloured by a field.")
@@ -255,6 +269,20 @@ def _stress(args):
     return code
 
 
+def _reduce(args):
+    from .analysis.reduce import reduce
+
+    if args.modes is not None:
+        args.overrides.append(f"reduced.modes={args.modes}")
+    scene = _scene(args)
+    result, code = _guarded(lambda: reduce(scene, args.out), args.out)
+    if result is not None and not args.quiet:
+        kinds = result["kinds"]
+        print(f"wrote {result['file']}: {result['coordinates']} coordinates ({kinds}) from {result['dofs']} dofs, "
+              f"{result['wall_s']:.3f} s")
+    return code
+
+
 def _view(args):
     from .io.view import view
 
@@ -274,7 +302,7 @@ def main(argv=None):
     args = _parser().parse_args(argv)
     try:
         return {"run": _run, "compare": _compare, "study": _study, "modes": _modes,
-                "view": _view, "stress": _stress}[args.command](args)
+                "view": _view, "stress": _stress, "reduce": _reduce}[args.command](args)
     except SceneError as exc:
         print(f"flexdyn: {exc}", file=sys.stderr)
         return EXIT_INPUT

@@ -35,7 +35,7 @@ from ..io.progress import Progress
 
 __all__ = ["Result", "run", "build_motion", "build_model", "model_class", "MODELS"]
 
-MODELS = ("beam", "solid")
+MODELS = ("beam", "solid", "reduced")
 VTK_FRAMES = 200  #: frames of a VTK series when output.vtk_every is not set
 
 
@@ -97,9 +97,13 @@ def model_class(scene, model):
         from ..models.rigid import RigidBody
 
         return RigidBody
-    if model == "solid" and scene.hub.torque != "prescribed":
+    if model in ("solid", "reduced") and scene.hub.torque != "prescribed":
         raise SceneError("a torque-driven hub needs the beam path (--model beam)", source=scene.source,
                          key="hub.torque")
+    if model == "reduced":
+        from ..models.reduced import ReducedModel
+
+        return ReducedModel
     if model == "solid":
         from ..models.solid import SolidModel
 
@@ -135,7 +139,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     ----------
     scene : Scene
         From :func:`flexdyn.load_scene`.
-    model : {"beam", "solid", "rigid"}
+    model : {"beam", "solid", "reduced", "rigid"}
         Which path.
     out : path, optional
         Folder for the output files; nothing is written when omitted.

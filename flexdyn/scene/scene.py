@@ -317,6 +317,21 @@ PARAMETERS = (
     Parameter("solid.quadrature", "int", 0, "",
               "Exactness order of the quadrature per element; 0 chooses (hex2, hexs2: 5, i.e. 27 points; "
               "tetp2: 4; hex1: 3; tetp1: 2).", _NON_NEGATIVE),
+    Parameter("reduced.modes", "int", 6, "",
+              "Vibration modes of the reduced solid (--model reduced; flexdyn reduce --modes): the lowest "
+              "about the reference state; at most the mesh's free coordinates less one.", _COUNT),
+    Parameter("reduced.derivatives", "str", "static", "",
+              "What the reduced basis adds to the modes: static (the static responses to the frame's "
+              "loads and the modes' static derivatives, the membrane-bending coupling), loads (the load "
+              "responses only) or none (the modes alone: no centrifugal stiffening).",
+              choices=("static", "loads", "none")),
+    Parameter("reduced.speed", "float", 0.0, "rad/s",
+              "Constant spin about the motion's axis of the state the reduced basis is computed about "
+              "(0: the body at rest)."),
+    Parameter("reduced.file", "str", "", "",
+              "A saved reduced model (flexdyn reduce) to use; it must match the scene's mesh, material, "
+              "supports, loads and [reduced] keys. Empty: SCENE.reduced.npz next to the scene when it "
+              "matches, else built anew (with a message). Relative paths resolve against the scene's folder."),
     Parameter("study.ladder", "str", "time", "",
               "What `flexdyn study` refines: the step (time), the span (space: beam modes or elements, "
               "solid elements along the span), the solid's element type (element), the solid's section "
@@ -796,6 +811,8 @@ def _build(data, overrides, source, base_dir):
         values["study.reference"] = os.path.abspath(os.path.join(base_dir, values["study.reference"]))
         if not os.path.isfile(values["study.reference"]):
             raise fail(f"no such file: {values['study.reference']}", "study.reference")
+    if values["reduced.file"]:
+        values["reduced.file"] = os.path.abspath(os.path.join(base_dir, values["reduced.file"]))
     if values["solid.mesh"]:
         values["solid.mesh"] = os.path.abspath(os.path.join(base_dir, values["solid.mesh"]))
         if not os.path.isfile(values["solid.mesh"]):

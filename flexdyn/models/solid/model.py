@@ -340,6 +340,15 @@ class SolidModel:
 
     # -- the model interface --------------------------------------------------------
 
+    @property
+    def kernel(self):
+        """The elastic kernel (:class:`flexdyn.models.solid.elasticity.ElasticKernel` or ``SelectiveKernel``)."""
+        return self._elastic
+
+    def field(self, q):
+        """Nodal displacements (nnodes, 3) of the coordinates ``q``, zero on the supports."""
+        return self._full(q)
+
     def _full(self, q):
         out = np.zeros(3 * self.nodes)
         out[self._free] = q
@@ -375,8 +384,11 @@ class SolidModel:
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a frame state given rather than prescribed (a
         :class:`flexdyn.kinematics.motion.FrameState`): a frozen speed for the modes."""
-        factors = self._factors_of(frame.omega, frame.omega_dot, frame.base_acceleration, frame.attitude)
-        return self.evaluate_frame(factors, q, v, a, cq, cv, ca, tangent)
+        return self.evaluate_frame(self.factors_in(frame), q, v, a, cq, cv, ca, tangent)
+
+    def factors_in(self, frame):
+        """:meth:`frame_factors` of a :class:`flexdyn.kinematics.motion.FrameState`, gravity included."""
+        return self._factors_of(frame.omega, frame.omega_dot, frame.base_acceleration, frame.attitude)
 
     def evaluate_frame(self, factors, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` with the frame's factors (:meth:`frame_factors`) given rather than prescribed:
@@ -472,6 +484,12 @@ class SolidModel:
         """
         if shape == "none" or amplitude == 0.0:
             return np.zeros(self.ndof)
+        load, probe = self.holding_load(shape)
+        return deflected_equilibrium(self, load, probe, amplitude, t)
+
+    def holding_load(self, shape):
+        """``(load, probe)`` of :meth:`initial_displacement` (free coordinates): the shape of the
+        lateral holding load and the row whose product with ``q`` is the deflection it sets."""
         load = np.zeros((self.nodes, 3))
         if shape == "cantilever":
             fb = FacetBasis(self.mesh, self.basis.elem, facets=self._boundary("tip"), intorder=2)
@@ -484,7 +502,7 @@ class SolidModel:
             nodes = np.flatnonzero(np.abs(x - nearest) < 1e-9 * np.ptp(x))
         probe = np.zeros((self.nodes, 3))
         probe[nodes, 1] = 1.0 / nodes.size
-        return deflected_equilibrium(self, load.ravel()[self._free], probe.ravel()[self._free], amplitude, t)
+        return load.ravel()[self._free], probe.ravel()[self._free]
 
     # -- VTK -------------------------------------------------------------------------------
 

@@ -1,0 +1,32 @@
+"""``flexdyn reduce``: build a scene's reduced solid and save it (:mod:`flexdyn.models.reduced.store`)."""
+
+import time
+from collections import Counter
+
+from ..errors import SceneError
+from ..models.reduced.store import build_reduced, default_file, save
+from .simulate import build_model, build_motion
+
+__all__ = ["reduce"]
+
+
+def reduce(scene, out=None):
+    """Build the reduced model of ``scene``'s solid and write it to ``out`` (default
+    :func:`flexdyn.models.reduced.store.default_file`).
+
+    Returns
+    -------
+    dict
+        ``file``, ``coordinates`` (reduced), ``dofs`` (the solid's), ``kinds`` (count of each kind of
+        basis vector), ``frequencies`` (rad/s, of the modes at the reference state) and ``wall_s``.
+    """
+    start = time.perf_counter()
+    solid = build_model(scene, "solid", build_motion(scene))
+    try:
+        model = build_reduced(scene, solid)
+    except SceneError as exc:
+        raise SceneError(exc.message, source=scene.source, key=exc.key) from exc
+    path = save(model, scene, out or default_file(scene))
+    return {"file": str(path), "coordinates": model.ndof, "dofs": solid.ndof,
+            "kinds": dict(Counter(model.basis.kinds)), "frequencies": model.basis.frequencies.tolist(),
+            "wall_s": time.perf_counter() - start}

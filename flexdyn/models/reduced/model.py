@@ -1,0 +1,187 @@
+"""A solid reduced to a few coordinates, ``u = Phi eta``: the Galerkin projection of Eqs. (44)-(50).
+
+The coordinates ``eta`` are the amplitudes of the basis vectors of
+:mod:`flexdyn.models.reduced.basis`, the paper's assumed deflection forms
+``gamma_j`` (Eq. 30) built from the mesh.  Every inertia term of Eq. (44) on the
+solid is the scalar mass (or its moments) times a 3x3 factor of the frame
+(:meth:`flexdyn.models.solid.SolidModel.frame_factors`), so it projects to
+constant reduced operators, with ``X_c`` the component-``c`` nodal fields of the
+basis (nnodes, N), ``M_s`` the scalar mass and ``m0, m1`` its moments:
+
+    G_cd = X_c^T M_s X_d   (N x N; a factor B acts as sum_cd B_cd G_cd),
+    h_cd = X_c^T m1[:, d]  (N; the terms on r0),
+    b_c  = X_c^T m0        (N; base translation and gravity),
+
+and the residual is
+
+    R = sum_cd (G_cd a [relative inertia] + (2[w~])_cd G_cd eta' + ([w~'] + [w~]^2)_cd G_cd eta
+                + ([w~'] + [w~]^2)_cd h_cd) + sum_c base_c b_c + f(eta) - Phi^T Q,
+
+with the mass ``sum_c G_cc = I`` (the basis is mass-orthonormal) and ``f`` the exact
+projection of the SVK force (:mod:`flexdyn.models.reduced.tensors`).  The
+outputs are those of the full solid on the expanded field ``Phi eta``: probes,
+the largest displacement, the inverted-element test and the VTK fields with
+strains and stresses.
+"""
+
+import numpy as np
+
+from ...solvers.equilibrium import deflected_equilibrium
+from .basis import build_basis, skew
+from .tensors import ElasticTensors, project
+
+__all__ = ["ReducedModel", "operators"]
+
+
+def operators(solid, Phi):
+    """``(G, h, b, load)`` of the module docstring for the basis ``Phi`` (free coordinates, (ndof, N))."""
+    X = np.stack([solid.field(Phi[:, j]) for j in range(Phi.shape[1])], axis=-1)  # (nnodes, 3, N)
+    MX = np.stack([solid.scalar_mass @ X[:, c] for c in range(3)])  # (3, nnodes, N)
+    G = np.einsum("ncj,dnk->cdjk", X, MX)
+    h = np.einsum("ncj,nd->cdj", X, solid.m1)
+    b = np.einsum("ncj,n->cj", X, solid.m0)
+    load = np.einsum("ncj,nc->j", X, solid.load)
+    return G, h, b, load
+
+
+class ReducedModel:
+    """Residual and dense tangents of a solid reduced to the basis ``Phi``.
+
+    Parameters
+    ----------
+    solid : flexdyn.models.solid.SolidModel
+        The full model on the same mesh: the frame factors, the outputs and the operators.
+    Phi : (ndof, N) array
+        Mass-orthonormal basis in the solid's free coordinates.
+    elastic : ElasticTensors, optional
+        The projected elastic force; computed from ``solid`` when omitted.
+    ops : tuple, optional
+        ``(G, h, b, load)`` of :func:`operators`; computed when omitted.
+    warnings : list of str, optional
+        Messages of the set-up (a rebuilt file ...), added to the solid's.
+    """
+
+    def __init__(self, solid, Phi, elastic=None, ops=None, warnings=()):
+        self.solid, self.Phi, self.motion = solid, Phi, solid.motion
+        self.ndof = Phi.shape[1]
+        self.fields = np.stack([solid.field(Phi[:, j]) for j in range(self.ndof)], axis=-1)  # (nnodes, 3, N)
+        self.elastic = elastic or project(solid.kernel, np.moveaxis(self.fields, -1, 0))
+        self.G, self.h, self.b, self.load = ops or operators(solid, Phi)
+        self.mass = np.einsum("ccjk->jk", self.G)
+        n = self.ndof
+        self._G9, self._h9 = self.G.reshape(9, n * n), self.h.reshape(9, n)  # one product per factor
+        self.terms, self.probe_names = solid.terms, solid.probe_names
+        self._on = set(self.terms)
+        self.warnings = list(solid.warnings) + list(warnings)
+        self._probe = np.column_stack([solid.probe(Phi[:, j]).ravel() for j in range(self.ndof)])
+        H = np.stack([solid.kernel.displacement_gradient(self.fields[..., j]) for j in range(self.ndof)], axis=-1)
+        self._gradients = np.ascontiguousarray(H.reshape(-1, 9, self.ndof).transpose(1, 0, 2))  # (9, points, N)
+
+    @classmethod
+    def build(cls, solid, modes, derivatives="static", speed=0.0, warnings=()):
+        """Basis and tensors from the full solid (:func:`flexdyn.models.reduced.basis.build_basis`)."""
+        basis = build_basis(solid, modes, derivatives, speed, solid.motion.axis)
+        model = cls(solid, basis.vectors, warnings=warnings)
+        model.basis = basis
+        return model
+
+    @classmethod
+    def from_scene(cls, scene, motion):
+        """The reduced model of a scene's ``[reduced]`` table: a matching saved model, or built anew."""
+        from .store import reduced_from_scene
+
+        return reduced_from_scene(scene, motion)
+
+    # -- the model interface --------------------------------------------------------------
+
+    def _operator(self, B):
+        """``sum_cd B_cd G_cd`` (N, N)."""
+        return (B.ravel() @ self._G9).reshape(self.ndof, self.ndof)
+
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """Residual (N per coordinate) and the dense ``cq dR/dq + cv dR/dv + ca dR/da``."""
+        return self.evaluate_frame(self.solid.factors_in(self.motion.frame(t)), q, v, a, cq, cv, ca, tangent)
+
+    def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """:meth:`evaluate` in a given :class:`flexdyn.kinematics.motion.FrameState`."""
+        return self.evaluate_frame(self.solid.factors_in(frame), q, v, a, cq, cv, ca, tangent)
+
+    def evaluate_frame(self, factors, q, v, a, cq, cv, ca, tangent=True):
+        """:meth:`evaluate` with the solid's frame factors (:meth:`SolidModel.frame_factors`) given."""
+        coriolis, on_d, on_r0, base = factors
+        C, D = self._operator(coriolis), self._operator(on_d)
+        inertia = "relative_inertia" in self._on
+        r = C @ v + D @ q + on_r0.ravel() @ self._h9 + base @ self.b - self.load
+        if inertia:
+            r += self.mass @ a
+        J = None
+        if "elastic" in self._on:
+            f, K = self.elastic.force(q, tangent)
+            r += f
+        if tangent:
+            J = cq * D + cv * C + (ca * self.mass if inertia else 0.0)
+            if "elastic" in self._on:
+                J += cq * K
+        return r, J
+
+    def residual(self, t, q, v, a):
+        """Residual ``-(Q + Q* + Q^E)`` of Eq. (50), projected."""
+        return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
+
+    # -- what runs report -------------------------------------------------------------------
+
+    def expand(self, q):
+        """The solid's coordinates ``Phi q``."""
+        return self.Phi @ q
+
+    def probe(self, q):
+        """Body-frame displacements ``(u, v, w)`` of each probe on the full field, (n_probes, 3), m."""
+        return (self._probe @ q).reshape(-1, 3)
+
+    def max_displacement(self, q):
+        """Largest nodal displacement magnitude of the full field (m)."""
+        U = self.fields @ q
+        return float(np.sqrt(np.max(np.einsum("ij,ij->i", U, U))))
+
+    def smallest_jacobian(self, q):
+        """The smallest ``det F`` over the quadrature points (:meth:`SolidModel.smallest_jacobian`)."""
+        if self.solid.strain == "linear":
+            return None
+        a, b, c = (self._gradients[3 * i:3 * i + 3] @ q for i in range(3))  # rows of H at every point
+        a[0] += 1.0
+        b[1] += 1.0
+        c[2] += 1.0
+        det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
+        return float(det.min())
+
+    @property
+    def size(self):
+        """The largest extent of the undeformed body (m)."""
+        return self.solid.size
+
+    def strain_energy(self, q):
+        """Elastic energy (J), exact for the SVK body on the expanded field."""
+        return self.elastic.energy(q)
+
+    def jacobi_integral(self, q, v, omega):
+        """``T2 - T0 + U - Q.q`` (J) at a constant rate ``omega`` (:meth:`SolidModel.jacobi_integral`)."""
+        W = skew(self.solid.motion.axis * omega)
+        W2 = W @ W
+        T0 = -(W2.ravel() @ self._h9 @ q + 0.5 * q @ self._operator(W2) @ q)
+        return 0.5 * v @ self.mass @ v - T0 + self.strain_energy(q) - self.load @ q
+
+    def initial_displacement(self, shape, amplitude, t=0.0):
+        """The solid's initial deflection (:meth:`SolidModel.initial_displacement`) in the reduced space:
+        the holding load and the measuring row projected on the basis."""
+        if shape == "none" or amplitude == 0.0:
+            return np.zeros(self.ndof)
+        load, probe = self.solid.holding_load(shape)
+        return deflected_equilibrium(self, self.Phi.T @ load, self.Phi.T @ probe, amplitude, t)
+
+    def vtk_geometry(self):
+        """The solid's mesh (:meth:`SolidModel.vtk_geometry`)."""
+        return self.solid.vtk_geometry()
+
+    def vtk_fields(self, q, v):
+        """The solid's point and cell data of the expanded field ``Phi q``, ``Phi v``."""
+        return self.solid.vtk_fields(self.Phi @ q, self.Phi @ v)

@@ -1,0 +1,135 @@
+"""The exact Galerkin projection of the Saint Venant-Kirchhoff force onto a basis (Eqs. 7, 9, 45-46).
+
+With ``u = Phi eta`` the displacement gradient at a quadrature point is
+``H = sum_j eta_j H_j`` (``H_j = grad phi_j``), so the Green strain of Eq. (7)
+is a quadratic polynomial in ``eta``,
+
+    E = sum_j eta_j L_j + 1/2 sum_jk eta_j eta_k Q_jk,
+    L_j = sym(H_j),   Q_jk = (H_j^T H_k + H_k^T H_j)/2,
+
+and, with ``S = C : E`` (Eq. 9, ``A : C : B = lambda tr A tr B + 2 mu A : B``),
+the reduced elastic force ``f_i = int S : dE/deta_i dV`` of Eq. (46) is a cubic
+polynomial with constant coefficients:
+
+    f_i = K_ij eta_j + B_ijk eta_j eta_k + T_ijkl eta_j eta_k eta_l,
+    K_ij   = int L_i : C : L_j,
+    B_ijk  = sym_jk ( 1/2 L_i : C : Q_jk + Q_ik : C : L_j ),
+    T_ijkl = sym_jkl  1/2 Q_il : C : Q_jk.
+
+They are summed over the quadrature points of the mesh (the elements' own
+rule, so the projection is exact: ``f(eta) = Phi^T f_full(Phi eta)`` to
+round-off), vectorized as matrix products over blocks of points.  Selective
+reduced integration (:class:`flexdyn.models.solid.elasticity.SelectiveKernel`)
+is the sum of its two parts, each on its rule.  The linear theory keeps only
+``K``.  The reduced force derives from the energy
+``W = K eta eta / 2 + B eta^3 / 3 + T eta^4 / 4``.
+
+Cost: the cubic tensor has ``N^4`` entries and takes ``~ 9 n_points N^4`` flops
+to build; :data:`LARGEST` is the largest ``N`` for which it is built (beyond it
+a hyper-reduced quadrature would be needed, which is not implemented).
+"""
+
+import numpy as np
+
+from ...errors import SceneError
+
+__all__ = ["ElasticTensors", "project", "LARGEST"]
+
+#: Largest number of reduced coordinates for the dense cubic tensor (60^4 doubles: 104 MB).
+LARGEST = 60
+_BLOCK = 2.0e7  #: doubles per quadrature block of the Q products
+
+
+class ElasticTensors:
+    """The reduced SVK force ``f = K eta + B eta eta + T eta eta eta`` and its tangent.
+
+    ``B`` and ``T`` derive from the quartic energy ``W``, so they are symmetric in all their
+    indices: only the entries with ``i <= j`` (rows) and ``k <= l`` (columns) are kept, and the
+    tangent ``J = K + 2 B eta + 3 T eta eta`` is assembled as a symmetric matrix from
+    ``N(N+1)/2`` rows; the force is ``f = (K + B eta + T eta eta) eta``.  For ``N = 30`` that
+    is a 465 x 465 product per evaluation instead of ``N^4 = 810 000`` multiplications.
+
+    Parameters
+    ----------
+    linear : (N, N) array
+    quadratic : (N, N, N) array, symmetric
+    cubic : (N, N, N, N) array, symmetric
+    """
+
+    def __init__(self, linear, quadratic, cubic):
+        n = linear.shape[0]
+        self.linear, self.quadratic, self.cubic = linear, quadratic, cubic
+        self._i, self._j = np.triu_indices(n)
+        twice = np.where(self._i == self._j, 1.0, 2.0)  # multiplicity of eta_k eta_l, k <= l
+        self._b = np.ascontiguousarray(quadratic[self._i, self._j])  # (P, N)
+        self._t = np.ascontiguousarray(cubic[self._i, self._j][:, self._i, self._j] * twice)  # (P, P)
+        self._n = n
+
+    def _parts(self, eta):
+        """``B eta`` and ``T eta eta`` as (N, N) symmetric matrices."""
+        n, i, j = self._n, self._i, self._j
+        b, t = np.empty((n, n)), np.empty((n, n))
+        b[i, j] = b[j, i] = self._b @ eta
+        t[i, j] = t[j, i] = self._t @ (eta[i] * eta[j])
+        return b, t
+
+    def force(self, eta, tangent=True):
+        """Force ``f(eta)`` (N) and, if asked, its tangent ``df/deta`` (dense)."""
+        b, t = self._parts(eta)
+        f = (self.linear + b + t) @ eta
+        return f, (self.linear + 2.0 * b + 3.0 * t) if tangent else None
+
+    def energy(self, eta):
+        """Strain energy ``W(eta)`` (J)."""
+        b, t = self._parts(eta)
+        return float(eta @ (0.5 * self.linear + b / 3.0 + t / 4.0) @ eta)
+
+
+def _parts(kernel):
+    """``(gradients, weights, lam, mu)`` of each quadrature of a kernel."""
+    return [(p.g, p.w, p.lam, p.mu) for p in getattr(kernel, "parts", (kernel,))]
+
+
+def project(kernel, fields):
+    """The reduced tensors of an elastic kernel on the basis ``fields``.
+
+    Parameters
+    ----------
+    kernel : flexdyn.models.solid.elasticity.ElasticKernel or SelectiveKernel
+    fields : (N, nnodes, 3) array
+        The basis vectors as nodal displacement fields (m per unit coordinate).
+
+    Returns
+    -------
+    ElasticTensors
+    """
+    n = fields.shape[0]
+    if n > LARGEST:
+        raise SceneError(f"{n} reduced coordinates: the cubic tensor is built up to {LARGEST} "
+                         "(N^4 entries); take fewer modes", key="reduced.modes")
+    K, B, T = np.zeros((n, n)), np.zeros((n, n, n)), np.zeros((n, n, n, n))
+    eye = np.eye(3)
+    for g, w, lam, mu in _parts(kernel):
+        H = np.einsum("jeai,egak->jegik", fields[:, kernel.nodes], g, optimize=True)
+        H = H.reshape(n, -1, 3, 3)  # (N, points, 3, 3)
+        w = w.ravel()
+        block = max(1, int(_BLOCK // (9 * n * n)))
+        for s in range(0, w.size, block):
+            Hs, ws = H[:, s:s + block], w[s:s + block]
+            L = 0.5 * (Hs + np.swapaxes(Hs, -1, -2))
+            CL = 2 * mu * L + lam * np.trace(L, axis1=-2, axis2=-1)[..., None, None] * eye
+            Lf, CLw = L.reshape(n, -1), (ws[:, None, None] * CL).reshape(n, -1)
+            K += CLw @ Lf.T
+            if kernel.linear:
+                continue
+            HtH = np.einsum("jqai,kqab->jkqib", Hs, Hs, optimize=True)
+            Q = 0.5 * (HtH + np.swapaxes(HtH, 0, 1))
+            A = (CLw @ Q.reshape(n * n, -1).T).reshape(n, n, n)  # A_ijk = int L_i : C : Q_jk
+            B += 0.5 * A + A.transpose(1, 0, 2)
+            CQ = 2 * mu * Q + lam * np.trace(Q, axis1=-2, axis2=-1)[..., None, None] * eye
+            CQw = (ws[:, None, None] * CQ).reshape(n * n, -1)
+            D = (CQw @ Q.reshape(n * n, -1).T).reshape(n, n, n, n)  # D_iljk = int Q_il : C : Q_jk
+            T += 0.5 * D.transpose(0, 2, 3, 1)
+    B = 0.5 * (B + B.transpose(0, 2, 1))
+    T = (T + T.transpose(0, 2, 3, 1) + T.transpose(0, 3, 1, 2)) / 3.0
+    return ElasticTensors(K, B, T)
