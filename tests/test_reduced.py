@@ -1,0 +1,203 @@
+"""The reduced solid (--model reduced, flexdyn.models.reduced) against the full solid on the same mesh.
+
+* the projection is exact: the reduced elastic force, tangent and energy equal ``Phi^T f(Phi eta)``
+  of the full solid's kernel at random ``eta`` to round-off, and every inertia operator of
+  Eq. (44) equals the projected full residual and tangents under a spin-up with gravity;
+* the vibration modes in the basis are the full solid's: the reduced Campbell diagram at rest
+  reproduces the full solid's lowest frequencies (Rayleigh-Ritz with the exact eigenvectors);
+* Example 3's critical speed from the reduced model's modes against the full solid's
+  3.23801 rad/s at 20 Hex2 (tests/test_modes.py);
+* Example 1 against the full solid run on the same mesh, both clamps: the peak tip v within 0.1 %
+  with the second-order vectors; without them the body is wrong: modes only lock
+  (the membrane strain of a bending mode has no axial shape to relax into), and with the linear
+  theory the reduced beam diverges, as the linear theory does;
+* the Jacobi integral kept by the energy scheme at constant spin;
+* the file contract: flexdyn reduce, reuse when the file matches, rebuild with a message, exit 2.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import flexdyn
+from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.cli import main
+from flexdyn.errors import SceneError
+from flexdyn.kinematics.motion import SpinUp
+from flexdyn.models.reduced import ReducedModel, project
+from flexdyn.models.reduced.store import default_file
+from flexdyn.solvers.integrator import Scheme, StepStats, integrate
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EX1, EX3 = str(EXAMPLES / "weng1992_ex1.toml"), str(EXAMPLES / "weng1992_ex3.toml")
+EX3_SOLID_CRITICAL = 3.23801  #: rad/s, the full solid at 20 hex2 elements, sliding clamp (tests/test_modes.py)
+
+
+def solid_of(path, **overrides):
+    scene = flexdyn.load_scene(path, **overrides)
+    return scene, build_model(scene, "solid", build_motion(scene))
+
+
+@pytest.mark.parametrize("overrides", [{}, {"solid.volumetric": "reduced", "solid.element": "hexs2"},
+                                       {"solid.element": "tetp2", "solid.elements": 2}])
+def test_projected_elastic_force_is_exact(overrides):
+    """``f(eta) = Phi^T f_full(Phi eta)`` and the same for the tangent and energy, at strains up to
+    order one, on a random basis (hex2, the selective kernel on hexs2, tetp2)."""
+    _, solid = solid_of(EX1, **{"solid.elements": 4, **overrides})
+    rng = np.random.default_rng(1)
+    n = 7
+    Phi = rng.standard_normal((solid.ndof, n)) * 1e-2
+    tensors = project(solid.kernel, np.stack([solid.field(Phi[:, j]) for j in range(n)]))
+    z, zero = np.zeros(solid.ndof), (np.zeros((3, 3)),) * 3 + (np.zeros(3),)
+    rest = solid.evaluate_frame(zero, z, z, z, 0, 0, 0, tangent=False)[0]
+    for scale in (0.1, 1.0, 10.0):
+        eta = scale * rng.standard_normal(n)
+        r, K = solid.evaluate_frame(zero, Phi @ eta, z, z, 1.0, 0.0, 0.0)
+        f, Kr = tensors.force(eta)
+        full = Phi.T @ (r - rest)
+        assert np.abs(f - full).max() < 1e-12 * np.abs(full).max()
+        assert np.abs(Kr - Phi.T @ (K @ Phi)).max() < 1e-12 * np.abs(Kr).max()
+        assert tensors.energy(eta) == pytest.approx(solid.strain_energy(Phi @ eta), rel=1e-12)
+
+
+def test_reduced_residual_is_the_projected_full_residual():
+    """Under a spin-up with a tilted axis, base acceleration and gravity, the reduced residual and
+    tangents equal ``Phi^T R(Phi q, Phi v, Phi a)`` and ``Phi^T J Phi``: every operator of Eq. (44)."""
+    scene, solid = solid_of(EX1, **{"solid.elements": 4, "loads.gravity": [0.0, -9.81, 1.0],
+                                    "motion.base_acceleration": [0.3, 0.2, -0.1]})
+    solid.motion = SpinUp(6.0, 15.0, axis=(0.2, 0.1, 1.0)).with_base_acceleration((0.3, 0.2, -0.1))
+    model = ReducedModel.build(solid, 4)
+    rng = np.random.default_rng(2)
+    Phi = model.Phi
+    q, v, a = (rng.standard_normal(model.ndof) * s for s in (1.0, 3.0, 10.0))
+    for t in (3.0, 7.5):
+        r, J = model.evaluate(t, q, v, a, 0.3, 0.7, 1.1)
+        rf, Jf = solid.evaluate(t, Phi @ q, Phi @ v, Phi @ a, 0.3, 0.7, 1.1)
+        assert np.abs(r - Phi.T @ rf).max() < 1e-11 * np.abs(r).max()
+        assert np.abs(J - Phi.T @ (Jf @ Phi)).max() < 1e-11 * np.abs(J).max()
+    np.testing.assert_allclose(model.mass, np.eye(model.ndof), atol=1e-12)
+    np.testing.assert_allclose(model.probe(q), solid.probe(Phi @ q), rtol=1e-12, atol=1e-15)
+    assert model.max_displacement(q) == pytest.approx(solid.max_displacement(Phi @ q), rel=1e-12)
+    assert model.smallest_jacobian(q) == pytest.approx(solid.smallest_jacobian(Phi @ q), rel=1e-12)
+
+
+def test_campbell_at_rest_has_the_full_solids_frequencies():
+    """The basis holds the exact lowest eigenvectors, so the reduced model's lowest frequencies at
+    rest are the full solid's (Rayleigh-Ritz), from modes --model reduced: each frequency the full
+    solid's sweep finds (its shift-invert Arnoldi may return one of a square section's y/z pair) is
+    one of the reduced ones, to the full solid's conditioning floor (eps cond(K) ~ 1e-5, see
+    tests/test_modes.py)."""
+    scene = flexdyn.load_scene(EX3, **{"solid.elements": 6, "solid.clamp": "sliding", "reduced.modes": 4})
+    full = flexdyn.modes(scene, model="solid", omegas="0:0:1", count=4).frequencies[0]
+    reduced = flexdyn.modes(scene, model="reduced", omegas="0:0:1", count=4)
+    assert reduced.dofs < 20 and reduced.critical["model"] == "reduced"
+    w = reduced.frequencies[0]
+    assert w[0] == pytest.approx(w[1], rel=1e-8) and w[2] == pytest.approx(w[3], rel=1e-8)  # y and z
+    for f in full[full < 1.01 * w[-1]]:
+        assert np.abs(w / f - 1).min() < 1e-5
+
+
+def test_example3_critical_speed_from_the_reduced_modes():
+    """Example 3 (20 hex2, sliding clamp): the reduced model's critical speed against the full
+    solid's 3.23801 rad/s; a Ritz basis is stiffer, so it lies at or above it."""
+    scene = flexdyn.load_scene(EX3, **{"solid.elements": 20, "solid.clamp": "sliding"})
+    r = flexdyn.modes(scene, model="reduced", omegas="3:3.5:2", count=2)
+    wc = r.critical["critical_omega"]
+    assert r.dofs <= 30
+    assert 0 <= wc / EX3_SOLID_CRITICAL - 1 < 1e-5
+
+
+def _ex1(model, clamp, **overrides):
+    scene = flexdyn.load_scene(EX1, **{"solid.elements": 8, "time.step": 0.02, "solid.clamp": clamp,
+                                       "output.plot": False, **overrides})
+    result = flexdyn.run(scene, model=model)
+    return result, result.probes["tip"][:, 1].min()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("clamp", ["sliding", "full"])
+def test_example1_peak_against_the_full_solid(clamp):
+    """Example 1's spin-up on 8 hex2 elements, step 0.02 s: the reduced peak tip v within 0.1 % of
+    the full solid's on the same mesh and step, with at most 30 coordinates."""
+    full, peak = _ex1("solid", clamp)
+    reduced, peak_r = _ex1("reduced", clamp)
+    assert full.status == reduced.status == "ok"
+    assert reduced.summary["dofs"] <= 30
+    assert abs(peak_r / peak - 1) < 1e-3
+
+
+@pytest.mark.slow
+def test_without_second_order_vectors_the_reduction_fails():
+    """The same spin-up (sliding clamp) on the modes alone: with the Green strain the bending modes
+    cannot shorten axially, so the membrane strain locks them (peak below a fifth of the full
+    solid's); with the linear theory the reduced beam has no geometric stiffness and diverges past
+    the first bending frequency (3.8 rad/s), as the linear theory does."""
+    _, peak = _ex1("solid", "sliding")
+    locked, peak_none = _ex1("reduced", "sliding", **{"reduced.derivatives": "none"})
+    assert locked.status == "ok" and abs(peak_none) < 0.2 * abs(peak)
+    linear, _ = _ex1("reduced", "sliding", **{"reduced.derivatives": "none", "terms.strain": "linear"})
+    assert linear.status == "diverged"
+
+
+def test_energy_scheme_keeps_the_jacobi_integral():
+    """Example 3's beam turned outward at a constant 3 rad/s, released from 0.2 m: the energy scheme
+    keeps the reduced Jacobi integral to the Newton tolerance over 6 s."""
+    scene = flexdyn.load_scene(EX3, overrides=["integrator.kind=energy", "body.root_radius=0",
+                                               "body.pointing=outward", "motion.omega=3.0",
+                                               "initial.amplitude=0.2", "solid.elements=4"])
+    model = build_model(scene, "reduced", build_motion(scene))
+    q0 = model.initial_displacement("cantilever", 0.2)
+    v0 = np.zeros_like(q0)
+    J = [model.jacobi_integral(q0, v0, 3.0)]
+    for s in integrate(model, Scheme.energy(), q0, v0, 0.0, 6.0, 0.05, 1e-12, stats=StepStats()):
+        J.append(model.jacobi_integral(s.q, s.v, 3.0))
+    J = np.array(J)
+    assert J.size == 121 and np.abs(J - J[0]).max() < 1e-9 * np.abs(J[0])
+
+
+# -- files and the command line ----------------------------------------------------------------
+
+
+@pytest.fixture
+def scene_copy(tmp_path):
+    path = tmp_path / "ex3.toml"
+    path.write_text(Path(EX3).read_text() + '\n[solid]\nelements = 4\nclamp = "sliding"\n'
+                    "[reduced]\nmodes = 3\n")
+    return path
+
+
+def test_reduce_then_run_reuses_the_file(scene_copy, tmp_path, capsys):
+    assert main(["reduce", str(scene_copy), "--quiet"]) == 0
+    path = default_file(flexdyn.load_scene(scene_copy))
+    assert path.is_file()
+    out = tmp_path / "run"
+    assert main(["run", str(scene_copy), "--model", "reduced", "--out", str(out), "--vtk", "--quiet",
+                 "--set", "time.end=0.5"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    built = ReducedModel.from_scene(flexdyn.load_scene(scene_copy), build_motion(flexdyn.load_scene(scene_copy)))
+    assert summary["dofs"] == built.ndof and summary["status"] == "ok"
+    assert "does not match" not in summary["message"]
+    assert (out / "history.csv").read_text().startswith("t,tip.u,tip.v,tip.w")
+    vtu = sorted((out / "vtk").glob("*.vtu"))[-1].read_text()
+    assert all(name in vtu for name in ("displacement", "pk2_stress", "von_mises"))
+
+
+def test_a_file_that_does_not_match(scene_copy, tmp_path):
+    """The default file from another mesh is rebuilt with a message; given explicitly, exit 2."""
+    other = tmp_path / "other.npz"
+    assert main(["reduce", str(scene_copy), "--out", str(other), "--quiet", "--set", "solid.elements=5"]) == 0
+    default_file(flexdyn.load_scene(scene_copy)).write_bytes(other.read_bytes())
+    scene = flexdyn.load_scene(scene_copy)
+    model = build_model(scene, "reduced", build_motion(scene))
+    assert any("does not match this scene: its mesh" in w and "rebuilt" in w for w in model.warnings)
+    with pytest.raises(SceneError, match="reduced.file.*does not match.*mesh"):
+        build_model(scene.replace(f'reduced.file="{other}"'), "reduced", build_motion(scene))
+    assert main(["run", str(scene_copy), "--model", "reduced", "--quiet", "--out", str(tmp_path / "o"),
+                 "--set", f'reduced.file="{other}"']) == 2
+
+
+def test_more_modes_than_the_mesh_has_is_exit_2(scene_copy, capsys):
+    assert main(["reduce", str(scene_copy), "--modes", "100000", "--quiet"]) == 2
+    assert "reduced.modes" in capsys.readouterr().err
