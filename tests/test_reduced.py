@@ -12,9 +12,12 @@
   (the membrane strain of a bending mode has no axial shape to relax into), and with the linear
   theory the reduced beam diverges, as the linear theory does;
 * the Jacobi integral kept by the energy scheme at constant spin;
-* the file contract: flexdyn reduce, reuse when the file matches, rebuild with a message, exit 2.
+* the file contract: flexdyn reduce, reuse when the file matches, rebuild with a message, exit 2;
+* ECSW: the element selection is Lawson-Hanson's NNLS (scipy's) and its weighted elements
+  reproduce the exact reduced force to its tolerance.
 """
 
+import functools
 import json
 from pathlib import Path
 
@@ -27,6 +30,7 @@ from flexdyn.cli import main
 from flexdyn.errors import SceneError
 from flexdyn.kinematics.motion import SpinUp
 from flexdyn.models.reduced import ReducedModel, project
+from flexdyn.models.reduced.ecsw import TOLERANCE, sparse_nnls
 from flexdyn.models.reduced.store import default_file
 from flexdyn.solvers.integrator import Scheme, StepStats, integrate
 
@@ -109,11 +113,17 @@ def test_example3_critical_speed_from_the_reduced_modes():
     assert 0 <= wc / EX3_SOLID_CRITICAL - 1 < 1e-5
 
 
-def _ex1(model, clamp, **overrides):
+@functools.cache
+def _run(model, clamp, overrides=()):
     scene = flexdyn.load_scene(EX1, **{"solid.elements": 8, "time.step": 0.02, "solid.clamp": clamp,
-                                       "output.plot": False, **overrides})
+                                       "output.plot": False, **dict(overrides)})
     result = flexdyn.run(scene, model=model)
     return result, result.probes["tip"][:, 1].min()
+
+
+def _ex1(model, clamp, **overrides):
+    """Example 1 on 8 hex2 elements, step 0.02 s: ``(result, peak tip v)``, each case run once."""
+    return _run(model, clamp, tuple(sorted(overrides.items())))
 
 
 @pytest.mark.slow
@@ -139,6 +149,16 @@ def test_without_second_order_vectors_the_reduction_fails():
     assert locked.status == "ok" and abs(peak_none) < 0.2 * abs(peak)
     linear, _ = _ex1("reduced", "sliding", **{"reduced.derivatives": "none", "terms.strain": "linear"})
     assert linear.status == "diverged"
+
+
+@pytest.mark.slow
+def test_spinning_disk_against_the_full_solid():
+    """The steel disk (meshes/disk_hex.msh, 9216 unknowns) spun up to 300 rad/s, the first 0.02 s:
+    the reduced rim displacements (29 coordinates) against the full solid's run."""
+    scene = flexdyn.load_scene(EXAMPLES / "spinning_disk.toml", **{"time.end": 0.02, "output.plot": False})
+    full, reduced = (flexdyn.run(scene, model=m).probes["rim"] for m in ("solid", "reduced"))
+    for c in (0, 1):  # radial (centrifugal stretch) and tangential (Euler lag)
+        assert np.abs(reduced[:, c] - full[:, c]).max() < 1e-3 * np.abs(full[:, c]).max()
 
 
 def test_energy_scheme_keeps_the_jacobi_integral():
@@ -201,3 +221,30 @@ def test_a_file_that_does_not_match(scene_copy, tmp_path):
 def test_more_modes_than_the_mesh_has_is_exit_2(scene_copy, capsys):
     assert main(["reduce", str(scene_copy), "--modes", "100000", "--quiet"]) == 2
     assert "reduced.modes" in capsys.readouterr().err
+
+
+def test_sparse_nnls_is_lawson_hanson():
+    """Run to a zero tolerance, the early-stopped active set is scipy's NNLS solution."""
+    from scipy.optimize import nnls
+
+    rng = np.random.default_rng(3)
+    G, b = rng.random((40, 25)), rng.random(40) - 0.2
+    x, residual = sparse_nnls(G, b, 0.0)
+    reference, norm = nnls(G, b)
+    np.testing.assert_allclose(x, reference, atol=1e-10)
+    assert residual == pytest.approx(norm / np.linalg.norm(b), rel=1e-9)
+
+
+def test_ecsw_weighted_elements_reproduce_the_force():
+    """ECSW on 40 elements with a small basis: fewer elements, the reduced force at a 3 % deflection
+    within 10 times the training tolerance of the exact projection, and non-negative weights."""
+    _, solid = solid_of(EX1, **{"solid.elements": 40, "solid.clamp": "sliding"})
+    exact = ReducedModel.build(solid, 2, "loads")
+    hyper = ReducedModel.build(solid, 2, "loads", quadrature="ecsw")
+    assert hyper.hyper["elements"] < 40 and hyper.hyper["residual"] <= TOLERANCE
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        eta = rng.standard_normal(exact.ndof)
+        eta *= 0.03 * solid.size / exact.max_displacement(eta)
+        f, f_ecsw = exact.elastic.force(eta)[0], hyper.elastic.force(eta)[0]
+        assert np.linalg.norm(f_ecsw - f) < 10 * TOLERANCE * np.linalg.norm(f)

@@ -328,6 +328,11 @@ PARAMETERS = (
     Parameter("reduced.speed", "float", 0.0, "rad/s",
               "Constant spin about the motion's axis of the state the reduced basis is computed about "
               "(0: the body at rest)."),
+    Parameter("reduced.quadrature", "str", "exact", "",
+              "Quadrature of the reduced elastic tensors: exact (every element; the build costs about "
+              "6 n_points (N(N+1)/2)^2 flops) or ecsw (energy-conserving sampling and weighting: a few "
+              "elements with non-negative weights fitted to training forces, for large meshes).",
+              choices=("exact", "ecsw")),
     Parameter("reduced.file", "str", "", "",
               "A saved reduced model (flexdyn reduce) to use; it must match the scene's mesh, material, "
               "supports, loads and [reduced] keys. Empty: SCENE.reduced.npz next to the scene when it "

@@ -28,6 +28,7 @@ import numpy as np
 
 from ...solvers.equilibrium import deflected_equilibrium
 from .basis import build_basis, skew
+from .ecsw import ecsw_kernel
 from .tensors import ElasticTensors, project
 
 __all__ = ["ReducedModel", "operators"]
@@ -75,14 +76,22 @@ class ReducedModel:
         self.warnings = list(solid.warnings) + list(warnings)
         self._probe = np.column_stack([solid.probe(Phi[:, j]).ravel() for j in range(self.ndof)])
         H = np.stack([solid.kernel.displacement_gradient(self.fields[..., j]) for j in range(self.ndof)], axis=-1)
-        self._gradients = np.ascontiguousarray(H.reshape(-1, 9, self.ndof).transpose(1, 0, 2))  # (9, points, N)
+        self._gradients = np.ascontiguousarray(H.reshape(-1, 9, n).transpose(1, 0, 2)).reshape(-1, n)  # (9 points, N)
+        self._nodal = self.fields.reshape(-1, n)  # (3 nnodes, N)
 
     @classmethod
-    def build(cls, solid, modes, derivatives="static", speed=0.0, warnings=()):
-        """Basis and tensors from the full solid (:func:`flexdyn.models.reduced.basis.build_basis`)."""
+    def build(cls, solid, modes, derivatives="static", speed=0.0, warnings=(), quadrature="exact"):
+        """Basis and tensors from the full solid (:func:`flexdyn.models.reduced.basis.build_basis`);
+        ``quadrature``: the tensors on every element ("exact") or on the elements and weights of
+        :func:`flexdyn.models.reduced.ecsw.ecsw_kernel` ("ecsw"), whose choice is in ``model.hyper``."""
         basis = build_basis(solid, modes, derivatives, speed, solid.motion.axis)
-        model = cls(solid, basis.vectors, warnings=warnings)
-        model.basis = basis
+        elastic, hyper = None, None
+        if quadrature == "ecsw":
+            fields = np.stack([solid.field(basis.vectors[:, j]) for j in range(basis.vectors.shape[1])])
+            weighted, hyper = ecsw_kernel(solid.kernel, fields, solid.size)
+            elastic = project(weighted, fields)
+        model = cls(solid, basis.vectors, elastic, warnings=warnings)
+        model.basis, model.hyper = basis, hyper
         return model
 
     @classmethod
@@ -140,17 +149,14 @@ class ReducedModel:
 
     def max_displacement(self, q):
         """Largest nodal displacement magnitude of the full field (m)."""
-        U = self.fields @ q
+        U = (self._nodal @ q).reshape(-1, 3)
         return float(np.sqrt(np.max(np.einsum("ij,ij->i", U, U))))
 
     def smallest_jacobian(self, q):
         """The smallest ``det F`` over the quadrature points (:meth:`SolidModel.smallest_jacobian`)."""
         if self.solid.strain == "linear":
             return None
-        a, b, c = (self._gradients[3 * i:3 * i + 3] @ q for i in range(3))  # rows of H at every point
-        a[0] += 1.0
-        b[1] += 1.0
-        c[2] += 1.0
+        a, b, c = (self._gradients @ q).reshape(3, 3, -1) + np.eye(3)[:, :, None]  # the rows of F
         det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
         return float(det.min())
 

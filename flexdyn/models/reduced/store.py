@@ -5,7 +5,7 @@ tensors, the vibration frequencies, what each basis vector is, the scene it
 came from (its path and resolved parameters) with a reference to its mesh,
 and a fingerprint: hashes of the mesh (node positions, elements, quadrature),
 the material, the supports, the applied loads and the basis recipe
-(``reduced.modes``, ``derivatives``, ``speed``, the spin axis and whether
+(``reduced.modes``, ``derivatives``, ``speed``, ``quadrature``, the spin axis and whether
 the base translates).  A file matches a scene when every hash agrees.
 
 ``reduced.file`` empty means the default file next to the scene
@@ -42,7 +42,7 @@ def fingerprint(scene, solid):
     """What a saved model must share with the scene: part name -> hash."""
     r = scene.reduced
     kernel = solid.kernel
-    recipe = json.dumps([r.modes, r.derivatives, r.speed, list(solid.motion.axis), translates(solid)])
+    recipe = json.dumps([r.modes, r.derivatives, r.speed, r.quadrature, list(solid.motion.axis), translates(solid)])
     return {
         "mesh": _hash(solid.X, kernel.nodes, kernel.w),
         "material": _hash([solid.density, *solid.lame], [scene.terms.strain == "linear"],
@@ -96,7 +96,7 @@ def _from_arrays(solid, arrays, warnings=()):
 def build_reduced(scene, solid, warnings=()):
     """A reduced model built anew from the full solid and the scene's ``[reduced]`` table."""
     r = scene.reduced
-    return ReducedModel.build(solid, r.modes, r.derivatives, r.speed, warnings)
+    return ReducedModel.build(solid, r.modes, r.derivatives, r.speed, warnings, r.quadrature)
 
 
 def reduced_from_scene(scene, motion):

@@ -13,8 +13,11 @@ polynomial with constant coefficients:
 
     f_i = K_ij eta_j + B_ijk eta_j eta_k + T_ijkl eta_j eta_k eta_l,
     K_ij   = int L_i : C : L_j,
-    B_ijk  = sym_jk ( 1/2 L_i : C : Q_jk + Q_ik : C : L_j ),
-    T_ijkl = sym_jkl  1/2 Q_il : C : Q_jk.
+    B_ijk  = sym_jk ( 1/2 L_i : C : Q_jk + Q_ik : C : L_j ) = (A_ijk + A_jik + A_kij)/2,
+    T_ijkl = sym_jkl  1/2 Q_il : C : Q_jk = (D_ijkl + D_ikjl + D_iljk)/6,
+
+with ``A_ijk = int L_i : C : Q_jk`` and ``D_iljk = int Q_il : C : Q_jk`` (both
+tensors are fully symmetric: they are derivatives of the quartic energy).
 
 They are summed over the quadrature points of the mesh (the elements' own
 rule, so the projection is exact: ``f(eta) = Phi^T f_full(Phi eta)`` to
@@ -24,9 +27,9 @@ is the sum of its two parts, each on its rule.  The linear theory keeps only
 ``K``.  The reduced force derives from the energy
 ``W = K eta eta / 2 + B eta^3 / 3 + T eta^4 / 4``.
 
-Cost: the cubic tensor has ``N^4`` entries and takes ``~ 9 n_points N^4`` flops
-to build; :data:`LARGEST` is the largest ``N`` for which it is built (beyond it
-a hyper-reduced quadrature would be needed, which is not implemented).
+Cost: the cubic tensor has ``P^2 = (N(N+1)/2)^2`` distinct entries and takes
+``~ 6 n_points P^2`` flops to build; :data:`LARGEST` is the largest ``N`` for
+which it is built.
 """
 
 import numpy as np
@@ -35,7 +38,7 @@ from ...errors import SceneError
 
 __all__ = ["ElasticTensors", "project", "LARGEST"]
 
-#: Largest number of reduced coordinates for the dense cubic tensor (60^4 doubles: 104 MB).
+#: Largest number of reduced coordinates for the cubic tensor (1830^2 doubles: 27 MB).
 LARGEST = 60
 _BLOCK = 2.0e7  #: doubles per quadrature block of the Q products
 
@@ -46,14 +49,17 @@ class ElasticTensors:
     ``B`` and ``T`` derive from the quartic energy ``W``, so they are symmetric in all their
     indices: only the entries with ``i <= j`` (rows) and ``k <= l`` (columns) are kept, and the
     tangent ``J = K + 2 B eta + 3 T eta eta`` is assembled as a symmetric matrix from
-    ``N(N+1)/2`` rows; the force is ``f = (K + B eta + T eta eta) eta``.  For ``N = 30`` that
+    ``P = N(N+1)/2`` rows; the force is ``f = (K + B eta + T eta eta) eta``.  For ``N = 30`` that
     is a 465 x 465 product per evaluation instead of ``N^4 = 810 000`` multiplications.
 
     Parameters
     ----------
     linear : (N, N) array
-    quadratic : (N, N, N) array, symmetric
-    cubic : (N, N, N, N) array, symmetric
+        ``K``.
+    quadratic : (P, N) array
+        ``B_ijk`` for the pairs ``i <= j`` (``numpy.triu_indices`` order) and every ``k``.
+    cubic : (P, P) array
+        ``T_ijkl`` for the pairs ``i <= j`` and ``k <= l``.
     """
 
     def __init__(self, linear, quadratic, cubic):
@@ -61,15 +67,14 @@ class ElasticTensors:
         self.linear, self.quadratic, self.cubic = linear, quadratic, cubic
         self._i, self._j = np.triu_indices(n)
         twice = np.where(self._i == self._j, 1.0, 2.0)  # multiplicity of eta_k eta_l, k <= l
-        self._b = np.ascontiguousarray(quadratic[self._i, self._j])  # (P, N)
-        self._t = np.ascontiguousarray(cubic[self._i, self._j][:, self._i, self._j] * twice)  # (P, P)
+        self._t = np.ascontiguousarray(cubic * twice)
         self._n = n
 
     def _parts(self, eta):
         """``B eta`` and ``T eta eta`` as (N, N) symmetric matrices."""
         n, i, j = self._n, self._i, self._j
         b, t = np.empty((n, n)), np.empty((n, n))
-        b[i, j] = b[j, i] = self._b @ eta
+        b[i, j] = b[j, i] = self.quadratic @ eta
         t[i, j] = t[j, i] = self._t @ (eta[i] * eta[j])
         return b, t
 
@@ -90,8 +95,20 @@ def _parts(kernel):
     return [(p.g, p.w, p.lam, p.mu) for p in getattr(kernel, "parts", (kernel,))]
 
 
+_VOIGT = (np.array([0, 1, 2, 0, 0, 1]), np.array([0, 1, 2, 1, 2, 2]))  #: components of a symmetric 3x3
+_DOUBLE = np.array([1.0, 1.0, 1.0, 2.0, 2.0, 2.0])  #: A : B = sum_v A_v B_v DOUBLE_v
+
+
+def _stress(E, lam, mu):
+    """``C : E`` in the Voigt components of ``E`` (..., 6), off-diagonals doubled for the product."""
+    return (2 * mu * E + lam * E[..., :3].sum(axis=-1, keepdims=True) * (_DOUBLE <= 1)) * _DOUBLE
+
+
 def project(kernel, fields):
     """The reduced tensors of an elastic kernel on the basis ``fields``.
+
+    Only the pairs ``j <= k`` of ``Q_jk`` are formed, in the six components of a
+    symmetric tensor, so the cubic tensor costs ``~ 6 n_points P^2`` flops (``P = N(N+1)/2``).
 
     Parameters
     ----------
@@ -107,29 +124,30 @@ def project(kernel, fields):
     if n > LARGEST:
         raise SceneError(f"{n} reduced coordinates: the cubic tensor is built up to {LARGEST} "
                          "(N^4 entries); take fewer modes", key="reduced.modes")
-    K, B, T = np.zeros((n, n)), np.zeros((n, n, n)), np.zeros((n, n, n, n))
-    eye = np.eye(3)
+    I, J = np.triu_indices(n)
+    pairs = I.size
+    index = np.empty((n, n), dtype=int)
+    index[I, J] = index[J, I] = np.arange(pairs)
+    K, A, D = np.zeros((n, n)), np.zeros((n, pairs)), np.zeros((pairs, pairs))
     for g, w, lam, mu in _parts(kernel):
-        H = np.einsum("jeai,egak->jegik", fields[:, kernel.nodes], g, optimize=True)
-        H = H.reshape(n, -1, 3, 3)  # (N, points, 3, 3)
+        H = np.einsum("jeai,egak->jegik", fields[:, kernel.nodes], g, optimize=True).reshape(n, -1, 3, 3)
         w = w.ravel()
-        block = max(1, int(_BLOCK // (9 * n * n)))
+        block = max(1, int(_BLOCK // (6 * pairs)))
         for s in range(0, w.size, block):
-            Hs, ws = H[:, s:s + block], w[s:s + block]
-            L = 0.5 * (Hs + np.swapaxes(Hs, -1, -2))
-            CL = 2 * mu * L + lam * np.trace(L, axis1=-2, axis2=-1)[..., None, None] * eye
-            Lf, CLw = L.reshape(n, -1), (ws[:, None, None] * CL).reshape(n, -1)
-            K += CLw @ Lf.T
+            Hs, ws = H[:, s:s + block], w[s:s + block, None]
+            L = 0.5 * (Hs + np.swapaxes(Hs, -1, -2))[..., _VOIGT[0], _VOIGT[1]]  # (N, b, 6)
+            CLw = ws * _stress(L, lam, mu)
+            K += CLw.reshape(n, -1) @ L.reshape(n, -1).T
             if kernel.linear:
                 continue
-            HtH = np.einsum("jqai,kqab->jkqib", Hs, Hs, optimize=True)
-            Q = 0.5 * (HtH + np.swapaxes(HtH, 0, 1))
-            A = (CLw @ Q.reshape(n * n, -1).T).reshape(n, n, n)  # A_ijk = int L_i : C : Q_jk
-            B += 0.5 * A + A.transpose(1, 0, 2)
-            CQ = 2 * mu * Q + lam * np.trace(Q, axis1=-2, axis2=-1)[..., None, None] * eye
-            CQw = (ws[:, None, None] * CQ).reshape(n * n, -1)
-            D = (CQw @ Q.reshape(n * n, -1).T).reshape(n, n, n, n)  # D_iljk = int Q_il : C : Q_jk
-            T += 0.5 * D.transpose(0, 2, 3, 1)
-    B = 0.5 * (B + B.transpose(0, 2, 1))
-    T = (T + T.transpose(0, 2, 3, 1) + T.transpose(0, 3, 1, 2)) / 3.0
+            HtH = np.einsum("pqai,pqab->pqib", Hs[I], Hs[J], optimize=True)
+            Q = 0.5 * (HtH + np.swapaxes(HtH, -1, -2))[..., _VOIGT[0], _VOIGT[1]]  # (P, b, 6): Q_jk, j <= k
+            Qf = Q.reshape(pairs, -1)
+            A += CLw.reshape(n, -1) @ Qf.T  # A_i(jk) = int L_i : C : Q_jk
+            D += (ws * _stress(Q, lam, mu)).reshape(pairs, -1) @ Qf.T  # D_(il)(jk) = int Q_il : C : Q_jk
+    # the fully symmetric B_ijk = (A_i(jk) + A_j(ik) + A_k(ij))/2, T_ijkl = (D_(ij)(kl) + D_(ik)(jl) + D_(il)(jk))/6
+    k = np.arange(n)
+    B = 0.5 * (A[I[:, None], index[J][:, k]] + A[J[:, None], index[I][:, k]] + A[:, index[I, J]].T)
+    Ic, Jc, Kc, Lc = I[:, None], J[:, None], I[None, :], J[None, :]
+    T = (D + D[index[Ic, Kc], index[Jc, Lc]] + D[index[Ic, Lc], index[Jc, Kc]]) / 6.0
     return ElasticTensors(K, B, T)
