@@ -4,7 +4,8 @@
 
 For each clamp the full solid runs once, then the reduced model with ``reduced.modes`` = each of
 ``--modes`` (``reduced.derivatives = "static"``: modes, frame-load responses, static derivatives)
-and, at the largest, with "loads" and "none" (what the second-order vectors add).  Columns:
+and, at the largest, with ECSW (``reduced.quadrature = "ecsw"``), and with "loads" and "none" (what the
+second-order vectors add).  Columns:
 coordinates N, the set-up (full solid assembly, basis, tensors; wall s), the 0-20 s time loop
 (wall s, from summary.json: wall_s - setup_s), the CPU seconds of the whole run (less sensitive
 to a loaded machine), the peak tip v and its relative error against the full solid, and the cost
@@ -51,20 +52,23 @@ def main():
     args = parser.parse_args()
     print(f"# {SCENE}, {args.elements} hex2 elements, dt 0.01 s, Newmark (trapezoidal); "
           f"{platform.node()}, {platform.processor() or platform.machine()}")
-    cases = [(m, "static") for m in args.modes] + [(max(args.modes), d) for d in ("loads", "none")]
+    top = max(args.modes)
+    cases = [(m, "static", "exact") for m in args.modes] + [(top, "static", "ecsw")] + [
+        (top, d, "exact") for d in ("loads", "none")]
     for clamp in args.clamps:
         _, full = run("solid", clamp, args.elements)
         print(f"\n## clamp {clamp}: full solid {full['N']} dofs, peak tip v {full['peak']:.7f} m at "
               f"{full['t_peak']:.2f} s, set-up {full['setup_s']:.2f} s, loop {full['loop_s']:.1f} s, "
               f"cpu {full['cpu_s']:.1f} s, {full['status']}")
-        print("| modes | derivatives | N | set-up s | loop 0-20 s (wall s) | run cpu s | peak tip v (m) | error "
-              "| force+tangent us | status |")
-        print("|---|---|---|---|---|---|---|---|---|---|")
-        for modes, derivatives in cases:
-            scene, r = run("reduced", clamp, args.elements, **{"reduced.modes": modes,
+        print("| modes | derivatives | quadrature | N | set-up s | loop 0-20 s (wall s) | run cpu s | peak tip v (m) "
+              "| error | force+tangent us | status |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|")
+        for modes, derivatives, quadrature in cases:
+            scene, r = run("reduced", clamp, args.elements, **{"reduced.modes": modes, "reduced.quadrature": quadrature,
                                                                 "reduced.derivatives": derivatives})
             error = r["peak"] / full["peak"] - 1
-            print(f"| {modes} | {derivatives} | {r['N']} | {r['setup_s']:.2f} | {r['loop_s']:.2f} | {r['cpu_s']:.2f} "
+            print(f"| {modes} | {derivatives} | {quadrature} | {r['N']} | {r['setup_s']:.2f} | {r['loop_s']:.2f} "
+                  f"| {r['cpu_s']:.2f} "
                   f"| {r['peak']:.7f} | {error:+.2e} | {evaluation_us(scene):.0f} | {r['status']} |", flush=True)
 
 

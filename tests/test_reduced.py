@@ -107,10 +107,12 @@ def test_example3_critical_speed_from_the_reduced_modes():
     """Example 3 (20 hex2, sliding clamp): the reduced model's critical speed against the full
     solid's 3.23801 rad/s; a Ritz basis is stiffer, so it lies at or above it."""
     scene = flexdyn.load_scene(EX3, **{"solid.elements": 20, "solid.clamp": "sliding"})
-    r = flexdyn.modes(scene, model="reduced", omegas="3:3.5:2", count=2)
+    r = flexdyn.modes(scene, model="reduced", omegas="0:3.5:8", count=6)
     wc = r.critical["critical_omega"]
     assert r.dofs <= 30
     assert 0 <= wc / EX3_SOLID_CRITICAL - 1 < 1e-5
+    assert np.all(r.growth[r.omegas < wc] == 0.0)  # a conservative gyroscopic system: neutral oscillations
+    assert r.critical["flutter"]["first_omega"] is None
 
 
 @functools.cache

@@ -179,7 +179,10 @@ def _eigen_dense(K, C, M, vectors=False):
 
     n = K.shape[0]
     Z, I = np.zeros((n, n)), np.eye(n)
-    out = eig(np.block([[Z, I], [-K, -C]]), np.block([[I, Z], [Z, M]]), right=vectors)
+    if np.array_equal(M, I):  # a mass-orthonormal model: the standard problem, which LAPACK balances
+        out = eig(np.block([[Z, I], [-K, -C]]), right=vectors)  # (QZ loses 1e-5 on a reduced solid's stiff K)
+    else:
+        out = eig(np.block([[Z, I], [-K, -C]]), np.block([[I, Z], [Z, M]]), right=vectors)
     lam, X = (out[0], out[1][:n]) if vectors else (out, None)
     finite = np.isfinite(lam)
     return lam[finite], (X[:, finite] if vectors else None)

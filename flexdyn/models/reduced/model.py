@@ -31,7 +31,10 @@ from .basis import build_basis, skew
 from .ecsw import ecsw_kernel
 from .tensors import ElasticTensors, project
 
-__all__ = ["ReducedModel", "operators"]
+__all__ = ["ReducedModel", "operators", "ORTHONORMAL"]
+
+#: Largest entry of ``Phi^T M Phi - I`` for which the reduced mass is taken as the identity.
+ORTHONORMAL = 1e-10
 
 
 def operators(solid, Phi):
@@ -68,8 +71,10 @@ class ReducedModel:
         self.fields = np.stack([solid.field(Phi[:, j]) for j in range(self.ndof)], axis=-1)  # (nnodes, 3, N)
         self.elastic = elastic or project(solid.kernel, np.moveaxis(self.fields, -1, 0))
         self.G, self.h, self.b, self.load = ops or operators(solid, Phi)
-        self.mass = np.einsum("ccjk->jk", self.G)
         n = self.ndof
+        self.mass = np.einsum("ccjk->jk", self.G)
+        if np.abs(self.mass - np.eye(n)).max() <= ORTHONORMAL:  # the basis is mass-orthonormal: M = I exactly
+            self.mass = np.eye(n)
         self._G9, self._h9 = self.G.reshape(9, n * n), self.h.reshape(9, n)  # one product per factor
         self.terms, self.probe_names = solid.terms, solid.probe_names
         self._on = set(self.terms)
