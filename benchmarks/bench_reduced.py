@@ -3,7 +3,7 @@
     python benchmarks/bench_reduced.py [--clamps sliding full] [--modes 2 3 4 6] [--elements 20]
 
 For each clamp the full solid runs once, then the reduced model with ``reduced.modes`` = each of
-``--modes`` (``reduced.derivatives = "static"``: modes, frame-load responses, static derivatives)
+``--modes`` (``reduced.derivatives = "static"``: modes, frame-load responses and their Krylov vectors, static derivatives)
 and, at the largest, with ECSW (``reduced.quadrature = "ecsw"``), and with "loads" and "none" (what the
 second-order vectors add).  Columns:
 coordinates N, the set-up (full solid assembly, basis, tensors; wall s), the 0-20 s time loop

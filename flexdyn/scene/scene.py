@@ -317,7 +317,7 @@ PARAMETERS = (
     Parameter("solid.quadrature", "int", 0, "",
               "Exactness order of the quadrature per element; 0 chooses (hex2, hexs2: 5, i.e. 27 points; "
               "tetp2: 4; hex1: 3; tetp1: 2).", _NON_NEGATIVE),
-    Parameter("reduced.modes", "int", 6, "",
+    Parameter("reduced.modes", "int", 4, "",
               "Vibration modes of the reduced solid (--model reduced; flexdyn reduce --modes): the lowest "
               "about the reference state; at most the mesh's free coordinates less one.", _COUNT),
     Parameter("reduced.derivatives", "str", "static", "",

@@ -12,7 +12,10 @@ softening ``[w~]^2`` in ``K``).  With ``K`` and ``M`` there, the basis is, in or
    and the Euler load ``m1 [k~]`` about the spin axis ``k`` (Eq. 44's terms on
    ``r0``, whatever the motion, so that one basis serves a run and a mode sweep),
    the base translation (three directions, when the base translates or gravity
-   acts), the applied loads, and the steady state ``u_s`` itself.  A
+   acts), the applied loads, then for each of them the second Krylov vector
+   ``K^-1 M K^-1 f`` (load-dependent Ritz vectors, Wilson, Yuan & Dickens 1982:
+   the first dynamic correction of the quasi-static response, and the spin
+   softening ``(K - w^2 M)^-1 f`` to first order in ``w^2``), and the steady state ``u_s`` itself.  A
    spinning beam's stiffening is the axial stress of the centrifugal stretch; the
    stretch is axial, orthogonal to every low bending mode, so without these
    vectors the reduced body cannot carry it;
@@ -182,6 +185,7 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axis=(0.0, 0.0, 1
     vectors, kinds = list(phi.T), ["mode"] * modes
     if derivatives != "none":
         loads = [lu.solve(f) for f in _frame_loads(solid, axis)]
+        loads += [lu.solve(M @ x) for x in loads]  # the second Krylov vectors: softening and first dynamic correction
         vectors += loads + ([steady] if speed else [])
         kinds += ["load"] * len(loads) + (["steady"] if speed else [])
     if derivatives == "static":

@@ -78,11 +78,13 @@ class ReducedModel:
         self._G9, self._h9 = self.G.reshape(9, n * n), self.h.reshape(9, n)  # one product per factor
         self.terms, self.probe_names = solid.terms, solid.probe_names
         self._on = set(self.terms)
+        self._frame_key = None
         self.warnings = list(solid.warnings) + list(warnings)
         self._probe = np.column_stack([solid.probe(Phi[:, j]).ravel() for j in range(self.ndof)])
         H = np.stack([solid.kernel.displacement_gradient(self.fields[..., j]) for j in range(self.ndof)], axis=-1)
         self._gradients = np.ascontiguousarray(H.reshape(-1, 9, n).transpose(1, 0, 2)).reshape(-1, n)  # (9 points, N)
         self._nodal = self.fields.reshape(-1, n)  # (3 nnodes, N)
+        self._gradient_norms = np.sqrt((H**2).sum(axis=(2, 3))).reshape(-1, n).max(axis=0)  # max_points |H_j|_F
 
     @classmethod
     def build(cls, solid, modes, derivatives="static", speed=0.0, warnings=(), quadrature="exact"):
@@ -114,7 +116,10 @@ class ReducedModel:
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual (N per coordinate) and the dense ``cq dR/dq + cv dR/dv + ca dR/da``."""
-        return self.evaluate_frame(self.solid.factors_in(self.motion.frame(t)), q, v, a, cq, cv, ca, tangent)
+        if self._frame_key != (t, self.motion):  # Newton evaluates each time several times
+            self._frame_key = (t, self.motion)
+            self._frame = self._frame_operators(self.solid.factors_in(self.motion.frame(t)))
+        return self._evaluate(self._frame, q, v, a, cq, cv, ca, tangent)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a given :class:`flexdyn.kinematics.motion.FrameState`."""
@@ -122,10 +127,17 @@ class ReducedModel:
 
     def evaluate_frame(self, factors, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` with the solid's frame factors (:meth:`SolidModel.frame_factors`) given."""
+        return self._evaluate(self._frame_operators(factors), q, v, a, cq, cv, ca, tangent)
+
+    def _frame_operators(self, factors):
+        """The reduced Coriolis operator, the operator on ``eta`` and the constant forces of a frame."""
         coriolis, on_d, on_r0, base = factors
-        C, D = self._operator(coriolis), self._operator(on_d)
+        return self._operator(coriolis), self._operator(on_d), on_r0.ravel() @ self._h9 + base @ self.b - self.load
+
+    def _evaluate(self, frame, q, v, a, cq, cv, ca, tangent):
+        C, D, constant = frame
         inertia = "relative_inertia" in self._on
-        r = C @ v + D @ q + on_r0.ravel() @ self._h9 + base @ self.b - self.load
+        r = C @ v + D @ q + constant
         if inertia:
             r += self.mass @ a
         J = None
@@ -158,9 +170,15 @@ class ReducedModel:
         return float(np.sqrt(np.max(np.einsum("ij,ij->i", U, U))))
 
     def smallest_jacobian(self, q):
-        """The smallest ``det F`` over the quadrature points (:meth:`SolidModel.smallest_jacobian`)."""
+        """The smallest ``det F`` over the quadrature points (:meth:`SolidModel.smallest_jacobian`), or a
+        positive lower bound of it when no element can be inverted: with ``s = sum_j |q_j| max |H_j|_F``
+        (the largest gradient norm of each basis vector over the points), ``|H|_2 <= s`` everywhere,
+        and ``s < 1`` gives ``det F >= (1 - s)^3 > 0`` without evaluating the points."""
         if self.solid.strain == "linear":
             return None
+        bound = float(self._gradient_norms @ np.abs(q))
+        if bound < 0.5:
+            return (1.0 - bound) ** 3
         a, b, c = (self._gradients @ q).reshape(3, 3, -1) + np.eye(3)[:, :, None]  # the rows of F
         det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
         return float(det.min())
