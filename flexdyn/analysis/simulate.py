@@ -162,7 +162,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     ----------
     scene : Scene
         From :func:`flexdyn.load_scene`.
-    model : {"beam", "solid", "rigid"}
+    model : {"beam", "solid", "reduced", "rigid"}
         Which path.
     out : path, optional
         Folder for the output files; nothing is written when omitted.

@@ -4,7 +4,8 @@
 scene's ``[hub]`` (a prescribed spin: :class:`~flexdyn.models.beam.BeamModel`; a
 torque-driven hub: :class:`~flexdyn.models.hub.HubBeamModel`, free-floating:
 :class:`~flexdyn.models.free_beam.FreeBeamModel`), ``"solid"``
-(:class:`~flexdyn.models.solid.SolidModel`) or ``"rigid"``
+(:class:`~flexdyn.models.solid.SolidModel`), ``"reduced"`` (:class:`~flexdyn.models.reduced.ReducedModel`,
+the solid on a few modal coordinates) or ``"rigid"``
 (:class:`~flexdyn.models.rigid.RigidBody`), and builds it with its ``from_scene``.
 The classes are imported when chosen, so that a run can import them before its
 clock starts (:func:`model_class`) and time only its own work.
@@ -15,7 +16,7 @@ from ..errors import SceneError
 __all__ = ["MODELS", "model_class", "build_model"]
 
 #: The paths of a flexible body (``flexdyn run --model``; ``rigid`` is the rigid special case).
-MODELS = ("beam", "solid")
+MODELS = ("beam", "solid", "reduced")
 
 
 def model_class(scene, model):
@@ -36,9 +37,13 @@ def model_class(scene, model):
         from .rigid import RigidBody
 
         return RigidBody
-    if model == "solid" and scene.hub.torque != "prescribed":
+    if model in ("solid", "reduced") and scene.hub.torque != "prescribed":
         raise SceneError("a torque-driven hub needs the beam path (--model beam)", source=scene.source,
                          key="hub.torque")
+    if model == "reduced":
+        from .reduced import ReducedModel
+
+        return ReducedModel
     if model == "solid":
         from .solid import SolidModel
 

@@ -386,6 +386,15 @@ class SolidModel(DisplacementCoordinates):
 
     # -- the model interface --------------------------------------------------------
 
+    @property
+    def kernel(self):
+        """The elastic kernel (:class:`flexdyn.models.solid.elasticity.ElasticKernel` or ``SelectiveKernel``)."""
+        return self._elastic
+
+    def field(self, q):
+        """Nodal displacements (nnodes, 3) of the coordinates ``q``, zero on the supports."""
+        return self._full(q)
+
     def _full(self, q):
         out = np.zeros(3 * self.nodes)
         out[self._free] = q
@@ -417,21 +426,25 @@ class SolidModel(DisplacementCoordinates):
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual (N per coordinate) and the sparse ``cq dR/dq + cv dR/dv + ca dR/da``."""
         load = self.load if self.dead_load is None else self.applied_load(self.motion.attitude(t))
-        return self._evaluate_factors(self._frame_matrices(t), q, v, a, cq, cv, ca, tangent, load)
+        return self.evaluate_factors(self._frame_matrices(t), q, v, a, cq, cv, ca, tangent, load)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a frame state given rather than prescribed (a
         :class:`flexdyn.kinematics.motion.FrameState`): a frozen speed for the modes, or a frame
         whose motion is an unknown (:mod:`flexdyn.models.solid.free`)."""
-        factors = self._factors_of(frame.omega, frame.omega_dot, frame.base_acceleration, frame.attitude)
-        return self._evaluate_factors(factors, q, v, a, cq, cv, ca, tangent, self.applied_load(frame.attitude))
+        factors = self.factors_in(frame)
+        return self.evaluate_factors(factors, q, v, a, cq, cv, ca, tangent, self.applied_load(frame.attitude))
+
+    def factors_in(self, frame):
+        """:meth:`frame_factors` of a :class:`flexdyn.kinematics.motion.FrameState`, gravity included."""
+        return self._factors_of(frame.omega, frame.omega_dot, frame.base_acceleration, frame.attitude)
 
     def applied_load(self, attitude):
         """Nodal applied forces (nodes, 3), N, body components: the follower loads plus the dead loads
         turned by ``attitude`` (``A``: body components = ``A @`` inertial ones)."""
         return self.load if self.dead_load is None else self.load + self.dead_load @ attitude.T
 
-    def _evaluate_factors(self, factors, q, v, a, cq, cv, ca, tangent=True, load=None):
+    def evaluate_factors(self, factors, q, v, a, cq, cv, ca, tangent=True, load=None):
         """:meth:`evaluate` with the frame's factors (:meth:`frame_factors`); ``load``: the nodal
         applied forces (:meth:`applied_load`), the follower loads when omitted."""
         U, V, Acc = self._full(q), self._full(v), self._full(a)
@@ -542,6 +555,12 @@ class SolidModel(DisplacementCoordinates):
         """
         if shape == "none" or amplitude == 0.0:
             return np.zeros(self.ndof)
+        load, probe = self.holding_load(shape)
+        return deflected_equilibrium(self, load, probe, amplitude, t)
+
+    def holding_load(self, shape):
+        """``(load, probe)`` of :meth:`initial_displacement` (free coordinates): the shape of the
+        lateral holding load and the row whose product with ``q`` is the deflection it sets."""
         load = np.zeros((self.nodes, 3))
         if shape == "cantilever":
             fb = FacetBasis(self.mesh, self.basis.elem, facets=self._boundary("tip"), intorder=2)
@@ -554,7 +573,7 @@ class SolidModel(DisplacementCoordinates):
             nodes = np.flatnonzero(np.abs(x - nearest) < 1e-9 * np.ptp(x))
         probe = np.zeros((self.nodes, 3))
         probe[nodes, 1] = 1.0 / nodes.size
-        return deflected_equilibrium(self, load.ravel()[self._free], probe.ravel()[self._free], amplitude, t)
+        return load.ravel()[self._free], probe.ravel()[self._free]
 
     # -- VTK -------------------------------------------------------------------------------
 
