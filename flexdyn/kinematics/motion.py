@@ -104,10 +104,33 @@ class AxisSpin:
         """The frame's state at ``t`` (:class:`FrameState`)."""
         return FrameState(t, self.omega(t), self.omega_dot(t), self.attitude(t), self.base_acceleration(t))
 
+    def spin_parameters(self):
+        """``(kind, omega_s, T_s)`` of the rate law, for compiled time loops
+        (:func:`flexdyn.kinematics.compiled.spin`); None when the rate has no compiled form."""
+        return None
+
     def describe(self):
         """Plain-data description for run summaries."""
         return {"kind": type(self).__name__, "axis": self.axis.tolist(),
                 "base_acceleration": self._origin_acceleration.tolist()}
+
+
+#: Rate laws with a compiled form: the kinds of :meth:`AxisSpin.spin_parameters`.
+CONSTANT, SPINUP = 0.0, 1.0
+
+
+def spinup_rate(omega_s, Ts, t):
+    """Rate (rad/s) of the spin-up of Eq. (68) at time ``t``."""
+    if t >= Ts:
+        return omega_s
+    return omega_s / Ts * (t - Ts / (2 * math.pi) * math.sin(2 * math.pi * t / Ts))
+
+
+def spinup_acceleration(omega_s, Ts, t):
+    """Angular acceleration (rad/s^2) of the spin-up of Eq. (68): the derivative of :func:`spinup_rate`."""
+    if t >= Ts:
+        return 0.0
+    return omega_s / Ts * (1.0 - math.cos(2 * math.pi * t / Ts))
 
 
 class SpinUp(AxisSpin):
@@ -126,16 +149,13 @@ class SpinUp(AxisSpin):
         self.spinning = self.accelerating = self.omega_s != 0.0
 
     def rate(self, t):
-        Ts = self.spinup_time
-        if t >= Ts:
-            return self.omega_s
-        return self.omega_s / Ts * (t - Ts / (2 * math.pi) * math.sin(2 * math.pi * t / Ts))
+        return spinup_rate(self.omega_s, self.spinup_time, t)
 
     def acceleration(self, t):
-        Ts = self.spinup_time
-        if t >= Ts:
-            return 0.0
-        return self.omega_s / Ts * (1.0 - math.cos(2 * math.pi * t / Ts))
+        return spinup_acceleration(self.omega_s, self.spinup_time, t)
+
+    def spin_parameters(self):
+        return np.array([SPINUP, self.omega_s, self.spinup_time])
 
     def angle(self, t):
         Ts = self.spinup_time
@@ -163,6 +183,9 @@ class ConstantSpin(AxisSpin):
 
     def acceleration(self, t):
         return 0.0
+
+    def spin_parameters(self):
+        return np.array([CONSTANT, self.omega_s, 0.0])
 
     def angle(self, t):
         return self.omega_s * t

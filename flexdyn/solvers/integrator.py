@@ -55,7 +55,7 @@ from .newton import NewtonFailure, State, Tangent
 from .stepcontrol import StepController
 
 __all__ = ["Scheme", "State", "StepStats", "Tangent", "NewtonFailure", "initial_acceleration", "newton_step",
-           "integrate"]
+           "Advance", "integrate"]
 
 
 @dataclass(frozen=True)
@@ -185,6 +185,57 @@ class StepStats:
     failures: list = field(default_factory=list)
 
 
+class Advance:
+    """One step of :func:`integrate` with its failure path: ``advance(state, step)`` returns the new state.
+
+    A step whose Newton iterations fail is split in halves, at most
+    ``max_reductions`` times nested; then :class:`flexdyn.errors.SolverError`
+    is raised.  ``failure`` (a :class:`NewtonFailure`) says that the step was
+    already tried and failed (by the compiled loop of :mod:`flexdyn.solvers.blocks`):
+    the halving starts at once.  Counts go to ``stats``.
+    """
+
+    def __init__(self, model, scheme, stats, tangent, tolerance=1e-10, max_iterations=10, max_reductions=6,
+                 line_search=False):
+        self.model, self.scheme, self.stats, self.tangent = model, scheme, stats, tangent
+        self.tolerance, self.max_iterations, self.max_reductions = tolerance, max_iterations, max_reductions
+        self.line_search = line_search
+        self.stepper = scheme.stepper()
+        self.accept = getattr(model, "accept", lambda state: state)
+
+    def attempt(self, state, step):
+        """One step; when a kept factorization fails, once more with fresh tangents."""
+        options = (self.tolerance, self.max_iterations, self.tangent)
+        try:
+            return self.stepper(self.model, self.scheme, state, step, *options, line_search=self.line_search)
+        except NewtonFailure as failure:
+            self.tangent.invalidate()
+            if not self.tangent.reuse:
+                raise
+            self.stats.failures.append(f"{failure} (kept tangent; retried with fresh ones)")
+            return self.stepper(self.model, self.scheme, state, step, *options, fresh=True,
+                                line_search=self.line_search)
+
+    def __call__(self, state, step, depth=0, failure=None):
+        if failure is None:
+            try:
+                new, iterations = self.attempt(state, step)
+            except NewtonFailure as caught:
+                failure = caught
+            else:
+                self.stats.newton_iterations += iterations
+                self.stats.factorizations = self.tangent.factorizations
+                return self.accept(new)
+        self.stats.failures.append(str(failure))
+        if depth >= self.max_reductions:
+            raise SolverError(
+                f"{failure}; gave up after {depth} step halvings (smallest step {step:.3g} s)"
+            ) from failure
+        self.stats.step_reductions += 1
+        half = self(state, step / 2, depth + 1)
+        return self(half, step / 2, depth + 1)
+
+
 def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
               max_reductions=6, stats=None, reuse_tangent=None, line_search=False, error_tolerance=None):
     """Integrate from ``t0`` to ``t_end`` with nominal step ``h``; yield the state after each.
@@ -210,40 +261,9 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
     a0 = initial_acceleration(model, t0, q0, v0)
     if reuse_tangent is None:
         reuse_tangent = not isinstance(model.evaluate(t0, q0, v0, a0, 0.0, 0.0, 1.0)[1], np.ndarray)
-    tangent = Tangent(reuse_tangent)
-    accept = getattr(model, "accept", lambda state: state)
     state = State(t0, np.array(q0, float), np.array(v0, float), a0, a0.copy())
-    stepper = scheme.stepper()
-
-    def attempt(state, step):
-        """One step; when a kept factorization fails, once more with fresh tangents."""
-        try:
-            return stepper(model, scheme, state, step, tolerance, max_iterations, tangent,
-                           line_search=line_search)
-        except NewtonFailure as failure:
-            tangent.invalidate()
-            if not tangent.reuse:
-                raise
-            stats.failures.append(f"{failure} (kept tangent; retried with fresh ones)")
-            return stepper(model, scheme, state, step, tolerance, max_iterations, tangent, fresh=True,
-                           line_search=line_search)
-
-    def advance(state, step, depth=0):
-        try:
-            new, iterations = attempt(state, step)
-        except NewtonFailure as failure:
-            stats.failures.append(str(failure))
-            if depth >= max_reductions:
-                raise SolverError(
-                    f"{failure}; gave up after {depth} step halvings (smallest step {step:.3g} s)"
-                ) from failure
-            stats.step_reductions += 1
-            half = advance(state, step / 2, depth + 1)
-            return advance(half, step / 2, depth + 1)
-        stats.newton_iterations += iterations
-        stats.factorizations = tangent.factorizations
-        return accept(new)
-
+    advance = Advance(model, scheme, stats, Tangent(reuse_tangent), tolerance, max_iterations, max_reductions,
+                      line_search)
     if error_tolerance is not None:
         yield from StepController(error_tolerance, scheme.beta).run(advance, state, t_end, h, stats)
         return

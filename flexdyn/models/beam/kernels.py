@@ -14,7 +14,7 @@ try:
 except ImportError:  # the numpy path of BeamModel serves without numba
     njit = None
 
-__all__ = ["available", "evaluate"]
+__all__ = ["available", "evaluate", "evaluate_packed", "pack"]
 
 available = njit is not None
 
@@ -73,3 +73,38 @@ _SIGNATURE = ("void(float64[::1], float64[::1], float64[::1], float64, float64, 
               "float64[:, :, ::1], float64[:, ::1], int64, float64[:, ::1], float64[:, ::1], "
               "float64[::1], float64[::1], float64[:, ::1])")
 evaluate = njit(_SIGNATURE, cache=True, nogil=True)(_evaluate) if available else None
+
+
+def _evaluate_packed(t, q, v, a, cq, cv, ca, data, header, r, J):
+    """:func:`_evaluate` at time ``t`` with its arrays and the spin law packed by :func:`pack`.
+
+    The signature of a kernel the compiled time loop calls
+    (:data:`flexdyn.solvers.compiled.KERNEL`).
+    """
+    n, nq, nu, ndu = header[0], header[1], header[2], header[3]
+    matrices = data[header[4]:header[4] + 5 * n * n].reshape((5, n, n))
+    loads = data[header[5]:header[5] + 3 * n].reshape((3, n))
+    Du = data[header[6]:header[6] + nq * ndu].reshape((nq, ndu))
+    Dv = data[header[7]:header[7] + nq * (n - ndu)].reshape((nq, n - ndu))
+    wEA = data[header[8]:header[8] + nq]
+    w, wd = spin(data[header[9]:header[9] + 3], t)
+    evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, Dv, wEA, r, J)
+
+
+def pack(packed, spin_parameters):
+    """``(data, header)`` of :func:`_evaluate_packed`: the arrays of ``BeamModel._packed`` and the
+    spin law (:meth:`flexdyn.kinematics.motion.AxisSpin.spin_parameters`) in one float array."""
+    matrices, loads, nu, Du, Dv, wEA = packed
+    parts = [matrices, loads, Du, Dv, wEA, spin_parameters]
+    offsets = np.cumsum([0] + [p.size for p in parts[:-1]])
+    header = np.array([matrices.shape[1], Du.shape[0], nu, Du.shape[1], *offsets], dtype=np.int64)
+    return np.concatenate([np.ravel(p) for p in parts]).astype(float), header
+
+
+if available:
+    from ...kinematics.compiled import spin
+    from ...solvers.compiled import KERNEL
+
+    evaluate_packed = njit(KERNEL, cache=True, nogil=True)(_evaluate_packed)
+else:
+    evaluate_packed = None

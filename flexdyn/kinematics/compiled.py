@@ -1,0 +1,34 @@
+"""The prescribed spin rates compiled (numba), for compiled time loops.
+
+A motion whose rate law has a compiled form gives its parameters with
+:meth:`flexdyn.kinematics.motion.AxisSpin.spin_parameters`; :func:`spin`
+evaluates the rate and the angular acceleration from them with the very
+functions the Python motions use (so both paths agree to the last bit).
+"""
+
+try:
+    from numba import njit
+except ImportError:
+    njit = None
+
+from .motion import SPINUP, spinup_acceleration, spinup_rate
+
+__all__ = ["available", "spin"]
+
+available = njit is not None
+
+
+def _spin(parameters, t):
+    """``(omega, omega')`` at time ``t`` (rad/s, rad/s^2) of the rate law ``parameters``."""
+    kind, omega_s, Ts = parameters[0], parameters[1], parameters[2]
+    if kind == SPINUP:
+        return _rate(omega_s, Ts, t), _acceleration(omega_s, Ts, t)
+    return omega_s, 0.0  # constant spin
+
+
+if available:
+    _rate = njit("float64(float64, float64, float64)", cache=True, nogil=True)(spinup_rate)
+    _acceleration = njit("float64(float64, float64, float64)", cache=True, nogil=True)(spinup_acceleration)
+    spin = njit("UniTuple(float64, 2)(float64[::1], float64)", cache=True, nogil=True)(_spin)
+else:
+    spin = None

@@ -1,0 +1,130 @@
+"""Time integration in blocks of steps on the compiled loop, with the Python path for failed steps.
+
+:func:`integrate_blocks` is :func:`flexdyn.solvers.integrator.integrate` for
+models with a compiled kernel (:mod:`flexdyn.solvers.compiled`): the same
+steps on the same grid, the states to round-off, the same counts, but yielded
+a block of steps at a time (times and coordinates as arrays) so that the
+caller's work per step is numpy's, not Python's.  A step on which Newton
+fails goes to :class:`flexdyn.solvers.integrator.Advance` with the compiled
+loop's residual history: it is halved there and, when that fails too, worded
+there; the loop resumes compiled after it.
+
+:func:`unsupported` says when a run must take the Python path instead.
+"""
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import compiled
+from .integrator import Advance, StepStats, initial_acceleration
+from .newton import NewtonFailure, State, Tangent
+
+__all__ = ["Block", "unsupported", "integrate_blocks"]
+
+#: Words of :class:`NewtonFailure` for the statuses of :func:`flexdyn.solvers.compiled.advance`
+#: (those of :func:`flexdyn.solvers.newton.solve`).
+REASONS = {
+    compiled.NON_FINITE_RESIDUAL: "met a non-finite residual",
+    compiled.SINGULAR: "met a singular tangent (singular tangent (zero or non-finite pivot))",
+    compiled.NON_FINITE_CORRECTION: "met a non-finite correction",
+}
+FIRST_BLOCK = 256  #: steps of the first compiled call
+BLOCK_S = 0.1  #: wall time a block of steps aims at (s): the caller's progress and output cadence
+
+
+@dataclass
+class Block:
+    """Consecutive steps: step numbers ``first, first + 1, ...``, their end times and coordinates.
+
+    ``state`` is the :class:`flexdyn.solvers.newton.State` after the last one.
+    """
+
+    first: int
+    t: np.ndarray
+    q: np.ndarray
+    state: State
+
+
+def unsupported(model, scheme, line_search=False, adaptive=False):
+    """Why ``model`` cannot run on the compiled loop (a sentence), or None when it can."""
+    if not compiled.available:
+        return "numba is not installed"
+    kernel = getattr(model, "compiled_kernel", None)
+    if kernel is None:
+        return f"{type(model).__name__} has no compiled kernel"
+    if hasattr(model, "accept"):
+        return f"{type(model).__name__} moves its reference after each step (accept)"
+    if line_search:
+        return "integrator.line_search has no compiled form"
+    if adaptive:
+        return "adaptive steps (time.adaptive) have no compiled form"
+    found = kernel()
+    return found if isinstance(found, str) else None
+
+
+def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
+                     max_reductions=6, stats=None, weights=None):
+    """Integrate from ``t0`` to ``t_end`` with nominal step ``h`` on the compiled loop; yield :class:`Block` s.
+
+    The arguments are those of :func:`flexdyn.solvers.integrator.integrate`
+    (the tangent is always fresh, as the Python path has it for a dense
+    tangent); the model must pass :func:`unsupported`.  ``weights`` (one per
+    coordinate, default ones) scale the Newton corrections in the convergence
+    test ``scale max_i(weights_i |da_i|) <= tolerance``.
+
+    Raises
+    ------
+    SolverError
+        When a step fails after all halvings (from :class:`flexdyn.solvers.integrator.Advance`).
+    """
+    stats = stats if stats is not None else StepStats()
+    kernel, data, header = model.compiled_kernel()
+    a0 = initial_acceleration(model, t0, q0, v0)
+    state = np.ascontiguousarray(np.stack([q0, v0, a0, a0]), dtype=float)
+    n = state.shape[1]
+    weights = np.ones(n) if weights is None else np.ascontiguousarray(weights, dtype=float)
+    constants = np.array([compiled.AVF if scheme.name == "energy" else compiled.ALPHA,
+                          scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma])
+    tangent = Tangent(False)
+    python_step = Advance(model, scheme, stats, tangent, tolerance, max_iterations, max_reductions)
+    residuals, counters = np.empty(max_iterations), np.zeros(5, dtype=np.int64)
+    n_steps = max(0, math.ceil((t_end - t0) / h - 1e-9))
+    t, k, size = float(t0), 1, FIRST_BLOCK
+    while k <= n_steps:
+        m = min(size, n_steps - k + 1)
+        out_t, out_q = np.empty(m), np.empty((m, n))
+        start = time.perf_counter()
+        t = compiled.advance(kernel, data, header, constants, t0, h, t_end, k, t, state, tolerance, max_iterations,
+                             weights, out_t, out_q, residuals, counters)
+        elapsed = time.perf_counter() - start
+        done = int(counters[compiled.STEPS])
+        stats.steps += done
+        stats.newton_iterations += int(counters[compiled.ITERATIONS])
+        tangent.factorizations += int(counters[compiled.SOLVES])
+        stats.factorizations = tangent.factorizations
+        if done:
+            yield Block(k, out_t[:done], out_q[:done], _state(t, state))
+            k += done
+        status = int(counters[compiled.STATUS])
+        if status != compiled.OK:
+            t_next = min(t0 + k * h, t_end)
+            step = t_next - t
+            reason = REASONS.get(status, f"did not converge in {max_iterations} iterations")
+            failure = NewtonFailure(t + step, step, residuals[:counters[compiled.RESIDUALS]].tolist(), reason)
+            new = python_step(_state(t, state), step, failure=failure)
+            new.t = t = t_next
+            state[:] = new.q, new.v, new.a, new.x
+            stats.steps += 1
+            yield Block(k, np.array([t]), new.q[None, :].copy(), new)
+            k += 1
+        elif elapsed > 0.0:
+            size = max(FIRST_BLOCK, min(1 << 16, int(size * BLOCK_S / elapsed)))
+
+
+def _state(t, state):
+    """A :class:`State` copied from the loop's ``(4, n)`` array."""
+    q, v, a, x = state.copy()
+    return State(t, q, v, a, x)

@@ -1,0 +1,223 @@
+"""The time loop compiled (numba) for small dense models: many steps in one call.
+
+With a few dozen unknowns a step is a few microseconds of arithmetic, and the
+Python of the Newton and run loops costs several times that.  :func:`advance`
+takes up to a block of steps of the generalized-alpha scheme of
+:mod:`flexdyn.solvers.integrator` (Newmark, HHT, generalized-alpha) or of the
+AVF step of :mod:`flexdyn.solvers.avf`, each with the Newton loop of
+:func:`flexdyn.solvers.newton.solve` using a fresh tangent every iteration (what
+the Python path does with a dense tangent) and the compiled LU of
+:mod:`flexdyn.solvers.linalg`.  The operations are those of the Python steppers
+in the same order, so both paths give the same states to round-off.
+
+A model takes part through a compiled kernel with the signature
+:data:`KERNEL`,
+
+    kernel(t, q, v, a, cq, cv, ca, data, header, r, J)
+
+writing the residual ``r`` and the combined tangent ``cq dR/dq + cv dR/dv + ca
+dR/da`` into ``J`` at time ``t``; ``data`` (float64) and ``header`` (int64)
+are the model's arrays packed by the model itself (its matrices and its base
+motion), which the loop passes through untouched.
+
+When Newton fails on a step, :func:`advance` stops before it and reports the
+residual history and the reason; the caller (:mod:`flexdyn.solvers.blocks`)
+hands that step to the Python path, which halves it and words the error.
+"""
+
+import math
+
+import numpy as np
+
+try:
+    from numba import njit, types
+except ImportError:
+    njit = None
+
+from .avf import GAUSS
+from .linalg import _compiled as lu_solve
+
+__all__ = ["available", "KERNEL", "advance", "OK", "NON_FINITE_RESIDUAL", "SINGULAR", "NON_FINITE_CORRECTION",
+           "NOT_CONVERGED", "ALPHA", "AVF"]
+
+available = njit is not None and lu_solve is not None
+
+#: Statuses of :func:`advance`: all steps taken, or why Newton failed on the next one.
+OK, NON_FINITE_RESIDUAL, SINGULAR, NON_FINITE_CORRECTION, NOT_CONVERGED = 0, 1, 2, 3, 4
+#: Schemes of :func:`advance`: the generalized-alpha family, or the AVF step.
+ALPHA, AVF = 0, 1
+#: Counters of :func:`advance` (indices of its ``counters`` array).
+STEPS, ITERATIONS, SOLVES, STATUS, RESIDUALS = 0, 1, 2, 3, 4
+
+
+def _max_abs(x, weights):
+    """``max_i |x_i| weights_i`` with numpy's rule for nan (it propagates); ``weights`` None for ones."""
+    m = 0.0
+    for i in range(x.size):
+        value = abs(x[i]) if weights is None else abs(x[i]) * weights[i]
+        if value != value:
+            return value
+        if value > m:
+            m = value
+    return m
+
+
+def _newton(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, tolerance, max_iterations, weights, scale,
+            buffers, residuals, counters):
+    """Newton's method on one step, the rule of :func:`flexdyn.solvers.newton.solve`: returns the status.
+
+    ``a`` (the start) is overwritten with the solution; the step's unknown ``a``
+    gives ``q = q0 + cq a``, ``v = v0 + cv a`` (generalized-alpha) or the AVF
+    chord (``scheme == AVF``, ``q0, v0`` the step's start).  ``residuals`` gets
+    the max-norm of each iteration's residual, ``counters[RESIDUALS]`` their number.
+    """
+    r, J, x, q, v, r1, J1 = buffers
+    n = a.size
+    previous = 0.0
+    counters[RESIDUALS] = 0
+    _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, J, r1, J1)
+    for iteration in range(1, max_iterations + 1):
+        norm = _max_abs(r, None)
+        residuals[iteration - 1] = norm
+        counters[RESIDUALS] = iteration
+        if not math.isfinite(norm):
+            return NON_FINITE_RESIDUAL, iteration
+        counters[SOLVES] += 1
+        if not lu_solve(J, r, x):
+            return SINGULAR, iteration
+        for i in range(n):
+            a[i] -= x[i]
+        correction = scale * _max_abs(x, weights)  # the largest displacement correction
+        if not math.isfinite(correction):
+            return NON_FINITE_CORRECTION, iteration
+        rate = correction / previous if previous != 0.0 else 0.0
+        if correction <= tolerance and rate <= 0.5:
+            return OK, iteration
+        previous = correction
+        _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, J, r1, J1)
+    return NOT_CONVERGED, max_iterations
+
+
+def _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, J, r1, J1):
+    """The step's residual and tangent in ``a`` (see :func:`_newton`), into ``r`` and ``J``."""
+    n = a.size
+    if scheme == ALPHA:
+        for i in range(n):
+            q[i] = q0[i] + cq * a[i]
+            v[i] = v0[i] + cv * a[i]
+        kernel(t, q, v, a, cq, cv, 1.0, data, header, r, J)
+        return
+    half = 0.5 * h * h  # AVF: t, q0, v0 are the step's start (flexdyn.solvers.avf.avf_step)
+    for i in range(n):
+        v[i] = v0[i] + (0.5 * h) * a[i]
+    for g in range(2):
+        s = GAUSS[g]
+        for i in range(n):
+            q[i] = q0[i] + s * (h * v0[i] + half * a[i])
+        if g == 0:
+            kernel(t + s * h, q, v, a, s * half, 0.5 * h, 1.0, data, header, r, J)
+        else:
+            kernel(t + s * h, q, v, a, s * half, 0.5 * h, 1.0, data, header, r1, J1)
+    for i in range(n):
+        r[i] = 0.5 * (r[i] + r1[i])
+        for j in range(n):
+            J[i, j] = 0.5 * (J[i, j] + J1[i, j])
+
+
+def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state, tolerance, max_iterations,
+             weights, out_t, out_q, residuals, counters):
+    """Take the steps ``first, first + 1, ...`` of the grid ``t_start + k h`` (the last one ending at ``t_end``).
+
+    Parameters
+    ----------
+    kernel, data, header
+        The model's compiled kernel and its packed arrays (see the module docstring).
+    constants : (5,) array
+        ``scheme, alpha_m, alpha_f, beta, gamma``; ``scheme`` is :data:`ALPHA` or :data:`AVF`.
+    t : float
+        Time of ``state`` (the end of step ``first - 1``).
+    state : (4, n) array
+        ``q, v, a, x`` (:class:`flexdyn.solvers.newton.State`), advanced in place.
+    weights : (n,) array
+        Per-coordinate factors of the convergence test ``scale max_i(weights_i |da_i|) <= tolerance``.
+    out_t, out_q : (m,) and (m, n) arrays
+        Time and coordinates after each step; at most ``m`` steps are taken.
+    residuals : (max_iterations,) array
+        The residual max-norms of a failed step.
+    counters : (5,) int array
+        Out: steps taken, Newton iterations of the steps taken, LU solves, the
+        status (:data:`OK` or why the next step failed) and the length of ``residuals``.
+
+    Returns
+    -------
+    float
+        The time of ``state``.
+    """
+    n = state.shape[1]
+    scheme, am, af, beta, gamma = int(constants[0]), constants[1], constants[2], constants[3], constants[4]
+    ratio = (1.0 - af) / (1.0 - am)
+    q, v, a, x = state[0], state[1], state[2], state[3]
+    q0, v0, x_shift, a_new = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    buffers = (np.empty(n), np.empty((n, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
+               np.empty((n, n)))
+    counters[STEPS] = counters[ITERATIONS] = counters[SOLVES] = 0
+    counters[STATUS] = OK
+    n_steps = int(math.ceil((t_end - t_start) / h - 1e-9))
+    for k in range(first, min(n_steps, first + out_t.size - 1) + 1):
+        t_next = min(t_start + k * h, t_end)
+        step = t_next - t
+        for i in range(n):
+            a_new[i] = a[i]
+        if scheme == ALPHA:  # flexdyn.solvers.integrator.newton_step
+            cq, cv = step * step * beta * ratio, step * gamma * ratio
+            for i in range(n):
+                q_pred = q[i] + step * v[i] + (step * step * (0.5 - beta)) * x[i]
+                v_pred = v[i] + (step * (1.0 - gamma)) * x[i]
+                x_shift[i] = (af * a[i] - am * x[i]) / (1.0 - am)
+                q0[i] = q_pred + (step * step * beta) * x_shift[i]
+                v0[i] = v_pred + (step * gamma) * x_shift[i]
+            status, iterations = _newton(kernel, data, header, t + step, q0, v0, cq, cv, scheme, step, a_new,
+                                         tolerance, max_iterations, weights, cq, buffers, residuals, counters)
+        else:  # flexdyn.solvers.avf.avf_step
+            status, iterations = _newton(kernel, data, header, t, q, v, 0.0, 0.0, scheme, step, a_new,
+                                         tolerance, max_iterations, weights, 0.5 * step * step, buffers,
+                                         residuals, counters)
+        if status != OK:
+            counters[STATUS] = status
+            return t
+        if scheme == ALPHA:
+            for i in range(n):
+                q[i] = q0[i] + cq * a_new[i]
+                v[i] = v0[i] + cv * a_new[i]
+                a[i] = a_new[i]
+                x[i] = ratio * a_new[i] + x_shift[i]
+        else:
+            half = 0.5 * step * step
+            for i in range(n):
+                q[i] = q[i] + step * v[i] + half * a_new[i]
+                v[i] = v[i] + step * a_new[i]
+                a[i] = x[i] = a_new[i]
+        t = t_next
+        row = counters[STEPS]
+        out_t[row] = t
+        for i in range(n):
+            out_q[row, i] = q[i]
+        counters[STEPS] += 1
+        counters[ITERATIONS] += iterations
+    return t
+
+
+if available:
+    _vector, _matrix, _int = types.float64[::1], types.float64[:, ::1], types.int64[::1]
+    #: Signature of a model's compiled kernel (see the module docstring).
+    KERNEL = types.void(types.float64, _vector, _vector, _vector, types.float64, types.float64, types.float64,
+                        _vector, _int, _vector, _matrix)
+    _options = {"cache": True, "nogil": True}
+    _max_abs = njit(**_options)(_max_abs)
+    _residual = njit(**_options)(_residual)
+    _newton = njit(**_options)(_newton)
+    advance = njit(types.float64(types.FunctionType(KERNEL), _vector, _int, _vector, types.float64, types.float64,
+                                 types.float64, types.int64, types.float64, _matrix, types.float64, types.int64,
+                                 _vector, _vector, _matrix, _vector, _int), **_options)(_advance)
+else:
+    KERNEL = advance = None
