@@ -29,6 +29,7 @@ import numpy as np
 
 from ..kinematics import motion as motions
 from ..errors import SceneError, SolverError
+from ..solvers.blocks import integrate_blocks, unsupported
 from ..solvers.integrator import Scheme, StepStats, integrate
 from ..io.history import HistoryWriter, plot_history, write_json
 from ..io.progress import Progress
@@ -128,7 +129,56 @@ def _step_warnings(scene):
     return []
 
 
-def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None):
+def _python_loop_reason(system, scene, scheme, compiled, vtk_every, monitor):
+    """Why a run steps on the Python loop (a sentence), or None for the compiled loop."""
+    if not compiled:
+        return "asked for (compiled=False)"
+    if monitor is not None:
+        return "a monitor follows every step"
+    if vtk_every:
+        return "VTK snapshots are written"
+    if hasattr(system, "rigid_history"):
+        return "rigid.csv is written"
+    if hasattr(system, "smallest_jacobian"):
+        return "elements are checked for inversion every step"
+    return unsupported(system, scheme, scene.integrator.line_search, scene.time.adaptive)
+
+
+def _follow_blocks(blocks, system, every, bound, summary, records, writer, bar, stats):
+    """The run loop over the compiled loop's blocks of steps: what the Python loop of :func:`run` does
+    per step, with numpy over each block; returns the last state."""
+    history = getattr(system, "probe_history", lambda Q: np.array([system.probe(q) for q in Q]))
+    largest_of = getattr(system, "max_displacement_history",
+                         lambda Q: np.array([system.max_displacement(q) for q in Q]))
+    state = None
+    for block in blocks:
+        largest = largest_of(block.q)
+        over = np.flatnonzero(largest > bound)
+        end = int(over[0]) + 1 if over.size else largest.size
+        numbers = block.first + np.arange(end)
+        keep = numbers % every == 0
+        keep[-1] |= bool(over.size)
+        summary["max_displacement"] = max(summary["max_displacement"], float(largest[:end].max()))
+        t, probes = block.t[:end][keep], history(block.q[:end][keep])
+        records.extend(zip(t.tolist(), probes))
+        if writer:
+            writer.write_rows(t, probes)
+        state = block.state(end - 1)
+        bar.update(state.t, int(numbers[-1]))
+        if over.size:
+            stats.steps = int(numbers[-1])
+            _diverged(summary, float(largest[end - 1]), state.t, bound)
+            break
+    return state
+
+
+def _diverged(summary, largest, t, bound):
+    summary["status"] = "diverged"
+    summary["message"] = (f"the displacement reached {largest:.4g} m at t = {t:.6g} s, past the bound "
+                          f"{bound:.4g} m (limits.max_displacement): the solution grows")
+
+
+def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None, compiled=True):
     """Simulate a scene.
 
     Parameters
@@ -151,6 +201,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     monitor : callable, optional
         ``monitor(system, state)`` after the initial state (``state.t = 0``) and
         after every step (how :mod:`flexdyn.analysis.stress` follows the Jacobi integral).
+    compiled : bool
+        Step on the compiled loop (:mod:`flexdyn.solvers.blocks`) when the model and the
+        run allow it (``summary.json``'s ``loop`` says which loop ran, and why not the
+        compiled one); False for the Python loop.  Both give the same history to round-off.
 
     Returns
     -------
@@ -195,6 +249,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     vtk_every = scene.output.vtk_every or (max(1, steps_planned // VTK_FRAMES) if vtk else 0)
     if vtk is False:
         vtk_every = 0
+    python_loop = _python_loop_reason(system, scene, scheme, compiled, vtk_every, monitor)
+    summary["loop"] = "compiled" if python_loop is None else f"python: {python_loop}"
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
@@ -221,39 +277,40 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     state = failure = None
     bound = scene.max_displacement or system.size
     inverted = getattr(system, "smallest_jacobian", None)
+    options = (scene.integrator.tolerance, scene.integrator.max_iterations, scene.integrator.max_reductions, stats)
     try:
-        steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step,
-                          scene.integrator.tolerance, scene.integrator.max_iterations,
-                          scene.integrator.max_reductions, stats, line_search=scene.integrator.line_search,
-                          error_tolerance=scene.time.tolerance if scene.time.adaptive else None)
-        for state in steps:
-            largest = system.max_displacement(state.q)
-            jacobian = inverted(state.q) if inverted else None
-            if jacobian is not None and jacobian <= 0.0:
-                raise SolverError(
-                    f"an element turned inside out at t = {state.t:.6g} s (smallest det F = {jacobian:.3g}): "
-                    "Saint Venant-Kirchhoff's stress falls past its compression limit (E/(3 sqrt 3) nominal), "
-                    "so the solution from here on is not physical; the history ends at the step before")
-            if monitor:
-                monitor(system, state)
-            summary["max_displacement"] = max(summary["max_displacement"], largest)
-            record = stats.steps % scene.output.every == 0
-            if record or largest > bound:
-                records.append((state.t, system.probe(state.q)))
-                if writer:
-                    writer.write(*records[-1])
-                if rigid_writer:
-                    rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
-            if vtk_series and stats.steps % vtk_every == 0:
-                vtk_series.write(state.t, *system.vtk_fields(state.q, state.v))
-            bar.update(state.t, stats.steps)
-            if largest > bound:
-                summary["status"] = "diverged"
-                summary["message"] = (
-                    f"the displacement reached {largest:.4g} m at t = {state.t:.6g} s, past the bound "
-                    f"{bound:.4g} m (limits.max_displacement): the solution grows")
-                break
+        if python_loop is None:
+            blocks = integrate_blocks(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options)
+            state = _follow_blocks(blocks, system, scene.output.every, bound, summary, records, writer, bar, stats)
         else:
+            steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options,
+                              line_search=scene.integrator.line_search,
+                              error_tolerance=scene.time.tolerance if scene.time.adaptive else None)
+            for state in steps:
+                largest = system.max_displacement(state.q)
+                jacobian = inverted(state.q) if inverted else None
+                if jacobian is not None and jacobian <= 0.0:
+                    raise SolverError(
+                        f"an element turned inside out at t = {state.t:.6g} s (smallest det F = {jacobian:.3g}): "
+                        "Saint Venant-Kirchhoff's stress falls past its compression limit (E/(3 sqrt 3) nominal), "
+                        "so the solution from here on is not physical; the history ends at the step before")
+                if monitor:
+                    monitor(system, state)
+                summary["max_displacement"] = max(summary["max_displacement"], largest)
+                record = stats.steps % scene.output.every == 0
+                if record or largest > bound:
+                    records.append((state.t, system.probe(state.q)))
+                    if writer:
+                        writer.write(*records[-1])
+                    if rigid_writer:
+                        rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
+                if vtk_series and stats.steps % vtk_every == 0:
+                    vtk_series.write(state.t, *system.vtk_fields(state.q, state.v))
+                bar.update(state.t, stats.steps)
+                if largest > bound:
+                    _diverged(summary, largest, state.t, bound)
+                    break
+        if summary["status"] == "running":
             summary["status"] = "ok"
             summary["message"] = f"reached t = {scene.time.end:g} s"
     except SolverError as exc:

@@ -1,7 +1,8 @@
 """Run outputs: the probe history (CSV), the run facts (JSON) and the history plot (PNG).
 
 Files are written so that an interrupted run leaves valid, readable results:
-history rows are appended and flushed as the run goes, and the summary is
+history rows are appended (one by one, or a block of steps at a time) and
+flushed at least every ``flush_s`` as the run goes, and the summary is
 replaced atomically (written to a temporary file, then renamed).
 """
 
@@ -42,6 +43,22 @@ class HistoryWriter:
             raise ValueError(f"refusing to write non-finite values at t = {t}")
         self._file.write(f"{t:.10g}," + ",".join(f"{x:.12g}" for x in values) + "\n")
         self.last_t = t
+        self._flush()
+
+    def write_rows(self, t, displacements):
+        """Rows at the times ``t`` (m,) of the displacements (m, n_probes, 3), as :meth:`write` would
+        write them one by one; refuses non-finite values."""
+        values = np.reshape(displacements, (len(t), -1))
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(values))):
+            raise ValueError(f"refusing to write non-finite values between t = {t[0]} and {t[-1]}")
+        row = "{:.10g}," + ",".join(["{:.12g}"] * values.shape[1]) + "\n"
+        self._file.write("".join(row.format(ti, *x) for ti, x in zip(np.asarray(t).tolist(), values.tolist())))
+        if len(t):
+            self.last_t = float(t[-1])
+        self._flush()
+
+    def _flush(self):
+        """Flush when ``flush_s`` has passed since the last flush."""
         now = time.perf_counter()
         if now - self._last >= self._flush_s:
             self._file.flush()

@@ -32,20 +32,30 @@ REASONS = {
     compiled.NON_FINITE_CORRECTION: "met a non-finite correction",
 }
 FIRST_BLOCK = 256  #: steps of the first compiled call
+LARGEST_BLOCK = 1 << 14  #: steps of a compiled call at most (its states are kept)
 BLOCK_S = 0.1  #: wall time a block of steps aims at (s): the caller's progress and output cadence
 
 
 @dataclass
 class Block:
-    """Consecutive steps: step numbers ``first, first + 1, ...``, their end times and coordinates.
+    """Consecutive steps: step numbers ``first, first + 1, ...``, their end times and states.
 
-    ``state`` is the :class:`flexdyn.solvers.newton.State` after the last one.
+    ``states[i]`` holds ``q, v, a, x`` (:class:`flexdyn.solvers.newton.State`) after step ``first + i``.
     """
 
     first: int
     t: np.ndarray
-    q: np.ndarray
-    state: State
+    states: np.ndarray
+
+    @property
+    def q(self):
+        """Coordinates after each step, (m, n)."""
+        return self.states[:, 0]
+
+    def state(self, i=-1):
+        """The :class:`flexdyn.solvers.newton.State` after the block's ``i``-th step."""
+        q, v, a, x = self.states[i].copy()
+        return State(float(self.t[i]), q, v, a, x)
 
 
 def unsupported(model, scheme, line_search=False, adaptive=False):
@@ -95,10 +105,10 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
     t, k, size = float(t0), 1, FIRST_BLOCK
     while k <= n_steps:
         m = min(size, n_steps - k + 1)
-        out_t, out_q = np.empty(m), np.empty((m, n))
+        out_t, out_states = np.empty(m), np.empty((m, 4, n))
         start = time.perf_counter()
         t = compiled.advance(kernel, data, header, constants, t0, h, t_end, k, t, state, tolerance, max_iterations,
-                             weights, out_t, out_q, residuals, counters)
+                             weights, out_t, out_states, residuals, counters)
         elapsed = time.perf_counter() - start
         done = int(counters[compiled.STEPS])
         stats.steps += done
@@ -106,7 +116,7 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
         tangent.factorizations += int(counters[compiled.SOLVES])
         stats.factorizations = tangent.factorizations
         if done:
-            yield Block(k, out_t[:done], out_q[:done], _state(t, state))
+            yield Block(k, out_t[:done], out_states[:done])
             k += done
         status = int(counters[compiled.STATUS])
         if status != compiled.OK:
@@ -114,17 +124,12 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
             step = t_next - t
             reason = REASONS.get(status, f"did not converge in {max_iterations} iterations")
             failure = NewtonFailure(t + step, step, residuals[:counters[compiled.RESIDUALS]].tolist(), reason)
-            new = python_step(_state(t, state), step, failure=failure)
-            new.t = t = t_next
+            q, v, a, x = state.copy()
+            new = python_step(State(t, q, v, a, x), step, failure=failure)
+            t = t_next
             state[:] = new.q, new.v, new.a, new.x
             stats.steps += 1
-            yield Block(k, np.array([t]), new.q[None, :].copy(), new)
+            yield Block(k, np.array([t]), state[None].copy())
             k += 1
         elif elapsed > 0.0:
-            size = max(FIRST_BLOCK, min(1 << 16, int(size * BLOCK_S / elapsed)))
-
-
-def _state(t, state):
-    """A :class:`State` copied from the loop's ``(4, n)`` array."""
-    q, v, a, x = state.copy()
-    return State(t, q, v, a, x)
+            size = max(FIRST_BLOCK, min(LARGEST_BLOCK, int(size * BLOCK_S / elapsed)))

@@ -14,7 +14,7 @@ try:
 except ImportError:  # the numpy path of BeamModel serves without numba
     njit = None
 
-__all__ = ["available", "evaluate", "evaluate_packed", "pack"]
+__all__ = ["available", "evaluate", "evaluate_packed", "pack", "largest_displacements"]
 
 available = njit is not None
 
@@ -101,10 +101,27 @@ def pack(packed, spin_parameters):
     return np.concatenate([np.ravel(p) for p in parts]).astype(float), header
 
 
+def _largest_displacements(Q, D, out):
+    """``out[k]``: the largest ``|d|`` over the points of ``d = D Q[k]``, ``D`` holding the ``x`` rows
+    of all points, then their ``y`` rows (``BeamModel.max_displacement`` for each row of ``Q``)."""
+    points = D.shape[0] // 2
+    for k in range(Q.shape[0]):
+        largest = 0.0
+        for g in range(points):
+            dx, dy = 0.0, 0.0
+            for j in range(Q.shape[1]):
+                dx += D[g, j] * Q[k, j]
+                dy += D[points + g, j] * Q[k, j]
+            largest = max(largest, dx * dx + dy * dy)
+        out[k] = np.sqrt(largest)
+
+
 if available:
     from ...kinematics.compiled import spin
     from ...solvers.compiled import KERNEL
 
     evaluate_packed = njit(KERNEL, cache=True, nogil=True)(_evaluate_packed)
+    largest_displacements = njit("void(float64[:, :], float64[:, ::1], float64[::1])", cache=True,
+                                 nogil=True)(_largest_displacements)
 else:
-    evaluate_packed = None
+    evaluate_packed = largest_displacements = None

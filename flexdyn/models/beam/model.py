@@ -346,6 +346,20 @@ class BeamModel:
         out[:, :2] = (self._probes @ q).reshape(2, -1).T
         return out
 
+    def probe_history(self, Q):
+        """:meth:`probe` of each row of ``Q`` (m, ndof): shape (m, n_probes, 3)."""
+        out = np.zeros((len(Q), len(self.probe_names), 3))
+        out[:, :, :2] = (Q @ self._probes.T).reshape(len(Q), 2, -1).transpose(0, 2, 1)
+        return out
+
+    def max_displacement_history(self, Q):
+        """:meth:`max_displacement` of each row of ``Q`` (m, ndof), shape (m,)."""
+        if kernels.largest_displacements is None:
+            return np.array([self.max_displacement(q) for q in Q])
+        out = np.empty(len(Q))
+        kernels.largest_displacements(Q, self._displacements, out)
+        return out
+
     @property
     def size(self):
         """The span (m): the default displacement bound."""
