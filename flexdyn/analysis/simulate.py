@@ -166,7 +166,7 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writer, bar, 
         state = block.state(end - 1)
         bar.update(state.t, int(numbers[-1]))
         if over.size:
-            stats.steps = int(numbers[-1])
+            block.stop_after(end - 1, stats)
             _diverged(summary, float(largest[end - 1]), state.t, bound)
             break
     return state

@@ -40,17 +40,29 @@ BLOCK_S = 0.1  #: wall time a block of steps aims at (s): the caller's progress 
 class Block:
     """Consecutive steps: step numbers ``first, first + 1, ...``, their end times and states.
 
-    ``states[i]`` holds ``q, v, a, x`` (:class:`flexdyn.solvers.newton.State`) after step ``first + i``.
+    ``states[i]`` holds ``q, v, a, x`` (:class:`flexdyn.solvers.newton.State`) after step ``first + i``;
+    ``iterations[i]`` its Newton iterations and ``solves`` the LU solves of the block's compiled call
+    (zeros for a step the Python path took: those counts went to the stats directly).
     """
 
     first: int
     t: np.ndarray
     states: np.ndarray
+    iterations: np.ndarray
+    solves: int = 0
 
     @property
     def q(self):
         """Coordinates after each step, (m, n)."""
         return self.states[:, 0]
+
+    def stop_after(self, i, stats):
+        """The caller stops after the block's ``i``-th step: take the later steps (and a failed attempt
+        after them) out of the counts, as when :func:`flexdyn.solvers.integrator.integrate` is not
+        iterated further."""
+        stats.steps -= self.t.size - 1 - i
+        stats.newton_iterations -= int(self.iterations[i + 1:].sum())
+        stats.factorizations -= self.solves - int(self.iterations[:i + 1].sum())
 
     def state(self, i=-1):
         """The :class:`flexdyn.solvers.newton.State` after the block's ``i``-th step."""
@@ -105,10 +117,10 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
     t, k, size = float(t0), 1, FIRST_BLOCK
     while k <= n_steps:
         m = min(size, n_steps - k + 1)
-        out_t, out_states = np.empty(m), np.empty((m, 4, n))
+        out_t, out_states, out_iterations = np.empty(m), np.empty((m, 4, n)), np.empty(m, dtype=np.int64)
         start = time.perf_counter()
         t = compiled.advance(kernel, data, header, constants, t0, h, t_end, k, t, state, tolerance, max_iterations,
-                             weights, out_t, out_states, residuals, counters)
+                             weights, out_t, out_states, out_iterations, residuals, counters)
         elapsed = time.perf_counter() - start
         done = int(counters[compiled.STEPS])
         stats.steps += done
@@ -116,7 +128,7 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
         tangent.factorizations += int(counters[compiled.SOLVES])
         stats.factorizations = tangent.factorizations
         if done:
-            yield Block(k, out_t[:done], out_states[:done])
+            yield Block(k, out_t[:done], out_states[:done], out_iterations[:done], int(counters[compiled.SOLVES]))
             k += done
         status = int(counters[compiled.STATUS])
         if status != compiled.OK:
@@ -129,7 +141,7 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
             t = t_next
             state[:] = new.q, new.v, new.a, new.x
             stats.steps += 1
-            yield Block(k, np.array([t]), state[None].copy())
+            yield Block(k, np.array([t]), state[None].copy(), np.zeros(1, dtype=np.int64))
             k += 1
         elif elapsed > 0.0:
             size = max(FIRST_BLOCK, min(LARGEST_BLOCK, int(size * BLOCK_S / elapsed)))

@@ -125,7 +125,7 @@ def _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, J,
 
 
 def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state, tolerance, max_iterations,
-             weights, out_t, out_states, residuals, counters):
+             weights, out_t, out_states, out_iterations, residuals, counters):
     """Take the steps ``first, first + 1, ...`` of the grid ``t_start + k h`` (the last one ending at ``t_end``).
 
     Parameters
@@ -142,6 +142,8 @@ def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state
         Per-coordinate factors of the convergence test ``scale max_i(weights_i |da_i|) <= tolerance``.
     out_t, out_states : (m,) and (m, 4, n) arrays
         Time and state (as ``state``) after each step; at most ``m`` steps are taken.
+    out_iterations : (m,) int array
+        Newton iterations of each step.
     residuals : (max_iterations,) array
         The residual max-norms of a failed step.
     counters : (5,) int array
@@ -201,6 +203,7 @@ def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state
         row = counters[STEPS]
         out_t[row] = t
         out_states[row] = state
+        out_iterations[row] = iterations
         counters[STEPS] += 1
         counters[ITERATIONS] += iterations
     return t
@@ -217,6 +220,6 @@ if available:
     _newton = njit(**_options)(_newton)
     advance = njit(types.float64(types.FunctionType(KERNEL), _vector, _int, _vector, types.float64, types.float64,
                                  types.float64, types.int64, types.float64, _matrix, types.float64, types.int64,
-                                 _vector, _vector, types.float64[:, :, ::1], _vector, _int), **_options)(_advance)
+                                 _vector, _vector, types.float64[:, :, ::1], _int, _vector, _int), **_options)(_advance)
 else:
     KERNEL = advance = None

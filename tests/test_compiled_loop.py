@@ -1,0 +1,120 @@
+"""The compiled time loop (flexdyn.solvers.compiled, flexdyn.solvers.blocks) against the Python loop.
+
+The Python loop (``run(..., compiled=False)``: flexdyn.solvers.integrator with
+flexdyn.solvers.newton) is the readable oracle, itself verified in
+test_integrator.py and test_avf.py; the compiled loop must give the same
+history to round-off, the same counts, and on its failure paths (step halving,
+a step that fails after all halvings, a solution that grows past the bound) the
+same outcome and message.
+"""
+
+import numpy as np
+import pytest
+
+import flexdyn
+from flexdyn.errors import SolverError
+from flexdyn.io.history import HistoryWriter
+
+SCENE = "examples/weng1992_ex1.toml"
+COUNTS = ("status", "steps", "t", "newton_iterations", "factorizations", "step_reductions", "message")
+
+
+def both(overrides, out=None):
+    """The runs of Example 1 with ``overrides`` on the compiled loop and on the Python loop."""
+    scene = flexdyn.load_scene(SCENE, overrides=["output.plot=false", *overrides])
+    runs = []
+    for compiled in (True, False):
+        folder = None if out is None else out / ("compiled" if compiled else "python")
+        try:
+            runs.append(flexdyn.run(scene, progress=False, compiled=compiled, out=folder))
+        except SolverError as exc:
+            runs.append(exc.result)
+    return runs
+
+
+def assert_same(compiled, python):
+    assert compiled.summary["loop"] == "compiled"
+    assert python.summary["loop"].startswith("python")
+    assert {k: compiled.summary[k] for k in COUNTS} == {k: python.summary[k] for k in COUNTS}
+    assert np.array_equal(compiled.t, python.t)
+    assert np.abs(compiled.probes["tip"] - python.probes["tip"]).max() < 1e-12  # m
+    assert compiled.summary["max_displacement"] == pytest.approx(python.summary["max_displacement"], abs=1e-12)
+
+
+@pytest.mark.parametrize("kind", ["newmark", "hht", "generalized-alpha", "energy"])
+def test_example1_same_history(kind):
+    """The first 3 s of the spin-up (omega and omega' both varying) with each integrator."""
+    compiled, python = both(["time.end=3.0", f'integrator.kind="{kind}"'])
+    assert compiled.summary["status"] == "ok" and compiled.summary["steps"] == 300
+    assert_same(compiled, python)
+
+
+def test_constant_spin_and_output_every():
+    """ConstantSpin's compiled rate, a shortened last step, and output.every thinning the history."""
+    compiled, python = both(['motion.kind="constant"', "motion.omega=4.0", "time.end=1.005", "output.every=7",
+                             'initial.shape="cantilever"', "initial.amplitude=0.1"])
+    assert compiled.summary["steps"] == 101 and compiled.t.size == 1 + 101 // 7
+    assert_same(compiled, python)
+
+
+def test_step_halving_same_history():
+    """Two Newton iterations allowed on 50 ms steps: 26 steps are halved (by the Python path), the rest
+    stay compiled; the history and the counts are the Python loop's."""
+    compiled, python = both(["time.end=4.0", "time.step=0.05", "integrator.max_iterations=2"])
+    assert compiled.summary["status"] == "ok" and compiled.summary["step_reductions"] > 10
+    assert_same(compiled, python)
+
+
+def test_failure_same_message_and_partial_history(tmp_path):
+    """One Newton iteration and two halvings cannot take a step: the run fails at the same step with
+    the Python loop's message and the same history.csv up to there."""
+    compiled, python = both(["time.end=4.0", "integrator.max_iterations=1", "integrator.max_reductions=2"],
+                            out=tmp_path)
+    assert compiled.summary["status"] == "failed"
+    assert "gave up after 2 step halvings" in compiled.summary["message"]
+    assert_same(compiled, python)
+    rows = [np.loadtxt(tmp_path / name / "history.csv", delimiter=",", skiprows=1, ndmin=2)
+            for name in ("compiled", "python")]
+    assert rows[0].shape == rows[1].shape and np.abs(rows[0] - rows[1]).max() < 1e-12
+
+
+def test_divergence_same_step():
+    """The linear theory on Example 1 grows without bound (the paper's point): both loops stop at the
+    same step past limits.max_displacement, in the middle of a compiled block."""
+    compiled, python = both(['terms.strain="linear"', "limits.max_displacement=2.0"])
+    assert compiled.summary["status"] == "diverged"
+    assert 0 < compiled.summary["steps"] < 2000
+    assert_same(compiled, python)
+    assert compiled.final_state.t == python.final_state.t
+    assert np.abs(compiled.final_state.v - python.final_state.v).max() < 1e-9
+
+
+def test_fallbacks_say_why(tmp_path):
+    """Motions and loads without a compiled form run on the Python loop, and the summary says why."""
+    table = tmp_path / "spin.csv"
+    table.write_text("t,omega\n0,0\n1,1\n2,1\n")
+    cases = {f'motion.kind="table" motion.table="{table}"': "TabulatedSpin has no compiled form",
+             "loads.gravity=[0.0,-9.81,0.0]": "frame loads",
+             "integrator.line_search=true": "line_search",
+             "time.adaptive=true": "adaptive"}
+    for overrides, reason in cases.items():
+        scene = flexdyn.load_scene(SCENE, overrides=["output.plot=false", "time.end=0.05", *overrides.split(" ")])
+        assert reason in flexdyn.run(scene, progress=False).summary["loop"]
+
+
+def test_write_rows_is_write_row_by_row(tmp_path):
+    """A block of history rows is byte for byte what row-by-row writing gives."""
+    rng = np.random.default_rng(3)
+    t, d = np.cumsum(rng.random(20)), rng.standard_normal((20, 2, 3))
+    for name, rows in (("rows.csv", True), ("row.csv", False)):
+        writer = HistoryWriter(tmp_path / name, ["a", "b"])
+        if rows:
+            writer.write_rows(t, d)
+        else:
+            for ti, di in zip(t, d):
+                writer.write(ti, di)
+        writer.close()
+    assert (tmp_path / "rows.csv").read_bytes() == (tmp_path / "row.csv").read_bytes()
+    d[5, 1, 2] = np.nan
+    with pytest.raises(ValueError, match="non-finite"):
+        HistoryWriter(tmp_path / "nan.csv", ["a", "b"]).write_rows(t, d)
