@@ -10,15 +10,9 @@ the Python path does with a dense tangent) and the compiled LU of
 :mod:`flexdyn.solvers.linalg`.  The operations are those of the Python steppers
 in the same order, so both paths give the same states to round-off.
 
-A model takes part through a compiled kernel with the signature
-:data:`KERNEL`,
-
-    kernel(t, q, v, a, cq, cv, ca, data, header, r, J)
-
-writing the residual ``r`` and the combined tangent ``cq dR/dq + cv dR/dv + ca
-dR/da`` into ``J`` at time ``t``; ``data`` (float64) and ``header`` (int64)
-are the model's arrays packed by the model itself (its matrices and its base
-motion), which the loop passes through untouched.
+A model takes part through a compiled kernel of the signature
+:data:`flexdyn.models.compiled.KERNEL` (its residual and combined tangent at a
+time ``t``, from its own packed arrays).
 
 When Newton fails on a step, :func:`advance` stops before it and reports the
 residual history and the reason; the caller (:mod:`flexdyn.solvers.blocks`)
@@ -34,10 +28,11 @@ try:
 except ImportError:
     njit = None
 
+from ..models.compiled import KERNEL
 from .avf import GAUSS
 from .linalg import _compiled as lu_solve
 
-__all__ = ["available", "KERNEL", "advance", "OK", "NON_FINITE_RESIDUAL", "SINGULAR", "NON_FINITE_CORRECTION",
+__all__ = ["available", "advance", "OK", "NON_FINITE_RESIDUAL", "SINGULAR", "NON_FINITE_CORRECTION",
            "NOT_CONVERGED", "ALPHA", "AVF"]
 
 available = njit is not None and lu_solve is not None
@@ -211,9 +206,6 @@ def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state
 
 if available:
     _vector, _matrix, _int = types.float64[::1], types.float64[:, ::1], types.int64[::1]
-    #: Signature of a model's compiled kernel (see the module docstring).
-    KERNEL = types.void(types.float64, _vector, _vector, _vector, types.float64, types.float64, types.float64,
-                        _vector, _int, _vector, _matrix)
     _options = {"cache": True, "nogil": True}
     _max_abs = njit(**_options)(_max_abs)
     _residual = njit(**_options)(_residual)
@@ -222,4 +214,4 @@ if available:
                                  types.float64, types.int64, types.float64, _matrix, types.float64, types.int64,
                                  _vector, _vector, types.float64[:, :, ::1], _int, _vector, _int), **_options)(_advance)
 else:
-    KERNEL = advance = None
+    advance = None

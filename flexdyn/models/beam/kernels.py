@@ -79,7 +79,7 @@ def _evaluate_packed(t, q, v, a, cq, cv, ca, data, header, r, J):
     """:func:`_evaluate` at time ``t`` with its arrays and the spin law packed by :func:`pack`.
 
     The signature of a kernel the compiled time loop calls
-    (:data:`flexdyn.solvers.compiled.KERNEL`).
+    (:data:`flexdyn.models.compiled.KERNEL`).
     """
     n, nq, nu, ndu = header[0], header[1], header[2], header[3]
     matrices = data[header[4]:header[4] + 5 * n * n].reshape((5, n, n))
@@ -118,7 +118,7 @@ def _largest_displacements(Q, D, out):
 
 if available:
     from ...kinematics.compiled import spin
-    from ...solvers.compiled import KERNEL
+    from ..compiled import KERNEL
 
     evaluate_packed = njit(KERNEL, cache=True, nogil=True)(_evaluate_packed)
     largest_displacements = njit("void(float64[:, :], float64[:, ::1], float64[::1])", cache=True,
