@@ -6,12 +6,15 @@ Errors are measured as in bench_ex1_beam.py: the largest difference in tip v
 over the output times against its reference (14 modes, Richardson
 extrapolation of dt = 2.5 and 1.25 ms).  Each wall time is ``summary.json``'s
 ``wall_s`` (set-up plus stepping, no imports), best of ``--repeat`` after a
-warm-up; both loops run in this one process, side by side.  The first table is
+warm-up; both loops run in this one process, side by side.  The CPU time
+(``time.process_time`` around ``flexdyn.run``) is printed too: on a shared
+machine it waits less for the other processes than the wall time does.  The first table is
 the shipped scene; the second the ladder of discretizations, to find the
 cheapest one at or below the goal's error.
 """
 
 import argparse
+import os
 import platform
 import time
 
@@ -25,10 +28,15 @@ EXUDYN = "Exudyn 1.13: 3.3e-5 m in 0.58-0.80 s (geometrically exact beam, 4 quad
 
 
 def timed(overrides, compiled, repeat):
-    """Best ``wall_s`` of ``repeat`` runs and the last run."""
+    """Best ``wall_s`` and best CPU time (s) of ``repeat`` runs, and the last run."""
     scene = flexdyn.load_scene(SCENE, overrides=["output.plot=false", *overrides])
-    runs = [flexdyn.run(scene, progress=False, compiled=compiled) for _ in range(repeat)]
-    return min(r.summary["wall_s"] for r in runs), runs[-1]
+    walls, cpus = [], []
+    for _ in range(repeat):
+        cpu = time.process_time()
+        r = flexdyn.run(scene, progress=False, compiled=compiled)
+        cpus.append(time.process_time() - cpu)
+        walls.append(r.summary["wall_s"])
+    return min(walls), min(cpus), r
 
 
 def ladder():
@@ -48,31 +56,33 @@ def main():
           f"numpy {np.__version__}")
     for compiled in (True, False):  # warm-up: numba's cache, first-call costs
         timed(["time.end=0.1"], compiled, 1)
+    print(f"load average at start: {os.getloadavg()[0]:.1f} (2 cores)")
     t_ref, v_ref, ref_error = reference()
     print(f"reference: 14 modes, Richardson of dt 2.5/1.25 ms, estimated error {ref_error:.1e} m\n")
 
     def error(result):
         return float(np.abs(np.interp(result.t, t_ref, v_ref) - result.probes["tip"][:, 1]).max())
 
-    print("| examples/weng1992_ex1.toml (0-20 s) | loop | steps | Newton its | wall_s | max tip-v error (m) |")
-    print("|---|---|---|---|---|---|")
+    print("| examples/weng1992_ex1.toml (0-20 s) | loop | steps | Newton its | wall_s | CPU s | max tip-v error (m) |")
+    print("|---|---|---|---|---|---|---|")
     walls = {}
     for compiled in (True, False):
-        wall, r = timed([], compiled, args.repeat)
+        wall, cpu, r = timed([], compiled, args.repeat)
         walls[compiled] = wall
         print(f"| shipped scene | {'compiled' if compiled else 'python'} | {r.summary['steps']} | "
-              f"{r.summary['newton_iterations']} | {wall:.3f} | {error(r):.2e} |")
+              f"{r.summary['newton_iterations']} | {wall:.3f} | {cpu:.3f} | {error(r):.2e} |")
     print(f"\nspeed-up of the compiled loop: {walls[False] / walls[True]:.1f}x\n")
 
-    print("| setting | dofs | steps | compiled wall_s | python wall_s | max tip-v error (m) |")
-    print("|---|---|---|---|---|---|")
+    print("| setting | dofs | steps | compiled wall_s | compiled CPU s | python wall_s | max tip-v error (m) |")
+    print("|---|---|---|---|---|---|---|")
     found = []
     for label, overrides in ladder():
-        wall_c, r = timed(overrides, True, args.repeat)
-        wall_p, _ = timed(overrides, False, max(1, args.repeat // 2))
+        wall_c, cpu_c, r = timed(overrides, True, args.repeat)
+        wall_p, _, _ = timed(overrides, False, max(1, args.repeat // 2))
         e = error(r)
         found.append((e, wall_c, label))
-        print(f"| {label} | {r.summary['dofs']} | {r.summary['steps']} | {wall_c:.3f} | {wall_p:.3f} | {e:.2e} |")
+        print(f"| {label} | {r.summary['dofs']} | {r.summary['steps']} | {wall_c:.3f} | {cpu_c:.3f} | {wall_p:.3f} "
+              f"| {e:.2e} |")
     ok = [f for f in found if f[0] <= GOAL[0]]
     print(f"\ngoal: at most {GOAL[0]:.1e} m in at most {GOAL[1]} s; {EXUDYN}")
     if ok:
@@ -81,6 +91,7 @@ def main():
         print(f"cheapest at or below {GOAL[0]:.1e} m: {label}, {e:.2e} m in {wall:.3f} s ({verdict} the time goal)")
     else:
         print(f"no setting reached {GOAL[0]:.1e} m")
+    print(f"load average at the end: {os.getloadavg()[0]:.1f} (2 cores)")
 
 
 if __name__ == "__main__":
