@@ -118,3 +118,38 @@ def test_write_rows_is_write_row_by_row(tmp_path):
     d[5, 1, 2] = np.nan
     with pytest.raises(ValueError, match="non-finite"):
         HistoryWriter(tmp_path / "nan.csv", ["a", "b"]).write_rows(t, d)
+
+
+# -- the hub model: its speed a coordinate, driven by a torque law --------------------------------
+
+HUB = "examples/hub_torque_spinup.toml"
+HUB_LAWS = {"pd": [], "pd, constant reference": ['motion.kind="constant"', "motion.omega=2.0"],
+            "constant": ['hub.torque="constant"', "hub.torque_value=50.0"]}
+
+
+@pytest.mark.parametrize("law", HUB_LAWS)
+def test_hub_kernel_equals_evaluate(law):
+    """The hub's compiled kernel against HubBeamModel.evaluate (numpy) at random states."""
+    from flexdyn.analysis.simulate import build_model, build_motion
+
+    scene = flexdyn.load_scene(HUB, overrides=HUB_LAWS[law])
+    model = build_model(scene, "beam", build_motion(scene))
+    kernel, data, header = model.compiled_kernel()
+    rng = np.random.default_rng(5)
+    for t in (0.0, 4.2, 17.0):
+        q, v, a = rng.normal(size=(3, model.ndof)) * 0.05
+        r1, J1 = model.evaluate(t, q, v, a, 0.3, 0.2, 1.0)
+        r2, J2 = np.empty(model.ndof), np.empty((model.ndof, model.ndof))
+        kernel(t, q, v, a, 0.3, 0.2, 1.0, data, header, r2, J2)
+        assert np.abs(r1 - r2).max() <= 1e-12 * np.abs(r1).max()
+        assert np.abs(J1 - J2).max() <= 1e-12 * np.abs(J1).max()
+
+
+def test_hub_same_history(tmp_path):
+    """The torque-driven hub (PD law tracking Eq. 68) on both loops: the same probe and rigid.csv histories."""
+    scene = flexdyn.load_scene(HUB, overrides=["output.plot=false", "time.end=3.0"])
+    compiled, python = (flexdyn.run(scene, progress=False, compiled=c, out=tmp_path / str(c)) for c in (True, False))
+    assert_same(compiled, python)
+    rigid = [np.loadtxt(tmp_path / str(c) / "rigid.csv", delimiter=",", skiprows=1) for c in (True, False)]
+    assert rigid[0].shape == (301, 5)
+    assert np.allclose(rigid[0], rigid[1], rtol=1e-10, atol=1e-12)

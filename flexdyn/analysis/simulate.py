@@ -137,14 +137,12 @@ def _python_loop_reason(system, scene, scheme, compiled, vtk_every, monitor):
         return "a monitor follows every step"
     if vtk_every:
         return "VTK snapshots are written"
-    if hasattr(system, "rigid_history"):
-        return "rigid.csv is written"
     if hasattr(system, "smallest_jacobian"):
         return "elements are checked for inversion every step"
     return unsupported(system, scheme, scene.integrator.line_search, scene.time.adaptive)
 
 
-def _follow_blocks(blocks, system, every, bound, summary, records, writer, bar, stats):
+def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar, stats):
     """The run loop over the compiled loop's blocks of steps: what the Python loop of :func:`run` does
     per step, with numpy over each block; returns the last state."""
     history = getattr(system, "probe_history", lambda Q: np.array([system.probe(q) for q in Q]))
@@ -161,8 +159,12 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writer, bar, 
         summary["max_displacement"] = max(summary["max_displacement"], float(largest[:end].max()))
         t, probes = block.t[:end][keep], history(block.q[:end][keep])
         records.extend(zip(t.tolist(), probes))
+        writer, rigid_writer = writers
         if writer:
             writer.write_rows(t, probes)
+        if rigid_writer:
+            states = block.states[:end][keep]
+            rigid_writer.write_rows(t, [system.rigid_history(*row) for row in zip(t, states[:, 0], states[:, 1])])
         state = block.state(end - 1)
         bar.update(state.t, int(numbers[-1]))
         if over.size:
@@ -281,7 +283,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     try:
         if python_loop is None:
             blocks = integrate_blocks(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options)
-            state = _follow_blocks(blocks, system, scene.output.every, bound, summary, records, writer, bar, stats)
+            state = _follow_blocks(blocks, system, scene.output.every, bound, summary, records,
+                                   (writer, rigid_writer), bar, stats)
         else:
             steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options,
                               line_search=scene.integrator.line_search,

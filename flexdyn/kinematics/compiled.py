@@ -11,9 +11,9 @@ try:
 except ImportError:
     njit = None
 
-from .motion import SPINUP, spinup_acceleration, spinup_rate
+from .motion import SPINUP, spinup_acceleration, spinup_angle, spinup_rate
 
-__all__ = ["available", "spin"]
+__all__ = ["available", "spin", "angle"]
 
 available = njit is not None
 
@@ -26,9 +26,19 @@ def _spin(parameters, t):
     return omega_s, 0.0  # constant spin
 
 
+def _angle(parameters, t):
+    """The angle (rad) turned from t = 0 at time ``t`` by the rate law ``parameters``."""
+    kind, omega_s, Ts = parameters[0], parameters[1], parameters[2]
+    if kind == SPINUP:
+        return _spinup_angle(omega_s, Ts, t)
+    return omega_s * t
+
+
 if available:
     _rate = njit("float64(float64, float64, float64)", cache=True, nogil=True)(spinup_rate)
     _acceleration = njit("float64(float64, float64, float64)", cache=True, nogil=True)(spinup_acceleration)
+    _spinup_angle = njit("float64(float64, float64, float64)", cache=True, nogil=True)(spinup_angle)
     spin = njit("UniTuple(float64, 2)(float64[::1], float64)", cache=True, nogil=True)(_spin)
+    angle = njit("float64(float64[::1], float64)", cache=True, nogil=True)(_angle)
 else:
-    spin = None
+    spin = angle = None

@@ -133,6 +133,14 @@ def spinup_acceleration(omega_s, Ts, t):
     return omega_s / Ts * (1.0 - math.cos(2 * math.pi * t / Ts))
 
 
+def spinup_angle(omega_s, Ts, t):
+    """Angle (rad) turned by the spin-up of Eq. (68) from t = 0: the integral of :func:`spinup_rate`."""
+    if t >= Ts:
+        return omega_s * (Ts / 2 + (t - Ts))
+    c = Ts / (2 * math.pi)
+    return omega_s / Ts * (t * t / 2 + c * c * (math.cos(2 * math.pi * t / Ts) - 1.0))
+
+
 class SpinUp(AxisSpin):
     """Spin-up of Eq. (68): the rate rises smoothly from 0 to ``omega_s`` over ``T_s``.
 
@@ -158,11 +166,7 @@ class SpinUp(AxisSpin):
         return np.array([SPINUP, self.omega_s, self.spinup_time])
 
     def angle(self, t):
-        Ts = self.spinup_time
-        if t >= Ts:
-            return self.omega_s * (Ts / 2 + (t - Ts))
-        c = Ts / (2 * math.pi)
-        return self.omega_s / Ts * (t * t / 2 + c * c * (math.cos(2 * math.pi * t / Ts) - 1.0))
+        return spinup_angle(self.omega_s, self.spinup_time, t)
 
     def describe(self):
         return {**super().describe(), "omega_s": self.omega_s, "spinup_time": self.spinup_time}

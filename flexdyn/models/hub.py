@@ -36,6 +36,7 @@ import numpy as np
 
 from ..kinematics import motion as motions
 from ..errors import SceneError
+from . import hub_kernels
 
 __all__ = ["TorqueLaw", "HubBeamModel", "FreeBeamModel", "simulate_hub"]
 
@@ -187,6 +188,29 @@ class HubBeamModel:
         J[-1, -1] = -cq * dtau_dtheta + cv * (2.0 * (p @ ve) - dtau_dw) + ca * inertia
         return r, J
 
+    def compiled_kernel(self):
+        """``(kernel, data, header)`` for the compiled time loop (:mod:`flexdyn.models.hub_kernels`), or a
+        sentence saying why this model has none (numba missing, frame loads, a PD law tracking a
+        motion without a compiled form)."""
+        law = self.torque
+        if hub_kernels.evaluate is None:
+            return "numba is not installed"
+        if self.beam._frame_loads:
+            return "the frame loads (base translation, gravity) have no compiled form"
+        if law.kind == "constant":
+            torque = (hub_kernels.CONSTANT, [law.value])
+        elif law.kind == "table":
+            torque = (hub_kernels.TABLE, np.concatenate([law.times, law.torques]))
+        else:
+            reference = law.reference.spin_parameters()
+            if reference is None:
+                return f"the PD law's reference {type(law.reference).__name__} has no compiled form"
+            torque = (hub_kernels.PD, [law.kp, law.kd, law.feedforward, *reference])
+        moment, arm = self.beam.load_moment
+        data, header = hub_kernels.pack(self.beam._packed, self.hub_inertia + self.beam_inertia, moment, arm,
+                                        torque)
+        return hub_kernels.evaluate, data, header
+
     # -- what runs report ---------------------------------------------------------------
 
     def energy(self, q, v):
@@ -223,6 +247,12 @@ class HubBeamModel:
 
     def max_displacement(self, q):
         return self.beam.max_displacement(self._split(q)[0])
+
+    def probe_history(self, Q):
+        return self.beam.probe_history(Q[:, :-1])
+
+    def max_displacement_history(self, Q):
+        return self.beam.max_displacement_history(Q[:, :-1])
 
     def initial_displacement(self, shape, amplitude, t=0.0):
         """The beam's initial deflection (at the initial hub speed) and ``theta = 0``."""

@@ -14,7 +14,7 @@ try:
 except ImportError:  # the numpy path of BeamModel serves without numba
     njit = None
 
-__all__ = ["available", "evaluate", "evaluate_packed", "pack", "largest_displacements"]
+__all__ = ["available", "evaluate", "evaluate_packed", "evaluate_spin", "pack", "largest_displacements"]
 
 available = njit is not None
 
@@ -81,13 +81,19 @@ def _evaluate_packed(t, q, v, a, cq, cv, ca, data, header, r, J):
     The signature of a kernel the compiled time loop calls
     (:data:`flexdyn.models.compiled.KERNEL`).
     """
+    w, wd = spin(data[header[9]:header[9] + 3], t)
+    evaluate_spin(w, wd, q, v, a, cq, cv, ca, data, header, r, J)
+
+
+def _evaluate_spin(w, wd, q, v, a, cq, cv, ca, data, header, r, J):
+    """:func:`_evaluate` at the frame rate ``w`` and its rate ``wd`` with the arrays packed by :func:`pack`
+    (what a hub whose speed is a coordinate calls)."""
     n, nq, nu, ndu = header[0], header[1], header[2], header[3]
     matrices = data[header[4]:header[4] + 5 * n * n].reshape((5, n, n))
     loads = data[header[5]:header[5] + 3 * n].reshape((3, n))
     Du = data[header[6]:header[6] + nq * ndu].reshape((nq, ndu))
     Dv = data[header[7]:header[7] + nq * (n - ndu)].reshape((nq, n - ndu))
     wEA = data[header[8]:header[8] + nq]
-    w, wd = spin(data[header[9]:header[9] + 3], t)
     evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, Dv, wEA, r, J)
 
 
@@ -120,8 +126,11 @@ if available:
     from ...kinematics.compiled import spin
     from ..compiled import KERNEL
 
+    evaluate_spin = njit("void(float64, float64, float64[::1], float64[::1], float64[::1], float64, float64, "
+                         "float64, float64[::1], int64[::1], float64[::1], float64[:, ::1])",
+                         cache=True, nogil=True)(_evaluate_spin)
     evaluate_packed = njit(KERNEL, cache=True, nogil=True)(_evaluate_packed)
     largest_displacements = njit("void(float64[:, :], float64[:, ::1], float64[::1])", cache=True,
                                  nogil=True)(_largest_displacements)
 else:
-    evaluate_packed = largest_displacements = None
+    evaluate_packed = evaluate_spin = largest_displacements = None
