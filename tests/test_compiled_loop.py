@@ -124,16 +124,19 @@ def test_write_rows_is_write_row_by_row(tmp_path):
 
 HUB = "examples/hub_torque_spinup.toml"
 HUB_LAWS = {"pd": [], "pd, constant reference": ['motion.kind="constant"', "motion.omega=2.0"],
-            "constant": ['hub.torque="constant"', "hub.torque_value=50.0"]}
+            "constant": ['hub.torque="constant"', "hub.torque_value=50.0"], "table": []}
 
 
 @pytest.mark.parametrize("law", HUB_LAWS)
 def test_hub_kernel_equals_evaluate(law):
     """The hub's compiled kernel against HubBeamModel.evaluate (numpy) at random states."""
     from flexdyn.analysis.simulate import build_model, build_motion
+    from flexdyn.models.hub import TorqueLaw
 
     scene = flexdyn.load_scene(HUB, overrides=HUB_LAWS[law])
     model = build_model(scene, "beam", build_motion(scene))
+    if law == "table":
+        model.torque = TorqueLaw("table", times=[0.0, 2.0, 10.0], torques=[0.0, 80.0, -20.0])
     kernel, data, header = model.compiled_kernel()
     rng = np.random.default_rng(5)
     for t in (0.0, 4.2, 17.0):
