@@ -89,6 +89,20 @@ def test_divergence_same_step():
     assert np.abs(compiled.final_state.v - python.final_state.v).max() < 1e-9
 
 
+def test_monitor_and_vtk(tmp_path):
+    """A monitor sees every step's state and the VTK series gets the same frames on both loops."""
+    scene = flexdyn.load_scene(SCENE, overrides=["output.plot=false", "time.end=0.5", "output.vtk_every=10"])
+    seen = {True: [], False: []}
+    for compiled in (True, False):
+        flexdyn.run(scene, progress=False, compiled=compiled, out=tmp_path / str(compiled),
+                    monitor=lambda system, state, c=compiled: seen[c].append((state.t, state.q.copy(), state.v.copy())))
+    assert len(seen[True]) == len(seen[False]) == 51
+    for (t1, q1, v1), (t2, q2, v2) in zip(seen[True], seen[False]):
+        assert t1 == t2 and np.abs(q1 - q2).max() < 1e-13 and np.abs(v1 - v2).max() < 1e-11
+    index = [(tmp_path / str(c) / "solution.pvd").read_text() for c in (True, False)]
+    assert index[0] == index[1] and index[0].count("<DataSet") == 6
+
+
 def test_fallbacks_say_why(tmp_path):
     """Motions and loads without a compiled form run on the Python loop, and the summary says why."""
     table = tmp_path / "spin.csv"

@@ -129,22 +129,21 @@ def _step_warnings(scene):
     return []
 
 
-def _python_loop_reason(system, scene, scheme, compiled, vtk_every, monitor):
+def _python_loop_reason(system, scene, scheme, compiled):
     """Why a run steps on the Python loop (a sentence), or None for the compiled loop."""
     if not compiled:
         return "asked for (compiled=False)"
-    if monitor is not None:
-        return "a monitor follows every step"
-    if vtk_every:
-        return "VTK snapshots are written"
     if hasattr(system, "smallest_jacobian"):
         return "elements are checked for inversion every step"
     return unsupported(system, scheme, scene.integrator.line_search, scene.time.adaptive)
 
 
-def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar, stats):
+def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar, stats, monitor=None, vtk=None):
     """The run loop over the compiled loop's blocks of steps: what the Python loop of :func:`run` does
-    per step, with numpy over each block; returns the last state."""
+    per step, with numpy over each block; returns the last state.
+
+    ``writers``: the history and rigid.csv writers (or None); ``vtk``: ``(series, every)`` or None.
+    """
     history = getattr(system, "probe_history", lambda Q: np.array([system.probe(q) for q in Q]))
     largest_of = getattr(system, "max_displacement_history",
                          lambda Q: np.array([system.max_displacement(q) for q in Q]))
@@ -156,6 +155,9 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar,
         numbers = block.first + np.arange(end)
         keep = numbers % every == 0
         keep[-1] |= bool(over.size)
+        if monitor:
+            for i in range(end):
+                monitor(system, block.state(i))
         summary["max_displacement"] = max(summary["max_displacement"], float(largest[:end].max()))
         t, probes = block.t[:end][keep], history(block.q[:end][keep])
         records.extend(zip(t.tolist(), probes))
@@ -165,6 +167,10 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar,
         if rigid_writer:
             states = block.states[:end][keep]
             rigid_writer.write_rows(t, [system.rigid_history(*row) for row in zip(t, states[:, 0], states[:, 1])])
+        if vtk:
+            series, vtk_every = vtk
+            for i in np.flatnonzero(numbers % vtk_every == 0):
+                series.write(float(block.t[i]), *system.vtk_fields(block.states[i, 0], block.states[i, 1]))
         state = block.state(end - 1)
         bar.update(state.t, int(numbers[-1]))
         if over.size:
@@ -251,7 +257,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     vtk_every = scene.output.vtk_every or (max(1, steps_planned // VTK_FRAMES) if vtk else 0)
     if vtk is False:
         vtk_every = 0
-    python_loop = _python_loop_reason(system, scene, scheme, compiled, vtk_every, monitor)
+    python_loop = _python_loop_reason(system, scene, scheme, compiled)
     summary["loop"] = "compiled" if python_loop is None else f"python: {python_loop}"
     if out is not None:
         out = Path(out)
@@ -284,7 +290,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         if python_loop is None:
             blocks = integrate_blocks(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options)
             state = _follow_blocks(blocks, system, scene.output.every, bound, summary, records,
-                                   (writer, rigid_writer), bar, stats)
+                                   (writer, rigid_writer), bar, stats, monitor,
+                                   (vtk_series, vtk_every) if vtk_series else None)
         else:
             steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options,
                               line_search=scene.integrator.line_search,
