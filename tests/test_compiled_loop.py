@@ -57,6 +57,13 @@ def test_constant_spin_and_output_every():
     assert_same(compiled, python)
 
 
+def test_frame_loads_same_history():
+    """Gravity and a base acceleration (turned into the spinning frame by the compiled attitude)."""
+    compiled, python = both(["time.end=2.0", "loads.gravity=[3.0,-9.81,1.0]", "motion.base_acceleration=[1.0,2.0,0.5]"])
+    assert {"gravity", "base_translation"} <= set(compiled.summary["terms"])
+    assert_same(compiled, python)
+
+
 def test_step_halving_same_history():
     """Two Newton iterations allowed on 50 ms steps: 26 steps are halved (by the Python path), the rest
     stay compiled; the history and the counts are the Python loop's."""
@@ -108,7 +115,6 @@ def test_fallbacks_say_why(tmp_path):
     table = tmp_path / "spin.csv"
     table.write_text("t,omega\n0,0\n1,1\n2,1\n")
     cases = {f'motion.kind="table" motion.table="{table}"': "TabulatedSpin has no compiled form",
-             "loads.gravity=[0.0,-9.81,0.0]": "frame loads",
              "integrator.line_search=true": "line_search",
              "time.adaptive=true": "adaptive"}
     for overrides, reason in cases.items():

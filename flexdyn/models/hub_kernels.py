@@ -29,7 +29,7 @@ def _torque(t, theta, w, data, start, kind, size):
 
 
 def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
-    """Residual and combined tangent of ``HubBeamModel.evaluate``; ``header[10:]`` locates the hub's arrays."""
+    """Residual and combined tangent of ``HubBeamModel.evaluate``; ``header[11:]`` locates the hub's arrays."""
     nb = header[0]
     w, wd = v[nb], a[nb]
     qe, ve, ae = q[:nb], v[:nb], a[:nb]
@@ -37,10 +37,10 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
     beam_spin(w, wd, qe, ve, ae, cq, cv, ca, data, header, rb, Jb)
     M = data[header[4]:header[4] + 5 * nb * nb].reshape((5, nb, nb))  # K, S, E, mass, G (beam.kernels)
     loads = data[header[5]:header[5] + 3 * nb].reshape((3, nb))  # e, c, Q
-    start = header[10]
+    start = header[11]
     inertia0, moment = data[start], data[start + 1]
     arm = data[start + 2:start + 2 + nb]
-    tau, dtau_dtheta, dtau_dw = _torque(t, q[nb], w, data, start + 2 + nb, header[11], header[12])
+    tau, dtau_dtheta, dtau_dw = _torque(t, q[nb], w, data, start + 2 + nb, header[12], header[13])
     Sq, g = np.zeros(nb), loads[0].copy()  # S q, g = e + E q
     Sv, Eta, Gv = np.zeros(nb), np.zeros(nb), np.zeros(nb)  # S v, E^T a, G v
     for i in range(nb):

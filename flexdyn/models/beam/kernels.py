@@ -81,8 +81,26 @@ def _evaluate_packed(t, q, v, a, cq, cv, ca, data, header, r, J):
     The signature of a kernel the compiled time loop calls
     (:data:`flexdyn.models.compiled.KERNEL`).
     """
-    w, wd = spin(data[header[9]:header[9] + 3], t)
+    law = data[header[9]:header[9] + 3]
+    w, wd = spin(law, t)
     evaluate_spin(w, wd, q, v, a, cq, cv, ca, data, header, r, J)
+    if header[10] >= 0:
+        _add_frame_load(angle(law, t), data[header[10]:], r)
+
+
+def _add_frame_load(theta, frame, r):
+    """``r += rho A (A r_G'' - A g)`` in-plane (``BeamModel.frame_acceleration``) at the frame angle ``theta``.
+
+    ``frame``: the rotation axis, the origin's acceleration and gravity (inertial, zero when their
+    term is off) and the two rows of ``BeamModel._translation``.
+    """
+    n = r.size
+    k = frame[0:3]
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    rotation = np.eye(3) + np.sin(theta) * K + (1.0 - np.cos(theta)) * (K @ K)  # AxisSpin.attitude: A = rotation^T
+    e = rotation.T @ frame[3:6] - rotation.T @ frame[6:9]
+    for i in range(n):
+        r[i] += e[0] * frame[9 + i] + e[1] * frame[9 + n + i]
 
 
 def _evaluate_spin(w, wd, q, v, a, cq, cv, ca, data, header, r, J):
@@ -97,12 +115,16 @@ def _evaluate_spin(w, wd, q, v, a, cq, cv, ca, data, header, r, J):
     evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, Dv, wEA, r, J)
 
 
-def pack(packed, spin_parameters):
-    """``(data, header)`` of :func:`_evaluate_packed`: the arrays of ``BeamModel._packed`` and the
-    spin law (:meth:`flexdyn.kinematics.motion.AxisSpin.spin_parameters`) in one float array."""
+def pack(packed, spin_parameters, frame=None):
+    """``(data, header)`` of :func:`_evaluate_packed`: the arrays of ``BeamModel._packed``, the
+    spin law (:meth:`flexdyn.kinematics.motion.AxisSpin.spin_parameters`) and the frame loads
+    (``frame`` of :func:`_add_frame_load`, None without them) in one float array."""
     matrices, loads, nu, Du, Dv, wEA = packed
-    parts = [matrices, loads, Du, Dv, wEA, spin_parameters]
-    offsets = np.cumsum([0] + [p.size for p in parts[:-1]])
+    frame = np.zeros(0) if frame is None else np.asarray(frame, dtype=float)
+    parts = [matrices, loads, Du, Dv, wEA, spin_parameters, frame]
+    offsets = list(np.cumsum([0] + [p.size for p in parts[:-1]]))
+    if not frame.size:
+        offsets[-1] = -1
     header = np.array([matrices.shape[1], Du.shape[0], nu, Du.shape[1], *offsets], dtype=np.int64)
     return np.concatenate([np.ravel(p) for p in parts]).astype(float), header
 
@@ -123,12 +145,13 @@ def _largest_displacements(Q, D, out):
 
 
 if available:
-    from ...kinematics.compiled import spin
+    from ...kinematics.compiled import angle, spin
     from ..compiled import KERNEL
 
     evaluate_spin = njit("void(float64, float64, float64[::1], float64[::1], float64[::1], float64, float64, "
                          "float64, float64[::1], int64[::1], float64[::1], float64[:, ::1])",
                          cache=True, nogil=True)(_evaluate_spin)
+    _add_frame_load = njit("void(float64, float64[::1], float64[::1])", cache=True, nogil=True)(_add_frame_load)
     evaluate_packed = njit(KERNEL, cache=True, nogil=True)(_evaluate_packed)
     largest_displacements = njit("void(float64[:, :], float64[:, ::1], float64[::1])", cache=True,
                                  nogil=True)(_largest_displacements)

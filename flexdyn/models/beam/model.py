@@ -284,16 +284,19 @@ class BeamModel:
 
     def compiled_kernel(self):
         """``(kernel, data, header)`` for the compiled time loop (:mod:`flexdyn.solvers.compiled`),
-        or a sentence saying why this model has none: frame loads (base translation, gravity) and
-        spin laws without a compiled form (tables, callables) run on the Python loop."""
+        or a sentence saying why this model has none: spin laws without a compiled form (tables,
+        callables) run on the Python loop."""
         parameters = self.motion.spin_parameters()
         if kernels.evaluate_packed is None:
             return "numba is not installed"
-        if self._frame_loads:
-            return "the frame loads (base translation, gravity) have no compiled form"
         if parameters is None:
             return f"the motion {type(self.motion).__name__} has no compiled form"
-        return (kernels.evaluate_packed, *kernels.pack(self._packed, parameters))
+        frame = None
+        if self._frame_loads:  # the origin's acceleration and gravity, inertial, as frame_acceleration uses them
+            origin = self.motion._origin_acceleration if "base_translation" in self.terms else np.zeros(3)
+            gravity = self.gravity if "gravity" in self.terms else np.zeros(3)
+            frame = np.concatenate([self.motion.axis, origin, gravity, self._translation.ravel()])
+        return (kernels.evaluate_packed, *kernels.pack(self._packed, parameters, frame))
 
     def frame_acceleration(self, t):
         """In-plane body components of ``A r_G'' - A g`` (m/s^2): the base's translation and gravity."""
