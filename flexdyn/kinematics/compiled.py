@@ -11,9 +11,9 @@ try:
 except ImportError:
     njit = None
 
-from .motion import SPINUP, spinup_acceleration, spinup_angle, spinup_rate
+from .motion import SPINUP, axis_attitude, spinup_acceleration, spinup_angle, spinup_rate
 
-__all__ = ["available", "spin", "angle"]
+__all__ = ["available", "spin", "angle", "attitude"]
 
 available = njit is not None
 
@@ -40,5 +40,6 @@ if available:
     _spinup_angle = njit("float64(float64, float64, float64)", cache=True, nogil=True)(spinup_angle)
     spin = njit("UniTuple(float64, 2)(float64[::1], float64)", cache=True, nogil=True)(_spin)
     angle = njit("float64(float64[::1], float64)", cache=True, nogil=True)(_angle)
+    attitude = njit(cache=True, nogil=True)(axis_attitude)
 else:
-    spin = angle = None
+    spin = angle = attitude = None

@@ -50,6 +50,13 @@ class FrameState:
     base_acceleration: np.ndarray
 
 
+def axis_attitude(k, theta):
+    """``A`` of Eq. (16) after turning by ``theta`` (rad) about the unit axis ``k`` (Rodrigues' formula)."""
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    rotation = np.eye(3) + math.sin(theta) * K + (1.0 - math.cos(theta)) * (K @ K)
+    return rotation.T
+
+
 class AxisSpin:
     """Rotation about a fixed axis through the body-frame origin.
 
@@ -88,11 +95,7 @@ class AxisSpin:
 
     def attitude(self, t):
         """Matrix ``A`` of Eq. (16): body components = ``A @`` inertial components."""
-        k = self.axis
-        K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-        th = self.angle(t)
-        rotation = np.eye(3) + math.sin(th) * K + (1.0 - math.cos(th)) * (K @ K)
-        return rotation.T
+        return axis_attitude(self.axis, self.angle(t))
 
     def base_acceleration(self, t):
         """Body components ``A r_G''`` of the origin's acceleration (m/s^2), Eq. (44)."""

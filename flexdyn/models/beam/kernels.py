@@ -95,10 +95,8 @@ def _add_frame_load(theta, frame, r):
     term is off) and the two rows of ``BeamModel._translation``.
     """
     n = r.size
-    k = frame[0:3]
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    rotation = np.eye(3) + np.sin(theta) * K + (1.0 - np.cos(theta)) * (K @ K)  # AxisSpin.attitude: A = rotation^T
-    e = rotation.T @ frame[3:6] - rotation.T @ frame[6:9]
+    A = attitude(frame[0:3], theta)
+    e = A @ frame[3:6] - A @ frame[6:9]
     for i in range(n):
         r[i] += e[0] * frame[9 + i] + e[1] * frame[9 + n + i]
 
@@ -145,7 +143,7 @@ def _largest_displacements(Q, D, out):
 
 
 if available:
-    from ...kinematics.compiled import angle, spin
+    from ...kinematics.compiled import angle, attitude, spin
     from ..compiled import KERNEL
 
     evaluate_spin = njit("void(float64, float64, float64[::1], float64[::1], float64[::1], float64, float64, "
