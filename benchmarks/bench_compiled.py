@@ -27,9 +27,18 @@ GOAL = (3.3e-5, 0.06)  #: issue 14: max tip-v error (m) in at most this wall tim
 EXUDYN = "Exudyn 1.13: 3.3e-5 m in 0.58-0.80 s (geometrically exact beam, 4 quadratic elements, dt 2.5 ms)"
 
 
+#: (label, scene, overrides) of the other models and loads the compiled loop takes.
+OTHERS = [("examples/hub_torque_spinup.toml: hub, PD torque", "examples/hub_torque_spinup.toml", []),
+          ("Example 1 with gravity in the plane of rotation", SCENE, ["loads.gravity=[0.0,-9.81,0.0]"])]
+
+
+def scene_of(path, overrides):
+    return flexdyn.load_scene(path, overrides=["output.plot=false", *overrides])
+
+
 def timed(overrides, compiled, repeat):
     """Best ``wall_s`` and best CPU time (s) of ``repeat`` runs, and the last run."""
-    scene = flexdyn.load_scene(SCENE, overrides=["output.plot=false", *overrides])
+    scene = scene_of(SCENE, overrides)
     walls, cpus = [], []
     for _ in range(repeat):
         cpu = time.process_time()
@@ -83,6 +92,14 @@ def main():
         found.append((e, wall_c, label))
         print(f"| {label} | {r.summary['dofs']} | {r.summary['steps']} | {wall_c:.3f} | {cpu_c:.3f} | {wall_p:.3f} "
               f"| {e:.2e} |")
+    print("\n| other runs on the compiled loop (0-20 s) | compiled wall_s | python wall_s | speed-up |")
+    print("|---|---|---|---|")
+    for label, scene, overrides in OTHERS:
+        wall_c = min(flexdyn.run(scene_of(scene, overrides), progress=False).summary["wall_s"]
+                     for _ in range(args.repeat))
+        wall_p = min(flexdyn.run(scene_of(scene, overrides), progress=False, compiled=False).summary["wall_s"]
+                     for _ in range(max(1, args.repeat // 2)))
+        print(f"| {label} | {wall_c:.3f} | {wall_p:.3f} | {wall_p / wall_c:.1f}x |")
     ok = [f for f in found if f[0] <= GOAL[0]]
     print(f"\ngoal: at most {GOAL[0]:.1e} m in at most {GOAL[1]} s; {EXUDYN}")
     if ok:
