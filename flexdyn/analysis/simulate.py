@@ -31,7 +31,8 @@ import numpy as np
 from ..kinematics.scene_motion import build_motion
 from .frame_output import InertialView
 from ..errors import SceneError, SolverError
-from ..solvers import linear
+from ..solvers.blocks import integrate_blocks, unsupported
+from ..solvers import linear, newton
 from ..solvers.integrator import Scheme, StepStats, integrate
 from ..io.history import HistoryWriter, history_columns, write_json
 from ..io.plots import history_figure, plot_history
@@ -155,7 +156,68 @@ def _peak_stress(system, summary, t, q):
         summary["max_von_mises_at"] = {"t": float(t), "position": [float(x) for x in peak[1]]}
 
 
-def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None, linear_solver=None):
+def _python_loop_reason(system, scene, scheme, compiled):
+    """Why a run steps on the Python loop (a sentence), or None for the compiled loop."""
+    if not compiled:
+        return "asked for (compiled=False)"
+    return unsupported(system, scheme, scene.integrator.line_search, scene.time.adaptive)
+
+
+def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar, stats, view, monitor=None,
+                   vtk=None):
+    """The run loop over the compiled loop's blocks of steps: what the Python loop of :func:`run` does
+    per step, with numpy over each block; returns the last state.
+
+    ``writers``: the history and rigid.csv writers (or None); ``view``: the inertial outputs
+    (:class:`flexdyn.analysis.frame_output.InertialView`); ``vtk``: ``(series, cadence, every, points)``
+    or None (``cadence`` a :class:`VTKCadence`, or None for every ``every``-th step).
+    """
+    state = None
+    for block in blocks:
+        largest = system.max_displacement_history(block.q)
+        over = np.flatnonzero(largest > bound)
+        end = int(over[0]) + 1 if over.size else largest.size
+        numbers = block.first + np.arange(end)
+        keep = numbers % every == 0
+        keep[-1] |= bool(over.size)
+        if monitor:
+            for i in range(end):
+                monitor(system, block.state(i))
+        summary["max_displacement"] = max(summary["max_displacement"], float(largest[:end].max()))
+        t, probes = block.t[:end][keep], system.probe_history(block.q[:end][keep])
+        records.extend(zip(t.tolist(), probes))
+        writer, rigid_writer = writers
+        if writer:
+            writer.write_rows(t, [view.row(ti, p) for ti, p in zip(t, probes)])
+        states = block.states[:end][keep]
+        if rigid_writer:
+            rigid_writer.write_rows(t, [system.rigid_history(*row) for row in zip(t, states[:, 0], states[:, 1])])
+        for ti, q in zip(t, states[:, 0]):
+            _peak_stress(system, summary, ti, q)
+        if vtk:
+            series, cadence, vtk_every, points = vtk
+            for i in range(end):
+                ti = float(block.t[i])
+                if cadence.due(ti) if cadence else numbers[i] % vtk_every == 0:
+                    fields = system.vtk_fields(block.states[i, 0], block.states[i, 1])
+                    series.write(ti, *view.vtk_fields(ti, points, fields))
+        state = block.state(end - 1)
+        bar.update(state.t, int(numbers[-1]))
+        if over.size:
+            block.stop_after(end - 1, stats)
+            _diverged(summary, float(largest[end - 1]), state.t, bound)
+            break
+    return state
+
+
+def _diverged(summary, largest, t, bound):
+    summary["status"] = "diverged"
+    summary["message"] = (f"the displacement reached {largest:.4g} m at t = {t:.6g} s, past the bound "
+                          f"{bound:.4g} m (limits.max_displacement): the solution grows")
+
+
+def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None, linear_solver=None,
+        compiled=True):
     """Simulate a scene.
 
     Parameters
@@ -183,6 +245,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     linear_solver : flexdyn.solvers.linear.LinearSolver, optional
         Overrides the scene's ``solver.linear`` with a solver object (the
         Python API's way to pass one of its own).
+    compiled : bool
+        Step on the compiled loop (:mod:`flexdyn.solvers.blocks`) when the model and the
+        run allow it (``summary.json``'s ``loop`` says which loop ran, and why not the
+        compiled one); False for the Python loop.  Both give the same history to round-off.
 
     Returns
     -------
@@ -232,6 +298,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     writer = vtk_series = rigid_writer = None
     vtk_every = 0 if vtk is False else scene.output.vtk_every
     frames = VTKCadence(scene.time.end, scene.output.vtk_frames, scene.time.step) if vtk and not vtk_every else None
+    python_loop = _python_loop_reason(system, scene, scheme, compiled)
+    summary["loop"] = "compiled" if python_loop is None else f"python: {python_loop}"
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
@@ -260,38 +328,42 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     bar = Progress(scene.time.end, enabled=progress)
     state = failure = None
     bound = scene.max_displacement or system.size
+    options = (scene.integrator.tolerance, scene.integrator.max_iterations, scene.integrator.max_reductions, stats)
     try:
-        steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step,
-                          scene.integrator.tolerance, scene.integrator.max_iterations,
-                          scene.integrator.max_reductions, stats, line_search=scene.integrator.line_search,
-                          error_tolerance=scene.time.tolerance if scene.time.adaptive else None, linear=solver)
-        for state in steps:
-            largest = system.max_displacement(state.q)
-            inadmissible = system.check_state(state.t, state.q)
-            if inadmissible:
-                raise SolverError(inadmissible)
-            if monitor:
-                monitor(system, state)
-            summary["max_displacement"] = max(summary["max_displacement"], largest)
-            record = stats.steps % scene.output.every == 0
-            if record or largest > bound:
-                records.append((state.t, system.probe(state.q)))
-                if writer:
-                    writer.write(state.t, view.row(*records[-1]))
-                if rigid_writer:
-                    rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
-                _peak_stress(system, summary, state.t, state.q)
-            if vtk_series and (frames.due(state.t) if frames else stats.steps % vtk_every == 0):
-                fields = system.vtk_fields(state.q, state.v)
-                vtk_series.write(state.t, *view.vtk_fields(state.t, geometry[0], fields))
-            bar.update(state.t, stats.steps)
-            if largest > bound:
-                summary["status"] = "diverged"
-                summary["message"] = (
-                    f"the displacement reached {largest:.4g} m at t = {state.t:.6g} s, past the bound "
-                    f"{bound:.4g} m (limits.max_displacement): the solution grows")
-                break
+        if python_loop is None:
+            blocks = integrate_blocks(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options,
+                                      weights=newton.weights(system.coordinate_scales))
+            state = _follow_blocks(blocks, system, scene.output.every, bound, summary, records,
+                                   (writer, rigid_writer), bar, stats, view, monitor,
+                                   (vtk_series, frames, vtk_every, geometry[0]) if vtk_series else None)
         else:
+            steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options,
+                              line_search=scene.integrator.line_search,
+                              error_tolerance=scene.time.tolerance if scene.time.adaptive else None, linear=solver)
+            for state in steps:
+                largest = system.max_displacement(state.q)
+                inadmissible = system.check_state(state.t, state.q)
+                if inadmissible:
+                    raise SolverError(inadmissible)
+                if monitor:
+                    monitor(system, state)
+                summary["max_displacement"] = max(summary["max_displacement"], largest)
+                record = stats.steps % scene.output.every == 0
+                if record or largest > bound:
+                    records.append((state.t, system.probe(state.q)))
+                    if writer:
+                        writer.write(state.t, view.row(*records[-1]))
+                    if rigid_writer:
+                        rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
+                    _peak_stress(system, summary, state.t, state.q)
+                if vtk_series and (frames.due(state.t) if frames else stats.steps % vtk_every == 0):
+                    fields = system.vtk_fields(state.q, state.v)
+                    vtk_series.write(state.t, *view.vtk_fields(state.t, geometry[0], fields))
+                bar.update(state.t, stats.steps)
+                if largest > bound:
+                    _diverged(summary, largest, state.t, bound)
+                    break
+        if summary["status"] == "running":
             summary["status"] = "ok"
             summary["message"] = f"reached t = {scene.time.end:g} s"
     except SolverError as exc:

@@ -74,6 +74,12 @@ def axis_rotation(axis, angle):
                      [v * x * z - s * y, v * y * z + s * x, c + v * z * z]])
 
 
+def axis_attitude(axis, angle):
+    """``A`` of Eq. (16) after turning by ``angle`` (rad) about ``axis``: the transpose of :func:`axis_rotation`
+    (also compiled, for the compiled time loop: :mod:`flexdyn.kinematics.compiled`)."""
+    return axis_rotation(axis, angle).T
+
+
 def unit(vector, what="axis"):
     """``vector`` normalized; ValueError for a zero or malformed one."""
     vector = np.asarray(vector, dtype=float)
@@ -161,11 +167,42 @@ class AxisSpin(RigidMotion):
 
     def attitude(self, t):
         """Matrix ``A`` of Eq. (16): body components = ``A @`` inertial components."""
-        return axis_rotation(self.axis, self.angle(t)).T
+        return axis_attitude(self.axis, self.angle(t))
+
+    def spin_parameters(self):
+        """``(kind, omega_s, T_s)`` of the rate law, for compiled time loops
+        (:func:`flexdyn.kinematics.compiled.spin`); None when the rate has no compiled form."""
+        return None
 
     def describe(self):
         """Plain-data description for run summaries."""
         return {**super().describe(), "axis": self.axis.tolist()}
+
+
+#: Rate laws with a compiled form: the kinds of :meth:`AxisSpin.spin_parameters`.
+CONSTANT, SPINUP = 0.0, 1.0
+
+
+def spinup_rate(omega_s, Ts, t):
+    """Rate (rad/s) of the spin-up of Eq. (68) at time ``t``."""
+    if t >= Ts:
+        return omega_s
+    return omega_s / Ts * (t - Ts / (2 * math.pi) * math.sin(2 * math.pi * t / Ts))
+
+
+def spinup_acceleration(omega_s, Ts, t):
+    """Angular acceleration (rad/s^2) of the spin-up of Eq. (68): the derivative of :func:`spinup_rate`."""
+    if t >= Ts:
+        return 0.0
+    return omega_s / Ts * (1.0 - math.cos(2 * math.pi * t / Ts))
+
+
+def spinup_angle(omega_s, Ts, t):
+    """Angle (rad) turned by the spin-up of Eq. (68) from t = 0: the integral of :func:`spinup_rate`."""
+    if t >= Ts:
+        return omega_s * (Ts / 2 + (t - Ts))
+    c = Ts / (2 * math.pi)
+    return omega_s / Ts * (t * t / 2 + c * c * (math.cos(2 * math.pi * t / Ts) - 1.0))
 
 
 class SpinUp(AxisSpin):
@@ -184,23 +221,16 @@ class SpinUp(AxisSpin):
         self.spinning = self.accelerating = self.omega_s != 0.0
 
     def rate(self, t):
-        Ts = self.spinup_time
-        if t >= Ts:
-            return self.omega_s
-        return self.omega_s / Ts * (t - Ts / (2 * math.pi) * math.sin(2 * math.pi * t / Ts))
+        return spinup_rate(self.omega_s, self.spinup_time, t)
 
     def acceleration(self, t):
-        Ts = self.spinup_time
-        if t >= Ts:
-            return 0.0
-        return self.omega_s / Ts * (1.0 - math.cos(2 * math.pi * t / Ts))
+        return spinup_acceleration(self.omega_s, self.spinup_time, t)
+
+    def spin_parameters(self):
+        return np.array([SPINUP, self.omega_s, self.spinup_time])
 
     def angle(self, t):
-        Ts = self.spinup_time
-        if t >= Ts:
-            return self.omega_s * (Ts / 2 + (t - Ts))
-        c = Ts / (2 * math.pi)
-        return self.omega_s / Ts * (t * t / 2 + c * c * (math.cos(2 * math.pi * t / Ts) - 1.0))
+        return spinup_angle(self.omega_s, self.spinup_time, t)
 
     def describe(self):
         return {**super().describe(), "omega_s": self.omega_s, "spinup_time": self.spinup_time}
@@ -221,6 +251,9 @@ class ConstantSpin(AxisSpin):
 
     def acceleration(self, t):
         return 0.0
+
+    def spin_parameters(self):
+        return np.array([CONSTANT, self.omega_s, 0.0])
 
     def angle(self, t):
         return self.omega_s * t

@@ -126,6 +126,10 @@ class PrescribedCoordinates:
     def stress_measure(self):
         return self.model.stress_measure
 
+    def compiled_kernel(self):
+        """The Python loop: constraints have no compiled form."""
+        return f"{type(self).__name__} has no compiled kernel"
+
     def peak_stress(self, q):
         return self.model.peak_stress(self.full(self.time, q))
 
@@ -250,6 +254,10 @@ class VelocityConstraints:
     @property
     def stress_measure(self):
         return self.model.stress_measure
+
+    def compiled_kernel(self):
+        """The Python loop: constraints have no compiled form."""
+        return f"{type(self).__name__} has no compiled kernel"
 
     def peak_stress(self, q):
         return self.model.peak_stress(q[:self.n])

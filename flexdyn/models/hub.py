@@ -40,6 +40,7 @@ from ..kinematics import motion as motions
 from .beam import BeamModel
 from .protocol import ROTATION_TERMS, VectorSpaceDefaults
 from .torque import TorqueLaw
+from . import hub_kernels
 
 __all__ = ["HubBeamModel"]
 
@@ -141,6 +142,29 @@ class HubBeamModel(VectorSpaceDefaults):
         J[-1, -1] = -cq * dtau_dtheta + cv * (2.0 * (p @ ve) - dtau_dw) + ca * inertia
         return r, J
 
+    def compiled_kernel(self):
+        """``(kernel, data, header)`` for the compiled time loop (:mod:`flexdyn.models.hub_kernels`), or a
+        sentence saying why this model has none (numba missing, frame loads, a PD law tracking a
+        motion without a compiled form)."""
+        law = self.torque
+        if hub_kernels.evaluate is None:
+            return "numba is not installed"
+        if self.beam._frame_loads:
+            return "the frame loads (base translation, gravity) have no compiled form"
+        if law.kind == "constant":
+            torque = (hub_kernels.CONSTANT, [law.value])
+        elif law.kind == "table":
+            torque = (hub_kernels.TABLE, np.concatenate([law.times, law.torques]))
+        else:
+            reference = law.reference.spin_parameters()
+            if reference is None:
+                return f"the PD law's reference {type(law.reference).__name__} has no compiled form"
+            torque = (hub_kernels.PD, [law.kp, law.kd, law.feedforward, *reference])
+        moment, arm = self.beam.load_moment
+        data, header = hub_kernels.pack(self.beam._packed, self.hub_inertia + self.beam_inertia, moment, arm,
+                                        torque)
+        return hub_kernels.evaluate, data, header
+
     # -- what runs report ---------------------------------------------------------------
 
     def energy(self, q, v):
@@ -181,6 +205,11 @@ class HubBeamModel(VectorSpaceDefaults):
     def initial_state(self, shape="none", amplitude=0.0, t=0.0):
         """``(q0, v0)``: :meth:`initial_displacement` and :meth:`initial_velocity`."""
         return self.initial_displacement(shape, amplitude, t), self.initial_velocity()
+    def probe_history(self, Q):
+        return self.beam.probe_history(Q[:, :-1])
+
+    def max_displacement_history(self, Q):
+        return self.beam.max_displacement_history(Q[:, :-1])
 
     def initial_displacement(self, shape, amplitude, t=0.0):
         """The beam's initial deflection (at the initial hub speed) and ``theta = 0``."""

@@ -139,6 +139,10 @@ class Model(Protocol):
         """``(von Mises (Pa), undeformed body-frame position (m))`` of the largest stress at ``q``, or
         None for a model without stresses (``stress_measure`` None)."""
 
+    def compiled_kernel(self):
+        """``(kernel, data, header)`` for the compiled time loop (:mod:`flexdyn.solvers.blocks`), or a
+        sentence saying why the model steps on the Python loop."""
+
     def accept(self, state):
         """See each accepted (sub)step's :class:`flexdyn.solvers.newton.State`; return the state to
         continue from.  The identity on a vector space; a model on the rotation group moves its
@@ -174,6 +178,10 @@ class VectorSpaceDefaults:
     def peak_stress(self, q):
         """No stresses."""
         return None
+
+    def compiled_kernel(self):
+        """No compiled kernel: the Python loop."""
+        return f"{type(self).__name__} has no compiled kernel"
 
     def accept(self, state):
         """The identity: the coordinates live in a vector space."""

@@ -239,6 +239,10 @@ class RigidBody:
 
     stress_measure = None  #: a rigid body has no stresses
 
+    def compiled_kernel(self):
+        """The Python loop: the attitude moves its reference after each step (:meth:`accept`)."""
+        return f"{type(self).__name__} moves its reference after each step (accept)"
+
     def peak_stress(self, q):
         return None
 

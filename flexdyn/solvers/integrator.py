@@ -57,7 +57,7 @@ from .newton import NewtonFailure, State, Tangent
 from .stepcontrol import StepController
 
 __all__ = ["Scheme", "State", "StepStats", "Tangent", "NewtonFailure", "initial_acceleration", "newton_step",
-           "integrate"]
+           "Advance", "integrate"]
 
 
 @dataclass(frozen=True)
@@ -204,6 +204,60 @@ class StepStats:
     linear_solver: dict = field(default_factory=dict)
 
 
+class Advance:
+    """One step of :func:`integrate` with its failure path: ``advance(state, step)`` returns the new state.
+
+    A step whose Newton iterations fail is split in halves, at most
+    ``max_reductions`` times nested; then :class:`flexdyn.errors.SolverError`
+    is raised.  ``failure`` (a :class:`NewtonFailure`) says that the step was
+    already tried and failed (by the compiled loop of :mod:`flexdyn.solvers.blocks`):
+    the halving starts at once.  Counts go to ``stats``.
+    """
+
+    def __init__(self, model, scheme, stats, tangent, tolerance=1e-10, max_iterations=10, max_reductions=6,
+                 line_search=False):
+        self.model, self.scheme, self.stats, self.tangent = model, scheme, stats, tangent
+        self.tolerance, self.max_iterations, self.max_reductions = tolerance, max_iterations, max_reductions
+        self.line_search = line_search
+        self.stepper = scheme.stepper()
+        self.weights = newton.weights(model.coordinate_scales)
+
+    def attempt(self, state, step):
+        """One step; when a kept factorization fails, once more with fresh tangents."""
+        options = (self.tolerance, self.max_iterations, self.tangent)
+        try:
+            return self.stepper(self.model, self.scheme, state, step, *options, line_search=self.line_search,
+                                weights=self.weights)
+        except NewtonFailure as failure:
+            self.tangent.restart()
+            if not self.tangent.reuse:
+                raise
+            self.stats.failures.append(f"{failure} (kept tangent; retried with fresh ones)")
+            return self.stepper(self.model, self.scheme, state, step, *options, fresh=True,
+                                line_search=self.line_search, weights=self.weights)
+
+    def __call__(self, state, step, depth=0, failure=None):
+        if failure is None:
+            try:
+                new, iterations = self.attempt(state, step)
+            except NewtonFailure as caught:
+                failure = caught
+            else:
+                self.stats.newton_iterations += iterations
+                self.stats.factorizations = self.tangent.factorizations
+                if self.tangent.linear is not None:
+                    self.stats.linear_solver = self.tangent.linear.summary()
+                return self.model.accept(new)
+        self.stats.failures.append(str(failure))
+        if depth >= self.max_reductions:
+            raise SolverError(
+                f"{failure}; gave up after {depth} step halvings (smallest step {step:.3g} s)"
+            ) from failure
+        self.stats.step_reductions += 1
+        half = self(state, step / 2, depth + 1)
+        return self(half, step / 2, depth + 1)
+
+
 def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
               max_reductions=6, stats=None, reuse_tangent=None, line_search=False, error_tolerance=None,
               linear=None):
@@ -239,42 +293,9 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
     solver.refresh()  # the mass matrix is no preconditioner for a step's tangent
     if reuse_tangent is None:
         reuse_tangent = not isinstance(M, np.ndarray) and solver.reuse_tangents
-    tangent = Tangent(reuse_tangent, solver)
-    accept = model.accept
-    weights = newton.weights(model.coordinate_scales)
     state = State(t0, np.array(q0, float), np.array(v0, float), a0, a0.copy())
-    stepper = scheme.stepper()
-
-    def attempt(state, step):
-        """One step; when a kept factorization fails, once more with fresh tangents."""
-        try:
-            return stepper(model, scheme, state, step, tolerance, max_iterations, tangent,
-                           line_search=line_search, weights=weights)
-        except NewtonFailure as failure:
-            tangent.restart()
-            if not tangent.reuse:
-                raise
-            stats.failures.append(f"{failure} (kept tangent; retried with fresh ones)")
-            return stepper(model, scheme, state, step, tolerance, max_iterations, tangent, fresh=True,
-                           line_search=line_search, weights=weights)
-
-    def advance(state, step, depth=0):
-        try:
-            new, iterations = attempt(state, step)
-        except NewtonFailure as failure:
-            stats.failures.append(str(failure))
-            if depth >= max_reductions:
-                raise SolverError(
-                    f"{failure}; gave up after {depth} step halvings (smallest step {step:.3g} s)"
-                ) from failure
-            stats.step_reductions += 1
-            half = advance(state, step / 2, depth + 1)
-            return advance(half, step / 2, depth + 1)
-        stats.newton_iterations += iterations
-        stats.factorizations = tangent.factorizations
-        stats.linear_solver = solver.summary()
-        return accept(new)
-
+    advance = Advance(model, scheme, stats, Tangent(reuse_tangent, solver), tolerance, max_iterations,
+                      max_reductions, line_search)
     if error_tolerance is not None:
         yield from StepController(error_tolerance, scheme.beta).run(advance, state, t_end, h, stats)
         return

@@ -14,7 +14,7 @@ try:
 except ImportError:  # the numpy path of BeamModel serves without numba
     njit = None
 
-__all__ = ["available", "evaluate"]
+__all__ = ["available", "evaluate", "evaluate_packed", "evaluate_spin", "pack", "largest_displacements"]
 
 available = njit is not None
 
@@ -73,3 +73,85 @@ _SIGNATURE = ("void(float64[::1], float64[::1], float64[::1], float64, float64, 
               "float64[:, :, ::1], float64[:, ::1], int64, float64[:, ::1], float64[:, ::1], "
               "float64[::1], float64[::1], float64[:, ::1])")
 evaluate = njit(_SIGNATURE, cache=True, nogil=True)(_evaluate) if available else None
+
+
+def _evaluate_packed(t, q, v, a, cq, cv, ca, data, header, r, J):
+    """:func:`_evaluate` at time ``t`` with its arrays and the spin law packed by :func:`pack`.
+
+    The signature of a kernel the compiled time loop calls
+    (:data:`flexdyn.models.compiled.KERNEL`).
+    """
+    law = data[header[9]:header[9] + 3]
+    w, wd = spin(law, t)
+    evaluate_spin(w, wd, q, v, a, cq, cv, ca, data, header, r, J)
+    if header[10] >= 0:
+        _add_frame_load(angle(law, t), data[header[10]:], r)
+
+
+def _add_frame_load(theta, frame, r):
+    """``r += rho A (A r_G'' - A g)`` in-plane (``BeamModel.frame_acceleration``) at the frame angle ``theta``.
+
+    ``frame``: the rotation axis, the origin's acceleration and gravity (inertial, zero when their
+    term is off) and the two rows of ``BeamModel._translation``.
+    """
+    n = r.size
+    A = attitude(frame[0:3], theta)
+    e = A @ frame[3:6] - A @ frame[6:9]
+    for i in range(n):
+        r[i] += e[0] * frame[9 + i] + e[1] * frame[9 + n + i]
+
+
+def _evaluate_spin(w, wd, q, v, a, cq, cv, ca, data, header, r, J):
+    """:func:`_evaluate` at the frame rate ``w`` and its rate ``wd`` with the arrays packed by :func:`pack`
+    (what a hub whose speed is a coordinate calls)."""
+    n, nq, nu, ndu = header[0], header[1], header[2], header[3]
+    matrices = data[header[4]:header[4] + 5 * n * n].reshape((5, n, n))
+    loads = data[header[5]:header[5] + 3 * n].reshape((3, n))
+    Du = data[header[6]:header[6] + nq * ndu].reshape((nq, ndu))
+    Dv = data[header[7]:header[7] + nq * (n - ndu)].reshape((nq, n - ndu))
+    wEA = data[header[8]:header[8] + nq]
+    evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, Dv, wEA, r, J)
+
+
+def pack(packed, spin_parameters, frame=None):
+    """``(data, header)`` of :func:`_evaluate_packed`: the arrays of ``BeamModel._packed``, the
+    spin law (:meth:`flexdyn.kinematics.motion.AxisSpin.spin_parameters`) and the frame loads
+    (``frame`` of :func:`_add_frame_load`, None without them) in one float array."""
+    matrices, loads, nu, Du, Dv, wEA = packed
+    frame = np.zeros(0) if frame is None else np.asarray(frame, dtype=float)
+    parts = [matrices, loads, Du, Dv, wEA, spin_parameters, frame]
+    offsets = list(np.cumsum([0] + [p.size for p in parts[:-1]]))
+    if not frame.size:
+        offsets[-1] = -1
+    header = np.array([matrices.shape[1], Du.shape[0], nu, Du.shape[1], *offsets], dtype=np.int64)
+    return np.concatenate([np.ravel(p) for p in parts]).astype(float), header
+
+
+def _largest_displacements(Q, D, out):
+    """``out[k]``: the largest ``|d|`` over the points of ``d = D Q[k]``, ``D`` holding the ``x`` rows
+    of all points, then their ``y`` rows (``BeamModel.max_displacement`` for each row of ``Q``)."""
+    points = D.shape[0] // 2
+    for k in range(Q.shape[0]):
+        largest = 0.0
+        for g in range(points):
+            dx, dy = 0.0, 0.0
+            for j in range(Q.shape[1]):
+                dx += D[g, j] * Q[k, j]
+                dy += D[points + g, j] * Q[k, j]
+            largest = max(largest, dx * dx + dy * dy)
+        out[k] = np.sqrt(largest)
+
+
+if available:
+    from ...kinematics.compiled import angle, attitude, spin
+    from ..compiled import KERNEL
+
+    evaluate_spin = njit("void(float64, float64, float64[::1], float64[::1], float64[::1], float64, float64, "
+                         "float64, float64[::1], int64[::1], float64[::1], float64[:, ::1])",
+                         cache=True, nogil=True)(_evaluate_spin)
+    _add_frame_load = njit("void(float64, float64[::1], float64[::1])", cache=True, nogil=True)(_add_frame_load)
+    evaluate_packed = njit(KERNEL, cache=True, nogil=True)(_evaluate_packed)
+    largest_displacements = njit("void(float64[:, :], float64[:, ::1], float64[::1])", cache=True,
+                                 nogil=True)(_largest_displacements)
+else:
+    evaluate_packed = evaluate_spin = largest_displacements = None

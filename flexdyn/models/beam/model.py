@@ -33,6 +33,7 @@ import numpy as np
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
 from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
+from ...kinematics.translation import ConstantAcceleration
 from . import kernels
 from .planar import refuse_non_planar
 from ..solid.mesh import section
@@ -300,6 +301,27 @@ class BeamModel(DisplacementCoordinates):
             r += load @ self._translation
         return r, J
 
+    def compiled_kernel(self):
+        """``(kernel, data, header)`` for the compiled time loop (:mod:`flexdyn.solvers.compiled`),
+        or a sentence saying why this model has none: spin laws without a compiled form (tables,
+        callables) run on the Python loop."""
+        parameters = self.motion.spin_parameters()
+        if kernels.evaluate_packed is None:
+            return "numba is not installed"
+        if parameters is None:
+            return f"the motion {type(self.motion).__name__} has no compiled form"
+        if self._turn != 1.0:
+            return "a spin about -z has no compiled form"
+        translating = "base_translation" in self.terms
+        if translating and not isinstance(self.motion.path, ConstantAcceleration):
+            return f"the base motion {type(self.motion.path).__name__} has no compiled form"
+        frame = None
+        if self._frame_loads:  # the origin's acceleration and gravity, inertial, as frame_acceleration uses them
+            origin = self.motion.path.acceleration(0.0) if translating else np.zeros(3)
+            gravity = self.gravity if "gravity" in self.terms else np.zeros(3)
+            frame = np.concatenate([self.motion.axis, origin, gravity, self._translation.ravel()])
+        return (kernels.evaluate_packed, *kernels.pack(self._packed, parameters, frame))
+
     def frame_acceleration(self, t):
         """In-plane body components of ``A r_G'' - A g`` (m/s^2): the base's translation and gravity."""
         return self._frame_load(self.motion.base_acceleration(t), self.motion.attitude(t))
@@ -350,6 +372,20 @@ class BeamModel(DisplacementCoordinates):
         """Body-frame displacements ``(u, v, w)`` of each probe, shape (n_probes, 3), m."""
         out = np.zeros((len(self.probe_names), 3))
         out[:, :2] = (self._probes @ q).reshape(2, -1).T
+        return out
+
+    def probe_history(self, Q):
+        """:meth:`probe` of each row of ``Q`` (m, ndof): shape (m, n_probes, 3)."""
+        out = np.zeros((len(Q), len(self.probe_names), 3))
+        out[:, :, :2] = (Q @ self._probes.T).reshape(len(Q), 2, -1).transpose(0, 2, 1)
+        return out
+
+    def max_displacement_history(self, Q):
+        """:meth:`max_displacement` of each row of ``Q`` (m, ndof), shape (m,)."""
+        if kernels.largest_displacements is None:
+            return np.array([self.max_displacement(q) for q in Q])
+        out = np.empty(len(Q))
+        kernels.largest_displacements(Q, self._displacements, out)
         return out
 
     @property

@@ -221,6 +221,10 @@ class FreeSolidModel:
     def stress_measure(self):
         return self.solid.stress_measure
 
+    def compiled_kernel(self):
+        """The Python loop: the attitude moves its reference after each step (:meth:`accept`)."""
+        return f"{type(self).__name__} moves its reference after each step (accept)"
+
     def peak_stress(self, q):
         return self.solid.peak_stress(q[:self.ne])
 

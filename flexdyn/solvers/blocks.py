@@ -1,0 +1,142 @@
+"""Time integration in blocks of steps on the compiled loop, with the Python path for failed steps.
+
+:func:`integrate_blocks` is :func:`flexdyn.solvers.integrator.integrate` for
+models with a compiled kernel (:mod:`flexdyn.solvers.compiled`): the same
+steps on the same grid, the states to round-off, the same counts, but yielded
+a block of steps at a time (times and coordinates as arrays) so that the
+caller's work per step is numpy's, not Python's.  A step on which Newton
+fails goes to :class:`flexdyn.solvers.integrator.Advance` with the compiled
+loop's residual history: it is halved there and, when that fails too, worded
+there; the loop resumes compiled after it.
+
+:func:`unsupported` says when a run must take the Python path instead.
+"""
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import compiled
+from .integrator import Advance, StepStats, initial_acceleration
+from .newton import NewtonFailure, State, Tangent
+
+__all__ = ["Block", "unsupported", "integrate_blocks"]
+
+#: Words of :class:`NewtonFailure` for the statuses of :func:`flexdyn.solvers.compiled.advance`
+#: (those of :func:`flexdyn.solvers.newton.solve`).
+REASONS = {
+    compiled.NON_FINITE_RESIDUAL: "met a non-finite residual",
+    compiled.SINGULAR: "met a singular tangent (singular tangent (zero or non-finite pivot))",
+    compiled.NON_FINITE_CORRECTION: "met a non-finite correction",
+}
+FIRST_BLOCK = 256  #: steps of the first compiled call
+LARGEST_BLOCK = 1 << 14  #: steps of a compiled call at most (its states are kept)
+BLOCK_S = 0.1  #: wall time a block of steps aims at (s): the caller's progress and output cadence
+
+
+@dataclass
+class Block:
+    """Consecutive steps: step numbers ``first, first + 1, ...``, their end times and states.
+
+    ``states[i]`` holds ``q, v, a, x`` (:class:`flexdyn.solvers.newton.State`) after step ``first + i``;
+    ``iterations[i]`` its Newton iterations and ``solves`` the LU solves of the block's compiled call
+    (zeros for a step the Python path took: those counts went to the stats directly).
+    """
+
+    first: int
+    t: np.ndarray
+    states: np.ndarray
+    iterations: np.ndarray
+    solves: int = 0
+
+    @property
+    def q(self):
+        """Coordinates after each step, (m, n)."""
+        return self.states[:, 0]
+
+    def stop_after(self, i, stats):
+        """The caller stops after the block's ``i``-th step: take the later steps (and a failed attempt
+        after them) out of the counts, as when :func:`flexdyn.solvers.integrator.integrate` is not
+        iterated further."""
+        stats.steps -= self.t.size - 1 - i
+        stats.newton_iterations -= int(self.iterations[i + 1:].sum())
+        stats.factorizations -= self.solves - int(self.iterations[:i + 1].sum())
+
+    def state(self, i=-1):
+        """The :class:`flexdyn.solvers.newton.State` after the block's ``i``-th step."""
+        q, v, a, x = self.states[i].copy()
+        return State(float(self.t[i]), q, v, a, x)
+
+
+def unsupported(model, scheme, line_search=False, adaptive=False):
+    """Why ``model`` cannot run on the compiled loop (a sentence), or None when it can."""
+    if not compiled.available:
+        return "numba is not installed"
+    if line_search:
+        return "integrator.line_search has no compiled form"
+    if adaptive:
+        return "adaptive steps (time.adaptive) have no compiled form"
+    found = model.compiled_kernel()
+    return found if isinstance(found, str) else None
+
+
+def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
+                     max_reductions=6, stats=None, weights=None):
+    """Integrate from ``t0`` to ``t_end`` with nominal step ``h`` on the compiled loop; yield :class:`Block` s.
+
+    The arguments are those of :func:`flexdyn.solvers.integrator.integrate`
+    (the tangent is always fresh, as the Python path has it for a dense
+    tangent); the model must pass :func:`unsupported`.  ``weights`` (one per
+    coordinate, default ones) scale the Newton corrections in the convergence
+    test ``scale max_i(weights_i |da_i|) <= tolerance``.
+
+    Raises
+    ------
+    SolverError
+        When a step fails after all halvings (from :class:`flexdyn.solvers.integrator.Advance`).
+    """
+    stats = stats if stats is not None else StepStats()
+    kernel, data, header = model.compiled_kernel()
+    a0 = initial_acceleration(model, t0, q0, v0)
+    state = np.ascontiguousarray(np.stack([q0, v0, a0, a0]), dtype=float)
+    n = state.shape[1]
+    weights = np.ones(n) if weights is None else np.ascontiguousarray(weights, dtype=float)
+    constants = np.array([compiled.AVF if scheme.name == "energy" else compiled.ALPHA,
+                          scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma])
+    tangent = Tangent(False)
+    python_step = Advance(model, scheme, stats, tangent, tolerance, max_iterations, max_reductions)
+    residuals, counters = np.empty(max_iterations), np.zeros(5, dtype=np.int64)
+    n_steps = max(0, math.ceil((t_end - t0) / h - 1e-9))
+    t, k, size = float(t0), 1, FIRST_BLOCK
+    while k <= n_steps:
+        m = min(size, n_steps - k + 1)
+        out_t, out_states, out_iterations = np.empty(m), np.empty((m, 4, n)), np.empty(m, dtype=np.int64)
+        start = time.perf_counter()
+        t = compiled.advance(kernel, data, header, constants, t0, h, t_end, k, t, state, tolerance, max_iterations,
+                             weights, out_t, out_states, out_iterations, residuals, counters)
+        elapsed = time.perf_counter() - start
+        done = int(counters[compiled.STEPS])
+        stats.steps += done
+        stats.newton_iterations += int(counters[compiled.ITERATIONS])
+        tangent.factorizations += int(counters[compiled.SOLVES])
+        stats.factorizations = tangent.factorizations
+        if done:
+            yield Block(k, out_t[:done], out_states[:done], out_iterations[:done], int(counters[compiled.SOLVES]))
+            k += done
+        status = int(counters[compiled.STATUS])
+        if status != compiled.OK:
+            t_next = min(t0 + k * h, t_end)
+            step = t_next - t
+            reason = REASONS.get(status, f"did not converge in {max_iterations} iterations")
+            failure = NewtonFailure(t + step, step, residuals[:counters[compiled.RESIDUALS]].tolist(), reason)
+            q, v, a, x = state.copy()
+            new = python_step(State(t, q, v, a, x), step, failure=failure)
+            t = t_next
+            state[:] = new.q, new.v, new.a, new.x
+            stats.steps += 1
+            yield Block(k, np.array([t]), state[None].copy(), np.zeros(1, dtype=np.int64))
+            k += 1
+        elif elapsed > 0.0:
+            size = max(FIRST_BLOCK, min(LARGEST_BLOCK, int(size * BLOCK_S / elapsed)))
