@@ -176,3 +176,23 @@ def test_hub_same_history(tmp_path):
     rigid = [np.loadtxt(tmp_path / str(c) / "rigid.csv", delimiter=",", skiprows=1) for c in (True, False)]
     assert rigid[0].shape == (301, 5)
     assert np.allclose(rigid[0], rigid[1], rtol=1e-10, atol=1e-12)
+
+
+def test_coordinate_weights_scale_the_tolerance():
+    """Newton's test ``scale max_i(weights_i |da_i|) <= tolerance``: uniform weights 4 are the Python
+    loop's test at a quarter of the tolerance (same iterations, same states); at this tolerance the
+    quarter takes more iterations (179 against 100 in the first second of Example 1)."""
+    from flexdyn.analysis.simulate import build_model, build_motion
+    from flexdyn.solvers.blocks import integrate_blocks
+    from flexdyn.solvers.integrator import Scheme, StepStats, integrate
+
+    scene = flexdyn.load_scene(SCENE)
+    model = build_model(scene, "beam", build_motion(scene))
+    zero = np.zeros(model.ndof)
+    weighted, quarter, plain = StepStats(), StepStats(), StepStats()
+    blocks = list(integrate_blocks(model, Scheme.newmark(), zero, zero, 0.0, 1.0, 0.01, 4e-8, stats=weighted,
+                                   weights=np.full(model.ndof, 4.0)))
+    states = list(integrate(model, Scheme.newmark(), zero, zero, 0.0, 1.0, 0.01, 1e-8, stats=quarter))
+    list(integrate(model, Scheme.newmark(), zero, zero, 0.0, 1.0, 0.01, 4e-8, stats=plain))
+    assert weighted.newton_iterations == quarter.newton_iterations > plain.newton_iterations
+    assert np.abs(np.concatenate([b.q for b in blocks]) - np.array([s.q for s in states])).max() < 1e-15
