@@ -64,10 +64,13 @@ def test_frame_loads_same_history():
     assert_same(compiled, python)
 
 
-def test_step_halving_same_history():
+@pytest.mark.parametrize("every", [1, 3])
+def test_step_halving_same_history(every, tmp_path):
     """Two Newton iterations allowed on 50 ms steps: 26 steps are halved (by the Python path), the rest
-    stay compiled; the history and the counts are the Python loop's."""
-    compiled, python = both(["time.end=4.0", "time.step=0.05", "integrator.max_iterations=2"])
+    stay compiled; the history and the counts are the Python loop's, also when the halved steps are
+    not output steps."""
+    compiled, python = both(["time.end=4.0", "time.step=0.05", "integrator.max_iterations=2",
+                             f"output.every={every}"], out=tmp_path)
     assert compiled.summary["status"] == "ok" and compiled.summary["step_reductions"] > 10
     assert_same(compiled, python)
 

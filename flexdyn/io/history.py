@@ -48,13 +48,14 @@ class HistoryWriter:
     def write_rows(self, t, displacements):
         """Rows at the times ``t`` (m,) of the displacements (m, n_probes, 3), as :meth:`write` would
         write them one by one; refuses non-finite values."""
+        if not len(t):
+            return
         values = np.reshape(displacements, (len(t), -1))
         if not (np.all(np.isfinite(t)) and np.all(np.isfinite(values))):
             raise ValueError(f"refusing to write non-finite values between t = {t[0]} and {t[-1]}")
         row = "{:.10g}," + ",".join(["{:.12g}"] * values.shape[1]) + "\n"
         self._file.write("".join(row.format(ti, *x) for ti, x in zip(np.asarray(t).tolist(), values.tolist())))
-        if len(t):
-            self.last_t = float(t[-1])
+        self.last_t = float(t[-1])
         self._flush()
 
     def _flush(self):

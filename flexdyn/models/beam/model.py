@@ -352,7 +352,7 @@ class BeamModel:
     def probe_history(self, Q):
         """:meth:`probe` of each row of ``Q`` (m, ndof): shape (m, n_probes, 3)."""
         out = np.zeros((len(Q), len(self.probe_names), 3))
-        out[:, :, :2] = (Q @ self._probes.T).reshape(len(Q), 2, -1).transpose(0, 2, 1)
+        out[:, :, :2] = (Q @ self._probes.T).reshape(len(Q), 2, len(self.probe_names)).transpose(0, 2, 1)
         return out
 
     def max_displacement_history(self, Q):
