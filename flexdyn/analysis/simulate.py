@@ -259,8 +259,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     SolverError
         When Newton fails after all step reductions (outputs are written first).
     """
-    for key in ("time.end", "time.step"):  # left out of a scene loaded for the modes (needs_time=False)
-        if getattr(scene.time, key[5:]) is None:
+    for key, value in (("time.end", scene.time.end), ("time.step", scene.time.step)):
+        if value is None:  # left out of a scene loaded for the modes (needs_time=False)
             raise SceneError("missing required parameter: a time simulation needs time.end and time.step",
                              source=scene.source, key=key)
     model_class(scene, model)  # imports the path's modules before the clock starts

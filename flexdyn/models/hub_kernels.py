@@ -1,14 +1,14 @@
 """Compiled kernel of the hub model (numba): the beam's rows of Eq. (67) at the hub's rate, then the hub row.
 
 The kernel of :class:`flexdyn.models.hub.HubBeamModel` for the compiled time
-loop (:data:`flexdyn.models.compiled.KERNEL`); the readable form is
+loop (:data:`flexdyn.solvers.kernel.KERNEL`); the readable form is
 ``HubBeamModel.evaluate``, which the tests compare it with.
 """
 
 import numpy as np
 
 from .beam import kernels as beam_kernels
-from .compiled import KERNEL
+from ..solvers.kernel import KERNEL
 
 __all__ = ["evaluate", "pack", "CONSTANT", "TABLE", "PD"]
 

@@ -11,7 +11,7 @@ the Python path does with a dense tangent) and the compiled LU of
 in the same order, so both paths give the same states to round-off.
 
 A model takes part through a compiled kernel of the signature
-:data:`flexdyn.models.compiled.KERNEL` (its residual and combined tangent at a
+:data:`flexdyn.solvers.kernel.KERNEL` (its residual and combined tangent at a
 time ``t``, from its own packed arrays).
 
 When Newton fails on a step, :func:`advance` stops before it and reports the
@@ -28,7 +28,7 @@ try:
 except ImportError:
     njit = None
 
-from ..models.compiled import KERNEL
+from .kernel import KERNEL
 from .avf import GAUSS
 from .linalg import _compiled as lu_solve
 

@@ -71,6 +71,10 @@ def solve(J, r):
         if info != 0:
             raise np.linalg.LinAlgError(f"singular tangent (LAPACK gesv info {info})")
         return x
-    from .linear import SuperLU  # imported here: linear's dense back end builds on this module
+    from scipy.sparse import csc_matrix
+    from scipy.sparse.linalg import splu
 
-    return SuperLU().factorize(J).solve(r)
+    try:  # SuperLU with the seam's default ordering (flexdyn.solvers.linear.SuperLU), which builds on this module
+        return splu(csc_matrix(J), permc_spec="MMD_AT_PLUS_A").solve(r)
+    except RuntimeError as exc:  # SuperLU reports a singular matrix this way
+        raise np.linalg.LinAlgError(f"singular tangent ({exc})") from exc

@@ -79,7 +79,7 @@ def _evaluate_packed(t, q, v, a, cq, cv, ca, data, header, r, J):
     """:func:`_evaluate` at time ``t`` with its arrays and the spin law packed by :func:`pack`.
 
     The signature of a kernel the compiled time loop calls
-    (:data:`flexdyn.models.compiled.KERNEL`).
+    (:data:`flexdyn.solvers.kernel.KERNEL`).
     """
     law = data[header[9]:header[9] + 3]
     w, wd = spin(law, t)
@@ -144,7 +144,7 @@ def _largest_displacements(Q, D, out):
 
 if available:
     from ...kinematics.compiled import angle, attitude, spin
-    from ..compiled import KERNEL
+    from ...solvers.kernel import KERNEL
 
     evaluate_spin = njit("void(float64, float64, float64[::1], float64[::1], float64[::1], float64, float64, "
                          "float64, float64[::1], int64[::1], float64[::1], float64[:, ::1])",
