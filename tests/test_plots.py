@@ -5,9 +5,12 @@ import sys
 import textwrap
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.mark.slow
 def test_writing_plots_keeps_the_backend_and_never_imports_pyplot(tmp_path):
     """Issue 11 item 6: a run, a modes sweep and a comparison write their PNGs with a sentinel backend
     set (a notebook user's choice); afterwards the backend is still the sentinel and flexdyn never
