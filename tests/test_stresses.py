@@ -68,8 +68,9 @@ def test_beam_root_fibre_stresses(basis, rel):
     assert fields["von_mises"][0] == pytest.approx(axial + bending, rel=rel)
     peak = result.summary["max_von_mises"]
     assert peak == pytest.approx(axial + bending, rel=rel)
-    assert result.summary["max_von_mises_at"] == {"t": 2.5, "position": [0.0, SIDE / 2, 0.0]}
-    assert "solid.section = 'square'" in result.summary["stress_measure"]
+    at = result.summary["max_von_mises_at"]
+    assert at["t"] == 2.5 and at["position"] == pytest.approx([0.0, SIDE / 2, 0.0], abs=1e-12)
+    assert "depth 0.02 m from the rectangle of body.area and body.inertia" in result.summary["stress_measure"]
 
 
 def test_beam_shear_stress_of_a_tip_force():
@@ -134,7 +135,7 @@ def test_solid_root_stresses():
     np.testing.assert_allclose(solid_top[far], beam_top, rtol=0, atol=5e-3 * (bending + axial))
     assert result.summary["max_von_mises"] == pytest.approx(bending + axial, rel=2e-2)
     assert result.summary["max_von_mises_at"]["t"] == 2.5
-    assert result.summary["max_von_mises_at"]["position"][:2] == [0.0, SIDE / 2]
+    assert result.summary["max_von_mises_at"]["position"][:2] == pytest.approx([0.0, SIDE / 2], abs=1e-12)
     assert result.summary["stress_measure"].startswith("Cauchy")
 
 

@@ -83,8 +83,8 @@ def test_beam_arrays_and_tip(beam):
         np.testing.assert_allclose(d[0], 0.0, atol=1e-15)  # clamped root
         S = mesh.point_data["pk2_stress_centreline"].reshape(-1, 3, 3)
         np.testing.assert_array_equal(S, S.transpose(0, 2, 1))
-        # the extreme fibres: the centre line's stress -+ E c v_b'' (the square of side (12 I)^(1/4))
-        c, young = (12 * 2.0e-7) ** 0.25 / 2, 7.0e10
+        # the extreme fibres: the centre line's stress -+ E c v_b'' (the rectangle of A and I: c = sqrt(3 I/A))
+        c, young = (3 * 2.0e-7 / 4.0e-4) ** 0.5, 7.0e10
         bending = young * c * mesh.point_data["curvature"]
         np.testing.assert_allclose(mesh.point_data["fibre_stress_top"], S[:, 0, 0] - bending, rtol=1e-12, atol=1e-6)
         np.testing.assert_allclose(mesh.point_data["fibre_stress_bottom"], S[:, 0, 0] + bending, rtol=1e-12, atol=1e-6)

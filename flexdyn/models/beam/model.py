@@ -33,7 +33,6 @@ import numpy as np
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
 from . import kernels
-from ..solid.mesh import section
 from .span import FiniteElementSpan, ModalSpan, support_constraints
 
 __all__ = ["Section", "BeamModel", "TERMS"]
@@ -225,8 +224,9 @@ class BeamModel:
         else:
             kw = {"points": scene.beam.quadrature} if scene.beam.quadrature else {}
             span = ModalSpan(b.length, scene.beam.modes, constraints, fields, **kw)
-        depth = section(scene)[0]
-        rule = "(12 I)^(1/4), a square" if scene.solid.section == "square" else "sqrt(12 I/A), a rectangle"
+        # the one section consistent with both A and I of the beam (the solid's default square of the
+        # same EI is another body, of another area): a rectangle of depth sqrt(12 I/A) in the plane of rotation
+        depth = math.sqrt(12.0 * b.inertia / b.area)
         section_ = Section(
             scene.material.density,
             scene.material.young,
@@ -235,7 +235,7 @@ class BeamModel:
             b.inertia,
             b.shear_coefficient,
             depth,
-            f"solid.section = {scene.solid.section!r}: depth {rule}",
+            "the rectangle of body.area and body.inertia, depth sqrt(12 I/A) (the scene names no section shape)",
         )
         for name, at in scene.probes.items():
             if isinstance(at, tuple):
