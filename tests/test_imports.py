@@ -10,6 +10,8 @@ integrator or analysis; solvers never import analysis; io never imports analysis
 import ast
 from pathlib import Path
 
+import pytest
+
 PACKAGE = Path(__file__).resolve().parents[1] / "flexdyn"
 
 #: (importing folder, imported module prefix) pairs that must not occur.
@@ -91,8 +93,20 @@ def test_subpackages_import_without_cycles():
     assert cycle(graph) is None, f"import cycle: {' -> '.join(cycle(graph))}"
 
 
-def test_modules_import_without_cycles():
-    graph = {m: {t for t in targets if t in module_imports_cache} for m, targets in module_imports_cache.items()}
+def unit(module):
+    """A module, or the folder two levels down it lies in (``models.solid.free`` -> ``models.solid``)."""
+    return ".".join(module.split(".")[:2])
+
+
+@pytest.mark.parametrize("granularity", [lambda m: m, unit], ids=["modules", "folders two levels down"])
+def test_modules_import_without_cycles(granularity):
+    """No cycle among modules, nor among the folders of a subpackage (``models.rigid`` importing
+    ``models.solid`` while ``models.solid.free`` imported ``models.rigid`` was one)."""
+    imports = module_imports()
+    graph = {}
+    for module, targets in imports.items():
+        edges = graph.setdefault(granularity(module), set())
+        edges |= {granularity(t) for t in targets if t in imports and granularity(t) != granularity(module)}
     assert cycle(graph) is None, f"import cycle: {' -> '.join(cycle(graph))}"
 
 
@@ -101,8 +115,6 @@ def test_lower_folders_never_import_higher_ones():
            for low, high in FORBIDDEN if folder(module) == low and (target + ".").startswith(high + ".")]
     assert bad == []
 
-
-module_imports_cache = module_imports()
 
 if __name__ == "__main__":
     for name, edges in sorted(folder_graph(module_imports()).items()):

@@ -50,7 +50,8 @@ class HubBeamModel(VectorSpaceDefaults):
     Parameters
     ----------
     beam : flexdyn.models.beam.BeamModel
-        Built with every spin and Euler term (its motion only gives the initial rate).
+        Built with every spin and Euler term (``frame_terms=ROTATION_TERMS``; its motion only gives
+        the initial rate).
     inertia : float
         ``J_hub`` (kg m^2), the hub's own moment of inertia about the axis.
     torque : TorqueLaw
