@@ -16,7 +16,7 @@ import timeit
 import numpy as np
 
 import flexdyn
-from flexdyn.solvers.linalg import factorize
+from flexdyn.solvers.linear import factorize
 from flexdyn.analysis.simulate import build_model, build_motion
 from flexdyn.models.solid.mesh import section
 

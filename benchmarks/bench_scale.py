@@ -31,7 +31,7 @@ import numpy as np
 
 SCENE = "examples/weng1992_ex1.toml"
 STEP = 0.01
-BACKENDS = ("superlu", "superlu-colamd", "superlu-rcm", "pardiso", "gmres-symmetric")
+BACKENDS = ("superlu", "superlu-colamd", "superlu-rcm", "pardiso", "gmres-symmetric")  # superlu: MMD (the old default)
 
 
 def peak_gb():
@@ -54,8 +54,9 @@ def load(level, extra=()):
 def solver(name):
     from flexdyn.solvers import linear
 
-    if name.startswith("superlu-"):
-        return linear.SuperLU(ordering={"colamd": "COLAMD", "rcm": "RCM"}[name.split("-")[1]])
+    if name.startswith("superlu"):  # "superlu" is the minimum-degree ordering, whatever the default
+        return linear.SuperLU(ordering={"superlu": "MMD_AT_PLUS_A", "superlu-colamd": "COLAMD",
+                                        "superlu-rcm": "RCM"}[name])
     return linear.make(name, None)
 
 
@@ -174,12 +175,36 @@ def plot(rows, path):
     fig.savefig(path, dpi=120)
 
 
+def manoeuvre(level, solvers, largest):
+    """Per-step counts over 0-20 s on a small level, and the full run's estimate on the largest level."""
+    print(f"\nExample 1, 0-20 s (dt = {STEP} s) on {level}: counts a step, and the estimate at "
+          f"{largest['level']} ({largest['dofs']:,} unknowns) from its per-operation costs above:\n")
+    print("| solver | steps | halvings | residuals/step | tangents/step | solves/step | factorizations/step | "
+          "GMRES its/solve | estimate at the largest level h |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for name in solvers:
+        if not installed(name):
+            continue
+        s = child({"kind": "run", "level": level, "solver": name, "end": 20.0})
+        n = s["steps"]
+        est = float("nan")
+        if name in largest["backends"]:
+            b = largest["backends"][name]
+            per_solve = b["solve_s"] / max(1, b["iterations"]) * max(1, s["iterations"] / max(1, s["solves"]))
+            est = ((s["residuals"] - s["tangents"]) * largest["residual_s"] + s["tangents"] * largest["tangent_s"]
+                   + s["solves"] * per_solve + s["factorizations"] * b["factorize_s"]) / 3600
+        print(f"| {name} | {n} | {s['step_reductions']} | {s['residuals'] / n:.2f} | {s['tangents'] / n:.2f} | "
+              f"{s['solves'] / n:.2f} | {s['factorizations'] / n:.3f} | "
+              f"{s['iterations'] / max(1, s['solves']):.1f} | {est:.2f} |", flush=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--levels", nargs="+", default=["80x3x3", "160x4x4", "160x6x6"])
     parser.add_argument("--run", nargs="*", default=["160x4x4"], help="levels for set-up plus five steps")
-    parser.add_argument("--solvers", nargs="+", default=["superlu", "pardiso", "gmres-symmetric"],
+    parser.add_argument("--solvers", nargs="+", default=["superlu", "superlu-rcm", "pardiso", "gmres-symmetric"],
                         help="back ends of the five-step runs")
+    parser.add_argument("--manoeuvre-solvers", nargs="+", default=["superlu-rcm", "gmres-symmetric"])
     parser.add_argument("--superlu-limit", type=int, default=200_000)
     parser.add_argument("--manoeuvre", default=None, metavar="LEVEL",
                         help="count residuals, tangents, solves and factorizations a step over Example 1's "
@@ -216,7 +241,7 @@ def main():
         plot(rows, args.plot)
     costs = {r["level"]: r for r in rows}
     if args.manoeuvre:
-        manoeuvre(args.manoeuvre, args.solvers, max(rows, key=lambda r: r["dofs"]))
+        manoeuvre(args.manoeuvre, args.manoeuvre_solvers, max(rows, key=lambda r: r["dofs"]))
     for level in args.run:
         print(f"\nSet-up plus five steps of Example 1 (dt = {STEP} s, from rest) at {level}:\n")
         print("| solver | set-up s | five steps s | total s | Newton its | residuals | tangents | solves | "
@@ -243,25 +268,3 @@ def main():
 if __name__ == "__main__":
     main()
 
-
-def manoeuvre(level, solvers, largest):
-    """Per-step counts over 0-20 s on a small level, and the full run's estimate on the largest level."""
-    print(f"\nExample 1, 0-20 s (dt = {STEP} s) on {level}: counts a step, and the estimate at "
-          f"{largest['level']} ({largest['dofs']:,} unknowns) from its per-operation costs above:\n")
-    print("| solver | steps | halvings | residuals/step | tangents/step | solves/step | factorizations/step | "
-          "GMRES its/solve | estimate at the largest level h |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for name in solvers:
-        if not installed(name):
-            continue
-        s = child({"kind": "run", "level": level, "solver": name, "end": 20.0})
-        n = s["steps"]
-        est = float("nan")
-        if name in largest["backends"]:
-            b = largest["backends"][name]
-            per_solve = b["solve_s"] / max(1, b["iterations"]) * max(1, s["iterations"] / max(1, s["solves"]))
-            est = ((s["residuals"] - s["tangents"]) * largest["residual_s"] + s["tangents"] * largest["tangent_s"]
-                   + s["solves"] * per_solve + s["factorizations"] * b["factorize_s"]) / 3600
-        print(f"| {name} | {n} | {s['step_reductions']} | {s['residuals'] / n:.2f} | {s['tangents'] / n:.2f} | "
-              f"{s['solves'] / n:.2f} | {s['factorizations'] / n:.3f} | "
-              f"{s['iterations'] / max(1, s['solves']):.1f} | {est:.2f} |", flush=True)

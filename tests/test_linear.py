@@ -91,15 +91,29 @@ def test_gmres_refreshes_its_preconditioner_when_the_iterations_grow(solid):
 
 
 def test_auto_choice(monkeypatch):
-    dense = np.eye(3)
-    small = sp.identity(10, format="csr")
-    assert isinstance(linear.choose(dense), linear.Dense)
-    assert isinstance(linear.choose(small), linear.SuperLU)
-    monkeypatch.setattr(linear, "AUTO_DIRECT", 5)
-    expected = linear.Pardiso if _installed("pypardiso") else linear.SuperLU
-    assert isinstance(linear.choose(small), expected)
-    monkeypatch.setitem(sys.modules, "pypardiso", None)  # not installed: SuperLU at any size
-    assert isinstance(linear.choose(small), linear.SuperLU)
+    """Dense LAPACK for dense tangents, SuperLU (RCM) for sparse ones of any size, installed PARDISO or not."""
+    assert isinstance(linear.make("auto", np.eye(3)), linear.Dense)
+    for installed in (True, False):
+        if not installed:
+            monkeypatch.setitem(sys.modules, "pypardiso", None)
+        chosen = linear.make("auto", sp.identity(10, format="csr"))
+        assert isinstance(chosen, linear.SuperLU) and chosen.ordering == "RCM"
+
+
+def test_rcm_keeps_dense_rows_last():
+    """A bordered matrix (a rigid coordinate coupled to every node) still factors without fill:
+    the dense row and column go last, and the solve matches the dense one."""
+    n = 400
+    A = sp.diags([-1.0, 4.0, -1.0], [-1, 0, 1], shape=(n, n)).tolil()
+    A[:, 0] = 0.01
+    A[0, :] = 0.01
+    A[0, 0] = 5.0
+    A = A.tocsc()
+    solver = linear.SuperLU().factorize(A)
+    assert solver.permutation[-1] == 0
+    assert solver.lu.L.nnz + solver.lu.U.nnz < 6 * n
+    b = np.arange(n, dtype=float)
+    np.testing.assert_allclose(solver.solve(b), np.linalg.solve(A.toarray(), b), rtol=1e-12)
 
 
 def test_singular_matrix_raises_for_every_direct_backend():

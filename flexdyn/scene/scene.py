@@ -251,9 +251,8 @@ PARAMETERS = (
               "Backtrack each Newton correction (halving it up to 6 times) until the residual max-norm "
               "decreases."),
     Parameter("solver.linear", "str", "auto", "",
-              "Linear solver of Newton's tangents, the equilibria and the modes: auto (dense LAPACK for dense "
-              "tangents, SuperLU below 20,000 unknowns, PARDISO above when pypardiso is installed), dense, "
-              "superlu, pardiso (pip install 'flexdyn[pardiso]'), gmres (preconditioned with the kept "
+              "Linear solver of Newton's tangents and the initial accelerations: auto (dense LAPACK for "
+              "dense tangents, else SuperLU with a reverse Cuthill-McKee ordering), dense, superlu, pardiso (pip install 'flexdyn[pardiso]'), gmres (preconditioned with the kept "
               "factors of an earlier tangent, refreshed when its iterations grow; Newton then takes a fresh "
               "tangent each iteration), or gmres-symmetric (the same, preconditioned with PARDISO's "
               "Cholesky factors of the tangent's symmetric part).",

@@ -24,7 +24,8 @@ below :data:`flexdyn.solvers.linalg.SMALL` unknowns), ``superlu`` (scipy),
 ``pardiso`` (MKL PARDISO through the optional pypardiso), ``gmres`` (scipy's
 GMRES, for the tangent is not symmetric through the Coriolis block,
 preconditioned with the kept factors of an earlier matrix and refactored when
-the iterations grow past a threshold), and ``auto``: :func:`choose`.
+the iterations grow past a threshold; ``gmres-symmetric`` with PARDISO's
+factors of the symmetric part), and ``auto``: :func:`choose`.
 """
 
 import time
@@ -38,11 +39,7 @@ from scipy.linalg import lapack
 from . import linalg
 
 __all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "GMRES", "BACKENDS", "NotInstalled",
-           "make", "choose", "factorize", "AUTO_DIRECT"]
-
-#: From this many unknowns ``auto`` takes PARDISO (when installed) over SuperLU; below it
-#: SuperLU is within 1.5x of it and every run stays on today's solver (benchmarks/bench_scale.py).
-AUTO_DIRECT = 20000
+           "make", "choose", "factorize"]
 
 
 class NotInstalled(ImportError):
@@ -134,16 +131,19 @@ class Dense(LinearSolver):
 
 
 class SuperLU(LinearSolver):
-    """scipy's SuperLU with a column ordering (``permc_spec``, or ``"RCM"``: reverse Cuthill-McKee).
+    """scipy's SuperLU with a column ordering: ``"RCM"`` (default), a reverse Cuthill-McKee
+    pre-permutation of rows and columns (dense rows, as of rigid coordinates, last) and SuperLU's
+    natural order, or one of SuperLU's ``permc_spec`` (``"MMD_AT_PLUS_A"``, ``"COLAMD"``).
 
-    The default ``MMD_AT_PLUS_A``, minimum degree on ``A^T + A``, suits the
-    structurally symmetric tangents of the solid (measured against COLAMD in
-    benchmarks/bench_scale.py).
+    On Example 1's beam refined (Hex2, full clamp) RCM factors 1.6, 1.1 and 2.8 times faster
+    than the minimum degree ordering of ``A^T + A`` at 23.5k, 78k and 162k unknowns, and COLAMD
+    1.5, 1.2 and 1.9 times (benchmarks/RESULTS.md, the scale ladder): a slender body's
+    bandwidth ordering has little fill.
     """
 
     name = "superlu"
 
-    def __init__(self, ordering="MMD_AT_PLUS_A"):
+    def __init__(self, ordering="RCM"):
         super().__init__()
         self.ordering = ordering
         self.permutation = None
@@ -154,7 +154,11 @@ class SuperLU(LinearSolver):
 
         A = sp.csc_matrix(A)
         if self.ordering == "RCM":  # a symmetric band-reducing pre-permutation, then SuperLU's natural order
-            self.permutation = reverse_cuthill_mckee(A, symmetric_mode=True)
+            counts = np.diff(A.indptr)
+            dense = counts > 10 * np.median(counts)  # rigid coordinates coupled to every node: last
+            keep = np.flatnonzero(~dense)
+            band = reverse_cuthill_mckee(A[keep][:, keep].tocsr(), symmetric_mode=True)
+            self.permutation = np.concatenate([keep[band], np.flatnonzero(dense)])
             A = A[self.permutation][:, self.permutation].tocsc()
         try:
             self.lu = splu(A, permc_spec="NATURAL" if self.ordering == "RCM" else self.ordering)
@@ -340,28 +344,19 @@ class GMRES(LinearSolver):
         return {**super().summary(), "preconditioner": getattr(self.direct, "name", None)}
 
 
-def _pardiso_installed():
-    try:
-        import pypardiso  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
 BACKENDS = {"dense": Dense, "superlu": SuperLU, "pardiso": Pardiso, "gmres": GMRES,
             "gmres-symmetric": lambda: GMRES(direct=SymmetricPart())}
 
 
 def choose(A):
-    """The ``auto`` back end for a matrix like ``A``.
+    """The ``auto`` back end for a matrix like ``A``: :class:`Dense` for an ndarray, else :class:`SuperLU`.
 
-    Dense ndarrays: :class:`Dense`; sparse below :data:`AUTO_DIRECT` unknowns:
-    :class:`SuperLU` (today's solver); larger: :class:`Pardiso` when pypardiso
-    is installed, else SuperLU.
+    Measured on this machine (2 shared cores, AMD, MKL 2026), PARDISO factors Example 1's
+    refined beam at most 1.2 times faster than SuperLU with RCM (at 162k unknowns) and solves
+    1.9 times slower, so modified Newton, several solves a factorization, is faster on SuperLU
+    at every size of the ladder; PARDISO stays an explicit choice (``solver.linear = "pardiso"``).
     """
-    if not sp.issparse(A):
-        return Dense()
-    return Pardiso() if A.shape[0] >= AUTO_DIRECT and _pardiso_installed() else SuperLU()
+    return SuperLU() if sp.issparse(A) else Dense()
 
 
 def make(spec, A):
