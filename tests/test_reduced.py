@@ -176,18 +176,24 @@ def test_spinning_disk_steady_state_against_the_full_solid():
 
 def test_energy_scheme_keeps_the_jacobi_integral():
     """Example 3's beam turned outward at a constant 3 rad/s, released from 0.2 m: the energy scheme
-    keeps the reduced Jacobi integral to the Newton tolerance over 6 s."""
+    keeps the reduced Jacobi integral to the Newton tolerance over 6 s, where the trapezoidal rule
+    does not."""
     scene = flexdyn.load_scene(EX3, overrides=["integrator.kind=energy", "body.root_radius=0",
                                                "body.pointing=outward", "motion.omega=3.0",
                                                "initial.amplitude=0.2", "solid.elements=4"])
     model = build_model(scene, "reduced", build_motion(scene))
     q0 = model.initial_displacement("cantilever", 0.2)
     v0 = np.zeros_like(q0)
-    J = [model.jacobi_integral(q0, v0, 3.0)]
-    for s in integrate(model, Scheme.energy(), q0, v0, 0.0, 6.0, 0.05, 1e-12, stats=StepStats()):
-        J.append(model.jacobi_integral(s.q, s.v, 3.0))
-    J = np.array(J)
-    assert J.size == 121 and np.abs(J - J[0]).max() < 1e-9 * np.abs(J[0])
+
+    def drift(scheme):
+        J = [model.jacobi_integral(q0, v0, 3.0)]
+        for s in integrate(model, scheme, q0, v0, 0.0, 6.0, 0.05, 1e-12, stats=StepStats()):
+            J.append(model.jacobi_integral(s.q, s.v, 3.0))
+        assert len(J) == 121
+        return np.abs(np.array(J) / J[0] - 1).max()
+
+    assert drift(Scheme.energy()) < 1e-9  # measured 2.8e-13
+    assert drift(Scheme.newmark()) > 1e-5  # the trapezoidal rule: measured 1.7e-3
 
 
 # -- files and the command line ----------------------------------------------------------------
