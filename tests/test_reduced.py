@@ -267,3 +267,17 @@ def test_ecsw_weighted_elements_reproduce_the_force():
         eta *= 0.03 * solid.size / exact.max_displacement(eta)
         f, f_ecsw = exact.elastic.force(eta)[0], hyper.elastic.force(eta)[0]
         assert np.linalg.norm(f_ecsw - f) < 10 * TOLERANCE * np.linalg.norm(f)
+
+
+def test_a_saved_model_is_the_built_one(scene_copy, tmp_path):
+    """Read back from its file, the model evaluates as the one built (basis, operators, tensors)."""
+    path = tmp_path / "m.npz"
+    assert main(["reduce", str(scene_copy), "--out", str(path), "--quiet"]) == 0
+    scene = flexdyn.load_scene(scene_copy)
+    built = build_model(scene, "reduced", build_motion(scene))
+    loaded = build_model(scene.replace(f'reduced.file="{path}"'), "reduced", build_motion(scene))
+    assert loaded.basis.kinds == built.basis.kinds
+    rng = np.random.default_rng(6)
+    q, v, a = rng.standard_normal((3, built.ndof))
+    for x, y in zip(built.evaluate(1.0, q, v, a, 0.2, 0.3, 1.0), loaded.evaluate(1.0, q, v, a, 0.2, 0.3, 1.0)):
+        np.testing.assert_allclose(y, x, rtol=1e-12, atol=1e-12 * np.abs(x).max())

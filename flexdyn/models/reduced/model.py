@@ -79,6 +79,7 @@ class ReducedModel:
         self.terms, self.probe_names = solid.terms, solid.probe_names
         self._on = set(self.terms)
         self._frame_key = None
+        self.basis = self.hyper = None  # what built the basis, and the ECSW selection (see build)
         self.warnings = list(solid.warnings) + list(warnings)
         self._probe = np.column_stack([solid.probe(Phi[:, j]).ravel() for j in range(self.ndof)])
         H = np.stack([solid.kernel.displacement_gradient(self.fields[..., j]) for j in range(self.ndof)], axis=-1)

@@ -22,7 +22,7 @@ import numpy as np
 
 from ...errors import SceneError
 from ..solid import SolidModel
-from .basis import translates
+from .basis import Basis, translates
 from .model import ReducedModel
 from .tensors import ElasticTensors
 
@@ -87,10 +87,11 @@ def load(path):
     return meta, arrays
 
 
-def _from_arrays(solid, arrays, warnings=()):
+def _from_arrays(solid, meta, arrays):
     elastic = ElasticTensors(arrays["linear"], arrays["quadratic"], arrays["cubic"])
-    return ReducedModel(solid, arrays["basis"], elastic, (arrays["G"], arrays["h"], arrays["b"], arrays["load"]),
-                        warnings)
+    model = ReducedModel(solid, arrays["basis"], elastic, (arrays["G"], arrays["h"], arrays["b"], arrays["load"]))
+    model.basis = Basis(arrays["basis"], arrays["frequencies"], meta["kinds"], arrays["steady"])
+    return model
 
 
 def build_reduced(scene, solid, warnings=()):
@@ -112,7 +113,7 @@ def reduced_from_scene(scene, motion):
     want, have = fingerprint(scene, solid), meta["fingerprint"]
     differ = [part for part in want if want[part] != have.get(part)]
     if not differ:
-        return _from_arrays(solid, arrays)
+        return _from_arrays(solid, meta, arrays)
     message = (f"the reduced model {path} (from {meta['scene']}) does not match this scene: its "
                f"{', '.join(differ)} differ")
     if explicit:
