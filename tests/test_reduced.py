@@ -281,3 +281,8 @@ def test_a_saved_model_is_the_built_one(scene_copy, tmp_path):
     q, v, a = rng.standard_normal((3, built.ndof))
     for x, y in zip(built.evaluate(1.0, q, v, a, 0.2, 0.3, 1.0), loaded.evaluate(1.0, q, v, a, 0.2, 0.3, 1.0)):
         np.testing.assert_allclose(y, x, rtol=1e-12, atol=1e-12 * np.abs(x).max())
+
+
+def test_a_spinning_basis_needs_a_spinning_motion(scene_copy, capsys):
+    assert main(["reduce", str(scene_copy), "--quiet", "--set", "motion.kind=none", "--set", "reduced.speed=3"]) == 2
+    assert "reduced.speed" in capsys.readouterr().err

@@ -167,6 +167,9 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axis=(0.0, 0.0, 1
                          "modes are available", key="reduced.modes")
     if derivatives not in DERIVATIVES:
         raise SceneError(f"expected one of {', '.join(DERIVATIVES)}, got {derivatives!r}", key="reduced.derivatives")
+    if speed and not set(solid.terms) & {"centrifugal_r0", "centrifugal_d"}:
+        raise SceneError(f"a basis about the spin at {speed:g} rad/s needs the centrifugal terms, which this "
+                         "motion or terms.drop leaves out", key="reduced.speed")
     axis = np.asarray(axis, float)
     frame = FrameState(0.0, speed * axis, np.zeros(3), np.eye(3), np.zeros(3))
     frozen = _Frozen(solid, frame)
