@@ -4,8 +4,10 @@ import time
 from collections import Counter
 
 from ..errors import SceneError
+from ..kinematics.scene_motion import build_motion
+from ..models.reduced import ReducedModel
 from ..models.reduced.store import build_reduced, default_file, save
-from .simulate import build_model, build_motion
+from ..models.registry import build_model
 
 __all__ = ["reduce"]
 
@@ -23,7 +25,7 @@ def reduce(scene, out=None):
     start = time.perf_counter()
     solid = build_model(scene, "solid", build_motion(scene))
     try:
-        model = build_reduced(scene, solid)
+        model = build_reduced(ReducedModel, scene, solid)
     except SceneError as exc:
         raise SceneError(exc.message, source=scene.source, key=exc.key) from exc
     path = save(model, scene, out or default_file(scene))

@@ -27,7 +27,8 @@ strains and stresses.
 import numpy as np
 
 from ...solvers.equilibrium import deflected_equilibrium
-from .basis import build_basis, skew
+from ...kinematics.rotations import skew
+from .basis import build_basis
 from .ecsw import ecsw_kernel
 from .tensors import ElasticTensors, project
 
@@ -107,7 +108,7 @@ class ReducedModel:
         """The reduced model of a scene's ``[reduced]`` table: a matching saved model, or built anew."""
         from .store import reduced_from_scene
 
-        return reduced_from_scene(scene, motion)
+        return reduced_from_scene(cls, scene, motion)
 
     # -- the model interface --------------------------------------------------------------
 

@@ -23,7 +23,6 @@ import numpy as np
 from ...errors import SceneError
 from ..solid import SolidModel
 from .basis import Basis, translates
-from .model import ReducedModel
 from .tensors import ElasticTensors
 
 __all__ = ["fingerprint", "save", "load", "default_file", "reduced_from_scene", "build_reduced"]
@@ -87,36 +86,39 @@ def load(path):
     return meta, arrays
 
 
-def _from_arrays(solid, meta, arrays):
+def _from_arrays(cls, solid, meta, arrays):
     elastic = ElasticTensors(arrays["linear"], arrays["quadratic"], arrays["cubic"])
-    model = ReducedModel(solid, arrays["basis"], elastic, (arrays["G"], arrays["h"], arrays["b"], arrays["load"]))
+    model = cls(solid, arrays["basis"], elastic, (arrays["G"], arrays["h"], arrays["b"], arrays["load"]))
     model.basis = Basis(arrays["basis"], arrays["frequencies"], meta["kinds"], arrays["steady"])
     return model
 
 
-def build_reduced(scene, solid, warnings=()):
-    """A reduced model built anew from the full solid and the scene's ``[reduced]`` table."""
+def build_reduced(cls, scene, solid, warnings=()):
+    """A reduced model (of class ``cls``, :class:`~flexdyn.models.reduced.ReducedModel`) built anew from
+    the full solid and the scene's ``[reduced]`` table."""
     r = scene.reduced
-    return ReducedModel.build(solid, r.modes, r.derivatives, r.speed, warnings, r.quadrature)
+    return cls.build(solid, r.modes, r.derivatives, r.speed, warnings, r.quadrature)
 
 
-def reduced_from_scene(scene, motion):
-    """The reduced model of a scene: its saved file when it matches, else built (see the module docstring)."""
+def reduced_from_scene(cls, scene, motion):
+    """The reduced model (of class ``cls``) of a scene: its saved file when it matches, else built (see
+    the module docstring).  The class is passed in by :meth:`ReducedModel.from_scene`, so that this
+    module does not import the model's."""
     solid = SolidModel.from_scene(scene, motion)
     explicit = bool(scene.reduced.file)
     path = Path(scene.reduced.file) if explicit else default_file(scene)
     if not path.is_file():
         if explicit:
             raise SceneError(f"no such file: {path}", source=scene.source, key="reduced.file")
-        return build_reduced(scene, solid)
+        return build_reduced(cls, scene, solid)
     meta, arrays = load(path)
     want, have = fingerprint(scene, solid), meta["fingerprint"]
     differ = [part for part in want if want[part] != have.get(part)]
     if not differ:
-        return _from_arrays(solid, meta, arrays)
+        return _from_arrays(cls, solid, meta, arrays)
     message = (f"the reduced model {path} (from {meta['scene']}) does not match this scene: its "
                f"{', '.join(differ)} differ")
     if explicit:
         raise SceneError(message + "; rebuild it with flexdyn reduce, or clear reduced.file",
                          source=scene.source, key="reduced.file")
-    return build_reduced(scene, solid, [message + "; rebuilt it in memory (flexdyn reduce updates the file)"])
+    return build_reduced(cls, scene, solid, [message + "; rebuilt it in memory (flexdyn reduce updates the file)"])
