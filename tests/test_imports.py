@@ -116,6 +116,17 @@ def test_lower_folders_never_import_higher_ones():
     assert bad == []
 
 
+#: The folders in the order of the README's layout: each imports only folders before it (and errors).
+LAYERS = ("scene", "kinematics", "solvers", "io", "models", "analysis")
+
+
+def test_each_folder_imports_only_the_folders_before_it():
+    graph = folder_graph(module_imports())
+    bad = {low: sorted(graph[low] - {"errors", *LAYERS[:i]}) for i, low in enumerate(LAYERS)
+           if graph[low] - {"errors", *LAYERS[:i]}}
+    assert bad == {}
+
+
 if __name__ == "__main__":
     for name, edges in sorted(folder_graph(module_imports()).items()):
         print(f"{name:10s} -> {', '.join(sorted(edges)) or '(nothing)'}")
