@@ -19,7 +19,7 @@ import numpy as np
 import flexdyn
 from flexdyn.solvers.integrator import Scheme, State, newton_step
 from flexdyn.solvers.linalg import solve
-from flexdyn.analysis.simulate import build_motion
+from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.registry import build_model
 
 SCENE = "examples/weng1992_ex1.toml"

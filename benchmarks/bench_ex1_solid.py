@@ -17,7 +17,7 @@ import numpy as np
 
 import flexdyn
 from flexdyn.solvers.linear import factorize
-from flexdyn.analysis.simulate import build_motion
+from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.registry import build_model
 from flexdyn.models.solid.mesh import section
 

@@ -20,7 +20,8 @@ import timeit
 import numpy as np
 
 import flexdyn
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.kinematics.scene_motion import build_motion
+from flexdyn.models.registry import build_model
 
 SCENE = "examples/weng1992_ex1.toml"
 

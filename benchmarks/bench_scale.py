@@ -78,7 +78,8 @@ def timed(f):
 
 def operations(level, superlu_limit):
     """One level's costs (run in its own process)."""
-    from flexdyn.analysis.simulate import build_model, build_motion
+    from flexdyn.kinematics.scene_motion import build_motion
+    from flexdyn.models.registry import build_model
 
     scene = load(level)
     model, setup = timed(lambda: build_model(scene, "solid", build_motion(scene)))
@@ -119,7 +120,8 @@ class Counted:
 
 def five_steps(level, name, end=0.05):
     """Set-up plus five steps of Example 1 from rest (or up to ``end``; run in its own process)."""
-    from flexdyn.analysis.simulate import build_model, build_motion
+    from flexdyn.kinematics.scene_motion import build_motion
+    from flexdyn.models.registry import build_model
     from flexdyn.solvers.integrator import Scheme, StepStats, integrate
 
     start = time.perf_counter()

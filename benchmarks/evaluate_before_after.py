@@ -16,11 +16,14 @@ import sys
 
 SNIPPET = r'''
 import json, timeit, numpy as np, flexdyn
-from flexdyn.analysis.simulate import build_motion
 try:
     from flexdyn.models.registry import build_model
 except ImportError:  # before the registry
     from flexdyn.analysis.simulate import build_model
+try:
+    from flexdyn.kinematics.scene_motion import build_motion
+except ImportError:  # before the 3D motions
+    from flexdyn.analysis.simulate import build_motion
 out, rng = {}, np.random.default_rng(0)
 for label, scene in (("beam evaluate (Example 1)", "examples/weng1992_ex1.toml"),
                      ("hub evaluate (hub_torque_spinup)", "examples/hub_torque_spinup.toml")):

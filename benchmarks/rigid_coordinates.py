@@ -21,7 +21,7 @@ from flexdyn.analysis.drivers import simulate_hub, simulate_rigid
 from flexdyn.models.hub import HubBeamModel
 from flexdyn.solvers.integrator import Scheme
 from flexdyn.models.rigid import RigidBody
-from flexdyn.analysis.simulate import build_motion
+from flexdyn.kinematics.scene_motion import build_motion
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -24,7 +24,7 @@ from flexdyn.analysis.drivers import simulate_hub
 from flexdyn.models.hub import HubBeamModel
 from flexdyn.models.torque import TorqueLaw
 from flexdyn.solvers.integrator import Scheme, integrate
-from flexdyn.analysis.simulate import build_motion
+from flexdyn.kinematics.scene_motion import build_motion
 
 HERE = Path(__file__).resolve().parent
 

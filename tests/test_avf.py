@@ -19,7 +19,7 @@ from scipy.integrate import solve_ivp
 import flexdyn
 from flexdyn.errors import SolverError
 from flexdyn.solvers.integrator import Scheme, StepStats, integrate
-from flexdyn.analysis.simulate import build_motion
+from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.registry import build_model
 from flexdyn.models.protocol import DisplacementCoordinates
 

@@ -153,7 +153,8 @@ HUB_LAWS = {"pd": [], "pd, constant reference": ['motion.kind="constant"', "moti
 @pytest.mark.parametrize("law", HUB_LAWS)
 def test_hub_kernel_equals_evaluate(law):
     """The hub's compiled kernel against HubBeamModel.evaluate (numpy) at random states."""
-    from flexdyn.analysis.simulate import build_model, build_motion
+    from flexdyn.kinematics.scene_motion import build_motion
+    from flexdyn.models.registry import build_model
     from flexdyn.models.hub import TorqueLaw
 
     scene = flexdyn.load_scene(HUB, overrides=HUB_LAWS[law])
@@ -185,7 +186,8 @@ def test_coordinate_weights_scale_the_tolerance():
     """Newton's test ``scale max_i(weights_i |da_i|) <= tolerance``: uniform weights 4 are the Python
     loop's test at a quarter of the tolerance (same iterations, same states); at this tolerance the
     quarter takes more iterations (179 against 100 in the first second of Example 1)."""
-    from flexdyn.analysis.simulate import build_model, build_motion
+    from flexdyn.kinematics.scene_motion import build_motion
+    from flexdyn.models.registry import build_model
     from flexdyn.solvers.blocks import integrate_blocks
     from flexdyn.solvers.integrator import Scheme, StepStats, integrate
 

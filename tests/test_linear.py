@@ -9,7 +9,8 @@ import pytest
 import scipy.sparse as sp
 
 import flexdyn
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.kinematics.scene_motion import build_motion
+from flexdyn.models.registry import build_model
 from flexdyn.cli import main
 from flexdyn.solvers import linear
 

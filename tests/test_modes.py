@@ -441,7 +441,7 @@ def test_frozen_modes_explain_the_strip_buckling():
     ln|w_tip| over 5.0-5.1 s.  Tolerance 15 %: the rate itself rises by 37 % over 4.5-5.5 s
     (8.4 -> 11.5 1/s on 20 elements), which the frozen coefficients leave out."""
     from flexdyn.analysis.modes import frozen_modes
-    from flexdyn.analysis.simulate import build_motion
+    from flexdyn.kinematics.scene_motion import build_motion
     from flexdyn.models.registry import build_model
 
     scene = flexdyn.load_scene(EXAMPLES / "weng1992_ex1_strip.toml", **{"time.end": 5.1, "solid.elements": 10})
@@ -467,7 +467,7 @@ def test_example2_buckles_supercritically():
     stretch tension EA A^2 k^2 / 4 against the excess centrifugal load (5/4) rho A (w^2 - w_c^2) / k^2)
     gives A = 0.1049 m at 6 rad/s; the model 0.1008 m (-3.9 %, the one-term shape's error)."""
     from flexdyn.solvers.equilibrium import static_equilibrium
-    from flexdyn.analysis.simulate import build_motion
+    from flexdyn.kinematics.scene_motion import build_motion
     from flexdyn.models.registry import build_model
 
     wc = flexdyn.modes(flexdyn.load_scene(EX2), omegas="2.1:2.3:3", count=1).critical["critical_omega"]

@@ -9,7 +9,9 @@ import pytest
 from scipy.integrate import quad, solve_ivp
 from scipy.optimize import brentq
 
-from flexdyn.analysis.simulate import build_model, build_motion, run
+from flexdyn.kinematics.scene_motion import build_motion
+from flexdyn.models.registry import build_model
+from flexdyn.analysis.simulate import run
 from flexdyn.kinematics.motion import Slew
 from flexdyn.scene import load_scene
 from flexdyn.solvers.integrator import Scheme, StepStats, integrate

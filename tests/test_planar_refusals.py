@@ -7,7 +7,8 @@ import pytest
 
 from flexdyn.cli import main
 from flexdyn.errors import SceneError
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.kinematics.scene_motion import build_motion
+from flexdyn.models.registry import build_model
 from flexdyn.scene import load_scene
 
 EX1 = str(Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex1.toml")

@@ -12,7 +12,7 @@ import pytest
 from test_examples import ROOT
 
 import flexdyn
-from flexdyn.analysis.simulate import build_motion
+from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.kinematics.motion import NoMotion
 from flexdyn.models.constraints import KnifeEdge, PrescribedCoordinates, VelocityConstraints
 from flexdyn.models.protocol import COORDINATE_KINDS, FRAME_TERMS, FrameModel, Model

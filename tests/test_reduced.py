@@ -25,7 +25,8 @@ import numpy as np
 import pytest
 
 import flexdyn
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.kinematics.scene_motion import build_motion
+from flexdyn.models.registry import build_model
 from flexdyn.cli import main
 from flexdyn.errors import SceneError
 from flexdyn.kinematics.motion import SpinUp

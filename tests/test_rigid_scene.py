@@ -9,7 +9,7 @@ from test_examples import ROOT, load
 
 import flexdyn
 from flexdyn.cli import main
-from flexdyn.analysis.simulate import build_motion
+from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.registry import build_model
 
 SCENE = ROOT / "examples" / "rigid_box_flip.toml"

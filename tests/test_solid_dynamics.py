@@ -16,7 +16,7 @@ from scipy.sparse.linalg import eigsh, spsolve
 
 import flexdyn
 from flexdyn.solvers.integrator import Scheme, StepStats, initial_acceleration, integrate
-from flexdyn.analysis.simulate import build_motion
+from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.registry import build_model
 from flexdyn.models.solid.mesh import section
 

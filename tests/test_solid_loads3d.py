@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import flexdyn
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.kinematics.scene_motion import build_motion
+from flexdyn.models.registry import build_model
 from flexdyn.solvers.equilibrium import static_equilibrium
 
 EX1 = "examples/weng1992_ex1.toml"

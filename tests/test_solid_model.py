@@ -34,7 +34,7 @@ from skfem.models.elasticity import linear_elasticity
 
 import flexdyn
 from flexdyn.kinematics.motion import NoMotion, SpinUp
-from flexdyn.analysis.simulate import build_motion
+from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.registry import build_model
 from flexdyn.models.solid import SolidModel, internal_force_form, lame, tangent_form
 from flexdyn.kinematics.rotations import skew

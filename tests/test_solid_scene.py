@@ -9,7 +9,7 @@ import pytest
 import flexdyn
 from flexdyn.solvers.equilibrium import static_equilibrium
 from flexdyn.scene import scene_from_dict
-from flexdyn.analysis.simulate import build_motion
+from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.registry import build_model
 
 EX1 = "examples/weng1992_ex1.toml"

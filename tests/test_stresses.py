@@ -21,7 +21,8 @@ import pytest
 from skfem import FacetBasis, LinearForm
 
 import flexdyn
-from flexdyn.analysis.simulate import build_model, build_motion
+from flexdyn.kinematics.scene_motion import build_motion
+from flexdyn.models.registry import build_model
 from flexdyn.kinematics.motion import NoMotion
 from flexdyn.models.solid import SolidModel, load_mesh
 from flexdyn.models.solid.mesh import disk_mesh

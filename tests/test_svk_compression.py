@@ -18,7 +18,7 @@ from scipy.optimize import brentq
 
 import flexdyn
 from flexdyn.solvers.equilibrium import static_equilibrium
-from flexdyn.analysis.simulate import build_motion
+from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.registry import build_model
 
 EX1 = str(Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex1.toml")
