@@ -38,7 +38,19 @@ class Held:
         return 0.0
 
 
-class PrescribedCoordinates:
+class _Wrapper:
+    """The members a constraint wrapper passes through to the model it wraps (``self.model``)."""
+
+    @property
+    def stress_measure(self):
+        return self.model.stress_measure
+
+    def compiled_kernel(self):
+        """The Python loop: constraints have no compiled form."""
+        return f"{type(self).__name__} has no compiled kernel"
+
+
+class PrescribedCoordinates(_Wrapper):
     """A model with some coordinates prescribed as functions of time, the others free.
 
     Parameters
@@ -122,14 +134,6 @@ class PrescribedCoordinates:
     def check_state(self, t, q):
         return self.model.check_state(t, self.full(t, q))
 
-    @property
-    def stress_measure(self):
-        return self.model.stress_measure
-
-    def compiled_kernel(self):
-        """The Python loop: constraints have no compiled form."""
-        return f"{type(self).__name__} has no compiled kernel"
-
     def peak_stress(self, q):
         return self.model.peak_stress(self.full(self.time, q))
 
@@ -143,7 +147,7 @@ class PrescribedCoordinates:
         return self.model.rigid_history(t, self.full(t, q), self.full(t, v, 1))
 
 
-class VelocityConstraints:
+class VelocityConstraints(_Wrapper):
     """A model under ``m`` constraints on its velocities, ``A(q) v + b(t) = 0`` (Eq. 52).
 
     Kane's form (Eqs. 54-57) writes ``v = Phi u + Phi_t`` with ``A Phi = 0`` and keeps the
@@ -250,14 +254,6 @@ class VelocityConstraints:
 
     def check_state(self, t, q):
         return self.model.check_state(t, q[:self.n])
-
-    @property
-    def stress_measure(self):
-        return self.model.stress_measure
-
-    def compiled_kernel(self):
-        """The Python loop: constraints have no compiled form."""
-        return f"{type(self).__name__} has no compiled kernel"
 
     def peak_stress(self, q):
         return self.model.peak_stress(q[:self.n])
