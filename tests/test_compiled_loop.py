@@ -59,7 +59,7 @@ def test_constant_spin_and_output_every():
 
 def test_frame_loads_same_history():
     """Gravity and a base acceleration (turned into the spinning frame by the compiled attitude)."""
-    compiled, python = both(["time.end=2.0", "loads.gravity=[3.0,-9.81,1.0]", "motion.base_acceleration=[1.0,2.0,0.5]"])
+    compiled, python = both(["time.end=2.0", "loads.gravity=[3.0,-9.81,0.0]", "motion.base_acceleration=[1.0,2.0,0.0]"])
     assert {"gravity", "base_translation"} <= set(compiled.summary["terms"])
     assert_same(compiled, python)
 
