@@ -8,7 +8,7 @@ import pytest
 from flexdyn.errors import SceneError
 from flexdyn.kinematics.motion import ConstantSpin, Slew, SpinUp
 from flexdyn.kinematics.rotations import skew
-from flexdyn.kinematics.rotation import CallableMotion, Precession, TabulatedRotation
+from flexdyn.kinematics.moving_axis import CallableMotion, Precession, TabulatedRotation
 from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.kinematics.translation import HarmonicBase, TabulatedBase
 from flexdyn.scene import scene_from_dict

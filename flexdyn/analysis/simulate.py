@@ -237,7 +237,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         Progress line on stderr; default: when stderr is a terminal.
     motion : flexdyn.kinematics.motion.RigidMotion, optional
         Overrides the scene's ``[motion]`` and ``[base]`` (the Python API's way to pass a
-        callable motion, :class:`flexdyn.kinematics.rotation.CallableMotion`; the planar
+        callable motion, :class:`flexdyn.kinematics.moving_axis.CallableMotion`; the planar
         beam takes an :class:`~flexdyn.kinematics.motion.AxisSpin` about z).
     monitor : callable, optional
         ``monitor(system, state)`` after the initial state (``state.t = 0``) and

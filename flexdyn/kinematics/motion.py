@@ -13,7 +13,7 @@ space, through the body-frame origin, so ``omega(t) = rate(t) * axis``.  The
 scalar methods ``rate``, ``acceleration`` and ``angle`` are the fast path that
 the planar beam model uses; the vector methods are what a 3D model uses.  The
 general rotations (precession, a tabulated angular velocity, callables) are in
-:mod:`flexdyn.kinematics.rotation`.
+:mod:`flexdyn.kinematics.moving_axis`.
 """
 
 import math

@@ -2,7 +2,7 @@
 
 from ..errors import SceneError
 from . import motion as motions
-from .rotation import Precession, TabulatedRotation
+from .moving_axis import Precession, TabulatedRotation
 from .translation import HarmonicBase, TabulatedBase
 
 __all__ = ["build_motion"]
