@@ -27,6 +27,8 @@ strains and stresses.
 import numpy as np
 
 from ...solvers.equilibrium import deflected_equilibrium
+from ..protocol import VectorSpaceDefaults
+from ..solid.model import inverted_element
 from ...kinematics.rotations import skew
 from .basis import build_basis
 from .ecsw import ecsw_kernel
@@ -49,7 +51,7 @@ def operators(solid, Phi):
     return G, h, b, load
 
 
-class ReducedModel:
+class ReducedModel(VectorSpaceDefaults):
     """Residual and dense tangents of a solid reduced to the basis ``Phi``.
 
     Parameters
@@ -189,6 +191,32 @@ class ReducedModel:
     def size(self):
         """The largest extent of the undeformed body (m)."""
         return self.solid.size
+
+    @property
+    def coordinate_kinds(self):
+        return ("displacement",) * self.ndof
+
+    @property
+    def coordinate_scales(self):
+        """The change of each modal coordinate that moves the farthest node by 1 m: ``1 / max |phi_j|``
+        (Newton's convergence test then measures the corrections in metres of the expanded field)."""
+        return 1.0 / np.abs(self.fields).max(axis=(0, 1))
+
+    def check_state(self, t, q):
+        """None, or the message that an element of the expanded field turned inside out."""
+        return inverted_element(t, self.smallest_jacobian(q))
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """``(q0, v0)``: :meth:`initial_displacement` and rest."""
+        return self.initial_displacement(shape, amplitude, t), np.zeros(self.ndof)
+
+    @property
+    def stress_measure(self):
+        return self.solid.stress_measure
+
+    def peak_stress(self, q):
+        """The solid's peak stress (:meth:`SolidModel.peak_stress`) of the expanded field ``Phi q``."""
+        return self.solid.peak_stress(self.Phi @ q)
 
     def strain_energy(self, q):
         """Elastic energy (J), exact for the SVK body on the expanded field."""

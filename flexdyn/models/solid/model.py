@@ -76,6 +76,16 @@ def _vector(components):
     return np.concatenate([np.asarray(components, dtype=float), np.zeros(3 - len(components))])
 
 
+def inverted_element(t, jacobian):
+    """None while the smallest ``det F`` (``jacobian``, None for the linear theory) is positive, else the
+    message of a run that fails at ``t`` (s) because an element turned inside out."""
+    if jacobian is None or jacobian > 0.0:
+        return None
+    return (f"an element turned inside out at t = {t:.6g} s (smallest det F = {jacobian:.3g}): "
+            "Saint Venant-Kirchhoff's stress falls past its compression limit (E/(3 sqrt 3) nominal), "
+            "so the solution from here on is not physical; the history ends at the step before")
+
+
 class SolidModel(DisplacementCoordinates):
     """Residual and tangents of an SVK solid on a moving base.
 
@@ -481,12 +491,7 @@ class SolidModel(DisplacementCoordinates):
 
     def check_state(self, t, q):
         """None, or the message that an element has turned inside out (:meth:`smallest_jacobian`)."""
-        jacobian = self.smallest_jacobian(q)
-        if jacobian is None or jacobian > 0.0:
-            return None
-        return (f"an element turned inside out at t = {t:.6g} s (smallest det F = {jacobian:.3g}): "
-                "Saint Venant-Kirchhoff's stress falls past its compression limit (E/(3 sqrt 3) nominal), "
-                "so the solution from here on is not physical; the history ends at the step before")
+        return inverted_element(t, self.smallest_jacobian(q))
 
     def smallest_jacobian(self, q):
         """The smallest ``det F`` over the quadrature points: not positive once an element has turned
