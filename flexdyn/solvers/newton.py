@@ -68,7 +68,12 @@ class Tangent:
         self.factorizations = 0
 
     def needs_refresh(self, key):
-        return not self.reuse or not self.kept or self.key != key
+        """Whether ``key`` (the step's coefficients) needs another iteration matrix than the kept one.
+
+        Keys equal to round-off count as equal: the steps of a fixed grid, ``t0 + k h - t``,
+        differ in their last bits, and each difference cost a factorization.
+        """
+        return not self.reuse or not self.kept or not _same_key(self.key, key)
 
     def solve(self, J, r, key):
         """Solve with ``J`` (just evaluated; None to use the kept factors)."""
@@ -90,6 +95,13 @@ class Tangent:
         self.invalidate()
         if self.linear is not None:
             self.linear.refresh()
+
+
+def _same_key(a, b):
+    """Tuples equal, their floats to a relative 1e-9."""
+    return len(a) == len(b) and all(
+        x == y or isinstance(x, float) and isinstance(y, float) and math.isclose(x, y, rel_tol=1e-9)
+        for x, y in zip(a, b))
 
 
 def _norm(r):
