@@ -38,8 +38,8 @@ from scipy.linalg import lapack
 
 from . import linalg
 
-__all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "GMRES", "BACKENDS", "NotInstalled",
-           "make", "choose", "factorize"]
+__all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "GMRES", "BACKENDS",
+           "NotInstalled", "make", "choose", "factorize"]
 
 
 class NotInstalled(ImportError):
