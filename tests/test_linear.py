@@ -91,13 +91,13 @@ def test_gmres_refreshes_its_preconditioner_when_the_iterations_grow(solid):
 
 
 def test_auto_choice(monkeypatch):
-    """Dense LAPACK for dense tangents, SuperLU (RCM) for sparse ones of any size, installed PARDISO or not."""
+    """Dense LAPACK for dense tangents, SuperLU (COLAMD) for sparse ones of any size, installed PARDISO or not."""
     assert isinstance(linear.make("auto", np.eye(3)), linear.Dense)
     for installed in (True, False):
         if not installed:
             monkeypatch.setitem(sys.modules, "pypardiso", None)
         chosen = linear.make("auto", sp.identity(10, format="csr"))
-        assert isinstance(chosen, linear.SuperLU) and chosen.ordering == "RCM"
+        assert isinstance(chosen, linear.SuperLU) and chosen.ordering == "COLAMD"
 
 
 def test_rcm_keeps_dense_rows_last():
@@ -109,7 +109,7 @@ def test_rcm_keeps_dense_rows_last():
     A[0, :] = 0.01
     A[0, 0] = 5.0
     A = A.tocsc()
-    solver = linear.SuperLU().factorize(A)
+    solver = linear.SuperLU(ordering="RCM").factorize(A)
     assert solver.permutation[-1] == 0
     assert solver.lu.L.nnz + solver.lu.U.nnz < 6 * n
     b = np.arange(n, dtype=float)

@@ -252,7 +252,7 @@ PARAMETERS = (
               "decreases."),
     Parameter("solver.linear", "str", "auto", "",
               "Linear solver of Newton's tangents and the initial accelerations: auto (dense LAPACK for "
-              "dense tangents, else SuperLU with a reverse Cuthill-McKee ordering), dense, superlu, pardiso (pip install 'flexdyn[pardiso]'), gmres (preconditioned with the kept "
+              "dense tangents, else SuperLU with the COLAMD ordering), dense, superlu, pardiso (pip install 'flexdyn[pardiso]'), gmres (preconditioned with the kept "
               "factors of an earlier tangent, refreshed when its iterations grow; Newton then takes a fresh "
               "tangent each iteration), or gmres-symmetric (the same, preconditioned with PARDISO's "
               "Cholesky factors of the tangent's symmetric part).",

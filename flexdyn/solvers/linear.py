@@ -131,19 +131,19 @@ class Dense(LinearSolver):
 
 
 class SuperLU(LinearSolver):
-    """scipy's SuperLU with a column ordering: ``"RCM"`` (default), a reverse Cuthill-McKee
-    pre-permutation of rows and columns (dense rows, as of rigid coordinates, last) and SuperLU's
-    natural order, or one of SuperLU's ``permc_spec`` (``"MMD_AT_PLUS_A"``, ``"COLAMD"``).
+    """scipy's SuperLU with a column ordering: one of SuperLU's ``permc_spec`` (``"COLAMD"``, the
+    default, or ``"MMD_AT_PLUS_A"``), or ``"RCM"``, a reverse Cuthill-McKee pre-permutation of
+    rows and columns (dense rows, as of rigid coordinates, last) and SuperLU's natural order.
 
-    On Example 1's beam refined (Hex2, full clamp) RCM factors 1.6, 1.1 and 2.8 times faster
-    than the minimum degree ordering of ``A^T + A`` at 23.5k, 78k and 162k unknowns, and COLAMD
-    1.5, 1.2 and 1.9 times (benchmarks/RESULTS.md, the scale ladder): a slender body's
-    bandwidth ordering has little fill.
+    On Example 1's beam refined (Hex2, full clamp) COLAMD factors 1.5, 1.2-1.3 and 1.9-2.2 times
+    faster than the minimum degree ordering of ``A^T + A`` at 23.5k, 78k and 162k unknowns in
+    every run; RCM 1.6, 1.1-1.3 and 0.8-2.8 times, as the shared machine's load went
+    (benchmarks/RESULTS.md, the scale ladder).
     """
 
     name = "superlu"
 
-    def __init__(self, ordering="RCM"):
+    def __init__(self, ordering="COLAMD"):
         super().__init__()
         self.ordering = ordering
         self.permutation = None
@@ -352,9 +352,10 @@ def choose(A):
     """The ``auto`` back end for a matrix like ``A``: :class:`Dense` for an ndarray, else :class:`SuperLU`.
 
     Measured on this machine (2 shared cores, AMD, MKL 2026), PARDISO factors Example 1's
-    refined beam at most 1.2 times faster than SuperLU with RCM (at 162k unknowns) and solves
-    1.9 times slower, so modified Newton, several solves a factorization, is faster on SuperLU
-    at every size of the ladder; PARDISO stays an explicit choice (``solver.linear = "pardiso"``).
+    refined beam no faster than SuperLU with COLAMD (0.6-1.8 times its time at 162k unknowns,
+    slower at 23.5k and 78k) and solves 2-3 times slower, so modified Newton, several solves a
+    factorization, is faster on SuperLU at every size of the ladder; PARDISO stays an explicit
+    choice (``solver.linear = "pardiso"``).
     """
     return SuperLU() if sp.issparse(A) else Dense()
 
