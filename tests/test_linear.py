@@ -25,7 +25,7 @@ def _installed(module):
     return True
 
 
-BACKENDS = ["dense", "superlu", "gmres"] + (["pardiso"] if _installed("pypardiso") else [])
+BACKENDS = ["dense", "superlu", "superlu-colamd", "gmres"] + (["pardiso"] if _installed("pypardiso") else [])
 
 
 @pytest.fixture(scope="module")
@@ -59,7 +59,7 @@ def test_each_backend_solves_a_tangent_of_the_solid(solid, name):
     assert relative_residual(J, x, r) < getattr(solver, "rtol", 1e-10)  # GMRES: to its tolerance
     y = solver.solve(2 * r)  # the kept factors serve another right-hand side
     assert np.allclose(y, 2 * x, rtol=1e-8, atol=1e-12 * np.abs(x).max())
-    assert solver.summary()["name"] == name and solver.stats.factorizations == 1 and solver.stats.solves == 2
+    assert solver.summary()["name"] == name.split("-")[0] and solver.stats.factorizations == 1 and solver.stats.solves == 2
 
 
 def test_gmres_with_a_stale_preconditioner_converges(solid):
@@ -91,13 +91,14 @@ def test_gmres_refreshes_its_preconditioner_when_the_iterations_grow(solid):
 
 
 def test_auto_choice(monkeypatch):
-    """Dense LAPACK for dense tangents, SuperLU (COLAMD) for sparse ones of any size, installed PARDISO or not."""
+    """Dense LAPACK for dense tangents, SuperLU (minimum degree) for sparse ones of any size, installed
+    PARDISO or not."""
     assert isinstance(linear.make("auto", np.eye(3)), linear.Dense)
     for installed in (True, False):
         if not installed:
             monkeypatch.setitem(sys.modules, "pypardiso", None)
         chosen = linear.make("auto", sp.identity(10, format="csr"))
-        assert isinstance(chosen, linear.SuperLU) and chosen.ordering == "COLAMD"
+        assert isinstance(chosen, linear.SuperLU) and chosen.ordering == "MMD_AT_PLUS_A"
 
 
 def test_rcm_keeps_dense_rows_last():

@@ -252,11 +252,13 @@ PARAMETERS = (
               "decreases."),
     Parameter("solver.linear", "str", "auto", "",
               "Linear solver of Newton's tangents and the initial accelerations: auto (dense LAPACK for "
-              "dense tangents, else SuperLU with the COLAMD ordering), dense, superlu, pardiso (pip install 'flexdyn[pardiso]'), gmres (preconditioned with the kept "
+              "dense tangents, else SuperLU with the minimum degree ordering of A^T + A), dense, superlu, "
+              "superlu-colamd (factors the large solids 1.2-2.2x faster, less accurately on "
+              "ill-conditioned stiffnesses), pardiso (pip install 'flexdyn[pardiso]'), gmres (preconditioned with the kept "
               "factors of an earlier tangent, refreshed when its iterations grow; Newton then takes a fresh "
               "tangent each iteration), or gmres-symmetric (the same, preconditioned with PARDISO's "
               "Cholesky factors of the tangent's symmetric part).",
-              choices=("auto", "dense", "superlu", "pardiso", "gmres", "gmres-symmetric")),
+              choices=("auto", "dense", "superlu", "superlu-colamd", "pardiso", "gmres", "gmres-symmetric")),
     Parameter("terms.strain", "str", "green", "",
               "Strain measure: Green (with geometric stiffening) or linear.", choices=("green", "linear")),
     Parameter("terms.drop", "list of str", (), "",

@@ -131,19 +131,23 @@ class Dense(LinearSolver):
 
 
 class SuperLU(LinearSolver):
-    """scipy's SuperLU with a column ordering: one of SuperLU's ``permc_spec`` (``"COLAMD"``, the
-    default, or ``"MMD_AT_PLUS_A"``), or ``"RCM"``, a reverse Cuthill-McKee pre-permutation of
-    rows and columns (dense rows, as of rigid coordinates, last) and SuperLU's natural order.
+    """scipy's SuperLU with a column ordering: one of SuperLU's ``permc_spec``
+    (``"MMD_AT_PLUS_A"``, the default, or ``"COLAMD"``), or ``"RCM"``, a reverse Cuthill-McKee
+    pre-permutation of rows and columns (dense rows, as of rigid coordinates, last) and
+    SuperLU's natural order.
 
     On Example 1's beam refined (Hex2, full clamp) COLAMD factors 1.5, 1.2-1.3 and 1.9-2.2 times
-    faster than the minimum degree ordering of ``A^T + A`` at 23.5k, 78k and 162k unknowns in
-    every run; RCM 1.6, 1.1-1.3 and 0.8-2.8 times, as the shared machine's load went
-    (benchmarks/RESULTS.md, the scale ladder).
+    faster than the minimum degree ordering of ``A^T + A`` at 23.5k, 78k and 162k unknowns
+    (benchmarks/RESULTS.md, the scale ladder), but its unsymmetric pivoting loses digits on
+    a stiffness of condition number 5e11: shift-invert about zero then misses the second of
+    a slender solid's two equal bending modes (tests/test_modes.py).  The minimum degree
+    ordering of ``A^T + A`` keeps the pivots on the diagonal and stays the default;
+    ``solver.linear = "superlu-colamd"`` takes the faster one for time stepping.
     """
 
     name = "superlu"
 
-    def __init__(self, ordering="COLAMD"):
+    def __init__(self, ordering="MMD_AT_PLUS_A"):
         super().__init__()
         self.ordering = ordering
         self.permutation = None
@@ -344,7 +348,8 @@ class GMRES(LinearSolver):
         return {**super().summary(), "preconditioner": getattr(self.direct, "name", None)}
 
 
-BACKENDS = {"dense": Dense, "superlu": SuperLU, "pardiso": Pardiso, "gmres": GMRES,
+BACKENDS = {"dense": Dense, "superlu": SuperLU, "superlu-colamd": lambda: SuperLU("COLAMD"),
+            "pardiso": Pardiso, "gmres": GMRES,
             "gmres-symmetric": lambda: GMRES(direct=SymmetricPart())}
 
 
@@ -352,10 +357,9 @@ def choose(A):
     """The ``auto`` back end for a matrix like ``A``: :class:`Dense` for an ndarray, else :class:`SuperLU`.
 
     Measured on this machine (2 shared cores, AMD, MKL 2026), PARDISO factors Example 1's
-    refined beam no faster than SuperLU with COLAMD (0.6-1.8 times its time at 162k unknowns,
-    slower at 23.5k and 78k) and solves 2-3 times slower, so modified Newton, several solves a
-    factorization, is faster on SuperLU at every size of the ladder; PARDISO stays an explicit
-    choice (``solver.linear = "pardiso"``).
+    refined beam 1.3-3.4 times faster than SuperLU's default at 162k unknowns (slower at 23.5k
+    and 78k) and solves 2-3 times slower, so modified Newton, several solves a factorization,
+    gains little or nothing from it; PARDISO stays an explicit choice (``solver.linear = "pardiso"``).
     """
     return SuperLU() if sp.issparse(A) else Dense()
 
