@@ -177,6 +177,11 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar,
         largest = system.max_displacement_history(block.q)
         over = np.flatnonzero(largest > bound)
         end = int(over[0]) + 1 if over.size else largest.size
+        inadmissible = _first_inadmissible(system, block, end)
+        if inadmissible:  # the Python loop's order: the check before the bound, the step left out
+            end, over = inadmissible[0], over[:0]
+            if end == 0:
+                _fail_inadmissible(block, inadmissible, stats)
         numbers = block.first + np.arange(end)
         keep = numbers % every == 0
         keep[-1] |= bool(over.size)
@@ -203,11 +208,32 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar,
                     series.write(ti, *view.vtk_fields(ti, points, fields))
         state = block.state(end - 1)
         bar.update(state.t, int(numbers[-1]))
+        if inadmissible:
+            _fail_inadmissible(block, inadmissible, stats)
         if over.size:
             block.stop_after(end - 1, stats)
             _diverged(summary, float(largest[end - 1]), state.t, bound)
             break
     return state
+
+
+def _first_inadmissible(system, block, end):
+    """``(i, message)`` of the block's first step before ``end`` that fails ``system.check_state``, or None."""
+    for i in range(end):
+        message = system.check_state(float(block.t[i]), block.q[i])
+        if message:
+            return i, message
+    return None
+
+
+def _fail_inadmissible(block, inadmissible, stats):
+    """Raise the :class:`SolverError` of the Python loop for the block's inadmissible step ``i``: the counts
+    keep that step (it was taken), the error carries its state."""
+    i, message = inadmissible
+    block.stop_after(i, stats)
+    error = SolverError(message)
+    error.state = block.state(i)
+    raise error
 
 
 def _diverged(summary, largest, t, bound):
@@ -368,6 +394,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
             summary["message"] = f"reached t = {scene.time.end:g} s"
     except SolverError as exc:
         summary["status"], summary["message"], failure = "failed", str(exc), exc
+        state = getattr(exc, "state", state)  # the compiled loop's inadmissible state (_fail_inadmissible)
     except KeyboardInterrupt as exc:
         summary["status"], failure = "interrupted", exc
         summary["message"] = f"interrupted at t = {records[-1][0]:.6g} s"

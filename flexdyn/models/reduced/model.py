@@ -28,6 +28,9 @@ import numpy as np
 
 from ...solvers.equilibrium import deflected_equilibrium
 from ...kinematics.rotations import skew
+from ..protocol import DisplacementCoordinates
+from ..solid import SolidModel
+from . import kernels
 from .basis import build_basis
 from .ecsw import ecsw_kernel
 from .tensors import ElasticTensors, project
@@ -49,7 +52,7 @@ def operators(solid, Phi):
     return G, h, b, load
 
 
-class ReducedModel:
+class ReducedModel(DisplacementCoordinates):
     """Residual and dense tangents of a solid reduced to the basis ``Phi``.
 
     Parameters
@@ -156,6 +159,32 @@ class ReducedModel:
         """Residual ``-(Q + Q* + Q^E)`` of Eq. (50), projected."""
         return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
 
+    def compiled_kernel(self):
+        """``(kernel, data, header)`` of :mod:`flexdyn.models.reduced.kernels` for the compiled time loop,
+        or a sentence saying why this model steps on the Python loop: a motion without a compiled rate
+        law (tables, callables, moving axes), and the frame loads (base translation, gravity), whose
+        body components turn with the attitude."""
+        if kernels.evaluate is None:
+            return "numba is not installed"
+        parameters = getattr(self.motion, "spin_parameters", lambda: None)()
+        if parameters is None:
+            return f"the motion {type(self.motion).__name__} has no compiled form"
+        if "base_translation" in self._on and self.motion.translating:
+            return "the reduced model's base translation has no compiled form"
+        if "gravity" in self._on and np.any(self.solid.gravity):
+            return "the reduced model's gravity has no compiled form"
+        if self.solid.dead_load is not None:
+            return "the reduced model's dead loads have no compiled form"
+        axis, zero = np.asarray(self.motion.axis, dtype=float), np.zeros(3)
+        coriolis, on_d, on_r0, _ = self.solid.frame_factors(axis, zero, zero)  # the factors of w and w^2
+        C1, D2, h2 = self._operator(coriolis), self._operator(on_d), on_r0.ravel() @ self._h9
+        _, on_d, on_r0, _ = self.solid.frame_factors(zero, axis, zero)  # those of w'
+        D1, h1 = self._operator(on_d), on_r0.ravel() @ self._h9
+        data, header = kernels.pack(parameters, self.mass, C1, D2, D1, h2, h1, self.load,
+                                    self.elastic if "elastic" in self._on else None,
+                                    "relative_inertia" in self._on)
+        return kernels.evaluate, data, header
+
     # -- what runs report -------------------------------------------------------------------
 
     def expand(self, q):
@@ -166,10 +195,26 @@ class ReducedModel:
         """Body-frame displacements ``(u, v, w)`` of each probe on the full field, (n_probes, 3), m."""
         return (self._probe @ q).reshape(-1, 3)
 
+    def probe_history(self, Q):
+        """:meth:`probe` of each row of ``Q`` (m, ndof): shape (m, n_probes, 3)."""
+        return (np.asarray(Q) @ self._probe.T).reshape(len(Q), -1, 3)
+
     def max_displacement(self, q):
         """Largest nodal displacement magnitude of the full field (m)."""
         U = (self._nodal @ q).reshape(-1, 3)
         return float(np.sqrt(np.max(np.einsum("ij,ij->i", U, U))))
+
+    def max_displacement_history(self, Q):
+        """:meth:`max_displacement` of each row of ``Q`` (m, ndof), shape (m,), node by node (no
+        (m, 3 nodes) array)."""
+        if kernels.largest_displacements is None:
+            return np.array([self.max_displacement(q) for q in Q])
+        out = np.empty(len(Q))
+        kernels.largest_displacements(np.asarray(Q, dtype=float), np.ascontiguousarray(self._nodal), out)
+        return out
+
+    #: None, or the solid's message that an element has turned inside out, from :meth:`smallest_jacobian`.
+    check_state = SolidModel.check_state
 
     def smallest_jacobian(self, q):
         """The smallest ``det F`` over the quadrature points (:meth:`SolidModel.smallest_jacobian`), or a
@@ -200,6 +245,10 @@ class ReducedModel:
         W2 = W @ W
         T0 = -(W2.ravel() @ self._h9 @ q + 0.5 * q @ self._operator(W2) @ q)
         return 0.5 * v @ self.mass @ v - T0 + self.strain_energy(q) - self.load @ q
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """``(q0, v0)``: :meth:`initial_displacement` and zero velocities."""
+        return self.initial_displacement(shape, amplitude, t), np.zeros(self.ndof)
 
     def initial_displacement(self, shape, amplitude, t=0.0):
         """The solid's initial deflection (:meth:`SolidModel.initial_displacement`) in the reduced space:
