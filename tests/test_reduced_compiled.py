@@ -1,0 +1,89 @@
+"""The reduced solid on the compiled time loop (flexdyn.models.reduced.kernels) against the Python loop.
+
+The Python loop (``run(..., compiled=False)``: ``ReducedModel.evaluate`` with
+flexdyn.solvers.integrator and flexdyn.solvers.newton) is the readable oracle,
+itself verified against the full solid in test_reduced.py; the compiled loop
+must give the same history to round-off and the same counts, on Example 1's
+spin-up (omega and omega' both varying), at a constant spin about a tilted axis,
+and when the state check fails; the runs it cannot compile say why.
+"""
+
+import numpy as np
+import pytest
+
+import flexdyn
+from flexdyn.errors import SolverError
+from flexdyn.kinematics.scene_motion import build_motion
+from flexdyn.models.reduced import ReducedModel
+from flexdyn.models.registry import build_model
+
+SCENE = "examples/weng1992_ex1.toml"
+SMALL = ["solid.elements=4", "output.plot=false"]  #: Example 1's reduced model on 4 hex2 elements
+COUNTS = ("status", "steps", "t", "newton_iterations", "factorizations", "step_reductions", "message")
+
+
+def both(overrides):
+    """The reduced runs of Example 1 with ``overrides`` on the compiled loop and on the Python loop."""
+    scene = flexdyn.load_scene(SCENE, overrides=[*SMALL, *overrides])
+    runs = []
+    for compiled in (True, False):
+        try:
+            runs.append(flexdyn.run(scene, model="reduced", progress=False, compiled=compiled))
+        except SolverError as exc:
+            runs.append(exc.result)
+    return runs
+
+
+def assert_same(compiled, python):
+    assert compiled.summary["loop"] == "compiled"
+    assert python.summary["loop"].startswith("python")
+    assert {k: compiled.summary[k] for k in COUNTS} == {k: python.summary[k] for k in COUNTS}
+    assert np.array_equal(compiled.t, python.t)
+    scale = np.abs(python.probes["tip"]).max()
+    assert np.abs(compiled.probes["tip"] - python.probes["tip"]).max() < 1e-11 * scale
+    assert compiled.summary["max_displacement"] == pytest.approx(python.summary["max_displacement"], rel=1e-11)
+
+
+@pytest.mark.parametrize("kind", ["newmark", "energy"])
+def test_example1_same_history(kind):
+    """The first 3 s of Example 1's spin-up on the reduced model (17 coordinates), two integrators."""
+    compiled, python = both(["time.end=3.0", f'integrator.kind="{kind}"'])
+    assert compiled.summary["status"] == "ok" and compiled.summary["steps"] == 300
+    assert_same(compiled, python)
+
+
+def test_constant_spin_about_a_tilted_axis():
+    """ConstantSpin about a tilted axis (every component of omega), generalized-alpha, a deflected start."""
+    compiled, python = both(['motion.kind="constant"', "motion.omega=3.0", "motion.axis=[0.3, -0.2, 1.0]",
+                             "time.end=0.5", 'integrator.kind="generalized-alpha"', 'initial.shape="cantilever"',
+                             "initial.amplitude=0.2"])
+    assert compiled.summary["status"] == "ok"
+    assert_same(compiled, python)
+
+
+def test_a_failed_state_check_fails_at_the_same_step(monkeypatch):
+    """When ``check_state`` fires (here from t = 0.505 s on, a stand-in for an inverted element), the
+    compiled loop fails at the step the Python loop fails at, with its message, counts and history."""
+    def check(model, t, q):
+        return f"inadmissible at t = {t:.6g} s" if t > 0.5 else None
+
+    monkeypatch.setattr(ReducedModel, "check_state", check)
+    compiled, python = both(["time.end=1.0", "time.step=0.005"])
+    assert compiled.summary["status"] == "failed"
+    assert compiled.summary["message"].startswith("inadmissible at t = 0.505 s")
+    assert_same(compiled, python)
+    assert compiled.final_state.t == python.final_state.t == pytest.approx(0.505)
+    q_compiled, q_python = compiled.final_state.q, python.final_state.q
+    assert np.abs(q_compiled - q_python).max() < 1e-11 * np.abs(q_python).max()
+
+
+@pytest.mark.parametrize("overrides, reason", [
+    (['motion.kind="slew"', "motion.slew_angle=1.0"], "the motion Slew has no compiled form"),
+    (["loads.gravity=[0.0, -9.81, 0.0]"], "gravity has no compiled form"),
+    (["motion.base_acceleration=[0.1, 0.0, 0.0]"], "base translation has no compiled form"),
+])
+def test_fallback_reasons(overrides, reason):
+    """What the kernel does not compile runs on the Python loop, and the model says why."""
+    scene = flexdyn.load_scene(SCENE, overrides=[*SMALL, *overrides])
+    model = build_model(scene, "reduced", build_motion(scene))
+    assert reason in model.compiled_kernel()
