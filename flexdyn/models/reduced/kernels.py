@@ -69,18 +69,13 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
         for l in range(k, n):
             products[p] = q[k] * q[l]
             p += 1
+    b_pairs, c_pairs = np.dot(B_, q), np.dot(T_, products)  # BLAS, as ElasticTensors._parts: the P x P product
     b, c = np.empty((n, n)), np.empty((n, n))  # B eta and T eta eta, symmetric
     p = 0
     for i in range(n):
         for j in range(i, n):
-            bij = 0.0
-            for k in range(n):
-                bij += B_[p, k] * q[k]
-            tij = 0.0
-            for s in range(pairs):
-                tij += T_[p, s] * products[s]
-            b[i, j] = b[j, i] = bij
-            c[i, j] = c[j, i] = tij
+            b[i, j] = b[j, i] = b_pairs[p]
+            c[i, j] = c[j, i] = c_pairs[p]
             p += 1
     for i in range(n):
         fi = 0.0
