@@ -231,9 +231,15 @@ def _fail_inadmissible(block, inadmissible, stats):
     keep that step (it was taken), the error carries its state."""
     i, message = inadmissible
     block.stop_after(i, stats)
-    error = SolverError(message)
-    error.state = block.state(i)
-    raise error
+    raise InadmissibleState(message, block.state(i))
+
+
+class InadmissibleState(SolverError):
+    """The compiled loop's failed ``check_state``, with the state it failed at (the Python loop's last state)."""
+
+    def __init__(self, message, state):
+        super().__init__(message)
+        self.state = state
 
 
 def _diverged(summary, largest, t, bound):
@@ -394,7 +400,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
             summary["message"] = f"reached t = {scene.time.end:g} s"
     except SolverError as exc:
         summary["status"], summary["message"], failure = "failed", str(exc), exc
-        state = getattr(exc, "state", state)  # the compiled loop's inadmissible state (_fail_inadmissible)
+        if isinstance(exc, InadmissibleState):
+            state = exc.state
     except KeyboardInterrupt as exc:
         summary["status"], failure = "interrupted", exc
         summary["message"] = f"interrupted at t = {records[-1][0]:.6g} s"

@@ -27,6 +27,7 @@ strains and stresses.
 import numpy as np
 
 from ...solvers.equilibrium import deflected_equilibrium
+from ...kinematics.motion import AxisSpin
 from ...kinematics.rotations import skew
 from ..protocol import DisplacementCoordinates
 from ..solid import SolidModel
@@ -166,7 +167,7 @@ class ReducedModel(DisplacementCoordinates):
         body components turn with the attitude."""
         if kernels.evaluate is None:
             return "numba is not installed"
-        parameters = getattr(self.motion, "spin_parameters", lambda: None)()
+        parameters = self.motion.spin_parameters() if isinstance(self.motion, AxisSpin) else None
         if parameters is None:
             return f"the motion {type(self.motion).__name__} has no compiled form"
         if "base_translation" in self._on and self.motion.translating:
