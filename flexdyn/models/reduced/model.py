@@ -21,7 +21,8 @@ with the mass ``sum_c G_cc = I`` (the basis is mass-orthonormal) and ``f`` the e
 projection of the SVK force (:mod:`flexdyn.models.reduced.tensors`).  The
 outputs are those of the full solid on the expanded field ``Phi eta``: probes,
 the largest displacement, the inverted-element test and the VTK fields with
-strains and stresses.
+strains and stresses.  About a fixed axis with a compiled rate law the model
+steps on the compiled time loop (:mod:`flexdyn.models.reduced.kernels`).
 """
 
 import numpy as np
