@@ -44,10 +44,11 @@ def assert_same(compiled, python):
     assert compiled.summary["max_displacement"] == pytest.approx(python.summary["max_displacement"], rel=1e-11)
 
 
-@pytest.mark.parametrize("kind", ["newmark", "energy"])
-def test_example1_same_history(kind):
-    """The first 3 s of Example 1's spin-up on the reduced model (17 coordinates), two integrators."""
-    compiled, python = both(["time.end=3.0", f'integrator.kind="{kind}"'])
+@pytest.mark.parametrize("kind, quadrature", [("newmark", "exact"), ("energy", "exact"), ("hht", "ecsw")])
+def test_example1_same_history(kind, quadrature):
+    """The first 3 s of Example 1's spin-up on the reduced model (17 coordinates), three integrators,
+    the exact tensors and ECSW's."""
+    compiled, python = both(["time.end=3.0", f'integrator.kind="{kind}"', f'reduced.quadrature="{quadrature}"'])
     assert compiled.summary["status"] == "ok" and compiled.summary["steps"] == 300
     assert_same(compiled, python)
 
