@@ -15,6 +15,7 @@ import flexdyn
 from flexdyn.errors import SolverError
 from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.reduced import ReducedModel
+from flexdyn.models.protocol import VectorSpaceDefaults
 from flexdyn.models.registry import build_model
 
 SCENE = "examples/weng1992_ex1.toml"
@@ -69,6 +70,7 @@ def test_a_failed_state_check_fails_at_the_same_step(monkeypatch):
         return f"inadmissible at t = {t:.6g} s" if t > 0.5 else None
 
     monkeypatch.setattr(ReducedModel, "check_state", check)
+    monkeypatch.setattr(ReducedModel, "first_inadmissible", VectorSpaceDefaults.first_inadmissible)
     compiled, python = both(["time.end=1.0", "time.step=0.005"])
     assert compiled.summary["status"] == "failed"
     assert compiled.summary["message"].startswith("inadmissible at t = 0.505 s")
@@ -76,6 +78,23 @@ def test_a_failed_state_check_fails_at_the_same_step(monkeypatch):
     assert compiled.final_state.t == python.final_state.t == pytest.approx(0.505)
     q_compiled, q_python = compiled.final_state.q, python.final_state.q
     assert np.abs(q_compiled - q_python).max() < 1e-11 * np.abs(q_python).max()
+
+
+def test_first_inadmissible_is_the_full_solids_inverted_element():
+    """The block check of the compiled loop (the gradient bound over all rows, then ``det F`` where the
+    bound proves nothing) finds the first state at which the full solid, on the expanded field
+    ``Phi q``, reports an element turned inside out (``SolidModel.check_state``)."""
+    scene = flexdyn.load_scene(SCENE, overrides=SMALL)
+    model = build_model(scene, "reduced", build_motion(scene))
+    direction = np.random.default_rng(3).standard_normal(model.ndof)
+    direction /= np.abs(direction) @ model._gradient_norms  # the bound is 1 at unit amplitude
+    amplitudes = np.linspace(0.0, 20.0, 401)
+    t, Q = amplitudes / 10.0, amplitudes[:, None] * direction
+    full = [i for i in range(len(Q)) if model.solid.check_state(t[i], model.expand(Q[i]))]
+    assert full and full[0] > 10  # admissible at first (bound < 0.5 up to row 10), inverted later
+    i, message = model.first_inadmissible(t, Q)
+    assert i == full[0] and "inside out" in message
+    assert model.first_inadmissible(t[:i], Q[:i]) is None
 
 
 @pytest.mark.parametrize("overrides, reason", [

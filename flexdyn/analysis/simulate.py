@@ -177,7 +177,7 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar,
         largest = system.max_displacement_history(block.q)
         over = np.flatnonzero(largest > bound)
         end = int(over[0]) + 1 if over.size else largest.size
-        inadmissible = _first_inadmissible(system, block, end)
+        inadmissible = system.first_inadmissible(block.t[:end], block.q[:end])
         if inadmissible:  # the Python loop's order: the check before the bound, the step left out
             end, over = inadmissible[0], over[:0]
             if end == 0:
@@ -215,15 +215,6 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar,
             _diverged(summary, float(largest[end - 1]), state.t, bound)
             break
     return state
-
-
-def _first_inadmissible(system, block, end):
-    """``(i, message)`` of the block's first step before ``end`` that fails ``system.check_state``, or None."""
-    for i in range(end):
-        message = system.check_state(float(block.t[i]), block.q[i])
-        if message:
-            return i, message
-    return None
 
 
 def _fail_inadmissible(block, inadmissible, stats):

@@ -171,6 +171,18 @@ class VectorSpaceDefaults:
         """Every state is admissible."""
         return None
 
+    def first_inadmissible(self, t, Q):
+        """``(i, message)`` of the first row of ``Q`` (m, ndof), at the times ``t`` (m,), that
+        :meth:`check_state` refuses, or None: what the compiled loop's run checks on each block of
+        steps.  None at once while ``check_state`` is this class's (every state admissible)."""
+        if type(self).check_state is VectorSpaceDefaults.check_state:
+            return None
+        for i in range(len(Q)):
+            message = self.check_state(float(t[i]), Q[i])
+            if message:
+                return i, message
+        return None
+
     def rigid_history(self, t, q, v):
         """No rigid coordinates: an empty row."""
         return []

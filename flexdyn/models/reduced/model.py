@@ -41,6 +41,8 @@ __all__ = ["ReducedModel", "operators", "ORTHONORMAL"]
 
 #: Largest entry of ``Phi^T M Phi - I`` for which the reduced mass is taken as the identity.
 ORTHONORMAL = 1e-10
+#: The gradient bound ``s`` below which :meth:`ReducedModel.smallest_jacobian` returns ``(1 - s)^3``.
+PROVEN = 0.5
 
 
 def operators(solid, Phi):
@@ -218,6 +220,17 @@ class ReducedModel(DisplacementCoordinates):
     #: None, or the solid's message that an element has turned inside out, from :meth:`smallest_jacobian`.
     check_state = SolidModel.check_state
 
+    def first_inadmissible(self, t, Q):
+        """:meth:`VectorSpaceDefaults.first_inadmissible`, with the bound of :meth:`smallest_jacobian`
+        over all rows at once: only rows whose bound does not prove ``det F > 0`` are checked."""
+        if self.solid.strain == "linear":
+            return None
+        for i in np.flatnonzero(np.abs(Q) @ self._gradient_norms >= PROVEN):
+            message = self.check_state(float(t[i]), Q[i])
+            if message:
+                return int(i), message
+        return None
+
     def smallest_jacobian(self, q):
         """The smallest ``det F`` over the quadrature points (:meth:`SolidModel.smallest_jacobian`), or a
         positive lower bound of it when no element can be inverted: with ``s = sum_j |q_j| max |H_j|_F``
@@ -226,7 +239,7 @@ class ReducedModel(DisplacementCoordinates):
         if self.solid.strain == "linear":
             return None
         bound = float(self._gradient_norms @ np.abs(q))
-        if bound < 0.5:
+        if bound < PROVEN:
             return (1.0 - bound) ** 3
         a, b, c = (self._gradients @ q).reshape(3, 3, -1) + np.eye(3)[:, :, None]  # the rows of F
         det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
