@@ -287,3 +287,11 @@ def test_a_saved_model_is_the_built_one(scene_copy, tmp_path):
 def test_a_spinning_basis_needs_a_spinning_motion(scene_copy, capsys):
     assert main(["reduce", str(scene_copy), "--quiet", "--set", "motion.kind=none", "--set", "reduced.speed=3"]) == 2
     assert "reduced.speed" in capsys.readouterr().err
+
+
+def test_dead_loads_are_refused_not_dropped(tmp_path, capsys):
+    """A dead load (inertial components) is not in the reduced operators: exit 2 naming loads.frame."""
+    code = main(["run", EX1, "--model", "reduced", "--quiet", "--out", str(tmp_path),
+                 "--set", "loads.tip_force=[0.0,1.0,0.0]", "--set", 'loads.frame="inertial"', "--set", "time.end=0.01"])
+    assert code == 2
+    assert "loads.frame" in capsys.readouterr().err

@@ -177,6 +177,11 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar,
         largest = system.max_displacement_history(block.q)
         over = np.flatnonzero(largest > bound)
         end = int(over[0]) + 1 if over.size else largest.size
+        inadmissible = system.first_inadmissible(block.t[:end], block.q[:end])
+        if inadmissible:  # the Python loop's order: the check before the bound, the step left out
+            end, over = inadmissible[0], over[:0]
+            if end == 0:
+                _fail_inadmissible(block, inadmissible, stats)
         numbers = block.first + np.arange(end)
         keep = numbers % every == 0
         keep[-1] |= bool(over.size)
@@ -203,11 +208,29 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar,
                     series.write(ti, *view.vtk_fields(ti, points, fields))
         state = block.state(end - 1)
         bar.update(state.t, int(numbers[-1]))
+        if inadmissible:
+            _fail_inadmissible(block, inadmissible, stats)
         if over.size:
             block.stop_after(end - 1, stats)
             _diverged(summary, float(largest[end - 1]), state.t, bound)
             break
     return state
+
+
+def _fail_inadmissible(block, inadmissible, stats):
+    """Raise the :class:`SolverError` of the Python loop for the block's inadmissible step ``i``: the counts
+    keep that step (it was taken), the error carries its state."""
+    i, message = inadmissible
+    block.stop_after(i, stats)
+    raise InadmissibleState(message, block.state(i))
+
+
+class InadmissibleState(SolverError):
+    """The compiled loop's failed ``check_state``, with the state it failed at (the Python loop's last state)."""
+
+    def __init__(self, message, state):
+        super().__init__(message)
+        self.state = state
 
 
 def _diverged(summary, largest, t, bound):
@@ -368,6 +391,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
             summary["message"] = f"reached t = {scene.time.end:g} s"
     except SolverError as exc:
         summary["status"], summary["message"], failure = "failed", str(exc), exc
+        if isinstance(exc, InadmissibleState):
+            state = exc.state
     except KeyboardInterrupt as exc:
         summary["status"], failure = "interrupted", exc
         summary["message"] = f"interrupted at t = {records[-1][0]:.6g} s"

@@ -21,15 +21,19 @@ with the mass ``sum_c G_cc = I`` (the basis is mass-orthonormal) and ``f`` the e
 projection of the SVK force (:mod:`flexdyn.models.reduced.tensors`).  The
 outputs are those of the full solid on the expanded field ``Phi eta``: probes,
 the largest displacement, the inverted-element test and the VTK fields with
-strains and stresses.
+strains and stresses.  About a fixed axis with a compiled rate law the model
+steps on the compiled time loop (:mod:`flexdyn.models.reduced.kernels`).
 """
 
 import numpy as np
 
+from ...errors import SceneError
 from ...solvers.equilibrium import deflected_equilibrium
 from ..protocol import VectorSpaceDefaults
-from ..solid.model import inverted_element
+from ...kinematics.motion import AxisSpin
 from ...kinematics.rotations import skew
+from ..solid import SolidModel
+from . import kernels
 from .basis import build_basis
 from .ecsw import ecsw_kernel
 from .tensors import ElasticTensors, project
@@ -38,6 +42,8 @@ __all__ = ["ReducedModel", "operators", "ORTHONORMAL"]
 
 #: Largest entry of ``Phi^T M Phi - I`` for which the reduced mass is taken as the identity.
 ORTHONORMAL = 1e-10
+#: The gradient bound ``s`` below which :meth:`ReducedModel.smallest_jacobian` returns ``(1 - s)^3``.
+PROVEN = 0.5
 
 
 def operators(solid, Phi):
@@ -69,6 +75,9 @@ class ReducedModel(VectorSpaceDefaults):
     """
 
     def __init__(self, solid, Phi, elastic=None, ops=None, warnings=()):
+        if solid.dead_load is not None:  # the operators project the follower loads only
+            raise SceneError("the reduced model projects body-fixed (follower) loads only; dead loads "
+                             "(loads.frame = 'inertial') need the solid path (--model solid)", key="loads.frame")
         self.solid, self.Phi, self.motion = solid, Phi, solid.motion
         self.ndof = Phi.shape[1]
         self.fields = np.stack([solid.field(Phi[:, j]) for j in range(self.ndof)], axis=-1)  # (nnodes, 3, N)
@@ -158,6 +167,32 @@ class ReducedModel(VectorSpaceDefaults):
         """Residual ``-(Q + Q* + Q^E)`` of Eq. (50), projected."""
         return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
 
+    def compiled_kernel(self):
+        """``(kernel, data, header)`` of :mod:`flexdyn.models.reduced.kernels` for the compiled time loop,
+        or a sentence saying why this model steps on the Python loop: a motion without a compiled rate
+        law (tables, callables, moving axes), and the frame loads (base translation, gravity), whose
+        body components turn with the attitude."""
+        if kernels.evaluate is None:
+            return "numba is not installed"
+        parameters = self.motion.spin_parameters() if isinstance(self.motion, AxisSpin) else None
+        if parameters is None:
+            return f"the motion {type(self.motion).__name__} has no compiled form"
+        if "base_translation" in self._on and self.motion.translating:
+            return "the reduced model's base translation has no compiled form"
+        if "gravity" in self._on and np.any(self.solid.gravity):
+            return "the reduced model's gravity has no compiled form"
+        if self.solid.dead_load is not None:
+            return "the reduced model's dead loads have no compiled form"
+        axis, zero = np.asarray(self.motion.axis, dtype=float), np.zeros(3)
+        coriolis, on_d, on_r0, _ = self.solid.frame_factors(axis, zero, zero)  # the factors of w and w^2
+        C1, D2, h2 = self._operator(coriolis), self._operator(on_d), on_r0.ravel() @ self._h9
+        _, on_d, on_r0, _ = self.solid.frame_factors(zero, axis, zero)  # those of w'
+        D1, h1 = self._operator(on_d), on_r0.ravel() @ self._h9
+        data, header = kernels.pack(parameters, self.mass, C1, D2, D1, h2, h1, self.load,
+                                    self.elastic if "elastic" in self._on else None,
+                                    "relative_inertia" in self._on)
+        return kernels.evaluate, data, header
+
     # -- what runs report -------------------------------------------------------------------
 
     def expand(self, q):
@@ -168,10 +203,37 @@ class ReducedModel(VectorSpaceDefaults):
         """Body-frame displacements ``(u, v, w)`` of each probe on the full field, (n_probes, 3), m."""
         return (self._probe @ q).reshape(-1, 3)
 
+    def probe_history(self, Q):
+        """:meth:`probe` of each row of ``Q`` (m, ndof): shape (m, n_probes, 3)."""
+        return (np.asarray(Q) @ self._probe.T).reshape(len(Q), -1, 3)
+
     def max_displacement(self, q):
         """Largest nodal displacement magnitude of the full field (m)."""
         U = (self._nodal @ q).reshape(-1, 3)
         return float(np.sqrt(np.max(np.einsum("ij,ij->i", U, U))))
+
+    def max_displacement_history(self, Q):
+        """:meth:`max_displacement` of each row of ``Q`` (m, ndof), shape (m,), node by node (no
+        (m, 3 nodes) array)."""
+        if kernels.largest_displacements is None:
+            return np.array([self.max_displacement(q) for q in Q])
+        out = np.empty(len(Q))
+        kernels.largest_displacements(np.asarray(Q, dtype=float), np.ascontiguousarray(self._nodal), out)
+        return out
+
+    #: None, or the solid's message that an element has turned inside out, from :meth:`smallest_jacobian`.
+    check_state = SolidModel.check_state
+
+    def first_inadmissible(self, t, Q):
+        """:meth:`VectorSpaceDefaults.first_inadmissible`, with the bound of :meth:`smallest_jacobian`
+        over all rows at once: only rows whose bound does not prove ``det F > 0`` are checked."""
+        if self.solid.strain == "linear":
+            return None
+        for i in np.flatnonzero(np.abs(Q) @ self._gradient_norms >= PROVEN):
+            message = self.check_state(float(t[i]), Q[i])
+            if message:
+                return int(i), message
+        return None
 
     def smallest_jacobian(self, q):
         """The smallest ``det F`` over the quadrature points (:meth:`SolidModel.smallest_jacobian`), or a
@@ -181,7 +243,7 @@ class ReducedModel(VectorSpaceDefaults):
         if self.solid.strain == "linear":
             return None
         bound = float(self._gradient_norms @ np.abs(q))
-        if bound < 0.5:
+        if bound < PROVEN:
             return (1.0 - bound) ** 3
         a, b, c = (self._gradients @ q).reshape(3, 3, -1) + np.eye(3)[:, :, None]  # the rows of F
         det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
@@ -202,22 +264,6 @@ class ReducedModel(VectorSpaceDefaults):
         (Newton's convergence test then measures the corrections in metres of the expanded field)."""
         return 1.0 / np.abs(self.fields).max(axis=(0, 1))
 
-    def check_state(self, t, q):
-        """None, or the message that an element of the expanded field turned inside out."""
-        return inverted_element(t, self.smallest_jacobian(q))
-
-    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
-        """``(q0, v0)``: :meth:`initial_displacement` and rest."""
-        return self.initial_displacement(shape, amplitude, t), np.zeros(self.ndof)
-
-    @property
-    def stress_measure(self):
-        return self.solid.stress_measure
-
-    def peak_stress(self, q):
-        """The solid's peak stress (:meth:`SolidModel.peak_stress`) of the expanded field ``Phi q``."""
-        return self.solid.peak_stress(self.Phi @ q)
-
     def strain_energy(self, q):
         """Elastic energy (J), exact for the SVK body on the expanded field."""
         return self.elastic.energy(q)
@@ -228,6 +274,10 @@ class ReducedModel(VectorSpaceDefaults):
         W2 = W @ W
         T0 = -(W2.ravel() @ self._h9 @ q + 0.5 * q @ self._operator(W2) @ q)
         return 0.5 * v @ self.mass @ v - T0 + self.strain_energy(q) - self.load @ q
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """``(q0, v0)``: :meth:`initial_displacement` and zero velocities."""
+        return self.initial_displacement(shape, amplitude, t), np.zeros(self.ndof)
 
     def initial_displacement(self, shape, amplitude, t=0.0):
         """The solid's initial deflection (:meth:`SolidModel.initial_displacement`) in the reduced space:
