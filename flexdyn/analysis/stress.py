@@ -317,6 +317,15 @@ class StressResult:
     rows: list
     out: Path = None
 
+    def __iter__(self):  # the rows, as stress() returned them before it returned a result object
+        return iter(self.rows)
+
+    def __len__(self):
+        return len(self.rows)
+
+    def __getitem__(self, index):
+        return self.rows[index]
+
     def __repr__(self):
         statuses = {}
         for row in self.rows:
