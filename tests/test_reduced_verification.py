@@ -72,3 +72,53 @@ def test_yawing_blade_flap_on_the_reduced_path():
     assert dofs <= 30
     assert reduced / expected - 1 == pytest.approx(0.0, abs=1e-2)
     assert reduced / solid - 1 == pytest.approx(0.0, abs=1e-3)
+
+
+def _peaks(path, model, probe, **overrides):
+    """The run's largest |u|, |v|, |w| of ``probe`` (signed, m) and its coordinate count."""
+    result = flexdyn.run(flexdyn.load_scene(path, **{"output.plot": False, **overrides}), model=model)
+    assert result.status == "ok"
+    history = result.probes[probe]
+    return history[np.abs(history).argmax(axis=0), [0, 1, 2]], result.summary["dofs"]
+
+
+@pytest.mark.slow
+def test_example2_peak_against_the_full_solid():
+    """Example 2 (pinned-pinned, the spin-up to 2.219 rad/s, HHT) on 8 hex2 elements, step 0.02 s,
+    0-10 s (the peak at 7.6 s): the reduced peak mid-span v within 0.1 % of the full solid's on the
+    same mesh and step (issue 14's goal for Example 1), with 6 and 8 modes (measured 4.6e-4 and
+    6.1e-5).  The default 4 modes are 1.0 % off: the spin-up's Euler load, linear in x, excites the
+    pinned beam's antisymmetric second bending mode, whose lag needs the third pair."""
+    overrides = {"solid.elements": 8, "time.step": 0.02, "time.end": 10.0}
+    EX2 = EXAMPLES / "weng1992_ex2.toml"
+    full = _peaks(EX2, "solid", "mid", **overrides)[0][1]
+    errors = [_peaks(EX2, "reduced", "mid", **overrides, **{"reduced.modes": m})[0][1] / full - 1 for m in (6, 8)]
+    assert np.all(np.abs(errors) < 1e-3)
+    assert abs(errors[1]) < abs(errors[0])
+
+
+TWISTED = EXAMPLES / "twisted_blade.toml"
+
+
+@pytest.mark.slow
+def test_twisted_plate_run_against_the_full_solid():
+    """The pre-twisted plate (meshes/twisted_plate_hex.msh, 3240 unknowns) spun up to 30 rad/s, 0-0.6 s:
+    the twist couples the in-plane Euler load into flap, and the reduced tip's peak lag (v) and flap
+    (w) are within 0.1 % of the full solid's (the issue's standard for Example 1)."""
+    full, _ = _peaks(TWISTED, "solid", "tip", **{"time.end": 0.6})
+    reduced, dofs = _peaks(TWISTED, "reduced", "tip", **{"time.end": 0.6})
+    assert dofs <= 30
+    np.testing.assert_allclose(reduced[1:], full[1:], rtol=1e-3)
+
+
+@pytest.mark.slow
+def test_twisted_plate_campbell_against_the_full_solid():
+    """The twisted plate's Campbell diagram, its four lowest frequencies at 0, 20, 40 and 60 rad/s
+    (past the first flap frequency at rest, 52 rad/s): the reduced model (8 modes about rest) against
+    the full solid's sweep on the same mesh, within 1e-4 (measured 1.5e-5 at 60 rad/s, 3e-9 at rest;
+    the full solid's conditioning floor is ~1e-5)."""
+    scene = flexdyn.load_scene(TWISTED, **{"reduced.modes": 8})
+    full = flexdyn.modes(scene, model="solid", omegas="0:60:4", count=4).frequencies
+    reduced = flexdyn.modes(scene, model="reduced", omegas="0:60:4", count=4)
+    assert reduced.dofs <= 50
+    np.testing.assert_allclose(reduced.frequencies, full, rtol=1e-4)
