@@ -275,8 +275,17 @@ class ReducedModel(VectorSpaceDefaults):
         T0 = -(W2.ravel() @ self._h9 @ q + 0.5 * q @ self._operator(W2) @ q)
         return 0.5 * v @ self.mass @ v - T0 + self.strain_energy(q) - self.load @ q
 
+    @property
+    def stress_measure(self):
+        """The solid's (the stresses are recovered from the expanded field)."""
+        return self.solid.stress_measure
+
+    def peak_stress(self, q):
+        """The solid's peak von Mises stress and where (:meth:`SolidModel.peak_stress`) on ``Phi q``."""
+        return self.solid.peak_stress(self.expand(q))
+
     def initial_state(self, shape="none", amplitude=0.0, t=0.0):
-        """``(q0, v0)``: :meth:`initial_displacement` and zero velocities."""
+        """``(q0, v0)``: :meth:`initial_displacement` and zero velocities (the protocol's member)."""
         return self.initial_displacement(shape, amplitude, t), np.zeros(self.ndof)
 
     def initial_displacement(self, shape, amplitude, t=0.0):
