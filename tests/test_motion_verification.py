@@ -34,7 +34,7 @@ def test_yawing_blade_flaps_by_the_quasi_static_gyroscopic_amplitude():
     acceleration 2 p Omega x cos(Omega t); for a stiff blade the 1/rev tip flap is the cantilever's static
     deflection under that triangular load, 11 rho A p Omega L^5 / (60 EI), times the dynamic factor
     1 / (1 - (Omega / omega_f)^2) (omega_f = 1.8751^2 sqrt(EI / rho A L^4)).  Linear strain (no
-    centrifugal stiffening); measured 0.30 % short on 8 hex2 elements with the sliding clamp."""
+    centrifugal stiffening); measured 0.54 % short on 8 hex2 elements with the sliding clamp."""
     scene = load_scene(EXAMPLES / "yawing_blade.toml", ["terms.strain=linear", "time.end=3.26",
                                                         "output.plot=false"])
     m, rho_a, ei, length = scene.motion, 7800 * 4e-4, 2e11 * scene.body.inertia, scene.body.length
