@@ -1,6 +1,6 @@
 """Every model implements the declared model interface (flexdyn.models.protocol.Model).
 
-Each model is built from a shipped scene (the beam, hub, free beam, solid and rigid paths of
+Each model is built from a shipped scene (the beam, hub, free beam, solid, reduced and rigid paths of
 flexdyn run, the free solid and the two constraint wrappers around scene models) and checked
 member by member; the run and the integrator use nothing else of a model (no hasattr probes).
 """
@@ -38,6 +38,7 @@ def models():
     yield "hub", hub
     yield "free beam", free
     yield "solid", scene_model("weng1992_ex1.toml", "solid")
+    yield "reduced", scene_model("weng1992_ex1.toml", "reduced")
     yield "free solid", FreeSolidModel(SolidModel.from_scene(ex1.replace('supports.tip="free"'), NoMotion(),
                                                              frame_terms=FRAME_TERMS))
     yield "rigid", scene_model("rigid_box_flip.toml", "rigid")
@@ -78,7 +79,7 @@ def test_angles_and_multipliers_have_their_own_scales():
     assert MODELS["velocity constraints"].coordinate_kinds[-1] == "multiplier"
 
 
-@pytest.mark.parametrize("label", ["beam", "solid"])
+@pytest.mark.parametrize("label", ["beam", "solid", "reduced"])
 def test_frame_models_evaluate_in_a_given_frame(label):
     model = MODELS[label]
     assert isinstance(model, FrameModel)

@@ -221,7 +221,7 @@ def test_reduce_then_run_reuses_the_file(scene_copy, tmp_path, capsys):
     assert "does not match" not in summary["message"]
     assert (out / "history.csv").read_text().startswith("t,tip.u,tip.v,tip.w")
     vtu = sorted((out / "vtk").glob("*.vtu"))[-1].read_text()
-    assert all(name in vtu for name in ("displacement", "pk2_stress", "von_mises"))
+    assert all(name in vtu for name in ("displacement", "cauchy_stress", "von_mises"))
 
 
 def test_a_file_that_does_not_match(scene_copy, tmp_path):

@@ -28,6 +28,8 @@ import numpy as np
 
 from ...solvers.equilibrium import deflected_equilibrium
 from ...kinematics.rotations import skew
+from ..protocol import DisplacementCoordinates
+from ..solid.model import SolidModel
 from .basis import build_basis
 from .ecsw import ecsw_kernel
 from .tensors import ElasticTensors, project
@@ -49,7 +51,7 @@ def operators(solid, Phi):
     return G, h, b, load
 
 
-class ReducedModel:
+class ReducedModel(DisplacementCoordinates):
     """Residual and dense tangents of a solid reduced to the basis ``Phi``.
 
     Parameters
@@ -200,6 +202,21 @@ class ReducedModel:
         W2 = W @ W
         T0 = -(W2.ravel() @ self._h9 @ q + 0.5 * q @ self._operator(W2) @ q)
         return 0.5 * v @ self.mass @ v - T0 + self.strain_energy(q) - self.load @ q
+
+    @property
+    def stress_measure(self):
+        """The solid's (the stresses are recovered from the expanded field)."""
+        return self.solid.stress_measure
+
+    def peak_stress(self, q):
+        """The solid's peak von Mises stress and where (:meth:`SolidModel.peak_stress`) on ``Phi q``."""
+        return self.solid.peak_stress(self.expand(q))
+
+    check_state = SolidModel.check_state  # the message on this model's smallest_jacobian
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """``(q0, v0)``: :meth:`initial_displacement` and zero velocities (the protocol's member)."""
+        return self.initial_displacement(shape, amplitude, t), np.zeros(self.ndof)
 
     def initial_displacement(self, shape, amplitude, t=0.0):
         """The solid's initial deflection (:meth:`SolidModel.initial_displacement`) in the reduced space:
