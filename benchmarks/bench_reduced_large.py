@@ -16,15 +16,19 @@ own), the reduced model of Example 1's spin-up (``reduced.derivatives = "static"
 - tensors: the exact SVK tensors (:func:`flexdyn.models.reduced.tensors.project`);
 - rest: the inertia operators, probes and gradients of the reduced model, and saving.
 
+Each stage is given as wall seconds (CPU seconds of this process, all threads).
+
 Then Example 1 (0-20 s) runs on the saved file (``reduced.file``; the run's set-up rebuilds the solid
 to check the fingerprint): the loop's wall time (summary wall_s - setup_s), the whole run's CPU time,
 and the peak tip v.  The run leaves out the per-step peak stress (``ReducedModel.stress_measure`` set
 to None in this process): ``run`` evaluates it on the expanded full field at every step (quadrature
 points and the L2-recovered nodal stresses, one sparse solve), which dominates a reduced run on a
-large mesh; its cost per step is timed separately (the best of three ``model.peak_stress`` calls).  Outside references: the first bending frequency of the reduced model at rest
-against Euler-Bernoulli, ``1.8751^2 sqrt(EI / (rho A L^4))`` (shear and the 3D section make it
-slightly softer), and the peak tip v against the beam path (Eq. 67, 8 modes, the shipped
-scene: -0.5738 m in benchmarks/RESULTS.md).
+large mesh; its cost per step is timed separately (the best of three ``model.peak_stress`` calls).
+
+Outside references: the first bending frequency of the reduced model at rest against
+Euler-Bernoulli, ``1.8751^2 sqrt(EI / (rho A L^4))`` (shear and the 3D section make it slightly
+softer), and the peak tip v against the beam path (Eq. 67) converged: -0.5753 m (benchmarks/RESULTS.md,
+"Example 1 converged").
 """
 
 import argparse
@@ -42,24 +46,26 @@ from pathlib import Path
 import numpy as np
 
 SCENE = "examples/weng1992_ex1.toml"
-BEAM_PEAK = -0.5738  #: m, the beam path's peak tip v on Example 1 (benchmarks/RESULTS.md, issue 14)
+BEAM_PEAK = -0.5753  #: m, the beam path's converged peak tip v on Example 1 (benchmarks/RESULTS.md, "Example 1 converged")
 
 
 class Stopwatch:
-    """Wraps ``module.name`` so that each call's wall time is added to ``self.seconds[label]``."""
+    """Wraps ``module.name`` so that each call's wall and CPU seconds are added to ``self.seconds[label]``
+    and ``self.cpu[label]``."""
 
     def __init__(self):
-        self.seconds = {}
+        self.seconds, self.cpu = {}, {}
 
     def wrap(self, module, name, label):
         inner = getattr(module, name)
 
         def timed(*args, **kwargs):
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             try:
                 return inner(*args, **kwargs)
             finally:
                 self.seconds[label] = self.seconds.get(label, 0.0) + time.perf_counter() - start
+                self.cpu[label] = self.cpu.get(label, 0.0) + time.process_time() - cpu
 
         setattr(module, name, timed)
 
@@ -83,18 +89,23 @@ def one(level, modes):
     watch.wrap(basis, "_orthonormal", "orthonormal")
     watch.wrap(reduced_model, "build_basis", "basis")
     watch.wrap(reduced_model, "project", "tensors")
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     solid = build_model(scene, "solid", build_motion(scene))
-    solid_s = time.perf_counter() - start
-    start = time.perf_counter()
+    watch.seconds["solid"], watch.cpu["solid"] = time.perf_counter() - start, time.process_time() - cpu
+    start, cpu = time.perf_counter(), time.process_time()
     model = reduced_model.ReducedModel.build(solid, modes, "static", 0.0)
     save(model, scene, out)
-    build_s = time.perf_counter() - start
-    s = watch.seconds
-    first = {"LU": s["LU"], "eigen": s["eigen"], "orthonormal": s["orthonormal"]}
-    first["K, M, loads + derivatives"] = s["basis"] - sum(first.values())  # the basis less its named parts
-    stages = {"solid": solid_s, **first, "tensors": s["tensors"]}
-    stages["rest"] = build_s - s["basis"] - s["tensors"]
+    watch.seconds["reduced"], watch.cpu["reduced"] = time.perf_counter() - start, time.process_time() - cpu
+    stages = {}
+    for seconds in (watch.seconds, watch.cpu):
+        s = dict(seconds)
+        first = {"LU": s["LU"], "eigen": s["eigen"], "orthonormal": s["orthonormal"]}
+        first["K, M, loads + derivatives"] = s["basis"] - sum(first.values())  # the basis less its named parts
+        stage = {"solid": s["solid"], **first, "tensors": s["tensors"], "rest": s["reduced"] - s["basis"] - s["tensors"]}
+        for k, value in stage.items():
+            stages.setdefault(k, []).append(value)
+    build_s = watch.seconds["solid"] + watch.seconds["reduced"]
+    build_cpu = watch.cpu["solid"] + watch.cpu["reduced"]
     build_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
     frequency, unknowns = float(model.basis.frequencies[0]), solid.ndof
     stress_s = min(timeit.repeat(lambda: model.peak_stress(0.01 * np.ones(model.ndof)), number=1, repeat=3))
@@ -112,7 +123,7 @@ def one(level, modes):
     euler = 1.8751041 ** 2 * np.sqrt(ei / (rho_a * body.length ** 4))
     os.remove(out)
     return {"level": level, "unknowns": unknowns, "N": summary["dofs"],
-            "stages": stages, "build_s": solid_s + build_s, "build_rss_gb": build_rss,
+            "stages": stages, "build_s": build_s, "build_cpu_s": build_cpu, "build_rss_gb": build_rss,
             "rss_gb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6,
             "run_setup_s": summary["setup_s"], "loop_s": summary["wall_s"] - summary["setup_s"], "run_cpu_s": cpu,
             "status": summary["status"], "stress_s": stress_s, "steps": len(result.t) - 1, "peak": float(v[i]), "t_peak": float(result.t[i]),
@@ -142,8 +153,8 @@ def main():
           "f1 (rad/s) | vs Euler-Bernoulli | status |")
     print("|---" * (len(names) + 16) + "|")
     for r in rows:
-        print(f"| {r['level']} | {r['unknowns']} | {r['N']} | " + " | ".join(f"{r['stages'][k]:.1f}" for k in names)
-              + f" | {r['build_s']:.0f} | {r['build_rss_gb']:.2f} | {r['run_setup_s']:.1f} | {r['loop_s']:.2f} "
+        print(f"| {r['level']} | {r['unknowns']} | {r['N']} | " + " | ".join("{:.1f} ({:.1f})".format(*r['stages'][k]) for k in names)
+              + f" | {r['build_s']:.0f} ({r['build_cpu_s']:.0f}) | {r['build_rss_gb']:.2f} | {r['run_setup_s']:.1f} | {r['loop_s']:.2f} "
               f"| {r['stress_s']:.3f} ({r['steps']}) | {r['run_cpu_s']:.1f} | {r['rss_gb']:.2f} | {r['peak']:.5f} | {r['peak'] / BEAM_PEAK - 1:+.2%} "
               f"| {r['f1']:.5f} | {r['f1'] / r['f1_euler'] - 1:+.3%} | {r['status']} |")
     print(f"# load average at the end {os.getloadavg()[0]:.1f}")
