@@ -23,7 +23,9 @@ to check the fingerprint): the loop's wall time (summary wall_s - setup_s), the 
 and the peak tip v.  The run leaves out the per-step peak stress (``ReducedModel.stress_measure`` set
 to None in this process): ``run`` evaluates it on the expanded full field at every step (quadrature
 points and the L2-recovered nodal stresses, one sparse solve), which dominates a reduced run on a
-large mesh; its cost per step is timed separately (the best of three ``model.peak_stress`` calls).
+large mesh; its cost per step is timed separately (the best of three ``model.peak_stress`` calls),
+and so is the largest nodal displacement on the full field (``model.max_displacement``), which the
+loop does evaluate every step.
 
 Outside references: the first bending frequency of the reduced model at rest against
 Euler-Bernoulli, ``1.8751^2 sqrt(EI / (rho A L^4))`` (shear and the 3D section make it slightly
@@ -108,7 +110,9 @@ def one(level, modes):
     build_cpu = watch.cpu["solid"] + watch.cpu["reduced"]
     build_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
     frequency, unknowns = float(model.basis.frequencies[0]), solid.ndof
-    stress_s = min(timeit.repeat(lambda: model.peak_stress(0.01 * np.ones(model.ndof)), number=1, repeat=3))
+    eta = 0.01 * np.ones(model.ndof)
+    stress_s = min(timeit.repeat(lambda: model.peak_stress(eta), number=1, repeat=3))
+    largest_s = min(timeit.repeat(lambda: model.max_displacement(eta), number=20, repeat=3)) / 20
     del model, solid
     run_scene = flexdyn.load_scene(SCENE, overrides=overrides + [f'reduced.file="{out}"'])
     reduced_model.ReducedModel.stress_measure = None  # no per-step peak stress in the run (its cost: stress_s)
@@ -126,7 +130,7 @@ def one(level, modes):
             "stages": stages, "build_s": build_s, "build_cpu_s": build_cpu, "build_rss_gb": build_rss,
             "rss_gb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6,
             "run_setup_s": summary["setup_s"], "loop_s": summary["wall_s"] - summary["setup_s"], "run_cpu_s": cpu,
-            "status": summary["status"], "stress_s": stress_s, "steps": len(result.t) - 1, "peak": float(v[i]), "t_peak": float(result.t[i]),
+            "status": summary["status"], "stress_s": stress_s, "largest_s": largest_s, "steps": len(result.t) - 1, "peak": float(v[i]), "t_peak": float(result.t[i]),
             "f1": frequency, "f1_euler": euler}
 
 
@@ -149,13 +153,13 @@ def main():
         print(f"# {level} done, load average {os.getloadavg()[0]:.1f}", flush=True)
     names = list(rows[0]["stages"])
     print("| mesh | unknowns | N | " + " | ".join(f"{k} s" for k in names) + " | build s | build peak RSS GB "
-          "| run set-up s | loop 0-20 s (wall s) | peak stress s/step (steps) | run cpu s | peak RSS GB | peak tip v (m) | vs beam | "
+          "| run set-up s | loop 0-20 s (wall s) | peak stress s/step (steps) | max displacement ms/step | run cpu s | peak RSS GB | peak tip v (m) | vs beam | "
           "f1 (rad/s) | vs Euler-Bernoulli | status |")
-    print("|---" * (len(names) + 16) + "|")
+    print("|---" * (len(names) + 17) + "|")
     for r in rows:
         print(f"| {r['level']} | {r['unknowns']} | {r['N']} | " + " | ".join("{:.1f} ({:.1f})".format(*r['stages'][k]) for k in names)
               + f" | {r['build_s']:.0f} ({r['build_cpu_s']:.0f}) | {r['build_rss_gb']:.2f} | {r['run_setup_s']:.1f} | {r['loop_s']:.2f} "
-              f"| {r['stress_s']:.3f} ({r['steps']}) | {r['run_cpu_s']:.1f} | {r['rss_gb']:.2f} | {r['peak']:.5f} | {r['peak'] / BEAM_PEAK - 1:+.2%} "
+              f"| {r['stress_s']:.3f} ({r['steps']}) | {1e3 * r['largest_s']:.2f} | {r['run_cpu_s']:.1f} | {r['rss_gb']:.2f} | {r['peak']:.5f} | {r['peak'] / BEAM_PEAK - 1:+.2%} "
               f"| {r['f1']:.5f} | {r['f1'] / r['f1_euler'] - 1:+.3%} | {r['status']} |")
     print(f"# load average at the end {os.getloadavg()[0]:.1f}")
 
