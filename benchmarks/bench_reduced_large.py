@@ -83,7 +83,8 @@ def one(level, modes):
     n, a, b = (int(x) for x in level.split("x"))
     assert a == b, "square sections: elements across x elements across"
     out = Path(tempfile.mkdtemp(prefix="bench_reduced_large_")) / "model.npz"
-    overrides = [f"solid.elements={n}", f"solid.section_elements={a}", "output.plot=false", f"reduced.modes={modes}", 'reduced.derivatives="static"']
+    overrides = [f"solid.elements={n}", f"solid.section_elements={a}", "output.plot=false",
+                 f"reduced.modes={modes}", 'reduced.derivatives="static"']
     scene = flexdyn.load_scene(SCENE, overrides=overrides)
     watch = Stopwatch()
     watch.wrap(basis, "factorize", "LU")
@@ -103,7 +104,8 @@ def one(level, modes):
         s = dict(seconds)
         first = {"LU": s["LU"], "eigen": s["eigen"], "orthonormal": s["orthonormal"]}
         first["K, M, loads + derivatives"] = s["basis"] - sum(first.values())  # the basis less its named parts
-        stage = {"solid": s["solid"], **first, "tensors": s["tensors"], "rest": s["reduced"] - s["basis"] - s["tensors"]}
+        stage = {"solid": s["solid"], **first, "tensors": s["tensors"],
+                 "rest": s["reduced"] - s["basis"] - s["tensors"]}
         for k, value in stage.items():
             stages.setdefault(k, []).append(value)
     build_s = watch.seconds["solid"] + watch.seconds["reduced"]
@@ -126,11 +128,13 @@ def one(level, modes):
     ei, rho_a = scene.material.young * body.inertia, scene.material.density * body.area
     euler = 1.8751041 ** 2 * np.sqrt(ei / (rho_a * body.length ** 4))
     os.remove(out)
+    out.parent.rmdir()
     return {"level": level, "unknowns": unknowns, "N": summary["dofs"],
             "stages": stages, "build_s": build_s, "build_cpu_s": build_cpu, "build_rss_gb": build_rss,
             "rss_gb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6,
             "run_setup_s": summary["setup_s"], "loop_s": summary["wall_s"] - summary["setup_s"], "run_cpu_s": cpu,
-            "status": summary["status"], "stress_s": stress_s, "largest_s": largest_s, "steps": len(result.t) - 1, "peak": float(v[i]), "t_peak": float(result.t[i]),
+            "status": summary["status"], "stress_s": stress_s, "largest_s": largest_s, "steps": len(result.t) - 1,
+            "peak": float(v[i]), "t_peak": float(result.t[i]),
             "f1": frequency, "f1_euler": euler}
 
 
