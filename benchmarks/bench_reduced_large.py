@@ -48,7 +48,7 @@ from pathlib import Path
 import numpy as np
 
 SCENE = "examples/weng1992_ex1.toml"
-BEAM_PEAK = -0.5753  #: m, the beam path's converged peak tip v on Example 1 (benchmarks/RESULTS.md, "Example 1 converged")
+BEAM_PEAK = -0.5753  #: m, the beam path's converged peak tip v (benchmarks/RESULTS.md, "Example 1 converged")
 
 
 class Stopwatch:
@@ -157,13 +157,15 @@ def main():
         print(f"# {level} done, load average {os.getloadavg()[0]:.1f}", flush=True)
     names = list(rows[0]["stages"])
     print("| mesh | unknowns | N | " + " | ".join(f"{k} s" for k in names) + " | build s | build peak RSS GB "
-          "| run set-up s | loop 0-20 s (wall s) | peak stress s/step (steps) | max displacement ms/step | run cpu s | peak RSS GB | peak tip v (m) | vs beam | "
-          "f1 (rad/s) | vs Euler-Bernoulli | status |")
+          "| run set-up s | loop 0-20 s (wall s) | peak stress s/step (steps) | max displacement ms/step "
+          "| run cpu s | peak RSS GB | peak tip v (m) | vs beam | f1 (rad/s) | vs Euler-Bernoulli | status |")
     print("|---" * (len(names) + 17) + "|")
     for r in rows:
-        print(f"| {r['level']} | {r['unknowns']} | {r['N']} | " + " | ".join("{:.1f} ({:.1f})".format(*r['stages'][k]) for k in names)
-              + f" | {r['build_s']:.0f} ({r['build_cpu_s']:.0f}) | {r['build_rss_gb']:.2f} | {r['run_setup_s']:.1f} | {r['loop_s']:.2f} "
-              f"| {r['stress_s']:.3f} ({r['steps']}) | {1e3 * r['largest_s']:.2f} | {r['run_cpu_s']:.1f} | {r['rss_gb']:.2f} | {r['peak']:.5f} | {r['peak'] / BEAM_PEAK - 1:+.2%} "
+        stages = " | ".join("{:.1f} ({:.1f})".format(*r["stages"][k]) for k in names)
+        print(f"| {r['level']} | {r['unknowns']} | {r['N']} | {stages} | {r['build_s']:.0f} ({r['build_cpu_s']:.0f}) "
+              f"| {r['build_rss_gb']:.2f} | {r['run_setup_s']:.1f} | {r['loop_s']:.2f} "
+              f"| {r['stress_s']:.3f} ({r['steps']}) | {1e3 * r['largest_s']:.2f} | {r['run_cpu_s']:.1f} "
+              f"| {r['rss_gb']:.2f} | {r['peak']:.5f} | {r['peak'] / BEAM_PEAK - 1:+.2%} "
               f"| {r['f1']:.5f} | {r['f1'] / r['f1_euler'] - 1:+.3%} | {r['status']} |")
     print(f"# load average at the end {os.getloadavg()[0]:.1f}")
 
