@@ -30,3 +30,33 @@ def assert_tangent(model, t, state, h, coupled, rtol=1e-9):
         for part in ((coupled, slice(None)), (slice(None), coupled)):
             assert np.abs(J[part] - D[part]).max() < rtol * np.abs(J[part]).max() + roundoff
         assert np.abs(J - D).max() < rtol * np.abs(J).max() + roundoff
+
+
+#: The run facts that the compiled time loop and the Python loop must share.
+LOOP_COUNTS = ("status", "steps", "t", "newton_iterations", "factorizations", "step_reductions", "message")
+
+
+def on_both_loops(scene, model="beam", out=None):
+    """The runs of ``scene`` on the compiled loop and on the Python loop (a failed run's partial result)."""
+    from flexdyn import run
+    from flexdyn.errors import SolverError
+
+    runs = []
+    for compiled in (True, False):
+        folder = None if out is None else out / ("compiled" if compiled else "python")
+        try:
+            runs.append(run(scene, model=model, progress=False, compiled=compiled, out=folder))
+        except SolverError as exc:
+            runs.append(exc.result)
+    return runs
+
+
+def assert_same_runs(compiled, python, tolerance):
+    """The compiled loop's run equals the Python loop's: the same counts and output times, the tip
+    history and the largest displacement within ``tolerance`` (m)."""
+    assert compiled.summary["loop"] == "compiled"
+    assert python.summary["loop"].startswith("python")
+    assert {k: compiled.summary[k] for k in LOOP_COUNTS} == {k: python.summary[k] for k in LOOP_COUNTS}
+    assert np.array_equal(compiled.t, python.t)
+    assert np.abs(compiled.probes["tip"] - python.probes["tip"]).max() < tolerance
+    assert abs(compiled.summary["max_displacement"] - python.summary["max_displacement"]) <= tolerance

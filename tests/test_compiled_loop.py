@@ -12,33 +12,20 @@ import numpy as np
 import pytest
 
 import flexdyn
-from flexdyn.errors import SolverError
 from flexdyn.io.history import HistoryWriter
 
+from helpers import assert_same_runs, on_both_loops
+
 SCENE = "examples/weng1992_ex1.toml"
-COUNTS = ("status", "steps", "t", "newton_iterations", "factorizations", "step_reductions", "message")
 
 
 def both(overrides, out=None):
     """The runs of Example 1 with ``overrides`` on the compiled loop and on the Python loop."""
-    scene = flexdyn.load_scene(SCENE, overrides=["output.plot=false", *overrides])
-    runs = []
-    for compiled in (True, False):
-        folder = None if out is None else out / ("compiled" if compiled else "python")
-        try:
-            runs.append(flexdyn.run(scene, progress=False, compiled=compiled, out=folder))
-        except SolverError as exc:
-            runs.append(exc.result)
-    return runs
+    return on_both_loops(flexdyn.load_scene(SCENE, overrides=["output.plot=false", *overrides]), out=out)
 
 
 def assert_same(compiled, python):
-    assert compiled.summary["loop"] == "compiled"
-    assert python.summary["loop"].startswith("python")
-    assert {k: compiled.summary[k] for k in COUNTS} == {k: python.summary[k] for k in COUNTS}
-    assert np.array_equal(compiled.t, python.t)
-    assert np.abs(compiled.probes["tip"] - python.probes["tip"]).max() < 1e-12  # m
-    assert compiled.summary["max_displacement"] == pytest.approx(python.summary["max_displacement"], abs=1e-12)
+    assert_same_runs(compiled, python, 1e-12)  # m
 
 
 @pytest.mark.parametrize("kind", ["newmark", "hht", "generalized-alpha", "energy"])

@@ -12,37 +12,24 @@ import numpy as np
 import pytest
 
 import flexdyn
-from flexdyn.errors import SolverError
 from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.reduced import ReducedModel
 from flexdyn.models.protocol import VectorSpaceDefaults
 from flexdyn.models.registry import build_model
 
+from helpers import assert_same_runs, on_both_loops
+
 SCENE = "examples/weng1992_ex1.toml"
 SMALL = ["solid.elements=4", "output.plot=false"]  #: Example 1's reduced model on 4 hex2 elements
-COUNTS = ("status", "steps", "t", "newton_iterations", "factorizations", "step_reductions", "message")
 
 
 def both(overrides):
     """The reduced runs of Example 1 with ``overrides`` on the compiled loop and on the Python loop."""
-    scene = flexdyn.load_scene(SCENE, overrides=[*SMALL, *overrides])
-    runs = []
-    for compiled in (True, False):
-        try:
-            runs.append(flexdyn.run(scene, model="reduced", progress=False, compiled=compiled))
-        except SolverError as exc:
-            runs.append(exc.result)
-    return runs
+    return on_both_loops(flexdyn.load_scene(SCENE, overrides=[*SMALL, *overrides]), model="reduced")
 
 
 def assert_same(compiled, python):
-    assert compiled.summary["loop"] == "compiled"
-    assert python.summary["loop"].startswith("python")
-    assert {k: compiled.summary[k] for k in COUNTS} == {k: python.summary[k] for k in COUNTS}
-    assert np.array_equal(compiled.t, python.t)
-    scale = np.abs(python.probes["tip"]).max()
-    assert np.abs(compiled.probes["tip"] - python.probes["tip"]).max() < 1e-11 * scale
-    assert compiled.summary["max_displacement"] == pytest.approx(python.summary["max_displacement"], rel=1e-11)
+    assert_same_runs(compiled, python, 1e-11 * np.abs(python.probes["tip"]).max())
 
 
 @pytest.mark.parametrize("kind, quadrature", [("newmark", "exact"), ("energy", "exact"), ("hht", "ecsw")])
