@@ -7,7 +7,6 @@ form; :class:`TabulatedRotation` and :class:`CallableMotion` integrate the attit
 ``omega`` with :class:`AttitudeIntegral`.
 """
 
-import math
 
 import numpy as np
 

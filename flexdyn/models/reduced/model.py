@@ -36,7 +36,7 @@ from ..solid import SolidModel
 from . import kernels
 from .basis import build_basis
 from .ecsw import ecsw_kernel
-from .tensors import ElasticTensors, project
+from .tensors import project
 
 __all__ = ["ReducedModel", "operators", "ORTHONORMAL"]
 
@@ -66,7 +66,7 @@ class ReducedModel(VectorSpaceDefaults):
         The full model on the same mesh: the frame factors, the outputs and the operators.
     Phi : (ndof, N) array
         Mass-orthonormal basis in the solid's free coordinates.
-    elastic : ElasticTensors, optional
+    elastic : flexdyn.models.reduced.tensors.ElasticTensors, optional
         The projected elastic force; computed from ``solid`` when omitted.
     ops : tuple, optional
         ``(G, h, b, load)`` of :func:`operators`; computed when omitted.
