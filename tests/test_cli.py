@@ -16,7 +16,6 @@ import meshio
 import numpy as np
 import pytest
 
-import flexdyn
 from flexdyn.cli import main
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -132,15 +131,14 @@ def test_vtk_series(tmp_path):
 def test_interrupted_run_leaves_readable_outputs(tmp_path):
     """Ctrl-C: exit 130, status interrupted, a readable history.  Without the plot: in a fresh venv the
     first matplotlib import builds its font cache, which on a loaded machine outlasted the 30 s wait.
-    A short run in this process first compiles the compiled time loop into numba's cache, so that the
-    child times its run, not a first compilation (in a fresh clone, with another suite on the 2 cores,
-    the child once outlasted the wait)."""
-    flexdyn.run(flexdyn.load_scene(EX1, overrides=["time.end=0.05", "output.plot=false"]), progress=False)
+    The child gets SIGINT's default action back: a suite started in the background of a shell inherits
+    SIGINT ignored, and so would the child, which then never sees the Ctrl-C."""
     out = tmp_path / "out"
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
     process = subprocess.Popen([sys.executable, "-m", "flexdyn", "run", EX1, "--out", str(out),
                                 "--set", "time.end=100000", "--set", "output.plot=false", "--quiet"],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
@@ -152,7 +150,7 @@ def test_interrupted_run_leaves_readable_outputs(tmp_path):
         else:
             pytest.fail("no history rows within 60 s")
         process.send_signal(signal.SIGINT)
-        _, err = process.communicate(timeout=60)
+        _, err = process.communicate(timeout=30)
     finally:
         if process.poll() is None:
             process.kill()
