@@ -265,18 +265,14 @@ class BeamModel(DisplacementCoordinates):
 
     def residual(self, t, q, v, a):
         """Residual ``-(Q* + Q^E)`` of Eq. (50) at time t (N per coordinate)."""
-        load = self.frame_acceleration(t) if self._frame_loads else None
-        m, c = self.motion, self._turn
-        return self._evaluate(q, v, a, None, c * m.rate(t), c * m.acceleration(t), load)[0]
+        return self._evaluate(q, v, a, None, *self._prescribed(t))[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (a dense matrix; None when ``tangent`` is False).
 
         Runs the compiled kernel when numba is present, else :meth:`evaluate_reference`.
         """
-        load = self.frame_acceleration(t) if self._frame_loads else None
-        m, c = self.motion, self._turn
-        r, J = self._evaluate_at(c * m.rate(t), c * m.acceleration(t), load, q, v, a, cq, cv, ca)
+        r, J = self._evaluate_at(*self._prescribed(t), q, v, a, cq, cv, ca)
         return r, (J if tangent else None)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
@@ -287,6 +283,13 @@ class BeamModel(DisplacementCoordinates):
         load = self._frame_load(frame.base_acceleration, frame.attitude) if self._frame_loads else None
         r, J = self._evaluate_at(frame.omega[2], frame.omega_dot[2], load, q, v, a, cq, cv, ca)
         return r, (J if tangent else None)
+
+    def _prescribed(self, t):
+        """``(w, wd, load)`` of the prescribed motion at ``t``: the rate about ``+z`` (rad/s), its rate
+        (rad/s^2) and the in-plane frame load (:meth:`frame_acceleration`, None when the scene has none)."""
+        m, c = self.motion, self._turn
+        load = self.frame_acceleration(t) if self._frame_loads else None
+        return c * m.rate(t), c * m.acceleration(t), load
 
     def _evaluate_at(self, w, wd, load, q, v, a, cq, cv, ca):
         """Residual and tangent at spin rate ``w``, its rate ``wd`` and the in-plane frame load
@@ -334,9 +337,7 @@ class BeamModel(DisplacementCoordinates):
 
     def evaluate_reference(self, t, q, v, a, cq, cv, ca):
         """The numpy form of :meth:`evaluate`: the readable oracle of the compiled kernel."""
-        load = self.frame_acceleration(t) if self._frame_loads else None
-        m, c = self.motion, self._turn
-        return self._evaluate(q, v, a, (cq, cv, ca), c * m.rate(t), c * m.acceleration(t), load)
+        return self._evaluate(q, v, a, (cq, cv, ca), *self._prescribed(t))
 
     def _evaluate(self, q, v, a, coefficients, w, wd, load):
         stiffness = self.linear_stiffness - (w * w) * self.softening + wd * self.euler_stiffness
