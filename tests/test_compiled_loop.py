@@ -25,7 +25,11 @@ def both(overrides, out=None):
 
 
 def assert_same(compiled, python):
+    """:func:`assert_same_runs`, and the same peak stress (the compiled loop's run bounds each block's rows first)."""
     assert_same_runs(compiled, python, 1e-12)  # m
+    peak, at = (python.summary[k] for k in ("max_von_mises", "max_von_mises_at"))
+    assert compiled.summary["max_von_mises"] == pytest.approx(peak, rel=1e-12)
+    assert compiled.summary["max_von_mises_at"] == at
 
 
 @pytest.mark.parametrize("kind", ["newmark", "hht", "generalized-alpha", "energy"])

@@ -92,6 +92,26 @@ def test_beam_shear_stress_of_a_tip_force():
     assert f["von_mises"][-1] == pytest.approx(np.sqrt(3) * 1.5 * P / AREA, rel=1e-9)
 
 
+def test_beam_peak_stress_where_the_shear_dominates():
+    """A stub 5 mm long (a quarter of its depth) under a tip force P: the shear stress's von Mises
+    ``sqrt(3) 1.5 P/A`` on the neutral axis exceeds the root fibres' ``P L c/I`` (1.73 times), and is
+    the same along the span.  Over a history of loads 0.5 P, P, 0.8 P, ``peak_stress_history`` (which
+    evaluates across the depth only where a bound says the peak may be) finds it to 1e-9 at the load
+    P, on the neutral axis (the span's points tie to round-off), as ``peak_stress`` row by row does."""
+    P, length = 100.0, 0.005
+    scene = flexdyn.load_scene(EX1, overrides=[*CANTILEVER, 'motion.kind="none"', f"loads.tip_force=[0.0, {P}]",
+                                               'terms.strain="linear"', 'beam.basis="fe"', "beam.elements=4",
+                                               f"body.length={length}", f"probes.tip.s={length}"])
+    model = build_model(scene, "beam", build_motion(scene))
+    q = equilibrium(model)
+    shear, fibre = np.sqrt(3) * 1.5 * P / AREA, P * length * SIDE / 2 / INERTIA
+    assert shear > 1.7 * fibre
+    row, value, position = model.peak_stress_history(np.array([0.5 * q, q, 0.8 * q]))
+    assert row == 1 and value == pytest.approx(shear, rel=1e-9)
+    assert position[1:] == pytest.approx([0.0, 0.0], abs=1e-12)
+    assert model.peak_stress(q)[0] == pytest.approx(value, rel=1e-12)
+
+
 def fibre_profile(model, q, y):
     """``(x, sigma_xx)`` along the fibre ``y`` (vertex planes) of the recovered nodal Cauchy stress."""
     model.vtk_geometry()

@@ -151,9 +151,21 @@ def _peak_stress(system, summary, t, q):
     """Raise ``max_von_mises`` (Pa) and ``max_von_mises_at`` (t, and the undeformed position in the body
     frame) of ``summary`` to the model's peak stress at ``q``, if it is larger (models with a ``stress_measure``)."""
     peak = system.peak_stress(q) if "max_von_mises" in summary else None
-    if peak is not None and peak[0] > summary["max_von_mises"]:
-        summary["max_von_mises"] = peak[0]
-        summary["max_von_mises_at"] = {"t": float(t), "position": [float(x) for x in peak[1]]}
+    if peak is not None:
+        _raise_peak(summary, t, *peak)
+
+
+def _peak_stress_history(system, summary, t, Q):
+    """:func:`_peak_stress` over the rows of ``Q`` at the times ``t`` (a block's output steps) at once."""
+    peak = system.peak_stress_history(Q) if "max_von_mises" in summary and len(Q) else None
+    if peak is not None:
+        _raise_peak(summary, t[peak[0]], *peak[1:])
+
+
+def _raise_peak(summary, t, value, position):
+    if value > summary["max_von_mises"]:
+        summary["max_von_mises"] = value
+        summary["max_von_mises_at"] = {"t": float(t), "position": [float(x) for x in position]}
 
 
 def _python_loop_reason(system, scene, scheme, compiled):
@@ -197,8 +209,7 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar,
         states = block.states[:end][keep]
         if rigid_writer:
             rigid_writer.write_rows(t, [system.rigid_history(*row) for row in zip(t, states[:, 0], states[:, 1])])
-        for ti, q in zip(t, states[:, 0]):
-            _peak_stress(system, summary, ti, q)
+        _peak_stress_history(system, summary, t, states[:, 0])
         if vtk:
             series, cadence, vtk_every, points = vtk
             for i in range(end):

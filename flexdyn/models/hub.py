@@ -231,6 +231,9 @@ class HubBeamModel(VectorSpaceDefaults):
     def peak_stress(self, q):
         return self.beam.peak_stress(self._split(q)[0])
 
+    def peak_stress_history(self, Q):
+        return self.beam.peak_stress_history(Q[:, :-1])
+
     @property
     def stress_measure(self):
         return self.beam.stress_measure

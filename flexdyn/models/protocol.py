@@ -191,6 +191,16 @@ class VectorSpaceDefaults:
         """No stresses."""
         return None
 
+    def peak_stress_history(self, Q):
+        """``(i, value, position)`` of the largest :meth:`peak_stress` over the rows of ``Q`` (m, ndof)
+        (the first row of it), or None without stresses: what the compiled loop's run records of each
+        block of steps.  Row by row here; a model may bound the rows first."""
+        peaks = [self.peak_stress(q) for q in Q]
+        if not peaks or peaks[0] is None:
+            return None
+        i = int(np.argmax([value for value, _ in peaks]))
+        return i, *peaks[i]
+
     def compiled_kernel(self):
         """No compiled kernel: the Python loop."""
         return f"{type(self).__name__} has no compiled kernel"

@@ -7,8 +7,11 @@
 
 A singular matrix raises :class:`numpy.linalg.LinAlgError`.  Factorizations
 kept over several solves, and the choice among back ends, are the linear-solver
-seam's: :mod:`flexdyn.solvers.linear`.
+seam's: :mod:`flexdyn.solvers.linear`.  :func:`serial_blas` keeps a block of
+small products on one BLAS thread.
 """
+
+from contextlib import contextmanager
 
 import numpy as np
 from scipy.linalg import lapack
@@ -18,7 +21,7 @@ try:
 except ImportError:
     njit = None
 
-__all__ = ["solve", "SMALL"]
+__all__ = ["solve", "serial_blas", "SMALL"]
 
 #: Largest dense system solved by the compiled LU.
 SMALL = 64
@@ -78,3 +81,29 @@ def solve(J, r):
         return splu(csc_matrix(J), permc_spec="MMD_AT_PLUS_A").solve(r)
     except RuntimeError as exc:  # SuperLU reports a singular matrix this way
         raise np.linalg.LinAlgError(f"singular tangent ({exc})") from exc
+
+
+_blas = []  #: the threadpoolctl controller of the loaded BLAS libraries, made at the first use
+
+
+@contextmanager
+def serial_blas():
+    """One BLAS thread inside the block, the thread count restored after it (a no-op without threadpoolctl).
+
+    For products of a few million operations among compiled code: BLAS splits them over threads that
+    then wait for the cores the loop needs, and spin while they wait.  Example 1's beam, the section
+    strains of a block of 2000 steps (``BeamModel.peak_stress_history``): 0.19 s wall and 0.10 s CPU
+    for the whole run with OpenBLAS's two threads, 0.097 s and 0.050 s with one (2 cores, load 3).
+    """
+    if not _blas:
+        try:
+            from threadpoolctl import ThreadpoolController
+        except ImportError:
+            _blas.append(None)
+        else:
+            _blas.append(ThreadpoolController())
+    if _blas[0] is None:
+        yield
+        return
+    with _blas[0].limit(limits=1, user_api="blas"):
+        yield

@@ -31,6 +31,7 @@ import math
 import numpy as np
 
 from ...solvers.equilibrium import deflected_equilibrium
+from ...solvers.linalg import serial_blas
 from ...errors import SceneError
 from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from ...kinematics.translation import ConstantAcceleration
@@ -466,10 +467,11 @@ class BeamModel(DisplacementCoordinates):
         return fields, {}
 
     def _centre_line_strains(self, q, m):
-        """``(E_xx, v_s', v_b'')`` on the centre line at the points of the field matrices ``m``."""
-        du, dv = m["u", 1] @ q, (m["vb", 1] + m["vs", 1]) @ q
+        """``(E_xx, v_s', v_b'')`` on the centre line at the points of the field matrices ``m``: arrays
+        of the points' shape, (n,) for coordinates ``q`` (ndof,), (rows, n) for ``q`` (rows, ndof)."""
+        du, dv = q @ m["u", 1].T, q @ (m["vb", 1] + m["vs", 1]).T
         exx = du + 0.5 * du * du + 0.5 * dv * dv if self.strain == "green" else du
-        return exx, m["vs", 1] @ q, m["vb", 2] @ q
+        return exx, q @ m["vs", 1].T, q @ m["vb", 2].T
 
     #: Heights across the depth (in half depths) at which :meth:`section_stresses` takes von Mises.
     _DEPTH = np.linspace(-1.0, 1.0, 21)
@@ -512,13 +514,33 @@ class BeamModel(DisplacementCoordinates):
         (x, y, 0))``, the undeformed position in the body frame (m), at the VTK points (``s`` from
         the root, which it includes, to the tip) and 21 heights across the depth; None for a section
         of no known depth."""
+        peak = self.peak_stress_history(np.asarray(q)[None])
+        return None if peak is None else peak[1:]
+
+    def peak_stress_history(self, Q):
+        """:meth:`peak_stress` over the rows of ``Q`` (m, ndof): ``(row, value, position)`` of the
+        largest (its first row when several have it), or None for a section of no known depth.
+
+        At a point of the centre line the von Mises stress over the depth is at least its extreme
+        fibres' ``|S_xx(+-c)|`` (the shear stress is zero there) and at most ``sqrt(S_xx(+-c)^2 +
+        3 (1.5 V/A)^2)`` (``S_xx`` is linear in ``y``): only the points whose upper bound reaches
+        the largest fibre stress of all rows are evaluated across the depth.
+        """
         if self.section.depth is None:
             return None
         if not hasattr(self, "_vtk"):
             self.vtk_geometry()
-        vm = self.section_stresses(*self._centre_line_strains(q, self._vtk))[-1]
-        i, j = np.unravel_index(int(np.argmax(vm)), vm.shape)
-        return float(vm[i, j]), np.array([self._vtk_x[i], 0.5 * self.section.depth * self._DEPTH[j], 0.0])
+        with serial_blas():
+            exx, gamma, curvature = self._centre_line_strains(np.asarray(Q), self._vtk)
+        c, E = 0.5 * self.section.depth, self.section.young
+        fibre = np.maximum((E * (exx - c * curvature)) ** 2, (E * (exx + c * curvature)) ** 2)
+        shear = 1.5 * self.section.shear_coefficient * self.section.shear_modulus * gamma
+        keep = ~((fibre + 3.0 * shear * shear) * (1.0 + 1e-9) < fibre.max())  # all points when nan
+        rows, points = np.nonzero(keep)
+        vm = self.section_stresses(exx[keep], gamma[keep], curvature[keep])[-1]
+        k, j = np.unravel_index(int(np.argmax(vm)), vm.shape)
+        position = np.array([self._vtk_x[points[k]], c * self._DEPTH[j], 0.0])
+        return int(rows[k]), float(vm[k, j]), position
 
     def initial_state(self, shape="none", amplitude=0.0, t=0.0):
         """``(q0, v0)``: :meth:`initial_displacement` and zero velocities."""
