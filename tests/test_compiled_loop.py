@@ -25,8 +25,13 @@ def both(overrides, out=None):
 
 
 def assert_same(compiled, python):
-    """:func:`assert_same_runs`, and the same peak stress (the compiled loop's run bounds each block's rows first)."""
+    """:func:`assert_same_runs`, the same peak stress (the compiled loop's run bounds each block's rows
+    first) and the same linear solver's counts (the compiled loop's own LU is counted into them)."""
     assert_same_runs(compiled, python, 1e-12)  # m
+    counts = ("name", "factorizations", "solves", "iterations", "refreshes")
+    assert {k: compiled.summary["linear_solver"][k] for k in counts} == {k: python.summary["linear_solver"][k]
+                                                                         for k in counts}
+    assert compiled.summary["linear_solver"]["compiled_solves"] > 0
     peak, at = (python.summary[k] for k in ("max_von_mises", "max_von_mises_at"))
     assert compiled.summary["max_von_mises"] == pytest.approx(peak, rel=1e-12)
     assert compiled.summary["max_von_mises_at"] == at

@@ -20,9 +20,10 @@ import numpy as np
 
 from . import compiled
 from .integrator import Advance, StepStats, initial_acceleration
+from .linear import Dense
 from .newton import NewtonFailure, State, Tangent
 
-__all__ = ["Block", "unsupported", "integrate_blocks"]
+__all__ = ["Block", "unsupported", "integrate_blocks", "linear_solver"]
 
 #: Words of :class:`NewtonFailure` for the statuses of :func:`flexdyn.solvers.compiled.advance`
 #: (those of :func:`flexdyn.solvers.newton.solve`).
@@ -62,12 +63,27 @@ class Block:
         iterated further."""
         stats.steps -= self.t.size - 1 - i
         stats.newton_iterations -= int(self.iterations[i + 1:].sum())
-        stats.factorizations -= self.solves - int(self.iterations[:i + 1].sum())
+        dropped = self.solves - int(self.iterations[:i + 1].sum())
+        stats.factorizations -= dropped
+        for key in ("factorizations", "solves", "compiled_solves"):
+            stats.linear_solver[key] -= dropped
 
     def state(self, i=-1):
         """The :class:`flexdyn.solvers.newton.State` after the block's ``i``-th step."""
         q, v, a, x = self.states[i].copy()
         return State(float(self.t[i]), q, v, a, x)
+
+
+def linear_solver(linear, compiled_solves):
+    """``summary.json``'s ``linear_solver`` of a compiled loop's run: the counts of ``linear`` (the
+    :class:`flexdyn.solvers.linear.Dense` of the Python path's solves) plus the compiled loop's LU
+    solves (``compiled_solves``, each on a fresh factorization, untimed: the time fields are the
+    Python path's alone)."""
+    summary = linear.summary()
+    summary["factorizations"] += compiled_solves
+    summary["solves"] += compiled_solves
+    summary["compiled_solves"] = compiled_solves
+    return summary
 
 
 def unsupported(model, scheme, line_search=False, adaptive=False):
@@ -99,17 +115,19 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
     """
     stats = stats if stats is not None else StepStats()
     kernel, data, header = model.compiled_kernel()
-    a0 = initial_acceleration(model, t0, q0, v0)
+    linear = Dense()  # the Python path's solves: the initial accelerations and the halved steps
+    a0 = initial_acceleration(model, t0, q0, v0, linear)
+    linear.refresh()
     state = np.ascontiguousarray(np.stack([q0, v0, a0, a0]), dtype=float)
     n = state.shape[1]
     weights = np.ones(n) if weights is None else np.ascontiguousarray(weights, dtype=float)
     constants = np.array([compiled.AVF if scheme.name == "energy" else compiled.ALPHA,
                           scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma])
-    tangent = Tangent(False)
+    tangent = Tangent(False, linear)
     python_step = Advance(model, scheme, stats, tangent, tolerance, max_iterations, max_reductions)
     residuals, counters = np.empty(max_iterations), np.zeros(5, dtype=np.int64)
     n_steps = max(0, math.ceil((t_end - t0) / h - 1e-9))
-    t, k, size = float(t0), 1, FIRST_BLOCK
+    t, k, size, compiled_solves = float(t0), 1, FIRST_BLOCK, 0
     while k <= n_steps:
         m = min(size, n_steps - k + 1)
         out_t, out_states, out_iterations = np.empty(m), np.empty((m, 4, n)), np.empty(m, dtype=np.int64)
@@ -122,6 +140,8 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
         stats.newton_iterations += int(counters[compiled.ITERATIONS])
         tangent.factorizations += int(counters[compiled.SOLVES])
         stats.factorizations = tangent.factorizations
+        compiled_solves += int(counters[compiled.SOLVES])
+        stats.linear_solver = linear_solver(linear, compiled_solves)
         if done:
             yield Block(k, out_t[:done], out_states[:done], out_iterations[:done], int(counters[compiled.SOLVES]))
             k += done
@@ -132,7 +152,10 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
             reason = REASONS.get(status, f"did not converge in {max_iterations} iterations")
             failure = NewtonFailure(t + step, step, residuals[:counters[compiled.RESIDUALS]].tolist(), reason)
             q, v, a, x = state.copy()
-            new = python_step(State(t, q, v, a, x), step, failure=failure)
+            try:
+                new = python_step(State(t, q, v, a, x), step, failure=failure)
+            finally:
+                stats.linear_solver = linear_solver(linear, compiled_solves)
             t = t_next
             state[:] = new.q, new.v, new.a, new.x
             stats.steps += 1

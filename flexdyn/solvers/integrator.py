@@ -222,6 +222,10 @@ class Advance:
         self.stepper = scheme.stepper()
         self.weights = newton.weights(model.coordinate_scales)
 
+    def _record_linear_solver(self):
+        if self.tangent.linear is not None:
+            self.stats.linear_solver = self.tangent.linear.summary()
+
     def attempt(self, state, step):
         """One step; when a kept factorization fails, once more with fresh tangents."""
         options = (self.tolerance, self.max_iterations, self.tangent)
@@ -245,11 +249,11 @@ class Advance:
             else:
                 self.stats.newton_iterations += iterations
                 self.stats.factorizations = self.tangent.factorizations
-                if self.tangent.linear is not None:
-                    self.stats.linear_solver = self.tangent.linear.summary()
+                self._record_linear_solver()
                 return self.model.accept(new)
         self.stats.failures.append(str(failure))
         if depth >= self.max_reductions:
+            self._record_linear_solver()  # the failed attempts' solves too
             raise SolverError(
                 f"{failure}; gave up after {depth} step halvings (smallest step {step:.3g} s)"
             ) from failure
