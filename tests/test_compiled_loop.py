@@ -45,6 +45,31 @@ def test_example1_same_history(kind):
     assert_same(compiled, python)
 
 
+@pytest.mark.parametrize("kind", ["newmark", "energy"])
+def test_kept_tangent_same_history(kind):
+    """integrator.tangent = "kept" (modified Newton, the iterations on kept factors evaluating the
+    residual alone): the compiled loop keeps and renews the factors as the Python loop's Tangent does
+    (the same iterations and factorizations, far fewer of them than iterations)."""
+    compiled, python = both(["time.end=3.0", f'integrator.kind="{kind}"', 'integrator.tangent="kept"'])
+    assert compiled.summary["factorizations"] < compiled.summary["newton_iterations"] / 10
+    assert_same(compiled, python)
+
+
+@pytest.mark.parametrize("every", [1, 3])
+def test_kept_tangent_step_halving_same_history(every, tmp_path):
+    """Kept factors on 50 ms steps with two Newton iterations allowed: a failed step is tried again with
+    fresh tangents, then halved (by the Python path), and the compiled loop resumes with the factors the
+    Python path kept; also on a run that fails after all halvings."""
+    compiled, python = both(["time.end=4.0", "time.step=0.05", "integrator.max_iterations=2",
+                             'integrator.tangent="kept"', f"output.every={every}"], out=tmp_path)
+    assert compiled.summary["status"] == "ok" and compiled.summary["step_reductions"] > 10
+    assert_same(compiled, python)
+    compiled, python = both(["time.end=4.0", "integrator.max_iterations=1", "integrator.max_reductions=2",
+                             'integrator.tangent="kept"'])
+    assert compiled.summary["status"] == "failed"
+    assert_same(compiled, python)
+
+
 def test_constant_spin_and_output_every():
     """ConstantSpin's compiled rate, a shortened last step, and output.every thinning the history."""
     compiled, python = both(['motion.kind="constant"', "motion.omega=4.0", "time.end=1.005", "output.every=7",

@@ -363,16 +363,17 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     state = failure = None
     bound = scene.max_displacement or system.size
     options = (scene.integrator.tolerance, scene.integrator.max_iterations, scene.integrator.max_reductions, stats)
+    reuse = {"auto": None, "fresh": False, "kept": True}[scene.integrator.tangent]
     try:
         if python_loop is None:
             blocks = integrate_blocks(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options,
-                                      weights=newton.weights(system.coordinate_scales))
+                                      weights=newton.weights(system.coordinate_scales), reuse_tangent=bool(reuse))
             state = _follow_blocks(blocks, system, scene.output.every, bound, summary, records,
                                    (writer, rigid_writer), bar, stats, view, monitor,
                                    (vtk_series, frames, vtk_every, geometry[0]) if vtk_series else None)
         else:
             steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options,
-                              line_search=scene.integrator.line_search,
+                              reuse_tangent=reuse, line_search=scene.integrator.line_search,
                               error_tolerance=scene.time.tolerance if scene.time.adaptive else None, linear=solver)
             for state in steps:
                 largest = system.max_displacement(state.q)

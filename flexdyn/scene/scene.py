@@ -288,6 +288,12 @@ PARAMETERS = (
     Parameter("integrator.max_iterations", "int", 10, "", "Newton iterations allowed per step.", _COUNT),
     Parameter("integrator.max_reductions", "int", 6, "",
               "Step halvings allowed when Newton fails to converge.", _NON_NEGATIVE),
+    Parameter("integrator.tangent", "str", "auto", "",
+              "Newton's iteration matrix: fresh (a new tangent every iteration: Newton's method), kept "
+              "(its factorization kept over iterations and steps, renewed when the step changes or the "
+              "corrections contract by less than 1/4 per iteration: modified Newton; the iterations on "
+              "kept factors evaluate the residual alone), or auto (kept for sparse tangents with a direct "
+              "solver, else fresh).", choices=("auto", "fresh", "kept")),
     Parameter("integrator.line_search", "bool", False, "",
               "Backtrack each Newton correction (halving it up to 6 times) until the residual max-norm "
               "decreases."),

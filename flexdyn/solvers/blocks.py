@@ -20,6 +20,7 @@ import numpy as np
 
 from . import compiled
 from .integrator import Advance, StepStats, initial_acceleration
+from .linalg import _lu_factor as compiled_lu_factor
 from .linear import Dense
 from .newton import NewtonFailure, State, Tangent
 
@@ -42,15 +43,18 @@ class Block:
     """Consecutive steps: step numbers ``first, first + 1, ...``, their end times and states.
 
     ``states[i]`` holds ``q, v, a, x`` (:class:`flexdyn.solvers.newton.State`) after step ``first + i``;
-    ``iterations[i]`` its Newton iterations and ``solves`` the LU solves of the block's compiled call
-    (zeros for a step the Python path took: those counts went to the stats directly).
+    ``iterations[i]`` and ``factorizations[i]`` its Newton iterations and fresh tangents; ``solves`` and
+    ``factorized`` the LU solves and factorizations of the block's compiled call, a failed attempt after
+    its steps included (zeros for a step the Python path took: those counts went to the stats directly).
     """
 
     first: int
     t: np.ndarray
     states: np.ndarray
     iterations: np.ndarray
+    factorizations: np.ndarray
     solves: int = 0
+    factorized: int = 0
 
     @property
     def q(self):
@@ -63,9 +67,11 @@ class Block:
         iterated further."""
         stats.steps -= self.t.size - 1 - i
         stats.newton_iterations -= int(self.iterations[i + 1:].sum())
-        dropped = self.solves - int(self.iterations[:i + 1].sum())
-        stats.factorizations -= dropped
-        for key in ("factorizations", "solves", "compiled_solves"):
+        solves = self.solves - int(self.iterations[:i + 1].sum())
+        factorizations = self.factorized - int(self.factorizations[:i + 1].sum())
+        stats.factorizations -= factorizations
+        for key, dropped in (("factorizations", factorizations), ("solves", solves),
+                             ("compiled_factorizations", factorizations), ("compiled_solves", solves)):
             stats.linear_solver[key] -= dropped
 
     def state(self, i=-1):
@@ -74,16 +80,34 @@ class Block:
         return State(float(self.t[i]), q, v, a, x)
 
 
-def linear_solver(linear, compiled_solves):
+def linear_solver(linear, factorizations, solves):
     """``summary.json``'s ``linear_solver`` of a compiled loop's run: the counts of ``linear`` (the
     :class:`flexdyn.solvers.linear.Dense` of the Python path's solves) plus the compiled loop's LU
-    solves (``compiled_solves``, each on a fresh factorization, untimed: the time fields are the
-    Python path's alone)."""
+    factorizations and solves (untimed: the time fields are the Python path's alone)."""
     summary = linear.summary()
-    summary["factorizations"] += compiled_solves
-    summary["solves"] += compiled_solves
-    summary["compiled_solves"] = compiled_solves
+    summary["factorizations"] += factorizations
+    summary["solves"] += solves
+    summary["compiled_factorizations"], summary["compiled_solves"] = factorizations, solves
     return summary
+
+
+class _CompiledTangent:
+    """The compiled loop's kept tangent (:func:`flexdyn.solvers.compiled.advance`'s ``factors``,
+    ``pivots`` and ``kept``), handed over to and taken back from the Python path's
+    :class:`flexdyn.solvers.newton.Tangent` around the steps that path takes."""
+
+    def __init__(self, n):
+        self.factors, self.pivots, self.kept = np.zeros((n, n)), np.zeros(n, dtype=np.int64), np.zeros(3)
+
+    def take(self, tangent):
+        """After the Python path: its kept matrix (:class:`flexdyn.solvers.linear.Dense` keeps it
+        unfactored) factored here, with its key; nothing kept when it keeps nothing."""
+        self.kept[compiled.KEPT] = 0.0
+        if tangent.reuse and tangent.kept:
+            self.factors[:] = tangent.linear.lu
+            if compiled_lu_factor(self.factors, self.pivots):
+                key = [x for x in tangent.key if isinstance(x, float)] + [0.0]
+                self.kept[:] = 1.0, key[0], key[1]
 
 
 def unsupported(model, scheme, line_search=False, adaptive=False):
@@ -99,14 +123,15 @@ def unsupported(model, scheme, line_search=False, adaptive=False):
 
 
 def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
-                     max_reductions=6, stats=None, weights=None):
+                     max_reductions=6, stats=None, weights=None, reuse_tangent=False):
     """Integrate from ``t0`` to ``t_end`` with nominal step ``h`` on the compiled loop; yield :class:`Block` s.
 
-    The arguments are those of :func:`flexdyn.solvers.integrator.integrate`
-    (the tangent is always fresh, as the Python path has it for a dense
-    tangent); the model must pass :func:`unsupported`.  ``weights`` (one per
-    coordinate, default ones) scale the Newton corrections in the convergence
-    test ``scale max_i(weights_i |da_i|) <= tolerance``.
+    The arguments are those of :func:`flexdyn.solvers.integrator.integrate`;
+    ``reuse_tangent`` keeps factorizations over iterations and steps (modified Newton,
+    :class:`flexdyn.solvers.newton.Tangent`), else each iteration takes a fresh
+    tangent (the Python path's default for a dense tangent).  The model must pass
+    :func:`unsupported`.  ``weights`` (one per coordinate, default ones) scale the
+    Newton corrections in the convergence test ``scale max_i(weights_i |da_i|) <= tolerance``.
 
     Raises
     ------
@@ -122,28 +147,32 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
     n = state.shape[1]
     weights = np.ones(n) if weights is None else np.ascontiguousarray(weights, dtype=float)
     constants = np.array([compiled.AVF if scheme.name == "energy" else compiled.ALPHA,
-                          scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma])
-    tangent = Tangent(False, linear)
+                          scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma, float(reuse_tangent)])
+    tangent, kept = Tangent(reuse_tangent, linear), _CompiledTangent(n)
     python_step = Advance(model, scheme, stats, tangent, tolerance, max_iterations, max_reductions)
-    residuals, counters = np.empty(max_iterations), np.zeros(5, dtype=np.int64)
+    residuals, counters = np.empty(max_iterations), np.zeros(6, dtype=np.int64)
     n_steps = max(0, math.ceil((t_end - t0) / h - 1e-9))
-    t, k, size, compiled_solves = float(t0), 1, FIRST_BLOCK, 0
+    t, k, size, factorized, solves = float(t0), 1, FIRST_BLOCK, 0, 0
     while k <= n_steps:
         m = min(size, n_steps - k + 1)
-        out_t, out_states, out_iterations = np.empty(m), np.empty((m, 4, n)), np.empty(m, dtype=np.int64)
+        out_t, out_states = np.empty(m), np.empty((m, 4, n))
+        out_iterations, out_factorizations = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
         start = time.perf_counter()
         t = compiled.advance(kernel, data, header, constants, t0, h, t_end, k, t, state, tolerance, max_iterations,
-                             weights, out_t, out_states, out_iterations, residuals, counters)
+                             weights, kept.factors, kept.pivots, kept.kept, out_t, out_states, out_iterations,
+                             out_factorizations, residuals, counters)
         elapsed = time.perf_counter() - start
         done = int(counters[compiled.STEPS])
         stats.steps += done
         stats.newton_iterations += int(counters[compiled.ITERATIONS])
-        tangent.factorizations += int(counters[compiled.SOLVES])
+        tangent.factorizations += int(counters[compiled.FACTORIZATIONS])
         stats.factorizations = tangent.factorizations
-        compiled_solves += int(counters[compiled.SOLVES])
-        stats.linear_solver = linear_solver(linear, compiled_solves)
+        factorized += int(counters[compiled.FACTORIZATIONS])
+        solves += int(counters[compiled.SOLVES])
+        stats.linear_solver = linear_solver(linear, factorized, solves)
         if done:
-            yield Block(k, out_t[:done], out_states[:done], out_iterations[:done], int(counters[compiled.SOLVES]))
+            yield Block(k, out_t[:done], out_states[:done], out_iterations[:done], out_factorizations[:done],
+                        int(counters[compiled.SOLVES]), int(counters[compiled.FACTORIZATIONS]))
             k += done
         status = int(counters[compiled.STATUS])
         if status != compiled.OK:
@@ -155,11 +184,12 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
             try:
                 new = python_step(State(t, q, v, a, x), step, failure=failure)
             finally:
-                stats.linear_solver = linear_solver(linear, compiled_solves)
+                stats.linear_solver = linear_solver(linear, factorized, solves)
+            kept.take(tangent)
             t = t_next
             state[:] = new.q, new.v, new.a, new.x
             stats.steps += 1
-            yield Block(k, np.array([t]), state[None].copy(), np.zeros(1, dtype=np.int64))
+            yield Block(k, np.array([t]), state[None].copy(), np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64))
             k += 1
         elif elapsed > 0.0:
             size = max(FIRST_BLOCK, min(LARGEST_BLOCK, int(size * BLOCK_S / elapsed)))

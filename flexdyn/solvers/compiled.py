@@ -5,10 +5,14 @@ Python of the Newton and run loops costs several times that.  :func:`advance`
 takes up to a block of steps of the generalized-alpha scheme of
 :mod:`flexdyn.solvers.integrator` (Newmark, HHT, generalized-alpha) or of the
 AVF step of :mod:`flexdyn.solvers.avf`, each with the Newton loop of
-:func:`flexdyn.solvers.newton.solve` using a fresh tangent every iteration (what
-the Python path does with a dense tangent) and the compiled LU of
-:mod:`flexdyn.solvers.linalg`.  The operations are those of the Python steppers
-in the same order, so both paths give the same states to round-off.
+:func:`flexdyn.solvers.newton.solve` and the compiled LU of
+:mod:`flexdyn.solvers.linalg`: a fresh tangent every iteration (Newton's method,
+what the Python path does with a dense tangent by default), or with ``reuse`` the
+rule of :class:`flexdyn.solvers.newton.Tangent` (modified Newton: the factors kept
+over iterations and steps, renewed when the step's coefficients change or the
+corrections contract by less than ``Tangent.REFRESH_RATE``; the iterations on kept
+factors evaluate the residual alone).  The operations are those of the Python
+steppers in the same order, so both paths give the same states to round-off.
 
 A model takes part through a compiled kernel of the signature
 :data:`flexdyn.solvers.kernel.KERNEL` (its residual and combined tangent at a
@@ -30,10 +34,11 @@ except ImportError:
 
 from .kernel import KERNEL
 from .avf import GAUSS
-from .linalg import _compiled as lu_solve
+from .linalg import _compiled as lu_solve, _lu_factor as lu_factor, _lu_substitute as lu_substitute
+from .newton import Tangent
 
 __all__ = ["available", "advance", "OK", "NON_FINITE_RESIDUAL", "SINGULAR", "NON_FINITE_CORRECTION",
-           "NOT_CONVERGED", "ALPHA", "AVF"]
+           "NOT_CONVERGED", "ALPHA", "AVF", "KEPT", "KEY"]
 
 available = njit is not None and lu_solve is not None
 
@@ -42,7 +47,10 @@ OK, NON_FINITE_RESIDUAL, SINGULAR, NON_FINITE_CORRECTION, NOT_CONVERGED = 0, 1, 
 #: Schemes of :func:`advance`: the generalized-alpha family, or the AVF step.
 ALPHA, AVF = 0, 1
 #: Counters of :func:`advance` (indices of its ``counters`` array).
-STEPS, ITERATIONS, SOLVES, STATUS, RESIDUALS = 0, 1, 2, 3, 4
+STEPS, ITERATIONS, SOLVES, STATUS, RESIDUALS, FACTORIZATIONS = 0, 1, 2, 3, 4, 5
+#: Entries of :func:`advance`'s ``kept`` array: whether factors are kept, and the two floats of their key.
+KEPT, KEY = 0, 1
+REFRESH_RATE = Tangent.REFRESH_RATE
 
 
 def _max_abs(x, weights):
@@ -57,20 +65,31 @@ def _max_abs(x, weights):
     return m
 
 
+def _same(x, y):
+    """``math.isclose(x, y, rel_tol=1e-9)``: the keys' test of :class:`flexdyn.solvers.newton.Tangent`."""
+    return x == y or abs(x - y) <= 1e-9 * max(abs(x), abs(y))
+
+
 def _newton(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, tolerance, max_iterations, weights, scale,
-            buffers, residuals, counters):
+            reuse, key, tangent, buffers, residuals, counters):
     """Newton's method on one step, the rule of :func:`flexdyn.solvers.newton.solve`: returns the status.
 
     ``a`` (the start) is overwritten with the solution; the step's unknown ``a``
     gives ``q = q0 + cq a``, ``v = v0 + cv a`` (generalized-alpha) or the AVF
-    chord (``scheme == AVF``, ``q0, v0`` the step's start).  ``residuals`` gets
-    the max-norm of each iteration's residual, ``counters[RESIDUALS]`` their number.
+    chord (``scheme == AVF``, ``q0, v0`` the step's start).  ``tangent`` is
+    ``(factors, pivots, kept)``, kept over the steps: with ``reuse`` the factors
+    serve while ``kept[KEPT]`` is set and ``kept[KEY:]`` equals ``key`` (the
+    step's two coefficients).  ``residuals`` gets the max-norm of each
+    iteration's residual, ``counters[RESIDUALS]`` their number.
     """
     r, J, x, q, v, r1, J1 = buffers
+    factors, pivots, kept = tangent
     n = a.size
     previous = 0.0
     counters[RESIDUALS] = 0
-    _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, J, r1, J1)
+    refresh = not (reuse and kept[KEPT] != 0.0 and _same(kept[KEY], key[0]) and _same(kept[KEY + 1], key[1]))
+    _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, factors if refresh else J, r1, J1,
+              refresh)
     for iteration in range(1, max_iterations + 1):
         norm = _max_abs(r, None)
         residuals[iteration - 1] = norm
@@ -78,8 +97,15 @@ def _newton(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, tolerance, ma
         if not math.isfinite(norm):
             return NON_FINITE_RESIDUAL, iteration
         counters[SOLVES] += 1
-        if not lu_solve(J, r, x):
-            return SINGULAR, iteration
+        if refresh:  # flexdyn.solvers.newton.Tangent.solve
+            counters[FACTORIZATIONS] += 1
+            kept[KEPT] = 0.0
+            if not lu_factor(factors, pivots):
+                return SINGULAR, iteration
+            kept[KEPT] = 1.0 if reuse else 0.0
+            kept[KEY] = key[0]
+            kept[KEY + 1] = key[1]
+        lu_substitute(factors, pivots, r, x)
         for i in range(n):
             a[i] -= x[i]
         correction = scale * _max_abs(x, weights)  # the largest displacement correction
@@ -88,19 +114,25 @@ def _newton(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, tolerance, ma
         rate = correction / previous if previous != 0.0 else 0.0
         if correction <= tolerance and rate <= 0.5:
             return OK, iteration
+        if not refresh and rate > REFRESH_RATE:
+            kept[KEPT] = 0.0
         previous = correction
-        _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, J, r1, J1)
+        refresh = not (reuse and kept[KEPT] != 0.0 and _same(kept[KEY], key[0]) and _same(kept[KEY + 1], key[1]))
+        _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, factors if refresh else J, r1,
+                  J1, refresh)
     return NOT_CONVERGED, max_iterations
 
 
-def _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, J, r1, J1):
-    """The step's residual and tangent in ``a`` (see :func:`_newton`), into ``r`` and ``J``."""
+def _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, J, r1, J1, tangent):
+    """The step's residual and, with ``tangent``, its tangent in ``a`` (see :func:`_newton`), into ``r`` and
+    ``J``; without it the kernel gets zero coefficients (:data:`flexdyn.solvers.kernel.KERNEL`)."""
     n = a.size
+    c = 1.0 if tangent else 0.0
     if scheme == ALPHA:
         for i in range(n):
             q[i] = q0[i] + cq * a[i]
             v[i] = v0[i] + cv * a[i]
-        kernel(t, q, v, a, cq, cv, 1.0, data, header, r, J)
+        kernel(t, q, v, a, c * cq, c * cv, c, data, header, r, J)
         return
     half = 0.5 * h * h  # AVF: t, q0, v0 are the step's start (flexdyn.solvers.avf.avf_step)
     for i in range(n):
@@ -110,40 +142,47 @@ def _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, J,
         for i in range(n):
             q[i] = q0[i] + s * (h * v0[i] + half * a[i])
         if g == 0:
-            kernel(t + s * h, q, v, a, s * half, 0.5 * h, 1.0, data, header, r, J)
+            kernel(t + s * h, q, v, a, c * s * half, c * 0.5 * h, c, data, header, r, J)
         else:
-            kernel(t + s * h, q, v, a, s * half, 0.5 * h, 1.0, data, header, r1, J1)
+            kernel(t + s * h, q, v, a, c * s * half, c * 0.5 * h, c, data, header, r1, J1)
     for i in range(n):
         r[i] = 0.5 * (r[i] + r1[i])
-        for j in range(n):
-            J[i, j] = 0.5 * (J[i, j] + J1[i, j])
+    if tangent:
+        for i in range(n):
+            for j in range(n):
+                J[i, j] = 0.5 * (J[i, j] + J1[i, j])
 
 
 def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state, tolerance, max_iterations,
-             weights, out_t, out_states, out_iterations, residuals, counters):
+             weights, factors, pivots, kept, out_t, out_states, out_iterations, out_factorizations, residuals,
+             counters):
     """Take the steps ``first, first + 1, ...`` of the grid ``t_start + k h`` (the last one ending at ``t_end``).
 
     Parameters
     ----------
     kernel, data, header
         The model's compiled kernel and its packed arrays (see the module docstring).
-    constants : (5,) array
-        ``scheme, alpha_m, alpha_f, beta, gamma``; ``scheme`` is :data:`ALPHA` or :data:`AVF`.
+    constants : (6,) array
+        ``scheme, alpha_m, alpha_f, beta, gamma, reuse``; ``scheme`` is :data:`ALPHA` or :data:`AVF`,
+        ``reuse`` 1 to keep factorizations (:class:`flexdyn.solvers.newton.Tangent`), else 0.
     t : float
         Time of ``state`` (the end of step ``first - 1``).
     state : (4, n) array
         ``q, v, a, x`` (:class:`flexdyn.solvers.newton.State`), advanced in place.
     weights : (n,) array
         Per-coordinate factors of the convergence test ``scale max_i(weights_i |da_i|) <= tolerance``.
+    factors, pivots, kept : (n, n), (n,) int and (3,) arrays
+        The kept tangent's LU factors (:func:`flexdyn.solvers.linalg._lu_factor`), and whether they are
+        kept and their key (:data:`KEPT`, :data:`KEY`): in and out, kept from call to call.
     out_t, out_states : (m,) and (m, 4, n) arrays
         Time and state (as ``state``) after each step; at most ``m`` steps are taken.
-    out_iterations : (m,) int array
-        Newton iterations of each step.
+    out_iterations, out_factorizations : (m,) int arrays
+        Newton iterations and factorizations of each step.
     residuals : (max_iterations,) array
         The residual max-norms of a failed step.
-    counters : (5,) int array
-        Out: steps taken, Newton iterations of the steps taken, LU solves, the
-        status (:data:`OK` or why the next step failed) and the length of ``residuals``.
+    counters : (6,) int array
+        Out: steps taken, Newton iterations of the steps taken, LU solves, the status
+        (:data:`OK` or why the next step failed), the length of ``residuals`` and LU factorizations.
 
     Returns
     -------
@@ -152,12 +191,14 @@ def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state
     """
     n = state.shape[1]
     scheme, am, af, beta, gamma = int(constants[0]), constants[1], constants[2], constants[3], constants[4]
+    reuse = constants[5] != 0.0
+    tangent, key = (factors, pivots, kept), np.empty(2)
     ratio = (1.0 - af) / (1.0 - am)
     q, v, a, x = state[0], state[1], state[2], state[3]
     q0, v0, x_shift, a_new = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     buffers = (np.empty(n), np.empty((n, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
                np.empty((n, n)))
-    counters[STEPS] = counters[ITERATIONS] = counters[SOLVES] = 0
+    counters[STEPS] = counters[ITERATIONS] = counters[SOLVES] = counters[FACTORIZATIONS] = 0
     counters[STATUS] = OK
     n_steps = int(math.ceil((t_end - t_start) / h - 1e-9))
     for k in range(first, min(n_steps, first + out_t.size - 1) + 1):
@@ -165,6 +206,7 @@ def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state
         step = t_next - t
         for i in range(n):
             a_new[i] = a[i]
+        factorized = counters[FACTORIZATIONS]
         if scheme == ALPHA:  # flexdyn.solvers.integrator.newton_step
             cq, cv = step * step * beta * ratio, step * gamma * ratio
             for i in range(n):
@@ -173,12 +215,15 @@ def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state
                 x_shift[i] = (af * a[i] - am * x[i]) / (1.0 - am)
                 q0[i] = q_pred + (step * step * beta) * x_shift[i]
                 v0[i] = v_pred + (step * gamma) * x_shift[i]
+            key[0], key[1] = cq, cv
             status, iterations = _newton(kernel, data, header, t + step, q0, v0, cq, cv, scheme, step, a_new,
-                                         tolerance, max_iterations, weights, cq, buffers, residuals, counters)
-        else:  # flexdyn.solvers.avf.avf_step
-            status, iterations = _newton(kernel, data, header, t, q, v, 0.0, 0.0, scheme, step, a_new,
-                                         tolerance, max_iterations, weights, 0.5 * step * step, buffers,
+                                         tolerance, max_iterations, weights, cq, reuse, key, tangent, buffers,
                                          residuals, counters)
+        else:  # flexdyn.solvers.avf.avf_step
+            key[0], key[1] = step, 0.0
+            status, iterations = _newton(kernel, data, header, t, q, v, 0.0, 0.0, scheme, step, a_new,
+                                         tolerance, max_iterations, weights, 0.5 * step * step, reuse, key,
+                                         tangent, buffers, residuals, counters)
         if status != OK:
             counters[STATUS] = status
             return t
@@ -199,6 +244,7 @@ def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state
         out_t[row] = t
         out_states[row] = state
         out_iterations[row] = iterations
+        out_factorizations[row] = counters[FACTORIZATIONS] - factorized
         counters[STEPS] += 1
         counters[ITERATIONS] += iterations
     return t
@@ -208,10 +254,12 @@ if available:
     _vector, _matrix, _int = types.float64[::1], types.float64[:, ::1], types.int64[::1]
     _options = {"cache": True, "nogil": True}
     _max_abs = njit(**_options)(_max_abs)
+    _same = njit(**_options)(_same)
     _residual = njit(**_options)(_residual)
     _newton = njit(**_options)(_newton)
     advance = njit(types.float64(types.FunctionType(KERNEL), _vector, _int, _vector, types.float64, types.float64,
                                  types.float64, types.int64, types.float64, _matrix, types.float64, types.int64,
-                                 _vector, _vector, types.float64[:, :, ::1], _int, _vector, _int), **_options)(_advance)
+                                 _vector, _matrix, _int, _vector, _vector, types.float64[:, :, ::1], _int, _int,
+                                 _vector, _int), **_options)(_advance)
 else:
     advance = None

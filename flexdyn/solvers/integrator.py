@@ -210,8 +210,10 @@ class Advance:
     A step whose Newton iterations fail is split in halves, at most
     ``max_reductions`` times nested; then :class:`flexdyn.errors.SolverError`
     is raised.  ``failure`` (a :class:`NewtonFailure`) says that the step was
-    already tried and failed (by the compiled loop of :mod:`flexdyn.solvers.blocks`):
-    the halving starts at once.  Counts go to ``stats``.
+    already tried and failed (by the compiled loop of :mod:`flexdyn.solvers.blocks`,
+    with the same tangent rule): with kept factorizations it is tried once more with
+    fresh tangents, as a first try here would be, else the halving starts at once.
+    Counts go to ``stats``.
     """
 
     def __init__(self, model, scheme, stats, tangent, tolerance=1e-10, max_iterations=10, max_reductions=6,
@@ -226,10 +228,13 @@ class Advance:
         if self.tangent.linear is not None:
             self.stats.linear_solver = self.tangent.linear.summary()
 
-    def attempt(self, state, step):
-        """One step; when a kept factorization fails, once more with fresh tangents."""
+    def attempt(self, state, step, failed=None):
+        """One step; when a kept factorization fails, once more with fresh tangents.  ``failed``: the
+        :class:`NewtonFailure` of the first try, made already (by the compiled loop, with the same rule)."""
         options = (self.tolerance, self.max_iterations, self.tangent)
         try:
+            if failed is not None:
+                raise failed
             return self.stepper(self.model, self.scheme, state, step, *options, line_search=self.line_search,
                                 weights=self.weights)
         except NewtonFailure as failure:
@@ -241,16 +246,15 @@ class Advance:
                                 line_search=self.line_search, weights=self.weights)
 
     def __call__(self, state, step, depth=0, failure=None):
-        if failure is None:
-            try:
-                new, iterations = self.attempt(state, step)
-            except NewtonFailure as caught:
-                failure = caught
-            else:
-                self.stats.newton_iterations += iterations
-                self.stats.factorizations = self.tangent.factorizations
-                self._record_linear_solver()
-                return self.model.accept(new)
+        try:
+            new, iterations = self.attempt(state, step, failure)
+        except NewtonFailure as caught:
+            failure = caught
+        else:
+            self.stats.newton_iterations += iterations
+            self.stats.factorizations = self.tangent.factorizations
+            self._record_linear_solver()
+            return self.model.accept(new)
         self.stats.failures.append(str(failure))
         if depth >= self.max_reductions:
             self._record_linear_solver()  # the failed attempts' solves too

@@ -3,7 +3,9 @@
     kernel(t, q, v, a, cq, cv, ca, data, header, r, J)
 
 writes the residual ``R(t, q, v, a)`` of Eq. (50) into ``r`` and the combined
-tangent ``cq dR/dq + cv dR/dv + ca dR/da`` into ``J`` (dense, C order).
+tangent ``cq dR/dq + cv dR/dv + ca dR/da`` into ``J`` (dense, C order).  With
+``cq = cv = ca = 0`` the loop wants the residual alone (an iteration on kept
+factors) and does not read ``J``: a kernel may then leave it unwritten.
 ``data`` (float64) and ``header`` (int64) are the model's own arrays, packed
 by the model (its operators and its base motion's rate law); the loop passes
 them through untouched.  A model offers one with ``compiled_kernel()``, which

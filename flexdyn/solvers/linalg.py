@@ -27,12 +27,13 @@ __all__ = ["solve", "serial_blas", "SMALL"]
 SMALL = 64
 
 
-def _lu_solve(J, r, x):
-    """Solve ``J x = r`` by Gaussian elimination with partial pivoting; J and r are overwritten.
+def _lu_factor(J, pivots):
+    """LU factors of ``J`` with partial pivoting, in place: ``U`` on and above the diagonal, the
+    multipliers of ``L`` (unit diagonal) below it, row ``k`` swapped with row ``pivots[k]`` at step ``k``.
 
     Returns False when a pivot is zero or not finite (a singular matrix).
     """
-    n = r.size
+    n = pivots.size
     for k in range(n):
         p, big = k, abs(J[k, k])
         for i in range(k + 1, n):
@@ -40,25 +41,54 @@ def _lu_solve(J, r, x):
                 p, big = i, abs(J[i, k])
         if not big > 0.0 or big == np.inf:
             return False
+        pivots[k] = p
         if p != k:
-            for j in range(k, n):
+            for j in range(n):
                 J[k, j], J[p, j] = J[p, j], J[k, j]
-            r[k], r[p] = r[p], r[k]
         inv = 1.0 / J[k, k]
         for i in range(k + 1, n):
             f = J[i, k] * inv
+            J[i, k] = f
             if f != 0.0:
                 for j in range(k + 1, n):
                     J[i, j] -= f * J[k, j]
+    return True
+
+
+def _lu_substitute(LU, pivots, r, x):
+    """Solve with the factors of :func:`_lu_factor`: ``x`` from ``r`` (overwritten)."""
+    n = r.size
+    for k in range(n):
+        p = pivots[k]
+        if p != k:
+            r[k], r[p] = r[p], r[k]
+    for k in range(n):
+        for i in range(k + 1, n):
+            f = LU[i, k]
+            if f != 0.0:
                 r[i] -= f * r[k]
     for i in range(n - 1, -1, -1):
         s = r[i]
         for j in range(i + 1, n):
-            s -= J[i, j] * x[j]
-        x[i] = s / J[i, i]
+            s -= LU[i, j] * x[j]
+        x[i] = s / LU[i, i]
+
+
+def _lu_solve(J, r, x):
+    """Solve ``J x = r`` by Gaussian elimination with partial pivoting; J and r are overwritten.
+
+    Returns False when a pivot is zero or not finite (a singular matrix).
+    """
+    pivots = np.empty(r.size, dtype=np.int64)
+    if not _lu_factor(J, pivots):
+        return False
+    _lu_substitute(J, pivots, r, x)
     return True
 
 
+if njit:
+    _lu_factor = njit("boolean(float64[:, ::1], int64[::1])", cache=True)(_lu_factor)
+    _lu_substitute = njit("void(float64[:, ::1], int64[::1], float64[::1], float64[::1])", cache=True)(_lu_substitute)
 _compiled = njit("boolean(float64[:, ::1], float64[::1], float64[::1])", cache=True)(_lu_solve) if njit else None
 
 

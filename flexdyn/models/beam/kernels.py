@@ -26,16 +26,23 @@ def _evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, Dv, wEA, r, J
     gyroscopic; ``loads``: Euler, centrifugal and applied load vectors.  The
     coordinates are ordered ``u`` (the first ``nu``) then ``v_b, v_s``; ``Du``
     and ``Dv`` map those blocks to ``u'`` and ``v'`` at the quadrature points;
-    ``nu = -1`` means no axial nonlinearity (linear strain).
+    ``nu = -1`` means no axial nonlinearity (linear strain).  With ``cq = cv = ca = 0``
+    the residual alone: ``J`` is left as it is.
     """
     n = q.size
     w2 = w * w
+    tangent = cq != 0.0 or cv != 0.0 or ca != 0.0
     for i in range(n):
         ri = wd * loads[0, i] - w2 * loads[1, i] - loads[2, i]
-        for j in range(n):
-            kij = matrices[0, i, j] - w2 * matrices[1, i, j] + wd * matrices[2, i, j]
-            ri += kij * q[j] + matrices[3, i, j] * a[j] + w * matrices[4, i, j] * v[j]
-            J[i, j] = cq * kij + cv * w * matrices[4, i, j] + ca * matrices[3, i, j]
+        if tangent:
+            for j in range(n):
+                kij = matrices[0, i, j] - w2 * matrices[1, i, j] + wd * matrices[2, i, j]
+                ri += kij * q[j] + matrices[3, i, j] * a[j] + w * matrices[4, i, j] * v[j]
+                J[i, j] = cq * kij + cv * w * matrices[4, i, j] + ca * matrices[3, i, j]
+        else:
+            for j in range(n):
+                kij = matrices[0, i, j] - w2 * matrices[1, i, j] + wd * matrices[2, i, j]
+                ri += kij * q[j] + matrices[3, i, j] * a[j] + w * matrices[4, i, j] * v[j]
         r[i] = ri
     if nu < 0:
         return
@@ -52,6 +59,12 @@ def _evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, Dv, wEA, r, J
         c11 = cq * (wEA[g] * stretch * stretch + force)
         c12 = cq * wEA[g] * stretch * dv
         c22 = cq * (wEA[g] * dv * dv + force)
+        if not tangent:
+            for i in range(nu):
+                r[i] += Du[g, i] * force * stretch
+            for i in range(nv):
+                r[nu + i] += Dv[g, i] * force * dv
+            continue
         for i in range(nu):
             bi = Du[g, i]
             r[i] += bi * force * stretch

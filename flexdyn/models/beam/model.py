@@ -297,7 +297,8 @@ class BeamModel(DisplacementCoordinates):
         ``load`` (:meth:`frame_acceleration`, None when the scene has none)."""
         if not self.compiled:
             return self._evaluate(q, v, a, (cq, cv, ca), w, wd, load)
-        r, J = np.empty(self.ndof), np.empty((self.ndof, self.ndof))
+        n = self.ndof  # the kernel leaves J unwritten when its coefficients are zero, which is J = 0
+        r, J = np.empty(n), (np.empty if cq or cv or ca else np.zeros)((n, n))
         contiguous = np.ascontiguousarray
         kernels.evaluate(contiguous(q, float), contiguous(v, float), contiguous(a, float),
                          w, wd, cq, cv, ca, *self._packed, r, J)
