@@ -35,7 +35,7 @@ def summary(folder):
 
 
 def test_run_writes_history_summary_and_plot(tmp_path, capsys):
-    assert main(["run", EX1, "--out", str(tmp_path), "--set", "time.end=0.5"]) == 0
+    assert main(["run", EX1, "--out", str(tmp_path), "--set", "time.end=0.5", "--set", "time.step=0.01"]) == 0
     header, rows = history(tmp_path)
     assert header == ["t", "tip.u", "tip.v", "tip.w", "tip.X", "tip.Y", "tip.Z"]
     assert rows.shape == (51, 7)  # t = 0 and 50 steps of 0.01 s
@@ -83,7 +83,7 @@ def test_unknown_model_is_a_usage_error(tmp_path, capsys):
 
 
 def test_solver_failure_exit_3(tmp_path, capsys):
-    code = main(["run", EX1, "--out", str(tmp_path), "--set", "time.end=0.2",
+    code = main(["run", EX1, "--out", str(tmp_path), "--set", "time.end=0.2", "--set", "time.step=0.01",
                  "--set", "integrator.max_iterations=1", "--set", "integrator.max_reductions=0",
                  "--set", "integrator.tolerance=1e-30"])
     err = capsys.readouterr().err
@@ -107,7 +107,8 @@ def test_diverged_run_exits_0(tmp_path, capsys):
 
 
 def test_vtk_series(tmp_path):
-    assert main(["run", EX1, "--out", str(tmp_path), "--set", "time.end=0.05", "--vtk", "--quiet"]) == 0
+    assert main(["run", EX1, "--out", str(tmp_path), "--set", "time.end=0.05", "--set", "time.step=0.01", "--vtk",
+                 "--quiet"]) == 0
     frames = ET.parse(tmp_path / "solution.pvd").getroot().findall("./Collection/DataSet")
     times = [float(f.get("timestep")) for f in frames]
     np.testing.assert_allclose(times, np.linspace(0.0, 0.05, 6), atol=1e-12)

@@ -19,9 +19,13 @@ from helpers import assert_same_runs, on_both_loops
 SCENE = "examples/weng1992_ex1.toml"
 
 
+#: Example 1 on 10 ms steps with a fresh tangent every iteration (Newton's method), unless a test says otherwise.
+FRESH = ["output.plot=false", "time.step=0.01", 'integrator.tangent="fresh"']
+
+
 def both(overrides, out=None):
-    """The runs of Example 1 with ``overrides`` on the compiled loop and on the Python loop."""
-    return on_both_loops(flexdyn.load_scene(SCENE, overrides=["output.plot=false", *overrides]), out=out)
+    """The runs of Example 1 (:data:`FRESH`) with ``overrides`` on the compiled loop and on the Python loop."""
+    return on_both_loops(flexdyn.load_scene(SCENE, overrides=[*FRESH, *overrides]), out=out)
 
 
 def assert_same(compiled, python):
@@ -122,7 +126,7 @@ def test_divergence_same_step():
 
 def test_monitor_and_vtk(tmp_path):
     """A monitor sees every step's state and the VTK series gets the same frames on both loops."""
-    scene = flexdyn.load_scene(SCENE, overrides=["output.plot=false", "time.end=0.5", "output.vtk_every=10"])
+    scene = flexdyn.load_scene(SCENE, overrides=[*FRESH, "time.end=0.5", "output.vtk_every=10"])
     seen = {True: [], False: []}
     for compiled in (True, False):
         flexdyn.run(scene, progress=False, compiled=compiled, out=tmp_path / str(compiled),

@@ -69,7 +69,7 @@ def test_vtk_cadence(end, step, frames, expected):
 
 def test_vtk_frames_of_a_run(tmp_path):
     assert main(["run", str(EX1), "--vtk", "--quiet", "--out", str(tmp_path), "--set", "time.end=0.5",
-                 "--set", "output.vtk_frames=10", "--set", "output.plot=false"]) == 0
+                 "--set", "time.step=0.01", "--set", "output.vtk_frames=10", "--set", "output.plot=false"]) == 0
     rows = ET.parse(tmp_path / "solution.pvd").getroot().findall("./Collection/DataSet")
     np.testing.assert_allclose([float(r.get("timestep")) for r in rows], np.linspace(0.0, 0.5, 11), atol=1e-12)
 

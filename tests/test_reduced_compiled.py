@@ -36,7 +36,8 @@ def assert_same(compiled, python):
 def test_example1_same_history(kind, quadrature):
     """The first 3 s of Example 1's spin-up on the reduced model (17 coordinates), three integrators,
     the exact tensors and ECSW's."""
-    compiled, python = both(["time.end=3.0", f'integrator.kind="{kind}"', f'reduced.quadrature="{quadrature}"'])
+    compiled, python = both(["time.end=3.0", "time.step=0.01", f'integrator.kind="{kind}"',
+                             f'reduced.quadrature="{quadrature}"'])
     assert compiled.summary["status"] == "ok" and compiled.summary["steps"] == 300
     assert_same(compiled, python)
 

@@ -11,7 +11,9 @@ from flexdyn.analysis.ladders import ladder_levels
 from flexdyn.analysis.study import read_reference, study
 
 EX1 = "examples/weng1992_ex1.toml"
-SHORT = ["time.end=10.0", "time.step=0.02", "beam.modes=6"]
+#: Fresh tangents: the orders are measured down to 1e-7 m, where the kept factors' solves (each step to
+#: integrator.tolerance, 1e-10 m, not to round-off) add up over the 16,000 steps of the finest run.
+SHORT = ["time.end=10.0", "time.step=0.02", "beam.modes=6", 'integrator.tangent="fresh"']
 
 
 def test_time_ladder_of_the_trapezoidal_rule_shows_order_two(tmp_path):
