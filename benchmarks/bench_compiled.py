@@ -31,7 +31,8 @@ TRAPEZOIDAL = "newmark"  #: beta 1/4, gamma 1/2: the trapezoidal rule
 
 #: (label, scene, overrides) of the other models and loads the compiled loop takes.
 OTHERS = [("examples/hub_torque_spinup.toml: hub, PD torque", "examples/hub_torque_spinup.toml", []),
-          ("Example 1 with gravity in the plane of rotation", SCENE, ["loads.gravity=[0.0,-9.81,0.0]"])]
+          *((f"Example 1 with gravity in the plane of rotation, tangent {tangent}", SCENE,
+             ["loads.gravity=[0.0,-9.81,0.0]", f'integrator.tangent="{tangent}"']) for tangent in ("fresh", "kept"))]
 
 
 def scene_of(path, overrides):
@@ -54,12 +55,13 @@ def load():
     return f"load average {os.getloadavg()[0]:.1f} (2 cores)"
 
 
-def setting(modes, dt, kind=TRAPEZOIDAL, tangent="auto"):
+def setting(modes, dt, kind=TRAPEZOIDAL, tangent="fresh"):
     return [f"beam.modes={modes}", f"time.step={dt}", f'integrator.kind="{kind}"', f'integrator.tangent="{tangent}"']
 
 
 def truncation(modes, v_ref):
-    """The mode-truncation part of the error: ``modes`` modes with the time step converged (Richardson)."""
+    """The mode-truncation part of the error: ``modes`` modes with the time step converged (Richardson, Newton
+    to round-off)."""
     coarse = simulate([f"beam.modes={modes}", "time.step=0.0025"])
     fine = simulate([f"beam.modes={modes}", "time.step=0.00125"])
     v2 = fine.probes["tip"][::2, 1]
@@ -123,12 +125,15 @@ def main():
         print(f"| {modes} | {dt} | {kind} | {tangent} | {s['steps']} | {s['newton_iterations']} | "
               f"{s['factorizations']} | {wall_c:.3f} | {cpu_c:.3f} | {wall_p:.3f} | {cpu_p:.3f} | {e:.2e} |")
     print(f"\n{load()} at the ladder's end")
-    print("\n| other runs on the compiled loop (0-20 s) | compiled wall_s | python wall_s | speed-up |")
-    print("|---|---|---|---|")
+    print("\n| other runs on the compiled loop (0-20 s) | Newton its | factorizations | step halvings "
+          "| compiled wall_s | compiled CPU s | python wall_s | python CPU s |")
+    print("|---|---|---|---|---|---|---|---|")
     for label, path, overrides in OTHERS:
-        wall_c, _, _ = timed(path, overrides, True, args.repeat)
-        wall_p, _, _ = timed(path, overrides, False, max(1, args.repeat // 2))
-        print(f"| {label} | {wall_c:.3f} | {wall_p:.3f} | {wall_p / wall_c:.1f}x |")
+        wall_c, cpu_c, r = timed(path, overrides, True, args.repeat)
+        wall_p, cpu_p, _ = timed(path, overrides, False, max(1, args.repeat // 2))
+        s = r.summary
+        print(f"| {label} | {s['newton_iterations']} | {s['factorizations']} | {s['step_reductions']} | "
+              f"{wall_c:.3f} | {cpu_c:.3f} | {wall_p:.3f} | {cpu_p:.3f} |")
     ok = [f for f in found if f[0] <= GOAL[0]]
     print(f"\ngoal: at most {GOAL[0]:.1e} m in at most {GOAL[1]} s; {EXUDYN}")
     if ok:

@@ -3,7 +3,8 @@
     python benchmarks/bench_ex1_beam.py [--repeat 3]
 
 The reference is the 14-mode model at dt = 2.5 ms and 1.25 ms with Richardson
-extrapolation in dt (second order); its own error is below 1e-7 m.  Each run is
+extrapolation in dt (second order); its own error is below 1e-7 m.  Every run
+takes Newton to round-off (fresh tangents), unless its overrides say otherwise.  Each run is
 timed as ``summary.json``'s ``wall_s`` (set-up plus stepping), best of
 ``--repeat``, after a warm-up run; errors are the largest difference in tip v
 over the output times.  A second table splits one step into its operations.
@@ -28,11 +29,13 @@ PEERS = [(3.3e-5, 0.58), (8.9e-4, 0.26)]
 
 
 def simulate(overrides):
-    scene = flexdyn.load_scene(SCENE, overrides=["output.plot=false", *overrides])
+    """Example 1 with ``overrides``, Newton to round-off (fresh tangents) unless they say otherwise."""
+    scene = flexdyn.load_scene(SCENE, overrides=["output.plot=false", 'integrator.tangent="fresh"', *overrides])
     return flexdyn.run(scene, progress=False)
 
 
 def reference():
+    """14 modes, Richardson of dt 2.5 and 1.25 ms: ``(t, tip v, the fine run's estimated error)``."""
     coarse = simulate(["beam.modes=14", "time.step=0.0025"])
     fine = simulate(["beam.modes=14", "time.step=0.00125"])
     v2 = fine.probes["tip"][::2, 1]
