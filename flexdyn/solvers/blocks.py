@@ -100,11 +100,11 @@ class _CompiledTangent:
         self.factors, self.pivots, self.kept = np.zeros((n, n)), np.zeros(n, dtype=np.int64), np.zeros(3)
 
     def take(self, tangent):
-        """After the Python path: its kept matrix (:class:`flexdyn.solvers.linear.Dense` keeps it
-        unfactored) factored here, with its key; nothing kept when it keeps nothing."""
+        """After the Python path: the matrix its solver keeps (``LinearSolver.matrix``) factored here,
+        with its key; nothing kept when it keeps nothing."""
         self.kept[compiled.KEPT] = 0.0
         if tangent.reuse and tangent.kept:
-            self.factors[:] = tangent.linear.lu
+            self.factors[:] = tangent.linear.matrix
             if compiled_lu_factor(self.factors, self.pivots):
                 key = [x for x in tangent.key if isinstance(x, float)] + [0.0]
                 self.kept[:] = 1.0, key[0], key[1]
