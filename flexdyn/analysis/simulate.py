@@ -152,8 +152,27 @@ def _peak_stress(system, summary, t, q):
     frame) of ``summary`` to the model's peak stress at ``q``, if it is larger (models with a ``stress_measure``)."""
     peak = system.peak_stress(q) if "max_von_mises" in summary else None
     if peak is not None and peak[0] > summary["max_von_mises"]:
-        summary["max_von_mises"] = peak[0]
-        summary["max_von_mises_at"] = {"t": float(t), "position": [float(x) for x in peak[1]]}
+        _raise_peak(summary, t, *peak)
+
+
+def _peak_stress_rows(system, summary, t, Q):
+    """:func:`_peak_stress` for the rows of ``Q`` at the times ``t`` in turn: one call of the model's
+    ``largest_peak_stress(Q, above)`` (all rows at once) when it has one."""
+    if "max_von_mises" not in summary:
+        return
+    largest = getattr(system, "largest_peak_stress", None)
+    if largest is None:
+        for ti, q in zip(t, Q):
+            _peak_stress(system, summary, ti, q)
+        return
+    found = largest(Q, summary["max_von_mises"])
+    if found is not None:
+        _raise_peak(summary, t[found[0]], *found[1:])
+
+
+def _raise_peak(summary, t, value, position):
+    summary["max_von_mises"] = value
+    summary["max_von_mises_at"] = {"t": float(t), "position": [float(x) for x in position]}
 
 
 def _python_loop_reason(system, scene, scheme, compiled):
@@ -197,8 +216,7 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar,
         states = block.states[:end][keep]
         if rigid_writer:
             rigid_writer.write_rows(t, [system.rigid_history(*row) for row in zip(t, states[:, 0], states[:, 1])])
-        for ti, q in zip(t, states[:, 0]):
-            _peak_stress(system, summary, ti, q)
+        _peak_stress_rows(system, summary, t, states[:, 0])
         if vtk:
             series, cadence, vtk_every, points = vtk
             for i in range(end):

@@ -28,7 +28,7 @@ try:
 except ImportError:  # the Python loop serves without numba
     njit = None
 
-__all__ = ["available", "evaluate", "pack", "largest_displacements"]
+__all__ = ["available", "evaluate", "pack", "largest_in_groups", "stresses", "von_mises"]
 
 available = njit is not None
 
@@ -115,21 +115,87 @@ def pack(spin_parameters, mass, coriolis, on_rate2, on_acceleration, h_rate2, h_
     return np.concatenate(parts), header
 
 
-def _largest_displacements(Q, nodal, out):
-    """``out[k]``: the largest nodal ``|u|`` of ``u = nodal Q[k]`` (rows ``x, y, z`` of each node in turn),
-    ``ReducedModel.max_displacement`` for each row of ``Q``."""
-    nodes = nodal.shape[0] // 3
+def _largest_in_groups(Q, fields, starts, representatives, radii, out):
+    """``out[k]``: the largest nodal ``|u|`` of ``u = fields Q[k]`` (``fields`` (nnodes, 3, N), nodes in
+    groups ``starts[g]:starts[g + 1]``), exactly, skipping the groups whose bound
+    ``|u_r| + radii[g] |Q[k]|`` (``r = representatives[g]``) does not exceed the largest value found
+    (:class:`flexdyn.models.reduced.outputs.LargestDisplacement`); the groups in order of their bounds."""
+    groups, n = starts.size - 1, Q.shape[1]
+    bounds = np.empty(groups)
     for k in range(Q.shape[0]):
+        q = Q[k]
+        size = np.sqrt(np.dot(q, q))
         largest = 0.0
-        for g in range(nodes):
-            squared = 0.0
-            for c in range(3):
-                u = 0.0
-                for j in range(Q.shape[1]):
-                    u += nodal[3 * g + c, j] * Q[k, j]
-                squared += u * u
-            largest = max(largest, squared)
-        out[k] = np.sqrt(largest)
+        for g in range(groups):
+            value = _magnitude(fields[representatives[g]], q, n)
+            largest = max(largest, value)
+            bounds[g] = value + radii[g] * size
+        for g in np.argsort(-bounds):
+            if bounds[g] <= largest:
+                break
+            for i in range(starts[g], starts[g + 1]):
+                largest = max(largest, _magnitude(fields[i], q, n))
+        out[k] = largest
+
+
+def _magnitude(X, q, n):
+    """``|X q|`` of a (3, N) block."""
+    squared = 0.0
+    for c in range(3):
+        u = 0.0
+        for j in range(n):
+            u += X[c, j] * q[j]
+        squared += u * u
+    return np.sqrt(squared)
+
+
+def _stresses(H, lam, mu, linear, sigma, vm):
+    """``sigma[p]``: the Cauchy stress ``F S F^T / det F`` (``S`` itself for the linear theory) of the
+    displacement gradient ``H[p]`` (9, row-major; ``F = I + H``), ``S = lam tr(E) I + 2 mu E`` of the Green
+    strain (``sym(H)`` for the linear theory), as the 6 components ``xx, yy, zz, yz, xz, xy``, and ``vm[p]``
+    its von Mises value: what ``SolidModel.cauchy_stress``, ``pk2_stress`` and ``von_mises`` of
+    :mod:`flexdyn.models.solid` give, written out in scalars."""
+    for p in range(H.shape[0]):
+        h = H[p]
+        f00, f01, f02 = 1.0 + h[0], h[1], h[2]
+        f10, f11, f12 = h[3], 1.0 + h[4], h[5]
+        f20, f21, f22 = h[6], h[7], 1.0 + h[8]
+        e00, e11, e22 = h[0], h[4], h[8]
+        e12, e02, e01 = 0.5 * (h[5] + h[7]), 0.5 * (h[2] + h[6]), 0.5 * (h[1] + h[3])
+        if not linear:  # + H^T H / 2
+            e00 += 0.5 * (h[0] * h[0] + h[3] * h[3] + h[6] * h[6])
+            e11 += 0.5 * (h[1] * h[1] + h[4] * h[4] + h[7] * h[7])
+            e22 += 0.5 * (h[2] * h[2] + h[5] * h[5] + h[8] * h[8])
+            e12 += 0.5 * (h[1] * h[2] + h[4] * h[5] + h[7] * h[8])
+            e02 += 0.5 * (h[0] * h[2] + h[3] * h[5] + h[6] * h[8])
+            e01 += 0.5 * (h[0] * h[1] + h[3] * h[4] + h[6] * h[7])
+        volumetric = lam * (e00 + e11 + e22)
+        s00, s11, s22 = volumetric + 2.0 * mu * e00, volumetric + 2.0 * mu * e11, volumetric + 2.0 * mu * e22
+        s12, s02, s01 = 2.0 * mu * e12, 2.0 * mu * e02, 2.0 * mu * e01
+        if not linear:  # F S F^T / det F
+            a00, a01, a02 = f00 * s00 + f01 * s01 + f02 * s02, f00 * s01 + f01 * s11 + f02 * s12, f00 * s02 + f01 * s12 + f02 * s22
+            a10, a11, a12 = f10 * s00 + f11 * s01 + f12 * s02, f10 * s01 + f11 * s11 + f12 * s12, f10 * s02 + f11 * s12 + f12 * s22
+            a20, a21, a22 = f20 * s00 + f21 * s01 + f22 * s02, f20 * s01 + f21 * s11 + f22 * s12, f20 * s02 + f21 * s12 + f22 * s22
+            det = f00 * (f11 * f22 - f12 * f21) - f01 * (f10 * f22 - f12 * f20) + f02 * (f10 * f21 - f11 * f20)
+            s00, s11, s22 = ((a00 * f00 + a01 * f01 + a02 * f02) / det, (a10 * f10 + a11 * f11 + a12 * f12) / det,
+                             (a20 * f20 + a21 * f21 + a22 * f22) / det)
+            s12, s02, s01 = ((a10 * f20 + a11 * f21 + a12 * f22) / det, (a00 * f20 + a01 * f21 + a02 * f22) / det,
+                             (a00 * f10 + a01 * f11 + a02 * f12) / det)
+        out = sigma[p]
+        out[0], out[1], out[2], out[3], out[4], out[5] = s00, s11, s22, s12, s02, s01
+        mean = (s00 + s11 + s22) / 3.0
+        d0, d1, d2 = s00 - mean, s11 - mean, s22 - mean
+        vm[p] = np.sqrt(1.5 * (d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (s12 * s12 + s02 * s02 + s01 * s01)))
+
+
+def _von_mises(S, out):
+    """``out[p]``: the von Mises value ``sqrt(3/2 dev S : dev S)`` of ``S[p]``, a symmetric tensor by its 6
+    components ``xx, yy, zz, yz, xz, xy``."""
+    for p in range(S.shape[0]):
+        s = S[p]
+        mean = (s[0] + s[1] + s[2]) / 3.0
+        d0, d1, d2 = s[0] - mean, s[1] - mean, s[2] - mean
+        out[p] = np.sqrt(1.5 * (d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])))
 
 
 if available:
@@ -137,7 +203,11 @@ if available:
     from ...solvers.kernel import KERNEL
 
     evaluate = njit(KERNEL, cache=True, nogil=True)(_evaluate)
-    largest_displacements = njit("void(float64[:, :], float64[:, ::1], float64[::1])", cache=True,
-                                 nogil=True)(_largest_displacements)
+    _magnitude = njit(cache=True, nogil=True)(_magnitude)
+    largest_in_groups = njit("void(float64[:, ::1], float64[:, :, ::1], int64[::1], int64[::1], float64[::1], "
+                             "float64[::1])", cache=True, nogil=True)(_largest_in_groups)
+    stresses = njit("void(float64[:, ::1], float64, float64, boolean, float64[:, ::1], float64[::1])", cache=True,
+                    nogil=True)(_stresses)
+    von_mises = njit("void(float64[:, ::1], float64[::1])", cache=True, nogil=True)(_von_mises)
 else:
-    evaluate = largest_displacements = None
+    evaluate = largest_in_groups = stresses = von_mises = None

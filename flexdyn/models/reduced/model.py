@@ -36,6 +36,7 @@ from ..solid import SolidModel
 from . import kernels
 from .basis import build_basis
 from .ecsw import ecsw_kernel
+from .outputs import LargestDisplacement, PeakStress
 from .tensors import project
 
 __all__ = ["ReducedModel", "operators", "ORTHONORMAL"]
@@ -95,9 +96,9 @@ class ReducedModel(VectorSpaceDefaults):
         self.warnings = list(solid.warnings) + list(warnings)
         self._probe = np.column_stack([solid.probe(Phi[:, j]).ravel() for j in range(self.ndof)])
         H = np.stack([solid.kernel.displacement_gradient(self.fields[..., j]) for j in range(self.ndof)], axis=-1)
-        self._gradients = np.ascontiguousarray(H.reshape(-1, 9, n).transpose(1, 0, 2)).reshape(-1, n)  # (9 points, N)
-        self._nodal = self.fields.reshape(-1, n)  # (3 nnodes, N)
         self._gradient_norms = np.sqrt((H**2).sum(axis=(2, 3))).reshape(-1, n).max(axis=0)  # max_points |H_j|_F
+        self._stress = PeakStress(solid, H)  # the full-field outputs over blocks of states
+        self._largest = LargestDisplacement(self.fields, solid.X)
 
     @classmethod
     def build(cls, solid, modes, derivatives="static", speed=0.0, warnings=(), quadrature="exact"):
@@ -209,17 +210,12 @@ class ReducedModel(VectorSpaceDefaults):
 
     def max_displacement(self, q):
         """Largest nodal displacement magnitude of the full field (m)."""
-        U = (self._nodal @ q).reshape(-1, 3)
-        return float(np.sqrt(np.max(np.einsum("ij,ij->i", U, U))))
+        return float(self._largest(np.asarray(q, dtype=float)[None])[0])
 
     def max_displacement_history(self, Q):
-        """:meth:`max_displacement` of each row of ``Q`` (m, ndof), shape (m,), node by node (no
-        (m, 3 nodes) array)."""
-        if kernels.largest_displacements is None:
-            return np.array([self.max_displacement(q) for q in Q])
-        out = np.empty(len(Q))
-        kernels.largest_displacements(np.asarray(Q, dtype=float), np.ascontiguousarray(self._nodal), out)
-        return out
+        """:meth:`max_displacement` of each row of ``Q`` (m, ndof), shape (m,): exact, the groups of nodes
+        that cannot hold the maximum skipped (:class:`flexdyn.models.reduced.outputs.LargestDisplacement`)."""
+        return self._largest(Q)
 
     #: None, or the solid's message that an element has turned inside out, from :meth:`smallest_jacobian`.
     check_state = SolidModel.check_state
@@ -245,9 +241,8 @@ class ReducedModel(VectorSpaceDefaults):
         bound = float(self._gradient_norms @ np.abs(q))
         if bound < PROVEN:
             return (1.0 - bound) ** 3
-        a, b, c = (self._gradients @ q).reshape(3, 3, -1) + np.eye(3)[:, :, None]  # the rows of F
-        det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
-        return float(det.min())
+        F = (self._stress.gradients @ q).reshape(-1, 3, 3) + np.eye(3)
+        return float(np.linalg.det(F).min())
 
     @property
     def size(self):
@@ -282,7 +277,13 @@ class ReducedModel(VectorSpaceDefaults):
 
     def peak_stress(self, q):
         """The solid's peak von Mises stress and where (:meth:`SolidModel.peak_stress`) on ``Phi q``."""
-        return self.solid.peak_stress(self.expand(q))
+        return self._stress(q)
+
+    def largest_peak_stress(self, Q, above):
+        """``(k, value, position)`` of the first row of ``Q`` (m, ndof) with the largest :meth:`peak_stress`,
+        if that exceeds ``above`` (Pa), else None: all rows at once
+        (:meth:`flexdyn.models.reduced.outputs.PeakStress.largest`)."""
+        return self._stress.largest(Q, above)
 
     def initial_state(self, shape="none", amplitude=0.0, t=0.0):
         """``(q0, v0)``: :meth:`initial_displacement` and zero velocities (the protocol's member)."""
