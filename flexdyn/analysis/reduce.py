@@ -1,7 +1,6 @@
 """``flexdyn reduce``: build a scene's reduced solid and save it (:mod:`flexdyn.models.reduced.store`)."""
 
 import time
-from collections import Counter
 
 from ..errors import SceneError
 from ..kinematics.scene_motion import build_motion
@@ -30,5 +29,5 @@ def reduce(scene, out=None):
         raise SceneError(exc.message, source=scene.source, key=exc.key) from exc
     path = save(model, scene, out or default_file(scene))
     return {"file": str(path), "coordinates": model.ndof, "dofs": solid.ndof,
-            "kinds": dict(Counter(model.basis.kinds)), "frequencies": model.basis.frequencies.tolist(),
+            "kinds": model.reduction["kinds"], "frequencies": model.basis.frequencies.tolist(),
             "wall_s": time.perf_counter() - start}

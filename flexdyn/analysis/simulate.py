@@ -332,6 +332,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         "integrator": scheme.describe(),
         "motion": motion.describe(),
         "max_displacement": 0.0,
+        **({"reduction": system.reduction} if hasattr(system, "reduction") else {}),
         **({"max_von_mises": 0.0, "max_von_mises_at": None, "stress_measure": system.stress_measure}
            if system.stress_measure is not None else {}),
         "parameters": scene.to_dict(),

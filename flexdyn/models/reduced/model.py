@@ -25,6 +25,8 @@ strains and stresses.  About a fixed axis with a compiled rate law the model
 steps on the compiled time loop (:mod:`flexdyn.models.reduced.kernels`).
 """
 
+from collections import Counter
+
 import numpy as np
 
 from ...errors import SceneError
@@ -92,7 +94,9 @@ class ReducedModel(VectorSpaceDefaults):
         self.terms, self.probe_names = solid.terms, solid.probe_names
         self._on = set(self.terms)
         self._frame_key = None
-        self.basis = self.hyper = None  # what built the basis, and the ECSW selection (see build)
+        self.basis = self.hyper = self.recipe = None  # what built the basis, the ECSW selection, the recipe (see build)
+        self.file = None  # the saved model it was read from (flexdyn.models.reduced.store)
+        self._compiled = None  # (motion, compiled_kernel()'s result) of the last call
         self.warnings = list(solid.warnings) + list(warnings)
         self._probe = np.column_stack([solid.probe(Phi[:, j]).ravel() for j in range(self.ndof)])
         H = np.stack([solid.kernel.displacement_gradient(self.fields[..., j]) for j in range(self.ndof)], axis=-1)
@@ -113,6 +117,7 @@ class ReducedModel(VectorSpaceDefaults):
             elastic = project(weighted, fields)
         model = cls(solid, basis.vectors, elastic, warnings=warnings)
         model.basis, model.hyper = basis, hyper
+        model.recipe = {"modes": int(modes), "derivatives": derivatives, "speed": float(speed), "quadrature": quadrature}
         return model
 
     @classmethod
@@ -172,7 +177,13 @@ class ReducedModel(VectorSpaceDefaults):
         """``(kernel, data, header)`` of :mod:`flexdyn.models.reduced.kernels` for the compiled time loop,
         or a sentence saying why this model steps on the Python loop: a motion without a compiled rate
         law (tables, callables, moving axes), and the frame loads (base translation, gravity), whose
-        body components turn with the attitude."""
+        body components turn with the attitude.  Kept for the model's motion: a run asks twice (which
+        loop, then the loop itself)."""
+        if self._compiled is None or self._compiled[0] is not self.motion:
+            self._compiled = (self.motion, self._compiled_kernel())
+        return self._compiled[1]
+
+    def _compiled_kernel(self):
         if kernels.evaluate is None:
             return "numba is not installed"
         parameters = self.motion.spin_parameters() if isinstance(self.motion, AxisSpin) else None
@@ -195,6 +206,16 @@ class ReducedModel(VectorSpaceDefaults):
         return kernels.evaluate, data, header
 
     # -- what runs report -------------------------------------------------------------------
+
+    @property
+    def reduction(self):
+        """The reduction as a run's ``summary.json`` records it: the coordinates, the count of each kind of
+        basis vector (``mode``: vibration modes, ``load``: frame-load responses, ``steady``: the steady
+        state, ``derivative``: static derivatives), the recipe (``modes``, ``derivatives``, ``speed``
+        rad/s, ``quadrature``), the ECSW selection (``elements`` kept ``of`` all, the training
+        ``residual``) or None, and the saved file it came from or None (built for the run)."""
+        return {"coordinates": self.ndof, "kinds": dict(Counter(self.basis.kinds)) if self.basis else None,
+                **(self.recipe or {}), "ecsw": self.hyper, "file": self.file}
 
     def expand(self, q):
         """The solid's coordinates ``Phi q``."""

@@ -141,12 +141,12 @@ class PeakStress:
     def __init__(self, solid, gradients):
         self.solid = solid
         self.shape = gradients.shape[:2]
-        self.points = self.shape[0] * self.shape[1]
+        self.points = int(self.shape[0]) * int(self.shape[1])
         self.gradients = np.ascontiguousarray(gradients.reshape(-1, gradients.shape[-1]))  # (points x 9, N)
         self.chunk = max(1, CHUNK // self.gradients.shape[0])
         self.positions = np.concatenate([solid.X, solid._qp_positions.reshape(-1, 3)])  # nodes, then points
         self.recovery = None
-        if solid.nodes * self.points <= DENSE:  # P, column block by column block of the identity
+        if int(solid.nodes) * self.points <= DENSE:  # P, column block by column block of the identity
             self.recovery = np.ascontiguousarray(np.hstack([  # nine columns a solve: SuperLU's many-column solve is slow
                 solid.recovered(_unit_columns(self.points, cols).reshape(*self.shape, -1))
                 for cols in np.array_split(np.arange(self.points), -(-self.points // 9))]))

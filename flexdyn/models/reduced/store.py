@@ -64,7 +64,7 @@ def save(model, scene, path):
     path.parent.mkdir(parents=True, exist_ok=True)
     meta = {"format": FORMAT, "scene": str(scene.source), "mesh": scene.solid.mesh or "generated beam mesh",
             "parameters": scene.to_dict(), "fingerprint": fingerprint(scene, model.solid),
-            "kinds": model.basis.kinds}
+            "kinds": model.basis.kinds, "recipe": model.recipe, "hyper": model.hyper}
     e = model.elastic
     with open(path, "wb") as f:
         np.savez(f, basis=model.Phi, frequencies=model.basis.frequencies, steady=model.basis.steady,
@@ -90,6 +90,7 @@ def _from_arrays(cls, solid, meta, arrays):
     elastic = ElasticTensors(arrays["linear"], arrays["quadratic"], arrays["cubic"])
     model = cls(solid, arrays["basis"], elastic, (arrays["G"], arrays["h"], arrays["b"], arrays["load"]))
     model.basis = Basis(arrays["basis"], arrays["frequencies"], meta["kinds"], arrays["steady"])
+    model.recipe, model.hyper = meta.get("recipe"), meta.get("hyper")  # None in files written before they were kept
     return model
 
 
@@ -115,7 +116,9 @@ def reduced_from_scene(cls, scene, motion):
     want, have = fingerprint(scene, solid), meta["fingerprint"]
     differ = [part for part in want if want[part] != have.get(part)]
     if not differ:
-        return _from_arrays(cls, solid, meta, arrays)
+        model = _from_arrays(cls, solid, meta, arrays)
+        model.file = str(path)
+        return model
     message = (f"the reduced model {path} (from {meta['scene']}) does not match this scene: its "
                f"{', '.join(differ)} differ")
     if explicit:

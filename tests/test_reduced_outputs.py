@@ -1,0 +1,147 @@
+"""The reduced run's full-field outputs (flexdyn.models.reduced.outputs) against brute force on the full mesh.
+
+The largest nodal displacement and the peak stress of a block of reduced states are computed with
+bounds that leave out groups of nodes and whole states; each must equal the brute-force value of the
+expanded field ``u = Phi eta`` by the full solid's own functions (``SolidModel.field``,
+``SolidModel.peak_stress``) to round-off: on random ``eta`` and on the states of Example 1's spin-up,
+the same value, the same position, the same first state of a block; and a run's summary
+(``max_displacement``, ``max_von_mises`` and where) equals the Python loop's, state by state.
+"""
+
+import functools
+
+import numpy as np
+import pytest
+
+import flexdyn
+from flexdyn.kinematics.scene_motion import build_motion
+from flexdyn.models.reduced.outputs import node_groups
+from flexdyn.models.registry import build_model
+from tests.test_reduced import EX1
+
+
+@functools.lru_cache(maxsize=None)
+def reduced(**overrides):
+    scene = flexdyn.load_scene(EX1, **{"output.plot": False, **overrides})
+    return scene, build_model(scene, "reduced", build_motion(scene))
+
+
+@functools.lru_cache(maxsize=None)
+def spin_up_states():
+    """The states of Example 1's spin-up 0-8 s (the peak stress is at 7.59 s), every step."""
+    scene, model = reduced()
+    states = []
+    flexdyn.run(scene.replace("time.end=8.0"), model="reduced", progress=False,
+                monitor=lambda system, state: states.append(state.q.copy()))
+    return np.array(states)
+
+
+def brute_largest(model, q):
+    """The largest nodal displacement of the full field ``Phi q``."""
+    return np.linalg.norm(model.solid.field(model.expand(q)), axis=1).max()
+
+
+def random_states(model, count, seed):
+    """Random ``eta`` scaled to tip displacements from 1e-4 to 0.3 of the length."""
+    rng = np.random.default_rng(seed)
+    Q = rng.standard_normal((count, model.ndof))
+    scale = np.geomspace(1e-4, 0.3, count) * model.size
+    return Q * (scale / np.array([brute_largest(model, q) for q in Q]))[:, None]
+
+
+def test_node_groups_partition_the_nodes():
+    x = np.random.default_rng(0).random((1000, 3)) * [10.0, 1.0, 0.1]
+    order, starts = node_groups(x, 30)
+    assert np.array_equal(np.sort(order), np.arange(1000))
+    assert np.diff(starts).max() <= 30 and starts[-1] == 1000
+
+
+@pytest.mark.parametrize("overrides", [{}, {"solid.clamp": "full", "reduced.modes": 2}])
+def test_largest_displacement_is_the_full_fields(overrides):
+    """Random states and the spin-up's: the grouped maximum is the node-by-node one."""
+    _, model = reduced(**overrides)
+    Q = random_states(model, 40, 1)
+    if not overrides:
+        Q = np.vstack([Q, spin_up_states()[::10]])
+    brute = np.array([brute_largest(model, q) for q in Q])
+    np.testing.assert_allclose(model.max_displacement_history(Q), brute, rtol=1e-13, atol=0)
+    assert model.max_displacement(Q[-1]) == pytest.approx(brute[-1], rel=1e-13)
+
+
+@pytest.mark.parametrize("overrides", [{}, {"terms.strain": "linear"}, {"solid.element": "tetp2", "solid.elements": 2}])
+def test_peak_stress_is_the_solids(overrides):
+    """One state at a time: the value and the position of ``SolidModel.peak_stress(Phi eta)``, with
+    the Green strain and the Cauchy stress, with the linear theory, on quadratic tetrahedra."""
+    _, model = reduced(**overrides)
+    for q in random_states(model, 6, 2)[:-1]:  # up to a tenth of the length: det F stays well away from 0
+        value, position = model.solid.peak_stress(model.expand(q))
+        fast = model.peak_stress(q)
+        assert fast[0] == pytest.approx(value, rel=1e-11)
+        np.testing.assert_array_equal(fast[1], position)
+
+
+def test_largest_peak_stress_of_a_block_is_the_brute_force_one():
+    """A block of the spin-up's states: the first state with the largest peak stress, its value and
+    position, as the solid finds them state by state; None when nothing exceeds the floor."""
+    _, model = reduced()
+    Q = spin_up_states()[::3]
+    peaks = [model.solid.peak_stress(model.expand(q)) for q in Q]
+    values = np.array([p[0] for p in peaks])
+    k = int(np.argmax(values))
+    found = model.largest_peak_stress(Q, 0.0)
+    assert found[0] == k and found[1] == pytest.approx(values[k], rel=1e-12)
+    np.testing.assert_array_equal(found[2], peaks[k][1])
+    assert model.largest_peak_stress(Q, values[k] * (1 + 1e-9)) is None
+    below = model.largest_peak_stress(Q[:k], 0.0)  # the states before the peak: their own largest
+    assert below[0] == int(np.argmax(values[:k]))
+
+
+def test_stress_bounds_hold():
+    """The bound of each state's largest recovered nodal stress is above its exact value, on the spin-up
+    and on random states (the fields far from the sampled ones)."""
+    _, model = reduced()
+    stress = model._stress
+    for Q in (spin_up_states()[::2], random_states(model, 30, 3)):
+        sigma, _ = stress._qp_stresses(Q)
+        exact = stress._nodal(sigma).max(axis=1)
+        assert np.all(stress._bounds(sigma) >= exact)
+
+
+@pytest.mark.slow
+def test_run_summary_is_the_python_loops():
+    """Example 1, 0-8 s: the compiled loop's summary (outputs over blocks of states) against the Python
+    loop's (the outputs state by state) and against the solid's functions on every output state."""
+    scene, _ = reduced()
+    scene = scene.replace("time.end=8.0", "output.every=2")
+    runs = {}
+    for compiled in (True, False):
+        states = []
+        result = flexdyn.run(scene, model="reduced", progress=False, compiled=compiled,
+                             monitor=lambda system, state: states.append((state.t, state.q.copy())))
+        runs[compiled] = result.summary, states
+    (fast, states), (python, _) = runs[True], runs[False]
+    assert fast["loop"] == "compiled" and python["loop"].startswith("python")
+    for key in ("max_displacement", "max_von_mises"):
+        assert fast[key] == pytest.approx(python[key], rel=1e-9)
+    assert fast["max_von_mises_at"]["t"] == python["max_von_mises_at"]["t"]
+    np.testing.assert_allclose(fast["max_von_mises_at"]["position"], python["max_von_mises_at"]["position"])
+    _, model = reduced()
+    recorded = states[::2]  # the initial state and every second step
+    peaks = [model.solid.peak_stress(model.expand(q)) for _, q in recorded]
+    k = int(np.argmax([p[0] for p in peaks]))
+    assert fast["max_von_mises"] == pytest.approx(peaks[k][0], rel=1e-9)
+    assert fast["max_von_mises_at"]["t"] == pytest.approx(recorded[k][0])
+    assert fast["max_displacement"] == pytest.approx(max(brute_largest(model, q) for _, q in states), rel=1e-9)
+
+
+def test_summary_records_the_reduction():
+    """The basis makeup in summary.json: ``reduced.modes`` vibration modes, the rest load vectors and
+    static derivatives, as many as the coordinates; the ECSW selection when used."""
+    scene, model = reduced(**{"solid.elements": 4, "reduced.modes": 2})
+    summary = flexdyn.run(scene.replace("time.end=0.05"), model="reduced", progress=False).summary
+    reduction = summary["reduction"]
+    assert reduction["kinds"]["mode"] == 2 and sum(reduction["kinds"].values()) == summary["dofs"]
+    assert reduction["derivatives"] == "static" and reduction["speed"] == 0.0 and reduction["ecsw"] is None
+    hyper = flexdyn.run(scene.replace("time.end=0.05", 'reduced.quadrature="ecsw"'), model="reduced",
+                        progress=False).summary["reduction"]["ecsw"]
+    assert hyper["of"] == 4 and 0 < hyper["elements"] <= 4
