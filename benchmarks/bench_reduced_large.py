@@ -1,6 +1,6 @@
 """The reduced solid on meshes of 10^5 unknowns and more (issue 14: offline <= 5 min, 0-20 s <= 5 s).
 
-    python benchmarks/bench_reduced_large.py [--levels 160x6x6] [--modes 4]
+    python benchmarks/bench_reduced_large.py [--levels 160x6x6] [--modes 4] [--file F.npz] [--no-stress]
 
 Each level is Example 1's beam refined (Hex2, the scene's sliding clamp): ``N x A x A`` is N elements along and
 A x A across the section.  For each level, in a fresh subprocess (so that its peak memory is its
@@ -16,16 +16,19 @@ own), the reduced model of Example 1's spin-up (``reduced.derivatives = "static"
 - tensors: the exact SVK tensors (:func:`flexdyn.models.reduced.tensors.project`);
 - rest: the inertia operators, probes and gradients of the reduced model, and saving.
 
-Each stage is given as wall seconds (CPU seconds of this process, all threads).
+Each stage is given as wall seconds (CPU seconds of this process, all threads).  With ``--file`` (one
+level) a file that exists is reused (no build: the stages are not printed) and a new one is kept.
 
 Then Example 1 (0-20 s) runs on the saved file (``reduced.file``; the run's set-up rebuilds the solid
-to check the fingerprint): the loop's wall time (summary wall_s - setup_s), the whole run's CPU time,
-and the peak tip v.  The run leaves out the per-step peak stress (``ReducedModel.stress_measure`` set
-to None in this process): ``run`` evaluates it on the expanded full field at every step (quadrature
-points and the L2-recovered nodal stresses, one sparse solve), which dominates a reduced run on a
-large mesh; its cost per step is timed separately (the best of three ``model.peak_stress`` calls),
-and so is the largest nodal displacement on the full field (``model.max_displacement``), which the
-loop does evaluate every step.
+to check the fingerprint) twice: as the user gets it (the history, the largest nodal displacement of
+the full field and the solid's peak stress, quadrature points and L2-recovered nodes, at every
+output step), and without the peak stress (``ReducedModel.stress_measure`` set to None; ``--no-stress``
+runs only this one).  For each: the loop's wall time (summary wall_s - setup_s) and the run's CPU
+time.  Per state, timed apart (the best of three): the quadrature-point stresses of one state
+(``PeakStress._qp_stresses``), the nodal recovery of one state (``PeakStress._nodal``, one sparse
+solve), the largest displacement of a block of 1000 states per state (``max_displacement_history``),
+and the same two outputs by the full solid on the expanded field (``SolidModel.peak_stress``, the
+node-by-node largest ``|u|``), what the run cost per step before.
 
 Outside references: the first bending frequency of the reduced model at rest against
 Euler-Bernoulli, ``1.8751^2 sqrt(EI / (rho A L^4))`` (shear and the 3D section make it slightly
@@ -72,19 +75,15 @@ class Stopwatch:
         setattr(module, name, timed)
 
 
-def one(level, modes):
-    """Build, save and run one level; returns the row as a dict."""
+def build(level, modes, overrides, out):
+    """Build and save one level's reduced model to ``out``; returns the stages, the build's wall and CPU
+    seconds and its peak RSS (GB)."""
     import flexdyn
     from flexdyn.kinematics.scene_motion import build_motion
     from flexdyn.models.reduced import basis, model as reduced_model
     from flexdyn.models.reduced.store import save
     from flexdyn.models.registry import build_model
 
-    n, a, b = (int(x) for x in level.split("x"))
-    assert a == b, "square sections: elements across x elements across"
-    out = Path(tempfile.mkdtemp(prefix="bench_reduced_large_")) / "model.npz"
-    overrides = [f"solid.elements={n}", f"solid.section_elements={a}", "output.plot=false",
-                 f"reduced.modes={modes}", 'reduced.derivatives="static"']
     scene = flexdyn.load_scene(SCENE, overrides=overrides)
     watch = Stopwatch()
     watch.wrap(basis, "factorize", "LU")
@@ -108,64 +107,110 @@ def one(level, modes):
                  "rest": s["reduced"] - s["basis"] - s["tensors"]}
         for k, value in stage.items():
             stages.setdefault(k, []).append(value)
-    build_s = watch.seconds["solid"] + watch.seconds["reduced"]
-    build_cpu = watch.cpu["solid"] + watch.cpu["reduced"]
-    build_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
-    frequency, unknowns = float(model.basis.frequencies[0]), solid.ndof
-    eta = 0.01 * np.ones(model.ndof)
-    stress_s = min(timeit.repeat(lambda: model.peak_stress(eta), number=1, repeat=3))
-    largest_s = min(timeit.repeat(lambda: model.max_displacement(eta), number=20, repeat=3)) / 20
-    del model, solid
+    return {"stages": stages, "build_s": watch.seconds["solid"] + watch.seconds["reduced"],
+            "build_cpu_s": watch.cpu["solid"] + watch.cpu["reduced"],
+            "build_rss_gb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6}
+
+
+def best(f, number=1):
+    """The best of three timings of ``number`` calls of ``f``, per call (s)."""
+    return min(timeit.repeat(f, number=number, repeat=3)) / number
+
+
+def one(level, modes, file=None, stress=True):
+    """Build (or reuse ``file``), save and run one level; returns the row as a dict."""
+    import flexdyn
+    from flexdyn.kinematics.scene_motion import build_motion
+    from flexdyn.models.reduced import model as reduced_model
+    from flexdyn.models.registry import build_model
+
+    n, a, b = (int(x) for x in level.split("x"))
+    assert a == b, "square sections: elements across x elements across"
+    out = Path(file) if file else Path(tempfile.mkdtemp(prefix="bench_reduced_large_")) / "model.npz"
+    overrides = [f"solid.elements={n}", f"solid.section_elements={a}", "output.plot=false",
+                 f"reduced.modes={modes}", 'reduced.derivatives="static"']
+    row = build(level, modes, overrides, out) if not out.is_file() else {"stages": None}
     run_scene = flexdyn.load_scene(SCENE, overrides=overrides + [f'reduced.file="{out}"'])
-    reduced_model.ReducedModel.stress_measure = None  # no per-step peak stress in the run (its cost: stress_s)
-    cpu = time.process_time()
-    result = flexdyn.run(run_scene, model="reduced", progress=False)
-    cpu = time.process_time() - cpu
+    model = build_model(run_scene, "reduced", build_motion(run_scene))
+    frequency, unknowns = float(model.basis.frequencies[0]), model.solid.ndof
+    eta = 0.01 * np.ones((1, model.ndof))
+    sigma = model._stress._qp_stresses(eta)[0]
+    block = np.repeat(eta, 1000, axis=0)
+    row.update(qp_s=best(lambda: model._stress._qp_stresses(eta)), recovery_s=best(lambda: model._stress._nodal(sigma)),
+               largest_s=best(lambda: model.max_displacement_history(block)) / len(block),
+               solid_stress_s=best(lambda: model.solid.peak_stress(model.expand(eta[0]))),
+               solid_largest_s=best(lambda: np.linalg.norm(model.solid.field(model.expand(eta[0])), axis=1).max(), 5))
+    del model
+    runs = {}
+    for with_stress in (True, False) if stress else (False,):
+        if not with_stress:
+            reduced_model.ReducedModel.stress_measure = None  # no peak stress in the run
+        cpu = time.process_time()
+        result = flexdyn.run(run_scene, model="reduced", progress=False)
+        runs[with_stress] = result, time.process_time() - cpu
+    result = runs[False][0]
     summary = result.summary
     v = result.probes["tip"][:, 1]
     i = int(np.argmin(v))
-    body = scene.body
-    ei, rho_a = scene.material.young * body.inertia, scene.material.density * body.area
+    body = run_scene.body
+    ei, rho_a = run_scene.material.young * body.inertia, run_scene.material.density * body.area
     euler = 1.8751041 ** 2 * np.sqrt(ei / (rho_a * body.length ** 4))
-    os.remove(out)
-    out.parent.rmdir()
-    return {"level": level, "unknowns": unknowns, "N": summary["dofs"],
-            "stages": stages, "build_s": build_s, "build_cpu_s": build_cpu, "build_rss_gb": build_rss,
-            "rss_gb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6,
-            "run_setup_s": summary["setup_s"], "loop_s": summary["wall_s"] - summary["setup_s"], "run_cpu_s": cpu,
-            "status": summary["status"], "stress_s": stress_s, "largest_s": largest_s, "steps": len(result.t) - 1,
-            "peak": float(v[i]), "t_peak": float(result.t[i]),
-            "f1": frequency, "f1_euler": euler}
+    if not file:
+        os.remove(out)
+        out.parent.rmdir()
+    loops = {k: (r.summary["wall_s"] - r.summary["setup_s"], cpu) for k, (r, cpu) in runs.items()}
+    stressed = runs[True][0].summary if stress else {}
+    row.update({"level": level, "unknowns": unknowns, "N": summary["dofs"],
+                "rss_gb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6,
+                "run_setup_s": summary["setup_s"], "loops": {str(k): v for k, v in loops.items()},
+                "status": summary["status"], "steps": len(result.t) - 1,
+                "max_von_mises": stressed.get("max_von_mises"), "at": stressed.get("max_von_mises_at"),
+                "peak": float(v[i]), "t_peak": float(result.t[i]), "f1": frequency, "f1_euler": euler})
+    return row
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--levels", nargs="+", default=["160x6x6"])
     parser.add_argument("--modes", type=int, default=4)
+    parser.add_argument("--file", help="one level: reuse this saved model, or build and keep it here")
+    parser.add_argument("--no-stress", action="store_true", help="only the run without the peak stress")
     parser.add_argument("--one", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.one:
-        print(json.dumps(one(args.one, args.modes)))
+        print(json.dumps(one(args.one, args.modes, args.file, not args.no_stress)))
         return
+    assert not args.file or len(args.levels) == 1, "--file is for one level"
     print(f"# {SCENE} refined (Hex2, sliding clamp), reduced.modes = {args.modes}, derivatives static; "
           f"{platform.node()}, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the start")
     rows = []
     for level in args.levels:
-        done = subprocess.run([sys.executable, __file__, "--one", level, "--modes", str(args.modes)],
-                              capture_output=True, text=True, check=True)
+        command = [sys.executable, __file__, "--one", level, "--modes", str(args.modes)]
+        command += (["--file", args.file] if args.file else []) + (["--no-stress"] if args.no_stress else [])
+        done = subprocess.run(command, capture_output=True, text=True, check=True)
         rows.append(json.loads(done.stdout.strip().splitlines()[-1]))
         print(f"# {level} done, load average {os.getloadavg()[0]:.1f}", flush=True)
-    names = list(rows[0]["stages"])
-    print("| mesh | unknowns | N | " + " | ".join(f"{k} s" for k in names) + " | build s | build peak RSS GB "
-          "| run set-up s | loop 0-20 s (wall s) | peak stress s/step (steps) | max displacement ms/step "
-          "| run cpu s | peak RSS GB | peak tip v (m) | vs beam | f1 (rad/s) | vs Euler-Bernoulli | status |")
-    print("|---" * (len(names) + 17) + "|")
+    built = [r for r in rows if r["stages"]]
+    if built:
+        names = list(built[0]["stages"])
+        print("| mesh | unknowns | " + " | ".join(f"{k} s" for k in names) + " | build s | build peak RSS GB |")
+        print("|---" * (len(names) + 4) + "|")
+        for r in built:
+            stages = " | ".join("{:.1f} ({:.1f})".format(*r["stages"][k]) for k in names)
+            print(f"| {r['level']} | {r['unknowns']} | {stages} | {r['build_s']:.0f} ({r['build_cpu_s']:.0f}) "
+                  f"| {r['build_rss_gb']:.2f} |")
+    print("| mesh | unknowns | N | run set-up s | loop 0-20 s as run, wall s (run cpu s) | loop without the peak "
+          "stress, wall s (cpu s) | per state: qp stresses ms, recovery ms, largest displacement ms | before, per "
+          "state: solid peak_stress ms, largest displacement ms | max von Mises (Pa) at t | peak RSS GB "
+          "| peak tip v (m) | vs beam | f1 (rad/s) | vs Euler-Bernoulli | status |")
+    print("|---" * 15 + "|")
     for r in rows:
-        stages = " | ".join("{:.1f} ({:.1f})".format(*r["stages"][k]) for k in names)
-        print(f"| {r['level']} | {r['unknowns']} | {r['N']} | {stages} | {r['build_s']:.0f} ({r['build_cpu_s']:.0f}) "
-              f"| {r['build_rss_gb']:.2f} | {r['run_setup_s']:.1f} | {r['loop_s']:.2f} "
-              f"| {r['stress_s']:.3f} ({r['steps']}) | {1e3 * r['largest_s']:.2f} | {r['run_cpu_s']:.1f} "
-              f"| {r['rss_gb']:.2f} | {r['peak']:.5f} | {r['peak'] / BEAM_PEAK - 1:+.2%} "
+        loops = {k: f"{wall:.2f} ({cpu:.1f})" for k, (wall, cpu) in r["loops"].items()}
+        at = f"{r['max_von_mises']:.6e} at {r['at']['t']:g} s" if r["max_von_mises"] else "-"
+        print(f"| {r['level']} | {r['unknowns']} | {r['N']} | {r['run_setup_s']:.1f} | {loops.get('True', '-')} "
+              f"| {loops['False']} | {1e3 * r['qp_s']:.1f}, {1e3 * r['recovery_s']:.1f}, {1e3 * r['largest_s']:.3f} "
+              f"| {1e3 * r['solid_stress_s']:.0f}, {1e3 * r['solid_largest_s']:.2f} | {at} | {r['rss_gb']:.2f} "
+              f"| {r['peak']:.5f} | {r['peak'] / BEAM_PEAK - 1:+.2%} "
               f"| {r['f1']:.5f} | {r['f1'] / r['f1_euler'] - 1:+.3%} | {r['status']} |")
     print(f"# load average at the end {os.getloadavg()[0]:.1f}")
 

@@ -33,12 +33,14 @@ from ..solid.elasticity import pk2_stress, von_mises
 __all__ = ["LargestDisplacement", "PeakStress", "node_groups"]
 
 #: Doubles of the displacement gradients of the states evaluated at once by :class:`PeakStress`.
-CHUNK = 1 << 21
+CHUNK = 1 << 22
 #: Entries of the nodal recovery operator ``P`` (nnodes x quadrature points) that :class:`PeakStress`
 #: keeps as a dense matrix (8 bytes each).
 DENSE = 1 << 22
 #: Stress fields of a block recovered exactly to bound the others (:meth:`PeakStress._bounds`).
 SAMPLES = 32
+#: At most this share of a block's fields are sampled (:meth:`PeakStress._bounds`).
+SAMPLED = 1 / 16
 #: States recovered at once once their bounds are sorted (:meth:`PeakStress.largest`).
 BATCH = 8
 #: The 6 components ``xx, yy, zz, yz, xz, xy`` of a symmetric 3 x 3 tensor in its row-major 9.
@@ -216,7 +218,8 @@ class PeakStress:
         fields have ``r = 0``; the others a small ``r`` when the fields change smoothly from row to row."""
         m = len(sigma)
         flat = sigma.reshape(m, -1)
-        Psi = np.linalg.qr(flat[np.unique(np.linspace(0, m - 1, min(m, SAMPLES)).astype(int))].T)[0]
+        samples = np.unique(np.linspace(0, m - 1, min(SAMPLES, max(1, int(m * SAMPLED)))).astype(int))
+        Psi = np.linalg.qr(flat[samples].T)[0]
         c = flat @ Psi
         rest = _von_mises((flat - c @ Psi.T).reshape(m, self.points, 6)).max(axis=1)
         recovered = (self.recovery @ Psi.T.reshape(-1, self.points, 6).transpose(1, 0, 2).reshape(self.points, -1))
