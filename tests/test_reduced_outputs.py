@@ -145,3 +145,17 @@ def test_summary_records_the_reduction():
     hyper = flexdyn.run(scene.replace("time.end=0.05", 'reduced.quadrature="ecsw"'), model="reduced",
                         progress=False).summary["reduction"]["ecsw"]
     assert hyper["of"] == 4 and 0 < hyper["elements"] <= 4
+
+
+def test_without_numba_the_same_outputs(monkeypatch):
+    """The numpy forms (no compiled kernels) give the compiled forms' values."""
+    from flexdyn.models.reduced import kernels
+
+    _, model = reduced()
+    Q = spin_up_states()[::20]
+    largest, peak = model.max_displacement_history(Q), model.largest_peak_stress(Q, 0.0)
+    for name in ("largest_in_groups", "stresses", "von_mises"):
+        monkeypatch.setattr(kernels, name, None)
+    np.testing.assert_allclose(model.max_displacement_history(Q), largest, rtol=1e-13)
+    slow = model.largest_peak_stress(Q, 0.0)
+    assert slow[0] == peak[0] and slow[1] == pytest.approx(peak[1], rel=1e-12)

@@ -191,7 +191,8 @@ class PeakStress:
             sigma, at_qp = self._qp_stresses(Q[i:i + self.chunk])
             points = at_qp.argmax(axis=1)
             at_qp = at_qp[np.arange(len(points)), points]
-            bounds = np.maximum(self._bounds(sigma), at_qp) if self.recovery is not None else np.full(len(points), np.inf)
+            bounded = self.recovery is not None and len(sigma) > BATCH  # else recovering them all is as cheap
+            bounds = np.maximum(self._bounds(sigma), at_qp) if bounded else np.full(len(points), np.inf)
             order = np.argsort(-bounds, kind="stable")
             for j in range(0, len(order), BATCH):
                 rows = np.sort(order[j:j + BATCH])
