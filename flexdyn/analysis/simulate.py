@@ -156,16 +156,9 @@ def _peak_stress(system, summary, t, q):
 
 
 def _peak_stress_rows(system, summary, t, Q):
-    """:func:`_peak_stress` for the rows of ``Q`` at the times ``t`` in turn: one call of the model's
-    ``largest_peak_stress(Q, above)`` (all rows at once) when it has one."""
-    if "max_von_mises" not in summary:
-        return
-    largest = getattr(system, "largest_peak_stress", None)
-    if largest is None:
-        for ti, q in zip(t, Q):
-            _peak_stress(system, summary, ti, q)
-        return
-    found = largest(Q, summary["max_von_mises"])
+    """:func:`_peak_stress` for the rows of ``Q`` at the times ``t`` in turn, in one call of the model's
+    ``largest_peak_stress`` (:meth:`flexdyn.models.protocol.VectorSpaceDefaults.largest_peak_stress`)."""
+    found = system.largest_peak_stress(Q, summary["max_von_mises"]) if "max_von_mises" in summary else None
     if found is not None:
         _raise_peak(summary, t[found[0]], *found[1:])
 
@@ -332,7 +325,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         "integrator": scheme.describe(),
         "motion": motion.describe(),
         "max_displacement": 0.0,
-        **({"reduction": system.reduction} if hasattr(system, "reduction") else {}),
+        **({"reduction": system.reduction} if model == "reduced" else {}),
         **({"max_von_mises": 0.0, "max_von_mises_at": None, "stress_measure": system.stress_measure}
            if system.stress_measure is not None else {}),
         "parameters": scene.to_dict(),

@@ -191,6 +191,17 @@ class VectorSpaceDefaults:
         """No stresses."""
         return None
 
+    def largest_peak_stress(self, Q, above):
+        """``(k, value, position)`` of the first row of ``Q`` (m, ndof) whose :meth:`peak_stress` is the
+        largest of the rows, if that exceeds ``above`` (Pa); else None: what the compiled loop's run asks
+        of each block of output states.  Row by row here; a model may take the rows at once."""
+        found = None
+        for k, q in enumerate(Q):
+            peak = self.peak_stress(q)
+            if peak is not None and peak[0] > above:
+                above, found = peak[0], (k, peak[0], peak[1])
+        return found
+
     def compiled_kernel(self):
         """No compiled kernel: the Python loop."""
         return f"{type(self).__name__} has no compiled kernel"
