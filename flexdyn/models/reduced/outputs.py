@@ -220,12 +220,14 @@ class PeakStress:
         m = len(sigma)
         flat = sigma.reshape(m, -1)
         samples = np.unique(np.linspace(0, m - 1, min(SAMPLES, max(1, int(m * SAMPLED)))).astype(int))
-        Psi = np.linalg.qr(flat[samples].T)[0]
+        Psi = np.linalg.qr(flat[samples].T)[0]  # (points x 6, r)
+        r = Psi.shape[1]
         c = flat @ Psi
         rest = _von_mises((flat - c @ Psi.T).reshape(m, self.points, 6)).max(axis=1)
-        recovered = (self.recovery @ Psi.T.reshape(-1, self.points, 6).transpose(1, 0, 2).reshape(self.points, -1))
-        linear = c @ recovered.reshape(-1, len(Psi.T), 6).transpose(1, 0, 2).reshape(len(Psi.T), -1)
-        return (_von_mises(linear.reshape(m, -1, 6)).max(axis=1) + self.norm * rest) * (1.0 + MARGIN)
+        by_point = np.moveaxis(Psi.reshape(self.points, 6, r), 2, 1).reshape(self.points, r * 6)
+        recovered = np.moveaxis((self.recovery @ by_point).reshape(-1, r, 6), 1, 0).reshape(r, -1)  # P Psi, by column
+        linear = (c @ recovered).reshape(m, -1, 6)
+        return (_von_mises(linear).max(axis=1) + self.norm * rest) * (1.0 + MARGIN)
 
     def __call__(self, q):
         """``(value, position)`` of one state, :meth:`SolidModel.peak_stress`'s result."""
