@@ -118,18 +118,18 @@ def pack(spin_parameters, mass, coriolis, on_rate2, on_acceleration, h_rate2, h_
 def _largest_in_groups(Q, fields, starts, representatives, radii, out):
     """``out[k]``: the largest nodal ``|u|`` of ``u = fields Q[k]`` (``fields`` (nnodes, 3, N), nodes in
     groups ``starts[g]:starts[g + 1]``), exactly, skipping the groups whose bound
-    ``|u_r| + radii[g] |Q[k]|`` (``r = representatives[g]``) does not exceed the largest value found
-    (:class:`flexdyn.models.reduced.outputs.LargestDisplacement`); the groups in order of their bounds."""
+    ``|u_r| + sum_j radii[g, j] |Q[k, j]|`` (``r = representatives[g]``) does not exceed the largest value
+    found (:class:`flexdyn.models.reduced.outputs.LargestDisplacement`); the groups in order of their bounds."""
     groups, n = starts.size - 1, Q.shape[1]
     bounds = np.empty(groups)
     for k in range(Q.shape[0]):
         q = Q[k]
-        size = np.sqrt(np.dot(q, q))
+        size = np.abs(q)
         largest = 0.0
         for g in range(groups):
             value = _magnitude(fields[representatives[g]], q, n)
             largest = max(largest, value)
-            bounds[g] = value + radii[g] * size
+            bounds[g] = value + np.dot(radii[g], size)
         for g in np.argsort(-bounds):
             if bounds[g] <= largest:
                 break
@@ -204,7 +204,7 @@ if available:
 
     evaluate = njit(KERNEL, cache=True, nogil=True)(_evaluate)
     _magnitude = njit(cache=True, nogil=True)(_magnitude)
-    largest_in_groups = njit("void(float64[:, ::1], float64[:, :, ::1], int64[::1], int64[::1], float64[::1], "
+    largest_in_groups = njit("void(float64[:, ::1], float64[:, :, ::1], int64[::1], int64[::1], float64[:, ::1], "
                              "float64[::1])", cache=True, nogil=True)(_largest_in_groups)
     stresses = njit("void(float64[:, ::1], float64, float64, boolean, float64[:, ::1], float64[::1])", cache=True,
                     nogil=True)(_stresses)

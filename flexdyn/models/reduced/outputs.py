@@ -9,11 +9,13 @@ round-off), not on a sample of nodes or steps:
 
 - :class:`LargestDisplacement` bounds groups of nearby nodes.  With ``X_i`` the
   3 x N block of node ``i`` in the basis and ``r`` the representative node of
-  its group, ``|X_i eta| <= |X_r eta| + rho |eta|``, ``rho = max_i ||X_i -
-  X_r||_2`` over the group; a group whose bound does not exceed the largest
-  value found is skipped without evaluating its nodes.  On a body that moves
-  nearly rigidly over short distances (a beam's sections, a blade's chords)
-  ``rho`` is small and a step evaluates the representatives and one or two groups.
+  its group, ``|X_i eta| <= |X_r eta| + sum_j rho_j |eta_j|``, ``rho_j = max_i
+  |X_ij - X_rj|`` over the group (column ``j``: basis vector ``j`` at the node);
+  a group whose bound does not exceed the largest value found is skipped without
+  evaluating its nodes.  On a body that moves nearly rigidly over short distances
+  (a beam's sections, a blade's chords) the vectors that carry the displacement
+  change little within a group, and a step evaluates the representatives and a
+  few groups.
 - :class:`PeakStress` is :meth:`flexdyn.models.solid.SolidModel.peak_stress` for
   a block of states: the displacement gradients at the quadrature points are one
   product ``G eta`` of precomputed gradients of the basis (``G`` (9 points, N)),
@@ -66,11 +68,6 @@ def node_groups(positions, size):
     return np.concatenate(done), np.cumsum([0] + [g.size for g in done])
 
 
-def _spectral_norms(A):
-    """``||A_i||_2`` of each (3, N) block of ``A`` (n, 3, N)."""
-    return np.sqrt(np.maximum(np.linalg.eigvalsh(A @ np.swapaxes(A, 1, 2))[:, -1], 0.0))
-
-
 class LargestDisplacement:
     """The largest nodal displacement ``max_i |X_i eta|`` of the expanded field, for many states at once.
 
@@ -91,13 +88,13 @@ class LargestDisplacement:
         order, starts = node_groups(positions, size)
         X = np.ascontiguousarray(fields[order])
         representatives = np.empty(starts.size - 1, dtype=np.int64)
-        radii = np.empty(starts.size - 1)
+        radii = np.empty((starts.size - 1, X.shape[2]))  # rho_j of each group
         for g in range(starts.size - 1):  # the member nearest the group's centre represents it
             members = slice(starts[g], starts[g + 1])
             x = positions[order[members]]
             r = starts[g] + int(np.argmin(((x - x.mean(axis=0)) ** 2).sum(axis=1)))
             representatives[g] = r
-            radii[g] = _spectral_norms(X[members] - X[r]).max()
+            radii[g] = np.linalg.norm(X[members] - X[r], axis=1).max(axis=0)
         self.fields, self.starts, self.representatives = X, starts.astype(np.int64), representatives
         self.radii = radii * (1.0 + MARGIN)
 
