@@ -24,11 +24,12 @@ to check the fingerprint) twice: as the user gets it (the history, the largest n
 the full field and the solid's peak stress, quadrature points and L2-recovered nodes, at every
 output step), and without the peak stress (``ReducedModel.stress_measure`` set to None; ``--no-stress``
 runs only this one).  For each: the loop's wall time (summary wall_s - setup_s) and the run's CPU
-time.  Per state, timed apart (the best of three): the quadrature-point stresses of one state
-(``PeakStress._qp_stresses``), the nodal recovery of one state (``PeakStress._nodal``, one sparse
-solve), the largest displacement of a block of 1000 states per state (``max_displacement_history``),
-and the same two outputs by the full solid on the expanded field (``SolidModel.peak_stress``, the
-node-by-node largest ``|u|``), what the run cost per step before.
+time.  Per state, timed apart (the best of three) on the run's states (the compiled loop's, 0-20 s): the
+quadrature-point stresses of one state (``PeakStress._qp_stresses``), the nodal recovery of one state
+(``PeakStress._nodal``, one sparse solve), the largest displacement of all the run's states per state
+(``max_displacement_history``), and the same two outputs by the full solid on the expanded field
+(``SolidModel.peak_stress``, the node-by-node largest ``|u|``), what the run cost per step before; one
+state is the one farthest from rest.
 
 Outside references: the first bending frequency of the reduced model at rest against
 Euler-Bernoulli, ``1.8751^2 sqrt(EI / (rho A L^4))`` (shear and the 3D section make it slightly
@@ -123,6 +124,9 @@ def one(level, modes, file=None, stress=True):
     from flexdyn.kinematics.scene_motion import build_motion
     from flexdyn.models.reduced import model as reduced_model
     from flexdyn.models.registry import build_model
+    from flexdyn.solvers import newton
+    from flexdyn.solvers.blocks import integrate_blocks
+    from flexdyn.solvers.integrator import Scheme
 
     n, a, b = (int(x) for x in level.split("x"))
     assert a == b, "square sections: elements across x elements across"
@@ -133,9 +137,13 @@ def one(level, modes, file=None, stress=True):
     run_scene = flexdyn.load_scene(SCENE, overrides=overrides + [f'reduced.file="{out}"'])
     model = build_model(run_scene, "reduced", build_motion(run_scene))
     frequency, unknowns = float(model.basis.frequencies[0]), model.solid.ndof
-    eta = 0.01 * np.ones((1, model.ndof))
+    q0, v0 = model.initial_state()
+    states = np.concatenate([b.q for b in integrate_blocks(model, Scheme.from_scene(run_scene.integrator), q0, v0, 0.0,
+                                                           run_scene.time.end, run_scene.time.step,
+                                                           weights=newton.weights(model.coordinate_scales))])
+    eta = states[np.argmax(np.abs(states).sum(axis=1))][None]  # the state farthest from rest
     sigma = model._stress._qp_stresses(eta)[0]
-    block = np.repeat(eta, 1000, axis=0)
+    block = states
     row.update(qp_s=best(lambda: model._stress._qp_stresses(eta)), recovery_s=best(lambda: model._stress._nodal(sigma)),
                largest_s=best(lambda: model.max_displacement_history(block)) / len(block),
                solid_stress_s=best(lambda: model.solid.peak_stress(model.expand(eta[0]))),
