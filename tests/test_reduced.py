@@ -278,6 +278,7 @@ def test_a_saved_model_is_the_built_one(scene_copy, tmp_path):
     built = build_model(scene, "reduced", build_motion(scene))
     loaded = build_model(scene.replace(f'reduced.file="{path}"'), "reduced", build_motion(scene))
     assert loaded.basis.kinds == built.basis.kinds
+    assert loaded.reduction == {**built.reduction, "file": str(path)}  # the recipe and ECSW choice kept
     rng = np.random.default_rng(6)
     q, v, a = rng.standard_normal((3, built.ndof))
     for x, y in zip(built.evaluate(1.0, q, v, a, 0.2, 0.3, 1.0), loaded.evaluate(1.0, q, v, a, 0.2, 0.3, 1.0)):

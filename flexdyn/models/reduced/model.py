@@ -20,8 +20,9 @@ and the residual is
 with the mass ``sum_c G_cc = I`` (the basis is mass-orthonormal) and ``f`` the exact
 projection of the SVK force (:mod:`flexdyn.models.reduced.tensors`).  The
 outputs are those of the full solid on the expanded field ``Phi eta``: probes,
-the largest displacement, the inverted-element test and the VTK fields with
-strains and stresses.  About a fixed axis with a compiled rate law the model
+the largest displacement, the inverted-element test, the peak stress and the VTK
+fields with strains and stresses; the largest displacement and the peak stress
+of many states at once, exactly (:mod:`flexdyn.models.reduced.outputs`).  About a fixed axis with a compiled rate law the model
 steps on the compiled time loop (:mod:`flexdyn.models.reduced.kernels`).
 """
 
