@@ -40,7 +40,7 @@ CHUNK = 1 << 22
 #: keeps as a dense matrix (8 bytes each).
 DENSE = 1 << 22
 #: Stress fields of a block recovered exactly to bound the others (:meth:`PeakStress._bounds`).
-SAMPLES = 32
+SAMPLES = 16
 #: At most this share of a block's fields are sampled (:meth:`PeakStress._bounds`).
 SAMPLED = 1 / 16
 #: States recovered at once once their bounds are sorted (:meth:`PeakStress.largest`).
