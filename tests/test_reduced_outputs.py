@@ -9,6 +9,7 @@ the same value, the same position, the same first state of a block; and a run's 
 """
 
 import functools
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,7 +18,8 @@ import flexdyn
 from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.reduced.outputs import node_groups
 from flexdyn.models.registry import build_model
-from tests.test_reduced import EX1
+
+EX1 = str(Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex1.toml")
 
 
 @functools.lru_cache(maxsize=None)
