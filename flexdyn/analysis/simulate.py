@@ -151,21 +151,21 @@ def _peak_stress(system, summary, t, q):
     """Raise ``max_von_mises`` (Pa) and ``max_von_mises_at`` (t, and the undeformed position in the body
     frame) of ``summary`` to the model's peak stress at ``q``, if it is larger (models with a ``stress_measure``)."""
     peak = system.peak_stress(q) if "max_von_mises" in summary else None
-    if peak is not None:
+    if peak is not None and peak[0] > summary["max_von_mises"]:
         _raise_peak(summary, t, *peak)
 
 
-def _peak_stress_history(system, summary, t, Q):
-    """:func:`_peak_stress` over the rows of ``Q`` at the times ``t`` (a block's output steps) at once."""
-    peak = system.peak_stress_history(Q) if "max_von_mises" in summary and len(Q) else None
-    if peak is not None:
-        _raise_peak(summary, t[peak[0]], *peak[1:])
+def _peak_stress_rows(system, summary, t, Q):
+    """:func:`_peak_stress` for the rows of ``Q`` at the times ``t`` in turn, in one call of the model's
+    ``largest_peak_stress`` (:meth:`flexdyn.models.protocol.VectorSpaceDefaults.largest_peak_stress`)."""
+    found = system.largest_peak_stress(Q, summary["max_von_mises"]) if "max_von_mises" in summary else None
+    if found is not None:
+        _raise_peak(summary, t[found[0]], *found[1:])
 
 
 def _raise_peak(summary, t, value, position):
-    if value > summary["max_von_mises"]:
-        summary["max_von_mises"] = value
-        summary["max_von_mises_at"] = {"t": float(t), "position": [float(x) for x in position]}
+    summary["max_von_mises"] = value
+    summary["max_von_mises_at"] = {"t": float(t), "position": [float(x) for x in position]}
 
 
 def _python_loop_reason(system, scene, scheme, compiled):
@@ -209,7 +209,7 @@ def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar,
         states = block.states[:end][keep]
         if rigid_writer:
             rigid_writer.write_rows(t, [system.rigid_history(*row) for row in zip(t, states[:, 0], states[:, 1])])
-        _peak_stress_history(system, summary, t, states[:, 0])
+        _peak_stress_rows(system, summary, t, states[:, 0])
         if vtk:
             series, cadence, vtk_every, points = vtk
             for i in range(end):
@@ -325,6 +325,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         "integrator": scheme.describe(),
         "motion": motion.describe(),
         "max_displacement": 0.0,
+        **({"reduction": system.reduction} if model == "reduced" else {}),
         **({"max_von_mises": 0.0, "max_von_mises_at": None, "stress_measure": system.stress_measure}
            if system.stress_measure is not None else {}),
         "parameters": scene.to_dict(),

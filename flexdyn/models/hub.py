@@ -231,8 +231,8 @@ class HubBeamModel(VectorSpaceDefaults):
     def peak_stress(self, q):
         return self.beam.peak_stress(self._split(q)[0])
 
-    def peak_stress_history(self, Q):
-        return self.beam.peak_stress_history(Q[:, :-1])
+    def largest_peak_stress(self, Q, above):
+        return self.beam.largest_peak_stress(Q[:, :-1], above)
 
     @property
     def stress_measure(self):

@@ -191,15 +191,16 @@ class VectorSpaceDefaults:
         """No stresses."""
         return None
 
-    def peak_stress_history(self, Q):
-        """``(i, value, position)`` of the largest :meth:`peak_stress` over the rows of ``Q`` (m, ndof)
-        (the first row of it), or None without stresses: what the compiled loop's run records of each
-        block of steps.  Row by row here; a model may bound the rows first."""
-        peaks = [self.peak_stress(q) for q in Q]
-        if not peaks or peaks[0] is None:
-            return None
-        i = int(np.argmax([value for value, _ in peaks]))
-        return i, *peaks[i]
+    def largest_peak_stress(self, Q, above):
+        """``(k, value, position)`` of the first row of ``Q`` (m, ndof) whose :meth:`peak_stress` is the
+        largest of the rows, if that exceeds ``above`` (Pa); else None: what the compiled loop's run asks
+        of each block of output states.  Row by row here; a model may take the rows at once."""
+        found = None
+        for k, q in enumerate(Q):
+            peak = self.peak_stress(q)
+            if peak is not None and peak[0] > above:
+                above, found = peak[0], (k, peak[0], peak[1])
+        return found
 
     def compiled_kernel(self):
         """No compiled kernel: the Python loop."""

@@ -122,7 +122,7 @@ def serial_blas():
 
     For products of a few million operations among compiled code: BLAS splits them over threads that
     then wait for the cores the loop needs, and spin while they wait.  Example 1's beam, the section
-    strains of a block of 2000 steps (``BeamModel.peak_stress_history``): 0.19 s wall and 0.10 s CPU
+    strains of a block of 2000 steps (``BeamModel.largest_peak_stress``): 0.19 s wall and 0.10 s CPU
     for the whole run with OpenBLAS's two threads, 0.097 s and 0.050 s with one (2 cores, load 3).
     """
     if not _blas:

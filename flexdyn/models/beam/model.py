@@ -515,19 +515,20 @@ class BeamModel(DisplacementCoordinates):
         (x, y, 0))``, the undeformed position in the body frame (m), at the VTK points (``s`` from
         the root, which it includes, to the tip) and 21 heights across the depth; None for a section
         of no known depth."""
-        peak = self.peak_stress_history(np.asarray(q)[None])
+        peak = self.largest_peak_stress(np.asarray(q)[None], -np.inf)
         return None if peak is None else peak[1:]
 
-    def peak_stress_history(self, Q):
+    def largest_peak_stress(self, Q, above):
         """:meth:`peak_stress` over the rows of ``Q`` (m, ndof): ``(row, value, position)`` of the
-        largest (its first row when several have it), or None for a section of no known depth.
+        largest (its first row when several have it) if it exceeds ``above`` (Pa), else None (also
+        for a section of no known depth).
 
         At a point of the centre line the von Mises stress over the depth is at least its extreme
         fibres' ``|S_xx(+-c)|`` (the shear stress is zero there) and at most ``sqrt(S_xx(+-c)^2 +
         3 (1.5 V/A)^2)`` (``S_xx`` is linear in ``y``): only the points whose upper bound reaches
         the largest fibre stress of all rows are evaluated across the depth.
         """
-        if self.section.depth is None:
+        if self.section.depth is None or len(Q) == 0:
             return None
         if not hasattr(self, "_vtk"):
             self.vtk_geometry()
@@ -540,6 +541,8 @@ class BeamModel(DisplacementCoordinates):
         rows, points = np.nonzero(keep)
         vm = self.section_stresses(exx[keep], gamma[keep], curvature[keep])[-1]
         k, j = np.unravel_index(int(np.argmax(vm)), vm.shape)
+        if not vm[k, j] > above:
+            return None
         position = np.array([self._vtk_x[points[k]], c * self._DEPTH[j], 0.0])
         return int(rows[k]), float(vm[k, j]), position
 

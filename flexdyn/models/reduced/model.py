@@ -20,10 +20,13 @@ and the residual is
 with the mass ``sum_c G_cc = I`` (the basis is mass-orthonormal) and ``f`` the exact
 projection of the SVK force (:mod:`flexdyn.models.reduced.tensors`).  The
 outputs are those of the full solid on the expanded field ``Phi eta``: probes,
-the largest displacement, the inverted-element test and the VTK fields with
-strains and stresses.  About a fixed axis with a compiled rate law the model
+the largest displacement, the inverted-element test, the peak stress and the VTK
+fields with strains and stresses; the largest displacement and the peak stress
+of many states at once, exactly (:mod:`flexdyn.models.reduced.outputs`).  About a fixed axis with a compiled rate law the model
 steps on the compiled time loop (:mod:`flexdyn.models.reduced.kernels`).
 """
+
+from collections import Counter
 
 import numpy as np
 
@@ -36,6 +39,7 @@ from ..solid import SolidModel
 from . import kernels
 from .basis import build_basis
 from .ecsw import ecsw_kernel
+from .outputs import LargestDisplacement, PeakStress
 from .tensors import project
 
 __all__ = ["ReducedModel", "operators", "ORTHONORMAL"]
@@ -91,13 +95,15 @@ class ReducedModel(VectorSpaceDefaults):
         self.terms, self.probe_names = solid.terms, solid.probe_names
         self._on = set(self.terms)
         self._frame_key = None
-        self.basis = self.hyper = None  # what built the basis, and the ECSW selection (see build)
+        self.basis = self.hyper = self.recipe = None  # what built the basis, the ECSW selection, the recipe (see build)
+        self.file = None  # the saved model it was read from (flexdyn.models.reduced.store)
+        self._compiled = None  # (motion, compiled_kernel()'s result) of the last call
         self.warnings = list(solid.warnings) + list(warnings)
         self._probe = np.column_stack([solid.probe(Phi[:, j]).ravel() for j in range(self.ndof)])
         H = np.stack([solid.kernel.displacement_gradient(self.fields[..., j]) for j in range(self.ndof)], axis=-1)
-        self._gradients = np.ascontiguousarray(H.reshape(-1, 9, n).transpose(1, 0, 2)).reshape(-1, n)  # (9 points, N)
-        self._nodal = self.fields.reshape(-1, n)  # (3 nnodes, N)
         self._gradient_norms = np.sqrt((H**2).sum(axis=(2, 3))).reshape(-1, n).max(axis=0)  # max_points |H_j|_F
+        self._stress = PeakStress(solid, H)  # the full-field outputs over blocks of states
+        self._largest = LargestDisplacement(self.fields, solid.X)
 
     @classmethod
     def build(cls, solid, modes, derivatives="static", speed=0.0, warnings=(), quadrature="exact"):
@@ -112,6 +118,7 @@ class ReducedModel(VectorSpaceDefaults):
             elastic = project(weighted, fields)
         model = cls(solid, basis.vectors, elastic, warnings=warnings)
         model.basis, model.hyper = basis, hyper
+        model.recipe = {"modes": int(modes), "derivatives": derivatives, "speed": float(speed), "quadrature": quadrature}
         return model
 
     @classmethod
@@ -171,7 +178,13 @@ class ReducedModel(VectorSpaceDefaults):
         """``(kernel, data, header)`` of :mod:`flexdyn.models.reduced.kernels` for the compiled time loop,
         or a sentence saying why this model steps on the Python loop: a motion without a compiled rate
         law (tables, callables, moving axes), and the frame loads (base translation, gravity), whose
-        body components turn with the attitude."""
+        body components turn with the attitude.  Kept for the model's motion: a run asks twice (which
+        loop, then the loop itself)."""
+        if self._compiled is None or self._compiled[0] is not self.motion:
+            self._compiled = (self.motion, self._compiled_kernel())
+        return self._compiled[1]
+
+    def _compiled_kernel(self):
         if kernels.evaluate is None:
             return "numba is not installed"
         parameters = self.motion.spin_parameters() if isinstance(self.motion, AxisSpin) else None
@@ -195,6 +208,16 @@ class ReducedModel(VectorSpaceDefaults):
 
     # -- what runs report -------------------------------------------------------------------
 
+    @property
+    def reduction(self):
+        """The reduction as a run's ``summary.json`` records it: the coordinates, the count of each kind of
+        basis vector (``mode``: vibration modes, ``load``: frame-load responses, ``steady``: the steady
+        state, ``derivative``: static derivatives), the recipe (``modes``, ``derivatives``, ``speed``
+        rad/s, ``quadrature``), the ECSW selection (``elements`` kept ``of`` all, the training
+        ``residual``) or None, and the saved file it came from or None (built for the run)."""
+        return {"coordinates": self.ndof, "kinds": dict(Counter(self.basis.kinds)) if self.basis else None,
+                **(self.recipe or {}), "ecsw": self.hyper, "file": self.file}
+
     def expand(self, q):
         """The solid's coordinates ``Phi q``."""
         return self.Phi @ q
@@ -209,17 +232,12 @@ class ReducedModel(VectorSpaceDefaults):
 
     def max_displacement(self, q):
         """Largest nodal displacement magnitude of the full field (m)."""
-        U = (self._nodal @ q).reshape(-1, 3)
-        return float(np.sqrt(np.max(np.einsum("ij,ij->i", U, U))))
+        return float(self._largest(np.asarray(q, dtype=float)[None])[0])
 
     def max_displacement_history(self, Q):
-        """:meth:`max_displacement` of each row of ``Q`` (m, ndof), shape (m,), node by node (no
-        (m, 3 nodes) array)."""
-        if kernels.largest_displacements is None:
-            return np.array([self.max_displacement(q) for q in Q])
-        out = np.empty(len(Q))
-        kernels.largest_displacements(np.asarray(Q, dtype=float), np.ascontiguousarray(self._nodal), out)
-        return out
+        """:meth:`max_displacement` of each row of ``Q`` (m, ndof), shape (m,): exact, the groups of nodes
+        that cannot hold the maximum skipped (:class:`flexdyn.models.reduced.outputs.LargestDisplacement`)."""
+        return self._largest(Q)
 
     #: None, or the solid's message that an element has turned inside out, from :meth:`smallest_jacobian`.
     check_state = SolidModel.check_state
@@ -245,9 +263,8 @@ class ReducedModel(VectorSpaceDefaults):
         bound = float(self._gradient_norms @ np.abs(q))
         if bound < PROVEN:
             return (1.0 - bound) ** 3
-        a, b, c = (self._gradients @ q).reshape(3, 3, -1) + np.eye(3)[:, :, None]  # the rows of F
-        det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
-        return float(det.min())
+        F = (self._stress.gradients @ q).reshape(-1, 3, 3) + np.eye(3)
+        return float(np.linalg.det(F).min())
 
     @property
     def size(self):
@@ -282,7 +299,13 @@ class ReducedModel(VectorSpaceDefaults):
 
     def peak_stress(self, q):
         """The solid's peak von Mises stress and where (:meth:`SolidModel.peak_stress`) on ``Phi q``."""
-        return self.solid.peak_stress(self.expand(q))
+        return self._stress(q)
+
+    def largest_peak_stress(self, Q, above):
+        """``(k, value, position)`` of the first row of ``Q`` (m, ndof) with the largest :meth:`peak_stress`,
+        if that exceeds ``above`` (Pa), else None: all rows at once
+        (:meth:`flexdyn.models.reduced.outputs.PeakStress.largest`)."""
+        return self._stress.largest(Q, above)
 
     def initial_state(self, shape="none", amplitude=0.0, t=0.0):
         """``(q0, v0)``: :meth:`initial_displacement` and zero velocities (the protocol's member)."""
