@@ -92,14 +92,71 @@ def test_gmres_refreshes_its_preconditioner_when_the_iterations_grow(solid):
 
 
 def test_auto_choice(monkeypatch):
-    """Dense LAPACK for dense tangents, SuperLU (minimum degree) for sparse ones of any size, installed
-    PARDISO or not."""
+    """Dense LAPACK for dense tangents; SuperLU for sparse ones, installed PARDISO or not: the minimum
+    degree ordering for the accurate solves (modes, equilibria: ``factorize``) at any size and for
+    time stepping (``make``) below ``LARGE`` unknowns, COLAMD for time stepping from there."""
     assert isinstance(linear.make("auto", np.eye(3)), linear.Dense)
     for installed in (True, False):
         if not installed:
             monkeypatch.setitem(sys.modules, "pypardiso", None)
-        chosen = linear.make("auto", sp.identity(10, format="csr"))
-        assert isinstance(chosen, linear.SuperLU) and chosen.ordering == "MMD_AT_PLUS_A"
+        for n, stepping in ((10, "MMD_AT_PLUS_A"), (linear.LARGE, "COLAMD")):
+            A = sp.identity(n, format="csr")
+            chosen = linear.make("auto", A)
+            assert isinstance(chosen, linear.SuperLU) and chosen.ordering == stepping
+            assert linear.factorize(A).ordering == "MMD_AT_PLUS_A"
+
+
+@pytest.mark.skipif(not _installed("pypardiso"), reason="pypardiso not installed")
+def test_pardiso_refactors_a_pattern_it_has_analysed(solid):
+    """A second matrix of the same pattern takes PARDISO's numerical phase only (the ordering kept):
+    its solve satisfies the new matrix, not the old one's factors."""
+    r, J = tangent(solid)
+    _, J2 = tangent(solid, 2 * STEP)
+    solver = linear.Pardiso().factorize(J)
+    pattern = solver.pattern
+    x = solver.factorize(J2).solve(r)
+    assert solver.pattern is pattern  # not analysed again
+    assert relative_residual(J2, x, r) < 1e-10 and relative_residual(J, x, r) > 1e-3
+
+
+def _block():
+    """A stubby clamped block (0.4 m x 39 mm x 39 mm, 10 x 2 x 2 Hex2, 1,500 unknowns) spinning at 4 rad/s,
+    its tangent at a random state and the model: multigrid's coarse levels matter on it."""
+    scene = flexdyn.load_scene(EX1, overrides=["solid.elements=10", "solid.section_elements=2", "body.length=0.4",
+                                               "probes.tip.s=0.4", 'solid.clamp="full"', 'motion.kind="constant"',
+                                               "motion.omega=4.0"])
+    model = build_model(scene, "solid", build_motion(scene))
+    q, v = np.random.default_rng(1).normal(scale=1e-5, size=(2, model.ndof))
+    r, J = model.evaluate(1.0, q, v, np.zeros_like(q), STEP ** 2 / 4, STEP / 2, 1.0)
+    return model, r, J
+
+
+@pytest.mark.skipif(not _installed("pyamg"), reason="pyamg not installed")
+def test_gmres_amg_reaches_the_direct_solution_with_the_rigid_body_modes():
+    """Smoothed aggregation on the rigid-body near-nullspace (two levels) preconditions GMRES to the
+    direct solve's solution; with the translations alone it does not converge in GMRES's iterations."""
+    model, r, J = _block()
+    modes = model.rigid_body_modes()
+    K = model.evaluate(1.0, 0 * r, 0 * r, 0 * r, 1.0, 0.0, 0.0)[1]
+    assert np.abs(K @ modes[:, 3:]).sum() < 1e-3 * np.abs(K @ np.random.default_rng(0).normal(size=(r.size, 3))).sum()
+    direct = linear.SuperLU().factorize(J).solve(r)
+    solver = linear.GMRES(rtol=1e-11, direct=linear.AMG(max_coarse=100), threshold=linear.AMG.THRESHOLD)
+    solver.near_nullspace(modes)
+    x = solver.factorize(J).solve(r)
+    assert len(solver.direct.hierarchy.levels) >= 2 and solver.stats.refreshes == 0
+    assert relative_residual(J, x, r) < 1e-11
+    np.testing.assert_allclose(x, direct, rtol=0, atol=1e-8 * np.abs(direct).max())
+    translations = linear.GMRES(direct=linear.AMG(max_coarse=100), threshold=linear.AMG.THRESHOLD).factorize(J)
+    with pytest.raises(np.linalg.LinAlgError, match="did not converge"):
+        translations.solve(r)
+
+
+def test_missing_pyamg_is_an_input_error(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pyamg", None)
+    code = main(["run", EX1, "--model", "solid", "--out", str(tmp_path), "--set", "time.end=0.02",
+                 "--set", "solid.elements=2", "--set", 'solver.linear="gmres-amg"'])
+    err = capsys.readouterr().err
+    assert code == 2 and "solver.linear" in err and "pip install" in err and "pyamg" in err
 
 
 def test_rcm_keeps_dense_rows_last():

@@ -291,6 +291,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     start = time.perf_counter()
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
+    if isinstance(solver, linear.LinearSolver) and hasattr(system, "rigid_body_modes"):
+        solver.near_nullspace(system.rigid_body_modes())  # AMG's coarse spaces; other back ends ignore it
     view = InertialView(scene, system, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)

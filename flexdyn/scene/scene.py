@@ -293,13 +293,17 @@ PARAMETERS = (
               "decreases."),
     Parameter("solver.linear", "str", "auto", "",
               "Linear solver of Newton's tangents and the initial accelerations: auto (dense LAPACK for "
-              "dense tangents, else SuperLU with the minimum degree ordering of A^T + A), dense, superlu, "
-              "superlu-colamd (factors the large solids 1.2-2.2x faster, less accurately on "
-              "ill-conditioned stiffnesses), pardiso (pip install 'flexdyn[pardiso]'), gmres (preconditioned with the kept "
-              "factors of an earlier tangent, refreshed when its iterations grow; Newton then takes a fresh "
-              "tangent each iteration), or gmres-symmetric (the same, preconditioned with PARDISO's "
-              "Cholesky factors of the tangent's symmetric part).",
-              choices=("auto", "dense", "superlu", "superlu-colamd", "pardiso", "gmres", "gmres-symmetric")),
+              "dense tangents, else SuperLU: with COLAMD from 10,000 unknowns, the minimum degree ordering "
+              "of A^T + A below; the modes always take the minimum degree ordering), dense, superlu "
+              "(minimum degree), superlu-colamd (factors the large solids 1.2-2.2x faster, less accurately "
+              "on ill-conditioned stiffnesses), pardiso (pip install 'flexdyn[pardiso]'), gmres "
+              "(preconditioned with the kept factors of an earlier tangent, refreshed when its iterations "
+              "grow; Newton then takes a fresh tangent each iteration), gmres-symmetric (the same, "
+              "preconditioned with PARDISO's Cholesky factors of the tangent's symmetric part) or gmres-amg "
+              "(the same, preconditioned with pyamg's smoothed aggregation on the solid's rigid-body modes; "
+              "no fill, but many iterations on slender meshes; pip install 'flexdyn[amg]').",
+              choices=("auto", "dense", "superlu", "superlu-colamd", "pardiso", "gmres", "gmres-symmetric",
+                       "gmres-amg")),
     Parameter("terms.strain", "str", "green", "",
               "Strain measure: Green (with geometric stiffening) or linear.", choices=("green", "linear")),
     Parameter("terms.drop", "list of str", (), "",

@@ -25,7 +25,10 @@ below :data:`flexdyn.solvers.linalg.SMALL` unknowns), ``superlu`` (scipy),
 GMRES, for the tangent is not symmetric through the Coriolis block,
 preconditioned with the kept factors of an earlier matrix and refactored when
 the iterations grow past a threshold; ``gmres-symmetric`` with PARDISO's
-factors of the symmetric part), and ``auto``: :func:`choose`.
+factors of the symmetric part, ``gmres-amg`` with pyamg's smoothed aggregation
+on the rigid-body modes, :class:`AMG`), and ``auto``: :func:`choose`, by the
+matrix's kind and size and by purpose (time stepping, :func:`make`, or the
+accurate solves of the modes and equilibria, :func:`factorize`).
 """
 
 import time
@@ -38,8 +41,8 @@ from scipy.linalg import lapack
 
 from . import linalg
 
-__all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "GMRES", "BACKENDS",
-           "NotInstalled", "make", "choose", "factorize"]
+__all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "AMG", "GMRES", "BACKENDS",
+           "NotInstalled", "LARGE", "make", "choose", "factorize"]
 
 
 class NotInstalled(ImportError):
@@ -92,6 +95,10 @@ class LinearSolver(ABC):
 
     def refresh(self):
         """Forget what is kept beyond the last matrix; the next :meth:`factorize` starts afresh."""
+
+    def near_nullspace(self, modes):
+        """Take ``modes`` (n, k), the vectors of small energy of the following matrices (a free
+        body's rigid-body modes), for a preconditioner that uses them (:class:`AMG`); others ignore them."""
 
     def summary(self):
         """``{"name": ..., "factorizations": ..., ...}`` for ``summary.json``."""
@@ -203,15 +210,33 @@ class Pardiso(LinearSolver):
         self.solver = pypardiso.PyPardisoSolver(mtype=self.MTYPE)
         for key, value in self.IPARM.items():
             self.solver.set_iparm(key, value)
+        self.pattern = None  #: (indptr, indices) of the matrix last analysed
 
     def _factorize(self, A):
         import pypardiso
 
         self.csr = sp.csr_matrix(A)
+        self.csr.sort_indices()
+        pattern = (self.csr.indptr, self.csr.indices)
+        same = self.pattern is not None and all(np.array_equal(a, b) for a, b in zip(pattern, self.pattern))
         try:
-            self.solver.factorize(self.csr)
+            if same:  # the ordering and symbolic factors of the first matrix serve: numerical phase only
+                self._numerical()
+            else:
+                self.solver.factorize(self.csr)  # analysis and numerical factorization (phase 12)
+                self.pattern = tuple(a.copy() for a in pattern)
         except pypardiso.pardiso_wrapper.PyPardisoError as exc:
+            self.pattern = None
             raise np.linalg.LinAlgError(f"singular tangent (PARDISO: {exc})") from exc
+
+    def _numerical(self):
+        """PARDISO's phase 22 on :attr:`csr` (pypardiso's factorize always reorders, 30-45 % of a
+        factorization at 162k unknowns); then marks it factorized for pypardiso's solve (phase 33)."""
+        s = self.solver
+        s._check_A(self.csr)
+        s.set_phase(22)
+        s._call_pardiso(self.csr, np.zeros((self.csr.shape[0], 1)))
+        s.factorized_A = s._hash_csr_matrix(self.csr) if self.csr.nnz > s.size_limit_storage else self.csr.copy()
 
     def _solve(self, b):
         x = self.solver.solve(self.csr, b)
@@ -255,6 +280,52 @@ class SymmetricPart(Pardiso):
 
     def _solve(self, b):
         return self.solver.solve(self.csr, b)
+
+
+class AMG(LinearSolver):
+    """pyamg's smoothed aggregation on the symmetric part ``(A + A^T)/2``: one V-cycle a solve, a
+    preconditioner for :class:`GMRES` (``solver.linear = "gmres-amg"``), not a solver.
+
+    The aggregates' coarse spaces span the near-nullspace vectors given by
+    :meth:`near_nullspace` (the solid's six rigid-body modes from its node
+    coordinates, three components a node), else the three translations of
+    node-major coordinates.  The hierarchy takes memory proportional to the
+    matrix (no fill), which is what lets it go where a factorization's fill does
+    not fit.
+    """
+
+    name = "amg"
+    #: GMRES iterations past which the hierarchy is rebuilt: a V-cycle preconditions far less than
+    #: a factorization (76 iterations to 1e-10 on a clamped block of 1,500 unknowns, tests/test_linear.py)
+    THRESHOLD = 150
+
+    def __init__(self, max_coarse=2000):
+        super().__init__()
+        try:
+            import pyamg  # noqa: F401
+        except ImportError as exc:
+            raise NotInstalled("the gmres-amg back end needs pyamg: pip install 'flexdyn[amg]' "
+                               "(or pip install pyamg)") from exc
+        self.max_coarse = max_coarse
+        self.modes = None
+
+    def near_nullspace(self, modes):
+        self.modes = np.asarray(modes, dtype=float)
+
+    def _factorize(self, A):
+        import pyamg
+
+        A = sp.csr_matrix(A)
+        n = A.shape[0]
+        B = self.modes
+        if B is None or B.shape[0] != n:  # the translations of node-major coordinates
+            B = np.kron(np.ones((n // 3, 1)), np.eye(3)) if n % 3 == 0 else np.ones((n, 1))
+        self.hierarchy = pyamg.smoothed_aggregation_solver(((A + A.T) * 0.5).tocsr(), B=B,
+                                                           max_coarse=self.max_coarse)
+        self.cycle = self.hierarchy.aspreconditioner(cycle="V")
+
+    def _solve(self, b):
+        return self.cycle.matvec(b)
 
 
 class GMRES(LinearSolver):
@@ -307,6 +378,10 @@ class GMRES(LinearSolver):
     def refresh(self):
         self.stale = True
 
+    def near_nullspace(self, modes):
+        if self.direct is not None:
+            self.direct.near_nullspace(modes)
+
     def _krylov(self, b):
         """GMRES from the preconditioned right-hand side; ``(x, converged, iterations)``."""
         from scipy.sparse.linalg import LinearOperator, gmres
@@ -350,22 +425,37 @@ class GMRES(LinearSolver):
 
 BACKENDS = {"dense": Dense, "superlu": SuperLU, "superlu-colamd": lambda: SuperLU("COLAMD"),
             "pardiso": Pardiso, "gmres": GMRES,
-            "gmres-symmetric": lambda: GMRES(direct=SymmetricPart())}
+            "gmres-symmetric": lambda: GMRES(direct=SymmetricPart()), "gmres-amg": lambda: GMRES(direct=AMG(), threshold=AMG.THRESHOLD)}
 
 
-def choose(A):
-    """The ``auto`` back end for a matrix like ``A``: :class:`Dense` for an ndarray, else :class:`SuperLU`.
+#: Unknowns from which ``auto`` factors the tangents of time stepping with COLAMD (:func:`make`).
+LARGE = 10_000
 
-    Measured on this machine (2 shared cores, AMD, MKL 2026), PARDISO factors Example 1's
-    refined beam 1.3-3.4 times faster than SuperLU's default at 162k unknowns (slower at 23.5k
-    and 78k) and solves 2-3 times slower, so modified Newton, several solves a factorization,
-    gains little or nothing from it; PARDISO stays an explicit choice (``solver.linear = "pardiso"``).
+
+def choose(A, stepping=False):
+    """The ``auto`` back end for a matrix like ``A``: :class:`Dense` for an ndarray, else :class:`SuperLU`,
+    with the minimum degree ordering of ``A^T + A`` unless ``stepping`` and ``A`` has :data:`LARGE`
+    unknowns or more, then COLAMD.
+
+    The purpose decides.  The modes, equilibria and reduced bases (:func:`factorize`) factor a
+    stiffness of condition number up to 5e11 and shift-invert about zero with it: COLAMD's
+    unsymmetric pivoting loses the digits that separate a slender solid's two equal bending
+    modes (tests/test_modes.py), the minimum degree ordering keeps its pivots on the diagonal.
+    Time stepping (:func:`make`, Newton's tangents ``M + cq K + cv C``) iterates to its tolerance
+    on whatever factors it has, and COLAMD factors Example 1's refined solid 1.2-2.2 times faster
+    from 23.5k unknowns on (benchmarks/RESULTS.md, the scale ladder).  PARDISO, when installed,
+    stays an explicit choice (``solver.linear = "pardiso"``): on this machine (2 shared cores)
+    it is not reliably faster than COLAMD at 162k unknowns and slower below.
     """
-    return SuperLU() if sp.issparse(A) else Dense()
+    if not sp.issparse(A):
+        return Dense()
+    return SuperLU("COLAMD") if stepping and A.shape[0] >= LARGE else SuperLU()
 
 
 def make(spec, A):
-    """A solver from a scene's ``solver.linear`` value (a name) or a :class:`LinearSolver` given as is.
+    """The solver of a time integration's tangents (``A``: one of them, or its mass matrix) from a
+    scene's ``solver.linear`` value (a name; ``auto``: :func:`choose` for stepping) or a
+    :class:`LinearSolver` given as is.
 
     Raises
     ------
@@ -377,7 +467,7 @@ def make(spec, A):
     if isinstance(spec, LinearSolver):
         return spec
     if spec in (None, "auto"):
-        return choose(A)
+        return choose(A, stepping=True)
     if spec not in BACKENDS:
         raise ValueError(f"unknown linear solver {spec!r}; expected auto or one of {', '.join(BACKENDS)}")
     return BACKENDS[spec]()

@@ -517,6 +517,19 @@ class SolidModel(DisplacementCoordinates):
         second = self.X.T @ (self.scalar_mass @ self.X)  # int rho x x^T dV
         return m, self.m1.sum(axis=0) / m, np.trace(second) * np.eye(3) - second
 
+    def rigid_body_modes(self):
+        """The six rigid-body displacement fields of the undeformed body on the free coordinates, (ndof, 6):
+        the translations along x, y, z, then the rotations ``e_k x (r0 - centroid)`` about them; the
+        near-nullspace of the stiffness that :class:`flexdyn.solvers.linear.AMG` builds its coarse spaces on."""
+        node, component = np.divmod(self._free, 3)
+        rows = np.arange(self._free.size)
+        x = self.X[node] - self.X.mean(axis=0)
+        modes = np.zeros((self._free.size, 6))
+        modes[rows, component] = 1.0
+        for k in range(3):
+            modes[:, 3 + k] = np.cross(np.eye(3)[k], x)[rows, component]
+        return modes
+
     @property
     def size(self):
         """The largest extent of the undeformed body (m): the default displacement bound."""
