@@ -1,7 +1,8 @@
 """Solid runs as the mesh grows: a ladder of Example 1's beam refined (Hex2, full clamp).
 
     python benchmarks/bench_scale.py [--levels 80x3x3 160x4x4 160x6x6] [--run 160x4x4] [--manoeuvre 20x1x1]
-                                     [--plot benchmarks/scale.png]
+                                     [--backends ...] [--memory-limit 14] [--plot benchmarks/scale.png]
+    python benchmarks/bench_scale.py --levels 400x10x10 --backends gmres-amg --run   # the 10^6 level
 
 For each level, in a fresh subprocess (so that its peak memory is its own): the
 set-up, one residual, one residual with its tangent (at the undeformed state,
@@ -16,7 +17,8 @@ back end, counting residual evaluations, tangents, solves and factorizations,
 and compares the wall time with the cost model
 ``residuals x residual + tangents x tangent + solves x solve + factorizations x factorization``.
 Back ends whose package is missing are left out; SuperLU is left out above
-``--superlu-limit`` unknowns (minutes a factorization).
+``--superlu-limit`` unknowns (minutes a factorization); a level whose process passes
+``--memory-limit`` GB resident is killed and reported so.  400x10x10 has 1,058,400 unknowns.
 """
 
 import argparse
@@ -31,7 +33,8 @@ import numpy as np
 
 SCENE = "examples/weng1992_ex1.toml"
 STEP = 0.01
-BACKENDS = ("superlu", "superlu-colamd", "superlu-rcm", "pardiso", "gmres-symmetric")  # superlu: MMD (the old default)
+BACKENDS = ("superlu", "superlu-colamd", "superlu-rcm", "pardiso", "gmres-symmetric", "gmres-amg")
+# superlu: MMD (the modes' ordering); superlu-colamd: auto's for stepping from linear.LARGE unknowns
 
 
 def peak_gb():
@@ -76,8 +79,8 @@ def timed(f):
     return out, time.perf_counter() - start
 
 
-def operations(level, superlu_limit):
-    """One level's costs (run in its own process)."""
+def operations(level, superlu_limit, backends=BACKENDS):
+    """One level's costs with each of ``backends`` (run in its own process)."""
     from flexdyn.kinematics.scene_motion import build_motion
     from flexdyn.models.registry import build_model
 
@@ -90,12 +93,16 @@ def operations(level, superlu_limit):
     b = np.random.default_rng(0).normal(size=model.ndof)
     out = {"level": level, "dofs": model.ndof, "nnz": J.nnz, "setup_s": setup, "residual_s": residual,
            "tangent_s": tangent, "backends": {}}
-    for name in BACKENDS:
+    for name in backends:
         if not installed(name) or (name.startswith("superlu") and model.ndof > superlu_limit):
             continue
         s = solver(name)
+        s.near_nullspace(model.rigid_body_modes())  # AMG's; the others ignore it
         _, factorize = timed(lambda: s.factorize(J))
-        x, solve = timed(lambda: s.solve(b))
+        try:
+            x, solve = timed(lambda: s.solve(b))
+        except np.linalg.LinAlgError:  # GMRES-AMG stalls on the slender meshes: recorded, not hidden
+            x, solve = np.full_like(b, np.nan), float("nan")
         out["backends"][name] = {"factorize_s": factorize, "solve_s": solve, "iterations": s.stats.iterations,
                                  "residual": float(np.linalg.norm(J @ x - b) / np.linalg.norm(b))}
         del s
@@ -140,13 +147,31 @@ def five_steps(level, name, end=0.05):
             "tangents": model.tangents, "peak_gb": peak_gb(), **s.summary()}
 
 
-def child(args):
-    """Run one job in a subprocess and return its JSON line."""
+def rss_gb(pid):
+    """Resident memory of process ``pid`` (GB), 0 once it has gone."""
+    try:
+        with open(f"/proc/{pid}/status") as status:
+            return next(int(line.split()[1]) for line in status if line.startswith("VmRSS")) / 1e6
+    except (OSError, StopIteration):
+        return 0.0
+
+
+def child(args, limit_gb=None):
+    """Run one job in a subprocess and return its JSON line; above ``limit_gb`` of resident memory
+    the job is killed and None returned (the machine's memory is shared)."""
     command = [sys.executable, __file__, "--child", json.dumps(args)]
-    done = subprocess.run(command, capture_output=True, text=True, env=os.environ)
-    if done.returncode != 0:
-        raise RuntimeError(done.stderr)
-    return json.loads(done.stdout.strip().splitlines()[-1])
+    with subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=os.environ) as job:
+        while limit_gb and job.poll() is None:
+            if rss_gb(job.pid) > limit_gb:
+                job.kill()
+                job.wait()
+                print(f"{args['level']}: killed above {limit_gb} GB resident", flush=True)
+                return None
+            time.sleep(0.2)
+        stdout, stderr = job.communicate()
+    if job.returncode != 0:
+        raise RuntimeError(stderr)
+    return json.loads(stdout.strip().splitlines()[-1])
 
 
 def plot(rows, path):
@@ -208,6 +233,10 @@ def main():
                         help="back ends of the five-step runs")
     parser.add_argument("--manoeuvre-solvers", nargs="+", default=["superlu-rcm", "gmres-symmetric"])
     parser.add_argument("--superlu-limit", type=int, default=200_000)
+    parser.add_argument("--backends", nargs="+", default=list(BACKENDS), choices=BACKENDS,
+                        help="back ends of the ladder (e.g. gmres-amg alone on the 10^6 level 400x10x10)")
+    parser.add_argument("--memory-limit", type=float, default=14.0, metavar="GB",
+                        help="kill a level's process above this resident memory (the machine is shared)")
     parser.add_argument("--manoeuvre", default=None, metavar="LEVEL",
                         help="count residuals, tangents, solves and factorizations a step over Example 1's "
                              "0-20 s on this (small) level, and estimate the full run on the ladder's largest")
@@ -216,7 +245,7 @@ def main():
     args = parser.parse_args()
     if args.child:
         job = json.loads(args.child)
-        out = operations(job["level"], job["limit"]) if job["kind"] == "ops" else five_steps(
+        out = operations(job["level"], job["limit"], job["backends"]) if job["kind"] == "ops" else five_steps(
             job["level"], job["solver"], job.get("end", 0.05))
         print(json.dumps(out))
         return
@@ -228,7 +257,10 @@ def main():
           " | ".join(f"{b} factor s / solve s" for b in BACKENDS) + " | peak GB |")
     print("|---|---|---|---|---|" + "---|" * len(BACKENDS) + "---|")
     for level in args.levels:
-        r = child({"kind": "ops", "level": level, "limit": args.superlu_limit})
+        r = child({"kind": "ops", "level": level, "limit": args.superlu_limit, "backends": args.backends},
+                  args.memory_limit)
+        if r is None:
+            continue
         rows.append(r)
         cells = []
         for b in BACKENDS:

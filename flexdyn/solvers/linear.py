@@ -176,6 +176,9 @@ class SuperLU(LinearSolver):
         except RuntimeError as exc:  # SuperLU reports a singular matrix this way
             raise np.linalg.LinAlgError(f"singular tangent ({exc})") from exc
 
+    def summary(self):
+        return {**super().summary(), "ordering": self.ordering}
+
     def _solve(self, b):
         if self.permutation is None:
             return self.lu.solve(b)
