@@ -445,10 +445,11 @@ def choose(A, stepping=False):
     unsymmetric pivoting loses the digits that separate a slender solid's two equal bending
     modes (tests/test_modes.py), the minimum degree ordering keeps its pivots on the diagonal.
     Time stepping (:func:`make`, Newton's tangents ``M + cq K + cv C``) iterates to its tolerance
-    on whatever factors it has, and COLAMD factors Example 1's refined solid 1.2-2.2 times faster
-    from 23.5k unknowns on (benchmarks/RESULTS.md, the scale ladder).  PARDISO, when installed,
-    stays an explicit choice (``solver.linear = "pardiso"``): on this machine (2 shared cores)
-    it is not reliably faster than COLAMD at 162k unknowns and slower below.
+    on whatever factors it has, and COLAMD factors Example 1's refined solid 1.0-2.2 times faster
+    than the minimum degree ordering from 23.5k unknowns on (benchmarks/RESULTS.md, the scale
+    ladder and the linear back ends at scale).  PARDISO, when installed, stays an explicit choice
+    (``solver.linear = "pardiso"``): on this machine (2 shared cores) it factors 162k unknowns in
+    0.9-1.1 times COLAMD's time, 1.4-1.5 times at 23.5k and 78k.
     """
     if not sp.issparse(A):
         return Dense()
