@@ -117,6 +117,8 @@ def test_pardiso_refactors_a_pattern_it_has_analysed(solid):
     x = solver.factorize(J2).solve(r)
     assert solver.pattern is pattern  # not analysed again
     assert relative_residual(J2, x, r) < 1e-10 and relative_residual(J, x, r) > 1e-3
+    solver.refresh()  # after the mass matrix, or a failed step: analysed again
+    assert relative_residual(J, solver.factorize(J).solve(r), r) < 1e-10 and solver.pattern is not pattern
 
 
 def _block():

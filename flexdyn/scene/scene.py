@@ -295,7 +295,7 @@ PARAMETERS = (
               "Linear solver of Newton's tangents and the initial accelerations: auto (dense LAPACK for "
               "dense tangents, else SuperLU: with COLAMD from 10,000 unknowns, the minimum degree ordering "
               "of A^T + A below; the modes always take the minimum degree ordering), dense, superlu "
-              "(minimum degree), superlu-colamd (factors the large solids 1.2-2.2x faster, less accurately "
+              "(minimum degree), superlu-colamd (factors the large solids 1.0-2.2x faster, less accurately "
               "on ill-conditioned stiffnesses), pardiso (pip install 'flexdyn[pardiso]'), gmres "
               "(preconditioned with the kept factors of an earlier tangent, refreshed when its iterations "
               "grow; Newton then takes a fresh tangent each iteration), gmres-symmetric (the same, "

@@ -232,9 +232,16 @@ class Pardiso(LinearSolver):
             self.pattern = None
             raise np.linalg.LinAlgError(f"singular tangent (PARDISO: {exc})") from exc
 
+    def refresh(self):
+        """The next factorization analyses afresh: its ordering, scaling and matching come from the
+        values of the matrix it is given (after the mass matrix of the initial accelerations, or a
+        failed step), not from the first matrix of this pattern."""
+        self.pattern = None
+
     def _numerical(self):
-        """PARDISO's phase 22 on :attr:`csr` (pypardiso's factorize always reorders, 30-45 % of a
-        factorization at 162k unknowns); then marks it factorized for pypardiso's solve (phase 33)."""
+        """PARDISO's phase 22 on :attr:`csr` (pypardiso's factorize always analyses too, 30-45 % of a
+        factorization at 162k unknowns); then marks it factorized for pypardiso's solve (phase 33).
+        Through pypardiso's private ``_check_A``, ``_call_pardiso`` and ``factorized_A`` (0.4.7)."""
         s = self.solver
         s._check_A(self.csr)
         s.set_phase(22)
@@ -428,7 +435,8 @@ class GMRES(LinearSolver):
 
 BACKENDS = {"dense": Dense, "superlu": SuperLU, "superlu-colamd": lambda: SuperLU("COLAMD"),
             "pardiso": Pardiso, "gmres": GMRES,
-            "gmres-symmetric": lambda: GMRES(direct=SymmetricPart()), "gmres-amg": lambda: GMRES(direct=AMG(), threshold=AMG.THRESHOLD)}
+            "gmres-symmetric": lambda: GMRES(direct=SymmetricPart()),
+            "gmres-amg": lambda: GMRES(direct=AMG(), threshold=AMG.THRESHOLD)}
 
 
 #: Unknowns from which ``auto`` factors the tangents of time stepping with COLAMD (:func:`make`).
