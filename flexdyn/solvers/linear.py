@@ -456,8 +456,9 @@ def choose(A, stepping=False):
     on whatever factors it has, and COLAMD factors Example 1's refined solid 1.0-2.2 times faster
     than the minimum degree ordering from 23.5k unknowns on (benchmarks/RESULTS.md, the scale
     ladder and the linear back ends at scale).  PARDISO, when installed, stays an explicit choice
-    (``solver.linear = "pardiso"``): on this machine (2 shared cores) it factors 162k unknowns in
-    0.9-1.1 times COLAMD's time, 1.4-1.5 times at 23.5k and 78k.
+    (``solver.linear = "pardiso"``): on this machine (2 shared cores) its first factorization
+    (analysis included) takes 0.9 times COLAMD's time at 162k unknowns, 1.4-1.6 times at 23.5k
+    and 78k.
     """
     if not sp.issparse(A):
         return Dense()
