@@ -214,3 +214,18 @@ def test_a_solver_object_passed_through_the_api():
     solver = linear.SuperLU(ordering="COLAMD")
     result = flexdyn.run(scene, model="solid", progress=False, linear_solver=solver)
     assert result.summary["linear_solver"]["name"] == "superlu" and solver.stats.solves > 0
+
+
+@pytest.mark.skipif(not _installed("pyamg"), reason="pyamg not installed")
+def test_a_solid_run_hands_its_rigid_body_modes_to_gmres_amg():
+    """Through the API with a solver object: the run gives the solid's six rigid-body modes to AMG
+    and steps to the same tip history as SuperLU."""
+    scene = flexdyn.load_scene(EX1, overrides=["solid.elements=2", "time.end=0.3", "output.plot=false"])
+    solver = linear.make("gmres-amg", None)
+    amg = flexdyn.run(scene, model="solid", progress=False, linear_solver=solver)
+    direct = flexdyn.run(scene, model="solid", progress=False, linear_solver=linear.SuperLU())
+    assert solver.direct.modes.shape == (solver.matrix.shape[0], 6)
+    assert amg.summary["linear_solver"]["preconditioner"] == "amg"
+    tip = np.abs(direct.probes["tip"]).max()
+    assert tip > 1e-7
+    np.testing.assert_allclose(amg.probes["tip"], direct.probes["tip"], rtol=0, atol=1e-6 * tip)

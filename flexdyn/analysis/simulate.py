@@ -117,6 +117,17 @@ def linear_backend(scene):
         raise SceneError(str(exc), source=scene.source, key="solver.linear") from exc
 
 
+def _near_nullspace(solver, system, model):
+    """Hand a solid's rigid-body modes to the linear solver (:class:`flexdyn.solvers.linear.AMG`
+    builds its coarse spaces on them; the other back ends ignore them)."""
+    if model != "solid" or not isinstance(solver, linear.LinearSolver):
+        return
+    from ..models.solid import SolidModel  # imported by model_class already: no import cost here
+
+    if isinstance(system, SolidModel):
+        solver.near_nullspace(system.rigid_body_modes())
+
+
 def _step_warnings(scene):
     """Warn when the step cannot resolve a spin-up (Eq. 68 has omega' = 0 at both ends of it)."""
     m, h = scene.motion, scene.time.step
@@ -291,8 +302,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     start = time.perf_counter()
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
-    if isinstance(solver, linear.LinearSolver) and hasattr(system, "rigid_body_modes"):
-        solver.near_nullspace(system.rigid_body_modes())  # AMG's coarse spaces; other back ends ignore it
+    _near_nullspace(solver, system, model)
     view = InertialView(scene, system, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)
