@@ -307,7 +307,8 @@ PARAMETERS = (
               "grow; Newton then takes a fresh tangent each iteration), gmres-symmetric (the same, "
               "preconditioned with PARDISO's Cholesky factors of the tangent's symmetric part) or gmres-amg "
               "(the same, preconditioned with pyamg's smoothed aggregation on the solid's rigid-body modes; "
-              "no fill, but many iterations on slender meshes; pip install 'flexdyn[amg]').",
+              "no fill; for stocky bodies: on slender meshes such as Example 1's beam, with stiffness condition "
+              "numbers near 1e11, it does not converge; pip install 'flexdyn[amg]').",
               choices=("auto", "dense", "superlu", "superlu-colamd", "pardiso", "gmres", "gmres-symmetric",
                        "gmres-amg")),
     Parameter("terms.strain", "str", "green", "",
