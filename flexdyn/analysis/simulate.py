@@ -410,6 +410,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
             factorizations=stats.factorizations,
             step_reductions=stats.step_reductions,
             linear_solver=stats.linear_solver,
+            evaluations=stats.work,
         )
         times = np.array([t for t, _ in records])
         result = Result(times, {name: np.array([p[i] for _, p in records])

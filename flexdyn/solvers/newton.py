@@ -26,13 +26,15 @@ force whose acceleration moves the coordinates by one unit.  The stepper passes
 """
 
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from .linear import choose
 
-__all__ = ["State", "Tangent", "NewtonFailure", "solve", "weights", "BACKTRACKS", "ARMIJO"]
+__all__ = ["State", "Tangent", "Work", "Predictor", "NewtonFailure", "solve", "weights", "BACKTRACKS",
+           "ARMIJO"]
 
 BACKTRACKS = 6  #: halvings of a Newton correction the line search tries
 ARMIJO = 1e-4  #: sufficient decrease: accept ``lam`` when |r(a - lam da)| <= (1 - ARMIJO lam) |r(a)|
@@ -58,22 +60,36 @@ class NewtonFailure(Exception):
         super().__init__(f"Newton {reason} at t = {t:.6g} s (step {h:.3g} s); residual norms: {history}")
 
 
+@dataclass
+class Work:
+    """Model evaluations of a run's Newton iterations: counts and wall times (s).
+
+    ``residuals`` counts the evaluations without a tangent, ``tangents`` those with one;
+    with the linear solver's :class:`flexdyn.solvers.linear.Statistics` they give the cost
+    model ``residuals x residual + tangents x tangent + solves x solve + factorizations x
+    factorization`` of a run.
+    """
+
+    residuals: int = 0
+    tangents: int = 0
+    residual_s: float = 0.0
+    tangent_s: float = 0.0
+
+
 class Tangent:
     """The iteration matrix of Newton's method, optionally factorized once and reused.
 
     With ``reuse`` the factorization is kept across iterations and steps (a
     modified Newton method) and renewed when the step changes, when the
-    corrections contract by less than ``REFRESH_RATE`` per iteration, or when
-    they grow; a sparse tangent of a few thousand unknowns costs ten times more
-    to factorize than to assemble a residual.  Without it every iteration
-    solves with a fresh tangent (Newton's method proper).
+    corrections grow, or when a fresh one is cheaper (:meth:`worth_refreshing`).
+    Without it every iteration solves with a fresh tangent (Newton's method proper).
 
     ``linear`` (a :class:`flexdyn.solvers.linear.LinearSolver`) solves with the
     tangents; default: :func:`flexdyn.solvers.linear.choose` on the first one.
-    ``factorizations`` counts the fresh tangents handed to it.
+    ``factorizations`` counts the fresh tangents handed to it, ``work`` (:class:`Work`)
+    the model evaluations; ``rate`` is the contraction rate last seen with the kept
+    factorization (None: not yet known).
     """
-
-    REFRESH_RATE = 0.25
 
     def __init__(self, reuse=False, linear=None):
         self.reuse = reuse
@@ -81,6 +97,67 @@ class Tangent:
         self.kept = False
         self.key = None
         self.factorizations = 0
+        self.work = Work()
+        self.rate = None
+        self._life = [0, 0.0]  # the kept factorization's steps and its cost so far, in iterations
+
+    def evaluate(self, evaluate, a, tangent):
+        """``evaluate(a, tangent)``, counted and timed in :attr:`work`."""
+        start = time.perf_counter()
+        out = evaluate(a, tangent)
+        elapsed = time.perf_counter() - start
+        if tangent:
+            self.work.tangents += 1
+            self.work.tangent_s += elapsed
+        else:
+            self.work.residuals += 1
+            self.work.residual_s += elapsed
+        return out
+
+    def refresh_cost(self):
+        """A refresh (tangent instead of residual, plus a factorization) in iterations (residual plus solve).
+
+        From the run's own timings; None until a residual, a tangent, a factorization and a
+        solve have been timed.
+        """
+        w, stats = self.work, getattr(self.linear, "stats", None)
+        if not (w.residuals and w.tangents and stats and stats.factorizations and stats.solves):
+            return None
+        residual = w.residual_s / w.residuals
+        iteration = residual + stats.solve_s / stats.solves
+        return (w.tangent_s / w.tangents - residual + stats.factorize_s / stats.factorizations) / iteration
+
+    def worth_refreshing(self, correction, rate, tolerance, done, left):
+        """Whether to take a fresh tangent now, after ``done`` kept iterations of this step.
+
+        The corrections grow (``rate >= 1``), or the kept factorization would need more
+        than the ``left`` iterations allowed: ``n`` iterations at ``rate`` bring the bound
+        ``correction rate^n max(1, rate/(1 - rate))`` below ``tolerance``.  Otherwise the
+        classical replacement rule for a cost that grows with age: renew when this step's
+        cost with the kept factorization, ``done + n`` iterations, exceeds the mean cost of a
+        step over the factorization's life so far (its refresh included), in units of an
+        iteration (:meth:`refresh_cost`).  Until the costs are known, refresh at a rate
+        above 1/4 (the fixed rule this one replaced).
+        """
+        if rate >= 1.0:
+            return True
+        if rate <= 0.0:
+            return False
+        n = max(1, math.ceil(math.log(tolerance / (correction * max(1.0, rate / (1.0 - rate)))) / math.log(rate)))
+        if n > left:
+            return True
+        cost = self.refresh_cost()
+        if cost is None:
+            return rate > 0.25
+        steps, spent = self._life
+        return steps > 0 and done + n > (cost + spent) / steps
+
+    def lived(self, iterations, fresh):
+        """Book a finished step's ``iterations`` with the factorization in use (``fresh``: taken in this step)."""
+        if fresh:
+            self._life = [0, 0.0]
+        self._life[0] += 1
+        self._life[1] += iterations
 
     def needs_refresh(self, key):
         """Whether ``key`` (the step's coefficients) needs another iteration matrix than the kept one.
@@ -104,12 +181,42 @@ class Tangent:
     def invalidate(self):
         """The next iteration takes a fresh tangent."""
         self.kept = False
+        self.rate = None
 
     def restart(self):
         """After a failed step: a fresh tangent, and nothing kept by the solver either."""
         self.invalidate()
         if self.linear is not None:
             self.linear.refresh()
+
+
+class Predictor:
+    """The start of a step's unknown, extrapolated from the last two accepted steps.
+
+    The stepper's unknown (the acceleration) varies smoothly from step to step, so the
+    line through the last two, ``a_n + (h / h_n) (a_n - a_{n-1})``, misses the step's
+    solution by ``O(h^2)`` where the last value misses it by ``O(h)``: on Example 1's solid
+    (dt = 0.01 s) the first correction falls from about 5e-8 m to 5e-9 m, below a 1e-8 m
+    tolerance, so that one modified-Newton iteration can end the step.
+    """
+
+    def __init__(self):
+        self.last = None  # (t, a) of the two last accepted steps
+
+    def start(self, state, h):
+        """The unknown to start the step ``h`` from ``state`` with (a copy)."""
+        if self.last is None or len(self.last) < 2 or self.last[-1][0] != state.t:
+            return state.a.copy()
+        (t0, a0), (t1, a1) = self.last
+        return a1 + (h / (t1 - t0)) * (a1 - a0)
+
+    def accepted(self, state):
+        """Remember an accepted step's ``(t, a)``."""
+        self.last = ([] if self.last is None else self.last[-1:]) + [(state.t, state.a.copy())]
+
+    def forget(self):
+        """After a failed step: start from the last value (halved steps are not on the line)."""
+        self.last = None
 
 
 def weights(scales):
@@ -190,7 +297,8 @@ def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, 
     """The loop of :func:`solve`."""
     residuals, previous = [], None
     refresh = fresh or tangent.needs_refresh(key)
-    r, J = evaluate(a, refresh)
+    since = 1 if refresh else None  # the iteration that took the factorization in use, if this step did
+    r, J = tangent.evaluate(evaluate, a, refresh)
     for iteration in range(1, max_iterations + 1):
         residuals.append(_norm(r))
         if not math.isfinite(residuals[-1]):
@@ -199,21 +307,31 @@ def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, 
             da = tangent.solve(J if refresh else None, r, key)
         except np.linalg.LinAlgError as exc:
             raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
-        lam, trial = _backtrack(evaluate, a, da, residuals[-1]) if line_search else (1.0, None)
+        lam, trial = _backtrack(lambda x, want: tangent.evaluate(evaluate, x, want), a, da,
+                                residuals[-1]) if line_search else (1.0, None)
         a -= lam * da
         scaled = da if weights is None else weights * da
         correction = lam * scale * float(np.abs(scaled).max())  # the largest scaled correction (m)
         if not math.isfinite(correction):
             raise NewtonFailure(t, h, residuals, "met a non-finite correction")
-        rate = correction / previous if previous else 0.0
-        if correction <= tolerance and rate <= 0.5:  # with rate <= 1/2 the error is below the correction
+        if previous:
+            rate = correction / previous
+        else:  # a fresh tangent: Newton's own rate; a kept one: as last seen with it
+            rate = 0.0 if refresh or tangent.rate is None else tangent.rate
+        if rate < 1.0 and correction * max(1.0, rate / (1.0 - rate)) <= tolerance:  # the error's bound
+            if previous and not refresh:
+                tangent.rate = rate
+            tangent.lived(iteration if since is None else iteration - since + 1, since is not None)
             return a, iteration
-        if not refresh and rate > Tangent.REFRESH_RATE:
-            tangent.invalidate()
+        if not refresh and previous:
+            tangent.rate = rate
+            if tangent.worth_refreshing(correction, rate, tolerance, iteration, max_iterations - iteration - 1):
+                tangent.invalidate()
         previous = correction
         refresh = fresh or tangent.needs_refresh(key)
+        since = iteration + 1 if refresh else since
         if trial is not None and (trial[1] is not None or not refresh):
             r, J = trial
         else:
-            r, J = evaluate(a, refresh)
+            r, J = tangent.evaluate(evaluate, a, refresh)
     raise NewtonFailure(t, h, residuals, f"did not converge in {max_iterations} iterations")
