@@ -2,6 +2,7 @@
 
     python benchmarks/bench_scale.py [--levels 80x3x3 160x4x4 160x6x6] [--run 160x4x4] [--manoeuvre 20x1x1]
                                      [--plot benchmarks/scale.png]
+    python benchmarks/bench_scale.py --summary RUN/summary.json
 
 For each level, in a fresh subprocess (so that its peak memory is its own): the
 set-up, one residual, one residual with its tangent (at the undeformed state,
@@ -17,6 +18,10 @@ and compares the wall time with the cost model
 ``residuals x residual + tangents x tangent + solves x solve + factorizations x factorization``.
 Back ends whose package is missing are left out; SuperLU is left out above
 ``--superlu-limit`` unknowns (minutes a factorization).
+
+``--summary RUN/summary.json`` prints a finished (or interrupted) run's own cost model
+from the counts and times it records (``evaluations`` and ``linear_solver``) and the
+ratio of its time stepping (wall time less set-up) to that model.
 """
 
 import argparse
@@ -200,6 +205,27 @@ def manoeuvre(level, solvers, largest):
               f"{s['iterations'] / max(1, s['solves']):.1f} | {est:.2f} |", flush=True)
 
 
+def cost_model(path):
+    """Print the cost model of a run from its summary.json and the ratio of its stepping time to it."""
+    with open(path) as f:
+        s = json.load(f)
+    work, lin = s["evaluations"], s["linear_solver"]
+    rows = [("residuals (no tangent)", work["residuals"], work["residual_s"]),
+            ("residuals with tangent", work["tangents"], work["tangent_s"]),
+            ("solves", lin["solves"], lin["solve_s"]), ("factorizations", lin["factorizations"], lin["factorize_s"])]
+    steps = max(1, s["steps"])
+    print(f"{path}: {s['dofs']:,} unknowns, {s['steps']} steps to t = {s['t']:g} s ({s['status']}), "
+          f"{s['newton_iterations']} Newton iterations, {s['step_reductions']} step reductions\n")
+    print("| operation | count | a step | total s | mean s |")
+    print("|---|---|---|---|---|")
+    for name, count, total in rows:
+        print(f"| {name} | {count} | {count / steps:.2f} | {total:.1f} | {total / max(1, count):.3f} |")
+    model = sum(total for _, _, total in rows)
+    stepping = s["wall_s"] - s["setup_s"]
+    print(f"\nwall {s['wall_s']:.1f} s = set-up {s['setup_s']:.1f} s + stepping {stepping:.1f} s "
+          f"({stepping / steps:.2f} s a step); cost model {model:.1f} s; stepping / model = {stepping / model:.2f}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--levels", nargs="+", default=["80x3x3", "160x4x4", "160x6x6"])
@@ -212,8 +238,13 @@ def main():
                         help="count residuals, tangents, solves and factorizations a step over Example 1's "
                              "0-20 s on this (small) level, and estimate the full run on the ladder's largest")
     parser.add_argument("--plot", default=None)
+    parser.add_argument("--summary", default=None, metavar="SUMMARY_JSON",
+                        help="print a run's cost model and its ratio from its summary.json, and stop")
     parser.add_argument("--child", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.summary:
+        cost_model(args.summary)
+        return
     if args.child:
         job = json.loads(args.child)
         out = operations(job["level"], job["limit"]) if job["kind"] == "ops" else five_steps(

@@ -38,7 +38,7 @@ GAUSS = (0.5 - math.sqrt(3.0) / 6.0, 0.5 + math.sqrt(3.0) / 6.0)
 
 
 def avf_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tangent=None, fresh=False,
-             line_search=False, weights=None, start=None):
+             line_search=False, weights=None):
     """Advance ``state`` by one AVF step ``h``; the signature of :func:`flexdyn.solvers.integrator.newton_step`.
 
     ``scheme`` is not used (the scheme has no constants); the returned state's
@@ -53,7 +53,6 @@ def avf_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tangen
                                              0.5 * h, 1.0, tangent=refresh) for s in GAUSS)
         return 0.5 * (r0 + r1), None if J0 is None or J1 is None else 0.5 * (J0 + J1)
 
-    a = state.a.copy() if start is None else start
-    a, iterations = newton.solve(evaluate, a, half, ("avf", h), t0 + h, h, tolerance,
+    a, iterations = newton.solve(evaluate, state.a.copy(), half, ("avf", h), t0 + h, h, tolerance,
                                  max_iterations, tangent, fresh, line_search, weights)
     return State(t0 + h, q0 + h * v0 + half * a, v0 + h * a, a, a.copy()), iterations

@@ -150,14 +150,13 @@ def _accelerations(r, M, linear, t):
 
 
 def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tangent=None, fresh=False,
-                line_search=False, weights=None, start=None):
+                line_search=False, weights=None):
     """Advance ``state`` by one generalized-alpha step ``h``.
 
     ``tangent`` (a :class:`Tangent`) decides whether factorizations are reused;
     by default, or with ``fresh``, each iteration uses a fresh tangent;
     ``line_search`` backtracks each Newton correction and ``weights`` scales the convergence
-    test (:func:`flexdyn.solvers.newton.solve`, :func:`flexdyn.solvers.newton.weights`);
-    ``start`` is Newton's first ``a_{n+1}`` (default ``a_n``; :class:`flexdyn.solvers.newton.Predictor`).
+    test (:func:`flexdyn.solvers.newton.solve`, :func:`flexdyn.solvers.newton.weights`).
 
     Returns
     -------
@@ -184,8 +183,7 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tan
     def evaluate(a, refresh):
         return model.evaluate(t, q0 + cq * a, v0 + cv * a, a, cq, cv, 1.0, tangent=refresh)
 
-    a = state.a.copy() if start is None else start
-    a, iterations = newton.solve(evaluate, a, cq, (cq, cv), t, h, tolerance, max_iterations,
+    a, iterations = newton.solve(evaluate, state.a.copy(), cq, (cq, cv), t, h, tolerance, max_iterations,
                                  tangent, fresh, line_search, weights)
     return State(t, q0 + cq * a, v0 + cv * a, a, ratio * a + x_shift), iterations
 
@@ -195,8 +193,9 @@ class StepStats:
     """Counters of an integration, updated as it goes.
 
     ``work`` holds the model evaluations of the Newton iterations (:class:`flexdyn.solvers.newton.Work`),
-    ``linear_solver`` the linear solver's counts and times.  ``step_reductions`` counts both the halvings after a Newton failure and, with
-    adaptive stepping, the steps rejected by the local error estimate.
+    ``linear_solver`` the linear solver's counts and times.  ``step_reductions`` counts both
+    the halvings after a Newton failure and, with adaptive stepping, the steps rejected by
+    the local error estimate.
     """
 
     steps: int = 0
@@ -215,9 +214,7 @@ class Advance:
     ``max_reductions`` times nested; then :class:`flexdyn.errors.SolverError`
     is raised.  ``failure`` (a :class:`NewtonFailure`) says that the step was
     already tried and failed (by the compiled loop of :mod:`flexdyn.solvers.blocks`):
-    the halving starts at once.  Counts go to ``stats``.  With a kept tangent each step
-    starts from the extrapolation of the last two (:class:`flexdyn.solvers.newton.Predictor`),
-    which lets modified Newton end most steps after one or two iterations.
+    the halving starts at once.  Counts go to ``stats``.
     """
 
     def __init__(self, model, scheme, stats, tangent, tolerance=1e-10, max_iterations=10, max_reductions=6,
@@ -227,19 +224,15 @@ class Advance:
         self.line_search = line_search
         self.stepper = scheme.stepper()
         self.weights = newton.weights(model.coordinate_scales)
-        self.predictor = newton.Predictor() if tangent.reuse else None
 
     def attempt(self, state, step):
         """One step; when a kept factorization fails, once more with fresh tangents."""
         options = (self.tolerance, self.max_iterations, self.tangent)
-        start = self.predictor.start(state, step) if self.predictor else None
         try:
             return self.stepper(self.model, self.scheme, state, step, *options, line_search=self.line_search,
-                                weights=self.weights, start=start)
+                                weights=self.weights)
         except NewtonFailure as failure:
             self.tangent.restart()
-            if self.predictor:
-                self.predictor.forget()
             if not self.tangent.reuse:
                 raise
             self.stats.failures.append(f"{failure} (kept tangent; retried with fresh ones)")
@@ -258,10 +251,7 @@ class Advance:
                 self.stats.work = asdict(self.tangent.work)
                 if self.tangent.linear is not None:
                     self.stats.linear_solver = self.tangent.linear.summary()
-                accepted = self.model.accept(new)
-                if self.predictor:
-                    self.predictor.accepted(accepted)
-                return accepted
+                return self.model.accept(new)
         self.stats.failures.append(str(failure))
         if depth >= self.max_reductions:
             raise SolverError(

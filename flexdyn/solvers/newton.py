@@ -33,8 +33,7 @@ import numpy as np
 
 from .linear import choose
 
-__all__ = ["State", "Tangent", "Work", "Predictor", "NewtonFailure", "solve", "weights", "BACKTRACKS",
-           "ARMIJO"]
+__all__ = ["State", "Tangent", "Work", "NewtonFailure", "solve", "weights", "BACKTRACKS", "ARMIJO"]
 
 BACKTRACKS = 6  #: halvings of a Newton correction the line search tries
 ARMIJO = 1e-4  #: sufficient decrease: accept ``lam`` when |r(a - lam da)| <= (1 - ARMIJO lam) |r(a)|
@@ -87,8 +86,7 @@ class Tangent:
     ``linear`` (a :class:`flexdyn.solvers.linear.LinearSolver`) solves with the
     tangents; default: :func:`flexdyn.solvers.linear.choose` on the first one.
     ``factorizations`` counts the fresh tangents handed to it, ``work`` (:class:`Work`)
-    the model evaluations; ``rate`` is the contraction rate last seen with the kept
-    factorization (None: not yet known).
+    the model evaluations.
     """
 
     def __init__(self, reuse=False, linear=None):
@@ -98,7 +96,7 @@ class Tangent:
         self.key = None
         self.factorizations = 0
         self.work = Work()
-        self.rate = None
+        self._seen = None  # (rate, age in steps) last measured with the kept factorization
         self._life = [0, 0.0]  # the kept factorization's steps and its cost so far, in iterations
 
     def evaluate(self, evaluate, a, tangent):
@@ -152,6 +150,23 @@ class Tangent:
         steps, spent = self._life
         return steps > 0 and done + n > (cost + spent) / steps
 
+    def seen(self, rate):
+        """Remember the contraction rate just measured with the kept factorization."""
+        self._seen = (rate, self._life[0] + 1)
+
+    def expected_rate(self):
+        """The kept factorization's rate in this step (None: never measured).
+
+        The rate grows in proportion to the factorization's age (on Example 1's solid,
+        1 step: 0.06, 5 steps: 0.34, dt = 0.01 s), so the last measurement is scaled by
+        the age now over the age then: a step that ends after one correction does not
+        lean on a stale, optimistic rate.
+        """
+        if self._seen is None:
+            return None
+        rate, age = self._seen
+        return rate * max(1.0, (self._life[0] + 1) / age)
+
     def lived(self, iterations, fresh):
         """Book a finished step's ``iterations`` with the factorization in use (``fresh``: taken in this step)."""
         if fresh:
@@ -181,42 +196,13 @@ class Tangent:
     def invalidate(self):
         """The next iteration takes a fresh tangent."""
         self.kept = False
-        self.rate = None
+        self._seen = None
 
     def restart(self):
         """After a failed step: a fresh tangent, and nothing kept by the solver either."""
         self.invalidate()
         if self.linear is not None:
             self.linear.refresh()
-
-
-class Predictor:
-    """The start of a step's unknown, extrapolated from the last two accepted steps.
-
-    The stepper's unknown (the acceleration) varies smoothly from step to step, so the
-    line through the last two, ``a_n + (h / h_n) (a_n - a_{n-1})``, misses the step's
-    solution by ``O(h^2)`` where the last value misses it by ``O(h)``: on Example 1's solid
-    (dt = 0.01 s) the first correction falls from about 5e-8 m to 5e-9 m, below a 1e-8 m
-    tolerance, so that one modified-Newton iteration can end the step.
-    """
-
-    def __init__(self):
-        self.last = None  # (t, a) of the two last accepted steps
-
-    def start(self, state, h):
-        """The unknown to start the step ``h`` from ``state`` with (a copy)."""
-        if self.last is None or len(self.last) < 2 or self.last[-1][0] != state.t:
-            return state.a.copy()
-        (t0, a0), (t1, a1) = self.last
-        return a1 + (h / (t1 - t0)) * (a1 - a0)
-
-    def accepted(self, state):
-        """Remember an accepted step's ``(t, a)``."""
-        self.last = ([] if self.last is None else self.last[-1:]) + [(state.t, state.a.copy())]
-
-    def forget(self):
-        """After a failed step: start from the last value (halved steps are not on the line)."""
-        self.last = None
 
 
 def weights(scales):
@@ -316,15 +302,15 @@ def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, 
             raise NewtonFailure(t, h, residuals, "met a non-finite correction")
         if previous:
             rate = correction / previous
-        else:  # a fresh tangent: Newton's own rate; a kept one: as last seen with it
-            rate = 0.0 if refresh or tangent.rate is None else tangent.rate
+        else:  # a fresh tangent: Newton's own rate; a kept one: as expected from its last measurement
+            rate = 0.0 if refresh or tangent.expected_rate() is None else tangent.expected_rate()
         if rate < 1.0 and correction * max(1.0, rate / (1.0 - rate)) <= tolerance:  # the error's bound
             if previous and not refresh:
-                tangent.rate = rate
+                tangent.seen(rate)
             tangent.lived(iteration if since is None else iteration - since + 1, since is not None)
             return a, iteration
         if not refresh and previous:
-            tangent.rate = rate
+            tangent.seen(rate)
             if tangent.worth_refreshing(correction, rate, tolerance, iteration, max_iterations - iteration - 1):
                 tangent.invalidate()
         previous = correction
