@@ -1,10 +1,10 @@
 """What a coarser time step and a looser Newton tolerance cost in accuracy on Example 1's solid.
 
-    python benchmarks/bench_step_accuracy.py [--meshes 20x1 40x2] [--out DIR]
+    python benchmarks/bench_step_accuracy.py [--meshes 20x1 40x2] [--out DIR] [--cases 0.02,1e-10 0.04,1e-8]
 
 For each mesh (``ELEMENTSxSECTION``: Hex2 elements along and across, full clamp), runs
 Example 1 (0-20 s, trapezoidal rule) at each ``(time.step, integrator.tolerance)`` of
-``CASES`` and prints the peak tip v, its difference to the reference run (dt = 0.01 s,
+``CASES`` (or ``--cases``) and prints the peak tip v, its difference to the reference run (dt = 0.01 s,
 tol = 1e-10 m), the largest difference of the tip v history at the common times (every
 0.04 s) and the number of steps (the Newton counts are bench_scale.py's).  Runs whose ``DIR/eNsA_dtH_tolT/summary.json`` says ``ok``
 are read back instead of run again.  The 162k-unknown run's step and tolerance are chosen
@@ -51,7 +51,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--meshes", nargs="+", default=["20x1", "40x2"])
     parser.add_argument("--out", default="/tmp/flexdyn_step_accuracy")
+    parser.add_argument("--cases", nargs="+", metavar="DT,TOL", help="(time.step, integrator.tolerance) pairs")
     args = parser.parse_args()
+    cases = [tuple(float(x) for x in case.split(",")) for case in args.cases] if args.cases else CASES
     out = Path(args.out)
     print("| mesh | dt s | tol m | peak tip v m | peak - reference m | max over t of v - reference m | steps |")
     print("|---|---|---|---|---|---|---|")
@@ -59,7 +61,7 @@ def main():
         t_ref, v_ref, _ = run_case(mesh, *REFERENCE, out)
         reference = on_common_times(t_ref, v_ref)
         peak_ref = np.abs(v_ref).max()
-        for dt, tol in CASES:
+        for dt, tol in (REFERENCE, *[case for case in cases if case != REFERENCE]):
             t, v, s = run_case(mesh, dt, tol, out)
             common = on_common_times(t, v)
             worst = max(abs(common[k] - reference[k]) for k in common)
