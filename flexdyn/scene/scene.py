@@ -290,9 +290,10 @@ PARAMETERS = (
               "Step halvings allowed when Newton fails to converge.", _NON_NEGATIVE),
     Parameter("integrator.tangent", "str", "auto", "",
               "Newton's iteration matrix: fresh (a new tangent every iteration: Newton's method), kept "
-              "(its factorization kept over iterations and steps, renewed when the step changes or the "
-              "corrections contract by less than 1/4 per iteration: modified Newton; the iterations on "
-              "kept factors evaluate the residual alone), or auto (kept for sparse tangents with a direct "
+              "(its factorization kept over iterations and steps, renewed when the step changes, when the "
+              "corrections grow, and for a dense tangent when they contract by less than 1/4 per iteration, "
+              "for a sparse one when a fresh tangent is cheaper by the run's measured costs: modified Newton; "
+              "the iterations on kept factors evaluate the residual alone), or auto (kept for sparse tangents with a direct "
               "solver, else fresh).", choices=("auto", "fresh", "kept")),
     Parameter("integrator.line_search", "bool", False, "",
               "Backtrack each Newton correction (halving it up to 6 times) until the residual max-norm "

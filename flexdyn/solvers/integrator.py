@@ -47,13 +47,13 @@ kept factorization), ``coordinate_scales`` and ``accept``.
 """
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 from . import newton
 from ..errors import SolverError
 from .linear import factorize, make
-from .newton import NewtonFailure, State, Tangent
+from .newton import NewtonFailure, PricedTangent, State, Tangent
 from .stepcontrol import StepController
 
 __all__ = ["Scheme", "State", "StepStats", "Tangent", "NewtonFailure", "initial_acceleration", "newton_step",
@@ -192,8 +192,10 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tan
 class StepStats:
     """Counters of an integration, updated as it goes.
 
-    ``step_reductions`` counts both the halvings after a Newton failure and, with
-    adaptive stepping, the steps rejected by the local error estimate.
+    ``work`` holds the model evaluations of the Newton iterations (:class:`flexdyn.solvers.newton.Work`),
+    ``linear_solver`` the linear solver's counts and times.  ``step_reductions`` counts both
+    the halvings after a Newton failure and, with adaptive stepping, the steps rejected by
+    the local error estimate.
     """
 
     steps: int = 0
@@ -202,6 +204,7 @@ class StepStats:
     factorizations: int = 0
     failures: list = field(default_factory=list)
     linear_solver: dict = field(default_factory=dict)
+    work: dict = field(default_factory=dict)
 
 
 class Advance:
@@ -225,6 +228,7 @@ class Advance:
         self.weights = newton.weights(model.coordinate_scales)
 
     def _record_linear_solver(self):
+        self.stats.work = asdict(self.tangent.work)
         if self.tangent.linear is not None:
             self.stats.linear_solver = self.tangent.linear.summary()
 
@@ -302,8 +306,9 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
     if reuse_tangent is None:
         reuse_tangent = not isinstance(M, np.ndarray) and solver.reuse_tangents
     state = State(t0, np.array(q0, float), np.array(v0, float), a0, a0.copy())
-    advance = Advance(model, scheme, stats, Tangent(reuse_tangent, solver), tolerance, max_iterations,
-                      max_reductions, line_search)
+    sparse = not isinstance(M, np.ndarray)  # large: a refresh costs tens of iterations, priced as it goes
+    tangent = (PricedTangent if reuse_tangent and sparse else Tangent)(reuse_tangent, solver)
+    advance = Advance(model, scheme, stats, tangent, tolerance, max_iterations, max_reductions, line_search)
     if error_tolerance is not None:
         yield from StepController(error_tolerance, scheme.beta).run(advance, state, t_end, h, stats)
         return

@@ -26,13 +26,14 @@ force whose acceleration moves the coordinates by one unit.  The stepper passes
 """
 
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from .linear import choose
 
-__all__ = ["State", "Tangent", "NewtonFailure", "solve", "weights", "BACKTRACKS", "ARMIJO"]
+__all__ = ["State", "Tangent", "PricedTangent", "Work", "NewtonFailure", "solve", "weights", "BACKTRACKS", "ARMIJO"]
 
 BACKTRACKS = 6  #: halvings of a Newton correction the line search tries
 ARMIJO = 1e-4  #: sufficient decrease: accept ``lam`` when |r(a - lam da)| <= (1 - ARMIJO lam) |r(a)|
@@ -58,19 +59,40 @@ class NewtonFailure(Exception):
         super().__init__(f"Newton {reason} at t = {t:.6g} s (step {h:.3g} s); residual norms: {history}")
 
 
+@dataclass
+class Work:
+    """Model evaluations of a run's Newton iterations: counts and wall times (s).
+
+    ``residuals`` counts the evaluations without a tangent, ``tangents`` those with one;
+    with the linear solver's :class:`flexdyn.solvers.linear.Statistics` they give the cost
+    model ``residuals x residual + tangents x tangent + solves x solve + factorizations x
+    factorization`` of a run.
+    """
+
+    residuals: int = 0
+    tangents: int = 0
+    residual_s: float = 0.0
+    tangent_s: float = 0.0
+
+
 class Tangent:
     """The iteration matrix of Newton's method, optionally factorized once and reused.
 
     With ``reuse`` the factorization is kept across iterations and steps (a
-    modified Newton method) and renewed when the step changes, when the
-    corrections contract by less than ``REFRESH_RATE`` per iteration, or when
-    they grow; a sparse tangent of a few thousand unknowns costs ten times more
-    to factorize than to assemble a residual.  Without it every iteration
-    solves with a fresh tangent (Newton's method proper).
+    modified Newton method) and renewed when the step changes, or when the
+    corrections contract by less than ``REFRESH_RATE`` per iteration or grow: the
+    fixed rule, which the compiled loop (:mod:`flexdyn.solvers.compiled`) repeats
+    step for step.  :class:`PricedTangent` renews by the run's measured costs
+    instead.  Without ``reuse`` every iteration solves with a fresh tangent
+    (Newton's method proper).
+
+    A step stops when its correction ``c`` is below the tolerance and the rate at
+    most 1/2 (:meth:`converged`: the error left is then below ``c``).
 
     ``linear`` (a :class:`flexdyn.solvers.linear.LinearSolver`) solves with the
     tangents; default: :func:`flexdyn.solvers.linear.choose` on the first one.
-    ``factorizations`` counts the fresh tangents handed to it.
+    ``factorizations`` counts the fresh tangents handed to it, ``work`` (:class:`Work`)
+    the model evaluations.
     """
 
     REFRESH_RATE = 0.25
@@ -81,6 +103,38 @@ class Tangent:
         self.kept = False
         self.key = None
         self.factorizations = 0
+        self.work = Work()
+
+    def evaluate(self, evaluate, a, tangent):
+        """``evaluate(a, tangent)``, counted and timed in :attr:`work`."""
+        start = time.perf_counter()
+        out = evaluate(a, tangent)
+        elapsed = time.perf_counter() - start
+        if tangent:
+            self.work.tangents += 1
+            self.work.tangent_s += elapsed
+        else:
+            self.work.residuals += 1
+            self.work.residual_s += elapsed
+        return out
+
+    def first_rate(self, fresh):
+        """The contraction rate taken for a step's first correction (``fresh``: with a new tangent)."""
+        return 0.0
+
+    def converged(self, correction, rate, tolerance):
+        """Whether the error left after ``correction`` at ``rate`` is below ``tolerance``."""
+        return correction <= tolerance and rate <= 0.5
+
+    def worth_refreshing(self, correction, rate, tolerance, done, left):
+        """Whether to take a fresh tangent after ``done`` kept iterations (``left`` allowed): the fixed rule."""
+        return rate > self.REFRESH_RATE
+
+    def seen(self, rate):
+        """A contraction rate measured with the kept factorization (the fixed rule keeps none)."""
+
+    def lived(self, iterations, fresh):
+        """A finished step's ``iterations`` with the factorization in use (the fixed rule keeps none)."""
 
     def needs_refresh(self, key):
         """Whether ``key`` (the step's coefficients) needs another iteration matrix than the kept one.
@@ -110,6 +164,107 @@ class Tangent:
         self.invalidate()
         if self.linear is not None:
             self.linear.refresh()
+
+
+class PricedTangent(Tangent):
+    """A kept factorization renewed when a fresh one is cheaper, by the run's own measured costs.
+
+    For large sparse tangents, where a refresh (a tangent and a factorization) costs tens
+    of iterations (a residual and a solve): at 162k unknowns about 39.
+
+    - **Stopping.** With a kept factorization the corrections shrink by a rate ``rho`` an
+      iteration, so the error left after a correction ``c`` is at most ``c rho/(1 - rho)``;
+      a step stops when ``c max(1, rho/(1 - rho)) <= tol`` (for ``rho <= 1/2`` the fixed
+      rule).  The fixed rule cannot stop at all while ``rho > 1/2`` and must refresh.
+    - **A step's first correction** takes the rate last measured with the kept
+      factorization, scaled by the factorization's age (:meth:`expected_rate`).
+    - **Refreshing** (:meth:`worth_refreshing`): when the corrections grow, when the rate
+      predicts more iterations than are left, or by the classical replacement rule for a
+      cost that grows with age.
+
+    The costs are wall times, so two runs of one scene may refresh at other steps; each
+    step is still solved to the tolerance.
+    """
+
+    def __init__(self, reuse=False, linear=None):
+        super().__init__(reuse, linear)
+        self._seen = None  # (rate, age in steps) last measured with the kept factorization
+        self._life = [0, 0.0]  # the kept factorization's steps and its cost so far, in iterations
+
+    def first_rate(self, fresh):
+        """Newton's own rate for a fresh tangent; a kept one's as expected from its last measurement."""
+        expected = None if fresh else self.expected_rate()
+        return 0.0 if expected is None else expected
+
+    def converged(self, correction, rate, tolerance):
+        """The error's bound ``correction max(1, rate/(1 - rate))`` is below ``tolerance``."""
+        return rate < 1.0 and correction * max(1.0, rate / (1.0 - rate)) <= tolerance
+
+    def refresh_cost(self):
+        """A refresh (tangent instead of residual, plus a factorization) in iterations (residual plus solve).
+
+        From the run's own timings; None until a residual, a tangent, a factorization and a
+        solve have been timed.
+        """
+        w, stats = self.work, getattr(self.linear, "stats", None)
+        if not (w.residuals and w.tangents and stats and stats.factorizations and stats.solves):
+            return None
+        residual = w.residual_s / w.residuals
+        iteration = residual + stats.solve_s / stats.solves
+        return (w.tangent_s / w.tangents - residual + stats.factorize_s / stats.factorizations) / iteration
+
+    def worth_refreshing(self, correction, rate, tolerance, done, left):
+        """Whether to take a fresh tangent now, after ``done`` kept iterations of this step.
+
+        The corrections grow (``rate >= 1``), or the kept factorization would need more
+        than the ``left`` iterations allowed: ``n`` iterations at ``rate`` bring the bound
+        ``correction rate^n max(1, rate/(1 - rate))`` below ``tolerance``.  Otherwise the
+        classical replacement rule for a cost that grows with age: renew when this step's
+        cost with the kept factorization, ``done + n`` iterations, exceeds the mean cost of a
+        step over the factorization's life so far (its refresh included), in units of an
+        iteration (:meth:`refresh_cost`).  Until the costs are known, the fixed rule.
+        """
+        if rate >= 1.0:
+            return True
+        if rate <= 0.0:
+            return False
+        n = max(1, math.ceil(math.log(tolerance / (correction * max(1.0, rate / (1.0 - rate)))) / math.log(rate)))
+        if n > left:
+            return True
+        cost = self.refresh_cost()
+        if cost is None:
+            return rate > self.REFRESH_RATE
+        steps, spent = self._life
+        return steps > 0 and done + n > (cost + spent) / steps
+
+    def seen(self, rate):
+        """Remember the contraction rate just measured with the kept factorization."""
+        self._seen = (rate, self._life[0] + 1)
+
+    def expected_rate(self):
+        """The kept factorization's rate in this step (None: never measured).
+
+        The rate grows in proportion to the factorization's age (on Example 1's solid,
+        1 step: 0.06, 5 steps: 0.34, dt = 0.01 s), so the last measurement is scaled by
+        the age now over the age then: a step that ends after one correction does not
+        lean on a stale, optimistic rate.
+        """
+        if self._seen is None:
+            return None
+        rate, age = self._seen
+        return rate * max(1.0, (self._life[0] + 1) / age)
+
+    def lived(self, iterations, fresh):
+        """Book a finished step's ``iterations`` with the factorization in use (``fresh``: taken in this step)."""
+        if fresh:
+            self._life = [0, 0.0]
+        self._life[0] += 1
+        self._life[1] += iterations
+
+    def invalidate(self):
+        """The next iteration takes a fresh tangent, and the kept one's rate is forgotten."""
+        super().invalidate()
+        self._seen = None
 
 
 def weights(scales):
@@ -190,7 +345,8 @@ def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, 
     """The loop of :func:`solve`."""
     residuals, previous = [], None
     refresh = fresh or tangent.needs_refresh(key)
-    r, J = evaluate(a, refresh)
+    since = 1 if refresh else None  # the iteration that took the factorization in use, if this step did
+    r, J = tangent.evaluate(evaluate, a, refresh)
     for iteration in range(1, max_iterations + 1):
         residuals.append(_norm(r))
         if not math.isfinite(residuals[-1]):
@@ -199,21 +355,28 @@ def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, 
             da = tangent.solve(J if refresh else None, r, key)
         except np.linalg.LinAlgError as exc:
             raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
-        lam, trial = _backtrack(evaluate, a, da, residuals[-1]) if line_search else (1.0, None)
+        lam, trial = _backtrack(lambda x, want: tangent.evaluate(evaluate, x, want), a, da,
+                                residuals[-1]) if line_search else (1.0, None)
         a -= lam * da
         scaled = da if weights is None else weights * da
         correction = lam * scale * float(np.abs(scaled).max())  # the largest scaled correction (m)
         if not math.isfinite(correction):
             raise NewtonFailure(t, h, residuals, "met a non-finite correction")
-        rate = correction / previous if previous else 0.0
-        if correction <= tolerance and rate <= 0.5:  # with rate <= 1/2 the error is below the correction
+        rate = correction / previous if previous else tangent.first_rate(refresh)
+        if tangent.converged(correction, rate, tolerance):
+            if previous and not refresh:
+                tangent.seen(rate)
+            tangent.lived(iteration if since is None else iteration - since + 1, since is not None)
             return a, iteration
-        if not refresh and rate > Tangent.REFRESH_RATE:
-            tangent.invalidate()
+        if not refresh and previous:
+            tangent.seen(rate)
+            if tangent.worth_refreshing(correction, rate, tolerance, iteration, max_iterations - iteration - 1):
+                tangent.invalidate()
         previous = correction
         refresh = fresh or tangent.needs_refresh(key)
+        since = iteration + 1 if refresh else since
         if trial is not None and (trial[1] is not None or not refresh):
             r, J = trial
         else:
-            r, J = evaluate(a, refresh)
+            r, J = tangent.evaluate(evaluate, a, refresh)
     raise NewtonFailure(t, h, residuals, f"did not converge in {max_iterations} iterations")
