@@ -3,7 +3,7 @@
     OMP_NUM_THREADS=1 python benchmarks/bench_reduced_compiled.py [--clamps sliding full] [--modes 4] [--elements 20]
                                                                   [--no-solid]
 
-The shipped scene (Newmark, dt 0.01 s, 2000 steps) on the 20-element hex2 mesh, in one process, for each
+The shipped scene (Newmark, its time step: 8 ms, 2500 steps) on the 20-element hex2 mesh, in one process, for each
 clamp: the full solid (``--model solid``), and the reduced model with ``reduced.modes`` (default 4: 18
 coordinates with the sliding clamp) three ways: on the compiled loop with the outputs of
 :mod:`flexdyn.models.reduced.outputs` (what ``flexdyn run --model reduced`` does), on the compiled loop
@@ -68,7 +68,8 @@ def main():
     parser.add_argument("--no-solid", action="store_true", help="leave out the full solid's run")
     args = parser.parse_args()
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
-    print(f"# {SCENE}, {args.elements} hex2 elements, reduced.modes = {args.modes}, dt 0.01 s, Newmark; "
+    step = flexdyn.load_scene(SCENE).time.step
+    print(f"# {SCENE}, {args.elements} hex2 elements, reduced.modes = {args.modes}, dt {step:g} s, Newmark; "
           f"{platform.node()}, {os.cpu_count()} cores, load average {load}")
     print("| clamp | model | N | run | set-up s | run 0-20 s (wall s) | run cpu s | Newton iterations | peak tip v (m) "
           "| vs solid | max von Mises (Pa) at t (s) | vs solid | max displacement (m) | vs reduced as run | status |")

@@ -27,6 +27,7 @@ state about ``reduced.speed`` failed.
 """
 
 import argparse
+import signal
 import sys
 from pathlib import Path
 
@@ -322,15 +323,24 @@ def _view(args):
     return EXIT_OK
 
 
+def _terminated(signum, frame):
+    """SIGTERM (``kill``, a batch system's time limit) ends a command as Ctrl-C does: the outputs so
+    far are written, the status is ``interrupted`` and the exit code 130."""
+    raise KeyboardInterrupt
+
+
 def main(argv=None):
     """Entry point of the ``flexdyn`` command; returns the exit code."""
     args = _parser().parse_args(argv)
+    previous = signal.signal(signal.SIGTERM, _terminated)
     try:
         return {"run": _run, "compare": _compare, "study": _study, "modes": _modes,
                 "view": _view, "stress": _stress, "reduce": _reduce}[args.command](args)
     except SceneError as exc:
         print(f"flexdyn: {exc}", file=sys.stderr)
         return EXIT_INPUT
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

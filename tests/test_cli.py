@@ -129,8 +129,9 @@ def test_vtk_series(tmp_path):
     np.testing.assert_allclose(0.5 * (top + bottom), S[:, 0, 0], rtol=1e-12, atol=1e-9)  # N/A between them
 
 
-def test_interrupted_run_leaves_readable_outputs(tmp_path):
-    """Ctrl-C: exit 130, status interrupted, a readable history.  Without the plot: in a fresh venv the
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
+def test_interrupted_run_leaves_readable_outputs(tmp_path, stop):
+    """Ctrl-C or SIGTERM (a batch system's limit): exit 130, status interrupted, a readable history.  Without the plot: in a fresh venv the
     first matplotlib import builds its font cache, which on a loaded machine outlasted the 30 s wait.
     The child gets SIGINT's default action back: a suite started in the background of a shell inherits
     SIGINT ignored, and so would the child, which then never sees the Ctrl-C."""
@@ -150,7 +151,7 @@ def test_interrupted_run_leaves_readable_outputs(tmp_path):
             time.sleep(0.05)
         else:
             pytest.fail("no history rows within 60 s")
-        process.send_signal(signal.SIGINT)
+        process.send_signal(stop)
         _, err = process.communicate(timeout=30)
     finally:
         if process.poll() is None:
