@@ -153,14 +153,6 @@ def test_gmres_amg_reaches_the_direct_solution_with_the_rigid_body_modes():
         translations.solve(r)
 
 
-def test_missing_pyamg_is_an_input_error(tmp_path, capsys, monkeypatch):
-    monkeypatch.setitem(sys.modules, "pyamg", None)
-    code = main(["run", EX1, "--model", "solid", "--out", str(tmp_path), "--set", "time.end=0.02",
-                 "--set", "solid.elements=2", "--set", 'solver.linear="gmres-amg"'])
-    err = capsys.readouterr().err
-    assert code == 2 and "solver.linear" in err and "pip install" in err and "pyamg" in err
-
-
 def test_rcm_keeps_dense_rows_last():
     """A bordered matrix (a rigid coordinate coupled to every node) still factors without fill:
     the dense row and column go last, and the solve matches the dense one."""
@@ -184,12 +176,13 @@ def test_singular_matrix_raises_for_every_direct_backend():
             linear.make(name, J).factorize(J).solve(np.array([1.0, 2.0]))  # not in the range of J
 
 
-def test_missing_package_is_an_input_error(tmp_path, capsys, monkeypatch):
-    monkeypatch.setitem(sys.modules, "pypardiso", None)
+@pytest.mark.parametrize("backend, package", [("pardiso", "pypardiso"), ("gmres-amg", "pyamg")])
+def test_missing_package_is_an_input_error(tmp_path, capsys, monkeypatch, backend, package):
+    monkeypatch.setitem(sys.modules, package, None)
     code = main(["run", EX1, "--model", "solid", "--out", str(tmp_path), "--set", "time.end=0.02",
-                 "--set", "solid.elements=2", "--set", 'solver.linear="pardiso"'])
+                 "--set", "solid.elements=2", "--set", f'solver.linear="{backend}"'])
     err = capsys.readouterr().err
-    assert code == 2 and "solver.linear" in err and "pip install" in err and "pypardiso" in err
+    assert code == 2 and "solver.linear" in err and "pip install" in err and package in err
 
 
 def test_runs_report_the_solver_and_agree_across_backends(tmp_path):
