@@ -117,15 +117,12 @@ def linear_backend(scene):
         raise SceneError(str(exc), source=scene.source, key="solver.linear") from exc
 
 
-def _near_nullspace(solver, system, model):
-    """Hand a solid's rigid-body modes to the linear solver (:class:`flexdyn.solvers.linear.AMG`
+def _near_nullspace(solver, system):
+    """Hand a model's rigid-body modes to the linear solver (:class:`flexdyn.solvers.linear.AMG`
     builds its coarse spaces on them; the other back ends ignore them)."""
-    if model != "solid" or not isinstance(solver, linear.LinearSolver):
-        return
-    from ..models.solid import SolidModel  # imported by model_class already: no import cost here
-
-    if isinstance(system, SolidModel):
-        solver.near_nullspace(system.rigid_body_modes())
+    modes = system.rigid_body_modes() if isinstance(solver, linear.LinearSolver) else None
+    if modes is not None:
+        solver.near_nullspace(modes)
 
 
 def _step_warnings(scene):
@@ -313,10 +310,14 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     start = time.perf_counter()
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
-    _near_nullspace(solver, system, model)
+    _near_nullspace(solver, system)
     view = InertialView(scene, system, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)
+    corotated = {"auto": None, "on": True, "off": False}[scene.integrator.corotate]
+    if corotated and system.nodal_frames(q0) is None:
+        raise SceneError(f"integrator.corotate = \"on\" needs a model with nodal frames (the solid); the {model} "
+                         "model has none", source=scene.source, key="integrator.corotate")
     setup_s = time.perf_counter() - start
 
     summary = {
@@ -387,7 +388,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         else:
             steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options,
                               reuse_tangent=reuse, line_search=scene.integrator.line_search,
-                              error_tolerance=scene.time.tolerance if scene.time.adaptive else None, linear=solver)
+                              error_tolerance=scene.time.tolerance if scene.time.adaptive else None, linear=solver,
+                              corotated=corotated)
             for state in steps:
                 largest = system.max_displacement(state.q)
                 inadmissible = system.check_state(state.t, state.q)

@@ -49,6 +49,14 @@ class _Wrapper:
         """The Python loop: constraints have no compiled form."""
         return f"{type(self).__name__} has no compiled kernel"
 
+    def nodal_frames(self, q):
+        """None: the wrapper's coordinates are not the wrapped model's nodes."""
+        return None
+
+    def rigid_body_modes(self):
+        """None: the wrapper's coordinates are not the wrapped model's."""
+        return None
+
 
 class PrescribedCoordinates(_Wrapper):
     """A model with some coordinates prescribed as functions of time, the others free.

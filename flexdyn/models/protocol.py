@@ -148,6 +148,16 @@ class Model(Protocol):
         continue from.  The identity on a vector space; a model on the rotation group moves its
         reference attitude by the step's rotation and zeroes the increment."""
 
+    def nodal_frames(self, q):
+        """The rotations of the model's nodes at ``q`` (a :class:`flexdyn.solvers.corotation.NodalFrames`),
+        in which a kept tangent is applied (:class:`flexdyn.solvers.corotation.CorotatedTangent`), or
+        None for a model without nodes that carry three displacement coordinates."""
+
+    def rigid_body_modes(self):
+        """The rigid-body displacement fields of the undeformed body on the coordinates, (ndof, k): the
+        stiffness's near-nullspace, on which algebraic multigrid builds its coarse spaces
+        (:class:`flexdyn.solvers.linear.AMG`); None for a model without them."""
+
 
 @runtime_checkable
 class FrameModel(Model, Protocol):
@@ -209,6 +219,14 @@ class VectorSpaceDefaults:
     def accept(self, state):
         """The identity: the coordinates live in a vector space."""
         return state
+
+    def nodal_frames(self, q):
+        """No nodes with three displacement coordinates."""
+        return None
+
+    def rigid_body_modes(self):
+        """No rigid-body displacement fields."""
+        return None
 
 
 class DisplacementCoordinates(VectorSpaceDefaults):

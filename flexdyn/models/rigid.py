@@ -148,6 +148,14 @@ class RigidBody:
         state.q[-3:] = 0.0
         return state
 
+    def nodal_frames(self, q):
+        """None: the coordinates include the body's attitude, which the frames would have to turn too."""
+        return None
+
+    def rigid_body_modes(self):
+        """None: the rigid motion is in the coordinates themselves."""
+        return None
+
     # -- the model interface used by the integrators ------------------------------------
 
     def residual(self, t, q, v, a):

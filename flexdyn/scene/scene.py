@@ -295,6 +295,11 @@ PARAMETERS = (
               "for a sparse one when a fresh tangent is cheaper by the run's measured costs: modified Newton; "
               "the iterations on kept factors evaluate the residual alone), or auto (kept for sparse tangents with a direct "
               "solver, else fresh).", choices=("auto", "fresh", "kept")),
+    Parameter("integrator.corotate", "str", "auto", "",
+              "Kept sparse factors applied in the nodes' co-rotated frames (flexdyn.solvers.corotation), so "
+              "that the turn of a slender body's sections does not age them: on, off, or auto (on for models "
+              "with nodal frames, the solid). on with a model without them is an error.",
+              choices=("auto", "on", "off")),
     Parameter("integrator.line_search", "bool", False, "",
               "Backtrack each Newton correction (halving it up to 6 times) until the residual max-norm "
               "decreases."),

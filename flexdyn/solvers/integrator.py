@@ -52,6 +52,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 from . import newton
 from ..errors import SolverError
+from .corotation import CorotatedTangent
 from .linear import factorize, make
 from .newton import NewtonFailure, PricedTangent, State, Tangent
 from .stepcontrol import StepController
@@ -184,7 +185,7 @@ def newton_step(model, scheme, state, h, tolerance=1e-10, max_iterations=10, tan
         return model.evaluate(t, q0 + cq * a, v0 + cv * a, a, cq, cv, 1.0, tangent=refresh)
 
     a, iterations = newton.solve(evaluate, state.a.copy(), cq, (cq, cv), t, h, tolerance, max_iterations,
-                                 tangent, fresh, line_search, weights)
+                                 tangent, fresh, line_search, weights, coordinates=lambda a: q0 + cq * a)
     return State(t, q0 + cq * a, v0 + cv * a, a, ratio * a + x_shift), iterations
 
 
@@ -272,7 +273,7 @@ class Advance:
 
 def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
               max_reductions=6, stats=None, reuse_tangent=None, line_search=False, error_tolerance=None,
-              linear=None):
+              linear=None, corotated=None):
     """Integrate from ``t0`` to ``t_end`` with nominal step ``h``; yield the state after each.
 
     The nominal grid is ``t0 + k h`` with the last step shortened to end at
@@ -287,6 +288,9 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
     ``linear`` solves with the tangents: a back end's name or a
     :class:`flexdyn.solvers.linear.LinearSolver` (:func:`flexdyn.solvers.linear.make`);
     its statistics land in ``stats.linear_solver``.
+    ``corotated`` applies kept sparse factors in the nodes' co-rotated frames
+    (:mod:`flexdyn.solvers.corotation`); default: when the model has nodal frames
+    (``model.nodal_frames``, the solid).
 
     The model's ``accept(state)`` sees every accepted (sub)step and returns the
     state to continue from: a model on a Lie group moves its reference attitude
@@ -307,7 +311,12 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
         reuse_tangent = not isinstance(M, np.ndarray) and solver.reuse_tangents
     state = State(t0, np.array(q0, float), np.array(v0, float), a0, a0.copy())
     sparse = not isinstance(M, np.ndarray)  # large: a refresh costs tens of iterations, priced as it goes
-    tangent = (PricedTangent if reuse_tangent and sparse else Tangent)(reuse_tangent, solver)
+    if corotated is None:
+        corotated = model.nodal_frames(q0) is not None
+    if reuse_tangent and sparse and corotated:
+        tangent = CorotatedTangent(model.nodal_frames, reuse_tangent, solver)
+    else:
+        tangent = (PricedTangent if reuse_tangent and sparse else Tangent)(reuse_tangent, solver)
     advance = Advance(model, scheme, stats, tangent, tolerance, max_iterations, max_reductions, line_search)
     if error_tolerance is not None:
         yield from StepController(error_tolerance, scheme.beta).run(advance, state, t_end, h, stats)

@@ -96,6 +96,8 @@ class Tangent:
     """
 
     REFRESH_RATE = 0.25
+    #: Whether :meth:`solve` wants the coordinates ``q`` of the iterate (:mod:`flexdyn.solvers.corotation`).
+    wants_coordinates = False
 
     def __init__(self, reuse=False, linear=None):
         self.reuse = reuse
@@ -144,8 +146,9 @@ class Tangent:
         """
         return not self.reuse or not self.kept or not _same_key(self.key, key)
 
-    def solve(self, J, r, key):
-        """Solve with ``J`` (just evaluated; None to use the kept factors)."""
+    def solve(self, J, r, key, q=None):
+        """Solve with ``J`` (just evaluated; None to use the kept factors); ``q``, the iterate's
+        coordinates, serves subclasses that :attr:`wants_coordinates`."""
         if J is None:
             return self.linear.solve(r)
         self.factorizations += 1
@@ -304,7 +307,7 @@ def _backtrack(evaluate, a, da, norm):
 
 
 def solve(evaluate, a, scale, key, t, h, tolerance=1e-10, max_iterations=10, tangent=None, fresh=False,
-          line_search=False, weights=None):
+          line_search=False, weights=None, coordinates=None):
     """Solve ``R(a) = 0`` for one step; return ``(a, iterations)``.
 
     Parameters
@@ -328,6 +331,9 @@ def solve(evaluate, a, scale, key, t, h, tolerance=1e-10, max_iterations=10, tan
         Backtrack each correction until the residual max-norm decreases (:func:`_backtrack`).
     weights : (n,) array, optional
         ``1 / coordinate scale`` per unknown (:func:`weights`); default: all 1 (displacements in m).
+    coordinates : callable, optional
+        ``coordinates(a) -> q``, the model's coordinates at ``a``, for a ``tangent`` that
+        :attr:`Tangent.wants_coordinates`.
 
     Raises
     ------
@@ -338,10 +344,11 @@ def solve(evaluate, a, scale, key, t, h, tolerance=1e-10, max_iterations=10, tan
     tangent = tangent or Tangent()
     with np.errstate(over="ignore", invalid="ignore"):  # a diverging iterate is reported, not warned about
         return _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, fresh, line_search,
-                        weights)
+                        weights, coordinates if tangent.wants_coordinates else None)
 
 
-def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, fresh, line_search, weights):
+def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, fresh, line_search, weights,
+             coordinates):
     """The loop of :func:`solve`."""
     residuals, previous = [], None
     refresh = fresh or tangent.needs_refresh(key)
@@ -352,7 +359,7 @@ def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, 
         if not math.isfinite(residuals[-1]):
             raise NewtonFailure(t, h, residuals, "met a non-finite residual")
         try:
-            da = tangent.solve(J if refresh else None, r, key)
+            da = tangent.solve(J if refresh else None, r, key, None if coordinates is None else coordinates(a))
         except np.linalg.LinAlgError as exc:
             raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
         lam, trial = _backtrack(lambda x, want: tangent.evaluate(evaluate, x, want), a, da,

@@ -82,6 +82,14 @@ class FreeSolidModel:
         state.q[-3:] = 0.0
         return state
 
+    def nodal_frames(self, q):
+        """None: the coordinates include the body's attitude, which the frames would have to turn too."""
+        return None
+
+    def rigid_body_modes(self):
+        """None: the rigid motion is in the coordinates themselves."""
+        return None
+
     # -- integrals of the deformed body ----------------------------------------------------
 
     def _fields(self, x):

@@ -24,6 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 
+from ...solvers.corotation import NodalFrames, polar_rotations
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
 from ...kinematics.rotations import skew
@@ -516,6 +517,19 @@ class SolidModel(DisplacementCoordinates):
         m = float(self.m0.sum())
         second = self.X.T @ (self.scalar_mass @ self.X)  # int rho x x^T dV
         return m, self.m1.sum(axis=0) / m, np.trace(second) * np.eye(3) - second
+
+    def nodal_frames(self, q):
+        """The nodes' rotations at ``q``: the polar factor of each node's mean deformation gradient
+        (the mean of its elements' volume means), for the co-rotated kept tangent
+        (:mod:`flexdyn.solvers.corotation`).  A rigid rotation ``u = (Q - I) r0`` gives ``Q`` at every node."""
+        U, F = self._full(q), np.zeros((self.nodes, 9))
+        for kernel in self._kernels:
+            H = kernel.displacement_gradient(U)  # (nel, nqp, 3, 3)
+            mean = np.einsum("eg,egij->eij", kernel.w, H) / kernel.w.sum(axis=1)[:, None, None] + np.eye(3)
+            nodes, each = kernel.nodes.ravel(), kernel.nodes.shape[1]
+            for i in range(9):
+                F[:, i] += np.bincount(nodes, weights=np.repeat(mean[:, i // 3, i % 3], each), minlength=self.nodes)
+        return NodalFrames(polar_rotations(F.reshape(-1, 3, 3)), self._free)
 
     def rigid_body_modes(self):
         """The six rigid-body displacement fields of the undeformed body on the free coordinates, (ndof, 6):

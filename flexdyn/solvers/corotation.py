@@ -1,0 +1,101 @@
+"""A kept factorization applied in the nodes' co-rotated frames: modified Newton for slender solids.
+
+**Why a kept tangent ages on a slender body.**  The total-Lagrangian internal force of
+Eqs. (45)-(46) is ``f_a = int P g_a dV`` with ``P = F S``.  Superpose a rigid rotation
+``Q`` on a configuration, ``x -> Q x``: then ``F -> Q F``, the Green strain and ``S`` do
+not change, ``P -> Q P`` and every nodal force turns, ``f -> Q^ f`` with ``Q^`` the
+block-diagonal matrix of ``Q`` at every node.  Differentiating,
+
+    K_T(Q x) = Q^ K_T(x) Q^T,                                         (1)
+
+and the mass term ``M (x) I_3`` of a step's tangent commutes with ``Q^``.  So for a
+rigid rotation the tangent of the turned state is the old one seen in turned frames,
+and its inverse is ``Q^ J^-1 Q^T`` exactly.  On a slender body the sections turn as
+the body bends, and a tangent kept from an earlier state is wrong by the turn of its
+axial stiffness, which is ``(L/r)^2`` times the bending stiffness: a kept
+factorization of Example 1's solid stops contracting after 1-3 steps of 0.04 s.
+
+**The correction.**  Let ``R_n`` be the rotation of node ``n`` (the polar factor of
+the node's mean deformation gradient, :meth:`flexdyn.models.protocol.Model.nodal_frames`),
+``R_n'`` its value at the kept factorization's state and ``Q_n = R_n R_n'^T`` the turn
+since.  Newton's correction with the kept factors ``P = J'`` is taken in turned frames,
+
+    da = Q^ P^-1 Q^T r,                                               (2)
+
+which by (1) is Newton's exact correction wherever the change since the factorization
+is a rotation of the nodes, and stays a modified Newton iteration otherwise: the
+iteration converges to the same solution (the residual is exact), to the same tolerance
+(:class:`flexdyn.solvers.newton.PricedTangent`'s bound), only faster.  On Example 1's
+solid (80 x 3 x 3, dt = 0.04 s, 0-8 s) it cut the factorizations from 92 to 17 and the
+residual evaluations from 715 to 552 (benchmarks/RESULTS.md).
+"""
+
+import numpy as np
+
+from .newton import PricedTangent
+
+__all__ = ["NodalFrames", "CorotatedTangent", "polar_rotations"]
+
+
+def polar_rotations(F):
+    """The rotations ``R`` of the polar decompositions ``F = R U`` of a stack (..., 3, 3) (``det F > 0``).
+
+    From the singular value decomposition ``F = W s V^T``: ``R = W V^T``, with the sign of
+    the last singular pair turned where ``det(W V^T) < 0``, so that ``R`` is a proper rotation.
+    """
+    W, _, Vt = np.linalg.svd(F)
+    flip = np.linalg.det(W @ Vt) < 0
+    W[flip, :, -1] *= -1
+    return W @ Vt
+
+
+class NodalFrames:
+    """Rotations of a model's nodes, for a model with three displacement coordinates a node.
+
+    Parameters
+    ----------
+    rotations : (nodes, 3, 3) array
+        ``R_n``: node ``n``'s rotation (body components).
+    free : (ndof,) int array
+        The dof (``3 node + component``) of each coordinate; the others are held.
+    """
+
+    def __init__(self, rotations, free):
+        self.rotations, self.free = rotations, free
+
+    def turn(self, x, since, transpose=False):
+        """``Q^ x`` (``Q^T x`` with ``transpose``) for coordinates ``x``, ``Q_n = R_n R_n'^T`` with
+        ``R'`` the frames ``since``; the held components of a node count as zero."""
+        Q = self.rotations @ np.swapaxes(since.rotations, 1, 2)
+        full = np.zeros(3 * len(Q))
+        full[self.free] = x
+        spec = "nji,nj->ni" if transpose else "nij,nj->ni"
+        return np.einsum(spec, Q, full.reshape(-1, 3)).ravel()[self.free]
+
+
+class CorotatedTangent(PricedTangent):
+    """:class:`flexdyn.solvers.newton.PricedTangent` with its kept factors applied in co-rotated frames (2).
+
+    ``frames(q)`` gives the :class:`NodalFrames` of the coordinates ``q``.  A fresh
+    tangent is solved with as it is, and its state's frames are kept with its factors.
+    """
+
+    wants_coordinates = True
+
+    def __init__(self, frames, reuse=False, linear=None):
+        super().__init__(reuse, linear)
+        self.frames = frames
+        self._kept_frames = None  # the frames of the kept factorization's state
+
+    def solve(self, J, r, key, q=None):
+        """Solve with ``J`` (just evaluated; None: the kept factors in turned frames) at coordinates ``q``
+        (None: as :class:`flexdyn.solvers.newton.PricedTangent`, no turn)."""
+        now = None if q is None else self.frames(q)
+        if J is not None:
+            da = super().solve(J, r, key)
+            self._kept_frames = now
+            return da
+        if now is None or self._kept_frames is None:
+            return super().solve(None, r, key)
+        turned = self.linear.solve(now.turn(r, self._kept_frames, transpose=True))
+        return now.turn(turned, self._kept_frames)
