@@ -118,14 +118,17 @@ def linear_backend(scene):
 
 
 def _near_nullspace(solver, system, model):
-    """Hand a solid's rigid-body modes to the linear solver (:class:`flexdyn.solvers.linear.AMG`
-    builds its coarse spaces on them; the other back ends ignore them)."""
+    """Hand a solid's rigid-body modes and its coarse spaces to the linear solver
+    (:class:`flexdyn.solvers.linear.AMG` builds its coarse spaces on the modes,
+    :class:`flexdyn.solvers.linear.TwoLevel` its coarse level on the section planes or the linear
+    elements; the other back ends ignore them)."""
     if model != "solid" or not isinstance(solver, linear.LinearSolver):
         return
     from ..models.solid import SolidModel  # imported by model_class already: no import cost here
 
     if isinstance(system, SolidModel):
         solver.near_nullspace(system.rigid_body_modes())
+        solver.coarse_space(system.coarse_prolongation)
 
 
 def _step_warnings(scene):

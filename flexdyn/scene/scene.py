@@ -309,9 +309,12 @@ PARAMETERS = (
               "preconditioned with PARDISO's Cholesky factors of the tangent's symmetric part) or gmres-amg "
               "(the same, preconditioned with pyamg's smoothed aggregation on the solid's rigid-body modes; "
               "no fill; for stocky bodies: on slender meshes such as Example 1's beam, with stiffness condition "
-              "numbers near 1e11, it does not converge; pip install 'flexdyn[amg]').",
+              "numbers near 1e11, it does not converge; pip install 'flexdyn[amg]'), gmres-sections (the same, "
+              "preconditioned with a two-level multigrid cycle: Chebyshev-Jacobi smoothing and a direct "
+              "solve on quadratic polynomials over each node plane across the solid's axis; no fill, for "
+              "slender solids too large to factor: 10^6 unknowns of Example 1's beam).",
               choices=("auto", "dense", "superlu", "superlu-colamd", "pardiso", "gmres", "gmres-symmetric",
-                       "gmres-amg")),
+                       "gmres-amg", "gmres-sections")),
     Parameter("terms.strain", "str", "green", "",
               "Strain measure: Green (with geometric stiffening) or linear.", choices=("green", "linear")),
     Parameter("terms.drop", "list of str", (), "",

@@ -26,7 +26,8 @@ GMRES, for the tangent is not symmetric through the Coriolis block,
 preconditioned with the kept factors of an earlier matrix and refactored when
 the iterations grow past a threshold; ``gmres-symmetric`` with PARDISO's
 factors of the symmetric part, ``gmres-amg`` with pyamg's smoothed aggregation
-on the rigid-body modes, :class:`AMG`), and ``auto``: :func:`choose`, by the
+on the rigid-body modes, :class:`AMG`, ``gmres-sections`` with a two-level multigrid cycle
+on the coarse space of a solid's section planes, :class:`TwoLevel`), and ``auto``: :func:`choose`, by the
 matrix's kind and size and by purpose (time stepping, :func:`make`, or the
 accurate solves of the modes and equilibria, :func:`factorize`).
 """
@@ -39,9 +40,9 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import lapack
 
-from . import linalg
+from . import linalg, multigrid
 
-__all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "AMG", "GMRES", "BACKENDS",
+__all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "AMG", "TwoLevel", "GMRES", "BACKENDS",
            "NotInstalled", "LARGE", "make", "choose", "factorize"]
 
 
@@ -99,6 +100,13 @@ class LinearSolver(ABC):
     def near_nullspace(self, modes):
         """Take ``modes`` (n, k), the vectors of small energy of the following matrices (a free
         body's rigid-body modes), for a preconditioner that uses them (:class:`AMG`); others ignore them."""
+
+    def coarse_space(self, prolongation):
+        """Take ``prolongation``, a function of a kind (``"sections"``, ``"linear"``) returning the
+        (n, m) sparse prolongation from a coarse space of that kind to the unknowns of the following
+        matrices (a solid's :meth:`~flexdyn.models.solid.SolidModel.coarse_prolongation`),
+        for a preconditioner that uses it (:class:`TwoLevel`, which calls
+        it with the kind it needs at its first factorization); others ignore it."""
 
     def summary(self):
         """``{"name": ..., "factorizations": ..., ...}`` for ``summary.json``."""
@@ -338,6 +346,82 @@ class AMG(LinearSolver):
         return self.cycle.matvec(b)
 
 
+class TwoLevel(LinearSolver):
+    """One two-level cycle a solve: Chebyshev smoothing, the coarse correction ``P A_c^-1 P^T r``,
+    Chebyshev smoothing again (:mod:`flexdyn.solvers.multigrid`); a preconditioner for :class:`GMRES`
+    (``solver.linear = "gmres-sections"``; the linear elements' coarse space, p-multigrid, only as
+    ``GMRES(direct=TwoLevel("linear"))``: slower on every body measured), not a solver.
+
+    Parameters
+    ----------
+    space : str
+        The kind of coarse space asked of the model's prolongation (:meth:`coarse_space`):
+        ``"sections"`` or ``"linear"``.
+    degree : int
+        Matrix products of each smoothing (the degree of its Chebyshev polynomial).
+    ratio : float
+        The smoothing interval ``(high / ratio, high)`` of the spectrum of ``D^-1 A``: the part
+        above ``high / ratio`` is what the smoother damps, the coarse level takes the rest.
+    power_steps : int
+        Power iterations for the largest eigenvalue of ``D^-1 A`` (taken 10 % larger: the
+        iteration approaches it from below).
+    """
+
+    #: GMRES iterations past which the coarse level and smoother are rebuilt from the current tangent.
+    THRESHOLD = 150
+
+    def __init__(self, space="sections", degree=4, ratio=40.0, power_steps=12):
+        super().__init__()
+        self.space, self.degree, self.ratio, self.power_steps = space, degree, ratio, power_steps
+        self.name = {"sections": "two-level-sections", "linear": "p-multigrid"}[space]
+        self.prolongation = None  # the model's function of the kind, until the first factorization
+        self.P = None
+
+    def coarse_space(self, prolongation):
+        self.prolongation, self.P = prolongation, None
+
+    def _factorize(self, A):
+        A = sp.csr_matrix(A)
+        if self.P is None:
+            if self.prolongation is None:
+                raise ValueError(f"the {self.name} preconditioner needs a coarse space (coarse_space): "
+                                 "the solid model provides one")
+            self.P = sp.csr_matrix(self.prolongation(self.space))
+        if self.P.shape[0] != A.shape[0]:
+            raise ValueError(f"coarse space of {self.P.shape[0]} unknowns for a matrix of {A.shape[0]}")
+        self.A = A
+        diagonal = A.diagonal()
+        if not np.all(diagonal > 0):
+            raise np.linalg.LinAlgError(f"{self.name}: the tangent's diagonal is not positive (Jacobi smoothing)")
+        self.inverse_diagonal = 1.0 / diagonal
+        high = 1.1 * self._largest_eigenvalue()
+        self.interval = (high / self.ratio, high)
+        try:
+            self.coarse = Pardiso()
+        except NotInstalled:
+            self.coarse = SuperLU()
+        self.coarse.factorize(multigrid.galerkin(A, self.P))
+
+    def _largest_eigenvalue(self):
+        """The power iteration's estimate of the largest eigenvalue of ``D^-1 A``."""
+        x = np.random.default_rng(0).normal(size=self.A.shape[0])
+        estimate = 1.0
+        for _ in range(self.power_steps):
+            y = self.inverse_diagonal * (self.A @ x)
+            estimate = np.linalg.norm(y) / np.linalg.norm(x)
+            x = y / np.linalg.norm(y)
+        return estimate
+
+    def _solve(self, b):
+        A, D = self.A, self.inverse_diagonal
+        x = multigrid.chebyshev(A, D, b, None, self.degree, self.interval)
+        x += self.P @ self.coarse.solve(self.P.T @ (b - A @ x))
+        return multigrid.chebyshev(A, D, b, x, self.degree, self.interval)
+
+    def summary(self):
+        return {**super().summary(), "coarse_unknowns": None if self.P is None else self.P.shape[1]}
+
+
 class GMRES(LinearSolver):
     """Restarted GMRES preconditioned with the kept factors of an earlier matrix.
 
@@ -392,6 +476,10 @@ class GMRES(LinearSolver):
         if self.direct is not None:
             self.direct.near_nullspace(modes)
 
+    def coarse_space(self, prolongation):
+        if self.direct is not None:
+            self.direct.coarse_space(prolongation)
+
     def _krylov(self, b):
         """GMRES from the preconditioned right-hand side; ``(x, converged, iterations)``."""
         from scipy.sparse.linalg import LinearOperator, gmres
@@ -436,7 +524,8 @@ class GMRES(LinearSolver):
 BACKENDS = {"dense": Dense, "superlu": SuperLU, "superlu-colamd": lambda: SuperLU("COLAMD"),
             "pardiso": Pardiso, "gmres": GMRES,
             "gmres-symmetric": lambda: GMRES(direct=SymmetricPart()),
-            "gmres-amg": lambda: GMRES(direct=AMG(), threshold=AMG.THRESHOLD)}
+            "gmres-amg": lambda: GMRES(direct=AMG(), threshold=AMG.THRESHOLD),
+            "gmres-sections": lambda: GMRES(direct=TwoLevel("sections"), threshold=TwoLevel.THRESHOLD)}
 
 
 #: Unknowns from which ``auto`` factors the tangents of time stepping with COLAMD (:func:`make`).

@@ -31,6 +31,7 @@ from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from .assembly import chunks, positions, scatter_add
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress, von_mises
 from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, load_mesh, section
+from .prolongation import linear_prolongation, section_prolongation
 
 __all__ = ["SolidModel", "TERMS"]
 
@@ -529,6 +530,16 @@ class SolidModel(DisplacementCoordinates):
         for k in range(3):
             modes[:, 3 + k] = np.cross(np.eye(3)[k], x)[rows, component]
         return modes
+
+    def coarse_prolongation(self, kind):
+        """The prolongation from a coarse space to the free coordinates, (ndof, m) sparse: the coarse
+        level of :class:`flexdyn.solvers.linear.TwoLevel`; ``kind`` ``"linear"``: the linear
+        elements on the same mesh (:func:`~flexdyn.models.solid.prolongation.linear_prolongation`),
+        ``"sections"``: polynomials on the node planes across the body's axis
+        (:func:`~flexdyn.models.solid.prolongation.section_prolongation`)."""
+        if kind == "linear":
+            return linear_prolongation(self.mesh, self.basis, self._free)
+        return section_prolongation(self.X, self.basis.element_dofs, self._free)
 
     @property
     def size(self):
