@@ -117,18 +117,21 @@ def linear_backend(scene):
         raise SceneError(str(exc), source=scene.source, key="solver.linear") from exc
 
 
-def _near_nullspace(solver, system, model):
+def _near_nullspace(solver, system, model, scene):
     """Hand a solid's rigid-body modes and its coarse spaces to the linear solver
     (:class:`flexdyn.solvers.linear.AMG` builds its coarse spaces on the modes,
     :class:`flexdyn.solvers.linear.TwoLevel` its coarse level on the section planes or the linear
-    elements; the other back ends ignore them)."""
-    if model != "solid" or not isinstance(solver, linear.LinearSolver):
-        return
+    elements; the other back ends ignore them).  ``gmres-sections`` on another model is a
+    :class:`SceneError`: it has no coarse space without the solid's."""
     from ..models.solid import SolidModel  # imported by model_class already: no import cost here
 
-    if isinstance(system, SolidModel):
+    if model == "solid" and isinstance(system, SolidModel) and isinstance(solver, linear.LinearSolver):
         solver.near_nullspace(system.rigid_body_modes())
         solver.coarse_space(system.coarse_prolongation)
+    elif scene.solver.linear == "gmres-sections":
+        raise SceneError(f"solver.linear = 'gmres-sections' takes its coarse space from the solid model "
+                         f"(clamped or supported; not the free solid), not the {model} model's",
+                         source=scene.source, key="solver.linear")
 
 
 def _step_warnings(scene):
@@ -316,7 +319,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     start = time.perf_counter()
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
-    _near_nullspace(solver, system, model)
+    _near_nullspace(solver, system, model, scene)
     view = InertialView(scene, system, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)

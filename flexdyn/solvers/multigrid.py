@@ -20,7 +20,7 @@ hold.  Two coarse spaces of a solid (:mod:`flexdyn.models.solid.prolongation`):
     operator locks in bending (the linear elements' shear locking) and the
     Jacobi smoother misses the errors smooth across the section: GMRES does not
     converge in 200 iterations on Example 1's 40 x 2 x 2 beam; on stocky
-    blocks it converges, in 1.3-2 times the iterations of ``sections``
+    blocks it converges, in 1.3-2.2 times the iterations of ``sections``
     (benchmarks/RESULTS.md).
 
 Smoothed aggregation builds its coarse spaces from piecewise-rigid aggregates,

@@ -68,14 +68,23 @@ def linear_prolongation(mesh, basis, free):
 
 
 def _slabs(X, nodes):
-    """Each node's slab: the node planes across the body's longest principal axis, binned at half
-    the elements' median length along it (one node plane a slab on a structured beam mesh), and
-    the nodes' coordinates in the section, scaled to the section's size."""
+    """Each node's slab and its coordinates in the section, scaled to the section's size.
+
+    The slabs are the node planes across the body's longest principal axis: the nodes'
+    coordinates along it, split where consecutive ones differ by more than a thousandth of the
+    shortest element's extent along it (a structured or swept mesh, graded or not, has one slab a
+    plane).  Where that leaves fewer than four nodes a slab (an unstructured mesh), the slabs are
+    bins of half the elements' median extent along the axis instead.
+    """
     centred = X - X.mean(axis=0)
     axes = np.linalg.svd(centred, full_matrices=False)[2]  # rows: principal axes, longest first
     s, section = centred @ axes[0], centred @ axes[1:].T
-    length = np.median(np.ptp(s[nodes], axis=0))
-    slab = np.floor((s - s.min()) / (0.5 * length) + 0.5).astype(np.int64)
+    extent = np.ptp(s[nodes], axis=0)
+    order = np.argsort(s)
+    slab = np.empty(s.size, dtype=np.int64)
+    slab[order] = np.cumsum(np.r_[0, np.diff(s[order]) > 1e-3 * extent.min()])
+    if slab.max() + 1 > s.size / 4:
+        slab = np.floor((s - s.min()) / (0.5 * np.median(extent)) + 0.5).astype(np.int64)
     return slab, section / np.ptp(section, axis=0).max()
 
 
