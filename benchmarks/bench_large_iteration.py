@@ -3,10 +3,12 @@
     python benchmarks/bench_large_iteration.py LEVEL BACKEND [--memory-limit 14] [--iterations 40]
     python benchmarks/bench_large_iteration.py 400x10x10 gmres-amg     # 1,058,400 unknowns
     python benchmarks/bench_large_iteration.py 320x6x6 pardiso
+    python benchmarks/bench_large_iteration.py 160x6x6 gmres-sections  # gmres-pmg: the linear elements' coarse space
 
 Example 1's beam refined (Hex2, full clamp; the levels of bench_scale.py): the set-up, one
 residual, one residual with its tangent, the back end's factorization (or preconditioner build)
-and one solve (GMRES-AMG: ``--iterations`` preconditioned GMRES iterations, one cycle), each
+and one solve (GMRES-AMG: ``--iterations`` preconditioned GMRES iterations, one cycle; the other
+GMRES back ends to a relative residual of 1e-8, with their iterations and refreshes), each
 printed as a JSON line with its time and the peak resident memory so far (VmHWM), so that a
 level killed by the watchdog still shows how far it came.  The job runs in a child process
 that the parent kills above ``--memory-limit`` GB resident (the machine's memory is shared).
@@ -51,8 +53,10 @@ def stages(level, name, iterations):
     out["nnz"] = J.nnz
     stage("tangent", start)
     b = np.random.default_rng(0).normal(size=model.ndof)
-    solver = linear.AMG() if name == "gmres-amg" else linear.make(name, J)
+    solver = {"gmres-amg": linear.AMG, "gmres-pmg": lambda: linear.GMRES(
+        direct=linear.TwoLevel("linear"), threshold=linear.TwoLevel.THRESHOLD)}.get(name, lambda: linear.make(name, J))()
     solver.near_nullspace(model.rigid_body_modes())
+    solver.coarse_space(model.coarse_prolongation)
     start = time.perf_counter()
     solver.factorize(J)
     stage("build", start)
@@ -62,6 +66,13 @@ def stages(level, name, iterations):
         x, _ = gmres(J, b, M=LinearOperator(J.shape, matvec=solver.solve), rtol=1e-8, restart=iterations,
                      maxiter=1, callback=lambda _: count.__setitem__(0, count[0] + 1), callback_type="pr_norm")
         out["iterations"] = count[0]
+    elif isinstance(solver, linear.GMRES):  # to 1e-8, refreshed (and raising) past its threshold
+        try:
+            x = solver.solve(b)
+        except np.linalg.LinAlgError:
+            x = np.zeros_like(b)
+        out.update(iterations=solver.stats.iterations, refreshes=solver.stats.refreshes,
+                   coarse_unknowns=solver.direct.summary().get("coarse_unknowns"))
     else:
         x = solver.solve(b)
     out["residual"] = float(np.linalg.norm(J @ x - b) / np.linalg.norm(b))

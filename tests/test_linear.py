@@ -222,3 +222,11 @@ def test_a_solid_run_hands_its_rigid_body_modes_to_gmres_amg():
     tip = np.abs(direct.probes["tip"]).max()
     assert tip > 1e-7
     np.testing.assert_allclose(amg.probes["tip"], direct.probes["tip"], rtol=0, atol=1e-6 * tip)
+
+
+def test_gmres_infinity_norm_in_blocks_is_scipys():
+    """GMRES's |A|_inf, summed in blocks of rows (empty rows at a block's end included), is scipy's."""
+    A = sp.random(300, 300, density=0.02, format="csr", random_state=0)
+    A.data -= 0.5
+    A = sp.vstack([A, sp.csr_matrix((4, 300)), A, sp.csr_matrix((4, 300))]).tocsr()
+    assert linear._infinity_norm(A, rows=37) == pytest.approx(abs(A).sum(axis=1).max(), rel=1e-14)

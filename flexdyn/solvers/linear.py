@@ -422,6 +422,17 @@ class TwoLevel(LinearSolver):
         return {**super().summary(), "coarse_unknowns": None if self.P is None else self.P.shape[1]}
 
 
+def _infinity_norm(A, rows=100_000):
+    """``|A|_inf`` of a CSR matrix, in blocks of ``rows`` rows (``abs(A)`` whole would copy it: 2 GB
+    at 10^6 unknowns of the solid)."""
+    norm = 0.0
+    for start in range(0, A.shape[0], rows):
+        stop = min(start + rows, A.shape[0])
+        data = np.append(np.abs(A.data[A.indptr[start]:A.indptr[stop]]), 0.0)  # a zero: empty last rows
+        norm = max(norm, float(np.add.reduceat(data, A.indptr[start:stop] - A.indptr[start]).max()))
+    return norm
+
+
 class GMRES(LinearSolver):
     """Restarted GMRES preconditioned with the kept factors of an earlier matrix.
 
@@ -459,7 +470,7 @@ class GMRES(LinearSolver):
     def factorize(self, A):
         """Take ``A`` as the operator; factor it only when the preconditioner is missing or stale."""
         self.matrix = sp.csr_matrix(A)
-        self.norm = float(abs(self.matrix).sum(axis=1).max())  # |A|_inf, for the backward error
+        self.norm = _infinity_norm(self.matrix)  # for the backward error
         if self.stale:
             super().factorize(self.matrix)  # counted and timed as a factorization
         return self

@@ -19,9 +19,10 @@ hold.  Two coarse spaces of a solid (:mod:`flexdyn.models.solid.prolongation`):
     the linear elements on the same mesh.  On slender meshes their Galerkin
     operator locks in bending (the linear elements' shear locking) and the
     Jacobi smoother misses the errors smooth across the section: GMRES does not
-    converge in 200 iterations on Example 1's 40 x 2 x 2 beam; on stocky
-    blocks it converges, in 1.3-2.2 times the iterations of ``sections``
-    (benchmarks/RESULTS.md).
+    converge in 200 iterations on Example 1's 40 x 2 x 2 beam (elements 13 times
+    longer than their section size) and takes 76 iterations against 15 on the
+    160 x 4 x 4 one (6 times); on stocky blocks it takes 1.3-2.2 times the
+    iterations of ``sections`` (benchmarks/RESULTS.md).
 
 Smoothed aggregation builds its coarse spaces from piecewise-rigid aggregates,
 which represent a slender beam's bending only over many levels (it does not
