@@ -37,6 +37,7 @@ def stages(level, name, iterations):
 
     def stage(key, start):
         out[f"{key}_s"], out[f"{key}_gb"] = time.perf_counter() - start, peak_gb()
+        out[f"{key}_rss_gb"] = rss_gb("self")  # resident now: what the stage keeps
         print(json.dumps(out), flush=True)
 
     start = time.perf_counter()

@@ -54,12 +54,12 @@ def test_linear_prolongation_reproduces_linear_fields(element):
 @pytest.mark.parametrize("grading", [1.0, 4.0])
 def test_section_space_holds_the_rigid_body_modes(grading):
     """The six rigid-body motions are polynomials of degree 1 over each section: the coarse space holds
-    them exactly, its columns orthonormal, with 18 a node plane (2 n planes off the clamped root),
+    them exactly, its columns orthonormal, with 30 a node plane (10 cubic monomials, 3 components; 2 n planes off the clamped root),
     on a uniform and on a graded mesh."""
     model, _, _ = _beam(6, extra=[f"solid.grading={grading}", "probes.tip.s=9.0"])  # (tip: outside when graded)
     P = model.coarse_prolongation("sections")
     modes = model.rigid_body_modes()
-    assert P.shape[1] == 18 * 2 * 6
+    assert P.shape[1] == 30 * 2 * 6
     np.testing.assert_allclose((P.T @ P).toarray(), np.eye(P.shape[1]), rtol=0, atol=1e-12)
     np.testing.assert_allclose(P @ (P.T @ modes), modes, rtol=0, atol=1e-12 * np.abs(modes).max())
 

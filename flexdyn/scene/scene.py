@@ -306,12 +306,12 @@ PARAMETERS = (
               "on ill-conditioned stiffnesses), pardiso (pip install 'flexdyn[pardiso]'), gmres "
               "(preconditioned with the kept factors of an earlier tangent, refreshed when its iterations "
               "grow; Newton then takes a fresh tangent each iteration), gmres-symmetric (the same, "
-              "preconditioned with PARDISO's Cholesky factors of the tangent's symmetric part) or gmres-amg "
+              "preconditioned with PARDISO's Cholesky factors of the tangent's symmetric part), gmres-amg "
               "(the same, preconditioned with pyamg's smoothed aggregation on the solid's rigid-body modes; "
               "no fill; for stocky bodies: on slender meshes such as Example 1's beam, with stiffness condition "
               "numbers near 1e11, it does not converge; pip install 'flexdyn[amg]'), gmres-sections (the same, "
               "preconditioned with a two-level multigrid cycle: Chebyshev-Jacobi smoothing and a direct "
-              "solve on quadratic polynomials over each node plane across the solid's axis; no fill, for "
+              "solve on cubic polynomials over each node plane across the solid's axis; no fill, for "
               "slender solids too large to factor: 10^6 unknowns of Example 1's beam).",
               choices=("auto", "dense", "superlu", "superlu-colamd", "pardiso", "gmres", "gmres-symmetric",
                        "gmres-amg", "gmres-sections")),

@@ -10,7 +10,7 @@ Jacobi-preconditioned operator ``D^-1 A`` smooths what the coarse space does not
 hold.  Two coarse spaces of a solid (:mod:`flexdyn.models.solid.prolongation`):
 
 ``sections`` (``solver.linear = "gmres-sections"``)
-    polynomials of degree 2 on each node plane across a slender body's axis.
+    polynomials of degree 3 on each node plane across a slender body's axis.
     Jacobi smoothing does not reach the errors that are smooth across the
     section, whatever they do along the axis (the elements are long along it:
     6-13 times their section size on Example 1's refined beams); this space

@@ -88,14 +88,14 @@ def _slabs(X, nodes):
     return slab, section / np.ptp(section, axis=0).max()
 
 
-def section_prolongation(X, element_nodes, free, degree=2):
+def section_prolongation(X, element_nodes, free, degree=3):
     """Piecewise-polynomial sections: on each slab of nodes across the body's longest axis, each
     displacement component a polynomial of total ``degree`` in the section coordinates.
 
     The coarse space of :class:`flexdyn.solvers.linear.TwoLevel` on slender bodies: it holds every
-    beam-like motion (each section's rigid motion, degree 1 and up, and its stretching and
-    bending, degree 2) at the resolution of the node planes along the axis, which is where Jacobi
-    smoothing does not reach on elements long along the axis.
+    beam-like motion (each section's rigid motion, degree 1 and up; its stretching and bending,
+    degree 2; the cubic part of its warping, degree 3) at the resolution of the node planes along
+    the axis, which is where Jacobi smoothing does not reach on elements long along the axis.
 
     Parameters
     ----------
