@@ -3,12 +3,14 @@
     python benchmarks/bench_large_iteration.py LEVEL BACKEND [--memory-limit 14] [--iterations 40]
     python benchmarks/bench_large_iteration.py 400x10x10 gmres-amg     # 1,058,400 unknowns
     python benchmarks/bench_large_iteration.py 320x6x6 pardiso
+    python benchmarks/bench_large_iteration.py 400x10x10 none          # set-up, residual, tangent only
 
 Example 1's beam refined (Hex2, full clamp; the levels of bench_scale.py): the set-up, one
 residual, one residual with its tangent, the back end's factorization (or preconditioner build)
 and one solve (GMRES-AMG: ``--iterations`` preconditioned GMRES iterations, one cycle), each
 printed as a JSON line with its time and the peak resident memory so far (VmHWM), so that a
-level killed by the watchdog still shows how far it came.  The job runs in a child process
+level killed by the watchdog still shows how far it came.  The back end ``none`` stops after the
+tangent (the set-up's and the evaluations' own memory).  The job runs in a child process
 that the parent kills above ``--memory-limit`` GB resident (the machine's memory is shared).
 """
 
@@ -50,6 +52,8 @@ def stages(level, name, iterations):
     _, J = model.evaluate(5.0, z, z, z, STEP * STEP / 4, STEP / 2, 1.0)
     out["nnz"] = J.nnz
     stage("tangent", start)
+    if name == "none":
+        return
     b = np.random.default_rng(0).normal(size=model.ndof)
     solver = linear.AMG() if name == "gmres-amg" else linear.make(name, J)
     solver.near_nullspace(model.rigid_body_modes())

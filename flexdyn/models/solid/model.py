@@ -28,7 +28,7 @@ from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
 from ...kinematics.rotations import skew
 from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
-from .assembly import chunks, positions, scatter_add
+from .assembly import chunks, pattern, positions, scatter_add, scatter_blocks
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress, von_mises
 from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, load_mesh, section
 
@@ -263,8 +263,9 @@ class SolidModel(DisplacementCoordinates):
         return np.flatnonzero(~is_fixed.ravel())
 
     def _pattern(self):
-        """Fixed CSR pattern of the free coordinates and the scatter maps into it, built a chunk of
-        elements at a time (:mod:`flexdyn.models.solid.assembly`)."""
+        """Fixed CSR pattern of the free coordinates (from the node graph: :func:`assembly.pattern`) and
+        the int32 scatter maps into it: of the element tangents, built a chunk of elements at a time, and
+        of the nine 3x3 blocks of each scalar mass entry (:mod:`flexdyn.models.solid.assembly`)."""
         free_index = np.full(3 * self.nodes, -1)
         free_index[self._free] = np.arange(self._free.size)
         elements = self._elastic.nodes  # (nel, nloc)
@@ -272,41 +273,24 @@ class SolidModel(DisplacementCoordinates):
         size = 3 * nloc
         dofs = (3 * elements[:, :, None] + np.arange(3)).reshape(nel, size)  # node-major
         self._element_dofs = dofs.ravel()
-        M = self.scalar_mass.tocoo()
-        i = np.arange(3)
-        mrows = np.broadcast_to(3 * M.row[:, None, None] + i[None, :, None], (M.nnz, 3, 3))
-        mcols = np.broadcast_to(3 * M.col[:, None, None] + i[None, None, :], (M.nnz, 3, 3))
-        self._mass_data = M.data
-        n = self.ndof
         # element groups of bounded size: peak memory follows the matrix, not the element tangents
         self._chunks, self._element_size = chunks(nel, size * size), size
         self._kernels = [self._elastic.subset(c) for c in self._chunks]
-
-        def keys(r, c):
-            fr, fc = free_index[r], free_index[c]
-            keep = (fr >= 0) & (fc >= 0)
-            return np.where(keep, fr * n + fc, -1)
-
-        def element_keys(chunk):  # row-major over each element's (3 nloc)^2 entries, as the kernel's K
-            d = dofs[chunk]
-            return keys(np.repeat(d, size, axis=1).ravel(), np.tile(d, (1, size)).ravel())
-
-        def distinct(k):
-            k = np.sort(k[k >= 0])  # np.unique hashes, 40x slower
-            return k[np.concatenate(([True], k[1:] != k[:-1]))]
-
-        k_m = keys(mrows.ravel(), mcols.ravel())
-        unique = distinct(np.concatenate([distinct(element_keys(c)) for c in self._chunks] + [k_m]))
-        self._indices = (unique % n).astype(np.int32)
-        self._indptr = np.searchsorted(unique // n, np.arange(n + 1)).astype(np.int32)
-        self._nnz = unique.size
-        self._el_positions = np.concatenate([positions(dofs[c], free_index, self._indptr, self._indices)
-                                             for c in self._chunks])
-        # the 3x3 blocks of kron(M, e_i e_k^T), one data vector per (i, k)
-        where = np.flatnonzero(k_m >= 0)
-        blocks = sp.csr_matrix((np.repeat(M.data, 9)[where], (np.searchsorted(unique, k_m[where]), where)),
-                               shape=(unique.size, k_m.size))
-        self._mass_blocks = blocks.tocsc()
+        self._indptr, self._indices = pattern(elements, free_index)
+        self._nnz = self._indices.size
+        self._el_positions = np.empty(nel * size * size, dtype=np.int32)
+        for c in self._chunks:
+            positions(dofs[c], free_index, self._indptr, self._indices,
+                      out=self._el_positions[c.start * size * size:c.stop * size * size])
+        # where the 3x3 blocks of kron(M, e_i e_k^T) land, nine positions for each entry of M (in the
+        # order of M.data, which evaluate_factors scatters)
+        M = self.scalar_mass
+        self._mass_positions = np.empty(9 * M.nnz, dtype=np.int32)
+        rows = np.repeat(np.arange(self.nodes), np.diff(M.indptr))
+        for c in chunks(M.nnz, 9):
+            positions(3 * rows[c, None] + np.arange(3), free_index, self._indptr, self._indices,
+                      columns=3 * M.indices[c, None].astype(np.int64) + np.arange(3),
+                      out=self._mass_positions[9 * c.start:9 * c.stop])
 
     def _probe_matrix(self, probes):
         """(3 n_probes, ndof) matrix of the probes' mean displacements."""
@@ -476,7 +460,7 @@ class SolidModel(DisplacementCoordinates):
         if not tangent:
             return r, None
         block = cv * coriolis + cq * on_d + (ca * np.eye(3) if "relative_inertia" in self._on else 0.0)
-        data += self._mass_blocks @ np.tile(block.ravel(), self._mass_data.size)
+        scatter_blocks(data, self._mass_positions, self.scalar_mass.data, block)
         return r, sp.csr_matrix((data, self._indices, self._indptr), shape=(self.ndof, self.ndof))
 
     def residual(self, t, q, v, a):
