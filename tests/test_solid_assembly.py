@@ -58,21 +58,25 @@ def test_scatter_add_drops_negative_positions():
 @pytest.mark.parametrize("compiled", [True, False], ids=["numba", "numpy"])
 def test_positions_address_the_pattern(monkeypatch, compiled):
     """Each element entry's position holds its own (row, column) in the CSR pattern: checked against
-    scipy's CSR indexing of a matrix whose data are the positions themselves; fixed dofs give -1."""
+    scipy's CSR indexing of a matrix whose data are the positions themselves; fixed dofs give -1.
+    The same for rectangular blocks (other column dofs: the mass blocks)."""
     if not compiled:
         monkeypatch.setattr(assembly, "_compiled_positions", None)
     dofs = np.array([[0, 1, 3], [1, 2, 3]])
     free_index = np.array([0, -1, 1, 2])  # dof 1 fixed
     indptr = np.array([0, 2, 5, 8], dtype=np.int32)  # every entry the elements touch
     indices = np.array([0, 2, 0, 1, 2, 0, 1, 2], dtype=np.int32)
-    out = assembly.positions(dofs, free_index, indptr, indices)
     marker = sp.csr_matrix((np.arange(8.0), indices, indptr), shape=(3, 3))
-    for e in range(2):
-        for a in range(3):
-            for b in range(3):
-                r, c = free_index[dofs[e, a]], free_index[dofs[e, b]]
-                expected = -1 if r < 0 or c < 0 else int(marker[r, c])
-                assert out[9 * e + 3 * a + b] == expected
+    columns = np.array([[3, 0], [2, 1]])  # rectangular blocks: rows dofs[e], columns columns[e]
+    for cols in (dofs, columns):
+        out = assembly.positions(dofs, free_index, indptr, indices, columns=cols)
+        width = cols.shape[1]
+        for e in range(2):
+            for a in range(3):
+                for b in range(width):
+                    r, c = free_index[dofs[e, a]], free_index[cols[e, b]]
+                    expected = -1 if r < 0 or c < 0 else int(marker[r, c])
+                    assert out[3 * width * e + width * a + b] == expected
 
 
 def supported_box(element, cells=(3, 2, 2)):
