@@ -361,21 +361,24 @@ class TwoLevel(LinearSolver):
         Matrix products of each smoothing (the degree of its Chebyshev polynomial).
     ratio : float
         The smoothing interval ``(high / ratio, high)`` of the spectrum of ``D^-1 A``: the part
-        above ``high / ratio`` is what the smoother damps, the coarse level takes the rest.
+        above ``high / ratio`` is what the smoother damps, the coarse level takes the rest
+        (on Example 1's 80x6x6 beam with quadratic sections: 30 GMRES iterations with degree 4 and
+        ratio 40, 40 with 3 and 20, 59 with 2 and 10; benchmarks/RESULTS.md).
     power_steps : int
         Power iterations for the largest eigenvalue of ``D^-1 A`` (taken 10 % larger: the
         iteration approaches it from below).
     """
 
-    #: GMRES iterations past which the coarse level and smoother are rebuilt from the current tangent.
-    THRESHOLD = 150
+    #: GMRES iterations past which the coarse level and smoother are rebuilt from the current tangent:
+    #: twice the most measured on a fresh build (29, a 10 x 10 section; benchmarks/RESULTS.md).
+    THRESHOLD = 60
 
     def __init__(self, space="sections", degree=4, ratio=40.0, power_steps=12):
         super().__init__()
         self.space, self.degree, self.ratio, self.power_steps = space, degree, ratio, power_steps
         self.name = {"sections": "two-level-sections", "linear": "p-multigrid"}[space]
         self.prolongation = None  # the model's function of the kind, until the first factorization
-        self.P = None
+        self.P = self.coarse = None
 
     def coarse_space(self, prolongation):
         self.prolongation, self.P = prolongation, None
@@ -396,10 +399,11 @@ class TwoLevel(LinearSolver):
         self.inverse_diagonal = 1.0 / diagonal
         high = 1.1 * self._largest_eigenvalue()
         self.interval = (high / self.ratio, high)
-        try:
-            self.coarse = Pardiso()
-        except NotInstalled:
-            self.coarse = SuperLU()
+        if self.coarse is None:  # one solver for every rebuild (PARDISO then reuses its ordering)
+            try:
+                self.coarse = Pardiso()
+            except NotInstalled:
+                self.coarse = SuperLU()
         self.coarse.factorize(multigrid.galerkin(A, self.P))
 
     def _largest_eigenvalue(self):
