@@ -129,8 +129,8 @@ def _near_nullspace(solver, system, model, scene):
         solver.near_nullspace(system.rigid_body_modes())
         solver.coarse_space(system.coarse_prolongation)
     elif scene.solver.linear == "gmres-sections":
-        raise SceneError(f"solver.linear = 'gmres-sections' takes its coarse space from the solid model "
-                         f"(clamped or supported; not the free solid), not the {model} model's",
+        raise SceneError(f"'gmres-sections' takes its coarse space from the supported solid "
+                         f"(SolidModel); this run's model is {type(system).__name__} (--model {model})",
                          source=scene.source, key="solver.linear")
 
 
