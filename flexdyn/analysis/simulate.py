@@ -117,12 +117,21 @@ def linear_backend(scene):
         raise SceneError(str(exc), source=scene.source, key="solver.linear") from exc
 
 
-def _near_nullspace(solver, system):
-    """Hand a model's rigid-body modes to the linear solver (:class:`flexdyn.solvers.linear.AMG`
-    builds its coarse spaces on them; the other back ends ignore them)."""
+def _near_nullspace(solver, system, model, scene):
+    """Hand a model's rigid-body modes and its coarse spaces to the linear solver
+    (:class:`flexdyn.solvers.linear.AMG` builds its coarse spaces on the modes,
+    :class:`flexdyn.solvers.linear.TwoLevel` its coarse level on the section planes or the linear
+    elements; the other back ends ignore them).  The solid is the model with rigid-body modes, and
+    it has the coarse spaces too.  ``gmres-sections`` on another model is a :class:`SceneError`: it
+    has no coarse space without the solid's."""
     modes = system.rigid_body_modes() if isinstance(solver, linear.LinearSolver) else None
     if modes is not None:
         solver.near_nullspace(modes)
+        solver.coarse_space(system.coarse_prolongation)
+    elif scene.solver.linear == "gmres-sections":
+        raise SceneError(f"'gmres-sections' takes its coarse space from the supported solid "
+                         f"(SolidModel); this run's model is {type(system).__name__} (--model {model})",
+                         source=scene.source, key="solver.linear")
 
 
 def _step_warnings(scene):
@@ -310,7 +319,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     start = time.perf_counter()
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
-    _near_nullspace(solver, system)
+    _near_nullspace(solver, system, model, scene)
     view = InertialView(scene, system, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)
