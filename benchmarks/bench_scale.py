@@ -238,6 +238,8 @@ def cost_model(path):
     rows = [("residuals (no tangent)", work["residuals"], work["residual_s"]),
             ("residuals with tangent", work["tangents"], work["tangent_s"]),
             ("solves", lin["solves"], lin["solve_s"]), ("factorizations", lin["factorizations"], lin["factorize_s"])]
+    if work.get("turns"):  # kept factors in co-rotated frames (flexdyn.solvers.corotation)
+        rows.append(("frames and turns of kept factors", work["turns"], work["turn_s"]))
     steps = max(1, s["steps"])
     print(f"{path}: {s['dofs']:,} unknowns, {s['steps']} steps to t = {s['t']:g} s ({s['status']}), "
           f"{s['newton_iterations']} Newton iterations, {s['step_reductions']} step reductions\n")

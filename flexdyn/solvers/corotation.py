@@ -30,6 +30,8 @@ solid (80 x 3 x 3, dt = 0.04 s, 0-8 s) it cut the factorizations from 92 to 17 a
 residual evaluations from 715 to 552 (benchmarks/RESULTS.md).
 """
 
+import time
+
 import numpy as np
 
 from .newton import PricedTangent
@@ -37,16 +39,32 @@ from .newton import PricedTangent
 __all__ = ["NodalFrames", "CorotatedTangent", "polar_rotations"]
 
 
-def polar_rotations(F):
+def polar_rotations(F, tolerance=1e-14, iterations=50):
     """The rotations ``R`` of the polar decompositions ``F = R U`` of a stack (..., 3, 3) (``det F > 0``).
 
-    From the singular value decomposition ``F = W s V^T``: ``R = W V^T``, with the sign of
-    the last singular pair turned where ``det(W V^T) < 0``, so that ``R`` is a proper rotation.
+    Newton's iteration for the polar factor (Higham 1986), ``X <- (X + X^-T)/2`` from ``X = F``, which
+    converges quadratically to ``R`` for every nonsingular ``F`` (to a rotation when ``det F > 0``);
+    ``X^-T`` is the cofactor matrix over the determinant (rows ``x1 x x2``, ``x2 x x0``, ``x0 x x1``).
+    It stops when no entry changes by more than ``tolerance``: from a strain of 1e-2, four
+    iterations (``F`` should be of the scale of a rotation: a mean, not a sum).
     """
-    W, _, Vt = np.linalg.svd(F)
-    flip = np.linalg.det(W @ Vt) < 0
-    W[flip, :, -1] *= -1
-    return W @ Vt
+    X = np.array(F, dtype=float)
+    for _ in range(iterations):
+        cofactor = np.stack([_cross(X[..., 1, :], X[..., 2, :]), _cross(X[..., 2, :], X[..., 0, :]),
+                             _cross(X[..., 0, :], X[..., 1, :])], axis=-2)
+        det = np.einsum("...j,...j->...", X[..., 0, :], cofactor[..., 0, :])
+        new = 0.5 * (X + cofactor / det[..., None, None])
+        change = np.abs(new - X).max() if X.size else 0.0
+        X = new
+        if change <= tolerance:
+            return X
+    raise ArithmeticError(f"the polar decomposition did not converge in {iterations} iterations")
+
+
+def _cross(a, b):
+    """``a x b`` over the last axis (numpy's ``cross`` copies strided inputs first)."""
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
 
 
 class NodalFrames:
@@ -89,13 +107,23 @@ class CorotatedTangent(PricedTangent):
 
     def solve(self, J, r, key, q=None):
         """Solve with ``J`` (just evaluated; None: the kept factors in turned frames) at coordinates ``q``
-        (None: as :class:`flexdyn.solvers.newton.PricedTangent`, no turn)."""
-        now = None if q is None else self.frames(q)
+        (None: as :class:`flexdyn.solvers.newton.PricedTangent`, no turn).  The frames and turns are
+        timed in ``work.turn_s``."""
+        if q is None:
+            return super().solve(J, r, key)
+        now = self._timed(self.frames, q)
         if J is not None:
             da = super().solve(J, r, key)
             self._kept_frames = now
             return da
-        if now is None or self._kept_frames is None:
+        if self._kept_frames is None:
             return super().solve(None, r, key)
-        turned = self.linear.solve(now.turn(r, self._kept_frames, transpose=True))
-        return now.turn(turned, self._kept_frames)
+        self.work.turns += 1
+        turned = self.linear.solve(self._timed(now.turn, r, self._kept_frames, True))
+        return self._timed(now.turn, turned, self._kept_frames)
+
+    def _timed(self, f, *args):
+        start = time.perf_counter()
+        out = f(*args)
+        self.work.turn_s += time.perf_counter() - start
+        return out

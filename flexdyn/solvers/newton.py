@@ -66,13 +66,15 @@ class Work:
     ``residuals`` counts the evaluations without a tangent, ``tangents`` those with one;
     with the linear solver's :class:`flexdyn.solvers.linear.Statistics` they give the cost
     model ``residuals x residual + tangents x tangent + solves x solve + factorizations x
-    factorization`` of a run.
+    factorization`` of a run, plus ``turn_s`` with co-rotated kept factors.
     """
 
     residuals: int = 0
     tangents: int = 0
     residual_s: float = 0.0
     tangent_s: float = 0.0
+    turns: int = 0  #: solves on kept factors in co-rotated frames (:mod:`flexdyn.solvers.corotation`)
+    turn_s: float = 0.0  #: their frames and turns, the solves themselves not included
 
 
 class Tangent:

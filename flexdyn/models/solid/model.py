@@ -214,6 +214,7 @@ class SolidModel(DisplacementCoordinates):
         self._free = self._free_dofs(fixed)
         self.ndof = self._free.size
         self._pattern()
+        self._frame_operators = None  # (mean shape-function gradients, node-element incidence) of nodal_frames
         self.probe_names = list((probes or {}).keys())
         self._probe = self._probe_matrix(probes or {})
 
@@ -504,16 +505,21 @@ class SolidModel(DisplacementCoordinates):
         return m, self.m1.sum(axis=0) / m, np.trace(second) * np.eye(3) - second
 
     def nodal_frames(self, q):
-        """The nodes' rotations at ``q``: the polar factor of each node's mean deformation gradient
-        (the mean of its elements' volume means), for the co-rotated kept tangent
+        """The nodes' rotations at ``q``: the polar factor of the mean of the deformation gradients
+        ``I + H_e`` of the node's elements, each the element's volume mean (``H_e = sum_a u_a g_ea^T``
+        with the mean shape-function gradients ``g_ea``), for the co-rotated kept tangent
         (:mod:`flexdyn.solvers.corotation`).  A rigid rotation ``u = (Q - I) r0`` gives ``Q`` at every node."""
-        U, F = self._full(q), np.zeros((self.nodes, 9))
-        for kernel in self._kernels:
-            H = kernel.displacement_gradient(U)  # (nel, nqp, 3, 3)
-            mean = np.einsum("eg,egij->eij", kernel.w, H) / kernel.w.sum(axis=1)[:, None, None] + np.eye(3)
-            nodes, each = kernel.nodes.ravel(), kernel.nodes.shape[1]
-            for i in range(9):
-                F[:, i] += np.bincount(nodes, weights=np.repeat(mean[:, i // 3, i % 3], each), minlength=self.nodes)
+        if self._frame_operators is None:
+            k = self._elastic
+            mean = np.einsum("eg,egaj->eaj", k.w, k.g) / k.w.sum(axis=1)[:, None, None]  # (nel, nloc, 3)
+            nel, nloc = k.nodes.shape
+            incidence = sp.csr_matrix((np.ones(nel * nloc), (k.nodes.ravel(), np.repeat(np.arange(nel), nloc))),
+                                      shape=(self.nodes, nel))
+            incidence = sp.diags(1.0 / np.asarray(incidence.sum(axis=1)).ravel()) @ incidence  # node means
+            self._frame_operators = mean, incidence
+        mean, incidence = self._frame_operators
+        H = np.einsum("eai,eaj->eij", self._full(q)[self._elastic.nodes], mean)
+        F = incidence @ (H + np.eye(3)).reshape(-1, 9)
         return NodalFrames(polar_rotations(F.reshape(-1, 3, 3)), self._free)
 
     def rigid_body_modes(self):
