@@ -26,8 +26,13 @@ which by (1) is Newton's exact correction wherever the change since the factoriz
 is a rotation of the nodes, and stays a modified Newton iteration otherwise: the
 iteration converges to the same solution (the residual is exact), to the same tolerance
 (:class:`flexdyn.solvers.newton.PricedTangent`'s bound), only faster.  On Example 1's
-solid (80 x 3 x 3, dt = 0.04 s, 0-8 s) it cut the factorizations from 92 to 17 and the
-residual evaluations from 715 to 552 (benchmarks/RESULTS.md).
+solid (80 x 3 x 3, dt = 0.04 s, 0-8 s) it cut the factorizations from 93 to 17 and the
+residual evaluations from 712 to 552; at 162k unknowns the whole 0-20 s run took 28
+factorizations for 500 steps and 17.7 min against 59-61 min (benchmarks/RESULTS.md).
+
+The Newmark-family step (:func:`flexdyn.solvers.integrator.newton_step`) hands Newton the
+coordinates of its iterates, which the frames need; the energy (AVF) step does not, and keeps
+the plain kept factors: on a stiff case there the co-rotated ones converged worse (RESULTS.md).
 """
 
 import time
