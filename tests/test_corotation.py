@@ -102,3 +102,18 @@ def test_corotated_kept_factors_follow_full_newton_with_fewer_factorizations():
     assert np.abs(v_turned - v_full).max() <= 2 * 75 * 1e-10
     assert np.abs(v_plain - v_full).max() <= 2 * 75 * 1e-10
     assert 2 * turned.factorizations < plain.factorizations
+
+
+@pytest.mark.parametrize("model, extra, says", [
+    ("beam", (), "needs a model with nodal frames"),
+    ("solid", ('integrator.kind="energy"',), "Newmark-family"),
+])
+def test_corotate_on_where_it_cannot_act_is_a_scene_error(model, extra, says):
+    """``integrator.corotate = "on"`` is refused, naming the key, where no frames would turn the factors."""
+    from flexdyn.analysis.simulate import run
+    from flexdyn.errors import SceneError
+
+    scene = flexdyn.load_scene(EX1, ['integrator.corotate="on"', "time.end=0.02", "output.plot=false", *extra])
+    with pytest.raises(SceneError, match=says) as caught:
+        run(scene, model=model, progress=False)
+    assert "integrator.corotate" in str(caught.value)

@@ -327,6 +327,10 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     if corotated and system.nodal_frames(q0) is None:
         raise SceneError(f"integrator.corotate = \"on\" needs a model with nodal frames (the solid); the {model} "
                          "model has none", source=scene.source, key="integrator.corotate")
+    if corotated and scene.integrator.kind == "energy":
+        raise SceneError("integrator.corotate = \"on\" is for the Newmark-family kinds; the energy step keeps "
+                         "plain kept factors (flexdyn.solvers.corotation)", source=scene.source,
+                         key="integrator.corotate")
     setup_s = time.perf_counter() - start
 
     summary = {
