@@ -310,13 +310,13 @@ def integrate(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iteratio
     if reuse_tangent is None:
         reuse_tangent = not isinstance(M, np.ndarray) and solver.reuse_tangents
     state = State(t0, np.array(q0, float), np.array(v0, float), a0, a0.copy())
-    sparse = not isinstance(M, np.ndarray)  # large: a refresh costs tens of iterations, priced as it goes
-    if corotated is None:
+    priced = reuse_tangent and not isinstance(M, np.ndarray)  # large: a refresh costs tens of iterations
+    if priced and corotated is None:
         corotated = model.nodal_frames(q0) is not None
-    if reuse_tangent and sparse and corotated:
+    if priced and corotated:
         tangent = CorotatedTangent(model.nodal_frames, reuse_tangent, solver)
     else:
-        tangent = (PricedTangent if reuse_tangent and sparse else Tangent)(reuse_tangent, solver)
+        tangent = (PricedTangent if priced else Tangent)(reuse_tangent, solver)
     advance = Advance(model, scheme, stats, tangent, tolerance, max_iterations, max_reductions, line_search)
     if error_tolerance is not None:
         yield from StepController(error_tolerance, scheme.beta).run(advance, state, t_end, h, stats)
