@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flexdyn.analysis.simulate import VTKCadence
+from flexdyn.analysis.record import VTKCadence
 from flexdyn.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]

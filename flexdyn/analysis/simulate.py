@@ -1,8 +1,10 @@
 """One entry point for a time simulation: scene -> model -> integrator -> outputs.
 
 ``run(scene, model="beam", out=DIR)`` builds the motion and the model a scene
-describes, integrates, and (with ``out``) writes ``history.csv``,
-``summary.json``, ``history.png`` and, with ``vtk``, ``solution.pvd``.
+describes (:func:`_build`), integrates on the compiled loop or the Python loop, each handing
+its steps to the one recorder (:class:`flexdyn.analysis.record.Recorder`), and finishes
+(:func:`_finish`): with ``out`` it writes ``history.csv``, ``summary.json``, ``history.png``
+and, with ``vtk``, ``solution.pvd``.
 
 A run ends with one of these statuses:
 
@@ -20,24 +22,23 @@ A run ends with one of these statuses:
     closed).
 """
 
-import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from types import SimpleNamespace
 
 import numpy as np
 
 from ..kinematics.scene_motion import build_motion
-from .frame_output import InertialView
 from ..errors import SceneError, SolverError
 from ..solvers.blocks import integrate_blocks, unsupported
 from ..solvers import linear, newton
 from ..solvers.integrator import Scheme, StepStats, integrate
-from ..io.history import HistoryWriter, history_columns, write_json
+from ..io.history import write_json
 from ..io.plots import history_figure, plot_history
 from ..io.progress import Progress
 from ..models.registry import build_model, model_class
+from .frame_output import InertialView
+from .record import Recorder, open_outputs
 
 __all__ = ["Result", "run", "build_motion"]
 
@@ -134,55 +135,38 @@ def _near_nullspace(solver, system, model, scene):
                          source=scene.source, key="solver.linear")
 
 
-def _step_warnings(scene):
-    """Warn when the step cannot resolve a spin-up (Eq. 68 has omega' = 0 at both ends of it)."""
-    m, h = scene.motion, scene.time.step
-    if m.kind == "spinup" and m.omega and m.spinup_time < 4 * h:
-        return [f"time.step = {h:g} s does not resolve the spin-up of motion.spinup_time = {m.spinup_time:g} s: "
-                "a scheme that samples the Euler force only at step ends misses most of the impulse; "
-                "take time.step <= spinup_time / 10"]
-    return []
+def _step_check(scene):
+    """The warnings about ``time.step`` (a list of sentences); a step the run cannot honour is a
+    :class:`SceneError` naming ``time.step``.
 
-
-class VTKCadence:
-    """When a VTK series takes a frame: ``count`` frames evenly spaced in time over ``(0, end]``.
-
-    A step takes a frame when it reaches the next of the times ``k end / count`` (to ``1e-9``
-    of the step ``step``), so that a fixed step gives exactly ``count`` frames (every step when
-    there are fewer), the last at ``end``; an adaptive step the first step past each time.
+    - A step longer than the span ``time.end``: the run would take one step of ``time.end``, not the
+      step asked for.
+    - A spin-up (Eq. 68) of fewer than two steps, ``time.step > motion.spinup_time / 2``.  Its Euler
+      force, proportional to ``omega' = (omega / T) (1 - cos 2 pi t / T)``, is zero at both ends of the
+      spin-up, and the schemes sample it at the step ends: with two steps or more over the spin-up the
+      trapezoidal sum of ``omega'`` on the step grid carries the Euler impulse ``omega`` to within
+      3.8 % (the worst step, 0.459 T; exact when the step divides T), with one step (``h = T``) it
+      carries none of it, and between ``T / 2`` and ``T`` anything from 96 % to 0 %.
+    - Fewer than four steps over the spin-up (``time.step > spinup_time / 4``) is a warning: the
+      sampled impulse is then off by up to 3.8 %, against 0.45 % at ``T / 4``.
     """
-
-    def __init__(self, end, count, step):
-        self.end, self.count, self.slack = end, count, 1e-9 * step
-        self.next = 1  # the next frame, counted from 1
-
-    def due(self, t):
-        """Whether the step that ended at ``t`` takes a frame."""
-        if t < self.end * self.next / self.count - self.slack:
-            return False
-        self.next = math.floor((t + self.slack) / self.end * self.count) + 1
-        return True
-
-
-def _peak_stress(system, summary, t, q):
-    """Raise ``max_von_mises`` (Pa) and ``max_von_mises_at`` (t, and the undeformed position in the body
-    frame) of ``summary`` to the model's peak stress at ``q``, if it is larger (models with a ``stress_measure``)."""
-    peak = system.peak_stress(q) if "max_von_mises" in summary else None
-    if peak is not None and peak[0] > summary["max_von_mises"]:
-        _raise_peak(summary, t, *peak)
-
-
-def _peak_stress_rows(system, summary, t, Q):
-    """:func:`_peak_stress` for the rows of ``Q`` at the times ``t`` in turn, in one call of the model's
-    ``largest_peak_stress`` (:meth:`flexdyn.models.protocol.VectorSpaceDefaults.largest_peak_stress`)."""
-    found = system.largest_peak_stress(Q, summary["max_von_mises"]) if "max_von_mises" in summary else None
-    if found is not None:
-        _raise_peak(summary, t[found[0]], *found[1:])
-
-
-def _raise_peak(summary, t, value, position):
-    summary["max_von_mises"] = value
-    summary["max_von_mises_at"] = {"t": float(t), "position": [float(x) for x in position]}
+    m, h, end = scene.motion, scene.time.step, scene.time.end
+    if h > end:
+        raise SceneError(f"time.step = {h:g} s is longer than the span time.end = {end:g} s: the run would take "
+                         f"one step of {end:g} s, not the step asked for; take time.step <= time.end",
+                         source=scene.source, key="time.step")
+    if m.kind != "spinup" or not m.omega:
+        return []
+    if h > m.spinup_time / 2:
+        raise SceneError(f"time.step = {h:g} s takes {m.spinup_time / h:.3g} steps over the spin-up of "
+                         f"motion.spinup_time = {m.spinup_time:g} s: the steps would sample the Euler force "
+                         "(Eq. 68: zero at both ends of the spin-up) at fewer than two points and miss up to all "
+                         "of its impulse; take time.step <= spinup_time / 4", source=scene.source, key="time.step")
+    if h > m.spinup_time / 4:
+        return [f"time.step = {h:g} s takes only {m.spinup_time / h:.3g} steps over the spin-up of "
+                f"motion.spinup_time = {m.spinup_time:g} s: the steps sample the Euler impulse to within 3.8 %; "
+                "take time.step <= spinup_time / 4 (within 0.45 %)"]
+    return []
 
 
 def _python_loop_reason(system, scene, scheme, compiled):
@@ -192,79 +176,148 @@ def _python_loop_reason(system, scene, scheme, compiled):
     return unsupported(system, scheme, scene.integrator.line_search, scene.time.adaptive)
 
 
-def _follow_blocks(blocks, system, every, bound, summary, records, writers, bar, stats, view, monitor=None,
-                   vtk=None):
-    """The run loop over the compiled loop's blocks of steps: what the Python loop of :func:`run` does
-    per step, with numpy over each block; returns the last state.
-
-    ``writers``: the history and rigid.csv writers (or None); ``view``: the inertial outputs
-    (:class:`flexdyn.analysis.frame_output.InertialView`); ``vtk``: ``(series, cadence, every, points)``
-    or None (``cadence`` a :class:`VTKCadence`, or None for every ``every``-th step).
-    """
-    state = None
-    for block in blocks:
-        largest = system.max_displacement_history(block.q)
-        over = np.flatnonzero(largest > bound)
-        end = int(over[0]) + 1 if over.size else largest.size
-        inadmissible = system.first_inadmissible(block.t[:end], block.q[:end])
-        if inadmissible:  # the Python loop's order: the check before the bound, the step left out
-            end, over = inadmissible[0], over[:0]
-            if end == 0:
-                _fail_inadmissible(block, inadmissible, stats)
-        numbers = block.first + np.arange(end)
-        keep = numbers % every == 0
-        keep[-1] |= bool(over.size)
-        if monitor:
-            for i in range(end):
-                monitor(system, block.state(i))
-        summary["max_displacement"] = max(summary["max_displacement"], float(largest[:end].max()))
-        t, probes = block.t[:end][keep], system.probe_history(block.q[:end][keep])
-        records.extend(zip(t.tolist(), probes))
-        writer, rigid_writer = writers
-        if writer:
-            writer.write_rows(t, [view.row(ti, p) for ti, p in zip(t, probes)])
-        states = block.states[:end][keep]
-        if rigid_writer:
-            rigid_writer.write_rows(t, [system.rigid_history(*row) for row in zip(t, states[:, 0], states[:, 1])])
-        _peak_stress_rows(system, summary, t, states[:, 0])
-        if vtk:
-            series, cadence, vtk_every, points = vtk
-            for i in range(end):
-                ti = float(block.t[i])
-                if cadence.due(ti) if cadence else numbers[i] % vtk_every == 0:
-                    fields = system.vtk_fields(block.states[i, 0], block.states[i, 1])
-                    series.write(ti, *view.vtk_fields(ti, points, fields))
-        state = block.state(end - 1)
-        bar.update(state.t, int(numbers[-1]))
-        if inadmissible:
-            _fail_inadmissible(block, inadmissible, stats)
-        if over.size:
-            block.stop_after(end - 1, stats)
-            _diverged(summary, float(largest[end - 1]), state.t, bound)
-            break
-    return state
-
-
-def _fail_inadmissible(block, inadmissible, stats):
-    """Raise the :class:`SolverError` of the Python loop for the block's inadmissible step ``i``: the counts
-    keep that step (it was taken), the error carries its state."""
-    i, message = inadmissible
-    block.stop_after(i, stats)
-    raise InadmissibleState(message, block.state(i))
-
-
 class InadmissibleState(SolverError):
-    """The compiled loop's failed ``check_state``, with the state it failed at (the Python loop's last state)."""
+    """A failed ``check_state``, with the state it failed at (the run's last state)."""
 
     def __init__(self, message, state):
         super().__init__(message)
         self.state = state
 
 
+@dataclass
+class _Build:
+    """What :func:`_build` makes of a scene for one run."""
+
+    system: object
+    motion: object
+    view: InertialView
+    scheme: Scheme
+    q0: np.ndarray
+    v0: np.ndarray
+    solver: object
+    corotated: object  # True, False or None (auto)
+    python_loop: object  # why the run steps on the Python loop, or None for the compiled loop
+    summary: dict
+
+
+def _build(scene, model, motion, solver, compiled):
+    """The model, its initial state and the run's first ``summary.json`` (status ``running``)."""
+    start = time.perf_counter()
+    motion = motion or build_motion(scene)
+    system = build_model(scene, model, motion)
+    _near_nullspace(solver, system, model, scene)
+    view = InertialView(scene, system, motion)
+    scheme = Scheme.from_scene(scene.integrator)
+    q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)
+    corotated = {"auto": None, "on": True, "off": False}[scene.integrator.corotate]
+    if corotated and system.nodal_frames(q0) is None:
+        raise SceneError(f"integrator.corotate = \"on\" needs a model with nodal frames (the solid); the {model} "
+                         "model has none", source=scene.source, key="integrator.corotate")
+    if corotated and scene.integrator.kind == "energy":
+        raise SceneError("integrator.corotate = \"on\" is for the Newmark-family kinds; the energy step keeps "
+                         "plain kept factors (flexdyn.solvers.corotation)", source=scene.source,
+                         key="integrator.corotate")
+    python_loop = _python_loop_reason(system, scene, scheme, compiled)
+    summary = {
+        "scene": scene.source,
+        "model": model,
+        "dofs": system.ndof,
+        "steps": 0,
+        "t": 0.0,
+        "wall_s": None,
+        "setup_s": time.perf_counter() - start,
+        "newton_iterations": 0,
+        "factorizations": 0,
+        "step_reductions": 0,
+        "status": "running",
+        "message": "",
+        "terms": list(system.terms),
+        "warnings": list(system.warnings) + _step_check(scene),
+        "integrator": scheme.describe(),
+        "motion": motion.describe(),
+        "max_displacement": 0.0,
+        **system.summary_facts,
+        **({"max_von_mises": 0.0, "max_von_mises_at": None, "stress_measure": system.stress_measure}
+           if system.stress_measure is not None else {}),
+        "parameters": scene.to_dict(),
+        "loop": "compiled" if python_loop is None else f"python: {python_loop}",
+    }
+    return _Build(system, motion, view, scheme, q0, v0, solver, corotated, python_loop, summary)
+
+
+def _options(scene, stats):
+    """The step arguments both loops share: tolerance, iterations, step reductions, the counts."""
+    return scene.integrator.tolerance, scene.integrator.max_iterations, scene.integrator.max_reductions, stats
+
+
+def _compiled_loop(scene, build, recorder, stats):
+    """Step on the compiled loop (:func:`flexdyn.solvers.blocks.integrate_blocks`), a block of steps to the
+    recorder at a time; returns the last state.  The counts of the steps after a stop are taken back
+    (:meth:`flexdyn.solvers.blocks.Block.stop_after`), as when the Python loop is not iterated further."""
+    system = build.system
+    blocks = integrate_blocks(system, build.scheme, build.q0, build.v0, 0.0, scene.time.end, scene.time.step,
+                              *_options(scene, stats), weights=newton.weights(system.coordinate_scales),
+                              reuse_tangent=scene.integrator.tangent == "kept")
+    state = None
+    for block in blocks:
+        end, stop = recorder.take(block.first, block.t, block.q, block.states[:, 1], block.state)
+        if isinstance(stop, tuple):  # the step is counted (it was taken), the error carries its state
+            block.stop_after(stop[0], stats)
+            raise InadmissibleState(stop[1], block.state(stop[0]))
+        state = block.state(end - 1)
+        if stop:
+            block.stop_after(end - 1, stats)
+            return state
+    return state
+
+
+def _python_loop(scene, build, recorder, stats):
+    """Step on the Python loop (:func:`flexdyn.solvers.integrator.integrate`), a step to the recorder at a
+    time; returns the last state."""
+    reuse = {"auto": None, "fresh": False, "kept": True}[scene.integrator.tangent]
+    steps = integrate(build.system, build.scheme, build.q0, build.v0, 0.0, scene.time.end, scene.time.step,
+                      *_options(scene, stats), reuse_tangent=reuse, line_search=scene.integrator.line_search,
+                      error_tolerance=scene.time.tolerance if scene.time.adaptive else None, linear=build.solver,
+                      corotated=build.corotated)
+    state = None
+    for state in steps:
+        _, stop = recorder.take(stats.steps, np.array([state.t]), state.q[None], state.v[None], lambda i: state)
+        if isinstance(stop, tuple):
+            raise InadmissibleState(stop[1], state)
+        if stop:
+            break
+    return state
+
+
 def _diverged(summary, largest, t, bound):
     summary["status"] = "diverged"
     summary["message"] = (f"the displacement reached {largest:.4g} m at t = {t:.6g} s, past the bound "
                           f"{bound:.4g} m (limits.max_displacement): the solution grows")
+
+
+def _finish(scene, build, recorder, stats, start, out, state):
+    """The run's last ``summary.json`` facts, its :class:`Result`, and (with ``out``) the files closed,
+    the summary rewritten and the history plot."""
+    summary = build.summary
+    recorder.close()
+    summary["message"] += "".join(f"; warning: {w}" for w in summary["warnings"])
+    summary.update(
+        steps=stats.steps,
+        t=recorder.last_t,  # what history.csv holds
+        wall_s=time.perf_counter() - start,
+        newton_iterations=stats.newton_iterations,
+        factorizations=stats.factorizations,
+        step_reductions=stats.step_reductions,
+        linear_solver=stats.linear_solver,
+        evaluations=stats.work,
+    )
+    view = build.view
+    result = Result(recorder.t, recorder.probes(), summary, out, state, view.positions if view.active else None)
+    if out is not None:
+        write_json(out / "summary.json", summary)
+        if scene.output.plot and result.t.size > 1:
+            plot_history(out / "history.png", result.t, result.probes, title=result.title)
+    return result
 
 
 def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, monitor=None, linear_solver=None,
@@ -307,6 +360,9 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
 
     Raises
     ------
+    SceneError
+        For a scene the run cannot honour (a missing time span, a step longer than the span or than
+        the spin-up allows, :func:`_step_check`), before any work.
     SolverError
         When Newton fails after all step reductions (outputs are written first).
     """
@@ -314,119 +370,29 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         if value is None:  # left out of a scene loaded for the modes (needs_time=False)
             raise SceneError("missing required parameter: a time simulation needs time.end and time.step",
                              source=scene.source, key=key)
+    _step_check(scene)
     model_class(scene, model)  # imports the path's modules before the clock starts
     solver = linear_solver or linear_backend(scene)
     start = time.perf_counter()
-    motion = motion or build_motion(scene)
-    system = build_model(scene, model, motion)
-    _near_nullspace(solver, system, model, scene)
-    view = InertialView(scene, system, motion)
-    scheme = Scheme.from_scene(scene.integrator)
-    q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)
-    corotated = {"auto": None, "on": True, "off": False}[scene.integrator.corotate]
-    if corotated and system.nodal_frames(q0) is None:
-        raise SceneError(f"integrator.corotate = \"on\" needs a model with nodal frames (the solid); the {model} "
-                         "model has none", source=scene.source, key="integrator.corotate")
-    if corotated and scene.integrator.kind == "energy":
-        raise SceneError("integrator.corotate = \"on\" is for the Newmark-family kinds; the energy step keeps "
-                         "plain kept factors (flexdyn.solvers.corotation)", source=scene.source,
-                         key="integrator.corotate")
-    setup_s = time.perf_counter() - start
-
-    summary = {
-        "scene": scene.source,
-        "model": model,
-        "dofs": system.ndof,
-        "steps": 0,
-        "t": 0.0,
-        "wall_s": None,
-        "setup_s": setup_s,
-        "newton_iterations": 0,
-        "factorizations": 0,
-        "step_reductions": 0,
-        "status": "running",
-        "message": "",
-        "terms": list(system.terms),
-        "warnings": list(system.warnings) + _step_warnings(scene),
-        "integrator": scheme.describe(),
-        "motion": motion.describe(),
-        "max_displacement": 0.0,
-        **({"reduction": system.reduction} if model == "reduced" else {}),
-        **({"max_von_mises": 0.0, "max_von_mises_at": None, "stress_measure": system.stress_measure}
-           if system.stress_measure is not None else {}),
-        "parameters": scene.to_dict(),
-    }
-    writer = vtk_series = rigid_writer = None
-    vtk_every = 0 if vtk is False else scene.output.vtk_every
-    frames = VTKCadence(scene.time.end, scene.output.vtk_frames, scene.time.step) if vtk and not vtk_every else None
-    python_loop = _python_loop_reason(system, scene, scheme, compiled)
-    summary["loop"] = "compiled" if python_loop is None else f"python: {python_loop}"
+    build = _build(scene, model, motion, solver, compiled)
+    system, summary = build.system, build.summary
+    outputs = []
     if out is not None:
         out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        writer = HistoryWriter(out / "history.csv", system.probe_names,
-                               columns=history_columns(system.probe_names) + view.columns)
-        if system.rigid_columns:  # hub angle, speed, torque ... of a model with rigid coordinates
-            rigid_writer = HistoryWriter(out / "rigid.csv", (), columns=["t", *system.rigid_columns])
+        outputs = open_outputs(out, scene, system, build.view, vtk)
         write_json(out / "summary.json", summary)
-        if vtk_every or frames:
-            from ..io.vtk import VTKSeries
-
-            geometry = system.vtk_geometry()
-            vtk_series = VTKSeries(out, *geometry)
-
-    records = [(0.0, system.probe(q0))]  # (t, probe displacements), one append per output time
-    if writer:
-        writer.write(0.0, view.row(*records[0]))
-    if rigid_writer:
-        rigid_writer.write(0.0, system.rigid_history(0.0, q0, v0))
-    if vtk_series:
-        vtk_series.write(0.0, *view.vtk_fields(0.0, geometry[0], system.vtk_fields(q0, v0)))
-    if monitor:
-        monitor(system, SimpleNamespace(t=0.0, q=q0, v=v0))
-    _peak_stress(system, summary, 0.0, q0)
-    stats = StepStats()
-    bar = Progress(scene.time.end, enabled=progress)
-    state = failure = None
     bound = scene.max_displacement or system.size
-    options = (scene.integrator.tolerance, scene.integrator.max_iterations, scene.integrator.max_reductions, stats)
-    reuse = {"auto": None, "fresh": False, "kept": True}[scene.integrator.tangent]
+    recorder = Recorder(system, summary, outputs, scene.output.every, bound,
+                        Progress(scene.time.end, enabled=progress), monitor)
+    recorder.begin(build.q0, build.v0)
+    stats = StepStats()
+    state = failure = None
     try:
-        if python_loop is None:
-            blocks = integrate_blocks(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options,
-                                      weights=newton.weights(system.coordinate_scales), reuse_tangent=bool(reuse))
-            state = _follow_blocks(blocks, system, scene.output.every, bound, summary, records,
-                                   (writer, rigid_writer), bar, stats, view, monitor,
-                                   (vtk_series, frames, vtk_every, geometry[0]) if vtk_series else None)
+        loop = _compiled_loop if build.python_loop is None else _python_loop
+        state = loop(scene, build, recorder, stats)
+        if recorder.largest is not None:
+            _diverged(summary, recorder.largest, state.t, bound)
         else:
-            steps = integrate(system, scheme, q0, v0, 0.0, scene.time.end, scene.time.step, *options,
-                              reuse_tangent=reuse, line_search=scene.integrator.line_search,
-                              error_tolerance=scene.time.tolerance if scene.time.adaptive else None, linear=solver,
-                              corotated=corotated)
-            for state in steps:
-                largest = system.max_displacement(state.q)
-                inadmissible = system.check_state(state.t, state.q)
-                if inadmissible:
-                    raise SolverError(inadmissible)
-                if monitor:
-                    monitor(system, state)
-                summary["max_displacement"] = max(summary["max_displacement"], largest)
-                record = stats.steps % scene.output.every == 0
-                if record or largest > bound:
-                    records.append((state.t, system.probe(state.q)))
-                    if writer:
-                        writer.write(state.t, view.row(*records[-1]))
-                    if rigid_writer:
-                        rigid_writer.write(state.t, system.rigid_history(state.t, state.q, state.v))
-                    _peak_stress(system, summary, state.t, state.q)
-                if vtk_series and (frames.due(state.t) if frames else stats.steps % vtk_every == 0):
-                    fields = system.vtk_fields(state.q, state.v)
-                    vtk_series.write(state.t, *view.vtk_fields(state.t, geometry[0], fields))
-                bar.update(state.t, stats.steps)
-                if largest > bound:
-                    _diverged(summary, largest, state.t, bound)
-                    break
-        if summary["status"] == "running":
             summary["status"] = "ok"
             summary["message"] = f"reached t = {scene.time.end:g} s"
     except SolverError as exc:
@@ -435,34 +401,12 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
             state = exc.state
     except KeyboardInterrupt as exc:
         summary["status"], failure = "interrupted", exc
-        summary["message"] = f"interrupted at t = {records[-1][0]:.6g} s"
+        summary["message"] = f"interrupted at t = {recorder.last_t:.6g} s"
     except Exception as exc:  # an internal error must still leave honest outputs
         summary["status"], failure = "failed", exc
-        summary["message"] = f"internal error at t = {records[-1][0]:.6g} s: {type(exc).__name__}: {exc}"
+        summary["message"] = f"internal error at t = {recorder.last_t:.6g} s: {type(exc).__name__}: {exc}"
     finally:
-        bar.close()
-        summary["message"] += "".join(f"; warning: {w}" for w in summary["warnings"])
-        summary.update(
-            steps=stats.steps,
-            t=writer.last_t if writer else records[-1][0],  # what history.csv holds
-            wall_s=time.perf_counter() - start,
-            newton_iterations=stats.newton_iterations,
-            factorizations=stats.factorizations,
-            step_reductions=stats.step_reductions,
-            linear_solver=stats.linear_solver,
-            evaluations=stats.work,
-        )
-        times = np.array([t for t, _ in records])
-        result = Result(times, {name: np.array([p[i] for _, p in records])
-                                for i, name in enumerate(system.probe_names)},
-                        summary, out, state, view.positions if view.active else None)
-        if out is not None:
-            writer.close()
-            if rigid_writer:
-                rigid_writer.close()
-            write_json(out / "summary.json", summary)
-            if scene.output.plot and times.size > 1:
-                plot_history(out / "history.png", result.t, result.probes, title=result.title)
+        result = _finish(scene, build, recorder, stats, start, out, state)
     if failure is not None:
         failure.result = result
         raise failure

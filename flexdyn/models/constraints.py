@@ -19,6 +19,8 @@ import dataclasses
 import numpy as np
 import scipy.sparse as sp
 
+from .protocol import VectorSpaceDefaults
+
 __all__ = ["Held", "PrescribedCoordinates", "VelocityConstraints", "KnifeEdge"]
 
 
@@ -38,7 +40,7 @@ class Held:
         return 0.0
 
 
-class _Wrapper:
+class _Wrapper(VectorSpaceDefaults):
     """The members a constraint wrapper passes through to the model it wraps (``self.model``)."""
 
     @property

@@ -70,6 +70,14 @@ class Model(Protocol):
         What :meth:`peak_stress` and the VTK stress fields are (``summary.json``'s
         ``stress_measure``); None for a model without stresses (then ``summary.json`` has no
         ``max_von_mises``).
+    frame_motion : flexdyn.kinematics.motion.RigidMotion or None
+        The prescribed motion the body frame follows (the beam's, the solid's, the reduced
+        body's), in which the run writes the probes' inertial positions
+        (:class:`flexdyn.analysis.frame_output.InertialView`); None for a frame whose motion is
+        an unknown (the hub, the free bodies, the rigid body, the constraint wrappers).
+    summary_facts : dict
+        Entries the model adds to ``summary.json`` (the reduced model's ``reduction``); empty
+        for most models.
     """
 
     ndof: int
@@ -81,6 +89,8 @@ class Model(Protocol):
     size: float
     rigid_columns: tuple
     stress_measure: object
+    frame_motion: object
+    summary_facts: dict
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual and combined tangent at time ``t`` (s).
@@ -117,12 +127,22 @@ class Model(Protocol):
         """Displacements of the probes (m): an (n_probes, 3) array, body-frame ``u, v, w``
         (inertial components for the rigid body)."""
 
+    def probe_history(self, Q):
+        """:meth:`probe` of each row of ``Q`` (m, ndof): shape (m, n_probes, 3)."""
+
     def max_displacement(self, q):
         """The largest displacement (m, a float) that a run compares with its divergence bound."""
+
+    def max_displacement_history(self, Q):
+        """:meth:`max_displacement` of each row of ``Q`` (m, ndof): shape (m,)."""
 
     def check_state(self, t, q):
         """None while the state at ``t`` is admissible; else a message saying why it is not
         (the solid: an element turned inside out).  A run fails with that message."""
+
+    def first_inadmissible(self, t, Q):
+        """``(i, message)`` of the first row of ``Q`` (m, ndof), at the times ``t`` (m,), that
+        :meth:`check_state` refuses, or None."""
 
     def vtk_geometry(self):
         """``(points, cells)``: (n_points, 3) undeformed positions (m) and a list of
@@ -138,6 +158,10 @@ class Model(Protocol):
     def peak_stress(self, q):
         """``(von Mises (Pa), undeformed body-frame position (m))`` of the largest stress at ``q``, or
         None for a model without stresses (``stress_measure`` None)."""
+
+    def largest_peak_stress(self, Q, above):
+        """``(k, value, position)`` of the first row of ``Q`` (m, ndof) whose :meth:`peak_stress` is the
+        largest of the rows, if that exceeds ``above`` (Pa); else None."""
 
     def compiled_kernel(self):
         """``(kernel, data, header)`` for the compiled time loop (:mod:`flexdyn.solvers.blocks`), or a
@@ -158,6 +182,12 @@ class Model(Protocol):
         stiffness's near-nullspace, on which algebraic multigrid builds its coarse spaces
         (:class:`flexdyn.solvers.linear.AMG`); None for a model without them."""
 
+    def coarse_prolongation(self, kind):
+        """The (ndof, m) sparse prolongation from a coarse space of ``kind`` (``"sections"``,
+        ``"linear"``) to the coordinates, on which :class:`flexdyn.solvers.linear.TwoLevel` builds
+        its coarse level; None for a model without coarse spaces (asked only of a model with
+        :meth:`rigid_body_modes`)."""
+
 
 @runtime_checkable
 class FrameModel(Model, Protocol):
@@ -168,14 +198,37 @@ class FrameModel(Model, Protocol):
         (:class:`flexdyn.kinematics.motion.FrameState`: time, angular velocity and its rate,
         attitude, base acceleration) rather than in the model's prescribed motion."""
 
+    def strain_energy(self, q):
+        """The elastic energy ``U`` (J) at ``q``."""
+
+    def jacobi_integral(self, q, v, omega):
+        """``T2 - T0 + U`` minus the body-fixed loads' work (J) in the frame spinning at the constant
+        rate ``omega`` (rad/s) about the motion's axis: conserved by the exact motion at constant spin
+        (how :mod:`flexdyn.analysis.stress` measures an integrator's energy drift)."""
+
 
 class VectorSpaceDefaults:
     """Members with the common value: coordinates in a vector space, no state check,
-    no rigid coordinates, no set-up warnings."""
+    no rigid coordinates, no set-up warnings, a frame that is not the prescribed motion, no
+    facts of its own for ``summary.json``, and the histories taken row by row."""
 
     warnings = ()
     rigid_columns = ()
     stress_measure = None
+    frame_motion = None
+
+    @property
+    def summary_facts(self):
+        """No entries of its own in ``summary.json``."""
+        return {}
+
+    def probe_history(self, Q):
+        """:meth:`probe` row by row; a model may take the rows at once."""
+        return np.array([self.probe(q) for q in Q]).reshape(len(Q), len(self.probe_names), 3)
+
+    def max_displacement_history(self, Q):
+        """:meth:`max_displacement` row by row; a model may take the rows at once."""
+        return np.array([self.max_displacement(q) for q in Q], dtype=float)
 
     def check_state(self, t, q):
         """Every state is admissible."""
@@ -226,6 +279,10 @@ class VectorSpaceDefaults:
 
     def rigid_body_modes(self):
         """No rigid-body displacement fields."""
+        return None
+
+    def coarse_prolongation(self, kind):
+        """No coarse spaces."""
         return None
 
 

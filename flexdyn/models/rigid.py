@@ -37,11 +37,12 @@ exp(T(psi) dpsi)``) enters the derivatives with respect to ``psi``.
 import numpy as np
 
 from ..kinematics.rotations import rotation, skew, tangent_operator
+from .protocol import VectorSpaceDefaults
 
 __all__ = ["RigidBody"]
 
 
-class RigidBody:
+class RigidBody(VectorSpaceDefaults):
     """Residual and tangent of Eq. (59) for one rigid body, on the rotation group.
 
     Parameters

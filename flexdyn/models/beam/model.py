@@ -392,6 +392,11 @@ class BeamModel(DisplacementCoordinates):
         return out
 
     @property
+    def frame_motion(self):
+        """The prescribed motion: the body frame follows it."""
+        return self.motion
+
+    @property
     def size(self):
         """The span (m): the default displacement bound."""
         return self.span.length

@@ -267,6 +267,16 @@ class ReducedModel(VectorSpaceDefaults):
         return float(np.linalg.det(F).min())
 
     @property
+    def frame_motion(self):
+        """The prescribed motion: the body frame follows it."""
+        return self.motion
+
+    @property
+    def summary_facts(self):
+        """``summary.json``'s ``reduction`` (:attr:`reduction`)."""
+        return {"reduction": self.reduction}
+
+    @property
     def size(self):
         """The largest extent of the undeformed body (m)."""
         return self.solid.size

@@ -29,12 +29,12 @@ import numpy as np
 
 from ...kinematics import motion as motions
 from ...kinematics.rotations import rotation, skew, skews, tangent_operator
-from ..protocol import FRAME_TERMS
+from ..protocol import FRAME_TERMS, VectorSpaceDefaults
 
 __all__ = ["FreeSolidModel"]
 
 
-class FreeSolidModel:
+class FreeSolidModel(VectorSpaceDefaults):
     """A :class:`flexdyn.models.solid.SolidModel` whose frame moves freely (no loads, no gravity).
 
     Parameters

@@ -546,6 +546,11 @@ class SolidModel(DisplacementCoordinates):
         return section_prolongation(self.X, self.basis.element_dofs, self._free)
 
     @property
+    def frame_motion(self):
+        """The prescribed motion: the body frame follows it."""
+        return self.motion
+
+    @property
     def size(self):
         """The largest extent of the undeformed body (m): the default displacement bound."""
         return float(np.ptp(self.X, axis=0).max())
