@@ -2,9 +2,11 @@
 
 Each model is built from a shipped scene (the beam, hub, free beam, solid, reduced and rigid paths of
 flexdyn run, the free solid and the two constraint wrappers around scene models) and checked
-member by member; the run and the integrator use nothing else of a model (no hasattr probes).
+member by member.  analysis/ and solvers/ use nothing else of a model: an AST walk of their code,
+and runs, sweeps and a compare through a model that exposes only the protocol's members.
 """
 
+import ast
 from pathlib import Path
 
 import numpy as np
@@ -101,10 +103,118 @@ def test_tangent_false_returns_no_tangent_and_the_same_residual(label):
     assert np.array_equal(r1, r2)
 
 
-def test_the_run_and_the_integrator_probe_no_model():
-    for module in ("analysis/simulate.py", "solvers/integrator.py"):
-        text = (Path(flexdyn.__file__).parent / module).read_text()
-        assert "hasattr(" not in text and "getattr(" not in text, module
+#: analysis modules that drive one concrete class, not a model through the protocol: the hub's and the
+#: rigid body's test drivers (their own histories: torque, energy, momenta), and the reduce command,
+#: which builds a ReducedModel and writes its basis.
+CONCRETE_DRIVERS = {"drivers.py": "HubBeamModel and RigidBody histories", "reduce.py": "ReducedModel's basis"}
+MODEL_NAMES = {"model", "system", "self.model", "self.system"}
+
+
+def protocol_members(*protocols):
+    """The members the protocols declare: their annotations and their methods."""
+    return {name for protocol in protocols for cls in protocol.__mro__ if getattr(cls, "_is_protocol", False)
+            and cls.__module__ == Model.__module__ for name in (*vars(cls).get("__annotations__", {}), *vars(cls))
+            if not name.startswith("_")}
+
+
+def test_analysis_and_solvers_name_only_protocol_members_on_a_model():
+    """An AST walk of analysis/ and solvers/: every attribute read on an object named ``model``,
+    ``system``, ``self.model`` or ``self.system`` is a member of the protocol (Model, FrameModel), and
+    nothing probes such an object with hasattr or getattr.  Catches code the runs below do not take."""
+    allowed = protocol_members(Model, FrameModel)
+    root = Path(flexdyn.__file__).parent
+    found = []
+    for path in sorted([*(root / "analysis").glob("*.py"), *(root / "solvers").glob("*.py")]):
+        if path.name in CONCRETE_DRIVERS:
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Attribute) and ast.unparse(node.value) in MODEL_NAMES:
+                if node.attr not in allowed:
+                    found.append(f"{path.name}:{node.lineno}: {ast.unparse(node)}")
+            elif (isinstance(node, ast.Call) and ast.unparse(node.func) in ("hasattr", "getattr") and node.args
+                  and ast.unparse(node.args[0]) in MODEL_NAMES):
+                found.append(f"{path.name}:{node.lineno}: {ast.unparse(node)}")
+    assert found == []
+
+
+class BeyondProtocol(AssertionError):
+    """A member beyond the protocol was asked of a model."""
+
+
+class ProtocolOnly:
+    """A model seen through its protocol only: any other attribute read, or any write, is recorded in
+    ``touched`` and raises (an AssertionError, which hasattr and getattr's default do not swallow)."""
+
+    def __init__(self, model, touched):
+        allowed = protocol_members(Model, FrameModel) if isinstance(model, FrameModel) else protocol_members(Model)
+        object.__setattr__(self, "_seen", (model, allowed, touched))
+
+    def __getattr__(self, name):
+        model, allowed, touched = object.__getattribute__(self, "_seen")
+        if name not in allowed:
+            touched.append(f"{type(model).__name__}.{name}")
+            raise BeyondProtocol(f"{type(model).__name__}.{name} is not a protocol member")
+        return getattr(model, name)
+
+    def __setattr__(self, name, value):
+        model, _, touched = object.__getattribute__(self, "_seen")
+        touched.append(f"{type(model).__name__}.{name} = ...")
+        raise BeyondProtocol(f"the analysis set {name} on the model")
+
+
+@pytest.fixture
+def touched(monkeypatch):
+    """The members beyond the protocol that runs ask of their models (build_model wrapped)."""
+    import flexdyn.analysis.modes as modes_module
+    import flexdyn.analysis.simulate as simulate_module
+
+    touched = []
+    for module in (simulate_module, modes_module):
+        build = module.build_model
+        monkeypatch.setattr(module, "build_model", lambda *args, build=build: ProtocolOnly(build(*args), touched))
+    return touched
+
+
+SHORT = ["time.end=0.2", "motion.spinup_time=1.0", "output.vtk_every=5", "output.plot=false"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, path, overrides", [
+    ("weng1992_ex1.toml", "beam", LIGHT + SHORT),
+    ("weng1992_ex1.toml", "solid", LIGHT + SHORT),
+    ("weng1992_ex1.toml", "reduced", LIGHT + SHORT),
+    ("hub_torque_spinup.toml", "beam", ["time.end=0.1", "output.vtk_every=5"]),
+    ("free_spinning_beam.toml", "beam", ["time.end=0.1", "output.vtk_every=5"]),
+    ("rigid_box_flip.toml", "rigid", ["time.end=0.1", "output.vtk_every=5"]),
+])
+def test_a_run_asks_nothing_beyond_the_protocol(name, path, overrides, touched, tmp_path):
+    """A short run with every output (history, rigid.csv, VTK, summary) on both loops, through a model
+    that exposes only the protocol; on the frame models with the stress suite's Jacobi monitor."""
+    from flexdyn.analysis.stress import _Jacobi
+
+    scene = flexdyn.load_scene(EXAMPLES / name, overrides=overrides)
+    monitor = _Jacobi(scene.replace("motion.kind=\"constant\"")) if path != "rigid" and "weng" in name else None
+    for compiled in (True, False):
+        result = flexdyn.run(scene, model=path, out=tmp_path / str(compiled), progress=False, compiled=compiled,
+                             monitor=monitor)
+        assert result.status == "ok", result.summary["message"]
+    assert touched == []
+
+
+@pytest.mark.slow
+def test_modes_and_compare_ask_nothing_beyond_the_protocol(touched, tmp_path):
+    """A two-speed sweep with mode shapes on the beam and the solid (the sweep's frozen-spin model and a
+    fresh model per speed), and a compare, all in this process."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    scene = flexdyn.load_scene(EXAMPLES / "weng1992_ex1.toml", overrides=LIGHT + SHORT)
+    for path in ("beam", "solid"):
+        for fresh in (False, True):
+            flexdyn.modes(scene, model=path, omegas=[0.0, 2.0], count=3, plot=False, fresh=fresh, shapes=True,
+                          out=tmp_path / f"{path}-{fresh}")
+    with ThreadPoolExecutor(2) as pool:
+        flexdyn.compare(scene, out=tmp_path, progress=False, executor=pool)
+    assert touched == []
 
 
 def test_a_dense_model_reuses_a_kept_factorization_when_it_returns_no_tangent():

@@ -28,13 +28,14 @@ class InertialView:
     ----------
     scene : Scene
     system : model
-        The discrete model; its frame follows ``motion`` when ``system.motion is motion``.
+        The discrete model; its frame follows ``motion`` when its ``frame_motion`` is ``motion``
+        (:attr:`flexdyn.models.protocol.Model.frame_motion`).
     motion : flexdyn.kinematics.motion.RigidMotion
     """
 
     def __init__(self, scene, system, motion):
         self.motion = motion
-        self.active = getattr(system, "motion", None) is motion
+        self.active = system.frame_motion is motion
         self.names = list(system.probe_names)
         self.origins = probe_origins(scene) if self.active else None
         if scene.output.vtk_frame == "inertial" and not self.active:

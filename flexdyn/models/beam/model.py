@@ -447,6 +447,8 @@ class BeamModel(DisplacementCoordinates):
         rectangle (``shear_stress_peak``), and ``von_mises``, the largest over the section's depth (for a
         section of no known depth, none of these).
         """
+        if not hasattr(self, "_vtk"):  # on vtk_geometry's points, whether or not it was asked for first
+            self.vtk_geometry()
         m = self._vtk
         zeros = np.zeros(m["u", 0].shape[0])
         d = np.column_stack([m["u", 0] @ q, (m["vb", 0] + m["vs", 0]) @ q, zeros])

@@ -623,7 +623,6 @@ class SolidModel(DisplacementCoordinates):
         nv = self.mesh.nvertices  # vertex dofs come first in scikit-fem
         family = MeshHex if isinstance(self.mesh, MeshHex) else MeshTet
         m = to_meshio(family(self.mesh.p[:, :nv], self.mesh.t))
-        self._vertices = np.arange(nv)
         return m.points, [(c.type, c.data) for c in m.cells]
 
     def vtk_fields(self, q, v):
@@ -634,10 +633,11 @@ class SolidModel(DisplacementCoordinates):
         nodal basis.  The stress is Cauchy's, ``sigma = F S F^T / det F`` (:meth:`cauchy_stress`).
         """
         U, V = self._full(q), self._full(v)
+        vertices = np.arange(self.mesh.nvertices)  # vtk_geometry's points: the vertex dofs come first
         E, sigma = self._qp_fields(U)
         nodal = self.recovered(np.concatenate([E.reshape(*E.shape[:2], 9), sigma.reshape(*E.shape[:2], 9)],
-                                              axis=-1))[self._vertices]
-        return {"displacement": U[self._vertices], "velocity": V[self._vertices],
+                                              axis=-1))[vertices]
+        return {"displacement": U[vertices], "velocity": V[vertices],
                 "green_strain": nodal[:, :9], "cauchy_stress": nodal[:, 9:],
                 "von_mises": von_mises(nodal[:, 9:].reshape(-1, 3, 3))}, {
             "von_mises_max_qp": von_mises(sigma).max(axis=1),
