@@ -22,12 +22,14 @@ A run ends with one of these statuses:
     closed).
 """
 
+import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from ..kinematics.motion import spinup_acceleration
 from ..kinematics.scene_motion import build_motion
 from ..errors import SceneError, SolverError
 from ..solvers.blocks import integrate_blocks, unsupported
@@ -135,38 +137,42 @@ def _near_nullspace(solver, system, model, scene):
                          source=scene.source, key="solver.linear")
 
 
+def sampled_impulse(spinup_time, step):
+    """The Euler impulse of a unit spin-up (Eq. 68) as the step ends sample it: the trapezoidal sum of
+    ``omega'(t) = (1 - cos 2 pi t / T) / T`` on the grid ``0, h, 2h, ...`` past ``T``; 1 when exact."""
+    t = np.arange(math.ceil(spinup_time / step) + 1) * step
+    rate = np.array([spinup_acceleration(1.0, spinup_time, ti) for ti in t])
+    return float(step * (rate[:-1] + rate[1:]).sum() / 2)
+
+
 def _step_check(scene):
     """The warnings about ``time.step`` (a list of sentences); a step the run cannot honour is a
     :class:`SceneError` naming ``time.step``.
 
-    - A step longer than the span ``time.end``: the run would take one step of ``time.end``, not the
+    - A step longer than a span ``time.end > 0``: the run would take one step of ``time.end``, not the
       step asked for.
     - A spin-up (Eq. 68) of fewer than two steps, ``time.step > motion.spinup_time / 2``.  Its Euler
       force, proportional to ``omega' = (omega / T) (1 - cos 2 pi t / T)``, is zero at both ends of the
-      spin-up, and the schemes sample it at the step ends: with two steps or more over the spin-up the
-      trapezoidal sum of ``omega'`` on the step grid carries the Euler impulse ``omega`` to within
-      3.8 % (the worst step, 0.459 T; exact when the step divides T), with one step (``h = T``) it
-      carries none of it, and between ``T / 2`` and ``T`` anything from 96 % to 0 %.
-    - Fewer than four steps over the spin-up (``time.step > spinup_time / 4``) is a warning: the
-      sampled impulse is then off by up to 3.8 %, against 0.45 % at ``T / 4``.
+      spin-up, and the step ends sample it (:func:`sampled_impulse`): with two steps or more over the
+      spin-up they carry the Euler impulse ``omega`` to within 3.8 % (the worst step 0.459 T; exact when
+      the step divides T), between ``T / 2`` and ``T`` anything from 96 % to none of it (``h = T``).
+    - Fewer than four steps over the spin-up (``time.step > spinup_time / 4``) is a warning quoting the
+      impulse the steps carry (off by up to 3.8 %, against 0.45 % at most for ``h <= T / 4``).
     """
     m, h, end = scene.motion, scene.time.step, scene.time.end
-    if h > end:
+    if 0 < end < h:  # (time.end = 0 is a run of no step)
         raise SceneError(f"time.step = {h:g} s is longer than the span time.end = {end:g} s: the run would take "
                          f"one step of {end:g} s, not the step asked for; take time.step <= time.end",
                          source=scene.source, key="time.step")
-    if m.kind != "spinup" or not m.omega:
+    if m.kind != "spinup" or not m.omega or h <= m.spinup_time / 4:
         return []
+    steps = (f"time.step = {h:g} s takes {m.spinup_time / h:.3g} steps over the spin-up of motion.spinup_time = "
+             f"{m.spinup_time:g} s, and its step ends carry {sampled_impulse(m.spinup_time, h):.1%} of the "
+             "Euler impulse (Eq. 68: the Euler force is zero at both ends of the spin-up)")
     if h > m.spinup_time / 2:
-        raise SceneError(f"time.step = {h:g} s takes {m.spinup_time / h:.3g} steps over the spin-up of "
-                         f"motion.spinup_time = {m.spinup_time:g} s: the steps would sample the Euler force "
-                         "(Eq. 68: zero at both ends of the spin-up) at fewer than two points and miss up to all "
-                         "of its impulse; take time.step <= spinup_time / 4", source=scene.source, key="time.step")
-    if h > m.spinup_time / 4:
-        return [f"time.step = {h:g} s takes only {m.spinup_time / h:.3g} steps over the spin-up of "
-                f"motion.spinup_time = {m.spinup_time:g} s: the steps sample the Euler impulse to within 3.8 %; "
-                "take time.step <= spinup_time / 4 (within 0.45 %)"]
-    return []
+        raise SceneError(f"{steps}: fewer than two steps cannot resolve it; take time.step <= spinup_time / 4",
+                         source=scene.source, key="time.step")
+    return [f"{steps}; take time.step <= spinup_time / 4 (then within 0.45 %)"]
 
 
 def _python_loop_reason(system, scene, scheme, compiled):

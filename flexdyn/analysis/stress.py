@@ -131,8 +131,8 @@ CASES = (
          "1000 s (225 periods) at constant spin", quick=("time.end=100",)),
     Case("supercritical", EX3, ("motion.omega=6.0", "time.end=30"),
          "constant spin at 6 rad/s, far above the critical speed {critical:.4f} rad/s", quick=()),
-    Case("impulsive", EX1, ("motion.spinup_time=0.01", "time.end=5"),
-         "a step in omega: Example 1 spun up to 6 rad/s in 0.01 s", quick=("time.end=1",)),
+    Case("impulsive", EX1, ("motion.spinup_time=0.01", "time.step=0.0025", "time.end=5"),
+         "a step in omega: Example 1 spun up to 6 rad/s in 0.01 s (4 steps)", quick=("time.end=1",)),
     Case("ex2_below", EX2, (),
          "Example 2 spun up to {omega:.4f} rad/s, 22 mrad/s below this model's critical speed {critical:.4f} "
          "rad/s (paper 2.219)", spin_offset=-0.022),
