@@ -6,7 +6,8 @@
 * the trapezoidal rule's numerical failure on the stiff nonlinear case exits 3 through
   ``flexdyn run`` with time, step and residual history; the energy scheme passes it;
 * an adaptive run that cannot meet its tolerance exits 3 and says so;
-* degenerate input: zero time span and zero spin are correct trivial runs (exit 0);
+* degenerate input: a zero time span is the initial state alone, zero spin the cantilever's free
+  vibration at its Euler-Bernoulli frequency (exit 0);
 * an unknown case is an input error (exit 2).
 """
 
@@ -15,6 +16,7 @@ import json
 import math
 import re
 
+import numpy as np
 import pytest
 
 from flexdyn.cli import main
@@ -77,13 +79,37 @@ def test_unreachable_adaptive_tolerance_exits_3(tmp_path, capsys):
     assert "stays above time.tolerance 1e-25 m at t = 0 s" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("overrides, steps", [(["time.end=0"], 0), (["motion.omega=0", "time.end=1"], 100)])
-def test_degenerate_input_runs_trivially(tmp_path, overrides, steps):
-    args = [a for o in overrides for a in ("--set", o)]
-    assert main(["run", EX3, "--out", str(tmp_path), *args, "--quiet"]) == 0
+def _history(folder):
+    with open(folder / "history.csv") as f:
+        rows = list(csv.DictReader(f))
+    return np.array([float(r["t"]) for r in rows]), np.array([float(r["tip.v"]) for r in rows])
+
+
+def test_zero_span_is_the_initial_state_alone(tmp_path):
+    """time.end = 0: no step, one history row at t = 0 holding the scene's initial tip deflection
+    (initial.amplitude = 0.01 m)."""
+    assert main(["run", EX3, "--out", str(tmp_path), "--set", "time.end=0", "--quiet"]) == 0
     s = _summary(tmp_path)
-    assert s["status"] == "ok" and s["steps"] == steps
-    assert "nan" not in (tmp_path / "history.csv").read_text().lower()
+    assert s["status"] == "ok" and s["steps"] == 0 and s["t"] == 0.0
+    t, v = _history(tmp_path)
+    assert t.tolist() == [0.0] and v[0] == pytest.approx(0.01, rel=1e-12)
+
+
+def test_zero_spin_is_the_free_vibration_of_the_cantilever(tmp_path):
+    """motion.omega = 0: Example 3's beam, released from its 0.01 m tip deflection, vibrates at the
+    Euler-Bernoulli cantilever's first frequency ``1.87510^2 sqrt(EI / (rho A L^4))`` = 3.79773 rad/s
+    as the trapezoidal rule's step sees it, ``(2 / h) atan(w1 h / 2)`` (h = 0.01 s: 1.2e-4 lower).
+    Measured over 10 s from the zero crossings: 6.7e-5 below it (the higher modes in the tip-load
+    shape and the beam's shear)."""
+    from flexdyn.analysis.compare import free_frequency
+
+    assert main(["run", EX3, "--out", str(tmp_path), "--set", "motion.omega=0", "--set", "time.end=10",
+                 "--quiet"]) == 0
+    s = _summary(tmp_path)
+    assert s["status"] == "ok" and s["steps"] == 1000
+    t, v = _history(tmp_path)
+    w1 = 1.8751040687119611 ** 2 * math.sqrt(7.0e10 * 2.0e-7 / (3.0e3 * 4.0e-4 * 10.0 ** 4))
+    assert free_frequency(t, v) == pytest.approx(2 / 0.01 * math.atan(w1 * 0.01 / 2), rel=1e-4)
 
 
 def test_unknown_case_is_an_input_error(tmp_path, capsys):

@@ -17,15 +17,19 @@ SHORT = ["time.end=10.0", "time.step=0.02", "beam.modes=6", 'integrator.tangent=
 
 
 def test_time_ladder_of_the_trapezoidal_rule_shows_order_two(tmp_path):
-    """Example 1 on 6 modes for 10 s, dt 0.04 to 0.005: the second-order scheme's errors fall
-    by 4 per halving (observed orders within 2 +- 0.3; the modes' own span error does not
-    enter, the reference is the same span)."""
-    scene = flexdyn.load_scene(EX1, overrides=SHORT)
+    """Example 1 on 6 modes for 10 s, dt 0.01 to 0.00125: the second-order scheme's errors fall by 4 per
+    halving.  The ladder sits in the asymptotic range: the spin-up's load is smooth (Eq. 68), and the
+    motion it drives, mostly the first bending mode (3.8 rad/s), has w h <= 0.038, where the trapezoidal
+    rule's next phase-error term, 0.15 (w h)^2 of its leading one, is 2e-4; the second mode (24 rad/s)
+    has w h <= 0.24.  Measured orders 1.991, 1.993, 1.993 (the last two equal by construction: the
+    reference is extrapolated with the order the three finest levels show).  The old ladder, dt 0.04 to
+    0.005, takes the second mode to w h = 0.95 and measured 1.99, 1.95, 1.95."""
+    scene = flexdyn.load_scene(EX1, overrides=[*SHORT, "study.steps=[0.01, 0.005, 0.0025, 0.00125]"])
     result = study(scene, "beam", "time", workers=2, out=tmp_path)
-    assert [r["dt"] for r in result.rows] == pytest.approx([0.04, 0.02, 0.01, 0.005])
+    assert [r["dt"] for r in result.rows] == pytest.approx([0.01, 0.005, 0.0025, 0.00125])
     errors = [r["error"] for r in result.rows]
     assert errors == sorted(errors, reverse=True)
-    assert all(abs(p - 2.0) < 0.3 for p in result.orders["time"]), result.orders
+    assert all(abs(p - 2.0) < 0.015 for p in result.orders["time"]), result.orders
     header = (tmp_path / "study.csv").read_text().splitlines()[0]
     assert header == "series,level,dofs,dt,wall_s,newton_iterations,status,error"
     assert json.loads((tmp_path / "study.json").read_text())["orders"] == result.orders
