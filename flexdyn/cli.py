@@ -34,6 +34,7 @@ from pathlib import Path
 from .errors import SceneError, SolverError
 from .analysis.executors import SCHEDULER_ENV, executor_for
 from .analysis.ladders import LADDERS
+from .io.paths import output_file, output_folder
 
 EXIT_OK, EXIT_INPUT, EXIT_SOLVER, EXIT_INTERRUPTED = 0, 2, 3, 130
 
@@ -175,7 +176,7 @@ def _run(args):
     from .analysis.simulate import run
 
     scene = _scene(args)
-    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}"
+    out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}")
     progress = False if args.quiet else None
     result, code = _guarded(lambda: run(scene, model=args.model, out=out, vtk=args.vtk or None,
                                         progress=progress), out)
@@ -198,7 +199,7 @@ def _modes(args):
         print(f"flexdyn: --count: expected a positive integer, got {args.count}", file=sys.stderr)
         return EXIT_INPUT
     scene = _scene(args, needs_time=False)  # the modes need no time span
-    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-modes"
+    out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-modes")
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out,
                                               shapes=args.vtk, chunks=args.chunks, executor=executor,
@@ -221,7 +222,7 @@ def _compare(args):
     from .analysis.compare import compare, headline
 
     scene = _scene(args)
-    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare"
+    out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare")
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: compare(scene, out=out, progress=False if args.quiet else None,
                                                 executor=executor), out)
@@ -241,7 +242,7 @@ def _study(args):
 
     args.overrides += _study_overrides(args)
     scene = _scene(args)
-    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-study"
+    out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-study")
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: study(scene, args.model, args.ladder, workers=args.workers, out=out,
                                               progress=False if args.quiet else None, executor=executor), out)
@@ -278,7 +279,7 @@ def _study_overrides(args):
 def _stress(args):
     from .analysis.stress import COLUMNS, stress, table_line
 
-    out = args.out or Path("flexdyn-out") / "stress"
+    out = output_folder(args.out or Path("flexdyn-out") / "stress")
     if not args.quiet:
         print(table_line({c: c for c in COLUMNS}))
 
@@ -297,13 +298,15 @@ def _stress(args):
 
 def _reduce(args):
     from .analysis.reduce import reduce
+    from .models.reduced.store import default_file
 
     if args.modes is not None:
         args.overrides.append(f"reduced.modes={args.modes}")
     scene = _scene(args)
-    result, code = _guarded(lambda: reduce(scene, args.out), args.out)
+    out = output_file(args.out or default_file(scene))
+    result, code = _guarded(lambda: reduce(scene, out), out)
     if result is not None and not args.quiet:
-        kinds = result["kinds"]
+        kinds = ", ".join(f"{kind} {n}" for kind, n in result["kinds"].items())
         print(f"wrote {result['file']}: {result['coordinates']} coordinates ({kinds}) from {result['dofs']} dofs, "
               f"{result['wall_s']:.3f} s")
     return code
@@ -312,6 +315,9 @@ def _reduce(args):
 def _view(args):
     from .io.view import view
 
+    for flag, path in (("--screenshot", args.screenshot), ("--movie", args.movie)):
+        if path is not None:
+            output_file(path, flag)
     try:
         path = view(args.directory, field=args.field, frame=args.frame, screenshot=args.screenshot,
                     scale=args.scale, warp=not args.undeformed, movie=args.movie)

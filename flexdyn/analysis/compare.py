@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io.history import write_json
+from ..io.paths import output_folder
 from .executors import owned_executor, run_jobs
 from ..io.plots import compare_figure, plot_compare
 from .simulate import run
@@ -175,7 +176,7 @@ def compare(scene, out=None, progress=None, executor=None):
     ``executor``: where the two runs go (a :class:`concurrent.futures.Executor`; default two local
     worker processes); ``progress``: a counter of finished runs on stderr (default: on a terminal).
     """
-    out = Path(out).resolve() if out is not None else None  # absolute: the runs may write from elsewhere
+    out = output_folder(out, "out").resolve() if out is not None else None  # absolute: the runs may write elsewhere
     beam_scene = beam_scene_for(scene)
     jobs = [(sc, model, out / model if out else None) for model, sc in (("beam", beam_scene), ("solid", scene))]
     with owned_executor(executor, len(jobs)) as pool:

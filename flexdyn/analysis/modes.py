@@ -55,6 +55,7 @@ from ..kinematics.motion import ConstantSpin
 from ..models.registry import MODELS, build_model
 from .simulate import build_motion
 from ..io.modes_output import write_outputs, write_shapes
+from ..io.paths import output_folder
 from ..io.plots import campbell_figure
 from ..errors import SceneError, SolverError
 from .executors import owned_executor, run_jobs
@@ -330,6 +331,8 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     if model not in MODELS:
         raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}", source=scene.source,
                          key="--model")
+    if out is not None:
+        output_folder(out, "out")  # before the sweep, not after it
     if scene.hub.torque != "prescribed":
         raise SceneError("modes linearize about a prescribed steady spin; a torque-driven hub has no "
                          "such state here (set hub.torque = 'prescribed')", source=scene.source, key="hub.torque")

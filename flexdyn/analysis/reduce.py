@@ -3,6 +3,7 @@
 import time
 
 from ..errors import SceneError
+from ..io.paths import output_file
 from ..kinematics.scene_motion import build_motion
 from ..models.reduced import ReducedModel
 from ..models.reduced.store import build_reduced, default_file, save
@@ -22,12 +23,13 @@ def reduce(scene, out=None):
         basis vector), ``frequencies`` (rad/s, of the modes at the reference state) and ``wall_s``.
     """
     start = time.perf_counter()
+    out = output_file(out or default_file(scene), "out")  # before the basis is built, not after
     solid = build_model(scene, "solid", build_motion(scene))
     try:
         model = build_reduced(ReducedModel, scene, solid)
     except SceneError as exc:
         raise SceneError(exc.message, source=scene.source, key=exc.key) from exc
-    path = save(model, scene, out or default_file(scene))
+    path = save(model, scene, out)
     return {"file": str(path), "coordinates": model.ndof, "dofs": solid.ndof,
             "kinds": model.reduction["kinds"], "frequencies": model.basis.frequencies.tolist(),
             "wall_s": time.perf_counter() - start}

@@ -40,6 +40,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..errors import SceneError, SolverError
+from ..io.paths import output_folder
 from ..io.plots import stress_figure
 from ..scene.scene import load_scene
 from .executors import completed_jobs, owned_executor
@@ -370,7 +371,7 @@ def stress(out=None, quick=False, cases=None, report=None, executor=None):
     rows, finished = [], {}
     writer = file = None
     if out is not None:
-        out = Path(out)
+        out = output_folder(out, "out")
         out.mkdir(parents=True, exist_ok=True)
         file = open(out / "stress.csv", "w", newline="\n", encoding="ascii")
         writer = csv.DictWriter(file, COLUMNS, extrasaction="ignore", lineterminator="\n")

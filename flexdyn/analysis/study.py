@@ -36,6 +36,7 @@ from ..errors import SceneError, SolverError
 from .executors import owned_executor, run_jobs
 from .ladders import ladder_levels
 from ..io.history import write_json
+from ..io.paths import output_folder
 from ..io.plots import plot_study, study_figure
 from .simulate import run
 
@@ -146,6 +147,8 @@ def study(scene, model="beam", ladder=None, probe=None, component=None, referenc
     SolverError
         When a level that the reference is made of did not finish ``ok``.
     """
+    if out is not None:
+        output_folder(out, "out")  # before the ladder runs, not after
     settings = scene.study
     probe = probe or settings.probe or next(iter(scene.probes))
     component = component or settings.component
