@@ -31,6 +31,8 @@ import signal
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from .errors import SceneError, SolverError
 from .analysis.executors import SCHEDULER_ENV, executor_for
 from .analysis.ladders import LADDERS
@@ -146,11 +148,27 @@ def _report(result):
           f"iterations, {s['step_reductions']} step reductions, {s['wall_s']:.3f} s "
           f"(set-up {s['setup_s']:.3f} s)")
     for name, d in result.probes.items():
-        i = abs(d[:, 1]).argmax()
-        print(f"  {name}: peak |v| {abs(d[i, 1]):.6g} m at t = {result.t[i]:.6g} s; "
-              f"final u = {d[-1, 0]:.6g} m, v = {d[-1, 1]:.6g} m")
+        print(f"  {name}: {_peaks(result.t, d)}")
     if result.out is not None:
         print(f"  wrote {result.out}/")
+
+
+def _peaks(t, d):
+    """One probe's line: the peak of each component that moves, largest first, then the final values.
+
+    A component whose peak is round-off next to the largest (the planar beam's ``w``;
+    :func:`flexdyn.analysis.compare.resolved`) is left out of both.
+    """
+    from .analysis.compare import resolved
+
+    peaks = np.abs(d[:, :3]).max(axis=0)
+    moving = [c for c in np.argsort(-peaks, kind="stable") if resolved(peaks[c], peaks.max())]
+    if not moving:
+        return "at rest (every component 0)"
+    shown = "; ".join(f"peak |{'uvw'[c]}| {peaks[c]:.6g} m at t = {t[np.abs(d[:, c]).argmax()]:.6g} s"
+                      for c in moving)
+    final = ", ".join(f"{'uvw'[c]} = {d[-1, c]:.6g} m" for c in sorted(moving))
+    return f"{shown}; final {final}"
 
 
 def _guarded(work, out):
@@ -231,7 +249,7 @@ def _compare(args):
         for path in ("beam", "solid"):
             print(f"{path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.2f} s")
         for name, c in s["components"].items():
-            if c["beam_peak"] > 0:
+            if c["rel_peak"] is not None:  # the beam's peak is a response, not round-off
                 print(headline(name, c, s["free_from"]))
         print(f"  wrote {out}/")
     return code

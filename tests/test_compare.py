@@ -21,6 +21,9 @@ def test_compare_example1_short(tmp_path):
     facts = json.loads((tmp_path / "compare.json").read_text())
     assert facts["components"]["tip.v"]["max_abs"] == pytest.approx(diff, rel=1e-12)
     assert 0.0 < facts["components"]["tip.v"]["rel_peak"] < 0.05
+    w = facts["components"]["tip.w"]  # the planar beam's w is 0, the solid's round-off: no peak times
+    assert w["beam_peak"] == 0.0 and w["solid_peak"] < 1e-8 * facts["components"]["tip.v"]["beam_peak"]
+    assert w["rel_peak"] is w["beam_peak_t"] is w["solid_peak_t"] is w["peak_time_gap"] is None
     assert facts["beam"]["status"] == facts["solid"]["status"] == "ok"
     assert facts["beam"]["dofs"] == 24 and facts["solid"]["dofs"] > 100
     header = (tmp_path / "compare.csv").read_text().splitlines()[0].split(",")

@@ -15,6 +15,11 @@ difference of the peak magnitudes, solid against beam) and ``peak_time_gap`` (s)
 vibration's frequency on each path after the spin-up (:func:`free_frequency`, from zero
 crossings), and which of the two differences, peak amplitude or phase drift of the free
 vibration, accounts for ``max_abs`` (``dominant``).  Then each run's status, wall time and dofs.
+
+A component whose peak is round-off (at most :data:`ROUNDOFF` times the probe's largest peak, over
+both paths and the three components: the planar beam's ``w`` is exactly 0, the solid's ~1e-13 m) has
+no peak time (null) and no ``peak_time_gap``: the time of the largest of a few ulps of noise means
+nothing; and the beam's round-off peak is no scale for ``rel_peak`` and ``peak_gap`` (null).
 """
 
 import math
@@ -29,7 +34,20 @@ from .executors import owned_executor, run_jobs
 from ..io.plots import compare_figure, plot_compare
 from .simulate import run
 
-__all__ = ["CompareResult", "compare", "agreement", "free_frequency", "headline"]
+__all__ = ["CompareResult", "compare", "agreement", "free_frequency", "headline", "resolved", "ROUNDOFF"]
+
+#: A peak at most this fraction of the largest peak of its probe is round-off, not a response.  Below
+#: it a component is within the Newton tolerance (``integrator.tolerance`` 1e-10 m on the correction,
+#: against the shipped scenes' peaks of 1e-2 to 1 m: 1e-10 to 1e-8 relative) and within the round-off
+#: of solves whose condition numbers reach 1e8 (2.2e-16 * 1e8 ~ 2e-8).  The round-off seen is far below
+#: it (~1e-13 m against 0.017 m, 6e-12), a coupling a user would call a response far above it.
+ROUNDOFF = 1e-8
+
+
+def resolved(peak, scale):
+    """Whether a peak magnitude ``peak`` is a response, not round-off, next to ``scale`` (the largest
+    peak of its probe, :data:`ROUNDOFF`)."""
+    return peak > ROUNDOFF * scale
 
 
 @dataclass(repr=False)
@@ -56,7 +74,8 @@ class CompareResult:
         lines = [f"CompareResult({Path(str(s['scene'])).name}, t_end = {s['t_end']:g} s)"]
         lines += [f"  {path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.3g} s"
                   for path in ("beam", "solid")]
-        lines += [headline(name, c).splitlines()[0] for name, c in s["components"].items() if c["beam_peak"] > 0]
+        lines += [headline(name, c).splitlines()[0] for name, c in s["components"].items()
+                  if c["rel_peak"] is not None]
         return "\n".join(lines)
 
     def plot(self):
@@ -111,7 +130,7 @@ def free_frequency(t, x, start=0.0):
     return float(2.0 * math.pi * (up.size + down.size - 2) / (up[-1] - up[0] + down[-1] - down[0]))
 
 
-def agreement(t, beam, solid, t_free=0.0):
+def agreement(t, beam, solid, t_free=0.0, scale=None):
     """How two histories of one probe component (m, on the time base ``t``) agree: the compare.json entry.
 
     ``max_abs`` (m) and ``rel_peak`` (over the beam's peak magnitude); ``beam_peak``/``solid_peak``
@@ -122,16 +141,24 @@ def agreement(t, beam, solid, t_free=0.0):
     the free vibration's span).  ``dominant`` names the difference that accounts for ``max_abs``: a
     phase drift ``phi`` of a free vibration of amplitude ``A`` explains a difference of up to
     ``2 A sin(phi / 2)``, a peak gap ``|peak_gap| beam_peak``; the larger wins.
+
+    ``scale`` (m): the largest peak of the probe (default: this component's on either path); a peak
+    that is round-off next to it (:func:`resolved`) has no time, and when it is the beam's, the
+    relative figures and the rest are null.
     """
     i, j = int(np.abs(beam).argmax()), int(np.abs(solid).argmax())
     peak, solid_peak = float(abs(beam[i])), float(abs(solid[j]))
+    scale = max(peak, solid_peak) if scale is None else scale
+    beam_real, solid_real = resolved(peak, scale), resolved(solid_peak, scale)
     gap = float(np.abs(beam - solid).max())
-    entry = {"max_abs": gap, "rel_peak": gap / peak if peak > 0 else None,
-             "beam_peak": peak, "beam_peak_t": float(t[i]), "solid_peak": solid_peak, "solid_peak_t": float(t[j]),
-             "peak_gap": (solid_peak - peak) / peak if peak > 0 else None, "peak_time_gap": float(t[j] - t[i]),
+    entry = {"max_abs": gap, "rel_peak": gap / peak if beam_real else None,
+             "beam_peak": peak, "beam_peak_t": float(t[i]) if beam_real else None,
+             "solid_peak": solid_peak, "solid_peak_t": float(t[j]) if solid_real else None,
+             "peak_gap": (solid_peak - peak) / peak if beam_real else None,
+             "peak_time_gap": float(t[j] - t[i]) if beam_real and solid_real else None,
              "beam_frequency": None, "solid_frequency": None, "frequency_gap": None, "phase_drift": None,
              "dominant": None}
-    if peak == 0.0:
+    if not beam_real:
         return entry
     by_amplitude = abs(solid_peak - peak)
     by_phase = 0.0
@@ -154,8 +181,10 @@ def headline(name, entry, t_free=None):
     lines = [f"  {name}: max |solid - beam| {entry['max_abs']:.4g} m ({entry['rel_peak']:.3%} of the beam's peak), "
              f"mostly {entry['dominant']}",
              f"    peaks {entry['beam_peak']:.6g} m (beam, t = {entry['beam_peak_t']:.5g} s) and "
-             f"{entry['solid_peak']:.6g} m (solid, t = {entry['solid_peak_t']:.5g} s): "
-             f"gap {entry['peak_gap']:+.3%}, {entry['peak_time_gap']:+.3g} s"]
+             + (f"{entry['solid_peak']:.6g} m (solid, t = {entry['solid_peak_t']:.5g} s): "
+                f"gap {entry['peak_gap']:+.3%}, {entry['peak_time_gap']:+.3g} s"
+                if entry["solid_peak_t"] is not None else
+                f"{entry['solid_peak']:.3g} m (solid, round-off): gap {entry['peak_gap']:+.3%}")]
     if entry["frequency_gap"] is not None:
         after = "" if t_free is None else f" after t = {t_free:g} s"
         lines.append(f"    free vibration{after}: {entry['beam_frequency']:.6g} rad/s (beam) and "
@@ -186,8 +215,9 @@ def compare(scene, out=None, progress=None, executor=None):
     on_base = {model: {name: np.column_stack([np.interp(t, r.t, d[:, c]) for c in range(3)])
                        for name, d in r.probes.items()} for model, r in runs.items()}
     t_free = free_from(scene)
+    scales = {name: max(float(np.abs(on_base[model][name]).max()) for model in on_base) for name in on_base["beam"]}
     components = {f"{name}.{letter}": agreement(t, on_base["beam"][name][:, c], on_base["solid"][name][:, c],
-                                                t_free)
+                                                t_free, scales[name])
                   for name in on_base["beam"] for c, letter in enumerate("uvw")}
     summary = {
         "scene": scene.source,

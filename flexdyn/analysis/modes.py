@@ -110,7 +110,7 @@ class ModesResult:
         lines = [f"ModesResult({self.title or self.model}: {self.dofs} dofs, {self.omegas.size} speeds from "
                  f"{self.omegas[0]:g} to {self.omegas[-1]:g} rad/s)",
                  "  critical speed: " + ("none in the range" if wc is None else
-                                         f"{wc:.9g} rad/s (bracket {c.get('bracket')})"),
+                                         f"{wc:.9g} rad/s (bracket {c['bracket'][0]:g} to {c['bracket'][1]:g})"),
                  f"  frequencies at {self.omegas[0]:g} rad/s: "
                  + ", ".join(f"{w:.5g}" for w in self.frequencies[0] if np.isfinite(w)) + " rad/s"]
         flutter = c.get("flutter") or {}
