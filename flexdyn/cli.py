@@ -31,9 +31,12 @@ import signal
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from .errors import SceneError, SolverError
 from .analysis.executors import SCHEDULER_ENV, executor_for
 from .analysis.ladders import LADDERS
+from .io.paths import output_file, output_folder
 
 EXIT_OK, EXIT_INPUT, EXIT_SOLVER, EXIT_INTERRUPTED = 0, 2, 3, 130
 
@@ -145,11 +148,27 @@ def _report(result):
           f"iterations, {s['step_reductions']} step reductions, {s['wall_s']:.3f} s "
           f"(set-up {s['setup_s']:.3f} s)")
     for name, d in result.probes.items():
-        i = abs(d[:, 1]).argmax()
-        print(f"  {name}: peak |v| {abs(d[i, 1]):.6g} m at t = {result.t[i]:.6g} s; "
-              f"final u = {d[-1, 0]:.6g} m, v = {d[-1, 1]:.6g} m")
+        print(f"  {name}: {_peaks(result.t, d)}")
     if result.out is not None:
         print(f"  wrote {result.out}/")
+
+
+def _peaks(t, d):
+    """One probe's line: the peak of each component that moves, largest first, then the final values.
+
+    A component whose peak is round-off next to the largest (the planar beam's ``w``;
+    :func:`flexdyn.analysis.compare.resolved`) is left out of both.
+    """
+    from .analysis.compare import resolved
+
+    peaks = np.abs(d[:, :3]).max(axis=0)
+    moving = [c for c in np.argsort(-peaks, kind="stable") if resolved(peaks[c], peaks.max())]
+    if not moving:
+        return "at rest (every component 0)"
+    shown = "; ".join(f"peak |{'uvw'[c]}| {peaks[c]:.6g} m at t = {t[np.abs(d[:, c]).argmax()]:.6g} s"
+                      for c in moving)
+    final = ", ".join(f"{'uvw'[c]} = {d[-1, c]:.6g} m" for c in sorted(moving))
+    return f"{shown}; final {final}"
 
 
 def _guarded(work, out):
@@ -175,7 +194,7 @@ def _run(args):
     from .analysis.simulate import run
 
     scene = _scene(args)
-    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}"
+    out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}")
     progress = False if args.quiet else None
     result, code = _guarded(lambda: run(scene, model=args.model, out=out, vtk=args.vtk or None,
                                         progress=progress), out)
@@ -198,7 +217,7 @@ def _modes(args):
         print(f"flexdyn: --count: expected a positive integer, got {args.count}", file=sys.stderr)
         return EXIT_INPUT
     scene = _scene(args, needs_time=False)  # the modes need no time span
-    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-modes"
+    out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-modes")
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out,
                                               shapes=args.vtk, chunks=args.chunks, executor=executor,
@@ -221,7 +240,7 @@ def _compare(args):
     from .analysis.compare import compare, headline
 
     scene = _scene(args)
-    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare"
+    out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare")
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: compare(scene, out=out, progress=False if args.quiet else None,
                                                 executor=executor), out)
@@ -230,7 +249,7 @@ def _compare(args):
         for path in ("beam", "solid"):
             print(f"{path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.2f} s")
         for name, c in s["components"].items():
-            if c["beam_peak"] > 0:
+            if c["rel_peak"] is not None:  # the beam's peak is a response, not round-off
                 print(headline(name, c, s["free_from"]))
         print(f"  wrote {out}/")
     return code
@@ -241,7 +260,7 @@ def _study(args):
 
     args.overrides += _study_overrides(args)
     scene = _scene(args)
-    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-study"
+    out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-study")
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: study(scene, args.model, args.ladder, workers=args.workers, out=out,
                                               progress=False if args.quiet else None, executor=executor), out)
@@ -278,7 +297,7 @@ def _study_overrides(args):
 def _stress(args):
     from .analysis.stress import COLUMNS, stress, table_line
 
-    out = args.out or Path("flexdyn-out") / "stress"
+    out = output_folder(args.out or Path("flexdyn-out") / "stress")
     if not args.quiet:
         print(table_line({c: c for c in COLUMNS}))
 
@@ -297,13 +316,15 @@ def _stress(args):
 
 def _reduce(args):
     from .analysis.reduce import reduce
+    from .models.reduced.store import default_file
 
     if args.modes is not None:
         args.overrides.append(f"reduced.modes={args.modes}")
     scene = _scene(args)
-    result, code = _guarded(lambda: reduce(scene, args.out), args.out)
+    out = output_file(args.out or default_file(scene))
+    result, code = _guarded(lambda: reduce(scene, out), out)
     if result is not None and not args.quiet:
-        kinds = result["kinds"]
+        kinds = ", ".join(f"{kind} {n}" for kind, n in result["kinds"].items())
         print(f"wrote {result['file']}: {result['coordinates']} coordinates ({kinds}) from {result['dofs']} dofs, "
               f"{result['wall_s']:.3f} s")
     return code
@@ -312,6 +333,9 @@ def _reduce(args):
 def _view(args):
     from .io.view import view
 
+    for flag, path in (("--screenshot", args.screenshot), ("--movie", args.movie)):
+        if path is not None:
+            output_file(path, flag)
     try:
         path = view(args.directory, field=args.field, frame=args.frame, screenshot=args.screenshot,
                     scale=args.scale, warp=not args.undeformed, movie=args.movie)

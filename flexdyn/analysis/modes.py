@@ -55,6 +55,7 @@ from ..kinematics.motion import ConstantSpin
 from ..models.registry import MODELS, build_model
 from .simulate import build_motion
 from ..io.modes_output import write_outputs, write_shapes
+from ..io.paths import output_folder
 from ..io.plots import campbell_figure
 from ..errors import SceneError, SolverError
 from .executors import owned_executor, run_jobs
@@ -109,7 +110,7 @@ class ModesResult:
         lines = [f"ModesResult({self.title or self.model}: {self.dofs} dofs, {self.omegas.size} speeds from "
                  f"{self.omegas[0]:g} to {self.omegas[-1]:g} rad/s)",
                  "  critical speed: " + ("none in the range" if wc is None else
-                                         f"{wc:.9g} rad/s (bracket {c.get('bracket')})"),
+                                         f"{wc:.9g} rad/s (bracket {c['bracket'][0]:g} to {c['bracket'][1]:g})"),
                  f"  frequencies at {self.omegas[0]:g} rad/s: "
                  + ", ".join(f"{w:.5g}" for w in self.frequencies[0] if np.isfinite(w)) + " rad/s"]
         flutter = c.get("flutter") or {}
@@ -330,6 +331,8 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     if model not in MODELS:
         raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}", source=scene.source,
                          key="--model")
+    if out is not None:
+        output_folder(out, "out")  # before the sweep, not after it
     if scene.hub.torque != "prescribed":
         raise SceneError("modes linearize about a prescribed steady spin; a torque-driven hub has no "
                          "such state here (set hub.torque = 'prescribed')", source=scene.source, key="hub.torque")
