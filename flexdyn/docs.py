@@ -1,6 +1,6 @@
 """Print the generated scene reference: ``python -m flexdyn.docs > docs/scenes.md``."""
 
-from .scene.scene import reference_markdown
+from .scene import reference_markdown
 
 if __name__ == "__main__":
     print(reference_markdown(), end="")
