@@ -38,6 +38,7 @@ from ..io.history import HistoryWriter, history_columns, write_json
 from ..io.plots import history_figure, plot_history
 from ..io.progress import Progress
 from ..models.registry import build_model, model_class
+from ..scene import ledger
 
 __all__ = ["Result", "run", "build_motion"]
 
@@ -355,6 +356,7 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         **({"max_von_mises": 0.0, "max_von_mises_at": None, "stress_measure": system.stress_measure}
            if system.stress_measure is not None else {}),
         "parameters": scene.to_dict(),
+        "unused": ledger.unused(scene, model),  # keys set that this model does not read (flexdyn.scene.ledger)
     }
     writer = vtk_series = rigid_writer = None
     vtk_every = 0 if vtk is False else scene.output.vtk_every

@@ -6,7 +6,6 @@ the beam's, then the hub angle) followed by the inertial position of G.
 
 import numpy as np
 
-from ..errors import SceneError
 from .hub import HubBeamModel
 from .protocol import VectorSpaceDefaults
 
@@ -67,9 +66,6 @@ class FreeBeamModel(VectorSpaceDefaults):
     def from_scene(cls, scene, motion):
         """The free body of a scene with ``hub.free = true`` (``hub.mass``, ``hub.initial_velocity``,
         the in-plane ``loads.gravity``)."""
-        if scene.loads.gravity[2]:
-            raise SceneError("the planar free body takes gravity in its plane (X, Y); the Z component must be 0",
-                             source=scene.source, key="loads.gravity")
         # gravity loads the body through the rows of r_G'' - g (the beam's elastic rows included): the beam
         # itself is built without it, or its elastic rows would count it twice
         hub = HubBeamModel.from_scene(scene.replace(**{"loads.gravity": [0.0, 0.0, 0.0]}), motion)

@@ -35,7 +35,6 @@ import math
 
 import numpy as np
 
-from ..errors import SceneError
 from ..kinematics import motion as motions
 from .beam import BeamModel
 from .protocol import ROTATION_TERMS, VectorSpaceDefaults
@@ -82,16 +81,7 @@ class HubBeamModel(VectorSpaceDefaults):
     @classmethod
     def from_scene(cls, scene, motion):
         """The hub model of a scene with ``hub.torque`` other than ``"prescribed"``; ``motion`` is the PD target."""
-
         hub = scene.hub
-        for key, given, why in (
-                ("loads.gravity", any(scene.loads.gravity) and not hub.free, "gravity needs hub.free = true"),
-                ("motion.base_acceleration", any(scene.motion.base_acceleration), "G moves only with hub.free"),
-                ("base.kind", scene.base.kind != "none", "G moves only with hub.free"),
-                ("motion.axis", tuple(scene.motion.axis) != (0.0, 0.0, 1.0), "the hub turns about +z")):
-            if given:
-                raise SceneError(f"not supported with a torque-driven hub (hub.torque = {hub.torque!r}): {why}",
-                                 source=scene.source, key=key)
         beam = BeamModel.from_scene(scene, motions.ConstantSpin(hub.initial_speed), frame_terms=ROTATION_TERMS)
         model = cls(beam, hub.inertia, None, hub.initial_speed)
         model.torque = TorqueLaw.from_scene(scene, motion, hub.inertia + model.beam_inertia)

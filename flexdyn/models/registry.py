@@ -6,56 +6,46 @@ torque-driven hub: :class:`~flexdyn.models.hub.HubBeamModel`, free-floating:
 :class:`~flexdyn.models.free_beam.FreeBeamModel`), ``"solid"``
 (:class:`~flexdyn.models.solid.SolidModel`), ``"reduced"`` (:class:`~flexdyn.models.reduced.ReducedModel`,
 the solid on a few modal coordinates) or ``"rigid"``
-(:class:`~flexdyn.models.rigid.RigidBody`), and builds it with its ``from_scene``.
-The classes are imported when chosen, so that a run can import them before its
-clock starts (:func:`model_class`) and time only its own work.
+(:class:`~flexdyn.models.rigid.RigidBody`), checks the scene against the
+ledger of what that model reads (:mod:`flexdyn.scene.ledger`) and builds it with
+its ``from_scene``.  The classes are imported when chosen, so that a run can
+import them before its clock starts (:func:`model_class`) and time only its own work.
 """
 
+from importlib import import_module
+
 from ..errors import SceneError
+from ..scene import ledger
 
 __all__ = ["MODELS", "model_class", "build_model"]
 
 #: The paths of a flexible body (``flexdyn run --model``; ``rigid`` is the rigid special case).
 MODELS = ("beam", "solid", "reduced")
 
+#: The class of each ledger kind (:data:`flexdyn.scene.ledger.KINDS`): module, name.
+CLASSES = {
+    "beam": (".beam", "BeamModel"),
+    "hub": (".hub", "HubBeamModel"),
+    "free": (".free_beam", "FreeBeamModel"),
+    "solid": (".solid", "SolidModel"),
+    "reduced": (".reduced", "ReducedModel"),
+    "rigid": (".rigid", "RigidBody"),
+}
+
 
 def model_class(scene, model):
     """The class of the chosen path (imported here, so that run timings exclude imports)."""
-    if model == "beam" and scene.hub.torque != "prescribed":
-        if scene.hub.free:
-            from .free_beam import FreeBeamModel
-
-            return FreeBeamModel
-        from .hub import HubBeamModel
-
-        return HubBeamModel
-    if model == "beam":
-        from .beam import BeamModel
-
-        return BeamModel
-    if model == "rigid":
-        from .rigid import RigidBody
-
-        return RigidBody
-    if model in ("solid", "reduced") and scene.hub.torque != "prescribed":
-        raise SceneError("a torque-driven hub needs the beam path (--model beam)", source=scene.source,
-                         key="hub.torque")
-    if model == "reduced":
-        from .reduced import ReducedModel
-
-        return ReducedModel
-    if model == "solid":
-        from .solid import SolidModel
-
-        return SolidModel
-    raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)} or rigid",
-                     source=scene.source, key="--model")
+    module, name = CLASSES[ledger.kind_of(scene, model)]
+    return getattr(import_module(module, __package__), name)
 
 
 def build_model(scene, model, motion):
-    """The discrete model of a scene on the chosen path; its input errors name the scene file."""
+    """The discrete model of a scene on the chosen path, after the ledger's checks
+    (:func:`flexdyn.scene.ledger.check`); its input errors name the scene file."""
+    cls = model_class(scene, model)
+    ledger.check(scene, model)
     try:
-        return model_class(scene, model).from_scene(scene, motion)
+        return cls.from_scene(scene, motion)
     except SceneError as exc:
         if exc.source is not None:
             raise

@@ -106,17 +106,8 @@ class RigidBody:
         own: the scene's ``motion.kind`` must be ``"none"``.  Probes report the displacement of their
         material point (a probe at ``s``: the centre line's point) in inertial components.
         """
-        from ..errors import SceneError
         from .solid import SolidModel
 
-        if scene.motion.kind != "none":
-            raise SceneError(f"the rigid path moves under its own inertia, got motion.kind = "
-                             f"{scene.motion.kind!r}: set it to 'none' and give rigid.angular_velocity",
-                             source=scene.source, key="motion.kind")
-        for key, given in (("base.kind", scene.base.kind != "none"), ("loads.traction", bool(scene.loads.traction))):
-            if given:
-                raise SceneError("the rigid path moves under its own inertia and gravity only", source=scene.source,
-                                 key=key)
         solid = SolidModel.from_scene(scene, motion)
         mass, center, inertia = solid.mass_properties()
         body = cls(mass, inertia, center, gravity=scene.loads.gravity, pinned=scene.rigid.pinned, size=solid.size)

@@ -59,9 +59,12 @@ class Scene:
         Scene file the scene was read from, or ``"<dict>"``.
     base_dir : str
         Absolute folder that relative paths in the scene resolve against.
+    given : tuple of str
+        The keys (dotted, probes left out) that the file or an override set, in table order;
+        the others hold their defaults.
     """
 
-    def __init__(self, values, probes, *, source, base_dir, data, overrides, needs_time=True):
+    def __init__(self, values, probes, *, source, base_dir, data, overrides, needs_time=True, given=()):
         sections = {name: {} for name in SECTIONS}
         for key, value in values.items():
             section, _, name = key.rpartition(".")
@@ -71,7 +74,7 @@ class Scene:
                 self.__dict__[name] = value
         self.__dict__.update({name: Section(**params) for name, params in sections.items()})
         self.__dict__.update(source=source, base_dir=base_dir, _values=values, _probes=probes,
-                             _data=data, _overrides=overrides, _needs_time=needs_time)
+                             _data=data, _overrides=overrides, _needs_time=needs_time, given=tuple(given))
 
     __setattr__ = __delattr__ = _read_only
 
@@ -107,6 +110,10 @@ class Scene:
         scene without it: the model's size then)."""
         limit = self.limits.max_displacement
         return self.body.length if limit is None else limit
+
+    def value(self, key):
+        """The value of a dotted key (``scene.value("body.length")`` is ``scene.body.length``)."""
+        return self._values[key]
 
     def to_dict(self) -> dict:
         """Return every parameter, defaults included, as a nested dict.
@@ -223,6 +230,6 @@ def scene_from_dict(data: dict, source="<dict>", base_dir=".", overrides=()) -> 
 
 def _build(data, overrides, source, base_dir, needs_time=True):
     """Validate scene data plus ``(key, value)`` overrides into a `Scene`."""
-    values, probes = validate(data, overrides, source, base_dir, needs_time)
+    values, probes, given = validate(data, overrides, source, base_dir, needs_time)
     return Scene(values, probes, source=source, base_dir=base_dir, data=data, overrides=overrides,
-                 needs_time=needs_time)
+                 needs_time=needs_time, given=given)

@@ -194,6 +194,9 @@ def validate(data, overrides, source, base_dir, needs_time=True):
         Dotted key -> converted value, every plain parameter (defaults included).
     probes : dict
         Probe name -> arc length s (float) or point (tuple of 3).
+    given : tuple of str
+        The plain keys the file or an override set (not None), in table order: what
+        `flexdyn.scene.ledger` checks against the model that reads the scene.
 
     Raises
     ------
@@ -281,4 +284,4 @@ def validate(data, overrides, source, base_dir, needs_time=True):
     if values["study.probe"] and values["study.probe"] not in probe_at:
         raise fail(f"no probe {values['study.probe']!r}; the scene's probes: {', '.join(probe_at)}",
                    "study.probe")
-    return values, probe_at
+    return values, probe_at, tuple(key for key in PLAIN if given.get(key) is not None)

@@ -36,7 +36,6 @@ from ...errors import SceneError
 from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from ...kinematics.translation import ConstantAcceleration
 from . import kernels
-from .planar import refuse_non_planar
 from .span import FiniteElementSpan, ModalSpan, support_constraints
 
 __all__ = ["Section", "BeamModel", "TERMS"]
@@ -252,7 +251,6 @@ class BeamModel(DisplacementCoordinates):
             if isinstance(at, tuple):
                 raise SceneError("a point probe needs the solid path; the beam path has probes at s",
                                  source=scene.source, key=f"probes.{name}.point")
-        refuse_non_planar(scene, motion)
         return cls(span, section_, motion, scene.root_x, scene.terms.strain, drop, scene.probes,
                    scene.loads.tip_force[:2], scene.loads.line_load[:2], scene.loads.gravity, frame_terms)
 
