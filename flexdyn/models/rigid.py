@@ -7,14 +7,24 @@ mass at ``c`` (body components, the paper's ``rho_C``) and the inertia dyadic
 whose velocity coefficients are ``gamma^G_j = e_j, beta_j = 0`` for the first
 three and ``gamma^G_j = 0, beta_j = e_j`` for the last three, reads
 
-    m (r_G'' + A^T (omega' x c + omega x (omega x c))) = m g + F
-    I omega' + omega x I omega + m c x (A r_G'') = c x (A m g) + tau
+    m (r_G'' + A^T (omega' x c + omega x (omega x c))) = m g + F + A^T F_b
+    I omega' + omega x I omega + m c x (A r_G'') = c x (A m g) + tau + M(A)
 
-(``A`` inertial to body components, Eq. 16; ``g`` gravity and ``F`` a
-constant force, inertial components; ``tau`` a constant torque about G, body
-components).  A pin at G (``pinned=True``) is the constraint ``r_G'' = 0``;
-eliminating it through the generalized speeds (Eqs. 52-57, with ``Phi``
-selecting ``omega``) leaves the last three rows and columns.
+(``A`` inertial to body components, Eq. 16; ``g`` gravity and ``F`` the sum
+of constant dead forces, inertial components; ``F_b`` the sum of follower
+forces, fixed in the body, and ``tau`` a constant torque about G, body
+components; ``M(A) = sum_n X_n x (A f_n)`` the moment about G of the dead
+forces ``f_n`` acting at the body points ``X_n``: with their first moment
+``Q = sum_n f_n X_n^T``, ``M~ = A Q - Q^T A^T``).  A pin at G
+(``pinned=True``) is the constraint ``r_G'' = 0``; eliminating it through the
+generalized speeds (Eqs. 52-57, with ``Phi`` selecting ``omega``) leaves the
+last three rows and columns.
+
+A base whose origin accelerates by ``a_b(t)`` (inertial, no rotation) carries
+the body's coordinates: ``r_G`` is then measured from the base's origin and the
+equations hold with ``g`` replaced by ``g - a_b(t)`` (the base frame's
+inertial force, Eq. 44's ``A r_G''`` term for ``A = I``); a pinned body's pin
+moves with the base.
 
 Rotation parametrization: the attitude lives on the rotation group.  The model
 keeps a reference rotation ``R_n = A^T`` (body to inertial) of the last
@@ -60,23 +70,32 @@ class RigidBody:
         Gravitational acceleration (m/s^2) and a constant force at the centre
         of mass (N), inertial components.
     torque : (3,) array_like
-        Constant torque about G, body components (N m).
+        Constant torque about G, body components (N m): the moment of the follower forces too.
     pinned : bool
         G held fixed in inertial space: three coordinates (the rotation) only.
     size : float, optional
         A length of the body (m): the divergence bound of a run and the reach that scales the
         rotation coordinates (``1 / size`` rad); default: the radius of gyration about G,
         ``sqrt(tr I / 2 m)``.
+    follower_force : (3,) array_like, optional
+        The sum ``F_b`` of the forces fixed in the body (N), body components.
+    dead_loads : tuple, optional
+        ``(F, Q)``: the sum (N, inertial components) and the first moment ``Q = sum_n f_n X_n^T``
+        (N m, 3x3) of constant dead forces ``f_n`` at body points ``X_n`` (body components, m, from G),
+        added to ``force`` (which acts at the centre of mass).
+    base_acceleration : callable, optional
+        ``a_b(t)`` (m/s^2, inertial): the acceleration of the non-rotating base the coordinates are
+        measured in.
 
     Coordinates ``q``: ``(r_G, psi)``, or ``psi`` when pinned (kinds ``"displacement"`` and
     ``"angle"``); velocities ``(r_G', omega)``, or ``omega``.
     """
 
-    terms = ("rigid_body",)
     warnings = ()
 
     def __init__(self, mass, inertia, center=(0.0, 0.0, 0.0), attitude=None, position=(0.0, 0.0, 0.0),
-                 gravity=(0.0, 0.0, 0.0), force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0), pinned=False, size=None):
+                 gravity=(0.0, 0.0, 0.0), force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0), pinned=False, size=None,
+                 follower_force=(0.0, 0.0, 0.0), dead_loads=None, base_acceleration=None):
         self.mass = float(mass)
         self.inertia = np.asarray(inertia, dtype=float).reshape(3, 3)
         self.center = np.asarray(center, dtype=float)
@@ -85,6 +104,15 @@ class RigidBody:
         self.gravity = np.asarray(gravity, dtype=float)
         self.force = np.asarray(force, dtype=float)
         self.torque = np.asarray(torque, dtype=float)
+        self.follower_force = np.asarray(follower_force, dtype=float)
+        dead, first = (np.zeros(3), np.zeros((3, 3))) if dead_loads is None else dead_loads
+        self.dead_force = self.force + np.asarray(dead, dtype=float)  # F: every dead force, inertial
+        self.first_moment = np.outer(self.force, self.center) + np.asarray(first, dtype=float).reshape(3, 3)  # Q
+        self.base_acceleration = base_acceleration
+        self.terms = ("rigid_body",) + tuple(name for name, on in (
+            ("gravity", any(self.gravity)), ("base_translation", base_acceleration is not None),
+            ("applied_load", any(self.force) or any(self.torque) or any(self.follower_force) or np.any(dead)))
+            if on)
         self.pinned = bool(pinned)
         self.ndof = 3 if self.pinned else 6
         self._rows = slice(3, 6) if self.pinned else slice(0, 6)
@@ -102,15 +130,23 @@ class RigidBody:
         Mass, centre of mass and inertia dyadic come from the solid path's mesh of the body (generated
         from ``[body]`` and ``[solid]``, or ``solid.mesh``; :meth:`SolidModel.mass_properties`), G at
         the frame origin.  It flies free, or turns about a pin at G (``rigid.pinned``), under
-        ``loads.gravity``, from ``rigid.velocity`` and ``rigid.angular_velocity``.  Its motion is its
-        own: the scene's ``motion.kind`` must be ``"none"``.  Probes report the displacement of their
-        material point (a probe at ``s``: the centre line's point) in inertial components.
+        ``loads.gravity`` and the resultants of the solid's nodal loads (``loads.tip_force``,
+        ``loads.line_load``, ``loads.traction``: followers or, with ``loads.frame = "inertial"``,
+        dead loads), from ``rigid.velocity`` and ``rigid.angular_velocity``, in the base frame of
+        ``motion.base_acceleration`` and ``[base]``.  Its rotation is its own: the scene's
+        ``motion.kind`` must be ``"none"`` (:mod:`flexdyn.scene.ledger`).  Probes report the
+        displacement of their material point (a probe at ``s``: the centre line's point) in
+        inertial components, relative to the base.
         """
         from .solid import SolidModel
 
         solid = SolidModel.from_scene(scene, motion)
         mass, center, inertia = solid.mass_properties()
-        body = cls(mass, inertia, center, gravity=scene.loads.gravity, pinned=scene.rigid.pinned, size=solid.size)
+        X, follower, dead = solid.X, solid.load, solid.dead_load  # nodal forces (nodes, 3), N
+        base = (lambda t: motion.origin(t)[2]) if motion.translating else None
+        body = cls(mass, inertia, center, gravity=scene.loads.gravity, pinned=scene.rigid.pinned, size=solid.size,
+                   torque=np.cross(X, follower).sum(axis=0), follower_force=follower.sum(axis=0),
+                   dead_loads=None if dead is None else (dead.sum(axis=0), dead.T @ X), base_acceleration=base)
         x0 = scene.root_x
         body.probe_names = list(scene.probes)
         body._probes = np.array([at if isinstance(at, tuple) else (x0 + at, 0.0, 0.0)
@@ -160,17 +196,21 @@ class RigidBody:
         psi, w, wd, rdd = q[3:], v[3:], a[3:], a[:3]
         R = self.reference @ rotation(psi)
         T = tangent_operator(psi)
+        g = self.gravity if self.base_acceleration is None else self.gravity - self.base_acceleration(t)
         spin = np.cross(wd, c) + np.cross(w, np.cross(w, c))  # body-frame acceleration of the centre rel. G
-        load = R.T @ (m * (rdd - self.gravity) - self.force)  # body components
+        load = R.T @ (m * (rdd - g))  # body components
+        B = R.T @ self.first_moment  # sum_n (A f_n) X_n^T: the dead forces' moment M~ = B - B^T
+        dead_moment = np.array([B[2, 1] - B[1, 2], B[0, 2] - B[2, 0], B[1, 0] - B[0, 1]])
         r = np.concatenate([
-            m * (rdd + R @ spin) - m * self.gravity - self.force,
-            I @ wd + np.cross(w, I @ w) + np.cross(c, load) - self.torque,
+            m * (rdd + R @ spin) - m * g - self.dead_force - R @ self.follower_force,
+            I @ wd + np.cross(w, I @ w) + np.cross(c, load) - self.torque - dead_moment,
         ])
         J = np.zeros((6, 6))
-        J[:3, 3:] = cq * (-m * R @ skew(spin) @ T) + m * R @ (
+        J[:3, 3:] = cq * (-m * R @ skew(spin) + R @ skew(self.follower_force)) @ T + m * R @ (
             cv * ((w @ c) * np.eye(3) + np.outer(w, c) - 2.0 * np.outer(c, w)) - ca * skew(c))
         J[:3, :3] = ca * m * np.eye(3)
-        J[3:, 3:] = cq * skew(c) @ skew(load) @ T + cv * (skew(w) @ I - skew(I @ w)) + ca * I
+        J[3:, 3:] = cq * (skew(c) @ skew(load) - B + np.trace(B) * np.eye(3)) @ T \
+            + cv * (skew(w) @ I - skew(I @ w)) + ca * I
         J[3:, :3] = ca * m * skew(c) @ R.T
         rows = self._rows
         return r[rows], J[rows, rows]

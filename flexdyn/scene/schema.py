@@ -224,7 +224,8 @@ PARAMETERS = (
               "The body declared rigid (--model rigid, Eq. 59) turns about a pin at the frame origin G "
               "instead of flying free."),
     Parameter("rigid.velocity", "list of float", (0.0, 0.0, 0.0), "m/s",
-              "Velocity of G at t = 0 (--model rigid), inertial components.", size=3),
+              "Velocity of G at t = 0 (--model rigid), inertial components, relative to the base (motion.base_acceleration, "
+              "[base]) that carries the rigid body's coordinates.", size=3),
     Parameter("rigid.angular_velocity", "list of float", (0.0, 0.0, 0.0), "rad/s",
               "Angular velocity at t = 0 (--model rigid), body components.", size=3),
     Parameter("hub.feedforward", "bool", True, "",
