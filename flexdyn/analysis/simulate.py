@@ -39,6 +39,7 @@ from ..io.history import write_json
 from ..io.plots import history_figure, plot_history
 from ..io.progress import Progress
 from ..models.registry import build_model, model_class
+from ..scene import ledger
 from .frame_output import InertialView
 from .record import Recorder, open_outputs
 
@@ -246,6 +247,7 @@ def _build(scene, model, motion, solver, compiled):
         **({"max_von_mises": 0.0, "max_von_mises_at": None, "stress_measure": system.stress_measure}
            if system.stress_measure is not None else {}),
         "parameters": scene.to_dict(),
+        "unused": ledger.unused(scene, model),  # keys set that this model does not read (flexdyn.scene.ledger)
         "loop": "compiled" if python_loop is None else f"python: {python_loop}",
     }
     return _Build(system, motion, view, scheme, q0, v0, solver, corotated, python_loop, summary)
