@@ -8,9 +8,15 @@ softening ``[w~]^2`` in ``K``).  With ``K`` and ``M`` there, the basis is, in or
 
 1. the ``modes`` lowest vibration modes, ``K phi = w^2 M phi`` (shift-invert about 0);
 2. (``derivatives`` "static" or "loads") the static responses ``K^-1 f`` to the
-   loads the frame puts on the undeformed body: the centrifugal load ``m1 [k~]^2``
-   and the Euler load ``m1 [k~]`` about the spin axis ``k`` (Eq. 44's terms on
-   ``r0``, whatever the motion, so that one basis serves a run and a mode sweep),
+   loads the frame puts on the undeformed body (Eq. 44's terms on ``r0``): the
+   centrifugal loads ``m1 [w~]^2`` and the Euler loads ``m1 [w'~]`` over every
+   direction the motion's ``w`` and ``w'`` take (:class:`FrameAxes`).  About a fixed
+   axis ``k`` these are ``m1 [k~]^2`` and ``m1 [k~]`` (whatever the rate law, so that
+   one basis serves a run and a mode sweep); when ``w`` spans the orthonormal
+   directions ``u_i`` (a precession, a table of ``w``), ``[w~]^2 = sum_ij w_i w_j
+   (u_i u_j^T - delta_ij 1)`` spans the symmetric factors ``sym(u_i u_j^T) -
+   delta_ij 1``, ``i <= j``, and ``[w'~]`` the factors ``[v~]`` of the directions
+   ``v`` of ``w'``: every frame load of the run is a combination of these, none left out;
    the base translation (three directions, when the base translates or gravity
    acts), the applied loads, then for each of them the second Krylov vector
    ``K^-1 M K^-1 f`` (load-dependent Ritz vectors, Wilson, Yuan & Dickens 1982:
@@ -45,24 +51,91 @@ a vector whose remainder after projection is below ``DEFLATION`` of its length
 (in the M norm) adds nothing and is dropped.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import LinearOperator, eigsh
 
 from ...errors import SceneError
-from ...kinematics.motion import FrameState
+from ...kinematics.motion import AxisSpin, FrameState
+from ...kinematics.moving_axis import Precession
 from ...kinematics.rotations import skew
 from ...solvers.equilibrium import static_equilibrium
 from ...solvers.linear import factorize
 
-__all__ = ["Basis", "build_basis", "translates", "skew", "DERIVATIVES", "DEFLATION"]
+__all__ = ["Basis", "FrameAxes", "build_basis", "translates", "skew", "DERIVATIVES", "DEFLATION"]
 
 #: Choices of ``reduced.derivatives``.
 DERIVATIVES = ("static", "loads", "none")
 #: Relative M-norm below which a basis vector is linearly dependent on the previous ones.
 DEFLATION = 1e-8
+#: Times sampled over a run for the directions of a motion's ``w`` and ``w'`` (:meth:`FrameAxes.of`).
+SAMPLES = 2001
+#: Singular value of the samples, relative to the largest, below which a direction does not move.
+STILL = 1e-9
+
+
+@dataclass
+class FrameAxes:
+    """The directions (body components) the frame's angular velocity and acceleration take.
+
+    Attributes
+    ----------
+    rates, accelerations : (k, 3) arrays
+        Orthonormal directions spanning ``w(t)`` and ``w'(t)`` over the run (k = 0 to 3).
+    spin : (3,) array or None
+        The motion's spin axis, about which ``reduced.speed`` turns the reference state; None
+        for a motion without one (a table or callable of ``w``).
+    """
+
+    rates: np.ndarray
+    accelerations: np.ndarray
+    spin: np.ndarray = field(default=None)
+
+    @classmethod
+    def about(cls, axis):
+        """A spin about the fixed ``axis``: its one direction, whatever the rate law."""
+        k = np.asarray(axis, dtype=float)[None]
+        return cls(k, k, k[0])
+
+    @classmethod
+    def of(cls, motion, end=None):
+        """The directions of ``motion`` (a :class:`flexdyn.kinematics.motion.RigidMotion`) over ``[0, end]`` s.
+
+        A fixed-axis spin has its axis (:meth:`about`).  Any other motion is sampled at
+        :data:`SAMPLES` times (a spline table's ``w`` is a combination of its rows, so the samples
+        span what the table does) and its directions are the singular vectors of the samples above
+        :data:`STILL`; with ``end`` None (the Python API, no run length) all three directions.
+        """
+        if isinstance(motion, AxisSpin):
+            return cls.about(motion.axis)
+        spin = motion.axis if isinstance(motion, Precession) else None
+        if end is None:
+            return cls(np.eye(3), np.eye(3), spin)
+        t = np.linspace(0.0, float(end), SAMPLES)
+        return cls(_span([motion.omega(s) for s in t]), _span([motion.omega_dot(s) for s in t]), spin)
+
+    def factors(self):
+        """The factors ``B`` of the frame loads ``m1 B`` (module docstring): centrifugal, then Euler."""
+        u = self.rates
+        centrifugal = [0.5 * (np.outer(u[i], u[j]) + np.outer(u[j], u[i])) - (i == j) * np.eye(3)
+                       for i in range(len(u)) for j in range(i, len(u))]
+        return centrifugal + [skew(v) for v in self.accelerations]
+
+    def describe(self):
+        """Plain data for ``summary.json`` (``reduction``) and a saved model's fingerprint."""
+        return {"rates": np.round(self.rates, 12).tolist(), "accelerations": np.round(self.accelerations, 12).tolist(),
+                "left_out": []}
+
+
+def _span(samples):
+    """Orthonormal directions (k, 3) spanning the rows of ``samples`` (singular values above :data:`STILL`)."""
+    _, s, vt = np.linalg.svd(np.asarray(samples, dtype=float), full_matrices=False)
+    if not s.size or s[0] == 0.0:
+        return np.zeros((0, 3))
+    kept = vt[s > STILL * s[0]]
+    return np.eye(3) if len(kept) == 3 else kept  # all of space: the body axes, as plain to read
 
 
 @dataclass
@@ -102,12 +175,11 @@ def translates(solid):
     return bool(set(solid.terms) & {"base_translation", "gravity"})
 
 
-def _frame_loads(solid, axis):
+def _frame_loads(solid, axes):
     """The loads (free coordinates) the frame can put on the undeformed body, as ``-R(q = 0)``."""
     z, zero = np.zeros(solid.ndof), np.zeros((3, 3))
     rest = solid.evaluate_factors((zero, zero, zero, np.zeros(3)), z, z, z, 0, 0, 0, tangent=False)[0]
-    K = skew(axis)
-    factors = [(zero, zero, K @ K, np.zeros(3)), (zero, zero, K, np.zeros(3))]
+    factors = [(zero, zero, B, np.zeros(3)) for B in axes.factors()]
     if translates(solid):
         factors += [(zero, zero, zero, e) for e in np.eye(3)]
     loads = [rest - solid.evaluate_factors(f, z, z, z, 0, 0, 0, tangent=False)[0] for f in factors]
@@ -133,7 +205,7 @@ def _orthonormal(vectors, M, kinds):
     return np.column_stack(kept), names
 
 
-def build_basis(solid, modes, derivatives="static", speed=0.0, axis=(0.0, 0.0, 1.0)):
+def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None):
     """The reduction basis of ``solid`` (see the module docstring).
 
     Parameters
@@ -144,9 +216,9 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axis=(0.0, 0.0, 1
     derivatives : {"static", "loads", "none"}
         What follows the modes: load responses and static derivatives, load responses only, nothing.
     speed : float
-        Constant spin (rad/s) about ``axis`` of the reference state.
-    axis : (3,) array_like
-        Unit spin axis (body components).
+        Constant spin (rad/s) about ``axes.spin`` of the reference state.
+    axes : FrameAxes, optional
+        The directions of the frame's ``w`` and ``w'`` (default: a spin about body z).
 
     Returns
     -------
@@ -155,8 +227,10 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axis=(0.0, 0.0, 1
     Raises
     ------
     SceneError
-        When ``modes`` exceeds what the mesh has (``reduced.modes``).
+        When ``modes`` exceeds what the mesh has (``reduced.modes``), or ``speed`` is not zero on a
+        motion without a spin axis (``reduced.speed``).
     """
+    axes = FrameAxes.about((0.0, 0.0, 1.0)) if axes is None else axes
     n = solid.ndof
     if not 1 <= modes <= n - 1:
         raise SceneError(f"{modes} modes asked for, but the mesh has {n} free coordinates: at most {n - 1} "
@@ -166,8 +240,11 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axis=(0.0, 0.0, 1
     if speed and not set(solid.terms) & {"centrifugal_r0", "centrifugal_d"}:
         raise SceneError(f"a basis about the spin at {speed:g} rad/s needs the centrifugal terms, which this "
                          "motion or terms.drop leaves out", key="reduced.speed")
-    axis = np.asarray(axis, float)
-    frame = FrameState(0.0, speed * axis, np.zeros(3), np.eye(3), np.zeros(3))
+    if speed and axes.spin is None:
+        raise SceneError(f"a basis about the spin at {speed:g} rad/s needs a spin axis, which a motion given "
+                         "as a table or callable of omega has not; set reduced.speed = 0", key="reduced.speed")
+    spin = np.zeros(3) if axes.spin is None else np.asarray(axes.spin, float)
+    frame = FrameState(0.0, speed * spin, np.zeros(3), np.eye(3), np.zeros(3))
     frozen = _Frozen(solid, frame)
     z = np.zeros(n)
     steady, K = static_equilibrium(frozen, 0.0, tangent=True) if speed else (z, None)
@@ -183,7 +260,7 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axis=(0.0, 0.0, 1
     w2, phi = w2[order], phi[:, order]
     vectors, kinds = list(phi.T), ["mode"] * modes
     if derivatives != "none":
-        loads = [lu.solve(f) for f in _frame_loads(solid, axis)]
+        loads = [lu.solve(f) for f in _frame_loads(solid, axes)]
         loads += [lu.solve(M @ x) for x in loads]  # the second Krylov vectors: softening and first dynamic correction
         vectors += loads + ([steady] if speed else [])
         kinds += ["load"] * len(loads) + (["steady"] if speed else [])

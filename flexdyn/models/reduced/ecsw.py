@@ -9,7 +9,10 @@ chosen so that the weighted sum reproduces the full one on training states ``eta
 
 solved by the Lawson-Hanson active-set method stopped once ``|G xi - b| <= TOLERANCE |b|``
 (:func:`sparse_nnls`): each outer step adds the element most correlated with the residual, so
-the solution is sparse.  Each weighted element is an element of the mesh with its quadrature
+the solution is sparse.  The iterations are capped (``3 n`` for ``n`` elements, as scipy's
+``nnls``); a selection that stops above the tolerance (the cap, or no element left that lowers
+the residual) is kept with a warning that gives its residual (:func:`ecsw_warnings`), and the
+run's ``summary.json`` records both figures under ``reduction.ecsw``.  Each weighted element is an element of the mesh with its quadrature
 weights scaled by ``xi_e``, so the weighted body is still a sum of Saint Venant-Kirchhoff
 elements: its force derives from an energy (hence "energy-conserving") and projects to exact
 polynomial tensors (:func:`flexdyn.models.reduced.tensors.project`) on ``|E|`` elements instead of all,
@@ -25,15 +28,19 @@ import numpy as np
 
 from ..solid.elasticity import ElasticKernel
 
-__all__ = ["ecsw_kernel", "sparse_nnls", "TOLERANCE", "SAMPLES"]
+__all__ = ["ecsw_kernel", "ecsw_warnings", "sparse_nnls", "TOLERANCE", "SAMPLES"]
 
 TOLERANCE = 1e-4  #: relative residual of the training forces at which the element selection stops
 SAMPLES = 8  #: training states per size
 _SIZES = (0.005, 0.02, 0.08)
 
 
-def sparse_nnls(G, b, tolerance):
+def sparse_nnls(G, b, tolerance, max_iterations=None):
     """Non-negative ``x`` with ``|G x - b| <= tolerance |b|`` and few non-zeros (Lawson-Hanson, stopped early).
+
+    ``max_iterations`` caps the least-squares solves, outer and inner steps together (default
+    ``3 n`` for ``n`` columns, as scipy's ``nnls``): the iteration then stops where it is, with
+    ``x`` feasible and its residual returned for the caller to check against ``tolerance``.
 
     Returns
     -------
@@ -41,17 +48,19 @@ def sparse_nnls(G, b, tolerance):
         ``residual`` is ``|G x - b| / |b|``.
     """
     n = G.shape[1]
+    budget = 3 * n if max_iterations is None else int(max_iterations)
     x, passive = np.zeros(n), np.zeros(n, dtype=bool)
     target = tolerance * np.linalg.norm(b)
     r = b.copy()
-    while np.linalg.norm(r) > target and not passive.all():
+    while np.linalg.norm(r) > target and not passive.all() and budget > 0:
         w = G.T @ r
         w[passive] = -np.inf
         j = int(np.argmax(w))
         if w[j] <= 0:
             break
         passive[j] = True
-        while True:
+        while budget > 0:
+            budget -= 1
             z = np.zeros(n)
             z[passive] = np.linalg.lstsq(G[:, passive], b, rcond=None)[0]
             negative = passive & (z <= 0)
@@ -108,4 +117,15 @@ def ecsw_kernel(kernel, fields, size, tolerance=TOLERANCE):
     parts = [ElasticKernel(p.g[keep], p.w[keep] * xi[keep, None], p.nodes[keep], p.lam, p.mu, p.linear)
              for p in getattr(kernel, "parts", (kernel,))]
     weighted = SimpleNamespace(parts=parts, nodes=kernel.nodes[keep], linear=kernel.linear)
-    return weighted, {"elements": int(keep.size), "of": int(kernel.nodes.shape[0]), "residual": residual}
+    return weighted, {"elements": int(keep.size), "of": int(kernel.nodes.shape[0]), "residual": residual,
+                      "tolerance": tolerance}
+
+
+def ecsw_warnings(info):
+    """The warning of an ECSW selection (``info`` of :func:`ecsw_kernel`, or None) whose training residual
+    is above its tolerance, as a list (empty when it met it)."""
+    if not info or info["residual"] <= info["tolerance"]:
+        return []
+    return [f"ECSW's element selection stopped at a training residual of {info['residual']:.3g}, above its "
+            f"tolerance {info.get('tolerance', TOLERANCE):g} ({info['elements']} of {info['of']} elements): the "
+            "reduced elastic force is that much less accurate; reduced.quadrature = \"exact\" has no such error"]

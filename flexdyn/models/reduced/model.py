@@ -37,8 +37,8 @@ from ...kinematics.motion import AxisSpin
 from ...kinematics.rotations import skew
 from ..solid import SolidModel
 from . import kernels
-from .basis import build_basis
-from .ecsw import ecsw_kernel
+from .basis import FrameAxes, build_basis
+from .ecsw import ecsw_kernel, ecsw_warnings
 from .outputs import LargestDisplacement, PeakStress
 from .tensors import project
 
@@ -106,19 +106,23 @@ class ReducedModel(VectorSpaceDefaults):
         self._largest = LargestDisplacement(self.fields, solid.X)
 
     @classmethod
-    def build(cls, solid, modes, derivatives="static", speed=0.0, warnings=(), quadrature="exact"):
+    def build(cls, solid, modes, derivatives="static", speed=0.0, warnings=(), quadrature="exact", axes=None):
         """Basis and tensors from the full solid (:func:`flexdyn.models.reduced.basis.build_basis`);
         ``quadrature``: the tensors on every element ("exact") or on the elements and weights of
-        :func:`flexdyn.models.reduced.ecsw.ecsw_kernel` ("ecsw"), whose choice is in ``model.hyper``."""
-        basis = build_basis(solid, modes, derivatives, speed, solid.motion.axis)
+        :func:`flexdyn.models.reduced.ecsw.ecsw_kernel` ("ecsw"), whose choice is in ``model.hyper``;
+        ``axes``: the directions of the frame's rotation the basis answers (default
+        :meth:`FrameAxes.of` the solid's motion, all three directions for a motion without a fixed axis)."""
+        axes = FrameAxes.of(solid.motion) if axes is None else axes
+        basis = build_basis(solid, modes, derivatives, speed, axes)
         elastic, hyper = None, None
         if quadrature == "ecsw":
             fields = np.stack([solid.field(basis.vectors[:, j]) for j in range(basis.vectors.shape[1])])
             weighted, hyper = ecsw_kernel(solid.kernel, fields, solid.size)
             elastic = project(weighted, fields)
-        model = cls(solid, basis.vectors, elastic, warnings=warnings)
+        model = cls(solid, basis.vectors, elastic, warnings=list(warnings) + ecsw_warnings(hyper))
         model.basis, model.hyper = basis, hyper
-        model.recipe = {"modes": int(modes), "derivatives": derivatives, "speed": float(speed), "quadrature": quadrature}
+        model.recipe = {"modes": int(modes), "derivatives": derivatives, "speed": float(speed), "quadrature": quadrature,
+                        "frame_axes": axes.describe()}
         return model
 
     @classmethod
@@ -213,8 +217,10 @@ class ReducedModel(VectorSpaceDefaults):
         """The reduction as a run's ``summary.json`` records it: the coordinates, the count of each kind of
         basis vector (``mode``: vibration modes, ``load``: frame-load responses, ``steady``: the steady
         state, ``derivative``: static derivatives), the recipe (``modes``, ``derivatives``, ``speed``
-        rad/s, ``quadrature``), the ECSW selection (``elements`` kept ``of`` all, the training
-        ``residual``) or None, and the saved file it came from or None (built for the run)."""
+        rad/s, ``quadrature``, ``frame_axes``: the directions of ``w`` and ``w'`` whose frame loads the
+        basis answers, :class:`~flexdyn.models.reduced.basis.FrameAxes`), the ECSW selection
+        (``elements`` kept ``of`` all, the training ``residual`` against its ``tolerance``) or None,
+        and the saved file it came from or None (built for the run)."""
         return {"coordinates": self.ndof, "kinds": dict(Counter(self.basis.kinds)) if self.basis else None,
                 **(self.recipe or {}), "ecsw": self.hyper, "file": self.file}
 

@@ -3,17 +3,28 @@
 A file (numpy ``.npz``) holds the basis, the inertia operators, the elastic
 tensors, the vibration frequencies, what each basis vector is, the scene it
 came from (its path and resolved parameters) with a reference to its mesh,
-and a fingerprint: hashes of the mesh (node positions, elements, quadrature),
-the material, the supports, the applied loads and the basis recipe
-(``reduced.modes``, ``derivatives``, ``speed``, ``quadrature``, the spin axis and whether
-the base translates).  A file matches a scene when every hash agrees.
+and three checks:
 
+* a fingerprint of what the model is of: hashes of the mesh (node positions,
+  elements, quadrature), the material, the supports, the applied loads and the
+  basis recipe (``reduced.modes``, ``derivatives``, ``speed``, ``quadrature``, the
+  directions of the frame's rotation it answers and whether the base translates);
+* the version of the code that built it: :data:`FORMAT` (the file layout) and
+  :data:`CODE`, a hash of the code of ``basis.py``, ``tensors.py`` and
+  ``ecsw.py`` (their syntax trees without docstrings, so that an edited comment
+  does not count and any change of what they compute does);
+* a hash of its arrays (:func:`array_hash`), so that an edited file is not read
+  as the one written.
+
+A file is reused when all three agree with the scene and the code.
 ``reduced.file`` empty means the default file next to the scene
 (:func:`default_file`): reused when it matches, rebuilt in memory with a
-message when it does not.  A ``reduced.file`` given in the scene must exist and
-match (else :class:`flexdyn.errors.SceneError`, exit 2).
+message saying why when it does not (or cannot be read).  A ``reduced.file``
+given in the scene must exist and match (else
+:class:`flexdyn.errors.SceneError`, exit 2).
 """
 
+import ast
 import hashlib
 import json
 from pathlib import Path
@@ -22,12 +33,35 @@ import numpy as np
 
 from ...errors import SceneError
 from ..solid import SolidModel
-from .basis import Basis, translates
+from .basis import Basis, FrameAxes, translates
+from .ecsw import ecsw_warnings
 from .tensors import ElasticTensors
 
-__all__ = ["fingerprint", "save", "load", "default_file", "reduced_from_scene", "build_reduced"]
+__all__ = ["fingerprint", "save", "load", "default_file", "reduced_from_scene", "build_reduced", "array_hash",
+           "code_hash", "FORMAT", "CODE"]
 
-FORMAT = 1  #: version of the file layout
+FORMAT = 2  #: version of the file layout
+#: The modules whose code builds the basis and the projection (:func:`code_hash`).
+BUILDERS = ("basis.py", "tensors.py", "ecsw.py")
+
+
+def code_hash(names=BUILDERS):
+    """A hash of the code of the modules ``names`` of this package: their syntax trees with the
+    docstrings removed (comments are not in the tree), so that only a change of what they compute
+    changes it."""
+    h = hashlib.sha256()
+    for name in names:
+        tree = ast.parse((Path(__file__).parent / name).read_text())
+        for node in ast.walk(tree):
+            body = getattr(node, "body", None)
+            if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
+                    and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str)):
+                node.body = body[1:] or [ast.Pass()]
+        h.update(ast.dump(tree).encode())
+    return h.hexdigest()[:16]
+
+
+CODE = code_hash()  #: the version of the code that builds a saved model (:func:`code_hash`)
 
 
 def _hash(*arrays):
@@ -41,7 +75,8 @@ def fingerprint(scene, solid):
     """What a saved model must share with the scene: part name -> hash."""
     r = scene.reduced
     kernel = solid.kernel
-    recipe = json.dumps([r.modes, r.derivatives, r.speed, r.quadrature, list(solid.motion.axis), translates(solid)])
+    axes = FrameAxes.of(solid.motion, scene.time.end).describe()
+    recipe = json.dumps([r.modes, r.derivatives, r.speed, r.quadrature, axes, translates(solid)])
     return {
         "mesh": _hash(solid.X, kernel.nodes, kernel.w),
         "material": _hash([solid.density, *solid.lame], [scene.terms.strain == "linear"],
@@ -58,18 +93,35 @@ def default_file(scene):
     return Path(scene.base_dir) / f"{source.stem}.reduced.npz"
 
 
+def _arrays(model):
+    """The arrays a file holds, by name."""
+    e = model.elastic
+    return {"basis": model.Phi, "frequencies": model.basis.frequencies, "steady": model.basis.steady,
+            "linear": e.linear, "quadratic": e.quadratic, "cubic": e.cubic, "G": model.G, "h": model.h,
+            "b": model.b, "load": model.load}
+
+
+def array_hash(arrays):
+    """A hash of the arrays (name -> array) of a saved model: names, shapes and values."""
+    h = hashlib.sha256()
+    for name in sorted(arrays):
+        a = np.ascontiguousarray(np.asarray(arrays[name], dtype=float))
+        h.update(f"{name}{a.shape}".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()[:16]
+
+
 def save(model, scene, path):
     """Write ``model`` (a :class:`ReducedModel` built for ``scene``) to ``path`` (.npz)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    meta = {"format": FORMAT, "scene": str(scene.source), "mesh": scene.solid.mesh or "generated beam mesh",
-            "parameters": scene.to_dict(), "fingerprint": fingerprint(scene, model.solid),
-            "kinds": model.basis.kinds, "recipe": model.recipe, "hyper": model.hyper}
-    e = model.elastic
+    arrays = _arrays(model)
+    meta = {"format": FORMAT, "code": CODE, "arrays": array_hash(arrays), "scene": str(scene.source),
+            "mesh": scene.solid.mesh or "generated beam mesh", "parameters": scene.to_dict(),
+            "fingerprint": fingerprint(scene, model.solid), "kinds": model.basis.kinds, "recipe": model.recipe,
+            "hyper": model.hyper}
     with open(path, "wb") as f:
-        np.savez(f, basis=model.Phi, frequencies=model.basis.frequencies, steady=model.basis.steady,
-                 linear=e.linear, quadratic=e.quadratic, cubic=e.cubic, G=model.G, h=model.h, b=model.b,
-                 load=model.load, meta=np.array(json.dumps(meta)))
+        np.savez(f, **arrays, meta=np.array(json.dumps(meta)))
     return path
 
 
@@ -79,26 +131,42 @@ def load(path):
         with np.load(path) as data:
             arrays = {k: data[k] for k in data.files}
         meta = json.loads(str(arrays.pop("meta")))
-    except (OSError, ValueError, KeyError) as exc:
+    except (OSError, ValueError, KeyError, EOFError) as exc:
         raise SceneError(f"cannot read the reduced model {path}: {exc}", key="reduced.file") from exc
-    if meta.get("format") != FORMAT:
-        raise SceneError(f"{path} is not a reduced model of format {FORMAT}", key="reduced.file")
     return meta, arrays
+
+
+def stale(meta, arrays):
+    """Why a file read by :func:`load` cannot be used whatever the scene (empty when it can): another
+    layout, another version of the code that builds the basis and the projection, or arrays that are
+    not those written."""
+    if meta.get("format") != FORMAT:
+        return [f"its format is {meta.get('format')}, this version reads {FORMAT}"]
+    reasons = []
+    if meta.get("code") != CODE:
+        reasons.append(f"it was built by another version of the reduction code ({', '.join(BUILDERS)}: "
+                       f"{meta.get('code')}, this version's is {CODE})")
+    if meta.get("arrays") != array_hash(arrays):
+        reasons.append("its arrays are not those written (their hash differs: the file was edited or damaged)")
+    return reasons
 
 
 def _from_arrays(cls, solid, meta, arrays):
     elastic = ElasticTensors(arrays["linear"], arrays["quadratic"], arrays["cubic"])
-    model = cls(solid, arrays["basis"], elastic, (arrays["G"], arrays["h"], arrays["b"], arrays["load"]))
+    model = cls(solid, arrays["basis"], elastic, (arrays["G"], arrays["h"], arrays["b"], arrays["load"]),
+                warnings=ecsw_warnings(meta["hyper"]))
     model.basis = Basis(arrays["basis"], arrays["frequencies"], meta["kinds"], arrays["steady"])
-    model.recipe, model.hyper = meta.get("recipe"), meta.get("hyper")  # None in files written before they were kept
+    model.recipe, model.hyper = meta["recipe"], meta["hyper"]
     return model
 
 
 def build_reduced(cls, scene, solid, warnings=()):
     """A reduced model (of class ``cls``, :class:`~flexdyn.models.reduced.ReducedModel`) built anew from
-    the full solid and the scene's ``[reduced]`` table."""
+    the full solid and the scene's ``[reduced]`` table, its basis answering the directions the frame's
+    rotation takes over ``[0, time.end]`` (:meth:`FrameAxes.of`)."""
     r = scene.reduced
-    return cls.build(solid, r.modes, r.derivatives, r.speed, warnings, r.quadrature)
+    return cls.build(solid, r.modes, r.derivatives, r.speed, warnings, r.quadrature,
+                     FrameAxes.of(solid.motion, scene.time.end))
 
 
 def reduced_from_scene(cls, scene, motion):
@@ -112,15 +180,24 @@ def reduced_from_scene(cls, scene, motion):
         if explicit:
             raise SceneError(f"no such file: {path}", source=scene.source, key="reduced.file")
         return build_reduced(cls, scene, solid)
-    meta, arrays = load(path)
-    want, have = fingerprint(scene, solid), meta["fingerprint"]
-    differ = [part for part in want if want[part] != have.get(part)]
-    if not differ:
+    try:
+        meta, arrays = load(path)
+    except SceneError as exc:
+        if explicit:
+            raise SceneError(exc.message, source=scene.source, key="reduced.file") from exc
+        return build_reduced(cls, scene, solid, [exc.message + "; rebuilt it in memory (flexdyn reduce updates "
+                                                               "the file)"])
+    reasons = stale(meta, arrays)
+    if not reasons:
+        want, have = fingerprint(scene, solid), meta["fingerprint"]
+        differ = [part for part in want if want[part] != have.get(part)]
+        if differ:
+            reasons = [f"it does not match this scene: its {', '.join(differ)} differ"]
+    if not reasons:
         model = _from_arrays(cls, solid, meta, arrays)
         model.file = str(path)
         return model
-    message = (f"the reduced model {path} (from {meta['scene']}) does not match this scene: its "
-               f"{', '.join(differ)} differ")
+    message = f"the reduced model {path} (from {meta.get('scene')}) cannot be used: {'; '.join(reasons)}"
     if explicit:
         raise SceneError(message + "; rebuild it with flexdyn reduce, or clear reduced.file",
                          source=scene.source, key="reduced.file")

@@ -22,7 +22,21 @@ int rho d'``, ``s'' = int rho d''`` and the inertia dyadic ``I = tr(P) 1 - P``,
 
 the rigid body's Eq. (59) when ``d = 0``.  Every integral is a combination of
 the solid's scalar mass ``M`` and moments ``m0 = int rho N``, ``m1 = int rho N r0``
-(``int rho r0 r0^T = m1^T X`` for isoparametric elements).  No applied loads.
+(``int rho r0 r0^T = m1^T X`` for isoparametric elements).
+
+Loads reach every row.  Gravity ``g`` (inertial) is a base acceleration ``-g``
+(Eq. 36): ``A r_G''`` becomes ``A (r_G'' - g)`` in the elastic, translation and
+rotation rows alike.  The follower loads (the solid's ``tractions`` and
+``body_force``, body components) are nodal forces ``f_a``; their generalized
+forces are ``sum_a f_a`` on the translation rows (turned to inertial components,
+``A^T sum_a f_a``) and their moment about the frame origin,
+``sum_a (r0_a + d_a) x f_a`` (body components), on the rotation rows: exact for
+a traction or body force uniform over its boundary or volume, whose moment
+``int rho x t dA`` the interpolated positions ``rho = sum_a N_a rho_a`` give as
+``sum_a rho_a x f_a``.  Then the rates of the momenta are the applied force and
+moment, ``P' = m g + A^T sum_a f_a`` and ``H' = m r_c x g + sum_a r_a x A^T f_a``
+about the inertial origin (tests/test_solid_free.py).  Dead loads (inertial
+components on a frame whose attitude is an unknown) are refused.
 """
 
 import numpy as np
@@ -35,7 +49,7 @@ __all__ = ["FreeSolidModel"]
 
 
 class FreeSolidModel:
-    """A :class:`flexdyn.models.solid.SolidModel` whose frame moves freely (no loads, no gravity).
+    """A :class:`flexdyn.models.solid.SolidModel` whose frame moves freely, under its follower loads and gravity.
 
     Parameters
     ----------
@@ -61,6 +75,9 @@ class FreeSolidModel:
         self.probe_names = solid.probe_names
         self.mass = float(solid.m0.sum())
         self._second = solid.m1.T @ solid.X  # int rho r0 r0^T
+        self.gravity = solid.gravity if "gravity" in solid.terms else np.zeros(3)  # inertial, m/s^2
+        self.loads = solid.load  # the nodal follower loads (nodes, 3), body components, N
+        self._resultant = self.loads.sum(axis=0)
         self.coordinate_kinds = solid.coordinate_kinds + ("displacement",) * 3 + ("angle",) * 3
         self.coordinate_scales = np.concatenate([solid.coordinate_scales, np.ones(3), np.full(3, 1.0 / solid.size)])
         self.warnings, self.size = solid.warnings, solid.size
@@ -115,9 +132,10 @@ class FreeSolidModel:
         w, wd, rdd, psi = v[-3:], a[-3:], a[ne:ne + 3], q[-3:]
         R = self.reference @ rotation(psi)
         T = tangent_operator(psi)
-        e = R.T @ rdd
-        frame = motions.FrameState(t, w, wd, R.T, e)
-        re, Jee = s.evaluate_in_frame(frame, q[:ne], v[:ne], a[:ne], cq, cv, ca, tangent)
+        # the solid's rows take A r_G'' and add -A g themselves; the rigid rows use e = A (r_G'' - g)
+        re, Jee = s.evaluate_in_frame(motions.FrameState(t, w, wd, R.T, R.T @ rdd), q[:ne], v[:ne], a[:ne],
+                                      cq, cv, ca, tangent)
+        e = R.T @ (rdd - self.gravity)
         U, V, Acc = self._fields(q), self._fields(v), self._fields(a)
         rho, first, P = self._moments(U)
         MV, MA = s.scalar_mass @ V, s.scalar_mass @ Acc
@@ -126,10 +144,13 @@ class FreeSolidModel:
         C = rho.T @ V  # int rho rho d'^T
         D = rho.T @ Acc  # int rho rho d''^T
         W = skew(w)
-        force = np.cross(wd, first) + W @ (W @ first) + 2.0 * np.cross(w, first_d) + first_dd
-        r_t = self.mass * rdd + R @ force
+        # the inertia of the relative motion less the follower loads' resultant, body components
+        force = (np.cross(wd, first) + W @ (W @ first) + 2.0 * np.cross(w, first_d) + first_dd
+                 - self._resultant)
+        r_t = self.mass * (rdd - self.gravity) + R @ force
+        moment = np.cross(s.X + U, self.loads).sum(axis=0)  # of the follower loads about the frame origin
         r_r = (np.cross(first, e) + inertia @ wd + np.cross(w, inertia @ w)
-               + 2.0 * (w * np.trace(C) - C.T @ w) + _axial(D))
+               + 2.0 * (w * np.trace(C) - C.T @ w) + _axial(D) - moment)
         r = np.concatenate([re, r_t, r_r])
         if not tangent:
             return r, None
@@ -168,7 +189,7 @@ class FreeSolidModel:
 
         by_u = (-skew(e)[None] * m0 + G(wd) + W[None] @ G(w) + 2.0 * (w[None, :, None] * MV[:, None, :]
                                                                        - MV[:, :, None] * w[None, None, :])
-                - skews(MA))
+                - skews(MA) + skews(self.loads))
         by_v = 2.0 * (w[None, :, None] * rho[:, None, :] - (rho @ w)[:, None, None] * I3)
         J_r_e = rows(cq * by_u + cv * by_v + ca * skew_rho)
         J_r_r = ca * skew(first) @ R.T
@@ -205,12 +226,13 @@ class FreeSolidModel:
                 + R @ (inertia @ w + spin))
 
     def energy(self, q, v):
-        """Kinetic plus elastic energy (J)."""
-        R, _, rd, w, _, relative, inertia, spin = self._kinematics(q, v)
+        """Kinetic plus elastic energy, plus the potential ``-g . (m r_G + A^T s)`` of gravity (J); the
+        follower loads do work that no potential accounts for."""
+        R, rG, rd, w, first, relative, inertia, spin = self._kinematics(q, v)
         V = self._fields(v)
         T = (0.5 * self.mass * rd @ rd + rd @ R @ relative + 0.5 * np.sum(V * (self.solid.scalar_mass @ V))
              + w @ spin + 0.5 * w @ inertia @ w)
-        return float(T + self.solid.strain_energy(q[:self.ne]))
+        return float(T + self.solid.strain_energy(q[:self.ne]) - self.gravity @ (self.mass * rG + R @ first))
 
     def rigid_history(self, t, q, v):
         """A row of ``rigid.csv``: ``r_G`` (m), the angular momentum about the inertial origin (N m s)
