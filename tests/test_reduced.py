@@ -12,9 +12,12 @@
   (the membrane strain of a bending mode has no axial shape to relax into), and with the linear
   theory the reduced beam diverges, as the linear theory does;
 * the Jacobi integral kept by the energy scheme at constant spin;
-* the file contract: flexdyn reduce, reuse when the file matches, rebuild with a message, exit 2;
-* ECSW: the element selection is Lawson-Hanson's NNLS (scipy's) and its weighted elements
-  reproduce the exact reduced force to its tolerance.
+  (and its divergence time against the closed-form crossing of the first bending frequency and the
+  beam path's linear theory);
+* the file contract: flexdyn reduce, reuse when the file matches, rebuild with a message, exit 2,
+  the same for a file from another version of the code or with edited arrays;
+* ECSW: the element selection is Lawson-Hanson's NNLS (scipy's), capped, and its weighted elements
+  reproduce the exact reduced force to its tolerance; a selection above it warns with its residual.
 """
 
 import functools
@@ -23,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 import flexdyn
 from flexdyn.kinematics.scene_motion import build_motion
@@ -144,17 +148,28 @@ def test_example1_peak_against_the_full_solid(clamp):
     assert abs(peak_r / peak - 1) < 1e-3
 
 
+#: rad/s, Example 1's first bending frequency, Euler-Bernoulli: 1.8751^2 sqrt(EI / (rho A L^4))
+EX1_FIRST_BENDING = 1.8751040687**2 * (7.0e10 * 2.0e-7 / (3.0e3 * 4.0e-4 * 10.0**4)) ** 0.5
+
+
 @pytest.mark.slow
 def test_without_second_order_vectors_the_reduction_fails():
     """The same spin-up (sliding clamp) on the modes alone: with the Green strain the bending modes
     cannot shorten axially, so the membrane strain locks them (peak below a fifth of the full
     solid's); with the linear theory the reduced beam has no geometric stiffness and diverges past
-    the first bending frequency (3.8 rad/s), as the linear theory does."""
+    the first bending frequency, as the linear theory does.  The spin-up's rate reaches the closed
+    form 3.7977 rad/s at 8.512 s; from there the lag mode grows, and the displacement passes the
+    10 m bound at 9.20 s, within 0.05 s of the beam path's linear theory (an independent model:
+    8 modes, Timoshenko; measured 9.18 s)."""
     _, peak = _ex1("solid", "sliding")
     locked, peak_none = _ex1("reduced", "sliding", **{"reduced.derivatives": "none"})
     assert locked.status == "ok" and abs(peak_none) < 0.2 * abs(peak)
     linear, _ = _ex1("reduced", "sliding", **{"reduced.derivatives": "none", "terms.strain": "linear"})
-    assert linear.status == "diverged"
+    beam = flexdyn.run(flexdyn.load_scene(EX1, **{"time.step": 0.02, "terms.strain": "linear", "output.plot": False}))
+    assert linear.status == beam.status == "diverged"
+    crossing = brentq(lambda t: SpinUp(6.0, 15.0).rate(t) - EX1_FIRST_BENDING, 0.0, 15.0)
+    assert crossing == pytest.approx(8.512, abs=1e-3)
+    assert crossing < linear.t[-1] and abs(linear.t[-1] - beam.t[-1]) < 0.05
 
 
 @pytest.mark.slow
@@ -296,3 +311,83 @@ def test_dead_loads_are_refused_not_dropped(tmp_path, capsys):
                  "--set", "loads.tip_force=[0.0,1.0,0.0]", "--set", 'loads.frame="inertial"', "--set", "time.end=0.01"])
     assert code == 2
     assert "loads.frame" in capsys.readouterr().err
+
+
+def test_the_code_version_follows_what_the_builders_compute(tmp_path):
+    """The version a saved model records changes with the code of basis.py, tensors.py and ecsw.py,
+    and not with their docstrings or comments."""
+    from flexdyn.models.reduced import store
+
+    source = Path(store.__file__).parent
+    for name in store.BUILDERS:
+        (tmp_path / name).write_text((source / name).read_text())
+    assert store.code_hash(tmp_path) == store.CODE
+    basis = tmp_path / "basis.py"
+    text = basis.read_text()
+    basis.write_text(text.replace('"""The reduction basis of a solid', '"""The basis of a solid', 1)
+                     .replace("DEFLATION = 1e-8", "DEFLATION = 1e-8  # a comment"))
+    assert store.code_hash(tmp_path) == store.CODE
+    basis.write_text(text.replace("DEFLATION = 1e-8", "DEFLATION = 2e-8"))
+    assert store.code_hash(tmp_path) != store.CODE
+
+
+def _rewrite(path, edit):
+    """Rewrite the saved model at ``path`` with ``edit(meta, arrays)`` applied."""
+    with np.load(path) as data:
+        arrays = {k: data[k] for k in data.files}
+    meta = json.loads(str(arrays.pop("meta")))
+    edit(meta, arrays)
+    with open(path, "wb") as f:
+        np.savez(f, **arrays, meta=np.array(json.dumps(meta)))
+
+
+@pytest.mark.parametrize("edit, reason", [
+    (lambda meta, arrays: meta.update(code="0123456789abcdef"), "another version of the reduction code"),
+    (lambda meta, arrays: arrays["G"].flat.__setitem__(0, arrays["G"].flat[0] * (1 + 1e-9)), "arrays are not"),
+    (lambda meta, arrays: meta.update(format=1), "format is 1"),
+])
+def test_a_stale_or_edited_file(scene_copy, tmp_path, edit, reason):
+    """A file from another version of the code, or whose arrays were edited after it was written: the
+    default file is rebuilt with a message saying why, an explicit reduced.file is exit 2."""
+    assert main(["reduce", str(scene_copy), "--quiet"]) == 0
+    scene = flexdyn.load_scene(scene_copy)
+    path = default_file(scene)
+    assert build_model(scene, "reduced", build_motion(scene)).file == str(path)  # as written, reused
+    _rewrite(path, edit)
+    model = build_model(scene, "reduced", build_motion(scene))
+    assert model.file is None and any(reason in w and "rebuilt it in memory" in w for w in model.warnings)
+    with pytest.raises(SceneError, match=reason) as error:
+        build_model(scene.replace(f'reduced.file="{path}"'), "reduced", build_motion(scene))
+    assert error.value.key == "reduced.file"
+    assert main(["run", str(scene_copy), "--model", "reduced", "--quiet", "--out", str(tmp_path / "o"),
+                 "--set", f'reduced.file="{path}"']) == 2
+
+
+def test_sparse_nnls_is_capped():
+    """The iteration cap stops the active set where it is: feasible, at most that many elements, and
+    the residual it reached returned (here far above the tolerance) for the caller to check."""
+    rng = np.random.default_rng(5)
+    G = rng.random((60, 40))
+    b = G @ rng.random(40)
+    x, residual = sparse_nnls(G, b, 1e-12, max_iterations=3)
+    assert np.count_nonzero(x) <= 3 and np.all(x >= 0)
+    assert residual == pytest.approx(np.linalg.norm(G @ x - b) / np.linalg.norm(b), rel=1e-12)
+    assert residual > 1e-3
+
+
+def test_ecsw_above_its_tolerance_warns_with_the_figure(monkeypatch, tmp_path):
+    """An element selection that stops above its tolerance (here one asked for below round-off) is kept
+    with a warning that gives the residual reached, in the run's summary with reduction.ecsw."""
+    from flexdyn.models.reduced import model as reduced_model
+    from flexdyn.models.reduced.ecsw import ecsw_kernel
+
+    monkeypatch.setattr(reduced_model, "ecsw_kernel", lambda *args: ecsw_kernel(*args, tolerance=1e-30))
+    scene = flexdyn.load_scene(EX1, **{"solid.elements": 6, "solid.clamp": "sliding", "reduced.modes": 2,
+                                       "reduced.derivatives": "loads", "reduced.quadrature": "ecsw",
+                                       "time.end": 0.04, "output.plot": False})
+    result = flexdyn.run(scene, model="reduced", out=tmp_path / "run")
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    ecsw = summary["reduction"]["ecsw"]
+    assert ecsw["tolerance"] == 1e-30 and ecsw["residual"] > ecsw["tolerance"]
+    assert any(f"{ecsw['residual']:.3g}" in w and "ECSW" in w for w in summary["warnings"])
+    assert result.status == "ok"

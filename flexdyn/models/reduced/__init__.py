@@ -1,7 +1,7 @@
 """Reduced 3D bodies: a solid mesh's SVK body on a few assumed deflection forms (Eq. 30), projected exactly."""
 
-from .basis import DERIVATIVES, Basis, build_basis
+from .basis import DERIVATIVES, Basis, FrameAxes, build_basis
 from .model import ReducedModel
 from .tensors import ElasticTensors, project
 
-__all__ = ["ReducedModel", "Basis", "build_basis", "DERIVATIVES", "ElasticTensors", "project"]
+__all__ = ["ReducedModel", "Basis", "FrameAxes", "build_basis", "DERIVATIVES", "ElasticTensors", "project"]

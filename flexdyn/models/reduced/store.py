@@ -45,13 +45,13 @@ FORMAT = 2  #: version of the file layout
 BUILDERS = ("basis.py", "tensors.py", "ecsw.py")
 
 
-def code_hash(names=BUILDERS):
-    """A hash of the code of the modules ``names`` of this package: their syntax trees with the
-    docstrings removed (comments are not in the tree), so that only a change of what they compute
-    changes it."""
+def code_hash(folder=Path(__file__).parent, names=BUILDERS):
+    """A hash of the code of the modules ``names`` in ``folder`` (this package's): their syntax trees
+    with the docstrings removed (comments are not in the tree), so that only a change of what they
+    compute changes it."""
     h = hashlib.sha256()
     for name in names:
-        tree = ast.parse((Path(__file__).parent / name).read_text())
+        tree = ast.parse((Path(folder) / name).read_text())
         for node in ast.walk(tree):
             body = getattr(node, "body", None)
             if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
