@@ -32,8 +32,6 @@ physical; ``ok``: numerical).
 import csv
 import json
 import math
-import sys
-import sysconfig
 import warnings
 from dataclasses import dataclass
 from functools import lru_cache
@@ -42,6 +40,7 @@ from pathlib import Path
 from ..errors import SceneError, SolverError
 from ..io.plots import stress_figure
 from ..scene.scene import load_scene
+from ..scene.shipped import scene_path
 from .executors import completed_jobs, owned_executor
 from .simulate import run
 
@@ -158,14 +157,8 @@ CASES = (
 
 
 def example_path(name):
-    """Path of a shipped scene: the source tree's ``examples/``, or ``share/flexdyn/examples`` when installed."""
-    for folder in (Path(__file__).resolve().parents[2] / "examples",
-                   Path(sysconfig.get_path("data")) / "share" / "flexdyn" / "examples",
-                   Path(sys.prefix) / "share" / "flexdyn" / "examples"):
-        if (folder / name).is_file():
-            return folder / name
-    raise SceneError(f"the shipped scene {name} is not installed (looked beside the package and in "
-                     f"{sys.prefix}/share/flexdyn/examples)")
+    """Path of a shipped scene (:func:`flexdyn.scene.shipped.scene_path`)."""
+    return Path(scene_path(name))
 
 
 @lru_cache(maxsize=None)

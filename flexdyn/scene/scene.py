@@ -32,6 +32,7 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 from ..errors import SceneError
+from .shipped import scene_path
 
 __all__ = [
     "PARAMETERS",
@@ -627,7 +628,8 @@ def load_scene(path, overrides=(), *, needs_time=True, **keywords) -> Scene:
     Parameters
     ----------
     path : str or os.PathLike
-        TOML scene file; relative paths inside it resolve against its folder.
+        TOML scene file; relative paths inside it resolve against its folder. A bare file name that names
+        no file here is looked up among the shipped scenes (:func:`flexdyn.scene.shipped.scene_path`).
     overrides : iterable of str, optional
         ``"KEY=VALUE"`` strings (the command line's ``--set``), VALUE in TOML
         syntax; a bare word such as ``newmark`` counts as a string.
@@ -646,6 +648,7 @@ def load_scene(path, overrides=(), *, needs_time=True, **keywords) -> Scene:
     SceneError
         If the file cannot be read or parsed, or the scene is invalid.
     """
+    path = scene_path(path)
     source = str(path)
     try:
         with open(path, "rb") as file:
