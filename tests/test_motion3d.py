@@ -150,3 +150,20 @@ def test_bad_tables_are_scene_errors(tmp_path, text, kind, section, message):
     with pytest.raises(SceneError, match=message) as error:
         build_motion(scene(tmp_path, **{section: {"kind": kind, "table": "t.csv"}}))
     assert error.value.key == f"{section}.table"
+
+
+def test_table_end_times_keep_the_tables_slope():
+    """A table's first and last times carry the rate's slope (a run ending at the table's last row
+    otherwise meets a spurious Euler-load jump there); beyond them the rate is held, the slope 0.
+    Closed form: a linear ramp w = a t, which a natural cubic spline reproduces exactly."""
+    from flexdyn.kinematics.motion import TabulatedSpin
+
+    a, times = 0.7, np.linspace(0.0, 2.0, 9)
+    rotation = TabulatedRotation(times, np.outer(a * times, [0.0, 1.0, 0.0]))
+    spin = TabulatedSpin(times, a * times)
+    for t in (0.0, 2.0):
+        assert np.allclose(rotation.omega_dot(t), [0.0, a, 0.0], rtol=1e-12)
+        assert spin.acceleration(t) == pytest.approx(a, rel=1e-12)
+    for t in (-0.1, 2.1):
+        assert np.array_equal(rotation.omega_dot(t), np.zeros(3))
+        assert spin.acceleration(t) == 0.0

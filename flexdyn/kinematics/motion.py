@@ -354,7 +354,7 @@ class TabulatedSpin(AxisSpin):
         return float(self._spline(t))
 
     def acceleration(self, t):
-        if t <= self._t0 or t >= self._t1:
+        if t < self._t0 or t > self._t1:  # held constant outside; at its end times, the spline's own slope
             return 0.0
         return float(self._dspline(t))
 

@@ -184,7 +184,7 @@ class TabulatedRotation(RigidMotion):
         return self._spline(t)
 
     def omega_dot(self, t):
-        if t <= self._t0 or t >= self._t1:
+        if t < self._t0 or t > self._t1:  # held constant outside; at its end times, the spline's own slope
             return np.zeros(3)
         return self._dspline(t)
 
