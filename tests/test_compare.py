@@ -12,15 +12,19 @@ EX1 = "examples/weng1992_ex1.toml"
 
 
 def test_compare_example1_short(tmp_path):
-    """Example 1 for 3 s on 8 hex2 elements: the solid trails the beam by a few percent
-    (the sliding clamp's -1.6 % at 10 elements, benchmarks/RESULTS.md), and compare.json's
-    figures are the largest differences of the two histories."""
+    """Example 1 for 3 s on 8 hex2 elements: the solid trails the beam (the sliding clamp's -1.6 % at
+    10 elements over the whole run, benchmarks/RESULTS.md); at 3 s, still in the spin-up, both tips
+    peak at the end and the largest difference is the peaks' gap, measured 1.105 % (0.2173 and 0.2149 m,
+    2026-12-23; the bounds are 1.105 % -+ 0.2 points); compare.json's figures are the largest
+    differences of the two histories."""
     scene = flexdyn.load_scene(EX1, overrides=["time.end=3.0", "time.step=0.02", "solid.elements=8"])
     result = compare(scene, out=tmp_path)
     diff = np.abs(result.beam["tip"][:, 1] - result.solid["tip"][:, 1]).max()
     facts = json.loads((tmp_path / "compare.json").read_text())
     assert facts["components"]["tip.v"]["max_abs"] == pytest.approx(diff, rel=1e-12)
-    assert 0.0 < facts["components"]["tip.v"]["rel_peak"] < 0.05
+    entry = facts["components"]["tip.v"]
+    assert 0.009 < entry["rel_peak"] < 0.013
+    assert entry["peak_gap"] == pytest.approx(-entry["rel_peak"], rel=1e-9) and entry["peak_time_gap"] == 0.0
     assert facts["beam"]["status"] == facts["solid"]["status"] == "ok"
     assert facts["beam"]["dofs"] == 24 and facts["solid"]["dofs"] > 100
     header = (tmp_path / "compare.csv").read_text().splitlines()[0].split(",")

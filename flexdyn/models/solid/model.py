@@ -615,6 +615,11 @@ class SolidModel(DisplacementCoordinates):
 
     # -- VTK -------------------------------------------------------------------------------
 
+    @property
+    def _vertices(self):
+        """The nodes of :meth:`vtk_geometry`'s points: the vertices (their dofs come first in scikit-fem)."""
+        return np.arange(self.mesh.nvertices)
+
     def vtk_geometry(self):
         """Mesh vertices (m) and linear cells in VTK order (quadratic nodes are not drawn)."""
         from skfem import MeshHex, MeshTet
@@ -633,11 +638,10 @@ class SolidModel(DisplacementCoordinates):
         nodal basis.  The stress is Cauchy's, ``sigma = F S F^T / det F`` (:meth:`cauchy_stress`).
         """
         U, V = self._full(q), self._full(v)
-        vertices = np.arange(self.mesh.nvertices)  # vtk_geometry's points: the vertex dofs come first
         E, sigma = self._qp_fields(U)
         nodal = self.recovered(np.concatenate([E.reshape(*E.shape[:2], 9), sigma.reshape(*E.shape[:2], 9)],
-                                              axis=-1))[vertices]
-        return {"displacement": U[vertices], "velocity": V[vertices],
+                                              axis=-1))[self._vertices]
+        return {"displacement": U[self._vertices], "velocity": V[self._vertices],
                 "green_strain": nodal[:, :9], "cauchy_stress": nodal[:, 9:],
                 "von_mises": von_mises(nodal[:, 9:].reshape(-1, 3, 3))}, {
             "von_mises_max_qp": von_mises(sigma).max(axis=1),
