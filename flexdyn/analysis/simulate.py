@@ -195,7 +195,6 @@ class _Build:
     """What :func:`_build` makes of a scene for one run."""
 
     system: object
-    motion: object
     view: InertialView
     scheme: Scheme
     q0: np.ndarray
@@ -206,8 +205,9 @@ class _Build:
     summary: dict
 
 
-def _build(scene, model, motion, solver, compiled):
-    """The model, its initial state and the run's first ``summary.json`` (status ``running``)."""
+def _build(scene, model, motion, solver, compiled, warnings):
+    """The model, its initial state and the run's first ``summary.json`` (status ``running``);
+    ``warnings``: the run's own (:func:`_step_check`), after the model's."""
     start = time.perf_counter()
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
@@ -223,6 +223,7 @@ def _build(scene, model, motion, solver, compiled):
         raise SceneError("integrator.corotate = \"on\" is for the Newmark-family kinds; the energy step keeps "
                          "plain kept factors (flexdyn.solvers.corotation)", source=scene.source,
                          key="integrator.corotate")
+    setup_s = time.perf_counter() - start
     python_loop = _python_loop_reason(system, scene, scheme, compiled)
     summary = {
         "scene": scene.source,
@@ -231,14 +232,14 @@ def _build(scene, model, motion, solver, compiled):
         "steps": 0,
         "t": 0.0,
         "wall_s": None,
-        "setup_s": time.perf_counter() - start,
+        "setup_s": setup_s,
         "newton_iterations": 0,
         "factorizations": 0,
         "step_reductions": 0,
         "status": "running",
         "message": "",
         "terms": list(system.terms),
-        "warnings": list(system.warnings) + _step_check(scene),
+        "warnings": list(system.warnings) + warnings,
         "integrator": scheme.describe(),
         "motion": motion.describe(),
         "max_displacement": 0.0,
@@ -248,7 +249,7 @@ def _build(scene, model, motion, solver, compiled):
         "parameters": scene.to_dict(),
         "loop": "compiled" if python_loop is None else f"python: {python_loop}",
     }
-    return _Build(system, motion, view, scheme, q0, v0, solver, corotated, python_loop, summary)
+    return _Build(system, view, scheme, q0, v0, solver, corotated, python_loop, summary)
 
 
 def _options(scene, stats):
@@ -376,11 +377,11 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
         if value is None:  # left out of a scene loaded for the modes (needs_time=False)
             raise SceneError("missing required parameter: a time simulation needs time.end and time.step",
                              source=scene.source, key=key)
-    _step_check(scene)
+    warnings = _step_check(scene)
     model_class(scene, model)  # imports the path's modules before the clock starts
     solver = linear_solver or linear_backend(scene)
     start = time.perf_counter()
-    build = _build(scene, model, motion, solver, compiled)
+    build = _build(scene, model, motion, solver, compiled, warnings)
     system, summary = build.system, build.summary
     outputs = []
     if out is not None:
