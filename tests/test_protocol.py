@@ -70,6 +70,11 @@ def test_each_model_implements_the_protocol(label):
     assert points.shape[1] == 3 and len(cells) > 0 and point_data["displacement"].shape == (len(points), 3)
     assert len(model.rigid_history(0.0, q, v)) == len(model.rigid_columns)
     assert model.accept is not None
+    Q = np.stack([q, q])  # the histories of a block of steps: each row as the single-state member gives it
+    assert np.allclose(model.probe_history(Q), model.probe(q)[None], rtol=1e-12, atol=1e-15)
+    assert np.allclose(model.max_displacement_history(Q), model.max_displacement(q), rtol=1e-12, atol=1e-15)
+    assert model.first_inadmissible(np.zeros(2), Q) is None and isinstance(model.summary_facts, dict)
+    assert (model.frame_motion is model.motion) if label in ("beam", "solid", "reduced") else model.frame_motion is None
 
 
 def test_angles_and_multipliers_have_their_own_scales():

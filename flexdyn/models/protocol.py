@@ -16,7 +16,9 @@ beam and the free solid drive them with a frame motion that is an unknown, and
 how the modes freeze a speed.
 
 :class:`VectorSpaceDefaults` gives the members whose value is the same for most
-models (no state check, no rigid history, no warnings, ``accept`` the identity), and
+models (no state check, no rigid history, no warnings, ``accept`` the identity, a frame
+that is not the prescribed motion, no facts of its own in ``summary.json``, no coarse
+spaces, the histories of a block of steps taken row by row), and
 :class:`DisplacementCoordinates` adds the kinds and scales of a model whose coordinates
 are all displacements.
 """
