@@ -19,8 +19,8 @@ Outputs
 An output is an object with ``due(numbers, t, kept)`` (a boolean mask: which of the steps
 numbered ``numbers``, ending at the times ``t``, it writes; ``kept`` is the run's output
 cadence), ``write(rows)`` (a :class:`Rows`: times, coordinates, velocities and the probes
-computed once on demand) and ``close()``.  :meth:`Recorder.begin` writes the initial state
-(step 0) to every output, whatever its cadence.  Each file is valid at every moment, so that
+computed once on demand) and ``close()``.  :meth:`Recorder.begin` hands over the initial state
+as step 0, kept (the shipped outputs all write it).  Each file is valid at every moment, so that
 an interrupted or killed run leaves readable partial outputs: the CSV rows are appended
 (:class:`flexdyn.io.history.HistoryWriter`), the VTK index is rewritten after each frame, and
 the run rewrites ``summary.json`` when it ends, however it ends.
