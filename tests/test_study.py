@@ -51,7 +51,7 @@ def test_each_integrator_is_second_order_against_a_run_at_a_sixteenth_of_the_ste
     own = study(scene, "beam", "integrator", workers=2)
     assert list(given.orders) == ["newmark", "hht", "generalized-alpha"]
     for kind, orders in given.orders.items():
-        assert len(orders) == 3 and all(abs(p - 2.0) < 0.1 for p in orders), (kind, orders)
+        assert len(orders) == 3 and all(abs(p - 2.0) < 0.05 for p in orders), (kind, orders)  # 1.96 to 2.01
         finest = [r["error"] for r in given.rows if r["series"] == kind][-1]
         gap = np.abs(given.targets[kind][1] - own.targets[kind][1]).max()
         assert gap < 0.1 * finest, (kind, gap, finest)
