@@ -27,6 +27,8 @@ from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 from ...solvers.corotation import NodalFrames, polar_rotations
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
+from ...kinematics.motion import AxisSpin
+from ...kinematics.moving_axis import Precession
 from ...kinematics.rotations import skew
 from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from .assembly import chunks, pattern, positions, scatter_add, scatter_blocks
@@ -52,6 +54,8 @@ TERMS = (
 _BEAM_ONLY = ("rotary_inertia", "shear")
 #: What a support can fix on a named boundary (``fixed`` values, ``solid.fix`` entries).
 FIXES = ("clamped", "sliding", "pinned", "x", "y", "z", "xy", "xz", "yz", "xyz")
+#: Relative size below which a face is planar, or a direction lies in a plane or along an axis.
+FLAT = 1e-8
 #: Poisson's ratio from which a fully integrated displacement element locks volumetrically (lambda/mu >= 9).
 NEAR_INCOMPRESSIBLE = 0.45
 
@@ -71,6 +75,18 @@ def locking_warning(element, poisson, volumetric):
     return (f"near-incompressible material (nu = {poisson:g}, lambda/mu = {lam / mu:.3g}): the fully "
             f"integrated {element} element locks volumetrically; set solid.volumetric = \"reduced\" "
             "(selective reduced integration of the volumetric term)")
+
+
+def _body_axis(direction, name, what):
+    """The index of the body axis along the unit vector ``direction``, which a ``sliding`` support's
+    ``what`` (its normal, a principal axis of its face) must be: the support eliminates components."""
+    i = int(np.argmax(np.abs(direction)))
+    if abs(direction[i]) < 1.0 - FLAT:
+        raise SceneError(f"the sliding support on boundary {name!r} fixes components along its face's {what} "
+                         f"{np.round(direction, 6).tolist()}, which is not along a body axis: supports are "
+                         "eliminated coordinates (x, y or z); use clamped, or a mesh whose face is aligned "
+                         "with the body axes", key="supports")
+    return i
 
 
 def _vector(components):
@@ -239,31 +255,85 @@ class SolidModel(DisplacementCoordinates):
         return boundaries[name]
 
     def _free_dofs(self, fixed):
-        """Free coordinates (node-major: dof = 3 node + component) after the supports."""
+        """Free coordinates (node-major: dof = 3 node + component) after the supports.
+
+        ``sliding`` and ``pinned`` are defined by the boundary's own plane (:meth:`_face`): ``sliding``
+        fixes the displacement along its normal on every node, and the in-plane displacement ``u . t``
+        along each principal axis ``t`` of its area on the nodes of the centre line normal to ``t``
+        (so that the face can contract freely, as beam theory assumes); ``pinned`` fixes the
+        translations on the hinge line through the face's centroid along the motion's spin axis, which
+        must lie in the face's plane.  Supports are eliminated coordinates, so ``sliding`` needs the
+        normal and the principal axes along body axes (a square face takes the body axes in its plane).
+        """
         is_fixed = np.zeros((self.nodes, 3), dtype=bool)
         for name, kind in fixed.items():
             nodes = self.basis.get_dofs(self._boundary(name)).flatten()
             x = self.X[nodes]
-            centre = x.mean(axis=0)
             span = np.ptp(self.X, axis=0).max()
             if kind == "clamped":
                 is_fixed[nodes] = True
-            elif kind == "sliding":  # axial fixed; lateral only on the centre lines of the face
-                is_fixed[nodes, 0] = True
-                is_fixed[nodes[np.abs(x[:, 1] - centre[1]) < 1e-9 * span], 1] = True
-                is_fixed[nodes[np.abs(x[:, 2] - centre[2]) < 1e-9 * span], 2] = True
             elif set(kind) <= set("xyz"):  # the named components on every node
                 for c in kind:
                     is_fixed[nodes, "xyz".index(c)] = True
-            elif kind == "pinned":  # translations on the centre line parallel to the spin axis
-                line = nodes[np.abs(x[:, 1] - centre[1]) < 1e-9 * span]
-                if line.size == 0:
-                    raise SceneError(f"pinned boundary {name!r} has no nodes on its centre line",
-                                     key="supports")
-                is_fixed[line] = True
+            elif kind in ("sliding", "pinned"):
+                centre, normal, axes = self._face(name, x)
+
+                def across(direction):
+                    """The face's nodes on its centre line normal to ``direction`` (in the face)."""
+                    return nodes[np.abs((x - centre) @ direction) < 1e-9 * span]
+
+                if kind == "sliding":
+                    if axes is None:  # equal second moments: the body axes in the face's plane
+                        axes = [e for e in np.eye(3) if abs(e @ normal) < FLAT]
+                    is_fixed[nodes, _body_axis(normal, name, "normal")] = True
+                    for t in axes:
+                        is_fixed[across(t), _body_axis(t, name, "principal axis")] = True
+                else:
+                    k = self._spin_axis(name)
+                    if abs(k @ normal) > FLAT:
+                        raise SceneError(f"pinned boundary {name!r}: its hinge is the line through the face's "
+                                         f"centroid along the spin axis {np.round(k, 6).tolist()}, which is not "
+                                         f"in the face's plane (normal {np.round(normal, 6).tolist()}): the "
+                                         "hinge is ambiguous; use clamped or solid.fix components", key="supports")
+                    line = across(np.cross(normal, k))
+                    if line.size == 0:
+                        raise SceneError(f"pinned boundary {name!r} has no nodes on its hinge line (through its "
+                                         f"centroid {np.round(centre, 9).tolist()} along the spin axis)",
+                                         key="supports")
+                    is_fixed[line] = True
             else:
                 raise ValueError(f"unknown support {kind!r}")
         return np.flatnonzero(~is_fixed.ravel())
+
+    def _face(self, name, points):
+        """``(centre, normal, axes)`` of the boundary ``name`` with nodes at ``points``: its centroid, unit
+        normal and the principal axes of its area (two unit vectors in its plane; None when its two
+        in-plane second moments are equal), from the second moment ``J = int (x - c)(x - c)^T dA`` over
+        its facets, whose smallest eigenvector is the normal.  SceneError (exit 2) when the face is
+        not planar: a node off the plane by more than :data:`FLAT` of the face's size."""
+        fb = FacetBasis(self.mesh, self.basis.elem, facets=self._boundary(name), intorder=2)
+        w = fb.dx.ravel()
+        xq = np.asarray(fb.global_coordinates()).reshape(3, -1).T
+        centre = w @ xq / w.sum()
+        J = (xq - centre).T @ ((xq - centre) * w[:, None])
+        moments, vectors = np.linalg.eigh(J)  # ascending: the normal first
+        normal = vectors[:, 0]
+        size = float(np.ptp(points, axis=0).max())
+        off = float(np.abs((points - centre) @ normal).max())
+        if off > FLAT * size:
+            raise SceneError(f"the support on boundary {name!r} needs a planar face: its nodes lie up to "
+                             f"{off:.3g} m off its mean plane (normal {np.round(normal, 6).tolist()})",
+                             key="supports")
+        distinct = moments[2] - moments[1] > 1e-6 * moments[2]
+        return centre, normal, (vectors[:, 1], vectors[:, 2]) if distinct else None
+
+    def _spin_axis(self, name):
+        """The motion's spin axis (body components), which a ``pinned`` support hinges about."""
+        if isinstance(self.motion, (AxisSpin, Precession)):
+            return np.asarray(self.motion.axis, dtype=float)
+        raise SceneError(f"pinned boundary {name!r} hinges about the spin axis, and the motion "
+                         f"{type(self.motion).__name__} has none (motion.axis of a spin or precession)",
+                         key="supports")
 
     def _pattern(self):
         """Fixed CSR pattern of the free coordinates (from the node graph: :func:`assembly.pattern`) and
