@@ -12,8 +12,9 @@ solved by the Lawson-Hanson active-set method stopped once ``|G xi - b| <= TOLER
 the solution is sparse.  The iterations are capped (``3 n`` for ``n`` elements, as scipy's
 ``nnls``); a selection that stops above the tolerance (the cap, or no element left that lowers
 the residual) is kept with a warning that gives its residual (:func:`ecsw_warnings`), and the
-run's ``summary.json`` records both figures under ``reduction.ecsw``.  Each weighted element is an element of the mesh with its quadrature
-weights scaled by ``xi_e``, so the weighted body is still a sum of Saint Venant-Kirchhoff
+run's ``summary.json`` records both figures under ``reduction.ecsw``.
+
+Each weighted element is an element of the mesh with its quadrature weights scaled by ``xi_e``, so the weighted body is still a sum of Saint Venant-Kirchhoff
 elements: its force derives from an energy (hence "energy-conserving") and projects to exact
 polynomial tensors (:func:`flexdyn.models.reduced.tensors.project`) on ``|E|`` elements instead of all,
 which is what makes the cubic tensor affordable on a large mesh.

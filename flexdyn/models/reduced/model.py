@@ -121,8 +121,8 @@ class ReducedModel(VectorSpaceDefaults):
             elastic = project(weighted, fields)
         model = cls(solid, basis.vectors, elastic, warnings=list(warnings) + ecsw_warnings(hyper))
         model.basis, model.hyper = basis, hyper
-        model.recipe = {"modes": int(modes), "derivatives": derivatives, "speed": float(speed), "quadrature": quadrature,
-                        "frame_axes": axes.describe()}
+        model.recipe = {"modes": int(modes), "derivatives": derivatives, "speed": float(speed),
+                        "quadrature": quadrature, "frame_axes": axes.describe()}
         return model
 
     @classmethod
