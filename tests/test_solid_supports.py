@@ -45,8 +45,8 @@ def strip(R=np.eye(3), elements=10):
                                  "tip": lambda x: np.abs(np.einsum("i...,i->...", x, along) - L) < 1e-9})
 
 
-def model(R=np.eye(3), support="pinned", motion=None, **kwargs):
-    return SolidModel(strip(R), "hex2", RHO, E, 0.0, motion or NoMotion(R[:, 2]), {"root": support},
+def model(R=np.eye(3), support="pinned", motion=None, poisson=0.0, **kwargs):
+    return SolidModel(strip(R), "hex2", RHO, E, poisson, motion or NoMotion(R[:, 2]), {"root": support},
                       strain="linear", **kwargs)
 
 
@@ -64,16 +64,17 @@ def test_pinned_free_frequency_in_any_orientation(R):
     """The hinge leaves the rigid turn about the spin axis (zero frequency, here 1.6e-5 of the next: the
     eigensolver's floor about its shift); the next is the pinned-free beam's 3.9266^2 sqrt(EI / rho A
     L^4) = 453.25 rad/s: measured 454.43, 0.26 % above (10 hex2 elements against Euler-Bernoulli),
-    the same to 1e-9 in both orientations (measured 2e-12)."""
+    the same to 1e-9 in both orientations (measured 2e-12; as before, the oblique strip's support left
+    it three zero frequencies)."""
     w = frequencies(model(R))
     assert w[0] < 1e-4 * w[1]
     assert abs(w[1] / PINNED_FREE - 1) < 3e-3
     assert w[1] == pytest.approx(frequencies(model())[1], rel=1e-9)
 
 
-def tip_deflection(R):
+def tip_deflection(R, poisson=0.0):
     """The mean tip displacement along the force, a tip force P = 1 N across the plane of rotation."""
-    m = model(R, "sliding", tractions={"tip": R @ np.array([0.0, 1.0 / (DEPTH * WIDTH), 0.0])})
+    m = model(R, "sliding", poisson=poisson, tractions={"tip": R @ np.array([0.0, 1.0 / (DEPTH * WIDTH), 0.0])})
     z = np.zeros(m.ndof)
     r, K = m.evaluate(0.0, z, z, z, 1.0, 0.0, 0.0)
     U = m.field(sla.spsolve(K.tocsc(), -r))
@@ -83,11 +84,14 @@ def tip_deflection(R):
 
 def test_sliding_clamp_tip_deflection_along_x_and_along_y():
     """P L^3 / (3 EI) = 7.1429e-5 m: measured 0.16 % below with the strip along x (10 hex2 elements
-    against Euler-Bernoulli), and the same to 1e-9 along y (measured 2.1e-10)."""
+    against Euler-Bernoulli), and the same to 1e-9 along y (measured 2.1e-10).  At nu = 0.3, where the
+    face contracts, the two orientations agree to 2e-8 (measured 4.6e-9; with the support fixing x
+    whatever the face, as before, they differed by 6.4e-3)."""
     exact = L**3 / (3 * EI)
     along_x, along_y = tip_deflection(np.eye(3)), tip_deflection(TURN)
     assert abs(along_x / exact - 1) < 2e-3
     assert along_y == pytest.approx(along_x, rel=1e-9)
+    assert tip_deflection(TURN, 0.3) == pytest.approx(tip_deflection(np.eye(3), 0.3), rel=2e-8)
 
 
 @pytest.mark.parametrize("build, match", [
