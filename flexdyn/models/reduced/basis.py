@@ -51,7 +51,7 @@ a vector whose remainder after projection is below ``DEFLATION`` of its length
 (in the M norm) adds nothing and is dropped.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
@@ -91,7 +91,7 @@ class FrameAxes:
 
     rates: np.ndarray
     accelerations: np.ndarray
-    spin: np.ndarray = field(default=None)
+    spin: np.ndarray = None
 
     @classmethod
     def about(cls, axis):
@@ -125,8 +125,7 @@ class FrameAxes:
 
     def describe(self):
         """Plain data for ``summary.json`` (``reduction``) and a saved model's fingerprint."""
-        return {"rates": np.round(self.rates, 12).tolist(), "accelerations": np.round(self.accelerations, 12).tolist(),
-                "left_out": []}
+        return {"rates": np.round(self.rates, 12).tolist(), "accelerations": np.round(self.accelerations, 12).tolist()}
 
 
 def _span(samples):
