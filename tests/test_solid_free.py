@@ -121,8 +121,9 @@ def test_tangent_with_gravity_and_follower_loads():
 
 
 def _history(model, step, end):
-    """``(t, P, H, r, F, M)``: momenta, the centre of mass (inertial) and the applied force and moment
-    about the inertial origin (inertial) at each step, from the block tumbling as in ``drifts``."""
+    """``(t, P, H, r, F, M, E)``: momenta, the centre of mass (inertial), the applied force and moment
+    about the inertial origin (inertial) and the energy at each step, from the block tumbling as in
+    ``drifts``."""
     c = example.box()[1]
     q0, v0 = np.zeros(model.ndof), np.zeros(model.ndof)
     v0[-3:], v0[-6:-3] = example.OMEGA0, -np.cross(example.OMEGA0, c)
@@ -136,7 +137,8 @@ def _history(model, step, end):
         centre = rG + R @ (s.m1.sum(axis=0) + s.m0 @ U) / model.mass
         force = forces.sum(axis=0) + model.mass * GRAVITY * bool(np.any(model.gravity))
         moment = np.cross(positions, forces).sum(axis=0) + np.cross(centre, model.mass * model.gravity)
-        rows.append((t, model.momentum(q, v), model.angular_momentum(q, v), centre, force, moment))
+        rows.append((t, model.momentum(q, v), model.angular_momentum(q, v), centre, force, moment,
+                     model.energy(q, v)))
 
     record(0.0, q0, v0)
     for state in integrate(model, Scheme.newmark(), q0, v0, 0.0, end, step):
@@ -147,7 +149,7 @@ def _history(model, step, end):
 def _impulse_errors(model, step, end=1.0):
     """The largest error of ``P(t) - P(0) = int F`` and ``H(t) - H(0) = int M`` over the run, relative
     to the largest change of each, the integrals by the trapezoidal rule on the steps."""
-    t, P, H, _, F, M = _history(model, step, end)
+    t, P, H, _, F, M, _ = _history(model, step, end)
 
     def integral(f):
         return np.concatenate([np.zeros((1, 3)), np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(t)[:, None], axis=0)])
@@ -162,20 +164,23 @@ def test_gravity_changes_the_momenta_by_the_closed_form_impulse():
     as ``r_c = c0 + P0 t / m + g t^2 / 2``, ``H(t) = H0 + (m c0 t + P0 t^2 / 2) x g``, closed forms.
     Newmark conserves neither momentum exactly (``test_free_block_conserves_momentum...``), so the
     errors are the scheme's: measured 2.5e-3 and 6.2e-4 (P, of m |g| per second), 1.07e-2 and 2.7e-3
-    (H, of its largest change) at h = 0.02 and 0.01 s, falling by 4.  Gravity itself costs nothing: the run equals
+    (H, of its largest change) at h = 0.02 and 0.01 s, falling by 4; the energy with gravity's potential
+    drifts by 1.2e-2 and 2.9e-3 of the initial (of 1e-4 of the 8.7 kJ the fall exchanges), falling by 4.2.  Gravity itself costs nothing: the run equals
     the weightless run with ``r_G`` shifted by ``g t^2 / 2`` to round-off (the free fall is exact)."""
     errors = []
     for step in (0.02, 0.01):
         model = loaded_block(gravity=GRAVITY)
-        t, P, H, _, _, _ = _history(model, step, 1.0)
+        t, P, H, _, _, _, energy = _history(model, step, 1.0)
         m, c0 = model.mass, example.box()[1]
         expected_P = P[0] + m * np.outer(t, GRAVITY)
         expected_H = H[0] + np.cross(m * np.outer(t, c0) + np.outer(t * t / 2, P[0]), GRAVITY)
         errors.append((np.abs(P - expected_P).max() / (m * np.linalg.norm(GRAVITY)),
-                       np.abs(H - expected_H).max() / np.abs(expected_H - H[0]).max()))
-    (p2, h2), (p1, h1) = errors
-    assert p1 < 7e-4 and h1 < 3e-3
+                       np.abs(H - expected_H).max() / np.abs(expected_H - H[0]).max(),
+                       np.abs(energy - energy[0]).max() / energy[0]))
+    (p2, h2, e2), (p1, h1, e1) = errors
+    assert p1 < 7e-4 and h1 < 3e-3 and e1 < 3.5e-3
     assert p2 / p1 == pytest.approx(4.0, rel=0.15) and h2 / h1 == pytest.approx(4.0, rel=0.15)
+    assert e2 / e1 == pytest.approx(4.0, rel=0.15)
     free, weighed = loaded_block(), loaded_block(gravity=GRAVITY)
     q0, v0 = np.zeros(free.ndof), np.zeros(free.ndof)
     v0[-3:] = example.OMEGA0
