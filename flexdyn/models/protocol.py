@@ -21,11 +21,11 @@ models (no state check, no rigid history, no warnings, ``accept`` the identity),
 are all displacements.
 """
 
-from typing import Protocol, runtime_checkable
+from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["Model", "FrameModel", "VectorSpaceDefaults", "DisplacementCoordinates", "COORDINATE_KINDS", "FRAME_TERMS",
+__all__ = ["Model", "FrameModel", "Body", "FrameRows", "Attachment", "VectorSpaceDefaults", "DisplacementCoordinates", "COORDINATE_KINDS", "FRAME_TERMS",
            "ROTATION_TERMS", "driven_terms"]
 
 #: What a coordinate is; its kind says in what unit :attr:`Model.coordinate_scales` measures it.
@@ -167,6 +167,68 @@ class FrameModel(Model, Protocol):
         """:meth:`Model.evaluate` in the frame state ``frame``
         (:class:`flexdyn.kinematics.motion.FrameState`: time, angular velocity and its rate,
         attitude, base acceleration) rather than in the model's prescribed motion."""
+
+
+class FrameRows(NamedTuple):
+    """What a body of a system (:mod:`flexdyn.models.system`) gives at one frame state (Eqs. 51, 56-57).
+
+    The frame state ``s = (omega, omega', a0)`` (9 numbers, body components: angular velocity, its
+    rate, the origin's acceleration ``A (r_G'' - g)``, gravity folded in) and the body's own ``n``
+    coordinates.  The residual sign is the models' ``R = -(Q + Q* + Q^E)``.
+
+    Attributes
+    ----------
+    r : (n,) array
+        The body's own rows (its ``evaluate_in_frame`` residual).
+    J : (n, n) array or sparse matrix or None
+        ``cq dr/dq + cv dr/dv + ca dr/da`` at the frame state held; None without a tangent.
+    wrench : (6,) array
+        ``(F, M)``, body components: the resultant and the moment about the frame origin of the
+        body's inertia forces less its applied forces, ``-(Q + Q*)`` on the frame's partial velocities
+        (origin velocity, angular velocity: Eq. 57 with ``gamma^d = 0``).  The elastic forces do no
+        work on a rigid motion of the frame and are absent.
+    wrench_J : (6, n) array or None
+        ``cq dW/dq + cv dW/dv + ca dW/da``.
+    r_frame : (n, 9) array or None
+        ``dr/ds``: plain partial derivatives by the frame state.
+    wrench_frame : (6, 9) array or None
+        ``dW/ds``.
+    """
+
+    r: np.ndarray
+    J: object
+    wrench: np.ndarray
+    wrench_J: object
+    r_frame: object
+    wrench_frame: object
+
+
+class Attachment(NamedTuple):
+    """Where a joint sits on a body (:meth:`Body.attachment`): the point ``x0 + N q`` (m, body
+    components) and its section's rotation vector ``G q`` (rad, body components, about a fixed axis:
+    ``G``'s rows other than that axis' are zero), both linear in the body's coordinates."""
+
+    x0: np.ndarray
+    N: np.ndarray
+    G: np.ndarray
+
+
+@runtime_checkable
+class Body(Protocol):
+    """A body of a system (:mod:`flexdyn.models.system`): the two members the assembly asks of it.
+
+    ``frame_rows`` is the body in a frame state given (its rows, and what it puts on its frame);
+    ``attachment`` says where a child's joint sits on it.  Besides these the system reads only the
+    :class:`Model` members of the body (``ndof``, ``probe``, ``initial_state`` ...).
+    """
+
+    def frame_rows(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """A :class:`FrameRows` at the frame state ``frame``
+        (:class:`flexdyn.kinematics.motion.FrameState`; its ``base_acceleration`` is ``A (r_G'' - g)``)."""
+
+    def attachment(self, at, source=None, key=None):
+        """The :class:`Attachment` of ``at`` (a point ``[x, y, z]`` or ``{"boundary": name}``); a
+        :class:`flexdyn.errors.SceneError` (naming ``source`` and ``key``) for a point outside the body."""
 
 
 class VectorSpaceDefaults:

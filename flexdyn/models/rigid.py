@@ -276,3 +276,109 @@ class RigidBody:
         velocity = w[:3] + np.cross(w[3:], points) @ self.attitude(q).T
         return {"displacement": self._displaced(q, points), "velocity": velocity}, {}
 
+
+
+class RigidPart:
+    """A rigid body of a system (:mod:`flexdyn.models.system`): no coordinates of its own; its frame's
+    motion is the joints'.  The wrench on its frame is Eq. (59)'s left side at G, the frame origin:
+
+        F = m (a0 + omega' x c + omega x (omega x c)),   M = I omega' + omega x I omega + m c x a0 - tau
+
+    (body components; ``a0 = A (r_G'' - g)``, gravity folded in by the system).
+
+    Parameters
+    ----------
+    mass, inertia, center, torque
+        As :class:`RigidBody`'s.
+    size : float, optional
+        A length of the body (m); default the radius of gyration about G.
+    probes : dict, optional
+        Name -> body-frame point (m) of the probes (their displacement is zero in the body frame).
+    geometry : tuple, optional
+        ``(points, cells)`` for VTK; default the point G.
+    """
+
+    ndof = 0
+    coordinate_kinds = ()
+    coordinate_scales = np.zeros(0)
+    terms = ("rigid_body",)
+    warnings = ()
+
+    def __init__(self, mass, inertia, center=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0), size=None, probes=None,
+                 geometry=None):
+        self.mass = float(mass)
+        self.inertia = np.asarray(inertia, dtype=float).reshape(3, 3)
+        self.center = np.asarray(center, dtype=float)
+        self.torque = np.asarray(torque, dtype=float)
+        self.size = float(size) if size else float(np.sqrt(np.trace(self.inertia) / (2.0 * self.mass)))
+        self.probe_names = list(probes or {})
+        self.probe_points = np.array([probes[k] for k in self.probe_names], dtype=float).reshape(-1, 3)
+        self._geometry = geometry or (np.zeros((1, 3)), [("vertex", np.zeros((1, 1), dtype=int))])
+
+    def frame_rows(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """:class:`flexdyn.models.protocol.FrameRows` with no rows: the wrench of Eq. (59) and its
+        derivatives by ``(omega, omega', a0)``."""
+        from .protocol import FrameRows
+
+        m, I, c = self.mass, self.inertia, self.center
+        w, wd, e = frame.omega, frame.omega_dot, frame.base_acceleration
+        F = m * (e + np.cross(wd, c) + np.cross(w, np.cross(w, c)))
+        M = I @ wd + np.cross(w, I @ w) + m * np.cross(c, e) - self.torque
+        W = np.concatenate([F, M])
+        if not tangent:
+            return FrameRows(np.zeros(0), None, W, None, None, None)
+        Ws = np.zeros((6, 9))
+        Ws[:3, :3] = m * ((w @ c) * np.eye(3) + np.outer(w, c) - 2.0 * np.outer(c, w))
+        Ws[:3, 3:6] = -m * skew(c)
+        Ws[:3, 6:] = m * np.eye(3)
+        Ws[3:, :3] = skew(w) @ I - skew(I @ w)
+        Ws[3:, 3:6] = I
+        Ws[3:, 6:] = m * skew(c)
+        return FrameRows(np.zeros(0), np.zeros((0, 0)), W, np.zeros((6, 0)), np.zeros((0, 9)), Ws)
+
+    def attachment(self, at, source=None, key=None):
+        """Any point ``[x, y, z]`` (m, body components) of the rigid body: it does not move in the frame."""
+        from ..errors import SceneError
+        from .protocol import Attachment
+
+        if isinstance(at, dict):
+            raise SceneError(f"a rigid body has no named boundaries; give a point [x, y, z], got {at!r}",
+                             source=source, key=key)
+        points = np.asarray(self._geometry[0], dtype=float)
+        x = np.asarray(at, dtype=float)
+        if len(points) > 1:
+            low, high = points.min(axis=0), points.max(axis=0)
+            slack = 1e-9 * max(1.0, float(np.abs(points).max()))
+            if np.any(x < low - slack) or np.any(x > high + slack):
+                raise SceneError(f"the point {x.tolist()} lies outside the body (its box {low.tolist()} to "
+                                 f"{high.tolist()} m)", source=source, key=key)
+        return Attachment(x, np.zeros((3, 0)), np.zeros((3, 0)))
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        return np.zeros(0), np.zeros(0)
+
+    def check_state(self, t, q):
+        return None
+
+    def probe(self, q):
+        """Zero: material points do not move in a rigid body's frame."""
+        return np.zeros((len(self.probe_names), 3))
+
+    def max_displacement(self, q):
+        return 0.0
+
+    def strain_energy(self, q):
+        return 0.0
+
+    def vtk_geometry(self):
+        return self._geometry
+
+    def vtk_fields(self, q, v):
+        n = len(self._geometry[0])
+        return {"displacement": np.zeros((n, 3)), "velocity": np.zeros((n, 3))}, {}
+
+    def kinetic_energy(self, omega, velocity):
+        """``m |v|^2 / 2 + m v . (omega x c) + omega . I omega / 2`` (J), ``v`` the origin's velocity,
+        both in body components."""
+        return float(0.5 * self.mass * velocity @ velocity + self.mass * velocity @ np.cross(omega, self.center)
+                     + 0.5 * omega @ self.inertia @ omega)

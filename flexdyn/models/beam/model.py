@@ -33,7 +33,7 @@ import numpy as np
 from ...solvers.equilibrium import deflected_equilibrium
 from ...solvers.linalg import serial_blas
 from ...errors import SceneError
-from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
+from ..protocol import FRAME_TERMS, Attachment, DisplacementCoordinates, FrameRows, driven_terms
 from ...kinematics.translation import ConstantAcceleration
 from . import kernels
 from .planar import refuse_non_planar
@@ -284,6 +284,93 @@ class BeamModel(DisplacementCoordinates):
         load = self._frame_load(frame.base_acceleration, frame.attitude) if self._frame_loads else None
         r, J = self._evaluate_at(frame.omega[2], frame.omega_dot[2], load, q, v, a, cq, cv, ca)
         return r, (J if tangent else None)
+
+    def frame_rows(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """The beam as a body of a system (:class:`flexdyn.models.protocol.FrameRows`), built with every
+        frame term (``frame_terms=FRAME_TERMS``) and no gravity of its own (the system folds gravity
+        into ``frame.base_acceleration``).  The frame turns about ``z`` (the system refuses others).
+
+        With the first moment ``s = s0 + B q`` (``B`` the translation rows), ``J(q) = J_0 + 2 c.q + q.S q``
+        the inertia about ``z``, ``p = c + S q`` and ``g = e + E q`` (the hub's pieces,
+        :mod:`flexdyn.models.hub`), Eq. (51) on the frame's partial velocities gives
+
+            F_xy = m a0_xy + B q'' + 2 w k x B q' + w' k x s - w^2 s - F_load,   F_z = m a0_z,
+            M_z  = w' J(q) + 2 w p.q' + g.q'' + (s x a0)_z - M_load(q),          M_xy = (s_y, -s_x) a0_z,
+
+        the free beam's rows (:mod:`flexdyn.models.free_beam`) in body components.
+        """
+        if not self._frame_loads or self.gravity.any() and "gravity" in self.terms:
+            raise ValueError("a system's beam is built with base_translation and without gravity")
+        r, J = self.evaluate_in_frame(frame, q, v, a, cq, cv, ca, tangent)
+        w, wd, e = frame.omega[2], frame.omega_dot[2], frame.base_acceleration
+        B, S = self._translation, _TURN
+        m, s0, J0 = self._frame_constants
+        s, Bv, Ba = s0 + B @ q, B @ v, B @ a
+        p = self.centrifugal_load + self.softening @ q
+        g = self.euler_load + self.euler_stiffness @ q
+        inertia = J0 + 2.0 * self.centrifugal_load @ q + q @ self.softening @ q
+        moment, arm = self.load_moment
+        F = m * e[:2] + Ba + 2.0 * w * (S @ Bv) + wd * (S @ s) - w * w * s - self.load_resultant
+        W = np.array([F[0], F[1], m * e[2], s[1] * e[2], -s[0] * e[2],
+                      wd * inertia + 2.0 * w * (p @ v) + g @ a + s[0] * e[1] - s[1] * e[0] - moment - arm @ q])
+        if not tangent:
+            return FrameRows(r, None, W, None, None, None)
+        n = self.ndof
+        WJ = np.zeros((6, n))
+        WJ[:2] = cq * (wd * S @ B - w * w * B) + cv * 2.0 * w * S @ B + ca * B
+        WJ[3] = cq * e[2] * B[1]
+        WJ[4] = -cq * e[2] * B[0]
+        WJ[5] = (cq * (2.0 * wd * p + 2.0 * w * (self.softening @ v) + self.euler_stiffness.T @ a - arm
+                       + e[1] * B[0] - e[0] * B[1]) + cv * 2.0 * w * p + ca * g)
+        rs = np.zeros((n, 9))
+        rs[:, 2] = self.gyroscopic @ v - 2.0 * w * p
+        rs[:, 5] = g
+        rs[:, 6:8] = B.T
+        Ws = np.zeros((6, 9))
+        Ws[:2, 2] = 2.0 * (S @ Bv) - 2.0 * w * s
+        Ws[:2, 5] = S @ s
+        Ws[:2, 6:8] = m * np.eye(2)
+        Ws[2, 8] = m
+        Ws[3, 8], Ws[4, 8] = s[1], -s[0]
+        Ws[5, 2] = 2.0 * (p @ v)
+        Ws[5, 5] = inertia
+        Ws[5, 6], Ws[5, 7] = -s[1], s[0]
+        return FrameRows(r, J, W, WJ, rs, Ws)
+
+    @property
+    def _frame_constants(self):
+        """``(m, s0, J_0)``: the mass (kg), the undeformed first moment (kg m, body x and y) and the
+        moment of inertia about ``z`` (kg m^2, rotary inertia included) of the undeformed beam."""
+        span, section = self.span, self.section
+        X = self.root_offset + span.s
+        rotary = section.rhoI * span.w.sum() if "rotary_inertia" in self.terms else 0.0
+        return (section.rhoA * span.w.sum(), np.array([section.rhoA * span.w @ X, 0.0]),
+                float(section.rhoA * span.w @ (X * X) + rotary))
+
+    def attachment(self, at, source=None, key=None):
+        """A joint on the centre line (:class:`flexdyn.models.protocol.Attachment`): at a point
+        ``[x, 0, 0]`` with ``x`` between root and tip, or ``{"boundary": "root" | "tip"}``; the point
+        moves with ``(u, v)`` there and turns with the section's rotation ``v_b'`` about ``z``."""
+        x0 = self.root_offset
+        if isinstance(at, dict):
+            names = {"root": 0.0, "tip": self.span.length}
+            if at.get("boundary") not in names:
+                raise SceneError(f"a beam's boundaries are 'root' and 'tip', got {at!r}", source=source, key=key)
+            s = names[at["boundary"]]
+        else:
+            x, y, z = (float(c) for c in at)
+            s = x - x0
+            if y or z or not -1e-12 <= s <= self.span.length + 1e-12:
+                raise SceneError(f"the point {list(at)} is off the beam's centre line (x from {x0:g} to "
+                                 f"{x0 + self.span.length:g} m, y = z = 0)", source=source, key=key)
+            s = min(max(s, 0.0), self.span.length)
+        point = np.array([s])
+        N = np.zeros((3, self.ndof))
+        N[0] = self._field_at("u", point)[0]
+        N[1] = (self._field_at("vb", point) + self._field_at("vs", point))[0]
+        G = np.zeros((3, self.ndof))
+        G[2] = self._field_at("vb", point, 1)[0]
+        return Attachment(np.array([x0 + s, 0.0, 0.0]), N, G)
 
     def _prescribed(self, t):
         """``(w, wd, load)`` of the prescribed motion at ``t``: the rate about ``+z`` (rad/s), its rate
@@ -564,6 +651,9 @@ class BeamModel(DisplacementCoordinates):
         probe = (self._field_at("vb", at) + self._field_at("vs", at))[0]
         load = probe if shape == "cantilever" else self._Nv.T @ self._w
         return deflected_equilibrium(self, load, probe, amplitude, t)
+
+
+_TURN = np.array([[0.0, -1.0], [1.0, 0.0]])  # k x, in the plane
 
 
 def _gram(A, w, B):

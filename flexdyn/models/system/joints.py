@@ -1,0 +1,200 @@
+"""The joints of a system: where a child frame sits on its parent and how it moves there.
+
+A joint's child frame is reached in two steps (:mod:`flexdyn.models.system.kinematics`): the
+attachment on the parent (a point of a rigid parent or the ground; on a flexible parent a material
+point that moves with the parent's deformation ``x0 + N q`` and turns with its section's rotation
+``G q`` about ``z``, :class:`flexdyn.models.protocol.Attachment`), then the joint's own motion:
+
+``fixed``
+    the child frame turned by the joint's orientation ``R_o``; no coordinate.
+``revolute``
+    turned by ``theta`` about ``axis`` (attachment components) after ``R_o``:
+    ``R = Rot(axis, theta) R_o``, ``w = axis theta'``.  ``theta`` is a coordinate (an angle) unless
+    its drive prescribes it (an angle law with the kinds of ``[motion]``); a torque law (the hub's,
+    :class:`flexdyn.models.torque.TorqueLaw`) or a spring and damper adds its generalized force to
+    ``theta``'s row.
+``free``
+    six coordinates: the child origin ``x`` (attachment components) and the attitude on the rotation
+    group (``R = R_ref exp(psi~)``, rebased after each step as :mod:`flexdyn.models.rigid`), speeds
+    ``x'`` and the child's angular velocity relative to the parent in child components.
+"""
+
+import math
+
+import numpy as np
+
+from ...kinematics.motion import axis_rotation
+from ...kinematics.rotations import rotation, skew
+from .kinematics import Relative
+
+__all__ = ["Fixed", "Revolute", "Free", "Spring"]
+
+_Z3 = np.zeros(3)
+
+
+def _turn_z(theta):
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def attachment_relative(att, q, v, a):
+    """The :class:`Relative` of the attachment frame on its parent, with the parent's coordinates
+    ``q, v, a`` (empty for a rigid parent or the ground)."""
+    if att.N.shape[1] == 0:
+        return Relative(np.eye(3), att.x0, _Z3, _Z3, _Z3, _Z3)
+    Gz = att.G[2]
+    return Relative(_turn_z(Gz @ q), att.x0 + att.N @ q, att.N @ v, att.N @ a,
+                    np.array([0.0, 0.0, Gz @ v]), np.array([0.0, 0.0, Gz @ a]), att.N, att.G)
+
+
+class Fixed:
+    """The child frame fixed to the attachment, turned by ``orientation`` (child -> attachment)."""
+
+    kind = "fixed"
+    ndof = 0
+    coordinate_kinds = ()
+
+    def __init__(self, orientation):
+        self.orientation = np.asarray(orientation, dtype=float)
+
+    def relative(self, t, q, v, a):
+        return Relative(self.orientation, _Z3, _Z3, _Z3, _Z3, _Z3)
+
+    def generalized_force(self, t, q, v):
+        return np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0))
+
+    def initial_state(self):
+        return np.zeros(0), np.zeros(0)
+
+    def accept(self, q):
+        return q
+
+    columns = ()
+
+    def history(self, t, q, v):
+        return []
+
+
+class Revolute:
+    """A turn ``theta`` about ``axis`` (unit, attachment components) after ``orientation``.
+
+    Parameters
+    ----------
+    axis : (3,) array
+    orientation : (3, 3) array
+    name : str
+    law : flexdyn.kinematics.motion.AxisSpin, optional
+        A prescribed angle ``theta(t) = law.angle(t)``: no coordinate.
+    torque : callable, optional
+        ``torque(t, theta, rate) -> (tau, dtau/dtheta, dtau/drate)`` (N m): a torque law or a spring.
+    angle, rate : float
+        The initial angle (rad) and rate (rad/s) of a driven-by-force joint.
+    """
+
+    kind = "revolute"
+
+    def __init__(self, axis, orientation, name, law=None, torque=None, angle=0.0, rate=0.0):
+        self.axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+        self.orientation = np.asarray(orientation, dtype=float)
+        self.law, self.torque, self.angle0, self.rate0 = law, torque, float(angle), float(rate)
+        self.ndof = 0 if law is not None else 1
+        self.coordinate_kinds = ("angle",) * self.ndof
+        self.columns = (f"{name}.angle", f"{name}.rate", f"{name}.torque")
+
+    def _angles(self, t, q, v, a):
+        if self.law is not None:
+            return self.law.angle(t), self.law.rate(t), self.law.acceleration(t)
+        return q[0], v[0], a[0]
+
+    def relative(self, t, q, v, a):
+        theta, rate, acc = self._angles(t, q, v, a)
+        R = axis_rotation(self.axis, theta) @ self.orientation
+        D = None if self.law is not None else self.axis[:, None]
+        return Relative(R, _Z3, _Z3, _Z3, self.axis * rate, self.axis * acc, None, D)
+
+    def generalized_force(self, t, q, v):
+        """``(r, dr/dq, dr/dv)`` of the drive on ``theta``'s row: ``-tau``."""
+        if self.ndof == 0 or self.torque is None:
+            return np.zeros(self.ndof), np.zeros((self.ndof, self.ndof)), np.zeros((self.ndof, self.ndof))
+        tau, dtheta, drate = self.torque(t, q[0], v[0])
+        return np.array([-tau]), np.array([[-dtheta]]), np.array([[-drate]])
+
+    def initial_state(self):
+        if self.ndof == 0:
+            return np.zeros(0), np.zeros(0)
+        return np.array([self.angle0]), np.array([self.rate0])
+
+    def accept(self, q):
+        return q
+
+    def history(self, t, q, v):
+        """``angle (rad), rate (rad/s), drive torque (N m; nan when prescribed: the reaction is not
+        computed)``."""
+        theta, rate, _ = self._angles(t, q, v, (0.0,))
+        if self.law is not None:
+            return [theta, rate, math.nan]
+        tau = self.torque(t, q[0], v[0])[0] if self.torque is not None else 0.0
+        return [theta, rate, tau]
+
+
+class Spring:
+    """A torsion spring and damper: ``tau = -k (theta - theta0) - c theta'`` (N m)."""
+
+    def __init__(self, stiffness, damping, angle0):
+        self.k, self.c, self.angle0 = float(stiffness), float(damping), float(angle0)
+
+    def __call__(self, t, theta, rate):
+        return -self.k * (theta - self.angle0) - self.c * rate, -self.k, -self.c
+
+    def describe(self):
+        return {"kind": "spring", "stiffness": self.k, "damping": self.c, "angle0": self.angle0}
+
+
+class Free:
+    """Six coordinates: ``x`` (attachment components, m) and the rotation increment ``psi``.
+
+    Parameters
+    ----------
+    orientation : (3, 3) array
+        The initial attitude (child -> attachment).
+    position, velocity, angular_velocity : (3,) arrays
+        Initial ``x``, ``x'`` (attachment components) and the angular velocity relative to the
+        parent (child components).
+    """
+
+    kind = "free"
+    ndof = 6
+    coordinate_kinds = ("displacement",) * 3 + ("angle",) * 3
+
+    def __init__(self, orientation, name, position=(0.0, 0.0, 0.0), velocity=(0.0, 0.0, 0.0),
+                 angular_velocity=(0.0, 0.0, 0.0)):
+        self.reference = np.asarray(orientation, dtype=float).copy()
+        self.position = np.asarray(position, dtype=float)
+        self.velocity = np.asarray(velocity, dtype=float)
+        self.angular_velocity = np.asarray(angular_velocity, dtype=float)
+        self.columns = tuple(f"{name}.{c}" for c in ("x", "y", "z", "wx", "wy", "wz"))
+
+    def relative(self, t, q, v, a):
+        R = self.reference @ rotation(q[3:])
+        Dp = np.hstack([np.eye(3), np.zeros((3, 3))])
+        Dw = np.hstack([np.zeros((3, 3)), R])
+        return Relative(R, q[:3], v[:3], a[:3], R @ v[3:], R @ a[3:], Dp, Dw)
+
+    def generalized_force(self, t, q, v):
+        return np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6))
+
+    def initial_state(self):
+        return np.concatenate([self.position, _Z3]), np.concatenate([self.velocity, self.angular_velocity])
+
+    def accept(self, q):
+        """Move the reference attitude by the step's ``psi`` and zero it."""
+        self.reference = self.reference @ rotation(q[3:])
+        q = q.copy()
+        q[3:] = 0.0
+        return q
+
+    def attitude(self, q):
+        return self.reference @ rotation(q[3:])
+
+    def history(self, t, q, v):
+        return [*q[:3], *v[3:]]

@@ -1,0 +1,294 @@
+"""A system of bodies joined in a tree: relative joint coordinates and the generalized speeds of Eqs. 52-57.
+
+The coordinates are, body by body in tree order, its joint's (:mod:`flexdyn.models.system.joints`)
+and then the body's own.  Each body's frame state is composed down the tree
+(:mod:`flexdyn.models.system.kinematics`) from the ground's (the scene's ``[motion]`` and ``[base]``,
+gravity folded in as a base acceleration ``-g``), its attachment on its parent and its joint; the body
+is evaluated in it (:meth:`flexdyn.models.protocol.Body.frame_rows`).  Eq. (51) with the velocity
+coefficients of Eq. (57), split into each body frame's partial velocities ``P_b`` (origin velocity and
+angular velocity by the speeds) and the body's own ``gamma^d``, is
+
+    R = sum_b ( E_b^T r_b + P_b^T W_b ) + R_drives,
+
+``r_b`` the body's own rows, ``W_b`` the force and moment its inertia and applied forces put on its
+frame (the elastic forces do no work on a frame's rigid motion), ``E_b`` the selection of its
+coordinates.  A joint on a flexible parent makes the child's ``P`` and frame state depend on the
+parent's coordinates at the attachment, which is how those couplings enter.
+
+The tangent ``cq dR/dq + cv dR/dv + ca dR/da`` is bordered: the bodies' own blocks on the diagonal
+plus dense rows and columns on the ``k`` coordinates the kinematics depend on (the joints' and the
+attachments').  Its frame parts are the chain rule ``dr_b/ds . Ds_b`` etc. with the bodies' exact
+partials by the frame state ``s = (omega, omega', a0)``, and the frame state's derivatives ``Ds_b``
+taken on the (cheap) composition: by central differences in ``q`` (step :data:`STEP`), and exactly in
+``(v, a)``, in which the composition is a polynomial of degree two (a central difference of unit step is
+then exact).  Dense below :data:`DENSE` unknowns, else scipy sparse (the linear-solver seam picks the
+back end).
+"""
+
+import numpy as np
+import scipy.sparse as sp
+
+__all__ = ["SystemModel", "STEP", "DENSE"]
+
+#: Central-difference step (m, rad) of the composition's derivatives by the coordinates.
+STEP = 1e-6
+#: Largest number of unknowns for which the tangent is a dense array.
+DENSE = 1500
+
+
+class Member:
+    """One body in the tree: the body, its joint, and where they sit in the coordinates."""
+
+    def __init__(self, name, body, joint, parent, attachment, start):
+        self.name, self.body, self.joint, self.parent, self.attachment = name, body, joint, parent, attachment
+        self.joint_slice = slice(start, start + joint.ndof)
+        self.body_slice = slice(self.joint_slice.stop, self.joint_slice.stop + body.ndof)
+
+
+class SystemModel:
+    """Bodies on joints in a tree, behind the :class:`flexdyn.models.protocol.Model` protocol.
+
+    Parameters
+    ----------
+    members : list of (name, body, joint, parent, attachment)
+        In tree order (a parent before its children): the body's name, the body
+        (:class:`flexdyn.models.protocol.Body`), its joint (:mod:`flexdyn.models.system.joints`), the
+        parent's index in this list (-1: the ground) and the :class:`flexdyn.models.protocol.Attachment`
+        of the joint on the parent (on the ground: a point, ``N`` and ``G`` with no columns).
+    ground : flexdyn.kinematics.motion.RigidMotion
+        The ground's motion.
+    gravity : (3,) array_like
+        Inertial components (m/s^2).
+    """
+
+    warnings = ()
+    stress_measure = None
+
+    def __init__(self, members, ground, gravity=(0.0, 0.0, 0.0)):
+        self.ground, self.gravity = ground, np.asarray(gravity, dtype=float)
+        self.members, start = [], 0
+        for name, body, joint, parent, attachment in members:
+            m = Member(name, body, joint, parent, attachment, start)
+            self.members.append(m)
+            start = m.body_slice.stop
+        self.ndof = start
+        # the coordinates the kinematics depend on: every joint's, and the parents' under an attachment
+        kin = set()
+        for m in self.members:
+            kin.update(range(m.joint_slice.start, m.joint_slice.stop))
+            if m.parent >= 0 and m.attachment.N.shape[1]:
+                used = np.flatnonzero(np.abs(m.attachment.N).sum(axis=0) + np.abs(m.attachment.G).sum(axis=0))
+                kin.update(self.members[m.parent].body_slice.start + used)
+        self.kinematic = np.array(sorted(kin), dtype=int)
+        where = {int(i): k for k, i in enumerate(self.kinematic)}
+        for m in self.members:
+            m.joint_columns = [where[i] for i in range(m.joint_slice.start, m.joint_slice.stop)]
+            m.attach_columns = None
+            if m.parent >= 0 and m.attachment.N.shape[1]:
+                first = self.members[m.parent].body_slice.start
+                m.attach_used = np.flatnonzero(np.abs(m.attachment.N).sum(axis=0)
+                                               + np.abs(m.attachment.G).sum(axis=0))
+                m.attach_columns = [where[first + i] for i in m.attach_used]
+        kinds, scales = [], []
+        reach = max([m.body.size for m in self.members] + [1e-3])
+        for m in self.members:
+            kinds += list(m.joint.coordinate_kinds) + list(m.body.coordinate_kinds)
+            scales += [1.0 if k == "displacement" else 1.0 / reach for k in m.joint.coordinate_kinds]
+            scales += list(m.body.coordinate_scales)
+        self.coordinate_kinds, self.coordinate_scales = tuple(kinds), np.array(scales, dtype=float)
+        self.terms = tuple(dict.fromkeys(t for m in self.members for t in m.body.terms)) + ("system",)
+        self.probe_names = [f"{m.name}.{p}" for m in self.members for p in m.body.probe_names]
+        self.size = reach
+        self.rigid_columns = tuple(c for m in self.members for c in m.joint.columns)
+
+    # -- the tree -----------------------------------------------------------------------
+
+    def poses(self, t, q, v, a):
+        """Each body's :class:`flexdyn.models.system.kinematics.Pose` (in :attr:`members` order)."""
+        from .joints import attachment_relative
+        from .kinematics import compose, ground_pose
+
+        ground = ground_pose(self.ground.frame(t), self.gravity, len(self.kinematic))
+        out = []
+        for m in self.members:
+            parent = ground if m.parent < 0 else out[m.parent]
+            if m.parent >= 0 and m.attach_columns is not None:
+                ps = self.members[m.parent].body_slice
+                rel = attachment_relative(m.attachment, q[ps], v[ps], a[ps])
+                rel = rel._replace(Dp=rel.Dp[:, m.attach_used], Dw=rel.Dw[:, m.attach_used])
+                parent = compose(parent, rel, m.attach_columns)
+            else:
+                parent = compose(parent, attachment_relative(m.attachment, (), (), ()))
+            js = m.joint_slice
+            out.append(compose(parent, m.joint.relative(t, q[js], v[js], a[js]), m.joint_columns))
+        return out
+
+    # -- the model interface ------------------------------------------------------------
+
+    def residual(self, t, q, v, a):
+        return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
+
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """Residual (Eq. 51 on the generalized speeds) and the bordered combined tangent."""
+        q, v, a = (np.asarray(x, dtype=float) for x in (q, v, a))
+        poses = self.poses(t, q, v, a)
+        K = self.kinematic
+        r = np.zeros(self.ndof)
+        rows = [m.body.frame_rows(p.frame(t), q[m.body_slice], v[m.body_slice], a[m.body_slice], cq, cv, ca,
+                                  tangent) for m, p in zip(self.members, poses)]
+        for m, p, fr in zip(self.members, poses, rows):
+            r[m.body_slice] += fr.r
+            r[K] += p.P.T @ fr.wrench
+            js = m.joint_slice
+            r[js] += m.joint.generalized_force(t, q[js], v[js])[0]
+        if not tangent:
+            return r, None
+        Ds, DP = self._frame_derivatives(t, q, v, a, cq, cv, ca, poses)
+        nk = len(K)
+        border = np.zeros((nk, nk))
+        blocks, row_border, col_border = [], [], []
+        for b, (m, p, fr) in enumerate(zip(self.members, poses, rows)):
+            blocks.append((m.body_slice, fr.J))
+            if m.body.ndof:
+                row_border.append((m.body_slice, fr.r_frame @ Ds[b]))
+                col_border.append((m.body_slice, p.P.T @ fr.wrench_J))
+            border += p.P.T @ fr.wrench_frame @ Ds[b] + np.einsum("ikj,i->kj", DP[b], fr.wrench)
+            js = m.joint_slice
+            if m.joint.ndof:
+                _, dq, dv = m.joint.generalized_force(t, q[js], v[js])
+                border[np.ix_(m.joint_columns, m.joint_columns)] += cq * dq + cv * dv
+        return r, self._assemble(blocks, row_border, col_border, border)
+
+    def _frame_derivatives(self, t, q, v, a, cq, cv, ca, poses):
+        """Per body, ``Ds`` (9 x k): the combined derivative of its frame state by the kinematic
+        coordinates, and ``DP`` (6 x k x k): ``cq dP/dq_k`` (``P`` depends on the coordinates only)."""
+        nb, nk = len(self.members), len(self.kinematic)
+        Ds = [np.zeros((9, nk)) for _ in range(nb)]
+        DP = [np.zeros((6, nk, nk)) for _ in range(nb)]
+        h = STEP
+        for k, i in enumerate(self.kinematic):
+            if cq:
+                qp, qm = q.copy(), q.copy()
+                qp[i] += h
+                qm[i] -= h
+                plus, minus = self.poses(t, qp, v, a), self.poses(t, qm, v, a)
+                for b in range(nb):
+                    Ds[b][:, k] += cq * (plus[b].state() - minus[b].state()) / (2.0 * h)
+                    DP[b][:, :, k] = cq * (plus[b].P - minus[b].P) / (2.0 * h)
+            if cv or ca:
+                vp, vm, ap, am = v.copy(), v.copy(), a.copy(), a.copy()
+                vp[i] += cv
+                vm[i] -= cv
+                ap[i] += ca
+                am[i] -= ca
+                plus, minus = self.poses(t, q, vp, ap), self.poses(t, q, vm, am)
+                for b in range(nb):
+                    Ds[b][:, k] += 0.5 * (plus[b].state() - minus[b].state())
+        return Ds, DP
+
+    def _assemble(self, blocks, row_border, col_border, border):
+        K = self.kinematic
+        n = self.ndof
+        if n <= DENSE and not any(sp.issparse(J) for _, J in blocks):
+            J = np.zeros((n, n))
+            for s, B in blocks:
+                J[s, s] += B
+            for s, B in row_border:
+                J[s, K] += B
+            for s, B in col_border:
+                J[K, s] += B
+            J[np.ix_(K, K)] += border
+            return J
+        parts = []
+        for s, B in blocks:
+            B = sp.coo_matrix(B)
+            parts.append((B.data, B.row + s.start, B.col + s.start))
+        for s, B in row_border:
+            rr, cc = np.meshgrid(np.arange(s.start, s.stop), K, indexing="ij")
+            parts.append((B.ravel(), rr.ravel(), cc.ravel()))
+        for s, B in col_border:
+            rr, cc = np.meshgrid(K, np.arange(s.start, s.stop), indexing="ij")
+            parts.append((B.ravel(), rr.ravel(), cc.ravel()))
+        rr, cc = np.meshgrid(K, K, indexing="ij")
+        parts.append((border.ravel(), rr.ravel(), cc.ravel()))
+        data, row, col = (np.concatenate(x) for x in zip(*parts))
+        return sp.csr_matrix((data, (row, col)), shape=(n, n))
+
+    # -- states, outputs -----------------------------------------------------------------
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """Each joint's initial coordinates and rates, each body's ``initial_state`` (``shape`` and
+        ``amplitude`` apply to every flexible body)."""
+        q, v = np.zeros(self.ndof), np.zeros(self.ndof)
+        for m in self.members:
+            q[m.joint_slice], v[m.joint_slice] = m.joint.initial_state()
+            q[m.body_slice], v[m.body_slice] = m.body.initial_state(shape, amplitude, t)
+        return q, v
+
+    def accept(self, state):
+        """Each free joint rebases its attitude (:meth:`flexdyn.models.system.joints.Free.accept`)."""
+        q = state.q
+        for m in self.members:
+            if m.joint.kind == "free":
+                q = q.copy() if q is state.q else q
+                q[m.joint_slice] = m.joint.accept(q[m.joint_slice])
+        state.q = q
+        return state
+
+    def probe(self, q):
+        """Each body's probes (body-frame displacements, m), in :attr:`probe_names` order."""
+        out = [m.body.probe(q[m.body_slice]) for m in self.members if m.body.probe_names]
+        return np.vstack(out) if out else np.zeros((0, 3))
+
+    def max_displacement(self, q):
+        return max(m.body.max_displacement(q[m.body_slice]) for m in self.members)
+
+    def check_state(self, t, q):
+        for m in self.members:
+            message = m.body.check_state(t, q[m.body_slice])
+            if message:
+                return f"body {m.name!r}: {message}"
+        return None
+
+    def first_inadmissible(self, t, Q):
+        for i in range(len(Q)):
+            message = self.check_state(float(t[i]), Q[i])
+            if message:
+                return i, message
+        return None
+
+    def rigid_history(self, t, q, v):
+        """A row of ``rigid.csv``: each joint's coordinates and rates (:meth:`joints` columns)."""
+        return [x for m in self.members for x in m.joint.history(t, q[m.joint_slice], v[m.joint_slice])]
+
+    def peak_stress(self, q):
+        return None
+
+    def largest_peak_stress(self, Q, above):
+        return None
+
+    def compiled_kernel(self):
+        return "a system of bodies steps on the Python loop"
+
+    def nodal_frames(self, q):
+        return None
+
+    def rigid_body_modes(self):
+        return None
+
+    def vtk_geometry(self):
+        """The bodies' geometries side by side (body frames), one point and cell set."""
+        points, cells, offset = [], [], 0
+        self._vtk_counts = []
+        for m in self.members:
+            xyz, body_cells = m.body.vtk_geometry()
+            points.append(np.asarray(xyz, dtype=float))
+            cells += [(kind, np.asarray(c) + offset) for kind, c in body_cells]
+            self._vtk_counts.append(len(xyz))
+            offset += len(xyz)
+        return np.vstack(points), cells
+
+    def vtk_fields(self, q, v):
+        """Displacement and velocity of each body's points (body frames)."""
+        fields = [m.body.vtk_fields(q[m.body_slice], v[m.body_slice])[0] for m in self.members]
+        return ({k: np.concatenate([f[k] for f in fields]) for k in ("displacement", "velocity")}, {})
