@@ -322,8 +322,8 @@ class RigidPart:
 
         m, I, c = self.mass, self.inertia, self.center
         w, wd, e = frame.omega, frame.omega_dot, frame.base_acceleration
-        F = m * (e + np.cross(wd, c) + np.cross(w, np.cross(w, c)))
-        M = I @ wd + np.cross(w, I @ w) + m * np.cross(c, e) - self.torque
+        F = m * (e + _cross(wd, c) + _cross(w, _cross(w, c)))
+        M = I @ wd + _cross(w, I @ w) + m * _cross(c, e) - self.torque
         W = np.concatenate([F, M])
         if not tangent:
             return FrameRows(np.zeros(0), None, W, None, None, None)
@@ -382,3 +382,8 @@ class RigidPart:
         both in body components."""
         return float(0.5 * self.mass * velocity @ velocity + self.mass * velocity @ np.cross(omega, self.center)
                      + 0.5 * omega @ self.inertia @ omega)
+
+
+def _cross(a, b):
+    """``a x b`` of two 3-vectors, without ``numpy.cross``'s overhead (a system evaluates many)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])

@@ -23,28 +23,29 @@ import math
 
 import numpy as np
 
-from ...kinematics.motion import axis_rotation
-from ...kinematics.rotations import rotation, skew
-from .kinematics import Relative
+from ...kinematics.rotations import rotation
+from .kinematics import Relative, axis_rotations, rotations
 
 __all__ = ["Fixed", "Revolute", "Free", "Spring"]
 
 _Z3 = np.zeros(3)
+_Z = np.array([0.0, 0.0, 1.0])
 
 
-def _turn_z(theta):
-    c, s = math.cos(theta), math.sin(theta)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+def _still(R, p, batch):
+    """A :class:`Relative` at rest: ``batch`` copies of the rotation ``R`` and the point ``p``."""
+    zero = np.zeros((batch, 3))
+    return Relative(np.broadcast_to(R, (batch, 3, 3)), np.broadcast_to(p, (batch, 3)), zero, zero, zero, zero)
 
 
 def attachment_relative(att, q, v, a):
     """The :class:`Relative` of the attachment frame on its parent, with the parent's coordinates
-    ``q, v, a`` (empty for a rigid parent or the ground)."""
+    ``q, v, a`` ((B, n): the columns of ``att`` only; no columns for a rigid parent or the ground)."""
     if att.N.shape[1] == 0:
-        return Relative(np.eye(3), att.x0, _Z3, _Z3, _Z3, _Z3)
+        return _still(np.eye(3), att.x0, q.shape[0])
     Gz = att.G[2]
-    return Relative(_turn_z(Gz @ q), att.x0 + att.N @ q, att.N @ v, att.N @ a,
-                    np.array([0.0, 0.0, Gz @ v]), np.array([0.0, 0.0, Gz @ a]), att.N, att.G)
+    return Relative(axis_rotations(_Z, q @ Gz), att.x0 + q @ att.N.T, v @ att.N.T, a @ att.N.T,
+                    np.outer(v @ Gz, _Z), np.outer(a @ Gz, _Z), att.N, att.G)
 
 
 class Fixed:
@@ -58,7 +59,7 @@ class Fixed:
         self.orientation = np.asarray(orientation, dtype=float)
 
     def relative(self, t, q, v, a):
-        return Relative(self.orientation, _Z3, _Z3, _Z3, _Z3, _Z3)
+        return _still(self.orientation, _Z3, q.shape[0])
 
     def generalized_force(self, t, q, v):
         return np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0))
@@ -103,14 +104,15 @@ class Revolute:
 
     def _angles(self, t, q, v, a):
         if self.law is not None:
-            return self.law.angle(t), self.law.rate(t), self.law.acceleration(t)
-        return q[0], v[0], a[0]
+            return (np.full(len(q), x) for x in (self.law.angle(t), self.law.rate(t), self.law.acceleration(t)))
+        return q[:, 0], v[:, 0], a[:, 0]
 
     def relative(self, t, q, v, a):
         theta, rate, acc = self._angles(t, q, v, a)
-        R = axis_rotation(self.axis, theta) @ self.orientation
+        R = axis_rotations(self.axis, theta) @ self.orientation
         D = None if self.law is not None else self.axis[:, None]
-        return Relative(R, _Z3, _Z3, _Z3, self.axis * rate, self.axis * acc, None, D)
+        zero = np.zeros((len(theta), 3))
+        return Relative(R, zero, zero, zero, np.outer(rate, self.axis), np.outer(acc, self.axis), None, D)
 
     def generalized_force(self, t, q, v):
         """``(r, dr/dq, dr/dv)`` of the drive on ``theta``'s row: ``-tau``."""
@@ -130,9 +132,9 @@ class Revolute:
     def history(self, t, q, v):
         """``angle (rad), rate (rad/s), drive torque (N m; nan when prescribed: the reaction is not
         computed)``."""
-        theta, rate, _ = self._angles(t, q, v, (0.0,))
         if self.law is not None:
-            return [theta, rate, math.nan]
+            return [self.law.angle(t), self.law.rate(t), math.nan]
+        theta, rate = q[0], v[0]
         tau = self.torque(t, q[0], v[0])[0] if self.torque is not None else 0.0
         return [theta, rate, tau]
 
@@ -174,11 +176,13 @@ class Free:
         self.angular_velocity = np.asarray(angular_velocity, dtype=float)
         self.columns = tuple(f"{name}.{c}" for c in ("x", "y", "z", "wx", "wy", "wz"))
 
+    _Dp = np.hstack([np.eye(3), np.zeros((3, 3))])
+
     def relative(self, t, q, v, a):
-        R = self.reference @ rotation(q[3:])
-        Dp = np.hstack([np.eye(3), np.zeros((3, 3))])
-        Dw = np.hstack([np.zeros((3, 3)), R])
-        return Relative(R, q[:3], v[:3], a[:3], R @ v[3:], R @ a[3:], Dp, Dw)
+        R = self.reference @ rotations(q[:, 3:])
+        Dw = np.concatenate([np.zeros((len(q), 3, 3)), R], axis=2)
+        return Relative(R, q[:, :3], v[:, :3], a[:, :3], np.einsum("bij,bj->bi", R, v[:, 3:]),
+                        np.einsum("bij,bj->bi", R, a[:, 3:]), self._Dp, Dw)
 
     def generalized_force(self, t, q, v):
         return np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6))

@@ -15,6 +15,9 @@ velocity ``w`` and its rate in the parent frame (parent components), and the par
     omega_c' = R^T (omega_p' + w' + omega_p x w)
     a0_c = R^T (a0_p + omega_p' x p + omega_p x (omega_p x p) + 2 omega_p x p' + p'')
     P_c = [R^T (P_v - p~ P_w + Dp); R^T (P_w + Dw)].
+
+Every array carries a leading batch axis of ``B`` states: the system composes its tree once for the
+state and all the perturbed states its tangent differences (:mod:`flexdyn.models.system.model`).
 """
 
 from typing import NamedTuple
@@ -22,63 +25,103 @@ from typing import NamedTuple
 import numpy as np
 
 from ...kinematics.motion import FrameState
-from ...kinematics.rotations import skew
 
-__all__ = ["Pose", "Relative", "compose", "ground_pose"]
+__all__ = ["Pose", "Relative", "compose", "ground_pose", "cross", "skews", "rotations", "axis_rotations"]
 
 
 class Pose(NamedTuple):
-    A: np.ndarray
-    r: np.ndarray
+    A: np.ndarray  # (B, 3, 3)
+    r: np.ndarray  # (B, 3)
     rd: np.ndarray
     omega: np.ndarray
     alpha: np.ndarray
     a0: np.ndarray
-    P: np.ndarray
+    P: np.ndarray  # (B, 6, k)
 
-    def frame(self, t):
-        """The :class:`flexdyn.kinematics.motion.FrameState` a body is evaluated in."""
-        return FrameState(t, self.omega, self.alpha, self.A, self.a0, self.r, self.rd)
+    def frame(self, t, i=0):
+        """The :class:`flexdyn.kinematics.motion.FrameState` of state ``i`` that a body is evaluated in."""
+        return FrameState(t, self.omega[i], self.alpha[i], self.A[i], self.a0[i], self.r[i], self.rd[i])
 
     def state(self):
-        """``(omega, omega', a0)``: the 9 numbers of :class:`flexdyn.models.protocol.FrameRows`' frame state."""
-        return np.concatenate([self.omega, self.alpha, self.a0])
+        """``(omega, omega', a0)``, (B, 9): the frame state of :class:`flexdyn.models.protocol.FrameRows`."""
+        return np.concatenate([self.omega, self.alpha, self.a0], axis=1)
 
 
 class Relative(NamedTuple):
-    R: np.ndarray
-    p: np.ndarray
+    R: np.ndarray  # (B, 3, 3)
+    p: np.ndarray  # (B, 3)
     pd: np.ndarray
     pdd: np.ndarray
     w: np.ndarray
     wd: np.ndarray
-    Dp: object = None  # (3, k) or None: no speed
+    Dp: object = None  # (B, 3, k) or (3, k) or None: no speed
     Dw: object = None
 
 
-def ground_pose(frame, gravity, k):
-    """The ground's pose from the scene motion's frame state at ``t`` (no partial velocities)."""
+def cross(a, b):
+    """Row-wise ``a x b`` of (B, 3) arrays (``numpy.cross`` costs tens of microseconds a call)."""
+    a0, a1, a2, b0, b1, b2 = a[:, 0], a[:, 1], a[:, 2], b[:, 0], b[:, 1], b[:, 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=1)
+
+
+def skews(x):
+    """Stacked ``x~`` of the rows of ``x`` (B, 3) -> (B, 3, 3)."""
+    out = np.zeros((x.shape[0], 3, 3))
+    out[:, 0, 1], out[:, 0, 2], out[:, 1, 2] = -x[:, 2], x[:, 1], -x[:, 0]
+    out[:, 1, 0], out[:, 2, 0], out[:, 2, 1] = x[:, 2], -x[:, 1], x[:, 0]
+    return out
+
+
+def rotations(psi):
+    """``exp(psi~)`` of each row of ``psi`` (B, 3) (Rodrigues, as :func:`flexdyn.kinematics.rotations.rotation`)."""
+    phi2 = np.einsum("bi,bi->b", psi, psi)
+    phi = np.sqrt(phi2)
+    small = phi < 1e-8
+    safe = np.where(small, 1.0, phi)
+    a = np.where(small, 1.0, np.sin(safe) / safe)
+    b = np.where(small, 0.5, (1.0 - np.cos(safe)) / (safe * safe))
+    K = skews(psi)
+    return np.eye(3) + a[:, None, None] * K + b[:, None, None] * (K @ K)
+
+
+def axis_rotations(axis, angle):
+    """Rotations by ``angle`` (B,) about the unit ``axis`` (3,): ``I + sin [k~] + (1 - cos) [k~]^2``."""
+    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    return np.eye(3) + np.sin(angle)[:, None, None] * k + (1.0 - np.cos(angle))[:, None, None] * (k @ k)
+
+
+def ground_pose(frame, gravity, batch, k):
+    """The ground's pose from the scene motion's frame state (no partial velocities), ``batch`` copies."""
     a0 = frame.base_acceleration - frame.attitude @ gravity
-    return Pose(frame.attitude, frame.origin, frame.origin_velocity, frame.omega, frame.omega_dot, a0,
-                np.zeros((6, k)))
+
+    def rows(x):
+        return np.broadcast_to(np.asarray(x, dtype=float), (batch, *np.shape(x)))
+
+    return Pose(rows(frame.attitude), rows(frame.origin), rows(frame.origin_velocity), rows(frame.omega),
+                rows(frame.omega_dot), rows(a0), np.zeros((batch, 6, k)))
 
 
 def compose(parent, rel, columns=None):
     """The child's :class:`Pose`; ``columns`` are the positions (in ``P``'s k columns) of the speeds
     that ``rel.Dp`` and ``rel.Dw`` are taken by."""
     R, p, wp = rel.R, rel.p, parent.omega
-    Rt = R.T
-    omega = Rt @ (wp + rel.w)
-    alpha = Rt @ (parent.alpha + rel.wd + np.cross(wp, rel.w))
-    a0 = Rt @ (parent.a0 + np.cross(parent.alpha, p) + np.cross(wp, np.cross(wp, p)) + 2.0 * np.cross(wp, rel.pd)
-               + rel.pdd)
-    Pv = parent.P[:3] - skew(p) @ parent.P[3:]
-    Pw = parent.P[3:].copy()
+    Rt = np.swapaxes(R, 1, 2)
+
+    def turn(x):
+        return np.einsum("bij,bj->bi", Rt, x)
+
+    omega = turn(wp + rel.w)
+    alpha = turn(parent.alpha + rel.wd + cross(wp, rel.w))
+    a0 = turn(parent.a0 + cross(parent.alpha, p) + cross(wp, cross(wp, p)) + 2.0 * cross(wp, rel.pd) + rel.pdd)
+    Pw = parent.P[:, 3:]
+    Pv = parent.P[:, :3] - skews(p) @ Pw
     if columns is not None and len(columns):
+        Pw = Pw.copy()
         if rel.Dp is not None:
-            Pv[:, columns] += rel.Dp
+            Pv[:, :, columns] += rel.Dp
         if rel.Dw is not None:
-            Pw[:, columns] += rel.Dw
-    At = parent.A.T
-    return Pose(Rt @ parent.A, parent.r + At @ p, parent.rd + At @ (rel.pd + np.cross(wp, p)), omega, alpha, a0,
-                np.vstack([Rt @ Pv, Rt @ Pw]))
+            Pw[:, :, columns] += rel.Dw
+    At = np.swapaxes(parent.A, 1, 2)
+    P = np.concatenate([Rt @ Pv, Rt @ Pw], axis=1)
+    return Pose(Rt @ parent.A, parent.r + np.einsum("bij,bj->bi", At, p),
+                parent.rd + np.einsum("bij,bj->bi", At, rel.pd + cross(wp, p)), omega, alpha, a0, P)

@@ -28,6 +28,10 @@ back end).
 import numpy as np
 import scipy.sparse as sp
 
+from ..protocol import Attachment
+from .joints import attachment_relative
+from .kinematics import compose, ground_pose
+
 __all__ = ["SystemModel", "STEP", "DENSE"]
 
 #: Central-difference step (m, rad) of the composition's derivatives by the coordinates.
@@ -76,19 +80,17 @@ class SystemModel:
         kin = set()
         for m in self.members:
             kin.update(range(m.joint_slice.start, m.joint_slice.stop))
-            if m.parent >= 0 and m.attachment.N.shape[1]:
-                used = np.flatnonzero(np.abs(m.attachment.N).sum(axis=0) + np.abs(m.attachment.G).sum(axis=0))
-                kin.update(self.members[m.parent].body_slice.start + used)
+            att, m.attach_index = m.attachment, np.zeros(0, dtype=int)
+            if m.parent >= 0 and att.N.shape[1]:
+                used = np.flatnonzero(np.abs(att.N).sum(axis=0) + np.abs(att.G).sum(axis=0))
+                m.attachment = Attachment(att.x0, att.N[:, used], att.G[:, used])
+                m.attach_index = self.members[m.parent].body_slice.start + used
+                kin.update(m.attach_index.tolist())
         self.kinematic = np.array(sorted(kin), dtype=int)
         where = {int(i): k for k, i in enumerate(self.kinematic)}
         for m in self.members:
             m.joint_columns = [where[i] for i in range(m.joint_slice.start, m.joint_slice.stop)]
-            m.attach_columns = None
-            if m.parent >= 0 and m.attachment.N.shape[1]:
-                first = self.members[m.parent].body_slice.start
-                m.attach_used = np.flatnonzero(np.abs(m.attachment.N).sum(axis=0)
-                                               + np.abs(m.attachment.G).sum(axis=0))
-                m.attach_columns = [where[first + i] for i in m.attach_used]
+            m.attach_columns = [where[int(i)] for i in m.attach_index]
         kinds, scales = [], []
         reach = max([m.body.size for m in self.members] + [1e-3])
         for m in self.members:
@@ -104,23 +106,17 @@ class SystemModel:
     # -- the tree -----------------------------------------------------------------------
 
     def poses(self, t, q, v, a):
-        """Each body's :class:`flexdyn.models.system.kinematics.Pose` (in :attr:`members` order)."""
-        from .joints import attachment_relative
-        from .kinematics import compose, ground_pose
-
-        ground = ground_pose(self.ground.frame(t), self.gravity, len(self.kinematic))
+        """Each body's :class:`flexdyn.models.system.kinematics.Pose` (in :attr:`members` order) at the
+        states ``q, v, a``: (n,) arrays, or (B, n) for a batch."""
+        q, v, a = np.atleast_2d(q), np.atleast_2d(v), np.atleast_2d(a)
+        ground = ground_pose(self.ground.frame(t), self.gravity, len(q), len(self.kinematic))
         out = []
         for m in self.members:
             parent = ground if m.parent < 0 else out[m.parent]
-            if m.parent >= 0 and m.attach_columns is not None:
-                ps = self.members[m.parent].body_slice
-                rel = attachment_relative(m.attachment, q[ps], v[ps], a[ps])
-                rel = rel._replace(Dp=rel.Dp[:, m.attach_used], Dw=rel.Dw[:, m.attach_used])
-                parent = compose(parent, rel, m.attach_columns)
-            else:
-                parent = compose(parent, attachment_relative(m.attachment, (), (), ()))
+            i = m.attach_index
+            parent = compose(parent, attachment_relative(m.attachment, q[:, i], v[:, i], a[:, i]), m.attach_columns)
             js = m.joint_slice
-            out.append(compose(parent, m.joint.relative(t, q[js], v[js], a[js]), m.joint_columns))
+            out.append(compose(parent, m.joint.relative(t, q[:, js], v[:, js], a[:, js]), m.joint_columns))
         return out
 
     # -- the model interface ------------------------------------------------------------
@@ -131,60 +127,48 @@ class SystemModel:
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual (Eq. 51 on the generalized speeds) and the bordered combined tangent."""
         q, v, a = (np.asarray(x, dtype=float) for x in (q, v, a))
-        poses = self.poses(t, q, v, a)
-        K = self.kinematic
+        K, nk = self.kinematic, len(self.kinematic)
+        if tangent:  # the state, then per kinematic coordinate q +- h and (v, a) +- (cv, ca)
+            eye = np.zeros((nk, self.ndof))
+            eye[np.arange(nk), K] = 1.0
+            Q, V, A = (np.repeat(x[None], 1 + 4 * nk, axis=0) for x in (q, v, a))
+            Q[1:1 + nk] += STEP * eye
+            Q[1 + nk:1 + 2 * nk] -= STEP * eye
+            V[1 + 2 * nk:1 + 3 * nk] += cv * eye
+            V[1 + 3 * nk:] -= cv * eye
+            A[1 + 2 * nk:1 + 3 * nk] += ca * eye
+            A[1 + 3 * nk:] -= ca * eye
+            poses = self.poses(t, Q, V, A)
+        else:
+            poses = self.poses(t, q, v, a)
         r = np.zeros(self.ndof)
         rows = [m.body.frame_rows(p.frame(t), q[m.body_slice], v[m.body_slice], a[m.body_slice], cq, cv, ca,
                                   tangent) for m, p in zip(self.members, poses)]
         for m, p, fr in zip(self.members, poses, rows):
             r[m.body_slice] += fr.r
-            r[K] += p.P.T @ fr.wrench
+            r[K] += p.P[0].T @ fr.wrench
             js = m.joint_slice
             r[js] += m.joint.generalized_force(t, q[js], v[js])[0]
         if not tangent:
             return r, None
-        Ds, DP = self._frame_derivatives(t, q, v, a, cq, cv, ca, poses)
-        nk = len(K)
         border = np.zeros((nk, nk))
         blocks, row_border, col_border = [], [], []
-        for b, (m, p, fr) in enumerate(zip(self.members, poses, rows)):
+        for m, p, fr in zip(self.members, poses, rows):
+            s = p.state()
+            Ds = (cq * (s[1:1 + nk] - s[1 + nk:1 + 2 * nk]) / (2.0 * STEP)
+                  + 0.5 * (s[1 + 2 * nk:1 + 3 * nk] - s[1 + 3 * nk:])).T  # (9, k): exact in v, a (degree 2)
+            dPW = cq * np.einsum("kic,i->ck", p.P[1:1 + nk] - p.P[1 + nk:1 + 2 * nk], fr.wrench) / (2.0 * STEP)
+            P = p.P[0]
             blocks.append((m.body_slice, fr.J))
             if m.body.ndof:
-                row_border.append((m.body_slice, fr.r_frame @ Ds[b]))
-                col_border.append((m.body_slice, p.P.T @ fr.wrench_J))
-            border += p.P.T @ fr.wrench_frame @ Ds[b] + np.einsum("ikj,i->kj", DP[b], fr.wrench)
+                row_border.append((m.body_slice, fr.r_frame @ Ds))
+                col_border.append((m.body_slice, P.T @ fr.wrench_J))
+            border += P.T @ fr.wrench_frame @ Ds + dPW
             js = m.joint_slice
             if m.joint.ndof:
                 _, dq, dv = m.joint.generalized_force(t, q[js], v[js])
                 border[np.ix_(m.joint_columns, m.joint_columns)] += cq * dq + cv * dv
         return r, self._assemble(blocks, row_border, col_border, border)
-
-    def _frame_derivatives(self, t, q, v, a, cq, cv, ca, poses):
-        """Per body, ``Ds`` (9 x k): the combined derivative of its frame state by the kinematic
-        coordinates, and ``DP`` (6 x k x k): ``cq dP/dq_k`` (``P`` depends on the coordinates only)."""
-        nb, nk = len(self.members), len(self.kinematic)
-        Ds = [np.zeros((9, nk)) for _ in range(nb)]
-        DP = [np.zeros((6, nk, nk)) for _ in range(nb)]
-        h = STEP
-        for k, i in enumerate(self.kinematic):
-            if cq:
-                qp, qm = q.copy(), q.copy()
-                qp[i] += h
-                qm[i] -= h
-                plus, minus = self.poses(t, qp, v, a), self.poses(t, qm, v, a)
-                for b in range(nb):
-                    Ds[b][:, k] += cq * (plus[b].state() - minus[b].state()) / (2.0 * h)
-                    DP[b][:, :, k] = cq * (plus[b].P - minus[b].P) / (2.0 * h)
-            if cv or ca:
-                vp, vm, ap, am = v.copy(), v.copy(), a.copy(), a.copy()
-                vp[i] += cv
-                vm[i] -= cv
-                ap[i] += ca
-                am[i] -= ca
-                plus, minus = self.poses(t, q, vp, ap), self.poses(t, q, vm, am)
-                for b in range(nb):
-                    Ds[b][:, k] += 0.5 * (plus[b].state() - minus[b].state())
-        return Ds, DP
 
     def _assemble(self, blocks, row_border, col_border, border):
         K = self.kinematic
