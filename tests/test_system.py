@@ -38,7 +38,7 @@ END = 6.0
 
 def point(x):
     """An attachment on the ground or a rigid parent."""
-    return Attachment(np.asarray(x, dtype=float), np.zeros((3, 0)), np.zeros((3, 0)))
+    return Attachment(np.asarray(x, dtype=float), np.zeros((3, 0)), np.zeros((3, 0)), np.zeros((3, 0)))
 
 
 def body_beam(scene, *overrides):
@@ -173,3 +173,49 @@ def test_free_floating_system_keeps_its_momentum():
     assert max(drifts[1]) < 2.5e-4
     for coarse, fine in zip(*drifts):
         assert coarse / fine == pytest.approx(4.0, rel=0.15)
+
+
+def split_gap(spinup_time, end=4.0, step=0.01):
+    """Example 1 with the spin-up time given, 0-``end``: the largest gap between the tip's lateral deflection
+    (hub frame) of the 10 m beam (8 elements) and of the same beam split in two 5 m bodies (4 elements
+    each, the second fixed at the first one's deformed tip); the unsplit beam's largest deflection and
+    its discretization error (8 against 16 elements)."""
+    scene = load_scene(EX1, ["beam.basis='fe'", f"motion.spinup_time={spinup_time}"])
+    motion = build_motion(scene)
+
+    def unsplit(elements):
+        beam = BeamModel.from_scene(scene.replace(f"beam.elements={elements}"), motion)
+        return np.array(run(beam, end, step, lambda t, q, v: beam.probe(q)[0, :2]))
+
+    half = ["body.length=5.0", "probes.tip.s=5.0", "beam.elements=4"]
+    first, second = body_beam(scene, *half), body_beam(scene, *half)
+    tip = first.attachment({"boundary": "tip"})
+    system = SystemModel([("inner", first, Fixed(np.eye(3)), -1, point([0, 0, 0])),
+                          ("outer", second, Fixed(np.eye(3)), 0, tip)], motion)
+    inner, outer = system.members[0].body_slice, system.members[1].body_slice
+
+    def split_tip(t, q, v):
+        q1, q2 = q[inner], q[outer]
+        theta = np.arctan2(tip.G[2] @ q1, 1.0 + tip.S[0] @ q1)
+        turn = np.array([[np.cos(theta), -np.sin(theta)], [np.sin(theta), np.cos(theta)]])
+        position = (tip.x0 + tip.N @ q1)[:2] + turn @ (np.array([5.0, 0.0]) + second.probe(q2)[0, :2])
+        return position - np.array([10.0, 0.0])
+
+    coarse, fine = unsplit(8), unsplit(16)
+    split = np.array(run(system, end, step, split_tip))
+    return (np.abs(split - coarse)[:, 1].max(), np.abs(coarse[:, 1]).max(), np.abs(fine - coarse)[:, 1].max())
+
+
+@pytest.mark.slow
+def test_beam_split_at_its_deformed_tip_is_the_unsplit_beam():
+    """Example 1 (spin-up), 0-4 s, the beam split at mid-span (the attachment to a deformed point).
+
+    The planar beam's strains are exact for rigid rotations but its curvature ``v_b''`` is linear, so two
+    beams joined at a section turned by ``theta`` differ from one beam by ``O(theta^2)`` relative: the
+    gap of the tip deflection ``delta`` falls as ``delta^3``.  Measured: gap 7.28e-5 m at delta = 0.343 m
+    (spin-up time 15 s), 2.34e-7 m at 0.0513 m (30 s): exponent 3.02; the unsplit beam's discretization
+    error 1.1e-7 and 1.2e-8 m.  A joint at the undeformed point, or a section turned by ``v_b'`` instead
+    of ``atan2(v_b', 1 + u')``, leaves gaps of order delta (measured 2.4e-4 m for the latter)."""
+    (gap1, delta1, _), (gap2, delta2, _) = [split_gap(T) for T in (15.0, 30.0)]
+    assert gap1 < 2.5e-4 * delta1
+    assert np.log(gap1 / gap2) / np.log(delta1 / delta2) == pytest.approx(3.0, abs=0.1)

@@ -205,12 +205,14 @@ class FrameRows(NamedTuple):
 
 class Attachment(NamedTuple):
     """Where a joint sits on a body (:meth:`Body.attachment`): the point ``x0 + N q`` (m, body
-    components) and its section's rotation vector ``G q`` (rad, body components, about a fixed axis:
-    ``G``'s rows other than that axis' are zero), both linear in the body's coordinates."""
+    components) and its section's rotation about ``z``, the angle ``atan2(G_z q, 1 + S_x q)`` of the
+    deformed section's direction ``(1 + S_x q, G_z q)`` (rad; rows of ``G`` and ``S`` other than these
+    zero: attachments turn about ``z`` only).  ``N``, ``G``, ``S``: (3, n)."""
 
     x0: np.ndarray
     N: np.ndarray
     G: np.ndarray
+    S: np.ndarray
 
 
 @runtime_checkable

@@ -352,7 +352,7 @@ class RigidPart:
             if np.any(x < low - slack) or np.any(x > high + slack):
                 raise SceneError(f"the point {x.tolist()} lies outside the body (its box {low.tolist()} to "
                                  f"{high.tolist()} m)", source=source, key=key)
-        return Attachment(x, np.zeros((3, 0)), np.zeros((3, 0)))
+        return Attachment(x, np.zeros((3, 0)), np.zeros((3, 0)), np.zeros((3, 0)))
 
     def initial_state(self, shape="none", amplitude=0.0, t=0.0):
         return np.zeros(0), np.zeros(0)

@@ -368,9 +368,10 @@ class BeamModel(DisplacementCoordinates):
         N = np.zeros((3, self.ndof))
         N[0] = self._field_at("u", point)[0]
         N[1] = (self._field_at("vb", point) + self._field_at("vs", point))[0]
-        G = np.zeros((3, self.ndof))
+        G, S = np.zeros((3, self.ndof)), np.zeros((3, self.ndof))
         G[2] = self._field_at("vb", point, 1)[0]
-        return Attachment(np.array([x0 + s, 0.0, 0.0]), N, G)
+        S[0] = self._field_at("u", point, 1)[0]
+        return Attachment(np.array([x0 + s, 0.0, 0.0]), N, G, S)
 
     def _prescribed(self, t):
         """``(w, wd, load)`` of the prescribed motion at ``t``: the rate about ``+z`` (rad/s), its rate

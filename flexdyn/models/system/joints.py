@@ -40,12 +40,23 @@ def _still(R, p, batch):
 
 def attachment_relative(att, q, v, a):
     """The :class:`Relative` of the attachment frame on its parent, with the parent's coordinates
-    ``q, v, a`` ((B, n): the columns of ``att`` only; no columns for a rigid parent or the ground)."""
+    ``q, v, a`` ((B, n): the columns of ``att`` only; none for a rigid parent or the ground).
+
+    The section turns by ``theta = atan2(b, c)``, ``b = G_z q``, ``c = 1 + S_x q``: with ``d = b^2 + c^2``,
+    ``theta' = (c b' - b c') / d`` and ``theta'' = (c b'' - b c'') / d - (c b' - b c') 2 (b b' + c c') / d^2``.
+    """
     if att.N.shape[1] == 0:
         return _still(np.eye(3), att.x0, q.shape[0])
-    Gz = att.G[2]
-    return Relative(axis_rotations(_Z, q @ Gz), att.x0 + q @ att.N.T, v @ att.N.T, a @ att.N.T,
-                    np.outer(v @ Gz, _Z), np.outer(a @ Gz, _Z), att.N, att.G)
+    G, S = att.G[2], att.S[0]
+    b, c = q @ G, 1.0 + q @ S
+    bd, cd, bdd, cdd = v @ G, v @ S, a @ G, a @ S
+    d = b * b + c * c
+    rate = (c * bd - b * cd) / d
+    acc = (c * bdd - b * cdd) / d - rate * 2.0 * (b * bd + c * cd) / d
+    Dw = np.zeros((len(q), 3, len(G)))
+    Dw[:, 2] = (c[:, None] * G - b[:, None] * S) / d[:, None]
+    return Relative(axis_rotations(_Z, np.arctan2(b, c)), att.x0 + q @ att.N.T, v @ att.N.T, a @ att.N.T,
+                    np.outer(rate, _Z), np.outer(acc, _Z), att.N, Dw)
 
 
 class Fixed:

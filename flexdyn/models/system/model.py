@@ -82,8 +82,8 @@ class SystemModel:
             kin.update(range(m.joint_slice.start, m.joint_slice.stop))
             att, m.attach_index = m.attachment, np.zeros(0, dtype=int)
             if m.parent >= 0 and att.N.shape[1]:
-                used = np.flatnonzero(np.abs(att.N).sum(axis=0) + np.abs(att.G).sum(axis=0))
-                m.attachment = Attachment(att.x0, att.N[:, used], att.G[:, used])
+                used = np.flatnonzero(np.abs(att.N).sum(axis=0) + np.abs(att.G).sum(axis=0) + np.abs(att.S).sum(axis=0))
+                m.attachment = Attachment(att.x0, att.N[:, used], att.G[:, used], att.S[:, used])
                 m.attach_index = self.members[m.parent].body_slice.start + used
                 kin.update(m.attach_index.tolist())
         self.kinematic = np.array(sorted(kin), dtype=int)
