@@ -219,3 +219,68 @@ def test_beam_split_at_its_deformed_tip_is_the_unsplit_beam():
     (gap1, delta1, _), (gap2, delta2, _) = [split_gap(T) for T in (15.0, 30.0)]
     assert gap1 < 2.5e-4 * delta1
     assert np.log(gap1 / gap2) / np.log(delta1 / delta2) == pytest.approx(3.0, abs=0.1)
+
+
+def flip_times(t, w):
+    """Times (s) at which ``w`` changes sign, by linear interpolation."""
+    i = np.flatnonzero(np.sign(w[1:]) != np.sign(w[:-1]))
+    return t[i] - w[i] * (t[i + 1] - t[i]) / (w[i + 1] - w[i])
+
+
+@pytest.mark.slow
+def test_rigid_box_flip_on_a_free_joint_is_the_rigid_path():
+    """examples/rigid_box_flip.toml's box, free (not pinned), 0-14 s at h = 0.02: its mass, centre and
+    inertia dyadic as a rigid part on a free joint to the ground; omega_y (body) changes sign at the same
+    times as on the rigid path (RigidBody, Eq. 59): 4.0679 and 12.2036 s on both, omega_y equal to
+    9.4e-12 rad/s over the run."""
+    from flexdyn.models.rigid import RigidBody
+
+    scene = load_scene(ROOT / "examples" / "rigid_box_flip.toml", ["rigid.pinned=false"])
+    rigid = RigidBody.from_scene(scene, build_motion(scene))
+    part = RigidPart(rigid.mass, rigid.inertia, rigid.center)
+    joint = Free(np.eye(3), "box", angular_velocity=scene.rigid.angular_velocity)
+    system = SystemModel([("box", part, joint, -1, point([0, 0, 0]))], motions.NoMotion())
+    end, step = 14.0, 0.02
+    a = np.array(run(rigid, end, step, lambda t, q, v: (t, v[4])))
+    b = np.array(run(system, end, step, lambda t, q, v: (t, system.poses(t, q, v, np.zeros_like(q))[0].omega[0, 1])))
+    flips_a, flips_b = flip_times(*a.T), flip_times(*b.T)
+    assert len(flips_a) == 2
+    assert np.abs(flips_a - flips_b).max() < 1e-9
+    assert np.abs(a[:, 1] - b[:, 1]).max() < 1e-10
+
+
+def test_tangent_against_differences_of_the_residual():
+    """A tree with every joint kind on a spinning, accelerating, translating ground under gravity: a hub on a
+    spring revolute joint, a beam fixed to it turned by 0.4 rad, a second beam on a revolute joint at the
+    first one's tip, a rigid part on a free joint at a point of the second beam.  The tangent's v and a
+    parts against central differences of unit step (exact: the residual is quadratic in v and a; measured
+    4e-9 of each column's largest entry), the q part against Richardson differences of step 1e-4 (measured
+    1e-5, the differences' round-off on rows of 5e7 N)."""
+    scene = load_scene(EX1, ["beam.basis='fe'", "beam.elements=3", "body.length=5.0", "probes.tip.s=5.0"])
+    first, second = body_beam(scene), body_beam(scene)
+    ground = motions.SpinUp(2.0, 5.0).with_base(ConstantAcceleration([0.3, -0.2, 0.1]))
+    hub = RigidPart(3.0, np.array([[5.0, 0.1, 0.2], [0.1, 4.0, 0.3], [0.2, 0.3, 10.0]]), center=[0.1, 0.2, -0.05])
+    box = RigidPart(2.0, np.diag([1.0, 2.0, 3.0]), center=[0.3, 0, 0.1])
+    members = [("hub", hub, Revolute([0, 0, 1], np.eye(3), "spin", torque=Spring(100.0, 5.0, 0.1)), -1,
+                point([0.5, 0.2, 0])),
+               ("arm1", first, Fixed(motions.axis_rotation([0, 0, 1], 0.4)), 0, point([0.3, 0, 0])),
+               ("arm2", second, Revolute([0, 0, 1], np.eye(3), "elbow", torque=Spring(1e3, 1.0, 0.0)), 1,
+                first.attachment({"boundary": "tip"})),
+               ("box", box, Free(motions.axis_rotation([1, 1, 0] / np.sqrt(2), 0.3), "box"), 2,
+                second.attachment([2.5, 0, 0]))]
+    system = SystemModel(members, ground, gravity=[0, -9.81, -1.0])
+    n = system.ndof
+    q, v, a = np.random.default_rng(1).normal(size=(3, n)) * 0.1
+    t = 1.3
+    for c, h, bound in (((1, 0, 0), 1e-4, 5e-5), ((0, 1, 0), 1.0, 2e-8), ((0, 0, 1), 1.0, 2e-8)):
+        J = system.evaluate(t, q, v, a, *c)[1]
+        D = np.zeros((n, n))
+        for i in range(n):
+            e = np.zeros(n)
+            e[i] = h
+
+            def f(s):
+                return system.residual(t, q + s * c[0] * e, v + s * c[1] * e, a + s * c[2] * e)
+
+            D[:, i] = (8 * (f(0.5) - f(-0.5)) - (f(1) - f(-1))) / (6 * h) if c[0] else (f(1) - f(-1)) / (2 * h)
+        assert np.all(np.abs(J - D).max(axis=0) <= bound * np.abs(D).max(axis=0) + 1e-12)
