@@ -46,9 +46,10 @@ def _parser():
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     run = commands.add_parser("run", help="simulate a scene and write its history, summary and plot")
     run.add_argument("scene", type=Path, help="scene file (TOML)")
-    run.add_argument("--model", choices=("beam", "solid", "reduced", "rigid"), default="beam",
+    run.add_argument("--model", choices=("beam", "solid", "reduced", "rigid"), default=None,
                      help="which path (default: beam); reduced: the solid on a few modes ([reduced]); "
-                          "rigid: the scene's body as a rigid body (Eq. 59)")
+                          "rigid: the scene's body as a rigid body (Eq. 59); none for a scene of several "
+                          "bodies ([[bodies]], each names its model)")
     run.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>)")
     run.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                      help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
@@ -175,6 +176,7 @@ def _run(args):
     from .analysis.simulate import run
 
     scene = _scene(args)
+    args.model = _run_model(scene, args.model)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}"
     progress = False if args.quiet else None
     result, code = _guarded(lambda: run(scene, model=args.model, out=out, vtk=args.vtk or None,
@@ -182,6 +184,18 @@ def _run(args):
     if result is not None and not args.quiet:
         _report(result)
     return code
+
+
+def _run_model(scene, model):
+    """The run's path: ``model`` (default beam), or ``"system"`` for a scene of several bodies."""
+    from .scene.system import SystemScene
+
+    if not isinstance(scene, SystemScene):
+        return model or "beam"
+    if model is not None:
+        raise SceneError(f"a scene of several bodies names each body's model ([[bodies]] model); drop --model {model}",
+                         source=scene.source, key="--model")
+    return "system"
 
 
 def _modes(args):

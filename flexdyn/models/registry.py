@@ -20,7 +20,12 @@ MODELS = ("beam", "solid", "reduced")
 
 
 def model_class(scene, model):
-    """The class of the chosen path (imported here, so that run timings exclude imports)."""
+    """The class of the chosen path (imported here, so that run timings exclude imports); ``"system"``
+    for a scene of several bodies (:class:`~flexdyn.models.system.SystemModel`)."""
+    if model == "system":
+        from .system import SystemModel
+
+        return SystemModel
     if model == "beam" and scene.hub.torque != "prescribed":
         if scene.hub.free:
             from .free_beam import FreeBeamModel

@@ -657,7 +657,12 @@ def load_scene(path, overrides=(), *, needs_time=True, **keywords) -> Scene:
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
         raise SceneError(f"invalid TOML: {error}", source=source) from None
     pairs = _override_pairs(overrides, keywords, source)
-    return _build(data, pairs, source, os.path.dirname(os.path.abspath(path)), needs_time)
+    base_dir = os.path.dirname(os.path.abspath(path))
+    from .system import is_system, load_system  # a scene of several bodies: flexdyn.scene.system
+
+    if is_system(data):
+        return load_system(data, source, base_dir, pairs, needs_time, _build, load_scene)
+    return _build(data, pairs, source, base_dir, needs_time)
 
 
 def scene_from_dict(data: dict, source="<dict>", base_dir=".", overrides=()) -> Scene:

@@ -111,7 +111,7 @@ class Revolute:
         self.law, self.torque, self.angle0, self.rate0 = law, torque, float(angle), float(rate)
         self.ndof = 0 if law is not None else 1
         self.coordinate_kinds = ("angle",) * self.ndof
-        self.columns = (f"{name}.angle", f"{name}.rate", f"{name}.torque")
+        self.columns = (f"{name}.angle", f"{name}.rate") + ((f"{name}.torque",) if law is None else ())
 
     def _angles(self, t, q, v, a):
         if self.law is not None:
@@ -141,10 +141,10 @@ class Revolute:
         return q
 
     def history(self, t, q, v):
-        """``angle (rad), rate (rad/s), drive torque (N m; nan when prescribed: the reaction is not
-        computed)``."""
+        """``angle (rad), rate (rad/s), drive torque (N m)``; a prescribed angle's reaction torque is not
+        computed (no column)."""
         if self.law is not None:
-            return [self.law.angle(t), self.law.rate(t), math.nan]
+            return [self.law.angle(t), self.law.rate(t)]
         theta, rate = q[0], v[0]
         tau = self.torque(t, q[0], v[0])[0] if self.torque is not None else 0.0
         return [theta, rate, tau]

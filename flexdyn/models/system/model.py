@@ -103,6 +103,14 @@ class SystemModel:
         self.size = reach
         self.rigid_columns = tuple(c for m in self.members for c in m.joint.columns)
 
+    @classmethod
+    def from_scene(cls, scene, motion):
+        """The system of a :class:`flexdyn.scene.system.SystemScene`, the ground moving by ``motion``
+        (:func:`flexdyn.models.system.build.build_system`)."""
+        from .build import build_system
+
+        return build_system(scene, motion)
+
     # -- the tree -----------------------------------------------------------------------
 
     def poses(self, t, q, v, a):
