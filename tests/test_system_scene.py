@@ -1,0 +1,145 @@
+"""Scenes of several bodies ([[bodies]], [[joints]]): flexdyn run on a system scene, and each bad input an
+exit 2 naming the key (issue 21)."""
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from flexdyn.cli import main
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EX1 = (EXAMPLES / "weng1992_ex1.toml").as_posix()
+
+ONE_BEAM = f"""
+[motion]
+kind = "spinup"
+omega = 6.0
+spinup_time = 15.0
+
+[time]
+end = 0.5
+step = 0.01
+
+[integrator]
+kind = "generalized-alpha"
+
+[[bodies]]
+name = "blade"
+model = "beam"
+scene = "{EX1}"
+
+[[joints]]
+name = "root"
+kind = "fixed"
+parent = "ground"
+child = "blade"
+"""
+
+
+def history(folder):
+    with open(folder / "history.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+def write(tmp_path, text, name="system.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+def test_one_body_system_scene_runs_as_the_single_body_scene(tmp_path):
+    """`flexdyn run SYSTEM.toml` (no --model) on Example 1's beam on a fixed joint to the spinning ground:
+    history.csv's blade.tip columns equal `flexdyn run weng1992_ex1.toml`'s tip to Newton's tolerance (the
+    single body runs on the compiled loop, the system on the Python loop, which iterate differently:
+    measured 1.6e-11 m on a tip deflection of 1.8e-3 m; on one loop the two are equal to the bit,
+    tests/test_system.py)."""
+    assert main(["run", write(tmp_path, ONE_BEAM), "--out", str(tmp_path / "system"), "--quiet"]) == 0
+    assert main(["run", EX1, "--out", str(tmp_path / "single"), "--quiet", "--set", "time.end=0.5", "--set", "time.step=0.01",
+                 "--set", "integrator.kind='generalized-alpha'"]) == 0
+    header, rows = history(tmp_path / "system")
+    single_header, single = history(tmp_path / "single")
+    assert header[:4] == ["t", "blade.tip.u", "blade.tip.v", "blade.tip.w"]
+    summary = json.loads((tmp_path / "system" / "summary.json").read_text())
+    assert summary["status"] == "ok" and summary["model"] == "system" and summary["dofs"] == 24
+    assert np.abs(single[:, 2]).max() > 1e-4
+    assert np.abs(rows[:, :4] - single[:, :4]).max() < 1e-10
+    assert any("[motion] is not read" in w for w in summary["warnings"])  # the body scene's own spin-up
+
+
+def test_flexible_arm_example_runs(tmp_path):
+    """examples/flexible_arm.toml, 0-1 s: both links' probes and the joints' angle laws (rigid.csv: the
+    shoulder's angle is the spin-up law's, Eq. 68 integrated: omega T_s / (2 pi)^2 ... at t = 1 s)."""
+    out = tmp_path / "arm"
+    assert main(["run", str(EXAMPLES / "flexible_arm.toml"), "--out", str(out), "--quiet", "--set", "time.end=1.0"]) == 0
+    header, rows = history(out)
+    assert header == ["t", "upper.tip.u", "upper.tip.v", "upper.tip.w", "fore.tip.u", "fore.tip.v", "fore.tip.w"]
+    with open(out / "rigid.csv", newline="") as f:
+        joints = list(csv.reader(f))
+    assert joints[0] == ["t", "shoulder.angle", "shoulder.rate", "elbow.angle", "elbow.rate"]
+    t, angle = float(joints[-1][0]), float(joints[-1][1])
+    Ts, w = 5.0, 1.0
+    c = Ts / (2 * np.pi)
+    assert angle == pytest.approx(w / Ts * (t * t / 2 + c * c * (np.cos(2 * np.pi * t / Ts) - 1.0)), rel=1e-12)
+    assert np.abs(rows[:, 5]).max() > 1e-4
+
+
+BAD = {
+    "unknown parent": ('parent = "ground"\nchild = "blade"', 'parent = "hub"\nchild = "blade"', "joints[0].parent"),
+    "unknown child": ('parent = "ground"\nchild = "blade"', 'parent = "ground"\nchild = "tower"', "joints[0].child"),
+    "drive on a fixed joint": ('kind = "fixed"', 'kind = "fixed"\ndrive = { kind = "spring", stiffness = 1.0 }',
+                               "joints[0].drive"),
+    "unknown drive": ('kind = "fixed"', 'kind = "revolute"\ndrive = { kind = "motor" }', "joints[0].drive.kind"),
+    "missing body scene": (f'scene = "{EX1}"', 'scene = "no_such_blade.toml"', "bodies[0].scene"),
+    "point off the ground's body": ('child = "blade"', 'child = "blade"\nat = { boundary = "tip" }', "joints[0].at"),
+    "a planar beam on a tilted axis": ('kind = "fixed"', 'kind = "revolute"\naxis = [1.0, 0.0, 0.0]',
+                                       "joints[0].orientation"),
+    "body-level table at the top": ("[time]", "[material]\ndensity = 1.0\n[time]", "material"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_bad_system_input_is_exit_2_naming_the_key(tmp_path, capsys, case):
+    old, new, key = BAD[case]
+    assert old in ONE_BEAM
+    assert main(["run", write(tmp_path, ONE_BEAM.replace(old, new, 1)), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert key in err and "system.toml" in err
+
+
+TWO_BODIES = ONE_BEAM + f"""
+[[bodies]]
+name = "outer"
+model = "beam"
+scene = "{EX1}"
+set = ["motion.kind='none'"]
+
+[[joints]]
+name = "second"
+kind = "fixed"
+parent = "blade"
+child = "outer"
+at = [5.0, 0.0, 0.0]
+"""
+
+
+@pytest.mark.parametrize("old, new, key, words", [
+    ('parent = "blade"\nchild = "outer"\nat = [5.0, 0.0, 0.0]', 'parent = "blade"\nchild = "outer"\nat = [12.0, 0.0, 0.0]',
+     "joints[1].at", "off the beam"),
+    ('parent = "blade"\nchild = "outer"', 'parent = "ground"\nchild = "blade"', "joints[1].child", "two parents"),
+    ('parent = "ground"\nchild = "blade"', 'parent = "outer"\nchild = "blade"', "joints[0].parent", "closes a loop"),
+])
+def test_bad_tree_is_exit_2_naming_the_joint(tmp_path, capsys, old, new, key, words):
+    text = TWO_BODIES.replace(old, new, 1)
+    assert text != TWO_BODIES
+    assert main(["run", write(tmp_path, text), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert key in err and words in err
+
+
+def test_system_scene_refuses_model_option(tmp_path, capsys):
+    assert main(["run", write(tmp_path, ONE_BEAM), "--model", "beam", "--quiet"]) == 2
+    assert "--model" in capsys.readouterr().err
