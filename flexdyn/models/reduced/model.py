@@ -122,11 +122,12 @@ class ReducedModel(VectorSpaceDefaults):
         return model
 
     @classmethod
-    def from_scene(cls, scene, motion):
-        """The reduced model of a scene's ``[reduced]`` table: a matching saved model, or built anew."""
+    def from_scene(cls, scene, motion, frame_terms=None):
+        """The reduced model of a scene's ``[reduced]`` table: a matching saved model, or built anew;
+        ``frame_terms`` as :meth:`SolidModel.from_scene`'s (a system's body names every one)."""
         from .store import reduced_from_scene
 
-        return reduced_from_scene(cls, scene, motion)
+        return reduced_from_scene(cls, scene, motion, frame_terms)
 
     # -- the model interface --------------------------------------------------------------
 
@@ -144,6 +145,79 @@ class ReducedModel(VectorSpaceDefaults):
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a given :class:`flexdyn.kinematics.motion.FrameState`."""
         return self.evaluate_factors(self.solid.factors_in(frame), q, v, a, cq, cv, ca, tangent)
+
+    def frame_rows(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """The reduced body in a system (:class:`flexdyn.models.protocol.FrameRows`), built with every frame
+        term and without gravity (the system folds it into ``frame.base_acceleration``).
+
+        With the first moment ``s = s0 + b q``, the inertia dyadic ``I = tr(P) 1 - P`` of
+        ``P = int rho rho rho^T = P0 + E(q) + E(q)^T + Q(q, q)``, ``E(x)_cd = int rho d_c(x) r0_d = h_cd . x``
+        and ``Q(x, y)_cd = int rho d_c(x) d_d(y) = x . G_cd y`` (the reduced operators), ``C = E(q')^T +
+        Q(q, q')`` and ``D = E(q'')^T + Q(q, q'')``, Eq. (51) on the frame's partial velocities is the free
+        solid's (:mod:`flexdyn.models.solid.free`):
+
+            F = m a0 + w' x s + w x (w x s) + 2 w x s' + s'' - F_load
+            M = s x a0 + I w' + w x I w + 2 (w tr C - C^T w) + eps : D - M_load(q).
+
+        Every term is of degree two at most in ``(q, q', q'', s)`` jointly, so its derivatives are central
+        differences of unit step, exact (as are those of the rows by ``s``).
+        """
+        from ..protocol import FrameRows
+
+        r, J = self.evaluate_in_frame(frame, q, v, a, cq, cv, ca, tangent)
+        s = np.concatenate([frame.omega, frame.omega_dot, frame.base_acceleration])
+        W = self._wrench(q, v, a, s)
+        if not tangent:
+            return FrameRows(r, None, W, None, None, None)
+        n, I9 = self.ndof, np.eye(9)
+        WJ = np.empty((6, n))
+        for j in range(n):
+            e = np.zeros(n)
+            e[j] = 1.0
+            WJ[:, j] = 0.5 * (self._wrench(q + cq * e, v + cv * e, a + ca * e, s)
+                              - self._wrench(q - cq * e, v - cv * e, a - ca * e, s))
+        Ws = np.column_stack([0.5 * (self._wrench(q, v, a, s + I9[k]) - self._wrench(q, v, a, s - I9[k]))
+                              for k in range(9)])
+        rs = np.column_stack([0.5 * (self._frame_part(q, v, s + I9[k]) - self._frame_part(q, v, s - I9[k]))
+                              for k in range(9)])
+        return FrameRows(r, J, W, WJ, rs, Ws)
+
+    def _frame_part(self, q, v, s):
+        """The rows' part that depends on the frame state ``s``: ``C v + D q + constant``."""
+        C, D, constant = self._frame_operators(self.solid.frame_factors(s[:3], s[3:6], s[6:]))
+        return C @ v + D @ q + constant
+
+    def _wrench(self, q, v, a, s):
+        if self._frame_constants is None:
+            solid = self.solid
+            fields, load = self.fields, solid.load
+            moments = np.cross(fields.transpose(2, 0, 1), load[None]).sum(axis=1)  # (N, 3): sum_n X_nj x f_n
+            self._frame_constants = (float(solid.m0.sum()), solid.m1.sum(axis=0), solid.m1.T @ solid.X,
+                                     load.sum(axis=0), np.cross(solid.X, load).sum(axis=0), moments.T)
+        m, s0, P0, F_load, M0, M1 = self._frame_constants
+        w, wd, e = s[:3], s[3:6], s[6:]
+
+        def E(x):
+            return self.h @ x
+
+        def Q(x, y):
+            return (self._G9 @ np.outer(x, y).ravel()).reshape(3, 3)
+
+        first = s0 + self.b @ q
+        P = P0 + E(q) + E(q).T + Q(q, q)
+        inertia = np.trace(P) * np.eye(3) - P
+        C, D = E(v).T + Q(q, v), E(a).T + Q(q, a)
+        F = m * e + np.cross(wd, first) + np.cross(w, np.cross(w, first)) + 2.0 * np.cross(w, self.b @ v) + self.b @ a
+        M = (np.cross(first, e) + inertia @ wd + np.cross(w, inertia @ w) + 2.0 * (w * np.trace(C) - C.T @ w)
+             + np.array([D[1, 2] - D[2, 1], D[2, 0] - D[0, 2], D[0, 1] - D[1, 0]]) - M0 - M1 @ q)
+        return np.concatenate([F - F_load, M])
+
+    _frame_constants = None
+
+    def attachment(self, at, source=None, key=None):
+        """No joint sits on a reduced body yet (its section's rotation is not formed): a scene error."""
+        raise SceneError("a joint on a reduced body is not available yet (the reduced body is a leaf of the tree)",
+                         source=source, key=key)
 
     def evaluate_factors(self, factors, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` with the solid's frame factors (:meth:`SolidModel.frame_factors`) given."""

@@ -101,11 +101,11 @@ def build_reduced(cls, scene, solid, warnings=()):
     return cls.build(solid, r.modes, r.derivatives, r.speed, warnings, r.quadrature)
 
 
-def reduced_from_scene(cls, scene, motion):
+def reduced_from_scene(cls, scene, motion, frame_terms=None):
     """The reduced model (of class ``cls``) of a scene: its saved file when it matches, else built (see
     the module docstring).  The class is passed in by :meth:`ReducedModel.from_scene`, so that this
-    module does not import the model's."""
-    solid = SolidModel.from_scene(scene, motion)
+    module does not import the model's; ``frame_terms`` as :meth:`SolidModel.from_scene`'s."""
+    solid = SolidModel.from_scene(scene, motion, frame_terms)
     explicit = bool(scene.reduced.file)
     path = Path(scene.reduced.file) if explicit else default_file(scene)
     if not path.is_file():

@@ -2,10 +2,11 @@
 
 Each body is built from its scene as the single-body path builds it, in a frame at rest that the
 system moves (every frame term on, gravity left to the system, which folds it into the frames'
-acceleration): ``beam`` (:class:`flexdyn.models.beam.BeamModel`) and ``rigid``
+acceleration): ``beam`` (:class:`flexdyn.models.beam.BeamModel`), ``reduced``
+(:class:`flexdyn.models.reduced.ReducedModel`, a leaf: no joint on it yet) and ``rigid``
 (:class:`flexdyn.models.rigid.RigidPart`, from ``mass``, ``center``, ``inertia`` or the mass
-properties of the body's solid mesh).  ``solid``, ``reduced`` and ``beam3d`` bodies are not built yet
-(exit 2 naming the body's model).  The planar beam turns about ``z`` only: every joint above a beam
+properties of the body's solid mesh).  ``solid`` and ``beam3d`` bodies are not built yet (exit 2
+naming the body's model).  The planar beam turns about ``z`` only: every joint above a beam
 turns about ``z`` (a fixed joint's orientation, a revolute joint's axis), no free joint is above it,
 the ground turns about ``z`` and gravity lies in the plane.
 """
@@ -24,7 +25,7 @@ from .model import SystemModel
 
 __all__ = ["build_system"]
 
-_BUILT = ("beam", "rigid")
+_BUILT = ("beam", "rigid", "reduced")
 
 
 def _orientation(turns):
@@ -65,6 +66,8 @@ def _body(spec, source):
                              source=source, key=f"{key}.scene")
     if spec.model == "beam":
         return _from_scene(lambda: _beam(scene), spec, source), warnings
+    if spec.model == "reduced":
+        return _from_scene(lambda: _reduced(scene), spec, source), warnings
     if spec.mass is not None:
         inertia = np.asarray(spec.inertia, dtype=float)
         return RigidPart(spec.mass, np.diag(inertia) if inertia.ndim == 1 else inertia, spec.center), warnings
@@ -85,6 +88,12 @@ def _beam(scene):
     from ..beam import BeamModel
 
     return BeamModel.from_scene(scene, motions.NoMotion(), frame_terms=FRAME_TERMS)
+
+
+def _reduced(scene):
+    from ..reduced import ReducedModel
+
+    return ReducedModel.from_scene(scene, motions.NoMotion(), frame_terms=FRAME_TERMS)
 
 
 def _from_scene(make, spec, source):
