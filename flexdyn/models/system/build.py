@@ -1,4 +1,4 @@
-"""The :class:`flexdyn.models.system.SystemModel` of a system scene (:class:`flexdyn.scene.system.SystemScene`).
+"""The bodies and joints of a system scene (:class:`flexdyn.scene.system.SystemScene`).
 
 Each body is built from its scene as the single-body path builds it, in a frame at rest that the
 system moves (every frame term on, gravity left to the system, which folds it into the frames'
@@ -11,6 +11,7 @@ turns about ``z`` (a fixed joint's orientation, a revolute joint's axis), no fre
 the ground turns about ``z`` and gravity lies in the plane.
 """
 
+import json
 import os
 
 import numpy as np
@@ -21,9 +22,8 @@ from ..protocol import FRAME_TERMS, Attachment
 from ..rigid import RigidPart
 from ..torque import TorqueLaw
 from .joints import Fixed, Free, Revolute, Spring
-from .model import SystemModel
 
-__all__ = ["build_system"]
+__all__ = ["system_members"]
 
 _BUILT = ("beam", "rigid", "reduced")
 
@@ -142,12 +142,19 @@ def _joint(spec, scene):
     return Revolute(axis, R, spec.name, torque=torque, angle=initial.get("angle", 0.0), rate=initial.get("rate", 0.0))
 
 
-def build_system(scene, motion):
-    """The :class:`SystemModel` of a :class:`flexdyn.scene.system.SystemScene`; ``motion`` is the ground's."""
+def system_members(scene, motion):
+    """``(members, warnings)`` of :class:`flexdyn.models.system.SystemModel` for a
+    :class:`flexdyn.scene.system.SystemScene`; ``motion`` is the ground's.
+    Bodies of one model on equal scenes (three identical blades) share one body object, built once: a
+    body keeps no state of a run."""
     source = scene.source
-    bodies, warnings = {}, []
+    bodies, warnings, built = {}, [], {}
     for spec in scene.bodies:
-        bodies[spec.name], said = _body(spec, source)
+        same = None if spec.scene is None else (spec.model, json.dumps(spec.scene.to_dict(), sort_keys=True,
+                                                                       default=str))
+        if same not in built or same is None:
+            built[same] = _body(spec, source)
+        bodies[spec.name], said = built[same]
         warnings += said
     index = {spec.name: i for i, spec in enumerate(scene.bodies)}
     members = []
@@ -162,9 +169,7 @@ def build_system(scene, motion):
             attachment = bodies[joint.parent].attachment(joint.at, source=source, key=f"{joint.key}.at")
         members.append((spec.name, body, _joint(joint, scene), index.get(joint.parent, -1), attachment))
     _planar(scene, motion, members)
-    model = SystemModel(members, motion, scene.loads.gravity)
-    model.warnings = tuple(warnings)
-    return model
+    return members, tuple(warnings)
 
 
 def _planar(scene, motion, members):

@@ -106,10 +106,13 @@ class SystemModel:
     @classmethod
     def from_scene(cls, scene, motion):
         """The system of a :class:`flexdyn.scene.system.SystemScene`, the ground moving by ``motion``
-        (:func:`flexdyn.models.system.build.build_system`)."""
-        from .build import build_system
+        (its bodies and joints: :func:`flexdyn.models.system.build.system_members`)."""
+        from .build import system_members
 
-        return build_system(scene, motion)
+        members, warnings = system_members(scene, motion)
+        model = cls(members, motion, scene.loads.gravity)
+        model.warnings = warnings
+        return model
 
     # -- the tree -----------------------------------------------------------------------
 
