@@ -50,6 +50,12 @@ ORTHONORMAL = 1e-10
 PROVEN = 0.5
 
 
+def _cross(a, b):
+    """Row-wise ``a x b`` of (B, 3) arrays (``numpy.cross`` is slow on many small ones)."""
+    a0, a1, a2, b0, b1, b2 = a[:, 0], a[:, 1], a[:, 2], b[:, 0], b[:, 1], b[:, 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=1)
+
+
 def operators(solid, Phi):
     """``(G, h, b, load)`` of the module docstring for the basis ``Phi`` (free coordinates, (ndof, N))."""
     X = np.stack([solid.field(Phi[:, j]) for j in range(Phi.shape[1])], axis=-1)  # (nnodes, 3, N)
@@ -166,21 +172,19 @@ class ReducedModel(VectorSpaceDefaults):
 
         r, J = self.evaluate_in_frame(frame, q, v, a, cq, cv, ca, tangent)
         s = np.concatenate([frame.omega, frame.omega_dot, frame.base_acceleration])
-        W = self._wrench(q, v, a, s)
         if not tangent:
-            return FrameRows(r, None, W, None, None, None)
-        n, I9 = self.ndof, np.eye(9)
-        WJ = np.empty((6, n))
-        for j in range(n):
-            e = np.zeros(n)
-            e[j] = 1.0
-            WJ[:, j] = 0.5 * (self._wrench(q + cq * e, v + cv * e, a + ca * e, s)
-                              - self._wrench(q - cq * e, v - cv * e, a - ca * e, s))
-        Ws = np.column_stack([0.5 * (self._wrench(q, v, a, s + I9[k]) - self._wrench(q, v, a, s - I9[k]))
-                              for k in range(9)])
+            return FrameRows(r, None, self._wrench(q[None], v[None], a[None], s[None])[0], None, None, None)
+        n = self.ndof
+        # the state, then q, v, a +- (cq, cv, ca) e_j, then s +- e_k: one batch of wrenches
+        E, I9 = np.eye(n), np.eye(9)
+        steps = np.concatenate([np.zeros((1, n)), E, -E, np.zeros((18, n))])
+        S = np.concatenate([np.zeros((1 + 2 * n, 9)), I9, -I9]) + s
+        W = self._wrench(q + cq * steps, v + cv * steps, a + ca * steps, S)
+        WJ = 0.5 * (W[1:1 + n] - W[1 + n:1 + 2 * n]).T
+        Ws = 0.5 * (W[1 + 2 * n:10 + 2 * n] - W[10 + 2 * n:]).T
         rs = np.column_stack([0.5 * (self._frame_part(q, v, s + I9[k]) - self._frame_part(q, v, s - I9[k]))
                               for k in range(9)])
-        return FrameRows(r, J, W, WJ, rs, Ws)
+        return FrameRows(r, J, W[0], WJ, rs, Ws)
 
     def _frame_part(self, q, v, s):
         """The rows' part that depends on the frame state ``s``: ``C v + D q + constant``."""
@@ -188,29 +192,41 @@ class ReducedModel(VectorSpaceDefaults):
         return C @ v + D @ q + constant
 
     def _wrench(self, q, v, a, s):
+        """The wrench ``(F, M)`` of a batch of states (rows of ``q, v, a`` and of the frame states ``s``)."""
         if self._frame_constants is None:
             solid = self.solid
             fields, load = self.fields, solid.load
             moments = np.cross(fields.transpose(2, 0, 1), load[None]).sum(axis=1)  # (N, 3): sum_n X_nj x f_n
             self._frame_constants = (float(solid.m0.sum()), solid.m1.sum(axis=0), solid.m1.T @ solid.X,
-                                     load.sum(axis=0), np.cross(solid.X, load).sum(axis=0), moments.T)
-        m, s0, P0, F_load, M0, M1 = self._frame_constants
-        w, wd, e = s[:3], s[3:6], s[6:]
+                                     load.sum(axis=0), np.cross(solid.X, load).sum(axis=0), moments.T,
+                                     self.G.transpose(2, 0, 1, 3).reshape(self.ndof, -1))  # (N, 9 N)
+        m, s0, P0, F_load, M0, M1, Gj = self._frame_constants
+        w, wd, e = s[:, :3], s[:, 3:6], s[:, 6:]
+        h, b = self.h, self.b
 
         def E(x):
-            return self.h @ x
+            return np.einsum("cdj,bj->bcd", h, x)
 
         def Q(x, y):
-            return (self._G9 @ np.outer(x, y).ravel()).reshape(3, 3)
+            return np.einsum("bik,bk->bi", (x @ Gj).reshape(len(x), 9, -1), y).reshape(-1, 3, 3)
 
-        first = s0 + self.b @ q
-        P = P0 + E(q) + E(q).T + Q(q, q)
-        inertia = np.trace(P) * np.eye(3) - P
-        C, D = E(v).T + Q(q, v), E(a).T + Q(q, a)
-        F = m * e + np.cross(wd, first) + np.cross(w, np.cross(w, first)) + 2.0 * np.cross(w, self.b @ v) + self.b @ a
-        M = (np.cross(first, e) + inertia @ wd + np.cross(w, inertia @ w) + 2.0 * (w * np.trace(C) - C.T @ w)
-             + np.array([D[1, 2] - D[2, 1], D[2, 0] - D[0, 2], D[0, 1] - D[1, 0]]) - M0 - M1 @ q)
-        return np.concatenate([F - F_load, M])
+        def turn(A, x):
+            return np.einsum("bij,bj->bi", A, x)
+
+        first = s0 + q @ b.T
+        Eq = E(q)
+        P = P0 + Eq + np.swapaxes(Eq, 1, 2) + Q(q, q)
+        trace = np.einsum("bii->b", P)
+        inertia = trace[:, None, None] * np.eye(3) - P
+        C = np.swapaxes(E(v), 1, 2) + Q(q, v)
+        D = np.swapaxes(E(a), 1, 2) + Q(q, a)
+        Iwd, Iw = turn(inertia, wd), turn(inertia, w)
+        F = m * e + _cross(wd, first) + _cross(w, _cross(w, first)) + 2.0 * _cross(w, v @ b.T) + a @ b.T
+        M = (_cross(first, e) + Iwd + _cross(w, Iw) + 2.0 * (w * np.einsum("bii->b", C)[:, None]
+                                                              - np.einsum("bij,bi->bj", C, w))
+             + np.stack([D[:, 1, 2] - D[:, 2, 1], D[:, 2, 0] - D[:, 0, 2], D[:, 0, 1] - D[:, 1, 0]], axis=1)
+             - M0 - q @ M1.T)
+        return np.concatenate([F - F_load, M], axis=1)
 
     _frame_constants = None
 
