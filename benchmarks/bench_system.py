@@ -4,7 +4,8 @@
 
 Runs, in one process and through flexdyn.run, the hub model (HubBeamModel) on its compiled loop and on
 the Python loop, and the same hub as a system (a rigid hub of J_zz = 10 kg m^2 on a revolute joint with
-the hub's PD law, the beam fixed to it; the system steps on the Python loop).  Prints each run's wall
+the hub's PD law and its feed-forward inertia J_hub + J_0 = 410.006 kg m^2, the beam fixed to it; the
+system steps on the Python loop).  Prints each run's wall
 time, steps, Newton iterations and ratio to the hub model on the Python loop, and the largest gaps of
 the tip history and the hub angle between the system and the hub model.
 """
@@ -53,7 +54,7 @@ name = "spin"
 kind = "revolute"
 parent = "ground"
 child = "hub"
-drive = {{ kind = "torque", law = "pd", kp = 1.6e4, kd = 5.0e3, feedforward = 410.0, reference = {{ kind = "spinup", omega = 6.0, spinup_time = 15.0 }} }}
+drive = {{ kind = "torque", law = "pd", kp = 1.6e4, kd = 5.0e3, feedforward = 410.006, reference = {{ kind = "spinup", omega = 6.0, spinup_time = 15.0 }} }}
 
 [[joints]]
 name = "clamp"

@@ -74,8 +74,9 @@ def test_one_beam_on_a_fixed_joint_is_the_single_body_run():
 
 def test_revolute_joint_with_a_torque_law_is_the_hub_model():
     """examples/hub_torque_spinup.toml 0-6 s: a rigid hub (J_zz = 10 kg m^2) on a revolute joint driven by
-    the hub's PD law, the beam fixed to it.  Tip and hub angle equal to round-off (measured over 0-20 s:
-    1.8e-12 m on a tip deflection of 0.5 m, ... rad)."""
+    the hub's PD law, the beam fixed to it.  Tip and hub angle equal to round-off: measured 8.1e-13 m on a
+    tip deflection of 0.547 m and 1.7e-14 rad on 3.08 rad (over 0-20 s through flexdyn.run,
+    benchmarks/bench_system.py: 3.1e-12 m)."""
     scene = load_scene(HUB)
     hub = HubBeamModel.from_scene(scene, build_motion(scene))
     joint = Revolute([0, 0, 1], np.eye(3), "spin", torque=hub.torque)
@@ -86,9 +87,9 @@ def test_revolute_joint_with_a_torque_law_is_the_hub_model():
     tips_b = np.array([system.probe(q)[0] for _, q, _ in b])
     angle_a = np.array([q[-1] for _, q, _ in a])
     angle_b = np.array([q[0] for _, q, _ in b])
-    assert angle_a[-1] > 1.0 and np.abs(tips_a).max() > 0.01
-    assert np.abs(tips_a - tips_b).max() < 1e-11
-    assert np.abs(angle_a - angle_b).max() < 1e-11
+    assert angle_a[-1] > 1.0 and np.abs(tips_a).max() > 0.1
+    assert np.abs(tips_a - tips_b).max() < 5e-12
+    assert np.abs(angle_a - angle_b).max() < 1e-13
 
 
 def collective(l, rb, g):

@@ -143,3 +143,24 @@ def test_bad_tree_is_exit_2_naming_the_joint(tmp_path, capsys, old, new, key, wo
 def test_system_scene_refuses_model_option(tmp_path, capsys):
     assert main(["run", write(tmp_path, ONE_BEAM), "--model", "beam", "--quiet"]) == 2
     assert "--model" in capsys.readouterr().err
+
+
+def test_rotor3_blades_keep_their_cyclic_symmetry(tmp_path):
+    """examples/rotor3.toml, 0-0.3 s: three identical blades at 120 degrees on the motor-driven hub, no
+    gravity: in their own frames the three tip histories are equal (to 1e-12 m; they differ only by the
+    order of the arithmetic), and the hub follows its PD law's spin-up."""
+    out = tmp_path / "rotor"
+    assert main(["run", str(EXAMPLES / "rotor3.toml"), "--out", str(out), "--quiet", "--set", "time.end=0.3"]) == 0
+    header, rows = history(out)
+    assert header[1:4] == ["blade1.tip.u", "blade1.tip.v", "blade1.tip.w"]
+    tips = rows[:, 1:].reshape(len(rows), 3, 3)
+    assert np.abs(tips[:, 0]).max() > 1e-5
+    assert np.abs(tips - tips[:, :1]).max() < 1e-12
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "ok" and summary["dofs"] == 1 + 3 * 23
+
+
+def test_system_vtk_is_refused(tmp_path, capsys):
+    """A VTK series of a system is not available yet: exit 2 naming output.vtk_every, not a wrong picture."""
+    assert main(["run", write(tmp_path, ONE_BEAM), "--out", str(tmp_path / "o"), "--vtk", "--quiet"]) == 2
+    assert "output.vtk_every" in capsys.readouterr().err

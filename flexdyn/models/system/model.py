@@ -91,6 +91,9 @@ class SystemModel:
         for m in self.members:
             m.joint_columns = [where[i] for i in range(m.joint_slice.start, m.joint_slice.stop)]
             m.attach_columns = [where[int(i)] for i in m.attach_index]
+            # an attachment at the parent's origin and a fixed joint without a turn leave the frame as it is
+            m.at_origin = not len(m.attach_index) and not np.any(m.attachment.x0)
+            m.rigidly = m.joint.kind == "fixed" and np.array_equal(m.joint.orientation, np.eye(3))
         kinds, scales = [], []
         reach = max([m.body.size for m in self.members] + [1e-3])
         for m in self.members:
@@ -124,10 +127,13 @@ class SystemModel:
         out = []
         for m in self.members:
             parent = ground if m.parent < 0 else out[m.parent]
-            i = m.attach_index
-            parent = compose(parent, attachment_relative(m.attachment, q[:, i], v[:, i], a[:, i]), m.attach_columns)
-            js = m.joint_slice
-            out.append(compose(parent, m.joint.relative(t, q[:, js], v[:, js], a[:, js]), m.joint_columns))
+            i, js = m.attach_index, m.joint_slice
+            if not m.at_origin:
+                parent = compose(parent, attachment_relative(m.attachment, q[:, i], v[:, i], a[:, i]),
+                                 m.attach_columns)
+            if not m.rigidly:
+                parent = compose(parent, m.joint.relative(t, q[:, js], v[:, js], a[:, js]), m.joint_columns)
+            out.append(parent)
         return out
 
     # -- the model interface ------------------------------------------------------------
@@ -272,18 +278,13 @@ class SystemModel:
         return None
 
     def vtk_geometry(self):
-        """The bodies' geometries side by side (body frames), one point and cell set."""
-        points, cells, offset = [], [], 0
-        self._vtk_counts = []
-        for m in self.members:
-            xyz, body_cells = m.body.vtk_geometry()
-            points.append(np.asarray(xyz, dtype=float))
-            cells += [(kind, np.asarray(c) + offset) for kind, c in body_cells]
-            self._vtk_counts.append(len(xyz))
-            offset += len(xyz)
-        return np.vstack(points), cells
+        """Not available yet: each body's geometry is in its own frame, and a series that shows them in
+        the inertial frame needs the frames' poses at each output time (a scene error, exit 2)."""
+        from ...errors import SceneError
+
+        raise SceneError("a VTK series of a system of bodies is not available yet (drop --vtk and "
+                         "output.vtk_every)", key="output.vtk_every")
 
     def vtk_fields(self, q, v):
-        """Displacement and velocity of each body's points (body frames)."""
-        fields = [m.body.vtk_fields(q[m.body_slice], v[m.body_slice])[0] for m in self.members]
-        return ({k: np.concatenate([f[k] for f in fields]) for k in ("displacement", "velocity")}, {})
+        """Not available yet (see :meth:`vtk_geometry`)."""
+        return self.vtk_geometry()
