@@ -432,6 +432,38 @@ class SolidModel(DisplacementCoordinates):
         factors = self.factors_in(frame)
         return self.evaluate_factors(factors, q, v, a, cq, cv, ca, tangent, self.applied_load(frame.attitude))
 
+    def frame_rows(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """The solid as a body of a system (:class:`flexdyn.models.protocol.FrameRows`), built with every frame
+        term and without gravity or dead loads.  Its rows are :meth:`evaluate_in_frame`'s (sparse tangent);
+        the wrench on its frame and its blocks are the free solid's translation and rotation rows
+        (:class:`flexdyn.models.solid.free.FreeSolidModel`, Eq. 51 on nodal fields) with the frame at rest
+        in its own components: ``r_G'' = a0``, ``omega``, ``omega'``, the attitude the identity.  Not
+        optimized: the free solid's dense rows are evaluated at each of (1, 0, 0), (0, 1, 0), (0, 0, 1)."""
+        from ..protocol import FrameRows
+        from .free import FreeSolidModel
+
+        if self._free_frame is None:
+            self._free_frame = FreeSolidModel(self)
+        free, n = self._free_frame, self.ndof
+        r, J = self.evaluate_in_frame(frame, q, v, a, cq, cv, ca, tangent)
+        zero = np.zeros(3)
+        Q, V = np.concatenate([q, zero, zero]), np.concatenate([v, zero, frame.omega])
+        A = np.concatenate([a, frame.base_acceleration, frame.omega_dot])
+        if not tangent:
+            return FrameRows(r, None, free.evaluate(frame.t, Q, V, A, 0.0, 0.0, 0.0, False)[0][n:], None, None, None)
+        Jq, Jv, Ja = (free.evaluate(frame.t, Q, V, A, *c)[1] for c in ((1, 0, 0), (0, 1, 0), (0, 0, 1)))
+        W = free.evaluate(frame.t, Q, V, A, 0.0, 0.0, 0.0, False)[0][n:]
+        frame_columns = [np.hstack([Jv[rows, n + 3:], Ja[rows, n + 3:], Ja[rows, n:n + 3]])
+                         for rows in (slice(0, n), slice(n, None))]
+        return FrameRows(r, J, W, cq * Jq[n:, :n] + cv * Jv[n:, :n] + ca * Ja[n:, :n], *frame_columns)
+
+    _free_frame = None
+
+    def attachment(self, at, source=None, key=None):
+        """No joint sits on a solid body yet (its section's rotation is not formed): a scene error."""
+        raise SceneError("a joint on a solid body is not available yet (the solid is a leaf of the tree)",
+                         source=source, key=key)
+
     def factors_in(self, frame):
         """:meth:`frame_factors` of a :class:`flexdyn.kinematics.motion.FrameState`, gravity included."""
         return self._factors_of(frame.omega, frame.omega_dot, frame.base_acceleration, frame.attitude)

@@ -3,10 +3,10 @@
 Each body is built from its scene as the single-body path builds it, in a frame at rest that the
 system moves (every frame term on, gravity left to the system, which folds it into the frames'
 acceleration): ``beam`` (:class:`flexdyn.models.beam.BeamModel`), ``reduced``
-(:class:`flexdyn.models.reduced.ReducedModel`, a leaf: no joint on it yet) and ``rigid``
-(:class:`flexdyn.models.rigid.RigidPart`, from ``mass``, ``center``, ``inertia`` or the mass
-properties of the body's solid mesh).  ``solid`` and ``beam3d`` bodies are not built yet (exit 2
-naming the body's model).  The planar beam turns about ``z`` only: every joint above a beam
+(:class:`flexdyn.models.reduced.ReducedModel`) and ``solid`` (:class:`flexdyn.models.solid.SolidModel`),
+these two leaves (no joint on them yet), and ``rigid`` (:class:`flexdyn.models.rigid.RigidPart`, from
+``mass``, ``center``, ``inertia`` or the mass properties of the body's solid mesh).  ``beam3d`` bodies
+are not built yet (exit 2 naming the body's model).  The planar beam turns about ``z`` only: every joint above a beam
 turns about ``z`` (a fixed joint's orientation, a revolute joint's axis), no free joint is above it,
 the ground turns about ``z`` and gravity lies in the plane.
 """
@@ -25,7 +25,7 @@ from .joints import Fixed, Free, Revolute, Spring
 
 __all__ = ["system_members"]
 
-_BUILT = ("beam", "rigid", "reduced")
+_BUILT = ("beam", "rigid", "reduced", "solid")
 
 
 def _orientation(turns):
@@ -68,6 +68,8 @@ def _body(spec, source):
         return _from_scene(lambda: _beam(scene), spec, source), warnings
     if spec.model == "reduced":
         return _from_scene(lambda: _reduced(scene), spec, source), warnings
+    if spec.model == "solid":
+        return _from_scene(lambda: _solid(scene), spec, source), warnings
     if spec.mass is not None:
         inertia = np.asarray(spec.inertia, dtype=float)
         return RigidPart(spec.mass, np.diag(inertia) if inertia.ndim == 1 else inertia, spec.center), warnings
@@ -88,6 +90,12 @@ def _beam(scene):
     from ..beam import BeamModel
 
     return BeamModel.from_scene(scene, motions.NoMotion(), frame_terms=FRAME_TERMS)
+
+
+def _solid(scene):
+    from ..solid import SolidModel
+
+    return SolidModel.from_scene(scene, motions.NoMotion(), FRAME_TERMS)
 
 
 def _reduced(scene):
