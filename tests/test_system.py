@@ -285,3 +285,25 @@ def test_tangent_against_differences_of_the_residual():
 
             D[:, i] = (8 * (f(0.5) - f(-0.5)) - (f(1) - f(-1))) / (6 * h) if c[0] else (f(1) - f(-1)) / (2 * h)
         assert np.all(np.abs(J - D).max(axis=0) <= bound * np.abs(D).max(axis=0) + 1e-12)
+
+
+def test_rotor_with_a_prescribed_hub_each_blade_is_the_single_blade_run():
+    """Three of Example 1's beams clamped to a rigid hub at r = 0.5 m, 120 degrees apart, the hub on a revolute
+    joint whose angle follows Eq. (68)'s spin-up: the blades do not interact, and each equals the single
+    beam whose root sits 0.5 m from the axis (body.root_radius, ERRATA: root off the axis) under the same
+    spin-up, 0-3 s (measured 3.8e-13 m on a deflection of 0.232 m: the order of the arithmetic)."""
+    scene = load_scene(EX1)
+    motion = build_motion(scene)
+    single = BeamModel.from_scene(scene.replace("body.root_radius=0.5"), motion)
+    members = [("hub", RigidPart(50.0, np.diag([10.0, 10.0, 20.0])),
+                Revolute([0, 0, 1], np.eye(3), "spin", law=motions.SpinUp(6.0, 15.0)), -1, point([0, 0, 0]))]
+    for k in range(3):
+        phi = 2 * np.pi * k / 3
+        members.append((f"blade{k}", body_beam(scene), Fixed(motions.axis_rotation([0, 0, 1], phi)), 0,
+                        point([0.5 * np.cos(phi), 0.5 * np.sin(phi), 0.0])))
+    system = SystemModel(members, motions.NoMotion())
+    a = np.array(run(single, 3.0, 0.01, lambda t, q, v: single.probe(q)[0]))
+    b = np.array(run(system, 3.0, 0.01, lambda t, q, v: system.probe(q)))
+    assert np.abs(a).max() > 1e-3
+    for k in range(3):
+        assert np.abs(b[:, k] - a).max() < 1e-12
