@@ -166,16 +166,22 @@ def _guarded(work, out):
         return None, EXIT_INTERRUPTED
 
 
-def _scene(args, needs_time=True):
+def _scene(args, needs_time=True, system=False):
+    """The command's scene; a scene of several bodies only where ``system`` (``flexdyn run``, for now)."""
     from .scene.scene import load_scene
+    from .scene.system import SystemScene
 
-    return load_scene(args.scene, overrides=args.overrides, needs_time=needs_time)
+    scene = load_scene(args.scene, overrides=args.overrides, needs_time=needs_time)
+    if isinstance(scene, SystemScene) and not system:
+        raise SceneError(f"a scene of several bodies ([[bodies]], [[joints]]) takes flexdyn run only, for now "
+                         f"(not {args.command})", source=scene.source, key="bodies")
+    return scene
 
 
 def _run(args):
     from .analysis.simulate import run
 
-    scene = _scene(args)
+    scene = _scene(args, system=True)
     args.model = _run_model(scene, args.model)
     out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}"
     progress = False if args.quiet else None

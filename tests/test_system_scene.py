@@ -164,3 +164,19 @@ def test_system_vtk_is_refused(tmp_path, capsys):
     """A VTK series of a system is not available yet: exit 2 naming output.vtk_every, not a wrong picture."""
     assert main(["run", write(tmp_path, ONE_BEAM), "--out", str(tmp_path / "o"), "--vtk", "--quiet"]) == 2
     assert "output.vtk_every" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", [["modes", "--omega", "0:1:2"], ["compare"], ["study", "--model", "beam"]])
+def test_other_commands_refuse_a_system_scene(tmp_path, capsys, command):
+    """Only `flexdyn run` takes a system for now: the others exit 2 (they would analyse one body)."""
+    assert main([command[0], write(tmp_path, ONE_BEAM), *command[1:], "--out", str(tmp_path / "o")]) == 2
+    assert "flexdyn run only" in capsys.readouterr().err
+
+
+def test_api_refuses_a_single_body_path_on_a_system(tmp_path):
+    import flexdyn
+    from flexdyn.errors import SceneError
+
+    scene = flexdyn.load_scene(write(tmp_path, ONE_BEAM))
+    with pytest.raises(SceneError, match="runs as a system"):
+        flexdyn.run(scene, model="beam")

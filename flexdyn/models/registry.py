@@ -22,6 +22,13 @@ MODELS = ("beam", "solid", "reduced")
 def model_class(scene, model):
     """The class of the chosen path (imported here, so that run timings exclude imports); ``"system"``
     for a scene of several bodies (:class:`~flexdyn.models.system.SystemModel`)."""
+    from ..scene.system import SystemScene
+
+    if isinstance(scene, SystemScene) != (model == "system"):
+        raise SceneError("a scene of several bodies ([[bodies]], [[joints]]) runs as a system (flexdyn run without "
+                         "--model); this analysis takes one body" if model != "system" else
+                         "the system path needs a scene of several bodies ([[bodies]] and [[joints]])",
+                         source=scene.source, key="--model" if model != "system" else "bodies")
     if model == "system":
         from .system import SystemModel
 
@@ -59,8 +66,9 @@ def model_class(scene, model):
 
 def build_model(scene, model, motion):
     """The discrete model of a scene on the chosen path; its input errors name the scene file."""
+    cls = model_class(scene, model)
     try:
-        return model_class(scene, model).from_scene(scene, motion)
+        return cls.from_scene(scene, motion)
     except SceneError as exc:
         if exc.source is not None:
             raise

@@ -19,13 +19,46 @@ from dataclasses import dataclass, field
 
 from ..errors import SceneError
 
-__all__ = ["SystemScene", "BodySpec", "JointSpec", "BODY_KEYS", "JOINT_KEYS", "SYSTEM_TABLES", "BODY_MODELS",
+__all__ = ["SystemScene", "BodySpec", "JointSpec", "SYSTEM_PARAMETERS", "BODY_KEYS", "JOINT_KEYS", "SYSTEM_TABLES", "BODY_MODELS",
            "JOINT_KINDS", "DRIVE_KINDS", "is_system", "load_system"]
 
+#: The keys of ``[[bodies]]`` and ``[[joints]]`` entries: ``(key, type, default, unit, meaning)``, the
+#: parameter table's columns (:data:`flexdyn.scene.scene.PARAMETERS` holds the single-body keys).
+SYSTEM_PARAMETERS = (
+    ("bodies.name", "str", "required", "", "The body's name (no dots, not \"ground\"); its probes are <name>.<probe>."),
+    ("bodies.model", "str", "required", "", "rigid, beam (planar systems), reduced or solid (beam3d: not yet)."),
+    ("bodies.scene", "str", "required but for a rigid body given by mass", "",
+     "A single-body scene file (relative to this file) the body takes its tables from; its [motion], [base] "
+     "are not read (a warning), its [hub] or loads.gravity are refused."),
+    ("bodies.set", "list of str", "[]", "", "KEY=VALUE overrides of the body's scene (as --set)."),
+    ("bodies.<table>", "table", "", "", "Inline tables ([bodies.material] ...) overriding the body's scene."),
+    ("bodies.mass", "float", "", "kg", "A rigid body without a scene: its mass."),
+    ("bodies.center", "list of 3 floats", "[0, 0, 0]", "m", "A rigid body's centre of mass in its frame."),
+    ("bodies.inertia", "list of 3 floats or 3x3", "required with mass", "kg m^2",
+     "A rigid body's inertia about its frame origin: principal values or the dyadic."),
+    ("joints.name", "str", "required", "", "The joint's name (joint columns of rigid.csv: <name>.angle ...)."),
+    ("joints.kind", "str", "required", "", "fixed, revolute or free (six coordinates)."),
+    ("joints.parent", "str", "required", "", "\"ground\" (moved by [motion] and [base]) or a body's name."),
+    ("joints.child", "str", "required", "", "The body the joint carries; each body has exactly one joint."),
+    ("joints.at", "list of 3 floats or { boundary }", "[0, 0, 0]", "m",
+     "The joint's place in the parent's frame; on a beam parent a centre-line point or { boundary = \"tip\" "
+     "| \"root\" }, moving and turning with the deformed section."),
+    ("joints.orientation", "{ axis, angle } or a list", "none", "deg",
+     "The child frame's turn(s) in the parent's frame there, applied in order."),
+    ("joints.axis", "list of 3 floats", "[0, 0, 1]", "", "A revolute joint's axis (parent frame)."),
+    ("joints.drive", "table", "{ kind = \"none\" }", "",
+     "A revolute joint's drive: none; an angle law spinup { omega, spinup_time } or constant { omega } (rad/s, "
+     "s); torque { law = pd | constant | table, kp (N m/rad), kd (N m s/rad), feedforward (kg m^2), value "
+     "(N m), table (CSV t,torque), reference = { kind = spinup | constant, ... } }; spring { stiffness "
+     "(N m/rad), damping (N m s/rad), angle0 (deg) }."),
+    ("joints.initial", "table", "zeros", "deg, rad/s, m, m/s",
+     "Revolute { angle (deg), rate (rad/s) }; free { position, velocity (parent frame), angular_velocity "
+     "(child frame, rad/s) }."),
+)
 #: Keys of a ``[[bodies]]`` entry besides inline scene tables (``material``, ``body``, ``beam`` ...).
-BODY_KEYS = ("name", "model", "scene", "set", "mass", "center", "inertia")
+BODY_KEYS = tuple(k.split(".")[1] for k, *_ in SYSTEM_PARAMETERS if k.startswith("bodies.") and "<" not in k)
 #: Keys of a ``[[joints]]`` entry.
-JOINT_KEYS = ("name", "kind", "parent", "child", "at", "orientation", "axis", "drive", "initial")
+JOINT_KEYS = tuple(k.split(".")[1] for k, *_ in SYSTEM_PARAMETERS if k.startswith("joints."))
 #: The tables of a system scene that belong to the run as a whole.
 SYSTEM_TABLES = ("title", "time", "integrator", "solver", "motion", "base", "loads", "output", "limits", "initial")
 #: Body models a system takes (``solid`` and ``reduced`` are parsed, not yet built: exit 2 at the model).
