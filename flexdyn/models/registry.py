@@ -34,16 +34,30 @@ CLASSES = {
 
 
 def model_class(scene, model):
-    """The class of the chosen path (imported here, so that run timings exclude imports)."""
+    """The class of the chosen path (imported here, so that run timings exclude imports); ``"system"``
+    for a scene of several bodies (:class:`~flexdyn.models.system.SystemModel`)."""
+    from ..scene.system import SystemScene
+
+    if isinstance(scene, SystemScene) != (model == "system"):
+        raise SceneError("a scene of several bodies ([[bodies]], [[joints]]) runs as a system (flexdyn run without "
+                         "--model); this analysis takes one body" if model != "system" else
+                         "the system path needs a scene of several bodies ([[bodies]] and [[joints]])",
+                         source=scene.source, key="--model" if model != "system" else "bodies")
+    if model == "system":
+        from .system import SystemModel
+
+        return SystemModel
     module, name = CLASSES[ledger.kind_of(scene, model)]
     return getattr(import_module(module, __package__), name)
 
 
 def build_model(scene, model, motion):
     """The discrete model of a scene on the chosen path, after the ledger's checks
-    (:func:`flexdyn.scene.ledger.check`); its input errors name the scene file."""
+    (:func:`flexdyn.scene.ledger.check`; a system's bodies are checked each on its own kind); its input
+    errors name the scene file."""
     cls = model_class(scene, model)
-    ledger.check(scene, model)
+    if model != "system":
+        ledger.check(scene, model)
     try:
         return cls.from_scene(scene, motion)
     except SceneError as exc:

@@ -50,6 +50,12 @@ ORTHONORMAL = 1e-10
 PROVEN = 0.5
 
 
+def _cross(a, b):
+    """Row-wise ``a x b`` of (B, 3) arrays (``numpy.cross`` is slow on many small ones)."""
+    a0, a1, a2, b0, b1, b2 = a[:, 0], a[:, 1], a[:, 2], b[:, 0], b[:, 1], b[:, 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=1)
+
+
 def operators(solid, Phi):
     """``(G, h, b, load)`` of the module docstring for the basis ``Phi`` (free coordinates, (ndof, N))."""
     X = np.stack([solid.field(Phi[:, j]) for j in range(Phi.shape[1])], axis=-1)  # (nnodes, 3, N)
@@ -126,11 +132,12 @@ class ReducedModel(VectorSpaceDefaults):
         return model
 
     @classmethod
-    def from_scene(cls, scene, motion):
-        """The reduced model of a scene's ``[reduced]`` table: a matching saved model, or built anew."""
+    def from_scene(cls, scene, motion, frame_terms=None):
+        """The reduced model of a scene's ``[reduced]`` table: a matching saved model, or built anew;
+        ``frame_terms`` as :meth:`SolidModel.from_scene`'s (a system's body names every one)."""
         from .store import reduced_from_scene
 
-        return reduced_from_scene(cls, scene, motion)
+        return reduced_from_scene(cls, scene, motion, frame_terms)
 
     # -- the model interface --------------------------------------------------------------
 
@@ -148,6 +155,89 @@ class ReducedModel(VectorSpaceDefaults):
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a given :class:`flexdyn.kinematics.motion.FrameState`."""
         return self.evaluate_factors(self.solid.factors_in(frame), q, v, a, cq, cv, ca, tangent)
+
+    def frame_rows(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """The reduced body in a system (:class:`flexdyn.models.protocol.FrameRows`), built with every frame
+        term and without gravity (the system folds it into ``frame.base_acceleration``).
+
+        With the first moment ``s = s0 + b q``, the inertia dyadic ``I = tr(P) 1 - P`` of
+        ``P = int rho rho rho^T = P0 + E(q) + E(q)^T + Q(q, q)``, ``E(x)_cd = int rho d_c(x) r0_d = h_cd . x``
+        and ``Q(x, y)_cd = int rho d_c(x) d_d(y) = x . G_cd y`` (the reduced operators), ``C = E(q')^T +
+        Q(q, q')`` and ``D = E(q'')^T + Q(q, q'')``, Eq. (51) on the frame's partial velocities is the free
+        solid's (:mod:`flexdyn.models.solid.free`):
+
+            F = m a0 + w' x s + w x (w x s) + 2 w x s' + s'' - F_load
+            M = s x a0 + I w' + w x I w + 2 (w tr C - C^T w) + eps : D - M_load(q).
+
+        Every term is of degree two at most in ``(q, q', q'', s)`` jointly, so its derivatives are central
+        differences of unit step, exact (as are those of the rows by ``s``).
+        """
+        from ..protocol import FrameRows
+
+        r, J = self.evaluate_in_frame(frame, q, v, a, cq, cv, ca, tangent)
+        s = np.concatenate([frame.omega, frame.omega_dot, frame.base_acceleration])
+        if not tangent:
+            return FrameRows(r, None, self._wrench(q[None], v[None], a[None], s[None])[0], None, None, None)
+        n = self.ndof
+        # the state, then q, v, a +- (cq, cv, ca) e_j, then s +- e_k: one batch of wrenches
+        E, I9 = np.eye(n), np.eye(9)
+        steps = np.concatenate([np.zeros((1, n)), E, -E, np.zeros((18, n))])
+        S = np.concatenate([np.zeros((1 + 2 * n, 9)), I9, -I9]) + s
+        W = self._wrench(q + cq * steps, v + cv * steps, a + ca * steps, S)
+        WJ = 0.5 * (W[1:1 + n] - W[1 + n:1 + 2 * n]).T
+        Ws = 0.5 * (W[1 + 2 * n:10 + 2 * n] - W[10 + 2 * n:]).T
+        rs = np.column_stack([0.5 * (self._frame_part(q, v, s + I9[k]) - self._frame_part(q, v, s - I9[k]))
+                              for k in range(9)])
+        return FrameRows(r, J, W[0], WJ, rs, Ws)
+
+    def _frame_part(self, q, v, s):
+        """The rows' part that depends on the frame state ``s``: ``C v + D q + constant``."""
+        C, D, constant = self._frame_operators(self.solid.frame_factors(s[:3], s[3:6], s[6:]))
+        return C @ v + D @ q + constant
+
+    def _wrench(self, q, v, a, s):
+        """The wrench ``(F, M)`` of a batch of states (rows of ``q, v, a`` and of the frame states ``s``)."""
+        if self._frame_constants is None:
+            solid = self.solid
+            fields, load = self.fields, solid.load
+            moments = np.cross(fields.transpose(2, 0, 1), load[None]).sum(axis=1)  # (N, 3): sum_n X_nj x f_n
+            self._frame_constants = (float(solid.m0.sum()), solid.m1.sum(axis=0), solid.m1.T @ solid.X,
+                                     load.sum(axis=0), np.cross(solid.X, load).sum(axis=0), moments.T,
+                                     self.G.transpose(2, 0, 1, 3).reshape(self.ndof, -1))  # (N, 9 N)
+        m, s0, P0, F_load, M0, M1, Gj = self._frame_constants
+        w, wd, e = s[:, :3], s[:, 3:6], s[:, 6:]
+        h, b = self.h, self.b
+
+        def E(x):
+            return np.einsum("cdj,bj->bcd", h, x)
+
+        def Q(x, y):
+            return np.einsum("bik,bk->bi", (x @ Gj).reshape(len(x), 9, -1), y).reshape(-1, 3, 3)
+
+        def turn(A, x):
+            return np.einsum("bij,bj->bi", A, x)
+
+        first = s0 + q @ b.T
+        Eq = E(q)
+        P = P0 + Eq + np.swapaxes(Eq, 1, 2) + Q(q, q)
+        trace = np.einsum("bii->b", P)
+        inertia = trace[:, None, None] * np.eye(3) - P
+        C = np.swapaxes(E(v), 1, 2) + Q(q, v)
+        D = np.swapaxes(E(a), 1, 2) + Q(q, a)
+        Iwd, Iw = turn(inertia, wd), turn(inertia, w)
+        F = m * e + _cross(wd, first) + _cross(w, _cross(w, first)) + 2.0 * _cross(w, v @ b.T) + a @ b.T
+        M = (_cross(first, e) + Iwd + _cross(w, Iw) + 2.0 * (w * np.einsum("bii->b", C)[:, None]
+                                                              - np.einsum("bij,bi->bj", C, w))
+             + np.stack([D[:, 1, 2] - D[:, 2, 1], D[:, 2, 0] - D[:, 0, 2], D[:, 0, 1] - D[:, 1, 0]], axis=1)
+             - M0 - q @ M1.T)
+        return np.concatenate([F - F_load, M], axis=1)
+
+    _frame_constants = None
+
+    def attachment(self, at, source=None, key=None):
+        """No joint sits on a reduced body yet (its section's rotation is not formed): a scene error."""
+        raise SceneError("a joint on a reduced body is not available yet (the reduced body is a leaf of the tree)",
+                         source=source, key=key)
 
     def evaluate_factors(self, factors, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` with the solid's frame factors (:meth:`SolidModel.frame_factors`) given."""
