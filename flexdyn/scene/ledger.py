@@ -259,5 +259,7 @@ def readers(key):
 def unused(scene, model):
     """The keys the user set that ``model`` does not read: another path's own tables, and keys set to their
     default (``summary.json``'s ``unused``), in table order."""
+    if model == "system":  # a system reads its own tables; each body's scene is checked on its body's kind
+        return []
     kind = KINDS[kind_of(scene, model)]
     return [key for key in scene.given if not kind.reads_key(key)]

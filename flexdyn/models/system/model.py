@@ -28,7 +28,7 @@ back end).
 import numpy as np
 import scipy.sparse as sp
 
-from ..protocol import Attachment
+from ..protocol import Attachment, VectorSpaceDefaults
 from .joints import attachment_relative
 from .kinematics import compose, ground_pose
 
@@ -49,7 +49,7 @@ class Member:
         self.body_slice = slice(self.joint_slice.stop, self.joint_slice.stop + body.ndof)
 
 
-class SystemModel:
+class SystemModel(VectorSpaceDefaults):
     """Bodies on joints in a tree, behind the :class:`flexdyn.models.protocol.Model` protocol.
 
     Parameters
