@@ -68,9 +68,10 @@ def test_kept_tangent_step_halving_same_history(every, tmp_path):
                              'integrator.tangent="kept"', f"output.every={every}"], out=tmp_path)
     assert compiled.summary["status"] == "ok" and compiled.summary["step_reductions"] > 10
     assert_same(compiled, python)
-    compiled, python = both(["time.end=4.0", "integrator.max_iterations=1", "integrator.max_reductions=2",
-                             'integrator.tangent="kept"'])
-    assert compiled.summary["status"] == "failed"
+    # fails after 19 steps (Newton's stop needs a measured rate: two iterations at least)
+    compiled, python = both(["time.end=4.0", "time.step=0.1", "integrator.max_iterations=2",
+                             "integrator.max_reductions=1", 'integrator.tangent="kept"'])
+    assert compiled.summary["status"] == "failed" and compiled.summary["steps"] > 10
     assert_same(compiled, python)
 
 
@@ -210,7 +211,9 @@ def test_hub_same_history(tmp_path):
 def test_coordinate_weights_scale_the_tolerance():
     """Newton's test ``scale max_i(weights_i |da_i|) <= tolerance``: uniform weights 4 are the Python
     loop's test at a quarter of the tolerance (same iterations, same states); at this tolerance the
-    quarter takes more iterations (179 against 100 in the first second of Example 1)."""
+    quarter takes more iterations (57 against 51 in the first second of Example 1 on 50 ms steps; on
+    10 ms steps every step takes two at both, the least the stop allows, the second correction at
+    round-off)."""
     from flexdyn.kinematics.scene_motion import build_motion
     from flexdyn.models.registry import build_model
     from flexdyn.solvers.blocks import integrate_blocks
@@ -220,9 +223,9 @@ def test_coordinate_weights_scale_the_tolerance():
     model = build_model(scene, "beam", build_motion(scene))
     zero = np.zeros(model.ndof)
     weighted, quarter, plain = StepStats(), StepStats(), StepStats()
-    blocks = list(integrate_blocks(model, Scheme.newmark(), zero, zero, 0.0, 1.0, 0.01, 4e-8, stats=weighted,
+    blocks = list(integrate_blocks(model, Scheme.newmark(), zero, zero, 0.0, 1.0, 0.05, 4e-12, stats=weighted,
                                    weights=np.full(model.ndof, 4.0)))
-    states = list(integrate(model, Scheme.newmark(), zero, zero, 0.0, 1.0, 0.01, 1e-8, stats=quarter))
-    list(integrate(model, Scheme.newmark(), zero, zero, 0.0, 1.0, 0.01, 4e-8, stats=plain))
+    states = list(integrate(model, Scheme.newmark(), zero, zero, 0.0, 1.0, 0.05, 1e-12, stats=quarter))
+    list(integrate(model, Scheme.newmark(), zero, zero, 0.0, 1.0, 0.05, 4e-12, stats=plain))
     assert weighted.newton_iterations == quarter.newton_iterations > plain.newton_iterations
     assert np.abs(np.concatenate([b.q for b in blocks]) - np.array([s.q for s in states])).max() < 1e-15

@@ -72,17 +72,6 @@ def test_refresh_rule_counts():
     assert tangent.worth_refreshing(2e-7, 0.1, 1e-10, 2, 8)
 
 
-def test_the_first_correction_leans_on_the_rate_scaled_by_the_factorizations_age():
-    tangent = _kept(1.0)
-    tangent.lived(1, True)  # age 1 at the end of the first step
-    tangent.seen(0.3)  # measured in the second step (age 2)
-    tangent.lived(2, False)
-    tangent.lived(1, False)
-    assert tangent.expected_rate() == pytest.approx(0.3 * 4 / 2)  # now in the fourth step
-    tangent.invalidate()
-    assert tangent.expected_rate() is None
-
-
 def _solid(end):
     scene = flexdyn.load_scene("examples/weng1992_ex1.toml", overrides=[
         'solid.clamp="full"', f"time.end={end}", "time.step=0.02", "output.plot=false"])

@@ -97,17 +97,18 @@ class _CompiledTangent:
     :class:`flexdyn.solvers.newton.Tangent` around the steps that path takes."""
 
     def __init__(self, n):
-        self.factors, self.pivots, self.kept = np.zeros((n, n)), np.zeros(n, dtype=np.int64), np.zeros(3)
+        self.factors, self.pivots = np.zeros((n, n)), np.zeros(n, dtype=np.int64)
+        self.kept = np.zeros(compiled.KEPT_SIZE)
 
     def take(self, tangent):
         """After the Python path: the matrix its solver keeps (``LinearSolver.matrix``) factored here,
-        with its key; nothing kept when it keeps nothing."""
+        with its key and stop history; nothing kept when it keeps nothing."""
         self.kept[compiled.KEPT] = 0.0
         if tangent.reuse and tangent.kept:
             self.factors[:] = tangent.linear.matrix
             if compiled_lu_factor(self.factors, self.pivots):
                 key = [x for x in tangent.key if isinstance(x, float)] + [0.0]
-                self.kept[:] = 1.0, key[0], key[1]
+                self.kept[:] = 1.0, key[0], key[1], *tangent.history
 
 
 def unsupported(model, scheme, line_search=False, adaptive=False):
@@ -185,6 +186,7 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
                 new = python_step(State(t, q, v, a, x), step, failure=failure)
             finally:
                 stats.linear_solver = linear_solver(linear, factorized, solves)
+                stats.factorizations = tangent.factorizations  # a failed step's attempts too
             kept.take(tangent)
             t = t_next
             state[:] = new.q, new.v, new.a, new.x

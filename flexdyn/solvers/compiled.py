@@ -11,8 +11,9 @@ what the Python path does with a dense tangent by default), or with ``reuse`` th
 rule of :class:`flexdyn.solvers.newton.Tangent` (modified Newton: the factors kept
 over iterations and steps, renewed when the step's coefficients change or the
 corrections contract by less than ``Tangent.REFRESH_RATE``; the iterations on kept
-factors evaluate the residual alone).  The operations are those of the Python
-steppers in the same order, so both paths give the same states to round-off.
+factors evaluate the residual alone).  A step stops by the Python loop's own rule,
+:func:`flexdyn.solvers.newton.stop`, compiled here.  The operations are those of the
+Python steppers in the same order, so both paths give the same states to round-off.
 
 A model takes part through a compiled kernel of the signature
 :data:`flexdyn.solvers.kernel.KERNEL` (its residual and combined tangent at a
@@ -35,10 +36,10 @@ except ImportError:
 from .kernel import KERNEL
 from .avf import GAUSS
 from .linalg import _compiled as lu_solve, _lu_factor as lu_factor, _lu_substitute as lu_substitute
-from .newton import Tangent
+from .newton import Tangent, ratio as _ratio, stop as _stop
 
 __all__ = ["available", "advance", "OK", "NON_FINITE_RESIDUAL", "SINGULAR", "NON_FINITE_CORRECTION",
-           "NOT_CONVERGED", "ALPHA", "AVF", "KEPT", "KEY"]
+           "NOT_CONVERGED", "ALPHA", "AVF", "KEPT", "KEY", "RATE", "RATIOS", "KEPT_SIZE"]
 
 available = njit is not None and lu_solve is not None
 
@@ -48,8 +49,9 @@ OK, NON_FINITE_RESIDUAL, SINGULAR, NON_FINITE_CORRECTION, NOT_CONVERGED = 0, 1, 
 ALPHA, AVF = 0, 1
 #: Counters of :func:`advance` (indices of its ``counters`` array).
 STEPS, ITERATIONS, SOLVES, STATUS, RESIDUALS, FACTORIZATIONS = 0, 1, 2, 3, 4, 5
-#: Entries of :func:`advance`'s ``kept`` array: whether factors are kept, and the two floats of their key.
-KEPT, KEY = 0, 1
+#: Entries of :func:`advance`'s ``kept`` array: whether factors are kept, the two floats of their key, and
+#: their stop history (:attr:`flexdyn.solvers.newton.Tangent.history`: the largest ratio, the number of ratios).
+KEPT, KEY, RATE, RATIOS, KEPT_SIZE = 0, 1, 3, 4, 5
 REFRESH_RATE = Tangent.REFRESH_RATE
 
 
@@ -85,9 +87,11 @@ def _newton(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, tolerance, ma
     r, J, x, q, v, r1, J1 = buffers
     factors, pivots, kept = tangent
     n = a.size
-    previous = 0.0
+    previous = -1.0  # no correction yet
     counters[RESIDUALS] = 0
     refresh = not (reuse and kept[KEPT] != 0.0 and _same(kept[KEY], key[0]) and _same(kept[KEY + 1], key[1]))
+    own = refresh  # the factors in use were taken in this step
+    rate, ratios, step_ratios = (0.0, 0, 0) if refresh else (kept[RATE], int(kept[RATIOS]), 0)
     _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, factors if refresh else J, r1, J1,
               refresh)
     for iteration in range(1, max_iterations + 1):
@@ -105,16 +109,24 @@ def _newton(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, tolerance, ma
             kept[KEPT] = 1.0 if reuse else 0.0
             kept[KEY] = key[0]
             kept[KEY + 1] = key[1]
+            own = True
+            if reuse:  # new kept factors: their history starts with their own corrections
+                rate, ratios, step_ratios, previous = 0.0, 0, 0, -1.0
         lu_substitute(factors, pivots, r, x)
         for i in range(n):
             a[i] -= x[i]
         correction = scale * _max_abs(x, weights)  # the largest displacement correction
         if not math.isfinite(correction):
             return NON_FINITE_CORRECTION, iteration
-        rate = correction / previous if previous != 0.0 else 0.0
-        if correction <= tolerance and rate <= 0.5:
+        last = -1.0
+        if previous >= 0.0:
+            last = _ratio(previous, correction)
+            rate, ratios, step_ratios = max(rate, last) if reuse else last, ratios + 1, step_ratios + 1
+        if _stop(correction, rate, step_ratios, ratios, own, tolerance):
+            if reuse:
+                kept[RATE], kept[RATIOS] = rate, float(ratios)
             return OK, iteration
-        if not refresh and rate > REFRESH_RATE:
+        if not refresh and last > REFRESH_RATE:
             kept[KEPT] = 0.0
         previous = correction
         refresh = not (reuse and kept[KEPT] != 0.0 and _same(kept[KEY], key[0]) and _same(kept[KEY + 1], key[1]))
@@ -171,9 +183,10 @@ def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state
         ``q, v, a, x`` (:class:`flexdyn.solvers.newton.State`), advanced in place.
     weights : (n,) array
         Per-coordinate factors of the convergence test ``scale max_i(weights_i |da_i|) <= tolerance``.
-    factors, pivots, kept : (n, n), (n,) int and (3,) arrays
+    factors, pivots, kept : (n, n), (n,) int and (KEPT_SIZE,) arrays
         The kept tangent's LU factors (:func:`flexdyn.solvers.linalg._lu_factor`), and whether they are
-        kept and their key (:data:`KEPT`, :data:`KEY`): in and out, kept from call to call.
+        kept, their key and their stop history (:data:`KEPT`, :data:`KEY`, :data:`RATE`, :data:`RATIOS`):
+        in and out, kept from call to call.
     out_t, out_states : (m,) and (m, 4, n) arrays
         Time and state (as ``state``) after each step; at most ``m`` steps are taken.
     out_iterations, out_factorizations : (m,) int arrays
@@ -254,6 +267,8 @@ if available:
     _vector, _matrix, _int = types.float64[::1], types.float64[:, ::1], types.int64[::1]
     _options = {"cache": True, "nogil": True}
     _max_abs = njit(**_options)(_max_abs)
+    _ratio = njit(**_options)(_ratio)
+    _stop = njit(**_options)(_stop)
     _same = njit(**_options)(_same)
     _residual = njit(**_options)(_residual)
     _newton = njit(**_options)(_newton)

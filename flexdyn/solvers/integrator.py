@@ -263,6 +263,7 @@ class Advance:
         self.stats.failures.append(str(failure))
         if depth >= self.max_reductions:
             self._record_linear_solver()  # the failed attempts' solves too
+            self.stats.factorizations = self.tangent.factorizations  # and their factorizations
             raise SolverError(
                 f"{failure}; gave up after {depth} step halvings (smallest step {step:.3g} s)"
             ) from failure

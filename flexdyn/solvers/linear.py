@@ -40,14 +40,38 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import lapack
 
+from ..errors import SolverError
 from . import linalg, multigrid
 
-__all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "AMG", "TwoLevel", "GMRES", "BACKENDS",
-           "NotInstalled", "LARGE", "make", "choose", "factorize"]
+__all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "AMG", "TwoLevel", "GMRES",
+           "BACKENDS", "NotInstalled", "WillNotFit", "available_memory", "LARGE", "make", "choose", "factorize"]
 
 
 class NotInstalled(ImportError):
     """A back end named explicitly whose package is missing; the message says how to install it."""
+
+
+class WillNotFit(SolverError):
+    """A direct factorization refused before it starts: its back end's estimate of the memory it needs
+    exceeds what the machine has available (:class:`Pardiso`; SuperLU gives no estimate).
+
+    A solver failure (exit 3), not a scene error: the scene is valid, and whether it fits depends on
+    the machine and on what else runs on it at the time; the run has set up and written its
+    outputs when the first factorization is refused.
+    """
+
+
+def available_memory():
+    """The memory the machine has available now (bytes): ``MemAvailable`` of ``/proc/meminfo``, or
+    None where there is none (then nothing is refused)."""
+    try:
+        with open("/proc/meminfo") as meminfo:
+            for line in meminfo:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return None
 
 
 @dataclass
@@ -200,6 +224,10 @@ class Pardiso(LinearSolver):
 
     Static pivoting (perturbed tiny pivots, then iterative refinement) does not
     fill in on a badly deformed tangent the way partial pivoting can.
+
+    A matrix of a new pattern is analysed first (phase 11), and a factorization whose peak
+    memory by the analysis's estimate (:meth:`peak_memory`) exceeds :func:`available_memory`
+    is refused (:class:`WillNotFit`) before it starts.
     """
 
     name = "pardiso"
@@ -222,6 +250,7 @@ class Pardiso(LinearSolver):
         for key, value in self.IPARM.items():
             self.solver.set_iparm(key, value)
         self.pattern = None  #: (indptr, indices) of the matrix last analysed
+        self.estimate = 0  #: the last analysis's estimate of the factorization's peak memory (bytes)
 
     def _factorize(self, A):
         import pypardiso
@@ -231,10 +260,10 @@ class Pardiso(LinearSolver):
         pattern = (self.csr.indptr, self.csr.indices)
         same = self.pattern is not None and all(np.array_equal(a, b) for a, b in zip(pattern, self.pattern))
         try:
-            if same:  # the ordering and symbolic factors of the first matrix serve: numerical phase only
-                self._numerical()
-            else:
-                self.solver.factorize(self.csr)  # analysis and numerical factorization (phase 12)
+            if not same:  # the ordering and symbolic factors of a new pattern
+                self._analyse(self.csr)
+            self._numerical()
+            if not same:
                 self.pattern = tuple(a.copy() for a in pattern)
         except pypardiso.pardiso_wrapper.PyPardisoError as exc:
             self.pattern = None
@@ -246,9 +275,36 @@ class Pardiso(LinearSolver):
         failed step), not from the first matrix of this pattern."""
         self.pattern = None
 
+    def _analyse(self, A):
+        """PARDISO's analysis of ``A`` (phase 11: ordering, symbolic factorization), what it kept before
+        released; raises :class:`WillNotFit` when the factorization would not fit in memory."""
+        s = self.solver
+        s.free_memory(everything=True)
+        s._check_A(A)
+        s.set_phase(11)
+        s._call_pardiso(A, np.zeros((A.shape[0], 1)))
+        self.estimate = need = self.peak_memory()
+        available = available_memory()
+        if need and available is not None and need > available:
+            s.free_memory(everything=True)
+            raise WillNotFit(
+                f"PARDISO's factorization of the {A.shape[0]:,}-unknown tangent ({A.nnz:,} nonzeros) needs "
+                f"{need / 1e9:.3g} GB by its analysis, and {available / 1e9:.3g} GB are available: refused "
+                f"before it starts. Take solver.linear = \"gmres-sections\" (GMRES on a two-level cycle over "
+                f"the section planes, no fill) or the reduced model (--model reduced)")
+
+    def peak_memory(self):
+        """The peak memory (bytes) of the numerical factorization and solves, by the last analysis:
+        ``max(iparm(15), iparm(16) + iparm(17))`` KB (MKL's PARDISO reference: the analysis's peak, and
+        its permanent memory plus the factorization's and solves'), read right after phase 11 (the
+        numerical phase updates them); 0 before an analysis."""
+        p = self.solver.get_iparm
+        return 1024 * max(int(p(15)), int(p(16)) + int(p(17)))
+
     def _numerical(self):
-        """PARDISO's phase 22 on :attr:`csr` (pypardiso's factorize always analyses too, 30-45 % of a
-        factorization at 162k unknowns); then marks it factorized for pypardiso's solve (phase 33).
+        """PARDISO's phase 22 on :attr:`csr` (after :meth:`_analyse`, or on the pattern analysed before:
+        the analysis is 30-45 % of a factorization at 162k unknowns); then marks it factorized for
+        pypardiso's solve (phase 33).
         Through pypardiso's private ``_check_A``, ``_call_pardiso`` and ``factorized_A`` (0.4.7)."""
         s = self.solver
         s._check_A(self.csr)
@@ -284,17 +340,16 @@ class SymmetricPart(Pardiso):
     def _factorize(self, A):
         import pypardiso
 
-        upper = sp.triu(sp.csr_matrix(A) + sp.csr_matrix(A).T, format="csr") * 0.5
+        self.csr = sp.triu(sp.csr_matrix(A) + sp.csr_matrix(A).T, format="csr") * 0.5
         for mtype in (2, -2):  # positive definite; else symmetric indefinite (Bunch-Kaufman)
             self.solver.set_matrix_type(mtype)
             try:
-                self.solver.factorize(upper)
+                self._analyse(self.csr)
+                self._numerical()
                 break
             except pypardiso.pardiso_wrapper.PyPardisoError as exc:
                 if mtype == -2:
                     raise np.linalg.LinAlgError(f"singular tangent (PARDISO: {exc})") from exc
-                self.solver.free_memory(everything=True)
-        self.csr = upper
 
     def _solve(self, b):
         return self.solver.solve(self.csr, b)

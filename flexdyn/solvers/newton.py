@@ -4,25 +4,57 @@ A stepper (:func:`flexdyn.solvers.integrator.newton_step`, :func:`flexdyn.solver
 writes its step as ``R(a) = 0`` for one unknown vector ``a`` with the state
 affine in ``a``, and hands :func:`solve` a function ``evaluate(a, tangent) ->
 (r, J)`` returning the residual and ``dR/da``.  :func:`solve` iterates until the
-correction falls below the tolerance with a contraction rate of at most 1/2 (then
-the remaining error is below the last correction), optionally with a backtracking
-line search on the residual's max-norm, and raises :class:`NewtonFailure` with the
-residual history otherwise.
+error left is bounded by the tolerance (:func:`stop`), optionally with a
+backtracking line search on the residual's max-norm, and raises
+:class:`NewtonFailure` with the residual history otherwise.
 
 The convergence test is on scaled coordinates, so that one tolerance means the same
 on every model.  The correction of an iteration is
 
-    lam scale max_i |da_i| / s_i        (m)
+    c = scale max_i |da_i| / s_i        (m)
 
-with ``scale`` the change of the coordinates per unit of ``a`` (``beta' = h^2 beta
-(1 - alpha_f)/(1 - alpha_m)`` for generalized-alpha, ``h^2/2`` for the AVF step),
-``lam`` the line search's step, and ``s_i`` the model's coordinate scale
+with ``da`` the full Newton correction (a line search's damped step ``lam da`` is
+not what is measured), ``scale`` the change of the coordinates per unit of ``a``
+(``beta' = h^2 beta (1 - alpha_f)/(1 - alpha_m)`` for generalized-alpha, ``h^2/2``
+for the AVF step) and ``s_i`` the model's coordinate scale
 (:attr:`flexdyn.models.protocol.Model.coordinate_scales`): the change of coordinate ``i``
 that counts as 1 m.  A displacement has ``s = 1`` (so a pure-displacement model is
-tested on its largest displacement correction in metres, as always); an angle
-``1/reach`` (the rotation that moves the body's farthest point by 1 m); a multiplier the
-force whose acceleration moves the coordinates by one unit.  The stepper passes
-``weights = 1/s`` (:func:`weights`; None when every scale is 1).
+tested on its largest displacement correction in metres); an angle ``1/reach`` (the
+rotation that moves the body's farthest point by 1 m); a multiplier the force whose
+acceleration moves the coordinates by one unit.  The stepper passes ``weights = 1/s``
+(:func:`weights`; None when every scale is 1).
+
+**The stop** (:func:`stop`, the one rule of both this loop and the compiled one,
+:mod:`flexdyn.solvers.compiled`).  An iteration ``a <- a - P^-1 R(a)`` whose
+corrections contract by at most ``rho`` an iteration leaves, after a correction
+``c``, an error of at most the rest of the geometric series,
+
+    |a - a*| <= c rho / (1 - rho),                                     (1)
+
+in the scaled max-norm.  A step stops when ``c max(1, rho/(1 - rho)) <= tol``,
+``tol`` the scene's ``integrator.tolerance`` (m): the error left and the last
+correction are both below it.  ``rho`` must be a measured upper bound of the
+contraction:
+
+- a rate comes from two corrections, ``c_k / c_{k-1}``: a step's first correction
+  never stops it, however small (its rate is unknown);
+- with kept factors (modified Newton: linear convergence, at a rate that can be
+  anything below 1) ``rho`` is the largest ratio of corrections made with these
+  factors, not the last one: directions that contract at 0.01 and 0.9 show 0.01
+  while the fast one dominates the corrections.  The factors carry their largest
+  ratio and their count from step to step (:attr:`Tangent.history`; a
+  factorization starts them afresh, the correction before it not counted).  Taken
+  in an earlier step, they need two ratios (the first of a step can be the fast
+  direction's alone); taken in this one (the chord iterations after a fresh
+  tangent), one, for their contraction is then that of the step's own
+  nonlinearity, proportional to the step's correction;
+- with a fresh tangent every iteration (Newton's method) ``rho`` is the last ratio:
+  the ratios of a quadratically converging iteration fall, and the first ones,
+  before the iterate enters Newton's basin, can exceed 1;
+- a line search that found no decrease is never converged.
+
+The bound is as good as the tangent: a model whose tangent is wrong in a direction
+that the step's first two corrections do not excite can still stop early.
 """
 
 import math
@@ -33,7 +65,8 @@ import numpy as np
 
 from .linear import choose
 
-__all__ = ["State", "Tangent", "PricedTangent", "Work", "NewtonFailure", "solve", "weights", "BACKTRACKS", "ARMIJO"]
+__all__ = ["State", "Tangent", "PricedTangent", "Work", "NewtonFailure", "solve", "stop", "ratio", "weights",
+           "BACKTRACKS", "ARMIJO"]
 
 BACKTRACKS = 6  #: halvings of a Newton correction the line search tries
 ARMIJO = 1e-4  #: sufficient decrease: accept ``lam`` when |r(a - lam da)| <= (1 - ARMIJO lam) |r(a)|
@@ -88,8 +121,9 @@ class Tangent:
     instead.  Without ``reuse`` every iteration solves with a fresh tangent
     (Newton's method proper).
 
-    A step stops when its correction ``c`` is below the tolerance and the rate at
-    most 1/2 (:meth:`converged`: the error left is then below ``c``).
+    A step stops by :func:`stop`; :attr:`history` holds, for kept factors, the largest
+    ratio of successive corrections measured with them and the number of ratios (reset
+    by each factorization), which the next step's stop leans on.
 
     ``linear`` (a :class:`flexdyn.solvers.linear.LinearSolver`) solves with the
     tangents; default: :func:`flexdyn.solvers.linear.choose` on the first one.
@@ -108,6 +142,7 @@ class Tangent:
         self.key = None
         self.factorizations = 0
         self.work = Work()
+        self.history = (0.0, 0)  #: the kept factors' (largest ratio, number of ratios) of earlier steps
 
     def evaluate(self, evaluate, a, tangent):
         """``evaluate(a, tangent)``, counted and timed in :attr:`work`."""
@@ -122,20 +157,9 @@ class Tangent:
             self.work.residual_s += elapsed
         return out
 
-    def first_rate(self, fresh):
-        """The contraction rate taken for a step's first correction (``fresh``: with a new tangent)."""
-        return 0.0
-
-    def converged(self, correction, rate, tolerance):
-        """Whether the error left after ``correction`` at ``rate`` is below ``tolerance``."""
-        return correction <= tolerance and rate <= 0.5
-
     def worth_refreshing(self, correction, rate, tolerance, done, left):
         """Whether to take a fresh tangent after ``done`` kept iterations (``left`` allowed): the fixed rule."""
         return rate > self.REFRESH_RATE
-
-    def seen(self, rate):
-        """A contraction rate measured with the kept factorization (the fixed rule keeps none)."""
 
     def lived(self, iterations, fresh):
         """A finished step's ``iterations`` with the factorization in use (the fixed rule keeps none)."""
@@ -155,7 +179,7 @@ class Tangent:
             return self.linear.solve(r)
         self.factorizations += 1
         self.linear = self.linear or choose(J)
-        self.kept = False  # until the factorization has succeeded
+        self.kept, self.history = False, (0.0, 0)  # until the factorization has succeeded
         self.linear.factorize(J)
         self.kept, self.key = self.reuse, key
         return self.linear.solve(r)
@@ -177,12 +201,7 @@ class PricedTangent(Tangent):
     For large sparse tangents, where a refresh (a tangent and a factorization) costs tens
     of iterations (a residual and a solve): at 162k unknowns about 39.
 
-    - **Stopping.** With a kept factorization the corrections shrink by a rate ``rho`` an
-      iteration, so the error left after a correction ``c`` is at most ``c rho/(1 - rho)``;
-      a step stops when ``c max(1, rho/(1 - rho)) <= tol`` (for ``rho <= 1/2`` the fixed
-      rule).  The fixed rule cannot stop at all while ``rho > 1/2`` and must refresh.
-    - **A step's first correction** takes the rate last measured with the kept
-      factorization, scaled by the factorization's age (:meth:`expected_rate`).
+    - **Stopping**: :func:`stop`, as every tangent.
     - **Refreshing** (:meth:`worth_refreshing`): when the corrections grow, when the rate
       predicts more iterations than are left, or by the classical replacement rule for a
       cost that grows with age.
@@ -193,17 +212,7 @@ class PricedTangent(Tangent):
 
     def __init__(self, reuse=False, linear=None):
         super().__init__(reuse, linear)
-        self._seen = None  # (rate, age in steps) last measured with the kept factorization
         self._life = [0, 0.0]  # the kept factorization's steps and its cost so far, in iterations
-
-    def first_rate(self, fresh):
-        """Newton's own rate for a fresh tangent; a kept one's as expected from its last measurement."""
-        expected = None if fresh else self.expected_rate()
-        return 0.0 if expected is None else expected
-
-    def converged(self, correction, rate, tolerance):
-        """The error's bound ``correction max(1, rate/(1 - rate))`` is below ``tolerance``."""
-        return rate < 1.0 and correction * max(1.0, rate / (1.0 - rate)) <= tolerance
 
     def refresh_cost(self):
         """A refresh (tangent instead of residual, plus a factorization) in iterations (residual plus solve).
@@ -242,23 +251,6 @@ class PricedTangent(Tangent):
         steps, spent = self._life
         return steps > 0 and done + n > (cost + spent) / steps
 
-    def seen(self, rate):
-        """Remember the contraction rate just measured with the kept factorization."""
-        self._seen = (rate, self._life[0] + 1)
-
-    def expected_rate(self):
-        """The kept factorization's rate in this step (None: never measured).
-
-        The rate grows in proportion to the factorization's age (on Example 1's solid,
-        1 step: 0.06, 5 steps: 0.34, dt = 0.01 s), so the last measurement is scaled by
-        the age now over the age then: a step that ends after one correction does not
-        lean on a stale, optimistic rate.
-        """
-        if self._seen is None:
-            return None
-        rate, age = self._seen
-        return rate * max(1.0, (self._life[0] + 1) / age)
-
     def lived(self, iterations, fresh):
         """Book a finished step's ``iterations`` with the factorization in use (``fresh``: taken in this step)."""
         if fresh:
@@ -266,16 +258,47 @@ class PricedTangent(Tangent):
         self._life[0] += 1
         self._life[1] += iterations
 
-    def invalidate(self):
-        """The next iteration takes a fresh tangent, and the kept one's rate is forgotten."""
-        super().invalidate()
-        self._seen = None
-
 
 def weights(scales):
     """``1 / scales`` for the convergence test, or None when every scale is 1 (the plain test)."""
     scales = np.asarray(scales, dtype=float)
     return None if np.all(scales == 1.0) else 1.0 / scales
+
+
+def ratio(previous, correction):
+    """The contraction ``correction / previous`` of two successive corrections (``previous`` >= 0);
+    0 when both are zero (nothing left), infinite when a correction follows a zero one."""
+    if previous > 0.0:
+        return correction / previous
+    return 0.0 if correction == 0.0 else math.inf
+
+
+def stop(correction, rate, step_ratios, ratios, own, tolerance):
+    """Whether a step stops after ``correction``: the bound (1) of the module docstring.
+
+    Parameters
+    ----------
+    correction : float
+        The last full correction ``c`` (m, scaled).
+    rate : float
+        ``rho`` (:func:`ratio`): with kept factors the largest ratio of successive corrections made
+        with them, in this step and the earlier ones they served; with Newton's method the last.
+    step_ratios, ratios : int
+        The ratios measured in this step, and with the factors in use in all.
+    own : bool
+        The factors were taken in this step (Newton's method, or chord iterations after a fresh
+        tangent): one ratio suffices; factors kept from earlier steps need two.
+    tolerance : float
+        Bound on the error left (m, scaled).
+
+    A pure function of the corrections' history, compiled by :mod:`flexdyn.solvers.compiled`
+    for its loop: both loops stop by this one rule.
+    """
+    needed = 1 if own else 2
+    return (step_ratios >= 1 and ratios >= needed and rate < 1.0
+            and correction * max(1.0, rate / (1.0 - rate)) <= tolerance)
+
+
 def _same_key(a, b):
     """Tuples equal, their floats to a relative 1e-9."""
     return len(a) == len(b) and all(
@@ -290,8 +313,9 @@ def _norm(r):
 def _backtrack(evaluate, a, da, norm):
     """Largest ``lam`` in 1, 1/2, ... 2^-BACKTRACKS with sufficient decrease of the residual.
 
-    Returns ``(lam, (r, J))`` at ``a - lam da``; when none decreases enough, the
-    trial with the smallest finite residual (the full step if none is finite).
+    Returns ``(lam, (r, J), decreased)`` at ``a - lam da``; when none decreases enough, the
+    trial with the smallest finite residual (the full step if none is finite) and ``decreased``
+    False: such a step is never converged.
     """
     best = None
     lam = 1.0
@@ -299,13 +323,13 @@ def _backtrack(evaluate, a, da, norm):
         trial = evaluate(a - lam * da, False)
         value = _norm(trial[0])
         if value <= (1.0 - ARMIJO * lam) * norm:
-            return lam, trial
+            return lam, trial, True
         if math.isfinite(value) and (best is None or value < best[0]):
             best = (value, lam, trial)
         lam *= 0.5
     if best is None:
-        return 1.0, None
-    return best[1], best[2]
+        return 1.0, None, False
+    return best[1], best[2], False
 
 
 def solve(evaluate, a, scale, key, t, h, tolerance=1e-10, max_iterations=10, tangent=None, fresh=False,
@@ -351,10 +375,13 @@ def solve(evaluate, a, scale, key, t, h, tolerance=1e-10, max_iterations=10, tan
 
 def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, fresh, line_search, weights,
              coordinates):
-    """The loop of :func:`solve`."""
+    """The loop of :func:`solve`: the stop is :func:`stop`."""
     residuals, previous = [], None
+    proper = fresh or not tangent.reuse  # Newton's method: a fresh tangent every iteration
     refresh = fresh or tangent.needs_refresh(key)
     since = 1 if refresh else None  # the iteration that took the factorization in use, if this step did
+    rate, ratios = (0.0, 0) if refresh else tangent.history  # the stop's history of the factors in use
+    step_ratios = 0
     r, J = tangent.evaluate(evaluate, a, refresh)
     for iteration in range(1, max_iterations + 1):
         residuals.append(_norm(r))
@@ -364,23 +391,26 @@ def _iterate(evaluate, a, scale, key, t, h, tolerance, max_iterations, tangent, 
             da = tangent.solve(J if refresh else None, r, key, None if coordinates is None else coordinates(a))
         except np.linalg.LinAlgError as exc:
             raise NewtonFailure(t, h, residuals, f"met a singular tangent ({exc})") from exc
-        lam, trial = _backtrack(lambda x, want: tangent.evaluate(evaluate, x, want), a, da,
-                                residuals[-1]) if line_search else (1.0, None)
+        if refresh and not proper:  # new kept factors: their history starts with their own corrections
+            rate, ratios, step_ratios, previous = 0.0, 0, 0, None
+        lam, trial, decreased = _backtrack(lambda x, want: tangent.evaluate(evaluate, x, want), a, da,
+                                           residuals[-1]) if line_search else (1.0, None, True)
         a -= lam * da
         scaled = da if weights is None else weights * da
-        correction = lam * scale * float(np.abs(scaled).max())  # the largest scaled correction (m)
+        correction = scale * float(np.abs(scaled).max())  # the largest scaled full correction (m)
         if not math.isfinite(correction):
             raise NewtonFailure(t, h, residuals, "met a non-finite correction")
-        rate = correction / previous if previous else tangent.first_rate(refresh)
-        if tangent.converged(correction, rate, tolerance):
-            if previous and not refresh:
-                tangent.seen(rate)
+        last = None if previous is None else ratio(previous, correction)
+        if last is not None:
+            rate, ratios, step_ratios = last if proper else max(rate, last), ratios + 1, step_ratios + 1
+        if decreased and stop(correction, rate, step_ratios, ratios, since is not None, tolerance):
+            if tangent.reuse:
+                tangent.history = (rate, ratios)
             tangent.lived(iteration if since is None else iteration - since + 1, since is not None)
             return a, iteration
-        if not refresh and previous:
-            tangent.seen(rate)
-            if tangent.worth_refreshing(correction, rate, tolerance, iteration, max_iterations - iteration - 1):
-                tangent.invalidate()
+        if not refresh and last is not None and tangent.worth_refreshing(correction, last, tolerance, iteration,
+                                                                         max_iterations - iteration - 1):
+            tangent.invalidate()
         previous = correction
         refresh = fresh or tangent.needs_refresh(key)
         since = iteration + 1 if refresh else since
