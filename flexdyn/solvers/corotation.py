@@ -25,7 +25,7 @@ since.  Newton's correction with the kept factors ``P = J'`` is taken in turned 
 which by (1) is Newton's exact correction wherever the change since the factorization
 is a rotation of the nodes, and stays a modified Newton iteration otherwise: the
 iteration converges to the same solution (the residual is exact), to the same tolerance
-(:class:`flexdyn.solvers.newton.PricedTangent`'s bound), only faster.  On Example 1's
+(the bound of :func:`flexdyn.solvers.newton.stop`), only faster.  On Example 1's
 solid (80 x 3 x 3, dt = 0.04 s, 0-8 s) it cut the factorizations from 93 to 17 and the
 residual evaluations from 712 to 552; at 162k unknowns the whole 0-20 s run took 28
 factorizations for 500 steps and 17.7 min against 59-61 min (benchmarks/RESULTS.md).

@@ -29,8 +29,9 @@ accurate when ``gamma = 1/2 + alpha_f - alpha_m``.  Constants:
 Newton solves for ``a_{n+1}`` with the tangent
 ``dR/dq beta' + dR/dv gamma' + dR/da``, ``beta' = h^2 beta (1 - alpha_f)/(1 -
 alpha_m)``, ``gamma' = h gamma (1 - alpha_f)/(1 - alpha_m)``; it stops when the
-scaled correction ``beta' max|da_i / s_i|`` falls below the tolerance (``s_i`` the
-model's coordinate scales, 1 m for a displacement: :mod:`flexdyn.solvers.newton`).  A step whose
+error left, bounded from the scaled corrections ``beta' max|da_i / s_i|`` and their measured
+contraction, falls below the tolerance (``s_i`` the model's coordinate scales, 1 m for a
+displacement: :func:`flexdyn.solvers.newton.stop`).  A step whose
 Newton iterations fail is retried as two half steps, recursively.  The Newton
 loop itself (tangent reuse, optional line search) is :func:`flexdyn.solvers.newton.solve`.
 
