@@ -53,8 +53,10 @@ def test_quick_suite_writes_an_honest_table(tmp_path, capsys):
     assert "stress.csv" in out
 
 
+#: The trapezoidal rule's failure comes at 34.9 s (at 25.8 s before Newton's stop was sound: another
+#: stop rule halves other steps, so the root of the step that blows up is met at another time).
 STIFF = ["--set", "motion.omega=3.0", "--set", "body.root_radius=0", "--set", "body.pointing=outward",
-         "--set", "initial.amplitude=1.0", "--set", "time.step=0.02", "--set", "time.end=30",
+         "--set", "initial.amplitude=1.0", "--set", "time.step=0.02", "--set", "time.end=40",
          "--set", "integrator.line_search=true", "--quiet"]
 
 
@@ -62,7 +64,7 @@ def test_trapezoidal_failure_exits_3_and_the_energy_scheme_passes(tmp_path, caps
     code = main(["run", EX3, "--out", str(tmp_path / "trap"), "--set", "integrator.kind=newmark", *STIFF])
     err = capsys.readouterr().err
     assert code == 3
-    assert re.search(r"Newton did not converge in 10 iterations at t = 2\d\.\d+ s \(step [0-9.e-]+ s\); "
+    assert re.search(r"Newton did not converge in 10 iterations at t = 3\d\.\d+ s \(step [0-9.e-]+ s\); "
                      r"residual norms: [0-9]", err), err
     assert "gave up after 6 step halvings" in err
     assert _summary(tmp_path / "trap")["status"] == "failed"

@@ -150,7 +150,7 @@ CASES = (
     Case("trapezoidal", EX3, (*STABLE, *OUTWARD, "initial.amplitude=1.0",
                               "time.step=0.02", "time.end=50", "integrator.line_search=true"),
          "Example 3's beam outward at 3 rad/s from a 1 m deflection at h = 0.02 s: the trapezoidal "
-         "rule's energy instability", integrators=("newmark", "energy"), quick=("time.end=30",)),
+         "rule's energy instability", integrators=("newmark", "energy"), quick=("time.end=40",)),
     Case("zero_span", EX3, ("time.end=0",), "time.end = 0: a trivial run", integrators=("hht",), quick=()),
     Case("zero_spin", EX3, ("motion.omega=0", "time.end=20"), "motion.omega = 0: a free vibration",
          integrators=("hht",), quick=()),
