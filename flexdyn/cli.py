@@ -77,7 +77,7 @@ def _parser():
     modes.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>-modes)")
     modes.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                        help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
-    modes.add_argument("--quiet", action="store_true", help="no report")
+    modes.add_argument("--quiet", action="store_true", help="no report and no progress lines")
     compare = commands.add_parser("compare", help="run the beam and the solid path on one scene and compare them")
     compare.add_argument("scene", type=Path, help="scene file (TOML)")
     compare.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-compare)")
@@ -221,7 +221,7 @@ def _modes(args):
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out,
                                               shapes=args.vtk, chunks=args.chunks, executor=executor,
-                                              progress=False if args.quiet else None), out)
+                                              progress=not args.quiet), out)  # a line per speed, on stderr
     if result is not None and not args.quiet:
         c = result.critical
         wc = c["critical_omega"]

@@ -56,6 +56,7 @@ from ..models.registry import MODELS, build_model
 from .simulate import build_motion
 from ..io.modes_output import write_outputs, write_shapes
 from ..io.paths import output_folder
+from ..io.progress import Counter
 from ..io.plots import campbell_figure
 from ..errors import SceneError, SolverError
 from .executors import owned_executor, run_jobs
@@ -256,18 +257,18 @@ class _Sweep:
             raise SolverError(f"no steady state at omega = {omega:g} rad/s: {exc}") from exc
         t1 = time.perf_counter()
         K, C, M = linearize(system, q, K)
-        lu = None
+        lu, notes = None, []
         try:
             if sp.issparse(K):
                 lu = factorize(sp.csc_matrix(K))
-            kappa = stiffness_indicator(K, M, lu)
-        except (np.linalg.LinAlgError, RuntimeError, ValueError) as exc:
+            kappa = stiffness_indicator(K, M, lu, notes)
+        except (np.linalg.LinAlgError, RuntimeError, ValueError, SolverError) as exc:
             raise SolverError(f"stiffness eigenvalue failed at omega = {omega:g} rad/s: {exc}") from exc
-        point = _Point(model, q, kappa)
+        point = _Point(model, q, kappa, notes=notes)
         if with_spectrum:
             try:
-                lam, X = eigen(K, C, M, count, lu, vectors)
-            except (np.linalg.LinAlgError, RuntimeError, ValueError) as exc:  # ArpackError is a RuntimeError
+                lam, X = eigen(K, C, M, count, lu, vectors, notes)
+            except (np.linalg.LinAlgError, RuntimeError, ValueError, SolverError) as exc:  # ArpackError: RuntimeError
                 raise SolverError(f"eigen solve failed at omega = {omega:g} rad/s: {exc}") from exc
             point.frequencies, point.growth, index = spectrum(lam, count)
             if vectors:
@@ -279,7 +280,8 @@ class _Sweep:
 @dataclass
 class _Point:
     """The analysis at one speed: steady state ``q``, indicator ``kappa``, spectrum and mode shapes
-    (``system``: the model, for its VTK fields)."""
+    (``system``: the model, for its VTK fields); ``notes``: the eigen solves' fallbacks
+    (:func:`flexdyn.solvers.eigen.eigen_sparse`)."""
 
     system: object
     q: np.ndarray
@@ -289,6 +291,7 @@ class _Point:
     shapes: list = None
     static_s: float = 0.0
     eigen_s: float = 0.0
+    notes: list = field(default_factory=list)
 
 
 def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=DEFAULT_XTOL, plot=True,
@@ -322,7 +325,8 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     executor : concurrent.futures.Executor, optional
         Where the chunks run; default local worker processes (with ``chunks > 1``).
     progress : bool, optional
-        A counter of finished chunks on stderr; default: when stderr is a terminal.
+        On stderr, a line per speed as it finishes (its times, and any eigen fallback), or with chunks a
+        counter of finished chunks; default: when stderr is a terminal (the command line: unless --quiet).
 
     Returns
     -------
@@ -362,14 +366,17 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
 
         series = VTKSeries(Path(out) / "shapes", *sweep.at(omegas[0])[1].vtk_geometry())
     if chunks == 1 and executor is None:
-        points = _continuation(sweep, omegas, count, series is not None)
+        points = _continuation(sweep, omegas, count, series is not None,
+                               Counter(omegas.size, "modes", "speeds", progress))
     else:
         jobs = [(scene, model, reference, fresh, part, count, series is not None)
                 for part in np.array_split(omegas, min(chunks, omegas.size))]
         with owned_executor(executor, len(jobs)) as pool:
             points = [point for part in run_jobs(pool, _chunk_job, jobs, "modes", progress) for point in part]
+    fallbacks = []
     for i, (w, point) in enumerate(zip(omegas, points)):
         kappa[i], freqs[i], growth[i] = point.kappa, point.frequencies, point.growth
+        fallbacks += [{"omega": float(w), "note": note} for note in point.notes]
         static_s, eigen_s, dofs = static_s + point.static_s, eigen_s + point.eigen_s, point.q.size
         states.append(point.q)
         if series is not None:
@@ -418,6 +425,7 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
         critical.update(critical_omega=float(first[0]), bracket=[float(first[1]), float(first[2])],
                         evaluations=int(first[3]), all_critical=[float(r[0]) for r in roots])
     critical["flutter"] = _flutter(omegas, freqs, growth)
+    critical["eigen_fallbacks"] = fallbacks  # speeds whose ARPACK solve needed a second attempt or the dense one
     root_s = time.perf_counter() - t_root
     timings = {"setup_s": setup_s, "static_s": static_s, "eigen_s": eigen_s, "critical_s": root_s,
                "total_s": time.perf_counter() - start}
@@ -430,14 +438,19 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     return result
 
 
-def _continuation(sweep, omegas, count, vectors):
-    """The analyses (:class:`_Point`) along ``omegas``, each steady state started from the one before it."""
+def _continuation(sweep, omegas, count, vectors, counter=None):
+    """The analyses (:class:`_Point`) along ``omegas``, each steady state started from the one before it;
+    ``counter`` (a :class:`flexdyn.io.progress.Counter`) told of each speed as it finishes."""
     points, q = [], None
     for i, w in enumerate(omegas):
         if q is not None and omegas[i - 1] != 0.0:  # the centrifugal state grows like omega^2
             q = q * (w / omegas[i - 1]) ** 2
-        points.append(sweep.analyse(w, q, count, vectors=vectors))
-        q = points[-1].q
+        point = sweep.analyse(w, q, count, vectors=vectors)
+        points.append(point)
+        if counter is not None:
+            counter.done(f"omega = {w:g} rad/s (steady state {point.static_s:.1f} s, eigen {point.eigen_s:.1f} s)"
+                         + "".join(f"; {note}" for note in point.notes))
+        q = point.q
     return points
 
 

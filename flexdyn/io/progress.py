@@ -1,9 +1,10 @@
-"""A one-line progress display for long runs (stderr, only on a terminal)."""
+"""Progress on stderr: a one-line display for long runs (:class:`Progress`, on a terminal), and a line per
+finished item of a sweep (:class:`Counter`)."""
 
 import sys
 import time
 
-__all__ = ["Progress"]
+__all__ = ["Progress", "Counter"]
 
 
 class Progress:
@@ -42,4 +43,34 @@ class Progress:
     def close(self):
         if self.enabled:
             self.stream.write("\n")
+            self.stream.flush()
+
+
+class Counter:
+    """A line per finished item (``modes: 2/4 speeds, omega = 26.2 rad/s (...), 31.4 s elapsed``).
+
+    Whole lines, not a line redrawn: they read as well in a log file as on a terminal.
+
+    Parameters
+    ----------
+    total : int
+        Items to come.
+    label, items : str
+        What the line names the computation and its items.
+    enabled : bool or None
+        None: on when stderr is a terminal.
+    """
+
+    def __init__(self, total, label, items, enabled=None, stream=None):
+        self.stream = stream or sys.stderr
+        self.enabled = self.stream.isatty() if enabled is None else enabled
+        self.total, self.label, self.items, self.count = total, label, items, 0
+        self.start = time.perf_counter()
+
+    def done(self, what):
+        """One more item finished: ``what`` says which, and how it went."""
+        self.count += 1
+        if self.enabled:
+            self.stream.write(f"{self.label}: {self.count}/{self.total} {self.items}, {what}, "
+                              f"{time.perf_counter() - self.start:.1f} s elapsed\n")
             self.stream.flush()

@@ -10,20 +10,42 @@ Arnoldi about ``sigma = 0`` (``scipy.sparse.linalg.eigs``, only ``K`` is factori
 frequencies and growth rates; :func:`stiffness_indicator` is the lowest eigenvalue of the
 symmetric stiffness against the mass, whose sign change is the critical speed.  The sweep over
 speeds that uses them is :mod:`flexdyn.analysis.modes`.
+
+Every ARPACK solve ends: it runs through :data:`ATTEMPTS` (a tolerance, a number of Arnoldi vectors
+and a cap on the restarts each), then, for a pencil of at most :data:`DENSE_LIMIT` unknowns, the dense
+solver; past that it raises :class:`flexdyn.errors.SolverError` with what was tried.  Without a cap
+ARPACK restarts up to ``10 n`` times: a tolerance at the limit of what the factorized operator
+resolves (the shift-invert of a slender solid's ``K``, ``cond(K)`` ~ 1e11, is accurate to ~1e-6 in
+its residual) kept a 24,858-unknown sweep in ``eigs`` for over ten minutes.
 """
 
 import numpy as np
 import scipy.sparse as sp
 
+from ..errors import SolverError
 from .linear import factorize
 
-__all__ = ["eigen", "eigen_dense", "eigen_sparse", "spectrum", "stiffness_indicator"]
+__all__ = ["eigen", "eigen_dense", "eigen_sparse", "spectrum", "stiffness_indicator", "ATTEMPTS", "DENSE_LIMIT"]
+
+#: ARPACK's attempts in turn, per problem: (relative tolerance on the Ritz residuals, factor on the number
+#: of Arnoldi vectors ``ncv``, most restarts).  ``"quadratic"``: a tolerance of 1e-10 bounds the relative
+#: error of a well-conditioned root by about 1e-10, far below the discretization's; on a 24,300-unknown
+#: strip it converged in the first Arnoldi pass (58 operator applications) where 1e-12 took 305, and on
+#: the swept strip 1e-12 never ended.  ``"stiffness"`` (symmetric, the error of a Ritz value the square
+#: of its residual's): 1e-12 as before.  The second attempt doubles the vectors (near-coincident roots,
+#: a cluster at the edge of the wanted set) at a looser tolerance.  The factor may be below 1 (a test's
+#: forced failure); the vectors are at most the operator's size.
+ATTEMPTS = {"quadratic": ((1e-10, 1, 30), (1e-8, 2, 30)), "stiffness": ((1e-12, 1, 30), (1e-10, 2, 30))}
+#: unknowns up to which a sparse solve that does not converge falls back to the dense one: the QZ of the
+#: 2n x 2n pencil grows as n^3 (1,092 unknowns took 507 s on a loaded 2-core machine; 400 take a twentieth)
+DENSE_LIMIT = 400
 
 
-def eigen(K, C, M, count, lu=None, vectors=False):
+def eigen(K, C, M, count, lu=None, vectors=False, notes=None):
     """Roots (and with ``vectors`` the displacement eigenvectors) of the quadratic problem: all of them
-    densely for a dense ``K``, the ``2 count + 4`` nearest zero by shift-invert for a sparse one."""
-    return eigen_sparse(K, C, M, count, lu, vectors) if sp.issparse(K) else eigen_dense(K, C, M, vectors)
+    densely for a dense ``K``, the ``2 count + 4`` nearest zero by shift-invert for a sparse one
+    (``notes``: see :func:`eigen_sparse`)."""
+    return eigen_sparse(K, C, M, count, lu, vectors, notes) if sp.issparse(K) else eigen_dense(K, C, M, vectors)
 
 
 def eigen_dense(K, C, M, vectors=False):
@@ -47,12 +69,40 @@ def _start(n):
     return np.random.default_rng(12345).standard_normal(n)
 
 
-def eigen_sparse(K, C, M, count, lu=None, vectors=False):
+def _arpack(solve, problem, ncv, limit, notes):
+    """``solve(tol, ncv, maxiter)`` through ``ATTEMPTS[problem]``: ``(result, failures)``, the result
+    None when no attempt converged.
+
+    ``ncv``: the first attempt's Arnoldi vectors, ``limit`` their most; a result after a failure appends
+    what failed and what converged to ``notes`` (a list, or None).
+    """
+    from scipy.sparse.linalg import ArpackNoConvergence
+
+    failures = []
+    for tol, factor, restarts in ATTEMPTS[problem]:
+        vectors = min(limit, int(factor * ncv))
+        try:
+            out = solve(tol, vectors, restarts)
+        except ArpackNoConvergence as exc:
+            failures.append(f"{len(exc.eigenvalues)} roots converged in {restarts} restarts at tolerance {tol:g} "
+                            f"with {vectors} vectors")
+            continue
+        if failures and notes is not None:
+            notes.append(f"{problem}: {'; '.join(failures)}; converged at tolerance {tol:g} with {vectors} vectors")
+        return out, failures
+    return None, failures
+
+
+def eigen_sparse(K, C, M, count, lu=None, vectors=False, notes=None):
     """Roots of det(lambda^2 M + lambda C + K) nearest 0: Arnoldi on (A - 0 B)^-1 B, factorizing K only.
 
     With ``A = [[0, I], [-K, -C]]`` and ``B = diag(I, M)``, ``A^-1 B (x, y) = (-K^-1 (M y + C x), x)``,
     whose eigenvalues are ``1 / lambda`` (the eigenvectors are the pencil's).  ``lu``: a factorization of
     ``K`` to reuse.  Returns ``(lambda, X)`` as :func:`eigen_dense`.
+
+    ARPACK runs through ``ATTEMPTS["quadratic"]``; when none converges, a pencil of at most :data:`DENSE_LIMIT`
+    unknowns is solved densely (all its roots), a larger one raises SolverError.  ``notes``: a list to
+    which a fallback taken is appended (what failed, what converged).
     """
     from scipy.sparse.linalg import LinearOperator, eigs
 
@@ -66,11 +116,27 @@ def eigen_sparse(K, C, M, count, lu=None, vectors=False):
         return np.concatenate([-lu.solve(M @ y + C @ x), x])
 
     k = min(2 * count + 4, 2 * n - 2)
-    out = eigs(LinearOperator((2 * n, 2 * n), matvec=op, dtype=float), k=k, which="LM",
-               return_eigenvectors=vectors, ncv=min(2 * n, max(2 * k + 1, 40)), tol=1e-12, v0=_start(2 * n))
+    operator = LinearOperator((2 * n, 2 * n), matvec=op, dtype=float)
+    out, failures = _arpack(lambda tol, ncv, maxiter: eigs(operator, k=k, which="LM", return_eigenvectors=vectors,
+                                                           ncv=ncv, tol=tol, v0=_start(2 * n), maxiter=maxiter),
+                            "quadratic", max(2 * k + 1, 40), 2 * n, notes)
+    if out is None:
+        return _dense_fallback(K, C, M, vectors, failures, notes)
     nu, X = (out[0], out[1][:n]) if vectors else (out, None)
     nonzero = np.abs(nu) > 0
     return 1.0 / nu[nonzero], (X[:, nonzero] if vectors else None)
+
+
+def _dense_fallback(K, C, M, vectors, failures, notes):
+    """:func:`eigen_dense` after ARPACK failed, for a pencil small enough; SolverError for a larger one."""
+    n = K.shape[0]
+    tried = "; ".join(failures)
+    if n > DENSE_LIMIT:
+        raise SolverError(f"ARPACK did not converge ({tried}); {n} unknowns are too many for the dense solver "
+                          f"(at most {DENSE_LIMIT})")
+    if notes is not None:
+        notes.append(f"quadratic: {tried}; solved densely ({n} unknowns)")
+    return eigen_dense(K.toarray(), C.toarray(), M.toarray(), vectors)
 
 
 def spectrum(lam, count=None, rtol=1e-7):
@@ -113,13 +179,14 @@ def spectrum(lam, count=None, rtol=1e-7):
     return freqs, growth, index
 
 
-def stiffness_indicator(K, M, lu=None):
+def stiffness_indicator(K, M, lu=None, notes=None):
     """Lowest eigenvalue ``kappa`` of ``K_s X = kappa M X``, ``K_s = (K + K^T)/2`` ((rad/s)^2).
 
     Negative when the steady state is statically unstable; zero at the critical speed.
     Dense: all eigenvalues; sparse: the lowest of the three nearest zero (``eigsh``, ``sigma = 0``;
     a mode far below zero, well past a second critical speed, can be missed), reusing
-    ``lu`` (a factorization of ``K``) when ``K`` is symmetric, as it is at a steady state.
+    ``lu`` (a factorization of ``K``) when ``K`` is symmetric, as it is at a steady state.  ARPACK
+    runs through ``ATTEMPTS["stiffness"]`` and falls back as :func:`eigen_sparse` does (``notes`` likewise).
     """
     if sp.issparse(K):
         from scipy.sparse.linalg import LinearOperator, eigsh
@@ -131,9 +198,19 @@ def stiffness_indicator(K, M, lu=None):
         if lu is None or not symmetric:
             lu = factorize(Ks)
         inverse = LinearOperator(K.shape, matvec=lambda b: lu.solve(np.asarray(b).ravel()), dtype=float)
-        vals = eigsh(Ks, k=k, M=sp.csc_matrix(M), sigma=0.0, which="LM", return_eigenvectors=False, tol=1e-12,
-                     OPinv=inverse, v0=_start(K.shape[0]))
-        return float(np.min(vals))
+        M = sp.csc_matrix(M)
+        vals, failures = _arpack(lambda tol, ncv, maxiter: eigsh(
+            Ks, k=k, M=M, sigma=0.0, which="LM", return_eigenvectors=False, tol=tol, ncv=ncv,
+            maxiter=maxiter, OPinv=inverse, v0=_start(K.shape[0])), "stiffness", min(K.shape[0], 20), K.shape[0],
+            notes)
+        if vals is not None:
+            return float(np.min(vals))
+        if K.shape[0] > DENSE_LIMIT:
+            raise SolverError(f"ARPACK did not converge on the lowest stiffness eigenvalue ({'; '.join(failures)}); "
+                              f"{K.shape[0]} unknowns are too many for the dense solver (at most {DENSE_LIMIT})")
+        if notes is not None:
+            notes.append(f"stiffness: {'; '.join(failures)}; solved densely ({K.shape[0]} unknowns)")
+        K, M = Ks.toarray(), M.toarray()
     from scipy.linalg import eigh
 
     return float(eigh(0.5 * (K + K.T), M, eigvals_only=True, subset_by_index=(0, 0))[0])
