@@ -31,11 +31,10 @@ import signal
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from .errors import SceneError, SolverError
 from .analysis.executors import SCHEDULER_ENV, executor_for
 from .analysis.ladders import LADDERS
+from .analysis.peaks import peaks_line
 from .io.paths import output_file, output_folder
 
 EXIT_OK, EXIT_INPUT, EXIT_SOLVER, EXIT_INTERRUPTED = 0, 2, 3, 130
@@ -148,27 +147,9 @@ def _report(result):
           f"iterations, {s['step_reductions']} step reductions, {s['wall_s']:.3f} s "
           f"(set-up {s['setup_s']:.3f} s)")
     for name, d in result.probes.items():
-        print(f"  {name}: {_peaks(result.t, d)}")
+        print(f"  {name}: {peaks_line(result.t, d)}")
     if result.out is not None:
         print(f"  wrote {result.out}/")
-
-
-def _peaks(t, d):
-    """One probe's line: the peak of each component that moves, largest first, then the final values.
-
-    A component whose peak is round-off next to the largest (the planar beam's ``w``;
-    :func:`flexdyn.analysis.compare.resolved`) is left out of both.
-    """
-    from .analysis.compare import resolved
-
-    peaks = np.abs(d[:, :3]).max(axis=0)
-    moving = [c for c in np.argsort(-peaks, kind="stable") if resolved(peaks[c], peaks.max())]
-    if not moving:
-        return "at rest (every component 0)"
-    shown = "; ".join(f"peak |{'uvw'[c]}| {peaks[c]:.6g} m at t = {t[np.abs(d[:, c]).argmax()]:.6g} s"
-                      for c in moving)
-    final = ", ".join(f"{'uvw'[c]} = {d[-1, c]:.6g} m" for c in sorted(moving))
-    return f"{shown}; final {final}"
 
 
 def _guarded(work, out):

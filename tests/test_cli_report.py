@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from flexdyn.analysis.modes import ModesResult
-from flexdyn.cli import _peaks, main
+from flexdyn.analysis.peaks import peaks_line
+from flexdyn.cli import main
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 EX1, EX3 = str(EXAMPLES / "weng1992_ex1.toml"), str(EXAMPLES / "weng1992_ex3.toml")
@@ -20,10 +21,10 @@ def test_the_largest_component_leads_and_round_off_is_left_out():
     """A blade whose motion is w: peak |w| 0.174 m first, then |v| 0.0169842 m; u is round-off (1e-15 m)."""
     t = np.linspace(0.0, 2.0, 201)
     d = np.column_stack([1e-15 * np.sin(7 * t), 0.0169842 * np.sin(np.pi * t), 0.174 * np.sin(np.pi * t / 4)])
-    line = _peaks(t, d)
+    line = peaks_line(t, d)
     assert line == (f"peak |w| 0.174 m at t = 2 s; peak |v| 0.0169842 m at t = 0.5 s; "
                     f"final v = {d[-1, 1]:.6g} m, w = 0.174 m")
-    assert _peaks(t, np.zeros((t.size, 3))) == "at rest (every component 0)"
+    assert peaks_line(t, np.zeros((t.size, 3))) == "at rest (every component 0)"
 
 
 def test_example1_headline_names_v_and_u_not_w(tmp_path, capsys):

@@ -16,10 +16,11 @@ vibration's frequency on each path after the spin-up (:func:`free_frequency`, fr
 crossings), and which of the two differences, peak amplitude or phase drift of the free
 vibration, accounts for ``max_abs`` (``dominant``).  Then each run's status, wall time and dofs.
 
-A component whose peak is round-off (at most :data:`ROUNDOFF` times the probe's largest peak, over
-both paths and the three components: the planar beam's ``w`` is exactly 0, the solid's ~1e-13 m) has
-no peak time (null) and no ``peak_time_gap``: the time of the largest of a few ulps of noise means
-nothing; and the beam's round-off peak is no scale for ``rel_peak`` and ``peak_gap`` (null).
+A component whose peak is round-off (:func:`flexdyn.analysis.peaks.resolved`: at most 1e-8 of the
+probe's largest peak over both paths and the three components; the planar beam's ``w`` is exactly 0,
+the solid's ~1e-13 m) has no peak time (null) and no ``peak_time_gap``: the time of the largest of a
+few ulps of noise means nothing; and the beam's round-off peak is no scale for ``rel_peak`` and
+``peak_gap`` (null).
 """
 
 import math
@@ -31,23 +32,11 @@ import numpy as np
 from ..io.history import write_json
 from ..io.paths import output_folder
 from .executors import owned_executor, run_jobs
+from .peaks import resolved
 from ..io.plots import compare_figure, plot_compare
 from .simulate import run
 
-__all__ = ["CompareResult", "compare", "agreement", "free_frequency", "headline", "resolved", "ROUNDOFF"]
-
-#: A peak at most this fraction of the largest peak of its probe is round-off, not a response.  Below
-#: it a component is within the Newton tolerance (``integrator.tolerance`` 1e-10 m on the correction,
-#: against the shipped scenes' peaks of 1e-2 to 1 m: 1e-10 to 1e-8 relative) and within the round-off
-#: of solves whose condition numbers reach 1e8 (2.2e-16 * 1e8 ~ 2e-8).  The round-off seen is far below
-#: it (~1e-13 m against 0.017 m, 6e-12), a coupling a user would call a response far above it.
-ROUNDOFF = 1e-8
-
-
-def resolved(peak, scale):
-    """Whether a peak magnitude ``peak`` is a response, not round-off, next to ``scale`` (the largest
-    peak of its probe, :data:`ROUNDOFF`)."""
-    return peak > ROUNDOFF * scale
+__all__ = ["CompareResult", "compare", "agreement", "free_frequency", "headline"]
 
 
 @dataclass(repr=False)
