@@ -15,7 +15,10 @@ when interrupted (``compare`` and ``study`` likewise).  ``view``: 0 when shown o
 folder, no ``solution.pvd``, an unknown field or frame); 1 when it cannot
 render here (pyvista missing, no display, no off-screen OpenGL).  ``modes``: 0 when
 the sweep finished (a critical speed found or not); 2 for bad input (a malformed
-``--omega``); 3 when a steady state or an eigen solve failed.  ``stress``: 0 when
+``--omega``); 3 when a steady state or an eigen solve failed (after its fallbacks, naming the speed);
+it writes a line per finished speed on stderr unless ``--quiet``.  Every command that writes checks
+``--out`` (a folder; for ``reduce`` a file) before any work: an existing file, or a folder that cannot
+be made, is bad input (2).  ``stress``: 0 when
 every case ran (its rows carry the statuses, failed ones included); 2 for an unknown ``--case``.
 
 ``study``, ``modes``, ``stress`` and ``compare`` take ``--scheduler ADDRESS`` (default: the
