@@ -19,6 +19,8 @@ resolves (the shift-invert of a slender solid's ``K``, ``cond(K)`` ~ 1e11, is ac
 its residual) kept a 24,858-unknown sweep in ``eigs`` for over ten minutes.
 """
 
+import re
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -31,11 +33,13 @@ __all__ = ["eigen", "eigen_dense", "eigen_sparse", "spectrum", "stiffness_indica
 #: of Arnoldi vectors ``ncv``, most restarts).  ``"quadratic"``: a tolerance of 1e-10 bounds the relative
 #: error of a well-conditioned root by about 1e-10, far below the discretization's; on a 24,300-unknown
 #: strip it converged in the first Arnoldi pass (58 operator applications) where 1e-12 took 305, and on
-#: the swept strip 1e-12 never ended.  ``"stiffness"`` (symmetric, the error of a Ritz value the square
-#: of its residual's): 1e-12 as before.  The second attempt doubles the vectors (near-coincident roots,
-#: a cluster at the edge of the wanted set) at a looser tolerance.  The factor may be below 1 (a test's
-#: forced failure); the vectors are at most the operator's size.
-ATTEMPTS = {"quadratic": ((1e-10, 1, 30), (1e-8, 2, 30)), "stiffness": ((1e-12, 1, 30), (1e-10, 2, 30))}
+#: a strip with a swept tip 1e-12 never ended.  The tolerance is relative to each Ritz value, while the
+#: factorized operator's round-off is relative to the largest: the highest wanted roots of a slender
+#: solid can sit below what it resolves (the swept strip at 78.54 rad/s at 1e-10), so the second attempt
+#: loosens it to 1e-8 and doubles the vectors (near-coincident roots, a cluster at the edge of the wanted
+#: set).  ``"stiffness"`` (symmetric: the error of a Ritz value is the square of its residual's): 1e-12 as
+#: before.  The factor may be below 1 (a test's forced failure); the vectors are at most the operator's size.
+ATTEMPTS = {"quadratic": ((1e-10, 1, 10), (1e-8, 2, 30)), "stiffness": ((1e-12, 1, 30), (1e-10, 2, 30))}
 #: unknowns up to which a sparse solve that does not converge falls back to the dense one: the QZ of the
 #: 2n x 2n pencil grows as n^3 (1,092 unknowns took 507 s on a loaded 2-core machine; 400 take a twentieth)
 DENSE_LIMIT = 400
@@ -84,8 +88,9 @@ def _arpack(solve, problem, ncv, limit, notes):
         try:
             out = solve(tol, vectors, restarts)
         except ArpackNoConvergence as exc:
-            failures.append(f"{len(exc.eigenvalues)} roots converged in {restarts} restarts at tolerance {tol:g} "
-                            f"with {vectors} vectors")
+            converged = re.search(r"\d+/\d+", str(exc))  # "No convergence (31 iterations, 26/28 eigenvectors ...)"
+            failures.append(f"{converged.group() if converged else 'not all'} roots in {restarts} restarts at "
+                            f"tolerance {tol:g} with {vectors} vectors")
             continue
         if failures and notes is not None:
             notes.append(f"{problem}: {'; '.join(failures)}; converged at tolerance {tol:g} with {vectors} vectors")
