@@ -15,8 +15,8 @@ Every ARPACK solve ends: it runs through :data:`ATTEMPTS` (a tolerance, a number
 and a cap on the restarts each), then, for a pencil of at most :data:`DENSE_LIMIT` unknowns, the dense
 solver; past that it raises :class:`flexdyn.errors.SolverError` with what was tried.  Without a cap
 ARPACK restarts up to ``10 n`` times: a tolerance at the limit of what the factorized operator
-resolves (the shift-invert of a slender solid's ``K``, ``cond(K)`` ~ 1e11, is accurate to ~1e-6 in
-its residual) kept a 24,858-unknown sweep in ``eigs`` for over ten minutes.
+resolves (the shift-invert of a slender solid's ``K`` left a relative residual of 6e-6 on a 24,300-unknown
+strip) kept a sweep of that strip with a swept tip in ``eigs`` for over ten minutes.
 """
 
 import re
@@ -133,15 +133,20 @@ def eigen_sparse(K, C, M, count, lu=None, vectors=False, notes=None):
 
 
 def _dense_fallback(K, C, M, vectors, failures, notes):
-    """:func:`eigen_dense` after ARPACK failed, for a pencil small enough; SolverError for a larger one."""
-    n = K.shape[0]
+    """:func:`eigen_dense` after ARPACK failed, for a pencil small enough (:func:`_dense_allowed`)."""
+    _dense_allowed(K.shape[0], "quadratic", failures, notes)
+    return eigen_dense(K.toarray(), C.toarray(), M.toarray(), vectors)
+
+
+def _dense_allowed(n, problem, failures, notes):
+    """After ARPACK's ``failures`` on ``problem``: SolverError for more than :data:`DENSE_LIMIT` unknowns,
+    else the dense fallback's note."""
     tried = "; ".join(failures)
     if n > DENSE_LIMIT:
         raise SolverError(f"ARPACK did not converge ({tried}); {n} unknowns are too many for the dense solver "
                           f"(at most {DENSE_LIMIT})")
     if notes is not None:
-        notes.append(f"quadratic: {tried}; solved densely ({n} unknowns)")
-    return eigen_dense(K.toarray(), C.toarray(), M.toarray(), vectors)
+        notes.append(f"{problem}: {tried}; solved densely ({n} unknowns)")
 
 
 def spectrum(lam, count=None, rtol=1e-7):
@@ -210,11 +215,7 @@ def stiffness_indicator(K, M, lu=None, notes=None):
             notes)
         if vals is not None:
             return float(np.min(vals))
-        if K.shape[0] > DENSE_LIMIT:
-            raise SolverError(f"ARPACK did not converge on the lowest stiffness eigenvalue ({'; '.join(failures)}); "
-                              f"{K.shape[0]} unknowns are too many for the dense solver (at most {DENSE_LIMIT})")
-        if notes is not None:
-            notes.append(f"stiffness: {'; '.join(failures)}; solved densely ({K.shape[0]} unknowns)")
+        _dense_allowed(K.shape[0], "stiffness", failures, notes)
         K, M = Ks.toarray(), M.toarray()
     from scipy.linalg import eigh
 
