@@ -23,7 +23,9 @@ Reported frequencies ("signed frequencies", rad/s, ascending):
 Each mode also has a growth rate ``Re lambda`` (:func:`flexdyn.solvers.eigen.spectrum`): zero for the
 neutral oscillations of a conservative gyroscopic system, ``mu`` for divergence,
 and positive with a positive frequency for flutter (two frequencies merging,
-``lambda = +-mu +- i w``); ``critical.json`` lists the speeds where flutter occurs.
+``lambda = +-mu +- i w``); ``critical.json`` lists the speeds where flutter occurs, and under
+``eigen_fallbacks`` the speeds whose eigen solve needed a fallback (:mod:`flexdyn.solvers.eigen`: every
+solve is capped, and one that does not converge is a SolverError naming the speed).
 The files (``modes.csv``, ``critical.json``, the mode shapes as VTK) are written by
 :mod:`flexdyn.io.modes_output`, the Campbell diagram by :mod:`flexdyn.io.plots`.
 
