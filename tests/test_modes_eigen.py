@@ -50,7 +50,8 @@ def test_a_solve_that_does_not_converge_falls_back_to_more_vectors(monkeypatch):
     np.testing.assert_allclose(r.frequencies, reference, rtol=1e-9)  # both at tolerance 1e-10
     [fallback] = r.critical["eigen_fallbacks"]
     assert fallback["omega"] == 0.5
-    assert "roots in 1 restarts at tolerance 1e-30 with 16 vectors; converged at tolerance 1e-10" in fallback["note"]
+    assert fallback["note"].startswith("quadratic: not converged in 1 restarts at tolerance 1e-30 with 16 vectors")
+    assert fallback["note"].endswith("; converged at tolerance 1e-10 with 40 vectors")
 
 
 def test_a_small_pencil_that_does_not_converge_is_solved_densely(monkeypatch):

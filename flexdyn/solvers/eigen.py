@@ -88,9 +88,9 @@ def _arpack(solve, problem, ncv, limit, notes):
         try:
             out = solve(tol, vectors, restarts)
         except ArpackNoConvergence as exc:
-            converged = re.search(r"\d+/\d+", str(exc))  # "No convergence (31 iterations, 26/28 eigenvectors ...)"
-            failures.append(f"{converged.group() if converged else 'not all'} roots in {restarts} restarts at "
-                            f"tolerance {tol:g} with {vectors} vectors")
+            count = re.search(r"\d+/\d+", str(exc))  # "No convergence (11 iterations, 26/28 eigenvectors converged)"
+            failures.append(f"not converged in {restarts} restarts at tolerance {tol:g} with {vectors} vectors"
+                            + (f" (ARPACK: {count.group()} converged)" if count else ""))
             continue
         if failures and notes is not None:
             notes.append(f"{problem}: {'; '.join(failures)}; converged at tolerance {tol:g} with {vectors} vectors")
