@@ -70,3 +70,13 @@ def test_compare_round_off_component_has_no_peak_time():
     # a small response (1e-6 of the probe's largest peak) is a response: it keeps its peak time
     entry = agreement(t, 1e-6 * 0.017 * np.sin(t), 1.1e-6 * 0.017 * np.sin(t), t_free=0.0, scale=0.017)
     assert entry["solid_peak_t"] == pytest.approx(np.pi / 2, abs=0.01) and entry["peak_time_gap"] == 0.0
+
+
+def test_reduce_report_names_the_kinds_without_a_dict(tmp_path, capsys):
+    """``wrote FILE: N coordinates (mode 3, load ..., derivative ...)``, not ``({'mode': 3, ...})``."""
+    out = tmp_path / "ex3.reduced.npz"
+    assert main(["reduce", EX3, "--out", str(out), "--set", "solid.elements=4", "--set", "solid.clamp='sliding'",
+                 "--set", "reduced.modes=3"]) == 0
+    line = capsys.readouterr().out.strip()
+    assert re.fullmatch(rf"wrote {re.escape(str(out))}: \d+ coordinates \(mode 3(, [a-z ]+ \d+)*\) from \d+ dofs, "
+                        r"\S+ s", line), line
