@@ -9,7 +9,7 @@ turns that many degrees in the plane of rotation.  Its second flap and first lag
 in the sweep (149.6 and 154.5 rad/s at 78.54 rad/s).  On 3107703 (ARPACK at tolerance 1e-12, no cap
 on its restarts) the sweep of the swept strip did not leave the eigen solve of its first speed in
 ten minutes.  ``--attempts TOL:NCV_FACTOR:RESTARTS,...`` replaces ``ATTEMPTS["quadratic"]``
-(``1e-12:1:40``: the old tolerance, capped).  Each speed's steady-state and eigen seconds go to stderr
+(``1e-12:1:40``: the old tolerance, capped; on 25x13x1 elements it fails at 78.54 rad/s).  Each speed's steady-state and eigen seconds go to stderr
 as it finishes; then the sweep's wall and CPU seconds, and one row per speed: its frequencies (rad/s)
 and any fallback taken.
 """
@@ -88,7 +88,11 @@ def main(argv=None):
         scene = flexdyn.load_scene(path, needs_time=False)
         print(f"attempts {eigen.ATTEMPTS['quadratic']}, sweep {args.sweep_deg:g} deg, {args.elements} hex2")
         wall, cpu = time.perf_counter(), time.process_time()
-        result = flexdyn.modes(scene, model="solid", omegas=args.omega, count=args.count, progress=True)
+        try:
+            result = flexdyn.modes(scene, model="solid", omegas=args.omega, count=args.count, progress=True)
+        except flexdyn.SolverError as exc:
+            print(f"failed after {time.perf_counter() - wall:.1f} s wall, {time.process_time() - cpu:.1f} s CPU: {exc}")
+            return
         notes = {f["omega"]: f["note"] for f in result.critical["eigen_fallbacks"]}
         print(f"{result.dofs} dofs; {time.perf_counter() - wall:.1f} s wall, {time.process_time() - cpu:.1f} s CPU "
               f"(eigen {result.timings['eigen_s']:.1f} s, steady states {result.timings['static_s']:.1f} s)")
