@@ -15,7 +15,10 @@ when interrupted (``compare`` and ``study`` likewise).  ``view``: 0 when shown o
 folder, no ``solution.pvd``, an unknown field or frame); 1 when it cannot
 render here (pyvista missing, no display, no off-screen OpenGL).  ``modes``: 0 when
 the sweep finished (a critical speed found or not); 2 for bad input (a malformed
-``--omega``); 3 when a steady state or an eigen solve failed.  ``stress``: 0 when
+``--omega``); 3 when a steady state or an eigen solve failed (after its fallbacks, naming the speed);
+it writes a line per finished speed on stderr unless ``--quiet``.  Every command that writes checks
+``--out`` (a folder; for ``reduce`` a file) before any work: an existing file, or a folder that cannot
+be made, is bad input (2).  ``stress``: 0 when
 every case ran (its rows carry the statuses, failed ones included); 2 for an unknown ``--case``.
 
 ``study``, ``modes``, ``stress`` and ``compare`` take ``--scheduler ADDRESS`` (default: the
@@ -31,11 +34,10 @@ import signal
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from .errors import SceneError, SolverError
 from .analysis.executors import SCHEDULER_ENV, executor_for
 from .analysis.ladders import LADDERS
+from .analysis.peaks import peaks_line
 from .io.paths import output_file, output_folder
 
 EXIT_OK, EXIT_INPUT, EXIT_SOLVER, EXIT_INTERRUPTED = 0, 2, 3, 130
@@ -78,7 +80,7 @@ def _parser():
     modes.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>-modes)")
     modes.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                        help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
-    modes.add_argument("--quiet", action="store_true", help="no report")
+    modes.add_argument("--quiet", action="store_true", help="no report and no progress lines")
     compare = commands.add_parser("compare", help="run the beam and the solid path on one scene and compare them")
     compare.add_argument("scene", type=Path, help="scene file (TOML)")
     compare.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-compare)")
@@ -149,27 +151,9 @@ def _report(result):
           f"iterations, {s['step_reductions']} step reductions, {s['wall_s']:.3f} s "
           f"(set-up {s['setup_s']:.3f} s)")
     for name, d in result.probes.items():
-        print(f"  {name}: {_peaks(result.t, d)}")
+        print(f"  {name}: {peaks_line(result.t, d)}")
     if result.out is not None:
         print(f"  wrote {result.out}/")
-
-
-def _peaks(t, d):
-    """One probe's line: the peak of each component that moves, largest first, then the final values.
-
-    A component whose peak is round-off next to the largest (the planar beam's ``w``;
-    :func:`flexdyn.analysis.compare.resolved`) is left out of both.
-    """
-    from .analysis.compare import resolved
-
-    peaks = np.abs(d[:, :3]).max(axis=0)
-    moving = [c for c in np.argsort(-peaks, kind="stable") if resolved(peaks[c], peaks.max())]
-    if not moving:
-        return "at rest (every component 0)"
-    shown = "; ".join(f"peak |{'uvw'[c]}| {peaks[c]:.6g} m at t = {t[np.abs(d[:, c]).argmax()]:.6g} s"
-                      for c in moving)
-    final = ", ".join(f"{'uvw'[c]} = {d[-1, c]:.6g} m" for c in sorted(moving))
-    return f"{shown}; final {final}"
 
 
 def _guarded(work, out):
@@ -241,7 +225,7 @@ def _modes(args):
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out,
                                               shapes=args.vtk, chunks=args.chunks, executor=executor,
-                                              progress=False if args.quiet else None), out)
+                                              progress=not args.quiet), out)  # a line per speed, on stderr
     if result is not None and not args.quiet:
         c = result.critical
         wc = c["critical_omega"]
