@@ -11,23 +11,26 @@ called once, before a model is built (`flexdyn.models.registry.build_model`):
 - a key the user set (in the file or by ``--set``: `flexdyn.scene.Scene.given`)
   to a value other than its default, that the chosen kind does not read, is
   exit 2 naming the key, the model and the models that do read it;
-- unless the key belongs to another kind's own table (``[beam]`` on a solid
-  run, ``[solid]`` on a beam run, ``[reduced]``, ``[rigid]``): that is no error,
-  and `unused` lists it for ``summary.json``, with every key set to its default
-  that the model does not read.
+- unless the key is another kind's own (``[beam]`` and ``body.shear_coefficient``
+  on a solid run, ``[solid]`` on a beam run, ``[reduced]``, ``[rigid]``): that
+  is no error, and `unused` lists it for ``summary.json``, with every key set to
+  its default that the model does not read.
 
 Entry format
 ------------
 `KINDS` maps a kind's name to a `Kind`::
 
-    "beam3d": Kind("beam3d", "--model beam3d", reads=COMMON + beam3d.SCENE_KEYS,
-                   own_tables=("beam3d",), refusals=(Refusal("key", predicate, "why"), ...)),
+    "beam3d": Kind("beam3d", "--model beam3d", reads=COMMON + SCENE_KEYS,
+                   own=tuple(f"{table}.*" for table in OWN_TABLES),
+                   refusals=(Refusal("key", lambda scene: ..., "why it cannot"), ...)),
 
-``reads`` are glob patterns on dotted keys (``"loads.tip_force"``,
-``"beam.*"``; `fnmatch` rules), ``own_tables`` the tables only this path reads,
+(``SCENE_KEYS`` and ``OWN_TABLES`` copied from the model package).  ``reads``
+are glob patterns on dotted keys (``"loads.tip_force"``, ``"beam.*"``;
+`fnmatch` rules), ``own`` the patterns only this path reads (its own tables),
 ``refusals`` the values it cannot represent, each a `Refusal` whose predicate
-takes the scene.  A new
-model kind is one new entry (and its ``--model`` name in `kind_of`).
+takes the scene.  A new model kind is one new entry; its name is its
+``--model`` name (the beam's hub variants, chosen by ``[hub]``, are the
+exception: `kind_of`), and `flexdyn.models.registry.CLASSES` names its class.
 """
 
 from __future__ import annotations
@@ -76,8 +79,9 @@ class Kind:
         How messages name it (``--model beam``, ...).
     reads : tuple of str
         Glob patterns of the dotted keys it reads.
-    own_tables : tuple of str
-        Tables that only this path reads: on another path, `unused` lists their keys.
+    own : tuple of str
+        Glob patterns of what only this path reads (its own tables: ``"beam.*"``): on another path
+        they are no error, and `unused` lists them.
     refusals : tuple of Refusal
         The values it cannot represent, checked in this order.
     """
@@ -85,7 +89,7 @@ class Kind:
     name: str
     label: str
     reads: tuple
-    own_tables: tuple = ()
+    own: tuple = ()
     refusals: tuple = ()
 
     def reads_key(self, key):
@@ -166,35 +170,41 @@ PRESCRIBED_SPIN = (
 """The 3D paths turn by a prescribed motion only."""
 
 _FLEXIBLE = ("body.*", "supports.*", "motion.*", "base.*", "hub.torque", "initial.*", "terms.*", "loads.*")
-_HUB_KEYS = ("hub.torque", "hub.inertia", "hub.initial_speed", "hub.torque_value", "hub.torque_table", "hub.kp",
-             "hub.kd", "hub.feedforward", "hub.free")
-_SOLID_KEYS = tuple(f"body.{name}" for name in ("length", "area", "inertia", "root_radius", "pointing"))
-_MESH_KEYS = tuple(f"solid.{name}" for name in ("mesh", "element", "elements", "grading", "section_elements",
-                                                 "section", "quadrature"))
+"""What a flexible body reads: its geometry, supports, motion, initial state, terms and loads."""
+_HUB = ("hub.torque", "hub.inertia", "hub.initial_speed", "hub.torque_value", "hub.torque_table", "hub.kp",
+        "hub.kd", "hub.feedforward", "hub.free")
+_BODY_3D = tuple(f"body.{name}" for name in ("length", "area", "inertia", "root_radius", "pointing"))
+"""The body keys of the 3D paths (no shear coefficient: the solid has its shear built in)."""
+_MESH = tuple(f"solid.{name}" for name in ("mesh", "element", "elements", "grading", "section_elements",
+                                             "section", "quadrature"))
+"""The keys of the solid's mesh (the rigid body's mass properties come from it)."""
+_BEAM_OWN = ("beam.*", "body.shear_coefficient")
 
 KINDS = {
-    "beam": Kind("beam", "--model beam", COMMON + _FLEXIBLE + ("beam.*",), ("beam",), PLANAR),
-    "hub": Kind("hub", "--model beam with a torque-driven hub (hub.torque)", COMMON + _FLEXIBLE + _HUB_KEYS
-                + ("beam.*",), ("beam",), HUB + PLANAR),
+    "beam": Kind("beam", "--model beam", reads=COMMON + _FLEXIBLE + ("beam.*",), own=_BEAM_OWN,
+                 refusals=PLANAR),
+    "hub": Kind("hub", "--model beam with a torque-driven hub (hub.torque)",
+                reads=COMMON + _FLEXIBLE + _HUB + ("beam.*",), own=_BEAM_OWN, refusals=HUB + PLANAR),
     "free": Kind("free", "--model beam with a free-floating hub (hub.free = true)",
-                 COMMON + _FLEXIBLE + _HUB_KEYS + ("hub.mass", "hub.initial_velocity", "beam.*"), ("beam",),
-                 HUB + PLANAR),
-    "solid": Kind("solid", "--model solid", COMMON + _SOLID_KEYS + _FLEXIBLE[1:] + ("solid.*",), ("solid",),
-                  PRESCRIBED_SPIN),
-    "reduced": Kind("reduced", "--model reduced", COMMON + _SOLID_KEYS + _FLEXIBLE[1:] + ("solid.*", "reduced.*"),
-                    ("reduced",), PRESCRIBED_SPIN + (
+                 reads=COMMON + _FLEXIBLE + _HUB + ("hub.mass", "hub.initial_velocity", "beam.*"), own=_BEAM_OWN,
+                 refusals=HUB + PLANAR),
+    "solid": Kind("solid", "--model solid", reads=COMMON + _BODY_3D + _FLEXIBLE[1:] + ("solid.*",),
+                  own=("solid.*",), refusals=PRESCRIBED_SPIN),
+    "reduced": Kind("reduced", "--model reduced", reads=COMMON + _BODY_3D + _FLEXIBLE[1:] + ("solid.*", "reduced.*"),
+                    own=("reduced.*",), refusals=PRESCRIBED_SPIN + (
                         Refusal("loads.frame", lambda s: s.loads.frame == "inertial" and bool(
                             any(s.loads.tip_force) or any(s.loads.line_load) or s.loads.traction),
                                 "the reduced model projects body-fixed (follower) loads only; dead loads "
                                 "(loads.frame = 'inertial') need the solid path (--model solid)"),)),
-    "rigid": Kind("rigid", "--model rigid", COMMON + _SOLID_KEYS + _MESH_KEYS
-                  + ("motion.kind", "motion.base_acceleration", "base.*", "hub.torque", "loads.*", "rigid.*"),
-                  ("rigid",), PRESCRIBED_SPIN + (
+    "rigid": Kind("rigid", "--model rigid", reads=COMMON + _BODY_3D + _MESH + (
+        "motion.kind", "motion.base_acceleration", "base.*", "hub.torque", "loads.*", "rigid.*"),
+                  own=("rigid.*",), refusals=PRESCRIBED_SPIN + (
                       Refusal("motion.kind", lambda s: s.motion.kind != "none",
                               lambda s: f"the rigid path moves under its own inertia, got motion.kind = "
                                         f"{s.motion.kind!r}: set it to 'none' and give rigid.angular_velocity"),)),
 }
-"""Every model kind: what it reads, its own tables, what it refuses."""
+"""Every model kind: what it reads, what only it reads, what it refuses."""
+_BEAM_VARIANTS = ("hub", "free")  # chosen by [hub] under --model beam
 
 
 def kind_of(scene, model):
@@ -207,10 +217,11 @@ def kind_of(scene, model):
     """
     if model == "beam" and scene.hub.torque != "prescribed":
         return "free" if scene.hub.free else "hub"
-    if model in ("beam", "solid", "reduced", "rigid"):
+    if model in KINDS and model not in _BEAM_VARIANTS:
         return model
-    raise SceneError(f"unknown model {model!r}; expected one of beam, solid, reduced or rigid",
-                     source=scene.source, key="--model")
+    names = [name for name in KINDS if name not in _BEAM_VARIANTS]
+    raise SceneError(f"unknown model {model!r}; expected one of {', '.join(names)}", source=scene.source,
+                     key="--model")
 
 
 def _set_to_default(scene, key):
@@ -218,9 +229,9 @@ def _set_to_default(scene, key):
 
 
 def _owned_elsewhere(kind, key):
-    table = key.partition(".")[0]
-    return any(table in other.own_tables for other in KINDS.values() if other.name != kind.name) \
-        and table not in kind.own_tables
+    """Whether ``key`` is another path's own (its table, or a key only it reads)."""
+    return not kind.reads_key(key) and any(
+        any(fnmatchcase(key, pattern) for pattern in other.own) for other in KINDS.values() if other is not kind)
 
 
 def check(scene, model):
