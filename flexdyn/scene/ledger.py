@@ -42,7 +42,7 @@ from typing import Callable
 from ..errors import SceneError
 from .schema import BY_KEY
 
-__all__ = ["COMMON", "KINDS", "Kind", "Refusal", "check", "kind_of", "readers", "unused"]
+__all__ = ["COMMON", "CONDITIONS", "KINDS", "Kind", "Refusal", "check", "kind_of", "readers", "unused"]
 
 
 @dataclass(frozen=True)
@@ -207,6 +207,44 @@ KINDS = {
 _BEAM_VARIANTS = ("hub", "free")  # chosen by [hub] under --model beam
 
 
+_SPIN = ("spinup", "constant", "precession")
+CONDITIONS = {
+    "motion.omega": ("motion.kind", _SPIN),
+    "motion.spinup_time": ("motion.kind", ("spinup", "precession")),
+    "motion.axis": ("motion.kind", ("spinup", "constant", "table", "precession")),
+    "motion.precession_*": ("motion.kind", ("precession",)),
+    "motion.slew_*": ("motion.kind", ("slew",)),
+    "motion.table": ("motion.kind", ("table", "table3")),
+    "base.amplitude": ("base.kind", ("harmonic",)),
+    "base.frequency": ("base.kind", ("harmonic",)),
+    "base.table": ("base.kind", ("table",)),
+    "hub.torque_value": ("hub.torque", ("constant",)),
+    "hub.torque_table": ("hub.torque", ("table",)),
+    "hub.k[pd]": ("hub.torque", ("pd",)),
+    "hub.feedforward": ("hub.torque", ("pd",)),
+    "initial.amplitude": ("initial.shape", ("cantilever", "half-sine")),
+    "beam.elements": ("beam.basis", ("fe",)),
+    "beam.axial_degree": ("beam.basis", ("fe",)),
+    "beam.modes": ("beam.basis", ("modes",)),
+    "solid.elements": ("solid.mesh", ("",)),
+    "solid.grading": ("solid.mesh", ("",)),
+    "solid.section*": ("solid.mesh", ("",)),
+    "time.tolerance": ("time.adaptive", (True,)),
+    "integrator.alpha": ("integrator.kind", ("hht",)),
+    "integrator.rho_inf": ("integrator.kind", ("generalized-alpha",)),
+    "integrator.beta": ("integrator.kind", ("newmark",)),
+    "integrator.gamma": ("integrator.kind", ("newmark",)),
+}
+"""Keys read only when another key selects them: pattern -> (the selecting key, its values that read it).
+Set otherwise, they are no error (a scene may keep the keys of several choices) but `unused` lists them."""
+
+
+def _selected(scene, key):
+    """Whether the choice that reads ``key`` is made (`CONDITIONS`), or ``key`` reads unconditionally."""
+    return all(scene.value(selector) in values for pattern, (selector, values) in CONDITIONS.items()
+               if fnmatchcase(key, pattern))
+
+
 def kind_of(scene, model):
     """The ledger's kind of ``flexdyn run --model MODEL`` on ``scene`` (the beam's hub variants by ``[hub]``).
 
@@ -268,7 +306,8 @@ def readers(key):
 
 
 def unused(scene, model):
-    """The keys the user set that ``model`` does not read: another path's own tables, and keys set to their
-    default (``summary.json``'s ``unused``), in table order."""
+    """The keys the user set that ``model`` does not read (``summary.json``'s ``unused``), in table order:
+    another path's own keys, keys set to their default, and keys whose choice is not made (`CONDITIONS`:
+    ``hub.kp`` with ``hub.torque = "table"``)."""
     kind = KINDS[kind_of(scene, model)]
-    return [key for key in scene.given if not kind.reads_key(key)]
+    return [key for key in scene.given if not kind.reads_key(key) or not _selected(scene, key)]
