@@ -35,14 +35,15 @@ exception: `kind_of`), and `flexdyn.models.registry.CLASSES` names its class.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fnmatch import fnmatchcase
 from typing import Callable
 
 from ..errors import SceneError
-from .schema import BY_KEY
+from .schema import BY_KEY, PLAIN
 
-__all__ = ["COMMON", "CONDITIONS", "KINDS", "Kind", "Refusal", "check", "kind_of", "readers", "unused"]
+__all__ = ["COMMON", "CONDITIONS", "KINDS", "MUST_GIVE", "Kind", "Refusal", "check", "conditions", "kind_of",
+           "readers", "unused"]
 
 
 @dataclass(frozen=True)
@@ -84,6 +85,8 @@ class Kind:
         they are no error, and `unused` lists them.
     refusals : tuple of Refusal
         The values it cannot represent, checked in this order.
+    conditions : dict, optional
+        More keys read only under a choice, for this kind (as `CONDITIONS`).
     """
 
     name: str
@@ -91,6 +94,7 @@ class Kind:
     reads: tuple
     own: tuple = ()
     refusals: tuple = ()
+    conditions: dict = field(default_factory=dict)
 
     def reads_key(self, key):
         return any(fnmatchcase(key, pattern) for pattern in self.reads)
@@ -175,19 +179,22 @@ _HUB = ("hub.torque", "hub.inertia", "hub.initial_speed", "hub.torque_value", "h
         "hub.kd", "hub.feedforward", "hub.free")
 _BODY_3D = tuple(f"body.{name}" for name in ("length", "area", "inertia", "root_radius", "pointing"))
 """The body keys of the 3D paths (no shear coefficient: the solid has its shear built in)."""
-_MESH = tuple(f"solid.{name}" for name in ("mesh", "element", "elements", "grading", "section_elements",
-                                             "section", "quadrature"))
-"""The keys of the solid's mesh (the rigid body's mass properties come from it)."""
+_MESH = ("solid.mesh", "solid.section", "solid.quadrature")
+"""The keys of the solid's mesh that the rigid body's mass properties depend on (the element and the
+element counts change only the mesh it draws: the mass properties are exact on any of them)."""
 _BEAM_OWN = ("beam.*", "body.shear_coefficient")
+_RIGID_COMMON = tuple(p for p in COMMON if p != "material.*") + ("material.density",)  # no elasticity
+_PD_TARGET = {"motion.*": ("hub.torque", ("pd",))}  # a torque-driven hub reads [motion] as the PD law's target
 
 KINDS = {
     "beam": Kind("beam", "--model beam", reads=COMMON + _FLEXIBLE + ("beam.*",), own=_BEAM_OWN,
                  refusals=PLANAR),
     "hub": Kind("hub", "--model beam with a torque-driven hub (hub.torque)",
-                reads=COMMON + _FLEXIBLE + _HUB + ("beam.*",), own=_BEAM_OWN, refusals=HUB + PLANAR),
+                reads=COMMON + _FLEXIBLE + _HUB + ("beam.*",), own=_BEAM_OWN, refusals=HUB + PLANAR,
+                conditions=_PD_TARGET),
     "free": Kind("free", "--model beam with a free-floating hub (hub.free = true)",
                  reads=COMMON + _FLEXIBLE + _HUB + ("hub.mass", "hub.initial_velocity", "beam.*"), own=_BEAM_OWN,
-                 refusals=HUB + PLANAR),
+                 refusals=HUB + PLANAR, conditions=_PD_TARGET),
     "solid": Kind("solid", "--model solid", reads=COMMON + _BODY_3D + _FLEXIBLE[1:] + ("solid.*",),
                   own=("solid.*",), refusals=PRESCRIBED_SPIN),
     "reduced": Kind("reduced", "--model reduced", reads=COMMON + _BODY_3D + _FLEXIBLE[1:] + ("solid.*", "reduced.*"),
@@ -196,9 +203,10 @@ KINDS = {
                             any(s.loads.tip_force) or any(s.loads.line_load) or s.loads.traction),
                                 "the reduced model projects body-fixed (follower) loads only; dead loads "
                                 "(loads.frame = 'inertial') need the solid path (--model solid)"),)),
-    "rigid": Kind("rigid", "--model rigid", reads=COMMON + _BODY_3D + _MESH + (
+    "rigid": Kind("rigid", "--model rigid", reads=_RIGID_COMMON + _BODY_3D + _MESH + (
         "motion.kind", "motion.base_acceleration", "base.*", "hub.torque", "loads.*", "rigid.*"),
-                  own=("rigid.*",), refusals=PRESCRIBED_SPIN + (
+                  own=("rigid.*",), conditions={"rigid.velocity": ("rigid.pinned", (False,))},
+                  refusals=PRESCRIBED_SPIN + (
                       Refusal("motion.kind", lambda s: s.motion.kind != "none",
                               lambda s: f"the rigid path moves under its own inertia, got motion.kind = "
                                         f"{s.motion.kind!r}: set it to 'none' and give rigid.angular_velocity"),)),
@@ -239,10 +247,19 @@ CONDITIONS = {
 Set otherwise, they are no error (a scene may keep the keys of several choices) but `unused` lists them."""
 
 
-def _selected(scene, key):
-    """Whether the choice that reads ``key`` is made (`CONDITIONS`), or ``key`` reads unconditionally."""
-    return all(scene.value(selector) in values for pattern, (selector, values) in CONDITIONS.items()
+def conditions(kind):
+    """``{pattern: (selector, values)}``: the keys ``kind`` reads only under a choice."""
+    return {**CONDITIONS, **KINDS[kind].conditions}
+
+
+def _selected(scene, kind, key):
+    """Whether the choices that read ``key`` on ``kind`` are made (`conditions`)."""
+    return all(scene.value(selector) in values for pattern, (selector, values) in conditions(kind).items()
                if fnmatchcase(key, pattern))
+
+
+MUST_GIVE = tuple(key for key, param in PLAIN.items() if param.required) + ("material.shear", "material.poisson")
+"""Keys a scene must give (one of the last two) whatever the model: `unused` lists those a model does not read."""
 
 
 def kind_of(scene, model):
@@ -291,7 +308,7 @@ def check(scene, model):
         if refusal.when(scene):
             raise SceneError(refusal.message(scene), source=scene.source, key=refusal.key)
     for key in scene.given:
-        if kind.reads_key(key) or _owned_elsewhere(kind, key) or _set_to_default(scene, key):
+        if kind.reads_key(key) or _owned_elsewhere(kind, key) or _set_to_default(scene, key) or key in MUST_GIVE:
             continue
         raise SceneError(f"not read by {kind.label}; read by {readers(key)}", source=scene.source, key=key)
 
@@ -310,4 +327,4 @@ def unused(scene, model):
     another path's own keys, keys set to their default, and keys whose choice is not made (`CONDITIONS`:
     ``hub.kp`` with ``hub.torque = "table"``)."""
     kind = KINDS[kind_of(scene, model)]
-    return [key for key in scene.given if not kind.reads_key(key) or not _selected(scene, key)]
+    return [key for key in scene.given if not kind.reads_key(key) or not _selected(scene, kind.name, key)]
