@@ -139,7 +139,7 @@ def test_malformed_toml(tmp_path):
     ({"output.plot": "1"}, "output.plot", "expected a boolean (true or false), got int 1"),
     ({"body.length": "-3"}, "body.length", "must be > 0, got -3.0"),
     ({"integrator.alpha": "0.5"}, "integrator.alpha", "must be in [0, 0.333333], got 0.5"),
-    ({"integrator.max_iterations": "0"}, "integrator.max_iterations", "must be >= 1, got 0"),
+    ({"integrator.max_iterations": "0"}, "integrator.max_iterations", "must be in [1, 1000], got 0"),
     ({"supports.root": '"glued"'}, "supports.root", "'glued' is not one of: clamped, pinned, free"),
     ({"time.step": None}, "time.step", "missing required parameter (Time step [s])"),
     ({"supports.root": '"free"'}, "supports", "supports.root and supports.tip cannot both be 'free'"),

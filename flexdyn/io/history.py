@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import SolverError
+
 __all__ = ["HistoryWriter", "write_json", "history_columns"]
 
 
@@ -37,22 +39,23 @@ class HistoryWriter:
         self.last_t = None  # time of the last row written
 
     def write(self, t, displacements):
-        """One row: time (s) and the (n_probes, 3) displacements (m); refuses non-finite values."""
+        """One row: time (s) and the (n_probes, 3) displacements (m); SolverError for non-finite values."""
         values = np.ravel(displacements)
         if not (math.isfinite(t) and np.all(np.isfinite(values))):
-            raise ValueError(f"refusing to write non-finite values at t = {t}")
+            raise SolverError(f"non-finite values at t = {t} s (the state overflowed); refusing to write them")
         self._file.write(f"{t:.10g}," + ",".join(f"{x:.12g}" for x in values) + "\n")
         self.last_t = t
         self._flush()
 
     def write_rows(self, t, displacements):
         """Rows at the times ``t`` (m,) of the displacements (m, n_probes, 3), as :meth:`write` would
-        write them one by one; refuses non-finite values."""
+        write them one by one; SolverError for non-finite values."""
         if not len(t):
             return
         values = np.reshape(displacements, (len(t), -1))
         if not (np.all(np.isfinite(t)) and np.all(np.isfinite(values))):
-            raise ValueError(f"refusing to write non-finite values between t = {t[0]} and {t[-1]}")
+            raise SolverError(f"non-finite values between t = {t[0]} and {t[-1]} s (the state overflowed); "
+                              "refusing to write them")
         row = "{:.10g}," + ",".join(["{:.12g}"] * values.shape[1]) + "\n"
         self._file.write("".join(row.format(ti, *x) for ti, x in zip(np.asarray(t).tolist(), values.tolist())))
         self.last_t = float(t[-1])

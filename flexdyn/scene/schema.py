@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["MESH_GEOMETRY", "PARAMETERS", "REQUIRED", "TIME_SPAN", "Parameter", "Range"]
+__all__ = ["MAX_STEPS", "MESH_GEOMETRY", "PARAMETERS", "REQUIRED", "TIME_SPAN", "Parameter", "Range"]
 
 
 class _Required:
@@ -26,6 +26,8 @@ REQUIRED = _Required()
 
 #: The beam's geometry: required unless the scene meshes the body (solid.mesh; the beam path checks them).
 MESH_GEOMETRY = ("body.length", "body.area", "body.inertia")
+#: Most steps a run without adaptive steps may take (a smaller time.step is a scene error, not a run that never ends).
+MAX_STEPS = 1e9
 #: Keys only a time simulation needs: a scene loaded with ``needs_time=False`` (for the modes) may leave them out.
 TIME_SPAN = ("time.end", "time.step")
 
@@ -141,7 +143,7 @@ PARAMETERS = (
     Parameter("body.shear_coefficient", "float", 5 / 6, "-",
               "Timoshenko shear coefficient k (5/6 for a rectangle).", Range(0, 1, low_open=True)),
     Parameter("body.root_radius", "float", 0.0, "m",
-              "Distance from the rotation axis to the root.", _NON_NEGATIVE),
+              "Distance from the rotation axis to the root, at most 1e6 body.length.", _NON_NEGATIVE),
     Parameter("body.pointing", "str", "outward", "",
               "Whether the body points away from or towards the rotation axis.",
               choices=("outward", "inward")),
@@ -224,8 +226,8 @@ PARAMETERS = (
               "The body declared rigid (--model rigid, Eq. 59) turns about a pin at the frame origin G "
               "instead of flying free."),
     Parameter("rigid.velocity", "list of float", (0.0, 0.0, 0.0), "m/s",
-              "Velocity of G at t = 0 (--model rigid), inertial components, relative to the base (motion.base_acceleration, "
-              "[base]) that carries the rigid body's coordinates.", size=3),
+              "Velocity of G at t = 0 (--model rigid), inertial components, relative to the base "
+              "(motion.base_acceleration, [base]) that carries the rigid body's coordinates.", size=3),
     Parameter("rigid.angular_velocity", "list of float", (0.0, 0.0, 0.0), "rad/s",
               "Angular velocity at t = 0 (--model rigid), body components.", size=3),
     Parameter("hub.feedforward", "bool", True, "",
@@ -235,7 +237,9 @@ PARAMETERS = (
               choices=("none", "cantilever", "half-sine")),
     Parameter("initial.amplitude", "float", 0.0, "m",
               "Initial lateral displacement at the tip (cantilever) or at mid-span (half-sine)."),
-    Parameter("time.end", "float", REQUIRED, "s", "End of the simulated interval.", _NON_NEGATIVE),
+    Parameter("time.end", "float", REQUIRED, "s",
+              f"End of the simulated interval: at most {MAX_STEPS:.0e} steps of time.step (without "
+              "time.adaptive), each of which must advance the time in floating point.", _NON_NEGATIVE),
     Parameter("time.step", "float", REQUIRED, "s", "Time step.", _POSITIVE),
     Parameter("time.adaptive", "bool", False, "",
               "Adaptive steps from the local error estimate h^2 |beta - 1/6| |a_{n+1} - a_n| "
@@ -254,9 +258,9 @@ PARAMETERS = (
     Parameter("integrator.gamma", "float", 0.5, "-", "Newmark gamma.", Range(0.5)),
     Parameter("integrator.tolerance", "float", 1e-10, "m",
               "Newton iterations stop when the displacement correction is smaller.", _POSITIVE),
-    Parameter("integrator.max_iterations", "int", 10, "", "Newton iterations allowed per step.", _COUNT),
+    Parameter("integrator.max_iterations", "int", 10, "", "Newton iterations allowed per step.", Range(1, 1000)),
     Parameter("integrator.max_reductions", "int", 6, "",
-              "Step halvings allowed when Newton fails to converge.", _NON_NEGATIVE),
+              "Step halvings allowed when Newton fails to converge.", Range(0, 60)),
     Parameter("integrator.tangent", "str", "auto", "",
               "Newton's iteration matrix: fresh (a new tangent every iteration: Newton's method), kept "
               "(its factorization kept over iterations and steps, renewed when the step changes, when the "
@@ -330,12 +334,13 @@ PARAMETERS = (
     Parameter("beam.basis", "str", "fe", "",
               "Discretisation along the span: finite elements or polynomial assumed modes.",
               choices=("fe", "modes")),
-    Parameter("beam.elements", "int", 8, "", 'Finite elements along the span (beam.basis = "fe").', _COUNT),
+    Parameter("beam.elements", "int", 8, "", 'Finite elements along the span (beam.basis = "fe").',
+              Range(1, 10_000)),
     Parameter("beam.modes", "int", 6, "",
-              'Polynomial assumed modes per field (beam.basis = "modes").', _COUNT),
+              'Polynomial assumed modes per field (beam.basis = "modes").', Range(1, 100)),
     Parameter("beam.axial_degree", "int", 4, "",
               'Polynomial degree of the axial field u on each element (beam.basis = "fe"); below 4 the '
-              "membrane strain locks.", _COUNT),
+              "membrane strain locks.", Range(1, 20)),
     Parameter("beam.quadrature", "int", 0, "",
               'Gauss points per element (on the whole span for beam.basis = "modes"); 0 chooses automatically.',
               _NON_NEGATIVE),
@@ -343,13 +348,14 @@ PARAMETERS = (
               "Finite element of the solid path: 27-node (hex2) or 20-node (hexs2) hexahedra, 10-node "
               "tetrahedra (tetp2); the linear hex1 and tetp1 lock in bending and the run warns.",
               choices=("hex2", "hexs2", "tetp2", "hex1", "tetp1")),
-    Parameter("solid.elements", "int", 20, "", "Elements along the span of a generated beam mesh.", _COUNT),
+    Parameter("solid.elements", "int", 20, "", "Elements along the span of a generated beam mesh.",
+              Range(1, 100_000)),
     Parameter("solid.grading", "float", 1.0, "-",
               "Length of the last element along the span over the first (root) one, in geometric "
               "progression: a fully clamped root converges faster on a mesh graded towards it.",
               Range(1.0)),
     Parameter("solid.section_elements", "int", 1, "",
-              "Elements across each direction of the section of a generated beam mesh.", _COUNT),
+              "Elements across each direction of the section of a generated beam mesh.", Range(1, 1000)),
     Parameter("solid.section", "str", "square", "",
               "Section of a generated beam mesh: square, of side (12 I)^(1/4) with the density scaled to "
               "keep rho A (same EI and rho A as the beam, torsionally stiff), or rectangle, the literal "

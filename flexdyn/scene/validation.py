@@ -21,7 +21,7 @@ else:  # pragma: no cover
 
 from ..errors import SceneError
 from .paths import resolve_paths
-from .schema import BY_KEY, MESH_GEOMETRY, PLAIN, PROBE_POINT, PROBE_S, SECTIONS, TIME_SPAN
+from .schema import BY_KEY, MAX_STEPS, MESH_GEOMETRY, PLAIN, PROBE_POINT, PROBE_S, SECTIONS, TIME_SPAN
 
 __all__ = ["override_pairs", "validate"]
 
@@ -251,6 +251,15 @@ def validate(data, overrides, source, base_dir, needs_time=True):
         raise fail("supports.root and supports.tip cannot both be 'free' (unless solid.fix holds the body)",
                    "supports")
     resolve_paths(values, base_dir, fail)
+    length, radius = values["body.length"], values["body.root_radius"]
+    if length is not None and radius > 1e6 * length:
+        raise fail(f"{radius:g} m is more than 1e6 body.length ({length:g} m): the span would be lost to "
+                   "round-off at the root's distance", "body.root_radius")
+    end, step = values["time.end"], values["time.step"]
+    if end is not None and step is not None and (end + step == end or (
+            not values["time.adaptive"] and end / step > MAX_STEPS)):
+        raise fail(f"{end / step:.3g} steps of {step:g} s in time.end = {end:g} s: a run takes at most "
+                   f"{MAX_STEPS:.0e} steps, and each must advance the time", "time.step")
     if values["hub.free"] and values["hub.torque"] == "prescribed":
         raise fail("a free-floating body (hub.free = true) needs a torque-driven hub: set hub.torque "
                    "(\"constant\" with hub.torque_value = 0 for a torque-free body)", "hub.free")

@@ -39,6 +39,7 @@ import time
 
 import numpy as np
 
+from ..errors import SolverError
 from .newton import PricedTangent
 
 __all__ = ["NodalFrames", "CorotatedTangent", "polar_rotations"]
@@ -63,7 +64,8 @@ def polar_rotations(F, tolerance=1e-14, iterations=50):
         X = new
         if change <= tolerance:
             return X
-    raise ArithmeticError(f"the polar decomposition did not converge in {iterations} iterations")
+    raise SolverError(f"the polar decomposition of the nodes' deformation did not converge in {iterations} "
+                      "iterations (a degenerate or non-finite deformation)")
 
 
 def _cross(a, b):
