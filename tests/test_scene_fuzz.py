@@ -10,7 +10,8 @@ command line's ``main`` in this process, on each model kind, under a time limit.
   not TOML: ``flexdyn: FILE: invalid TOML: ...``);
 - exit 3 with the solver's message (``flexdyn: solver failed: ...``).
 
-Fixed seed (``derandomize=True``), a few mutants per model kind, so that it fits in CI.
+Fixed seed (``derandomize=True``), 25 mutants on each model kind, so that it fits in CI (about a
+minute); `FOUND` keeps, as plain tests, the mutants that failed before their fixes.
 
     python tests/test_scene_fuzz.py 200     # a longer campaign: counts each outcome, prints the failures
 """
@@ -158,8 +159,9 @@ def _alarm(signum, frame):
     raise Hang()
 
 
-def run_mutant(path, text, model, step, folder):
-    """``(exit code, the flexdyn: lines of stderr)`` of ``flexdyn run`` on the mutant, briefly."""
+def run_mutant(path, text, model, step, folder, keep=None):
+    """``(exit code, the flexdyn: lines of stderr, the mutant's path)`` of ``flexdyn run`` on the mutant,
+    briefly (small meshes and three steps, except for the key ``keep``)."""
     scene = folder / "examples" / path.name
     scene.parent.mkdir(parents=True, exist_ok=True)
     if not (folder / "meshes").exists():
@@ -167,11 +169,13 @@ def run_mutant(path, text, model, step, folder):
     scene.write_text(text)
     if not (isinstance(step, (int, float)) and not isinstance(step, bool) and 0 < step < math.inf):
         step = 0.01
-    small = [f"time.end={3 * step!r}", "solid.elements=2", "reduced.modes=2", "beam.modes=3", "beam.elements=3",
+    small = [f"time.end={3 * step!r}", "solid.elements=2", "solid.section_elements=1", "reduced.modes=2",
+             "beam.modes=3", "beam.elements=3",
              "output.plot=false"]
     argv = ["run", str(scene), "--model", model, "--out", str(folder / "out"), "--quiet"]
     for override in small:
-        argv += ["--set", override]
+        if override.partition("=")[0] != keep:
+            argv += ["--set", override]
     err = io.StringIO()
     previous = signal.signal(signal.SIGALRM, _alarm)
     signal.alarm(LIMIT_S)
@@ -204,6 +208,32 @@ def test_a_mutant_scene_ends_in_exit_0_2_or_3(model, mutant):
     path, text, what, step = mutant
     with tempfile.TemporaryDirectory() as folder:
         code, lines, scene = run_mutant(path, text, model, step, Path(folder))
+    check_outcome(code, lines, scene)
+
+
+FOUND = [  # what the fuzzer and its campaigns found before the fixes: (scene, key, value, model, what it did)
+    ("weng1992_ex1.toml", "time.step", 1e-300, "beam", "hung: t + h == t"),
+    ("weng1992_ex1.toml", "integrator.max_iterations", 10**18, "beam", "MemoryError"),
+    ("weng1992_ex1.toml", "beam.quadrature", 10**6, "beam", "MemoryError"),
+    ("free_spinning_beam.toml", "hub.initial_speed", 1e300, "beam", "ValueError from the history writer"),
+    ("rigid_box_flip.toml", "rigid.angular_velocity", [1e300, 0.0, 0.0], "rigid", "ValueError (overflow)"),
+    ("yawing_blade.toml", "motion.precession_rate", 3.093739153440804e16, "solid", "ArithmeticError (polar)"),
+    ("weng1992_ex1.toml", "body.length", 1e300, "solid", "IndexError from skfem's element finder"),
+    ("weng1992_ex1.toml", "body.root_radius", 1e300, "solid", "skfem: Zero Jacobian determinant"),
+    ("weng1992_ex1.toml", "solid.grading", 1e300, "reduced", "LinAlgError: singular tangent"),
+    ("weng1992_ex1.toml", "solid.quadrature", 50, "reduced", "over 2 minutes for a 2-element mesh"),
+]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, key, value, model, what", FOUND, ids=[f"{f[1]}={f[2]}-{f[3]}" for f in FOUND])
+def test_what_the_fuzzer_found_ends_in_exit_0_2_or_3(name, key, value, model, what, tmp_path):
+    path = ROOT / "examples" / name
+    data = tomllib.loads(path.read_text())
+    section, field = key.split(".")
+    data.setdefault(section, {})[field] = value
+    step = 0.01 if key == "time.step" else data["time"]["step"]
+    code, lines, scene = run_mutant(path, dumps(data), model, step, tmp_path, keep=key)
     check_outcome(code, lines, scene)
 
 

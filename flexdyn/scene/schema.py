@@ -343,7 +343,7 @@ PARAMETERS = (
               "membrane strain locks.", Range(1, 20)),
     Parameter("beam.quadrature", "int", 0, "",
               'Gauss points per element (on the whole span for beam.basis = "modes"); 0 chooses automatically.',
-              _NON_NEGATIVE),
+              Range(0, 100)),
     Parameter("solid.element", "str", "hex2", "",
               "Finite element of the solid path: 27-node (hex2) or 20-node (hexs2) hexahedra, 10-node "
               "tetrahedra (tetp2); the linear hex1 and tetp1 lock in bending and the run warns.",
@@ -353,7 +353,7 @@ PARAMETERS = (
     Parameter("solid.grading", "float", 1.0, "-",
               "Length of the last element along the span over the first (root) one, in geometric "
               "progression: a fully clamped root converges faster on a mesh graded towards it.",
-              Range(1.0)),
+              Range(1.0, 1000.0)),
     Parameter("solid.section_elements", "int", 1, "",
               "Elements across each direction of the section of a generated beam mesh.", Range(1, 1000)),
     Parameter("solid.section", "str", "square", "",
@@ -379,7 +379,7 @@ PARAMETERS = (
               "which a run warns of from material.poisson >= 0.45.", choices=("full", "reduced")),
     Parameter("solid.quadrature", "int", 0, "",
               "Exactness order of the quadrature per element; 0 chooses (hex2, hexs2: 5, i.e. 27 points; "
-              "tetp2: 4; hex1: 3; tetp1: 2).", _NON_NEGATIVE),
+              "tetp2: 4; hex1: 3; tetp1: 2).", Range(0, 12)),
     Parameter("reduced.modes", "int", 4, "",
               "Vibration modes of the reduced solid (--model reduced; flexdyn reduce --modes): the lowest "
               "about the reference state; at most the mesh's free coordinates less one.", _COUNT),

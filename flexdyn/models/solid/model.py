@@ -302,7 +302,7 @@ class SolidModel(DisplacementCoordinates):
             points = np.asarray(points, float)
             try:
                 P = self.basis.probes(points.T).toarray()  # (npts, nodes)
-            except ValueError as exc:
+            except (ValueError, IndexError) as exc:  # skfem's finder: not found, or a degenerate mesh
                 raise SceneError(f"probe {name!r} at {points.tolist()} is not inside the mesh ({exc})",
                                  key=f"probes.{name}") from exc
             mean = np.asarray(weights, float) @ P / np.sum(weights)
