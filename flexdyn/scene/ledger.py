@@ -11,35 +11,39 @@ called once, before a model is built (`flexdyn.models.registry.build_model`):
 - a key the user set (in the file or by ``--set``: `flexdyn.scene.Scene.given`)
   to a value other than its default, that the chosen kind does not read, is
   exit 2 naming the key, the model and the models that do read it;
-- unless the key belongs to another kind's own table (``[beam]`` on a solid
-  run, ``[solid]`` on a beam run, ``[reduced]``, ``[rigid]``): that is no error,
-  and `unused` lists it for ``summary.json``, with every key set to its default
-  that the model does not read.
+- unless the key is another kind's own (``[beam]`` and ``body.shear_coefficient``
+  on a solid run, ``[solid]`` on a beam run, ``[reduced]``, ``[rigid]``): that
+  is no error, and `unused` lists it for ``summary.json``, with every key set to
+  its default that the model does not read.
 
 Entry format
 ------------
 `KINDS` maps a kind's name to a `Kind`::
 
-    "beam3d": Kind("beam3d", "--model beam3d", reads=COMMON + beam3d.SCENE_KEYS,
-                   own_tables=("beam3d",), refusals=(Refusal("key", predicate, "why"), ...)),
+    "beam3d": Kind("beam3d", "--model beam3d", reads=COMMON + SCENE_KEYS,
+                   own=tuple(f"{table}.*" for table in OWN_TABLES),
+                   refusals=(Refusal("key", lambda scene: ..., "why it cannot"), ...)),
 
-``reads`` are glob patterns on dotted keys (``"loads.tip_force"``,
-``"beam.*"``; `fnmatch` rules), ``own_tables`` the tables only this path reads,
+(``SCENE_KEYS`` and ``OWN_TABLES`` copied from the model package).  ``reads``
+are glob patterns on dotted keys (``"loads.tip_force"``, ``"beam.*"``;
+`fnmatch` rules), ``own`` the patterns only this path reads (its own tables),
 ``refusals`` the values it cannot represent, each a `Refusal` whose predicate
-takes the scene.  A new
-model kind is one new entry (and its ``--model`` name in `kind_of`).
+takes the scene.  A new model kind is one new entry; its name is its
+``--model`` name (the beam's hub variants, chosen by ``[hub]``, are the
+exception: `kind_of`), and `flexdyn.models.registry.CLASSES` names its class.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fnmatch import fnmatchcase
 from typing import Callable
 
 from ..errors import SceneError
-from .schema import BY_KEY
+from .schema import BY_KEY, PLAIN
 
-__all__ = ["COMMON", "KINDS", "Kind", "Refusal", "check", "kind_of", "readers", "unused"]
+__all__ = ["COMMON", "CONDITIONS", "KINDS", "MUST_GIVE", "Kind", "Refusal", "check", "conditions", "kind_of",
+           "readers", "unused"]
 
 
 @dataclass(frozen=True)
@@ -76,17 +80,21 @@ class Kind:
         How messages name it (``--model beam``, ...).
     reads : tuple of str
         Glob patterns of the dotted keys it reads.
-    own_tables : tuple of str
-        Tables that only this path reads: on another path, `unused` lists their keys.
+    own : tuple of str
+        Glob patterns of what only this path reads (its own tables: ``"beam.*"``): on another path
+        they are no error, and `unused` lists them.
     refusals : tuple of Refusal
         The values it cannot represent, checked in this order.
+    conditions : dict, optional
+        More keys read only under a choice, for this kind (as `CONDITIONS`).
     """
 
     name: str
     label: str
     reads: tuple
-    own_tables: tuple = ()
+    own: tuple = ()
     refusals: tuple = ()
+    conditions: dict = field(default_factory=dict)
 
     def reads_key(self, key):
         return any(fnmatchcase(key, pattern) for pattern in self.reads)
@@ -166,35 +174,92 @@ PRESCRIBED_SPIN = (
 """The 3D paths turn by a prescribed motion only."""
 
 _FLEXIBLE = ("body.*", "supports.*", "motion.*", "base.*", "hub.torque", "initial.*", "terms.*", "loads.*")
-_HUB_KEYS = ("hub.torque", "hub.inertia", "hub.initial_speed", "hub.torque_value", "hub.torque_table", "hub.kp",
-             "hub.kd", "hub.feedforward", "hub.free")
-_SOLID_KEYS = tuple(f"body.{name}" for name in ("length", "area", "inertia", "root_radius", "pointing"))
-_MESH_KEYS = tuple(f"solid.{name}" for name in ("mesh", "element", "elements", "grading", "section_elements",
-                                                 "section", "quadrature"))
+"""What a flexible body reads: its geometry, supports, motion, initial state, terms and loads."""
+_HUB = ("hub.torque", "hub.inertia", "hub.initial_speed", "hub.torque_value", "hub.torque_table", "hub.kp",
+        "hub.kd", "hub.feedforward", "hub.free")
+_BODY_3D = tuple(f"body.{name}" for name in ("length", "area", "inertia", "root_radius", "pointing"))
+"""The body keys of the 3D paths (no shear coefficient: the solid has its shear built in)."""
+_MESH = ("solid.mesh", "solid.section", "solid.quadrature")
+"""The keys of the solid's mesh that the rigid body's mass properties depend on (the element and the
+element counts change only the mesh it draws: the mass properties are exact on any of them)."""
+_BEAM_OWN = ("beam.*", "body.shear_coefficient")
+_RIGID_COMMON = tuple(p for p in COMMON if p != "material.*") + ("material.density",)  # no elasticity
+_PD_TARGET = {"motion.*": ("hub.torque", ("pd",))}  # a torque-driven hub reads [motion] as the PD law's target
 
 KINDS = {
-    "beam": Kind("beam", "--model beam", COMMON + _FLEXIBLE + ("beam.*",), ("beam",), PLANAR),
-    "hub": Kind("hub", "--model beam with a torque-driven hub (hub.torque)", COMMON + _FLEXIBLE + _HUB_KEYS
-                + ("beam.*",), ("beam",), HUB + PLANAR),
+    "beam": Kind("beam", "--model beam", reads=COMMON + _FLEXIBLE + ("beam.*",), own=_BEAM_OWN,
+                 refusals=PLANAR),
+    "hub": Kind("hub", "--model beam with a torque-driven hub (hub.torque)",
+                reads=COMMON + _FLEXIBLE + _HUB + ("beam.*",), own=_BEAM_OWN, refusals=HUB + PLANAR,
+                conditions=_PD_TARGET),
     "free": Kind("free", "--model beam with a free-floating hub (hub.free = true)",
-                 COMMON + _FLEXIBLE + _HUB_KEYS + ("hub.mass", "hub.initial_velocity", "beam.*"), ("beam",),
-                 HUB + PLANAR),
-    "solid": Kind("solid", "--model solid", COMMON + _SOLID_KEYS + _FLEXIBLE[1:] + ("solid.*",), ("solid",),
-                  PRESCRIBED_SPIN),
-    "reduced": Kind("reduced", "--model reduced", COMMON + _SOLID_KEYS + _FLEXIBLE[1:] + ("solid.*", "reduced.*"),
-                    ("reduced",), PRESCRIBED_SPIN + (
+                 reads=COMMON + _FLEXIBLE + _HUB + ("hub.mass", "hub.initial_velocity", "beam.*"), own=_BEAM_OWN,
+                 refusals=HUB + PLANAR, conditions=_PD_TARGET),
+    "solid": Kind("solid", "--model solid", reads=COMMON + _BODY_3D + _FLEXIBLE[1:] + ("solid.*",),
+                  own=("solid.*",), refusals=PRESCRIBED_SPIN),
+    "reduced": Kind("reduced", "--model reduced", reads=COMMON + _BODY_3D + _FLEXIBLE[1:] + ("solid.*", "reduced.*"),
+                    own=("reduced.*",), refusals=PRESCRIBED_SPIN + (
                         Refusal("loads.frame", lambda s: s.loads.frame == "inertial" and bool(
                             any(s.loads.tip_force) or any(s.loads.line_load) or s.loads.traction),
                                 "the reduced model projects body-fixed (follower) loads only; dead loads "
                                 "(loads.frame = 'inertial') need the solid path (--model solid)"),)),
-    "rigid": Kind("rigid", "--model rigid", COMMON + _SOLID_KEYS + _MESH_KEYS
-                  + ("motion.kind", "motion.base_acceleration", "base.*", "hub.torque", "loads.*", "rigid.*"),
-                  ("rigid",), PRESCRIBED_SPIN + (
+    "rigid": Kind("rigid", "--model rigid", reads=_RIGID_COMMON + _BODY_3D + _MESH + (
+        "motion.kind", "motion.base_acceleration", "base.*", "hub.torque", "loads.*", "rigid.*"),
+                  own=("rigid.*",), conditions={"rigid.velocity": ("rigid.pinned", (False,))},
+                  refusals=PRESCRIBED_SPIN + (
                       Refusal("motion.kind", lambda s: s.motion.kind != "none",
                               lambda s: f"the rigid path moves under its own inertia, got motion.kind = "
                                         f"{s.motion.kind!r}: set it to 'none' and give rigid.angular_velocity"),)),
 }
-"""Every model kind: what it reads, its own tables, what it refuses."""
+"""Every model kind: what it reads, what only it reads, what it refuses."""
+_BEAM_VARIANTS = ("hub", "free")  # chosen by [hub] under --model beam
+
+
+_SPIN = ("spinup", "constant", "precession")
+CONDITIONS = {
+    "motion.omega": ("motion.kind", _SPIN),
+    "motion.spinup_time": ("motion.kind", ("spinup", "precession")),
+    "motion.axis": ("motion.kind", ("spinup", "constant", "table", "precession")),
+    "motion.precession_*": ("motion.kind", ("precession",)),
+    "motion.slew_*": ("motion.kind", ("slew",)),
+    "motion.table": ("motion.kind", ("table", "table3")),
+    "base.amplitude": ("base.kind", ("harmonic",)),
+    "base.frequency": ("base.kind", ("harmonic",)),
+    "base.table": ("base.kind", ("table",)),
+    "hub.torque_value": ("hub.torque", ("constant",)),
+    "hub.torque_table": ("hub.torque", ("table",)),
+    "hub.k[pd]": ("hub.torque", ("pd",)),
+    "hub.feedforward": ("hub.torque", ("pd",)),
+    "initial.amplitude": ("initial.shape", ("cantilever", "half-sine")),
+    "beam.elements": ("beam.basis", ("fe",)),
+    "beam.axial_degree": ("beam.basis", ("fe",)),
+    "beam.modes": ("beam.basis", ("modes",)),
+    "solid.elements": ("solid.mesh", ("",)),
+    "solid.grading": ("solid.mesh", ("",)),
+    "solid.section*": ("solid.mesh", ("",)),
+    "time.tolerance": ("time.adaptive", (True,)),
+    "integrator.alpha": ("integrator.kind", ("hht",)),
+    "integrator.rho_inf": ("integrator.kind", ("generalized-alpha",)),
+    "integrator.beta": ("integrator.kind", ("newmark",)),
+    "integrator.gamma": ("integrator.kind", ("newmark",)),
+}
+"""Keys read only when another key selects them: pattern -> (the selecting key, its values that read it).
+Set otherwise, they are no error (a scene may keep the keys of several choices) but `unused` lists them."""
+
+
+def conditions(kind):
+    """``{pattern: (selector, values)}``: the keys ``kind`` reads only under a choice."""
+    return {**CONDITIONS, **KINDS[kind].conditions}
+
+
+def _selected(scene, kind, key):
+    """Whether the choices that read ``key`` on ``kind`` are made (`conditions`)."""
+    return all(scene.value(selector) in values for pattern, (selector, values) in conditions(kind).items()
+               if fnmatchcase(key, pattern))
+
+
+MUST_GIVE = tuple(key for key, param in PLAIN.items() if param.required) + ("material.shear", "material.poisson")
+"""Keys a scene must give (one of the last two) whatever the model: `unused` lists those a model does not read."""
 
 
 def kind_of(scene, model):
@@ -207,10 +272,11 @@ def kind_of(scene, model):
     """
     if model == "beam" and scene.hub.torque != "prescribed":
         return "free" if scene.hub.free else "hub"
-    if model in ("beam", "solid", "reduced", "rigid"):
+    if model in KINDS and model not in _BEAM_VARIANTS:
         return model
-    raise SceneError(f"unknown model {model!r}; expected one of beam, solid, reduced or rigid",
-                     source=scene.source, key="--model")
+    names = [name for name in KINDS if name not in _BEAM_VARIANTS]
+    raise SceneError(f"unknown model {model!r}; expected one of {', '.join(names)}", source=scene.source,
+                     key="--model")
 
 
 def _set_to_default(scene, key):
@@ -218,9 +284,9 @@ def _set_to_default(scene, key):
 
 
 def _owned_elsewhere(kind, key):
-    table = key.partition(".")[0]
-    return any(table in other.own_tables for other in KINDS.values() if other.name != kind.name) \
-        and table not in kind.own_tables
+    """Whether ``key`` is another path's own (its table, or a key only it reads)."""
+    return not kind.reads_key(key) and any(
+        any(fnmatchcase(key, pattern) for pattern in other.own) for other in KINDS.values() if other is not kind)
 
 
 def check(scene, model):
@@ -242,7 +308,7 @@ def check(scene, model):
         if refusal.when(scene):
             raise SceneError(refusal.message(scene), source=scene.source, key=refusal.key)
     for key in scene.given:
-        if kind.reads_key(key) or _owned_elsewhere(kind, key) or _set_to_default(scene, key):
+        if kind.reads_key(key) or _owned_elsewhere(kind, key) or _set_to_default(scene, key) or key in MUST_GIVE:
             continue
         raise SceneError(f"not read by {kind.label}; read by {readers(key)}", source=scene.source, key=key)
 
@@ -257,9 +323,10 @@ def readers(key):
 
 
 def unused(scene, model):
-    """The keys the user set that ``model`` does not read: another path's own tables, and keys set to their
-    default (``summary.json``'s ``unused``), in table order."""
+    """The keys the user set that ``model`` does not read (``summary.json``'s ``unused``), in table order:
+    another path's own keys, keys set to their default, and keys whose choice is not made (`CONDITIONS`:
+    ``hub.kp`` with ``hub.torque = "table"``)."""
     if model == "system":  # a system reads its own tables; each body's scene is checked on its body's kind
         return []
     kind = KINDS[kind_of(scene, model)]
-    return [key for key in scene.given if not kind.reads_key(key)]
+    return [key for key in scene.given if not kind.reads_key(key) or not _selected(scene, kind.name, key)]
