@@ -257,7 +257,7 @@ PARAMETERS = (
     Parameter("integrator.beta", "float", 0.25, "-", "Newmark beta.", _POSITIVE),
     Parameter("integrator.gamma", "float", 0.5, "-", "Newmark gamma.", Range(0.5)),
     Parameter("integrator.tolerance", "float", 1e-10, "m",
-              "Newton iterations stop when the displacement correction is smaller.", _POSITIVE),
+              "A bound on the error Newton leaves in a step (scaled metres): it stops when the last correction c, times max(1, rho/(1 - rho)) with rho its measured contraction, is smaller; never on a first correction (flexdyn.solvers.newton.stop).", _POSITIVE),
     Parameter("integrator.max_iterations", "int", 10, "", "Newton iterations allowed per step.", Range(1, 1000)),
     Parameter("integrator.max_reductions", "int", 6, "",
               "Step halvings allowed when Newton fails to converge.", Range(0, 60)),
