@@ -59,7 +59,7 @@ def _parser():
     run.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                      help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
     run.add_argument("--vtk", action="store_true", help="write a VTK series (solution.pvd)")
-    run.add_argument("--quiet", action="store_true", help="no progress line and no report")
+    run.add_argument("--quiet", action="store_true", help="no progress line and no report (warnings still go to stderr)")
     modes = commands.add_parser("modes", help="natural frequencies about the steady spinning state against spin "
                                 "speed (Campbell diagram) and the critical speed",
                                 description="Linearize about the steady state at constant spin, solve the "
@@ -192,6 +192,9 @@ def _run(args):
                                         progress=progress), out)
     if result is not None and not args.quiet:
         _report(result)
+    elif result is not None:  # --quiet hides the report, never a warning
+        for warning in result.summary["warnings"]:
+            print(f"flexdyn: warning: {warning}", file=sys.stderr)
     return code
 
 

@@ -48,3 +48,12 @@ def test_the_sampled_impulse_is_exact_when_two_or_more_steps_divide_the_spin_up(
     assert sampled_impulse(15.0, 15.0) == pytest.approx(0.0, abs=1e-15)
     worst = min(sampled_impulse(1.0, h) for h in [k / 1000 for k in range(10, 501)])
     assert worst == pytest.approx(0.9624, abs=1e-4)  # the 3.8 % that _step_check's docstring quotes (h = 0.459 T)
+
+
+def test_quiet_hides_the_report_never_the_warning(tmp_path, capsys):
+    """--quiet drops the report and the progress line; the step warning still reaches stderr."""
+    code = main(["run", EX1, "--quiet", "--out", str(tmp_path), "--set", "time.end=4", "--set", "time.step=4",
+                 "--set", "beam.modes=4"])
+    captured = capsys.readouterr()
+    assert code == 0 and captured.out == ""
+    assert captured.err.startswith("flexdyn: warning: time.step = 4 s takes 3.75 steps")
