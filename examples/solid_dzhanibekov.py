@@ -61,8 +61,9 @@ def rigid_twin():
     return RigidBody(m, about_G, center=c)
 
 
-def run(young, end, step):
-    """Flexible and rigid runs; the summary dictionary."""
+def simulate(young, end, step):
+    """Flexible and rigid runs: ``(flexible, rigid)``, the flexible body's ``t``, ``omega_y``, ``attitude``,
+    ``P``, ``H``, ``E`` arrays in a dict, and :func:`flexdyn.analysis.drivers.simulate_rigid`'s history."""
     m, c, moments = box()
     flexible = FreeSolidModel.build(SolidModel, block_mesh(), "hex2", DENSITY, young, POISSON,
                                     fixed={"root": "clamped"})
@@ -78,8 +79,16 @@ def run(young, end, step):
     record(0.0, q0, v0)
     for s in integrate(flexible, Scheme.newmark(), q0, v0, 0.0, end, step):
         record(s.t, s.q, s.v)
-    t, omega_y, attitude, P, H, E = (np.array(x) for x in zip(*rows))
-    rigid = simulate_rigid(rigid_twin(), np.concatenate([v0[-6:-3], OMEGA0]), end, step)
+    flexible = dict(zip(("t", "omega_y", "attitude", "P", "H", "E"), (np.array(x) for x in zip(*rows))),
+                    dofs=flexible.ndof)
+    return flexible, simulate_rigid(rigid_twin(), np.concatenate([v0[-6:-3], OMEGA0]), end, step)
+
+
+def run(young, end, step):
+    """Flexible and rigid runs; the summary dictionary."""
+    m, c, moments = box()
+    history, rigid = simulate(young, end, step)
+    t, omega_y, attitude, P, H, E = (history[key] for key in ("t", "omega_y", "attitude", "P", "H", "E"))
     turn = np.einsum("nji,njk->nik", attitude, rigid["attitude"])  # R_flex^T R_rigid
     angle = np.arccos(np.clip((np.trace(turn, axis1=1, axis2=2) - 1) / 2, -1.0, 1.0))
     example = _rigid_example()
@@ -87,7 +96,7 @@ def run(young, end, step):
     rigid_flips = example.flip_times(rigid["t"], rigid["omega"][:, 1])
     scale = m * np.linalg.norm(np.cross(OMEGA0, c))  # momentum of the frame origin's motion
     return {
-        "young": young, "end": end, "step": step, "dofs": flexible.ndof,
+        "young": young, "end": end, "step": step, "dofs": history["dofs"],
         "flip_period_flexible": float(np.mean(np.diff(flips))) if len(flips) > 1 else None,
         "flip_period_rigid": float(np.mean(np.diff(rigid_flips))) if len(rigid_flips) > 1 else None,
         "flip_period_closed_form": example.flip_period(tuple(moments), OMEGA0),

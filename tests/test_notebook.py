@@ -1,5 +1,7 @@
-"""examples/tutorial.ipynb runs top to bottom (nbclient), in this Python, with this checkout's flexdyn."""
+"""examples/tutorial.ipynb runs top to bottom (nbclient), in this Python, with this checkout's flexdyn, and draws
+its three pictures under MPLBACKEND=Agg, as CI and batch machines set it."""
 
+import importlib.util
 import json
 import sys
 from pathlib import Path
@@ -21,7 +23,7 @@ def test_tutorial_notebook_runs(tmp_path, monkeypatch):
     spec.joinpath("kernel.json").write_text(json.dumps({
         "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
         "display_name": "flexdyn test", "language": "python",
-        "env": {"PYTHONPATH": str(ROOT), "MPLBACKEND": "module://matplotlib_inline.backend_inline"}}))
+        "env": {"PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}}))  # under Agg, plt.show() would draw nothing
     monkeypatch.setenv("JUPYTER_PATH", str(tmp_path))
     notebook = nbformat.read(NOTEBOOK, as_version=4)
     client = nbclient.NotebookClient(notebook, kernel_name="flexdyn-test", timeout=600,
@@ -31,4 +33,11 @@ def test_tutorial_notebook_runs(tmp_path, monkeypatch):
     text = "".join(o.get("text", "") for o in outputs if o.get("output_type") == "stream")
     assert "critical speed 3.23" in text  # Example 3's, 3.2336478 rad/s
     assert text.count("MPa at t =") == 2
-    assert sum("image/png" in o.get("data", {}) for o in outputs) >= 2  # the two plots (and the 3D view)
+    pictures = [o for o in outputs if "image/png" in o.get("data", {})]
+    viewer = pytest.importorskip("flexdyn.io.view")
+    problem = viewer.offscreen_problem() if importlib.util.find_spec("pyvista") else "pyvista is not installed"
+    if problem:  # the 3D view says why it draws nothing
+        assert len(pictures) == 2 and "no 3D view" in text, problem
+    else:  # the comparison of the paths, the Campbell diagram, the solid's stresses in 3D
+        assert len(pictures) == 3
+    assert "<table>" in "".join(o.get("data", {}).get("text/html", "") for o in outputs)  # the result's summary

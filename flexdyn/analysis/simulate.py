@@ -35,6 +35,7 @@ from ..solvers.blocks import integrate_blocks, unsupported
 from ..solvers import linear, newton
 from ..solvers.integrator import Scheme, StepStats, integrate
 from ..io.history import HistoryWriter, history_columns, write_json
+from ..io.notebook import inline_view, summary_html
 from ..io.plots import history_figure, plot_history
 from ..io.progress import Progress
 from ..models.registry import build_model, model_class
@@ -103,6 +104,25 @@ class Result:
     def plot(self):
         """The probe histories (a matplotlib Figure, :func:`flexdyn.io.plots.history_figure`)."""
         return history_figure(self.t, self.probes, self.title)
+
+    def _repr_html_(self):
+        """The summary as a small table in a notebook (:func:`flexdyn.io.notebook.summary_html`)."""
+        return summary_html(self.title, self.t, self.probes, self.summary)
+
+    def view(self, field="von_mises", frame=-1, scale=None):
+        """The run's 3D view, drawn off screen for a notebook to show inline; None, saying why, when the
+        run wrote no VTK series or nothing renders off screen here (:func:`flexdyn.io.notebook.inline_view`).
+
+        Parameters
+        ----------
+        field : str
+            Array to colour by (:func:`flexdyn.io.view.view`); stresses in MPa.
+        frame : int
+            Frame of the series (negative from the end).
+        scale : float, optional
+            Factor on the displacement; default: the largest drawn as a tenth of the body's size.
+        """
+        return inline_view(self.out, field=field, frame=frame, scale=scale)
 
 
 def linear_backend(scene):
