@@ -53,7 +53,9 @@ html_theme_options = {
     "footer_start": ["copyright"],
     "footer_end": [],
     "secondary_sidebar_items": ["page-toc"],
+    "header_links_before_dropdown": 4,
 }
+html_context = {"default_mode": "light"}
 html_sidebars = {"index": [], "getting-started": []}
 html_show_sourcelink = False
 
@@ -108,6 +110,7 @@ sphinx_gallery_conf = {
     "reset_modules": ("matplotlib",),
     "show_memory": False,
     "capture_repr": (),
+    "write_computation_times": False,  # each example's page gives its own; the summary page loads from a CDN
 }
 
 logging.getLogger(__name__).info("flexdyn %s from %s", release, ROOT)

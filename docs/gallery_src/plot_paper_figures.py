@@ -14,7 +14,9 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+from flexdyn.scene.shipped import shipped_folder
+
+EXAMPLES = shipped_folder()  # examples/ of the source tree
 OUT = Path(tempfile.mkdtemp(prefix="flexdyn-gallery-"))
 figures = runpy.run_path(str(EXAMPLES / "paper_figures.py"))["main"](["--out", str(OUT)])
 

@@ -9,11 +9,11 @@ the solid over the first 2.5 s of the scene's 12 s (the full run takes about a m
 stored picture of the full run.
 """
 
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 
 import flexdyn
+from flexdyn.scene.shipped import shipped_folder
 
 scene = flexdyn.load_scene("satellite_slew.toml", overrides=["time.end=2.5", "output.plot=false"])
 boom = flexdyn.run(scene, model="solid", progress=False)
@@ -24,5 +24,5 @@ fig = boom.plot()
 # The full 0-12 s run (``flexdyn run satellite_slew.toml --model solid``), stored:
 
 stored, ax = plt.subplots(figsize=(8, 4.5))
-ax.imshow(plt.imread(Path(__file__).resolve().parents[1] / "img" / "satellite_slew.png"))
+ax.imshow(plt.imread(shipped_folder().parent / "docs" / "img" / "satellite_slew.png"))
 ax.set_axis_off()

@@ -11,11 +11,12 @@ The page runs 4 s of the script's 12 s at h = 10 ms.
 """
 
 import runpy
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-example = runpy.run_path(str(Path(__file__).resolve().parents[2] / "examples" / "solid_dzhanibekov.py"))
+from flexdyn.scene.shipped import shipped_folder
+
+example = runpy.run_path(str(shipped_folder() / "solid_dzhanibekov.py"))  # examples/ of the source tree
 flexible, rigid = example["simulate"](1e9, 4.0, 0.01)
 
 fig, ax = plt.subplots(figsize=(8, 3.5))

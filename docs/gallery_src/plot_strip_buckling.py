@@ -11,10 +11,11 @@ shows its stored picture, made by::
     python examples/strip_buckling.py --out strip --set time.end=7.5
 """
 
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 
+from flexdyn.scene.shipped import shipped_folder
+
 fig, ax = plt.subplots(figsize=(9, 5))
-ax.imshow(plt.imread(Path(__file__).resolve().parents[1] / "img" / "strip.png"))
+ax.imshow(plt.imread(shipped_folder().parent / "docs" / "img" / "strip.png"))
 ax.set_axis_off()

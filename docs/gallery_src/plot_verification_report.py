@@ -12,11 +12,12 @@ takes tens of minutes, so this page shows its stored pictures, made by::
 (``--quick`` is a one-minute smoke run.) Error against wall time on Example 1, for each path and setting:
 """
 
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-STORED = Path(__file__).resolve().parents[1] / "img" / "verification"
+from flexdyn.scene.shipped import shipped_folder
+
+STORED = shipped_folder().parent / "docs" / "img" / "verification"
 for name in ("study-ex1.png", "compare-ex1-sliding-20-compare.png"):
     fig, ax = plt.subplots(figsize=(9, 6))
     ax.imshow(plt.imread(STORED / name))
