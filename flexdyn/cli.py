@@ -46,7 +46,7 @@ def _parser():
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     run = commands.add_parser("run", help="simulate a scene and write its history, summary and plot")
     run.add_argument("scene", type=Path, help="scene file (TOML)")
-    run.add_argument("--model", choices=("beam", "solid", "reduced", "rigid"), default="beam",
+    run.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d", "rigid"), default="beam",
                      help="which path (default: beam); reduced: the solid on a few modes ([reduced]); "
                           "rigid: the scene's body as a rigid body (Eq. 59)")
     run.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>)")
@@ -59,7 +59,7 @@ def _parser():
                                 description="Linearize about the steady state at constant spin, solve the "
                                 "gyroscopic eigenproblem at each speed and locate the critical speed (brentq).")
     modes.add_argument("scene", type=Path, help="scene file (TOML)")
-    modes.add_argument("--model", choices=("beam", "solid", "reduced"), default="beam",
+    modes.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d"), default="beam",
                        help="which path (default: beam)")
     modes.add_argument("--omega", metavar="A:B:N",
                        help="N evenly spaced speeds from A to B rad/s, both included "

@@ -16,7 +16,7 @@ from ..errors import SceneError
 __all__ = ["MODELS", "model_class", "build_model"]
 
 #: The paths of a flexible body (``flexdyn run --model``; ``rigid`` is the rigid special case).
-MODELS = ("beam", "solid", "reduced")
+MODELS = ("beam", "solid", "reduced", "beam3d")
 
 
 def model_class(scene, model):
@@ -37,7 +37,7 @@ def model_class(scene, model):
         from .rigid import RigidBody
 
         return RigidBody
-    if model in ("solid", "reduced") and scene.hub.torque != "prescribed":
+    if model in ("solid", "reduced", "beam3d") and scene.hub.torque != "prescribed":
         raise SceneError("a torque-driven hub needs the beam path (--model beam)", source=scene.source,
                          key="hub.torque")
     if model == "reduced":
@@ -48,12 +48,25 @@ def model_class(scene, model):
         from .solid import SolidModel
 
         return SolidModel
+    if model == "beam3d":
+        from .beam3d import Beam3DModel
+
+        return Beam3DModel
     raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)} or rigid",
                      source=scene.source, key="--model")
 
 
+#: Keys only the beam3d path reads (until the scene ledger declares each path's keys): refused elsewhere.
+BEAM3D_ONLY = (("loads.tip_moment", lambda scene: any(scene.loads.tip_moment)),
+               ("body.reference_line", lambda scene: scene.body.reference_line is not None))
+
+
 def build_model(scene, model, motion):
     """The discrete model of a scene on the chosen path; its input errors name the scene file."""
+    for key, given in BEAM3D_ONLY:
+        if model != "beam3d" and given(scene):
+            raise SceneError(f"the {model} path does not read {key}; the beam3d path does (--model beam3d)",
+                             source=scene.source, key=key)
     try:
         return model_class(scene, model).from_scene(scene, motion)
     except SceneError as exc:

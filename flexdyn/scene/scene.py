@@ -370,6 +370,20 @@ PARAMETERS = (
     Parameter("beam.quadrature", "int", 0, "",
               'Gauss points per element (on the whole span for beam.basis = "modes"); 0 chooses automatically.',
               _NON_NEGATIVE),
+    # -- the 3D beam (--model beam3d): one block, to move as a whole --
+    Parameter("body.reference_line", "key points", None, "m",
+              "A curved reference line (beam3d path): key points [x, y, z, twist_deg] from the root to the tip "
+              "(body frame, m, relative to the root; twist in degrees about the tangent), as a list of rows or "
+              "the name of a CSV file of such rows; interpolated by a cubic spline. body.length must be its "
+              "arc length. Default: straight along x."),
+    Parameter("loads.tip_moment", "list of float", (0.0, 0.0, 0.0), "N m",
+              "Moment (x, y, z) at the tip, in the components of loads.frame (beam3d path).", size=3),
+    Parameter("beam3d.elements", "int", 4, "", "Lagrange elements along the span of the 3D beam.", _COUNT),
+    Parameter("beam3d.degree", "int", 4, "",
+              "Polynomial degree p of the 3D beam's elements (nodes at the Gauss-Lobatto-Legendre points).",
+              Range(1, 10)),
+    Parameter("beam3d.quadrature", "int", 0, "",
+              "Gauss points per element of the 3D beam; 0: p (reduced: free of shear locking).", _NON_NEGATIVE),
     Parameter("solid.element", "str", "hex2", "",
               "Finite element of the solid path: 27-node (hex2) or 20-node (hexs2) hexahedra, 10-node "
               "tetrahedra (tetp2); the linear hex1 and tetp1 lock in bending and the run warns.",
@@ -494,6 +508,10 @@ _TYPES = {  # type -> (what is expected, test, conversion)
                              isinstance(x, (list, tuple)) and len(x) == 3 and all(map(_is_number, x))
                              for x in v.values()),
                          lambda v: {name: tuple(map(float, x)) for name, x in v.items()}),
+    "key points": ("a list of [x, y, z, twist_deg] rows or a CSV file name",
+                   lambda v: isinstance(v, str) or (isinstance(v, (list, tuple)) and all(
+                       isinstance(x, (list, tuple)) and len(x) == 4 and all(map(_is_number, x)) for x in v)),
+                   lambda v: v if isinstance(v, str) else tuple(tuple(map(float, x)) for x in v)),
     "list of int": ("a list of integers",
                     lambda v: isinstance(v, (list, tuple)) and all(
                         isinstance(x, numbers.Integral) and not isinstance(x, bool) for x in v),

@@ -12,8 +12,9 @@ import numpy as np
 
 from ..errors import SolverError
 from .linear import factorize
+from .newton import State
 
-__all__ = ["static_equilibrium", "deflected_equilibrium"]
+__all__ = ["static_equilibrium", "deflected_equilibrium", "stepped_equilibrium"]
 
 
 def _residual(model, t, q):
@@ -94,3 +95,22 @@ def deflected_equilibrium(model, load, probe, amplitude, t=0.0, q=None, toleranc
             return q
     raise SolverError(f"no deflected equilibrium at t = {t:g} s: Newton corrections "
                       + ", ".join(f"{s:.3e}" for s in history))
+
+
+def stepped_equilibrium(model, scale, steps, t=0.0, q=None, tolerance=1e-10, max_iterations=30, progress=None):
+    """The equilibrium under a load applied in ``steps`` equal increments: ``scale(lam)`` sets the load to
+    ``lam`` times its full value (``lam = 1/steps, 2/steps, ..., 1``), :func:`static_equilibrium` solves
+    each from the last, and the model's ``accept`` sees each converged state (a model on the rotation
+    group moves its reference attitudes there, so that each step's rotation increments stay small).
+
+    Returns the coordinates at the full load; ``progress(k, steps)``, when given, is called after each step.
+    """
+    z = np.zeros(model.ndof)
+    q = z.copy() if q is None else np.array(q, float)
+    for k in range(1, steps + 1):
+        scale(k / steps)
+        q = static_equilibrium(model, t, q, tolerance, max_iterations)
+        q = model.accept(State(t, q, z.copy(), z.copy(), z.copy())).q
+        if progress is not None:
+            progress(k, steps)
+    return q

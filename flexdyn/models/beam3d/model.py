@@ -1,0 +1,413 @@
+"""A geometrically exact (Simo-Reissner) beam in the moving body frame: Eq. (44) on 3D sections.
+
+The beam is a reference line ``r0(s)`` (body frame, m) carrying rigid sections whose frames
+``Lambda(s)`` (section -> body components) turn with the deformation.  Its unknowns at each node
+are the displacement ``u`` (m, body components) and an increment ``theta`` of the section's
+rotation, on the rotation group: ``Lambda = exp(theta~) Lambda_n`` with ``Lambda_n`` the attitude
+of the last accepted step, which :meth:`Beam3DModel.accept` moves by ``exp(theta)`` before it
+zeroes ``theta`` (the spatial form of the rigid body's update, :mod:`flexdyn.models.rigid`; the
+integrator's step is then the Lie-group Newmark/generalized-alpha method of Bruls & Cardona
+2010).  The speeds of the rotation unknowns are the sections' angular velocities ``w`` relative to
+the body frame (body components), their rates ``w'``.
+
+Strains (material, section frame; Simo & Vu-Quoc 1986, with the incremental update of the
+curvature at the quadrature points):
+
+    gamma = Lambda^T r' - Gamma_0,    kappa = K - K_0,    K = Lambda_n^T T(theta) theta' + K_n
+
+(``r = r0 + u``, ``'`` the arc-length derivative, ``T`` the tangent of the exponential map,
+``K_n`` the curvature of the accepted step, ``Gamma_0, K_0`` those of the undeformed line, so
+that it is stress-free).  Section forces ``(N, M) = C (gamma, kappa)``, in the body frame
+``n = Lambda N``, ``m = Lambda M``.  With the spatial virtual rotations ``dphi`` interpolated
+like the displacements (the weak form of Simo & Vu-Quoc), the residual ``-(Q + Q* + Q^E)`` of
+Eq. (50) reads at node ``j``
+
+    R_u,j   = int N_j' n + N_j f* ds - F_j
+    R_phi,j = int N_j' m - N_j (r' x n) + N_j m* ds - M_j,       R_theta,j = T(theta_j) R_phi,j
+
+(``dphi_j = T(theta_j)^T dtheta_j``), with the inertia of Eq. (44) per unit length (ERRATA),
+``x = r0 + u`` and ``Omega``, ``Omega'`` the frame's angular velocity and acceleration,
+
+    f* = m ( A r_G'' - A g + [Omega~'] x + [Omega~]^2 x + 2 [Omega~] u' + u'' )
+    m* = J (Omega' + w' + Omega x w) + (Omega + w) x J (Omega + w),    J = Lambda J_m Lambda^T
+
+(``J_m`` the section's mass moments: the rotary inertia of the sections in the turning frame).
+The tangent is the complex-step derivative of the element residuals (Squire & Trapp 1998):
+exact to round-off, for any combination ``cq dR/dq + cv dR/dv + ca dR/da``, in one complex
+evaluation per element coordinate.
+"""
+
+import os
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ...errors import SceneError
+from ...solvers.equilibrium import deflected_equilibrium
+from ..protocol import FRAME_TERMS, VectorSpaceDefaults, driven_terms
+from .elements import LineElements
+from .geometry import ReferenceLine, read_key_points
+from .section import BeamSection
+from .so3 import exp_map, skew, tangent as tangent_map
+
+__all__ = ["Beam3DModel", "TERMS"]
+
+#: Names of the generalized-force terms a 3D beam can assemble.
+TERMS = ("relative_inertia", "rotary_inertia", "coriolis", "centrifugal_r0", "centrifugal_d", "euler_r0",
+         "euler_d", "base_translation", "gravity", "elastic", "applied_load")
+STEP = 1e-30  #: the complex step (any size below ~1e-20 gives the derivative to round-off)
+
+
+def _log(R):
+    """Rotation vectors (..., 3) of rotation matrices (..., 3, 3)."""
+    return Rotation.from_matrix(np.asarray(R).reshape(-1, 3, 3)).as_rotvec().reshape(np.shape(R)[:-1])
+
+
+class Beam3DModel(VectorSpaceDefaults):
+    """Residual and tangent of the geometrically exact beam, clamped at its root, in a moving frame.
+
+    Parameters
+    ----------
+    line : ReferenceLine
+        The undeformed reference line (body frame) and its section frames.
+    section : BeamSection
+        Stiffness, mass and mass moments of the (uniform) section.
+    motion : flexdyn.kinematics.motion.RigidMotion
+        Prescribed motion of the body frame (any rotation and origin path).
+    elements, degree : int
+        Lagrange elements along the span and their degree ``p`` (:class:`LineElements`).
+    points : int, optional
+        Gauss points per element; default ``p`` (reduced: no shear locking).
+    drop : iterable of str
+        Terms to leave out (names in :data:`TERMS`).
+    probes : dict
+        Name -> arc length ``s`` (m) of points whose displacement and rotation are reported.
+    tip_force, line_load, tip_moment : (3,) array_like
+        Force at the tip (N), uniform load along the span (N/m) and moment at the tip (N m).
+    dead_loads : bool
+        The three loads are in inertial components (turned into the body frame by ``A(t)``); else
+        body components, fixed in the body frame.
+    gravity : (3,) array_like
+        Gravitational acceleration (m/s^2), inertial components.
+    frame_terms : iterable of str, optional
+        The frame's inertia terms to assemble (:data:`flexdyn.models.protocol.FRAME_TERMS`); default:
+        those the motion drives.
+
+    Coordinates: six per node past the root, ``(u_x, u_y, u_z, theta_x, theta_y, theta_z)``, kinds
+    ``"displacement"`` and ``"angle"`` (scale ``1 / length`` rad).
+    """
+
+    def __init__(self, line, section, motion, elements=4, degree=4, points=None, drop=(), probes=None,
+                 tip_force=(0.0, 0.0, 0.0), line_load=(0.0, 0.0, 0.0), tip_moment=(0.0, 0.0, 0.0),
+                 dead_loads=False, gravity=(0.0, 0.0, 0.0), frame_terms=None):
+        self.line, self.section, self.motion = line, section, motion
+        self.mesh = mesh = LineElements(line.length, elements, degree, points)
+        self.size = line.length
+        loads = [np.asarray(x, float).reshape(3) for x in (tip_force, line_load, tip_moment)]
+        frame = driven_terms(motion) if frame_terms is None else {t: t in frame_terms for t in FRAME_TERMS}
+        active = {**frame, "relative_inertia": True, "rotary_inertia": bool(np.any(section.inertia)),
+                  "elastic": True, "applied_load": any(np.any(x) for x in loads), "gravity": bool(np.any(gravity))}
+        self.terms = tuple(t for t in TERMS if active[t] and t not in set(drop))
+        self._on = set(self.terms)
+        self.gravity = np.asarray(gravity, float)
+        self.dead_loads = bool(dead_loads)
+        self.load_scale = 1.0  #: the factor on the applied loads (a static run's load steps)
+
+        nn = mesh.nodes
+        self.ndof = 6 * (nn - 1)
+        self.coordinate_kinds = ("displacement",) * 3 + ("angle",) * 3
+        self.coordinate_kinds = self.coordinate_kinds * (nn - 1)
+        self.coordinate_scales = np.tile(np.r_[np.ones(3), np.full(3, 1.0 / line.length)], nn - 1)
+        self._free = np.arange(6, 6 * nn)
+
+        # the undeformed line, interpolated by the elements (isoparametric)
+        conn = mesh.connectivity
+        self.X = line.position(mesh.s_nodes)  # (nn, 3)
+        self._node_frames = line.frames(mesh.s_nodes)  # Lambda_0 at the nodes
+        phi0 = _log(self._node_frames)  # (nn, 3): rotation vectors of the nodal frames
+        N, dN = mesh.N, mesh.dN
+        phi_q = np.einsum("qk,ekc->eqc", N, phi0[conn])
+        self._r0 = np.einsum("qk,ekc->eqc", N, self.X[conn])
+        dr0 = np.einsum("qk,ekc->eqc", dN, self.X[conn])
+        self._ref = exp_map(phi_q)  # Lambda_n at the quadrature points
+        self._curvature = np.einsum("eqij,eqj->eqi", tangent_map(phi_q), np.einsum("qk,ekc->eqc", dN, phi0[conn]))
+        self._K0 = self._curvature.copy()
+        self._G0 = np.einsum("eqji,eqj->eqi", self._ref, dr0)
+        self._dr0 = dr0
+        self._nodes_ref = exp_map(phi0)  # Lambda_n at the nodes
+        self._w = mesh.weights
+
+        # the element coordinates: (element, local node, 6) indices into the full vector of 6 nn
+        self._edofs = (6 * conn[:, :, None] + np.arange(6)).reshape(len(conn), -1)
+        nd = self._edofs.shape[1]
+        free_index = np.full(6 * nn, -1)
+        free_index[self._free] = np.arange(self.ndof)
+        rows = free_index[self._edofs][:, :, None]
+        cols = free_index[self._edofs][:, None, :]
+        keep = (rows >= 0) & (cols >= 0)
+        self._keep = keep.ravel()
+        self._positions = (rows * self.ndof + cols + np.zeros_like(keep, dtype=int)).ravel()[self._keep]
+        self._directions = (np.eye(nd) * 1j * STEP).reshape(nd, 1, degree + 1, 6)
+
+        # loads: the tip node's force and moment, the line load's consistent nodal forces
+        self._tip_force, self._tip_moment = loads[0], loads[2]
+        self._line_weights = np.bincount(conn.ravel(), weights=np.einsum("qk,eq->ek", N, self._w).ravel(),
+                                         minlength=nn)
+        self._line_load = loads[1]
+
+        self.probe_names = list((probes or {}).keys())
+        at = np.array([probes[k] for k in self.probe_names], dtype=float)
+        self._probe_element, self._probe_N, _ = mesh.at(at) if at.size else (np.zeros(0, int), np.zeros((0, degree + 1)), None)
+        self._probe_ref = self._interpolated_frames(phi0, self._probe_element, self._probe_N)
+        self._probe_frames0 = self._probe_ref.copy()
+
+    def _interpolated_frames(self, phi0, element, N):
+        """``exp(sum N_k phi0_k)`` at points of the given elements: the undeformed frames as the
+        quadrature points see them."""
+        if not len(element):
+            return np.zeros((0, 3, 3))
+        return exp_map(np.einsum("pk,pkc->pc", N, phi0[self.mesh.connectivity[element]]))
+
+    @classmethod
+    def from_scene(cls, scene, motion, frame_terms=None):
+        """The 3D beam of a scene: ``[body]`` (``length``, or ``reference_line``), ``[material]``, the
+        section of :meth:`BeamSection.from_scene`, ``[beam3d]``, ``[loads]``, ``[terms]``."""
+        b = scene.body
+        missing = [f"body.{name}" for name in ("length", "area", "inertia") if getattr(b, name) is None]
+        if missing:
+            raise SceneError(f"the beam3d path needs {', '.join(missing)}", source=scene.source, key=missing[0])
+        if scene.supports.root != "clamped" or scene.supports.tip != "free":
+            raise SceneError(f"the beam3d path is a cantilever (supports.root = 'clamped', supports.tip = 'free'), "
+                             f"got root {scene.supports.root!r} and tip {scene.supports.tip!r}", source=scene.source,
+                             key="supports")
+        for name in set(scene.terms.drop) & {"shear"}:
+            raise SceneError("the beam3d path has shear built in (its sections' GA); it cannot drop it",
+                             source=scene.source, key="terms.drop")
+        if scene.terms.strain != "green":
+            raise SceneError("the beam3d path is geometrically exact: terms.strain = 'linear' is the planar "
+                             "beam's", source=scene.source, key="terms.strain")
+        if b.reference_line is not None:
+            given = b.reference_line
+            if isinstance(given, str):
+                given = os.path.join(scene.base_dir, given)
+                if not os.path.isfile(given):
+                    raise SceneError(f"no such file: {given}", source=scene.source, key="body.reference_line")
+            try:
+                points, twist = read_key_points(given)
+                line = ReferenceLine(points + np.array([scene.root_x, 0.0, 0.0]), twist)
+            except ValueError as exc:
+                raise SceneError(str(exc), source=scene.source, key="body.reference_line") from None
+            if abs(line.length - b.length) > 1e-3 * b.length:
+                raise SceneError(f"the reference line is {line.length:.6g} m long along its arc, body.length "
+                                 f"says {b.length:g} m: give the arc length", source=scene.source, key="body.length")
+        else:
+            line = ReferenceLine.straight(b.length, (scene.root_x, 0.0, 0.0))
+        for name, at in scene.probes.items():
+            if isinstance(at, tuple):
+                raise SceneError("a point probe needs the solid path; the beam3d path has probes at s",
+                                 source=scene.source, key=f"probes.{name}.point")
+        loads = scene.loads
+        drop = tuple(t for t in scene.terms.drop if t != "shear")
+        return cls(line, BeamSection.from_scene(scene), motion, scene.beam3d.elements, scene.beam3d.degree,
+                   scene.beam3d.quadrature or None, drop, scene.probes, _three(loads.tip_force),
+                   _three(loads.line_load), loads.tip_moment, loads.frame == "inertial", loads.gravity, frame_terms)
+
+    # -- the state -----------------------------------------------------------------------
+
+    def _full(self, x):
+        """(nodes, 6) of a coordinate vector, the clamped root zero."""
+        out = np.zeros((self.mesh.nodes, 6), dtype=np.result_type(x, float))
+        out[1:] = np.asarray(x).reshape(-1, 6)
+        return out
+
+    def accept(self, state):
+        """Move the sections' reference attitudes by the step's rotations ``exp(theta)`` (nodes, quadrature
+        points, probes), take the step's curvature as the reference one, and zero ``theta``."""
+        Q = self._full(state.q)
+        theta = Q[:, 3:]
+        conn, N, dN = self.mesh.connectivity, self.mesh.N, self.mesh.dN
+        th_q = np.einsum("qk,ekc->eqc", N, theta[conn])
+        dth_q = np.einsum("qk,ekc->eqc", dN, theta[conn])
+        self._curvature = self._curvature_at(th_q, dth_q)
+        self._ref = exp_map(th_q) @ self._ref
+        self._nodes_ref = exp_map(theta) @ self._nodes_ref
+        if len(self._probe_element):
+            th_p = np.einsum("pk,pkc->pc", self._probe_N, theta[conn[self._probe_element]])
+            self._probe_ref = exp_map(th_p) @ self._probe_ref
+        state.q = state.q.copy()
+        state.q.reshape(-1, 6)[:, 3:] = 0.0
+        return state
+
+    def _curvature_at(self, th_q, dth_q, ref=None):
+        """``K = Lambda_n^T T(theta) theta' + K_n`` at the quadrature points."""
+        ref = self._ref if ref is None else ref
+        spatial = np.einsum("...ij,...j->...i", tangent_map(th_q), dth_q)
+        return np.einsum("eqji,...eqj->...eqi", ref, spatial) + self._curvature
+
+    # -- the residual --------------------------------------------------------------------
+
+    def frame_factors(self, frame):
+        """``(2 [W~], [W~]^2 + [W~'] on u, the same on r0, base, W, W')`` of the frame state, inactive terms
+        left out; ``base`` the origin's ``A r_G''`` less ``A g`` (body components, m/s^2)."""
+        on = self._on
+        W, Wd = np.asarray(frame.omega, float), np.asarray(frame.omega_dot, float)
+        S, Sd = skew(W), skew(Wd)
+        zero = np.zeros((3, 3))
+        coriolis = 2.0 * S if "coriolis" in on else zero
+        on_d = (S @ S if "centrifugal_d" in on else zero) + (Sd if "euler_d" in on else zero)
+        on_r0 = (S @ S if "centrifugal_r0" in on else zero) + (Sd if "euler_r0" in on else zero)
+        base = np.asarray(frame.base_acceleration, float) if "base_translation" in on else np.zeros(3)
+        if "gravity" in on:
+            base = base - frame.attitude @ self.gravity
+        return coriolis, on_d, on_r0, base, W, Wd
+
+    def element_residuals(self, Q, V, A, factors):
+        """``(R_u, R_phi)`` of every element's nodes, (..., elements, p + 1, 6), from element coordinates,
+        speeds and accelerations (..., elements, p + 1, 6), real or complex (the leading axes broadcast)."""
+        N, dN, w = self.mesh.N, self.mesh.dN, self._w
+        coriolis, on_d, on_r0, base, W, Wd = factors
+        s = self.section
+        at = lambda M, X: np.einsum("qk,...ekc->...eqc", M, X)  # noqa: E731
+        u, du, th, dth = at(N, Q[..., :3]), at(dN, Q[..., :3]), at(N, Q[..., 3:]), at(dN, Q[..., 3:])
+        Lam = exp_map(th) @ self._ref
+        r1 = self._dr0 + du
+        out = np.zeros(np.broadcast_shapes(Q.shape, V.shape, A.shape), dtype=np.result_type(Q, V, A))
+        if "elastic" in self._on:
+            gamma = np.einsum("...ji,...j->...i", Lam, r1) - self._G0
+            kappa = self._curvature_at(th, dth) - self._K0
+            F = np.einsum("ij,...j->...i", s.stiffness, np.concatenate([gamma, kappa], axis=-1))
+            n = np.einsum("...ij,...j->...i", Lam, F[..., :3])
+            m = np.einsum("...ij,...j->...i", Lam, F[..., 3:])
+            out[..., :3] += np.einsum("eq,qk,...eqc->...ekc", w, dN, n)
+            out[..., 3:] += np.einsum("eq,qk,...eqc->...ekc", w, dN, m) - np.einsum("eq,qk,...eqc->...ekc", w, N,
+                                                                                  np.cross(r1, n))
+        ud, udd = at(N, V[..., :3]), at(N, A[..., :3])
+        f = u @ on_d.T + ud @ coriolis.T + (self._r0 @ on_r0.T + base)
+        if "relative_inertia" in self._on:
+            f = f + udd
+        out[..., :3] += s.mass * np.einsum("eq,qk,...eqc->...ekc", w, N, f)
+        if "rotary_inertia" in self._on:
+            om, al = at(N, V[..., 3:]), at(N, A[..., 3:])
+            J = Lam @ s.inertia @ np.swapaxes(Lam, -1, -2)
+            total = W + om
+            moment = (np.einsum("...ij,...j->...i", J, Wd + al + np.cross(W, om))
+                      + np.cross(total, np.einsum("...ij,...j->...i", J, total)))
+            out[..., 3:] += np.einsum("eq,qk,...eqc->...ekc", w, N, moment)
+        return out
+
+    def _loads(self, attitude):
+        """Nodal applied forces and moments (nodes, 6), body components."""
+        turn = self.load_scale * (attitude if self.dead_loads else np.eye(3))
+        out = np.zeros((self.mesh.nodes, 6))
+        if "applied_load" in self._on:
+            out[:, :3] = np.outer(self._line_weights, turn @ self._line_load)
+            out[-1, :3] += turn @ self._tip_force
+            out[-1, 3:] += turn @ self._tip_moment
+        return out
+
+    def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """Residual (N, N m) and the dense ``cq dR/dq + cv dR/dv + ca dR/da`` in the prescribed motion."""
+        return self.evaluate_in_frame(self.motion.frame(t), q, v, a, cq, cv, ca, tangent)
+
+    def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """:meth:`evaluate` in a frame state given (:class:`flexdyn.kinematics.motion.FrameState`)."""
+        factors = self.frame_factors(frame)
+        Q, V, A = self._full(q), self._full(v), self._full(a)
+        conn = self.mesh.connectivity
+        Qe, Ve, Ae = Q[conn], V[conn], A[conn]
+        if tangent:
+            d = self._directions
+            Re = self.element_residuals(Qe + cq * d, Ve + cv * d, Ae + ca * d, factors)  # (nd, ne, k, 6)
+            Je = np.moveaxis(Re.imag.reshape(Re.shape[0], Re.shape[1], -1), 0, -1) / STEP  # (ne, nd, nd)
+            Re = Re[0].real
+        else:
+            Re = self.element_residuals(Qe, Ve, Ae, factors)
+        R = np.zeros((self.mesh.nodes, 6))
+        np.add.at(R, conn, Re)
+        R -= self._loads(frame.attitude)
+        theta = Q[1:, 3:]
+        T = tangent_map(theta)
+        r = R[1:].copy()
+        r[:, 3:] = np.einsum("nij,nj->ni", T, R[1:, 3:])
+        if not tangent:
+            return r.ravel(), None
+        J = np.bincount(self._positions, weights=Je.ravel()[self._keep], minlength=self.ndof ** 2)
+        J = J.reshape(-1, 6, self.ndof)
+        J[:, 3:, :] = np.einsum("nij,njc->nic", T, J[:, 3:, :])
+        if cq:  # d(T(theta_j) R_phi,j) / d theta_j at fixed R_phi
+            dT = np.moveaxis(tangent_map(theta[:, None, :] + 1j * STEP * np.eye(3)), 1, -1)  # (n, 3, 3, dir)
+            block = np.einsum("nijd,nj->nid", dT.imag, R[1:, 3:]) / STEP
+            nodes = np.arange(len(theta))[:, None]
+            for i in range(3):
+                J[nodes, 3 + i, 6 * nodes + 3 + np.arange(3)] += cq * block[:, i, :]
+        return r.ravel(), J.reshape(self.ndof, self.ndof)
+
+    def residual(self, t, q, v, a):
+        """Residual ``-(Q + Q* + Q^E)`` of Eq. (50)."""
+        return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
+
+    # -- what runs report ------------------------------------------------------------------
+
+    def _probe_rows(self, Q):
+        conn = self.mesh.connectivity[self._probe_element]
+        return np.einsum("pk,pkc->pc", self._probe_N, Q[conn])
+
+    def probe(self, q):
+        """Body-frame displacements ``(u, v, w)`` of the probes' points of the reference line, (n, 3), m."""
+        return self._probe_rows(self._full(q))[:, :3]
+
+    def section_rotations(self, q):
+        """The probes' section rotations from the undeformed attitude: rotation vectors (n, 3), rad, body
+        components (``Lambda = exp(rotation~) Lambda_0``)."""
+        theta = self._probe_rows(self._full(q))[:, 3:]
+        frames = exp_map(theta) @ self._probe_ref
+        return _log(frames @ np.swapaxes(self._probe_frames0, -1, -2))
+
+    def node_rotations(self, q):
+        """Every node's section rotation from the undeformed attitude, (nodes, 3), rad."""
+        frames = exp_map(self._full(q)[:, 3:]) @ self._nodes_ref
+        return _log(frames @ np.swapaxes(self._node_frames, -1, -2))
+
+    def positions(self, q):
+        """Deformed positions of the nodes of the reference line, (nodes, 3), m, body frame."""
+        return self.X + self._full(q)[:, :3]
+
+    def max_displacement(self, q):
+        """The largest nodal displacement (m)."""
+        U = self._full(q)[:, :3]
+        return float(np.sqrt(np.max(np.einsum("ij,ij->i", U, U))))
+
+    def initial_state(self, shape="none", amplitude=0.0, t=0.0):
+        """``(q0, v0)``: at rest, undeformed, or held deflected by ``amplitude`` (m of ``v``) at the tip
+        (``"cantilever"``: a tip force along ``y``) or at mid-span (``"half-sine"``: a uniform ``y`` load),
+        an equilibrium in the frame at ``t``."""
+        z = np.zeros(self.ndof)
+        if shape == "none" or amplitude == 0.0:
+            return z, z.copy()
+        load, probe = np.zeros((self.mesh.nodes, 6)), np.zeros((self.mesh.nodes, 6))
+        if shape == "cantilever":
+            load[-1, 1] = probe[-1, 1] = 1.0
+        else:
+            load[:, 1] = self._line_weights
+            probe[np.argmin(np.abs(self.mesh.s_nodes - 0.5 * self.size)), 1] = 1.0
+        return deflected_equilibrium(self, -load[1:].ravel(), probe[1:].ravel(), amplitude, t), z.copy()
+
+    def vtk_geometry(self):
+        """The nodes of the reference line and the segments between them."""
+        n = self.mesh.nodes
+        return self.X.copy(), [("line", np.column_stack([np.arange(n - 1), np.arange(1, n)]))]
+
+    def vtk_fields(self, q, v):
+        """Point data: displacement, velocity and the sections' angular velocity and rotation vector."""
+        Q, V = self._full(q), self._full(v)
+        return {"displacement": Q[:, :3], "velocity": V[:, :3], "angular_velocity": V[:, 3:],
+                "rotation": self.node_rotations(q)}, {}
+
+    def compiled_kernel(self):
+        """The Python loop: the sections' attitudes move after each step (accept)."""
+        return f"{type(self).__name__} moves its sections' reference attitudes after each step (accept)"
+
+
+def _three(components):
+    """A load of two (x, y) or three components as a 3-vector."""
+    return np.concatenate([np.asarray(components, float), np.zeros(3 - len(components))])
