@@ -194,7 +194,7 @@ def frozen_modes(system, state, count=DEFAULT_COUNT):
 
 
 #: model kinds that evaluate in a given frame state (``evaluate_in_frame``): one model serves a sweep
-FRAMED = ("beam", "solid", "reduced")
+FRAMED = ("beam", "solid", "reduced", "beam3d")
 
 
 class FrozenSpin:

@@ -48,7 +48,7 @@ from ..protocol import FRAME_TERMS, VectorSpaceDefaults, driven_terms
 from .elements import LineElements
 from .geometry import ReferenceLine, read_key_points
 from .section import BeamSection
-from .so3 import exp_map, skew, tangent as tangent_map
+from .so3 import exp_map, exp_step, skew, tangent as tangent_map
 
 __all__ = ["Beam3DModel", "TERMS"]
 
@@ -130,9 +130,8 @@ class Beam3DModel(VectorSpaceDefaults):
         self._r0 = np.einsum("qk,ekc->eqc", N, self.X[conn])
         dr0 = np.einsum("qk,ekc->eqc", dN, self.X[conn])
         self._ref = exp_map(phi_q)  # Lambda_n at the quadrature points
-        self._curvature = np.einsum("eqij,eqj->eqi", tangent_map(phi_q), np.einsum("qk,ekc->eqc", dN, phi0[conn]))
-        self._K0 = self._curvature.copy()
-        self._G0 = np.einsum("eqji,eqj->eqi", self._ref, dr0)
+        # the strains of the accepted step, Lambda_n^T r0' - Gamma_0 and K_n - K_0 (zero: the line is stress-free)
+        self._gamma_ref, self._kappa_ref = np.zeros_like(phi_q), np.zeros_like(phi_q)
         self._dr0 = dr0
         self._nodes_ref = exp_map(phi0)  # Lambda_n at the nodes
         self._w = mesh.weights
@@ -228,8 +227,11 @@ class Beam3DModel(VectorSpaceDefaults):
         conn, N, dN = self.mesh.connectivity, self.mesh.N, self.mesh.dN
         th_q = np.einsum("qk,ekc->eqc", N, theta[conn])
         dth_q = np.einsum("qk,ekc->eqc", dN, theta[conn])
-        self._curvature = self._curvature_at(th_q, dth_q)
-        self._ref = exp_map(th_q) @ self._ref
+        self._kappa_ref = self._curvature_at(th_q, dth_q)
+        turn = exp_step(th_q)  # exp(theta) - I
+        self._gamma_ref = self._gamma_ref + np.einsum("eqji,eqj->eqi", self._ref,
+                                                      np.einsum("eqji,eqj->eqi", turn, self._dr0))
+        self._ref = self._ref + turn @ self._ref
         self._nodes_ref = exp_map(theta) @ self._nodes_ref
         if len(self._probe_element):
             th_p = np.einsum("pk,pkc->pc", self._probe_N, theta[conn[self._probe_element]])
@@ -238,11 +240,10 @@ class Beam3DModel(VectorSpaceDefaults):
         state.q.reshape(-1, 6)[:, 3:] = 0.0
         return state
 
-    def _curvature_at(self, th_q, dth_q, ref=None):
-        """``K = Lambda_n^T T(theta) theta' + K_n`` at the quadrature points."""
-        ref = self._ref if ref is None else ref
+    def _curvature_at(self, th_q, dth_q):
+        """``kappa = K - K_0 = Lambda_n^T T(theta) theta' + (K_n - K_0)`` at the quadrature points."""
         spatial = np.einsum("...ij,...j->...i", tangent_map(th_q), dth_q)
-        return np.einsum("eqji,...eqj->...eqi", ref, spatial) + self._curvature
+        return np.einsum("eqji,...eqj->...eqi", self._ref, spatial) + self._kappa_ref
 
     # -- the residual --------------------------------------------------------------------
 
@@ -269,12 +270,16 @@ class Beam3DModel(VectorSpaceDefaults):
         s = self.section
         at = lambda M, X: np.einsum("qk,...ekc->...eqc", M, X)  # noqa: E731
         u, du, th, dth = at(N, Q[..., :3]), at(dN, Q[..., :3]), at(N, Q[..., 3:]), at(dN, Q[..., 3:])
-        Lam = exp_map(th) @ self._ref
+        turn = exp_step(th)  # exp(theta) - I
+        Lam = self._ref + turn @ self._ref
         r1 = self._dr0 + du
         out = np.zeros(np.broadcast_shapes(Q.shape, V.shape, A.shape), dtype=np.result_type(Q, V, A))
         if "elastic" in self._on:
-            gamma = np.einsum("...ji,...j->...i", Lam, r1) - self._G0
-            kappa = self._curvature_at(th, dth) - self._K0
+            # gamma = Lambda^T r' - Gamma_0 = (Lambda_n^T r0' - Gamma_0) + Lambda_n^T (u' + (exp(theta) - I)^T r'):
+            # the small strain of a small increment without the cancellation of subtracting O(1) terms
+            gamma = self._gamma_ref + np.einsum("eqji,...eqj->...eqi", self._ref,
+                                                du + np.einsum("...ji,...j->...i", turn, r1))
+            kappa = self._curvature_at(th, dth)
             F = np.einsum("ij,...j->...i", s.stiffness, np.concatenate([gamma, kappa], axis=-1))
             n = np.einsum("...ij,...j->...i", Lam, F[..., :3])
             m = np.einsum("...ij,...j->...i", Lam, F[..., 3:])

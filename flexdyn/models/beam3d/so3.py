@@ -9,7 +9,7 @@ near ``x = 0`` the coefficients are their Taylor series in ``x``.
 
 import numpy as np
 
-__all__ = ["skew", "coefficients", "exp_map", "tangent", "axial"]
+__all__ = ["skew", "coefficients", "exp_map", "exp_step", "tangent", "axial"]
 
 SERIES_BELOW = 1e-2  #: |x| under which the coefficients are summed as series (5 terms: error < x^5/11!)
 
@@ -47,6 +47,13 @@ def exp_map(theta):
     a, b, _ = coefficients(np.einsum("...i,...i->...", theta, theta))
     K = skew(theta)
     return np.eye(3) + a[..., None, None] * K + b[..., None, None] * (K @ K)
+
+
+def exp_step(theta):
+    """``exp(theta~) - I`` (..., 3, 3), free of the cancellation of subtracting the identity."""
+    a, b, _ = coefficients(np.einsum("...i,...i->...", theta, theta))
+    K = skew(theta)
+    return a[..., None, None] * K + b[..., None, None] * (K @ K)
 
 
 def tangent(theta):
