@@ -19,7 +19,7 @@ from scipy.spatial.transform import Rotation
 
 from flexdyn.analysis.modes import FrozenSpin, linearize, steady_state
 from flexdyn.kinematics.motion import ConstantSpin, FrameState, NoMotion
-from flexdyn.models.beam3d import Beam3DModel, BeamSection, ReferenceLine
+from flexdyn.models.beam3d import Beam3DModel, BeamSection, ReferenceLine, kernels
 from flexdyn.solvers.eigen import eigen, spectrum
 from flexdyn.solvers.equilibrium import stepped_equilibrium
 from flexdyn.solvers.newton import State
@@ -188,3 +188,23 @@ def test_tangent_is_the_derivative_of_the_residual():
         minus = model.residual(0.7, q - c[0] * d, v - c[1] * d, a - c[2] * d)
         numeric[:, k] = (plus - minus) / (2 * step)
     assert np.abs(J - numeric).max() < 1e-7 * np.abs(J).max()
+
+
+@pytest.mark.skipif(not kernels.available, reason="numba is not installed")
+def test_compiled_kernels_equal_the_numpy_form():
+    """The compiled element, nodal and accept kernels give the numpy form's residual, tangent and
+    reference attitudes to round-off (1e-14 relative)."""
+    motion = ConstantSpin(1.3, (0.2, 0.1, 1.0)).with_base_acceleration((0.5, -0.2, 1.0))
+    models = [twisted_arc_model(motion, tip_force=(10.0, -20.0, 30.0), tip_moment=(5.0, 6.0, -7.0))
+              for _ in range(2)]
+    models[1].compiled = False
+    rng = np.random.default_rng(5)
+    n = models[0].ndof
+    step, (q, v, a) = 0.3 * rng.normal(size=n), 0.05 * rng.normal(size=(3, n))
+    for model in models:
+        model.accept(State(0.0, step.copy(), np.zeros(n), np.zeros(n), np.zeros(n)))
+    (r0, J0), (r1, J1) = (model.evaluate(0.4, q, v, a, 1.0, 2.0, 3.0) for model in models)
+    assert np.abs(r0 - r1).max() < 1e-14 * np.abs(r1).max()
+    assert np.abs(J0 - J1).max() < 1e-14 * np.abs(J1).max()
+    assert np.abs(models[0].section_rotations(q) - models[1].section_rotations(q)).max() < 1e-14
+    assert np.abs(models[0].node_rotations(q) - models[1].node_rotations(q)).max() < 1e-13

@@ -45,6 +45,7 @@ from scipy.spatial.transform import Rotation
 from ...errors import SceneError
 from ...solvers.equilibrium import deflected_equilibrium
 from ..protocol import FRAME_TERMS, VectorSpaceDefaults, driven_terms
+from . import kernels
 from .elements import LineElements
 from .geometry import ReferenceLine, read_key_points
 from .section import BeamSection
@@ -112,6 +113,7 @@ class Beam3DModel(VectorSpaceDefaults):
         self.gravity = np.asarray(gravity, float)
         self.dead_loads = bool(dead_loads)
         self.load_scale = 1.0  #: the factor on the applied loads (a static run's load steps)
+        self.compiled = kernels.available  #: the compiled element kernel; False: the numpy form
 
         nn = mesh.nodes
         self.ndof = 6 * (nn - 1)
@@ -225,16 +227,23 @@ class Beam3DModel(VectorSpaceDefaults):
         Q = self._full(state.q)
         theta = Q[:, 3:]
         conn, N, dN = self.mesh.connectivity, self.mesh.N, self.mesh.dN
-        th_q = np.einsum("qk,ekc->eqc", N, theta[conn])
-        dth_q = np.einsum("qk,ekc->eqc", dN, theta[conn])
-        self._kappa_ref = self._curvature_at(th_q, dth_q)
-        turn = exp_step(th_q)  # exp(theta) - I
-        self._gamma_ref = self._gamma_ref + np.einsum("eqji,eqj->eqi", self._ref,
-                                                      np.einsum("eqji,eqj->eqi", turn, self._dr0))
-        self._ref = self._ref + turn @ self._ref
-        self._nodes_ref = exp_map(theta) @ self._nodes_ref
-        if len(self._probe_element):
-            th_p = np.einsum("pk,pkc->pc", self._probe_N, theta[conn[self._probe_element]])
+        if self.compiled:
+            kernels.advance_kernel(np.ascontiguousarray(theta[conn]), N, dN, self._ref, self._gamma_ref,
+                                   self._kappa_ref, self._dr0)
+        else:
+            th_q = np.einsum("qk,ekc->eqc", N, theta[conn])
+            dth_q = np.einsum("qk,ekc->eqc", dN, theta[conn])
+            self._kappa_ref = self._curvature_at(th_q, dth_q)
+            turn = exp_step(th_q)  # exp(theta) - I
+            self._gamma_ref = self._gamma_ref + np.einsum("eqji,eqj->eqi", self._ref,
+                                                          np.einsum("eqji,eqj->eqi", turn, self._dr0))
+            self._ref = self._ref + turn @ self._ref
+        th_p = np.einsum("pk,pkc->pc", self._probe_N, theta[conn[self._probe_element]])
+        if self.compiled:
+            kernels.turn_kernel(np.ascontiguousarray(theta), self._nodes_ref)
+            kernels.turn_kernel(th_p, self._probe_ref)
+        else:
+            self._nodes_ref = exp_map(theta) @ self._nodes_ref
             self._probe_ref = exp_map(th_p) @ self._probe_ref
         state.q = state.q.copy()
         state.q.reshape(-1, 6)[:, 3:] = 0.0
@@ -300,6 +309,29 @@ class Beam3DModel(VectorSpaceDefaults):
             out[..., 3:] += np.einsum("eq,qk,...eqc->...ekc", w, N, moment)
         return out
 
+    def _element_terms(self, Qe, Ve, Ae, cq, cv, ca, tangent, factors):
+        """Element residuals (ne, k, 6) and, with ``tangent``, their complex-step tangents (ne, 6k, 6k):
+        by the compiled kernel (:mod:`flexdyn.models.beam3d.kernels`) when ``compiled``, else by
+        :meth:`element_residuals` on every complex direction at once."""
+        if self.compiled:
+            ne, k, _ = Qe.shape
+            R = np.empty(Qe.shape)
+            J = np.empty((ne, 6 * k, 6 * k) if tangent else (0, 0, 0))
+            coriolis, on_d, on_r0, base, W, Wd = factors
+            s = self.section
+            kernels.element_kernel(Qe, Ve, Ae, cq, cv, ca, STEP, tangent, self.mesh.N, self.mesh.dN, self._w,
+                                   self._ref, self._gamma_ref, self._kappa_ref, self._dr0, self._r0, s.stiffness,
+                                   s.mass, s.inertia, coriolis, on_d, on_r0, base, W.astype(complex),
+                                   Wd.astype(complex), "elastic" in self._on, "relative_inertia" in self._on,
+                                   "rotary_inertia" in self._on, R, J)
+            return R, J
+        if not tangent:
+            return self.element_residuals(Qe, Ve, Ae, factors), None
+        d = self._directions
+        Re = self.element_residuals(Qe + cq * d, Ve + cv * d, Ae + ca * d, factors)  # (nd, ne, k, 6)
+        Je = np.moveaxis(Re.imag.reshape(Re.shape[0], Re.shape[1], -1), 0, -1) / STEP  # (ne, nd, nd)
+        return Re[0].real, Je
+
     def _loads(self, attitude):
         """Nodal applied forces and moments (nodes, 6), body components."""
         turn = self.load_scale * (attitude if self.dead_loads else np.eye(3))
@@ -319,25 +351,24 @@ class Beam3DModel(VectorSpaceDefaults):
         factors = self.frame_factors(frame)
         Q, V, A = self._full(q), self._full(v), self._full(a)
         conn = self.mesh.connectivity
-        Qe, Ve, Ae = Q[conn], V[conn], A[conn]
-        if tangent:
-            d = self._directions
-            Re = self.element_residuals(Qe + cq * d, Ve + cv * d, Ae + ca * d, factors)  # (nd, ne, k, 6)
-            Je = np.moveaxis(Re.imag.reshape(Re.shape[0], Re.shape[1], -1), 0, -1) / STEP  # (ne, nd, nd)
-            Re = Re[0].real
-        else:
-            Re = self.element_residuals(Qe, Ve, Ae, factors)
+        Re, Je = self._element_terms(Q[conn], V[conn], A[conn], cq, cv, ca, tangent, factors)
         R = np.zeros((self.mesh.nodes, 6))
         np.add.at(R, conn, Re)
         R -= self._loads(frame.attitude)
         theta = Q[1:, 3:]
+        J = None
+        if tangent:
+            J = np.bincount(self._positions, weights=Je.ravel()[self._keep], minlength=self.ndof ** 2)
+            J = J.reshape(-1, 6, self.ndof)
+        if self.compiled:
+            r = np.empty((len(theta), 6))
+            kernels.nodal_kernel(theta, R[1:], J if tangent else np.zeros((0, 6, 0)), cq, STEP, tangent, r)
+            return r.ravel(), (J.reshape(self.ndof, self.ndof) if tangent else None)
         T = tangent_map(theta)
         r = R[1:].copy()
         r[:, 3:] = np.einsum("nij,nj->ni", T, R[1:, 3:])
         if not tangent:
             return r.ravel(), None
-        J = np.bincount(self._positions, weights=Je.ravel()[self._keep], minlength=self.ndof ** 2)
-        J = J.reshape(-1, 6, self.ndof)
         J[:, 3:, :] = np.einsum("nij,njc->nic", T, J[:, 3:, :])
         if cq:  # d(T(theta_j) R_phi,j) / d theta_j at fixed R_phi
             dT = np.moveaxis(tangent_map(theta[:, None, :] + 1j * STEP * np.eye(3)), 1, -1)  # (n, 3, 3, dir)
