@@ -26,7 +26,8 @@ import flexdyn
 
 SCENE = "examples/weng1992_ex1.toml"
 #: (error of tip v (m), wall_s, label): Exudyn's GE beam 2D, 4 quadratic elements, from issue 13 (this machine).
-PEERS = [(3.3e-5, 0.58, "Exudyn GE beam 2D, 4 quadratic elements"), (8.9e-4, 0.26, "Exudyn GE beam 2D, issue 13 second setting")]
+PEERS = [(3.3e-5, 0.58, "Exudyn GE beam 2D, 4 quadratic elements"),
+         (8.9e-4, 0.26, "Exudyn GE beam 2D, issue 13 second setting")]
 OUTPUT = 0.01  # s between compared outputs
 
 

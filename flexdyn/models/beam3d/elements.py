@@ -74,7 +74,7 @@ class LineElements:
     def at(self, s):
         """``(element, N, dN)`` of arc lengths ``s`` (m): each point's element and its shape functions
         (len(s), degree + 1) and their arc-length derivatives there."""
-        s = np.atleast_1d(np.asarray(s, float))
+        s = np.atleast_1d(np.asarray(s, float)).ravel()
         h = self.length / self.count
         element = np.clip((s // h).astype(int), 0, self.count - 1)
         xi = 2.0 * (s - element * h) / h - 1.0

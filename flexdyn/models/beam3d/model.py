@@ -158,7 +158,7 @@ class Beam3DModel(VectorSpaceDefaults):
 
         self.probe_names = list((probes or {}).keys())
         at = np.array([probes[k] for k in self.probe_names], dtype=float)
-        self._probe_element, self._probe_N, _ = mesh.at(at) if at.size else (np.zeros(0, int), np.zeros((0, degree + 1)), None)
+        self._probe_element, self._probe_N, _ = mesh.at(at)
         self._probe_ref = self._interpolated_frames(phi0, self._probe_element, self._probe_N)
         self._probe_frames0 = self._probe_ref.copy()
 
