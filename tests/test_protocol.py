@@ -39,6 +39,7 @@ def models():
     yield "free beam", free
     yield "solid", scene_model("weng1992_ex1.toml", "solid")
     yield "reduced", scene_model("weng1992_ex1.toml", "reduced")
+    yield "beam3d", scene_model("weng1992_ex1.toml", "beam3d")
     yield "free solid", FreeSolidModel(SolidModel.from_scene(ex1.replace('supports.tip="free"'), NoMotion(),
                                                              frame_terms=FRAME_TERMS))
     yield "rigid", scene_model("rigid_box_flip.toml", "rigid")
