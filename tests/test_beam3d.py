@@ -27,10 +27,7 @@ from flexdyn.solvers.newton import State
 
 def static(model, steps):
     """The equilibrium of ``model`` under its loads, applied in ``steps`` increments."""
-    def scale(lam):
-        model.load_scale = lam
-
-    return stepped_equilibrium(model, scale, steps)
+    return stepped_equilibrium(model, steps)
 
 
 def arc(radius, degrees, points):

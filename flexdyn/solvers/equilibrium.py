@@ -23,8 +23,8 @@ def _residual(model, t, q):
 
 
 def static_equilibrium(model, t=0.0, q=None, tolerance=1e-10, max_iterations=30, tangent=False,
-                       step_tolerance=1e-12):
-    """Coordinates with ``R(t, q, 0, 0) = 0`` by Newton's method, from ``q`` (default zero).
+                       step_tolerance=1e-12, rest=None):
+    """Coordinates with ``R(t, q, 0, 0) = rest`` (default 0) by Newton's method, from ``q`` (default zero).
 
     Converged when either test passes, since each fails where the other holds:
     the residual, ``|R(q)| <= tolerance |R(0)|`` (``R(0)`` is the load:
@@ -41,6 +41,7 @@ def static_equilibrium(model, t=0.0, q=None, tolerance=1e-10, max_iterations=30,
     history, step = [], np.inf
     for _ in range(max_iterations + 1):
         r, K = _residual(model, t, q)
+        r = r if rest is None else r - rest
         size = float(np.linalg.norm(r))
         history.append(size)
         if size <= tolerance * load or size == 0.0 or step <= step_tolerance * float(np.abs(q).max()):
@@ -97,19 +98,20 @@ def deflected_equilibrium(model, load, probe, amplitude, t=0.0, q=None, toleranc
                       + ", ".join(f"{s:.3e}" for s in history))
 
 
-def stepped_equilibrium(model, scale, steps, t=0.0, q=None, tolerance=1e-10, max_iterations=30, progress=None):
-    """The equilibrium under a load applied in ``steps`` equal increments: ``scale(lam)`` sets the load to
-    ``lam`` times its full value (``lam = 1/steps, 2/steps, ..., 1``), :func:`static_equilibrium` solves
-    each from the last, and the model's ``accept`` sees each converged state (a model on the rotation
-    group moves its reference attitudes there, so that each step's rotation increments stay small).
-
-    Returns the coordinates at the full load; ``progress(k, steps)``, when given, is called after each step.
+def stepped_equilibrium(model, steps, t=0.0, q=None, tolerance=1e-10, max_iterations=30, progress=None):
+    """The static equilibrium ``R(t, q, 0, 0) = 0`` reached in ``steps`` steps of a load homotopy, for a load
+    too large for Newton from the start: step ``k`` solves ``R(t, q, 0, 0) = (1 - k / steps) R_0`` from the
+    last, with ``R_0`` the residual at the start ``q`` (default zero), i.e. the load there (dead loads are
+    applied in equal increments), so the last step is the equilibrium itself.  The model's ``accept``
+    sees each converged state (a model on the rotation group moves its reference attitudes there, so
+    that each step's rotation increments stay small).  ``progress(k, steps)``, when given, is called after
+    each step.  Returns the coordinates.
     """
     z = np.zeros(model.ndof)
     q = z.copy() if q is None else np.array(q, float)
+    start = model.evaluate(t, q, z, z, 0.0, 0.0, 0.0, tangent=False)[0]
     for k in range(1, steps + 1):
-        scale(k / steps)
-        q = static_equilibrium(model, t, q, tolerance, max_iterations)
+        q = static_equilibrium(model, t, q, tolerance, max_iterations, rest=(1.0 - k / steps) * start)
         q = model.accept(State(t, q, z.copy(), z.copy(), z.copy())).q
         if progress is not None:
             progress(k, steps)

@@ -112,7 +112,6 @@ class Beam3DModel(VectorSpaceDefaults):
         self._on = set(self.terms)
         self.gravity = np.asarray(gravity, float)
         self.dead_loads = bool(dead_loads)
-        self.load_scale = 1.0  #: the factor on the applied loads (a static run's load steps)
         self.compiled = kernels.available  #: the compiled element kernel; False: the numpy form
 
         nn = mesh.nodes
@@ -334,7 +333,7 @@ class Beam3DModel(VectorSpaceDefaults):
 
     def _loads(self, attitude):
         """Nodal applied forces and moments (nodes, 6), body components."""
-        turn = self.load_scale * (attitude if self.dead_loads else np.eye(3))
+        turn = attitude if self.dead_loads else np.eye(3)
         out = np.zeros((self.mesh.nodes, 6))
         if "applied_load" in self._on:
             out[:, :3] = np.outer(self._line_weights, turn @ self._line_load)
