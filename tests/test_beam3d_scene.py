@@ -83,3 +83,29 @@ def test_tip_moment_is_the_beam3d_paths(tmp_path, capsys, model):
     """Another path does not read loads.tip_moment (or body.reference_line): exit 2 naming it and beam3d."""
     code, err = _input_error(capsys, "--model", model, "--out", str(tmp_path), "--set", "loads.tip_moment=[0, 0, 1]")
     assert code == 2 and "loads.tip_moment" in err and "beam3d" in err
+
+
+#: A [section] of rho A = 1 kg/m and EI = 1e4 N m^2 on Example 1's 10 m span: rho A L^4 / EI = 1, so the
+#: nondimensional speed of Hodges & Rutkowski is the speed in rad/s; EA = GA = 1e9 (inextensible, no shear).
+SECTION = ["section.ea=1e9", "section.ga_lag=1e9", "section.ga_flap=1e9", "section.gj=1e4", "section.ei_lag=1e4",
+           "section.ei_flap=1e4", "section.mass=1.0", "section.inertia_lag=1e-6", "section.inertia_flap=1e-6",
+           "section.inertia_polar=2e-6"]
+
+
+def test_section_table_through_the_modes_command(tmp_path):
+    """``flexdyn modes --model beam3d`` on a scene's [section]: at eta = 4 the flapwise frequencies of Hodges &
+    Rutkowski (5.5850, 24.2733) and the lag ones sqrt(flap^2 - eta^2), within the table's rounding (5e-5)
+    plus 2e-5 relative (measured 1e-5)."""
+    scene = flexdyn.load_scene(EX1, overrides=SECTION + ["beam3d.degree=5"])
+    r = flexdyn.modes(scene, model="beam3d", omegas=[4.0], count=4, plot=False)
+    flap = np.array([5.5850, 24.2733])
+    lag = np.sqrt(flap ** 2 - 16.0)
+    assert np.all(np.abs(r.frequencies[0, [1, 3]] - flap) <= 2e-5 * flap + 5e-5)
+    assert np.all(np.abs(r.frequencies[0, [0, 2]] - lag) <= 2e-5 * lag + 5e-5 * flap / lag)
+
+
+def test_section_needs_all_its_keys_and_the_beam3d_path(tmp_path, capsys):
+    code, err = _input_error(capsys, "--model", "beam3d", "--out", str(tmp_path), "--set", "section.ea=1e9")
+    assert code == 2 and "section.ga_lag" in err
+    code, err = _input_error(capsys, "--model", "beam", "--out", str(tmp_path), "--set", "section.ea=1e9")
+    assert code == 2 and "section" in err and "beam3d" in err

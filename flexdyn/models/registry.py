@@ -58,7 +58,8 @@ def model_class(scene, model):
 
 #: Keys only the beam3d path reads (until the scene ledger declares each path's keys): refused elsewhere.
 BEAM3D_ONLY = (("loads.tip_moment", lambda scene: any(scene.loads.tip_moment)),
-               ("body.reference_line", lambda scene: scene.body.reference_line is not None))
+               ("body.reference_line", lambda scene: scene.body.reference_line is not None),
+               ("section", lambda scene: any(value is not None for value in vars(scene.section).values())))
 
 
 def build_model(scene, model, motion):

@@ -11,7 +11,13 @@ import math
 
 import numpy as np
 
-__all__ = ["BeamSection", "rectangle_torsion"]
+from ...errors import SceneError
+
+__all__ = ["BeamSection", "rectangle_torsion", "SECTION_KEYS"]
+
+#: The keys of a scene's ``[section]`` (numbers, uniform along the span).
+SECTION_KEYS = ("ea", "ga_lag", "ga_flap", "gj", "ei_lag", "ei_flap", "mass", "inertia_lag", "inertia_flap",
+                "inertia_polar")
 
 
 def rectangle_torsion(depth, width):
@@ -61,6 +67,23 @@ class BeamSection:
 
     @classmethod
     def from_scene(cls, scene):
+        """The scene's ``[section]`` (all of :data:`SECTION_KEYS`), or without one the isotropic section of
+        :meth:`from_body`."""
+        given = {key: getattr(scene.section, key) for key in SECTION_KEYS}
+        if all(value is None for value in given.values()):
+            return cls.from_body(scene)
+        missing = [key for key, value in given.items() if value is None]
+        if missing:
+            raise SceneError(f"a [section] needs all of {', '.join(SECTION_KEYS)}; missing {', '.join(missing)}",
+                             source=scene.source, key=f"section.{missing[0]}")
+        g = given
+        return cls.diagonal(g["ea"], g["ga_lag"], g["ga_flap"], g["gj"], g["ei_flap"], g["ei_lag"], g["mass"],
+                            g["inertia_polar"], g["inertia_flap"], g["inertia_lag"],
+                            "[section] of the scene: diagonal stiffness (ea, ga_lag, ga_flap, gj, ei_flap, ei_lag), "
+                            "mass and mass moments as given")
+
+    @classmethod
+    def from_body(cls, scene):
         """The planar beam's section made 3D: the rectangle of ``body.area`` and ``body.inertia``,
         depth ``d = sqrt(12 I / A)`` in the plane of rotation (lag) and width ``A / d`` (flap), with its
         torsion constant (:func:`rectangle_torsion`) and ``body.shear_coefficient`` for both shears."""
