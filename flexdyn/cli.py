@@ -5,6 +5,7 @@
 [--component u|v|w] [--reference FILE.csv] [--workers N] [--out DIR]``,
 ``flexdyn modes SCENE.toml [--model beam|solid|reduced] [--omega A:B:N] [--count N] [--chunks N] [--vtk] [--out DIR]
 [--set ...]``,
+``flexdyn static SCENE.toml [--model M] [--out DIR] [--set ...]``,
 ``flexdyn stress [--out DIR] [--quick] [--case NAME]...``,
 ``flexdyn reduce SCENE.toml [--modes N] [--out FILE] [--set ...]``
 and ``flexdyn view DIR [--screenshot FILE.png] [--movie FILE.mp4|FILE.gif] [--field NAME] [--frame N] [--scale S]``.
@@ -75,6 +76,16 @@ def _parser():
     modes.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                        help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
     modes.add_argument("--quiet", action="store_true", help="no report")
+    static = commands.add_parser("static", help="the static (or steady spinning) equilibrium of a scene, in load steps",
+                                 description="Solve R(0, q, 0, 0) = 0 in static.steps load steps; write "
+                                 "static.json (probes' u, v, w and section rotations) and summary.json.")
+    static.add_argument("scene", type=Path, help="scene file (TOML)")
+    static.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d", "rigid"), default="beam",
+                        help="which path (default: beam)")
+    static.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>-static)")
+    static.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
+    static.add_argument("--quiet", action="store_true", help="no report")
     compare = commands.add_parser("compare", help="run the beam and the solid path on one scene and compare them")
     compare.add_argument("scene", type=Path, help="scene file (TOML)")
     compare.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-compare)")
@@ -181,6 +192,24 @@ def _run(args):
                                         progress=progress), out)
     if result is not None and not args.quiet:
         _report(result)
+    return code
+
+
+def _static(args):
+    from .analysis.static import static
+
+    scene = _scene(args, needs_time=False)  # a static run needs no time span
+    out = args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-static"
+    result, code = _guarded(lambda: static(scene, model=args.model, out=out), out)
+    if result is not None and not args.quiet:
+        s = result.summary
+        print(f"ok: static equilibrium in {s['steps']} load steps\n  model {s['model']}, {s['dofs']} dofs, "
+              f"{s['wall_s']:.3f} s")
+        for name, (u, v, w) in result.probes.items():
+            turned = ("" if result.rotations is None else
+                      ", rotation [" + ", ".join(f"{x:.6g}" for x in result.rotations[name]) + "] rad")
+            print(f"  {name}: u = {u:.6g} m, v = {v:.6g} m, w = {w:.6g} m{turned}")
+        print(f"  wrote {out}/")
     return code
 
 
@@ -334,7 +363,7 @@ def main(argv=None):
     args = _parser().parse_args(argv)
     previous = signal.signal(signal.SIGTERM, _terminated)
     try:
-        return {"run": _run, "compare": _compare, "study": _study, "modes": _modes,
+        return {"run": _run, "compare": _compare, "study": _study, "modes": _modes, "static": _static,
                 "view": _view, "stress": _stress, "reduce": _reduce}[args.command](args)
     except SceneError as exc:
         print(f"flexdyn: {exc}", file=sys.stderr)

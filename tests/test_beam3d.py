@@ -60,7 +60,7 @@ def test_rollup_full_circle():
     assert off < 1.5e-5
     assert np.log2(coarse / off) > 5.8  # measured 5.99
     assert np.abs(x[-1]).max() < 1e-9
-    assert np.abs(model.section_rotations(q)).max() < 1e-9  # exp(2 pi e_y) = I
+    assert np.abs(model.probe_rotations(q)).max() < 1e-9  # exp(2 pi e_y) = I
     middle = model.node_rotations(q)[model.mesh.nodes // 2]
     assert np.linalg.norm(middle) == pytest.approx(np.pi, abs=1e-6)
 
@@ -203,5 +203,5 @@ def test_compiled_kernels_equal_the_numpy_form():
     (r0, J0), (r1, J1) = (model.evaluate(0.4, q, v, a, 1.0, 2.0, 3.0) for model in models)
     assert np.abs(r0 - r1).max() < 1e-14 * np.abs(r1).max()
     assert np.abs(J0 - J1).max() < 1e-14 * np.abs(J1).max()
-    assert np.abs(models[0].section_rotations(q) - models[1].section_rotations(q)).max() < 1e-14
+    assert np.abs(models[0].probe_rotations(q) - models[1].probe_rotations(q)).max() < 1e-14
     assert np.abs(models[0].node_rotations(q) - models[1].node_rotations(q)).max() < 1e-13

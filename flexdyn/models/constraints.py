@@ -136,6 +136,9 @@ class PrescribedCoordinates(_Wrapper):
     def probe(self, q):
         return self.model.probe(self.full(self.time, q))
 
+    def probe_rotations(self, q):
+        return self.model.probe_rotations(self.full(self.time, q))
+
     def max_displacement(self, q):
         return self.model.max_displacement(self.full(self.time, q))
 
@@ -256,6 +259,9 @@ class VelocityConstraints(_Wrapper):
 
     def probe(self, q):
         return self.model.probe(q[:self.n])
+
+    def probe_rotations(self, q):
+        return self.model.probe_rotations(q[:self.n])
 
     def max_displacement(self, q):
         return self.model.max_displacement(q[:self.n])

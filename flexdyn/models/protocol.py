@@ -117,6 +117,10 @@ class Model(Protocol):
         """Displacements of the probes (m): an (n_probes, 3) array, body-frame ``u, v, w``
         (inertial components for the rigid body)."""
 
+    def probe_rotations(self, q):
+        """The probes' section rotations (rad): an (n_probes, 3) array of rotation vectors from the undeformed
+        attitude (body components), or None for a model whose probes are points without a section."""
+
     def max_displacement(self, q):
         """The largest displacement (m, a float) that a run compares with its divergence bound."""
 
@@ -196,6 +200,10 @@ class VectorSpaceDefaults:
     def rigid_history(self, t, q, v):
         """No rigid coordinates: an empty row."""
         return []
+
+    def probe_rotations(self, q):
+        """Point probes: no section rotations."""
+        return None
 
     def peak_stress(self, q):
         """No stresses."""

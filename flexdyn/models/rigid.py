@@ -229,6 +229,10 @@ class RigidBody:
         """Displacements of the probes' material points, inertial components, (n_probes, 3), m."""
         return self._displaced(q, self._probes)
 
+    def probe_rotations(self, q):
+        """Point probes: no section rotations."""
+        return None
+
     def max_displacement(self, q):
         """How far G has moved (m): rotation is no divergence of a rigid body."""
         return float(np.linalg.norm(self._full(q, True)[:3] - self.position))

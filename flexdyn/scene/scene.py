@@ -384,6 +384,9 @@ PARAMETERS = (
               Range(1, 10)),
     Parameter("beam3d.quadrature", "int", 0, "",
               "Gauss points per element of the 3D beam; 0: p (reduced: free of shear locking).", _NON_NEGATIVE),
+    Parameter("static.steps", "int", 10, "",
+              "Load steps of a static run (flexdyn static): the loads applied in equal increments, each "
+              "equilibrium solved by Newton from the last.", _COUNT),
     Parameter("section.ea", "float", None, "N", "Axial stiffness EA of the 3D beam's section ([section] replaces "
               "the isotropic section of body.area, body.inertia and [material]; it needs all ten keys).", _POSITIVE),
     Parameter("section.ga_lag", "float", None, "N", "Shear stiffness k G A in the plane of rotation (lag, v).",

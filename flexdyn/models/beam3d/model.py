@@ -391,7 +391,7 @@ class Beam3DModel(VectorSpaceDefaults):
         """Body-frame displacements ``(u, v, w)`` of the probes' points of the reference line, (n, 3), m."""
         return self._probe_rows(self._full(q))[:, :3]
 
-    def section_rotations(self, q):
+    def probe_rotations(self, q):
         """The probes' section rotations from the undeformed attitude: rotation vectors (n, 3), rad, body
         components (``Lambda = exp(rotation~) Lambda_0``)."""
         theta = self._probe_rows(self._full(q))[:, 3:]

@@ -239,6 +239,9 @@ class FreeSolidModel:
     def probe(self, q):
         return self.solid.probe(q[:self.ne])
 
+    def probe_rotations(self, q):
+        return self.solid.probe_rotations(q[:self.ne])
+
     def max_displacement(self, q):
         return self.solid.max_displacement(q[:self.ne])
 
