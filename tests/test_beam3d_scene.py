@@ -109,3 +109,21 @@ def test_section_needs_all_its_keys_and_the_beam3d_path(tmp_path, capsys):
     assert code == 2 and "section.ga_lag" in err
     code, err = _input_error(capsys, "--model", "beam", "--out", str(tmp_path), "--set", "section.ea=1e9")
     assert code == 2 and "section" in err and "beam3d" in err
+
+
+def test_yawing_blade_one_per_rev_flap():
+    """Issue 12's closed form: a spin Omega about z with a yaw p about inertial Y loads the blade out of plane
+    by 2 p Omega x cos(Omega t); the 1/rev tip flap is the static deflection 11 rho A p Omega L^5 / (60 EI) times
+    1 / (1 - (Omega / omega_f)^2).  beam3d keeps the centrifugal stiffening the closed form leaves out, which
+    raises the first flap stiffness by 1 + 1.193 Omega^2 / omega_f^2 (Southwell, 0.28 % here): with it, within
+    5e-4 (measured -2e-4; without it the amplitude is 0.30 % short)."""
+    scene = flexdyn.load_scene(Path(EX1).parent / "yawing_blade.toml", ["time.end=3.26", "output.plot=false"])
+    m, rho_a, ei, length = scene.motion, 7800 * 4e-4, 2e11 * scene.body.inertia, scene.body.length
+    result = flexdyn.run(scene, model="beam3d", progress=False)
+    t, w = result.t, result.probes["tip"][:, 2]
+    last = t >= t[-1] - 2 * np.pi / m.omega
+    amplitude = (w[last].max() - w[last].min()) / 2
+    omega_f = 1.8751040687 ** 2 * np.sqrt(ei / (rho_a * length ** 4))
+    expected = 11 * rho_a * m.precession_rate * m.omega * length ** 5 / (60 * ei) / (1 - (m.omega / omega_f) ** 2)
+    stiffening = 1 + 1.193 * (m.omega / omega_f) ** 2
+    assert amplitude * stiffening / expected - 1 == pytest.approx(0.0, abs=5e-4)
