@@ -125,16 +125,15 @@ class Beam3DModel(VectorSpaceDefaults):
         conn = mesh.connectivity
         self.X = line.position(mesh.s_nodes)  # (nn, 3)
         self._node_frames = line.frames(mesh.s_nodes)  # Lambda_0 at the nodes
-        phi0 = _log(self._node_frames)  # (nn, 3): rotation vectors of the nodal frames
         N, dN = mesh.N, mesh.dN
-        phi_q = np.einsum("qk,ekc->eqc", N, phi0[conn])
         self._r0 = np.einsum("qk,ekc->eqc", N, self.X[conn])
-        dr0 = np.einsum("qk,ekc->eqc", dN, self.X[conn])
-        self._ref = exp_map(phi_q)  # Lambda_n at the quadrature points
+        self._dr0 = np.einsum("qk,ekc->eqc", dN, self.X[conn])
+        # Lambda_n at the quadrature points: the line's own section frames (the strains are changes from
+        # them, so neither the initial curvature nor Lambda_0^T r0' enters)
+        self._ref = line.frames(mesh.s_quadrature.ravel()).reshape(*mesh.s_quadrature.shape, 3, 3)
         # the strains of the accepted step, Lambda_n^T r0' - Gamma_0 and K_n - K_0 (zero: the line is stress-free)
-        self._gamma_ref, self._kappa_ref = np.zeros_like(phi_q), np.zeros_like(phi_q)
-        self._dr0 = dr0
-        self._nodes_ref = exp_map(phi0)  # Lambda_n at the nodes
+        self._gamma_ref, self._kappa_ref = np.zeros_like(self._r0), np.zeros_like(self._r0)
+        self._nodes_ref = self._node_frames.copy()  # Lambda_n at the nodes
         self._w = mesh.weights
 
         # the element coordinates: (element, local node, 6) indices into the full vector of 6 nn
@@ -158,15 +157,8 @@ class Beam3DModel(VectorSpaceDefaults):
         self.probe_names = list((probes or {}).keys())
         at = np.array([probes[k] for k in self.probe_names], dtype=float)
         self._probe_element, self._probe_N, _ = mesh.at(at)
-        self._probe_ref = self._interpolated_frames(phi0, self._probe_element, self._probe_N)
-        self._probe_frames0 = self._probe_ref.copy()
-
-    def _interpolated_frames(self, phi0, element, N):
-        """``exp(sum N_k phi0_k)`` at points of the given elements: the undeformed frames as the
-        quadrature points see them."""
-        if not len(element):
-            return np.zeros((0, 3, 3))
-        return exp_map(np.einsum("pk,pkc->pc", N, phi0[self.mesh.connectivity[element]]))
+        self._probe_frames0 = line.frames(at)
+        self._probe_ref = self._probe_frames0.copy()
 
     @classmethod
     def from_scene(cls, scene, motion, frame_terms=None):
