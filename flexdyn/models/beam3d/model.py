@@ -43,13 +43,14 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ...errors import SceneError
+from ...kinematics.rotations import skew
 from ...solvers.equilibrium import deflected_equilibrium
 from ..protocol import FRAME_TERMS, VectorSpaceDefaults, driven_terms
 from . import kernels
 from .elements import LineElements
 from .geometry import ReferenceLine, read_key_points
 from .section import BeamSection
-from .so3 import exp_map, exp_step, skew, tangent as tangent_map
+from .so3 import exp_map, exp_step, tangent as tangent_map
 
 __all__ = ["Beam3DModel", "TERMS"]
 
@@ -110,6 +111,9 @@ class Beam3DModel(VectorSpaceDefaults):
                   "elastic": True, "applied_load": any(np.any(x) for x in loads), "gravity": bool(np.any(gravity))}
         self.terms = tuple(t for t in TERMS if active[t] and t not in set(drop))
         self._on = set(self.terms)
+        self._switches = [float(t in self._on) for t in ("coriolis", "centrifugal_d", "euler_d", "centrifugal_r0",
+                                                        "euler_r0", "base_translation")]
+        self._gravity_on = "gravity" in self._on
         self.gravity = np.asarray(gravity, float)
         self.dead_loads = bool(dead_loads)
         self.compiled = kernels.available  #: the compiled element kernel; False: the numpy form
@@ -250,17 +254,14 @@ class Beam3DModel(VectorSpaceDefaults):
     def frame_factors(self, frame):
         """``(2 [W~], [W~]^2 + [W~'] on u, the same on r0, base, W, W')`` of the frame state, inactive terms
         left out; ``base`` the origin's ``A r_G''`` less ``A g`` (body components, m/s^2)."""
-        on = self._on
+        c = self._switches  # coriolis, centrifugal_d, euler_d, centrifugal_r0, euler_r0, base_translation
         W, Wd = np.asarray(frame.omega, float), np.asarray(frame.omega_dot, float)
         S, Sd = skew(W), skew(Wd)
-        zero = np.zeros((3, 3))
-        coriolis = 2.0 * S if "coriolis" in on else zero
-        on_d = (S @ S if "centrifugal_d" in on else zero) + (Sd if "euler_d" in on else zero)
-        on_r0 = (S @ S if "centrifugal_r0" in on else zero) + (Sd if "euler_r0" in on else zero)
-        base = np.asarray(frame.base_acceleration, float) if "base_translation" in on else np.zeros(3)
-        if "gravity" in on:
+        S2 = S @ S
+        base = c[5] * np.asarray(frame.base_acceleration, float)
+        if self._gravity_on:
             base = base - frame.attitude @ self.gravity
-        return coriolis, on_d, on_r0, base, W, Wd
+        return (2.0 * c[0]) * S, c[1] * S2 + c[2] * Sd, c[3] * S2 + c[4] * Sd, base, W, Wd
 
     def element_residuals(self, Q, V, A, factors):
         """``(R_u, R_phi)`` of every element's nodes, (..., elements, p + 1, 6), from element coordinates,
