@@ -71,6 +71,7 @@ def _input_error(capsys, *argv):
     (["body.reference_line=[[0, 0, 0, 0], [5, 5, 0, 0]]"], "body.length"),
     (['supports.tip="pinned"'], "supports"),
     (['terms.strain="linear"'], "terms.strain"),
+    (["loads.traction={tip = [0, 0, 1]}"], "loads.traction"),
 ])
 def test_beam3d_input_errors(tmp_path, capsys, overrides, key):
     args = [a for o in overrides for a in ("--set", o)]

@@ -11,6 +11,6 @@ SCENE_KEYS = ("title", "material.*", "body.length", "body.area", "body.inertia",
               "body.root_radius", "body.pointing", "body.reference_line", "supports.*", "motion.*", "base.*",
               "initial.*", "time.*", "integrator.*", "solver.*", "terms.*", "loads.tip_force", "loads.line_load",
               "loads.tip_moment", "loads.frame", "loads.gravity", "limits.*", "output.*", "probes", "probes.*",
-              "beam3d.*", "section.*")
+              "beam3d.*", "section.*", "static.*")
 #: The tables that belong to the beam3d path alone.
 OWN_TABLES = ("beam3d", "section")

@@ -179,6 +179,10 @@ class Beam3DModel(VectorSpaceDefaults):
         for name in set(scene.terms.drop) & {"shear"}:
             raise SceneError("the beam3d path has shear built in (its sections' GA); it cannot drop it",
                              source=scene.source, key="terms.drop")
+        if scene.loads.traction:
+            raise SceneError("tractions on named boundaries are the solid path's; the beam3d path takes "
+                             "loads.tip_force, loads.line_load and loads.tip_moment", source=scene.source,
+                             key="loads.traction")
         if scene.terms.strain != "green":
             raise SceneError("the beam3d path is geometrically exact: terms.strain = 'linear' is the planar "
                              "beam's", source=scene.source, key="terms.strain")
