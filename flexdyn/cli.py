@@ -5,6 +5,7 @@
 [--component u|v|w] [--reference FILE.csv] [--workers N] [--out DIR]``,
 ``flexdyn modes SCENE.toml [--model beam|solid|reduced] [--omega A:B:N] [--count N] [--chunks N] [--vtk] [--out DIR]
 [--set ...]``,
+``flexdyn static SCENE.toml [--model M] [--out DIR] [--set ...]``,
 ``flexdyn stress [--out DIR] [--quick] [--case NAME]...``,
 ``flexdyn reduce SCENE.toml [--modes N] [--out FILE] [--set ...]``
 and ``flexdyn view DIR [--screenshot FILE.png] [--movie FILE.mp4|FILE.gif] [--field NAME] [--frame N] [--scale S]``.
@@ -51,7 +52,7 @@ def _parser():
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     run = commands.add_parser("run", help="simulate a scene and write its history, summary and plot")
     run.add_argument("scene", type=Path, help="scene file (TOML)")
-    run.add_argument("--model", choices=("beam", "solid", "reduced", "rigid"), default=None,
+    run.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d", "rigid"), default=None,
                      help="which path (default: beam); reduced: the solid on a few modes ([reduced]); "
                           "rigid: the scene's body as a rigid body (Eq. 59); none for a scene of several "
                           "bodies ([[bodies]], each names its model)")
@@ -65,7 +66,7 @@ def _parser():
                                 description="Linearize about the steady state at constant spin, solve the "
                                 "gyroscopic eigenproblem at each speed and locate the critical speed (brentq).")
     modes.add_argument("scene", type=Path, help="scene file (TOML)")
-    modes.add_argument("--model", choices=("beam", "solid", "reduced"), default="beam",
+    modes.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d"), default="beam",
                        help="which path (default: beam)")
     modes.add_argument("--omega", metavar="A:B:N",
                        help="N evenly spaced speeds from A to B rad/s, both included "
@@ -81,6 +82,16 @@ def _parser():
     modes.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                        help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
     modes.add_argument("--quiet", action="store_true", help="no report and no progress lines")
+    static = commands.add_parser("static", help="the static (or steady spinning) equilibrium of a scene, in load steps",
+                                 description="Solve R(0, q, 0, 0) = 0 in static.steps load steps; write "
+                                 "static.json (probes' u, v, w and section rotations) and summary.json.")
+    static.add_argument("scene", type=Path, help="scene file (TOML)")
+    static.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d", "rigid"), default="beam",
+                        help="which path (default: beam)")
+    static.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>-static)")
+    static.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
+    static.add_argument("--quiet", action="store_true", help="no report")
     compare = commands.add_parser("compare", help="run the beam and the solid path on one scene and compare them")
     compare.add_argument("scene", type=Path, help="scene file (TOML)")
     compare.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-compare)")
@@ -208,6 +219,24 @@ def _run_model(scene, model):
         raise SceneError(f"a scene of several bodies names each body's model ([[bodies]] model); drop --model {model}",
                          source=scene.source, key="--model")
     return "system"
+
+
+def _static(args):
+    from .analysis.static import static
+
+    scene = _scene(args, needs_time=False)  # a static run needs no time span
+    out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-static")
+    result, code = _guarded(lambda: static(scene, model=args.model, out=out), out)
+    if result is not None and not args.quiet:
+        s = result.summary
+        print(f"ok: static equilibrium in {s['steps']} load steps\n  model {s['model']}, {s['dofs']} dofs, "
+              f"{s['wall_s']:.3f} s")
+        for name, (u, v, w) in result.probes.items():
+            turned = ("" if result.rotations is None else
+                      ", rotation [" + ", ".join(f"{x:.6g}" for x in result.rotations[name]) + "] rad")
+            print(f"  {name}: u = {u:.6g} m, v = {v:.6g} m, w = {w:.6g} m{turned}")
+        print(f"  wrote {out}/")
+    return code
 
 
 def _modes(args):
@@ -365,7 +394,7 @@ def main(argv=None):
     args = _parser().parse_args(argv)
     previous = signal.signal(signal.SIGTERM, _terminated)
     try:
-        return {"run": _run, "compare": _compare, "study": _study, "modes": _modes,
+        return {"run": _run, "compare": _compare, "study": _study, "modes": _modes, "static": _static,
                 "view": _view, "stress": _stress, "reduce": _reduce}[args.command](args)
     except SceneError as exc:
         print(f"flexdyn: {exc}", file=sys.stderr)

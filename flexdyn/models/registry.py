@@ -5,8 +5,8 @@ scene's ``[hub]`` (a prescribed spin: :class:`~flexdyn.models.beam.BeamModel`; a
 torque-driven hub: :class:`~flexdyn.models.hub.HubBeamModel`, free-floating:
 :class:`~flexdyn.models.free_beam.FreeBeamModel`), ``"solid"``
 (:class:`~flexdyn.models.solid.SolidModel`), ``"reduced"`` (:class:`~flexdyn.models.reduced.ReducedModel`,
-the solid on a few modal coordinates) or ``"rigid"``
-(:class:`~flexdyn.models.rigid.RigidBody`), checks the scene against the
+the solid on a few modal coordinates), ``"beam3d"`` (:class:`~flexdyn.models.beam3d.Beam3DModel`, the
+geometrically exact 3D beam) or ``"rigid"`` (:class:`~flexdyn.models.rigid.RigidBody`), checks the scene against the
 ledger of what that model reads (:mod:`flexdyn.scene.ledger`) and builds it with
 its ``from_scene``.  The classes are imported when chosen, so that a run can
 import them before its clock starts (:func:`model_class`) and time only its own work.
@@ -20,7 +20,7 @@ from ..scene import ledger
 __all__ = ["MODELS", "model_class", "build_model"]
 
 #: The paths of a flexible body (``flexdyn run --model``; ``rigid`` is the rigid special case).
-MODELS = ("beam", "solid", "reduced")
+MODELS = ("beam", "solid", "reduced", "beam3d")
 
 #: The class of each ledger kind (:data:`flexdyn.scene.ledger.KINDS`): module, name.
 CLASSES = {
@@ -30,6 +30,7 @@ CLASSES = {
     "solid": (".solid", "SolidModel"),
     "reduced": (".reduced", "ReducedModel"),
     "rigid": (".rigid", "RigidBody"),
+    "beam3d": (".beam3d", "Beam3DModel"),
 }
 
 

@@ -101,8 +101,8 @@ class Kind:
 
 
 COMMON = ("title", "material.*", "time.*", "integrator.*", "solver.*", "limits.*", "output.*", "study.*",
-          "probes.*")
-"""What every kind reads: the material, the run's time, integrator, solver, outputs and probes."""
+          "static.*", "probes.*")
+"""What every kind reads: the material, the run's time, integrator, solver, outputs, static load steps and probes."""
 
 _ELSEWHERE = "run it on the solid path (--model solid) or the reduced 3D model (--model reduced)"
 
@@ -173,8 +173,10 @@ PRESCRIBED_SPIN = (
 )
 """The 3D paths turn by a prescribed motion only."""
 
-_FLEXIBLE = ("body.*", "supports.*", "motion.*", "base.*", "hub.torque", "initial.*", "terms.*", "loads.*")
-"""What a flexible body reads: its geometry, supports, motion, initial state, terms and loads."""
+_LOADS = ("loads.tip_force", "loads.line_load", "loads.frame", "loads.traction", "loads.gravity")
+"""The loads of every flexible path (``loads.tip_moment`` needs sections: the beam3d path's)."""
+_FLEXIBLE = ("supports.*", "motion.*", "base.*", "hub.torque", "initial.*", "terms.*") + _LOADS
+"""What a flexible body reads besides its geometry: supports, motion, initial state, terms and loads."""
 _HUB = ("hub.torque", "hub.inertia", "hub.initial_speed", "hub.torque_value", "hub.torque_table", "hub.kp",
         "hub.kd", "hub.feedforward", "hub.free")
 _BODY_3D = tuple(f"body.{name}" for name in ("length", "area", "inertia", "root_radius", "pointing"))
@@ -182,34 +184,39 @@ _BODY_3D = tuple(f"body.{name}" for name in ("length", "area", "inertia", "root_
 _MESH = ("solid.mesh", "solid.section", "solid.quadrature")
 """The keys of the solid's mesh that the rigid body's mass properties depend on (the element and the
 element counts change only the mesh it draws: the mass properties are exact on any of them)."""
+_BODY_BEAM = _BODY_3D + ("body.shear_coefficient",)
 _BEAM_OWN = ("beam.*", "body.shear_coefficient")
 _RIGID_COMMON = tuple(p for p in COMMON if p != "material.*") + ("material.density",)  # no elasticity
 _PD_TARGET = {"motion.*": ("hub.torque", ("pd",))}  # a torque-driven hub reads [motion] as the PD law's target
 
 KINDS = {
-    "beam": Kind("beam", "--model beam", reads=COMMON + _FLEXIBLE + ("beam.*",), own=_BEAM_OWN,
+    "beam": Kind("beam", "--model beam", reads=COMMON + _BODY_BEAM + _FLEXIBLE + ("beam.*",), own=_BEAM_OWN,
                  refusals=PLANAR),
     "hub": Kind("hub", "--model beam with a torque-driven hub (hub.torque)",
-                reads=COMMON + _FLEXIBLE + _HUB + ("beam.*",), own=_BEAM_OWN, refusals=HUB + PLANAR,
+                reads=COMMON + _BODY_BEAM + _FLEXIBLE + _HUB + ("beam.*",), own=_BEAM_OWN, refusals=HUB + PLANAR,
                 conditions=_PD_TARGET),
     "free": Kind("free", "--model beam with a free-floating hub (hub.free = true)",
-                 reads=COMMON + _FLEXIBLE + _HUB + ("hub.mass", "hub.initial_velocity", "beam.*"), own=_BEAM_OWN,
+                 reads=COMMON + _BODY_BEAM + _FLEXIBLE + _HUB + ("hub.mass", "hub.initial_velocity", "beam.*"), own=_BEAM_OWN,
                  refusals=HUB + PLANAR, conditions=_PD_TARGET),
-    "solid": Kind("solid", "--model solid", reads=COMMON + _BODY_3D + _FLEXIBLE[1:] + ("solid.*",),
+    "solid": Kind("solid", "--model solid", reads=COMMON + _BODY_3D + _FLEXIBLE + ("solid.*",),
                   own=("solid.*",), refusals=PRESCRIBED_SPIN),
-    "reduced": Kind("reduced", "--model reduced", reads=COMMON + _BODY_3D + _FLEXIBLE[1:] + ("solid.*", "reduced.*"),
+    "reduced": Kind("reduced", "--model reduced", reads=COMMON + _BODY_3D + _FLEXIBLE + ("solid.*", "reduced.*"),
                     own=("reduced.*",), refusals=PRESCRIBED_SPIN + (
                         Refusal("loads.frame", lambda s: s.loads.frame == "inertial" and bool(
                             any(s.loads.tip_force) or any(s.loads.line_load) or s.loads.traction),
                                 "the reduced model projects body-fixed (follower) loads only; dead loads "
                                 "(loads.frame = 'inertial') need the solid path (--model solid)"),)),
     "rigid": Kind("rigid", "--model rigid", reads=_RIGID_COMMON + _BODY_3D + _MESH + (
-        "motion.kind", "motion.base_acceleration", "base.*", "hub.torque", "loads.*", "rigid.*"),
+        "motion.kind", "motion.base_acceleration", "base.*", "hub.torque", *_LOADS, "rigid.*"),
                   own=("rigid.*",), conditions={"rigid.velocity": ("rigid.pinned", (False,))},
                   refusals=PRESCRIBED_SPIN + (
                       Refusal("motion.kind", lambda s: s.motion.kind != "none",
                               lambda s: f"the rigid path moves under its own inertia, got motion.kind = "
                                         f"{s.motion.kind!r}: set it to 'none' and give rigid.angular_velocity"),)),
+    "beam3d": Kind("beam3d", "--model beam3d", reads=COMMON + _BODY_BEAM + (
+        "body.reference_line", *(k for k in _FLEXIBLE if k != "loads.traction"), "loads.tip_moment", "beam3d.*",
+        "section.*"),
+                   own=("beam3d.*", "section.*"), refusals=PRESCRIBED_SPIN),
 }
 """Every model kind: what it reads, what only it reads, what it refuses."""
 _BEAM_VARIANTS = ("hub", "free")  # chosen by [hub] under --model beam

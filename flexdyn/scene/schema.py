@@ -344,6 +344,43 @@ PARAMETERS = (
     Parameter("beam.quadrature", "int", 0, "",
               'Gauss points per element (on the whole span for beam.basis = "modes"); 0 chooses automatically.',
               Range(0, 100)),
+    # -- the 3D beam (--model beam3d): one block, to move as a whole --
+    Parameter("body.reference_line", "key points", None, "m",
+              "A curved reference line (beam3d path): key points [x, y, z, twist_deg] from the root to the tip "
+              "(body frame, m, relative to the root; twist in degrees about the tangent), as a list of rows or "
+              "the name of a CSV file of such rows; interpolated by a cubic spline. body.length must be its "
+              "arc length. Default: straight along x."),
+    Parameter("loads.tip_moment", "list of float", (0.0, 0.0, 0.0), "N m",
+              "Moment (x, y, z) at the tip, in the components of loads.frame (beam3d path).", size=3),
+    Parameter("beam3d.elements", "int", 4, "", "Lagrange elements along the span of the 3D beam.", _COUNT),
+    Parameter("beam3d.degree", "int", 4, "",
+              "Polynomial degree p of the 3D beam's elements (nodes at the Gauss-Lobatto-Legendre points).",
+              Range(1, 10)),
+    Parameter("beam3d.quadrature", "int", 0, "",
+              "Gauss points per element of the 3D beam; 0: p (reduced: free of shear locking).", _NON_NEGATIVE),
+    Parameter("static.steps", "int", 10, "",
+              "Load steps of a static run (flexdyn static): the loads applied in equal increments, each "
+              "equilibrium solved by Newton from the last.", _COUNT),
+    Parameter("section.ea", "float", None, "N", "Axial stiffness EA of the 3D beam's section ([section] replaces "
+              "the isotropic section of body.area, body.inertia and [material]; it needs all ten keys).", _POSITIVE),
+    Parameter("section.ga_lag", "float", None, "N", "Shear stiffness k G A in the plane of rotation (lag, v).",
+              _POSITIVE),
+    Parameter("section.ga_flap", "float", None, "N", "Shear stiffness k G A out of the plane of rotation (flap, w).",
+              _POSITIVE),
+    Parameter("section.gj", "float", None, "N m^2", "Torsional stiffness G J.", _POSITIVE),
+    Parameter("section.ei_lag", "float", None, "N m^2", "Bending stiffness in the plane of rotation (lag, v).",
+              _POSITIVE),
+    Parameter("section.ei_flap", "float", None, "N m^2", "Bending stiffness out of the plane of rotation (flap, w).",
+              _POSITIVE),
+    Parameter("section.mass", "float", None, "kg/m", "Mass per unit length.", _POSITIVE),
+    Parameter("section.inertia_lag", "float", None, "kg m",
+              "Mass moment per length of the section turning with lag bending (rho I_lag, about the flap axis).",
+              _NON_NEGATIVE),
+    Parameter("section.inertia_flap", "float", None, "kg m",
+              "Mass moment per length of the section turning with flap bending (rho I_flap, about the lag axis).",
+              _NON_NEGATIVE),
+    Parameter("section.inertia_polar", "float", None, "kg m",
+              "Polar mass moment per length of the section (rho (I_lag + I_flap), about the tangent).", _NON_NEGATIVE),
     Parameter("solid.element", "str", "hex2", "",
               "Finite element of the solid path: 27-node (hex2) or 20-node (hexs2) hexahedra, 10-node "
               "tetrahedra (tetp2); the linear hex1 and tetp1 lock in bending and the run warns.",

@@ -51,6 +51,10 @@ _TYPES = {  # type -> (what is expected, test, conversion)
                              isinstance(x, (list, tuple)) and len(x) == 3 and all(map(_is_number, x))
                              for x in v.values()),
                          lambda v: {name: tuple(map(float, x)) for name, x in v.items()}),
+    "key points": ("a list of [x, y, z, twist_deg] rows or a CSV file name",
+                   lambda v: isinstance(v, str) or (isinstance(v, (list, tuple)) and all(
+                       isinstance(x, (list, tuple)) and len(x) == 4 and all(map(_is_number, x)) for x in v)),
+                   lambda v: v if isinstance(v, str) else tuple(tuple(map(float, x)) for x in v)),
     "list of int": ("a list of integers",
                     lambda v: isinstance(v, (list, tuple)) and all(
                         isinstance(x, numbers.Integral) and not isinstance(x, bool) for x in v),

@@ -12,8 +12,9 @@ import numpy as np
 
 from ..errors import SolverError
 from .linear import factorize
+from .newton import State
 
-__all__ = ["static_equilibrium", "deflected_equilibrium"]
+__all__ = ["static_equilibrium", "deflected_equilibrium", "stepped_equilibrium"]
 
 
 def _residual(model, t, q):
@@ -22,8 +23,8 @@ def _residual(model, t, q):
 
 
 def static_equilibrium(model, t=0.0, q=None, tolerance=1e-10, max_iterations=30, tangent=False,
-                       step_tolerance=1e-12):
-    """Coordinates with ``R(t, q, 0, 0) = 0`` by Newton's method, from ``q`` (default zero).
+                       step_tolerance=1e-12, rest=None):
+    """Coordinates with ``R(t, q, 0, 0) = rest`` (default 0) by Newton's method, from ``q`` (default zero).
 
     Converged when either test passes, since each fails where the other holds:
     the residual, ``|R(q)| <= tolerance |R(0)|`` (``R(0)`` is the load:
@@ -40,6 +41,7 @@ def static_equilibrium(model, t=0.0, q=None, tolerance=1e-10, max_iterations=30,
     history, step = [], np.inf
     for _ in range(max_iterations + 1):
         r, K = _residual(model, t, q)
+        r = r if rest is None else r - rest
         size = float(np.linalg.norm(r))
         history.append(size)
         if size <= tolerance * load or size == 0.0 or step <= step_tolerance * float(np.abs(q).max()):
@@ -94,3 +96,23 @@ def deflected_equilibrium(model, load, probe, amplitude, t=0.0, q=None, toleranc
             return q
     raise SolverError(f"no deflected equilibrium at t = {t:g} s: Newton corrections "
                       + ", ".join(f"{s:.3e}" for s in history))
+
+
+def stepped_equilibrium(model, steps, t=0.0, q=None, tolerance=1e-10, max_iterations=30, progress=None):
+    """The static equilibrium ``R(t, q, 0, 0) = 0`` reached in ``steps`` steps of a load homotopy, for a load
+    too large for Newton from the start: step ``k`` solves ``R(t, q, 0, 0) = (1 - k / steps) R_0`` from the
+    last, with ``R_0`` the residual at the start ``q`` (default zero), i.e. the load there (dead loads are
+    applied in equal increments), so the last step is the equilibrium itself.  The model's ``accept``
+    sees each converged state (a model on the rotation group moves its reference attitudes there, so
+    that each step's rotation increments stay small).  ``progress(k, steps)``, when given, is called after
+    each step.  Returns the coordinates.
+    """
+    z = np.zeros(model.ndof)
+    q = z.copy() if q is None else np.array(q, float)
+    start = model.evaluate(t, q, z, z, 0.0, 0.0, 0.0, tangent=False)[0]
+    for k in range(1, steps + 1):
+        q = static_equilibrium(model, t, q, tolerance, max_iterations, rest=(1.0 - k / steps) * start)
+        q = model.accept(State(t, q, z.copy(), z.copy(), z.copy())).q
+        if progress is not None:
+            progress(k, steps)
+    return q
