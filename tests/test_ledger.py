@@ -45,7 +45,8 @@ def tables(folder):
     """CSV files for the keys that name one: two of each, so that a change of file changes the input."""
     files = {
         "spin_a.csv": "t,omega\n0,0\n1,2\n10,3\n", "spin_b.csv": "t,omega\n0,0\n1,1\n10,3\n",
-        "base_a.csv": "t,X,Y,Z\n0,0,0,0\n1,0.01,0.02,0\n10,0,0,0\n", "base_b.csv": "t,X,Y,Z\n0,0,0,0\n1,0.02,0.01,0\n10,0,0,0\n",
+        "base_a.csv": "t,X,Y,Z\n0,0,0,0\n1,0.01,0.02,0\n10,0,0,0\n",
+        "base_b.csv": "t,X,Y,Z\n0,0,0,0\n1,0.02,0.01,0\n10,0,0,0\n",
         "torque_a.csv": "t,torque\n0,10\n10,10\n", "torque_b.csv": "t,torque\n0,20\n10,20\n",
     }
     for name, text in files.items():

@@ -120,7 +120,7 @@ def _value(value):
 
 @st.composite
 def mutants(draw):
-    """``(scene path, mutated TOML text, what was done, the scene's own time step)``."""
+    """``(scene path, mutated TOML text, what was done, the time step: the mutant's, else the scene's)``."""
     path = draw(st.sampled_from(SCENES))
     text = path.read_text()
     data = tomllib.loads(text)
@@ -148,7 +148,13 @@ def mutants(draw):
     else:
         cut = draw(st.integers(min_value=0, max_value=len(text) - 1))
         return path, text[:cut], f"truncated at {cut} of {len(text)}", step
-    return path, dumps(data), what, step
+    mutated = data.get("time", {}).get("step") if isinstance(data.get("time"), dict) else None
+    return path, dumps(data), what, mutated if _usable(mutated) else step
+
+
+def _usable(step):
+    """Whether ``step`` can time a brief run (three steps of it)."""
+    return isinstance(step, (int, float)) and not isinstance(step, bool) and 0 < step < math.inf
 
 
 class Hang(BaseException):
@@ -167,7 +173,7 @@ def run_mutant(path, text, model, step, folder, keep=None):
     if not (folder / "meshes").exists():
         (folder / "meshes").symlink_to(ROOT / "meshes")
     scene.write_text(text)
-    if not (isinstance(step, (int, float)) and not isinstance(step, bool) and 0 < step < math.inf):
+    if not _usable(step):
         step = 0.01
     small = [f"time.end={3 * step!r}", "solid.elements=2", "solid.section_elements=1", "reduced.modes=2",
              "beam.modes=3", "beam.elements=3",
