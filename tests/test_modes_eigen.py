@@ -47,11 +47,11 @@ def test_a_solve_that_does_not_converge_falls_back_to_more_vectors(monkeypatch):
     reference = flexdyn.modes(scene, model="solid", omegas=[0.5], count=4).frequencies
     monkeypatch.setitem(eigen.ATTEMPTS, "quadratic", (NEVER, eigen.ATTEMPTS["quadratic"][0][:2] + (30,)))
     r = flexdyn.modes(scene, model="solid", omegas=[0.5], count=4)
-    np.testing.assert_allclose(r.frequencies, reference, rtol=1e-9)  # both at tolerance 1e-10
+    np.testing.assert_allclose(r.frequencies, reference, rtol=1e-9)  # both at the first attempt's tolerance
     [fallback] = r.critical["eigen_fallbacks"]
     assert fallback["omega"] == 0.5
     assert fallback["note"].startswith("quadratic: not converged in 1 restarts at tolerance 1e-30 with 16 vectors")
-    assert fallback["note"].endswith("; converged at tolerance 1e-10 with 40 vectors")
+    assert fallback["note"].endswith("; converged at tolerance 1e-08 with 40 vectors")
 
 
 def test_a_small_pencil_that_does_not_converge_is_solved_densely(monkeypatch):

@@ -30,16 +30,17 @@ from .linear import factorize
 __all__ = ["eigen", "eigen_dense", "eigen_sparse", "spectrum", "stiffness_indicator", "ATTEMPTS", "DENSE_LIMIT"]
 
 #: ARPACK's attempts in turn, per problem: (relative tolerance on the Ritz residuals, factor on the number
-#: of Arnoldi vectors ``ncv``, most restarts).  ``"quadratic"``: a tolerance of 1e-10 bounds the relative
-#: error of a well-conditioned root by about 1e-10, far below the discretization's; on a 24,300-unknown
-#: strip it converged in the first Arnoldi pass (58 operator applications) where 1e-12 took 305, and on
-#: a strip with a swept tip 1e-12 never ended.  The tolerance is relative to each Ritz value, while the
-#: factorized operator's round-off is relative to the largest: the highest wanted roots of a slender
-#: solid can sit below what it resolves (the swept strip at 78.54 rad/s at 1e-10), so the second attempt
-#: loosens it to 1e-8 and doubles the vectors (near-coincident roots, a cluster at the edge of the wanted
-#: set).  ``"stiffness"`` (symmetric: the error of a Ritz value is the square of its residual's): 1e-12 as
+#: of Arnoldi vectors ``ncv``, most restarts).  ``"quadratic"``: the tolerance is relative to each Ritz
+#: value, while the factorized operator's round-off is relative to the largest, so the highest wanted
+#: roots of a slender solid can sit below what it resolves.  On a 24,300-unknown strip 1e-12 took 305
+#: operator applications where 1e-10 and 1e-8 took 58 (the first Arnoldi pass); on the strip with a swept
+#: tip 1e-12 never ended, and at 78.54 rad/s 1e-10 did not converge in 10 restarts where 1e-8 converged
+#: at once (12,150 unknowns: 15 s against 85 s through the 1e-10 attempt).  At 1e-8 the frequencies
+#: agreed with 1e-12's to 1.5e-10 (far below the discretization's error).  The second attempt loosens to
+#: 1e-6 and doubles the vectors (near-coincident roots, a cluster at the edge of the wanted set).
+#: ``"stiffness"`` (symmetric: the error of a Ritz value is the square of its residual's): 1e-12 as
 #: before.  The factor may be below 1 (a test's forced failure); the vectors are at most the operator's size.
-ATTEMPTS = {"quadratic": ((1e-10, 1, 10), (1e-8, 2, 30)), "stiffness": ((1e-12, 1, 30), (1e-10, 2, 30))}
+ATTEMPTS = {"quadratic": ((1e-8, 1, 10), (1e-6, 2, 30)), "stiffness": ((1e-12, 1, 30), (1e-10, 2, 30))}
 #: unknowns up to which a sparse solve that does not converge falls back to the dense one: the QZ of the
 #: 2n x 2n pencil grows as n^3 (1,092 unknowns took 507 s on a loaded 2-core machine; 400 take a twentieth)
 DENSE_LIMIT = 400
