@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import flexdyn
+from flexdyn.errors import SolverError
 from flexdyn.io.history import HistoryWriter
 
 from helpers import assert_same_runs, on_both_loops
@@ -165,7 +166,7 @@ def test_write_rows_is_write_row_by_row(tmp_path):
         writer.close()
     assert (tmp_path / "rows.csv").read_bytes() == (tmp_path / "row.csv").read_bytes()
     d[5, 1, 2] = np.nan
-    with pytest.raises(ValueError, match="non-finite"):
+    with pytest.raises(SolverError, match="non-finite"):
         HistoryWriter(tmp_path / "nan.csv", ["a", "b"]).write_rows(t, d)
 
 
