@@ -98,3 +98,16 @@ def test_paths_that_can_be_written_pass(tmp_path):
     assert output_folder(tmp_path / "a" / "b") == tmp_path / "a" / "b"  # made later, by the writer
     assert not (tmp_path / "a").exists()  # the check creates nothing
     assert output_file(tmp_path / "new" / "model.npz") == tmp_path / "new" / "model.npz"
+
+
+def test_run_in_python_refuses_a_file_as_out_before_any_work(tmp_path):
+    """flexdyn.run(out=<a file>) is a SceneError naming out, not a FileExistsError after the set-up."""
+    from flexdyn.errors import SceneError
+
+    target = tmp_path / "a-file"
+    target.write_text("")
+    scene = flexdyn.load_scene(str(Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex1.toml"),
+                               overrides=["time.end=0.1"])
+    with pytest.raises(SceneError) as info:
+        flexdyn.run(scene, out=target, progress=False)
+    assert info.value.key == "out" and "exists and is not a folder" in str(info.value)

@@ -37,11 +37,13 @@ from ..solvers import linear, newton
 from ..solvers.integrator import Scheme, StepStats, integrate
 from ..io.history import write_json
 from ..io.notebook import inline_view, summary_html
+from ..io.paths import output_folder
 from ..io.plots import history_figure, plot_history
 from ..io.progress import Progress
 from ..models.registry import build_model, model_class
 from ..scene import ledger
 from .frame_output import InertialView
+from .peaks import peaks_line
 from .record import Recorder, open_outputs
 
 __all__ = ["Result", "run", "build_motion"]
@@ -99,8 +101,7 @@ class Result:
                  f"  {s['dofs']} dofs, {s['steps']} steps, {s['newton_iterations']} Newton iterations, "
                  f"{s['wall_s']:.3g} s"]
         for name, d in self.probes.items():
-            i = int(abs(d[:, 1]).argmax())
-            lines.append(f"  {name}: peak |v| {abs(d[i, 1]):.6g} m at t = {self.t[i]:.6g} s")
+            lines.append(f"  {name}: {peaks_line(self.t, d)}")
         if self.out is not None:
             lines.append(f"  out: {self.out}")
         return "\n".join(lines)
@@ -400,6 +401,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
             raise SceneError("missing required parameter: a time simulation needs time.end and time.step",
                              source=scene.source, key=key)
     warnings = _step_check(scene)
+    if out is not None:
+        out = output_folder(out, "out")  # a file or an uncreatable folder: exit 2 before any work
     model_class(scene, model)  # imports the path's modules before the clock starts
     solver = linear_solver or linear_backend(scene)
     start = time.perf_counter()
