@@ -27,7 +27,7 @@ from flexdyn.scene import PARAMETERS, ledger, load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
-ANALYSIS = ("title", "time.*", "integrator.*", "solver.*", "limits.*", "output.*", "study.*", "probes*")
+ANALYSIS = ("title", "time.*", "integrator.*", "solver.*", "limits.*", "output.*", "study.*", "static.*", "probes*")
 
 CASES = {  # kind -> (scene, overrides that keep it small, --model)
     "beam": ("weng1992_ex1.toml", ["beam.modes=3"], "beam"),
@@ -99,6 +99,7 @@ SPECIAL = {  # key -> the changed value (TOML), where the generic rule below doe
     "loads.traction": "{tip = [0.0, 1000.0, 0.0]}", "solid.mesh": f"'{ROOT / 'meshes' / 'ex1_beam_hex.msh'}'",
     "reduced.file": "'missing.reduced.npz'", "motion.table": "spin_b.csv", "base.table": "base_b.csv",
     "hub.torque_table": "torque_b.csv", "base.kind": "'harmonic'", "initial.shape": "'cantilever'",
+    "body.reference_line": "[[0.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 10.0]]",
 }
 
 

@@ -10,7 +10,8 @@ command line's ``main`` in this process, on each model kind, under a time limit.
   not TOML: ``flexdyn: FILE: invalid TOML: ...``);
 - exit 3 with the solver's message (``flexdyn: solver failed: ...``).
 
-Fixed seed (``derandomize=True``), 25 mutants on each model kind, so that it fits in CI (about a
+Fixed seed (``derandomize=True``), 25 mutants on each model kind and 12 of the scenes of several bodies
+(run as systems), so that it fits in CI (about a
 minute); `FOUND` keeps, as plain tests, the mutants that failed before their fixes.
 
     python tests/test_scene_fuzz.py 200     # a longer campaign: counts each outcome, prints the failures
@@ -39,10 +40,13 @@ from hypothesis import strategies as st
 from flexdyn.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
-SCENES = sorted((ROOT / "examples").glob("*.toml"))
+_ALL = sorted((ROOT / "examples").glob("*.toml"))
+SYSTEMS = [path for path in _ALL if "bodies" in tomllib.loads(path.read_text())]  # run without --model
+SCENES = [path for path in _ALL if path not in SYSTEMS]
 MODELS = ("beam", "solid", "reduced", "rigid")
 LIMIT_S = 60  # per run: a hang is a run that has not ended by then
 EXAMPLES_PER_MODEL = 25
+SYSTEM_EXAMPLES = 12  # systems step on the Python loop: fewer mutants in the same time
 
 ODD_VALUES = st.one_of(
     st.sampled_from([math.nan, math.inf, -math.inf, -1.0, 0.0, -1e300, 1e300, 1e-300, -7, 0, 10**18, -(10**18)]),
@@ -119,9 +123,9 @@ def _value(value):
 
 
 @st.composite
-def mutants(draw):
+def mutants(draw, scenes=SCENES):
     """``(scene path, mutated TOML text, what was done, the time step: the mutant's, else the scene's)``."""
-    path = draw(st.sampled_from(SCENES))
+    path = draw(st.sampled_from(scenes))
     text = path.read_text()
     data = tomllib.loads(text)
     step = data.get("time", {}).get("step", 0.01)
@@ -167,18 +171,23 @@ def _alarm(signum, frame):
 
 def run_mutant(path, text, model, step, folder, keep=None):
     """``(exit code, the flexdyn: lines of stderr, the mutant's path)`` of ``flexdyn run`` on the mutant,
-    briefly (small meshes and three steps, except for the key ``keep``)."""
+    briefly (small meshes and three steps, except for the key ``keep``); ``model`` None: a system scene,
+    beside the shipped scenes its bodies name."""
     scene = folder / "examples" / path.name
     scene.parent.mkdir(parents=True, exist_ok=True)
     if not (folder / "meshes").exists():
         (folder / "meshes").symlink_to(ROOT / "meshes")
+    for other in (ROOT / "examples").iterdir():
+        if other.name != path.name and not (scene.parent / other.name).exists():
+            (scene.parent / other.name).symlink_to(other)
     scene.write_text(text)
     if not _usable(step):
         step = 0.01
-    small = [f"time.end={3 * step!r}", "solid.elements=2", "solid.section_elements=1", "reduced.modes=2",
-             "beam.modes=3", "beam.elements=3",
-             "output.plot=false"]
-    argv = ["run", str(scene), "--model", model, "--out", str(folder / "out"), "--quiet"]
+    small = [f"time.end={3 * step!r}", "output.plot=false"]
+    if model is not None:
+        small += ["solid.elements=2", "solid.section_elements=1", "reduced.modes=2", "beam.modes=3",
+                  "beam.elements=3"]
+    argv = ["run", str(scene), *(["--model", model] if model else []), "--out", str(folder / "out"), "--quiet"]
     for override in small:
         if override.partition("=")[0] != keep:
             argv += ["--set", override]
@@ -200,7 +209,7 @@ def check_outcome(code, lines, scene):
     assert code in (0, 2, 3), f"exit {code}"
     if code == 2:
         assert len(lines) == 1, lines
-        assert re.match(rf"flexdyn: {re.escape(scene)}: (invalid TOML: |[A-Za-z_][\w.<>-]*: )", lines[0]), lines[0]
+        assert re.match(rf"flexdyn: {re.escape(scene)}: (invalid TOML: |[A-Za-z_][\w.<>\[\]-]*: )", lines[0]), lines[0]
     if code == 3:
         assert lines and lines[-1].startswith("flexdyn: solver failed: "), lines
 
@@ -214,6 +223,18 @@ def test_a_mutant_scene_ends_in_exit_0_2_or_3(model, mutant):
     path, text, what, step = mutant
     with tempfile.TemporaryDirectory() as folder:
         code, lines, scene = run_mutant(path, text, model, step, Path(folder))
+    check_outcome(code, lines, scene)
+
+
+@pytest.mark.slow
+@settings(derandomize=True, max_examples=SYSTEM_EXAMPLES, deadline=None, database=None,
+          suppress_health_check=list(HealthCheck))
+@given(mutant=mutants(SYSTEMS))
+def test_a_mutant_system_scene_ends_in_exit_0_2_or_3(mutant):
+    """The scenes of several bodies, each mutant run as a system (no --model)."""
+    path, text, what, step = mutant
+    with tempfile.TemporaryDirectory() as folder:
+        code, lines, scene = run_mutant(path, text, None, step, Path(folder))
     check_outcome(code, lines, scene)
 
 
