@@ -71,15 +71,19 @@ def test_one_body_system_scene_runs_as_the_single_body_scene(tmp_path):
 
 
 def test_flexible_arm_example_runs(tmp_path):
-    """examples/flexible_arm.toml, 0-1 s: both links' probes and the joints' angle laws (rigid.csv: the
+    """examples/flexible_arm.toml, 0-1 s: both links' probes and the joints' angle laws (joints.csv: the
     shoulder's angle is the spin-up law's, Eq. 68 integrated: omega T_s / (2 pi)^2 ... at t = 1 s)."""
     out = tmp_path / "arm"
     assert main(["run", str(EXAMPLES / "flexible_arm.toml"), "--out", str(out), "--quiet", "--set", "time.end=1.0"]) == 0
     header, rows = history(out)
     assert header == ["t", "upper.tip.u", "upper.tip.v", "upper.tip.w", "fore.tip.u", "fore.tip.v", "fore.tip.w"]
-    with open(out / "rigid.csv", newline="") as f:
+    assert not (out / "rigid.csv").exists()
+    with open(out / "joints.csv", newline="") as f:
         joints = list(csv.reader(f))
-    assert joints[0] == ["t", "shoulder.angle", "shoulder.rate", "elbow.angle", "elbow.rate"]
+    assert joints[0] == ["t", "shoulder.angle", "shoulder.rate", "shoulder.torque", "elbow.angle", "elbow.rate",
+                         "elbow.torque"]
+    with open(out / "system.csv", newline="") as f:
+        assert next(csv.reader(f)) == ["t", "px", "py", "pz", "hx", "hy", "hz", "energy"]
     t, angle = float(joints[-1][0]), float(joints[-1][1])
     Ts, w = 5.0, 1.0
     c = Ts / (2 * np.pi)

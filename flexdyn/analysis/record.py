@@ -26,11 +26,11 @@ an interrupted or killed run leaves readable partial outputs: the CSV rows are a
 the run rewrites ``summary.json`` when it ends, however it ends.
 
 The outputs of a run are :func:`open_outputs`'s list: ``history.csv`` (:class:`HistoryFile`),
-``rigid.csv`` when the model has rigid coordinates (:class:`RigidFile`) and the VTK series
-(:class:`VTKFrames`).  To add one (say the multibody system's ``joints.csv``): write a class
-with the three members (a CSV of one row per recorded step is :class:`RigidFile`'s pattern:
-an :class:`~flexdyn.io.history.HistoryWriter` on the columns, ``write_rows(rows.t, [...])``),
-and append it in :func:`open_outputs` under the condition that says when the run writes it.
+``rigid.csv`` when the model has rigid coordinates, a system's ``joints.csv`` and ``system.csv``
+(each a :class:`TableFile`) and the VTK series (:class:`VTKFrames`).  To add one: write a class
+with the three members (a CSV of one row per recorded step is a :class:`TableFile` on the columns
+and the row function), and append it in :func:`open_outputs` under the condition that says when
+the run writes it.
 Nothing else changes: both loops reach it through :meth:`Recorder.take`.
 """
 
@@ -41,8 +41,9 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..io.history import HistoryWriter, history_columns
+from ..models.system import SystemModel
 
-__all__ = ["Recorder", "Rows", "VTKCadence", "HistoryFile", "RigidFile", "VTKFrames", "open_outputs"]
+__all__ = ["Recorder", "Rows", "VTKCadence", "HistoryFile", "TableFile", "VTKFrames", "open_outputs"]
 
 
 class Rows:
@@ -101,19 +102,21 @@ class HistoryFile:
         self.writer.close()
 
 
-class RigidFile:
-    """``rigid.csv``: per recorded step, the model's rigid coordinates (hub angle, speed, torque ...,
-    :meth:`~flexdyn.models.protocol.Model.rigid_history`)."""
+class TableFile:
+    """A CSV of one row per recorded step: ``t`` then ``columns``, each row ``row(t, q, v)``: ``rigid.csv``
+    (:meth:`~flexdyn.models.protocol.Model.rigid_history`: hub angle, speed, torque ...), and a system's
+    ``joints.csv`` and ``system.csv`` (:meth:`flexdyn.models.system.SystemModel.joint_history`,
+    :meth:`~flexdyn.models.system.SystemModel.system_history`)."""
 
-    def __init__(self, path, system):
-        self.system = system
-        self.writer = HistoryWriter(path, (), columns=["t", *system.rigid_columns])
+    def __init__(self, path, columns, row):
+        self.row = row
+        self.writer = HistoryWriter(path, (), columns=["t", *columns])
 
     def due(self, numbers, t, kept):
         return kept
 
     def write(self, rows):
-        self.writer.write_rows(rows.t, [self.system.rigid_history(*row) for row in zip(rows.t, rows.Q, rows.V)])
+        self.writer.write_rows(rows.t, [self.row(*row) for row in zip(rows.t, rows.Q, rows.V)])
 
     def close(self):
         self.writer.close()
@@ -150,7 +153,10 @@ def open_outputs(out, scene, system, view, vtk):
     out.mkdir(parents=True, exist_ok=True)
     outputs = [HistoryFile(out / "history.csv", system, view)]
     if system.rigid_columns:  # a model with rigid coordinates
-        outputs.append(RigidFile(out / "rigid.csv", system))
+        outputs.append(TableFile(out / "rigid.csv", system.rigid_columns, system.rigid_history))
+    if isinstance(system, SystemModel):  # a system of bodies: its joints, its momenta and energy
+        outputs.append(TableFile(out / "joints.csv", system.joint_columns, system.joint_history))
+        outputs.append(TableFile(out / "system.csv", system.system_columns, system.system_history))
     every = 0 if vtk is False else scene.output.vtk_every
     if every or vtk:
         cadence = None if every else VTKCadence(scene.time.end, scene.output.vtk_frames, scene.time.step)

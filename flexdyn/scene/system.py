@@ -36,7 +36,7 @@ SYSTEM_PARAMETERS = (
     ("bodies.center", "list of 3 floats", "[0, 0, 0]", "m", "A rigid body's centre of mass in its frame."),
     ("bodies.inertia", "list of 3 floats or 3x3", "required with mass", "kg m^2",
      "A rigid body's inertia about its frame origin: principal values or the dyadic."),
-    ("joints.name", "str", "required", "", "The joint's name (joint columns of rigid.csv: <name>.angle ...)."),
+    ("joints.name", "str", "required", "", "The joint's name (joints.csv columns <name>.angle, .rate, .torque; a free joint's <name>.x ... .wz)."),
     ("joints.kind", "str", "required", "", "fixed, revolute or free (six coordinates)."),
     ("joints.parent", "str", "required", "", "\"ground\" (moved by [motion] and [base]) or a body's name."),
     ("joints.child", "str", "required", "", "The body the joint carries; each body has exactly one joint."),

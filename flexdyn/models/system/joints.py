@@ -22,6 +22,7 @@ point that moves with the parent's deformation ``x0 + N q`` and turns with its s
 import math
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from ...kinematics.rotations import rotation
 from .kinematics import Relative, axis_rotations, rotations
@@ -83,8 +84,11 @@ class Fixed:
 
     columns = ()
 
-    def history(self, t, q, v):
+    def history(self, t, q, v, moment):
         return []
+
+    def potential(self, q):
+        return 0.0
 
 
 class Revolute:
@@ -111,7 +115,7 @@ class Revolute:
         self.law, self.torque, self.angle0, self.rate0 = law, torque, float(angle), float(rate)
         self.ndof = 0 if law is not None else 1
         self.coordinate_kinds = ("angle",) * self.ndof
-        self.columns = (f"{name}.angle", f"{name}.rate") + ((f"{name}.torque",) if law is None else ())
+        self.columns = (f"{name}.angle", f"{name}.rate", f"{name}.torque")
 
     def _angles(self, t, q, v, a):
         if self.law is not None:
@@ -140,14 +144,18 @@ class Revolute:
     def accept(self, q):
         return q
 
-    def history(self, t, q, v):
-        """``angle (rad), rate (rad/s), drive torque (N m)``; a prescribed angle's reaction torque is not
-        computed (no column)."""
+    def potential(self, q):
+        """The drive's stored energy (J): a spring's ``k (theta - theta0)^2 / 2``, else zero."""
+        return self.torque.potential(q[0]) if isinstance(self.torque, Spring) else 0.0
+
+    def history(self, t, q, v, moment):
+        """A row of ``joints.csv``: ``angle (rad), rate (rad/s), torque (N m)``: the drive's torque law or
+        spring (zero without a drive), or for a prescribed angle the torque that holds the law, ``moment``
+        (the child subtree's inertia less applied moment about the axis, Eq. 51 on ``theta'``)."""
         if self.law is not None:
-            return [self.law.angle(t), self.law.rate(t)]
-        theta, rate = q[0], v[0]
+            return [self.law.angle(t), self.law.rate(t), moment]
         tau = self.torque(t, q[0], v[0])[0] if self.torque is not None else 0.0
-        return [theta, rate, tau]
+        return [q[0], v[0], tau]
 
 
 class Spring:
@@ -158,6 +166,10 @@ class Spring:
 
     def __call__(self, t, theta, rate):
         return -self.k * (theta - self.angle0) - self.c * rate, -self.k, -self.c
+
+    def potential(self, theta):
+        """``k (theta - theta0)^2 / 2`` (J)."""
+        return 0.5 * self.k * (theta - self.angle0) ** 2
 
     def describe(self):
         return {"kind": "spring", "stiffness": self.k, "damping": self.c, "angle0": self.angle0}
@@ -185,7 +197,8 @@ class Free:
         self.position = np.asarray(position, dtype=float)
         self.velocity = np.asarray(velocity, dtype=float)
         self.angular_velocity = np.asarray(angular_velocity, dtype=float)
-        self.columns = tuple(f"{name}.{c}" for c in ("x", "y", "z", "wx", "wy", "wz"))
+        self.columns = tuple(f"{name}.{c}" for c in ("x", "y", "z", "rx", "ry", "rz",
+                                                     "vx", "vy", "vz", "wx", "wy", "wz"))
 
     _Dp = np.hstack([np.eye(3), np.zeros((3, 3))])
 
@@ -211,5 +224,10 @@ class Free:
     def attitude(self, q):
         return self.reference @ rotation(q[3:])
 
-    def history(self, t, q, v):
-        return [*q[:3], *v[3:]]
+    def potential(self, q):
+        return 0.0
+
+    def history(self, t, q, v, moment):
+        """A row of ``joints.csv``: ``x`` (m), the attitude's rotation vector (rad, child -> attachment),
+        ``x'`` (m/s) and the relative angular velocity (rad/s, child components)."""
+        return [*q[:3], *Rotation.from_matrix(self.attitude(q)).as_rotvec(), *v]

@@ -27,6 +27,7 @@ back end).
 
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 from ..protocol import Attachment, VectorSpaceDefaults
 from .joints import attachment_relative
@@ -104,7 +105,7 @@ class SystemModel(VectorSpaceDefaults):
         self.terms = tuple(dict.fromkeys(t for m in self.members for t in m.body.terms)) + ("system",)
         self.probe_names = [f"{m.name}.{p}" for m in self.members for p in m.body.probe_names]
         self.size = reach
-        self.rigid_columns = tuple(c for m in self.members for c in m.joint.columns)
+        self.joint_columns = tuple(c for m in self.members for c in m.joint.columns)
 
     @classmethod
     def from_scene(cls, scene, motion):
@@ -258,9 +259,81 @@ class SystemModel(VectorSpaceDefaults):
                 return i, message
         return None
 
-    def rigid_history(self, t, q, v):
-        """A row of ``rigid.csv``: each joint's coordinates and rates (:meth:`joints` columns)."""
-        return [x for m in self.members for x in m.joint.history(t, q[m.joint_slice], v[m.joint_slice])]
+    system_columns = ("px", "py", "pz", "hx", "hy", "hz", "energy")
+
+    def _accelerations(self, t, q, v):
+        """The accelerations of the state ``(q, v)``: Eq. (51) is linear in them, ``R(q, v, a) = R(q, v, 0) + M a``."""
+        a = np.zeros(self.ndof)
+        if not self.ndof:
+            return a
+        r0 = self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
+        M = self.evaluate(t, q, v, a, 0.0, 0.0, 1.0)[1]
+        return -(spla.spsolve(M.tocsc(), r0) if sp.issparse(M) else np.linalg.solve(M, r0))
+
+    def joint_history(self, t, q, v):
+        """A row of ``joints.csv`` (:attr:`joint_columns`): each joint's coordinates, rates and torque
+        (:meth:`flexdyn.models.system.joints.Revolute.history`).  A prescribed angle's torque is the
+        moment about its axis of the child subtree's wrenches (inertia less applied, Eq. 51 on the
+        joint's rate), at the accelerations of the state (:meth:`_accelerations`)."""
+        prescribed = any(m.joint.kind == "revolute" and m.joint.ndof == 0 for m in self.members)
+        moments = self._subtree_moments(t, q, v, self._accelerations(t, q, v)) if prescribed else None
+        row = []
+        for i, m in enumerate(self.members):
+            js = m.joint_slice
+            moment = 0.0
+            if moments is not None and m.joint.kind == "revolute":
+                moment = float(moments[i] @ m.joint.orientation.T @ m.joint.axis)
+            row += m.joint.history(t, q[js], v[js], moment)
+        return row
+
+    def _subtree_moments(self, t, q, v, a):
+        """Per member, the moment (child components) about its frame origin of the wrenches of its
+        subtree (:attr:`flexdyn.models.protocol.FrameRows.wrench`, each moved to that origin)."""
+        poses = self.poses(t, q, v, a)
+        F, M = np.zeros((len(self.members), 3)), np.zeros((len(self.members), 3))  # inertial, about the origin
+        for i, (m, p) in enumerate(zip(self.members, poses)):
+            s = m.body_slice
+            W = m.body.frame_rows(p.frame(t), q[s], v[s], a[s], 0.0, 0.0, 0.0, tangent=False).wrench
+            At = p.A[0].T
+            F[i], M[i] = At @ W[:3], At @ W[3:] + np.cross(p.r[0], At @ W[:3])
+        for i in range(len(self.members) - 1, -1, -1):
+            up = self.members[i].parent
+            if up >= 0:
+                F[up] += F[i]
+                M[up] += M[i]
+        return [p.A[0] @ (M[i] - np.cross(p.r[0], F[i])) for i, p in enumerate(poses)]
+
+    def system_history(self, t, q, v):
+        """A row of ``system.csv`` (:attr:`system_columns`): the total linear momentum (N s) and angular
+        momentum about the inertial origin (N m s), inertial components, and the energy (J): kinetic plus
+        elastic (the bodies' strain energy and the joints' springs) plus the potential of gravity.
+
+        Each body's momenta come from its :meth:`~flexdyn.models.protocol.Body.frame_rows` with
+        ``(cq, cv, ca) = (0, 0, 1)``: the partials of its rows and wrench by the accelerations
+        ``(a0, omega', q'')`` are its mass matrix on the speeds ``u = (r_0' (body components), omega,
+        q')``, and the wrench's rows of ``M u`` are ``(p, h_0)`` (the momentum, and the angular momentum
+        about the frame origin, body components); ``T = u . M u / 2``.  Inertially ``P = A^T p``,
+        ``H = r x P + A^T h_0``; gravity's potential is ``-g . (m r + A^T s)``, the first moment ``s``
+        read from ``dM/da0 = s~``."""
+        poses = self.poses(t, q, v, np.zeros(self.ndof))
+        P, H, energy = np.zeros(3), np.zeros(3), 0.0
+        for m, pose in zip(self.members, poses):
+            s = m.body_slice
+            qb, vb = q[s], v[s]
+            fr = m.body.frame_rows(pose.frame(t), qb, vb, np.zeros_like(vb), 0.0, 0.0, 1.0)
+            A, r = pose.A[0], pose.r[0]
+            speeds = np.concatenate([A @ pose.rd[0], pose.omega[0]])
+            ph = fr.wrench_frame[:, [6, 7, 8, 3, 4, 5]] @ speeds + fr.wrench_J @ vb
+            gq = fr.r_frame[:, [6, 7, 8, 3, 4, 5]] @ speeds + fr.J @ vb
+            Ya = fr.wrench_frame[3:, 6:]
+            first = np.array([Ya[2, 1], -Ya[2, 0], Ya[1, 0]])
+            mass = fr.wrench_frame[0, 6]
+            p = A.T @ ph[:3]
+            P += p
+            H += np.cross(r, p) + A.T @ ph[3:]
+            energy += (0.5 * (speeds @ ph + vb @ gq) + m.body.strain_energy(qb) + m.joint.potential(q[m.joint_slice])
+                       - self.gravity @ (mass * r + A.T @ first))
+        return [*P, *H, float(energy)]
 
     def peak_stress(self, q):
         return None
