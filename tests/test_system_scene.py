@@ -184,3 +184,27 @@ def test_api_refuses_a_single_body_path_on_a_system(tmp_path):
     scene = flexdyn.load_scene(write(tmp_path, ONE_BEAM))
     with pytest.raises(SceneError, match="runs as a system"):
         flexdyn.run(scene, model="beam")
+
+
+def test_body_key_its_model_does_not_read_is_exit_2_naming_body_and_key(tmp_path, capsys):
+    """A body's scene key that the body's model does not read (the ledger on the body's kind): exit 2 naming
+    the body, the key and the models that read it."""
+    text = ONE_BEAM.replace('model = "beam"', 'model = "reduced"').replace(
+        f'scene = "{EX1}"', f'scene = "{EX1}"\nset = ["body.shear_coefficient=0.9"]')
+    assert main(["run", write(tmp_path, text), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "body 'blade'" in err and "body.shear_coefficient" in err and "--model beam" in err
+    assert "bodies[0].scene" in err and "system.toml" in err
+
+
+def test_body_run_tables_are_listed_unused_with_a_warning(tmp_path):
+    """The body scene's [time], [integrator], [output] ... that the system's replace: each key under
+    summary.json's unused as <body>.<key>, and one warning for the body."""
+    out = tmp_path / "o"
+    assert main(["run", write(tmp_path, ONE_BEAM.replace(f'scene = "{EX1}"', f'scene = "{EX1}"\nset = '
+                                                         '["output.every=3"]')), "--out", str(out), "--quiet",
+                 "--set", "time.end=0.02"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert {"blade.time.end", "blade.time.step", "blade.output.every"} <= set(summary["unused"])
+    assert all(k.startswith("blade.") for k in summary["unused"])
+    assert any("[output]" in w and "[time]" in w and "not read" in w for w in summary["warnings"])

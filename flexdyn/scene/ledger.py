@@ -39,7 +39,8 @@ from typing import Callable
 from ..errors import SceneError
 from .schema import BY_KEY
 
-__all__ = ["COMMON", "KINDS", "Kind", "Refusal", "check", "kind_of", "readers", "unused"]
+__all__ = ["COMMON", "KINDS", "BODY_RUN_TABLES", "Kind", "Refusal", "body_run_keys", "check", "kind_of", "readers",
+           "unused"]
 
 
 @dataclass(frozen=True)
@@ -223,7 +224,7 @@ def _owned_elsewhere(kind, key):
         and table not in kind.own_tables
 
 
-def check(scene, model):
+def check(scene, model, skip=()):
     """Exit 2 (`SceneError`) for what the chosen model would drop or cannot represent.
 
     Parameters
@@ -231,6 +232,9 @@ def check(scene, model):
     scene : flexdyn.scene.Scene
     model : str
         The ``--model`` name (``beam``, ``solid``, ``reduced``, ``rigid``).
+    skip : tuple of str
+        Tables the caller takes over (a system's body: :data:`BODY_RUN_TABLES`, and ``motion`` and
+        ``base``, which the system's joints replace): neither their keys nor refusals on them are checked.
 
     Raises
     ------
@@ -239,10 +243,11 @@ def check(scene, model):
     """
     kind = KINDS[kind_of(scene, model)]
     for refusal in kind.refusals:
-        if refusal.when(scene):
+        if refusal.key.partition(".")[0] not in skip and refusal.when(scene):
             raise SceneError(refusal.message(scene), source=scene.source, key=refusal.key)
     for key in scene.given:
-        if kind.reads_key(key) or _owned_elsewhere(kind, key) or _set_to_default(scene, key):
+        if (kind.reads_key(key) or _owned_elsewhere(kind, key) or _set_to_default(scene, key)
+                or key.partition(".")[0] in skip):
             continue
         raise SceneError(f"not read by {kind.label}; read by {readers(key)}", source=scene.source, key=key)
 
@@ -256,10 +261,20 @@ def readers(key):
     return ", ".join(labels.values()) or "no model"
 
 
+#: The tables of a body's scene that a system does not read: the system's own run tables replace them.
+BODY_RUN_TABLES = ("time", "integrator", "solver", "output", "limits", "initial")
+
+
+def body_run_keys(scene):
+    """``<body>.<key>`` of each key set in a system's body scenes in :data:`BODY_RUN_TABLES` (in body order)."""
+    return [f"{spec.name}.{key}" for spec in scene.bodies if spec.scene is not None
+            for key in spec.scene.given if key.partition(".")[0] in BODY_RUN_TABLES]
+
+
 def unused(scene, model):
     """The keys the user set that ``model`` does not read: another path's own tables, and keys set to their
     default (``summary.json``'s ``unused``), in table order."""
-    if model == "system":  # a system reads its own tables; each body's scene is checked on its body's kind
-        return []
+    if model == "system":  # the system's own tables; each body's scene is checked on its body's kind
+        return body_run_keys(scene)
     kind = KINDS[kind_of(scene, model)]
     return [key for key in scene.given if not kind.reads_key(key)]

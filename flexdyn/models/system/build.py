@@ -18,6 +18,7 @@ import numpy as np
 
 from ...errors import SceneError
 from ...kinematics import motion as motions
+from ...scene import ledger
 from ..protocol import FRAME_TERMS, Attachment
 from ..rigid import RigidPart
 from ..torque import TorqueLaw
@@ -26,6 +27,8 @@ from .joints import Fixed, Free, Revolute, Spring
 __all__ = ["system_members"]
 
 _BUILT = ("beam", "rigid", "reduced", "solid")
+#: What a body's scene has that the system replaces: the run's tables, and the motion its joints give it.
+_SKIPPED = ledger.BODY_RUN_TABLES + ("motion", "base")
 
 
 def _orientation(turns):
@@ -64,6 +67,12 @@ def _body(spec, source):
         if any(scene.loads.gravity):
             raise SceneError("gravity is the system's: give loads.gravity in the system scene, not the body's",
                              source=source, key=f"{key}.scene")
+        run = sorted({k.partition(".")[0] for k in scene.given if k.partition(".")[0] in ledger.BODY_RUN_TABLES})
+        if run:
+            warnings.append(f"body {spec.name!r}: its scene's {', '.join(f'[{t}]' for t in run)} "
+                            f"{'is' if len(run) == 1 else 'are'} not read (the system's run tables are; summary.json "
+                            "lists the keys under unused)")
+        _from_scene(lambda: ledger.check(scene, spec.model, skip=_SKIPPED), spec, source)
     if spec.model == "beam":
         return _from_scene(lambda: _beam(scene), spec, source), warnings
     if spec.model == "reduced":
