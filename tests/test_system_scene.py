@@ -208,3 +208,13 @@ def test_body_run_tables_are_listed_unused_with_a_warning(tmp_path):
     assert {"blade.time.end", "blade.time.step", "blade.output.every"} <= set(summary["unused"])
     assert all(k.startswith("blade.") for k in summary["unused"])
     assert any("[output]" in w and "[time]" in w and "not read" in w for w in summary["warnings"])
+
+
+@pytest.mark.parametrize("old, new", [
+    ('model = "beam"', 'model = "beam"\ntorque = [0.0, 0.0, 1.0]'),
+    (f'model = "beam"\nscene = "{EX1}"', 'model = "rigid"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0]\ntorque = [1.0]'),
+])
+def test_body_torque_is_a_rigid_bodys_three_components(tmp_path, capsys, old, new):
+    """bodies.torque: on a flexible body, or not three numbers, exit 2 naming bodies[0].torque."""
+    assert main(["run", write(tmp_path, ONE_BEAM.replace(old, new, 1)), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    assert "bodies[0].torque" in capsys.readouterr().err

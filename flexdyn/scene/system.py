@@ -36,6 +36,9 @@ SYSTEM_PARAMETERS = (
     ("bodies.center", "list of 3 floats", "[0, 0, 0]", "m", "A rigid body's centre of mass in its frame."),
     ("bodies.inertia", "list of 3 floats or 3x3", "required with mass", "kg m^2",
      "A rigid body's inertia about its frame origin: principal values or the dyadic."),
+    ("bodies.torque", "list of 3 floats", "[0, 0, 0]", "N m",
+     "A rigid body without a scene: a constant torque applied to it, in its frame's components (a thruster "
+     "pair or reaction wheels that turn with the body)."),
     ("joints.name", "str", "required", "", "The joint's name (joints.csv columns <name>.angle, .rate, .torque; a free joint's <name>.x ... .wz)."),
     ("joints.kind", "str", "required", "", "fixed, revolute or free (six coordinates)."),
     ("joints.parent", "str", "required", "", "\"ground\" (moved by [motion] and [base]) or a body's name."),
@@ -87,6 +90,7 @@ class BodySpec:
     mass: float = None
     center: tuple = (0.0, 0.0, 0.0)
     inertia: tuple = None  # 3 principal values or a 3x3 dyadic, kg m^2
+    torque: tuple = (0.0, 0.0, 0.0)  # N m, body components
 
     @property
     def key(self):
@@ -235,13 +239,14 @@ def _bodies(items, source, base_dir, load_scene):
             raise SceneError(f"a {model} body needs a scene file (its material, body and discretization)",
                              source=source, key=f"{key}.scene")
         elif inline or sets:
-            raise SceneError("a rigid body without a scene file takes mass, center and inertia only",
+            raise SceneError("a rigid body without a scene file takes mass, center, inertia and torque only",
                              source=source, key=f"{key}.set" if sets else f"{key}.{next(iter(inline))}")
         if model == "rigid" and ("mass" in entry or spec.scene is None):
             _rigid_properties(spec, entry, key, source)
-        elif any(k in entry for k in ("mass", "center", "inertia")):
-            raise SceneError(f"mass, center and inertia are a rigid body's (this body's model is {model!r})",
-                             source=source, key=f"{key}.mass")
+        elif any(k in entry for k in ("mass", "center", "inertia", "torque")):
+            key_given = next(k for k in ("mass", "center", "inertia", "torque") if k in entry)
+            raise SceneError(f"mass, center, inertia and torque are a rigid body's given by its mass (this body's "
+                             f"model is {model!r})", source=source, key=f"{key}.{key_given}")
         out.append(spec)
     return out
 
@@ -257,6 +262,7 @@ def _rigid_properties(spec, entry, key, source):
         spec.inertia = tuple(_vector(r, f"{key}.inertia", source) for r in inertia)
     else:
         spec.inertia = _vector(inertia, f"{key}.inertia", source)
+    spec.torque = _vector(entry.get("torque", [0.0, 0.0, 0.0]), f"{key}.torque", source)
 
 
 def _flatten_tables(tables, prefix=""):

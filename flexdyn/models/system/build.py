@@ -49,39 +49,45 @@ def _law(drive):
     return motions.ConstantSpin(drive["omega"])
 
 
-def _body(spec, source):
+def _checked(spec, source):
+    """The warnings about a body's scene, after its checks: the ledger on the body's kind (a key its model
+    does not read: exit 2 naming the body and the key), its ``[hub]`` and ``loads.gravity`` refused."""
     scene, key = spec.scene, spec.key
     if spec.model not in _BUILT:
         raise SceneError(f"a {spec.model} body is not available in a system yet (bodies: {', '.join(_BUILT)})",
                          source=source, key=f"{key}.model")
-    warnings = []
-    if scene is not None:
-        for table, given in (("motion", scene.motion.kind != "none"), ("base", scene.base.kind != "none"),
-                             ("hub", scene.hub.torque != "prescribed")):
-            if given and table == "hub":
-                raise SceneError("a body's hub is a joint in a system: declare a revolute joint with a torque drive",
-                                 source=source, key=f"{key}.scene")
-            if given:
-                warnings.append(f"body {spec.name!r}: its scene's [{table}] is not read (the system's joints and "
-                                "ground move it)")
-        if any(scene.loads.gravity):
-            raise SceneError("gravity is the system's: give loads.gravity in the system scene, not the body's",
-                             source=source, key=f"{key}.scene")
-        run = sorted({k.partition(".")[0] for k in scene.given if k.partition(".")[0] in ledger.BODY_RUN_TABLES})
-        if run:
-            warnings.append(f"body {spec.name!r}: its scene's {', '.join(f'[{t}]' for t in run)} "
-                            f"{'is' if len(run) == 1 else 'are'} not read (the system's run tables are; summary.json "
-                            "lists the keys under unused)")
-        _from_scene(lambda: ledger.check(scene, spec.model, skip=_SKIPPED), spec, source)
+    if scene is None:
+        return []
+    if scene.hub.torque != "prescribed":
+        raise SceneError("a body's hub is a joint in a system: declare a revolute joint with a torque drive",
+                         source=source, key=f"{key}.scene")
+    if any(scene.loads.gravity):
+        raise SceneError("gravity is the system's: give loads.gravity in the system scene, not the body's",
+                         source=source, key=f"{key}.scene")
+    _from_scene(lambda: ledger.check(scene, spec.model, skip=_SKIPPED), spec, source)
+    tables = {k.partition(".")[0] for k in scene.given}
+    warnings = [f"body {spec.name!r}: its scene's [{table}] is not read (the system's joints and ground move it)"
+                for table in ("motion", "base") if table in tables]
+    run = [t for t in ledger.BODY_RUN_TABLES if t in tables]
+    if run:
+        warnings.append(f"body {spec.name!r}: its scene's {', '.join(f'[{t}]' for t in run)} "
+                        f"{'is' if len(run) == 1 else 'are'} not read (the system's run tables are; summary.json "
+                        "lists the keys under unused)")
+    return warnings
+
+
+def _body(spec, source):
+    scene = spec.scene
     if spec.model == "beam":
-        return _from_scene(lambda: _beam(scene), spec, source), warnings
+        return _from_scene(lambda: _beam(scene), spec, source)
     if spec.model == "reduced":
-        return _from_scene(lambda: _reduced(scene), spec, source), warnings
+        return _from_scene(lambda: _reduced(scene), spec, source)
     if spec.model == "solid":
-        return _from_scene(lambda: _solid(scene), spec, source), warnings
+        return _from_scene(lambda: _solid(scene), spec, source)
     if spec.mass is not None:
         inertia = np.asarray(spec.inertia, dtype=float)
-        return RigidPart(spec.mass, np.diag(inertia) if inertia.ndim == 1 else inertia, spec.center), warnings
+        return RigidPart(spec.mass, np.diag(inertia) if inertia.ndim == 1 else inertia, spec.center,
+                         torque=spec.torque)
 
     def rigid():
         from ..solid import SolidModel
@@ -92,7 +98,7 @@ def _body(spec, source):
         probes = {k: (at if isinstance(at, tuple) else (x0 + at, 0.0, 0.0)) for k, at in scene.probes.items()}
         return RigidPart(mass, inertia, center, size=solid.size, probes=probes, geometry=solid.vtk_geometry())
 
-    return _from_scene(rigid, spec, source), warnings
+    return _from_scene(rigid, spec, source)
 
 
 def _beam(scene):
@@ -169,10 +175,10 @@ def system_members(scene, motion):
     for spec in scene.bodies:
         same = None if spec.scene is None else (spec.model, json.dumps(spec.scene.to_dict(), sort_keys=True,
                                                                        default=str))
+        warnings += _checked(spec, source)
         if same not in built or same is None:
             built[same] = _body(spec, source)
-        bodies[spec.name], said = built[same]
-        warnings += said
+        bodies[spec.name] = built[same]
     index = {spec.name: i for i, spec in enumerate(scene.bodies)}
     members = []
     for spec, joint in zip(scene.bodies, scene.joints):
