@@ -26,8 +26,8 @@ an interrupted or killed run leaves readable partial outputs: the CSV rows are a
 the run rewrites ``summary.json`` when it ends, however it ends.
 
 The outputs of a run are :func:`open_outputs`'s list: ``history.csv`` (:class:`HistoryFile`),
-``rigid.csv`` when the model has rigid coordinates, a system's ``joints.csv`` and ``system.csv``
-(each a :class:`TableFile`) and the VTK series (:class:`VTKFrames`).  To add one: write a class
+``rigid.csv`` when the model has rigid coordinates, the model's further tables (a system's
+``joints.csv`` and ``system.csv``; each a :class:`TableFile`) and the VTK series (:class:`VTKFrames`).  To add one: write a class
 with the three members (a CSV of one row per recorded step is a :class:`TableFile` on the columns
 and the row function), and append it in :func:`open_outputs` under the condition that says when
 the run writes it.
@@ -35,13 +35,12 @@ Nothing else changes: both loops reach it through :meth:`Recorder.take`.
 """
 
 import math
-from functools import cached_property
+from functools import cached_property, partial
 from types import SimpleNamespace
 
 import numpy as np
 
 from ..io.history import HistoryWriter, history_columns
-from ..models.system import SystemModel
 
 __all__ = ["Recorder", "Rows", "VTKCadence", "HistoryFile", "TableFile", "VTKFrames", "open_outputs"]
 
@@ -104,9 +103,9 @@ class HistoryFile:
 
 class TableFile:
     """A CSV of one row per recorded step: ``t`` then ``columns``, each row ``row(t, q, v)``: ``rigid.csv``
-    (:meth:`~flexdyn.models.protocol.Model.rigid_history`: hub angle, speed, torque ...), and a system's
-    ``joints.csv`` and ``system.csv`` (:meth:`flexdyn.models.system.SystemModel.joint_history`,
-    :meth:`~flexdyn.models.system.SystemModel.system_history`)."""
+    (:meth:`~flexdyn.models.protocol.Model.rigid_history`: hub angle, speed, torque ...), and the model's
+    :attr:`~flexdyn.models.protocol.Model.tables` (a system's ``joints.csv`` and ``system.csv``,
+    :meth:`~flexdyn.models.protocol.Model.table_row`)."""
 
     def __init__(self, path, columns, row):
         self.row = row
@@ -154,9 +153,8 @@ def open_outputs(out, scene, system, view, vtk):
     outputs = [HistoryFile(out / "history.csv", system, view)]
     if system.rigid_columns:  # a model with rigid coordinates
         outputs.append(TableFile(out / "rigid.csv", system.rigid_columns, system.rigid_history))
-    if isinstance(system, SystemModel):  # a system of bodies: its joints, its momenta and energy
-        outputs.append(TableFile(out / "joints.csv", system.joint_columns, system.joint_history))
-        outputs.append(TableFile(out / "system.csv", system.system_columns, system.system_history))
+    for name, columns in system.tables:  # a system's joints.csv and system.csv
+        outputs.append(TableFile(out / name, columns, partial(system.table_row, name)))
     every = 0 if vtk is False else scene.output.vtk_every
     if every or vtk:
         cadence = None if every else VTKCadence(scene.time.end, scene.output.vtk_frames, scene.time.step)

@@ -68,6 +68,9 @@ class Model(Protocol):
     rigid_columns : tuple of str
         Column names of ``rigid.csv`` (the rigid coordinates' history, :meth:`rigid_history`);
         empty for a model without rigid coordinates (then no ``rigid.csv`` is written).
+    tables : tuple of (str, tuple of str)
+        Further CSV outputs of one row per recorded step: ``(file name, column names)`` (a system's
+        ``joints.csv`` and ``system.csv``), each row from :meth:`table_row`; empty for most models.
     stress_measure : str or None
         What :meth:`peak_stress` and the VTK stress fields are (``summary.json``'s
         ``stress_measure``); None for a model without stresses (then ``summary.json`` has no
@@ -90,6 +93,7 @@ class Model(Protocol):
     probe_names: list
     size: float
     rigid_columns: tuple
+    tables: tuple
     stress_measure: object
     frame_motion: object
     summary_facts: dict
@@ -156,6 +160,9 @@ class Model(Protocol):
 
     def rigid_history(self, t, q, v):
         """A row of ``rigid.csv``: ``len(rigid_columns)`` floats (an empty list when there are none)."""
+
+    def table_row(self, name, t, q, v):
+        """A row of the table ``name`` of :attr:`tables`: as many floats as its columns."""
 
     def peak_stress(self, q):
         """``(von Mises (Pa), undeformed body-frame position (m))`` of the largest stress at ``q``, or
@@ -280,6 +287,7 @@ class VectorSpaceDefaults:
 
     warnings = ()
     rigid_columns = ()
+    tables = ()
     stress_measure = None
     frame_motion = None
 
@@ -315,6 +323,10 @@ class VectorSpaceDefaults:
     def rigid_history(self, t, q, v):
         """No rigid coordinates: an empty row."""
         return []
+
+    def table_row(self, name, t, q, v):
+        """No further tables (:attr:`tables` is empty)."""
+        raise KeyError(f"{type(self).__name__} writes no table {name!r}")
 
     def peak_stress(self, q):
         """No stresses."""

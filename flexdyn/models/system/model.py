@@ -261,6 +261,15 @@ class SystemModel(VectorSpaceDefaults):
 
     system_columns = ("px", "py", "pz", "hx", "hy", "hz", "energy")
 
+    @property
+    def tables(self):
+        """``joints.csv`` (:meth:`joint_history`) and ``system.csv`` (:meth:`system_history`)."""
+        return (("joints.csv", self.joint_columns), ("system.csv", self.system_columns))
+
+    def table_row(self, name, t, q, v):
+        """A row of ``joints.csv`` or ``system.csv``."""
+        return (self.joint_history if name == "joints.csv" else self.system_history)(t, q, v)
+
     def _accelerations(self, t, q, v):
         """The accelerations of the state ``(q, v)``: Eq. (51) is linear in them, ``R(q, v, a) = R(q, v, 0) + M a``."""
         a = np.zeros(self.ndof)
