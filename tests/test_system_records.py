@@ -1,22 +1,25 @@
 """A system's joints.csv and system.csv (SystemModel.joint_history, system_history), against numbers the
 system code did not produce:
 
-- the momenta of a floating chain of rigid parts equal Eq. (58) summed part by part (test_system.momentum);
+- the momenta and energy of a floating chain of rigid parts equal Eq. (58) and T summed part by part;
 - with no external load they stay constant to the trapezoidal rule's accuracy, the drift falling by 4
-  when the step halves; so does the energy of the chain with a conservative spring;
+  when the step halves (the chain's spring conservative);
+- so do h_z and the energy of a hub free to turn with two flexible beams;
+- each body kind's mass partials (what the momenta and energy are read from) form one symmetric matrix;
 - a prescribed revolute joint's torque is the closed form: zero at a constant rate, (I_G + m d^2) alpha
-  on a spin-up about a principal axis (Eq. 68's acceleration);
-- a torque-driven joint's torque is its law.
+  on a spin-up about a principal axis (Eq. 68's acceleration).
 """
 
 import numpy as np
 import pytest
-from test_system import floating_chain, momentum, point, run
+import scipy.sparse as sp
+from test_system import EX1, body_beam, floating_chain, momentum, point, run
 
 from flexdyn.kinematics import motion as motions
 from flexdyn.models.rigid import RigidPart
 from flexdyn.models.system import SystemModel
 from flexdyn.models.system.joints import Fixed, Revolute
+from flexdyn.scene.scene import load_scene
 
 
 def kinetic(system, q, v):
@@ -93,3 +96,58 @@ def test_joint_columns():
     assert len(system.joint_columns) == 27
     q, v = system.initial_state()
     assert len(system.joint_history(0.0, q, v)) == 27
+
+
+def test_hub_with_beams_free_to_turn_keeps_angular_momentum_and_energy():
+    """A hub free to turn (revolute, no drive) at 1 rad/s with two of Example 1's beams (8 modes) clamped at
+    r = 0.5 m, on the ground at rest, 0-1 s: the beams stretch and bend under the spin and trade energy with
+    the hub.  system.csv's h_z and energy (the beams' kinetic and strain energy through their frame rows)
+    stay constant at second order.  Measured relative drifts at h = 0.02, 0.01: h_z 5.8e-10, 1.4e-10; energy
+    1.17e-9, 2.77e-10 (ratios 4.15, 4.21)."""
+    scene = load_scene(EX1)
+    drifts = []
+    for step in (0.02, 0.01):
+        hub = RigidPart(50.0, np.diag([5.0, 5.0, 10.0]))
+        members = [("hub", hub, Revolute([0, 0, 1], np.eye(3), "spin", rate=1.0), -1, point([0, 0, 0]))]
+        for k, phi in enumerate((0.0, np.pi)):
+            members.append((f"arm{k}", body_beam(scene), Fixed(motions.axis_rotation([0, 0, 1], phi)), 0,
+                            point([0.5 * np.cos(phi), 0.5 * np.sin(phi), 0.0])))
+        system = SystemModel(members, motions.NoMotion())
+        rows = np.array(run(system, 1.0, step, lambda t, q, v: system.system_history(t, q, v)))
+        assert np.abs(rows[:, :5]).max() < 1e-9 * np.abs(rows[0, 5])  # P and h_x, h_y: zero
+        drifts.append((np.abs(rows[:, 5] - rows[0, 5]).max() / rows[0, 5],
+                       np.abs(rows[:, 6] - rows[0, 6]).max() / rows[0, 6]))
+    for coarse, fine in zip(*drifts):
+        assert coarse / fine == pytest.approx(4.0, rel=0.1)
+    assert drifts[1][0] < 2e-10 and drifts[1][1] < 4e-10
+
+
+@pytest.mark.parametrize("kind", ["beam", "reduced", "solid"])
+def test_frame_rows_mass_partials_are_one_symmetric_mass_matrix(kind):
+    """system.csv reads each body's mass matrix on the speeds (r_0', omega, q') from its frame_rows at
+    (cq, cv, ca) = (0, 0, 1): the rows' partials by (a0, omega') must be the transposes of the wrench's by
+    q'', and dr/dq'' symmetric (the Lagrange rows, unscaled), else T = u.M u / 2 would be wrong (the
+    planar beam: its z-turn and in-plane columns only).  Measured largest gaps, relative to max |dr/dq''|:
+    beam 0 and 8e-17, reduced 5.5e-14 and 0, solid 0 and 5e-17."""
+    from flexdyn.kinematics.motion import FrameState
+    from flexdyn.models.protocol import FRAME_TERMS
+    from flexdyn.models.reduced import ReducedModel
+    from flexdyn.models.solid import SolidModel
+
+    scene = load_scene(EX1, ["solid.elements=6"])
+    if kind == "beam":
+        body = body_beam(scene)
+    else:
+        solid = SolidModel.from_scene(scene, motions.NoMotion(), FRAME_TERMS)
+        body = solid if kind == "solid" else ReducedModel.from_scene(scene, motions.NoMotion(), frame_terms=FRAME_TERMS)
+    rng = np.random.default_rng(5)
+    q, v = rng.normal(size=(2, body.ndof)) * 1e-3
+    w, wd, e = ([0, 0, 0.7], [0, 0, 0.2], [0.3, -0.1, 0.0]) if kind == "beam" else rng.normal(size=(3, 3))
+    fr = body.frame_rows(FrameState(0.0, np.array(w, float), np.array(wd, float), np.eye(3), np.array(e, float)),
+                         q, v, np.zeros(body.ndof), 0.0, 0.0, 1.0)
+    J = fr.J.toarray() if sp.issparse(fr.J) else np.asarray(fr.J)
+    columns = [5, 6, 7] if kind == "beam" else list(range(3, 9))  # omega'_z, a0_x, a0_y on the planar beam
+    rows = [5, 0, 1] if kind == "beam" else [3, 4, 5, 0, 1, 2]
+    scale = np.abs(J).max()
+    assert np.abs(fr.r_frame[:, columns] - fr.wrench_J[rows].T).max() < 1e-12 * scale
+    assert np.abs(J - J.T).max() < 1e-12 * scale

@@ -26,11 +26,11 @@ an interrupted or killed run leaves readable partial outputs: the CSV rows are a
 the run rewrites ``summary.json`` when it ends, however it ends.
 
 The outputs of a run are :func:`open_outputs`'s list: ``history.csv`` (:class:`HistoryFile`),
-``rigid.csv`` when the model has rigid coordinates, the model's further tables (a system's
-``joints.csv`` and ``system.csv``; each a :class:`TableFile`) and the VTK series (:class:`VTKFrames`).  To add one: write a class
-with the three members (a CSV of one row per recorded step is a :class:`TableFile` on the columns
-and the row function), and append it in :func:`open_outputs` under the condition that says when
-the run writes it.
+``rigid.csv`` when the model has rigid coordinates, the model's further
+:attr:`~flexdyn.models.protocol.Model.tables` (a system's ``joints.csv`` and ``system.csv``; each
+a :class:`TableFile`) and the VTK series (:class:`VTKFrames`).  A model's new table is one more
+entry of its ``tables`` and ``table_row``.  Another output: write a class with the three members
+and append it in :func:`open_outputs` under the condition that says when the run writes it.
 Nothing else changes: both loops reach it through :meth:`Recorder.take`.
 """
 
