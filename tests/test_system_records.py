@@ -4,7 +4,8 @@ system code did not produce:
 - the momenta and energy of a floating chain of rigid parts equal Eq. (58) and T summed part by part;
 - with no external load they stay constant to the trapezoidal rule's accuracy, the drift falling by 4
   when the step halves (the chain's spring conservative);
-- so do h_z and the energy of a hub free to turn with two flexible beams;
+- so do h_z and the energy of a hub free to turn with two flexible beams, and its energy is kept to
+  round-off by the energy-conserving step (integrator.kind = "energy");
 - each body kind's mass partials (what the momenta and energy are read from) form one symmetric matrix;
 - a prescribed revolute joint's torque is the closed form: zero at a constant rate, (I_G + m d^2) alpha
   on a spin-up about a principal axis (Eq. 68's acceleration).
@@ -20,6 +21,7 @@ from flexdyn.models.rigid import RigidPart
 from flexdyn.models.system import SystemModel
 from flexdyn.models.system.joints import Fixed, Revolute
 from flexdyn.scene.scene import load_scene
+from flexdyn.solvers.integrator import Scheme, integrate
 
 
 def kinetic(system, q, v):
@@ -98,21 +100,25 @@ def test_joint_columns():
     assert len(system.joint_history(0.0, q, v)) == 27
 
 
-def test_hub_with_beams_free_to_turn_keeps_angular_momentum_and_energy():
+def hub_with_beams():
     """A hub free to turn (revolute, no drive) at 1 rad/s with two of Example 1's beams (8 modes) clamped at
-    r = 0.5 m, on the ground at rest, 0-1 s: the beams stretch and bend under the spin and trade energy with
-    the hub.  system.csv's h_z and energy (the beams' kinetic and strain energy through their frame rows)
-    stay constant at second order.  Measured relative drifts at h = 0.02, 0.01: h_z 5.8e-10, 1.4e-10; energy
-    1.17e-9, 2.77e-10 (ratios 4.15, 4.21)."""
+    r = 0.5 m, on the ground at rest: the beams stretch and bend under the spin and trade energy with the hub."""
     scene = load_scene(EX1)
+    hub = RigidPart(50.0, np.diag([5.0, 5.0, 10.0]))
+    members = [("hub", hub, Revolute([0, 0, 1], np.eye(3), "spin", rate=1.0), -1, point([0, 0, 0]))]
+    for k, phi in enumerate((0.0, np.pi)):
+        members.append((f"arm{k}", body_beam(scene), Fixed(motions.axis_rotation([0, 0, 1], phi)), 0,
+                        point([0.5 * np.cos(phi), 0.5 * np.sin(phi), 0.0])))
+    return SystemModel(members, motions.NoMotion())
+
+
+def test_hub_with_beams_free_to_turn_keeps_angular_momentum_and_energy():
+    """hub_with_beams, 0-1 s, trapezoidal rule: system.csv's h_z and energy (the beams' kinetic and strain
+    energy through their frame rows) stay constant at second order.  Measured relative drifts at h = 0.02,
+    0.01: h_z 5.8e-10, 1.4e-10; energy 1.17e-9, 2.77e-10 (ratios 4.15, 4.21)."""
     drifts = []
     for step in (0.02, 0.01):
-        hub = RigidPart(50.0, np.diag([5.0, 5.0, 10.0]))
-        members = [("hub", hub, Revolute([0, 0, 1], np.eye(3), "spin", rate=1.0), -1, point([0, 0, 0]))]
-        for k, phi in enumerate((0.0, np.pi)):
-            members.append((f"arm{k}", body_beam(scene), Fixed(motions.axis_rotation([0, 0, 1], phi)), 0,
-                            point([0.5 * np.cos(phi), 0.5 * np.sin(phi), 0.0])))
-        system = SystemModel(members, motions.NoMotion())
+        system = hub_with_beams()
         rows = np.array(run(system, 1.0, step, lambda t, q, v: system.system_history(t, q, v)))
         assert np.abs(rows[:, :5]).max() < 1e-9 * np.abs(rows[0, 5])  # P and h_x, h_y: zero
         drifts.append((np.abs(rows[:, 5] - rows[0, 5]).max() / rows[0, 5],
@@ -120,6 +126,20 @@ def test_hub_with_beams_free_to_turn_keeps_angular_momentum_and_energy():
     for coarse, fine in zip(*drifts):
         assert coarse / fine == pytest.approx(4.0, rel=0.1)
     assert drifts[1][0] < 2e-10 and drifts[1][1] < 4e-10
+
+
+def test_energy_scheme_keeps_the_energy_of_a_hub_with_beams():
+    """hub_with_beams, 0-1 s at h = 0.02 with integrator.kind = "energy" (the AVF step,
+    flexdyn.solvers.avf): the energy of system.csv is kept to Newton's tolerance (measured 1.6e-15
+    relative; the trapezoidal rule's drift 1.2e-9).  Its coordinates are a vector space (a revolute angle,
+    the beams' modes); a free joint's attitude is not, and the floating chain's energy drifts at second
+    order under the AVF step too (measured 2.1e-5, 5.3e-6 at h = 0.02, 0.01)."""
+    system = hub_with_beams()
+    q0, v0 = system.initial_state()
+    E0 = system.system_history(0.0, q0, v0)[6]
+    energy = [system.system_history(s.t, s.q, s.v)[6] for s in integrate(system, Scheme.energy(), q0, v0, 0.0, 1.0,
+                                                                           0.02)]
+    assert np.abs(np.array(energy) - E0).max() < 1e-13 * E0
 
 
 @pytest.mark.parametrize("kind", ["beam", "reduced", "solid"])
