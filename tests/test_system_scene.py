@@ -67,7 +67,7 @@ def test_one_body_system_scene_runs_as_the_single_body_scene(tmp_path):
     assert summary["status"] == "ok" and summary["model"] == "system" and summary["dofs"] == 24
     assert np.abs(single[:, 2]).max() > 1e-4
     assert np.abs(rows[:, :4] - single[:, :4]).max() < 1e-10
-    assert any("[motion] is not read" in w for w in summary["warnings"])  # the body scene's own spin-up
+    assert any("[motion], [time], [integrator] are not read" in w for w in summary["warnings"])  # its own spin-up
 
 
 def test_flexible_arm_example_runs(tmp_path):
@@ -207,7 +207,9 @@ def test_body_run_tables_are_listed_unused_with_a_warning(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert {"blade.time.end", "blade.time.step", "blade.output.every"} <= set(summary["unused"])
     assert all(k.startswith("blade.") for k in summary["unused"])
-    assert any("[output]" in w and "[time]" in w and "not read" in w for w in summary["warnings"])
+    assert [w for w in summary["warnings"] if "blade" in w] == [
+        "body 'blade': its scene's [motion], [time], [integrator], [output] are not read (the system's joints "
+        "and ground move it, its run tables are the system's; summary.json lists the run tables' keys under unused)"]
 
 
 @pytest.mark.parametrize("old, new", [

@@ -66,14 +66,12 @@ def _checked(spec, source):
                          source=source, key=f"{key}.scene")
     _from_scene(lambda: ledger.check(scene, spec.model, skip=_SKIPPED), spec, source)
     tables = {k.partition(".")[0] for k in scene.given}
-    warnings = [f"body {spec.name!r}: its scene's [{table}] is not read (the system's joints and ground move it)"
-                for table in ("motion", "base") if table in tables]
-    run = [t for t in ledger.BODY_RUN_TABLES if t in tables]
-    if run:
-        warnings.append(f"body {spec.name!r}: its scene's {', '.join(f'[{t}]' for t in run)} "
-                        f"{'is' if len(run) == 1 else 'are'} not read (the system's run tables are; summary.json "
-                        "lists the keys under unused)")
-    return warnings
+    unread = [t for t in ("motion", "base", *ledger.BODY_RUN_TABLES) if t in tables]
+    if not unread:
+        return []
+    return [f"body {spec.name!r}: its scene's {', '.join(f'[{t}]' for t in unread)} "
+            f"{'is' if len(unread) == 1 else 'are'} not read (the system's joints and ground move it, its run "
+            "tables are the system's; summary.json lists the run tables' keys under unused)"]
 
 
 def _body(spec, source):
