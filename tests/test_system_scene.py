@@ -67,19 +67,23 @@ def test_one_body_system_scene_runs_as_the_single_body_scene(tmp_path):
     assert summary["status"] == "ok" and summary["model"] == "system" and summary["dofs"] == 24
     assert np.abs(single[:, 2]).max() > 1e-4
     assert np.abs(rows[:, :4] - single[:, :4]).max() < 1e-10
-    assert any("[motion] is not read" in w for w in summary["warnings"])  # the body scene's own spin-up
+    assert any("[motion], [time], [integrator] are not read" in w for w in summary["warnings"])  # its own spin-up
 
 
 def test_flexible_arm_example_runs(tmp_path):
-    """examples/flexible_arm.toml, 0-1 s: both links' probes and the joints' angle laws (rigid.csv: the
+    """examples/flexible_arm.toml, 0-1 s: both links' probes and the joints' angle laws (joints.csv: the
     shoulder's angle is the spin-up law's, Eq. 68 integrated: omega T_s / (2 pi)^2 ... at t = 1 s)."""
     out = tmp_path / "arm"
     assert main(["run", str(EXAMPLES / "flexible_arm.toml"), "--out", str(out), "--quiet", "--set", "time.end=1.0"]) == 0
     header, rows = history(out)
     assert header == ["t", "upper.tip.u", "upper.tip.v", "upper.tip.w", "fore.tip.u", "fore.tip.v", "fore.tip.w"]
-    with open(out / "rigid.csv", newline="") as f:
+    assert not (out / "rigid.csv").exists()
+    with open(out / "joints.csv", newline="") as f:
         joints = list(csv.reader(f))
-    assert joints[0] == ["t", "shoulder.angle", "shoulder.rate", "elbow.angle", "elbow.rate"]
+    assert joints[0] == ["t", "shoulder.angle", "shoulder.rate", "shoulder.torque", "elbow.angle", "elbow.rate",
+                         "elbow.torque"]
+    with open(out / "system.csv", newline="") as f:
+        assert next(csv.reader(f)) == ["t", "px", "py", "pz", "hx", "hy", "hz", "energy"]
     t, angle = float(joints[-1][0]), float(joints[-1][1])
     Ts, w = 5.0, 1.0
     c = Ts / (2 * np.pi)
@@ -180,3 +184,39 @@ def test_api_refuses_a_single_body_path_on_a_system(tmp_path):
     scene = flexdyn.load_scene(write(tmp_path, ONE_BEAM))
     with pytest.raises(SceneError, match="runs as a system"):
         flexdyn.run(scene, model="beam")
+
+
+def test_body_key_its_model_does_not_read_is_exit_2_naming_body_and_key(tmp_path, capsys):
+    """A body's scene key that the body's model does not read (the ledger on the body's kind): exit 2 naming
+    the body, the key and the models that read it."""
+    text = ONE_BEAM.replace('model = "beam"', 'model = "reduced"').replace(
+        f'scene = "{EX1}"', f'scene = "{EX1}"\nset = ["body.shear_coefficient=0.9"]')
+    assert main(["run", write(tmp_path, text), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "body 'blade'" in err and "body.shear_coefficient" in err and "--model beam" in err
+    assert "bodies[0].scene" in err and "system.toml" in err
+
+
+def test_body_run_tables_are_listed_unused_with_a_warning(tmp_path):
+    """The body scene's [time], [integrator], [output] ... that the system's replace: each key under
+    summary.json's unused as <body>.<key>, and one warning for the body."""
+    out = tmp_path / "o"
+    assert main(["run", write(tmp_path, ONE_BEAM.replace(f'scene = "{EX1}"', f'scene = "{EX1}"\nset = '
+                                                         '["output.every=3"]')), "--out", str(out), "--quiet",
+                 "--set", "time.end=0.02"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert {"blade.time.end", "blade.time.step", "blade.output.every"} <= set(summary["unused"])
+    assert all(k.startswith("blade.") for k in summary["unused"])
+    assert [w for w in summary["warnings"] if "blade" in w] == [
+        "body 'blade': its scene's [motion], [time], [integrator], [output] are not read (the system's joints "
+        "and ground move it, its run tables are the system's; summary.json lists the run tables' keys under unused)"]
+
+
+@pytest.mark.parametrize("old, new", [
+    ('model = "beam"', 'model = "beam"\ntorque = [0.0, 0.0, 1.0]'),
+    (f'model = "beam"\nscene = "{EX1}"', 'model = "rigid"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0]\ntorque = [1.0]'),
+])
+def test_body_torque_is_a_rigid_bodys_three_components(tmp_path, capsys, old, new):
+    """bodies.torque: on a flexible body, or not three numbers, exit 2 naming bodies[0].torque."""
+    assert main(["run", write(tmp_path, ONE_BEAM.replace(old, new, 1)), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    assert "bodies[0].torque" in capsys.readouterr().err

@@ -26,23 +26,23 @@ an interrupted or killed run leaves readable partial outputs: the CSV rows are a
 the run rewrites ``summary.json`` when it ends, however it ends.
 
 The outputs of a run are :func:`open_outputs`'s list: ``history.csv`` (:class:`HistoryFile`),
-``rigid.csv`` when the model has rigid coordinates (:class:`RigidFile`) and the VTK series
-(:class:`VTKFrames`).  To add one (say the multibody system's ``joints.csv``): write a class
-with the three members (a CSV of one row per recorded step is :class:`RigidFile`'s pattern:
-an :class:`~flexdyn.io.history.HistoryWriter` on the columns, ``write_rows(rows.t, [...])``),
+``rigid.csv`` when the model has rigid coordinates, the model's further
+:attr:`~flexdyn.models.protocol.Model.tables` (a system's ``joints.csv`` and ``system.csv``; each
+a :class:`TableFile`) and the VTK series (:class:`VTKFrames`).  A model's new table is one more
+entry of its ``tables`` and ``table_row``.  Another output: write a class with the three members
 and append it in :func:`open_outputs` under the condition that says when the run writes it.
 Nothing else changes: both loops reach it through :meth:`Recorder.take`.
 """
 
 import math
-from functools import cached_property
+from functools import cached_property, partial
 from types import SimpleNamespace
 
 import numpy as np
 
 from ..io.history import HistoryWriter, history_columns
 
-__all__ = ["Recorder", "Rows", "VTKCadence", "HistoryFile", "RigidFile", "VTKFrames", "open_outputs"]
+__all__ = ["Recorder", "Rows", "VTKCadence", "HistoryFile", "TableFile", "VTKFrames", "open_outputs"]
 
 
 class Rows:
@@ -101,19 +101,21 @@ class HistoryFile:
         self.writer.close()
 
 
-class RigidFile:
-    """``rigid.csv``: per recorded step, the model's rigid coordinates (hub angle, speed, torque ...,
-    :meth:`~flexdyn.models.protocol.Model.rigid_history`)."""
+class TableFile:
+    """A CSV of one row per recorded step: ``t`` then ``columns``, each row ``row(t, q, v)``: ``rigid.csv``
+    (:meth:`~flexdyn.models.protocol.Model.rigid_history`: hub angle, speed, torque ...), and the model's
+    :attr:`~flexdyn.models.protocol.Model.tables` (a system's ``joints.csv`` and ``system.csv``,
+    :meth:`~flexdyn.models.protocol.Model.table_row`)."""
 
-    def __init__(self, path, system):
-        self.system = system
-        self.writer = HistoryWriter(path, (), columns=["t", *system.rigid_columns])
+    def __init__(self, path, columns, row):
+        self.row = row
+        self.writer = HistoryWriter(path, (), columns=["t", *columns])
 
     def due(self, numbers, t, kept):
         return kept
 
     def write(self, rows):
-        self.writer.write_rows(rows.t, [self.system.rigid_history(*row) for row in zip(rows.t, rows.Q, rows.V)])
+        self.writer.write_rows(rows.t, [self.row(*row) for row in zip(rows.t, rows.Q, rows.V)])
 
     def close(self):
         self.writer.close()
@@ -150,7 +152,9 @@ def open_outputs(out, scene, system, view, vtk):
     out.mkdir(parents=True, exist_ok=True)
     outputs = [HistoryFile(out / "history.csv", system, view)]
     if system.rigid_columns:  # a model with rigid coordinates
-        outputs.append(RigidFile(out / "rigid.csv", system))
+        outputs.append(TableFile(out / "rigid.csv", system.rigid_columns, system.rigid_history))
+    for name, columns in system.tables:  # a system's joints.csv and system.csv
+        outputs.append(TableFile(out / name, columns, partial(system.table_row, name)))
     every = 0 if vtk is False else scene.output.vtk_every
     if every or vtk:
         cadence = None if every else VTKCadence(scene.time.end, scene.output.vtk_frames, scene.time.step)

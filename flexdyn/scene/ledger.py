@@ -42,8 +42,8 @@ from typing import Callable
 from ..errors import SceneError
 from .schema import BY_KEY, PLAIN
 
-__all__ = ["COMMON", "CONDITIONS", "KINDS", "MUST_GIVE", "Kind", "Refusal", "check", "conditions", "kind_of",
-           "readers", "unused"]
+__all__ = ["BODY_RUN_TABLES", "COMMON", "CONDITIONS", "KINDS", "MUST_GIVE", "Kind", "Refusal", "body_run_keys", "check",
+           "conditions", "kind_of", "readers", "unused"]
 
 
 @dataclass(frozen=True)
@@ -296,7 +296,7 @@ def _owned_elsewhere(kind, key):
         any(fnmatchcase(key, pattern) for pattern in other.own) for other in KINDS.values() if other is not kind)
 
 
-def check(scene, model):
+def check(scene, model, skip=()):
     """Exit 2 (`SceneError`) for what the chosen model would drop or cannot represent.
 
     Parameters
@@ -304,6 +304,9 @@ def check(scene, model):
     scene : flexdyn.scene.Scene
     model : str
         The ``--model`` name (``beam``, ``solid``, ``reduced``, ``rigid``).
+    skip : tuple of str
+        Tables the caller takes over (a system's body: :data:`BODY_RUN_TABLES`, and ``motion`` and
+        ``base``, which the system's joints replace): neither their keys nor refusals on them are checked.
 
     Raises
     ------
@@ -312,10 +315,11 @@ def check(scene, model):
     """
     kind = KINDS[kind_of(scene, model)]
     for refusal in kind.refusals:
-        if refusal.when(scene):
+        if refusal.key.partition(".")[0] not in skip and refusal.when(scene):
             raise SceneError(refusal.message(scene), source=scene.source, key=refusal.key)
     for key in scene.given:
-        if kind.reads_key(key) or _owned_elsewhere(kind, key) or _set_to_default(scene, key) or key in MUST_GIVE:
+        if (kind.reads_key(key) or _owned_elsewhere(kind, key) or _set_to_default(scene, key) or key in MUST_GIVE
+                or key.partition(".")[0] in skip):
             continue
         raise SceneError(f"not read by {kind.label}; read by {readers(key)}", source=scene.source, key=key)
 
@@ -329,11 +333,21 @@ def readers(key):
     return ", ".join(labels.values()) or "no model"
 
 
+#: The tables of a body's scene that a system does not read: the system's own run tables replace them.
+BODY_RUN_TABLES = ("time", "integrator", "solver", "output", "limits", "initial")
+
+
+def body_run_keys(scene):
+    """``<body>.<key>`` of each key set in a system's body scenes in :data:`BODY_RUN_TABLES` (in body order)."""
+    return [f"{spec.name}.{key}" for spec in scene.bodies if spec.scene is not None
+            for key in spec.scene.given if key.partition(".")[0] in BODY_RUN_TABLES]
+
+
 def unused(scene, model):
     """The keys the user set that ``model`` does not read (``summary.json``'s ``unused``), in table order:
     another path's own keys, keys set to their default, and keys whose choice is not made (`CONDITIONS`:
-    ``hub.kp`` with ``hub.torque = "table"``)."""
-    if model == "system":  # a system reads its own tables; each body's scene is checked on its body's kind
-        return []
+    ``hub.kp`` with ``hub.torque = "table"``); for a system, its bodies' run tables (`body_run_keys`)."""
+    if model == "system":  # the system's own tables; each body's scene is checked on its body's kind
+        return body_run_keys(scene)
     kind = KINDS[kind_of(scene, model)]
     return [key for key in scene.given if not kind.reads_key(key) or not _selected(scene, kind.name, key)]
