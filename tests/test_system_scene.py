@@ -190,10 +190,10 @@ def test_body_key_its_model_does_not_read_is_exit_2_naming_body_and_key(tmp_path
     """A body's scene key that the body's model does not read (the ledger on the body's kind): exit 2 naming
     the body, the key and the models that read it."""
     text = ONE_BEAM.replace('model = "beam"', 'model = "reduced"').replace(
-        f'scene = "{EX1}"', f'scene = "{EX1}"\nset = ["body.shear_coefficient=0.9"]')
+        f'scene = "{EX1}"', f'scene = "{EX1}"\nset = ["loads.tip_moment=[0.0, 0.0, 1.0]"]')
     assert main(["run", write(tmp_path, text), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     err = capsys.readouterr().err
-    assert "body 'blade'" in err and "body.shear_coefficient" in err and "--model beam" in err
+    assert "body 'blade'" in err and "loads.tip_moment" in err and "--model beam3d" in err
     assert "bodies[0].scene" in err and "system.toml" in err
 
 
