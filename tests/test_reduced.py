@@ -305,12 +305,25 @@ def test_a_spinning_basis_needs_a_spinning_motion(scene_copy, capsys):
     assert "reduced.speed" in capsys.readouterr().err
 
 
-def test_dead_loads_are_refused_not_dropped(tmp_path, capsys):
-    """A dead load (inertial components) is not in the reduced operators: exit 2 naming loads.frame."""
-    code = main(["run", EX1, "--model", "reduced", "--quiet", "--out", str(tmp_path),
-                 "--set", "loads.tip_force=[0.0,1.0,0.0]", "--set", 'loads.frame="inertial"', "--set", "time.end=0.01"])
-    assert code == 2
-    assert "loads.frame" in capsys.readouterr().err
+def test_dead_loads_are_projected_as_the_solid_turns_them():
+    """A dead load (loads.frame = "inertial"): the reduced applied forces at any attitude A are the
+    projection Phi^T of the solid's nodal forces turned by A (SolidModel.applied_load), to round-off, and
+    the basis holds the load's static responses along every body axis."""
+    from scipy.spatial.transform import Rotation
+
+    scene = flexdyn.load_scene(EX1, **{"solid.elements": 4, "loads.tip_force": [0.0, 1.0, 0.5],
+                                       "loads.frame": "inertial"})
+    model = ReducedModel.from_scene(scene, build_motion(scene))
+    assert model.solid.dead_load is not None and not np.any(model.load)
+    for A in Rotation.random(3, random_state=4).as_matrix():
+        full = model.solid.evaluate_factors((np.zeros((3, 3)),) * 3 + (np.zeros(3),), *np.zeros((3, model.solid.ndof)),
+                                            0, 0, 0, tangent=False, load=model.solid.applied_load(A))[0]
+        np.testing.assert_allclose(model.applied_load(A), -model.Phi.T @ full, atol=1e-12)
+        # the turned load lies in the basis: its M-orthogonal remainder is round-off
+        x = np.linalg.solve(model.solid.evaluate(0.0, *np.zeros((3, model.solid.ndof)), 1.0, 0, 0)[1].toarray(), -full)
+        M = model.solid.evaluate(0.0, *np.zeros((3, model.solid.ndof)), 0, 0, 1.0)[1]
+        rest = x - model.Phi @ (model.Phi.T @ (M @ x))
+        assert np.sqrt(rest @ (M @ rest)) < 1e-8 * np.sqrt(x @ (M @ x))
 
 
 def test_the_code_version_follows_what_the_builders_compute(tmp_path):

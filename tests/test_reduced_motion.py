@@ -10,6 +10,7 @@ error of the reduced tip history against the solid's peak:
   axis k x s is not about the spin axis: the basis answers every direction of w and w'
   (flexdyn.models.reduced.basis.FrameAxes), where the one about the spin axis alone left 200 times
   the error;
+* a dead load: a tip force fixed in inertial space, turned into the body frame by A(t);
 * a table3 motion (the blade's precession sampled every 5 ms) and a Python callable motion, which the
   reduced model refused with an AttributeError before: both run, and match the solid.
 """
@@ -64,6 +65,24 @@ def test_gravity_against_the_full_solid():
     errors, reduced = _errors(scene)
     assert "gravity" in reduced.summary["terms"]
     assert errors[0] < 6e-4 and errors[1] < 6e-4
+
+
+@pytest.mark.slow
+def test_dead_load_against_the_full_solid():
+    """Example 1's cantilever at a constant 2 rad/s from rest with a 2 N tip force fixed along inertial Y
+    (loads.frame = "inertial"), 4 hex2 elements, h = 0.02 s, 1.6 s (3.2 rad of turn): the reduced tip u
+    and v within 7e-3 and 3.5e-3 of the solid's peaks (measured 5.9e-3 and 2.9e-3; 8 elements over 3 s,
+    3.8e-3 and 1.9e-3).  The same force as a follower load moves the tip by the whole peak (measured
+    1.01 of it on the solid), so the load is turned, not dropped."""
+    def scene(frame):
+        return flexdyn.load_scene(EXAMPLES / "weng1992_ex1.toml", **{
+            "solid.elements": 4, "time.step": 0.02, "time.end": 1.6, "motion.kind": "constant",
+            "motion.omega": 2.0, "loads.tip_force": [0.0, 2.0, 0.0], "loads.frame": frame, "output.plot": False})
+    errors, reduced = _errors(scene("inertial"))
+    assert errors[0] < 7e-3 and errors[1] < 3.5e-3
+    follower = flexdyn.run(scene("body"), model="reduced")
+    tip = reduced.probes["tip"][:, 1]
+    assert np.abs(follower.probes["tip"][:, 1] - tip).max() > 0.9 * np.abs(tip).max()
 
 
 def _blade(**overrides):

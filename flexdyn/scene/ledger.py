@@ -182,11 +182,7 @@ KINDS = {
     "solid": Kind("solid", "--model solid", COMMON + _SOLID_KEYS + _FLEXIBLE[1:] + ("solid.*",), ("solid",),
                   PRESCRIBED_SPIN),
     "reduced": Kind("reduced", "--model reduced", COMMON + _SOLID_KEYS + _FLEXIBLE[1:] + ("solid.*", "reduced.*"),
-                    ("reduced",), PRESCRIBED_SPIN + (
-                        Refusal("loads.frame", lambda s: s.loads.frame == "inertial" and bool(
-                            any(s.loads.tip_force) or any(s.loads.line_load) or s.loads.traction),
-                                "the reduced model projects body-fixed (follower) loads only; dead loads "
-                                "(loads.frame = 'inertial') need the solid path (--model solid)"),)),
+                    ("reduced",), PRESCRIBED_SPIN),
     "rigid": Kind("rigid", "--model rigid", COMMON + _SOLID_KEYS + _MESH_KEYS
                   + ("motion.kind", "motion.base_acceleration", "base.*", "hub.torque", "loads.*", "rigid.*"),
                   ("rigid",), PRESCRIBED_SPIN + (

@@ -303,7 +303,7 @@ PARAMETERS = (
     Parameter("loads.frame", "str", "body", "",
               "Components of loads.tip_force, loads.line_load and loads.traction: body (a follower load, "
               "fixed in the body frame) or inertial (a dead load, turned into the body frame by A(t) at "
-              "each evaluation; solid path).", choices=("body", "inertial")),
+              "each evaluation; solid and reduced paths).", choices=("body", "inertial")),
     Parameter("loads.traction", "table of vectors", None, "Pa",
               "Tractions on named mesh boundaries (solid path), a table BOUNDARY = [tx, ty, tz], in the "
               "components of loads.frame: for example `[loads.traction]` with `top = [0, 0, -1e3]`."),

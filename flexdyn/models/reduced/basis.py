@@ -18,7 +18,8 @@ softening ``[w~]^2`` in ``K``).  With ``K`` and ``M`` there, the basis is, in or
    delta_ij 1``, ``i <= j``, and ``[w'~]`` the factors ``[v~]`` of the directions
    ``v`` of ``w'``: every frame load of the run is a combination of these, none left out;
    the base translation (three directions, when the base translates or gravity
-   acts), the applied loads, then for each of them the second Krylov vector
+   acts), the applied loads (a dead load's nodal field along each body axis, as ``A(t)``
+   turns it), then for each of them the second Krylov vector
    ``K^-1 M K^-1 f`` (load-dependent Ritz vectors, Wilson, Yuan & Dickens 1982:
    the first dynamic correction of the quasi-static response, and the spin
    softening ``(K - w^2 M)^-1 f`` to first order in ``w^2``), and the steady state ``u_s`` itself.  A
@@ -182,7 +183,23 @@ def _frame_loads(solid, axes):
     if translates(solid):
         factors += [(zero, zero, zero, e) for e in np.eye(3)]
     loads = [rest - solid.evaluate_factors(f, z, z, z, 0, 0, 0, tangent=False)[0] for f in factors]
-    return loads + ([-rest] if np.any(rest) else [])
+    return loads + ([-rest] if np.any(rest) else []) + _dead_loads(solid)
+
+
+def _dead_loads(solid):
+    """The body-frame loads a dead load can become: each inertial component's nodal field along each
+    body axis (``A(t) e_d`` takes any direction; the dependent ones are dropped by Gram-Schmidt)."""
+    if solid.dead_load is None:
+        return []
+    z, zero = np.zeros(solid.ndof), np.zeros((3, 3))
+    rest = (zero, zero, zero, np.zeros(3))
+    loads = []
+    for d in np.flatnonzero(np.abs(solid.dead_load).max(axis=0)):
+        for c in range(3):
+            field = np.zeros_like(solid.dead_load)
+            field[:, c] = solid.dead_load[:, d]
+            loads.append(-solid.evaluate_factors(rest, z, z, z, 0, 0, 0, tangent=False, load=field)[0])
+    return loads
 
 
 def _orthonormal(vectors, M, kinds):

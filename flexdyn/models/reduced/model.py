@@ -17,7 +17,10 @@ and the residual is
     R = sum_cd (G_cd a [relative inertia] + (2[w~])_cd G_cd eta' + ([w~'] + [w~]^2)_cd G_cd eta
                 + ([w~'] + [w~]^2)_cd h_cd) + sum_c base_c b_c + f(eta) - Phi^T Q,
 
-with the mass ``sum_c G_cc = I`` (the basis is mass-orthonormal) and ``f`` the exact
+with the mass ``sum_c G_cc = I`` (the basis is mass-orthonormal), ``Phi^T Q`` the
+projected follower loads plus the dead loads ``sum_cd A_cd D_cd`` with ``D_cd = X_c^T f_d``
+(the inertial component ``d`` of the nodal dead forces turned onto body axis ``c`` by the
+attitude ``A(t)``; the basis holds their static responses), and ``f`` the exact
 projection of the SVK force (:mod:`flexdyn.models.reduced.tensors`).  The
 outputs are those of the full solid on the expanded field ``Phi eta``: probes,
 the largest displacement, the inverted-element test, the peak stress and the VTK
@@ -85,14 +88,13 @@ class ReducedModel(VectorSpaceDefaults):
     """
 
     def __init__(self, solid, Phi, elastic=None, ops=None, warnings=()):
-        if solid.dead_load is not None:  # the operators project the follower loads only
-            raise SceneError("the reduced model projects body-fixed (follower) loads only; dead loads "
-                             "(loads.frame = 'inertial') need the solid path (--model solid)", key="loads.frame")
         self.solid, self.Phi, self.motion = solid, Phi, solid.motion
         self.ndof = Phi.shape[1]
         self.fields = np.stack([solid.field(Phi[:, j]) for j in range(self.ndof)], axis=-1)  # (nnodes, 3, N)
         self.elastic = elastic or project(solid.kernel, np.moveaxis(self.fields, -1, 0))
         self.G, self.h, self.b, self.load = ops or operators(solid, Phi)
+        # the dead load's projection D_cdj = X_c^T f_d (inertial component d on body axis c), or None
+        self.dead = None if solid.dead_load is None else np.einsum("ncj,nd->cdj", self.fields, solid.dead_load)
         n = self.ndof
         self.mass = np.einsum("ccjk->jk", self.G)
         if np.abs(self.mass - np.eye(n)).max() <= ORTHONORMAL:  # the basis is mass-orthonormal: M = I exactly
@@ -149,12 +151,20 @@ class ReducedModel(VectorSpaceDefaults):
         """Residual (N per coordinate) and the dense ``cq dR/dq + cv dR/dv + ca dR/da``."""
         if self._frame_key != (t, self.motion):  # Newton evaluates each time several times
             self._frame_key = (t, self.motion)
-            self._frame = self._frame_operators(self.solid.factors_in(self.motion.frame(t)))
+            frame = self.motion.frame(t)
+            self._frame = self._frame_operators(self.solid.factors_in(frame), self.applied_load(frame.attitude))
         return self._evaluate(self._frame, q, v, a, cq, cv, ca, tangent)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a given :class:`flexdyn.kinematics.motion.FrameState`."""
-        return self.evaluate_factors(self.solid.factors_in(frame), q, v, a, cq, cv, ca, tangent)
+        operators = self._frame_operators(self.solid.factors_in(frame), self.applied_load(frame.attitude))
+        return self._evaluate(operators, q, v, a, cq, cv, ca, tangent)
+
+    def applied_load(self, attitude):
+        """The projected applied forces (N): the follower loads plus the dead loads turned by ``attitude``
+        (``A``: body components = ``A @`` inertial ones), ``sum_cd A_cd D_cd`` (:meth:`SolidModel.applied_load`
+        projected)."""
+        return self.load if self.dead is None else self.load + np.einsum("cd,cdj->j", attitude, self.dead)
 
     def frame_rows(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """The reduced body in a system (:class:`flexdyn.models.protocol.FrameRows`), built with every frame
@@ -174,6 +184,9 @@ class ReducedModel(VectorSpaceDefaults):
         """
         from ..protocol import FrameRows
 
+        if self.dead is not None:
+            raise SceneError("a reduced body in a system takes body-fixed (follower) loads only; dead loads "
+                             "(loads.frame = 'inertial') are not available there yet", key="loads.frame")
         r, J = self.evaluate_in_frame(frame, q, v, a, cq, cv, ca, tangent)
         s = np.concatenate([frame.omega, frame.omega_dot, frame.base_acceleration])
         if not tangent:
@@ -240,13 +253,16 @@ class ReducedModel(VectorSpaceDefaults):
                          source=source, key=key)
 
     def evaluate_factors(self, factors, q, v, a, cq, cv, ca, tangent=True):
-        """:meth:`evaluate` with the solid's frame factors (:meth:`SolidModel.frame_factors`) given."""
+        """:meth:`evaluate` with the solid's frame factors (:meth:`SolidModel.frame_factors`) given, the
+        follower loads only (as :meth:`SolidModel.evaluate_factors` without its ``load``)."""
         return self._evaluate(self._frame_operators(factors), q, v, a, cq, cv, ca, tangent)
 
-    def _frame_operators(self, factors):
-        """The reduced Coriolis operator, the operator on ``eta`` and the constant forces of a frame."""
+    def _frame_operators(self, factors, load=None):
+        """The reduced Coriolis operator, the operator on ``eta`` and the constant forces of a frame;
+        ``load``: the projected applied forces (:meth:`applied_load`), the follower loads when omitted."""
         coriolis, on_d, on_r0, base = factors
-        return self._operator(coriolis), self._operator(on_d), on_r0.ravel() @ self._h9 + base @ self.b - self.load
+        constant = on_r0.ravel() @ self._h9 + base @ self.b - (self.load if load is None else load)
+        return self._operator(coriolis), self._operator(on_d), constant
 
     def _evaluate(self, frame, q, v, a, cq, cv, ca, tangent):
         C, D, constant = frame

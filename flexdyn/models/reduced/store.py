@@ -6,7 +6,7 @@ came from (its path and resolved parameters) with a reference to its mesh,
 and three checks:
 
 * a fingerprint of what the model is of: hashes of the mesh (node positions,
-  elements, quadrature), the material, the supports, the applied loads and the
+  elements, quadrature), the material, the supports, the applied loads (follower and dead) and the
   basis recipe (``reduced.modes``, ``derivatives``, ``speed``, ``quadrature``, the
   directions of the frame's rotation it answers and whether the base translates);
 * the version of the code that built it: :data:`FORMAT` (the file layout) and
@@ -82,7 +82,7 @@ def fingerprint(scene, solid):
         "material": _hash([solid.density, *solid.lame], [scene.terms.strain == "linear"],
                           [type(kernel).__name__ == "SelectiveKernel"]),
         "supports": _hash(solid.field(np.ones(solid.ndof))),
-        "loads": _hash(solid.load),
+        "loads": _hash(solid.load, *(() if solid.dead_load is None else (solid.dead_load,))),
         "basis recipe": hashlib.sha256(recipe.encode()).hexdigest()[:16],
     }
 
