@@ -1,0 +1,82 @@
+"""The overhead of a reduced run: Example 1 from a saved model against the planar beam, same scene and step.
+
+Builds the saved model (``flexdyn reduce``) of examples/weng1992_ex1.toml in a temporary folder, then runs
+``flexdyn run --model beam`` and ``--model reduced`` on it over 0-8 s at dt = 0.02 s (the plot off: it costs
+both the same), each once to warm the imports and numba's caches and then REPEATS times in this process,
+and prints the best wall time of each whole ``flexdyn run`` (the command, not the summary's ``wall_s``), its
+ratio, and the largest items of a cProfile of one reduced run (cumulative time; the CLI's frames left out).
+
+On a shared machine run it with OPENBLAS_NUM_THREADS=1: two BLAS threads fighting for busy cores make a
+3240 x 16 QR take 0.1-0.7 s instead of a millisecond.
+
+    python benchmarks/bench_reduced_overhead.py [--top 15]
+"""
+
+import argparse
+import cProfile
+import json
+import pstats
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from flexdyn.cli import main  # noqa: E402
+
+REPEATS = 3
+SPAN = ["--set", "time.end=8", "--set", "time.step=0.02", "--set", "output.plot=false"]
+
+
+def run(scene, model, out):
+    """Wall time (s) of one whole ``flexdyn run`` and its summary."""
+    start = time.perf_counter()
+    code = main(["run", str(scene), "--model", model, "--quiet", "--out", str(out), *SPAN])
+    wall = time.perf_counter() - start
+    assert code == 0, f"{model}: exit {code}"
+    return wall, json.loads((out / "summary.json").read_text())
+
+
+def main_(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--top", type=int, default=15, help="profile items printed")
+    args = parser.parse_args(argv)
+    folder = Path(tempfile.mkdtemp())
+    try:
+        scene = folder / "ex1.toml"
+        shutil.copy(ROOT / "examples" / "weng1992_ex1.toml", scene)
+        assert main(["reduce", str(scene), "--quiet", *SPAN[:4]]) == 0
+        rows = {}
+        for model in ("beam", "reduced"):
+            run(scene, model, folder / model)  # warm: imports, numba caches
+            best = min((run(scene, model, folder / model) for _ in range(REPEATS)), key=lambda r: r[0])
+            rows[model] = best
+        print(f"Example 1, 0-8 s, dt 0.02 s, best of {REPEATS} whole runs (plot off)")
+        print(f"{'model':<8} {'run wall s':>11} {'summary wall_s':>15} {'setup_s':>8} {'steps':>6}")
+        for model, (wall, summary) in rows.items():
+            print(f"{model:<8} {wall:11.3f} {summary['wall_s']:15.3f} {summary['setup_s']:8.3f} {summary['steps']:6d}")
+        print(f"ratio reduced / beam: {rows['reduced'][0] / rows['beam'][0]:.2f} (goal <= 2)")
+        profile = cProfile.Profile()
+        profile.enable()
+        run(scene, "reduced", folder / "reduced")
+        profile.disable()
+        print(f"\nprofile of one reduced run, top {args.top} by cumulative time:")
+        stats = pstats.Stats(profile)
+        entries = sorted(((v[3], v[2], k) for k, v in stats.stats.items()), reverse=True)
+        shown = 0
+        for cumulative, own, (path, line, name) in entries:
+            if path.endswith(("cli.py", "simulate.py")) or name.startswith("<"):
+                continue
+            print(f"  {cumulative:7.3f} s  (own {own:6.3f})  {Path(path).parent.name}/{Path(path).name}:{line}({name})")
+            shown += 1
+            if shown == args.top:
+                break
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main_()
