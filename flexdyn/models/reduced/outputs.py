@@ -39,6 +39,9 @@ CHUNK = 1 << 22
 #: Entries of the nodal recovery operator ``P`` (nnodes x quadrature points) that :class:`PeakStress`
 #: keeps as a dense matrix (8 bytes each).
 DENSE = 1 << 22
+#: Unit columns of the quadrature points recovered a solve when :class:`PeakStress` forms ``P`` (one solve
+#: of up to 2048 columns takes a third to half the time of nine columns a solve on Example 1's meshes).
+RECOVERY = 2048
 #: Stress fields of a block recovered exactly to bound the others (:meth:`PeakStress._bounds`).
 SAMPLES = 16
 #: At most this share of a block's fields are sampled (:meth:`PeakStress._bounds`).
@@ -146,9 +149,9 @@ class PeakStress:
         self.positions = np.concatenate([solid.X, solid._qp_positions.reshape(-1, 3)])  # nodes, then points
         self.recovery = None
         if int(solid.nodes) * self.points <= DENSE:  # P, column block by column block of the identity
-            self.recovery = np.ascontiguousarray(np.hstack([  # nine columns a solve: SuperLU's many-column solve is slow
+            self.recovery = np.ascontiguousarray(np.hstack([  # RECOVERY columns a solve: 2-3x faster than 9
                 solid.recovered(_unit_columns(self.points, cols).reshape(*self.shape, -1))
-                for cols in np.array_split(np.arange(self.points), -(-self.points // 9))]))
+                for cols in np.array_split(np.arange(self.points), -(-self.points // RECOVERY))]))
             self.norm = np.abs(self.recovery).sum(axis=1).max() * (1.0 + MARGIN)  # ||P||_inf
 
     def _qp_stresses(self, Q):
