@@ -326,6 +326,21 @@ def test_dead_loads_are_projected_as_the_solid_turns_them():
         assert np.sqrt(rest @ (M @ rest)) < 1e-8 * np.sqrt(x @ (M @ x))
 
 
+def test_a_saved_model_without_the_dead_load_does_not_match_a_scene_with_it():
+    """The fingerprint's loads part holds the dead load: a file of the unloaded scene is not reused for
+    one with an inertial tip force (whose follower load is zero too)."""
+    from flexdyn.models.reduced.store import fingerprint
+    from flexdyn.models.solid import SolidModel
+
+    def loads(**overrides):
+        scene = flexdyn.load_scene(EX1, **{"solid.elements": 2, **overrides})
+        return fingerprint(scene, SolidModel.from_scene(scene, build_motion(scene)))["loads"]
+
+    dead = {"loads.tip_force": [0.0, 1.0, 0.0], "loads.frame": "inertial"}
+    assert loads(**dead) != loads()
+    assert loads(**{**dead, "loads.frame": "body"}) not in (loads(), loads(**dead))
+
+
 def test_the_code_version_follows_what_the_builders_compute(tmp_path):
     """The version a saved model records changes with the code of basis.py, tensors.py and ecsw.py,
     and not with their docstrings or comments."""
