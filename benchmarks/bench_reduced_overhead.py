@@ -4,7 +4,8 @@ Builds the saved model (``flexdyn reduce``) of examples/weng1992_ex1.toml in a t
 ``flexdyn run --model beam`` and ``--model reduced`` on it over 0-8 s at dt = 0.02 s (the plot off: it costs
 both the same), each once to warm the imports and numba's caches and then REPEATS times in this process,
 and prints the best wall time of each whole ``flexdyn run`` (the command, not the summary's ``wall_s``), its
-ratio, and the largest items of a cProfile of one reduced run (cumulative time; the CLI's frames left out).
+ratio, the same for a run in a fresh process (imports of flexdyn.cli excluded, first calls included: the
+lazy imports, numba's cache loads), and the largest items of a cProfile of one reduced run (cumulative time; the CLI's frames left out).
 
 On a shared machine run it with OPENBLAS_NUM_THREADS=1: two BLAS threads fighting for busy cores make a
 3240 x 16 QR take 0.1-0.7 s instead of a millisecond.
@@ -17,6 +18,7 @@ import cProfile
 import json
 import pstats
 import shutil
+import subprocess
 import sys
 import tempfile
 import time
@@ -40,6 +42,22 @@ def run(scene, model, out):
     return wall, json.loads((out / "summary.json").read_text())
 
 
+FRESH = """
+import sys, time
+sys.path.insert(0, {root!r})
+from flexdyn.cli import main
+start = time.perf_counter()
+code = main(["run", {scene!r}, "--model", {model!r}, "--quiet", "--out", {out!r}, *{span!r}])
+print(time.perf_counter() - start if code == 0 else "exit %d" % code)
+"""
+
+
+def fresh(scene, model, out):
+    """Wall time (s) of ``flexdyn run`` as the first call of a new process (its flexdyn.cli import excluded)."""
+    code = FRESH.format(root=str(ROOT), scene=str(scene), model=model, out=str(out), span=SPAN)
+    return float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
+
+
 def main_(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--top", type=int, default=15, help="profile items printed")
@@ -59,6 +77,9 @@ def main_(argv=None):
         for model, (wall, summary) in rows.items():
             print(f"{model:<8} {wall:11.3f} {summary['wall_s']:15.3f} {summary['setup_s']:8.3f} {summary['steps']:6d}")
         print(f"ratio reduced / beam: {rows['reduced'][0] / rows['beam'][0]:.2f} (goal <= 2)")
+        first = {model: min(fresh(scene, model, folder / model) for _ in range(REPEATS)) for model in rows}
+        print(f"in a fresh process (best of {REPEATS}): beam {first['beam']:.3f} s, reduced {first['reduced']:.3f} s, "
+              f"ratio {first['reduced'] / first['beam']:.2f}")
         profile = cProfile.Profile()
         profile.enable()
         run(scene, "reduced", folder / "reduced")
