@@ -51,6 +51,19 @@ def test_constant_spin_about_a_tilted_axis():
     assert_same(compiled, python)
 
 
+@pytest.mark.parametrize("motion", [["time.end=1.0"], ['motion.kind="constant"', "motion.omega=2.0",
+                                                      "motion.axis=[0.3, -0.2, 1.0]", "time.end=0.5"]])
+def test_dead_load_same_history(motion):
+    """A tip force fixed in inertial space (loads.frame = "inertial") on Example 1's spin-up and on a constant
+    spin about a tilted axis: the compiled loop turns it by the angle as the Python loop by A(t)."""
+    overrides = ["loads.tip_force=[0.0, 2.0, 0.5]", 'loads.frame="inertial"', "time.step=0.01", *motion]
+    scene = flexdyn.load_scene(SCENE, overrides=[*SMALL, *overrides])
+    assert not isinstance(build_model(scene, "reduced", build_motion(scene)).compiled_kernel(), str)
+    compiled, python = both(overrides)
+    assert compiled.summary["status"] == "ok" and compiled.summary["loop"] == "compiled"
+    assert_same(compiled, python)
+
+
 def test_a_failed_state_check_fails_at_the_same_step(monkeypatch):
     """When ``check_state`` fires (here from t = 0.505 s on, a stand-in for an inverted element), the
     compiled loop fails at the step the Python loop fails at, with its message, counts and history."""

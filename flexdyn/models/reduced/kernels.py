@@ -9,6 +9,11 @@ time (Eq. 44 projected):
 
     C = w C1,   D = w^2 D2 + w' D1,   constant = w^2 h2 + w' h1 - Phi^T Q,
 
+with ``Phi^T Q`` the follower loads plus, for a dead load, its projection at the attitude
+``A(theta) = P + cos(theta) C + sin(theta) S`` of the angle ``theta`` turned about ``n``:
+three reduced vectors ``d_P + cos(theta) d_C + sin(theta) d_S`` (``d_X = sum_cd X_cd D_cd``,
+:meth:`flexdyn.models.reduced.ReducedModel.applied_load`),
+
 and the residual and combined tangent are those of ``ReducedModel.evaluate``,
 
     R = C eta' + D eta + constant [+ M eta''] [+ f(eta)],
@@ -33,22 +38,28 @@ __all__ = ["available", "evaluate", "pack", "largest_in_groups", "stresses", "vo
 available = njit is not None
 
 #: Entries of the header of :func:`pack`: sizes, switches, then the offsets of the arrays in ``data``.
-N, PAIRS, INERTIA, ELASTIC, SPIN, MASS, C1, D2, D1, H2, H1, LOAD, K, B, T = range(15)
+N, PAIRS, INERTIA, ELASTIC, TURNING, SPIN, MASS, C1, D2, D1, H2, H1, LOAD, DEAD, K, B, T = range(17)
 
 
 def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
     """Residual ``r`` and tangent ``J`` of the module docstring at time ``t``, from :func:`pack`'s arrays."""
     n, pairs = header[N], header[PAIRS]
     nn = n * n
-    w, wd = spin(data[header[SPIN]:header[SPIN] + 3], t)
+    parameters = data[header[SPIN]:header[SPIN] + 3]
+    w, wd = spin(parameters, t)
     w2 = w * w
     mass = data[header[MASS]:header[MASS] + nn].reshape((n, n))
     C1m = data[header[C1]:header[C1] + nn].reshape((n, n))
     D2m = data[header[D2]:header[D2] + nn].reshape((n, n))
     D1m = data[header[D1]:header[D1] + nn].reshape((n, n))
     h2, h1, load = data[header[H2]:header[H2] + n], data[header[H1]:header[H1] + n], data[header[LOAD]:header[LOAD] + n]
+    applied = load.copy()
+    if header[TURNING]:  # the dead load at the attitude of the angle turned
+        theta = angle(parameters, t)
+        dead = data[header[DEAD]:header[DEAD] + 3 * n].reshape((3, n))
+        applied += dead[0] + np.cos(theta) * dead[1] + np.sin(theta) * dead[2]
     for i in range(n):
-        ri = w2 * h2[i] + wd * h1[i] - load[i]
+        ri = w2 * h2[i] + wd * h1[i] - applied[i]
         for j in range(n):
             c = w * C1m[i, j]
             d = w2 * D2m[i, j] + wd * D1m[i, j]
@@ -86,7 +97,7 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
 
 
 def pack(spin_parameters, mass, coriolis, on_rate2, on_acceleration, h_rate2, h_acceleration, load, tensors,
-         inertia=True):
+         inertia=True, dead=None):
     """``(data, header)`` of :func:`evaluate`.
 
     Parameters
@@ -101,17 +112,20 @@ def pack(spin_parameters, mass, coriolis, on_rate2, on_acceleration, h_rate2, h_
         The elastic force; None when the elastic term is off.
     inertia : bool
         Whether the relative inertia ``M eta''`` is on.
+    dead : (3, N) array, optional
+        ``d_P, d_C, d_S`` of the module docstring; None without a dead load.
     """
     n = mass.shape[0]
     pairs = n * (n + 1) // 2
     elastic = tensors is not None
-    parts = [spin_parameters, mass, coriolis, on_rate2, on_acceleration, h_rate2, h_acceleration, load]
+    parts = [spin_parameters, mass, coriolis, on_rate2, on_acceleration, h_rate2, h_acceleration, load,
+             np.zeros((3, n)) if dead is None else dead]
     if elastic:  # the cubic tensor with the multiplicity of its column pairs (ElasticTensors._t)
         parts += [tensors.linear, tensors.quadratic, tensors._t]
     parts = [np.ascontiguousarray(p, dtype=float).ravel() for p in parts]
     offsets = list(np.cumsum([0] + [p.size for p in parts[:-1]]))
-    offsets += [-1] * (11 - len(offsets))
-    header = np.array([n, pairs, int(inertia), int(elastic), *offsets], dtype=np.int64)
+    offsets += [-1] * (12 - len(offsets))
+    header = np.array([n, pairs, int(inertia), int(elastic), int(dead is not None), *offsets], dtype=np.int64)
     return np.concatenate(parts), header
 
 
@@ -199,7 +213,7 @@ def _von_mises(S, out):
 
 
 if available:
-    from ...kinematics.compiled import spin
+    from ...kinematics.compiled import angle, spin
     from ...solvers.kernel import KERNEL
 
     evaluate = njit(KERNEL, cache=True, nogil=True)(_evaluate)

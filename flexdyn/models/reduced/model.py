@@ -36,7 +36,7 @@ import numpy as np
 from ...errors import SceneError
 from ...solvers.equilibrium import deflected_equilibrium
 from ..protocol import VectorSpaceDefaults
-from ...kinematics.motion import AxisSpin
+from ...kinematics.motion import AxisSpin, axis_attitude
 from ...kinematics.rotations import skew
 from ..solid import SolidModel
 from . import kernels
@@ -304,16 +304,19 @@ class ReducedModel(VectorSpaceDefaults):
             return "the reduced model's base translation has no compiled form"
         if "gravity" in self._on and np.any(self.solid.gravity):
             return "the reduced model's gravity has no compiled form"
-        if self.solid.dead_load is not None:
-            return "the reduced model's dead loads have no compiled form"
         axis, zero = np.asarray(self.motion.axis, dtype=float), np.zeros(3)
         coriolis, on_d, on_r0, _ = self.solid.frame_factors(axis, zero, zero)  # the factors of w and w^2
         C1, D2, h2 = self._operator(coriolis), self._operator(on_d), on_r0.ravel() @ self._h9
         _, on_d, on_r0, _ = self.solid.frame_factors(zero, axis, zero)  # those of w'
         D1, h1 = self._operator(on_d), on_r0.ravel() @ self._h9
+        dead = None
+        if self.dead is not None:  # A(theta) = P + cos(theta) C + sin(theta) S from theta = 0, pi, pi/2
+            at = [axis_attitude(axis, theta) for theta in (0.0, np.pi, 0.5 * np.pi)]
+            P, C = 0.5 * (at[0] + at[1]), 0.5 * (at[0] - at[1])
+            dead = np.stack([self.applied_load(X) - self.load for X in (P, C, at[2] - P)])
         data, header = kernels.pack(parameters, self.mass, C1, D2, D1, h2, h1, self.load,
                                     self.elastic if "elastic" in self._on else None,
-                                    "relative_inertia" in self._on)
+                                    "relative_inertia" in self._on, dead)
         return kernels.evaluate, data, header
 
     # -- what runs report -------------------------------------------------------------------
