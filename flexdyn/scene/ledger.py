@@ -201,11 +201,7 @@ KINDS = {
     "solid": Kind("solid", "--model solid", reads=COMMON + _BODY_3D + _FLEXIBLE + ("solid.*",),
                   own=("solid.*",), refusals=PRESCRIBED_SPIN),
     "reduced": Kind("reduced", "--model reduced", reads=COMMON + _BODY_3D + _FLEXIBLE + ("solid.*", "reduced.*"),
-                    own=("reduced.*",), refusals=PRESCRIBED_SPIN + (
-                        Refusal("loads.frame", lambda s: s.loads.frame == "inertial" and bool(
-                            any(s.loads.tip_force) or any(s.loads.line_load) or s.loads.traction),
-                                "the reduced model projects body-fixed (follower) loads only; dead loads "
-                                "(loads.frame = 'inertial') need the solid path (--model solid)"),)),
+                    own=("reduced.*",), refusals=PRESCRIBED_SPIN),
     "rigid": Kind("rigid", "--model rigid", reads=_RIGID_COMMON + _BODY_3D + _MESH + (
         "motion.kind", "motion.base_acceleration", "base.*", "hub.torque", *_LOADS, "rigid.*"),
                   own=("rigid.*",), conditions={"rigid.velocity": ("rigid.pinned", (False,))},
