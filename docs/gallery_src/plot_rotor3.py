@@ -1,0 +1,41 @@
+"""
+A three-blade rotor on a motor-driven hub
+=========================================
+
+``rotor3.toml``, a system of four bodies (:doc:`/guide/systems`): a rigid hub (200 kg, J_zz = 100 kg m^2)
+on a revolute joint about z, driven by a PD motor torque that tracks the spin-up of Eq. (68) to 6 rad/s in
+15 s, with the assembly's 1300 kg m^2 fed forward; three reduced blades (Example 1's beam as a solid on
+its reduced basis, :doc:`/guide/reduced`) clamped to the hub at 0.5 m, 120 degrees apart, each pitched by
+10 degrees about its span. The blades' inertia enters the motor joint's row (Eq. 51), so the torque is the
+whole rotor's. The three blades' tips, each in its own frame, coincide (their cyclic symmetry,
+``tests/test_system_scene.py``). A system runs on the Python loop, and the reduced bases are built first,
+so the page runs the first 1.5 s of the scene's 20 s.
+"""
+
+import tempfile
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+import flexdyn
+from flexdyn.kinematics.motion import SpinUp
+
+scene = flexdyn.load_scene("rotor3.toml", overrides=["time.end=1.5", "output.plot=false"])
+rotor = flexdyn.run(scene, model="system", out=tempfile.mkdtemp(prefix="flexdyn-gallery-"), progress=False)
+print(rotor)
+motor = np.genfromtxt(rotor.out / "rigid.csv", delimiter=",", names=True)
+reference = SpinUp(6.0, 15.0)
+
+fig, (speed, torque, tips) = plt.subplots(3, 1, sharex=True, figsize=(8, 8), constrained_layout=True)
+speed.plot(motor["t"], motor["motorrate"], label="hub speed")
+speed.plot(motor["t"], [reference.rate(t) for t in motor["t"]], "k--", label="the PD law's reference (Eq. 68)")
+speed.set_ylabel("rad/s")
+speed.legend()
+torque.plot(motor["t"], 1e-3 * motor["motortorque"])
+torque.set_ylabel("motor torque (kN m)")
+for k, style in zip((1, 2, 3), ("-", "--", ":")):
+    tips.plot(rotor.t, 1e3 * rotor.probes[f"blade{k}.tip"][:, 1], style, label=f"blade{k}.tip v")
+tips.set_xlabel("t (s)")
+tips.set_ylabel("tip v, own frame (mm)")
+tips.legend()
+fig.suptitle("rotor3.toml, 0-1.5 s")
