@@ -7,8 +7,7 @@ on its isotropic rectangle of ``body.area`` and ``body.inertia`` (4 elements of 
 planar beam of Eq. (67). Early in the spin-up the two agree (1e-4 relative at t = 2 s,
 ``tests/test_beam3d_scene.py``); near the peak the planar beam, whose Green strain keeps the small-rotation
 curvature, lies 0.26 % above. Exudyn's geometrically exact beam gives a peak of 0.57384 m, which beam3d
-matches within 2e-5 m. The 3D beam runs on the Python loop, so the page runs 0-8 s of the scene's 20 s
-(the peak is at 6.76 s).
+matches within 2e-5 m. The page runs 0-8 s of the scene's 20 s (the peak is at 6.76 s).
 """
 
 import matplotlib.pyplot as plt
@@ -26,9 +25,8 @@ for model, run in runs.items():
 top.axhline(-0.57384, color="k", linewidth=0.6, linestyle=":", label="Exudyn's peak, 0.57384 m")
 top.set_ylabel("tip v (m)")
 top.legend()
-beam3d, beam = runs["beam3d"], runs["beam"]
-if len(beam3d.t) == len(beam.t):
-    bottom.plot(beam.t, 1e3 * (beam.probes["tip"][:, 1] - beam3d.probes["tip"][:, 1]))
-    bottom.set_ylabel("planar - beam3d (mm)")
+beam3d, beam = runs["beam3d"], runs["beam"]  # the same output times (the scene's)
+bottom.plot(beam.t, 1e3 * (beam.probes["tip"][:, 1] - beam3d.probes["tip"][:, 1]))
+bottom.set_ylabel("planar - beam3d (mm)")
 bottom.set_xlabel("t (s)")
 fig.suptitle("Example 1, 0-8 s: the geometrically exact 3D beam and the planar beam")
