@@ -41,7 +41,8 @@ class ResultFigures:
 
         paths = []
         for value in list(block_vars["example_globals"].values()):
-            if isinstance(value, Figure) and id(value) not in self.seen:
+            # a pyplot figure has a number: the matplotlib scraper's (else it would show twice)
+            if isinstance(value, Figure) and not hasattr(value, "number") and id(value) not in self.seen:
                 self.seen.add(id(value))
                 path = next(block_vars["image_path_iterator"])
                 value.savefig(path, dpi=100)
