@@ -20,7 +20,7 @@ import flexdyn
 scene = flexdyn.load_scene("flexible_arm.toml", overrides=["time.end=3.0", "output.plot=false"])
 arm = flexdyn.run(scene, model="system", out=tempfile.mkdtemp(prefix="flexdyn-gallery-"), progress=False)
 print(arm)
-joints = np.genfromtxt(arm.out / "rigid.csv", delimiter=",", names=True)
+joints = np.genfromtxt(arm.out / "joints.csv", delimiter=",", names=True)
 
 fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 6), constrained_layout=True)
 top.plot(joints["t"], np.degrees(joints["shoulderangle"]), label="shoulder (ground to upper)")

@@ -23,7 +23,7 @@ from flexdyn.kinematics.motion import SpinUp
 scene = flexdyn.load_scene("rotor3.toml", overrides=["time.end=1.5", "output.plot=false"])
 rotor = flexdyn.run(scene, model="system", out=tempfile.mkdtemp(prefix="flexdyn-gallery-"), progress=False)
 print(rotor)
-motor = np.genfromtxt(rotor.out / "rigid.csv", delimiter=",", names=True)
+motor = np.genfromtxt(rotor.out / "joints.csv", delimiter=",", names=True)
 reference = SpinUp(6.0, 15.0)
 
 fig, (speed, torque, tips) = plt.subplots(3, 1, sharex=True, figsize=(8, 8), constrained_layout=True)
