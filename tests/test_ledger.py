@@ -36,6 +36,7 @@ CASES = {  # kind -> (scene, overrides that keep it small, --model)
     "solid": ("weng1992_ex1.toml", ["solid.elements=2"], "solid"),
     "reduced": ("weng1992_ex1.toml", ["solid.elements=2", "reduced.modes=2"], "reduced"),
     "rigid": ("rigid_box_flip.toml", [], "rigid"),  # without its corner probe, which a change of size moves out
+    "beam3d": ("weng1992_ex1.toml", ["beam3d.elements=2", "beam3d.degree=2"], "beam3d"),
 }
 
 KEYS = [p.key for p in PARAMETERS if "." in p.key and not any(fnmatchcase(p.key, a) for a in ANALYSIS)]
@@ -81,6 +82,8 @@ def companions(kind, key, files):
         "loads.frame": ["loads.tip_force=[0.1, 0.2]"],
     }
     out = [item for start, items in extra.items() if key.startswith(start) for item in items]
+    if key.startswith("section."):  # a [section] takes all ten of its numbers (Example 1's, roughly)
+        out += [f"section.{name}={value}" for name, value in SECTION.items()]
     if kind in ("hub", "free") and key.startswith("motion."):  # the PD law's target: a gain and a spin
         out += ["hub.kp=100.0", "motion.omega=2.0"]
     if key == "hub.torque" and kind != "beam":  # a law that turns the hub
@@ -94,12 +97,15 @@ def selection(kind, key):
             if fnmatchcase(key, pattern)]
 
 
+SECTION = {"ea": 2.8e7, "ga_lag": 9.0e6, "ga_flap": 9.0e6, "gj": 1.0e3, "ei_lag": 14.0, "ei_flap": 14.0, "mass": 1.08,
+           "inertia_lag": 1.0e-5, "inertia_flap": 1.0e-5, "inertia_polar": 2.0e-5}
+
 SPECIAL = {  # key -> the changed value (TOML), where the generic rule below does not give one
     "material.shear": "2.6e10", "material.poisson": "0.3", "terms.drop": "['coriolis']", "solid.fix": "['tip:x']",
     "loads.traction": "{tip = [0.0, 1000.0, 0.0]}", "solid.mesh": f"'{ROOT / 'meshes' / 'ex1_beam_hex.msh'}'",
     "reduced.file": "'missing.reduced.npz'", "motion.table": "spin_b.csv", "base.table": "base_b.csv",
     "hub.torque_table": "torque_b.csv", "base.kind": "'harmonic'", "initial.shape": "'cantilever'",
-    "body.reference_line": "[[0.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 10.0]]",
+    "body.reference_line": "[[0.0, 0.0, 0.0, 0.0], [10.0, 0.0, 0.0, 10.0]]",  # Example 1's line, twisted
 }
 
 

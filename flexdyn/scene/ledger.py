@@ -173,6 +173,18 @@ PRESCRIBED_SPIN = (
 )
 """The 3D paths turn by a prescribed motion only."""
 
+BEAM3D = (
+    Refusal("supports.root", lambda s: s.supports.root != "clamped",
+            lambda s: f"the beam3d path is a cantilever, clamped at the root: got {s.supports.root!r}"),
+    Refusal("supports.tip", lambda s: s.supports.tip != "free",
+            lambda s: f"the beam3d path is a cantilever, free at the tip: got {s.supports.tip!r}"),
+    Refusal("terms.drop", lambda s: "shear" in s.terms.drop,
+            "the beam3d path has shear built in (its sections' GA); it cannot drop it"),
+    Refusal("terms.strain", lambda s: s.terms.strain != "green",
+            "the beam3d path is geometrically exact: terms.strain = 'linear' is the planar beam's"),
+)
+"""What the geometrically exact 3D beam (flexdyn.models.beam3d) cannot represent."""
+
 _LOADS = ("loads.tip_force", "loads.line_load", "loads.frame", "loads.traction", "loads.gravity")
 """The loads of every flexible path (``loads.tip_moment`` needs sections: the beam3d path's)."""
 _FLEXIBLE = ("supports.*", "motion.*", "base.*", "hub.torque", "initial.*", "terms.*") + _LOADS
@@ -212,7 +224,7 @@ KINDS = {
     "beam3d": Kind("beam3d", "--model beam3d", reads=COMMON + _BODY_BEAM + (
         "body.reference_line", *(k for k in _FLEXIBLE if k != "loads.traction"), "loads.tip_moment", "beam3d.*",
         "section.*"),
-                   own=("beam3d.*",), refusals=PRESCRIBED_SPIN),  # [section] is physics: refused elsewhere
+                   own=("beam3d.*",), refusals=PRESCRIBED_SPIN + BEAM3D),  # [section] is physics: refused elsewhere
 }
 """Every model kind: what it reads, what only it reads, what it refuses."""
 _BEAM_VARIANTS = ("hub", "free")  # chosen by [hub] under --model beam

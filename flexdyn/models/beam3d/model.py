@@ -172,20 +172,6 @@ class Beam3DModel(VectorSpaceDefaults):
         missing = [f"body.{name}" for name in ("length", "area", "inertia") if getattr(b, name) is None]
         if missing:
             raise SceneError(f"the beam3d path needs {', '.join(missing)}", source=scene.source, key=missing[0])
-        if scene.supports.root != "clamped" or scene.supports.tip != "free":
-            raise SceneError(f"the beam3d path is a cantilever (supports.root = 'clamped', supports.tip = 'free'), "
-                             f"got root {scene.supports.root!r} and tip {scene.supports.tip!r}", source=scene.source,
-                             key="supports")
-        for name in set(scene.terms.drop) & {"shear"}:
-            raise SceneError("the beam3d path has shear built in (its sections' GA); it cannot drop it",
-                             source=scene.source, key="terms.drop")
-        if scene.loads.traction:
-            raise SceneError("tractions on named boundaries are the solid path's; the beam3d path takes "
-                             "loads.tip_force, loads.line_load and loads.tip_moment", source=scene.source,
-                             key="loads.traction")
-        if scene.terms.strain != "green":
-            raise SceneError("the beam3d path is geometrically exact: terms.strain = 'linear' is the planar "
-                             "beam's", source=scene.source, key="terms.strain")
         if b.reference_line is not None:
             given = b.reference_line
             if isinstance(given, str):
