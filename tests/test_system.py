@@ -250,6 +250,22 @@ def test_rigid_box_flip_on_a_free_joint_is_the_rigid_path():
     assert np.abs(a[:, 1] - b[:, 1]).max() < 1e-10
 
 
+def differenced_tangent(system, t, q, v, a, c, h):
+    """Differences of the residual along each coordinate of the (q, v, a) part ``c`` (a unit triple):
+    Richardson's (fourth order, step h) in q, central (step h) in v and a."""
+    n = system.ndof
+    D = np.zeros((n, n))
+    for i in range(n):
+        e = np.zeros(n)
+        e[i] = h
+
+        def f(s):
+            return system.residual(t, q + s * c[0] * e, v + s * c[1] * e, a + s * c[2] * e)
+
+        D[:, i] = (8 * (f(0.5) - f(-0.5)) - (f(1) - f(-1))) / (6 * h) if c[0] else (f(1) - f(-1)) / (2 * h)
+    return D
+
+
 def test_tangent_against_differences_of_the_residual():
     """A tree with every joint kind on a spinning, accelerating, translating ground under gravity: a hub on a
     spring revolute joint, a beam fixed to it turned by 0.4 rad, a second beam on a revolute joint at the
@@ -275,15 +291,7 @@ def test_tangent_against_differences_of_the_residual():
     t = 1.3
     for c, h, bound in (((1, 0, 0), 1e-4, 5e-5), ((0, 1, 0), 1.0, 2e-8), ((0, 0, 1), 1.0, 2e-8)):
         J = system.evaluate(t, q, v, a, *c)[1]
-        D = np.zeros((n, n))
-        for i in range(n):
-            e = np.zeros(n)
-            e[i] = h
-
-            def f(s):
-                return system.residual(t, q + s * c[0] * e, v + s * c[1] * e, a + s * c[2] * e)
-
-            D[:, i] = (8 * (f(0.5) - f(-0.5)) - (f(1) - f(-1))) / (6 * h) if c[0] else (f(1) - f(-1)) / (2 * h)
+        D = differenced_tangent(system, t, q, v, a, c, h)
         assert np.all(np.abs(J - D).max(axis=0) <= bound * np.abs(D).max(axis=0) + 1e-12)
 
 

@@ -4,7 +4,7 @@ a three-blade rotor against differences of its residual."""
 
 import numpy as np
 import pytest
-from test_system import EX1, TRAPEZOIDAL, point, run
+from test_system import EX1, differenced_tangent, point, run
 
 from flexdyn.kinematics import motion as motions
 from flexdyn.kinematics.motion import FrameState
@@ -79,13 +79,5 @@ def test_rotor_tangent_against_differences(blades):
     for c, h, bound in (((1, 0, 0), 1e-4, 1e-7), ((0, 1, 0), 1.0, 1e-8), ((0, 0, 1), 1.0, 1e-8)):
         r, J = system.evaluate(t, q, v, a, *c)
         noise = 1e-14 * np.abs(r).max() / h
-        D = np.zeros((n, n))
-        for i in range(n):
-            e = np.zeros(n)
-            e[i] = h
-
-            def f(s):
-                return system.residual(t, q + s * c[0] * e, v + s * c[1] * e, a + s * c[2] * e)
-
-            D[:, i] = (8 * (f(0.5) - f(-0.5)) - (f(1) - f(-1))) / (6 * h) if c[0] else (f(1) - f(-1)) / (2 * h)
+        D = differenced_tangent(system, t, q, v, a, c, h)
         assert np.all(np.abs(J - D).max(axis=0) <= bound * np.abs(D).max(axis=0) + noise)

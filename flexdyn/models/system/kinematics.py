@@ -25,6 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ...kinematics.motion import FrameState
+from ...kinematics.rotations import skews
 
 __all__ = ["Pose", "Relative", "compose", "ground_pose", "cross", "skews", "rotations", "axis_rotations"]
 
@@ -62,14 +63,6 @@ def cross(a, b):
     """Row-wise ``a x b`` of (B, 3) arrays (``numpy.cross`` costs tens of microseconds a call)."""
     a0, a1, a2, b0, b1, b2 = a[:, 0], a[:, 1], a[:, 2], b[:, 0], b[:, 1], b[:, 2]
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=1)
-
-
-def skews(x):
-    """Stacked ``x~`` of the rows of ``x`` (B, 3) -> (B, 3, 3)."""
-    out = np.zeros((x.shape[0], 3, 3))
-    out[:, 0, 1], out[:, 0, 2], out[:, 1, 2] = -x[:, 2], x[:, 1], -x[:, 0]
-    out[:, 1, 0], out[:, 2, 0], out[:, 2, 1] = x[:, 2], -x[:, 1], x[:, 0]
-    return out
 
 
 def rotations(psi):
