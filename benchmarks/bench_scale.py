@@ -140,16 +140,16 @@ def five_steps(level, name, end=0.05):
     scene = load(level, [f"time.end={end}", f"time.step={STEP}"])
     model = Counted(build_model(scene, "solid", build_motion(scene)))
     setup = time.perf_counter() - start
-    stats, s = StepStats(), solver(name)
+    stats, s = StepStats(), name if name == "auto" else solver(name)  # auto: integrate's make on the mass matrix
     for _ in integrate(model, Scheme.from_scene(scene.integrator), np.zeros(model.ndof), np.zeros(model.ndof),
                        0.0, scene.time.end, scene.time.step, scene.integrator.tolerance,
                        scene.integrator.max_iterations, stats=stats, linear=s):
         pass
     wall = time.perf_counter() - start
-    return {"level": level, "solver": name, "setup_s": setup, "steps_s": wall - setup, "wall_s": wall,
+    return {"level": level, "solver": name, "dofs": model.ndof, "setup_s": setup, "steps_s": wall - setup, "wall_s": wall,
             "steps": stats.steps, "step_reductions": stats.step_reductions,
             "newton_iterations": stats.newton_iterations, "residuals": model.residuals,
-            "tangents": model.tangents, "peak_gb": peak_gb(), **s.summary()}
+            "tangents": model.tangents, "peak_gb": peak_gb(), **stats.linear_solver}
 
 
 def rss_gb(pid):

@@ -21,17 +21,21 @@ is what a run writes to ``summary.json``.
 
 Back ends (``solver.linear`` in a scene): ``dense`` (LAPACK, with a compiled LU
 below :data:`flexdyn.solvers.linalg.SMALL` unknowns), ``superlu`` (scipy),
-``pardiso`` (MKL PARDISO through the optional pypardiso), ``gmres`` (scipy's
+``pardiso`` (MKL PARDISO through pypardiso, a dependency where MKL has wheels), ``gmres`` (scipy's
 GMRES, for the tangent is not symmetric through the Coriolis block,
 preconditioned with the kept factors of an earlier matrix and refactored when
 the iterations grow past a threshold; ``gmres-symmetric`` with PARDISO's
 factors of the symmetric part, ``gmres-amg`` with pyamg's smoothed aggregation
 on the rigid-body modes, :class:`AMG`, ``gmres-sections`` with a two-level multigrid cycle
 on the coarse space of a solid's section planes, :class:`TwoLevel`), and ``auto``: :func:`choose`, by the
-matrix's kind and size and by purpose (time stepping, :func:`make`, or the
-accurate solves of the modes and equilibria, :func:`factorize`).
+matrix's kind and size, by purpose (time stepping, :func:`make`, or the accurate solves of the
+modes and equilibria, :func:`factorize`) and by what is installed (PARDISO).
 """
 
+import glob
+import importlib.util
+import os
+import sys
 import time
 from abc import ABC, abstractmethod
 from dataclasses import asdict, dataclass
@@ -43,7 +47,7 @@ from scipy.linalg import lapack
 from . import linalg, multigrid
 
 __all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "AMG", "TwoLevel", "GMRES", "BACKENDS",
-           "NotInstalled", "LARGE", "make", "choose", "factorize"]
+           "NotInstalled", "LARGE", "PARDISO_FROM", "pardiso_installed", "make", "choose", "factorize"]
 
 
 class NotInstalled(ImportError):
@@ -195,6 +199,32 @@ class SuperLU(LinearSolver):
         return x
 
 
+def _pypardiso():
+    """pypardiso, imported with ``PYPARDISO_MKL_RT`` pointing at the environment's own MKL runtime when
+    it is where the mkl wheel puts it (``lib/libmkl_rt.so.*``, ``Library/bin/mkl_rt.*.dll``): else
+    pypardiso globs the whole of ``sys.prefix/lib`` for it, at import and at each solver, 2.7 s
+    each in this project's environment (vtk, gmsh, numba).  A variable set by the user stays."""
+    if "PYPARDISO_MKL_RT" not in os.environ:
+        found = sorted(glob.glob(os.path.join(sys.prefix, "lib", "libmkl_rt.so*"))
+                       + glob.glob(os.path.join(sys.prefix, "Library", "bin", "mkl_rt*.dll")), key=len)
+        if found:
+            os.environ["PYPARDISO_MKL_RT"] = found[0]
+    try:
+        import pypardiso
+    except ImportError as exc:
+        raise NotInstalled("the PARDISO back end needs pypardiso, a default dependency on x86_64 Linux and "
+                           "Windows (MKL has no wheels elsewhere): pip install pypardiso") from exc
+    return pypardiso
+
+
+def pardiso_installed():
+    """Whether pypardiso can be imported (found, not imported: the import loads MKL)."""
+    try:
+        return importlib.util.find_spec("pypardiso") is not None
+    except (ImportError, ValueError):
+        return False
+
+
 class Pardiso(LinearSolver):
     """MKL PARDISO (pypardiso): nested-dissection ordering, supernodal LU with static pivoting.
 
@@ -213,11 +243,7 @@ class Pardiso(LinearSolver):
 
     def __init__(self):
         super().__init__()
-        try:
-            import pypardiso
-        except ImportError as exc:
-            raise NotInstalled("the PARDISO back end needs pypardiso: pip install 'flexdyn[pardiso]' "
-                               "(or pip install pypardiso)") from exc
+        pypardiso = _pypardiso()
         self.solver = pypardiso.PyPardisoSolver(mtype=self.MTYPE)
         for key, value in self.IPARM.items():
             self.solver.set_iparm(key, value)
@@ -545,12 +571,15 @@ BACKENDS = {"dense": Dense, "superlu": SuperLU, "superlu-colamd": lambda: SuperL
 
 #: Unknowns from which ``auto`` factors the tangents of time stepping with COLAMD (:func:`make`).
 LARGE = 10_000
+#: Unknowns from which ``auto`` factors them with PARDISO instead, when pypardiso is installed.
+PARDISO_FROM = 100_000
 
 
 def choose(A, stepping=False):
-    """The ``auto`` back end for a matrix like ``A``: :class:`Dense` for an ndarray, else :class:`SuperLU`,
-    with the minimum degree ordering of ``A^T + A`` unless ``stepping`` and ``A`` has :data:`LARGE`
-    unknowns or more, then COLAMD.
+    """The ``auto`` back end for a matrix like ``A``: :class:`Dense` for an ndarray, else :class:`SuperLU`
+    with the minimum degree ordering of ``A^T + A``; for ``stepping``, from :data:`LARGE` unknowns
+    SuperLU with COLAMD, and from :data:`PARDISO_FROM` :class:`Pardiso` where pypardiso is installed
+    (a default dependency on x86_64 Linux and Windows; elsewhere COLAMD stays).
 
     The purpose decides.  The modes, equilibria and reduced bases (:func:`factorize`) factor a
     stiffness of condition number up to 5e11 and shift-invert about zero with it: COLAMD's
@@ -559,14 +588,18 @@ def choose(A, stepping=False):
     Time stepping (:func:`make`, Newton's tangents ``M + cq K + cv C``) iterates to its tolerance
     on whatever factors it has, and COLAMD factors Example 1's refined solid 1.0-2.2 times faster
     than the minimum degree ordering from 23.5k unknowns on (benchmarks/RESULTS.md, the scale
-    ladder and the linear back ends at scale).  PARDISO, when installed, stays an explicit choice
-    (``solver.linear = "pardiso"``): on this machine (2 shared cores) its first factorization
-    (analysis included) takes 0.9 times COLAMD's time at 162k unknowns, 1.4-1.6 times at 23.5k
-    and 78k.
+    ladder and the linear back ends at scale).  PARDISO pays from about 10^5 unknowns: set-up
+    plus two steps of Example 1's refined solid take 0.87 times COLAMD's time at 162k unknowns,
+    1.37 times at 78k and 1.08 times at 23.5k, on this machine's 2 shared cores
+    (benchmarks/bench_default_solver.py); its later factorizations reuse the first one's analysis.
     """
     if not sp.issparse(A):
         return Dense()
-    return SuperLU("COLAMD") if stepping and A.shape[0] >= LARGE else SuperLU()
+    if not stepping or A.shape[0] < LARGE:
+        return SuperLU()
+    if A.shape[0] >= PARDISO_FROM and pardiso_installed():
+        return Pardiso()
+    return SuperLU("COLAMD")
 
 
 def make(spec, A):
