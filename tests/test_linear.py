@@ -126,6 +126,21 @@ def test_auto_takes_pardiso_when_importable_and_superlu_when_not(monkeypatch):
 
 
 @pytest.mark.skipif(not _installed("pypardiso"), reason="pypardiso not installed")
+def test_pardiso_loads_the_environments_mkl_runtime_without_a_search(monkeypatch):
+    """With the mkl wheel's runtime in sys.prefix/lib, pypardiso is pointed at it (its own recursive
+    search of sys.prefix/lib took 2.7 s at import and per solver in this environment)."""
+    import glob
+    import os
+
+    monkeypatch.delenv("PYPARDISO_MKL_RT", raising=False)
+    wheel = glob.glob(os.path.join(sys.prefix, "lib", "libmkl_rt.so*"))
+    if not wheel:
+        pytest.skip("MKL's runtime is not where the mkl wheel puts it (a conda or system MKL)")
+    solver = linear.Pardiso()
+    assert os.environ["PYPARDISO_MKL_RT"] in wheel and solver.solver.libmkl._name == os.environ["PYPARDISO_MKL_RT"]
+
+
+@pytest.mark.skipif(not _installed("pypardiso"), reason="pypardiso not installed")
 def test_pardiso_refactors_a_pattern_it_has_analysed(solid):
     """A second matrix of the same pattern takes PARDISO's numerical phase only (the ordering kept):
     its solve satisfies the new matrix, not the old one's factors."""
