@@ -588,10 +588,12 @@ def choose(A, stepping=False):
     Time stepping (:func:`make`, Newton's tangents ``M + cq K + cv C``) iterates to its tolerance
     on whatever factors it has, and COLAMD factors Example 1's refined solid 1.0-2.2 times faster
     than the minimum degree ordering from 23.5k unknowns on (benchmarks/RESULTS.md, the scale
-    ladder and the linear back ends at scale).  PARDISO pays from about 10^5 unknowns: set-up
-    plus two steps of Example 1's refined solid take 0.87 times COLAMD's time at 162k unknowns,
-    1.37 times at 78k and 1.08 times at 23.5k, on this machine's 2 shared cores
-    (benchmarks/bench_default_solver.py); its later factorizations reuse the first one's analysis.
+    ladder and the linear back ends at scale).  PARDISO pays from about 10^5 unknowns, narrowly:
+    set-up plus two steps of Example 1's refined solid take 0.77-0.88 times COLAMD's time at 162k
+    unknowns in the quietest interleaved pairs on this machine's 2 shared cores (0.99 for the
+    medians under a changing load), but 1.4 times at 78k and 1.1 times at 23.5k
+    (benchmarks/bench_default_solver.py); a longer run gains more, as its later factorizations
+    reuse the first one's analysis (30-45 % of a factorization at 162k, :meth:`Pardiso._numerical`).
     """
     if not sp.issparse(A):
         return Dense()
