@@ -279,7 +279,7 @@ PARAMETERS = (
     Parameter("solver.linear", "str", "auto", "",
               "Linear solver of Newton's tangents and the initial accelerations: auto (dense LAPACK for "
               "dense tangents, else SuperLU: with COLAMD from 10,000 unknowns, the minimum degree ordering "
-              "of A^T + A below; PARDISO from 50,000 unknowns where pypardiso is installed, a default "
+              "of A^T + A below; PARDISO from 100,000 unknowns where pypardiso is installed, a default "
               "dependency on x86_64 Linux and Windows; the modes always take SuperLU with the minimum "
               "degree ordering), dense, superlu "
               "(minimum degree), superlu-colamd (factors the large solids 1.0-2.2x faster, less accurately "

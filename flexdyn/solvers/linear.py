@@ -628,7 +628,7 @@ BACKENDS = {"dense": Dense, "superlu": SuperLU, "superlu-colamd": lambda: SuperL
 #: Unknowns from which ``auto`` factors the tangents of time stepping with COLAMD (:func:`make`).
 LARGE = 10_000
 #: Unknowns from which ``auto`` factors them with PARDISO instead, when pypardiso is installed.
-PARDISO_FROM = 50_000
+PARDISO_FROM = 100_000
 
 
 def choose(A, stepping=False):
@@ -644,12 +644,13 @@ def choose(A, stepping=False):
     Time stepping (:func:`make`, Newton's tangents ``M + cq K + cv C``) iterates to its tolerance
     on whatever factors it has, and COLAMD factors Example 1's refined solid 1.0-2.2 times faster
     than the minimum degree ordering from 23.5k unknowns on (benchmarks/RESULTS.md, the scale
-    ladder and the linear back ends at scale).  PARDISO pays from about 5 x 10^4 unknowns, by
-    about a tenth: set-up plus two steps of Example 1's refined solid, interleaved repeats on this
-    machine's 2 cores while it was quiet (load 2), take 0.91 times COLAMD's time at 162k unknowns,
-    0.93 times at 78k and 1.18 times at 23.5k (benchmarks/bench_default_solver.py; under the
-    other sessions' load single pairs ranged 0.6-1.5).  A longer run gains more: its later
-    factorizations reuse the first one's analysis (:meth:`Pardiso._numerical`).
+    ladder and the linear back ends at scale).  On this machine's 2 shared cores PARDISO only
+    draws level at 162k unknowns: set-up plus two steps of Example 1's refined solid take 0.96
+    times COLAMD's time there (the median of 8 pairs run one after the other, 0.83-1.20), but
+    0.93-1.41 times at 78k (4 of 5 pairs above 1.2) and 1.1-1.2 times at 23.5k
+    (benchmarks/bench_default_solver.py).  Its
+    threads and its later factorizations, which reuse the first one's analysis
+    (:meth:`Pardiso._numerical`), are what it has over SuperLU on larger meshes.
     """
     if not sp.issparse(A):
         return Dense()
