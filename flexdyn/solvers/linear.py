@@ -648,9 +648,9 @@ def choose(A, stepping=False):
     draws level at 162k unknowns: set-up plus two steps of Example 1's refined solid take 0.96
     times COLAMD's time there (the median of 8 pairs run one after the other, 0.83-1.20), but
     0.93-1.41 times at 78k (4 of 5 pairs above 1.2) and 1.1-1.2 times at 23.5k
-    (benchmarks/bench_default_solver.py).  Its
-    threads and its later factorizations, which reuse the first one's analysis
-    (:meth:`Pardiso._numerical`), are what it has over SuperLU on larger meshes.
+    (benchmarks/bench_default_solver.py).  Its threads (more cores than these two) and its later
+    factorizations in a long run, which reuse the first one's analysis (:meth:`Pardiso._numerical`),
+    may give it more on other machines: not measured here.
     """
     if not sp.issparse(A):
         return Dense()
