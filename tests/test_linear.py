@@ -92,37 +92,18 @@ def test_gmres_refreshes_its_preconditioner_when_the_iterations_grow(solid):
 
 
 def test_auto_choice(monkeypatch):
-    """Dense LAPACK for dense tangents; SuperLU with the minimum degree ordering for the accurate solves
-    (modes, equilibria: ``factorize``) at any size, installed PARDISO or not, and for time stepping
-    (``make``) below ``LARGE`` unknowns; COLAMD for time stepping from there, and PARDISO from
-    ``PARDISO_FROM`` when pypardiso is importable (else COLAMD still: no error)."""
+    """Dense LAPACK for dense tangents; SuperLU for sparse ones, installed PARDISO or not: the minimum
+    degree ordering for the accurate solves (modes, equilibria: ``factorize``) at any size and for
+    time stepping (``make``) below ``LARGE`` unknowns, COLAMD for time stepping from there."""
     assert isinstance(linear.make("auto", np.eye(3)), linear.Dense)
     for installed in (True, False):
         if not installed:
-            monkeypatch.setitem(sys.modules, "pypardiso", None)  # what an import finds on aarch64
-        assert linear.pardiso_installed() is (installed and _installed("pypardiso"))
-        for n in (10, linear.LARGE, linear.PARDISO_FROM):
+            monkeypatch.setitem(sys.modules, "pypardiso", None)
+        for n, stepping in ((10, "MMD_AT_PLUS_A"), (linear.LARGE, "COLAMD")):
             A = sp.identity(n, format="csr")
             chosen = linear.make("auto", A)
-            if n >= linear.PARDISO_FROM and linear.pardiso_installed():
-                assert isinstance(chosen, linear.Pardiso)
-            else:
-                assert isinstance(chosen, linear.SuperLU)
-                assert chosen.ordering == ("COLAMD" if n >= linear.LARGE else "MMD_AT_PLUS_A")
-            assert type(linear.factorize(A)) is linear.SuperLU and linear.factorize(A).ordering == "MMD_AT_PLUS_A"
-
-
-def test_auto_takes_pardiso_when_importable_and_superlu_when_not(monkeypatch):
-    """The rule on the import alone: a stand-in pypardiso module found, PARDISO; none, SuperLU."""
-    A = sp.identity(linear.PARDISO_FROM, format="csr")
-    monkeypatch.setattr(linear, "pardiso_installed", lambda: True)
-    monkeypatch.setattr(linear.Pardiso, "__init__", lambda self: linear.LinearSolver.__init__(self))
-    assert isinstance(linear.make("auto", A), linear.Pardiso)
-    monkeypatch.undo()
-    monkeypatch.setitem(sys.modules, "pypardiso", None)
-    chosen = linear.make("auto", A)
-    assert isinstance(chosen, linear.SuperLU) and chosen.ordering == "COLAMD"
-    assert chosen.factorize(A).solve(np.ones(A.shape[0]))[0] == 1.0
+            assert isinstance(chosen, linear.SuperLU) and chosen.ordering == stepping
+            assert linear.factorize(A).ordering == "MMD_AT_PLUS_A"
 
 
 @pytest.mark.skipif(not _installed("pypardiso"), reason="pypardiso not installed")

@@ -279,11 +279,9 @@ PARAMETERS = (
     Parameter("solver.linear", "str", "auto", "",
               "Linear solver of Newton's tangents and the initial accelerations: auto (dense LAPACK for "
               "dense tangents, else SuperLU: with COLAMD from 10,000 unknowns, the minimum degree ordering "
-              "of A^T + A below; PARDISO from 100,000 unknowns where pypardiso is installed, a default "
-              "dependency on x86_64 Linux and Windows; the modes always take SuperLU with the minimum "
-              "degree ordering), dense, superlu "
+              "of A^T + A below; the modes always take the minimum degree ordering), dense, superlu "
               "(minimum degree), superlu-colamd (factors the large solids 1.0-2.2x faster, less accurately "
-              "on ill-conditioned stiffnesses), pardiso (MKL PARDISO: pip install pypardiso where it is not a dependency), gmres "
+              "on ill-conditioned stiffnesses), pardiso (pip install 'flexdyn[pardiso]'; a tie with auto at 162k unknowns here), gmres "
               "(preconditioned with the kept factors of an earlier tangent, refreshed when its iterations "
               "grow; Newton then takes a fresh tangent each iteration), gmres-symmetric (the same, "
               "preconditioned with PARDISO's Cholesky factors of the tangent's symmetric part), gmres-amg "

@@ -21,19 +21,18 @@ is what a run writes to ``summary.json``.
 
 Back ends (``solver.linear`` in a scene): ``dense`` (LAPACK, with a compiled LU
 below :data:`flexdyn.solvers.linalg.SMALL` unknowns), ``superlu`` (scipy),
-``pardiso`` (MKL PARDISO through pypardiso, a dependency where MKL has wheels), ``gmres`` (scipy's
+``pardiso`` (MKL PARDISO through the optional pypardiso), ``gmres`` (scipy's
 GMRES, for the tangent is not symmetric through the Coriolis block,
 preconditioned with the kept factors of an earlier matrix and refactored when
 the iterations grow past a threshold; ``gmres-symmetric`` with PARDISO's
 factors of the symmetric part, ``gmres-amg`` with pyamg's smoothed aggregation
 on the rigid-body modes, :class:`AMG`, ``gmres-sections`` with a two-level multigrid cycle
 on the coarse space of a solid's section planes, :class:`TwoLevel`), and ``auto``: :func:`choose`, by the
-matrix's kind and size, by purpose (time stepping, :func:`make`, or the accurate solves of the
-modes and equilibria, :func:`factorize`) and by what is installed (PARDISO).
+matrix's kind and size and by purpose (time stepping, :func:`make`, or the accurate solves of the
+modes and equilibria, :func:`factorize`).
 """
 
 import glob
-import importlib.util
 import os
 import sys
 import time
@@ -48,7 +47,7 @@ from ..errors import SolverError
 from . import linalg, multigrid
 
 __all__ = ["LinearSolver", "Statistics", "Dense", "SuperLU", "Pardiso", "SymmetricPart", "AMG", "TwoLevel", "GMRES",
-           "BACKENDS", "NotInstalled", "WillNotFit", "available_memory", "LARGE", "PARDISO_FROM", "pardiso_installed",
+           "BACKENDS", "NotInstalled", "WillNotFit", "available_memory", "LARGE",
            "make", "choose", "factorize"]
 
 
@@ -237,17 +236,9 @@ def _pypardiso():
     try:
         import pypardiso
     except ImportError as exc:
-        raise NotInstalled("the PARDISO back end needs pypardiso, a default dependency on x86_64 Linux and "
-                           "Windows (MKL has no wheels elsewhere): pip install pypardiso") from exc
+        raise NotInstalled("the PARDISO back end needs pypardiso: pip install 'flexdyn[pardiso]' "
+                           "(or pip install pypardiso)") from exc
     return pypardiso
-
-
-def pardiso_installed():
-    """Whether pypardiso can be imported (found, not imported: the import loads MKL)."""
-    try:
-        return importlib.util.find_spec("pypardiso") is not None
-    except (ImportError, ValueError):
-        return False
 
 
 class Pardiso(LinearSolver):
@@ -627,15 +618,12 @@ BACKENDS = {"dense": Dense, "superlu": SuperLU, "superlu-colamd": lambda: SuperL
 
 #: Unknowns from which ``auto`` factors the tangents of time stepping with COLAMD (:func:`make`).
 LARGE = 10_000
-#: Unknowns from which ``auto`` factors them with PARDISO instead, when pypardiso is installed.
-PARDISO_FROM = 100_000
 
 
 def choose(A, stepping=False):
     """The ``auto`` back end for a matrix like ``A``: :class:`Dense` for an ndarray, else :class:`SuperLU`
     with the minimum degree ordering of ``A^T + A``; for ``stepping``, from :data:`LARGE` unknowns
-    SuperLU with COLAMD, and from :data:`PARDISO_FROM` :class:`Pardiso` where pypardiso is installed
-    (a default dependency on x86_64 Linux and Windows; elsewhere COLAMD stays).
+    SuperLU with COLAMD.  PARDISO stays an explicit choice (``solver.linear = "pardiso"``).
 
     The purpose decides.  The modes, equilibria and reduced bases (:func:`factorize`) factor a
     stiffness of condition number up to 5e11 and shift-invert about zero with it: COLAMD's
@@ -650,14 +638,13 @@ def choose(A, stepping=False):
     0.93-1.41 times at 78k (4 of 5 pairs above 1.2) and 1.1-1.2 times at 23.5k
     (benchmarks/bench_default_solver.py).  Its threads (more cores than these two) and its later
     factorizations in a long run, which reuse the first one's analysis (:meth:`Pardiso._numerical`),
-    may give it more on other machines: not measured here.
+    may give it more on other machines: not measured here.  A tie does not pay for MKL's download on
+    every install, nor for a factorization that PARDISO's analysis may refuse for memory (`WillNotFit`).
     """
     if not sp.issparse(A):
         return Dense()
     if not stepping or A.shape[0] < LARGE:
         return SuperLU()
-    if A.shape[0] >= PARDISO_FROM and pardiso_installed():
-        return Pardiso()
     return SuperLU("COLAMD")
 
 
