@@ -13,7 +13,14 @@ import math
 
 import numpy as np
 
-__all__ = ["skew", "skews", "rotation", "tangent_operator"]
+__all__ = ["cross", "skew", "skews", "rotation", "tangent_operator"]
+
+
+def cross(a, b):
+    """``a x b`` over the last axis, of two 3-vectors or of stacks (..., 3) (``numpy.cross`` costs tens of
+    microseconds a call and copies strided inputs first)."""
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
 
 
 def skew(x):

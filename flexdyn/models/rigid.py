@@ -46,7 +46,7 @@ exp(T(psi) dpsi)``) enters the derivatives with respect to ``psi``.
 
 import numpy as np
 
-from ..kinematics.rotations import rotation, skew, tangent_operator
+from ..kinematics.rotations import cross, rotation, skew, tangent_operator
 from .protocol import VectorSpaceDefaults
 
 __all__ = ["RigidBody"]
@@ -354,8 +354,8 @@ class RigidPart:
 
         m, I, c = self.mass, self.inertia, self.center
         w, wd, e = frame.omega, frame.omega_dot, frame.base_acceleration
-        F = m * (e + _cross(wd, c) + _cross(w, _cross(w, c)))
-        M = I @ wd + _cross(w, I @ w) + m * _cross(c, e) - self.torque
+        F = m * (e + cross(wd, c) + cross(w, cross(w, c)))
+        M = I @ wd + cross(w, I @ w) + m * cross(c, e) - self.torque
         W = np.concatenate([F, M])
         if not tangent:
             return FrameRows(np.zeros(0), None, W, None, None, None)
@@ -414,8 +414,3 @@ class RigidPart:
         both in body components."""
         return float(0.5 * self.mass * velocity @ velocity + self.mass * velocity @ np.cross(omega, self.center)
                      + 0.5 * omega @ self.inertia @ omega)
-
-
-def _cross(a, b):
-    """``a x b`` of two 3-vectors, without ``numpy.cross``'s overhead (a system evaluates many)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])

@@ -40,6 +40,7 @@ import time
 import numpy as np
 
 from ..errors import SolverError
+from ..kinematics.rotations import cross
 from .newton import PricedTangent
 
 __all__ = ["NodalFrames", "CorotatedTangent", "polar_rotations"]
@@ -56,8 +57,8 @@ def polar_rotations(F, tolerance=1e-14, iterations=50):
     """
     X = np.array(F, dtype=float)
     for _ in range(iterations):
-        cofactor = np.stack([_cross(X[..., 1, :], X[..., 2, :]), _cross(X[..., 2, :], X[..., 0, :]),
-                             _cross(X[..., 0, :], X[..., 1, :])], axis=-2)
+        cofactor = np.stack([cross(X[..., 1, :], X[..., 2, :]), cross(X[..., 2, :], X[..., 0, :]),
+                             cross(X[..., 0, :], X[..., 1, :])], axis=-2)
         det = np.einsum("...j,...j->...", X[..., 0, :], cofactor[..., 0, :])
         new = 0.5 * (X + cofactor / det[..., None, None])
         change = np.abs(new - X).max() if X.size else 0.0
@@ -66,12 +67,6 @@ def polar_rotations(F, tolerance=1e-14, iterations=50):
             return X
     raise SolverError(f"the polar decomposition of the nodes' deformation did not converge in {iterations} "
                       "iterations (a degenerate or non-finite deformation)")
-
-
-def _cross(a, b):
-    """``a x b`` over the last axis (numpy's ``cross`` copies strided inputs first)."""
-    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
 
 
 class NodalFrames:

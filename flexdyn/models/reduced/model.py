@@ -37,7 +37,7 @@ from ...errors import SceneError
 from ...solvers.equilibrium import deflected_equilibrium
 from ..protocol import VectorSpaceDefaults
 from ...kinematics.motion import AxisSpin, axis_attitude
-from ...kinematics.rotations import skew
+from ...kinematics.rotations import cross, skew
 from ..solid import SolidModel
 from . import kernels
 from .basis import FrameAxes, build_basis
@@ -51,12 +51,6 @@ __all__ = ["ReducedModel", "operators", "ORTHONORMAL"]
 ORTHONORMAL = 1e-10
 #: The gradient bound ``s`` below which :meth:`ReducedModel.smallest_jacobian` returns ``(1 - s)^3``.
 PROVEN = 0.5
-
-
-def _cross(a, b):
-    """Row-wise ``a x b`` of (B, 3) arrays (``numpy.cross`` is slow on many small ones)."""
-    a0, a1, a2, b0, b1, b2 = a[:, 0], a[:, 1], a[:, 2], b[:, 0], b[:, 1], b[:, 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=1)
 
 
 def operators(solid, Phi):
@@ -238,8 +232,8 @@ class ReducedModel(VectorSpaceDefaults):
         C = np.swapaxes(E(v), 1, 2) + Q(q, v)
         D = np.swapaxes(E(a), 1, 2) + Q(q, a)
         Iwd, Iw = turn(inertia, wd), turn(inertia, w)
-        F = m * e + _cross(wd, first) + _cross(w, _cross(w, first)) + 2.0 * _cross(w, v @ b.T) + a @ b.T
-        M = (_cross(first, e) + Iwd + _cross(w, Iw) + 2.0 * (w * np.einsum("bii->b", C)[:, None]
+        F = m * e + cross(wd, first) + cross(w, cross(w, first)) + 2.0 * cross(w, v @ b.T) + a @ b.T
+        M = (cross(first, e) + Iwd + cross(w, Iw) + 2.0 * (w * np.einsum("bii->b", C)[:, None]
                                                               - np.einsum("bij,bi->bj", C, w))
              + np.stack([D[:, 1, 2] - D[:, 2, 1], D[:, 2, 0] - D[:, 0, 2], D[:, 0, 1] - D[:, 1, 0]], axis=1)
              - M0 - q @ M1.T)

@@ -25,9 +25,9 @@ from typing import NamedTuple
 import numpy as np
 
 from ...kinematics.motion import FrameState
-from ...kinematics.rotations import skews
+from ...kinematics.rotations import cross, skews
 
-__all__ = ["Pose", "Relative", "compose", "ground_pose", "cross", "skews", "rotations", "axis_rotations"]
+__all__ = ["Pose", "Relative", "compose", "ground_pose", "rotations", "axis_rotations"]
 
 
 class Pose(NamedTuple):
@@ -57,12 +57,6 @@ class Relative(NamedTuple):
     wd: np.ndarray
     Dp: object = None  # (B, 3, k) or (3, k) or None: no speed
     Dw: object = None
-
-
-def cross(a, b):
-    """Row-wise ``a x b`` of (B, 3) arrays (``numpy.cross`` costs tens of microseconds a call)."""
-    a0, a1, a2, b0, b1, b2 = a[:, 0], a[:, 1], a[:, 2], b[:, 0], b[:, 1], b[:, 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=1)
 
 
 def rotations(psi):
