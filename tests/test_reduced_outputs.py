@@ -16,7 +16,8 @@ import pytest
 
 import flexdyn
 from flexdyn.kinematics.scene_motion import build_motion
-from flexdyn.models.reduced.outputs import node_groups
+from flexdyn.models.reduced.outputs import PeakStress, node_groups
+from flexdyn.models.solid.elasticity import pk2_stress, von_mises
 from flexdyn.models.registry import build_model
 
 EX1 = str(Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex1.toml")
@@ -29,9 +30,9 @@ def reduced(**overrides):
 
 
 @functools.lru_cache(maxsize=None)
-def spin_up_states():
+def spin_up_states(**overrides):
     """The states of Example 1's spin-up 0-8 s (the peak stress is at 7.59 s), every step."""
-    scene, model = reduced()
+    scene, model = reduced(**overrides)
     states = []
     flexdyn.run(scene.replace("time.end=8.0"), model="reduced", progress=False,
                 monitor=lambda system, state: states.append(state.q.copy()))
@@ -96,6 +97,54 @@ def test_largest_peak_stress_of_a_block_is_the_brute_force_one():
     assert model.largest_peak_stress(Q, values[k] * (1 + 1e-9)) is None
     below = model.largest_peak_stress(Q[:k], 0.0)  # the states before the peak: their own largest
     assert below[0] == int(np.argmax(values[:k]))
+
+
+def screened(model):
+    """The model's :class:`PeakStress` as on a large mesh: the recovery not kept dense."""
+    stress = model._stress
+    return PeakStress(model.solid, stress.gradients.reshape(*stress.shape, 3, 3, -1), dense=False)
+
+
+def test_recovery_rows_are_the_recovery():
+    """A row of ``P`` dotted with a quadrature-point field is that field's recovered value at the node."""
+    _, model = reduced()
+    solid = model.solid
+    field = np.random.default_rng(4).standard_normal((*model._stress.shape, 2))
+    nodes = [0, 7, solid.nodes - 1]
+    np.testing.assert_allclose(solid.recovery_rows(nodes) @ field.reshape(-1, 2), solid.recovered(field)[nodes],
+                               rtol=0, atol=1e-12 * np.abs(field).max())
+
+
+@pytest.mark.parametrize("overrides", [{}, {"terms.strain": "linear"}])
+def test_screened_peak_stress_is_the_brute_force_one(overrides):
+    """On a mesh whose recovery is not kept dense: the first state with the largest peak stress of blocks of
+    the spin-up's states (every third, the first half, all but the largest, reversed), its value
+    and position, as the solid finds them state by state; None above the largest; one random state at a
+    time; the watched estimate is the PK2 stress of the recovered Green strain, as the solid recovers it."""
+    scene, model = reduced(**overrides)
+    stress = screened(model)
+    Q = spin_up_states(**overrides)[::3]
+    peaks = [model.solid.peak_stress(model.expand(q)) for q in Q]
+    values = np.array([p[0] for p in peaks])
+    top = int(np.argmax(values))
+    for rows in (np.arange(len(Q)), np.arange(len(Q) // 2), np.delete(np.arange(len(Q)), top), np.arange(len(Q))[::-1]):
+        k = int(np.argmax(values[rows]))
+        found = stress.largest(Q[rows], 0.0)
+        assert found[0] == k and found[1] == pytest.approx(values[rows][k], rel=1e-12)
+        np.testing.assert_array_equal(found[2], peaks[rows[k]][1])
+        assert stress.largest(Q[rows], values[rows][k] * (1 + 1e-9)) is None
+    for q in random_states(model, 6, 2)[:-1]:  # as test_peak_stress_is_the_solids
+        value, position = model.solid.peak_stress(model.expand(q))
+        assert stress.largest(q[None], -np.inf)[1] == pytest.approx(value, rel=1e-11)
+    watch, solid = stress._watch, model.solid
+    q = Q[len(Q) // 3]
+    H = solid._elastic.displacement_gradient(solid.field(model.expand(q)))
+    S = pk2_stress(solid.kernel.strain(H), *solid.lame)
+    nodes = [w for w in watch.where if w < solid.nodes]
+    brute = von_mises(solid.recovered(S.reshape(*S.shape[:2], 9))[nodes].reshape(-1, 3, 3)).max()
+    if watch.where[-1] >= solid.nodes:  # a watched point
+        brute = max(brute, von_mises(S.reshape(-1, 3, 3)[watch.where[-1] - solid.nodes]))
+    assert watch.estimates(q[None])[0] == pytest.approx(brute, rel=1e-6)
 
 
 def test_stress_bounds_hold():

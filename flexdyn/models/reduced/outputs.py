@@ -50,6 +50,26 @@ SAMPLED = 1 / 16
 BATCH = 8
 #: The 6 components ``xx, yy, zz, yz, xz, xy`` of a symmetric 3 x 3 tensor in its row-major 9.
 SYMMETRIC = [0, 4, 8, 5, 2, 1]
+#: Nodes of the largest recovered values at the first state :class:`PeakStress` recovers on a large mesh that it
+#: watches (:class:`_Watch`), with the quadrature point of the largest value.
+WATCHED = 8
+#: Share of a watched row's absolute sum left out of its exact values (:meth:`_Watch.values`) and of its
+#: estimate (:meth:`_Watch.estimates`).
+TAIL, ESTIMATE_TAIL = 1e-15, 1e-7
+#: Relative slack on the largest ratio of a watched exact value to its estimate seen in a block
+#: (:meth:`PeakStress._screened`): the estimates of the states not yet evaluated may be this much further off;
+#: the ratios seen must lie within it of one another.
+SLACK = 1e-3
+#: States whose watched values are evaluated at once (:meth:`PeakStress._screened`).
+SCREENED = 32
+#: Relative round-off between a watched value and the full recovery's at the same node (the rows' tails,
+#: :data:`TAIL` of their absolute sums of about 15, times stresses of the peak's order).
+AGREE = 1e-9
+#: States of a block :meth:`PeakStress._screened` recovers in full whatever their estimates, evenly spaced: a peak
+#: off the watched nodes there widens the watch.
+CHECKS = 2
+#: Watches :meth:`PeakStress._screened` widens (a peak found off the watched nodes) before it recovers every state.
+RESTARTS = 4
 #: Relative margin on the bounds of :class:`LargestDisplacement` and :class:`PeakStress`: a group or a state is
 #: skipped only when its bound is below the largest value found by more than the round-off of the two.
 MARGIN = 1e-9
@@ -131,6 +151,9 @@ class PeakStress:
         and its positions.
     gradients : (nel, nqp, 3, 3, N) array
         The displacement gradients of the basis vectors at the solid's quadrature points.
+    dense : bool, optional
+        Whether to form the recovery ``P`` as a dense matrix; default: when it has at most :data:`DENSE`
+        entries.
 
     Notes
     -----
@@ -140,15 +163,17 @@ class PeakStress:
     recovered, else the solid's sparse solve for each state.
     """
 
-    def __init__(self, solid, gradients):
+    def __init__(self, solid, gradients, dense=None):
         self.solid = solid
         self.shape = gradients.shape[:2]
         self.points = int(self.shape[0]) * int(self.shape[1])
         self.gradients = np.ascontiguousarray(gradients.reshape(-1, gradients.shape[-1]))  # (points x 9, N)
         self.chunk = max(1, CHUNK // self.gradients.shape[0])
         self.positions = np.concatenate([solid.X, solid._qp_positions.reshape(-1, 3)])  # nodes, then points
-        self.recovery = None
-        if int(solid.nodes) * self.points <= DENSE:  # P, column block by column block of the identity
+        self.recovery = self._watch = None
+        # max over the points of |H_j|_F, basis vector by basis vector: |H| <= sum_j norms_j |eta_j|
+        self._gradient_norms = np.sqrt((gradients.reshape(-1, 9, gradients.shape[-1]) ** 2).sum(axis=1)).max(axis=0)
+        if int(solid.nodes) * self.points <= DENSE if dense is None else dense:  # P, block by block of the identity
             self.recovery = np.ascontiguousarray(np.hstack([  # RECOVERY columns a solve: 2-3x faster than 9
                 solid.recovered(_unit_columns(self.points, cols).reshape(*self.shape, -1))
                 for cols in np.array_split(np.arange(self.points), -(-self.points // RECOVERY))]))
@@ -157,14 +182,7 @@ class PeakStress:
     def _qp_stresses(self, Q):
         """Cauchy stresses (m, points, 6) and their von Mises values (m, points) of the rows of ``Q``."""
         m = len(Q)
-        H = np.ascontiguousarray(np.asarray(Q, dtype=float) @ self.gradients.T).reshape(m * self.points, 9)
-        solid = self.solid
-        if kernels.stresses is None:
-            H = H.reshape(-1, 3, 3)
-            sigma = solid.cauchy_stress(H, pk2_stress(solid.kernel.strain(H), *solid.lame))
-            return sigma.reshape(-1, 9)[:, SYMMETRIC].reshape(m, self.points, 6), von_mises(sigma).reshape(m, self.points)
-        sigma, vm = np.empty((len(H), 6)), np.empty(len(H))
-        kernels.stresses(H, *solid.lame, solid.strain == "linear", sigma, vm)
+        sigma, vm = _stresses(self.solid, np.asarray(Q, dtype=float) @ self.gradients.T)
         return sigma.reshape(m, self.points, 6), vm.reshape(m, self.points)
 
     def _nodal(self, sigma):
@@ -184,8 +202,15 @@ class PeakStress:
         when the recovered nodal value is at least the quadrature points' (as the solid chooses).
 
         With the dense recovery only the rows whose bound (:meth:`_bounds`) reaches the largest value
-        found are recovered, in the order of their bounds."""
+        found are recovered, in the order of their bounds; without it (a large mesh) and for more than
+        :data:`BATCH` rows, :meth:`_screened`."""
         Q = np.asarray(Q, dtype=float)
+        if self.recovery is None and len(Q) > BATCH:
+            return self._screened(Q, above)
+        return self._recovered(Q, above)
+
+    def _recovered(self, Q, above):
+        """:meth:`largest` recovering every state, with the dense recovery's bounds when it is kept."""
         best = [above, None, None]  # value, row, index into self.positions
         for i in range(0, len(Q), self.chunk):
             sigma, at_qp = self._qp_stresses(Q[i:i + self.chunk])
@@ -208,6 +233,86 @@ class PeakStress:
         if best[1] is None:
             return None
         return best[1], best[0], self.positions[best[2]].copy()
+
+    def _peak(self, q):
+        """``(value, where, hot)`` of one state: its peak stress and where (an index into ``positions``: the
+        nodes' largest recovered value when it is at least the quadrature points', as
+        :meth:`SolidModel.peak_stress`), and the :data:`WATCHED` nodes of the largest values and the point of
+        the largest (indices into ``positions``)."""
+        sigma, at_qp = self._qp_stresses(q[None])
+        at_nodes, at_qp = self._nodal(sigma)[0], at_qp[0]
+        node, point = int(at_nodes.argmax()), int(at_qp.argmax())
+        hot = [*np.argsort(-at_nodes, kind="stable")[:WATCHED], self.solid.nodes + point]
+        if at_nodes[node] >= at_qp[point]:
+            return float(at_nodes[node]), node, hot
+        return float(at_qp[point]), self.solid.nodes + point, hot
+
+    def _screened(self, Q, above):
+        """:meth:`largest` on a large mesh, recovering a few states: three tiers.
+
+        1. Every state: the largest estimate over the watched nodes and point (:class:`_Watch`), the PK2
+           stress of their recovered Green strain, a quadratic in ``eta``; it differs from the Cauchy value
+           by the strain's order (6e-4 on Example 1), nearly the same ratio from state to state (2e-5 apart
+           over its 200 largest states).
+        2. In the order of the estimates, the watched Cauchy values exactly (the recovery's rows at those
+           nodes), until the next estimate times the largest ratio of value to estimate seen, with
+           :data:`SLACK`, is below the largest value found, if the ratios seen are within :data:`SLACK` of
+           one another (else every state's).
+        3. In the order of the watched values, the states recovered in full (every node and point) while
+           their watched value reaches the largest full value found, with :data:`CHECKS` states evenly
+           spaced; a state recovered whose peak is off the watched nodes and point adds its :data:`WATCHED`
+           largest nodes and its largest point to the watch, and the block starts again.
+
+        The state and value returned are the full recovery's, as :meth:`SolidModel.peak_stress` finds
+        them.  What the tiers skip, they skip on the two assumptions stated: the block's peaks lie at the
+        watched nodes (those of the largest values at the first state recovered, widened by every peak
+        found elsewhere), and the ratio of value to estimate varies by less than :data:`SLACK` beyond what
+        was seen.  After :data:`RESTARTS` widenings every state is recovered."""
+        m = len(Q)
+        if self._watch is None:  # the state with the largest bound of |H| shows where to watch
+            self._watch = _Watch(self, self._peak(Q[int(np.argmax(np.abs(Q) @ self._gradient_norms))])[2])
+        checks = sorted({int(k) for k in (np.arange(CHECKS) + 0.5) * m / CHECKS})
+        recovered = {}  # state: _peak's (value, where, hot)
+
+        def recover(k):
+            if k not in recovered:
+                recovered[k] = self._peak(Q[k])
+            return recovered[k]
+
+        for _ in range(RESTARTS):
+            watch = self._watch
+            missed = [recover(k)[2] for k in checks if recover(k)[1] not in watch.where]
+            if missed:  # a sampled state's peak off the watch: watch its largest values too
+                self._watch = _Watch(self, [*watch.where, *np.concatenate(missed)])
+                continue
+            estimates = watch.estimates(Q)
+            order = np.argsort(-estimates, kind="stable")
+            watched = np.full(m, -np.inf)
+            floor = max(above, max(r[0] for r in recovered.values()))
+            low = high = None  # the smallest and largest ratio of value to estimate seen
+            for j in range(0, m, SCREENED):
+                rows = order[j:j + SCREENED]
+                if high is not None and high <= low * (1.0 + SLACK) and estimates[rows[0]] * high * (
+                        1.0 + SLACK) < max(watched.max(), floor):
+                    break
+                watched[rows] = watch.values(Q[rows])
+                known = estimates[rows] > 0.0
+                if known.any():
+                    ratios = watched[rows][known] / estimates[rows][known]
+                    low = min(ratios.min(), low or np.inf)
+                    high = max(ratios.max(), high or 0.0)
+            widened = False
+            for k in np.argsort(-watched, kind="stable"):
+                if watched[k] == -np.inf or watched[k] < max(r[0] for r in recovered.values()) * (1.0 - AGREE):
+                    break
+                if recover(int(k))[1] not in watch.where:
+                    self._watch, widened = _Watch(self, [*watch.where, *recovered[int(k)][2]]), True
+                    break
+            if not widened:
+                k = min(recovered, key=lambda k: (-recovered[k][0], k))  # the largest, the first state of equals
+                value, where, _ = recovered[k]
+                return (k, value, self.positions[where].copy()) if value > above else None
+        return self._recovered(Q, above)  # every state
 
     def _bounds(self, sigma):
         """Upper bounds (m,) of the largest recovered nodal von Mises value of each of the stress fields
@@ -232,6 +337,90 @@ class PeakStress:
     def __call__(self, q):
         """``(value, position)`` of one state, :meth:`SolidModel.peak_stress`'s result."""
         return self.largest(np.asarray(q, dtype=float)[None], -np.inf)[1:]
+
+
+def _stresses(solid, H):
+    """Cauchy stresses (n, 6) and their von Mises values (n,) of displacement gradients ``H`` (..., 9)."""
+    H = np.ascontiguousarray(H).reshape(-1, 9)
+    if kernels.stresses is None:
+        H = H.reshape(-1, 3, 3)
+        sigma = solid.cauchy_stress(H, pk2_stress(solid.kernel.strain(H), *solid.lame))
+        return sigma.reshape(-1, 9)[:, SYMMETRIC], von_mises(sigma)
+    sigma, vm = np.empty((len(H), 6)), np.empty(len(H))
+    kernels.stresses(H, *solid.lame, solid.strain == "linear", sigma, vm)
+    return sigma, vm
+
+
+def _support(row, tail):
+    """The indices of the largest ``|row|`` whose left-out rest sums to at most ``tail`` of ``sum |row|``."""
+    order = np.argsort(-np.abs(row), kind="stable")
+    rest = np.cumsum(np.abs(row[order])[::-1])[::-1]  # rest[k]: the sum from the k-th largest on
+    keep = int(np.searchsorted(-rest, -tail * rest[0], side="right")) if rest[0] > 0 else 1
+    return np.sort(order[:max(keep, 1)])
+
+
+class _Watch:
+    """The recovered stresses at a few nodes and quadrature points of a large mesh (:meth:`PeakStress._screened`).
+
+    A watched node ``i`` is the row ``P[i]`` of the recovery (:meth:`SolidModel.recovery_rows`), a watched
+    point the unit row at that point; its value at a state is ``vm(P[i] sigma)``, the recovered Cauchy
+    stress's von Mises value, exactly (:meth:`values`, the row's smallest entries summing to :data:`TAIL`
+    of its absolute sum left out), and its estimate (:meth:`estimates`) the PK2 stress of the recovered
+    Green strain ``P[i] E``: with ``H_p = G_p eta`` at point ``p``,
+
+        P[i] E = sym(L eta) + 1/2 eta . Qd eta,   L = sum_p P[i, p] G_p,   Qd_bc = sum_p P[i, p] G_p,a b^T G_p,a c,
+
+    and ``vm(S) = 2 mu vm(E)`` for ``S = lam tr(E) 1 + 2 mu E`` (Eq. 9's material).
+
+    Parameters
+    ----------
+    stress : PeakStress
+    where : list of int
+        Indices into ``stress.positions``: nodes, then ``nnodes + point``.
+    """
+
+    def __init__(self, stress, where):
+        solid, n = stress.solid, stress.gradients.shape[1]
+        self.where, self.solid, self.lame = [int(w) for w in where], solid, solid.lame
+        nodes = sorted({w for w in self.where if w < solid.nodes})
+        points = sorted({w for w in self.where if w >= solid.nodes})
+        self.where = nodes + points
+        rows = np.zeros((len(self.where), stress.points))
+        rows[:len(nodes)] = solid.recovery_rows(nodes) if nodes else 0.0
+        for r, w in enumerate(points, start=len(nodes)):
+            rows[r, w - solid.nodes] = 1.0
+        G = stress.gradients.reshape(stress.points, 9, n)
+        self.support = np.unique(np.concatenate([_support(row, TAIL) for row in rows]))
+        self.rows = np.ascontiguousarray(rows[:, self.support])
+        self.gradients = np.ascontiguousarray(G[self.support].reshape(-1, n))
+        self.linear_part, self.quadratic_part = np.empty((len(rows), 9, n)), np.zeros((len(rows), 9, n, n))
+        for r, row in enumerate(rows):
+            kept = _support(row, ESTIMATE_TAIL)
+            Gs, w = G[kept].reshape(-1, 3, 3, n), row[kept]
+            self.linear_part[r] = np.einsum("p,pcj->cj", w, G[kept])
+            X = Gs.reshape(-1, 3 * n)  # rows (p, a), columns (b, j)
+            Y = (X * np.repeat(w, 3)[:, None]).T @ X  # (b j, c k)
+            self.quadratic_part[r] = Y.reshape(3, n, 3, n).transpose(0, 2, 1, 3).reshape(9, n, n)
+        if solid.strain == "linear":
+            self.quadratic_part[:] = 0.0
+
+    def estimates(self, Q):
+        """The largest estimate over the watched rows (Pa) of each state (row of ``Q``), shape (m,)."""
+        m, r, n = len(Q), len(self.where), Q.shape[1]
+        H = np.einsum("rcj,mj->mrc", self.linear_part, Q).reshape(m, r, 3, 3)
+        quadratic = np.einsum("mrck,mk->mrc", (Q @ self.quadratic_part.reshape(-1, n).T).reshape(m, r, 9, n), Q)
+        E = 0.5 * (H + np.swapaxes(H, -1, -2)) + 0.5 * quadratic.reshape(m, r, 3, 3)
+        return 2.0 * self.lame[1] * _von_mises(E.reshape(m, r, 9)[..., SYMMETRIC]).max(axis=1)
+
+    def values(self, Q):
+        """The largest watched value (Pa) of each state (row of ``Q``), shape (m,): ``vm(P[i] sigma)``."""
+        chunk = max(1, CHUNK // self.gradients.shape[0])
+        out = np.empty(len(Q))
+        for i in range(0, len(Q), chunk):
+            q = Q[i:i + chunk]
+            sigma = _stresses(self.solid, q @ self.gradients.T)[0].reshape(len(q), -1, 6)
+            out[i:i + chunk] = _von_mises(np.einsum("rs,msk->mrk", self.rows, sigma)).max(axis=1)
+        return out
 
 
 def _von_mises(s):

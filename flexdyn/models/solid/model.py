@@ -780,6 +780,20 @@ class SolidModel(DisplacementCoordinates):
         """Nodal values (nnodes, k) of a quadrature-point field (nel, nqp, k): the L2 projection
         ``M X = int N^T f dV`` with the consistent scalar mass ``M = int N_a N_b dV``
         (factorized once)."""
+        lu, moments = self._recovery()
+        return lu.solve(moments @ values.reshape(-1, values.shape[-1]))
+
+    def recovery_rows(self, nodes):
+        """The rows ``nodes`` of the L2 projection ``P = M^-1 B`` of :meth:`recovered` (len(nodes), nel x nqp):
+        the recovered value at node ``i`` of a quadrature-point field ``f`` is ``P[i] . f``; ``P[i] =
+        (M^-1 e_i)^T B``, ``M`` being symmetric (one solve a node)."""
+        lu, moments = self._recovery()
+        unit = np.zeros((self.nodes, len(nodes)))
+        unit[np.asarray(nodes, dtype=int), np.arange(len(nodes))] = 1.0
+        return np.ascontiguousarray((moments.T @ lu.solve(unit)).T)
+
+    def _recovery(self):
+        """``(factors of M, B)`` of :meth:`recovered`, made at the first call."""
         if not hasattr(self, "_projection"):
             from scipy.sparse.linalg import splu
 
@@ -789,8 +803,7 @@ class SolidModel(DisplacementCoordinates):
             cols = np.broadcast_to(np.arange(nel * nqp).reshape(nel, nqp, 1), weighted.shape).ravel()
             moments = sp.csr_matrix((weighted.ravel(), (rows, cols)), shape=(self.nodes, nel * nqp))
             self._projection = splu((self.scalar_mass / self.density).tocsc()), moments
-        lu, moments = self._projection
-        return lu.solve(moments @ values.reshape(-1, values.shape[-1]))
+        return self._projection
 
     @property
     def _qp_positions(self):
