@@ -30,6 +30,7 @@ round-off), not on a sample of nodes or steps:
 import numpy as np
 
 from . import kernels
+from ...solvers.linalg import serial_blas
 from ..solid.elasticity import pk2_stress, von_mises
 
 __all__ = ["LargestDisplacement", "PeakStress", "node_groups"]
@@ -65,9 +66,9 @@ SCREENED = 32
 #: Relative round-off between a watched value and the full recovery's at the same node (the rows' tails,
 #: :data:`TAIL` of their absolute sums of about 15, times stresses of the peak's order).
 AGREE = 1e-9
-#: States of a block :meth:`PeakStress._screened` recovers in full whatever their estimates, evenly spaced: a peak
-#: off the watched nodes there widens the watch.
-CHECKS = 2
+#: States of a block :meth:`PeakStress._screened` recovers in full whatever their estimates, evenly spaced (the
+#: middle one): a peak off the watched nodes there widens the watch.
+CHECKS = 1
 #: Watches :meth:`PeakStress._screened` widens (a peak found off the watched nodes) before it recovers every state.
 RESTARTS = 4
 #: Relative margin on the bounds of :class:`LargestDisplacement` and :class:`PeakStress`: a group or a state is
@@ -206,7 +207,8 @@ class PeakStress:
         :data:`BATCH` rows, :meth:`_screened`."""
         Q = np.asarray(Q, dtype=float)
         if self.recovery is None and len(Q) > BATCH:
-            return self._screened(Q, above)
+            with serial_blas():  # products of a few million operations: BLAS's threads only wait
+                return self._screened(Q, above)
         return self._recovered(Q, above)
 
     def _recovered(self, Q, above):
@@ -351,12 +353,12 @@ def _stresses(solid, H):
     return sigma, vm
 
 
-def _support(row, tail):
-    """The indices of the largest ``|row|`` whose left-out rest sums to at most ``tail`` of ``sum |row|``."""
+def _supports(row, *tails):
+    """For each of ``tails``, the indices (sorted) of the largest ``|row|`` whose left-out rest sums to at most
+    that share of ``sum |row|``."""
     order = np.argsort(-np.abs(row), kind="stable")
     rest = np.cumsum(np.abs(row[order])[::-1])[::-1]  # rest[k]: the sum from the k-th largest on
-    keep = int(np.searchsorted(-rest, -tail * rest[0], side="right")) if rest[0] > 0 else 1
-    return np.sort(order[:max(keep, 1)])
+    return [np.sort(order[:max(1, int(np.searchsorted(-rest, -tail * rest[0], side="right")))]) for tail in tails]
 
 
 class _Watch:
@@ -390,12 +392,12 @@ class _Watch:
         for r, w in enumerate(points, start=len(nodes)):
             rows[r, w - solid.nodes] = 1.0
         G = stress.gradients.reshape(stress.points, 9, n)
-        self.support = np.unique(np.concatenate([_support(row, TAIL) for row in rows]))
+        supports = [_supports(row, TAIL, ESTIMATE_TAIL) for row in rows]
+        self.support = np.unique(np.concatenate([exact for exact, _ in supports]))
         self.rows = np.ascontiguousarray(rows[:, self.support])
         self.gradients = np.ascontiguousarray(G[self.support].reshape(-1, n))
         self.linear_part, self.quadratic_part = np.empty((len(rows), 9, n)), np.zeros((len(rows), 9, n, n))
-        for r, row in enumerate(rows):
-            kept = _support(row, ESTIMATE_TAIL)
+        for r, (row, (_, kept)) in enumerate(zip(rows, supports)):
             Gs, w = G[kept].reshape(-1, 3, 3, n), row[kept]
             self.linear_part[r] = np.einsum("p,pcj->cj", w, G[kept])
             X = Gs.reshape(-1, 3 * n)  # rows (p, a), columns (b, j)
