@@ -271,10 +271,12 @@ class PeakStress:
         found elsewhere), and the ratio of value to estimate varies by less than :data:`SLACK` beyond what
         was seen.  After :data:`RESTARTS` widenings every state is recovered."""
         m = len(Q)
-        if self._watch is None:  # the state with the largest bound of |H| shows where to watch
-            self._watch = _Watch(self, self._peak(Q[int(np.argmax(np.abs(Q) @ self._gradient_norms))])[2])
         checks = sorted({int(k) for k in (np.arange(CHECKS) + 0.5) * m / CHECKS})
         recovered = {}  # state: _peak's (value, where, hot)
+        if self._watch is None:  # the state with the largest bound of |H| shows where to watch
+            anchor = int(np.argmax(np.abs(Q) @ self._gradient_norms))
+            recovered[anchor] = self._peak(Q[anchor])
+            self._watch = _Watch(self, recovered[anchor][2])
 
         def recover(k):
             if k not in recovered:
