@@ -40,9 +40,6 @@ CHUNK = 1 << 22
 #: Entries of the nodal recovery operator ``P`` (nnodes x quadrature points) that :class:`PeakStress`
 #: keeps as a dense matrix (8 bytes each).
 DENSE = 1 << 22
-#: Unit columns of the quadrature points recovered a solve when :class:`PeakStress` forms ``P`` (one solve
-#: of up to 2048 columns takes a third to half the time of nine columns a solve on Example 1's meshes).
-RECOVERY = 2048
 #: Stress fields of a block recovered exactly to bound the others (:meth:`PeakStress._bounds`).
 SAMPLES = 16
 #: At most this share of a block's fields are sampled (:meth:`PeakStress._bounds`).
@@ -135,13 +132,6 @@ class LargestDisplacement:
         return out
 
 
-def _unit_columns(n, columns):
-    """The columns ``columns`` of the n x n identity."""
-    out = np.zeros((n, len(columns)))
-    out[columns, np.arange(len(columns))] = 1.0
-    return out
-
-
 class PeakStress:
     """:meth:`flexdyn.models.solid.SolidModel.peak_stress` of the expanded field for many states at once.
 
@@ -174,10 +164,8 @@ class PeakStress:
         self.recovery = self._watch = None
         # max over the points of |H_j|_F, basis vector by basis vector: |H| <= sum_j norms_j |eta_j|
         self._gradient_norms = np.sqrt((gradients.reshape(-1, 9, gradients.shape[-1]) ** 2).sum(axis=1)).max(axis=0)
-        if int(solid.nodes) * self.points <= DENSE if dense is None else dense:  # P, block by block of the identity
-            self.recovery = np.ascontiguousarray(np.hstack([  # RECOVERY columns a solve: 2-3x faster than 9
-                solid.recovered(_unit_columns(self.points, cols).reshape(*self.shape, -1))
-                for cols in np.array_split(np.arange(self.points), -(-self.points // RECOVERY))]))
+        if int(solid.nodes) * self.points <= DENSE if dense is None else dense:  # P: every node's row
+            self.recovery = solid.recovery_rows(np.arange(solid.nodes))
             self.norm = np.abs(self.recovery).sum(axis=1).max() * (1.0 + MARGIN)  # ||P||_inf
 
     def _qp_stresses(self, Q):
@@ -206,10 +194,10 @@ class PeakStress:
         found are recovered, in the order of their bounds; without it (a large mesh) and for more than
         :data:`BATCH` rows, :meth:`_screened`."""
         Q = np.asarray(Q, dtype=float)
-        if self.recovery is None and len(Q) > BATCH:
-            with serial_blas():  # products of a few million operations: BLAS's threads only wait
+        with serial_blas():  # products of a few million operations: BLAS's threads only wait
+            if self.recovery is None and len(Q) > BATCH:
                 return self._screened(Q, above)
-        return self._recovered(Q, above)
+            return self._recovered(Q, above)
 
     def _recovered(self, Q, above):
         """:meth:`largest` recovering every state, with the dense recovery's bounds when it is kept."""
