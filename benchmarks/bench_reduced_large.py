@@ -1,6 +1,6 @@
 """The reduced solid on meshes of 10^5 unknowns and more (issue 14: offline <= 5 min, 0-20 s <= 5 s).
 
-    python benchmarks/bench_reduced_large.py [--levels 160x6x6] [--modes 4] [--file F.npz] [--no-stress]
+    python benchmarks/bench_reduced_large.py [--levels 160x6x6] [--modes 4] [--file F.npz] [--no-stress] [--verify]
 
 Each level is Example 1's beam refined (Hex2, the scene's sliding clamp): ``N x A x A`` is N elements along and
 A x A across the section.  For each level, in a fresh subprocess (so that its peak memory is its
@@ -22,14 +22,19 @@ level) a file that exists is reused (no build: the stages are not printed) and a
 Then Example 1 (0-20 s) runs on the saved file (``reduced.file``; the run's set-up rebuilds the solid
 to check the fingerprint) twice: as the user gets it (the history, the largest nodal displacement of
 the full field and the solid's peak stress, quadrature points and L2-recovered nodes, at every
-output step), and without the peak stress (``ReducedModel.stress_measure`` set to None; ``--no-stress``
-runs only this one).  For each: the loop's wall time (summary wall_s - setup_s) and the run's CPU
+output step; on these meshes :meth:`flexdyn.models.reduced.outputs.PeakStress._screened`: the states
+recovered in full and the states whose watched nodes were evaluated are counted), and without the peak
+stress (``ReducedModel.stress_measure`` set to None; ``--no-stress`` runs only this one).  For each: the loop's wall time (summary wall_s - setup_s) and the run's CPU
 time.  Per state, timed apart (the best of three) on the run's states (the compiled loop's, 0-20 s): the
 quadrature-point stresses of one state (``PeakStress._qp_stresses``), the nodal recovery of one state
 (``PeakStress._nodal``, one sparse solve), the largest displacement of all the run's states per state
 (``max_displacement_history``), and the same two outputs by the full solid on the expanded field
 (``SolidModel.peak_stress``, the node-by-node largest ``|u|``), what the run cost per step before; one
 state is the one farthest from rest.
+
+With ``--verify`` the peak stress of the run's states is checked against the solid's own
+``SolidModel.peak_stress`` on the expanded field, state by state, on the 81 states around the one found
+and every 50th state (about a second a state at 162k).
 
 Outside references: the first bending frequency of the reduced model at rest against
 Euler-Bernoulli, ``1.8751^2 sqrt(EI / (rho A L^4))`` (shear and the 3D section make it slightly
@@ -118,11 +123,11 @@ def best(f, number=1):
     return min(timeit.repeat(f, number=number, repeat=3)) / number
 
 
-def one(level, modes, file=None, stress=True):
+def one(level, modes, file=None, stress=True, verify=False):
     """Build (or reuse ``file``), save and run one level; returns the row as a dict."""
     import flexdyn
     from flexdyn.kinematics.scene_motion import build_motion
-    from flexdyn.models.reduced import model as reduced_model
+    from flexdyn.models.reduced import model as reduced_model, outputs
     from flexdyn.models.registry import build_model
     from flexdyn.solvers import newton
     from flexdyn.solvers.blocks import integrate_blocks
@@ -142,6 +147,12 @@ def one(level, modes, file=None, stress=True):
                                                            run_scene.time.end, run_scene.time.step,
                                                            weights=newton.weights(model.coordinate_scales))])
     eta = states[np.argmax(np.abs(states).sum(axis=1))][None]  # the state farthest from rest
+    if verify:  # the screened peak against the solid's, state by state, around it and every 50th state
+        k, value, _ = model.largest_peak_stress(states, 0.0)
+        checked = sorted(set(range(max(0, k - 40), min(len(states), k + 41))) | set(range(0, len(states), 50)))
+        brute = np.array([model.solid.peak_stress(model.expand(states[j]))[0] for j in checked])
+        row["verified"] = {"states": len(checked), "first largest": int(checked[int(np.argmax(brute))]), "found": k,
+                           "relative difference": float(value / brute.max() - 1.0)}
     sigma = model._stress._qp_stresses(eta)[0]
     block = states
     row.update(qp_s=best(lambda: model._stress._qp_stresses(eta)), recovery_s=best(lambda: model._stress._nodal(sigma)),
@@ -149,7 +160,12 @@ def one(level, modes, file=None, stress=True):
                solid_stress_s=best(lambda: model.solid.peak_stress(model.expand(eta[0]))),
                solid_largest_s=best(lambda: np.linalg.norm(model.solid.field(model.expand(eta[0])), axis=1).max(), 5))
     del model
-    runs = {}
+    runs, counts = {}, {}
+    for name, method in (("recovered", outputs.PeakStress._peak), ("watched", outputs._Watch.values)):
+        def counted(self, q, method=method, name=name):
+            counts[name] = counts.get(name, 0) + (1 if q.ndim == 1 else len(q))
+            return method(self, q)
+        setattr(outputs.PeakStress if name == "recovered" else outputs._Watch, method.__name__, counted)
     for with_stress in (True, False) if stress else (False,):
         if not with_stress:
             reduced_model.ReducedModel.stress_measure = None  # no peak stress in the run
@@ -173,7 +189,8 @@ def one(level, modes, file=None, stress=True):
                 "run_setup_s": summary["setup_s"], "loops": {str(k): v for k, v in loops.items()},
                 "status": summary["status"], "steps": len(result.t) - 1,
                 "max_von_mises": stressed.get("max_von_mises"), "at": stressed.get("max_von_mises_at"),
-                "peak": float(v[i]), "t_peak": float(result.t[i]), "f1": frequency, "f1_euler": euler})
+                "peak": float(v[i]), "t_peak": float(result.t[i]), "f1": frequency, "f1_euler": euler,
+                "counts": counts})
     return row
 
 
@@ -183,10 +200,11 @@ def main():
     parser.add_argument("--modes", type=int, default=4)
     parser.add_argument("--file", help="one level: reuse this saved model, or build and keep it here")
     parser.add_argument("--no-stress", action="store_true", help="only the run without the peak stress")
+    parser.add_argument("--verify", action="store_true", help="check the peak stress against the solid's")
     parser.add_argument("--one", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.one:
-        print(json.dumps(one(args.one, args.modes, args.file, not args.no_stress)))
+        print(json.dumps(one(args.one, args.modes, args.file, not args.no_stress, args.verify)))
         return
     assert not args.file or len(args.levels) == 1, "--file is for one level"
     print(f"# {SCENE} refined (Hex2, sliding clamp), reduced.modes = {args.modes}, derivatives static; "
@@ -195,6 +213,7 @@ def main():
     for level in args.levels:
         command = [sys.executable, __file__, "--one", level, "--modes", str(args.modes)]
         command += (["--file", args.file] if args.file else []) + (["--no-stress"] if args.no_stress else [])
+        command += ["--verify"] if args.verify else []
         done = subprocess.run(command, capture_output=True, text=True, check=True)
         rows.append(json.loads(done.stdout.strip().splitlines()[-1]))
         print(f"# {level} done, load average {os.getloadavg()[0]:.1f}", flush=True)
@@ -220,6 +239,11 @@ def main():
               f"| {1e3 * r['solid_stress_s']:.0f}, {1e3 * r['solid_largest_s']:.2f} | {at} | {r['rss_gb']:.2f} "
               f"| {r['peak']:.5f} | {r['peak'] / BEAM_PEAK - 1:+.2%} "
               f"| {r['f1']:.5f} | {r['f1'] / r['f1_euler'] - 1:+.3%} | {r['status']} |")
+    for r in rows:
+        print(f"# {r['level']}: the peak stress recovered {r['counts'].get('recovered', 0)} states in full and "
+              f"evaluated {r['counts'].get('watched', 0)} at the watched nodes")
+        if "verified" in r:
+            print(f"# {r['level']}: against the solid's peak_stress state by state: {r['verified']}")
     print(f"# load average at the end {os.getloadavg()[0]:.1f}")
 
 

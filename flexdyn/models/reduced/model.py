@@ -25,7 +25,8 @@ projection of the SVK force (:mod:`flexdyn.models.reduced.tensors`).  The
 outputs are those of the full solid on the expanded field ``Phi eta``: probes,
 the largest displacement, the inverted-element test, the peak stress and the VTK
 fields with strains and stresses; the largest displacement and the peak stress
-of many states at once, exactly (:mod:`flexdyn.models.reduced.outputs`).  About a fixed axis with a compiled rate law the model
+of many states at once (:mod:`flexdyn.models.reduced.outputs`: exactly, and on a large
+mesh the peak stress exactly for the few states recovered, chosen on stated assumptions).  About a fixed axis with a compiled rate law the model
 steps on the compiled time loop (:mod:`flexdyn.models.reduced.kernels`).
 """
 

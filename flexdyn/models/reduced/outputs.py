@@ -4,8 +4,10 @@ A reduced run reports two quantities of the expanded field ``u = Phi eta`` at
 every step: the largest nodal displacement and the solid's peak stress.  Both
 are maxima over the whole mesh; evaluated node by node at every step they cost
 more than the reduced steps themselves.  Here they are computed for many
-states at once and exactly (the same maximum as the full field's, to
-round-off), not on a sample of nodes or steps:
+states at once, the largest displacement exactly (the same maximum as the full
+field's, to round-off), not on a sample of nodes or steps, and the peak stress
+exactly on a small mesh and, on a large one, exactly for the states it
+recovers, which it chooses on stated assumptions:
 
 - :class:`LargestDisplacement` bounds groups of nearby nodes.  With ``X_i`` the
   3 x N block of node ``i`` in the basis and ``r`` the representative node of
@@ -21,10 +23,17 @@ round-off), not on a sample of nodes or steps:
   product ``G eta`` of precomputed gradients of the basis (``G`` (9 points, N)),
   the Cauchy stresses and their von Mises values a compiled loop over the points
   (:func:`flexdyn.models.reduced.kernels.stresses`, the solid's formulas), and the
-  L2 nodal recovery ``P sigma`` is linear: with ``P`` kept dense (small meshes)
-  a bound from a few recovered states (:meth:`PeakStress._bounds`) leaves out the
-  states that cannot hold the block's largest value, else every state is recovered
-  by the solid's sparse solve.
+  L2 nodal recovery ``P sigma`` is linear.  With ``P`` kept dense (small meshes) a
+  bound from a few recovered states (:meth:`PeakStress._bounds`) leaves out the
+  states that cannot hold the block's largest value, exactly.  On a large mesh
+  (:meth:`PeakStress._screened`) a few nodes are watched: there the recovered Green
+  strain is a quadratic in ``eta`` whose PK2 stress estimates every state's value
+  at once, the Cauchy values of the watched rows of ``P`` are evaluated for the
+  states the estimates cannot leave out, and only the states that can hold the
+  largest are recovered in full (one sparse solve each); this rests on two stated
+  assumptions (the peaks lie at the watched nodes, which each full recovery checks
+  and widens, and the estimates' error varies little from state to state), not on
+  a bound.
 """
 
 import numpy as np
