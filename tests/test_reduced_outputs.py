@@ -208,5 +208,5 @@ def test_without_numba_the_same_outputs(monkeypatch):
     for name in ("largest_in_groups", "stresses", "von_mises"):
         monkeypatch.setattr(kernels, name, None)
     np.testing.assert_allclose(model.max_displacement_history(Q), largest, rtol=1e-13)
-    slow = model.largest_peak_stress(Q, 0.0)
-    assert slow[0] == peak[0] and slow[1] == pytest.approx(peak[1], rel=1e-12)
+    for slow in (model.largest_peak_stress(Q, 0.0), screened(model).largest(Q, 0.0)):
+        assert slow[0] == peak[0] and slow[1] == pytest.approx(peak[1], rel=1e-12)
