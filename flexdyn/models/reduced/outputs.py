@@ -369,7 +369,8 @@ class _Watch:
     of its absolute sum left out), and its estimate (:meth:`estimates`) the PK2 stress of the recovered
     Green strain ``P[i] E``: with ``H_p = G_p eta`` at point ``p``,
 
-        P[i] E = sym(L eta) + 1/2 eta . Qd eta,   L = sum_p P[i, p] G_p,   Qd_bc = sum_p P[i, p] G_p,a b^T G_p,a c,
+        P[i] E = sym(L eta) + 1/2 eta . Qd eta,   L = sum_p P[i, p] G_p,
+        (Qd_bc)_jk = sum_p P[i, p] sum_a G_p,abj G_p,ack,
 
     and ``vm(S) = 2 mu vm(E)`` for ``S = lam tr(E) 1 + 2 mu E`` (Eq. 9's material).
 
@@ -382,9 +383,9 @@ class _Watch:
 
     def __init__(self, stress, where):
         solid, n = stress.solid, stress.gradients.shape[1]
-        self.where, self.solid, self.lame = [int(w) for w in where], solid, solid.lame
-        nodes = sorted({w for w in self.where if w < solid.nodes})
-        points = sorted({w for w in self.where if w >= solid.nodes})
+        self.solid, self.lame = solid, solid.lame
+        nodes = sorted({int(w) for w in where if w < solid.nodes})
+        points = sorted({int(w) for w in where if w >= solid.nodes})
         self.where = nodes + points
         rows = np.zeros((len(self.where), stress.points))
         rows[:len(nodes)] = solid.recovery_rows(nodes) if nodes else 0.0
