@@ -30,10 +30,10 @@ def test_chunked_assembly_matches_scikit_fem(monkeypatch, elements_per_chunk, vo
     in chunks of one element against the single-chunk model (it has no scikit-fem oracle of its own)."""
     monkeypatch.setattr(assembly, "CHUNK_ENTRIES", elements_per_chunk * 81 ** 2)
     model = body(volumetric)
-    assert len(model._chunks) == -(-8 // elements_per_chunk)
     U = np.random.default_rng(3).normal(size=(model.nodes, 3)) * 0.02
     z = np.zeros(U.size)
     r, K = model.evaluate(0.0, U.ravel(), z, z, 1.0, 0.0, 0.0)
+    assert len(model._chunks) == -(-8 // elements_per_chunk)  # the pattern is made at the first tangent
     if volumetric == "full":
         vb, perm = vector_basis(model, "hex2")
         lam, mu = model.lame
@@ -131,6 +131,7 @@ def test_mass_blocks_are_the_kronecker_product(monkeypatch, compiled):
     if not compiled:
         monkeypatch.setattr(assembly, "_compiled_blocks", None)
     model = supported_box("hex2")
+    model._pattern()  # made at the first tangent
     free = model._free
     rng = np.random.default_rng(6)
     for block in [rng.normal(size=(3, 3))] + [np.eye(3)[:, [i]] @ np.eye(3)[[k]] for i in range(3) for k in range(3)]:

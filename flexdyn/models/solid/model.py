@@ -229,7 +229,7 @@ class SolidModel(DisplacementCoordinates):
 
         self._free = self._free_dofs(fixed)
         self.ndof = self._free.size
-        self._pattern()
+        self._nnz = None  # the tangent's pattern, made at the first tangent (:meth:`_pattern`)
         self._frame_operators = None  # (mean shape-function gradients, node-element incidence) of nodal_frames
         self.probe_names = list((probes or {}).keys())
         self._probe = self._probe_matrix(probes or {})
@@ -336,7 +336,8 @@ class SolidModel(DisplacementCoordinates):
                          key="supports")
 
     def _pattern(self):
-        """Fixed CSR pattern of the free coordinates (from the node graph: :func:`assembly.pattern`) and
+        """Fixed CSR pattern of the free coordinates (from the node graph: :func:`assembly.pattern`), made at the
+        first tangent (:meth:`evaluate_factors`; a reduced model read from its file never forms one), and
         the int32 scatter maps into it: of the element tangents, built a chunk of elements at a time, and
         of the nine 3x3 blocks of each scalar mass entry (:mod:`flexdyn.models.solid.assembly`)."""
         free_index = np.full(3 * self.nodes, -1)
@@ -549,6 +550,8 @@ class SolidModel(DisplacementCoordinates):
         U, V, Acc = self._full(q), self._full(v), self._full(a)
         coriolis, on_d, on_r0, base = factors
         r = np.zeros((self.nodes, 3))
+        if self._nnz is None:  # a reduced model's solid never forms it
+            self._pattern()
         data = np.zeros(self._nnz) if tangent else None
         if "elastic" in self._on:
             n = self._element_size
