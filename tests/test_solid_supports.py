@@ -94,15 +94,142 @@ def test_sliding_clamp_tip_deflection_along_x_and_along_y():
     assert tip_deflection(TURN, 0.3) == pytest.approx(tip_deflection(np.eye(3), 0.3), rel=2e-8)
 
 
+def test_sliding_clamp_tip_deflection_in_any_orientation():
+    """The oblique strip (its face's normal and principal axes along no body axis) with the sliding
+    root: the support in the face's own frame (flexdyn.models.solid.supports) gives the tip deflection
+    of the strip along x to the direct solve's round-off (measured 1.2e-9 at nu = 0, 7.7e-9 at
+    nu = 0.3, where the face contracts; the exact turn TURN above measured 4.6e-9), so 0.16 % below
+    P L^3 / (3 EI) as there."""
+    exact = L**3 / (3 * EI)
+    oblique = tip_deflection(OBLIQUE)
+    assert abs(oblique / exact - 1) < 2e-3
+    assert oblique == pytest.approx(tip_deflection(np.eye(3)), rel=1e-8)
+    assert tip_deflection(OBLIQUE, 0.3) == pytest.approx(tip_deflection(np.eye(3), 0.3), rel=2e-8)
+
+
+def test_oblique_sliding_bar_in_tension_is_exact():
+    """A bar with a sliding root pulled by a uniform axial traction sigma is in the uniform stress state
+    (the face contracts freely): u = sigma / E (x along the axis) - nu sigma / E (lateral offsets from
+    the face's centre line), which the elements hold exactly.  On the oblique strip at nu = 0.3:
+    the tip's stretch sigma L / E = P L / (E A) to 1e-9 and the whole field to 5e-9 of it (measured
+    1e-13 and 5.9e-10, the direct solve's round-off), and u . n = 0 on the root face to round-off
+    (measured 1e-17 of the stretch: a fixed direction is no coordinate, T's columns are normal to n)."""
+    sigma, nu = 1.0e6, 0.3
+    m = model(OBLIQUE, "sliding", poisson=nu, tractions={"tip": OBLIQUE @ np.array([sigma, 0.0, 0.0])})
+    z = np.zeros(m.ndof)
+    r, K = m.evaluate(0.0, z, z, z, 1.0, 0.0, 0.0)
+    U = m.field(sla.spsolve(K.tocsc(), -r))
+    local = m.X @ OBLIQUE  # the strip's own coordinates: x along it, y, z across from the centre line
+    exact = (sigma / E) * local * np.array([1.0, -nu, -nu]) @ OBLIQUE.T
+    stretch = sigma * L / E
+    tip = m.basis.get_dofs(m.mesh.boundaries["tip"]).flatten()
+    assert float((U[tip] @ OBLIQUE[:, 0]).mean()) == pytest.approx(stretch, rel=1e-9)
+    assert np.abs(U - exact).max() < 5e-9 * stretch
+    root = m.basis.get_dofs(m.mesh.boundaries["root"]).flatten()
+    assert np.abs(U[root] @ OBLIQUE[:, 0]).max() <= 1e-15 * stretch
+
+
+CANTILEVER = 1.8751040687**2 * np.sqrt(EI / (RHO * DEPTH * WIDTH * L**4))  #: rad/s, Euler-Bernoulli
+
+
+def test_sliding_clamp_frequencies_in_any_orientation():
+    """The first three frequencies of the sliding-root strip are the same along x and oblique to the
+    eigensolver's round-off (measured 1.4e-9), the first 1.8751^2 sqrt(EI / rho A L^4) = 103.36 rad/s
+    to 2e-3 (measured 103.48, 0.12 % above: 10 hex2 elements against Euler-Bernoulli)."""
+    along_x, oblique = frequencies(model(support="sliding")), frequencies(model(OBLIQUE, "sliding"))
+    assert np.allclose(oblique, along_x, rtol=1e-8, atol=0.0)
+    assert abs(along_x[0] / CANTILEVER - 1) < 2e-3
+
+
+def triangular_prism(R=np.eye(3), elements=4, side=0.05):
+    """A bar of length L along x whose section is an equilateral triangle (side ``side``, centroid on
+    the axis), three hexahedra across (corner, edge midpoints, centroid), turned by ``R``."""
+    corners = side / np.sqrt(3) * np.array([[np.cos(a), np.sin(a)] for a in np.pi / 2 + 2 * np.pi / 3 * np.arange(3)])
+    mids = 0.5 * (corners + np.roll(corners, -1, axis=0))  # mids[i]: between corners i and i + 1
+    section = np.vstack([corners, mids, [[0.0, 0.0]]])  # 0-2 corners, 3-5 midpoints, 6 centroid
+    quads = [(i, 3 + i, 6, 3 + (i - 1) % 3) for i in range(3)]  # counterclockwise in (y, z)
+    xs = np.linspace(0.0, L, elements + 1)
+    p = np.array([[x, *yz] for x in xs for yz in section]).T
+    t = [[7 * k + a, 7 * k + b, 7 * (k + 1) + a, 7 * k + d, 7 * (k + 1) + b, 7 * k + c, 7 * (k + 1) + d,
+          7 * (k + 1) + c] for k in range(elements) for a, b, c, d in quads]
+    mesh = MeshHex(R @ p, np.array(t).T)
+    return mesh.with_boundaries({"root": lambda x: np.abs(np.einsum("i...,i->...", x, R[:, 0])) < 1e-9})
+
+
+def two_faces():
+    """The strip with a boundary of two faces at a right angle: its root and its side at y = -DEPTH/2
+    over the first element (no single normal)."""
+    return strip().with_boundaries({"corner": lambda x: (np.abs(x[0]) < 1e-9)
+                                    | ((np.abs(x[1] + DEPTH / 2) < 1e-9) & (x[0] < 0.1 + 1e-9))})
+
+
 @pytest.mark.parametrize("build, match", [
-    (lambda: model(rotation(np.array([0.0, 0.0, np.pi / 6])), "sliding"), "not along a body axis"),
     (lambda: model(motion=NoMotion((1.0, 0.0, 0.0))), "not in the face's plane"),
     (lambda: model(motion=CallableMotion(lambda t: np.zeros(3), lambda t: np.zeros(3), lambda t: np.eye(3))),
      "has none"),
+    (lambda: SolidModel(two_faces(), "hex2", RHO, E, 0.0, NoMotion(), {"corner": "sliding"}), "planar face"),
+    (lambda: SolidModel(two_faces(), "hex2", RHO, E, 0.0, NoMotion(), {"corner": "pinned"}), "planar face"),
     (lambda: SolidModel(strip().with_boundaries({"ends": lambda x: (np.abs(x[0]) < 1e-9) | (np.abs(x[0] - L) < 1e-9)}),
                         "hex2", RHO, E, 0.0, NoMotion(), {"ends": "sliding"}), "planar face"),
+    (lambda: SolidModel(triangular_prism(OBLIQUE), "hex2", RHO, E, 0.0, NoMotion(), {"root": "sliding"}), "round"),
+    (lambda: SolidModel(strip(OBLIQUE), "hex1", RHO, E, 0.0, NoMotion(), {"root": "sliding"}), "no nodes on its"),
 ])
 def test_ambiguous_or_unsupported_supports_are_scene_errors(build, match):
+    """Exit 2 (SceneError naming ``supports``): a spin axis not in a pinned face's plane, a pinned
+    support on a motion without a spin axis, a face that is not planar (two faces at a right angle,
+    two parallel faces: no single normal), a sliding face whose second and fourth moments are the
+    same about every axis in its plane (a circle, an equilateral triangle: no centre lines to hold),
+    and a sliding face with no node on a centre line (one linear element across)."""
     with pytest.raises(SceneError, match=match) as error:
         build()
     assert error.value.key == "supports"
+
+
+def test_pinned_triangular_bar_is_valid():
+    """The equilateral-triangle bar's pinned root (the hinge needs no in-plane axes) has the volume of
+    its mesh (sqrt(3)/4 side^2 L) and the one zero frequency of the turn about the hinge."""
+    m = SolidModel(triangular_prism(), "hex2", RHO, E, 0.0, NoMotion((0.0, 0.0, 1.0)), {"root": "pinned"},
+                   strain="linear")
+    assert m.m0.sum() / RHO == pytest.approx(np.sqrt(3) / 4 * 0.05**2 * L, rel=1e-12)
+    w = frequencies(m, 2)
+    assert w[0] < 1e-4 * w[1]
+
+
+def coarse(R, support="sliding", poisson=0.3):
+    """The strip of 3 elements, Green strain, spinning and nutating about the turned axes."""
+    from flexdyn.kinematics.motion import ConstantSpin
+
+    return SolidModel(strip(R, 3), "hex2", RHO, E, poisson, ConstantSpin(2.0, R[:, 2]), {"root": support},
+                      tractions={"tip": R @ np.array([1e5, 2e5, -1e5])})
+
+
+def test_oblique_sliding_tangent_matches_finite_differences():
+    """The element tangents and mass entries turned into the face's frame (B^T K B, B_a^T M_ab B_b)
+    against differences of the residual T^T R(T q), Green strain and spin: in q (step 1e-7) to 1e-9
+    of the largest entry (measured 1.1e-10), in v and a, where the residual is linear, with a unit
+    step to 1e-7 (measured 3e-9 and 1.2e-8: the round-off of the stiff rows; along x 5.8e-9, 2.2e-8)."""
+    from helpers import fd_jacobian
+
+    m = coarse(OBLIQUE)
+    assert m.supports.turned_nodes.size > 0
+    rng = np.random.default_rng(3)
+    state = [1e-4 * rng.normal(size=m.ndof) for _ in range(3)]
+    for which, h, rtol in ((0, 1e-7, 1e-9), (1, 1.0, 1e-7), (2, 1.0, 1e-7)):
+        J = m.evaluate(0.0, *state, *np.eye(3)[which])[1].toarray()
+        assert np.abs(J - fd_jacobian(m, 0.0, state, which, h)).max() < rtol * np.abs(J).max()
+
+
+def test_free_solid_on_an_oblique_sliding_support():
+    """The free solid's rigid rows and columns (solid/free.py) on the turned coordinates, against
+    finite differences: to 5e-7 of the largest entry (measured 1.3e-7; the strip along x with the
+    same support 1.1e-7, clamped 5e-8: the differences' truncation on this light strip)."""
+    from helpers import assert_tangent
+    from flexdyn.models.solid.free import FreeSolidModel
+
+    m = FreeSolidModel.build(SolidModel, strip(OBLIQUE, 3), "hex2", RHO, 1e6, 0.3, fixed={"root": "sliding"},
+                             tractions={"tip": OBLIQUE @ np.array([30.0, -50.0, 80.0])})
+    rng = np.random.default_rng(5)
+    state = [1e-3 * rng.normal(size=m.ndof) for _ in range(3)]
+    for x in state:
+        x[-6:] = rng.normal(size=6)
+    assert_tangent(m, 0.0, state, 1e-6, slice(m.ne, None), rtol=5e-7)

@@ -76,21 +76,22 @@ class NodalFrames:
     ----------
     rotations : (nodes, 3, 3) array
         ``R_n``: node ``n``'s rotation (body components).
-    free : (ndof,) int array
-        The dof (``3 node + component``) of each coordinate; the others are held.
+    prolongation : (3 nodes, ndof) sparse matrix
+        ``T``, orthonormal columns: the nodal displacements (body components, ``3 node + component``)
+        of the coordinates, ``u = T q`` (a selection of components where supports eliminate them).
     """
 
-    def __init__(self, rotations, free):
-        self.rotations, self.free = rotations, free
+    def __init__(self, rotations, prolongation):
+        self.rotations, self.prolongation = rotations, prolongation
 
     def turn(self, x, since, transpose=False):
-        """``Q^ x`` (``Q^T x`` with ``transpose``) for coordinates ``x``, ``Q_n = R_n R_n'^T`` with
-        ``R'`` the frames ``since``; the held components of a node count as zero."""
+        """``T^T Q^ T x`` (``Q^T`` with ``transpose``) for coordinates ``x``, ``Q_n = R_n R_n'^T`` with
+        ``R'`` the frames ``since``: the held directions of a node count as zero, and the turned
+        vector's components along them are dropped."""
         Q = self.rotations @ np.swapaxes(since.rotations, 1, 2)
-        full = np.zeros(3 * len(Q))
-        full[self.free] = x
+        full = (self.prolongation @ x).reshape(-1, 3)
         spec = "nji,nj->ni" if transpose else "nij,nj->ni"
-        return np.einsum(spec, Q, full.reshape(-1, 3)).ravel()[self.free]
+        return self.prolongation.T @ np.einsum(spec, Q, full).ravel()
 
 
 class CorotatedTangent(PricedTangent):

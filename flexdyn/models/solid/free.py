@@ -154,15 +154,16 @@ class FreeSolidModel(VectorSpaceDefaults):
         r = np.concatenate([re, r_t, r_r])
         if not tangent:
             return r, None
-        free, n_nodes, I3 = s._free, U.shape[0], np.eye(3)
+        P, n_nodes, I3 = s.supports.prolongation, U.shape[0], np.eye(3)
 
         def columns(blocks):
-            """(nodes, 3, 3) blocks, node a's 3 rows by 3 rigid columns -> (ne, 3)."""
-            return blocks.reshape(3 * n_nodes, 3)[free]
+            """(nodes, 3, 3) blocks, node a's 3 rows by 3 rigid columns -> (ne, 3): ``P^T`` of them, ``P``
+            the supports' prolongation (:class:`flexdyn.models.solid.supports.Supports`)."""
+            return P.T @ blocks.reshape(3 * n_nodes, 3)
 
         def rows(blocks):
-            """(nodes, 3, 3) blocks, 3 rigid rows by node b's 3 columns -> (3, ne)."""
-            return blocks.transpose(1, 0, 2).reshape(3, 3 * n_nodes)[:, free]
+            """(nodes, 3, 3) blocks, 3 rigid rows by node b's 3 columns -> (3, ne): times ``P``."""
+            return (P.T @ blocks.transpose(1, 0, 2).reshape(3, 3 * n_nodes).T).T
 
         skew_rho = skews(rho)
         m0 = s.m0[:, None, None]

@@ -14,7 +14,9 @@ mass ``M_ab = int rho N_a N_b`` (or the moments ``m0_a = int rho N_a``, ``m1_a
 ``A r_G''``: the operators are assembled once, and each evaluation combines
 them with those matrices.  The elastic force and tangent come from the
 vectorized kernel of :mod:`flexdyn.models.solid.elasticity`, scattered into a fixed
-sparsity pattern of the free coordinates (Dirichlet conditions by elimination).
+sparsity pattern of the free coordinates: the supports are the linear constraint ``u = T q`` of
+:mod:`flexdyn.models.solid.supports` (the elimination of components, and on an oblique support the
+components in the face's own frame).
 """
 
 import math
@@ -27,14 +29,13 @@ from skfem import Basis, BilinearForm, FacetBasis, LinearForm
 from ...solvers.corotation import NodalFrames, polar_rotations
 from ...solvers.equilibrium import deflected_equilibrium
 from ...errors import SceneError
-from ...kinematics.motion import AxisSpin
-from ...kinematics.moving_axis import Precession
 from ...kinematics.rotations import skew
 from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from .assembly import chunks, pattern, positions, scatter_add, scatter_blocks
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress, von_mises
 from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, load_mesh, section
 from .prolongation import linear_prolongation, section_prolongation
+from .supports import FIXES, Supports, fixed_directions
 
 __all__ = ["SolidModel", "TERMS"]
 
@@ -52,10 +53,6 @@ TERMS = (
     "applied_load",
 )
 _BEAM_ONLY = ("rotary_inertia", "shear")
-#: What a support can fix on a named boundary (``fixed`` values, ``solid.fix`` entries).
-FIXES = ("clamped", "sliding", "pinned", "x", "y", "z", "xy", "xz", "yz", "xyz")
-#: Relative size below which a face is planar, or a direction lies in a plane or along an axis.
-FLAT = 1e-8
 #: Poisson's ratio from which a fully integrated displacement element locks volumetrically (lambda/mu >= 9).
 NEAR_INCOMPRESSIBLE = 0.45
 
@@ -75,18 +72,6 @@ def locking_warning(element, poisson, volumetric):
     return (f"near-incompressible material (nu = {poisson:g}, lambda/mu = {lam / mu:.3g}): the fully "
             f"integrated {element} element locks volumetrically; set solid.volumetric = \"reduced\" "
             "(selective reduced integration of the volumetric term)")
-
-
-def _body_axis(direction, name, what):
-    """The index of the body axis along the unit vector ``direction``, which a ``sliding`` support's
-    ``what`` (its normal, a principal axis of its face) must be: the support eliminates components."""
-    i = int(np.argmax(np.abs(direction)))
-    if abs(direction[i]) < 1.0 - FLAT:
-        raise SceneError(f"the sliding support on boundary {name!r} fixes components along its face's {what} "
-                         f"{np.round(direction, 6).tolist()}, which is not along a body axis: supports are "
-                         "eliminated coordinates (x, y or z); use clamped, or a mesh whose face is aligned "
-                         "with the body axes", key="supports")
-    return i
 
 
 def _vector(components):
@@ -119,8 +104,9 @@ class SolidModel(DisplacementCoordinates):
     motion : flexdyn.kinematics.motion.RigidMotion
         Prescribed motion of the body frame: any rotation and origin path.
     fixed : dict
-        Boundary name -> support (one of :data:`FIXES`: ``clamped``, ``sliding``,
-        ``pinned``, or the components to fix on every node, such as ``"x"``).
+        Boundary name -> support (one of :data:`~flexdyn.models.solid.supports.FIXES`: ``clamped``, ``sliding``,
+        ``pinned``, or the components to fix on every node, such as ``"x"``; their directions:
+        :func:`~flexdyn.models.solid.supports.fixed_directions`).
     strain : {"green", "linear"}
         Green strain, or the linear theory (small strain, no geometric stiffness).
     drop : iterable of str
@@ -153,7 +139,9 @@ class SolidModel(DisplacementCoordinates):
         (:func:`flexdyn.models.protocol.driven_terms`).  A frame whose motion is an
         unknown (:mod:`flexdyn.models.solid.free`) names them.
 
-    The coordinates are the free nodal displacements (kind ``"displacement"``, scale 1 m).
+    The coordinates are the free nodal displacements (kind ``"displacement"``, scale 1 m): the body
+    components, and on the nodes of an oblique support the components in its face's frame (``u = T q``,
+    :attr:`supports`, a :class:`flexdyn.models.solid.supports.Supports`).
 
     Attributes
     ----------
@@ -227,7 +215,8 @@ class SolidModel(DisplacementCoordinates):
         dead = self._applied(mesh, elem, basis, dead_tractions or {}, dead_body_force, quadrature or order)
         self.dead_load = dead if np.any(dead) else None  # (nodes, 3), inertial components
 
-        self._free = self._free_dofs(fixed)
+        self.supports = Supports(self.nodes, *fixed_directions(mesh, basis, self.X, motion, fixed, self._boundary))
+        self._free = self.supports.free
         self.ndof = self._free.size
         self._pattern()
         self._frame_operators = None  # (mean shape-function gradients, node-element incidence) of nodal_frames
@@ -254,91 +243,12 @@ class SolidModel(DisplacementCoordinates):
                              f"{', '.join(boundaries) or 'none'})", key="supports")
         return boundaries[name]
 
-    def _free_dofs(self, fixed):
-        """Free coordinates (node-major: dof = 3 node + component) after the supports.
-
-        ``sliding`` and ``pinned`` are defined by the boundary's own plane (:meth:`_face`): ``sliding``
-        fixes the displacement along its normal on every node, and the in-plane displacement ``u . t``
-        along each principal axis ``t`` of its area on the nodes of the centre line normal to ``t``
-        (so that the face can contract freely, as beam theory assumes); ``pinned`` fixes the
-        translations on the hinge line through the face's centroid along the motion's spin axis, which
-        must lie in the face's plane.  Supports are eliminated coordinates, so ``sliding`` needs the
-        normal and the principal axes along body axes (a square face takes the body axes in its plane).
-        """
-        is_fixed = np.zeros((self.nodes, 3), dtype=bool)
-        for name, kind in fixed.items():
-            nodes = self.basis.get_dofs(self._boundary(name)).flatten()
-            x = self.X[nodes]
-            span = np.ptp(self.X, axis=0).max()
-            if kind == "clamped":
-                is_fixed[nodes] = True
-            elif set(kind) <= set("xyz"):  # the named components on every node
-                for c in kind:
-                    is_fixed[nodes, "xyz".index(c)] = True
-            elif kind in ("sliding", "pinned"):
-                centre, normal, axes = self._face(name, x)
-
-                def across(direction):
-                    """The face's nodes on its centre line normal to ``direction`` (in the face)."""
-                    return nodes[np.abs((x - centre) @ direction) < 1e-9 * span]
-
-                if kind == "sliding":
-                    if axes is None:  # equal second moments: the body axes in the face's plane
-                        axes = [e for e in np.eye(3) if abs(e @ normal) < FLAT]
-                    is_fixed[nodes, _body_axis(normal, name, "normal")] = True
-                    for t in axes:
-                        is_fixed[across(t), _body_axis(t, name, "principal axis")] = True
-                else:
-                    k = self._spin_axis(name)
-                    if abs(k @ normal) > FLAT:
-                        raise SceneError(f"pinned boundary {name!r}: its hinge is the line through the face's "
-                                         f"centroid along the spin axis {np.round(k, 6).tolist()}, which is not "
-                                         f"in the face's plane (normal {np.round(normal, 6).tolist()}): the "
-                                         "hinge is ambiguous; use clamped or solid.fix components", key="supports")
-                    line = across(np.cross(normal, k))
-                    if line.size == 0:
-                        raise SceneError(f"pinned boundary {name!r} has no nodes on its hinge line (through its "
-                                         f"centroid {np.round(centre, 9).tolist()} along the spin axis)",
-                                         key="supports")
-                    is_fixed[line] = True
-            else:
-                raise ValueError(f"unknown support {kind!r}")
-        return np.flatnonzero(~is_fixed.ravel())
-
-    def _face(self, name, points):
-        """``(centre, normal, axes)`` of the boundary ``name`` with nodes at ``points``: its centroid, unit
-        normal and the principal axes of its area (two unit vectors in its plane; None when its two
-        in-plane second moments are equal), from the second moment ``J = int (x - c)(x - c)^T dA`` over
-        its facets, whose smallest eigenvector is the normal.  SceneError (exit 2) when the face is
-        not planar: a node off the plane by more than :data:`FLAT` of the face's size."""
-        fb = FacetBasis(self.mesh, self.basis.elem, facets=self._boundary(name), intorder=2)
-        w = fb.dx.ravel()
-        xq = np.asarray(fb.global_coordinates()).reshape(3, -1).T
-        centre = w @ xq / w.sum()
-        J = (xq - centre).T @ ((xq - centre) * w[:, None])
-        moments, vectors = np.linalg.eigh(J)  # ascending: the normal first
-        normal = vectors[:, 0]
-        size = float(np.ptp(points, axis=0).max())
-        off = float(np.abs((points - centre) @ normal).max())
-        if off > FLAT * size:
-            raise SceneError(f"the support on boundary {name!r} needs a planar face: its nodes lie up to "
-                             f"{off:.3g} m off its mean plane (normal {np.round(normal, 6).tolist()})",
-                             key="supports")
-        distinct = moments[2] - moments[1] > 1e-6 * moments[2]
-        return centre, normal, (vectors[:, 1], vectors[:, 2]) if distinct else None
-
-    def _spin_axis(self, name):
-        """The motion's spin axis (body components), which a ``pinned`` support hinges about."""
-        if isinstance(self.motion, (AxisSpin, Precession)):
-            return np.asarray(self.motion.axis, dtype=float)
-        raise SceneError(f"pinned boundary {name!r} hinges about the spin axis, and the motion "
-                         f"{type(self.motion).__name__} has none (motion.axis of a spin or precession)",
-                         key="supports")
-
     def _pattern(self):
         """Fixed CSR pattern of the free coordinates (from the node graph: :func:`assembly.pattern`) and
         the int32 scatter maps into it: of the element tangents, built a chunk of elements at a time, and
-        of the nine 3x3 blocks of each scalar mass entry (:mod:`flexdyn.models.solid.assembly`)."""
+        of the nine 3x3 blocks of each scalar mass entry (:mod:`flexdyn.models.solid.assembly`).  The
+        coordinates are those of the supports' nodal frames (:class:`~flexdyn.models.solid.supports.Supports`):
+        the element tangents and mass entries that touch a turned node are turned into them."""
         free_index = np.full(3 * self.nodes, -1)
         free_index[self._free] = np.arange(self._free.size)
         elements = self._elastic.nodes  # (nel, nloc)
@@ -349,6 +259,7 @@ class SolidModel(DisplacementCoordinates):
         # element groups of bounded size: peak memory follows the matrix, not the element tangents
         self._chunks, self._element_size = chunks(nel, size * size), size
         self._kernels = [self._elastic.subset(c) for c in self._chunks]
+        self._turned_elements = [self.supports.element_frames(elements[c]) for c in self._chunks]
         self._indptr, self._indices = pattern(elements, free_index)
         self._nnz = self._indices.size
         self._el_positions = np.empty(nel * size * size, dtype=np.int32)
@@ -364,6 +275,15 @@ class SolidModel(DisplacementCoordinates):
             positions(3 * rows[c, None] + np.arange(3), free_index, self._indptr, self._indices,
                       columns=3 * M.indices[c, None].astype(np.int64) + np.arange(3),
                       out=self._mass_positions[9 * c.start:9 * c.stop])
+        # the entries that touch a turned node take their block B_a^T block B_b, entry by entry
+        turned = self.supports.turned(rows, M.indices)
+        self._mass_values = M.data[~turned]
+        self._mass_turned = None
+        if turned.any():
+            blocks = self._mass_positions.reshape(-1, 9)
+            self._mass_turned = (M.data[turned], blocks[turned].ravel(), self.supports.frames_of(rows[turned]),
+                                 self.supports.frames_of(M.indices[turned]))
+            self._mass_positions = np.ascontiguousarray(blocks[~turned].ravel())
 
     def _probe_matrix(self, probes):
         """(3 n_probes, ndof) matrix of the probes' mean displacements."""
@@ -376,7 +296,7 @@ class SolidModel(DisplacementCoordinates):
                 raise SceneError(f"probe {name!r} at {points.tolist()} is not inside the mesh ({exc})",
                                  key=f"probes.{name}") from exc
             mean = np.asarray(weights, float) @ P / np.sum(weights)
-            rows += [np.kron(mean, np.eye(3)[c])[self._free] for c in range(3)]
+            rows += [self.supports.restrict(np.kron(mean, np.eye(3)[c])) for c in range(3)]
         return np.array(rows).reshape(-1, self.ndof) if rows else np.zeros((0, self.ndof))
 
     @classmethod
@@ -459,13 +379,12 @@ class SolidModel(DisplacementCoordinates):
         return self._elastic
 
     def field(self, q):
-        """Nodal displacements (nnodes, 3) of the coordinates ``q``, zero on the supports."""
+        """Nodal displacements (nnodes, 3), body components, of the coordinates ``q``: ``T q``
+        (:class:`~flexdyn.models.solid.supports.Supports`), zero along the supports' fixed directions."""
         return self._full(q)
 
     def _full(self, q):
-        out = np.zeros(3 * self.nodes)
-        out[self._free] = q
-        return out.reshape(self.nodes, 3)
+        return self.supports.full(q)
 
     def _frame_matrices(self, t):
         """The 3x3 factors of Eq. (44) at time t, inactive terms left out: see :meth:`frame_factors`."""
@@ -552,20 +471,25 @@ class SolidModel(DisplacementCoordinates):
         data = np.zeros(self._nnz) if tangent else None
         if "elastic" in self._on:
             n = self._element_size
-            for chunk, kernel in zip(self._chunks, self._kernels):
+            for chunk, kernel, turned in zip(self._chunks, self._kernels, self._turned_elements):
                 f_e, K_e = kernel.force(U, tangent)
                 dofs = self._element_dofs[chunk.start * n:chunk.stop * n]
                 r += np.bincount(dofs, weights=f_e.ravel(), minlength=r.size).reshape(-1, 3)
                 if tangent:
+                    if turned is not None:
+                        K_e[turned[0]] = self.supports.turn_tangents(K_e[turned[0]], turned[1])
                     scatter_add(data, self._el_positions[chunk.start * n * n:chunk.stop * n * n], K_e, cq)
         inertia = Acc if "relative_inertia" in self._on else np.zeros_like(Acc)
         r += self.scalar_mass @ (inertia + V @ coriolis.T + U @ on_d.T)
         r += self.m1 @ on_r0.T + np.outer(self.m0, base) - (self.load if load is None else load)
-        r = r.ravel()[self._free]
+        r = self.supports.restrict(r)
         if not tangent:
             return r, None
         block = cv * coriolis + cq * on_d + (ca * np.eye(3) if "relative_inertia" in self._on else 0.0)
-        scatter_blocks(data, self._mass_positions, self.scalar_mass.data, block)
+        scatter_blocks(data, self._mass_positions, self._mass_values, block)
+        if self._mass_turned is not None:
+            values, where, Ba, Bb = self._mass_turned
+            scatter_add(data, where, values[:, None, None] * (np.swapaxes(Ba, 1, 2) @ block @ Bb))
         return r, sp.csr_matrix((data, self._indices, self._indptr), shape=(self.ndof, self.ndof))
 
     def residual(self, t, q, v, a):
@@ -622,27 +546,24 @@ class SolidModel(DisplacementCoordinates):
         mean, incidence = self._frame_operators
         H = np.einsum("eai,eaj->eij", self._full(q)[self._elastic.nodes], mean)
         F = incidence @ (H + np.eye(3)).reshape(-1, 9)
-        return NodalFrames(polar_rotations(F.reshape(-1, 3, 3)), self._free)
+        return NodalFrames(polar_rotations(F.reshape(-1, 3, 3)), self.supports.prolongation)
 
     def rigid_body_modes(self):
         """The six rigid-body displacement fields of the undeformed body on the free coordinates, (ndof, 6):
         the translations along x, y, z, then the rotations ``e_k x (r0 - centroid)`` about them; the
         near-nullspace of the stiffness that :class:`flexdyn.solvers.linear.AMG` builds its coarse spaces on."""
-        node, component = np.divmod(self._free, 3)
-        rows = np.arange(self._free.size)
-        x = self.X[node] - self.X.mean(axis=0)
-        modes = np.zeros((self._free.size, 6))
-        modes[rows, component] = 1.0
-        for k in range(3):
-            modes[:, 3 + k] = np.cross(np.eye(3)[k], x)[rows, component]
-        return modes
+        x = self.X - self.X.mean(axis=0)
+        fields = [np.broadcast_to(e, x.shape) for e in np.eye(3)] + [np.cross(e, x) for e in np.eye(3)]
+        return np.column_stack([self.supports.restrict(f) for f in fields])
 
     def coarse_prolongation(self, kind):
         """The prolongation from a coarse space to the free coordinates, (ndof, m) sparse: the coarse
         level of :class:`flexdyn.solvers.linear.TwoLevel`; ``kind`` ``"linear"``: the linear
         elements on the same mesh (:func:`~flexdyn.models.solid.prolongation.linear_prolongation`),
         ``"sections"``: polynomials on the node planes across the body's axis
-        (:func:`~flexdyn.models.solid.prolongation.section_prolongation`)."""
+        (:func:`~flexdyn.models.solid.prolongation.section_prolongation`).  Each is built on the
+        coordinates' own components (a node's support frame, the body axes but on an oblique support's
+        nodes): a coarse space for the preconditioner, which any such choice is."""
         if kind == "linear":
             return linear_prolongation(self.mesh, self.basis, self._free)
         return section_prolongation(self.X, self.basis.element_dofs, self._free)
@@ -713,7 +634,7 @@ class SolidModel(DisplacementCoordinates):
             nodes = np.flatnonzero(np.abs(x - nearest) < 1e-9 * np.ptp(x))
         probe = np.zeros((self.nodes, 3))
         probe[nodes, 1] = 1.0 / nodes.size
-        return load.ravel()[self._free], probe.ravel()[self._free]
+        return self.supports.restrict(load), self.supports.restrict(probe)
 
     # -- VTK -------------------------------------------------------------------------------
 
