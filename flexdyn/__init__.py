@@ -7,6 +7,7 @@ The Python API mirrors the command line::
     result = flexdyn.run(scene, model="beam", out="out/ex1")
     result.t, result.probes["tip"], result.summary["status"]
     sweep = flexdyn.modes(scene, model="beam", omegas="0:6:16", count=4, out="out/ex1-modes")
+    rest = flexdyn.static(scene, model="solid", out="out/ex1-static")  # -> StaticResult
     sweep.omegas, sweep.frequencies, sweep.critical["critical_omega"]
     both = flexdyn.compare(scene, out="out/ex1-compare")            # -> CompareResult
     ladder = flexdyn.study(scene, model="beam", out="out/ex1-study")  # -> StudyResult
@@ -21,10 +22,12 @@ from .scene.scene import load_scene, scene_from_dict
 from .analysis.compare import CompareResult, compare
 from .analysis.modes import ModesResult, modes
 from .analysis.simulate import Result, run
+from .analysis.static import StaticResult, static
 from .analysis.stress import StressResult, stress
 from .analysis.study import StudyResult, study
 
 __version__ = "0.1.0"
 
-__all__ = ["load_scene", "scene_from_dict", "run", "Result", "modes", "ModesResult", "compare", "CompareResult",
-           "study", "StudyResult", "stress", "StressResult", "FlexdynError", "SceneError", "SolverError"]
+__all__ = ["load_scene", "scene_from_dict", "run", "Result", "static", "StaticResult", "modes", "ModesResult",
+           "compare", "CompareResult", "study", "StudyResult", "stress", "StressResult", "FlexdynError", "SceneError",
+           "SolverError"]

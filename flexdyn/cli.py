@@ -167,9 +167,11 @@ def _report(result):
         print(f"  wrote {result.out}/")
 
 
-def _guarded(work, out):
-    """``(work(), 0)``, or ``(None, code)`` with a message: 3 for a solver failure, 130 for Ctrl-C."""
-    where = f"; partial results in {out}/"
+def _guarded(work, out, partial=True):
+    """``(work(), 0)``, or ``(None, code)`` with a message: 3 for a solver failure, 130 for Ctrl-C.
+    ``partial``: the work writes into ``out`` as it goes (a run's history), so a failure leaves partial
+    results there; else it writes its files only at the end, and a failure leaves nothing."""
+    where = f"; partial results in {out}/" if partial else f"; nothing was written to {out}/"
     try:
         return work(), EXIT_OK
     except SolverError as exc:
@@ -226,7 +228,7 @@ def _static(args):
 
     scene = _scene(args, needs_time=False)  # a static run needs no time span
     out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-static")
-    result, code = _guarded(lambda: static(scene, model=args.model, out=out), out)
+    result, code = _guarded(lambda: static(scene, model=args.model, out=out), out, partial=False)
     if result is not None and not args.quiet:
         s = result.summary
         print(f"ok: static equilibrium in {s['steps']} load steps\n  model {s['model']}, {s['dofs']} dofs, "
@@ -257,7 +259,8 @@ def _modes(args):
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out,
                                               shapes=args.vtk, chunks=args.chunks, executor=executor,
-                                              progress=not args.quiet), out)  # a line per speed, on stderr
+                                              progress=not args.quiet),  # a line per speed, on stderr
+                                out, partial=False)  # the files are written once the sweep ends
     if result is not None and not args.quiet:
         c = result.critical
         wc = c["critical_omega"]

@@ -77,6 +77,7 @@ def test_a_large_pencil_that_does_not_converge_is_exit_3_naming_the_speed(proble
     assert code == 3
     assert f"flexdyn: solver failed: {what} failed at omega = 0 rad/s: ARPACK did not converge" in err, err
     assert "too many for the dense solver" in err
+    assert err.rstrip().endswith(f"; nothing was written to {tmp_path}/") and not any(tmp_path.iterdir())
 
 
 def test_the_sweep_reports_each_speed_as_it_finishes(tmp_path, capsys):
@@ -87,3 +88,20 @@ def test_the_sweep_reports_each_speed_as_it_finishes(tmp_path, capsys):
     assert json.loads((tmp_path / "critical.json").read_text())["eigen_fallbacks"] == []
     assert main(["modes", EX1, "--omega", "0:2:3", "--count", "2", "--out", str(tmp_path), "--quiet"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_the_critical_speed_search_records_its_indicator_fallbacks(monkeypatch):
+    """Example 3 on 4 hex2 elements crosses its critical speed between 3 and 3.5 rad/s; with the first
+    stiffness attempt made to fail, every indicator solve falls back: the two of the grid and the
+    brentq search's (its ends again, then speeds inside the bracket), each in ``eigen_fallbacks``, and the critical
+    speed is the one found without them (to the search's tolerance)."""
+    scene = flexdyn.load_scene(EX1.replace("ex1", "ex3"), needs_time=False,
+                               **{"solid.elements": 4, "solid.clamp": "sliding"})
+    reference = flexdyn.modes(scene, model="solid", omegas=[3.0, 3.5], count=2).critical
+    monkeypatch.setitem(eigen.ATTEMPTS, "stiffness", ((1e-30, 0.3, 1), eigen.ATTEMPTS["stiffness"][1]))
+    critical = flexdyn.modes(scene, model="solid", omegas=[3.0, 3.5], count=2).critical
+    assert critical["critical_omega"] == pytest.approx(reference["critical_omega"], abs=reference["tolerance"])
+    inside = [f["omega"] for f in critical["eigen_fallbacks"] if 3.0 < f["omega"] < 3.5]
+    # brentq evaluates the bracket's ends again: the grid's two, then the search's evaluations
+    assert len(critical["eigen_fallbacks"]) == 2 + critical["evaluations"] and len(inside) == critical["evaluations"] - 2 > 0
+    assert all(f["note"].startswith("stiffness: not converged") for f in critical["eigen_fallbacks"])

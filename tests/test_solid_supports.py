@@ -172,14 +172,14 @@ def two_faces():
     (lambda: SolidModel(strip().with_boundaries({"ends": lambda x: (np.abs(x[0]) < 1e-9) | (np.abs(x[0] - L) < 1e-9)}),
                         "hex2", RHO, E, 0.0, NoMotion(), {"ends": "sliding"}), "planar face"),
     (lambda: SolidModel(triangular_prism(OBLIQUE), "hex2", RHO, E, 0.0, NoMotion(), {"root": "sliding"}), "round"),
-    (lambda: SolidModel(strip(OBLIQUE), "hex1", RHO, E, 0.0, NoMotion(), {"root": "sliding"}), "no nodes on its"),
+    (lambda: SolidModel(strip(OBLIQUE), "hex1", RHO, E, 0.0, NoMotion(), {"root": "sliding"}), "no nodes on either"),
 ])
 def test_ambiguous_or_unsupported_supports_are_scene_errors(build, match):
     """Exit 2 (SceneError naming ``supports``): a spin axis not in a pinned face's plane, a pinned
     support on a motion without a spin axis, a face that is not planar (two faces at a right angle,
     two parallel faces: no single normal), a sliding face whose second and fourth moments are the
     same about every axis in its plane (a circle, an equilateral triangle: no centre lines to hold),
-    and a sliding face with no node on a centre line (one linear element across)."""
+    and a sliding face with no node on either centre line (one linear element across)."""
     with pytest.raises(SceneError, match=match) as error:
         build()
     assert error.value.key == "supports"

@@ -78,3 +78,25 @@ def test_static_steady_spin_stretch(tmp_path, model):
 def test_static_input_error_exit_2(tmp_path, capsys):
     code = main(["static", EX1, "--model", "beam3d", "--out", str(tmp_path), "--set", "static.steps=0"])
     assert code == 2 and "static.steps" in capsys.readouterr().err
+
+
+def test_static_from_the_api_on_a_scene_without_time():
+    """``flexdyn.static`` is exported, and a scene given as a dict without ``[time]`` (``needs_time=False``,
+    as ``flexdyn static`` loads its file) runs it: Example 1's stretch at 6 rad/s, rho Omega^2 L^3 / 3 E,
+    as above (measured -3e-5); with the default ``needs_time`` the missing span is exit 2 naming it."""
+    import tomllib
+
+    import flexdyn
+    from flexdyn.analysis import static
+    from flexdyn.errors import SceneError
+
+    assert flexdyn.static is static.static and "static" in flexdyn.__all__ and "StaticResult" in flexdyn.__all__
+    with open(EX1, "rb") as file:
+        data = tomllib.load(file)
+    data.pop("time")
+    data["motion"]["kind"] = "constant"
+    scene = flexdyn.scene_from_dict(data, base_dir=Path(EX1).parent, needs_time=False)
+    tip = flexdyn.static(scene, model="beam").probes["tip"]
+    assert tip[0] == pytest.approx(3000 * 36 * 1000 / (3 * 7e10), rel=1e-4)
+    with pytest.raises(SceneError, match="time"):
+        flexdyn.scene_from_dict(data, base_dir=Path(EX1).parent)

@@ -24,7 +24,8 @@ Each mode also has a growth rate ``Re lambda`` (:func:`flexdyn.solvers.eigen.spe
 neutral oscillations of a conservative gyroscopic system, ``mu`` for divergence,
 and positive with a positive frequency for flutter (two frequencies merging,
 ``lambda = +-mu +- i w``); ``critical.json`` lists the speeds where flutter occurs, and under
-``eigen_fallbacks`` the speeds whose eigen solve needed a fallback (:mod:`flexdyn.solvers.eigen`: every
+``eigen_fallbacks`` the speeds (of the grid and of the critical-speed search) whose eigen solve needed a
+fallback (:mod:`flexdyn.solvers.eigen`: every
 solve is capped, and one that does not converge is a SolverError naming the speed).
 The files (``modes.csv``, ``critical.json``, the mode shapes as VTK) are written by
 :mod:`flexdyn.io.modes_output`, the Campbell diagram by :mod:`flexdyn.io.plots`.
@@ -407,7 +408,9 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
             start_q = states[i]
 
             def f(w):
-                calls.append((w, sweep.analyse(w, start_q, count, with_spectrum=False).kappa))
+                point = sweep.analyse(w, start_q, count, with_spectrum=False)
+                fallbacks.extend({"omega": float(w), "note": note} for note in point.notes)  # the indicator's
+                calls.append((w, point.kappa))
                 return calls[-1][1]
 
             root = brentq(f, omegas[i], omegas[i + 1], xtol=xtol, rtol=4 * np.finfo(float).eps)
@@ -427,7 +430,7 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
         critical.update(critical_omega=float(first[0]), bracket=[float(first[1]), float(first[2])],
                         evaluations=int(first[3]), all_critical=[float(r[0]) for r in roots])
     critical["flutter"] = _flutter(omegas, freqs, growth)
-    critical["eigen_fallbacks"] = fallbacks  # speeds whose ARPACK solve needed a second attempt or the dense one
+    critical["eigen_fallbacks"] = fallbacks  # speeds (grid and search) whose ARPACK solve needed a fallback
     root_s = time.perf_counter() - t_root
     timings = {"setup_s": setup_s, "static_s": static_s, "eigen_s": eigen_s, "critical_s": root_s,
                "total_s": time.perf_counter() - start}

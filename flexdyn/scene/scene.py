@@ -207,7 +207,7 @@ def load_scene(path, overrides=(), *, needs_time=True, **keywords) -> Scene:
     return _build(data, pairs, source, base_dir, needs_time)
 
 
-def scene_from_dict(data: dict, source="<dict>", base_dir=".", overrides=()) -> Scene:
+def scene_from_dict(data: dict, source="<dict>", base_dir=".", overrides=(), *, needs_time=True) -> Scene:
     """Validate a scene given as nested dict, shaped like the TOML file.
 
     Parameters
@@ -221,6 +221,9 @@ def scene_from_dict(data: dict, source="<dict>", base_dir=".", overrides=()) -> 
         Folder that relative paths resolve against.
     overrides : iterable of str, optional
         ``"KEY=VALUE"`` strings, as for `load_scene`.
+    needs_time : bool, optional
+        As for `load_scene`: False for a scene that is not simulated in time (a static run, the
+        modes), which may leave out ``[time]`` (a run of it in time is then exit 2 naming the key).
 
     Returns
     -------
@@ -232,7 +235,7 @@ def scene_from_dict(data: dict, source="<dict>", base_dir=".", overrides=()) -> 
         If the scene is invalid.
     """
     pairs = override_pairs(overrides, {}, source)
-    return _build(copy.deepcopy(data), pairs, source, os.path.abspath(base_dir))
+    return _build(copy.deepcopy(data), pairs, source, os.path.abspath(base_dir), needs_time)
 
 
 

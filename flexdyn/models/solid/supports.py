@@ -126,7 +126,9 @@ def fixed_directions(mesh, basis, X, motion, fixed, boundary):
     along each principal axis ``t`` of its area on the nodes of the centre line normal to ``t`` (so
     that the face can contract freely, as beam theory assumes); ``pinned`` fixes the translations on
     the hinge line through the face's centroid along the motion's spin axis, which must lie in the
-    face's plane.  A direction within :data:`FLAT` of a body axis is that axis.
+    face's plane.  A direction within :data:`FLAT` of a body axis is that axis.  A centre line
+    without nodes holds nothing (a disk's cut through its hole leaves the translation along it to
+    spin softening: tests/test_solid_disk.py); a face with neither is refused.
 
     Parameters
     ----------
@@ -162,15 +164,9 @@ def fixed_directions(mesh, basis, X, motion, fixed, boundary):
         elif kind in ("sliding", "pinned"):
             centre, normal, in_plane = face(mesh, basis, name, facets, x)
 
-            def across(direction, what):
+            def across(direction):
                 """The face's nodes on its centre line normal to ``direction`` (in the face)."""
-                line = nodes[np.abs((x - centre) @ direction) < 1e-9 * span]
-                if line.size == 0:
-                    raise SceneError(f"{kind} boundary {name!r} has no nodes on its {what} (through its "
-                                     f"centroid {np.round(centre, 9).tolist()}, normal to "
-                                     f"{np.round(direction, 6).tolist()} in the face): use a mesh with nodes "
-                                     "there, or clamped", key="supports")
-                return line
+                return nodes[np.abs((x - centre) @ direction) < 1e-9 * span]
 
             if kind == "sliding":
                 if in_plane is None:
@@ -178,9 +174,16 @@ def fixed_directions(mesh, basis, X, motion, fixed, boundary):
                                      "moments are the same about every axis in its plane), so the centre "
                                      "lines on which its in-plane displacement is held are not defined: "
                                      "use clamped, or solid.fix components", key="supports")
+                lines = [across(t) for t in in_plane]
+                if not any(line.size for line in lines):
+                    raise SceneError(f"sliding boundary {name!r} has no nodes on either centre line of its "
+                                     f"face (through its centroid {np.round(centre, 9).tolist()} along "
+                                     f"{np.round(in_plane[0], 6).tolist()} and {np.round(in_plane[1], 6).tolist()}), "
+                                     "so nothing holds its in-plane motion: use a mesh with nodes there, or "
+                                     "clamped", key="supports")
                 fix(nodes, normal)
-                for t in in_plane:
-                    fix(across(t, "centre line"), t)
+                for line, t in zip(lines, in_plane):
+                    fix(line, t)
             else:
                 k = spin_axis(motion, name)
                 if abs(k @ normal) > FLAT:
@@ -188,7 +191,12 @@ def fixed_directions(mesh, basis, X, motion, fixed, boundary):
                                      f"centroid along the spin axis {np.round(k, 6).tolist()}, which is not "
                                      f"in the face's plane (normal {np.round(normal, 6).tolist()}): the "
                                      "hinge is ambiguous; use clamped or solid.fix components", key="supports")
-                axes[across(np.cross(normal, k), "hinge line")] = True
+                line = across(np.cross(normal, k))
+                if line.size == 0:
+                    raise SceneError(f"pinned boundary {name!r} has no nodes on its hinge line (through its "
+                                     f"centroid {np.round(centre, 9).tolist()} along the spin axis)",
+                                     key="supports")
+                axes[line] = True
         else:
             raise ValueError(f"unknown support {kind!r}")
     return axes, oblique
