@@ -233,3 +233,67 @@ def test_free_solid_on_an_oblique_sliding_support():
     for x in state:
         x[-6:] = rng.normal(size=6)
     assert_tangent(m, 0.0, state, 1e-6, slice(m.ne, None), rtol=5e-7)
+
+
+def test_a_run_on_the_oblique_sliding_strip_is_the_strip_along_x():
+    """Twenty Newmark steps of the coarse strip spinning at 2 rad/s under a suddenly applied tip load,
+    Green strain, on kept factors applied in the nodes' co-rotated frames (solvers/corotation.py, which
+    turns T^T Q^ T): the oblique strip's displacements, turned back, are the strip's along x at every
+    step to 1e-8 of their largest (measured 3e-10 with tip displacements of 4 cm: Newton's tolerance),
+    and u . n = 0 on the root face to round-off (measured 2e-19 of the largest displacement)."""
+    from flexdyn.solvers.integrator import Scheme, StepStats, integrate
+
+    runs = []
+    for R in (np.eye(3), OBLIQUE):
+        m, stats = coarse(R), StepStats()
+        z = np.zeros(m.ndof)
+        fields = [m.field(s.q) @ R for s in integrate(m, Scheme.newmark(), z, z, 0.0, 0.02, 0.001, stats=stats)]
+        runs.append((m, np.array(fields), stats))
+    (_, along_x, _), (m, oblique, stats) = runs
+    assert stats.work["turns"] > 0  # 98 corrections with turned kept factors (29 factorizations, 28 along x)
+    scale = np.abs(along_x).max()
+    assert np.abs(oblique - along_x).max() < 1e-8 * scale
+    root = m.basis.get_dofs(m.mesh.boundaries["root"]).flatten()
+    assert np.abs(oblique[:, root, 0]).max() < 1e-15 * scale
+
+
+def test_the_reduced_model_on_an_oblique_sliding_support():
+    """The reduced model (flexdyn.models.reduced) projects the solid's fields ``T q``, its elastic
+    tensors built from the body-component fields independently of the solid's turned assembly: on
+    the oblique strip its three modes' Ritz frequencies are the solid's to 1e-8 (measured 2e-9) and the
+    reduced strip's along x to 1e-9 (measured 1e-10)."""
+    import scipy.linalg as sl
+
+    from flexdyn.models.reduced import ReducedModel
+
+    def reduced_frequencies(solid):
+        r = ReducedModel.build(solid, 3, derivatives="none")
+        z = np.zeros(r.ndof)
+        K, M = (np.asarray(r.evaluate(0.0, z, z, z, *c)[1]) for c in ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0)))
+        return np.sqrt(np.sort(sl.eigh(K, M, eigvals_only=True)))
+
+    solid = model(OBLIQUE, "sliding")
+    oblique = reduced_frequencies(solid)
+    assert np.allclose(oblique, frequencies(solid), rtol=1e-8, atol=0.0)
+    assert np.allclose(oblique, reduced_frequencies(model(support="sliding")), rtol=1e-9, atol=0.0)
+
+
+def test_two_level_gmres_on_the_oblique_support():
+    """The coarse spaces (coarse_prolongation, on the coordinates' own components) serve the oblique
+    support as the aligned one: GMRES on the two-level sections cycle converges in the same 7
+    iterations in both orientations (measured) to the direct solution within 1e-7 (measured 1e-9)."""
+    from flexdyn.solvers import linear
+
+    iterations = []
+    for R in (np.eye(3), OBLIQUE):
+        m = model(R, "sliding", poisson=0.3, tractions={"tip": R @ np.array([0.0, 1.0 / (DEPTH * WIDTH), 0.0])})
+        z = np.zeros(m.ndof)
+        r, K = m.evaluate(0.0, z, z, z, 1.0, 0.0, 0.0)
+        solver = linear.make("gmres-sections", None)
+        solver.near_nullspace(m.rigid_body_modes())
+        solver.coarse_space(m.coarse_prolongation)
+        solver.factorize(K)
+        exact = sla.spsolve(K.tocsc(), -r)
+        assert np.abs(solver.solve(-r) - exact).max() < 1e-7 * np.abs(exact).max()
+        iterations.append(solver.stats.iterations)
+    assert iterations[1] == iterations[0] > 0
