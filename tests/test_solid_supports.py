@@ -1,18 +1,21 @@
-"""The solid's ``sliding`` and ``pinned`` supports in any orientation (flexdyn.models.solid.model).
+"""The solid's ``sliding`` and ``pinned`` supports in any orientation (flexdyn.models.solid.supports).
 
 A strip of length L = 1 m, 0.02 m across the plane of rotation (y) and 0.1 m along the spin axis
-(z), nu = 0 (so that the plate is a beam: no anticlastic stiffening), 10 hex2 elements along it:
+(z), nu = 0 (so that the plate is a beam: no anticlastic stiffening), 10 hex2 elements along it, and
+the same strip turned by an oblique rotation (its faces' normals and axes along no body axis), where
+a sliding support is held in the face's own frame (``u = T q``):
 
 * ``pinned`` at the root, free at the tip: the hinge is the line through the root face's centroid
   along the spin axis, and the first nonzero frequency is the pinned-free beam's,
-  ``lambda^2 sqrt(EI / (rho A L^4))`` with ``lambda = 3.9266`` (Euler-Bernoulli), for the strip along
-  x and for the strip turned by an oblique rotation, mesh and ``motion.axis`` alike;
-* ``sliding`` at the root under a tip force across it: the tip deflection ``P L^3 / (3 EI)``, for the
-  strip along x and along y (a turn of the axes), where the normal and the principal axes of the face
-  are body axes;
-* refusals (exit 2, SceneError naming ``supports``): a sliding face whose normal is not along a body
-  axis (the strip at 30 degrees: its components are not coordinates to eliminate), a spin axis not
-  in a pinned face's plane, a face that is not planar, a pinned support on a motion without a spin axis.
+  ``lambda^2 sqrt(EI / (rho A L^4))`` with ``lambda = 3.9266`` (Euler-Bernoulli), in both orientations;
+* ``sliding`` at the root: the tip deflection under a tip force ``P L^3 / (3 EI)`` and the first
+  frequency ``1.8751^2 sqrt(EI / (rho A L^4))``, the same in every orientation (the physics is
+  rotation-invariant); a bar in tension is exact (``P L / E A`` and the free lateral contraction),
+  with ``u . n = 0`` on the face to round-off; the tangent against differences; a time run on kept
+  co-rotated factors, the free solid, the reduced model and two-level GMRES on the turned coordinates;
+* refusals (exit 2, SceneError naming ``supports``): a spin axis not in a pinned face's plane, a
+  pinned support on a motion without a spin axis, a face that is not planar, a round sliding face (no
+  centre lines), a sliding face with no node on either centre line.
 """
 
 import numpy as np
@@ -297,3 +300,21 @@ def test_two_level_gmres_on_the_oblique_support():
         assert np.abs(solver.solve(-r) - exact).max() < 1e-7 * np.abs(exact).max()
         iterations.append(solver.stats.iterations)
     assert iterations[1] == iterations[0] > 0
+
+
+def test_the_prolongation_is_the_map_of_the_coordinates():
+    """``Supports.full`` and ``restrict`` (in place, the turned nodes' frames applied) are the sparse
+    ``T`` and ``T^T`` that the co-rotated frames and the free solid take, T's columns are orthonormal,
+    and T^T n = 0 on the root face's nodes to round-off (no coordinate moves a node along a fixed
+    direction)."""
+    m = model(OBLIQUE, "sliding", poisson=0.3)
+    S, T = m.supports, m.supports.prolongation
+    rng = np.random.default_rng(11)
+    q, x = rng.normal(size=m.ndof), rng.normal(size=(m.nodes, 3))
+    assert np.abs(S.full(q).ravel() - T @ q).max() < 1e-15 * np.abs(q).max()
+    assert np.abs(S.restrict(x) - T.T @ x.ravel()).max() < 1e-14 * np.abs(x).max()
+    assert np.abs((T.T @ T).toarray() - np.eye(m.ndof)).max() < 1e-15
+    root = m.basis.get_dofs(m.mesh.boundaries["root"]).flatten()
+    normal = np.zeros((m.nodes, 3))
+    normal[root] = OBLIQUE[:, 0]
+    assert np.abs(S.restrict(normal)).max() < 1e-14  # measured 3.1e-15: the face's fitted normal against OBLIQUE's

@@ -399,8 +399,9 @@ PARAMETERS = (
               "section of body.area and body.inertia (depth sqrt(12 I/A) in the plane of rotation).",
               choices=("square", "rectangle")),
     Parameter("solid.clamp", "str", "full", "",
-              "A clamped end on the solid: full (every displacement of the face fixed) or sliding (axial "
-              "displacement fixed, the section free to contract laterally, as beam theory assumes).",
+              "A clamped end on the solid: full (every displacement of the face fixed) or sliding (the "
+              "displacement along the face's normal fixed, the section free to contract laterally, as beam "
+              "theory assumes; in any orientation of the mesh).",
               choices=("full", "sliding")),
     Parameter("solid.mesh", "str", "", "",
               "Mesh file read by meshio (gmsh .msh, .vtu, .inp, .xdmf); relative paths resolve against "

@@ -85,13 +85,25 @@ class Supports:
         self.prolongation = sp.csr_matrix((values, (rows, cols)), shape=(3 * nodes, self.free.size))
 
     def full(self, q):
-        """The nodal displacements (nodes, 3), body components, of the coordinates ``q``: ``T q``."""
-        return (self.prolongation @ q).reshape(-1, 3)
+        """The nodal displacements (nodes, 3), body components, of the coordinates ``q``: ``T q`` (the
+        coordinates in place, then the turned nodes' frames applied: :attr:`prolongation`'s product
+        without a sparse product's overhead, which on a residual of a few thousand unknowns is half
+        its cost)."""
+        out = np.zeros(self._slot.size * 3)
+        out[self.free] = q
+        out = out.reshape(-1, 3)
+        if self.turned_nodes.size:
+            out[self.turned_nodes] = np.einsum("nij,nj->ni", self.frames, out[self.turned_nodes])
+        return out
 
     def restrict(self, x):
         """``T^T x`` of a nodal field ``x`` (nodes, 3) or (3 nodes,) (forces: the generalized forces;
         a field of displacements: its components on the coordinates)."""
-        return self.prolongation.T @ np.ravel(x)
+        x = np.reshape(x, (-1, 3))
+        if self.turned_nodes.size:
+            x = x.copy()
+            x[self.turned_nodes] = np.einsum("nji,nj->ni", self.frames, x[self.turned_nodes])
+        return x.ravel()[self.free]
 
     def frames_of(self, nodes):
         """``B_n`` of each node of the int array ``nodes`` (..., 3, 3): the identity off the turned nodes."""
