@@ -103,5 +103,6 @@ def test_the_critical_speed_search_records_its_indicator_fallbacks(monkeypatch):
     assert critical["critical_omega"] == pytest.approx(reference["critical_omega"], abs=reference["tolerance"])
     inside = [f["omega"] for f in critical["eigen_fallbacks"] if 3.0 < f["omega"] < 3.5]
     # brentq evaluates the bracket's ends again: the grid's two, then the search's evaluations
-    assert len(critical["eigen_fallbacks"]) == 2 + critical["evaluations"] and len(inside) == critical["evaluations"] - 2 > 0
+    assert len(critical["eigen_fallbacks"]) == 2 + critical["evaluations"]
+    assert len(inside) == critical["evaluations"] - 2 > 0
     assert all(f["note"].startswith("stiffness: not converged") for f in critical["eigen_fallbacks"])
