@@ -318,3 +318,30 @@ def test_the_prolongation_is_the_map_of_the_coordinates():
     normal = np.zeros((m.nodes, 3))
     normal[root] = OBLIQUE[:, 0]
     assert np.abs(S.restrict(normal)).max() < 1e-14  # measured 3.1e-15: the face's fitted normal against OBLIQUE's
+
+
+def test_oblique_sliding_on_tetrahedra():
+    """The same on 10-node tetrahedra (triangular facets; a 10 x 1 x 2 box split into tetrahedra),
+    nu = 0.3: the oblique strip's tip deflection is the strip's along x to 2e-8 (measured 6.7e-10);
+    1.5 % below P L^3 / (3 EI) (measured: one tetrahedron layer across the thin side)."""
+    from skfem import MeshTet
+
+    def deflection(R):
+        mesh = MeshTet.init_tensor(np.linspace(0.0, L, 11), np.array([-DEPTH / 2, DEPTH / 2]),
+                                   np.array([-WIDTH / 2, 0.0, WIDTH / 2]))
+        along = R[:, 0]
+        mesh = MeshTet(R @ mesh.p, mesh.t).with_boundaries({
+            "root": lambda x: np.abs(np.einsum("i...,i->...", x, along)) < 1e-9,
+            "tip": lambda x: np.abs(np.einsum("i...,i->...", x, along) - L) < 1e-9})
+        m = SolidModel(mesh, "tetp2", RHO, E, 0.3, NoMotion(R[:, 2]), {"root": "sliding"}, strain="linear",
+                       tractions={"tip": R @ np.array([0.0, 1.0 / (DEPTH * WIDTH), 0.0])})
+        z = np.zeros(m.ndof)
+        r, K = m.evaluate(0.0, z, z, z, 1.0, 0.0, 0.0)
+        U = m.field(sla.spsolve(K.tocsc(), -r))
+        tip = m.basis.get_dofs(m.mesh.boundaries["tip"]).flatten()
+        return float(U[tip].mean(axis=0) @ R[:, 1]), m.supports.turned_nodes.size
+
+    (along_x, plain), (oblique, turned) = deflection(np.eye(3)), deflection(OBLIQUE)
+    assert plain == 0 < turned
+    assert oblique == pytest.approx(along_x, rel=2e-8)
+    assert abs(along_x / (L**3 / (3 * EI)) - 1) < 2e-2
