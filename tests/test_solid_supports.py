@@ -175,7 +175,8 @@ def two_faces():
     (lambda: SolidModel(strip().with_boundaries({"ends": lambda x: (np.abs(x[0]) < 1e-9) | (np.abs(x[0] - L) < 1e-9)}),
                         "hex2", RHO, E, 0.0, NoMotion(), {"ends": "sliding"}), "planar face"),
     (lambda: SolidModel(triangular_prism(OBLIQUE), "hex2", RHO, E, 0.0, NoMotion(), {"root": "sliding"}), "round"),
-    (lambda: SolidModel(strip(OBLIQUE), "hex1", RHO, E, 0.0, NoMotion(), {"root": "sliding"}), "no nodes on either"),
+    pytest.param(lambda: SolidModel(strip(OBLIQUE), "hex1", RHO, E, 0.0, NoMotion(), {"root": "sliding"}),
+                 "no nodes on either", marks=pytest.mark.filterwarnings("ignore:solid.element")),
 ])
 def test_ambiguous_or_unsupported_supports_are_scene_errors(build, match):
     """Exit 2 (SceneError naming ``supports``): a spin axis not in a pinned face's plane, a pinned
@@ -222,6 +223,7 @@ def test_oblique_sliding_tangent_matches_finite_differences():
         assert np.abs(J - fd_jacobian(m, 0.0, state, which, h)).max() < rtol * np.abs(J).max()
 
 
+@pytest.mark.slow
 def test_free_solid_on_an_oblique_sliding_support():
     """The free solid's rigid rows and columns (solid/free.py) on the turned coordinates, against
     finite differences: to 5e-7 of the largest entry (measured 1.3e-7; the strip along x with the

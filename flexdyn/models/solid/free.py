@@ -123,7 +123,7 @@ class FreeSolidModel(VectorSpaceDefaults):
     # -- the model interface -----------------------------------------------------------
 
     def residual(self, t, q, v, a):
-        return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0)[0]
+        return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual (elastic, translation, rotation rows) and the combined tangent (dense; None when
