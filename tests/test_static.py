@@ -100,3 +100,19 @@ def test_static_from_the_api_on_a_scene_without_time():
     assert tip[0] == pytest.approx(3000 * 36 * 1000 / (3 * 7e10), rel=1e-4)
     with pytest.raises(SceneError, match="time"):
         flexdyn.scene_from_dict(data, base_dir=Path(EX1).parent)
+
+
+def test_a_failed_static_run_says_nothing_was_written(tmp_path, capsys, monkeypatch):
+    """A static run writes its files at the end: a solver failure (exit 3) says so, and leaves none."""
+    from flexdyn.analysis import static
+    from flexdyn.errors import SolverError
+
+    def fail(*args, **kwargs):
+        raise SolverError("Newton did not converge on load step 1 of 10")
+
+    monkeypatch.setattr(static, "stepped_equilibrium", fail)
+    out = tmp_path / "static"
+    assert main(["static", EX1, "--out", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert err.rstrip().endswith(f"Newton did not converge on load step 1 of 10; nothing was written to {out}/")
+    assert not out.exists() or not any(out.iterdir())
