@@ -347,3 +347,51 @@ def test_oblique_sliding_on_tetrahedra():
     assert plain == 0 < turned
     assert oblique == pytest.approx(along_x, rel=2e-8)
     assert abs(along_x / (L**3 / (3 * EI)) - 1) < 2e-2
+
+
+SCENE = """title = "strip on a mesh file"
+[material]
+density = 2700.0
+young = 7.0e10
+poisson = 0.0
+[motion]
+kind = "none"
+axis = {axis}
+[supports]
+root = "clamped"
+tip = "free"
+[solid]
+mesh = "{mesh}"
+clamp = "sliding"
+[terms]
+strain = "linear"
+[loads]
+tip_force = {force}
+[probes.tip]
+point = {tip}
+[static]
+steps = 1
+"""
+
+
+def test_flexdyn_static_on_an_oblique_mesh_file_with_the_sliding_clamp(tmp_path):
+    """End to end: the strip's mesh written turned (scikit-fem's .vtu with its boundaries), a scene with
+    ``solid.clamp = "sliding"`` and a 1 N tip force across the strip, ``flexdyn static``: the tip's
+    deflection, turned back, is the strip's along x to 1e-8 (measured 6e-15) and P L^3 / (3 EI) to
+    2e-3 (measured 0.16 % below; before the supports' frames the oblique scene was exit 2)."""
+    import json
+
+    from flexdyn.cli import main
+
+    tips = []
+    for name, R in (("along_x", np.eye(3)), ("oblique", OBLIQUE)):
+        strip(R).save(str(tmp_path / f"{name}.vtu"))
+        listed = {k: [float(x) for x in v] for k, v in
+                  (("axis", R[:, 2]), ("force", R[:, 1]), ("tip", L * R[:, 0]))}
+        (tmp_path / f"{name}.toml").write_text(SCENE.format(mesh=f"{name}.vtu", **listed))
+        out = tmp_path / f"out-{name}"
+        assert main(["static", str(tmp_path / f"{name}.toml"), "--model", "solid", "--out", str(out), "--quiet"]) == 0
+        tip = json.loads((out / "static.json").read_text())["probes"]["tip"]
+        tips.append(np.array([tip["u"], tip["v"], tip["w"]]) @ R)
+    assert tips[1][1] == pytest.approx(tips[0][1], rel=1e-8)
+    assert abs(tips[0][1] / (L**3 / (3 * EI)) - 1) < 2e-3
