@@ -85,10 +85,9 @@ class Supports:
         self.prolongation = sp.csr_matrix((values, (rows, cols)), shape=(3 * nodes, self.free.size))
 
     def full(self, q):
-        """The nodal displacements (nodes, 3), body components, of the coordinates ``q``: ``T q`` (the
-        coordinates in place, then the turned nodes' frames applied: :attr:`prolongation`'s product
-        without a sparse product's overhead, which on a residual of a few thousand unknowns is half
-        its cost)."""
+        """The nodal displacements (nodes, 3), body components, of the coordinates ``q``: ``T q``, formed
+        as the coordinates in place with the turned nodes' frames applied (on the residual's path, so
+        without a sparse product; :attr:`prolongation` serves where a matrix is wanted)."""
         out = np.zeros(self._slot.size * 3)
         out[self.free] = q
         out = out.reshape(-1, 3)
