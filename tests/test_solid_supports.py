@@ -14,8 +14,8 @@ a sliding support is held in the face's own frame (``u = T q``):
   with ``u . n = 0`` on the face to round-off; the tangent against differences; a time run on kept
   co-rotated factors, the free solid, the reduced model and two-level GMRES on the turned coordinates;
 * refusals (exit 2, SceneError naming ``supports``): a spin axis not in a pinned face's plane, a
-  pinned support on a motion without a spin axis, a face that is not planar, a round sliding face (no
-  centre lines), a sliding face with no node on either centre line.
+  pinned support on a motion without a spin axis, a face that is not planar, a round sliding face
+  without two perpendicular diameters through nodes, a sliding face with no node on either centre line.
 """
 
 import numpy as np
@@ -144,19 +144,33 @@ def test_sliding_clamp_frequencies_in_any_orientation():
     assert abs(along_x[0] / CANTILEVER - 1) < 2e-3
 
 
-def triangular_prism(R=np.eye(3), elements=4, side=0.05):
-    """A bar of length L along x whose section is an equilateral triangle (side ``side``, centroid on
-    the axis), three hexahedra across (corner, edge midpoints, centroid), turned by ``R``."""
+def prism(section, quads, R=np.eye(3), elements=4):
+    """A bar of length L along x of the section ``section`` (points (y, z)) cut into the ``quads``
+    (counterclockwise in (y, z)), one hexahedron each a layer, turned by ``R``; boundaries ``root`` and
+    ``tip`` at its ends."""
+    n = len(section)
+    xs = np.linspace(0.0, L, elements + 1)
+    p = np.array([[x, *yz] for x in xs for yz in section]).T
+    t = [[n * k + a, n * k + b, n * (k + 1) + a, n * k + d, n * (k + 1) + b, n * k + c, n * (k + 1) + d,
+          n * (k + 1) + c] for k in range(elements) for a, b, c, d in quads]
+    mesh = MeshHex(R @ p, np.array(t).T)
+    return mesh.with_boundaries({"root": lambda x: np.abs(np.einsum("i...,i->...", x, R[:, 0])) < 1e-9,
+                                 "tip": lambda x: np.abs(np.einsum("i...,i->...", x, R[:, 0]) - L) < 1e-9})
+
+
+def triangular_prism(R=np.eye(3), side=0.05):
+    """The bar of an equilateral-triangle section (side ``side``, centroid on the axis), three
+    hexahedra across (corner, edge midpoints, centroid)."""
     corners = side / np.sqrt(3) * np.array([[np.cos(a), np.sin(a)] for a in np.pi / 2 + 2 * np.pi / 3 * np.arange(3)])
     mids = 0.5 * (corners + np.roll(corners, -1, axis=0))  # mids[i]: between corners i and i + 1
     section = np.vstack([corners, mids, [[0.0, 0.0]]])  # 0-2 corners, 3-5 midpoints, 6 centroid
-    quads = [(i, 3 + i, 6, 3 + (i - 1) % 3) for i in range(3)]  # counterclockwise in (y, z)
-    xs = np.linspace(0.0, L, elements + 1)
-    p = np.array([[x, *yz] for x in xs for yz in section]).T
-    t = [[7 * k + a, 7 * k + b, 7 * (k + 1) + a, 7 * k + d, 7 * (k + 1) + b, 7 * k + c, 7 * (k + 1) + d,
-          7 * (k + 1) + c] for k in range(elements) for a, b, c, d in quads]
-    mesh = MeshHex(R @ p, np.array(t).T)
-    return mesh.with_boundaries({"root": lambda x: np.abs(np.einsum("i...,i->...", x, R[:, 0])) < 1e-9})
+    return prism(section, [(i, 3 + i, 6, 3 + (i - 1) % 3) for i in range(3)], R)
+
+
+def hexagonal_prism(R=np.eye(3), radius=0.03):
+    """The bar of a regular hexagon section, two hexahedra across (trapezoids): no node at its centre."""
+    section = radius * np.array([[np.cos(a), np.sin(a)] for a in np.pi / 3 * np.arange(6)])
+    return prism(section, [(0, 1, 2, 3), (3, 4, 5, 0)], R)
 
 
 def two_faces():
@@ -174,19 +188,38 @@ def two_faces():
     (lambda: SolidModel(two_faces(), "hex2", RHO, E, 0.0, NoMotion(), {"corner": "pinned"}), "planar face"),
     (lambda: SolidModel(strip().with_boundaries({"ends": lambda x: (np.abs(x[0]) < 1e-9) | (np.abs(x[0] - L) < 1e-9)}),
                         "hex2", RHO, E, 0.0, NoMotion(), {"ends": "sliding"}), "planar face"),
-    (lambda: SolidModel(triangular_prism(OBLIQUE), "hex2", RHO, E, 0.0, NoMotion(), {"root": "sliding"}), "round"),
+    pytest.param(lambda: SolidModel(hexagonal_prism(OBLIQUE), "hex1", RHO, E, 0.0, NoMotion(), {"root": "sliding"}),
+                 "no two perpendicular diameters", marks=pytest.mark.filterwarnings("ignore:solid.element")),
     pytest.param(lambda: SolidModel(strip(OBLIQUE), "hex1", RHO, E, 0.0, NoMotion(), {"root": "sliding"}),
                  "no nodes on either", marks=pytest.mark.filterwarnings("ignore:solid.element")),
 ])
 def test_ambiguous_or_unsupported_supports_are_scene_errors(build, match):
     """Exit 2 (SceneError naming ``supports``): a spin axis not in a pinned face's plane, a pinned
     support on a motion without a spin axis, a face that is not planar (two faces at a right angle,
-    two parallel faces: no single normal), a sliding face whose second and fourth moments are the
-    same about every axis in its plane (a circle, an equilateral triangle: no centre lines to hold),
-    and a sliding face with no node on either centre line (one linear element across)."""
+    two parallel faces: no single normal), a round sliding face (second and fourth moments the same
+    about every axis in its plane: a regular hexagon) with no two perpendicular diameters through
+    nodes (two linear elements across it, no centre node), and a sliding face with no node on
+    either centre line (one linear element across)."""
     with pytest.raises(SceneError, match=match) as error:
         build()
     assert error.value.key == "supports"
+
+
+def test_oblique_sliding_triangular_bar_in_tension_is_exact():
+    """A round face by its moments (an equilateral triangle: its area's second and fourth moments the
+    same about every axis in its plane) takes its centre lines through its nodes (the diameter to the
+    first corner and the one across it through the centroid node): the oblique triangular bar with a
+    sliding root under a uniform axial traction is in the uniform stress state, the whole field to
+    5e-9 of the stretch sigma L / E at nu = 0.3 (measured 6.9e-10, the direct solve's round-off)."""
+    sigma, nu = 1.0e6, 0.3
+    m = SolidModel(triangular_prism(OBLIQUE), "hex2", RHO, E, nu, NoMotion(OBLIQUE[:, 2]), {"root": "sliding"},
+                   strain="linear", tractions={"tip": OBLIQUE @ np.array([sigma, 0.0, 0.0])})
+    z = np.zeros(m.ndof)
+    r, K = m.evaluate(0.0, z, z, z, 1.0, 0.0, 0.0)
+    U = m.field(sla.spsolve(K.tocsc(), -r))
+    exact = (sigma / E) * (m.X @ OBLIQUE) * np.array([1.0, -nu, -nu]) @ OBLIQUE.T
+    assert m.supports.turned_nodes.size > 0
+    assert np.abs(U - exact).max() < 5e-9 * sigma * L / E
 
 
 def test_pinned_triangular_bar_is_valid():

@@ -181,10 +181,7 @@ def fixed_directions(mesh, basis, X, motion, fixed, boundary):
 
             if kind == "sliding":
                 if in_plane is None:
-                    raise SceneError(f"sliding boundary {name!r} is round (its area's second and fourth "
-                                     "moments are the same about every axis in its plane), so the centre "
-                                     "lines on which its in-plane displacement is held are not defined: "
-                                     "use clamped, or solid.fix components", key="supports")
+                    in_plane = diameters(name, nodes, x, centre, normal, across)
                 lines = [across(t) for t in in_plane]
                 if not any(line.size for line in lines):
                     raise SceneError(f"sliding boundary {name!r} has no nodes on either centre line of its "
@@ -213,6 +210,30 @@ def fixed_directions(mesh, basis, X, motion, fixed, boundary):
     return axes, oblique
 
 
+def diameters(name, nodes, x, centre, normal, across):
+    """The in-plane axes ``(t1, t2)`` of a round face (nodes ``nodes`` at ``x``), which its area does not
+    define: ``t2`` towards the first node (in the mesh's order, which turning the mesh keeps) off the
+    centroid whose perpendicular diameter also passes through a node, so that both centre lines
+    hold (a circle's or a regular polygon's nodes on two perpendicular diameters, or on one and
+    the centre).  SceneError (exit 2) when no node has one.
+
+    ``across(t)``: the face's nodes on its centre line normal to ``t``.
+    """
+    offsets = x - centre
+    distance = np.linalg.norm(offsets, axis=1)
+    for k in np.argsort(nodes, kind="stable"):
+        if distance[k] <= 1e-6 * distance.max():
+            continue
+        t2 = offsets[k] / distance[k]
+        t1 = np.cross(normal, t2)
+        if across(t2).size:
+            return t1, t2
+    raise SceneError(f"sliding boundary {name!r} is round (its area's second and fourth moments are the same "
+                     "about every axis in its plane), and no two perpendicular diameters of it pass through "
+                     "nodes, so the centre lines on which its in-plane displacement is held are not defined: "
+                     "use clamped, or solid.fix components", key="supports")
+
+
 def face(mesh, basis, name, facets, points):
     """``(centre, normal, axes)`` of the boundary ``name`` (its ``facets``, nodes at ``points``): its
     centroid, unit normal and the two axes in its plane on whose centre lines a ``sliding`` support
@@ -223,7 +244,8 @@ def face(mesh, basis, name, facets, points):
     in-plane moments are equal (a square), the axes are those about which the fourth moment
     ``int ((x - c) . t)^4 dA`` is smallest (a square's edges): in complex coordinates ``p`` of
     the plane it is ``const + Re(S4 exp(-4 i theta)) / 8``, ``S4 = int p^4 dA``, least at ``4 theta
-    = arg S4 + pi``; a face with ``S4 = 0`` too is round.  SceneError (exit 2) when the face is not
+    = arg S4 + pi``; a face with ``S4 = 0`` too is round (a circle, a regular triangle or hexagon:
+    :func:`diameters`).  SceneError (exit 2) when the face is not
     planar: a node off the plane by more than :data:`FLAT` of the face's size.
     """
     fb = FacetBasis(mesh, basis.elem, facets=facets, intorder=4)
