@@ -242,9 +242,15 @@ class ReducedModel(VectorSpaceDefaults):
     _frame_constants = None
 
     def attachment(self, at, source=None, key=None):
-        """No joint sits on a reduced body yet (its section's rotation is not formed): a scene error."""
-        raise SceneError("a joint on a reduced body is not available yet (the reduced body is a leaf of the tree)",
-                         source=source, key=key)
+        """The solid's attachment (:meth:`flexdyn.models.solid.SolidModel.attachment`: a material point or a
+        named boundary's section) on the reduced coordinates, ``u = Phi eta``.  The basis holds no static
+        response to the force and moment a child puts there: Example 1's reduced blade split at mid-span
+        differs from the unsplit one by 5 % of the tip deflection with 4 modes, 2.4 % with 8 (the solid
+        split: 0.27 %, tests/test_system_attachment.py)."""
+        from ..protocol import Attachment
+
+        att = self.solid.attachment(at, source, key)
+        return Attachment(att.x0, att.N @ self.Phi, att.G @ self.Phi, att.S @ self.Phi)
 
     def evaluate_factors(self, factors, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` with the solid's frame factors (:meth:`SolidModel.frame_factors`) given, the

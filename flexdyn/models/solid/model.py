@@ -530,9 +530,25 @@ class SolidModel(DisplacementCoordinates):
     _free_frame = None
 
     def attachment(self, at, source=None, key=None):
-        """No joint sits on a solid body yet (its section's rotation is not formed): a scene error."""
-        raise SceneError("a joint on a solid body is not available yet (the solid is a leaf of the tree)",
-                         source=source, key=key)
+        """Where a joint sits on the solid (:class:`flexdyn.models.protocol.Attachment`, a rotation vector
+        ``G q``): at a material point ``[x, y, z]`` of the mesh, moving with the displacement there and
+        turning by ``curl u / 2``; or on a named boundary ``{"boundary": name}``, at its centroid, moving
+        with its mean displacement and turning by its least-squares rotation
+        (:mod:`flexdyn.models.solid.attachment`)."""
+        from ..protocol import Attachment
+        from .attachment import boundary_rows, point_rows
+
+        if isinstance(at, dict):
+            name = at.get("boundary")
+            boundaries = self.mesh.boundaries or {}
+            if name not in boundaries:
+                raise SceneError(f"the solid's mesh has no boundary {name!r} (it has: {', '.join(boundaries) or 'none'})",
+                                 source=source, key=key)
+            x0, N, G = boundary_rows(self.basis, boundaries[name])
+        else:
+            x0 = np.asarray(at, dtype=float)
+            N, G = point_rows(self.basis, x0, source, key)
+        return Attachment(x0, N[:, self._free], G[:, self._free], np.zeros((3, self.ndof)))
 
     def factors_in(self, frame):
         """:meth:`frame_factors` of a :class:`flexdyn.kinematics.motion.FrameState`, gravity included."""

@@ -4,11 +4,12 @@ Each body is built from its scene as the single-body path builds it, in a frame 
 system moves (every frame term on, gravity left to the system, which folds it into the frames'
 acceleration): ``beam`` (:class:`flexdyn.models.beam.BeamModel`), ``reduced``
 (:class:`flexdyn.models.reduced.ReducedModel`) and ``solid`` (:class:`flexdyn.models.solid.SolidModel`),
-these two leaves (no joint on them yet), and ``rigid`` (:class:`flexdyn.models.rigid.RigidPart`, from
+on which a joint sits at a material point or a named boundary's section (their ``attachment``), and ``rigid`` (:class:`flexdyn.models.rigid.RigidPart`, from
 ``mass``, ``center``, ``inertia`` or the mass properties of the body's solid mesh).  ``beam3d`` bodies
 are not built yet (exit 2 naming the body's model).  The planar beam turns about ``z`` only: every joint above a beam
-turns about ``z`` (a fixed joint's orientation, a revolute joint's axis), no free joint is above it,
-the ground turns about ``z`` and gravity lies in the plane.
+turns about ``z`` (a fixed joint's orientation, a revolute joint's axis), no free joint is above it nor
+a joint on a 3D flexible body (a solid's or reduced body's section turns about any axis), the ground
+turns about ``z`` and gravity lies in the plane.
 """
 
 import json
@@ -205,6 +206,10 @@ def _planar(scene, motion, members):
             if joint.kind == "free":
                 raise SceneError(f"the planar beam {spec.name!r} turns about z only: joint {js.name!r} above it is "
                                  "free", source=scene.source, key=f"{js.key}.kind")
+            if parent >= 0 and members[up][4].G[:2].any():
+                raise SceneError(f"the planar beam {spec.name!r} turns about z only: joint {js.name!r} above it sits "
+                                 f"on the 3D body {js.parent!r}, whose section turns about any axis",
+                                 source=scene.source, key=f"{js.key}.parent")
             if not _about_z(joint.orientation) or joint.kind == "revolute" and abs(abs(joint.axis[2]) - 1.0) > 1e-12:
                 raise SceneError(f"the planar beam {spec.name!r} turns about z only: joint {js.name!r} above it must "
                                  "turn about z (its axis and orientation)", source=scene.source,

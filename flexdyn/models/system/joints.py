@@ -24,7 +24,7 @@ import math
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ...kinematics.rotations import rotation
+from ...kinematics.rotations import cross, rotation, skews
 from .kinematics import Relative, axis_rotations, rotations
 
 __all__ = ["Fixed", "Revolute", "Free", "Spring"]
@@ -43,11 +43,15 @@ def attachment_relative(att, q, v, a):
     """The :class:`Relative` of the attachment frame on its parent, with the parent's coordinates
     ``q, v, a`` ((B, n): the columns of ``att`` only; none for a rigid parent or the ground).
 
-    The section turns by ``theta = atan2(b, c)``, ``b = G_z q``, ``c = 1 + S_x q``: with ``d = b^2 + c^2``,
-    ``theta' = (c b' - b c') / d`` and ``theta'' = (c b'' - b c'') / d - (c b' - b c') 2 (b b' + c c') / d^2``.
+    A planar attachment (the beam's: rows x and y of ``G`` zero) turns by ``theta = atan2(b, c)``,
+    ``b = G_z q``, ``c = 1 + S_x q``: with ``d = b^2 + c^2``, ``theta' = (c b' - b c') / d`` and
+    ``theta'' = (c b'' - b c'') / d - (c b' - b c') 2 (b b' + c c') / d^2``.  Any other turns by the
+    rotation vector ``G q`` (:func:`rotation_vector_relative`).
     """
     if att.N.shape[1] == 0:
         return _still(np.eye(3), att.x0, q.shape[0])
+    if att.G[:2].any():
+        return rotation_vector_relative(att, q, v, a)
     G, S = att.G[2], att.S[0]
     b, c = q @ G, 1.0 + q @ S
     bd, cd, bdd, cdd = v @ G, v @ S, a @ G, a @ S
@@ -58,6 +62,30 @@ def attachment_relative(att, q, v, a):
     Dw[:, 2] = (c[:, None] * G - b[:, None] * S) / d[:, None]
     return Relative(axis_rotations(_Z, np.arctan2(b, c)), att.x0 + q @ att.N.T, v @ att.N.T, a @ att.N.T,
                     np.outer(rate, _Z), np.outer(acc, _Z), att.N, Dw)
+
+
+def rotation_vector_relative(att, q, v, a):
+    """The :class:`Relative` of an attachment that turns by the rotation vector ``theta = G q`` (a solid's or a
+    reduced body's section, :class:`flexdyn.models.protocol.Attachment`).
+
+    The turn is the Cayley rotation of ``g = theta / 2`` (the rotation by ``2 atan(|theta| / 2)`` about
+    ``theta``, ``exp(theta~)`` to third order in ``|theta|``): ``R = 1 + 2 (g~ + g~^2) / (1 + g.g)``, whose
+    angular velocity (``R' R^T = w~``, parent components) and its rate are, with ``d = 1 + theta.theta / 4``,
+
+        w  = (theta' + theta x theta' / 2) / d,
+        w' = (theta'' + theta x theta'' / 2) / d - w (theta . theta') / (2 d),
+
+    and ``dw/dq' = (1 + theta~ / 2) G / d``.
+    """
+    G = att.G
+    theta, rate, acc = q @ G.T, v @ G.T, a @ G.T
+    d = 1.0 + 0.25 * np.einsum("bi,bi->b", theta, theta)
+    K = skews(0.5 * theta)
+    R = np.eye(3) + 2.0 * (K + K @ K) / d[:, None, None]
+    w = (rate + 0.5 * cross(theta, rate)) / d[:, None]
+    wd = (acc + 0.5 * cross(theta, acc)) / d[:, None] - w * (np.einsum("bi,bi->b", theta, rate) / (2.0 * d))[:, None]
+    Dw = (np.eye(3) + K) @ G / d[:, None, None]
+    return Relative(R, att.x0 + q @ att.N.T, v @ att.N.T, a @ att.N.T, w, wd, att.N, Dw)
 
 
 class Fixed:
