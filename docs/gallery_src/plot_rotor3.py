@@ -4,8 +4,8 @@ A three-blade rotor on a motor-driven hub
 
 ``rotor3.toml``, a system of four bodies (:doc:`/guide/systems`): a rigid hub (200 kg, J_zz = 100 kg m^2)
 on a revolute joint about z, driven by a PD motor torque that tracks the spin-up of Eq. (68) to 6 rad/s in
-15 s, with the assembly's 1300 kg m^2 fed forward; three reduced blades (Example 1's beam as a solid on
-its reduced basis, :doc:`/guide/reduced`) clamped to the hub at 0.5 m, 120 degrees apart, each pitched by
+15 s, with the assembly's 1300 kg m^2 fed forward; three reduced blades (``rotor_blade.toml``: Example 1's beam as a
+solid on its reduced basis, :doc:`/guide/reduced`) clamped to the hub at 0.5 m, 120 degrees apart, each pitched by
 10 degrees about its span. The blades' inertia enters the motor joint's row (Eq. 51), so the torque is the
 whole rotor's. The three blades' tips, each in its own frame, coincide (their cyclic symmetry,
 ``tests/test_system_scene.py``). A system runs on the Python loop, and the reduced bases are built first,
