@@ -68,6 +68,13 @@ def test_one_body_system_scene_runs_as_the_single_body_scene(tmp_path):
     assert np.abs(single[:, 2]).max() > 1e-4
     assert np.abs(rows[:, :4] - single[:, :4]).max() < 1e-10
     assert any("[motion], [time], [integrator] are not read" in w for w in summary["warnings"])  # its own spin-up
+    # the inertial positions: the system's composed frames against the single body's prescribed motion
+    assert header[4:7] == ["blade.tip.X", "blade.tip.Y", "blade.tip.Z"] and single_header[4:7] == ["tip.X", "tip.Y", "tip.Z"]
+    assert np.abs(single[:, 5]).max() > 2e-5 and np.abs(rows[:, 4:7] - single[:, 4:7]).max() < 1e-10
+    single_summary = json.loads((tmp_path / "single" / "summary.json").read_text())
+    assert summary["bodies"] == {"blade": {"model": "beam", "dofs": 24,
+                                           "max_displacement": pytest.approx(single_summary["max_displacement"],
+                                                                             abs=1e-10)}}
 
 
 def test_flexible_arm_example_runs(tmp_path):
@@ -76,7 +83,8 @@ def test_flexible_arm_example_runs(tmp_path):
     out = tmp_path / "arm"
     assert main(["run", str(EXAMPLES / "flexible_arm.toml"), "--out", str(out), "--quiet", "--set", "time.end=1.0"]) == 0
     header, rows = history(out)
-    assert header == ["t", "upper.tip.u", "upper.tip.v", "upper.tip.w", "fore.tip.u", "fore.tip.v", "fore.tip.w"]
+    assert header == ["t", "upper.tip.u", "upper.tip.v", "upper.tip.w", "fore.tip.u", "fore.tip.v", "fore.tip.w",
+                      "upper.tip.X", "upper.tip.Y", "upper.tip.Z", "fore.tip.X", "fore.tip.Y", "fore.tip.Z"]
     assert not (out / "rigid.csv").exists()
     with open(out / "joints.csv", newline="") as f:
         joints = list(csv.reader(f))
@@ -89,6 +97,16 @@ def test_flexible_arm_example_runs(tmp_path):
     c = Ts / (2 * np.pi)
     assert angle == pytest.approx(w / Ts * (t * t / 2 + c * c * (np.cos(2 * np.pi * t / Ts) - 1.0)), rel=1e-12)
     assert np.abs(rows[:, 5]).max() > 1e-4
+    # inertial positions: the upper tip is its displaced tip (5 + u, v) turned by the shoulder's angle; the fore
+    # tip lies at the fore link's own (5 + u, v) length from the upper tip, where the elbow sits (to 1e-10 m:
+    # measured 5e-12 m, history.csv's 12 significant digits)
+    shoulder = np.array([float(row[1]) for row in joints[1:]])
+    c, s = np.cos(shoulder), np.sin(shoulder)
+    x, y = 5.0 + rows[:, 1], rows[:, 2]
+    assert np.abs(rows[:, 7] - (c * x - s * y)).max() < 1e-10 and np.abs(rows[:, 8] - (s * x + c * y)).max() < 1e-10
+    reach = np.hypot(rows[:, 10] - rows[:, 7], rows[:, 11] - rows[:, 8])
+    assert np.abs(reach - np.hypot(5.0 + rows[:, 4], rows[:, 5])).max() < 1e-10
+    assert np.abs(rows[:, [9, 12]]).max() == 0.0
 
 
 BAD = {
@@ -152,22 +170,62 @@ def test_system_scene_refuses_model_option(tmp_path, capsys):
 def test_rotor3_blades_keep_their_cyclic_symmetry(tmp_path):
     """examples/rotor3.toml, 0-0.3 s: three identical blades at 120 degrees on the motor-driven hub, no
     gravity: in their own frames the three tip histories are equal (to 1e-12 m; they differ only by the
-    order of the arithmetic), and the hub follows its PD law's spin-up."""
+    order of the arithmetic), and their inertial positions (history.csv's X, Y, Z) are each other's turned by
+    120 degrees about z (to 1e-10 m, the CSV's digits), 10.5 m out less the pitched blade's deflection."""
     out = tmp_path / "rotor"
     assert main(["run", str(EXAMPLES / "rotor3.toml"), "--out", str(out), "--quiet", "--set", "time.end=0.3"]) == 0
     header, rows = history(out)
     assert header[1:4] == ["blade1.tip.u", "blade1.tip.v", "blade1.tip.w"]
-    tips = rows[:, 1:].reshape(len(rows), 3, 3)
+    tips = rows[:, 1:10].reshape(len(rows), 3, 3)
     assert np.abs(tips[:, 0]).max() > 1e-5
     assert np.abs(tips - tips[:, :1]).max() < 1e-12
+    assert header[10:13] == ["blade1.tip.X", "blade1.tip.Y", "blade1.tip.Z"]
+    places = rows[:, 10:19].reshape(len(rows), 3, 3)
+    turn = np.array([[-0.5, -np.sqrt(0.75), 0.0], [np.sqrt(0.75), -0.5, 0.0], [0.0, 0.0, 1.0]])
+    assert np.abs(places[:, 1] - places[:, 0] @ turn.T).max() < 1e-10
+    assert np.abs(places[:, 2] - places[:, 1] @ turn.T).max() < 1e-10
+    assert np.linalg.norm(places[0, 0]) == pytest.approx(10.5, abs=1e-12)
+    assert np.abs(np.linalg.norm(places[:, 0, :2], axis=1) - 10.5).max() > 1e-9  # the blade's own u, v, w
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "ok" and summary["dofs"] == 1 + 3 * 23
 
 
-def test_system_vtk_is_refused(tmp_path, capsys):
-    """A VTK series of a system is not available yet: exit 2 naming output.vtk_every, not a wrong picture."""
-    assert main(["run", write(tmp_path, ONE_BEAM), "--out", str(tmp_path / "o"), "--vtk", "--quiet"]) == 2
-    assert "output.vtk_every" in capsys.readouterr().err
+def test_system_vtk_is_one_part_per_body_in_the_inertial_frame(tmp_path):
+    """examples/flexible_arm.toml with --vtk, 0-1 s: solution.pvd indexes one part per body at each time
+    (ParaView's multiblock); each part's points are its undeformed mesh carried by its frame, and a warp by
+    its displacement puts the fore link's tip vertex at history.csv's fore.tip.X, Y, Z (to 1e-10 m, the CSV's
+    12 digits) at every
+    frame; summary.json's bodies give each link's peaks, near its tip's."""
+    import meshio
+
+    out = tmp_path / "arm"
+    assert main(["run", str(EXAMPLES / "flexible_arm.toml"), "--out", str(out), "--quiet", "--set", "time.end=1.0",
+                 "--set", "output.vtk_frames=5", "--vtk"]) == 0
+    entries = [line for line in (out / "solution.pvd").read_text().splitlines() if "<DataSet" in line]
+    assert len(entries) == 2 * 6 and 'part="0" file="vtk/upper_00000.vtu"' in entries[0]
+    assert 'part="1" file="vtk/fore_00005.vtu"' in entries[-1]
+    header, rows = history(out)
+    first = meshio.read(out / "vtk" / "fore_00000.vtu")
+    tip = int(np.argmax(first.points[:, 0]))
+    assert first.points[tip] == pytest.approx([10.0, 0.0, 0.0], abs=1e-12)
+    times = [float(line.split('"')[1]) for line in entries[1::2]]
+    for k, t in enumerate(times):
+        mesh = meshio.read(out / "vtk" / f"fore_{k:05d}.vtu")
+        row = rows[np.argmin(np.abs(rows[:, 0] - t))]
+        placed = mesh.points[tip] + mesh.point_data["displacement"][tip]
+        assert np.abs(placed - row[[header.index(f"fore.tip.{c}") for c in "XYZ"]]).max() < 1e-10
+    assert abs(rows[-1, 11]) > 0.05  # the arm has turned (fore.tip.Y -0.055 m at 1 s): not a trivial placement
+    bodies = json.loads((out / "summary.json").read_text())["bodies"]
+    assert set(bodies) == {"upper", "fore"} and bodies["upper"]["dofs"] == 32
+    for name, columns in (("upper", [1, 2, 3]), ("fore", [4, 5, 6])):
+        tip = np.linalg.norm(rows[:, columns], axis=1).max()  # the beam's largest is over its quadrature points,
+        assert 0.97 * tip < bodies[name]["max_displacement"] <= tip  # the last inside the tip: measured 0.990 tip
+
+
+def test_system_vtk_in_body_components_is_exit_2(tmp_path, capsys):
+    assert main(["run", write(tmp_path, ONE_BEAM), "--out", str(tmp_path / "o"), "--vtk", "--quiet", "--set",
+                 "output.vtk_frame='body'"]) == 2
+    assert "output.vtk_frame" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("command", [["modes", "--omega", "0:1:2"], ["compare"], ["study", "--model", "beam"]])

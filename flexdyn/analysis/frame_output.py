@@ -53,8 +53,9 @@ class InertialView:
         """Inertial positions (n_probes, 3), m, of the probes displaced by ``displacements`` (body, m)."""
         return self.motion.to_inertial(t, self.origins + displacements)
 
-    def row(self, t, displacements):
-        """One history row's values: the displacements, then (when active) the inertial positions."""
+    def row(self, t, displacements, q=None):
+        """One history row's values: the displacements, then (when active) the inertial positions (``q``, the
+        row's coordinates, is not needed here: :class:`flexdyn.analysis.system_output.SystemView` reads it)."""
         if not self.active:
             return displacements
         return np.concatenate([np.ravel(displacements), np.ravel(self.positions(t, displacements))])
@@ -67,3 +68,14 @@ class InertialView:
             U = point_data["displacement"]
             point_data["displacement"] = self.motion.to_inertial(t, points + U) - points
         return point_data, cell_data
+
+    @property
+    def summary_facts(self):
+        """No entries of its own in ``summary.json`` (a system's view adds each body's peaks)."""
+        return {}
+
+    def vtk_frames(self, out, system, every, cadence):
+        """The run's VTK output (:class:`flexdyn.analysis.record.VTKFrames`: the model's one mesh)."""
+        from .record import VTKFrames
+
+        return VTKFrames(out, system, self, every, cadence)

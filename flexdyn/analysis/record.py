@@ -95,7 +95,7 @@ class HistoryFile:
         return kept
 
     def write(self, rows):
-        self.writer.write_rows(rows.t, [self.view.row(t, p) for t, p in zip(rows.t, rows.probes)])
+        self.writer.write_rows(rows.t, [self.view.row(t, p, q) for t, p, q in zip(rows.t, rows.probes, rows.Q)])
 
     def close(self):
         self.writer.close()
@@ -158,7 +158,7 @@ def open_outputs(out, scene, system, view, vtk):
     every = 0 if vtk is False else scene.output.vtk_every
     if every or vtk:
         cadence = None if every else VTKCadence(scene.time.end, scene.output.vtk_frames, scene.time.step)
-        outputs.append(VTKFrames(out, system, view, every, cadence))
+        outputs.append(view.vtk_frames(out, system, every, cadence))  # a system's: one part per body
     return outputs
 
 

@@ -43,6 +43,7 @@ from ..io.progress import Progress
 from ..models.registry import build_model, model_class
 from ..scene import ledger
 from .frame_output import InertialView
+from .system_output import SystemView
 from .peaks import peaks_line
 from .record import Recorder, open_outputs
 
@@ -234,7 +235,7 @@ def _build(scene, model, motion, solver, compiled, warnings):
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
     _near_nullspace(solver, system, model, scene)
-    view = InertialView(scene, system, motion)
+    view = SystemView(scene, system) if model == "system" else InertialView(scene, system, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)
     corotated = {"auto": None, "on": True, "off": False}[scene.integrator.corotate]
@@ -342,6 +343,7 @@ def _finish(scene, build, recorder, stats, start, out, state):
         evaluations=stats.work,
     )
     view = build.view
+    summary.update(view.summary_facts)
     result = Result(recorder.t, recorder.probes(), summary, out, state, view.positions if view.active else None)
     if out is not None:
         write_json(out / "summary.json", summary)

@@ -1,4 +1,4 @@
-"""VTK time series: one ``.vtu`` file per output time, indexed by ``solution.pvd``.
+"""VTK time series: one ``.vtu`` file per output time (per part: each body of a system), indexed by ``solution.pvd``.
 
 pyvista and ParaView read the ``.pvd`` collection as a time series.  The index is
 rewritten atomically after every frame, so an interrupted run leaves a valid
@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["VTKSeries"]
+__all__ = ["VTKSeries", "PartsSeries"]
 
 
 class VTKSeries:
@@ -51,14 +51,55 @@ class VTKSeries:
         self._write_index()
 
     def _write_index(self):
-        rows = "\n".join(f'    <DataSet timestep="{float(t)!r}" part="0" file="{name}"/>'
-                         for t, name in self.frames)
-        text = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
-                f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
-        path = self.directory / "solution.pvd"
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(text, encoding="ascii")
-        os.replace(tmp, path)
+        write_index(self.directory, [(t, 0, name) for t, name in self.frames])
+
+
+class PartsSeries:
+    """Writes ``DIR/solution.pvd`` and ``DIR/vtk/<part>_NNNNN.vtu``: one series per part (a system's
+    bodies), each part its own mesh whose points may move from frame to frame; the index names each file's
+    part (``part="k"``), so that ParaView and pyvista read a multiblock of the parts at each time.
+
+    Parameters
+    ----------
+    directory : path
+    parts : list of (str, list of (str, array))
+        Each part's name and meshio cell blocks (as :class:`VTKSeries`'s ``cells``).
+    points : list of (n_k, 3) arrays
+        Each part's points, on which the cells' orientation is taken.
+    """
+
+    def __init__(self, directory, parts, points):
+        import meshio
+
+        self._meshio = meshio
+        self.directory = Path(directory)
+        (self.directory / "vtk").mkdir(parents=True, exist_ok=True)
+        self.names = [name for name, _ in parts]
+        self.cells = [[(kind, _positive(kind, np.asarray(x, dtype=float), np.asarray(data))) for kind, data in cells]
+                      for (_, cells), x in zip(parts, points)]
+        self.rows, self.count = [], 0
+
+    def write(self, t, frames):
+        """Add the frame at time ``t`` (s): per part ``(points, point_data, cell_data)``."""
+        for k, (name, cells, (points, point_data, cell_data)) in enumerate(zip(self.names, self.cells, frames)):
+            file = f"vtk/{name}_{self.count:05d}.vtu"
+            mesh = self._meshio.Mesh(np.asarray(points, dtype=float), cells, point_data=point_data,
+                                     cell_data={key: [value] for key, value in (cell_data or {}).items()})
+            mesh.write(self.directory / file, file_format="vtu")
+            self.rows.append((t, k, file))
+        self.count += 1
+        write_index(self.directory, self.rows)
+
+
+def write_index(directory, rows):
+    """``directory/solution.pvd`` of ``rows`` ``(t, part, file)``, written atomically."""
+    lines = "\n".join(f'    <DataSet timestep="{float(t)!r}" part="{part}" file="{name}"/>' for t, part, name in rows)
+    text = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
+            f"  <Collection>\n{lines}\n  </Collection>\n</VTKFile>\n")
+    path = Path(directory) / "solution.pvd"
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text, encoding="ascii")
+    os.replace(tmp, path)
 
 
 #: Renumbering that reverses a cell's orientation, by meshio cell type.

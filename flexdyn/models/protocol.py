@@ -18,7 +18,7 @@ how the modes freeze a speed.
 :class:`VectorSpaceDefaults` gives the members whose value is the same for most
 models (no state check, no rigid history, no warnings, ``accept`` the identity, a frame
 that is not the prescribed motion, no facts of its own in ``summary.json``, no coarse
-spaces, the histories of a block of steps taken row by row), and
+spaces, no bodies of a system, the histories of a block of steps taken row by row), and
 :class:`DisplacementCoordinates` adds the kinds and scales of a model whose coordinates
 are all displacements.
 """
@@ -27,7 +27,7 @@ from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["Model", "FrameModel", "Body", "FrameRows", "Attachment", "VectorSpaceDefaults", "DisplacementCoordinates", "COORDINATE_KINDS", "FRAME_TERMS",
+__all__ = ["Model", "FrameModel", "Body", "FrameRows", "Attachment", "BodyFrame", "VectorSpaceDefaults", "DisplacementCoordinates", "COORDINATE_KINDS", "FRAME_TERMS",
            "ROTATION_TERMS", "driven_terms"]
 
 #: What a coordinate is; its kind says in what unit :attr:`Model.coordinate_scales` measures it.
@@ -176,6 +176,11 @@ class Model(Protocol):
         """``(k, value, position)`` of the first row of ``Q`` (m, ndof) whose :meth:`peak_stress` is the
         largest of the rows, if that exceeds ``above`` (Pa); else None."""
 
+    def body_frames(self, t, q):
+        """A system's bodies placed at ``(t, q)``: a list of :class:`BodyFrame` (the inertial outputs of a
+        system run, :mod:`flexdyn.analysis.system_output`); empty for a model of one body (its frame is
+        :attr:`frame_motion`, or an unknown of its own)."""
+
     def compiled_kernel(self):
         """``(kernel, data, header)`` for the compiled time loop (:mod:`flexdyn.solvers.blocks`), or a
         sentence saying why the model steps on the Python loop."""
@@ -271,6 +276,18 @@ class Attachment(NamedTuple):
     S: np.ndarray
 
 
+class BodyFrame(NamedTuple):
+    """One body of a system at a state (:meth:`Model.body_frames`): its ``name``, the body (a :class:`Model`),
+    the slice of its own coordinates in the system's, and its frame's ``attitude`` ``A`` (3, 3: inertial ->
+    body components) and ``origin`` ``r`` (3,: inertial, m)."""
+
+    name: str
+    body: object
+    coordinates: slice
+    attitude: np.ndarray
+    origin: np.ndarray
+
+
 @runtime_checkable
 class Body(Protocol):
     """A body of a system (:mod:`flexdyn.models.system`): the two members the assembly asks of it.
@@ -355,6 +372,10 @@ class VectorSpaceDefaults:
             if peak is not None and peak[0] > above:
                 above, found = peak[0], (k, peak[0], peak[1])
         return found
+
+    def body_frames(self, t, q):
+        """One body: no system's bodies."""
+        return []
 
     def compiled_kernel(self):
         """No compiled kernel: the Python loop."""

@@ -359,14 +359,23 @@ class SystemModel(VectorSpaceDefaults):
     def rigid_body_modes(self):
         return None
 
+    def body_frames(self, t, q):
+        """Each body placed at ``(t, q)`` (:class:`flexdyn.models.protocol.BodyFrame`, in :attr:`members`
+        order): its frame's attitude and origin composed down the tree (:meth:`poses`)."""
+        from ..protocol import BodyFrame
+
+        zero = np.zeros(self.ndof)
+        return [BodyFrame(m.name, m.body, m.body_slice, p.A[0], p.r[0])
+                for m, p in zip(self.members, self.poses(t, np.asarray(q, dtype=float), zero, zero))]
+
     def vtk_geometry(self):
-        """Not available yet: each body's geometry is in its own frame, and a series that shows them in
-        the inertial frame needs the frames' poses at each output time (a scene error, exit 2)."""
+        """No one mesh: a system's run writes one series per body (:mod:`flexdyn.analysis.system_output`),
+        which the other commands (the modes' shapes) do not (a scene error, exit 2)."""
         from ...errors import SceneError
 
-        raise SceneError("a VTK series of a system of bodies is not available yet (drop --vtk and "
-                         "output.vtk_every)", key="output.vtk_every")
+        raise SceneError("a system's VTK series is written by flexdyn run (one part per body); this "
+                         "command writes none for a system (drop --vtk)", key="output.vtk_every")
 
     def vtk_fields(self, q, v):
-        """Not available yet (see :meth:`vtk_geometry`)."""
+        """No one mesh (see :meth:`vtk_geometry`)."""
         return self.vtk_geometry()

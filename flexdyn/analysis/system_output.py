@@ -1,0 +1,123 @@
+"""A system run's inertial outputs: the probes' positions, one VTK series per body, each body's peaks.
+
+The bodies' frames at a state come from the system (:meth:`flexdyn.models.protocol.Model.body_frames`:
+attitude ``A`` and origin ``r`` of each, composed down the tree), and then
+
+- ``history.csv`` adds ``<body>.<probe>.X, .Y, .Z``: ``r + A^T (X0 + u)``, the probe's undeformed place
+  ``X0`` in its body's frame (:func:`flexdyn.analysis.frame_output.probe_origins` of the body's scene)
+  displaced by ``u``;
+- the VTK series (``--vtk``, ``output.vtk_every``, ``output.vtk_frames``) is one part per body, indexed by
+  one ``solution.pvd`` (:class:`flexdyn.io.vtk.PartsSeries`; ``vtk/<body>_NNNNN.vtu``): each body's points
+  are its undeformed mesh carried by its frame, ``r + A^T X0``, and its ``displacement`` the deformation
+  ``A^T u`` (its ``velocity``, relative to its frame, likewise in inertial components; other fields in the
+  body's components), so that the parts stand where the bodies are and a warp by ``displacement`` (at any
+  scale: ``flexdyn view``) draws their deformation;
+- ``summary.json`` adds ``bodies``: per body its ``model``, ``dofs`` and ``max_displacement`` (m, over the
+  rows of ``history.csv``), and for a solid or reduced body ``max_von_mises`` (Pa) and ``max_von_mises_at``
+  (its undeformed body-frame point).
+"""
+
+import numpy as np
+
+from ..errors import SceneError
+from .frame_output import probe_origins
+from .record import VTKFrames
+
+__all__ = ["SystemView"]
+
+#: The point fields that are vectors in a body's components, written in inertial ones.
+VECTORS = ("displacement", "velocity")
+#: The body models with stresses.
+STRESSED = ("solid", "reduced")
+
+
+class SystemView:
+    """The inertial outputs of a system run (the :class:`flexdyn.analysis.frame_output.InertialView` of a
+    system scene, :class:`flexdyn.scene.system.SystemScene`).
+
+    Parameters
+    ----------
+    scene : flexdyn.scene.system.SystemScene
+    system : flexdyn.models.system.SystemModel
+    """
+
+    active = False  # Result.positions: the positions need the joints' coordinates (history.csv has them)
+    vtk_inertial = True
+
+    def __init__(self, scene, system):
+        if scene.output.vtk_frame == "body" and "output.vtk_frame" in scene.given:
+            raise SceneError("a system's VTK series places each body in the inertial frame (its deformation in "
+                             "inertial components); output.vtk_frame = 'body' is for one body",
+                             source=scene.source, key="output.vtk_frame")
+        self.system = system
+        specs = {spec.name: spec for spec in scene.bodies}
+        frames = system.body_frames(0.0, np.zeros(system.ndof))
+        self.bodies = [(f.name, f.body, f.coordinates) for f in frames]
+        self.models = {f.name: specs[f.name].model for f in frames}
+        self.origins = [probe_origins(specs[f.name].scene) if specs[f.name].scene is not None and f.body.probe_names
+                        else np.zeros((len(f.body.probe_names), 3)) for f in frames]
+        self.names = list(system.probe_names)
+        self.peaks = {f.name: {"model": self.models[f.name], "dofs": f.body.ndof, "max_displacement": 0.0,
+                               **({"max_von_mises": 0.0, "max_von_mises_at": None}
+                                  if self.models[f.name] in STRESSED else {})} for f in frames}
+
+    @property
+    def columns(self):
+        """History columns after the displacements: ``<body>.<probe>.X, .Y, .Z`` per probe."""
+        return [f"{name}.{c}" for name in self.names for c in "XYZ"]
+
+    def positions(self, t, q, displacements):
+        """Inertial positions (n_probes, 3), m, of the probes displaced by ``displacements`` (each body's
+        frame, in :attr:`names` order) at the state ``q``."""
+        out, k = [], 0
+        for frame, origins in zip(self.system.body_frames(t, q), self.origins):
+            n = len(origins)
+            out.append(frame.origin + (origins + displacements[k:k + n]) @ frame.attitude)
+            k += n
+        return np.vstack(out) if out else np.zeros((0, 3))
+
+    def row(self, t, displacements, q=None):
+        """One history row's values: the displacements, then the inertial positions; follows the peaks."""
+        self._follow(q)
+        return np.concatenate([np.ravel(displacements), np.ravel(self.positions(t, q, displacements))])
+
+    def _follow(self, q):
+        for name, body, coordinates in self.bodies:
+            peak, qb = self.peaks[name], q[coordinates]
+            peak["max_displacement"] = max(peak["max_displacement"], float(body.max_displacement(qb)))
+            if "max_von_mises" in peak:
+                found = body.peak_stress(qb)
+                if found is not None and found[0] > peak["max_von_mises"]:
+                    peak["max_von_mises"], peak["max_von_mises_at"] = float(found[0]), np.asarray(found[1]).tolist()
+
+    @property
+    def summary_facts(self):
+        """``summary.json``'s ``bodies``: each body's peaks over the rows of ``history.csv``."""
+        return {"bodies": self.peaks}
+
+    def vtk_frames(self, out, system, every, cadence):
+        """The VTK output of the run: one part per body (:class:`SystemFrames`)."""
+        return SystemFrames(out, system, every, cadence)
+
+
+class SystemFrames(VTKFrames):
+    """The VTK series of a system: one part per body, in the inertial frame (the module's docstring)."""
+
+    def __init__(self, out, system, every, cadence):
+        from ..io.vtk import PartsSeries
+
+        self.system, self.every, self.cadence = system, every, cadence
+        frames = system.body_frames(0.0, np.zeros(system.ndof))
+        geometry = [f.body.vtk_geometry() for f in frames]
+        self.points = [np.asarray(points, dtype=float) for points, _ in geometry]
+        self.series = PartsSeries(out, [(f.name, cells) for f, (_, cells) in zip(frames, geometry)], self.points)
+
+    def write(self, rows):
+        for t, q, v in zip(rows.t.tolist(), rows.Q, rows.V):
+            parts = []
+            for frame, points in zip(self.system.body_frames(t, q), self.points):
+                s, A = frame.coordinates, frame.attitude
+                point_data, cell_data = frame.body.vtk_fields(q[s], v[s])
+                point_data = {k: (np.asarray(x) @ A if k in VECTORS else x) for k, x in point_data.items()}
+                parts.append((frame.origin + points @ A, point_data, cell_data))
+            self.series.write(t, parts)
