@@ -66,8 +66,8 @@ def _parser():
                                 description="Linearize about the steady state at constant spin, solve the "
                                 "gyroscopic eigenproblem at each speed and locate the critical speed (brentq).")
     modes.add_argument("scene", type=Path, help="scene file (TOML)")
-    modes.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d"), default="beam",
-                       help="which path (default: beam)")
+    modes.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d"), default=None,
+                       help="which path (default: beam; none for a scene of several bodies)")
     modes.add_argument("--omega", metavar="A:B:N",
                        help="N evenly spaced speeds from A to B rad/s, both included "
                             "(default: 0 to 1.5 motion.omega, 16 speeds)")
@@ -181,14 +181,14 @@ def _guarded(work, out):
 
 
 def _scene(args, needs_time=True, system=False):
-    """The command's scene; a scene of several bodies only where ``system`` (``flexdyn run``, for now)."""
+    """The command's scene; a scene of several bodies only where ``system`` (``flexdyn run`` and ``modes``)."""
     from .scene.scene import load_scene
     from .scene.system import SystemScene
 
     scene = load_scene(args.scene, overrides=args.overrides, needs_time=needs_time)
     if isinstance(scene, SystemScene) and not system:
-        raise SceneError(f"a scene of several bodies ([[bodies]], [[joints]]) takes flexdyn run only, for now "
-                         f"(not {args.command})", source=scene.source, key="bodies")
+        raise SceneError(f"a scene of several bodies ([[bodies]], [[joints]]) takes flexdyn run and modes only, "
+                         f"for now (not {args.command})", source=scene.source, key="bodies")
     return scene
 
 
@@ -252,7 +252,8 @@ def _modes(args):
     if args.count < 1:
         print(f"flexdyn: --count: expected a positive integer, got {args.count}", file=sys.stderr)
         return EXIT_INPUT
-    scene = _scene(args, needs_time=False)  # the modes need no time span
+    scene = _scene(args, needs_time=False, system=True)  # the modes need no time span
+    args.model = _run_model(scene, args.model)
     out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-modes")
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out,

@@ -35,6 +35,15 @@ against ``M`` (:func:`flexdyn.solvers.eigen.stiffness_indicator`) changes sign. 
 bracketed by the speed grid and located by ``scipy.optimize.brentq`` with tolerance
 ``xtol`` (rad/s), not read off the grid.
 
+A system of bodies (``model = "system"``, a scene with ``[[bodies]]`` and ``[[joints]]``) is taken about its
+steady state with the ground spinning at ``omega`` and every joint at rest relative to it.  Its rigid-body
+coordinates, the joint coordinates (those of no body, :meth:`flexdyn.models.protocol.Model.body_frames`)
+whose rows and columns of ``K`` vanish at rest (a free hub's angle, a floating base), are held at their
+initial values for the steady state and the indicator (:func:`_rigid_coordinates`); the linearization
+keeps them, their inertia coupling the bodies (a free hub's collective modes), and each gives a double
+root ``lambda = 0``: those ``2 h`` roots nearest zero are left out of the spectrum (:func:`_system_point`).
+The eigen solve is then the dense one.
+
 The sweep continues the steady state from one speed to the next.  With ``chunks = k`` it is
 cut into ``k`` runs of neighbouring speeds, each continued on its own from a start at rest,
 which run side by side (worker processes, or the ``executor`` given, see
@@ -54,6 +63,7 @@ from ..solvers.eigen import eigen, spectrum, stiffness_indicator
 from ..solvers.equilibrium import static_equilibrium
 from ..solvers.linear import factorize
 from ..kinematics.motion import ConstantSpin
+from ..models.constraints import Held, PrescribedCoordinates
 from ..models.registry import MODELS, build_model
 from .simulate import build_motion
 from ..io.modes_output import write_outputs, write_shapes
@@ -252,6 +262,8 @@ class _Sweep:
         """Steady state, stiffness indicator and (with ``with_spectrum``) the spectrum at ``omega``."""
         t0 = time.perf_counter()
         system, model = self.at(omega)
+        if self.model == "system":
+            return _system_point(system, omega, q, count, with_spectrum, vectors)
         try:
             q, K = static_equilibrium(system, 0.0, q if q is not None and len(q) == system.ndof else None,
                                       tangent=True)
@@ -277,6 +289,67 @@ class _Sweep:
                 point.shapes = [X[:, i] if i >= 0 else None for i in index]
         point.static_s, point.eigen_s = t1 - t0, time.perf_counter() - t1
         return point
+
+
+#: Largest entry of a rigid-body coordinate's row and column of ``K``, relative to ``K``'s largest.
+RIGID = 1e-12
+#: Most unknowns of a system with rigid-body coordinates (its eigen solve is dense).
+DENSE_SYSTEM = 3000
+
+
+def _rigid_coordinates(system, K):
+    """The joint coordinates (those of no body) whose rows and columns of ``K`` vanish: the system's rigid-body
+    coordinates (an undriven revolute joint's angle about the spin axis, a floating base at rest)."""
+    own = np.zeros(system.ndof, dtype=bool)
+    for frame in system.body_frames(0.0, np.zeros(system.ndof)):
+        own[frame.coordinates] = True
+    K = np.abs(K.toarray() if sp.issparse(K) else np.asarray(K))
+    small = RIGID * max(float(K.max()), 1e-300)
+    return [int(k) for k in np.flatnonzero(~own) if K[k].max() <= small and K[:, k].max() <= small]
+
+
+def _system_point(system, omega, q, count, with_spectrum, vectors):
+    """:meth:`_Sweep.analyse` of a system (the module's docstring): the steady state with its rigid-body
+    coordinates held, the indicator on the others, the spectrum of the whole linearization less the
+    rigid-body coordinates' zero roots."""
+    t0 = time.perf_counter()
+    n = system.ndof
+    q0, _ = system.initial_state()
+    start = q if q is not None and len(q) == n else q0
+    rigid = _rigid_coordinates(system, system.evaluate(0.0, start, np.zeros(n), np.zeros(n), 1.0, 0.0, 0.0)[1])
+    held = PrescribedCoordinates(system, {k: Held(start[k]) for k in rigid})
+    try:
+        u = static_equilibrium(held, 0.0, start[held.free])
+    except SolverError as exc:
+        raise SolverError(f"no steady state at omega = {omega:g} rad/s: {exc}") from exc
+    q = held.full(0.0, u)
+    t1 = time.perf_counter()
+    K, C, M = linearize(system, q)
+    if rigid and sp.issparse(K):
+        if n > DENSE_SYSTEM:
+            raise SolverError(f"a system of {n} unknowns with rigid-body coordinates: its eigen solve is dense, "
+                              f"for at most {DENSE_SYSTEM} (hold its joints with drives or springs)")
+        K, C, M = (x.toarray() for x in (K, C, M))
+    free = np.ix_(held.free, held.free)
+    notes = []
+    try:
+        kappa = stiffness_indicator(K[free], M[free], None, notes)
+    except (np.linalg.LinAlgError, RuntimeError, ValueError, SolverError) as exc:
+        raise SolverError(f"stiffness eigenvalue failed at omega = {omega:g} rad/s: {exc}") from exc
+    point = _Point(system, q, kappa, notes=notes)
+    if with_spectrum:
+        try:
+            lam, X = eigen(K, C, M, count + len(rigid), None if rigid else (factorize(sp.csc_matrix(K))
+                                                                        if sp.issparse(K) else None), vectors, notes)
+        except (np.linalg.LinAlgError, RuntimeError, ValueError, SolverError) as exc:
+            raise SolverError(f"eigen solve failed at omega = {omega:g} rad/s: {exc}") from exc
+        keep = np.sort(np.argsort(np.abs(lam), kind="stable")[2 * len(rigid):])  # the rigid-body double zeros out
+        lam = lam[keep]
+        point.frequencies, point.growth, index = spectrum(lam, count)
+        if vectors:
+            point.shapes = [X[:, keep[i]] if i >= 0 else None for i in index]
+    point.static_s, point.eigen_s = t1 - t0, time.perf_counter() - t1
+    return point
 
 
 @dataclass
@@ -334,7 +407,7 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     -------
     ModesResult
     """
-    if model not in MODELS:
+    if model not in MODELS + ("system",):
         raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}", source=scene.source,
                          key="--model")
     if out is not None:
