@@ -1,5 +1,5 @@
 """Command line: ``flexdyn run SCENE.toml [--model beam] [--out DIR] [--set KEY=VALUE]... [--vtk]``,
-``flexdyn compare SCENE.toml [--out DIR] [--set ...]``,
+``flexdyn compare SCENE.toml [--body NAME] [--out DIR] [--set ...]``,
 ``flexdyn study SCENE.toml --model beam|solid [--ladder time|space|element|integrator|section] [--levels N]
 [--steps DT,...] [--counts N,...] [--elements NAME,...] [--integrators KIND,...] [--probe NAME]
 [--component u|v|w] [--reference FILE.csv] [--workers N] [--out DIR]``,
@@ -97,6 +97,8 @@ def _parser():
     compare.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-compare)")
     compare.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                          help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
+    compare.add_argument("--body", help="a scene of several bodies: the body run as a beam and as a solid, the "
+                         "others as declared")
     compare.add_argument("--quiet", action="store_true", help="no progress line and no report")
     study = commands.add_parser("study", help="error against run time over a ladder of refinements")
     study.add_argument("scene", type=Path, help="scene file (TOML)")
@@ -181,14 +183,15 @@ def _guarded(work, out):
 
 
 def _scene(args, needs_time=True, system=False):
-    """The command's scene; a scene of several bodies only where ``system`` (``flexdyn run`` and ``modes``)."""
+    """The command's scene; a scene of several bodies only where ``system`` (``flexdyn run``, ``modes`` and
+    ``compare``)."""
     from .scene.scene import load_scene
     from .scene.system import SystemScene
 
     scene = load_scene(args.scene, overrides=args.overrides, needs_time=needs_time)
     if isinstance(scene, SystemScene) and not system:
-        raise SceneError(f"a scene of several bodies ([[bodies]], [[joints]]) takes flexdyn run and modes only, "
-                         f"for now (not {args.command})", source=scene.source, key="bodies")
+        raise SceneError(f"a scene of several bodies ([[bodies]], [[joints]]) takes flexdyn run, modes and compare "
+                         f"(--body) only, for now (not {args.command})", source=scene.source, key="bodies")
     return scene
 
 
@@ -276,11 +279,11 @@ def _modes(args):
 def _compare(args):
     from .analysis.compare import compare, headline
 
-    scene = _scene(args)
+    scene = _scene(args, system=True)
     out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare")
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: compare(scene, out=out, progress=False if args.quiet else None,
-                                                executor=executor), out)
+                                                executor=executor, body=args.body), out)
     if result is not None and not args.quiet:
         s = result.summary
         for path in ("beam", "solid"):

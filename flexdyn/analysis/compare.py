@@ -16,6 +16,11 @@ vibration's frequency on each path after the spin-up (:func:`free_frequency`, fr
 crossings), and which of the two differences, peak amplitude or phase drift of the free
 vibration, accounts for ``max_abs`` (``dominant``).  Then each run's status, wall time and dofs.
 
+A system of bodies (``[[bodies]]``, ``[[joints]]``) is compared with one body, ``body``, run on each path and
+the others as declared (:func:`system_pair`): two systems that differ only in that body's model, ``beam``
+and ``solid`` in the files naming that body's path; the probes are all the system's (``<body>.<probe>``),
+and ``compare.json`` names the body under ``body``.
+
 A component whose peak is round-off (:func:`flexdyn.analysis.peaks.resolved`: at most 1e-8 of the
 probe's largest peak over both paths and the three components; the planar beam's ``w`` is exactly 0,
 the solid's ~1e-13 m) has no peak time (null) and no ``peak_time_gap``: the time of the largest of a
@@ -80,6 +85,31 @@ def beam_scene_for(scene):
 
     depth, width, density = section(scene)
     return scene.replace(body__area=depth * width, material__density=density)
+
+
+def system_pair(scene, body):
+    """The two systems of a system scene that differ only in the body named ``body``: as a beam (on
+    :func:`beam_scene_for` its scene) and as a solid; a SceneError (exit 2 naming ``--body``) when there is
+    no such body or it has no scene of its own."""
+    import dataclasses
+
+    from ..errors import SceneError
+    from ..scene.system import SystemScene
+
+    specs = {spec.name: spec for spec in scene.bodies}
+    if body not in specs or specs[body].scene is None:
+        names = [spec.name for spec in scene.bodies if spec.scene is not None]
+        raise SceneError(f"expected the name of a body with a scene of its own ({', '.join(names)}), got {body!r}",
+                         source=scene.source, key="--body")
+    spec = specs[body]
+
+    def swapped(model, body_scene):
+        bodies = [dataclasses.replace(s, model=model, scene=body_scene) if s is spec else s for s in scene.bodies]
+        data = dict(scene._data, bodies=[dict(entry, model=model) if entry.get("name") == body else entry
+                                         for entry in scene._data.get("bodies", [])])
+        return SystemScene(scene.common, bodies, scene.joints, scene.source, data)
+
+    return swapped("beam", beam_scene_for(spec.scene)), swapped("solid", spec.scene)
 
 
 FREQUENCY_METHOD = ("zero crossings of the probe component less its mean, after free_from (the end of the "
@@ -188,15 +218,29 @@ def _run_path(args):
     return run(scene, model=model, out=out, progress=False)
 
 
-def compare(scene, out=None, progress=None, executor=None):
+def compare(scene, out=None, progress=None, executor=None, body=None):
     """Run the beam and the solid path on ``scene``; write the comparison into ``out`` if given.
 
     ``executor``: where the two runs go (a :class:`concurrent.futures.Executor`; default two local
-    worker processes); ``progress``: a counter of finished runs on stderr (default: on a terminal).
+    worker processes); ``progress``: a counter of finished runs on stderr (default: on a terminal);
+    ``body``: for a system scene, the body that takes each path (:func:`system_pair`), required there.
     """
+    from ..errors import SceneError
+    from ..scene.system import SystemScene
+
+    system = isinstance(scene, SystemScene)
+    if system != (body is not None):
+        raise SceneError("a scene of several bodies compares one body on the two paths: name it with --body" if system
+                         else "--body names a body of a scene of several bodies; this scene has one",
+                         source=scene.source, key="--body")
     out = output_folder(out, "out").resolve() if out is not None else None  # absolute: the runs may write elsewhere
-    beam_scene = beam_scene_for(scene)
-    jobs = [(sc, model, out / model if out else None) for model, sc in (("beam", beam_scene), ("solid", scene))]
+    if system:
+        beam_scene, solid_scene = system_pair(scene, body)
+        jobs = [(sc, "system", out / model if out else None) for model, sc in (("beam", beam_scene),
+                                                                              ("solid", solid_scene))]
+    else:
+        beam_scene = beam_scene_for(scene)
+        jobs = [(sc, model, out / model if out else None) for model, sc in (("beam", beam_scene), ("solid", scene))]
     with owned_executor(executor, len(jobs)) as pool:
         runs = dict(zip(("beam", "solid"), run_jobs(pool, _run_path, jobs, "compare", progress)))
     end = min(r.t[-1] for r in runs.values())
@@ -208,13 +252,15 @@ def compare(scene, out=None, progress=None, executor=None):
     components = {f"{name}.{letter}": agreement(t, on_base["beam"][name][:, c], on_base["solid"][name][:, c],
                                                 t_free, scales[name])
                   for name in on_base["beam"] for c, letter in enumerate("uvw")}
+    section = next(spec.scene for spec in beam_scene.bodies if spec.name == body) if system else beam_scene
     summary = {
         "scene": scene.source,
         "t_end": float(t[-1]),
         "free_from": t_free,
         "frequency_method": FREQUENCY_METHOD,
         "components": components,
-        "beam_section": {"area": beam_scene.body.area, "density": beam_scene.material.density},
+        **({"body": body} if system else {}),
+        "beam_section": {"area": section.body.area, "density": section.material.density},
         **{model: {key: r.summary[key] for key in ("status", "message", "wall_s", "dofs", "steps")}
            for model, r in runs.items()},
     }

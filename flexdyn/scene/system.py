@@ -126,6 +126,8 @@ class SystemScene:
         self.__dict__.update(common=common, bodies=bodies, joints=joints, source=source, _data=data)
 
     def __getattr__(self, name):
+        if "common" not in self.__dict__:  # unpickling (a worker process's job) asks before the state is set
+            raise AttributeError(name)
         return getattr(self.__dict__["common"], name)
 
     def __repr__(self):
