@@ -86,7 +86,7 @@ def _parser():
                                  description="Solve R(0, q, 0, 0) = 0 in static.steps load steps; write "
                                  "static.json (probes' u, v, w and section rotations) and summary.json.")
     static.add_argument("scene", type=Path, help="scene file (TOML)")
-    static.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d", "rigid"), default="beam",
+    static.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d", "rigid"), default=None,
                         help="which path (default: beam)")
     static.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>-static)")
     static.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
@@ -183,15 +183,15 @@ def _guarded(work, out):
 
 
 def _scene(args, needs_time=True, system=False):
-    """The command's scene; a scene of several bodies only where ``system`` (``flexdyn run``, ``modes`` and
-    ``compare``)."""
+    """The command's scene; a scene of several bodies only where ``system`` (``flexdyn run``, ``modes``,
+    ``static`` and ``compare``)."""
     from .scene.scene import load_scene
     from .scene.system import SystemScene
 
     scene = load_scene(args.scene, overrides=args.overrides, needs_time=needs_time)
     if isinstance(scene, SystemScene) and not system:
-        raise SceneError(f"a scene of several bodies ([[bodies]], [[joints]]) takes flexdyn run, modes and compare "
-                         f"(--body) only, for now (not {args.command})", source=scene.source, key="bodies")
+        raise SceneError(f"a scene of several bodies ([[bodies]], [[joints]]) takes flexdyn run, modes, static and "
+                         f"compare (--body) only, for now (not {args.command})", source=scene.source, key="bodies")
     return scene
 
 
@@ -227,7 +227,8 @@ def _run_model(scene, model):
 def _static(args):
     from .analysis.static import static
 
-    scene = _scene(args, needs_time=False)  # a static run needs no time span
+    scene = _scene(args, needs_time=False, system=True)  # a static run needs no time span
+    args.model = _run_model(scene, args.model)
     out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-static")
     result, code = _guarded(lambda: static(scene, model=args.model, out=out), out)
     if result is not None and not args.quiet:

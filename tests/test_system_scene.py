@@ -230,9 +230,10 @@ def test_system_vtk_in_body_components_is_exit_2(tmp_path, capsys):
 
 @pytest.mark.parametrize("command", [["study", "--model", "beam"]])
 def test_other_commands_refuse_a_system_scene(tmp_path, capsys, command):
-    """`flexdyn run`, `modes` and `compare --body` take a system: the others exit 2 (they would analyse one body)."""
+    """`flexdyn run`, `modes`, `static` and `compare --body` take a system: `study` exits 2 (it would analyse one
+    body)."""
     assert main([command[0], write(tmp_path, ONE_BEAM), *command[1:], "--out", str(tmp_path / "o")]) == 2
-    assert "flexdyn run, modes and compare" in capsys.readouterr().err
+    assert "flexdyn run, modes, static and compare" in capsys.readouterr().err
 
 
 def test_api_refuses_a_single_body_path_on_a_system(tmp_path):

@@ -39,7 +39,7 @@ A system of bodies (``model = "system"``, a scene with ``[[bodies]]`` and ``[[jo
 steady state with the ground spinning at ``omega`` and every joint at rest relative to it.  Its rigid-body
 coordinates, the joint coordinates (those of no body, :meth:`flexdyn.models.protocol.Model.body_frames`)
 whose rows and columns of ``K`` vanish at rest (a free hub's angle, a floating base), are held at their
-initial values for the steady state and the indicator (:func:`_rigid_coordinates`); the linearization
+initial values for the steady state and the indicator (:mod:`flexdyn.analysis.system_states`); the linearization
 keeps them, their inertia coupling the bodies (a free hub's collective modes), and each gives a double
 root ``lambda = 0``: those ``2 h`` roots nearest zero are left out of the spectrum (:func:`_system_point`).
 The eigen solve is then the dense one.
@@ -63,7 +63,6 @@ from ..solvers.eigen import eigen, spectrum, stiffness_indicator
 from ..solvers.equilibrium import static_equilibrium
 from ..solvers.linear import factorize
 from ..kinematics.motion import ConstantSpin
-from ..models.constraints import Held, PrescribedCoordinates
 from ..models.registry import MODELS, build_model
 from .simulate import build_motion
 from ..io.modes_output import write_outputs, write_shapes
@@ -72,6 +71,7 @@ from ..io.progress import Counter
 from ..io.plots import campbell_figure
 from ..errors import SceneError, SolverError
 from .executors import owned_executor, run_jobs
+from .system_states import check_held, held_rigid
 
 __all__ = ["ModesResult", "modes", "steady_state", "linearize", "frozen_modes", "FrozenSpin",
            "default_omegas", "parse_omegas", "DEFAULT_COUNT", "DEFAULT_XTOL"]
@@ -291,21 +291,8 @@ class _Sweep:
         return point
 
 
-#: Largest entry of a rigid-body coordinate's row and column of ``K``, relative to ``K``'s largest.
-RIGID = 1e-12
 #: Most unknowns of a system with rigid-body coordinates (its eigen solve is dense).
 DENSE_SYSTEM = 3000
-
-
-def _rigid_coordinates(system, K):
-    """The joint coordinates (those of no body) whose rows and columns of ``K`` vanish: the system's rigid-body
-    coordinates (an undriven revolute joint's angle about the spin axis, a floating base at rest)."""
-    own = np.zeros(system.ndof, dtype=bool)
-    for frame in system.body_frames(0.0, np.zeros(system.ndof)):
-        own[frame.coordinates] = True
-    K = np.abs(K.toarray() if sp.issparse(K) else np.asarray(K))
-    small = RIGID * max(float(K.max()), 1e-300)
-    return [int(k) for k in np.flatnonzero(~own) if K[k].max() <= small and K[:, k].max() <= small]
 
 
 def _system_point(system, omega, q, count, with_spectrum, vectors):
@@ -316,10 +303,10 @@ def _system_point(system, omega, q, count, with_spectrum, vectors):
     n = system.ndof
     q0, _ = system.initial_state()
     start = q if q is not None and len(q) == n else q0
-    rigid = _rigid_coordinates(system, system.evaluate(0.0, start, np.zeros(n), np.zeros(n), 1.0, 0.0, 0.0)[1])
-    held = PrescribedCoordinates(system, {k: Held(start[k]) for k in rigid})
+    held, rigid = held_rigid(system, 0.0, start)
     try:
         u = static_equilibrium(held, 0.0, start[held.free])
+        check_held(held, 0.0, u, "steady state")
     except SolverError as exc:
         raise SolverError(f"no steady state at omega = {omega:g} rad/s: {exc}") from exc
     q = held.full(0.0, u)

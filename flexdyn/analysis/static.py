@@ -6,6 +6,11 @@ under the loads for a motion that starts at rest (a spin-up, a slew, none), the 
 ``static.steps`` steps of the homotopy of :func:`flexdyn.solvers.equilibrium.stepped_equilibrium`, each
 solved by Newton from the last, with the model's ``accept`` between them.
 
+A system of bodies (``model = "system"``) starts from its initial state (its joints' initial angles and
+positions) with its rigid-body coordinates held there (:mod:`flexdyn.analysis.system_states`); its probes
+are ``<body>.<probe>`` in each body's frame, and ``summary.json`` adds ``bodies``, each body's
+``max_displacement``.
+
 Outputs in ``out``: ``static.json`` (``probes.<name>.u, v, w`` in m, body frame, and, for a model whose
 probes carry a section, ``probes.<name>.rotation``, the section's rotation vector in rad) and
 ``summary.json`` (model, coordinates, steps, wall time).
@@ -21,6 +26,7 @@ from ..io.history import write_json
 from ..kinematics.scene_motion import build_motion
 from ..models.registry import build_model, model_class
 from ..solvers.equilibrium import stepped_equilibrium
+from .system_states import check_held, held_rigid
 
 __all__ = ["StaticResult", "static"]
 
@@ -43,7 +49,7 @@ def static(scene, model="beam", out=None, steps=None, progress=None):
     ----------
     scene : Scene
     model : str
-        A path of :data:`flexdyn.models.registry.MODELS`.
+        A path of :data:`flexdyn.models.registry.MODELS`, or ``"system"`` for a scene of several bodies.
     out : path, optional
         Folder for ``static.json`` and ``summary.json``.
     steps : int, optional
@@ -60,7 +66,14 @@ def static(scene, model="beam", out=None, steps=None, progress=None):
     start = time.perf_counter()
     system = build_model(scene, model, build_motion(scene))
     steps = int(steps or scene.static.steps)
-    q = stepped_equilibrium(system, steps, 0.0, progress=progress)
+    if model == "system":
+        q0, _ = system.initial_state()
+        held, _ = held_rigid(system, 0.0, q0)
+        u = stepped_equilibrium(held, steps, 0.0, q=q0[held.free], progress=progress)
+        check_held(held, 0.0, u, "static equilibrium")
+        q = held.full(0.0, u)
+    else:
+        q = stepped_equilibrium(system, steps, 0.0, progress=progress)
     displacements = system.probe(q)
     turned = system.probe_rotations(q)
     probes = dict(zip(system.probe_names, displacements))
@@ -69,6 +82,9 @@ def static(scene, model="beam", out=None, steps=None, progress=None):
     summary = {"scene": scene.source, "model": model, "dofs": int(system.ndof), "steps": steps,
                "terms": list(system.terms), "warnings": list(system.warnings), "wall_s": wall,
                "max_displacement": system.max_displacement(q)}
+    if model == "system":
+        summary["bodies"] = {f.name: {"max_displacement": float(f.body.max_displacement(q[f.coordinates]))}
+                             for f in system.body_frames(0.0, q)}
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)

@@ -83,7 +83,7 @@ class PrescribedCoordinates(_Wrapper):
         self.model = model
         n = model.ndof
         self.fixed = {k % n: f for k, f in prescribed.items()}
-        self.free = np.array([i for i in range(n) if i not in self.fixed])
+        self.free = np.array([i for i in range(n) if i not in self.fixed], dtype=int)
         self._fixed = np.array(sorted(self.fixed))
         self.ndof = self.free.size
         self.terms, self.warnings, self.probe_names = model.terms, model.warnings, model.probe_names

@@ -342,7 +342,7 @@ def readers(key):
 
 
 #: The tables of a body's scene that a system does not read: the system's own run tables replace them.
-BODY_RUN_TABLES = ("time", "integrator", "solver", "output", "limits", "initial")
+BODY_RUN_TABLES = ("time", "integrator", "solver", "output", "limits", "initial", "static")
 
 
 def body_run_keys(scene):

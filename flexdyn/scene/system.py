@@ -63,7 +63,8 @@ BODY_KEYS = tuple(k.split(".")[1] for k, *_ in SYSTEM_PARAMETERS if k.startswith
 #: Keys of a ``[[joints]]`` entry.
 JOINT_KEYS = tuple(k.split(".")[1] for k, *_ in SYSTEM_PARAMETERS if k.startswith("joints."))
 #: The tables of a system scene that belong to the run as a whole.
-SYSTEM_TABLES = ("title", "time", "integrator", "solver", "motion", "base", "loads", "output", "limits", "initial")
+SYSTEM_TABLES = ("title", "time", "integrator", "solver", "motion", "base", "loads", "output", "limits", "initial",
+                 "static")
 #: Body models a system takes (``solid`` and ``reduced`` are parsed, not yet built: exit 2 at the model).
 BODY_MODELS = ("rigid", "beam", "solid", "reduced", "beam3d")
 JOINT_KINDS = ("fixed", "revolute", "free")

@@ -18,6 +18,6 @@ __all__ = ["SystemModel", "SCENE_KEYS", "OWN_TABLES"]
 
 #: The dotted keys a system scene reads for the run as a whole (the ground's motion, gravity, the run).
 SCENE_KEYS = ("title", "time.*", "integrator.*", "solver.*", "motion.*", "base.*", "loads.gravity", "output.*",
-              "limits.*", "initial.*")
+              "limits.*", "initial.*", "static.*")
 #: The system path's own tables.
 OWN_TABLES = ("bodies", "joints")
