@@ -17,8 +17,8 @@ import numpy as np
 
 import flexdyn
 
-scene = flexdyn.load_scene("flexible_arm.toml", overrides=["time.end=3.0", "output.plot=false"])
-arm = flexdyn.run(scene, model="system", out=tempfile.mkdtemp(prefix="flexdyn-gallery-"), progress=False)
+scene = flexdyn.load_scene("flexible_arm.toml", overrides=["time.end=3.0", "output.plot=false", "output.vtk_frames=6"])
+arm = flexdyn.run(scene, model="system", out=tempfile.mkdtemp(prefix="flexdyn-gallery-"), vtk=True, progress=False)
 print(arm)
 joints = np.genfromtxt(arm.out / "joints.csv", delimiter=",", names=True)
 
@@ -33,3 +33,23 @@ bottom.set_xlabel("t (s)")
 bottom.set_ylabel("tip deflection v (mm)")
 bottom.legend()
 fig.suptitle("flexible_arm.toml, 0-3 s")
+
+# %%
+# The arm in the inertial plane: the VTK series has one part per link (``vtk/upper_*.vtu``,
+# ``vtk/fore_*.vtu``, one ``solution.pvd``), each link's mesh carried by its frame and its deformation in
+# inertial components, so the warped points are where the link is. The deflections are millimetres on
+# 10 m; the picture shows the joints' motion.
+import meshio
+
+fig, ax = plt.subplots(figsize=(6, 6), constrained_layout=True)
+for k in range(7):
+    for link, style in (("upper", "-"), ("fore", "--")):
+        part = meshio.read(arm.out / "vtk" / f"{link}_{k:05d}.vtu")
+        x = part.points + part.point_data["displacement"]
+        ax.plot(x[:, 0], x[:, 1], style, color=plt.cm.viridis(k / 6), label=f"t = {0.5 * k:g} s" if link == "fore" else None)
+ax.plot(0.0, 0.0, "ko")
+ax.set_aspect("equal")
+ax.set_xlabel("X (m)")
+ax.set_ylabel("Y (m)")
+ax.legend(fontsize="small")
+ax.set_title("upper (solid) and fore (dashed) link, inertial frame")

@@ -39,3 +39,18 @@ tips.set_xlabel("t (s)")
 tips.set_ylabel("tip v, own frame (mm)")
 tips.legend()
 fig.suptitle("rotor3.toml, 0-1.5 s")
+
+# %%
+# The rotor seen from above: each blade's tip in the inertial frame (history.csv's ``blade1.tip.X, Y``
+# ...), composed down the tree from the hub's angle, the blade's fixed joint at 0.5 m and 120 degrees, and
+# its own deflection; the three tracks are each other's turned by 120 degrees.
+fig, ax = plt.subplots(figsize=(6, 6), constrained_layout=True)
+history = np.genfromtxt(rotor.out / "history.csv", delimiter=",", names=True)
+for k in (1, 2, 3):
+    ax.plot(history[f"blade{k}tipX"], history[f"blade{k}tipY"], label=f"blade{k} tip")
+    ax.plot([0.0, history[f"blade{k}tipX"][-1]], [0.0, history[f"blade{k}tipY"][-1]], "k-", lw=0.8)
+ax.set_aspect("equal")
+ax.set_xlabel("X (m)")
+ax.set_ylabel("Y (m)")
+ax.legend()
+ax.set_title("tip tracks, 0-1.5 s, and the blades at 1.5 s (the hub has turned 0.8 degrees)")
