@@ -72,9 +72,12 @@ def test_one_body_system_scene_runs_as_the_single_body_scene(tmp_path):
     assert header[4:7] == ["blade.tip.X", "blade.tip.Y", "blade.tip.Z"] and single_header[4:7] == ["tip.X", "tip.Y", "tip.Z"]
     assert np.abs(single[:, 5]).max() > 2e-5 and np.abs(rows[:, 4:7] - single[:, 4:7]).max() < 1e-10
     single_summary = json.loads((tmp_path / "single" / "summary.json").read_text())
-    assert summary["bodies"] == {"blade": {"model": "beam", "dofs": 24,
-                                           "max_displacement": pytest.approx(single_summary["max_displacement"],
-                                                                             abs=1e-10)}}
+    assert summary["bodies"] == {"blade": {
+        "model": "beam", "dofs": 24, "max_displacement": pytest.approx(single_summary["max_displacement"], abs=1e-10),
+        "max_von_mises": pytest.approx(single_summary["max_von_mises"], rel=1e-7),  # measured 1.6e-8: Newton
+        "max_von_mises_at": {"t": single_summary["max_von_mises_at"]["t"],
+                             "position": pytest.approx(single_summary["max_von_mises_at"]["position"], abs=1e-12)}}}
+    assert single_summary["max_von_mises"] > 1e5
 
 
 def test_flexible_arm_example_runs(tmp_path):

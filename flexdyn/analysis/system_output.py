@@ -13,8 +13,8 @@ attitude ``A`` and origin ``r`` of each, composed down the tree), and then
   body's components), so that the parts stand where the bodies are and a warp by ``displacement`` (at any
   scale: ``flexdyn view``) draws their deformation;
 - ``summary.json`` adds ``bodies``: per body its ``model``, ``dofs`` and ``max_displacement`` (m, over the
-  rows of ``history.csv``), and for a solid or reduced body ``max_von_mises`` (Pa) and ``max_von_mises_at``
-  (its undeformed body-frame point).
+  rows of ``history.csv``), and for a flexible body ``max_von_mises`` (Pa) and ``max_von_mises_at``
+  (its time and undeformed body-frame point), as a single body's run has them.
 """
 
 import numpy as np
@@ -28,7 +28,9 @@ __all__ = ["SystemView"]
 #: The point fields that are vectors in a body's components, written in inertial ones.
 VECTORS = ("displacement", "velocity")
 #: The body models with stresses.
-STRESSED = ("solid", "reduced")
+STRESSED = ("beam", "solid", "reduced")
+#: Rows of a block whose stresses are followed at once.
+BLOCK = 64
 
 
 class SystemView:
@@ -57,6 +59,7 @@ class SystemView:
         self.origins = [probe_origins(specs[f.name].scene) if specs[f.name].scene is not None and f.body.probe_names
                         else np.zeros((len(f.body.probe_names), 3)) for f in frames]
         self.names = list(system.probe_names)
+        self._rows = []  # the rows whose stresses are not yet followed
         self.peaks = {f.name: {"model": self.models[f.name], "dofs": f.body.ndof, "max_displacement": 0.0,
                                **({"max_von_mises": 0.0, "max_von_mises_at": None}
                                   if self.models[f.name] in STRESSED else {})} for f in frames}
@@ -78,21 +81,37 @@ class SystemView:
 
     def row(self, t, displacements, q=None):
         """One history row's values: the displacements, then the inertial positions; follows the peaks."""
-        self._follow(q)
+        self._follow(t, q)
         return np.concatenate([np.ravel(displacements), np.ravel(self.positions(t, q, displacements))])
 
-    def _follow(self, q):
+    def _follow(self, t, q):
+        """Each body's largest displacement at the row ``q``; its stresses a block of :data:`BLOCK` rows at
+        a time (:meth:`flexdyn.models.protocol.Model.largest_peak_stress`, which takes the rows at once)."""
         for name, body, coordinates in self.bodies:
-            peak, qb = self.peaks[name], q[coordinates]
-            peak["max_displacement"] = max(peak["max_displacement"], float(body.max_displacement(qb)))
+            peak = self.peaks[name]
+            peak["max_displacement"] = max(peak["max_displacement"], float(body.max_displacement(q[coordinates])))
+        self._rows.append((float(t), np.array(q, dtype=float)))
+        if len(self._rows) >= BLOCK:
+            self._stresses()
+
+    def _stresses(self):
+        if not self._rows:
+            return
+        times, Q = np.array([t for t, _ in self._rows]), np.array([q for _, q in self._rows])
+        self._rows = []
+        for name, body, coordinates in self.bodies:
+            peak = self.peaks[name]
             if "max_von_mises" in peak:
-                found = body.peak_stress(qb)
-                if found is not None and found[0] > peak["max_von_mises"]:
-                    peak["max_von_mises"], peak["max_von_mises_at"] = float(found[0]), np.asarray(found[1]).tolist()
+                found = body.largest_peak_stress(Q[:, coordinates], peak["max_von_mises"])
+                if found is not None:
+                    k, value, position = found
+                    peak["max_von_mises"] = float(value)
+                    peak["max_von_mises_at"] = {"t": float(times[k]), "position": [float(x) for x in position]}
 
     @property
     def summary_facts(self):
         """``summary.json``'s ``bodies``: each body's peaks over the rows of ``history.csv``."""
+        self._stresses()
         return {"bodies": self.peaks}
 
     def vtk_frames(self, out, system, every, cadence):
