@@ -116,7 +116,7 @@ def split_solid_gap(attach_deformed=True, end=2.0, step=0.01):
     tip = first.attachment({"boundary": "tip"}) if attach_deformed else point([5.0, 0.0, 0.0])
     system = SystemModel([("inner", first, Fixed(np.eye(3)), -1, point([0, 0, 0])),
                           ("outer", second, Fixed(np.eye(3)), 0, tip)], motion)
-    inner, outer = system.members[0].body_slice, system.members[1].body_slice
+    outer = system.members[1].body_slice
 
     def split_tip(t, q, v):
         pose = system.poses(t, q, v, np.zeros_like(q))  # the outer body's frame in the inner's (the hub's)

@@ -3,7 +3,6 @@ beam against the solid; against the single-body compare of the same body, and th
 
 import json
 
-import numpy as np
 import pytest
 from test_system_scene import EXAMPLES, write
 

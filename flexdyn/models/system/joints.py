@@ -19,8 +19,6 @@ point that moves with the parent's deformation ``x0 + N q`` and turns with its s
     ``x'`` and the child's angular velocity relative to the parent in child components.
 """
 
-import math
-
 import numpy as np
 from scipy.spatial.transform import Rotation
 
