@@ -1,5 +1,5 @@
 """Command line: ``flexdyn run SCENE.toml [--model beam] [--out DIR] [--set KEY=VALUE]... [--vtk]``,
-``flexdyn compare SCENE.toml [--out DIR] [--set ...]``,
+``flexdyn compare SCENE.toml [--body NAME] [--out DIR] [--set ...]``,
 ``flexdyn study SCENE.toml --model beam|solid [--ladder time|space|element|integrator|section] [--levels N]
 [--steps DT,...] [--counts N,...] [--elements NAME,...] [--integrators KIND,...] [--probe NAME]
 [--component u|v|w] [--reference FILE.csv] [--workers N] [--out DIR]``,
@@ -66,8 +66,8 @@ def _parser():
                                 description="Linearize about the steady state at constant spin, solve the "
                                 "gyroscopic eigenproblem at each speed and locate the critical speed (brentq).")
     modes.add_argument("scene", type=Path, help="scene file (TOML)")
-    modes.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d"), default="beam",
-                       help="which path (default: beam)")
+    modes.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d"), default=None,
+                       help="which path (default: beam; none for a scene of several bodies)")
     modes.add_argument("--omega", metavar="A:B:N",
                        help="N evenly spaced speeds from A to B rad/s, both included "
                             "(default: 0 to 1.5 motion.omega, 16 speeds)")
@@ -86,7 +86,7 @@ def _parser():
                                  description="Solve R(0, q, 0, 0) = 0 in static.steps load steps; write "
                                  "static.json (probes' u, v, w and section rotations) and summary.json.")
     static.add_argument("scene", type=Path, help="scene file (TOML)")
-    static.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d", "rigid"), default="beam",
+    static.add_argument("--model", choices=("beam", "solid", "reduced", "beam3d", "rigid"), default=None,
                         help="which path (default: beam)")
     static.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-<model>-static)")
     static.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
@@ -97,6 +97,8 @@ def _parser():
     compare.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-compare)")
     compare.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                          help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
+    compare.add_argument("--body", help="a scene of several bodies: the body run as a beam and as a solid, the "
+                         "others as declared")
     compare.add_argument("--quiet", action="store_true", help="no progress line and no report")
     study = commands.add_parser("study", help="error against run time over a ladder of refinements")
     study.add_argument("scene", type=Path, help="scene file (TOML)")
@@ -183,14 +185,15 @@ def _guarded(work, out, partial=True):
 
 
 def _scene(args, needs_time=True, system=False):
-    """The command's scene; a scene of several bodies only where ``system`` (``flexdyn run``, for now)."""
+    """The command's scene; a scene of several bodies only where ``system`` (``flexdyn run``, ``modes``,
+    ``static`` and ``compare``)."""
     from .scene.scene import load_scene
     from .scene.system import SystemScene
 
     scene = load_scene(args.scene, overrides=args.overrides, needs_time=needs_time)
     if isinstance(scene, SystemScene) and not system:
-        raise SceneError(f"a scene of several bodies ([[bodies]], [[joints]]) takes flexdyn run only, for now "
-                         f"(not {args.command})", source=scene.source, key="bodies")
+        raise SceneError(f"a scene of several bodies ([[bodies]], [[joints]]) takes flexdyn run, modes, static and "
+                         f"compare (--body) only, for now (not {args.command})", source=scene.source, key="bodies")
     return scene
 
 
@@ -226,7 +229,8 @@ def _run_model(scene, model):
 def _static(args):
     from .analysis.static import static
 
-    scene = _scene(args, needs_time=False)  # a static run needs no time span
+    scene = _scene(args, needs_time=False, system=True)  # a static run needs no time span
+    args.model = _run_model(scene, args.model)
     out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-static")
     result, code = _guarded(lambda: static(scene, model=args.model, out=out), out, partial=False)
     if result is not None and not args.quiet:
@@ -254,7 +258,8 @@ def _modes(args):
     if args.count < 1:
         print(f"flexdyn: --count: expected a positive integer, got {args.count}", file=sys.stderr)
         return EXIT_INPUT
-    scene = _scene(args, needs_time=False)  # the modes need no time span
+    scene = _scene(args, needs_time=False, system=True)  # the modes need no time span
+    args.model = _run_model(scene, args.model)
     out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-modes")
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: modes(scene, model=args.model, omegas=omegas, count=args.count, out=out,
@@ -278,11 +283,11 @@ def _modes(args):
 def _compare(args):
     from .analysis.compare import compare, headline
 
-    scene = _scene(args)
+    scene = _scene(args, system=True)
     out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare")
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: compare(scene, out=out, progress=False if args.quiet else None,
-                                                executor=executor), out)
+                                                executor=executor, body=args.body), out)
     if result is not None and not args.quiet:
         s = result.summary
         for path in ("beam", "solid"):

@@ -4,8 +4,8 @@ A three-blade rotor on a motor-driven hub
 
 ``rotor3.toml``, a system of four bodies (:doc:`/guide/systems`): a rigid hub (200 kg, J_zz = 100 kg m^2)
 on a revolute joint about z, driven by a PD motor torque that tracks the spin-up of Eq. (68) to 6 rad/s in
-15 s, with the assembly's 1300 kg m^2 fed forward; three reduced blades (Example 1's beam as a solid on
-its reduced basis, :doc:`/guide/reduced`) clamped to the hub at 0.5 m, 120 degrees apart, each pitched by
+15 s, with the assembly's 1300 kg m^2 fed forward; three reduced blades (``rotor_blade.toml``: Example 1's beam as a
+solid on its reduced basis, :doc:`/guide/reduced`) clamped to the hub at 0.5 m, 120 degrees apart, each pitched by
 10 degrees about its span. The blades' inertia enters the motor joint's row (Eq. 51), so the torque is the
 whole rotor's. The three blades' tips, each in its own frame, coincide (their cyclic symmetry,
 ``tests/test_system_scene.py``). A system runs on the Python loop, and the reduced bases are built first,
@@ -39,3 +39,18 @@ tips.set_xlabel("t (s)")
 tips.set_ylabel("tip v, own frame (mm)")
 tips.legend()
 fig.suptitle("rotor3.toml, 0-1.5 s")
+
+# %%
+# The rotor seen from above: each blade's tip in the inertial frame (history.csv's ``blade1.tip.X, Y``
+# ...), composed down the tree from the hub's angle, the blade's fixed joint at 0.5 m and 120 degrees, and
+# its own deflection; the three tracks are each other's turned by 120 degrees.
+fig, ax = plt.subplots(figsize=(6, 6), constrained_layout=True)
+history = np.genfromtxt(rotor.out / "history.csv", delimiter=",", names=True)
+for k in (1, 2, 3):
+    ax.plot(history[f"blade{k}tipX"], history[f"blade{k}tipY"], label=f"blade{k} tip")
+    ax.plot([0.0, history[f"blade{k}tipX"][-1]], [0.0, history[f"blade{k}tipY"][-1]], "k-", lw=0.8)
+ax.set_aspect("equal")
+ax.set_xlabel("X (m)")
+ax.set_ylabel("Y (m)")
+ax.legend()
+ax.set_title("tip tracks, 0-1.5 s, and the blades at 1.5 s (the hub has turned 0.8 degrees)")

@@ -36,6 +36,15 @@ against ``M`` (:func:`flexdyn.solvers.eigen.stiffness_indicator`) changes sign. 
 bracketed by the speed grid and located by ``scipy.optimize.brentq`` with tolerance
 ``xtol`` (rad/s), not read off the grid.
 
+A system of bodies (``model = "system"``, a scene with ``[[bodies]]`` and ``[[joints]]``) is taken about its
+steady state with the ground spinning at ``omega`` and every joint at rest relative to it.  Its rigid-body
+coordinates, the joint coordinates (those of no body, :meth:`flexdyn.models.protocol.Model.body_frames`)
+whose rows and columns of ``K`` vanish at rest (a free hub's angle, a floating base), are held at their
+initial values for the steady state and the indicator (:mod:`flexdyn.analysis.system_states`); the linearization
+keeps them, their inertia coupling the bodies (a free hub's collective modes), and each gives a double
+root ``lambda = 0``: those ``2 h`` roots nearest zero are left out of the spectrum (:func:`_system_point`).
+The eigen solve is then the dense one.
+
 The sweep continues the steady state from one speed to the next.  With ``chunks = k`` it is
 cut into ``k`` runs of neighbouring speeds, each continued on its own from a start at rest,
 which run side by side (worker processes, or the ``executor`` given, see
@@ -63,6 +72,7 @@ from ..io.progress import Counter
 from ..io.plots import campbell_figure
 from ..errors import SceneError, SolverError
 from .executors import owned_executor, run_jobs
+from .system_states import check_held, held_rigid
 
 __all__ = ["ModesResult", "modes", "steady_state", "linearize", "frozen_modes", "FrozenSpin",
            "default_omegas", "parse_omegas", "DEFAULT_COUNT", "DEFAULT_XTOL"]
@@ -253,6 +263,8 @@ class _Sweep:
         """Steady state, stiffness indicator and (with ``with_spectrum``) the spectrum at ``omega``."""
         t0 = time.perf_counter()
         system, model = self.at(omega)
+        if self.model == "system":
+            return _system_point(system, omega, q, count, with_spectrum, vectors)
         try:
             q, K = static_equilibrium(system, 0.0, q if q is not None and len(q) == system.ndof else None,
                                       tangent=True)
@@ -278,6 +290,54 @@ class _Sweep:
                 point.shapes = [X[:, i] if i >= 0 else None for i in index]
         point.static_s, point.eigen_s = t1 - t0, time.perf_counter() - t1
         return point
+
+
+#: Most unknowns of a system with rigid-body coordinates (its eigen solve is dense).
+DENSE_SYSTEM = 3000
+
+
+def _system_point(system, omega, q, count, with_spectrum, vectors):
+    """:meth:`_Sweep.analyse` of a system (the module's docstring): the steady state with its rigid-body
+    coordinates held, the indicator on the others, the spectrum of the whole linearization less the
+    rigid-body coordinates' zero roots."""
+    t0 = time.perf_counter()
+    n = system.ndof
+    q0, _ = system.initial_state()
+    start = q if q is not None and len(q) == n else q0
+    held, rigid = held_rigid(system, 0.0, start)
+    try:
+        u = static_equilibrium(held, 0.0, start[held.free])
+        check_held(held, 0.0, u, "steady state")
+    except SolverError as exc:
+        raise SolverError(f"no steady state at omega = {omega:g} rad/s: {exc}") from exc
+    q = held.full(0.0, u)
+    t1 = time.perf_counter()
+    K, C, M = linearize(system, q)
+    if rigid and sp.issparse(K):
+        if n > DENSE_SYSTEM:
+            raise SolverError(f"a system of {n} unknowns with rigid-body coordinates: its eigen solve is dense, "
+                              f"for at most {DENSE_SYSTEM} (hold its joints with drives or springs)")
+        K, C, M = (x.toarray() for x in (K, C, M))
+    free = np.ix_(held.free, held.free)
+    notes = []
+    try:
+        kappa = stiffness_indicator(K[free], M[free], None, notes)
+    except (np.linalg.LinAlgError, RuntimeError, ValueError, SolverError) as exc:
+        raise SolverError(f"stiffness eigenvalue failed at omega = {omega:g} rad/s: {exc}") from exc
+    point = _Point(system, q, kappa, notes=notes)
+    if with_spectrum:
+        try:
+            lam, X = eigen(K, C, M, count + len(rigid), None if rigid else (factorize(sp.csc_matrix(K))
+                                                                        if sp.issparse(K) else None), vectors, notes)
+        except (np.linalg.LinAlgError, RuntimeError, ValueError, SolverError) as exc:
+            raise SolverError(f"eigen solve failed at omega = {omega:g} rad/s: {exc}") from exc
+        keep = np.sort(np.argsort(np.abs(lam), kind="stable")[2 * len(rigid):])  # the rigid-body double zeros out
+        lam = lam[keep]
+        point.frequencies, point.growth, index = spectrum(lam, count)
+        if vectors:
+            point.shapes = [X[:, keep[i]] if i >= 0 else None for i in index]
+    point.static_s, point.eigen_s = t1 - t0, time.perf_counter() - t1
+    return point
 
 
 @dataclass
@@ -335,7 +395,7 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     -------
     ModesResult
     """
-    if model not in MODELS:
+    if model not in MODELS + ("system",):
         raise SceneError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}", source=scene.source,
                          key="--model")
     if out is not None:

@@ -45,7 +45,8 @@ SYSTEM_PARAMETERS = (
     ("joints.child", "str", "required", "", "The body the joint carries; each body has exactly one joint."),
     ("joints.at", "list of 3 floats or { boundary }", "[0, 0, 0]", "m",
      "The joint's place in the parent's frame; on a beam parent a centre-line point or { boundary = \"tip\" "
-     "| \"root\" }, moving and turning with the deformed section."),
+     "| \"root\" }, moving and turning with the deformed section; on a solid or reduced parent a material "
+     "point of its mesh or a named boundary of it (the face's mean displacement and least-squares rotation)."),
     ("joints.orientation", "{ axis, angle } or a list", "none", "deg",
      "The child frame's turn(s) in the parent's frame there, applied in order."),
     ("joints.axis", "list of 3 floats", "[0, 0, 1]", "", "A revolute joint's axis (parent frame)."),
@@ -63,7 +64,8 @@ BODY_KEYS = tuple(k.split(".")[1] for k, *_ in SYSTEM_PARAMETERS if k.startswith
 #: Keys of a ``[[joints]]`` entry.
 JOINT_KEYS = tuple(k.split(".")[1] for k, *_ in SYSTEM_PARAMETERS if k.startswith("joints."))
 #: The tables of a system scene that belong to the run as a whole.
-SYSTEM_TABLES = ("title", "time", "integrator", "solver", "motion", "base", "loads", "output", "limits", "initial")
+SYSTEM_TABLES = ("title", "time", "integrator", "solver", "motion", "base", "loads", "output", "limits", "initial",
+                 "static")
 #: Body models a system takes (``solid`` and ``reduced`` are parsed, not yet built: exit 2 at the model).
 BODY_MODELS = ("rigid", "beam", "solid", "reduced", "beam3d")
 JOINT_KINDS = ("fixed", "revolute", "free")
@@ -126,6 +128,8 @@ class SystemScene:
         self.__dict__.update(common=common, bodies=bodies, joints=joints, source=source, _data=data)
 
     def __getattr__(self, name):
+        if "common" not in self.__dict__:  # unpickling (a worker process's job) asks before the state is set
+            raise AttributeError(name)
         return getattr(self.__dict__["common"], name)
 
     def __repr__(self):
