@@ -27,7 +27,8 @@ from flexdyn.scene import PARAMETERS, ledger, load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
-ANALYSIS = ("title", "time.*", "integrator.*", "solver.*", "limits.*", "output.*", "study.*", "static.*", "probes*")
+ANALYSIS = ("title", "time.*", "integrator.*", "solver.*", "limits.*", "output.*", "study.*", "static.*", "probes*",
+            "initial.state")  # the run's start (flexdyn.analysis.simulate; tests/test_quiet_start.py)
 
 CASES = {  # kind -> (scene, overrides that keep it small, --model)
     "beam": ("weng1992_ex1.toml", ["beam.modes=3"], "beam"),
@@ -106,6 +107,7 @@ SPECIAL = {  # key -> the changed value (TOML), where the generic rule below doe
     "reduced.file": "'missing.reduced.npz'", "motion.table": "spin_b.csv", "base.table": "base_b.csv",
     "hub.torque_table": "torque_b.csv", "base.kind": "'harmonic'", "initial.shape": "'cantilever'",
     "body.reference_line": "[[0.0, 0.0, 0.0, 0.0], [10.0, 0.0, 0.0, 10.0]]",  # Example 1's line, twisted
+    "damping.ratios": "[0.05]",
 }
 
 

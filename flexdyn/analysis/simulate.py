@@ -34,6 +34,7 @@ from ..kinematics.scene_motion import build_motion
 from ..errors import SceneError, SolverError
 from ..solvers.blocks import integrate_blocks, unsupported
 from ..solvers import linear, newton
+from ..solvers.equilibrium import stepped_equilibrium
 from ..solvers.integrator import Scheme, StepStats, integrate
 from ..io.history import write_json
 from ..io.notebook import inline_view, summary_html
@@ -237,6 +238,8 @@ def _build(scene, model, motion, solver, compiled, warnings):
     view = InertialView(scene, system, motion)
     scheme = Scheme.from_scene(scene.integrator)
     q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)
+    if scene.initial.state != "rest":  # a quiet start: flexdyn static's equilibrium at t = 0, at rest in the frame
+        q0 = stepped_equilibrium(system, scene.static.steps, 0.0)
     corotated = {"auto": None, "on": True, "off": False}[scene.integrator.corotate]
     if corotated and system.nodal_frames(q0) is None:
         raise SceneError(f"integrator.corotate = \"on\" needs a model with nodal frames (the solid); the {model} "

@@ -187,8 +187,34 @@ BEAM3D = (
 
 _LOADS = ("loads.tip_force", "loads.line_load", "loads.frame", "loads.traction", "loads.gravity")
 """The loads of every flexible path (``loads.tip_moment`` needs sections: the beam3d path's)."""
-_FLEXIBLE = ("supports.*", "motion.*", "base.*", "hub.torque", "initial.*", "terms.*") + _LOADS
+_FLEXIBLE = ("supports.*", "motion.*", "base.*", "hub.torque", "initial.*", "terms.*", "damping.*") + _LOADS
 """What a flexible body reads besides its geometry: supports, motion, initial state, terms and loads."""
+# -- damping and a quiet start (issue 22, item 4) --
+QUIET_START = (
+    Refusal("initial.state", lambda s: s.initial.state == "steady" and s.motion.kind != "constant",
+            lambda s: f"initial.state = 'steady' is the equilibrium of a constant spin (motion.kind = 'constant'), "
+                      f"got motion.kind = {s.motion.kind!r}: use 'static' for a body at rest at t = 0"),
+    Refusal("initial.state", lambda s: s.initial.state == "static" and s.motion.kind == "constant",
+            "the body spins at t = 0 (motion.kind = 'constant'): its equilibrium there is initial.state = 'steady'"),
+    Refusal("initial.state", lambda s: s.initial.state != "rest" and s.initial.shape != "none",
+            lambda s: f"initial.state = {s.initial.state!r} starts from an equilibrium: it cannot also be "
+                      f"deflected by initial.shape = {s.initial.shape!r}"),
+)
+"""What the quiet start (an equilibrium at t = 0, flexdyn.analysis.simulate) cannot be."""
+NO_DAMPING_ON_HUB = (
+    *(Refusal(key, lambda s, key=key: s.value(key) != BY_KEY[key].default,
+              f"{key} is not supported with a torque-driven hub: the damping of flexdyn.models.damping is in "
+              "the beam's prescribed-motion residual") for key in ("damping.alpha", "damping.beta", "damping.ratios")),
+    Refusal("initial.state", lambda s: s.initial.state != "rest",
+            "initial.state is not supported with a torque-driven hub (its speed is an unknown)"),
+)
+"""What a torque-driven or free hub does not take of the damping and the quiet start."""
+MODAL_DAMPING = (
+    Refusal("damping.ratios", lambda s: bool(s.damping.ratios),
+            "modal damping ratios need a model with few coordinates (--model beam, beam3d or reduced); the solid "
+            "takes Rayleigh damping (damping.alpha, damping.beta)"),
+)
+"""The solid's modal damping: its eigenproblem would be the mesh's."""
 _HUB = ("hub.torque", "hub.inertia", "hub.initial_speed", "hub.torque_value", "hub.torque_table", "hub.kp",
         "hub.kd", "hub.feedforward", "hub.free")
 _BODY_3D = tuple(f"body.{name}" for name in ("length", "area", "inertia", "root_radius", "pointing"))
@@ -203,17 +229,17 @@ _PD_TARGET = {"motion.*": ("hub.torque", ("pd",))}  # a torque-driven hub reads 
 
 KINDS = {
     "beam": Kind("beam", "--model beam", reads=COMMON + _BODY_BEAM + _FLEXIBLE + ("beam.*",), own=_BEAM_OWN,
-                 refusals=PLANAR),
+                 refusals=PLANAR + QUIET_START),
     "hub": Kind("hub", "--model beam with a torque-driven hub (hub.torque)",
-                reads=COMMON + _BODY_BEAM + _FLEXIBLE + _HUB + ("beam.*",), own=_BEAM_OWN, refusals=HUB + PLANAR,
-                conditions=_PD_TARGET),
+                reads=COMMON + _BODY_BEAM + _FLEXIBLE + _HUB + ("beam.*",), own=_BEAM_OWN,
+                refusals=HUB + PLANAR + NO_DAMPING_ON_HUB, conditions=_PD_TARGET),
     "free": Kind("free", "--model beam with a free-floating hub (hub.free = true)",
                  reads=COMMON + _BODY_BEAM + _FLEXIBLE + _HUB + ("hub.mass", "hub.initial_velocity", "beam.*"), own=_BEAM_OWN,
-                 refusals=HUB + PLANAR, conditions=_PD_TARGET),
+                 refusals=HUB + PLANAR + NO_DAMPING_ON_HUB, conditions=_PD_TARGET),
     "solid": Kind("solid", "--model solid", reads=COMMON + _BODY_3D + _FLEXIBLE + ("solid.*",),
-                  own=("solid.*",), refusals=PRESCRIBED_SPIN),
+                  own=("solid.*",), refusals=PRESCRIBED_SPIN + QUIET_START + MODAL_DAMPING),
     "reduced": Kind("reduced", "--model reduced", reads=COMMON + _BODY_3D + _FLEXIBLE + ("solid.*", "reduced.*"),
-                    own=("reduced.*",), refusals=PRESCRIBED_SPIN),
+                    own=("reduced.*",), refusals=PRESCRIBED_SPIN + QUIET_START),
     "rigid": Kind("rigid", "--model rigid", reads=_RIGID_COMMON + _BODY_3D + _MESH + (
         "motion.kind", "motion.base_acceleration", "base.*", "hub.torque", *_LOADS, "rigid.*"),
                   own=("rigid.*",), conditions={"rigid.velocity": ("rigid.pinned", (False,))},
@@ -224,7 +250,7 @@ KINDS = {
     "beam3d": Kind("beam3d", "--model beam3d", reads=COMMON + _BODY_BEAM + (
         "body.reference_line", *(k for k in _FLEXIBLE if k != "loads.traction"), "loads.tip_moment", "beam3d.*",
         "section.*"),
-                   own=("beam3d.*",), refusals=PRESCRIBED_SPIN + BEAM3D),  # [section] is physics: refused elsewhere
+                   own=("beam3d.*",), refusals=PRESCRIBED_SPIN + BEAM3D + QUIET_START),  # [section] is physics: refused elsewhere
 }
 """Every model kind: what it reads, what only it reads, what it refuses."""
 _BEAM_VARIANTS = ("hub", "free")  # chosen by [hub] under --model beam

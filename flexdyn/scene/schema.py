@@ -237,6 +237,22 @@ PARAMETERS = (
               choices=("none", "cantilever", "half-sine")),
     Parameter("initial.amplitude", "float", 0.0, "m",
               "Initial lateral displacement at the tip (cantilever) or at mid-span (half-sine)."),
+    # -- damping and a quiet start (issue 22, item 4: flexdyn.models.damping, flexdyn.analysis.simulate) --
+    Parameter("initial.state", "str", "rest", "",
+              "What a run starts from: rest (undeformed, or initial.shape), static (the static equilibrium "
+              "under the loads at t = 0, as flexdyn static solves it in static.steps load steps) or steady "
+              "(the steady spinning equilibrium of a constant spin, motion.kind = constant): no ringing "
+              "from a sudden load.", choices=("rest", "static", "steady")),
+    Parameter("damping.alpha", "float", 0.0, "1/s",
+              "Mass-proportional Rayleigh damping: C = alpha M + beta K on the velocities relative to the "
+              "body frame, M and K the mass and tangent stiffness of the undeformed body in a frame at rest "
+              "(zeta_n = alpha / (2 w_n) + beta w_n / 2 of the modes at rest).", _NON_NEGATIVE),
+    Parameter("damping.beta", "float", 0.0, "s", "Stiffness-proportional Rayleigh damping (see damping.alpha).",
+              _NON_NEGATIVE),
+    Parameter("damping.ratios", "list of float", (), "-",
+              "Modal damping ratios zeta_1, zeta_2, ... of the lowest vibration modes of the undeformed body "
+              "at rest (beam, beam3d and reduced paths), added to the Rayleigh damping; the higher modes "
+              "get none of it.", check=Range(0, 1, high_open=True)),
     Parameter("time.end", "float", REQUIRED, "s",
               f"End of the simulated interval: at most {MAX_STEPS:.0e} steps of time.step (without "
               "time.adaptive), each of which must advance the time in floating point.", _NON_NEGATIVE),

@@ -33,6 +33,7 @@ import numpy as np
 from ...solvers.equilibrium import deflected_equilibrium
 from ...solvers.linalg import serial_blas
 from ...errors import SceneError
+from ..damping import structural_damping
 from ..protocol import FRAME_TERMS, Attachment, DisplacementCoordinates, FrameRows, driven_terms
 from ...kinematics.translation import ConstantAcceleration
 from . import kernels
@@ -124,6 +125,9 @@ class BeamModel(DisplacementCoordinates):
     The coordinates are the amplitudes of the assumed forms (kind ``"displacement"``,
     scale 1 m, the finite elements' slope coordinates included).
     """
+
+    #: the structural damping of a run (:mod:`flexdyn.models.damping`; set by ``from_scene``), or None
+    damping = None
 
     def __init__(self, span, section, motion, root_offset=0.0, strain="green", drop=(), probes=None,
                  tip_force=(0.0, 0.0), line_load=(0.0, 0.0), gravity=(0.0, 0.0, 0.0), frame_terms=None):
@@ -251,8 +255,10 @@ class BeamModel(DisplacementCoordinates):
             if isinstance(at, tuple):
                 raise SceneError("a point probe needs the solid path; the beam path has probes at s",
                                  source=scene.source, key=f"probes.{name}.point")
-        return cls(span, section_, motion, scene.root_x, scene.terms.strain, drop, scene.probes,
-                   scene.loads.tip_force[:2], scene.loads.line_load[:2], scene.loads.gravity, frame_terms)
+        model = cls(span, section_, motion, scene.root_x, scene.terms.strain, drop, scene.probes,
+                    scene.loads.tip_force[:2], scene.loads.line_load[:2], scene.loads.gravity, frame_terms)
+        model.damping = structural_damping(model, scene.damping, scene.source)
+        return model
 
     def _field_at(self, field, s, derivative=0):
         out = np.zeros((len(s), self.ndof))
@@ -263,8 +269,9 @@ class BeamModel(DisplacementCoordinates):
     # -- the model interface used by the integrators ---------------------------------
 
     def residual(self, t, q, v, a):
-        """Residual ``-(Q* + Q^E)`` of Eq. (50) at time t (N per coordinate)."""
-        return self._evaluate(q, v, a, None, *self._prescribed(t))[0]
+        """Residual ``-(Q* + Q^E)`` of Eq. (50) at time t (N per coordinate), with the structural damping."""
+        r = self._evaluate(q, v, a, None, *self._prescribed(t))[0]
+        return r if self.damping is None else self.damping.add(r, None, v, 0.0)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (a dense matrix; None when ``tangent`` is False).
@@ -272,6 +279,8 @@ class BeamModel(DisplacementCoordinates):
         Runs the compiled kernel when numba is present, else :meth:`evaluate_reference`.
         """
         r, J = self._evaluate_at(*self._prescribed(t), q, v, a, cq, cv, ca)
+        if self.damping is not None:
+            r, J = self.damping.add(r, J, v, cv)
         return r, (J if tangent else None)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
@@ -397,6 +406,8 @@ class BeamModel(DisplacementCoordinates):
         or a sentence saying why this model has none: spin laws without a compiled form (tables,
         callables) run on the Python loop."""
         parameters = self.motion.spin_parameters()
+        if self.damping is not None:
+            return "structural damping (damping.*) has no compiled form"
         if kernels.evaluate_packed is None:
             return "numba is not installed"
         if parameters is None:

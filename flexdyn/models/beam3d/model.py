@@ -45,6 +45,7 @@ from scipy.spatial.transform import Rotation
 from ...errors import SceneError
 from ...kinematics.rotations import skew
 from ...solvers.equilibrium import deflected_equilibrium
+from ..damping import structural_damping
 from ..protocol import FRAME_TERMS, VectorSpaceDefaults, driven_terms
 from . import kernels
 from .elements import LineElements
@@ -98,6 +99,9 @@ class Beam3DModel(VectorSpaceDefaults):
     Coordinates: six per node past the root, ``(u_x, u_y, u_z, theta_x, theta_y, theta_z)``, kinds
     ``"displacement"`` and ``"angle"`` (scale ``1 / length`` rad).
     """
+
+    #: the structural damping of a run (:mod:`flexdyn.models.damping`; set by ``from_scene``), or None
+    damping = None
 
     def __init__(self, line, section, motion, elements=4, degree=4, points=None, drop=(), probes=None,
                  tip_force=(0.0, 0.0, 0.0), line_load=(0.0, 0.0, 0.0), tip_moment=(0.0, 0.0, 0.0),
@@ -194,9 +198,11 @@ class Beam3DModel(VectorSpaceDefaults):
                                  source=scene.source, key=f"probes.{name}.point")
         loads = scene.loads
         drop = tuple(t for t in scene.terms.drop if t != "shear")
-        return cls(line, BeamSection.from_scene(scene), motion, scene.beam3d.elements, scene.beam3d.degree,
-                   scene.beam3d.quadrature or None, drop, scene.probes, _three(loads.tip_force),
-                   _three(loads.line_load), loads.tip_moment, loads.frame == "inertial", loads.gravity, frame_terms)
+        model = cls(line, BeamSection.from_scene(scene), motion, scene.beam3d.elements, scene.beam3d.degree,
+                    scene.beam3d.quadrature or None, drop, scene.probes, _three(loads.tip_force),
+                    _three(loads.line_load), loads.tip_moment, loads.frame == "inertial", loads.gravity, frame_terms)
+        model.damping = structural_damping(model, scene.damping, scene.source)
+        return model
 
     # -- the state -----------------------------------------------------------------------
 
@@ -325,8 +331,10 @@ class Beam3DModel(VectorSpaceDefaults):
         return out
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
-        """Residual (N, N m) and the dense ``cq dR/dq + cv dR/dv + ca dR/da`` in the prescribed motion."""
-        return self.evaluate_in_frame(self.motion.frame(t), q, v, a, cq, cv, ca, tangent)
+        """Residual (N, N m) and the dense ``cq dR/dq + cv dR/dv + ca dR/da`` in the prescribed motion, with
+        the structural damping (:mod:`flexdyn.models.damping`) of a run."""
+        r, J = self.evaluate_in_frame(self.motion.frame(t), q, v, a, cq, cv, ca, tangent)
+        return (r, J) if self.damping is None else self.damping.add(r, J, v, cv)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a frame state given (:class:`flexdyn.kinematics.motion.FrameState`)."""

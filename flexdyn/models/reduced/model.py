@@ -35,6 +35,7 @@ import numpy as np
 
 from ...errors import SceneError
 from ...solvers.equilibrium import deflected_equilibrium
+from ..damping import structural_damping
 from ..protocol import VectorSpaceDefaults
 from ...kinematics.motion import AxisSpin, axis_attitude
 from ...kinematics.rotations import cross, skew
@@ -80,6 +81,9 @@ class ReducedModel(VectorSpaceDefaults):
     warnings : list of str, optional
         Messages of the set-up (a rebuilt file ...), added to the solid's.
     """
+
+    #: the structural damping of a run (:mod:`flexdyn.models.damping`; set by ``from_scene``), or None
+    damping = None
 
     def __init__(self, solid, Phi, elastic=None, ops=None, warnings=()):
         self.solid, self.Phi, self.motion = solid, Phi, solid.motion
@@ -133,7 +137,9 @@ class ReducedModel(VectorSpaceDefaults):
         ``frame_terms`` as :meth:`SolidModel.from_scene`'s (a system's body names every one)."""
         from .store import reduced_from_scene
 
-        return reduced_from_scene(cls, scene, motion, frame_terms)
+        model = reduced_from_scene(cls, scene, motion, frame_terms)
+        model.damping = structural_damping(model, scene.damping, scene.source)
+        return model
 
     # -- the model interface --------------------------------------------------------------
 
@@ -147,7 +153,8 @@ class ReducedModel(VectorSpaceDefaults):
             self._frame_key = (t, self.motion)
             frame = self.motion.frame(t)
             self._frame = self._frame_operators(self.solid.factors_in(frame), self.applied_load(frame.attitude))
-        return self._evaluate(self._frame, q, v, a, cq, cv, ca, tangent)
+        r, J = self._evaluate(self._frame, q, v, a, cq, cv, ca, tangent)
+        return (r, J) if self.damping is None else self.damping.add(r, J, v, cv)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a given :class:`flexdyn.kinematics.motion.FrameState`."""
@@ -289,6 +296,8 @@ class ReducedModel(VectorSpaceDefaults):
         return self._compiled[1]
 
     def _compiled_kernel(self):
+        if self.damping is not None:
+            return "structural damping (damping.*) has no compiled form"
         if kernels.evaluate is None:
             return "numba is not installed"
         parameters = self.motion.spin_parameters() if isinstance(self.motion, AxisSpin) else None

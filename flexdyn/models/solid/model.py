@@ -30,6 +30,7 @@ from ...errors import SceneError
 from ...kinematics.motion import AxisSpin
 from ...kinematics.moving_axis import Precession
 from ...kinematics.rotations import skew
+from ..damping import structural_damping
 from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from .assembly import chunks, pattern, positions, scatter_add, scatter_blocks
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress, von_mises
@@ -164,6 +165,9 @@ class SolidModel(DisplacementCoordinates):
 
     #: What :meth:`peak_stress` and the VTK stress fields are (written into a run's summary).
     stress_measure = "Cauchy stress sigma = F S F^T / det F (linear theory: S); nodal values by L2 projection"
+
+    #: the structural damping of a run (:mod:`flexdyn.models.damping`; set by ``from_scene``), or None
+    damping = None
 
     def __init__(self, mesh, element, density, young, poisson, motion, fixed, strain="green", drop=(),
                  probes=None, quadrature=None, tractions=None, body_force=(0.0, 0.0, 0.0),
@@ -415,10 +419,12 @@ class SolidModel(DisplacementCoordinates):
         follower = scene.loads.frame == "body"
         none = ({}, (0.0, 0.0, 0.0))
         dead = none if follower else (tractions, body_force)
-        return cls(mesh, scene.solid.element, density, scene.material.young, scene.poisson, motion, fixed,
-                   scene.terms.strain, scene.terms.drop, probes, scene.solid.quadrature or None,
-                   *((tractions, body_force) if follower else none), scene.loads.gravity, scene.solid.volumetric,
-                   frame_terms, dead_tractions=dead[0], dead_body_force=dead[1])
+        model = cls(mesh, scene.solid.element, density, scene.material.young, scene.poisson, motion, fixed,
+                    scene.terms.strain, scene.terms.drop, probes, scene.solid.quadrature or None,
+                    *((tractions, body_force) if follower else none), scene.loads.gravity, scene.solid.volumetric,
+                    frame_terms, dead_tractions=dead[0], dead_body_force=dead[1])
+        model.damping = structural_damping(model, scene.damping, scene.source, modal=False)  # ratios: refused
+        return model
 
     @staticmethod
     def scene_loads(scene, mesh, depth, width):
@@ -491,9 +497,11 @@ class SolidModel(DisplacementCoordinates):
         return coriolis, on_d, on_r0, np.asarray(base, dtype=float)
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
-        """Residual (N per coordinate) and the sparse ``cq dR/dq + cv dR/dv + ca dR/da``."""
+        """Residual (N per coordinate) and the sparse ``cq dR/dq + cv dR/dv + ca dR/da``, with the structural
+        damping (:mod:`flexdyn.models.damping`) of a run."""
         load = self.load if self.dead_load is None else self.applied_load(self.motion.attitude(t))
-        return self.evaluate_factors(self._frame_matrices(t), q, v, a, cq, cv, ca, tangent, load)
+        r, J = self.evaluate_factors(self._frame_matrices(t), q, v, a, cq, cv, ca, tangent, load)
+        return (r, J) if self.damping is None else self.damping.add(r, J, v, cv)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a frame state given rather than prescribed (a

@@ -19,6 +19,7 @@ import numpy as np
 from ...errors import SceneError
 from ...kinematics import motion as motions
 from ...scene import ledger
+from ...scene.schema import BY_KEY
 from ..protocol import FRAME_TERMS, Attachment
 from ..rigid import RigidPart
 from ..torque import TorqueLaw
@@ -64,6 +65,10 @@ def _checked(spec, source):
     if any(scene.loads.gravity):
         raise SceneError("gravity is the system's: give loads.gravity in the system scene, not the body's",
                          source=source, key=f"{key}.scene")
+    for name in ("damping.alpha", "damping.beta", "damping.ratios", "initial.state"):  # not in frame_rows
+        if scene.value(name) != BY_KEY[name].default:
+            raise SceneError(f"{name} of a body's scene: a body of a system takes no structural damping or "
+                             "quiet start yet", source=source, key=f"{key}.scene")
     _from_scene(lambda: ledger.check(scene, spec.model, skip=_SKIPPED), spec, source)
     tables = {k.partition(".")[0] for k in scene.given}
     unread = [t for t in ("motion", "base", *ledger.BODY_RUN_TABLES) if t in tables]
