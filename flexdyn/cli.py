@@ -92,8 +92,10 @@ def _parser():
     static.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                         help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
     static.add_argument("--quiet", action="store_true", help="no report")
-    compare = commands.add_parser("compare", help="run the beam and the solid path on one scene and compare them")
+    compare = commands.add_parser("compare", help="run two paths on one scene (the beam and the solid) and compare them")
     compare.add_argument("scene", type=Path, help="scene file (TOML)")
+    compare.add_argument("--models", default="beam,solid", metavar="A,B",
+                         help="the two paths, the reference first (default: beam,solid)")
     compare.add_argument("--out", type=Path, help="output folder (default: flexdyn-out/<scene>-compare)")
     compare.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                          help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
@@ -273,20 +275,25 @@ def _modes(args):
 
 
 def _compare(args):
-    from .analysis.compare import compare, headline
+    from .analysis.compare import compare, headline, parse_models
 
+    try:
+        models = parse_models(args.models)
+    except ValueError as exc:
+        print(f"flexdyn: --models: {exc}", file=sys.stderr)
+        return EXIT_INPUT
     scene = _scene(args)
     out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-compare")
     with executor_for(args.scheduler) as executor:
         result, code = _guarded(lambda: compare(scene, out=out, progress=False if args.quiet else None,
-                                                executor=executor), out)
+                                                executor=executor, models=models), out)
     if result is not None and not args.quiet:
         s = result.summary
-        for path in ("beam", "solid"):
+        for path in models:
             print(f"{path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.2f} s")
         for name, c in s["components"].items():
-            if c["rel_peak"] is not None:  # the beam's peak is a response, not round-off
-                print(headline(name, c, s["free_from"]))
+            if c["rel_peak"] is not None:  # the reference's peak is a response, not round-off
+                print(headline(name, c, s["free_from"], models))
         print(f"  wrote {out}/")
     return code
 

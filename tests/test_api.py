@@ -45,8 +45,9 @@ def test_compare_study_and_stress_results_print_and_plot():
     beam, solid = 0.2 * np.sin(2.0 * t), 0.2 * np.sin(2.02 * t)
     summary = {"scene": EX2, "t_end": 60.0, "components": {"mid.v": agreement(t, beam, solid, 0.0)},
                **{path: {"status": "ok", "dofs": n, "wall_s": 1.0} for path, n in (("beam", 24), ("solid", 900))}}
-    both = flexdyn.CompareResult(t, {"mid": np.column_stack([0 * t, beam, 0 * t])},
-                                 {"mid": np.column_stack([0 * t, solid, 0 * t])}, summary)
+    both = flexdyn.CompareResult(t, ("beam", "solid"), {"beam": {"mid": np.column_stack([0 * t, beam, 0 * t])},
+                                                        "solid": {"mid": np.column_stack([0 * t, solid, 0 * t])}},
+                                 summary)
     text = repr(both)
     assert "beam: ok, 24 dofs" in text and "solid: ok, 900 dofs" in text
     assert "mid.v: max |solid - beam|" in text and "mostly phase drift of the free vibration" in text

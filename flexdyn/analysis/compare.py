@@ -1,25 +1,27 @@
-"""The 3D solid against the beam reduction on one scene.
+"""Two paths on one scene: the 3D solid against the beam reduction, or any two of them.
 
-``compare(scene)`` runs both paths (side by side, in worker processes or on the ``executor``
-given, see :mod:`flexdyn.analysis.executors`) and puts their probe histories on one time
-base.  The beam is given the section the solid is meshed with (for a generated
-mesh: the square's or the rectangle's area and density, see
-:func:`flexdyn.models.solid.mesh.section`), so that the difference is the reduction's,
-not the section's.  Outputs: ``compare.csv`` (both histories), ``compare.json``
-and ``compare.png``.
+``compare(scene, models=("beam", "solid"))`` runs both paths (side by side, in worker processes or on
+the ``executor`` given, see :mod:`flexdyn.analysis.executors`) and puts their probe histories on one
+time base.  The first path is the reference, the second is measured against it (``--models A,B``:
+``A`` the reference; default ``beam,solid``).  A beam path (``beam``, ``beam3d``) compared with a 3D
+one (``solid``, ``reduced``) is given the section the solid is meshed with (for a generated mesh: the
+square's or the rectangle's area and density, see :func:`flexdyn.models.solid.mesh.section`), so
+that the difference is the reduction's, not the section's.  Outputs: ``compare.csv`` (both
+histories), ``compare.json`` and ``compare.png``.
 
 ``compare.json`` holds, per probe component (:func:`agreement`), the largest difference
-``max_abs`` (m) and ``rel_peak``, that difference over the beam's peak magnitude; and what a
-user means by agreement: each path's peak magnitude and its time, ``peak_gap`` (relative
-difference of the peak magnitudes, solid against beam) and ``peak_time_gap`` (s), the free
-vibration's frequency on each path after the spin-up (:func:`free_frequency`, from zero
-crossings), and which of the two differences, peak amplitude or phase drift of the free
-vibration, accounts for ``max_abs`` (``dominant``).  Then each run's status, wall time and dofs.
+``max_abs`` (m) and ``rel_peak``, that difference over the reference's peak magnitude; and what a
+user means by agreement: each path's peak magnitude and its time (``<model>_peak``,
+``<model>_peak_t``), ``peak_gap`` (relative difference of the peak magnitudes, second against
+first) and ``peak_time_gap`` (s), the free vibration's frequency on each path after the spin-up
+(``<model>_frequency``, :func:`free_frequency`, from zero crossings), and which of the two
+differences, peak amplitude or phase drift of the free vibration, accounts for ``max_abs``
+(``dominant``).  Then ``models`` and each run's status, wall time and dofs (under its name).
 
 A component whose peak is round-off (:func:`flexdyn.analysis.peaks.resolved`: at most 1e-8 of the
 probe's largest peak over both paths and the three components; the planar beam's ``w`` is exactly 0,
 the solid's ~1e-13 m) has no peak time (null) and no ``peak_time_gap``: the time of the largest of a
-few ulps of noise means nothing; and the beam's round-off peak is no scale for ``rel_peak`` and
+few ulps of noise means nothing; and the reference's round-off peak is no scale for ``rel_peak`` and
 ``peak_gap`` (null).
 """
 
@@ -36,7 +38,11 @@ from .peaks import resolved
 from ..io.plots import compare_figure, plot_compare
 from .simulate import run
 
-__all__ = ["CompareResult", "compare", "agreement", "free_frequency", "headline"]
+__all__ = ["CompareResult", "compare", "agreement", "free_frequency", "headline", "parse_models", "DEFAULT_MODELS"]
+
+#: What ``compare`` runs without ``--models``: the beam reduction (the reference) and the solid.
+DEFAULT_MODELS = ("beam", "solid")
+BEAM_PATHS, SOLID_PATHS = ("beam", "beam3d"), ("solid", "reduced")
 
 
 @dataclass(repr=False)
@@ -46,24 +52,33 @@ class CompareResult:
     Attributes
     ----------
     t : (n,) array
-        The common time base (s): the beam's output times up to the earlier end.
-    beam, solid : dict
-        Probe name -> (n, 3) array of displacements (m) on ``t``.
+        The common time base (s): the reference's output times up to the earlier end.
+    models : tuple of str
+        The two paths, the reference first.
+    histories : dict
+        Path -> probe name -> (n, 3) array of displacements (m) on ``t``; also ``result.<path>``
+        (``result.beam``, ``result.solid``).
     summary : dict
         The contents of ``compare.json``.
     """
 
     t: np.ndarray
-    beam: dict
-    solid: dict
+    models: tuple
+    histories: dict
     summary: dict
+
+    def __getattr__(self, name):
+        histories = self.__dict__.get("histories", {})
+        if name in histories:
+            return histories[name]
+        raise AttributeError(name)
 
     def __repr__(self):
         s = self.summary
         lines = [f"CompareResult({Path(str(s['scene'])).name}, t_end = {s['t_end']:g} s)"]
         lines += [f"  {path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.3g} s"
-                  for path in ("beam", "solid")]
-        lines += [headline(name, c).splitlines()[0] for name, c in s["components"].items()
+                  for path in self.models]
+        lines += [headline(name, c, models=self.models).splitlines()[0] for name, c in s["components"].items()
                   if c["rel_peak"] is not None]
         return "\n".join(lines)
 
@@ -72,8 +87,18 @@ class CompareResult:
         return compare_figure(self)
 
 
+def parse_models(text):
+    """The two paths of ``--models A,B`` (a tuple), or a ValueError saying what is expected."""
+    from ..models.registry import MODELS
+
+    models = tuple(name.strip() for name in text.split(","))
+    if len(models) != 2 or models[0] == models[1] or any(m not in MODELS for m in models):
+        raise ValueError(f"expected two different paths of {', '.join(MODELS)} as A,B, got {text!r}")
+    return models
+
+
 def beam_scene_for(scene):
-    """The scene the beam runs: the solid's generated section when the solid meshes one."""
+    """The scene a beam path runs against a solid: the solid's generated section when the solid meshes one."""
     if scene.solid.mesh:
         return scene
     from ..models.solid.mesh import section
@@ -119,33 +144,36 @@ def free_frequency(t, x, start=0.0):
     return float(2.0 * math.pi * (up.size + down.size - 2) / (up[-1] - up[0] + down[-1] - down[0]))
 
 
-def agreement(t, beam, solid, t_free=0.0, scale=None):
+def agreement(t, beam, solid, t_free=0.0, scale=None, models=DEFAULT_MODELS):
     """How two histories of one probe component (m, on the time base ``t``) agree: the compare.json entry.
 
-    ``max_abs`` (m) and ``rel_peak`` (over the beam's peak magnitude); ``beam_peak``/``solid_peak``
-    (m) and their times ``beam_peak_t``/``solid_peak_t`` (s); ``peak_gap``, the relative difference of
-    the peak magnitudes (solid - beam over beam); ``peak_time_gap`` (s, solid - beam); with ``t_free``
-    the free vibration's frequency on each path (rad/s, :func:`free_frequency`, None when it does not
-    oscillate), ``frequency_gap`` (relative) and ``phase_drift`` (rad, the frequency difference over
-    the free vibration's span).  ``dominant`` names the difference that accounts for ``max_abs``: a
-    phase drift ``phi`` of a free vibration of amplitude ``A`` explains a difference of up to
-    ``2 A sin(phi / 2)``, a peak gap ``|peak_gap| beam_peak``; the larger wins.
+    ``beam`` is the reference path's history and ``solid`` the other's; ``models`` names them (the
+    keys below are the default's, ``beam`` and ``solid``).  ``max_abs`` (m) and ``rel_peak`` (over the
+    beam's peak magnitude); ``beam_peak``/``solid_peak`` (m) and their times
+    ``beam_peak_t``/``solid_peak_t`` (s); ``peak_gap``, the relative difference of the peak magnitudes
+    (solid - beam over beam); ``peak_time_gap`` (s, solid - beam); with ``t_free`` the free vibration's
+    frequency on each path (rad/s, :func:`free_frequency`, None when it does not oscillate),
+    ``frequency_gap`` (relative) and ``phase_drift`` (rad, the frequency difference over the free
+    vibration's span).  ``dominant`` names the difference that accounts for ``max_abs``: a phase drift
+    ``phi`` of a free vibration of amplitude ``A`` explains a difference of up to ``2 A sin(phi / 2)``, a
+    peak gap ``|peak_gap| beam_peak``; the larger wins.
 
     ``scale`` (m): the largest peak of the probe (default: this component's on either path); a peak
     that is round-off next to it (:func:`resolved`) has no time, and when it is the beam's, the
     relative figures and the rest are null.
     """
+    a, b = models
     i, j = int(np.abs(beam).argmax()), int(np.abs(solid).argmax())
     peak, solid_peak = float(abs(beam[i])), float(abs(solid[j]))
     scale = max(peak, solid_peak) if scale is None else scale
     beam_real, solid_real = resolved(peak, scale), resolved(solid_peak, scale)
     gap = float(np.abs(beam - solid).max())
     entry = {"max_abs": gap, "rel_peak": gap / peak if beam_real else None,
-             "beam_peak": peak, "beam_peak_t": float(t[i]) if beam_real else None,
-             "solid_peak": solid_peak, "solid_peak_t": float(t[j]) if solid_real else None,
+             f"{a}_peak": peak, f"{a}_peak_t": float(t[i]) if beam_real else None,
+             f"{b}_peak": solid_peak, f"{b}_peak_t": float(t[j]) if solid_real else None,
              "peak_gap": (solid_peak - peak) / peak if beam_real else None,
              "peak_time_gap": float(t[j] - t[i]) if beam_real and solid_real else None,
-             "beam_frequency": None, "solid_frequency": None, "frequency_gap": None, "phase_drift": None,
+             f"{a}_frequency": None, f"{b}_frequency": None, "frequency_gap": None, "phase_drift": None,
              "dominant": None}
     if not beam_real:
         return entry
@@ -153,7 +181,7 @@ def agreement(t, beam, solid, t_free=0.0, scale=None):
     by_phase = 0.0
     if t_free is not None:
         wb, ws = free_frequency(t, beam, t_free), free_frequency(t, solid, t_free)
-        entry.update(beam_frequency=wb, solid_frequency=ws)
+        entry.update({f"{a}_frequency": wb, f"{b}_frequency": ws})
         if wb and ws:
             free = t >= t_free
             drift = abs(ws - wb) * float(t[-1] - t_free)
@@ -164,20 +192,22 @@ def agreement(t, beam, solid, t_free=0.0, scale=None):
     return entry
 
 
-def headline(name, entry, t_free=None):
+def headline(name, entry, t_free=None, models=DEFAULT_MODELS):
     """The printed lines of one probe component: the largest difference and what dominates it, the
-    peaks with their times, and the free vibration's frequencies (after ``t_free``, s)."""
-    lines = [f"  {name}: max |solid - beam| {entry['max_abs']:.4g} m ({entry['rel_peak']:.3%} of the beam's peak), "
+    peaks with their times, and the free vibration's frequencies (after ``t_free``, s); ``models``: the
+    reference path and the other, as in :func:`agreement`."""
+    a, b = models
+    lines = [f"  {name}: max |{b} - {a}| {entry['max_abs']:.4g} m ({entry['rel_peak']:.3%} of the {a}'s peak), "
              f"mostly {entry['dominant']}",
-             f"    peaks {entry['beam_peak']:.6g} m (beam, t = {entry['beam_peak_t']:.5g} s) and "
-             + (f"{entry['solid_peak']:.6g} m (solid, t = {entry['solid_peak_t']:.5g} s): "
+             f"    peaks {entry[f'{a}_peak']:.6g} m ({a}, t = {entry[f'{a}_peak_t']:.5g} s) and "
+             + (f"{entry[f'{b}_peak']:.6g} m ({b}, t = {entry[f'{b}_peak_t']:.5g} s): "
                 f"gap {entry['peak_gap']:+.3%}, {entry['peak_time_gap']:+.3g} s"
-                if entry["solid_peak_t"] is not None else
-                f"{entry['solid_peak']:.3g} m (solid, round-off): gap {entry['peak_gap']:+.3%}")]
+                if entry[f"{b}_peak_t"] is not None else
+                f"{entry[f'{b}_peak']:.3g} m ({b}, round-off): gap {entry['peak_gap']:+.3%}")]
     if entry["frequency_gap"] is not None:
         after = "" if t_free is None else f" after t = {t_free:g} s"
-        lines.append(f"    free vibration{after}: {entry['beam_frequency']:.6g} rad/s (beam) and "
-                     f"{entry['solid_frequency']:.6g} rad/s (solid), {entry['frequency_gap']:+.3%}: "
+        lines.append(f"    free vibration{after}: {entry[f'{a}_frequency']:.6g} rad/s ({a}) and "
+                     f"{entry[f'{b}_frequency']:.6g} rad/s ({b}), {entry['frequency_gap']:+.3%}: "
                      f"phase drift {entry['phase_drift']:.3g} rad by the end")
     return "\n".join(lines)
 
@@ -188,47 +218,55 @@ def _run_path(args):
     return run(scene, model=model, out=out, progress=False)
 
 
-def compare(scene, out=None, progress=None, executor=None):
-    """Run the beam and the solid path on ``scene``; write the comparison into ``out`` if given.
+def compare(scene, out=None, progress=None, executor=None, models=DEFAULT_MODELS):
+    """Run two paths on ``scene`` (``models``: the reference first; default the beam and the solid);
+    write the comparison into ``out`` if given.
 
     ``executor``: where the two runs go (a :class:`concurrent.futures.Executor`; default two local
     worker processes); ``progress``: a counter of finished runs on stderr (default: on a terminal).
     """
+    models = tuple(models)
     out = output_folder(out, "out").resolve() if out is not None else None  # absolute: the runs may write elsewhere
-    beam_scene = beam_scene_for(scene)
-    jobs = [(sc, model, out / model if out else None) for model, sc in (("beam", beam_scene), ("solid", scene))]
+    against_solid = any(m in SOLID_PATHS for m in models)
+    beam_scene = beam_scene_for(scene) if against_solid else scene
+    scenes = {m: beam_scene if m in BEAM_PATHS else scene for m in models}
+    jobs = [(scenes[m], m, out / m if out else None) for m in models]
     with owned_executor(executor, len(jobs)) as pool:
-        runs = dict(zip(("beam", "solid"), run_jobs(pool, _run_path, jobs, "compare", progress)))
+        runs = dict(zip(models, run_jobs(pool, _run_path, jobs, "compare", progress)))
+    first, second = models
     end = min(r.t[-1] for r in runs.values())
-    t = runs["beam"].t[runs["beam"].t <= end + 1e-12]
+    t = runs[first].t[runs[first].t <= end + 1e-12]
     on_base = {model: {name: np.column_stack([np.interp(t, r.t, d[:, c]) for c in range(3)])
                        for name, d in r.probes.items()} for model, r in runs.items()}
     t_free = free_from(scene)
-    scales = {name: max(float(np.abs(on_base[model][name]).max()) for model in on_base) for name in on_base["beam"]}
-    components = {f"{name}.{letter}": agreement(t, on_base["beam"][name][:, c], on_base["solid"][name][:, c],
-                                                t_free, scales[name])
-                  for name in on_base["beam"] for c, letter in enumerate("uvw")}
+    scales = {name: max(float(np.abs(on_base[model][name]).max()) for model in on_base) for name in on_base[first]}
+    components = {f"{name}.{letter}": agreement(t, on_base[first][name][:, c], on_base[second][name][:, c],
+                                                t_free, scales[name], models)
+                  for name in on_base[first] for c, letter in enumerate("uvw")}
+    beam_paths = [m for m in models if m in BEAM_PATHS]
     summary = {
         "scene": scene.source,
+        "models": list(models),
         "t_end": float(t[-1]),
         "free_from": t_free,
         "frequency_method": FREQUENCY_METHOD,
         "components": components,
-        "beam_section": {"area": beam_scene.body.area, "density": beam_scene.material.density},
+        "beam_section": ({"area": beam_scene.body.area, "density": beam_scene.material.density}
+                         if beam_paths and against_solid else None),
         **{model: {key: r.summary[key] for key in ("status", "message", "wall_s", "dofs", "steps")}
            for model, r in runs.items()},
     }
-    result = CompareResult(t, on_base["beam"], on_base["solid"], summary)
+    result = CompareResult(t, models, on_base, summary)
     if out is not None:
         _write(out, result)
     return result
 
 
 def _write(out, result):
-    columns = ["t"] + [f"{model}.{name}.{c}" for model in ("beam", "solid") for name in result.beam
+    columns = ["t"] + [f"{model}.{name}.{c}" for model in result.models for name in result.histories[model]
                        for c in "uvw"]
-    data = np.column_stack([result.t] + [getattr(result, model)[name] for model in ("beam", "solid")
-                                         for name in result.beam])
+    data = np.column_stack([result.t] + [result.histories[model][name] for model in result.models
+                                         for name in result.histories[model]])
     np.savetxt(out / "compare.csv", data, delimiter=",", header=",".join(columns), comments="", fmt="%.12g")
     write_json(out / "compare.json", result.summary)
     plot_compare(out / "compare.png", result)

@@ -74,15 +74,16 @@ def plot_history(path, t, probes, title=""):
 
 def compare_figure(result):
     """Both paths' u and v of each probe (top) and their difference (bottom) against time."""
-    names = list(result.beam)
+    first, second = result.models
+    names = list(result.histories[first])
     fig = _figure(6.5 * len(names), 5.5)
     axes = fig.subplots(2, 2 * len(names), squeeze=False)
     for i, name in enumerate(names):
         for j, letter in enumerate("uv"):
             col = 2 * i + j
-            b, s = result.beam[name][:, j], result.solid[name][:, j]
-            axes[0, col].plot(result.t, b, label="beam")
-            axes[0, col].plot(result.t, s, "--", label="solid")
+            b, s = result.histories[first][name][:, j], result.histories[second][name][:, j]
+            axes[0, col].plot(result.t, b, label=first)
+            axes[0, col].plot(result.t, s, "--", label=second)
             axes[0, col].set_title(f"{name}.{letter}", fontsize="medium")
             axes[1, col].plot(result.t, s - b, color="k")
             axes[1, col].set_xlabel("t (s)")
@@ -90,7 +91,7 @@ def compare_figure(result):
             for ax in axes[:, col]:
                 ax.grid(True, alpha=0.3)
         axes[0, 2 * i].set_ylabel("displacement (m)")
-        axes[1, 2 * i].set_ylabel("solid - beam (m)")
+        axes[1, 2 * i].set_ylabel(f"{second} - {first} (m)")
     return fig
 
 
