@@ -225,10 +225,13 @@ def _run_model(scene, model):
 
 def _static(args):
     from .analysis.static import static
+    from .io.progress import Counter
 
     scene = _scene(args, needs_time=False)  # a static run needs no time span
     out = output_folder(args.out or Path("flexdyn-out") / f"{args.scene.stem}-{args.model}-static")
-    result, code = _guarded(lambda: static(scene, model=args.model, out=out), out)
+    counter = Counter(scene.static.steps, "static", "load steps", enabled=False if args.quiet else None)
+    result, code = _guarded(lambda: static(scene, model=args.model, out=out,
+                                           progress=lambda k, steps: counter.done(f"load {k / steps:.0%}")), out)
     if result is not None and not args.quiet:
         s = result.summary
         print(f"ok: static equilibrium in {s['steps']} load steps\n  model {s['model']}, {s['dofs']} dofs, "
