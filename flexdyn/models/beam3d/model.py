@@ -49,6 +49,7 @@ from ..damping import structural_damping
 from ..protocol import FRAME_TERMS, VectorSpaceDefaults, driven_terms
 from . import kernels
 from .elements import LineElements
+from .forces import SectionOutputs, body_rectangle
 from .geometry import ReferenceLine, read_key_points
 from .section import BeamSection
 from .so3 import exp_map, exp_step, tangent as tangent_map
@@ -66,7 +67,7 @@ def _log(R):
     return Rotation.from_matrix(np.asarray(R).reshape(-1, 3, 3)).as_rotvec().reshape(np.shape(R)[:-1])
 
 
-class Beam3DModel(VectorSpaceDefaults):
+class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
     """Residual and tangent of the geometrically exact beam, clamped at its root, in a moving frame.
 
     Parameters
@@ -95,6 +96,8 @@ class Beam3DModel(VectorSpaceDefaults):
     frame_terms : iterable of str, optional
         The frame's inertia terms to assemble (:data:`flexdyn.models.protocol.FRAME_TERMS`); default:
         those the motion drives.
+    rectangle : flexdyn.models.beam3d.forces.Rectangle, optional
+        The section's shape, for the fibre stresses (:class:`~flexdyn.models.beam3d.forces.SectionOutputs`).
 
     Coordinates: six per node past the root, ``(u_x, u_y, u_z, theta_x, theta_y, theta_z)``, kinds
     ``"displacement"`` and ``"angle"`` (scale ``1 / length`` rad).
@@ -105,8 +108,8 @@ class Beam3DModel(VectorSpaceDefaults):
 
     def __init__(self, line, section, motion, elements=4, degree=4, points=None, drop=(), probes=None,
                  tip_force=(0.0, 0.0, 0.0), line_load=(0.0, 0.0, 0.0), tip_moment=(0.0, 0.0, 0.0),
-                 dead_loads=False, gravity=(0.0, 0.0, 0.0), frame_terms=None):
-        self.line, self.section, self.motion = line, section, motion
+                 dead_loads=False, gravity=(0.0, 0.0, 0.0), frame_terms=None, rectangle=None):
+        self.line, self.section, self.motion, self.rectangle = line, section, motion, rectangle
         self.mesh = mesh = LineElements(line.length, elements, degree, points)
         self.size = line.length
         loads = [np.asarray(x, float).reshape(3) for x in (tip_force, line_load, tip_moment)]
@@ -200,7 +203,8 @@ class Beam3DModel(VectorSpaceDefaults):
         drop = tuple(t for t in scene.terms.drop if t != "shear")
         model = cls(line, BeamSection.from_scene(scene), motion, scene.beam3d.elements, scene.beam3d.degree,
                     scene.beam3d.quadrature or None, drop, scene.probes, _three(loads.tip_force),
-                    _three(loads.line_load), loads.tip_moment, loads.frame == "inertial", loads.gravity, frame_terms)
+                    _three(loads.line_load), loads.tip_moment, loads.frame == "inertial", loads.gravity, frame_terms,
+                    body_rectangle(scene))
         model.damping = structural_damping(model, scene.damping, scene.source)
         return model
 
@@ -272,11 +276,7 @@ class Beam3DModel(VectorSpaceDefaults):
         r1 = self._dr0 + du
         out = np.zeros(np.broadcast_shapes(Q.shape, V.shape, A.shape), dtype=np.result_type(Q, V, A))
         if "elastic" in self._on:
-            # gamma = Lambda^T r' - Gamma_0 = (Lambda_n^T r0' - Gamma_0) + Lambda_n^T (u' + (exp(theta) - I)^T r'):
-            # the small strain of a small increment without the cancellation of subtracting O(1) terms
-            gamma = self._gamma_ref + np.einsum("eqji,...eqj->...eqi", self._ref,
-                                                du + np.einsum("...ji,...j->...i", turn, r1))
-            kappa = self._curvature_at(th, dth)
+            gamma, kappa = self._strains_at(du, th, dth, turn, r1)
             F = np.einsum("ij,...j->...i", s.stiffness, np.concatenate([gamma, kappa], axis=-1))
             n = np.einsum("...ij,...j->...i", Lam, F[..., :3])
             m = np.einsum("...ij,...j->...i", Lam, F[..., 3:])
@@ -296,6 +296,24 @@ class Beam3DModel(VectorSpaceDefaults):
                       + np.cross(total, np.einsum("...ij,...j->...i", J, total)))
             out[..., 3:] += np.einsum("eq,qk,...eqc->...ekc", w, N, moment)
         return out
+
+    def _strains_at(self, du, th, dth, turn, r1):
+        """``(gamma, kappa)`` at the quadrature points, section components: ``gamma = Lambda^T r' - Gamma_0 =
+        (Lambda_n^T r0' - Gamma_0) + Lambda_n^T (u' + (exp(theta) - I)^T r')``, the small strain of a small
+        increment without the cancellation of subtracting O(1) terms, and :meth:`_curvature_at`."""
+        gamma = self._gamma_ref + np.einsum("eqji,...eqj->...eqi", self._ref,
+                                            du + np.einsum("...ji,...j->...i", turn, r1))
+        return gamma, self._curvature_at(th, dth)
+
+    def section_strains(self, q):
+        """``(gamma, kappa)``: extension and shears, torsion and curvatures (section frame) at the quadrature
+        points of :attr:`mesh`, two (elements, points, 3) arrays, at the coordinates ``q`` of the accepted
+        state (:meth:`accept`); the section forces are ``section.stiffness`` times them
+        (:mod:`flexdyn.models.beam3d.forces`)."""
+        Q, conn, N, dN = self._full(q), self.mesh.connectivity, self.mesh.N, self.mesh.dN
+        at = lambda M, X: np.einsum("qk,ekc->eqc", M, X)  # noqa: E731
+        du, th, dth = at(dN, Q[conn, :3]), at(N, Q[conn, 3:]), at(dN, Q[conn, 3:])
+        return self._strains_at(du, th, dth, exp_step(th), self._dr0 + du)
 
     def _element_terms(self, Qe, Ve, Ae, cq, cv, ca, tangent, factors):
         """Element residuals (ne, k, 6) and, with ``tangent``, their complex-step tangents (ne, 6k, 6k):
@@ -424,10 +442,11 @@ class Beam3DModel(VectorSpaceDefaults):
         return self.X.copy(), [("line", np.column_stack([np.arange(n - 1), np.arange(1, n)]))]
 
     def vtk_fields(self, q, v):
-        """Point data: displacement, velocity and the sections' angular velocity and rotation vector."""
+        """Point data: displacement, velocity, the sections' angular velocity and rotation vector, and the
+        section forces (and the von Mises stress of a rectangle: :meth:`section_fields`)."""
         Q, V = self._full(q), self._full(v)
         return {"displacement": Q[:, :3], "velocity": V[:, :3], "angular_velocity": V[:, 3:],
-                "rotation": self.node_rotations(q)}, {}
+                "rotation": self.node_rotations(q), **self.section_fields(q)}, {}
 
     def compiled_kernel(self):
         """The Python loop: the sections' attitudes move after each step (accept)."""
