@@ -7,8 +7,9 @@ under the loads for a motion that starts at rest (a spin-up, a slew, none), the 
 solved by Newton from the last, with the model's ``accept`` between them.
 
 Outputs in ``out``: ``static.json`` (``probes.<name>.u, v, w`` in m, body frame, and, for a model whose
-probes carry a section, ``probes.<name>.rotation``, the section's rotation vector in rad) and
-``summary.json`` (model, coordinates, steps, wall time).
+probes carry a section, ``probes.<name>.rotation``, the section's rotation vector in rad),
+``summary.json`` (model, coordinates, steps, wall time) and the model's tables at equilibrium, one row at
+``t = 0`` (the 3D beam's ``sections.csv``: its section forces, :mod:`flexdyn.models.beam3d.forces`).
 """
 
 import time
@@ -79,4 +80,8 @@ def static(scene, model="beam", out=None, steps=None, progress=None):
                 table[name]["rotation"] = [float(x) for x in rotations[name]]
         write_json(out / "static.json", {"model": model, "steps": steps, "probes": table})
         write_json(out / "summary.json", summary)
+        rest = np.zeros(system.ndof)
+        for name, columns in system.tables:
+            row = [0.0, *system.table_row(name, 0.0, q, rest)]
+            np.savetxt(out / name, [row], delimiter=",", header=",".join(["t", *columns]), comments="", fmt="%.12g")
     return StaticResult(q, probes, rotations, summary)
