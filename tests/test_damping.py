@@ -10,6 +10,9 @@ the solid's Rayleigh decay reads 1.4 % fast, from 0.2 s 0.55 %) and ``w_n`` from
 (the damped frequency ``w_d`` over ``sqrt(1 - zeta^2)``), so that neither number comes from the code's own eigenvalues.  The modal
 ratios are given for the six lowest modes (the square's lag and flap pairs and the next), so that the
 undamped higher modes (2.5 % of the start) do not come to dominate the late peaks.
+
+In a frame spinning at 150 rad/s the decay rate stays that of the body at rest, since the damping
+matrix is the reference state's and acts on velocities relative to the frame.
 """
 
 import numpy as np
@@ -94,3 +97,19 @@ def test_damping_refusals():
         with pytest.raises(SceneError) as info:
             build_model(scene, model, build_motion(scene))
         assert info.value.key == key
+
+
+@pytest.mark.parametrize("damping, tolerance", [(MODAL, 0.005), (RAYLEIGH, 0.025)])
+def test_spin_keeps_the_decay_rate_of_the_body_at_rest(damping, tolerance):
+    """At a constant 150 rad/s the lag frequency rises from 103.1 to 119.9 rad/s, and the envelope's decay
+    rate ``zeta w`` stays the body at rest's (``C`` is the reference state's): measured +0.04 % (modal) and
+    +1.6 % (Rayleigh: the rotating mode shape's higher stiffness quotient), where a damping on the current
+    tangent would decay at ``alpha / 2 + beta w(Omega)^2 / 2``, 18 % faster; the ratio falls as ``w_0 / w(Omega)``."""
+    rest = run(cantilever("beam", damping), model="beam", progress=False)
+    spin = run(cantilever("beam", damping, motion={"kind": "constant", "omega": 150.0}), model="beam", progress=False)
+    (rate_rest, w_rest), (rate_spin, w_spin) = (decay(r.t, r.probes["tip"][:, 1]) for r in (rest, spin))
+    assert w_spin / w_rest == pytest.approx(1.163, rel=2e-3)
+    assert rate_spin == pytest.approx(rate_rest, rel=tolerance)
+    if "alpha" in damping:
+        current = damping["alpha"] / 2 + damping["beta"] * w_spin ** 2 / 2
+        assert rate_spin < current / 1.1
