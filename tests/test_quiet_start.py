@@ -78,3 +78,10 @@ def test_quiet_start_refusals(overrides, key):
     with pytest.raises(SceneError) as info:
         run(load_scene(EX1, overrides), model="beam", progress=False)
     assert info.value.key == key
+
+
+def test_a_system_refuses_a_quiet_start():
+    scene = load_scene(EX1.parent / "rotor3.toml", ["initial.state='static'", "time.end=0.01"])
+    with pytest.raises(SceneError) as info:
+        run(scene, model="system", progress=False)
+    assert info.value.key == "initial.state"

@@ -239,6 +239,9 @@ def _build(scene, model, motion, solver, compiled, warnings):
     scheme = Scheme.from_scene(scene.integrator)
     q0, v0 = system.initial_state(scene.initial.shape, scene.initial.amplitude)
     if scene.initial.state != "rest":  # a quiet start: flexdyn static's equilibrium at t = 0, at rest in the frame
+        if model == "system":
+            raise SceneError("initial.state: a system starts from its joints' initial states (a quiet start of "
+                             "a system is not supported yet)", source=scene.source, key="initial.state")
         q0 = stepped_equilibrium(system, scene.static.steps, 0.0)
     corotated = {"auto": None, "on": True, "off": False}[scene.integrator.corotate]
     if corotated and system.nodal_frames(q0) is None:
