@@ -21,6 +21,12 @@ is not disturbed: the damping dissipates only the elastic vibration.  The ratios
 modes at rest; at speed a mode's ratio is ``phi^T C phi / (2 w(Omega))`` with its stiffened
 frequency ``w(Omega)`` and its rotating mode shape, so centrifugal stiffening lowers the ratio of a
 stiffness-proportional or modal damping in proportion to ``w_n / w(Omega)``.
+
+What it is not: a damping of the large deflections' own geometry.  ``C`` is the linearized body's, in the
+body frame's components; when the sections turn far from their reference attitudes (a roll-up, a tip
+swinging through tens of degrees) it still damps the velocities as the undeformed body would, and so
+damps a part of the motion that is locally rigid.  It is a model of small-amplitude structural
+dissipation about the undeformed state, as Rayleigh damping is in linear codes.
 """
 
 import numpy as np
