@@ -18,9 +18,10 @@ negative, and its stress stiffening, which would make the damping depend on the 
 What it means in a rotating frame.  ``v = q'`` are velocities relative to the body frame, so a rigid
 motion of the frame (the spin itself) is not damped, and a steady spinning equilibrium (``v = 0``)
 is not disturbed: the damping dissipates only the elastic vibration.  The ratios are those of the
-modes at rest; at speed a mode's ratio is ``phi^T C phi / (2 w(Omega))`` with its stiffened
-frequency ``w(Omega)`` and its rotating mode shape, so centrifugal stiffening lowers the ratio of a
-stiffness-proportional or modal damping in proportion to ``w_n / w(Omega)``.
+modes at rest; at speed a mode's ratio is ``phi^T C phi / (2 w(Omega))`` (``phi`` its rotating mode shape,
+mass-normalized, ``w(Omega)`` its stiffened frequency): the decay rate ``zeta w`` stays the body at rest's
+to the change of the mode's shape, and the ratio falls as ``w_n / w(Omega)`` (tests/test_damping.py: at
+150 rad/s the lag mode's rate moves by +0.04 % with modal damping, +1.6 % with Rayleigh damping).
 
 What it is not: a damping of the large deflections' own geometry.  ``C`` is the linearized body's, in the
 body frame's components; when the sections turn far from their reference attitudes (a roll-up, a tip
