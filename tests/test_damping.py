@@ -113,3 +113,24 @@ def test_spin_keeps_the_decay_rate_of_the_body_at_rest(damping, tolerance):
     if "alpha" in damping:
         current = damping["alpha"] / 2 + damping["beta"] * w_spin ** 2 / 2
         assert rate_spin < current / 1.1
+
+
+def test_planar_beam_damps_on_the_compiled_loop():
+    """The planar beam's compiled kernel carries ``C v``: it gives the numpy oracle's residual and tangent
+    (to round-off, measured 2e-16), the frame states handed in (modes, a hub) stay undamped, and a damped
+    run steps on the compiled loop."""
+    scene = cantilever("beam", {**RAYLEIGH, "ratios": [0.01, 0.02]})
+    model = build_model(scene, "beam", build_motion(scene))
+    rng = np.random.default_rng(1)
+    q, v, a = (1e-3 * rng.standard_normal(model.ndof) for _ in range(3))
+    r, J = model.evaluate(0.3, q, v, a, 1.0, 2.0, 3.0)
+    r_numpy, J_numpy = model.evaluate_reference(0.3, q, v, a, 1.0, 2.0, 3.0)
+    kernel, data, header = model.compiled_kernel()
+    r_loop, J_loop = np.empty(model.ndof), np.empty((model.ndof, model.ndof))
+    kernel(0.3, q, v, a, 1.0, 2.0, 3.0, data, header, r_loop, J_loop)
+    for other, J_other in ((r_numpy, J_numpy), (r_loop, J_loop)):
+        assert np.abs(other - r).max() <= 1e-14 * np.abs(r).max()
+        assert np.abs(J_other - J).max() <= 1e-14 * np.abs(J).max()
+    undamped = model.evaluate_in_frame(model.motion.frame(0.3), q, v, a, 1.0, 2.0, 3.0)[0]
+    assert np.abs(r - undamped - model.damping.C @ v).max() <= 1e-14 * np.abs(r).max()
+    assert run(scene, model="beam", progress=False).summary["loop"] == "compiled"

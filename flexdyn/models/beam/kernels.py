@@ -23,7 +23,8 @@ def _evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, Dv, wEA, r, J
     """Residual ``r`` and tangent ``J`` of Eq. (67), written in place.
 
     ``matrices``: linear stiffness, centrifugal softening, Euler stiffness, mass,
-    gyroscopic; ``loads``: Euler, centrifugal and applied load vectors.  The
+    gyroscopic, and a sixth, the structural damping ``C`` (:mod:`flexdyn.models.damping`), when the run
+    is damped; ``loads``: Euler, centrifugal and applied load vectors.  The
     coordinates are ordered ``u`` (the first ``nu``) then ``v_b, v_s``; ``Du``
     and ``Dv`` map those blocks to ``u'`` and ``v'`` at the quadrature points;
     ``nu = -1`` means no axial nonlinearity (linear strain).  With ``cq = cv = ca = 0``
@@ -44,6 +45,14 @@ def _evaluate(q, v, a, w, wd, cq, cv, ca, matrices, loads, nu, Du, Dv, wEA, r, J
                 kij = matrices[0, i, j] - w2 * matrices[1, i, j] + wd * matrices[2, i, j]
                 ri += kij * q[j] + matrices[3, i, j] * a[j] + w * matrices[4, i, j] * v[j]
         r[i] = ri
+    if matrices.shape[0] > 5:  # damped: r += C v, J += cv C
+        for i in range(n):
+            ri = 0.0
+            for j in range(n):
+                ri += matrices[5, i, j] * v[j]
+                if tangent:
+                    J[i, j] += cv * matrices[5, i, j]
+            r[i] += ri
     if nu < 0:
         return
     nq, nv = Du.shape[0], Dv.shape[1]
@@ -118,7 +127,8 @@ def _evaluate_spin(w, wd, q, v, a, cq, cv, ca, data, header, r, J):
     """:func:`_evaluate` at the frame rate ``w`` and its rate ``wd`` with the arrays packed by :func:`pack`
     (what a hub whose speed is a coordinate calls)."""
     n, nq, nu, ndu = header[0], header[1], header[2], header[3]
-    matrices = data[header[4]:header[4] + 5 * n * n].reshape((5, n, n))
+    count = (header[5] - header[4]) // (n * n)  # 5, or 6 with the damping
+    matrices = data[header[4]:header[4] + count * n * n].reshape((count, n, n))
     loads = data[header[5]:header[5] + 3 * n].reshape((3, n))
     Du = data[header[6]:header[6] + nq * ndu].reshape((nq, ndu))
     Dv = data[header[7]:header[7] + nq * (n - ndu)].reshape((nq, n - ndu))

@@ -212,6 +212,7 @@ class BeamModel(DisplacementCoordinates):
                                   self.mass, self.gyroscopic]),
                         np.stack([self.euler_load, self.centrifugal_load, self.applied_load]),
                         nu if self._axial else -1, Du, Dv, self._wEA)
+        self._run_packed = self._packed  # with the run's damping, if any (damp)
 
         names = list((probes or {}).keys())
         at = np.array([probes[k] for k in names], dtype=float)
@@ -257,7 +258,7 @@ class BeamModel(DisplacementCoordinates):
                                  source=scene.source, key=f"probes.{name}.point")
         model = cls(span, section_, motion, scene.root_x, scene.terms.strain, drop, scene.probes,
                     scene.loads.tip_force[:2], scene.loads.line_load[:2], scene.loads.gravity, frame_terms)
-        model.damping = structural_damping(model, scene.damping, scene.source)
+        model.damp(structural_damping(model, scene.damping, scene.source))
         return model
 
     def _field_at(self, field, s, derivative=0):
@@ -270,17 +271,14 @@ class BeamModel(DisplacementCoordinates):
 
     def residual(self, t, q, v, a):
         """Residual ``-(Q* + Q^E)`` of Eq. (50) at time t (N per coordinate), with the structural damping."""
-        r = self._evaluate(q, v, a, None, *self._prescribed(t))[0]
-        return r if self.damping is None else self.damping.add(r, None, v, 0.0)[0]
+        return self._evaluate(q, v, a, None, *self._prescribed(t), damped=True)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual and ``cq dR/dq + cv dR/dv + ca dR/da`` (a dense matrix; None when ``tangent`` is False).
 
         Runs the compiled kernel when numba is present, else :meth:`evaluate_reference`.
         """
-        r, J = self._evaluate_at(*self._prescribed(t), q, v, a, cq, cv, ca)
-        if self.damping is not None:
-            r, J = self.damping.add(r, J, v, cv)
+        r, J = self._evaluate_at(*self._prescribed(t), q, v, a, cq, cv, ca, damped=True)
         return r, (J if tangent else None)
 
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
@@ -387,16 +385,17 @@ class BeamModel(DisplacementCoordinates):
         load = self.frame_acceleration(t) if self._frame_loads else None
         return c * m.rate(t), c * m.acceleration(t), load
 
-    def _evaluate_at(self, w, wd, load, q, v, a, cq, cv, ca):
+    def _evaluate_at(self, w, wd, load, q, v, a, cq, cv, ca, damped=False):
         """Residual and tangent at spin rate ``w``, its rate ``wd`` and the in-plane frame load
-        ``load`` (:meth:`frame_acceleration`, None when the scene has none)."""
+        ``load`` (:meth:`frame_acceleration`, None when the scene has none); ``damped``: with the run's
+        structural damping (:meth:`damp`)."""
         if not self.compiled:
-            return self._evaluate(q, v, a, (cq, cv, ca), w, wd, load)
+            return self._evaluate(q, v, a, (cq, cv, ca), w, wd, load, damped)
         n = self.ndof  # the kernel leaves J unwritten when its coefficients are zero, which is J = 0
         r, J = np.empty(n), (np.empty if cq or cv or ca else np.zeros)((n, n))
         contiguous = np.ascontiguousarray
         kernels.evaluate(contiguous(q, float), contiguous(v, float), contiguous(a, float),
-                         w, wd, cq, cv, ca, *self._packed, r, J)
+                         w, wd, cq, cv, ca, *(self._run_packed if damped else self._packed), r, J)
         if load is not None:
             r += load @ self._translation
         return r, J
@@ -406,8 +405,6 @@ class BeamModel(DisplacementCoordinates):
         or a sentence saying why this model has none: spin laws without a compiled form (tables,
         callables) run on the Python loop."""
         parameters = self.motion.spin_parameters()
-        if self.damping is not None:
-            return "structural damping (damping.*) has no compiled form"
         if kernels.evaluate_packed is None:
             return "numba is not installed"
         if parameters is None:
@@ -422,7 +419,15 @@ class BeamModel(DisplacementCoordinates):
             origin = self.motion.path.acceleration(0.0) if translating else np.zeros(3)
             gravity = self.gravity if "gravity" in self.terms else np.zeros(3)
             frame = np.concatenate([self.motion.axis, origin, gravity, self._translation.ravel()])
-        return (kernels.evaluate_packed, *kernels.pack(self._packed, parameters, frame))
+        return (kernels.evaluate_packed, *kernels.pack(self._run_packed, parameters, frame))
+
+    def damp(self, damping):
+        """Take the structural damping of a run (a :class:`flexdyn.models.damping.StructuralDamping` or None):
+        :meth:`evaluate` (the prescribed motion's residual, compiled kernel included) adds ``C v``; the frame
+        states handed in (:meth:`evaluate_in_frame`: modes, a hub) stay undamped."""
+        self.damping = damping
+        self._run_packed = self._packed if damping is None else (
+            np.concatenate([self._packed[0], np.asarray(damping.C, float)[None]]), *self._packed[1:])
 
     def frame_acceleration(self, t):
         """In-plane body components of ``A r_G'' - A g`` (m/s^2): the base's translation and gravity."""
@@ -436,9 +441,9 @@ class BeamModel(DisplacementCoordinates):
 
     def evaluate_reference(self, t, q, v, a, cq, cv, ca):
         """The numpy form of :meth:`evaluate`: the readable oracle of the compiled kernel."""
-        return self._evaluate(q, v, a, (cq, cv, ca), *self._prescribed(t))
+        return self._evaluate(q, v, a, (cq, cv, ca), *self._prescribed(t), damped=True)
 
-    def _evaluate(self, q, v, a, coefficients, w, wd, load):
+    def _evaluate(self, q, v, a, coefficients, w, wd, load, damped=False):
         stiffness = self.linear_stiffness - (w * w) * self.softening + wd * self.euler_stiffness
         r = (
             self.mass @ a
@@ -450,6 +455,9 @@ class BeamModel(DisplacementCoordinates):
         )
         if load is not None:
             r += load @ self._translation
+        damping = self.damping if damped else None
+        if damping is not None:
+            r += damping.C @ v
         if self._axial:
             du, dv = self._Du @ q, self._Dv @ q
             stretch = 1.0 + du
@@ -459,6 +467,8 @@ class BeamModel(DisplacementCoordinates):
             return r, None
         cq, cv, ca = coefficients
         J = cq * stiffness + (cv * w) * self.gyroscopic + ca * self.mass
+        if damping is not None:
+            J += cv * damping.C
         if self._axial:
             g = stretch[:, None] * self._Du + dv[:, None] * self._Dv
             J += cq * (g.T @ (self._wEA[:, None] * g)
