@@ -22,6 +22,7 @@ included, where the bending and torsion maxima lie).
 """
 
 import math
+from functools import cached_property
 
 import numpy as np
 
@@ -131,23 +132,28 @@ class SectionOutputs:
 
     rectangle = None
 
+    @cached_property
+    def span_forces(self):
+        """The :class:`SpanForces` of the model's mesh."""
+        return SpanForces(self.mesh)
+
     @property
     def tables(self):
         """``sections.csv``: ``t`` and the section forces at the element ends."""
-        forces = SpanForces(self.mesh)
-        return (("sections.csv", tuple(f"{quantity}@{s:.6g}" for s in forces.s_ends for quantity in QUANTITIES)),)
+        ends = self.span_forces.s_ends
+        return (("sections.csv", tuple(f"{quantity}@{s:.6g}" for s in ends for quantity in QUANTITIES)),)
 
     def section_forces(self, q):
         """(nodes, 6): the section forces and moments (N, N m, section frame; :data:`QUANTITIES`) at the nodes."""
         gamma, kappa = self.section_strains(q)
         gauss = np.concatenate([gamma, kappa], axis=-1) @ self.section.stiffness.T
-        return SpanForces(self.mesh).at_nodes(gauss)
+        return self.span_forces.at_nodes(gauss)
 
     def table_row(self, name, t, q, v):
         """A row of ``sections.csv``."""
         if name != "sections.csv":
             raise KeyError(f"{type(self).__name__} writes no table {name!r}")
-        return self.section_forces(q)[SpanForces(self.mesh).ends].ravel().tolist()
+        return self.section_forces(q)[self.span_forces.ends].ravel().tolist()
 
     @property
     def stress_measure(self):
