@@ -92,7 +92,8 @@ def _parser():
     static.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                         help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
     static.add_argument("--quiet", action="store_true", help="no report")
-    compare = commands.add_parser("compare", help="run two paths on one scene (the beam and the solid) and compare them")
+    compare = commands.add_parser("compare",
+                                  help="run two paths on one scene (the beam and the solid) and compare them")
     compare.add_argument("scene", type=Path, help="scene file (TOML)")
     compare.add_argument("--models", default="beam,solid", metavar="A,B",
                          help="the two paths, the reference first (default: beam,solid)")

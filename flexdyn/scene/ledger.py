@@ -250,7 +250,8 @@ KINDS = {
     "beam3d": Kind("beam3d", "--model beam3d", reads=COMMON + _BODY_BEAM + (
         "body.reference_line", *(k for k in _FLEXIBLE if k != "loads.traction"), "loads.tip_moment", "beam3d.*",
         "section.*"),
-                   own=("beam3d.*",), refusals=PRESCRIBED_SPIN + BEAM3D + QUIET_START),  # [section] is physics: refused elsewhere
+                   own=("beam3d.*",),
+                   refusals=PRESCRIBED_SPIN + BEAM3D + QUIET_START),  # [section] is physics: refused elsewhere
 }
 """Every model kind: what it reads, what only it reads, what it refuses."""
 _BEAM_VARIANTS = ("hub", "free")  # chosen by [hub] under --model beam

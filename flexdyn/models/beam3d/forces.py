@@ -12,8 +12,9 @@ a uniform load from degree 3), averaged where two elements meet.
 A rectangle section of depth ``d`` along ``e2`` and width ``b`` along ``e3`` (the isotropic section of
 ``body.area`` and ``body.inertia``, :meth:`BeamSection.from_body`) carries at the fibre ``(y, z)``
 
-    sigma = N / A - M_lag y / I_lag + M_flap z / I_flap,            I_lag = b d^3 / 12, I_flap = d b^3 / 12,
-    tau_12 = 1.5 V_lag / A (1 - (2 y / d)^2) + T tau_12^T(y, z),    tau_13 = 1.5 V_flap / A (1 - (2 z / b)^2) + T tau_13^T(y, z),
+    sigma = N / A - M_lag y / I_lag + M_flap z / I_flap,        I_lag = b d^3 / 12, I_flap = d b^3 / 12,
+    tau_12 = 1.5 V_lag / A (1 - (2 y / d)^2) + T tau_12^T(y, z),
+    tau_13 = 1.5 V_flap / A (1 - (2 z / b)^2) + T tau_13^T(y, z),
 
 the shears' parabolic distributions of elementary beam theory and Saint-Venant's torsion stresses per unit
 torque (Timoshenko & Goodier, Theory of Elasticity, sec. 109: the stress function's series), and
@@ -40,7 +41,7 @@ class SpanForces:
 
     def __init__(self, mesh):
         gauss = np.polynomial.legendre.leggauss(mesh.points)[0]
-        self.to_nodes = _through(gauss, mesh.xi)  # (p + 1, points)
+        self.to_nodes = lagrange(gauss, mesh.xi)[0]  # (p + 1, points): the polynomial through the points
         self.connectivity = mesh.connectivity
         self.count = np.bincount(mesh.connectivity.ravel(), minlength=mesh.nodes).astype(float)
         self.ends = mesh.connectivity[:, 0].tolist() + [int(mesh.connectivity[-1, -1])]  #: the element ends' nodes
@@ -52,11 +53,6 @@ class SpanForces:
         out = np.zeros((self.count.size, gauss_forces.shape[-1]))
         np.add.at(out, self.connectivity, per_element)
         return out / self.count[:, None]
-
-
-def _through(points, x):
-    """(len(x), len(points)): the values at ``x`` of the polynomial of degree ``len(points) - 1`` through ``points``."""
-    return lagrange(points, x)[0]
 
 
 class Rectangle:
@@ -74,8 +70,9 @@ class Rectangle:
         self.torsion_12, self.torsion_13 = torsion_stresses(self.depth, self.width, self.y, self.z)
 
     def describe(self):
-        return (f"rectangle {self.depth:.6g} m (lag, e2) x {self.width:.6g} m (flap, e3): sigma = N/A - M_lag y/I_lag + "
-                "M_flap z/I_flap, the shears' parabolic 1.5 V/A (1 - (2y/d)^2) and Saint-Venant's torsion stresses, "
+        """What the stresses are (``summary.json``'s ``stress_measure``)."""
+        return (f"rectangle {self.depth:.6g} m (lag, e2) x {self.width:.6g} m (flap, e3): "
+                "sigma = N/A - M_lag y/I_lag + M_flap z/I_flap, the shears' parabolic 1.5 V/A (1 - (2y/d)^2) and Saint-Venant's torsion stresses, "
                 f"von Mises on {self.GRID} x {self.GRID} fibres")
 
     def von_mises(self, forces):
@@ -108,7 +105,8 @@ def torsion_stresses(depth, width, y, z, terms=101):
     d_t = -2.0 * t + np.sum(coefficient * k * ratio_c * np.sin(k * t), axis=0)  # dphi/dt over G theta
     d_l = -np.sum(coefficient * k * ratio_s * np.cos(k * t), axis=0)  # dphi/dl over G theta
     n5 = np.arange(1, 2 * terms, 2)
-    J = (2 * a) ** 3 * (2 * c) / 3.0 * (1 - 192.0 * a / (math.pi ** 5 * c) * np.sum(np.tanh(n5 * math.pi * c / (2 * a)) / n5 ** 5))
+    series = np.sum(np.tanh(n5 * math.pi * c / (2 * a)) / n5 ** 5)
+    J = (2 * a) ** 3 * (2 * c) / 3.0 * (1 - 192.0 * a / (math.pi ** 5 * c) * series)
     d_y, d_z = (d_t, d_l) if short_is_depth else (d_l, d_t)
     return d_z / J, -d_y / J
 
