@@ -268,10 +268,11 @@ class Attachment(NamedTuple):
 
 @runtime_checkable
 class Body(Protocol):
-    """A body of a system (:mod:`flexdyn.models.system`): the two members the assembly asks of it.
+    """A body of a system (:mod:`flexdyn.models.system`): the three members the assembly asks of it.
 
     ``frame_rows`` is the body in a frame state given (its rows, and what it puts on its frame);
-    ``attachment`` says where a child's joint sits on it.  Besides these the system reads only the
+    ``attachment`` says where a child's joint sits on it; ``frame_kernel`` is ``frame_rows`` for the
+    compiled time loop.  Besides these the system reads only the
     :class:`Model` members of the body (``ndof``, ``probe``, ``initial_state`` ...).
     """
 
@@ -282,6 +283,11 @@ class Body(Protocol):
     def attachment(self, at, source=None, key=None):
         """The :class:`Attachment` of ``at`` (a point ``[x, y, z]`` or ``{"boundary": name}``); a
         :class:`flexdyn.errors.SceneError` (naming ``source`` and ``key``) for a point outside the body."""
+
+    def frame_kernel(self):
+        """``(kind, data, header)``: :meth:`frame_rows` compiled, the body's arrays for the system's kernel
+        (:mod:`flexdyn.models.system.kernels`), or a sentence saying why the body has no compiled form
+        (then the system steps on the Python loop and ``summary.json``'s ``loop`` says why)."""
 
 
 class VectorSpaceDefaults:

@@ -49,7 +49,35 @@ import numpy as np
 from ..kinematics.rotations import cross, rotation, skew, tangent_operator
 from .protocol import VectorSpaceDefaults
 
-__all__ = ["RigidBody"]
+__all__ = ["RigidBody", "RigidPart", "eq59_wrench"]
+
+
+def eq59_wrench(mass, first_moment, inertia, omega, omega_dot, acceleration):
+    """Eq. (59)'s inertia forces at the frame origin G and their derivatives, body components.
+
+    ``F = m e + omega' x s + omega x (omega x s)``, ``M = I omega' + omega x I omega + s x e``, with ``s = m c``
+    the first moment (kg m) and ``I`` the inertia dyadic about G, ``e = A (r_G'' - g)`` the origin's
+    acceleration (gravity folded in).
+
+    Returns
+    -------
+    W : (6,) array
+        ``(F, M)`` (N, N m).
+    Ws : (6, 9) array
+        ``dW / d(omega, omega', e)``.
+    """
+    s, w = first_moment, omega
+    Iw = inertia @ w
+    W = np.concatenate([mass * acceleration + cross(omega_dot, s) + cross(w, cross(w, s)),
+                        inertia @ omega_dot + cross(w, Iw) + cross(s, acceleration)])
+    Ws = np.zeros((6, 9))
+    Ws[:3, :3] = (w @ s) * np.eye(3) + np.outer(w, s) - 2.0 * np.outer(s, w)
+    Ws[:3, 3:6] = -skew(s)
+    Ws[:3, 6:] = mass * np.eye(3)
+    Ws[3:, :3] = skew(w) @ inertia - skew(Iw)
+    Ws[3:, 3:6] = inertia
+    Ws[3:, 6:] = skew(s)
+    return W, Ws
 
 
 class RigidBody(VectorSpaceDefaults):
@@ -198,21 +226,18 @@ class RigidBody(VectorSpaceDefaults):
         R = self.reference @ rotation(psi)
         T = tangent_operator(psi)
         g = self.gravity if self.base_acceleration is None else self.gravity - self.base_acceleration(t)
-        spin = np.cross(wd, c) + np.cross(w, np.cross(w, c))  # body-frame acceleration of the centre rel. G
-        load = R.T @ (m * (rdd - g))  # body components
+        e = R.T @ (rdd - g)  # the acceleration of G less gravity, body components
+        W, Ws = eq59_wrench(m, m * c, I, w, wd, e)
         B = R.T @ self.first_moment  # sum_n (A f_n) X_n^T: the dead forces' moment M~ = B - B^T
         dead_moment = np.array([B[2, 1] - B[1, 2], B[0, 2] - B[2, 0], B[1, 0] - B[0, 1]])
-        r = np.concatenate([
-            m * (rdd + R @ spin) - m * g - self.dead_force - R @ self.follower_force,
-            I @ wd + np.cross(w, I @ w) + np.cross(c, load) - self.torque - dead_moment,
-        ])
-        J = np.zeros((6, 6))
-        J[:3, 3:] = cq * (-m * R @ skew(spin) + R @ skew(self.follower_force)) @ T + m * R @ (
-            cv * ((w @ c) * np.eye(3) + np.outer(w, c) - 2.0 * np.outer(c, w)) - ca * skew(c))
-        J[:3, :3] = ca * m * np.eye(3)
-        J[3:, 3:] = cq * (skew(c) @ skew(load) - B + np.trace(B) * np.eye(3)) @ T \
-            + cv * (skew(w) @ I - skew(I @ w)) + ca * I
-        J[3:, :3] = ca * m * skew(c) @ R.T
+        r = np.concatenate([R @ (W[:3] - self.follower_force) - self.dead_force, W[3:] - self.torque - dead_moment])
+        J = np.zeros((6, 6))  # the speeds' blocks are Ws's, turned; the attitude's through T
+        spin = np.cross(wd, c) + np.cross(w, np.cross(w, c))  # body-frame acceleration of the centre rel. G
+        J[:3, 3:] = cq * (-m * R @ skew(spin) + R @ skew(self.follower_force)) @ T + R @ (cv * Ws[:3, :3]
+                                                                                          + ca * Ws[:3, 3:6])
+        J[:3, :3] = ca * R @ Ws[:3, 6:] @ R.T
+        J[3:, 3:] = cq * (skew(c) @ skew(m * e) - B + np.trace(B) * np.eye(3)) @ T + cv * Ws[3:, :3] + ca * Ws[3:, 3:6]
+        J[3:, :3] = ca * Ws[3:, 6:] @ R.T
         rows = self._rows
         return r[rows], J[rows, rows]
 
@@ -348,25 +373,22 @@ class RigidPart:
         self._geometry = geometry or (np.zeros((1, 3)), [("vertex", np.zeros((1, 1), dtype=int))])
 
     def frame_rows(self, frame, q, v, a, cq, cv, ca, tangent=True):
-        """:class:`flexdyn.models.protocol.FrameRows` with no rows: the wrench of Eq. (59) and its
-        derivatives by ``(omega, omega', a0)``."""
+        """:class:`flexdyn.models.protocol.FrameRows` with no rows: the wrench of Eq. (59)
+        (:func:`eq59_wrench`) less the torque, and its derivatives by ``(omega, omega', a0)``."""
         from .protocol import FrameRows
 
-        m, I, c = self.mass, self.inertia, self.center
-        w, wd, e = frame.omega, frame.omega_dot, frame.base_acceleration
-        F = m * (e + cross(wd, c) + cross(w, cross(w, c)))
-        M = I @ wd + cross(w, I @ w) + m * cross(c, e) - self.torque
-        W = np.concatenate([F, M])
+        W, Ws = eq59_wrench(self.mass, self.mass * self.center, self.inertia, frame.omega, frame.omega_dot,
+                            frame.base_acceleration)
+        W[3:] -= self.torque
         if not tangent:
             return FrameRows(np.zeros(0), None, W, None, None, None)
-        Ws = np.zeros((6, 9))
-        Ws[:3, :3] = m * ((w @ c) * np.eye(3) + np.outer(w, c) - 2.0 * np.outer(c, w))
-        Ws[:3, 3:6] = -m * skew(c)
-        Ws[:3, 6:] = m * np.eye(3)
-        Ws[3:, :3] = skew(w) @ I - skew(I @ w)
-        Ws[3:, 3:6] = I
-        Ws[3:, 6:] = m * skew(c)
         return FrameRows(np.zeros(0), np.zeros((0, 0)), W, np.zeros((6, 0)), np.zeros((0, 9)), Ws)
+
+    def frame_kernel(self):
+        """The compiled form of :meth:`frame_rows` (:func:`flexdyn.models.system.kernels.rigid_arrays`)."""
+        from .system.kernels import rigid_arrays
+
+        return rigid_arrays(self.mass, self.mass * self.center, self.inertia, self.torque)
 
     def attachment(self, at, source=None, key=None):
         """Any point ``[x, y, z]`` (m, body components) of the rigid body: it does not move in the frame."""

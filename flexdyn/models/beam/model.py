@@ -335,6 +335,19 @@ class BeamModel(DisplacementCoordinates):
         Ws[5, 6], Ws[5, 7] = -s[1], s[0]
         return FrameRows(r, J, W, WJ, rs, Ws)
 
+    def frame_kernel(self):
+        """:meth:`frame_rows` compiled: ``(kind, data, header)`` of
+        :func:`flexdyn.models.system.kernels.beam_arrays`, or why not."""
+        from ..system import kernels as system_kernels
+
+        if not system_kernels.available:
+            return "numba is not installed"
+        if not self._frame_loads or self.gravity.any() and "gravity" in self.terms:
+            return "a system's beam is built with base_translation and without gravity"
+        m, s0, J0 = self._frame_constants
+        return system_kernels.beam_arrays(self._packed, self._translation, m, s0, J0, self.load_resultant,
+                                          self.load_moment)
+
     @property
     def _frame_constants(self):
         """``(m, s0, J_0)``: the mass (kg), the undeformed first moment (kg m, body x and y) and the

@@ -74,13 +74,21 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
     K_ = data[header[K]:header[K] + nn].reshape((n, n))
     B_ = data[header[B]:header[B] + pairs * n].reshape((pairs, n))
     T_ = data[header[T]:header[T] + pairs * pairs].reshape((pairs, pairs))
+    _add_elastic(q, cq, K_, B_, T_, r, J)
+
+
+def _add_elastic(q, cq, linear, quadratic, cubic, r, J):
+    """``r += f(eta)`` and ``J += cq df/deta``: the SVK force of the module docstring from the tensors
+    ``K`` (``linear``), ``B`` (``quadratic``, (pairs, N)) and ``T`` (``cubic``, (pairs, pairs)) as :func:`pack`
+    packs them (what a reduced body of a system adds too, :mod:`flexdyn.models.system.kernels`)."""
+    n, pairs = q.size, quadratic.shape[0]
     products = np.empty(pairs)  # eta_k eta_l, k <= l
     p = 0
     for k in range(n):
         for l in range(k, n):
             products[p] = q[k] * q[l]
             p += 1
-    b_pairs, c_pairs = np.dot(B_, q), np.dot(T_, products)  # BLAS, as ElasticTensors._parts: the P x P product
+    b_pairs, c_pairs = np.dot(quadratic, q), np.dot(cubic, products)  # BLAS, as ElasticTensors._parts
     b, c = np.empty((n, n)), np.empty((n, n))  # B eta and T eta eta, symmetric
     p = 0
     for i in range(n):
@@ -91,8 +99,8 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
     for i in range(n):
         fi = 0.0
         for j in range(n):
-            fi += (K_[i, j] + b[i, j] + c[i, j]) * q[j]
-            J[i, j] += cq * (K_[i, j] + 2.0 * b[i, j] + 3.0 * c[i, j])
+            fi += (linear[i, j] + b[i, j] + c[i, j]) * q[j]
+            J[i, j] += cq * (linear[i, j] + 2.0 * b[i, j] + 3.0 * c[i, j])
         r[i] += fi
 
 
@@ -216,6 +224,7 @@ if available:
     from ...kinematics.compiled import angle, spin
     from ...solvers.kernel import KERNEL
 
+    _add_elastic = njit(cache=True, nogil=True)(_add_elastic)
     evaluate = njit(KERNEL, cache=True, nogil=True)(_evaluate)
     _magnitude = njit(cache=True, nogil=True)(_magnitude)
     largest_in_groups = njit("void(float64[:, ::1], float64[:, :, ::1], int64[::1], int64[::1], float64[:, ::1], "
@@ -224,4 +233,4 @@ if available:
                     nogil=True)(_stresses)
     von_mises = njit("void(float64[:, ::1], float64[::1])", cache=True, nogil=True)(_von_mises)
 else:
-    evaluate = largest_in_groups = stresses = von_mises = None
+    evaluate = largest_in_groups = stresses = von_mises = _add_elastic = None

@@ -202,8 +202,8 @@ class ReducedModel(VectorSpaceDefaults):
         C, D, constant = self._frame_operators(self.solid.frame_factors(s[:3], s[3:6], s[6:]))
         return C @ v + D @ q + constant
 
-    def _wrench(self, q, v, a, s):
-        """The wrench ``(F, M)`` of a batch of states (rows of ``q, v, a`` and of the frame states ``s``)."""
+    def _wrench_constants(self):
+        """``(m, s0, P0, F_load, M0, M1, Gj)`` of :meth:`_wrench` (computed once)."""
         if self._frame_constants is None:
             solid = self.solid
             fields, load = self.fields, solid.load
@@ -211,7 +211,27 @@ class ReducedModel(VectorSpaceDefaults):
             self._frame_constants = (float(solid.m0.sum()), solid.m1.sum(axis=0), solid.m1.T @ solid.X,
                                      load.sum(axis=0), np.cross(solid.X, load).sum(axis=0), moments.T,
                                      self.G.transpose(2, 0, 1, 3).reshape(self.ndof, -1))  # (N, 9 N)
-        m, s0, P0, F_load, M0, M1, Gj = self._frame_constants
+        return self._frame_constants
+
+    def frame_kernel(self):
+        """:meth:`frame_rows` compiled: ``(kind, data, header)`` of
+        :func:`flexdyn.models.system.kernels.reduced_arrays`, or why not."""
+        from ..protocol import FRAME_TERMS
+        from ..system import kernels as system_kernels
+
+        if not system_kernels.available:
+            return "numba is not installed"
+        missing = [t for t in FRAME_TERMS if t not in self._on]
+        if missing or "gravity" in self._on and np.any(self.solid.gravity) or self.dead is not None:
+            return "a system's reduced body is built with every frame term, without gravity or dead loads"
+        m, s0, P0, F_load, M0, M1, _ = self._wrench_constants()
+        return system_kernels.reduced_arrays(m, s0, P0, F_load, M0, M1, self.b, self.h, self.G, self.mass,
+                                             self.load, self.elastic if "elastic" in self._on else None,
+                                             "relative_inertia" in self._on)
+
+    def _wrench(self, q, v, a, s):
+        """The wrench ``(F, M)`` of a batch of states (rows of ``q, v, a`` and of the frame states ``s``)."""
+        m, s0, P0, F_load, M0, M1, Gj = self._wrench_constants()
         w, wd, e = s[:, :3], s[:, 3:6], s[:, 6:]
         h, b = self.h, self.b
 

@@ -529,6 +529,10 @@ class SolidModel(DisplacementCoordinates):
 
     _free_frame = None
 
+    def frame_kernel(self):
+        """No compiled :meth:`frame_rows`: the solid's tangent is sparse (the system's compiled loop is dense)."""
+        return "a solid body has no compiled form (its tangent is sparse)"
+
     def attachment(self, at, source=None, key=None):
         """No joint sits on a solid body yet (its section's rotation is not formed): a scene error."""
         raise SceneError("a joint on a solid body is not available yet (the solid is a leaf of the tree)",

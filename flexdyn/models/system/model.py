@@ -29,6 +29,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .. import hub_kernels
 from ..protocol import Attachment, VectorSpaceDefaults
 from .joints import attachment_relative
 from .kinematics import compose, ground_pose
@@ -350,8 +351,72 @@ class SystemModel(VectorSpaceDefaults):
     def largest_peak_stress(self, Q, above):
         return None
 
+    _compiled = None  # compiled_kernel()'s result, once
+
     def compiled_kernel(self):
-        return "a system of bodies steps on the Python loop"
+        """``(kernel, data, header)`` of :mod:`flexdyn.models.system.kernels` for the compiled time loop, or a
+        sentence saying why this system steps on the Python loop (a free joint, a joint on a flexible
+        parent, a body without a compiled form, a ground motion without one).  Packed once: a system
+        whose joints are fixed and revolute keeps no state of a run."""
+        if self._compiled is None:
+            self._compiled = self._compiled_kernel()
+        return self._compiled
+
+    def _compiled_kernel(self):
+        from ...kinematics.motion import AxisSpin
+        from ..torque import TorqueLaw
+        from . import kernels
+        from .joints import Spring
+
+        if not kernels.available:
+            return "numba is not installed"
+        ground = self.ground
+        law = ground.spin_parameters() if isinstance(ground, AxisSpin) else None
+        if law is None:
+            return f"the ground's motion {type(ground).__name__} has no compiled form"
+        if ground.translating:
+            return "the ground's translation has no compiled form"
+        where = {int(i): c for c, i in enumerate(self.kinematic)}
+        bodies, members = {}, []
+        for m in self.members:
+            joint = m.joint
+            if joint.kind == "free":
+                return f"body {m.name!r}: a free joint has no compiled form (its attitude is rebased after each step)"
+            if len(m.attach_index):
+                return f"body {m.name!r}: a joint on a flexible parent's deformed point has no compiled form"
+            if id(m.body) not in bodies:
+                found = m.body.frame_kernel()
+                if isinstance(found, str):
+                    return f"body {m.name!r}: {found}"
+                bodies[id(m.body)] = found
+            axis, drive, kind, coordinate, column = np.zeros(3), (kernels.NO_DRIVE, 0, []), kernels.FIXED, -1, -1
+            if joint.kind == "revolute":
+                axis = joint.axis
+                if joint.law is not None:
+                    values = joint.law.spin_parameters()
+                    if values is None:
+                        return f"body {m.name!r}: the joint's angle law has no compiled form"
+                    kind, drive = kernels.PRESCRIBED, (kernels.NO_DRIVE, 0, values)
+                else:
+                    kind, coordinate = kernels.REVOLUTE, m.joint_slice.start
+                    column, torque = where[coordinate], joint.torque
+                    if isinstance(torque, Spring):
+                        drive = (kernels.SPRING, 0, [torque.k, torque.c, torque.angle0])
+                    elif isinstance(torque, TorqueLaw):
+                        if torque.kind == "constant":
+                            drive = (hub_kernels.CONSTANT, 0, [torque.value])
+                        elif torque.kind == "table":
+                            drive = (hub_kernels.TABLE, len(torque.times), np.concatenate([torque.times, torque.torques]))
+                        else:
+                            reference = torque.reference.spin_parameters()
+                            if reference is None:
+                                return f"body {m.name!r}: the PD law's reference has no compiled form"
+                            drive = (hub_kernels.PD, 0, [torque.kp, torque.kd, torque.feedforward, *reference])
+            members.append((bodies[id(m.body)], kind, m.parent, m.body_slice.start, m.body.ndof, coordinate, column,
+                            joint.orientation, axis, m.attachment.x0, drive))
+        data, header = kernels.pack(np.asarray(ground.axis, dtype=float), law, self.gravity, members,
+                                    self.kinematic.tolist())
+        return kernels.evaluate, data, header
 
     def nodal_frames(self, q):
         return None
