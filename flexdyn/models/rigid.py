@@ -46,10 +46,12 @@ exp(T(psi) dpsi)``) enters the derivatives with respect to ``psi``.
 
 import numpy as np
 
-from ..kinematics.rotations import cross, rotation, skew, tangent_operator
+from ..kinematics.rotations import rotation, skew, tangent_operator
 from .protocol import VectorSpaceDefaults
 
 __all__ = ["RigidBody", "RigidPart", "eq59_wrench"]
+
+_EYE = np.eye(3)
 
 
 def eq59_wrench(mass, first_moment, inertia, omega, omega_dot, acceleration):
@@ -67,16 +69,16 @@ def eq59_wrench(mass, first_moment, inertia, omega, omega_dot, acceleration):
         ``dW / d(omega, omega', e)``.
     """
     s, w = first_moment, omega
-    Iw = inertia @ w
-    W = np.concatenate([mass * acceleration + cross(omega_dot, s) + cross(w, cross(w, s)),
-                        inertia @ omega_dot + cross(w, Iw) + cross(s, acceleration)])
+    S, Wk, Iw = skew(s), skew(w), inertia @ w  # cross products as skew products: 3-vectors, called per evaluation
+    W = np.concatenate([mass * acceleration - S @ omega_dot + Wk @ (Wk @ s),
+                        inertia @ omega_dot + Wk @ Iw + S @ acceleration])
     Ws = np.zeros((6, 9))
-    Ws[:3, :3] = (w @ s) * np.eye(3) + np.outer(w, s) - 2.0 * np.outer(s, w)
-    Ws[:3, 3:6] = -skew(s)
-    Ws[:3, 6:] = mass * np.eye(3)
-    Ws[3:, :3] = skew(w) @ inertia - skew(Iw)
+    Ws[:3, :3] = (w @ s) * _EYE + w[:, None] * s - 2.0 * s[:, None] * w
+    Ws[:3, 3:6] = -S
+    Ws[:3, 6:] = mass * _EYE
+    Ws[3:, :3] = Wk @ inertia - skew(Iw)
     Ws[3:, 3:6] = inertia
-    Ws[3:, 6:] = skew(s)
+    Ws[3:, 6:] = S
     return W, Ws
 
 

@@ -85,6 +85,13 @@ def _mv(A, x, out):
         out[i] = A[i, 0] * x[0] + A[i, 1] * x[1] + A[i, 2] * x[2]
 
 
+def _mm(A, B, out):
+    """``out = A B`` (3x3; loops: a BLAS call costs more than the arithmetic at this size)."""
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = A[i, 0] * B[0, j] + A[i, 1] * B[1, j] + A[i, 2] * B[2, j]
+
+
 def _mtv(A, x, out):
     """``out = A^T x`` (3x3)."""
     for i in range(3):
@@ -163,7 +170,8 @@ def _reduced(data, hb, q, v, a, cq, cv, ca, w, wd, e, tangent, r, J, W, WJ, rs, 
     Wm, Wd = np.empty((3, 3)), np.empty((3, 3))
     _skew(w, Wm)
     _skew(wd, Wd)
-    W2 = Wm @ Wm
+    W2 = np.empty((3, 3))
+    _mm(Wm, Wm, W2)
     cor, ond = np.empty(9), np.empty(9)  # the frame factors 2 [w~] and [w~]^2 + [w'~], row-major
     for c in range(3):
         for d in range(3):
@@ -278,17 +286,18 @@ def _reduced(data, hb, q, v, a, cq, cv, ca, w, wd, e, tangent, r, J, W, WJ, rs, 
         _eps(Y, x1)
         for c in range(3):
             WJ[3 + c, j] += cv * 2.0 * (w[c] * trY - x2[c]) - ca * x1[c]
-    Ek, unit = np.empty((3, 3)), np.zeros(3)
+    Ek, unit, EW, WE = np.empty((3, 3)), np.zeros(3), np.empty((3, 3)), np.empty((3, 3))
     for k in range(3):  # the rows by w_k (2 [e_k~], [e_k~][w~] + [w~][e_k~]), by w'_k ([e_k~]) and by e_k (b_k)
         unit[:] = 0.0
         unit[k] = 1.0
         _skew(unit, Ek)
-        dond = Ek @ Wm + Wm @ Ek
+        _mm(Ek, Wm, EW)
+        _mm(Wm, Ek, WE)
         for i in range(n):
             x, y = 0.0, 0.0
             for c in range(3):
                 for d in range(3):
-                    x += 2.0 * Ek[c, d] * Gv[3 * c + d, i] + dond[c, d] * Gq[3 * c + d, i]
+                    x += 2.0 * Ek[c, d] * Gv[3 * c + d, i] + (EW[c, d] + WE[c, d]) * Gq[3 * c + d, i]
                     y += Ek[c, d] * Gq[3 * c + d, i]
             rs[i, k], rs[i, 3 + k], rs[i, 6 + k] = x, y, b[k, i]
 
@@ -308,7 +317,6 @@ def _beam(data, hb, q, v, a, cq, cv, ca, omega, alpha, e, tangent, r, J, W, WJ, 
     s, Bv, Ba = np.empty(2), np.zeros(2), np.zeros(2)
     s[0], s[1] = constants[1], constants[2]
     p, g = loads[1].copy(), loads[0].copy()  # p = c + S q, g = e + E q
-    Sv, Eta, Gv = np.zeros(n), np.zeros(n), np.zeros(n)
     inertia, pv, ga, armq = J0, 0.0, 0.0, 0.0
     for i in range(n):
         r[i] += B[0, i] * e[0] + B[1, i] * e[1]
@@ -319,9 +327,6 @@ def _beam(data, hb, q, v, a, cq, cv, ca, omega, alpha, e, tangent, r, J, W, WJ, 
         for j in range(n):
             p[i] += M[1, i, j] * q[j]
             g[i] += M[2, i, j] * q[j]
-            Sv[i] += M[1, i, j] * v[j]
-            Eta[i] += M[2, j, i] * a[j]
-            Gv[i] += M[4, i, j] * v[j]
     for i in range(n):
         inertia += (loads[1, i] + p[i]) * q[i]  # J0 + 2 c.q + q.S q
         pv += p[i] * v[i]
@@ -333,6 +338,12 @@ def _beam(data, hb, q, v, a, cq, cv, ca, omega, alpha, e, tangent, r, J, W, WJ, 
     W[5] = wd * inertia + 2.0 * w * pv + ga + s[0] * e[1] - s[1] * e[0] - moment - armq
     if not tangent:
         return
+    Sv, Eta, Gv = np.zeros(n), np.zeros(n), np.zeros(n)  # S q', E^T q'', G q'
+    for i in range(n):
+        for j in range(n):
+            Sv[i] += M[1, i, j] * v[j]
+            Eta[i] += M[2, j, i] * a[j]
+            Gv[i] += M[4, i, j] * v[j]
     for j in range(n):
         b0, b1 = B[0, j], B[1, j]
         WJ[0, j] = cq * (-wd * b1 - w * w * b0) - cv * 2.0 * w * b1 + ca * b0
@@ -355,9 +366,9 @@ def _beam(data, hb, q, v, a, cq, cv, ca, omega, alpha, e, tangent, r, J, W, WJ, 
 
 def _axis_rotation(axis, angle, R):
     """``R = I + sin [k~] + (1 - cos) [k~]^2`` (:func:`flexdyn.models.system.kinematics.axis_rotations`)."""
-    K = np.empty((3, 3))
+    K, K2 = np.empty((3, 3)), np.empty((3, 3))
     _skew(axis, K)
-    K2 = K @ K
+    _mm(K, K, K2)
     s, c = np.sin(angle), 1.0 - np.cos(angle)
     for i in range(3):
         for j in range(3):
@@ -384,7 +395,11 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
     states = 1 + 4 * nk if tangent else 1
     # the ground (data[0:9]: its axis, its rate law, gravity)
     ground_w, ground_wd = spin(data[3:6], t)
-    ground_A = np.ascontiguousarray(attitude(data[0:3], angle(data[3:6], t)))
+    ground_A, turn = np.empty((3, 3)), np.empty((3, 3))
+    _axis_rotation(data[0:3], angle(data[3:6], t), turn)  # the attitude A = Rot(axis, angle)^T
+    for i in range(3):
+        for j in range(3):
+            ground_A[i, j] = turn[j, i]
     ground_omega, ground_alpha, ground_a0 = np.empty(3), np.empty(3), np.empty(3)
     _mv(ground_A, data[6:9], ground_a0)
     for i in range(3):
@@ -393,7 +408,7 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
     A = np.empty((members, states, 3, 3))
     omega, alpha, a0 = np.empty((members, states, 3)), np.empty((members, states, 3)), np.empty((members, states, 3))
     P = np.zeros((members, states, 6, nk))
-    R, turn, Pc = np.empty((3, 3)), np.empty((3, 3)), np.empty((6, nk))
+    R, Pc = np.empty((3, 3)), np.empty((6, nk))
     x0 = np.empty(3)
     t1, t2, e, wr, wdr = np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     zero = np.zeros((6, nk))
@@ -446,7 +461,7 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
                 R[:, :] = orientation
             else:
                 _axis_rotation(axis, theta, turn)
-                R[:, :] = turn @ orientation
+                _mm(turn, orientation, R)
             for i in range(3):
                 wr[i], wdr[i] = axis[i] * rate, axis[i] * acceleration
             _cross(pw, wr, t1)
@@ -472,8 +487,8 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
         record = header[GLOBAL + RECORD * b:GLOBAL + RECORD * (b + 1)]
         start, size = record[START], record[SIZE]
         qb, vb, ab = q[start:start + size], v[start:start + size], a[start:start + size]
-        rb, Jb = np.zeros(size), np.zeros((size, size))
-        WJ, rs = np.zeros((6, size)), np.zeros((size, 9))
+        rb, Jb = np.empty(size), np.empty((size, size))  # each body writes every entry (J, WJ, rs: with tangent)
+        WJ, rs = np.empty((6, size)), np.empty((size, 9))
         bd, hb = data[record[BODY_DATA]:], header[record[BODY_HEADER]:]
         kind = record[KIND]
         if kind == RIGID:
@@ -617,14 +632,14 @@ def pack(ground_axis, ground_law, gravity, members, kinematic):
 
 
 if available:
-    from ...kinematics.compiled import angle, attitude, spin
+    from ...kinematics.compiled import angle, spin
     from ...solvers.kernel import KERNEL
 
     add_elastic = reduced_kernels._add_elastic
     beam_spin = beam_kernels.evaluate_spin
     torque = hub_kernels._torque
     _options = {"cache": True, "nogil": True}
-    _cross, _skew, _mv, _mtv, _eps = (njit(**_options)(f) for f in (_cross, _skew, _mv, _mtv, _eps))
+    _cross, _skew, _mv, _mm, _mtv, _eps = (njit(**_options)(f) for f in (_cross, _skew, _mv, _mm, _mtv, _eps))
     _rigid_wrench = njit(**_options)(_rigid_wrench)
     _rigid, _reduced, _beam = (njit(**_options)(f) for f in (_rigid, _reduced, _beam))
     _axis_rotation, _drive = njit(**_options)(_axis_rotation), njit(**_options)(_drive)

@@ -99,9 +99,13 @@ def compose(parent, rel, columns=None):
 
     omega = turn(wp + rel.w)
     alpha = turn(parent.alpha + rel.wd + cross(wp, rel.w))
-    a0 = turn(parent.a0 + cross(parent.alpha, p) + cross(wp, cross(wp, p)) + 2.0 * cross(wp, rel.pd) + rel.pdd)
     Pw = parent.P[:, 3:]
-    Pv = parent.P[:, :3] - skews(p) @ Pw
+    still = not (p.any() or rel.pd.any() or rel.pdd.any())  # a joint's turn: the origin stays (p = 0)
+    if still:
+        a0, Pv = turn(parent.a0), parent.P[:, :3].copy()
+    else:
+        a0 = turn(parent.a0 + cross(parent.alpha, p) + cross(wp, cross(wp, p)) + 2.0 * cross(wp, rel.pd) + rel.pdd)
+        Pv = parent.P[:, :3] - skews(p) @ Pw
     if columns is not None and len(columns):
         Pw = Pw.copy()
         if rel.Dp is not None:
@@ -110,5 +114,7 @@ def compose(parent, rel, columns=None):
             Pw[:, :, columns] += rel.Dw
     At = np.swapaxes(parent.A, 1, 2)
     P = np.concatenate([Rt @ Pv, Rt @ Pw], axis=1)
+    if still:
+        return Pose(Rt @ parent.A, parent.r, parent.rd, omega, alpha, a0, P)
     return Pose(Rt @ parent.A, parent.r + np.einsum("bij,bj->bi", At, p),
                 parent.rd + np.einsum("bij,bj->bi", At, rel.pd + cross(wp, p)), omega, alpha, a0, P)
