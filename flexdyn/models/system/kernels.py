@@ -105,7 +105,8 @@ def _rigid_wrench(m, first, inertia, w, wd, e, W, Ws, tangent):
 
     ``s`` the first moment ``m c`` (kg m), ``I`` the inertia dyadic about the origin (body components);
     with ``tangent`` ``Ws = dW/d(w, w', e)`` (6, 9)."""
-    ws, t, Iw, Iwd, u = np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    scratch = np.empty(42)  # one allocation: ws, t, Iw, Iwd, u, then S, [w~], [Iw~]
+    ws, t, Iw, Iwd, u = scratch[0:3], scratch[3:6], scratch[6:9], scratch[9:12], scratch[12:15]
     _cross(w, first, ws)
     _cross(w, ws, t)
     _cross(wd, first, u)
@@ -119,7 +120,7 @@ def _rigid_wrench(m, first, inertia, w, wd, e, W, Ws, tangent):
         W[3 + i] = Iwd[i] + t[i] + u[i]
     if not tangent:
         return
-    S, Wk, IwK = np.empty((3, 3)), np.empty((3, 3)), np.empty((3, 3))
+    S, Wk, IwK = scratch[15:24].reshape((3, 3)), scratch[24:33].reshape((3, 3)), scratch[33:42].reshape((3, 3))
     _skew(first, S)
     _skew(w, Wk)
     _skew(Iw, IwK)
@@ -314,9 +315,14 @@ def _beam(data, hb, q, v, a, cq, cv, ca, omega, alpha, e, tangent, r, J, W, WJ, 
     B = data[hb[11]:hb[11] + 2 * n].reshape((2, n))
     constants, arm = data[hb[12]:hb[12] + 7], data[hb[13]:hb[13] + n]
     m, J0, Fx, Fy, moment = constants[0], constants[3], constants[4], constants[5], constants[6]
-    s, Bv, Ba = np.empty(2), np.zeros(2), np.zeros(2)
+    scratch = np.empty(6 + 5 * n)  # one allocation: s, B q', B q'', p = c + S q, g = e + E q, then S q', E^T q'', G q'
+    s, Bv, Ba = scratch[0:2], scratch[2:4], scratch[4:6]
+    p, g = scratch[6:6 + n], scratch[6 + n:6 + 2 * n]
     s[0], s[1] = constants[1], constants[2]
-    p, g = loads[1].copy(), loads[0].copy()  # p = c + S q, g = e + E q
+    Bv[:] = 0.0
+    Ba[:] = 0.0
+    p[:] = loads[1]
+    g[:] = loads[0]
     inertia, pv, ga, armq = J0, 0.0, 0.0, 0.0
     for i in range(n):
         r[i] += B[0, i] * e[0] + B[1, i] * e[1]
@@ -338,7 +344,10 @@ def _beam(data, hb, q, v, a, cq, cv, ca, omega, alpha, e, tangent, r, J, W, WJ, 
     W[5] = wd * inertia + 2.0 * w * pv + ga + s[0] * e[1] - s[1] * e[0] - moment - armq
     if not tangent:
         return
-    Sv, Eta, Gv = np.zeros(n), np.zeros(n), np.zeros(n)  # S q', E^T q'', G q'
+    Sv, Eta, Gv = scratch[6 + 2 * n:6 + 3 * n], scratch[6 + 3 * n:6 + 4 * n], scratch[6 + 4 * n:6 + 5 * n]
+    Sv[:] = 0.0
+    Eta[:] = 0.0
+    Gv[:] = 0.0
     for i in range(n):
         for j in range(n):
             Sv[i] += M[1, i, j] * v[j]
@@ -365,14 +374,18 @@ def _beam(data, hb, q, v, a, cq, cv, ca, omega, alpha, e, tangent, r, J, W, WJ, 
 
 
 def _axis_rotation(axis, angle, R):
-    """``R = I + sin [k~] + (1 - cos) [k~]^2`` (:func:`flexdyn.models.system.kinematics.axis_rotations`)."""
-    K, K2 = np.empty((3, 3)), np.empty((3, 3))
-    _skew(axis, K)
-    _mm(K, K, K2)
+    """``R = I + sin [k~] + (1 - cos) [k~]^2`` (:func:`flexdyn.models.system.kinematics.axis_rotations`), with
+    ``[k~]^2 = k k^T - I`` for the unit axis ``k``."""
     s, c = np.sin(angle), 1.0 - np.cos(angle)
     for i in range(3):
         for j in range(3):
-            R[i, j] = (1.0 if i == j else 0.0) + s * K[i, j] + c * K2[i, j]
+            R[i, j] = (1.0 - c if i == j else 0.0) + c * axis[i] * axis[j]
+    R[0, 1] -= s * axis[2]
+    R[1, 0] += s * axis[2]
+    R[0, 2] += s * axis[1]
+    R[2, 0] -= s * axis[1]
+    R[1, 2] -= s * axis[0]
+    R[2, 1] += s * axis[0]
 
 
 def _drive(t, theta, rate, data, start):
@@ -395,23 +408,31 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
     states = 1 + 4 * nk if tangent else 1
     # the ground (data[0:9]: its axis, its rate law, gravity)
     ground_w, ground_wd = spin(data[3:6], t)
-    ground_A, turn = np.empty((3, 3)), np.empty((3, 3))
+    # the work arrays, carved from three allocations: the small ones, the poses, a body's blocks
+    small = np.zeros(114 + nk * (27 + nk))
+    ground_A, turn, R = small[0:9].reshape((3, 3)), small[9:18].reshape((3, 3)), small[18:27].reshape((3, 3))
+    ground_omega, ground_alpha, ground_a0, x0 = small[27:30], small[30:33], small[33:36], small[36:39]
+    t1, t2, e, wr, wdr = small[39:42], small[42:45], small[45:48], small[48:51], small[51:54]
+    W = small[54:60]
+    at = 60
+    Pc, zero = small[at:at + 6 * nk].reshape((6, nk)), small[at + 6 * nk:at + 12 * nk].reshape((6, nk))
+    Ds, WDs = small[at + 12 * nk:at + 21 * nk].reshape((9, nk)), small[at + 21 * nk:at + 27 * nk].reshape((6, nk))
+    border = small[at + 27 * nk:at + 27 * nk + nk * nk].reshape((nk, nk))
+    Ws = small[at + 27 * nk + nk * nk:at + 27 * nk + nk * nk + 54].reshape((6, 9))
     _axis_rotation(data[0:3], angle(data[3:6], t), turn)  # the attitude A = Rot(axis, angle)^T
     for i in range(3):
         for j in range(3):
             ground_A[i, j] = turn[j, i]
-    ground_omega, ground_alpha, ground_a0 = np.empty(3), np.empty(3), np.empty(3)
     _mv(ground_A, data[6:9], ground_a0)
     for i in range(3):
         ground_omega[i], ground_alpha[i] = ground_w * data[i], ground_wd * data[i]
         ground_a0[i] = -ground_a0[i]
-    A = np.empty((members, states, 3, 3))
-    omega, alpha, a0 = np.empty((members, states, 3)), np.empty((members, states, 3)), np.empty((members, states, 3))
-    P = np.zeros((members, states, 6, nk))
-    R, Pc = np.empty((3, 3)), np.empty((6, nk))
-    x0 = np.empty(3)
-    t1, t2, e, wr, wdr = np.empty(3), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
-    zero = np.zeros((6, nk))
+    ms = members * states
+    poses = np.empty(ms * (18 + 6 * nk))
+    A = poses[0:9 * ms].reshape((members, states, 3, 3))
+    omega, alpha = poses[9 * ms:12 * ms].reshape((members, states, 3)), poses[12 * ms:15 * ms].reshape((members, states, 3))
+    a0, P = poses[15 * ms:18 * ms].reshape((members, states, 3)), poses[18 * ms:].reshape((members, states, 6, nk))
+    P[:, :, :, :] = 0.0
     for b in range(members):  # 1. the tree composed at each state
         record = header[GLOBAL + RECORD * b:GLOBAL + RECORD * (b + 1)]
         jd, kind, column, coordinate = record[JOINT_DATA], record[JOINT], record[COLUMN], record[COORDINATE]
@@ -481,14 +502,17 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
         r[i] = 0.0
     if tangent:
         J[:, :] = 0.0
-    border, Ds, WDs = np.zeros((nk, nk)), np.empty((9, nk)), np.empty((6, nk))
-    W, Ws = np.empty(6), np.zeros((6, 9))
+    largest = 0
+    for b in range(members):
+        largest = max(largest, header[GLOBAL + RECORD * b + SIZE])
+    blocks = np.empty(largest * (largest + 16))
     for b in range(members):  # 2. each body's rows and wrench, 3. Eq. (51)
         record = header[GLOBAL + RECORD * b:GLOBAL + RECORD * (b + 1)]
         start, size = record[START], record[SIZE]
         qb, vb, ab = q[start:start + size], v[start:start + size], a[start:start + size]
-        rb, Jb = np.empty(size), np.empty((size, size))  # each body writes every entry (J, WJ, rs: with tangent)
-        WJ, rs = np.empty((6, size)), np.empty((size, 9))
+        rb, Jb = blocks[0:size], blocks[size:size + size * size].reshape((size, size))  # every entry written
+        WJ = blocks[size * (size + 1):size * (size + 7)].reshape((6, size))  # (J, WJ, rs: with tangent)
+        rs = blocks[size * (size + 7):size * (size + 16)].reshape((size, 9))
         bd, hb = data[record[BODY_DATA]:], header[record[BODY_HEADER]:]
         kind = record[KIND]
         if kind == RIGID:
