@@ -208,8 +208,12 @@ def main():
               f"{np.abs(hub_c[0].probes['tip']).max():.3f} m")
         # 2. the rotor
         rotor = timed(load_scene(ROTOR), "system", repeat=REPEAT)
+        kept = timed(load_scene(ROTOR, ["integrator.tangent='kept'"]), "system", repeat=REPEAT)
         print("2. examples/rotor3.toml, 0-20 s, h = 0.01 s (three reduced blades of 23 coordinates, 70 unknowns)")
         row("rotor3, compiled loop  (x the goal, 1 s)", *rotor, reference=1.0)
+        row("rotor3, compiled loop, integrator.tangent = 'kept'  (x 1 s)", *kept, reference=1.0)
+        gap = max(np.abs(rotor[0].probes[n] - kept[0].probes[n]).max() for n in rotor[0].probes)
+        print(f"   largest gap of the tips, kept - fresh tangent: {gap:.1e} m")
         # 3. the slow rotor against Exudyn
         end = 20.0
         converged = timed(slow_rotor(folder, 0.0025), "system")

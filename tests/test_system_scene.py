@@ -53,10 +53,10 @@ def write(tmp_path, text, name="system.toml"):
 
 def test_one_body_system_scene_runs_as_the_single_body_scene(tmp_path):
     """`flexdyn run SYSTEM.toml` (no --model) on Example 1's beam on a fixed joint to the spinning ground:
-    history.csv's blade.tip columns equal `flexdyn run weng1992_ex1.toml`'s tip to Newton's tolerance (the
-    single body runs on the compiled loop, the system on the Python loop, which iterate differently:
-    measured 1.6e-11 m on a tip deflection of 1.8e-3 m; on one loop the two are equal to the bit,
-    tests/test_system.py)."""
+    history.csv's blade.tip columns equal `flexdyn run weng1992_ex1.toml`'s tip to Newton's tolerance (both
+    on the compiled loop, the single body's kernel and the system's, whose tangent takes the frame's part
+    by differences, iterate differently: measured 1.6e-11 m on a tip deflection of 1.8e-3 m; on the Python
+    loop the two are equal to the bit, tests/test_system.py)."""
     assert main(["run", write(tmp_path, ONE_BEAM), "--out", str(tmp_path / "system"), "--quiet"]) == 0
     assert main(["run", EX1, "--out", str(tmp_path / "single"), "--quiet", "--set", "time.end=0.5", "--set", "time.step=0.01",
                  "--set", "integrator.kind='generalized-alpha'"]) == 0

@@ -423,6 +423,17 @@ class RigidPart:
     def max_displacement(self, q):
         return 0.0
 
+    def probe_history(self, Q):
+        """Zeros, (m, n_probes, 3)."""
+        return np.zeros((len(Q), len(self.probe_names), 3))
+
+    def max_displacement_history(self, Q):
+        return np.zeros(len(Q))
+
+    def first_inadmissible(self, t, Q):
+        """Every state is admissible."""
+        return None
+
     def strain_energy(self, q):
         return 0.0
 

@@ -243,8 +243,22 @@ class SystemModel(VectorSpaceDefaults):
         out = [m.body.probe(q[m.body_slice]) for m in self.members if m.body.probe_names]
         return np.vstack(out) if out else np.zeros((0, 3))
 
+    @staticmethod
+    def _rows(Q, member):
+        """The member's body's coordinates of each row of ``Q``, contiguous (compiled kernels read them)."""
+        return np.ascontiguousarray(Q[:, member.body_slice])
+
+    def probe_history(self, Q):
+        """:meth:`probe` of each row of ``Q`` (m, ndof), (m, n_probes, 3): each body's rows at once."""
+        out = [m.body.probe_history(self._rows(Q, m)) for m in self.members if m.body.probe_names]
+        return np.concatenate(out, axis=1) if out else np.zeros((len(Q), 0, 3))
+
     def max_displacement(self, q):
         return max(m.body.max_displacement(q[m.body_slice]) for m in self.members)
+
+    def max_displacement_history(self, Q):
+        """:meth:`max_displacement` of each row of ``Q``: each body's rows at once."""
+        return np.max([m.body.max_displacement_history(self._rows(Q, m)) for m in self.members], axis=0)
 
     def check_state(self, t, q):
         for m in self.members:
@@ -254,11 +268,13 @@ class SystemModel(VectorSpaceDefaults):
         return None
 
     def first_inadmissible(self, t, Q):
-        for i in range(len(Q)):
-            message = self.check_state(float(t[i]), Q[i])
-            if message:
-                return i, message
-        return None
+        """The earliest row of ``Q`` that a body refuses (each body's rows at once), or None."""
+        found = None
+        for m in self.members:
+            refused = m.body.first_inadmissible(t, self._rows(Q, m))
+            if refused is not None and (found is None or refused[0] < found[0]):
+                found = (refused[0], f"body {m.name!r}: {refused[1]}")
+        return found
 
     system_columns = ("px", "py", "pz", "hx", "hy", "hz", "energy")
 
