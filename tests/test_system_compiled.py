@@ -1,5 +1,5 @@
 """The compiled system (flexdyn.models.system.kernels): the kernel against the readable assembly
-(SystemModel.evaluate with the bodies' frame_rows), the compiled loop against the Python loop on the rotor,
+(SystemModel.evaluate_reference with the bodies' frame_rows), the compiled loop against the Python loop on the rotor,
 and the reasons a system steps on the Python loop."""
 
 import numpy as np
@@ -51,7 +51,7 @@ def tree():
 
 
 def test_kernel_is_the_readable_assembly(tree):
-    """At random states, the compiled residual and combined tangent equal SystemModel.evaluate's, each
+    """At random states, the compiled residual and combined tangent equal SystemModel.evaluate_reference's, each
     column to its largest entry (measured 3e-16 on the residual, 2e-15 on the tangent's columns; bound 1e-12:
     the same composition and differences, the bodies' derivatives exact in both)."""
     kernel, data, header = tree.compiled_kernel()
@@ -61,7 +61,7 @@ def test_kernel_is_the_readable_assembly(tree):
     for c in ((2.5e-5, 5e-3, 1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)):
         q, v, a = rng.normal(size=(3, n)) * [[1e-2], [1e-1], [1.0]]
         t = float(rng.uniform(0.0, 6.0))
-        expected, tangent = tree.evaluate(t, q, v, a, *c)
+        expected, tangent = tree.evaluate_reference(t, q, v, a, *c)
         kernel(t, q, v, a, *c, data, header, r, J)
         assert np.abs(r - expected).max() <= 1e-12 * np.abs(expected).max()
         scale = np.maximum(np.abs(tangent).max(axis=0)[None, :], np.abs(tangent).max(axis=1)[:, None])

@@ -30,6 +30,7 @@ import numpy as np
 from .. import hub_kernels
 from ..beam import kernels as beam_kernels
 from ..reduced import kernels as reduced_kernels
+from .model import STEP  # the central-difference step of the composition's derivatives, as the readable form's
 
 try:
     from numba import njit
@@ -37,7 +38,7 @@ except ImportError:  # the Python loop serves without numba
     njit = None
 
 __all__ = ["available", "evaluate", "pack", "rigid_arrays", "reduced_arrays", "beam_arrays", "RIGID", "REDUCED",
-           "BEAM", "FIXED", "REVOLUTE", "PRESCRIBED", "NO_DRIVE", "SPRING", "STEP"]
+           "BEAM", "FIXED", "REVOLUTE", "PRESCRIBED", "NO_DRIVE", "SPRING"]
 
 available = njit is not None and beam_kernels.available and reduced_kernels.available
 
@@ -56,8 +57,6 @@ GLOBAL = 4
 #: joint's and the body's arrays start in ``data`` and the body's header in ``header``.
 KIND, JOINT, PARENT, START, SIZE, COORDINATE, COLUMN, JOINT_DATA, BODY_DATA, BODY_HEADER = range(10)
 RECORD = 10
-#: The central-difference step of the composition's derivatives (:data:`flexdyn.models.system.model.STEP`).
-STEP = 1e-6
 #: A joint's arrays: the orientation ``R_o`` (child -> attachment, row-major, 9), the axis (3), the
 #: attachment point (3), the drive's kind and its table's length, then the drive's values.
 DRIVE_VALUES = 17

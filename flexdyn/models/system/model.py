@@ -144,7 +144,22 @@ class SystemModel(VectorSpaceDefaults):
         return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
-        """Residual (Eq. 51 on the generalized speeds) and the bordered combined tangent."""
+        """Residual (Eq. 51 on the generalized speeds) and the bordered combined tangent: the compiled kernel
+        (:mod:`flexdyn.models.system.kernels`, dense) when the system has one, else :meth:`evaluate_reference`."""
+        found = self.compiled_kernel()
+        if isinstance(found, str):
+            return self.evaluate_reference(t, q, v, a, cq, cv, ca, tangent)
+        kernel, data, header = found
+        n, contiguous = self.ndof, np.ascontiguousarray
+        c = (float(cq), float(cv), float(ca)) if tangent else (0.0, 0.0, 0.0)  # zeros: the residual alone
+        r = np.empty(n)  # the kernel leaves J unwritten when its coefficients are zero, which is J = 0
+        J = (np.empty if any(c) else np.zeros)((n, n) if tangent else (0, 0))
+        kernel(float(t), contiguous(q, float), contiguous(v, float), contiguous(a, float), *c, data, header, r, J)
+        return r, (J if tangent else None)
+
+    def evaluate_reference(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """The readable form of :meth:`evaluate` (numpy, the bodies' ``frame_rows``): the oracle of the kernel,
+        and the assembly of the systems without one."""
         q, v, a = (np.asarray(x, dtype=float) for x in (q, v, a))
         K, nk = self.kinematic, len(self.kinematic)
         if tangent:  # the state, then per kinematic coordinate q +- h and (v, a) +- (cv, ca)
