@@ -6,8 +6,10 @@
    model (HubBeamModel) and the same hub as a system (a rigid hub of J_zz = 10 kg m^2 on a revolute joint
    with the hub's PD law and its feed-forward inertia J_hub + J_0 = 410.006 kg m^2, the beam fixed to it),
    each on the compiled loop (goal: the system at most 1.5x the hub model); with ``--python`` also both on
-   the Python loop (the system's takes about half a minute).
-2. examples/rotor3.toml, 0-20 s, on the compiled loop (goal: at most 1 s of steps).
+   the Python loop (each model's evaluate there runs its compiled kernels: the beam's in the hub model, the
+   system's whole kernel in the system).
+2. examples/rotor3.toml, 0-20 s, on the compiled loop (goal: at most 1 s of steps), with fresh and with kept
+   tangents (``integrator.tangent``).
 3. The same rotor at a slow spin-up (the PD reference to 0.3 rad/s in 15 s), where Exudyn's linear
    floating frame holds: flexdyn at h = 0.01 s, and Exudyn 1.13 with three ObjectFFRFreducedOrder blades
    on the same basis (each blade's 23 vectors of flexdyn's reduced body, the same mass matrix and linear
@@ -101,8 +103,10 @@ def row(name, result, steps_s, setup_s, reference=None):
 
 def slow_rotor(folder, step):
     """examples/rotor3.toml with the motor's reference to SLOW rad/s (a file in ``folder``) at time step ``step``."""
-    text = ROTOR.read_text().replace('scene = "weng1992_ex1.toml"', f'scene = "{(ROOT / "examples" / "weng1992_ex1.toml").as_posix()}"')
-    text = re.sub(r"reference = \{ kind = \"spinup\", omega = 6.0", f'reference = {{ kind = "spinup", omega = {SLOW}', text)
+    blade = (ROOT / "examples" / "weng1992_ex1.toml").as_posix()
+    text = ROTOR.read_text().replace('scene = "weng1992_ex1.toml"', f'scene = "{blade}"')
+    text = re.sub(r"reference = \{ kind = \"spinup\", omega = 6.0", f'reference = {{ kind = "spinup", omega = {SLOW}',
+                  text)
     path = Path(folder) / "rotor3_slow.toml"
     path.write_text(text)
     return load_scene(path, [f"time.step={step}"])

@@ -429,7 +429,8 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
     ms = members * states
     poses = np.empty(ms * (18 + 6 * nk))
     A = poses[0:9 * ms].reshape((members, states, 3, 3))
-    omega, alpha = poses[9 * ms:12 * ms].reshape((members, states, 3)), poses[12 * ms:15 * ms].reshape((members, states, 3))
+    omega = poses[9 * ms:12 * ms].reshape((members, states, 3))
+    alpha = poses[12 * ms:15 * ms].reshape((members, states, 3))
     a0, P = poses[15 * ms:18 * ms].reshape((members, states, 3)), poses[18 * ms:].reshape((members, states, 6, nk))
     P[:, :, :, :] = 0.0
     for b in range(members):  # 1. the tree composed at each state

@@ -437,7 +437,8 @@ class SystemModel(VectorSpaceDefaults):
                         if torque.kind == "constant":
                             drive = (hub_kernels.CONSTANT, 0, [torque.value])
                         elif torque.kind == "table":
-                            drive = (hub_kernels.TABLE, len(torque.times), np.concatenate([torque.times, torque.torques]))
+                            values = np.concatenate([torque.times, torque.torques])
+                            drive = (hub_kernels.TABLE, len(torque.times), values)
                         else:
                             reference = torque.reference.spin_parameters()
                             if reference is None:
