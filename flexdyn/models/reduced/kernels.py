@@ -78,7 +78,7 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
 
 
 def _add_elastic(q, cq, linear, quadratic, cubic, r, J):
-    """``r += f(eta)`` and ``J += cq df/deta``: the SVK force of the module docstring from the tensors
+    """``r += f(eta)`` and ``J += cq df/deta`` (``J`` untouched when ``cq`` is zero): the SVK force of the module docstring from the tensors
     ``K`` (``linear``), ``B`` (``quadratic``, (pairs, N)) and ``T`` (``cubic``, (pairs, pairs)) as :func:`pack`
     packs them (what a reduced body of a system adds too, :mod:`flexdyn.models.system.kernels`)."""
     n, pairs = q.size, quadratic.shape[0]
@@ -100,8 +100,12 @@ def _add_elastic(q, cq, linear, quadratic, cubic, r, J):
         fi = 0.0
         for j in range(n):
             fi += (linear[i, j] + b[i, j] + c[i, j]) * q[j]
-            J[i, j] += cq * (linear[i, j] + 2.0 * b[i, j] + 3.0 * c[i, j])
         r[i] += fi
+    if cq == 0.0:  # the residual alone: J is not read (and may hold anything)
+        return
+    for i in range(n):
+        for j in range(n):
+            J[i, j] += cq * (linear[i, j] + 2.0 * b[i, j] + 3.0 * c[i, j])
 
 
 def pack(spin_parameters, mass, coriolis, on_rate2, on_acceleration, h_rate2, h_acceleration, load, tensors,
