@@ -45,9 +45,23 @@ def make_tree():
     return SystemModel(members, motions.ConstantSpin(0.7), gravity=[0.3, -9.81, 0.0])
 
 
-@pytest.fixture(scope="module")
-def tree():
-    return make_tree()
+def make_table_tree():
+    """The other drives: a rigid hub on a revolute joint with a table torque law, a rigid arm on one with a
+    constant torque, Example 1's beam fixed to the arm's end; the ground at rest."""
+    table = TorqueLaw("table", times=[0.0, 1.0, 3.0], torques=[0.0, 50.0, -20.0])
+    members = [
+        ("hub", RigidPart(20.0, np.diag([5.0, 6.0, 10.0])), Revolute([0, 0, 1], np.eye(3), "spin", torque=table), -1,
+         point([0.0, 0.0, 0.0])),
+        ("arm", RigidPart(3.0, np.diag([0.1, 0.2, 0.3]), center=[0.1, 0.0, 0.0]),
+         Revolute([0, 0, 1], np.eye(3), "elbow", torque=TorqueLaw("constant", value=-4.0)), 0, point([0.3, 0.0, 0.0])),
+        ("beam", body_beam(load_scene(EX1)), Fixed(np.eye(3)), 1, point([0.2, 0.0, 0.0])),
+    ]
+    return SystemModel(members, motions.NoMotion())
+
+
+@pytest.fixture(scope="module", params=["every piece", "the other drives"])
+def tree(request):
+    return make_tree() if request.param == "every piece" else make_table_tree()
 
 
 def test_kernel_is_the_readable_assembly(tree):
@@ -70,14 +84,14 @@ def test_kernel_is_the_readable_assembly(tree):
         assert np.abs(r - expected).max() <= 1e-12 * np.abs(expected).max()
 
 
-def test_python_loop_reasons(tree):
+def test_python_loop_reasons():
     """A free joint, a solid body and a ground motion without a compiled form each keep a system on the
     Python loop, and say so."""
     rigid = RigidPart(1.0, np.eye(3))
     free = SystemModel([("bus", rigid, Free(np.eye(3), "float"), -1, point([0, 0, 0]))], motions.NoMotion())
     assert free.compiled_kernel() == "body 'bus': a free joint has no compiled form (its attitude is rebased " \
                                      "after each step)"
-    solid = tree.members[2].body.solid
+    solid = SolidModel.from_scene(load_scene(EX1), motions.NoMotion(), FRAME_TERMS)
     system = SystemModel([("panel", solid, Fixed(np.eye(3)), -1, point([0, 0, 0]))], motions.NoMotion())
     assert system.compiled_kernel() == "body 'panel': a solid body has no compiled form (its tangent is sparse)"
     table = motions.TabulatedSpin([0.0, 1.0], [0.0, 1.0])
