@@ -457,6 +457,10 @@ class SolidModel(DisplacementCoordinates):
 
     _free_frame = None
 
+    def frame_kernel(self):
+        """No compiled :meth:`frame_rows`: the solid's tangent is sparse (the system's compiled loop is dense)."""
+        return "a solid body has no compiled form (its tangent is sparse)"
+
     def attachment(self, at, source=None, key=None):
         """Where a joint sits on the solid (:class:`flexdyn.models.protocol.Attachment`, a rotation vector
         ``G q``): at a material point ``[x, y, z]`` of the mesh, moving with the displacement there and

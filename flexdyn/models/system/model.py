@@ -29,6 +29,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .. import hub_kernels
 from ..protocol import Attachment, VectorSpaceDefaults
 from .joints import attachment_relative
 from .kinematics import compose, ground_pose
@@ -143,7 +144,22 @@ class SystemModel(VectorSpaceDefaults):
         return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
-        """Residual (Eq. 51 on the generalized speeds) and the bordered combined tangent."""
+        """Residual (Eq. 51 on the generalized speeds) and the bordered combined tangent: the compiled kernel
+        (:mod:`flexdyn.models.system.kernels`, dense) when the system has one, else :meth:`evaluate_reference`."""
+        found = self.compiled_kernel()
+        if isinstance(found, str):
+            return self.evaluate_reference(t, q, v, a, cq, cv, ca, tangent)
+        kernel, data, header = found
+        n, contiguous = self.ndof, np.ascontiguousarray
+        c = (float(cq), float(cv), float(ca)) if tangent else (0.0, 0.0, 0.0)  # zeros: the residual alone
+        r = np.empty(n)  # the kernel leaves J unwritten when its coefficients are zero, which is J = 0
+        J = (np.empty if any(c) else np.zeros)((n, n) if tangent else (0, 0))
+        kernel(float(t), contiguous(q, float), contiguous(v, float), contiguous(a, float), *c, data, header, r, J)
+        return r, (J if tangent else None)
+
+    def evaluate_reference(self, t, q, v, a, cq, cv, ca, tangent=True):
+        """The readable form of :meth:`evaluate` (numpy, the bodies' ``frame_rows``): the oracle of the kernel,
+        and the assembly of the systems without one."""
         q, v, a = (np.asarray(x, dtype=float) for x in (q, v, a))
         K, nk = self.kinematic, len(self.kinematic)
         if tangent:  # the state, then per kinematic coordinate q +- h and (v, a) +- (cv, ca)
@@ -242,8 +258,22 @@ class SystemModel(VectorSpaceDefaults):
         out = [m.body.probe(q[m.body_slice]) for m in self.members if m.body.probe_names]
         return np.vstack(out) if out else np.zeros((0, 3))
 
+    @staticmethod
+    def _rows(Q, member):
+        """The member's body's coordinates of each row of ``Q``, contiguous (compiled kernels read them)."""
+        return np.ascontiguousarray(Q[:, member.body_slice])
+
+    def probe_history(self, Q):
+        """:meth:`probe` of each row of ``Q`` (m, ndof), (m, n_probes, 3): each body's rows at once."""
+        out = [m.body.probe_history(self._rows(Q, m)) for m in self.members if m.body.probe_names]
+        return np.concatenate(out, axis=1) if out else np.zeros((len(Q), 0, 3))
+
     def max_displacement(self, q):
         return max(m.body.max_displacement(q[m.body_slice]) for m in self.members)
+
+    def max_displacement_history(self, Q):
+        """:meth:`max_displacement` of each row of ``Q``: each body's rows at once."""
+        return np.max([m.body.max_displacement_history(self._rows(Q, m)) for m in self.members], axis=0)
 
     def check_state(self, t, q):
         for m in self.members:
@@ -253,11 +283,13 @@ class SystemModel(VectorSpaceDefaults):
         return None
 
     def first_inadmissible(self, t, Q):
-        for i in range(len(Q)):
-            message = self.check_state(float(t[i]), Q[i])
-            if message:
-                return i, message
-        return None
+        """The earliest row of ``Q`` that a body refuses (each body's rows at once), or None."""
+        found = None
+        for m in self.members:
+            refused = m.body.first_inadmissible(t, self._rows(Q, m))
+            if refused is not None and (found is None or refused[0] < found[0]):
+                found = (refused[0], f"body {m.name!r}: {refused[1]}")
+        return found
 
     system_columns = ("px", "py", "pz", "hx", "hy", "hz", "energy")
 
@@ -350,8 +382,73 @@ class SystemModel(VectorSpaceDefaults):
     def largest_peak_stress(self, Q, above):
         return None
 
+    _compiled = None  # compiled_kernel()'s result, once
+
     def compiled_kernel(self):
-        return "a system of bodies steps on the Python loop"
+        """``(kernel, data, header)`` of :mod:`flexdyn.models.system.kernels` for the compiled time loop, or a
+        sentence saying why this system steps on the Python loop (a free joint, a joint on a flexible
+        parent, a body without a compiled form, a ground motion without one).  Packed once: a system
+        whose joints are fixed and revolute keeps no state of a run."""
+        if self._compiled is None:
+            self._compiled = self._compiled_kernel()
+        return self._compiled
+
+    def _compiled_kernel(self):
+        from ...kinematics.motion import AxisSpin
+        from ..torque import TorqueLaw
+        from . import kernels
+        from .joints import Spring
+
+        if not kernels.available:
+            return "numba is not installed"
+        ground = self.ground
+        law = ground.spin_parameters() if isinstance(ground, AxisSpin) else None
+        if law is None:
+            return f"the ground's motion {type(ground).__name__} has no compiled form"
+        if ground.translating:
+            return "the ground's translation has no compiled form"
+        where = {int(i): c for c, i in enumerate(self.kinematic)}
+        bodies, members = {}, []
+        for m in self.members:
+            joint = m.joint
+            if joint.kind == "free":
+                return f"body {m.name!r}: a free joint has no compiled form (its attitude is rebased after each step)"
+            if len(m.attach_index):
+                return f"body {m.name!r}: a joint on a flexible parent's deformed point has no compiled form"
+            if id(m.body) not in bodies:
+                found = m.body.frame_kernel()
+                if isinstance(found, str):
+                    return f"body {m.name!r}: {found}"
+                bodies[id(m.body)] = found
+            axis, drive, kind, coordinate, column = np.zeros(3), (kernels.NO_DRIVE, 0, []), kernels.FIXED, -1, -1
+            if joint.kind == "revolute":
+                axis = joint.axis
+                if joint.law is not None:
+                    values = joint.law.spin_parameters()
+                    if values is None:
+                        return f"body {m.name!r}: the joint's angle law has no compiled form"
+                    kind, drive = kernels.PRESCRIBED, (kernels.NO_DRIVE, 0, values)
+                else:
+                    kind, coordinate = kernels.REVOLUTE, m.joint_slice.start
+                    column, torque = where[coordinate], joint.torque
+                    if isinstance(torque, Spring):
+                        drive = (kernels.SPRING, 0, [torque.k, torque.c, torque.angle0])
+                    elif isinstance(torque, TorqueLaw):
+                        if torque.kind == "constant":
+                            drive = (hub_kernels.CONSTANT, 0, [torque.value])
+                        elif torque.kind == "table":
+                            values = np.concatenate([torque.times, torque.torques])
+                            drive = (hub_kernels.TABLE, len(torque.times), values)
+                        else:
+                            reference = torque.reference.spin_parameters()
+                            if reference is None:
+                                return f"body {m.name!r}: the PD law's reference has no compiled form"
+                            drive = (hub_kernels.PD, 0, [torque.kp, torque.kd, torque.feedforward, *reference])
+            members.append((bodies[id(m.body)], kind, m.parent, m.body_slice.start, m.body.ndof, coordinate, column,
+                            joint.orientation, axis, m.attachment.x0, drive))
+        data, header = kernels.pack(np.asarray(ground.axis, dtype=float), law, self.gravity, members,
+                                    self.kinematic.tolist())
+        return kernels.evaluate, data, header
 
     def nodal_frames(self, q):
         return None
