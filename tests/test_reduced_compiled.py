@@ -64,6 +64,19 @@ def test_dead_load_same_history(motion):
     assert_same(compiled, python)
 
 
+@pytest.mark.parametrize("load", [["loads.gravity=[0.0, -9.81, 3.0]"], ["motion.base_acceleration=[0.3, 0.2, -0.4]"],
+                                  ["loads.gravity=[0.0, 0.0, -9.81]", "motion.base_acceleration=[0.1, 0.0, 0.0]",
+                                   "loads.tip_force=[0.0, 2.0, 0.5]", 'loads.frame="inertial"']])
+def test_gravity_and_base_acceleration_same_history(load):
+    """Gravity and a constant base acceleration (inertial, so turning in the body frame as a dead load does),
+    alone and with a dead tip force, on Example 1's spin-up: the compiled loop as the Python loop."""
+    overrides = [*load, "time.end=1.0", "time.step=0.01"]
+    compiled, python = both(overrides)
+    assert compiled.summary["status"] == "ok" and compiled.summary["loop"] == "compiled"
+    assert python.summary["loop"].startswith("python")
+    assert_same(compiled, python)
+
+
 def test_a_failed_state_check_fails_at_the_same_step(monkeypatch):
     """When ``check_state`` fires (here from t = 0.505 s on, a stand-in for an inverted element), the
     compiled loop fails at the step the Python loop fails at, with its message, counts and history."""
@@ -100,8 +113,8 @@ def test_first_inadmissible_is_the_full_solids_inverted_element():
 
 @pytest.mark.parametrize("overrides, reason", [
     (['motion.kind="slew"', "motion.slew_angle=1.0"], "the motion Slew has no compiled form"),
-    (["loads.gravity=[0.0, -9.81, 0.0]"], "gravity has no compiled form"),
-    (["motion.base_acceleration=[0.1, 0.0, 0.0]"], "base translation has no compiled form"),
+    (["base.kind=\"harmonic\"", "base.amplitude=[0.01, 0.0, 0.0]", "base.frequency=[2.0, 0.0, 0.0]"],
+     "base motion HarmonicBase has no compiled form"),
 ])
 def test_fallback_reasons(overrides, reason):
     """What the kernel does not compile runs on the Python loop, and the model says why."""

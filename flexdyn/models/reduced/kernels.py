@@ -12,7 +12,9 @@ time (Eq. 44 projected):
 with ``Phi^T Q`` the follower loads plus, for a dead load, its projection at the attitude
 ``A(theta) = P + cos(theta) C + sin(theta) S`` of the angle ``theta`` turned about ``n``:
 three reduced vectors ``d_P + cos(theta) d_C + sin(theta) d_S`` (``d_X = sum_cd X_cd D_cd``,
-:meth:`flexdyn.models.reduced.ReducedModel.applied_load`),
+:meth:`flexdyn.models.reduced.ReducedModel.applied_load`); gravity ``g`` and a constant base
+acceleration ``a0`` (inertial) enter Eq. (44) as the base term ``(A (a0 - g)) . b``, a dead load of
+the same form, ``d_X += (X (g - a0)) . b``,
 
 and the residual and combined tangent are those of ``ReducedModel.evaluate``,
 

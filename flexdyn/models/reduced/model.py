@@ -37,6 +37,7 @@ from ...errors import SceneError
 from ...solvers.equilibrium import deflected_equilibrium
 from ..protocol import VectorSpaceDefaults
 from ...kinematics.motion import AxisSpin, axis_attitude
+from ...kinematics.translation import ConstantAcceleration
 from ...kinematics.rotations import cross, skew
 from ..solid import SolidModel
 from . import kernels
@@ -281,8 +282,8 @@ class ReducedModel(VectorSpaceDefaults):
     def compiled_kernel(self):
         """``(kernel, data, header)`` of :mod:`flexdyn.models.reduced.kernels` for the compiled time loop,
         or a sentence saying why this model steps on the Python loop: a motion without a compiled rate
-        law (tables, callables, moving axes), and the frame loads (base translation, gravity), whose
-        body components turn with the attitude.  Kept for the model's motion: a run asks twice (which
+        law (tables, callables, moving axes) or a base path other than a constant acceleration; gravity
+        and a constant base acceleration turn with the attitude as a dead load does.  Kept for the model's motion: a run asks twice (which
         loop, then the loop itself)."""
         if self._compiled is None or self._compiled[0] is not self.motion:
             self._compiled = (self.motion, self._compiled_kernel())
@@ -294,20 +295,22 @@ class ReducedModel(VectorSpaceDefaults):
         parameters = self.motion.spin_parameters() if isinstance(self.motion, AxisSpin) else None
         if parameters is None:
             return f"the motion {type(self.motion).__name__} has no compiled form"
-        if "base_translation" in self._on and self.motion.translating:
-            return "the reduced model's base translation has no compiled form"
-        if "gravity" in self._on and np.any(self.solid.gravity):
-            return "the reduced model's gravity has no compiled form"
+        translating = "base_translation" in self._on and self.motion.translating
+        if translating and not isinstance(self.motion.path, ConstantAcceleration):
+            return f"the reduced model's base motion {type(self.motion.path).__name__} has no compiled form"
         axis, zero = np.asarray(self.motion.axis, dtype=float), np.zeros(3)
         coriolis, on_d, on_r0, _ = self.solid.frame_factors(axis, zero, zero)  # the factors of w and w^2
         C1, D2, h2 = self._operator(coriolis), self._operator(on_d), on_r0.ravel() @ self._h9
         _, on_d, on_r0, _ = self.solid.frame_factors(zero, axis, zero)  # those of w'
         D1, h1 = self._operator(on_d), on_r0.ravel() @ self._h9
+        # gravity and a constant base acceleration a0 act as the dead load (A (g - a0)) . b (Eq. 44's base term)
+        inertial = (self.solid.gravity if "gravity" in self._on else zero) - (
+            self.motion.path.acceleration(0.0) if translating else zero)
         dead = None
-        if self.dead is not None:  # A(theta) = P + cos(theta) C + sin(theta) S from theta = 0, pi, pi/2
+        if self.dead is not None or np.any(inertial):  # A(theta) = P + cos(theta) C + sin(theta) S
             at = [axis_attitude(axis, theta) for theta in (0.0, np.pi, 0.5 * np.pi)]
             P, C = 0.5 * (at[0] + at[1]), 0.5 * (at[0] - at[1])
-            dead = np.stack([self.applied_load(X) - self.load for X in (P, C, at[2] - P)])
+            dead = np.stack([self.applied_load(X) - self.load + (X @ inertial) @ self.b for X in (P, C, at[2] - P)])
         data, header = kernels.pack(parameters, self.mass, C1, D2, D1, h2, h1, self.load,
                                     self.elastic if "elastic" in self._on else None,
                                     "relative_inertia" in self._on, dead)
