@@ -128,7 +128,7 @@ def _parser():
                                  "the scene's solid mesh ([reduced] keys) and save them for --model reduced.")
     reduce.add_argument("scene", type=Path, help="scene file (TOML)")
     reduce.add_argument("--modes", type=int, help="vibration modes (overrides reduced.modes)")
-    reduce.add_argument("--out", type=Path, help="file to write (default: SCENE.reduced.npz next to the scene)")
+    reduce.add_argument("--out", type=Path, help="file to write (default: SCENE-HASH.reduced.npz in the user cache, $XDG_CACHE_HOME/flexdyn or ~/.cache/flexdyn)")
     reduce.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                         help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
     reduce.add_argument("--quiet", action="store_true", help="no report")

@@ -87,3 +87,22 @@ def test_the_sweep_reports_each_speed_as_it_finishes(tmp_path, capsys):
     assert json.loads((tmp_path / "critical.json").read_text())["eigen_fallbacks"] == []
     assert main(["modes", EX1, "--omega", "0:2:3", "--count", "2", "--out", str(tmp_path), "--quiet"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_lowest_modes_fall_back_to_the_dense_solver(monkeypatch):
+    """The reduced basis's modes (lowest_modes): when no ARPACK attempt converges, a small problem is solved
+    densely, with a note; the lowest eigenvalues of a free-free spring chain's K x = kappa M x against
+    the closed form 4 k/m sin^2(j pi / (2 (n + 1))) (a fixed-fixed chain of n unit masses)."""
+    import scipy.sparse as sp
+
+    n = 30
+    K = sp.diags([-np.ones(n - 1), 2 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1], format="csc")
+    M = sp.identity(n, format="csc")
+    exact = 4 * np.sin(np.arange(1, 5) * np.pi / (2 * (n + 1))) ** 2
+    values, X = eigen.lowest_modes(K, M, 4)
+    assert np.abs(values - exact).max() < 1e-12
+    monkeypatch.setitem(eigen.ATTEMPTS, "stiffness", ((1e-30, 0.3, 1),))
+    notes = []
+    values, X = eigen.lowest_modes(K, M, 4, notes=notes)
+    assert np.abs(values - exact).max() < 1e-12 and "solved densely" in notes[0]
+    assert np.abs(K @ X - X * values).max() < 1e-12

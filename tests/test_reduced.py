@@ -419,3 +419,24 @@ def test_ecsw_above_its_tolerance_warns_with_the_figure(monkeypatch, tmp_path):
     assert ecsw["tolerance"] == 1e-30 and ecsw["residual"] > ecsw["tolerance"]
     assert any(f"{ecsw['residual']:.3g}" in w and "ECSW" in w for w in summary["warnings"])
     assert result.status == "ok"
+
+
+def test_the_default_file_is_in_the_user_cache(scene_copy, tmp_path, monkeypatch):
+    """flexdyn reduce writes its default file in $XDG_CACHE_HOME/flexdyn, not beside the scene (a read-only
+    folder here, as a shipped scene in site-packages may be), and run finds it there; two scenes of the
+    same name in different folders get different files."""
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("XDG_CACHE_HOME", str(cache))
+    scene_copy.parent.chmod(0o555)
+    try:
+        assert main(["reduce", str(scene_copy), "--quiet"]) == 0
+    finally:
+        scene_copy.parent.chmod(0o755)
+    path = default_file(flexdyn.load_scene(scene_copy))
+    assert path.parent == cache / "flexdyn" and path.is_file() and not list(scene_copy.parent.glob("*.npz"))
+    scene = flexdyn.load_scene(scene_copy)
+    assert build_model(scene, "reduced", build_motion(scene)).file == str(path)
+    twin = tmp_path / "twin" / scene_copy.name
+    twin.parent.mkdir()
+    twin.write_text(scene_copy.read_text())
+    assert default_file(flexdyn.load_scene(twin)) != path

@@ -435,7 +435,8 @@ PARAMETERS = (
               choices=("exact", "ecsw")),
     Parameter("reduced.file", "str", "", "",
               "A saved reduced model (flexdyn reduce) to use; it must match the scene's mesh, material, "
-              "supports, loads and [reduced] keys. Empty: SCENE.reduced.npz next to the scene when it "
+              "supports, loads and [reduced] keys. Empty: the file flexdyn reduce writes by default "
+              "(SCENE-HASH.reduced.npz in $XDG_CACHE_HOME/flexdyn, else ~/.cache/flexdyn) when it "
               "matches, else built anew (with a message). Relative paths resolve against the scene's folder."),
     Parameter("study.ladder", "str", "time", "",
               "What `flexdyn study` refines: the step (time), the span (space: beam modes or elements, "

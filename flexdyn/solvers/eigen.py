@@ -27,7 +27,7 @@ import scipy.sparse as sp
 from ..errors import SolverError
 from .linear import factorize
 
-__all__ = ["eigen", "eigen_dense", "eigen_sparse", "spectrum", "stiffness_indicator", "ATTEMPTS", "DENSE_LIMIT"]
+__all__ = ["eigen", "eigen_dense", "eigen_sparse", "lowest_modes", "spectrum", "stiffness_indicator", "ATTEMPTS", "DENSE_LIMIT"]
 
 #: ARPACK's attempts in turn, per problem: (relative tolerance on the Ritz residuals, factor on the number
 #: of Arnoldi vectors ``ncv``, most restarts).  ``"quadratic"``: the tolerance is relative to each Ritz
@@ -190,34 +190,44 @@ def spectrum(lam, count=None, rtol=1e-7):
     return freqs, growth, index
 
 
+def lowest_modes(K, M, count, lu=None, vectors=True, notes=None):
+    """The ``count`` eigenvalues ``kappa`` of the symmetric ``K X = kappa M X`` nearest zero (ascending) and,
+    with ``vectors``, their vectors as columns: shift-invert ``eigsh`` about 0 reusing ``lu`` (a
+    factorization of ``K``), through ``ATTEMPTS["stiffness"]`` (capped restarts), then the dense solver for at
+    most :data:`DENSE_LIMIT` unknowns, else SolverError (as :func:`eigen_sparse`; ``notes`` likewise)."""
+    from scipy.linalg import eigh
+    from scipy.sparse.linalg import LinearOperator, eigsh
+
+    n = K.shape[0]
+    lu = lu or factorize(sp.csc_matrix(K))
+    inverse = LinearOperator(K.shape, matvec=lambda b: lu.solve(np.asarray(b).ravel()), dtype=float)
+    M = sp.csc_matrix(M)
+    out, failures = _arpack(lambda tol, ncv, maxiter: eigsh(
+        K, k=count, M=M, sigma=0.0, which="LM", return_eigenvectors=vectors, tol=tol, ncv=ncv, maxiter=maxiter,
+        OPinv=inverse, v0=_start(n)), "stiffness", min(n, max(2 * count + 1, 20)), n, notes)
+    if out is None:
+        _dense_allowed(n, "stiffness", failures, notes)
+        dense = sp.csr_matrix(K).toarray()
+        out = eigh(0.5 * (dense + dense.T), M.toarray(), eigvals_only=not vectors, subset_by_index=(0, count - 1))
+    values, X = out if vectors else (out, None)
+    order = np.argsort(values)
+    return (values[order], X[:, order]) if vectors else values[order]
+
+
 def stiffness_indicator(K, M, lu=None, notes=None):
     """Lowest eigenvalue ``kappa`` of ``K_s X = kappa M X``, ``K_s = (K + K^T)/2`` ((rad/s)^2).
 
     Negative when the steady state is statically unstable; zero at the critical speed.
-    Dense: all eigenvalues; sparse: the lowest of the three nearest zero (``eigsh``, ``sigma = 0``;
+    Dense: all eigenvalues; sparse: the lowest of the three nearest zero (:func:`lowest_modes`;
     a mode far below zero, well past a second critical speed, can be missed), reusing
-    ``lu`` (a factorization of ``K``) when ``K`` is symmetric, as it is at a steady state.  ARPACK
-    runs through ``ATTEMPTS["stiffness"]`` and falls back as :func:`eigen_sparse` does (``notes`` likewise).
+    ``lu`` (a factorization of ``K``) when ``K`` is symmetric, as it is at a steady state.
     """
     if sp.issparse(K):
-        from scipy.sparse.linalg import LinearOperator, eigsh
-
         K = sp.csr_matrix(K)
         Ks = (0.5 * (K + K.T)).tocsc()
         k = min(3, K.shape[0] - 1)  # the lowest of the few nearest zero: robust past a second crossing
         symmetric = abs(K - K.T).max() <= 1e-13 * abs(K).max()
-        if lu is None or not symmetric:
-            lu = factorize(Ks)
-        inverse = LinearOperator(K.shape, matvec=lambda b: lu.solve(np.asarray(b).ravel()), dtype=float)
-        M = sp.csc_matrix(M)
-        vals, failures = _arpack(lambda tol, ncv, maxiter: eigsh(
-            Ks, k=k, M=M, sigma=0.0, which="LM", return_eigenvectors=False, tol=tol, ncv=ncv,
-            maxiter=maxiter, OPinv=inverse, v0=_start(K.shape[0])), "stiffness", min(K.shape[0], 20), K.shape[0],
-            notes)
-        if vals is not None:
-            return float(np.min(vals))
-        _dense_allowed(K.shape[0], "stiffness", failures, notes)
-        K, M = Ks.toarray(), M.toarray()
+        return float(np.min(lowest_modes(Ks, M, k, lu if symmetric else None, vectors=False, notes=notes)))
     from scipy.linalg import eigh
 
     return float(eigh(0.5 * (K + K.T), M, eigvals_only=True, subset_by_index=(0, 0))[0])

@@ -6,7 +6,8 @@ the steady state at the constant spin ``reduced.speed`` (the centrifugal load
 against the elastic force, with its geometric stiffness and the centrifugal
 softening ``[w~]^2`` in ``K``).  With ``K`` and ``M`` there, the basis is, in order:
 
-1. the ``modes`` lowest vibration modes, ``K phi = w^2 M phi`` (shift-invert about 0);
+1. the ``modes`` lowest vibration modes, ``K phi = w^2 M phi`` (shift-invert about 0, with capped
+   restarts and a dense fallback: :func:`flexdyn.solvers.eigen.lowest_modes`);
 2. (``derivatives`` "static" or "loads") the static responses ``K^-1 f`` to the
    loads the frame puts on the undeformed body (Eq. 44's terms on ``r0``): the
    centrifugal loads ``m1 [w~]^2`` and the Euler loads ``m1 [w'~]`` over every
@@ -56,12 +57,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import LinearOperator, eigsh
 
 from ...errors import SceneError
 from ...kinematics.motion import AxisSpin, FrameState
 from ...kinematics.moving_axis import Precession
 from ...kinematics.rotations import skew
+from ...solvers.eigen import lowest_modes
 from ...solvers.equilibrium import static_equilibrium
 from ...solvers.linear import factorize
 
@@ -269,11 +270,7 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None):
     M = frozen.evaluate(0.0, z, z, z, 0.0, 0.0, 1.0)[1]
     K, M = sp.csc_matrix(K), sp.csr_matrix(M)
     lu = factorize(K)
-    start = np.random.default_rng(12345).standard_normal(n)
-    inverse = LinearOperator(K.shape, matvec=lambda b: lu.solve(np.asarray(b).ravel()), dtype=float)
-    w2, phi = eigsh(K, k=modes, M=M, sigma=0.0, which="LM", OPinv=inverse, v0=start, tol=1e-12)
-    order = np.argsort(w2)
-    w2, phi = w2[order], phi[:, order]
+    w2, phi = lowest_modes(K, M, modes, lu)
     vectors, kinds = list(phi.T), ["mode"] * modes
     if derivatives != "none":
         loads = [lu.solve(f) for f in _frame_loads(solid, axes)]

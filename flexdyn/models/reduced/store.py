@@ -17,7 +17,7 @@ and three checks:
   as the one written.
 
 A file is reused when all three agree with the scene and the code.
-``reduced.file`` empty means the default file next to the scene
+``reduced.file`` empty means the default file in the user's cache
 (:func:`default_file`): reused when it matches, rebuilt in memory with a
 message saying why when it does not (or cannot be read).  A ``reduced.file``
 given in the scene must exist and match (else
@@ -27,6 +27,7 @@ given in the scene must exist and match (else
 import ast
 import hashlib
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -38,7 +39,7 @@ from .ecsw import ecsw_warnings
 from .tensors import ElasticTensors
 
 __all__ = ["fingerprint", "save", "load", "default_file", "reduced_from_scene", "build_reduced", "array_hash",
-           "code_hash", "FORMAT", "CODE"]
+           "code_hash", "cache_folder", "FORMAT", "CODE"]
 
 FORMAT = 2  #: version of the file layout
 #: The modules whose code builds the basis and the projection (:func:`code_hash`).
@@ -87,10 +88,24 @@ def fingerprint(scene, solid):
     }
 
 
+def cache_folder():
+    """The user's cache folder of flexdyn: ``$XDG_CACHE_HOME/flexdyn``, else ``%LOCALAPPDATA%\\flexdyn\\cache``
+    on Windows, else ``~/.cache/flexdyn`` (the XDG base directory rule, as platformdirs has it on Linux)."""
+    if os.environ.get("XDG_CACHE_HOME"):
+        return Path(os.environ["XDG_CACHE_HOME"]) / "flexdyn"
+    if os.name == "nt" and os.environ.get("LOCALAPPDATA"):
+        return Path(os.environ["LOCALAPPDATA"]) / "flexdyn" / "cache"
+    return Path.home() / ".cache" / "flexdyn"
+
+
 def default_file(scene):
-    """``<scene folder>/<scene stem>.reduced.npz``: where ``flexdyn reduce`` writes and ``run`` looks."""
+    """``<cache>/<scene stem>-<hash of the scene's absolute path>.reduced.npz`` (:func:`cache_folder`): where
+    ``flexdyn reduce`` writes and ``run`` looks.  In the user's cache, not beside the scene: a scene may sit
+    where the user cannot or should not write (a shipped example in site-packages, a shared folder); the
+    path's hash keeps the files of two scenes of the same name apart."""
     source = Path(str(scene.source))
-    return Path(scene.base_dir) / f"{source.stem}.reduced.npz"
+    key = hashlib.sha256(str(source.resolve()).encode()).hexdigest()[:12]
+    return cache_folder() / f"{source.stem}-{key}.reduced.npz"
 
 
 def _arrays(model):
