@@ -78,6 +78,7 @@ def companions(kind, key, files):
         "hub.torque_table": [f"hub.torque_table={files['torque_a.csv']}"],
         "hub.feedforward": ["motion.kind='spinup'", "motion.omega=2.0"],  # a reference that accelerates
         "initial.shape": ["initial.amplitude=0.01"],
+        "reduced.tolerance": ["reduced.modes=0"],  # the tolerance chooses the modes when none are given
         "body.pointing": ["body.root_radius=0.5"],
         "loads.frame": ["loads.tip_force=[0.1, 0.2]"],
     }
@@ -103,7 +104,7 @@ SECTION = {"ea": 2.8e7, "ga_lag": 9.0e6, "ga_flap": 9.0e6, "gj": 1.0e3, "ei_lag"
 SPECIAL = {  # key -> the changed value (TOML), where the generic rule below does not give one
     "material.shear": "2.6e10", "material.poisson": "0.3", "terms.drop": "['coriolis']", "solid.fix": "['tip:x']",
     "loads.traction": "{tip = [0.0, 1000.0, 0.0]}", "solid.mesh": f"'{ROOT / 'meshes' / 'ex1_beam_hex.msh'}'",
-    "reduced.file": "'missing.reduced.npz'", "motion.table": "spin_b.csv", "base.table": "base_b.csv",
+    "reduced.file": "'missing.reduced.npz'", "reduced.tolerance": "1e-6", "motion.table": "spin_b.csv", "base.table": "base_b.csv",
     "hub.torque_table": "torque_b.csv", "base.kind": "'harmonic'", "initial.shape": "'cantilever'",
     "body.reference_line": "[[0.0, 0.0, 0.0, 0.0], [10.0, 0.0, 0.0, 10.0]]",  # Example 1's line, twisted
 }

@@ -101,7 +101,8 @@ def test_campbell_at_rest_has_the_full_solids_frequencies():
     solid's sweep finds (its shift-invert Arnoldi may return one of a square section's y/z pair) is
     one of the reduced ones, to the full solid's conditioning floor (eps cond(K) ~ 1e-5, see
     tests/test_modes.py)."""
-    scene = flexdyn.load_scene(EX3, **{"solid.elements": 6, "solid.clamp": "sliding", "reduced.modes": 4})
+    scene = flexdyn.load_scene(EX3, **{"solid.elements": 6, "solid.clamp": "sliding", "reduced.modes": 4,
+                                       "reduced.speed": 0.0})  # the basis at rest (the default: the scene's speed)
     full = flexdyn.modes(scene, model="solid", omegas="0:0:1", count=4).frequencies[0]
     reduced = flexdyn.modes(scene, model="reduced", omegas="0:0:1", count=4)
     assert reduced.dofs < 20 and reduced.critical["model"] == "reduced"
@@ -140,11 +141,12 @@ def _ex1(model, clamp, **overrides):
 @pytest.mark.parametrize("clamp", ["sliding", "full"])
 def test_example1_peak_against_the_full_solid(clamp):
     """Example 1's spin-up on 8 hex2 elements, step 0.02 s: the reduced peak tip v within 0.1 % of
-    the full solid's on the same mesh and step, with at most 30 coordinates."""
+    the full solid's on the same mesh and step, with the default basis: 6 modes chosen by reduced.tolerance
+    about the spin at 6 rad/s, 31 coordinates."""
     full, peak = _ex1("solid", clamp)
     reduced, peak_r = _ex1("reduced", clamp)
     assert full.status == reduced.status == "ok"
-    assert reduced.summary["dofs"] <= 30
+    assert reduced.summary["dofs"] <= 31 and reduced.summary["reduction"]["modes"] == 6
     assert abs(peak_r / peak - 1) < 1e-3
 
 
@@ -180,7 +182,7 @@ def test_spinning_disk_steady_state_against_the_full_solid():
     displacement is within 1e-4 of the full solid's (measured 3.3e-5: the load response's own
     nonlinear correction, of the order of the strain 5e-4, is not in the basis); with the basis
     about the steady state at that speed it holds ``u_s`` and is the full solid's to round-off."""
-    scene = flexdyn.load_scene(EXAMPLES / "spinning_disk.toml", **{"motion.kind": "constant"})
+    scene = flexdyn.load_scene(EXAMPLES / "spinning_disk.toml", **{"motion.kind": "constant", "reduced.modes": 4})
     full = build_model(scene, "solid", build_motion(scene))
     rim = full.probe(static_equilibrium(full))[0]
     for speed, tolerance in ((0.0, 1e-4), (300.0, 1e-9)):
@@ -312,7 +314,7 @@ def test_dead_loads_are_projected_as_the_solid_turns_them():
     from scipy.spatial.transform import Rotation
 
     scene = flexdyn.load_scene(EX1, **{"solid.elements": 4, "loads.tip_force": [0.0, 1.0, 0.5],
-                                       "loads.frame": "inertial"})
+                                       "loads.frame": "inertial", "reduced.speed": 0.0})  # K at rest, as x below
     model = ReducedModel.from_scene(scene, build_motion(scene))
     assert model.solid.dead_load is not None and not np.any(model.load)
     for A in Rotation.random(3, random_state=4).as_matrix():

@@ -24,7 +24,9 @@ EX1 = str(Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex1.toml"
 
 @functools.lru_cache(maxsize=None)
 def reduced(**overrides):
-    scene = flexdyn.load_scene(EX1, **{"output.plot": False, **overrides})
+    # 4 modes about rest whatever time.end (by default the basis is at the speed the run reaches, which the
+    # shorter runs below would change)
+    scene = flexdyn.load_scene(EX1, **{"output.plot": False, "reduced.modes": 4, "reduced.speed": 0.0, **overrides})
     return scene, build_model(scene, "reduced", build_motion(scene))
 
 

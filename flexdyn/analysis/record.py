@@ -235,6 +235,7 @@ class Recorder:
         """Keep the rows ``kept`` in memory, follow the peak stress on them, and write each output's rows."""
         rows = Rows(self.system, t[kept], Q[kept], V[kept])
         if rows.t.size:
+            self.system.observe(rows.t, rows.Q, rows.V)
             self._t.append(rows.t)
             self._probes.append(rows.probes)
             self._peak_stress(rows)

@@ -330,6 +330,8 @@ def _finish(scene, build, recorder, stats, start, out, state):
     the summary rewritten and the history plot."""
     summary = build.summary
     recorder.close()
+    summary.update(build.system.summary_facts)  # with what the model noted of the run (Model.observe)
+    summary["warnings"] += [w for w in build.system.warnings if w not in summary["warnings"]]
     summary["message"] += "".join(f"; warning: {w}" for w in summary["warnings"])
     summary.update(
         steps=stats.steps,

@@ -82,7 +82,7 @@ class Model(Protocol):
         an unknown (the hub, the free bodies, the rigid body, the constraint wrappers).
     summary_facts : dict
         Entries the model adds to ``summary.json`` (the reduced model's ``reduction``); empty
-        for most models.
+        for most models.  Read when the run is set up and again when it ends (after :meth:`observe`).
     """
 
     ndof: int
@@ -128,6 +128,11 @@ class Model(Protocol):
         without a deflected shape ignore them); ``v0`` holds the model's own initial speeds
         (a hub's rate, a free body's velocities), zero otherwise.
         """
+
+    def observe(self, t, Q, V):
+        """Take note of recorded states (times ``t`` (m,), rows ``Q``, ``V`` (m, ndof)), a block at a time
+        in the order of the run, for :attr:`summary_facts` at its end (the reduced model's error
+        estimate); :attr:`warnings` may grow."""
 
     def probe(self, q):
         """Displacements of the probes (m): an (n_probes, 3) array, body-frame ``u, v, w``
@@ -299,6 +304,9 @@ class VectorSpaceDefaults:
     def summary_facts(self):
         """No entries of its own in ``summary.json``."""
         return {}
+
+    def observe(self, t, Q, V):
+        """Nothing to note of the recorded states."""
 
     def probe_history(self, Q):
         """:meth:`probe` row by row; a model may take the rows at once."""

@@ -417,17 +417,25 @@ PARAMETERS = (
     Parameter("solid.quadrature", "int", 0, "",
               "Exactness order of the quadrature per element; 0 chooses (hex2, hexs2: 5, i.e. 27 points; "
               "tetp2: 4; hex1: 3; tetp1: 2).", Range(0, 12)),
-    Parameter("reduced.modes", "int", 4, "",
+    # the reduced solid's defaults for a first scene (issue 23, item 6): modes chosen, the basis at speed
+    Parameter("reduced.modes", "int", 0, "",
               "Vibration modes of the reduced solid (--model reduced; flexdyn reduce --modes): the lowest "
-              "about the reference state; at most the mesh's free coordinates less one.", _COUNT),
+              "about the reference state; at most the mesh's free coordinates less one. 0: the fewest, from "
+              "4 to 16, whose estimated dynamic error is within a tenth of reduced.tolerance.", _NON_NEGATIVE),
+    Parameter("reduced.tolerance", "float", 0.05, "-",
+              "Error of the reduced solid, relative to its largest displacement, that its estimate (the full "
+              "solid's residual at sampled expanded states, and the first mode left out against the run's "
+              "excitation; summary.json reduction.estimate) may reach before the run warns; it chooses "
+              "the modes when reduced.modes = 0.", _POSITIVE),
     Parameter("reduced.derivatives", "str", "static", "",
               "What the reduced basis adds to the modes: static (the static responses to the frame's "
               "loads and the modes' static derivatives, the membrane-bending coupling), loads (the load "
               "responses only) or none (the modes alone: no centrifugal stiffening).",
               choices=("static", "loads", "none")),
-    Parameter("reduced.speed", "float", 0.0, "rad/s",
+    Parameter("reduced.speed", "float", None, "rad/s",
               "Constant spin about the motion's axis of the state the reduced basis is computed about "
-              "(0: the body at rest)."),
+              "(0: the body at rest). Not given: the run's own speed, the rate about the spin axis of "
+              "largest magnitude over the run (0 for a motion without a spin axis)."),
     Parameter("reduced.quadrature", "str", "exact", "",
               "Quadrature of the reduced elastic tensors: exact (every element; the build costs about "
               "6 n_points (N(N+1)/2)^2 flops) or ecsw (energy-conserving sampling and weighting: a few "

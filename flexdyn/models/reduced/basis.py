@@ -65,9 +65,13 @@ from ...kinematics.rotations import skew
 from ...solvers.eigen import lowest_modes
 from ...solvers.equilibrium import static_equilibrium
 from ...solvers.linear import factorize
+from .tensors import LARGEST
 
-__all__ = ["Basis", "FrameAxes", "build_basis", "translates", "skew", "DERIVATIVES", "DEFLATION"]
+__all__ = ["Basis", "FrameAxes", "build_basis", "translates", "skew", "DERIVATIVES", "DEFLATION", "MAX_MODES"]
 
+#: Most vibration modes a basis whose count is chosen (``reduced.modes = 0``) takes (fewer when its
+#: vectors would pass the tensors' :data:`~flexdyn.models.reduced.tensors.LARGEST`).
+MAX_MODES = 8
 #: Choices of ``reduced.derivatives``.
 DERIVATIVES = ("static", "loads", "none")
 #: Relative M-norm below which a basis vector is linearly dependent on the previous ones.
@@ -153,12 +157,16 @@ class Basis:
         What each column is: ``mode``, ``load``, ``steady`` or ``derivative``.
     steady : (ndof,) array
         The reference state ``u_s``.
+    next_frequency : float
+        The frequency of the first mode left out (rad/s; inf when the mesh has no more), which bounds
+        the reduction error (:mod:`flexdyn.models.reduced.estimate`).
     """
 
     vectors: np.ndarray
     frequencies: np.ndarray
     kinds: list
     steady: np.ndarray
+    next_frequency: float = np.inf
 
 
 class _Frozen:
@@ -228,8 +236,10 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None):
     Parameters
     ----------
     solid : flexdyn.models.solid.SolidModel
-    modes : int
-        Vibration modes; at most ``ndof - 1``.
+    modes : int or callable
+        Vibration modes, at most ``ndof - 1``; or ``modes(frequencies)``, the count chosen from the
+        frequencies (rad/s, ascending) of the lowest ``k + 1`` modes at the reference state, ``k`` at most
+        :data:`MAX_MODES` (it returns at most ``k``).
     derivatives : {"static", "loads", "none"}
         What follows the modes: load responses and static derivatives, load responses only, nothing.
     speed : float
@@ -249,6 +259,9 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None):
     """
     axes = FrameAxes.about((0.0, 0.0, 1.0)) if axes is None else axes
     n = solid.ndof
+    choose = modes if callable(modes) else None
+    if choose:
+        modes = min(MAX_MODES, n - 2)
     if not 1 <= modes <= n - 1:
         raise SceneError(f"{modes} modes asked for, but the mesh has {n} free coordinates: at most {n - 1} "
                          "modes are available", key="reduced.modes")
@@ -270,13 +283,22 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None):
     M = frozen.evaluate(0.0, z, z, z, 0.0, 0.0, 1.0)[1]
     K, M = sp.csc_matrix(K), sp.csr_matrix(M)
     lu = factorize(K)
-    w2, phi = lowest_modes(K, M, modes, lu)
-    vectors, kinds = list(phi.T), ["mode"] * modes
+    loads = []
     if derivatives != "none":
         loads = [lu.solve(f) for f in _frame_loads(solid, axes)]
         loads += [lu.solve(M @ x) for x in loads]  # the second Krylov vectors: softening and first dynamic correction
-        vectors += loads + ([steady] if speed else [])
-        kinds += ["load"] * len(loads) + (["steady"] if speed else [])
+        loads += [steady] if speed else []
+    if choose:  # at most the coordinates the tensors are built for (before deflation)
+        while modes > 1 and modes + len(loads) + (derivatives == "static") * modes * (modes + 1) // 2 > LARGEST:
+            modes -= 1
+    w2, phi = lowest_modes(K, M, min(modes + 1, n - 1), lu)  # one more: the first mode left out
+    frequencies = np.sign(w2) * np.sqrt(np.abs(w2))
+    if choose:
+        modes = int(min(max(choose(frequencies), 1), modes))
+    next_frequency = frequencies[modes] if modes < len(w2) else np.inf
+    w2, phi = w2[:modes], phi[:, :modes]
+    vectors = list(phi.T) + loads
+    kinds = ["mode"] * modes + ["load"] * (len(loads) - bool(speed)) + (["steady"] if speed else [])
     if derivatives == "static":
         for j in range(modes):
             t = 0.01 * solid.size / np.abs(phi[:, j]).max()
@@ -286,4 +308,4 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None):
                 vectors.append(-lu.solve(dK @ phi[:, i]))
                 kinds.append("derivative")
     Phi, kinds = _orthonormal(vectors, M, kinds)
-    return Basis(Phi, np.sign(w2) * np.sqrt(np.abs(w2)), kinds, steady)
+    return Basis(Phi, frequencies[:modes], kinds, steady, float(next_frequency))

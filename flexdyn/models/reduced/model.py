@@ -100,6 +100,7 @@ class ReducedModel(VectorSpaceDefaults):
         self._frame_key = None
         self.basis = self.hyper = self.recipe = None  # what built the basis, the ECSW selection, the recipe (see build)
         self.file = None  # the saved model it was read from (flexdyn.models.reduced.store)
+        self.estimate = None  # the error estimate of a scene's run (flexdyn.models.reduced.estimate.RunEstimate)
         self._compiled = None  # (motion, compiled_kernel()'s result) of the last call
         self.warnings = list(solid.warnings) + list(warnings)
         self._probe = np.column_stack([solid.probe(Phi[:, j]).ravel() for j in range(self.ndof)])
@@ -124,7 +125,7 @@ class ReducedModel(VectorSpaceDefaults):
             elastic = project(weighted, fields)
         model = cls(solid, basis.vectors, elastic, warnings=list(warnings) + ecsw_warnings(hyper))
         model.basis, model.hyper = basis, hyper
-        model.recipe = {"modes": int(modes), "derivatives": derivatives, "speed": float(speed),
+        model.recipe = {"modes": len(basis.frequencies), "derivatives": derivatives, "speed": float(speed),
                         "quadrature": quadrature, "frame_axes": axes.describe()}
         return model
 
@@ -326,9 +327,28 @@ class ReducedModel(VectorSpaceDefaults):
         rad/s, ``quadrature``, ``frame_axes``: the directions of ``w`` and ``w'`` whose frame loads the
         basis answers, :class:`~flexdyn.models.reduced.basis.FrameAxes`), the ECSW selection
         (``elements`` kept ``of`` all, the training ``residual`` against its ``tolerance``) or None,
-        and the saved file it came from or None (built for the run)."""
+        the saved file it came from or None (built for the run), and the error estimate of the run or None
+        (:func:`flexdyn.models.reduced.estimate.estimate`: ``error``, its ``static`` and ``dynamic`` parts,
+        relative to the largest displacement, against ``tolerance``)."""
         return {"coordinates": self.ndof, "kinds": dict(Counter(self.basis.kinds)) if self.basis else None,
-                **(self.recipe or {}), "ecsw": self.hyper, "file": self.file}
+                **(self.recipe or {}), "ecsw": self.hyper, "file": self.file,
+                "estimate": self.estimate.facts() if self.estimate else None}
+
+    def observe(self, t, Q, V):
+        """The recorded states to the error estimate (:class:`flexdyn.models.reduced.estimate.RunEstimate`),
+        whose warning joins :attr:`warnings` once it exceeds ``reduced.tolerance``."""
+        if self.estimate:
+            self.estimate.observe(t, Q, V)
+
+    @property
+    def warnings(self):
+        """The set-up's messages, and the error estimate's warning once the run has been observed."""
+        late = self.estimate.warning() if self.estimate and self.estimate.observed else None
+        return self._warnings + ([late] if late else [])
+
+    @warnings.setter
+    def warnings(self, value):
+        self._warnings = list(value)
 
     def expand(self, q):
         """The solid's coordinates ``Phi q``."""

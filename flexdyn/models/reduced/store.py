@@ -36,12 +36,13 @@ from ...errors import SceneError
 from ..solid import SolidModel
 from .basis import Basis, FrameAxes, translates
 from .ecsw import ecsw_warnings
+from .estimate import RunEstimate, chooser, excitation, scene_speed
 from .tensors import ElasticTensors
 
 __all__ = ["fingerprint", "save", "load", "default_file", "reduced_from_scene", "build_reduced", "array_hash",
            "code_hash", "cache_folder", "FORMAT", "CODE"]
 
-FORMAT = 2  #: version of the file layout
+FORMAT = 3  #: version of the file layout (3: the first mode left out, for the error estimate)
 #: The modules whose code builds the basis and the projection (:func:`code_hash`).
 BUILDERS = ("basis.py", "tensors.py", "ecsw.py")
 
@@ -72,12 +73,25 @@ def _hash(*arrays):
     return h.hexdigest()[:16]
 
 
+def _end(scene):
+    """The run's length (s), None for a scene without one (the modes)."""
+    return getattr(scene.time, "end", None)
+
+
+def speed(scene, solid):
+    """The speed of the reference state: ``reduced.speed``, or the scene's own
+    (:func:`flexdyn.models.reduced.estimate.scene_speed`) when not given."""
+    given = scene.reduced.speed
+    return float(given) if given is not None else scene_speed(solid.motion, _end(scene), solid.terms)
+
+
 def fingerprint(scene, solid):
     """What a saved model must share with the scene: part name -> hash."""
     r = scene.reduced
     kernel = solid.kernel
-    axes = FrameAxes.of(solid.motion, scene.time.end).describe()
-    recipe = json.dumps([r.modes, r.derivatives, r.speed, r.quadrature, axes, translates(solid)])
+    axes = FrameAxes.of(solid.motion, _end(scene)).describe()
+    modes = r.modes or ["chosen", r.tolerance, excitation(solid, _end(scene))]
+    recipe = json.dumps([modes, r.derivatives, speed(scene, solid), r.quadrature, axes, translates(solid)])
     return {
         "mesh": _hash(solid.X, kernel.nodes, kernel.w),
         "material": _hash([solid.density, *solid.lame], [scene.terms.strain == "linear"],
@@ -134,7 +148,7 @@ def save(model, scene, path):
     meta = {"format": FORMAT, "code": CODE, "arrays": array_hash(arrays), "scene": str(scene.source),
             "mesh": scene.solid.mesh or "generated beam mesh", "parameters": scene.to_dict(),
             "fingerprint": fingerprint(scene, model.solid), "kinds": model.basis.kinds, "recipe": model.recipe,
-            "hyper": model.hyper}
+            "hyper": model.hyper, "next_frequency": model.basis.next_frequency}
     with open(path, "wb") as f:
         np.savez(f, **arrays, meta=np.array(json.dumps(meta)))
     return path
@@ -170,7 +184,7 @@ def _from_arrays(cls, solid, meta, arrays):
     elastic = ElasticTensors(arrays["linear"], arrays["quadratic"], arrays["cubic"])
     model = cls(solid, arrays["basis"], elastic, (arrays["G"], arrays["h"], arrays["b"], arrays["load"]),
                 warnings=ecsw_warnings(meta["hyper"]))
-    model.basis = Basis(arrays["basis"], arrays["frequencies"], meta["kinds"], arrays["steady"])
+    model.basis = Basis(arrays["basis"], arrays["frequencies"], meta["kinds"], arrays["steady"], meta["next_frequency"])
     model.recipe, model.hyper = meta["recipe"], meta["hyper"]
     return model
 
@@ -180,15 +194,27 @@ def build_reduced(cls, scene, solid, warnings=()):
     the full solid and the scene's ``[reduced]`` table, its basis answering the directions the frame's
     rotation takes over ``[0, time.end]`` (:meth:`FrameAxes.of`)."""
     r = scene.reduced
-    return cls.build(solid, r.modes, r.derivatives, r.speed, warnings, r.quadrature,
-                     FrameAxes.of(solid.motion, scene.time.end))
+    modes = r.modes or chooser(excitation(solid, _end(scene)), r.tolerance, r.derivatives)
+    return cls.build(solid, modes, r.derivatives, speed(scene, solid), warnings, r.quadrature,
+                     FrameAxes.of(solid.motion, _end(scene)))
+
+
+def with_estimate(model, scene):
+    """``model`` with the a-posteriori estimate of its run (:class:`flexdyn.models.reduced.estimate.RunEstimate`)
+    in ``model.estimate``, for ``reduced.tolerance``."""
+    model.estimate = RunEstimate(model, excitation(model.solid, _end(scene)), scene.reduced.tolerance)
+    return model
 
 
 def reduced_from_scene(cls, scene, motion, frame_terms=None):
     """The reduced model (of class ``cls``) of a scene: its saved file when it matches, else built (see
-    the module docstring).  The class is passed in by :meth:`ReducedModel.from_scene`, so that this
-    module does not import the model's; ``frame_terms`` as :meth:`SolidModel.from_scene`'s."""
-    solid = SolidModel.from_scene(scene, motion, frame_terms)
+    the module docstring), with its error estimate (:func:`with_estimate`).  The class is passed in by
+    :meth:`ReducedModel.from_scene`, so that this module does not import the model's; ``frame_terms`` as
+    :meth:`SolidModel.from_scene`'s."""
+    return with_estimate(_saved_or_built(cls, scene, SolidModel.from_scene(scene, motion, frame_terms)), scene)
+
+
+def _saved_or_built(cls, scene, solid):
     explicit = bool(scene.reduced.file)
     path = Path(scene.reduced.file) if explicit else default_file(scene)
     if not path.is_file():
