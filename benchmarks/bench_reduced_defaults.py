@@ -11,13 +11,18 @@ scene's own speed) and with the former defaults (4 modes about rest: ``reduced.m
 (set-up included; the basis is built in the run, no saved file), the largest error of each tip
 component over the run relative to that component's peak on the full solid (u, v, w: radial,
 in-plane, flap; a component whose peak is below 1 % of the largest is not counted in ``max``),
-the run's a-posteriori estimate (``summary.json`` ``reduction.estimate.error``), its a-priori
-estimate (``dynamic``) and whether the run warned.
+the run's estimate (``summary.json`` ``reduction.estimate``: ``error``, the larger of its
+a-posteriori ``residual`` and its a-priori ``dynamic`` part over ``DYNAMIC_SHARE``) and whether the
+run warned.  BLAS runs on one thread (unless the environment says otherwise).
 """
 
 import argparse
+import os
 import platform
 import time
+
+for _name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):  # one thread each side: on a
+    os.environ.setdefault(_name, "1")  # shared machine the BLAS threads of a 30-coordinate tensor contend
 
 import numpy as np
 
@@ -54,11 +59,11 @@ def main():
     print(f"# {platform.node()}, {platform.processor() or platform.machine()}")
     print("| scene | model | coordinates (modes) | wall s | error u | error v | error w | max | estimate | "
           "a priori | warned | loop |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name in args.scenes:
         path, overrides = SCENES[name]
         full, wall = run(path, "solid", overrides)
-        print(f"| {name} | solid | {full.summary['dofs']} | {wall:.2f} | | | | | | | | "
+        print(f"| {name} | solid | {full.summary['dofs']} | {wall:.2f} | | | | | | | | | "
               f"{full.summary['loop'][:30]} |", flush=True)
         for label, extra in (("reduced, defaults", []), ("reduced, 4 modes at rest", FORMER)):
             reduced, wall = run(path, "reduced", overrides + extra)
@@ -67,7 +72,8 @@ def main():
             estimate = r["estimate"]
             warned = any("may be off" in w for w in reduced.summary["warnings"])
             print(f"| {name} | {label} | {r['coordinates']} ({r['modes']}) | {wall:.2f} | {e[0]:.2e} | {e[1]:.2e} "
-                  f"| {e[2]:.2e} | {top:.2e} | {estimate['error']:.2e} | {estimate['dynamic']:.2e} | "
+                  f"| {e[2]:.2e} | {top:.2e} | {estimate['error']:.2e} | {estimate['residual']:.2e} | "
+                  f"{estimate['dynamic']:.2e} | "
                   f"{'yes' if warned else 'no'} | {reduced.summary['loop'][:30]} |", flush=True)
 
 

@@ -16,7 +16,7 @@ import flexdyn
 from flexdyn.kinematics.motion import ConstantSpin, Slew, SpinUp
 from flexdyn.kinematics.moving_axis import Precession
 from flexdyn.kinematics.scene_motion import build_motion
-from flexdyn.models.reduced.estimate import FEWEST_MODES, chooser, dynamic_error, excitation, scene_speed
+from flexdyn.models.reduced.estimate import DYNAMIC_SHARE, FEWEST_MODES, chooser, dynamic_error, excitation, scene_speed
 from flexdyn.models.registry import build_model
 
 EX1 = "examples/weng1992_ex1.toml"
@@ -90,11 +90,12 @@ def test_the_run_reports_its_estimate_and_warns_above_the_tolerance():
     it exceeds reduced.tolerance; none below it."""
     overrides = ["solid.elements=2", "time.end=2.0", "time.step=0.02", "output.plot=false", "reduced.modes=2"]
     runs = {tol: flexdyn.run(flexdyn.load_scene(EX1, overrides=[*overrides, f"reduced.tolerance={tol}"]),
-                             model="reduced", progress=False) for tol in (1e-9, 0.5)}
-    estimate = runs[0.5].summary["reduction"]["estimate"]
-    assert estimate["samples"] >= 8 and 0 < estimate["error"] < 0.5 and estimate["tolerance"] == 0.5
+                             model="reduced", progress=False) for tol in (1e-9, 10.0)}
+    estimate = runs[10.0].summary["reduction"]["estimate"]
+    assert estimate["samples"] >= 8 and 0 < estimate["residual"] <= estimate["error"] < 10.0
+    assert estimate["error"] == max(estimate["residual"], estimate["dynamic"] / DYNAMIC_SHARE)
     assert set(estimate["probes"]) == {"tip"} and len(estimate["probes"]["tip"]) == 3
-    assert not any("may be off" in w for w in runs[0.5].summary["warnings"])
+    assert not any("may be off" in w for w in runs[10.0].summary["warnings"])
     warned = [w for w in runs[1e-9].summary["warnings"] if "may be off" in w]
     assert warned and "reduced.tolerance" in warned[0] and "may be off" in runs[1e-9].summary["message"]
 
@@ -104,7 +105,8 @@ def test_a_first_scene_by_default_is_within_five_percent_of_the_full_solid():
     """The steel blade a new user wrote (benchmarks/scenes/steel_blade_gravity.toml: spun up to 20 rad/s in
     2 s, gravity along the axis, 10 hex2 elements, 540 unknowns), every [reduced] key at its default: each
     tip component's history within 3.5 % of its peak on the full solid (measured: u 0.41 %, v 2.83 %, w 0.53 %,
-    6 modes at 20 rad/s); the former defaults (4 modes at rest) are off by 71 % of the in-plane peak."""
+    6 modes at 20 rad/s), and the run does not warn; the former defaults (4 modes at rest) are off by 71 % of
+    the in-plane peak, and the run warns (its estimate: 6.3 %, the a-priori part)."""
     scene = flexdyn.load_scene(BLADE, overrides=["output.plot=false"])
     full = flexdyn.run(scene, model="solid", progress=False).probes["tip"]
     peaks = np.abs(full).max(axis=0)
@@ -113,3 +115,5 @@ def test_a_first_scene_by_default_is_within_five_percent_of_the_full_solid():
     assert np.all(np.abs(reduced.probes["tip"] - full).max(axis=0) / peaks < 0.035)
     former = flexdyn.run(scene.replace(**{"reduced.modes": 4, "reduced.speed": 0.0}), model="reduced", progress=False)
     assert np.abs(former.probes["tip"] - full).max(axis=0)[1] / peaks[1] > 0.5
+    assert not any("may be off" in w for w in reduced.summary["warnings"])
+    assert any("may be off" in w for w in former.summary["warnings"])

@@ -34,10 +34,14 @@ vectors ``K^-1 M K^-1 f``, and the static derivatives.  Two estimates:
   directions, where it overstates the correction a thousandfold.)  It tracks the error but can
   understate it several-fold (``benchmarks/bench_reduced_defaults.py`` measures both);
 
-``summary.json`` reports both (``reduction.estimate``); a run warns when the a-posteriori
-estimate exceeds ``reduced.tolerance``, and ``reduced.modes = 0`` (the default) takes the fewest
-modes, from :data:`FEWEST_MODES`, whose dynamic estimate is within :data:`DYNAMIC_SHARE` of the
-tolerance (:func:`chooser`).
+``summary.json`` reports both (``reduction.estimate``) and their larger, the a-priori one taken
+``1 / DYNAMIC_SHARE`` times (the amplification measured near an internal resonance); a run warns
+when that exceeds ``reduced.tolerance``, and ``reduced.modes = 0`` (the default) takes the fewest
+modes, from :data:`FEWEST_MODES`, whose a-priori estimate is within :data:`DYNAMIC_SHARE` of the
+tolerance (:func:`chooser`), so that a default basis warns only from the run's residual or when
+:data:`~flexdyn.models.reduced.basis.MAX_MODES` modes do not reach the tolerance.  The a-priori part
+is conservative on a stiff body with small deflections (Example 1 on 4 modes about rest: 13 %
+where it is off by 1.1e-4 of the peak).
 """
 
 import numpy as np
@@ -176,11 +180,12 @@ class RunEstimate:
         return bool(self._t)
 
     def facts(self):
-        """``reduction.estimate``: ``error`` (the largest of ``probes``, else of ``field``), ``probes`` (per
-        probe, the estimated error of each body-frame component relative to its peak over the run),
-        ``field`` (``max_k |K^-1 r_k|_M / max |u|_M``), ``dynamic`` (the a-priori truncation estimate the
-        modes were chosen by), ``tolerance``, ``excitation_rad_s``, ``next_frequency_rad_s``, ``samples``;
-        the residual part None before any state is recorded or past :data:`LARGEST` unknowns."""
+        """``reduction.estimate``: ``error``, the larger of ``residual`` and ``dynamic / DYNAMIC_SHARE``;
+        ``residual``, the a-posteriori estimate (the largest of ``probes``, else ``field``); ``probes``
+        (per probe, the estimated error of each body-frame component relative to its peak over the run);
+        ``field`` (``max_k |K^-1 r_k|_M / max |u|_M``); ``dynamic`` (the a-priori estimate the modes are
+        chosen by); ``tolerance``, ``excitation_rad_s``, ``next_frequency_rad_s``, ``samples``.  The
+        a-posteriori parts are None before any state is recorded or past :data:`LARGEST` unknowns."""
         if self._facts is None:
             self._facts = self._estimate()
         return self._facts
@@ -190,15 +195,18 @@ class RunEstimate:
         error = self.facts()["error"]
         if error is None or error <= self.tolerance:
             return None
-        return (f"the reduced model may be off by {100 * error:.2g} % (the full solid's residual at {self.facts()['samples']} "
-                f"recorded states, as a displacement, against each probe's peak; reduced.tolerance "
-                f"{100 * self.tolerance:g} %): take more modes (reduced.modes) or run the full solid")
+        facts = self.facts()
+        residual = "not evaluated" if facts["residual"] is None else f"{100 * facts['residual']:.2g} %"
+        return (f"the reduced model may be off by {100 * error:.2g} % of a probe's peak (estimates: the full solid's "
+                f"residual at {facts['samples']} recorded states {residual}, the first mode left out "
+                f"{100 * facts['dynamic'] / DYNAMIC_SHARE:.2g} %; reduced.tolerance {100 * self.tolerance:g} %): "
+                "take more modes (reduced.modes = 0 chooses them) or run the full solid")
 
     def _estimate(self):
         model, solid = self.model, self.model.solid
-        facts = {"error": None, "probes": None, "field": None, "dynamic": self.dynamic, "tolerance": self.tolerance,
-                 "excitation_rad_s": self.excitation_rate, "next_frequency_rad_s": model.basis.next_frequency,
-                 "samples": 0}
+        facts = {"error": self.dynamic / DYNAMIC_SHARE, "residual": None, "probes": None, "field": None,
+                 "dynamic": self.dynamic, "tolerance": self.tolerance, "excitation_rad_s": self.excitation_rate,
+                 "next_frequency_rad_s": model.basis.next_frequency, "samples": 0}
         if not self._t or solid.ndof > LARGEST:
             return facts
         t, Q, V = np.concatenate(self._t), np.concatenate(self._Q), np.concatenate(self._V)
@@ -219,7 +227,7 @@ class RunEstimate:
             corrections.append(lu.solve(r))  # the full solid's Newton correction: what the reduction leaves out
         largest = np.linalg.norm(Q, axis=1).max()
         field = max(float(np.sqrt(max(e @ (M @ e), 0.0))) for e in corrections) / largest if largest > 0 else 0.0
-        facts.update(field=field, samples=len(rows), error=field)
+        facts.update(field=field, samples=len(rows), residual=field)
         if solid.probe_names:
             peaks = np.abs(model.probe_history(Q)).max(axis=0)  # (n_probes, 3)
             rates = np.abs(model.probe_history(V)).max(axis=0)
@@ -228,5 +236,6 @@ class RunEstimate:
             relative = np.where(peaks > 0, off / np.where(peaks > 0, peaks, 1.0), 0.0)
             counted = peaks >= SMALLEST * peaks.max() if peaks.max() > 0 else np.zeros_like(peaks, bool)
             facts["probes"] = {name: [float(x) for x in relative[i]] for i, name in enumerate(solid.probe_names)}
-            facts["error"] = float(relative[counted].max()) if counted.any() else field
+            facts["residual"] = float(relative[counted].max()) if counted.any() else field
+        facts["error"] = max(facts["error"], facts["residual"])
         return facts
