@@ -137,3 +137,22 @@ def test_a_basis_about_a_speed_needs_a_spin_axis():
     with pytest.raises(flexdyn.errors.SceneError, match="spin axis") as error:
         ReducedModel.build(solid, 2, speed=3.0)
     assert error.value.key == "reduced.speed"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scene, overrides, tolerance", [
+    # measured u 8.4e-6 (the radial stretch, 6e-7 m at its peak), v 1.69e-6, w 5.8e-7
+    # (benchmarks/bench_reduced_accuracy.py's 4-mode row)
+    (BLADE, {}, (1.2e-5, 2.5e-6, 1e-6)),
+    # measured u 3.98e-5, v and w 1.6e-5; over 0-12 s the same (the table's 4-mode row)
+    (EXAMPLES / "satellite_slew.toml", {"time.end": 6.0}, (5e-5, 2.5e-5, 2.5e-5)),
+])
+def test_manoeuvres_on_four_modes_at_speed_against_the_full_solid(scene, overrides, tolerance):
+    """A point of the error-against-coordinates table (benchmarks/bench_reduced_accuracy.py): the yawing
+    blade's precession (0-3.5 s) and the satellite's slew (0-6 s: the slew and a second of ringing) on
+    4 modes with the basis at the scene's speed (5 rad/s; the slew's peak rate 0.24 rad/s), each tip
+    component's history against its peak on the full solid, same mesh and step."""
+    scene = flexdyn.load_scene(scene, **{"output.plot": False, "reduced.modes": 4, **overrides})
+    errors, reduced = _errors(scene)
+    assert reduced.summary["reduction"]["speed"] > 0
+    assert all(e < tol for e, tol in zip(errors, tolerance))
