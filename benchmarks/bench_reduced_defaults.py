@@ -58,7 +58,7 @@ def main():
     args = parser.parse_args()
     print(f"# {platform.node()}, {platform.processor() or platform.machine()}")
     print("| scene | model | coordinates (modes) | wall s | error u | error v | error w | max | estimate | "
-          "a priori | warned | loop |")
+          "residual | a priori | warned | loop |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name in args.scenes:
         path, overrides = SCENES[name]

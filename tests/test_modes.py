@@ -261,7 +261,7 @@ def test_solid_example3_critical_speed(critical_eb):
 
 
 @pytest.mark.parametrize("model,path,overrides", [("beam", EX3, {}), ("solid", EX1, {"solid.elements": 6}),
-                                                   ("reduced", EX1, {"solid.elements": 6})])
+                                                   ("reduced", EX1, {"solid.elements": 6, "reduced.speed": 0.0})])
 def test_one_model_per_sweep_equals_a_fresh_model_per_speed(model, path, overrides):
     """The sweep builds one model and evaluates it in each speed's frame; building it anew at each speed
     (the scene with motion.kind = "constant", motion.omega = w) gives the same numbers (the solid
@@ -269,7 +269,8 @@ def test_one_model_per_sweep_equals_a_fresh_model_per_speed(model, path, overrid
     sc = scene(path, **overrides)
     a = flexdyn.modes(sc, model=model, omegas="0:4:3", count=4)
     b = flexdyn.modes(sc, model=model, omegas="0:4:3", count=4, fresh=True)
-    rtol = 1e-9 if model == "beam" else 2e-5  # the reduced model's basis: from the solid's eigsh
+    rtol = 1e-9 if model == "beam" else 2e-5  # the reduced model's basis: from the solid's eigsh (at rest
+    # for both: by default each fresh model's basis would be at its own speed)
     np.testing.assert_allclose(a.frequencies, b.frequencies, rtol=rtol)
     np.testing.assert_allclose(a.indicator, b.indicator, rtol=rtol, atol=1e-9)
 
