@@ -421,12 +421,13 @@ PARAMETERS = (
     Parameter("reduced.modes", "int", 0, "",
               "Vibration modes of the reduced solid (--model reduced; flexdyn reduce --modes): the lowest "
               "about the reference state; at most the mesh's free coordinates less one. 0: the fewest, from "
-              "4 to 16, whose estimated dynamic error is within a tenth of reduced.tolerance.", _NON_NEGATIVE),
+              "4 to 8, whose a-priori error estimate (the first mode left out against the run's excitation "
+              "and twice the lowest frequency) is within a tenth of reduced.tolerance.", _NON_NEGATIVE),
     Parameter("reduced.tolerance", "float", 0.05, "-",
-              "Error of the reduced solid, relative to its largest displacement, that its estimate (the full "
-              "solid's residual at sampled expanded states, and the first mode left out against the run's "
-              "excitation; summary.json reduction.estimate) may reach before the run warns; it chooses "
-              "the modes when reduced.modes = 0.", _POSITIVE),
+              "Error of the reduced solid, relative to each probe component's peak, that its estimate (the "
+              "full solid's residual at sampled recorded states, and the first mode left out; summary.json "
+              "reduction.estimate) may reach before the run warns; it chooses the modes when "
+              "reduced.modes = 0.", _POSITIVE),
     Parameter("reduced.derivatives", "str", "static", "",
               "What the reduced basis adds to the modes: static (the static responses to the frame's "
               "loads and the modes' static derivatives, the membrane-bending coupling), loads (the load "
