@@ -46,6 +46,7 @@ where it is off by 1.1e-4 of the peak).
 
 import numpy as np
 from scipy.optimize import minimize_scalar
+
 from ...kinematics.motion import AxisSpin, FrameState
 from ...kinematics.moving_axis import Precession
 from ...solvers.linear import factorize
@@ -131,7 +132,9 @@ def dynamic_error(excitation_rate, frequencies, next_frequency, derivatives):
     if not next_frequency > 0:
         return np.inf
     loads = (excitation_rate / next_frequency) ** (2 if derivatives == "none" else 4)
-    quadratic = (2.0 * abs(frequencies[0]) / next_frequency) ** 2 if derivatives == "static" and len(frequencies) else 0.0
+    quadratic = 0.0
+    if derivatives == "static" and len(frequencies):
+        quadratic = (2.0 * abs(frequencies[0]) / next_frequency) ** 2
     return float(max(loads, quadratic))
 
 
@@ -141,7 +144,8 @@ def chooser(excitation_rate, tolerance, derivatives):
     but the last of those given when none is)."""
     def choose(frequencies):
         for m in range(FEWEST_MODES, len(frequencies)):
-            if dynamic_error(excitation_rate, frequencies[:m], frequencies[m], derivatives) <= DYNAMIC_SHARE * tolerance:
+            error = dynamic_error(excitation_rate, frequencies[:m], frequencies[m], derivatives)
+            if error <= DYNAMIC_SHARE * tolerance:
                 return m
         return len(frequencies) - 1
     return choose

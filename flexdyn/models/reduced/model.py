@@ -284,8 +284,8 @@ class ReducedModel(VectorSpaceDefaults):
         """``(kernel, data, header)`` of :mod:`flexdyn.models.reduced.kernels` for the compiled time loop,
         or a sentence saying why this model steps on the Python loop: a motion without a compiled rate
         law (tables, callables, moving axes) or a base path other than a constant acceleration; gravity
-        and a constant base acceleration turn with the attitude as a dead load does.  Kept for the model's motion: a run asks twice (which
-        loop, then the loop itself)."""
+        and a constant base acceleration turn with the attitude as a dead load does.  Kept for the model's
+        motion: a run asks twice (which loop, then the loop itself)."""
         if self._compiled is None or self._compiled[0] is not self.motion:
             self._compiled = (self.motion, self._compiled_kernel())
         return self._compiled[1]
