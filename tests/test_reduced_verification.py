@@ -33,7 +33,7 @@ def test_rotating_cantilever_flapwise_from_the_reduced_solid(k):
     scale = nondimensional(10.0)
     eta = ETA[k]
     scene = flexdyn.load_scene(EX1, **{"solid.elements": 40, "solid.clamp": "sliding",
-                                       "reduced.speed": eta / scale})
+                                       "reduced.speed": eta / scale, "reduced.modes": 4})
     r = flexdyn.modes(scene, model="reduced", omegas=[eta / scale], count=2)
     assert r.dofs <= 30
     flap, in_plane = FLAP1[k], np.sqrt(FLAP1[k] ** 2 - eta ** 2)

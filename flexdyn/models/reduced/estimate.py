@@ -44,6 +44,8 @@ is conservative on a stiff body with small deflections (Example 1 on 4 modes abo
 where it is off by 1.1e-4 of the peak).
 """
 
+from functools import lru_cache
+
 import numpy as np
 from scipy.optimize import minimize_scalar
 
@@ -65,12 +67,14 @@ SMALLEST = 0.01
 #: Share of ``reduced.tolerance`` the a-priori estimate may take when the modes are chosen: the ten-fold
 #: amplification measured near an internal resonance (module docstring).
 DYNAMIC_SHARE = 0.1
-#: Times sampled over a run for its speed and its excitation.
-TIMES = 2001
+#: Times sampled over a run for its speed (refined between the samples) and its excitation.
+TIMES = 501
 
 
+@lru_cache(maxsize=16)
 def _rates(motion, end):
-    """``(t, w, w')``: the frame's angular velocity and acceleration (body components) at :data:`TIMES` times."""
+    """``(t, w, w')``: the frame's angular velocity and acceleration (body components) at :data:`TIMES` times
+    (kept for the motion object and the end: a run asks for its fingerprint, its basis and its estimate)."""
     t = np.linspace(0.0, float(end), TIMES)
     return t, np.array([motion.omega(s) for s in t]), np.array([motion.omega_dot(s) for s in t])
 
@@ -115,7 +119,7 @@ def excitation(solid, end):
     inertial = [solid.gravity[None]] if "gravity" in solid.terms else []
     inertial += [] if solid.dead_load is None else [solid.dead_load]  # nodal forces, inertial components
     if "base_translation" in solid.terms:
-        inertial += [np.array([solid.motion.origin(s)[2] for s in t[::100]])]
+        inertial += [np.array([solid.motion.origin(s)[2] for s in t[::25]])]
     F = np.concatenate(inertial) if inertial else np.zeros((0, 3))
     axis = solid.motion.axis if isinstance(solid.motion, AxisSpin) else None
     across = F if axis is None else np.cross(axis, F)
