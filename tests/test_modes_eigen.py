@@ -106,3 +106,22 @@ def test_the_critical_speed_search_records_its_indicator_fallbacks(monkeypatch):
     assert len(critical["eigen_fallbacks"]) == 2 + critical["evaluations"]
     assert len(inside) == critical["evaluations"] - 2 > 0
     assert all(f["note"].startswith("stiffness: not converged") for f in critical["eigen_fallbacks"])
+
+
+def test_lowest_modes_fall_back_to_the_dense_solver(monkeypatch):
+    """The reduced basis's modes (lowest_modes): when no ARPACK attempt converges, a small problem is solved
+    densely, with a note; the lowest eigenvalues of a free-free spring chain's K x = kappa M x against
+    the closed form 4 k/m sin^2(j pi / (2 (n + 1))) (a fixed-fixed chain of n unit masses)."""
+    import scipy.sparse as sp
+
+    n = 30
+    K = sp.diags([-np.ones(n - 1), 2 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1], format="csc")
+    M = sp.identity(n, format="csc")
+    exact = 4 * np.sin(np.arange(1, 5) * np.pi / (2 * (n + 1))) ** 2
+    values, X = eigen.lowest_modes(K, M, 4)
+    assert np.abs(values - exact).max() < 1e-12
+    monkeypatch.setitem(eigen.ATTEMPTS, "stiffness", ((1e-30, 0.3, 1),))
+    notes = []
+    values, X = eigen.lowest_modes(K, M, 4, notes=notes)
+    assert np.abs(values - exact).max() < 1e-12 and "solved densely" in notes[0]
+    assert np.abs(K @ X - X * values).max() < 1e-12
