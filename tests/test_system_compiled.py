@@ -28,7 +28,7 @@ def make_tree():
     rigid hub (centre off its origin) on a spring joint at (0.1, 0, 0); on it a rigid arm on a PD-driven
     revolute joint, carrying Example 1's reduced blade (18 coordinates) turned by 30 degrees about z and
     pitched by 0.2 rad; and Example 1's beam on a prescribed spin-up joint, turned by 180 degrees."""
-    scene = load_scene(EX1)
+    scene = load_scene(EX1, **{"reduced.modes": 4, "reduced.speed": 0.0})  # the 18-coordinate basis at rest
     single = ReducedModel.from_scene(scene, build_motion(scene))
     blade = ReducedModel(SolidModel.from_scene(scene, motions.NoMotion(), FRAME_TERMS), single.Phi)
     law = TorqueLaw("pd", reference=motions.SpinUp(2.0, 5.0), kp=1e4, kd=3e3, feedforward=50.0)
