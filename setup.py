@@ -1,5 +1,6 @@
-"""setuptools hook: the shipped scenes (``examples/*.toml``) and the meshes they read (``meshes/*.msh``) go
-into the wheel as ``flexdyn/examples`` and ``flexdyn/meshes``, side by side as in the source tree, so that their
+"""setuptools hook: the shipped scenes (``examples/*.toml``) and the meshes and blade files they read (``meshes/*.msh``,
+``blades/*.dat``, ``blades/*.csv``) go
+into the wheel as ``flexdyn/examples``, ``flexdyn/meshes`` and ``flexdyn/blades``, side by side as in the source tree, so that their
 relative mesh paths hold and an installed flexdyn finds them by name (:mod:`flexdyn.scene.shipped`).
 Everything else is declared in pyproject.toml."""
 
@@ -9,7 +10,7 @@ from pathlib import Path
 from setuptools import setup
 from setuptools.command.build_py import build_py
 
-SHIPPED = {"examples": "*.toml", "meshes": "*.msh"}  # folder of the source tree: the files that ship
+SHIPPED = {"examples": ("*.toml",), "meshes": ("*.msh",), "blades": ("*.dat", "*.csv")}  # source folder: the files that ship
 
 
 class BuildWithScenes(build_py):
@@ -20,10 +21,10 @@ class BuildWithScenes(build_py):
         if self.editable_mode:  # an editable install reads the source tree's folders
             return
         root = Path(__file__).resolve().parent
-        for folder, pattern in SHIPPED.items():
+        for folder, patterns in SHIPPED.items():
             target = Path(self.build_lib) / "flexdyn" / folder
             target.mkdir(parents=True, exist_ok=True)
-            for file in sorted((root / folder).glob(pattern)):
+            for file in sorted(f for pattern in patterns for f in (root / folder).glob(pattern)):
                 shutil.copy2(file, target / file.name)
 
 

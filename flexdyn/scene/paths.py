@@ -6,7 +6,7 @@ import os
 
 __all__ = ["FILES", "resolve_paths"]
 
-FILES = ("motion.table", "base.table", "hub.torque_table", "solid.mesh", "reduced.file", "study.reference")
+FILES = ("motion.table", "base.table", "hub.torque_table", "solid.mesh", "reduced.file", "study.reference", "section.file")
 """Keys naming a file, relative to the scene file's folder (absolute after `resolve_paths`)."""
 
 _MUST_EXIST = ("solid.mesh", "study.reference")

@@ -361,26 +361,43 @@ PARAMETERS = (
     Parameter("static.steps", "int", 10, "",
               "Load steps of a static run (flexdyn static): the loads applied in equal increments, each "
               "equilibrium solved by Newton from the last.", _COUNT),
-    Parameter("section.ea", "float", None, "N", "Axial stiffness EA of the 3D beam's section ([section] replaces "
-              "the isotropic section of body.area, body.inertia and [material]; it needs all ten keys).", _POSITIVE),
-    Parameter("section.ga_lag", "float", None, "N", "Shear stiffness k G A in the plane of rotation (lag, v).",
+    # -- the 3D beam's sections (b3sections): numbers or tables over the span, offsets, blade files --
+    Parameter("section.file", "str", None, "",
+              "A blade file (beam3d path), relative to the scene: a BeamDyn blade file (stations along the span, "
+              "each a 6x6 stiffness and a 6x6 mass matrix: it gives the whole section) or an ElastoDyn blade file "
+              "(flap and edge stiffness, mass and structural twist, with AdjBlMs, AdjFlSt and AdjEdSt applied; "
+              "section.ea and section.gj may be given, else they are rigid, as are the shears). The span fractions "
+              "are of body.length. No other [section] key with it."),
+    Parameter("section.ea", "number or span table", None, "N",
+              "Axial stiffness EA of the 3D beam's section, a number or a table [[s, EA], ...] over the span "
+              "(s in m from the root, increasing, covering 0 to body.length; linear between the rows). "
+              "[section] replaces the isotropic section of body.area, body.inertia and [material]; it needs all "
+              "ten properties.", _POSITIVE),
+    Parameter("section.ga_lag", "number or span table", None, "N",
+              "Shear stiffness k G A in the plane of rotation (lag, v).", _POSITIVE),
+    Parameter("section.ga_flap", "number or span table", None, "N",
+              "Shear stiffness k G A out of the plane of rotation (flap, w).", _POSITIVE),
+    Parameter("section.gj", "number or span table", None, "N m^2", "Torsional stiffness G J (about the shear centre).",
               _POSITIVE),
-    Parameter("section.ga_flap", "float", None, "N", "Shear stiffness k G A out of the plane of rotation (flap, w).",
-              _POSITIVE),
-    Parameter("section.gj", "float", None, "N m^2", "Torsional stiffness G J.", _POSITIVE),
-    Parameter("section.ei_lag", "float", None, "N m^2", "Bending stiffness in the plane of rotation (lag, v).",
-              _POSITIVE),
-    Parameter("section.ei_flap", "float", None, "N m^2", "Bending stiffness out of the plane of rotation (flap, w).",
-              _POSITIVE),
-    Parameter("section.mass", "float", None, "kg/m", "Mass per unit length.", _POSITIVE),
-    Parameter("section.inertia_lag", "float", None, "kg m",
+    Parameter("section.ei_lag", "number or span table", None, "N m^2",
+              "Bending stiffness in the plane of rotation (lag, v), about the tension centre.", _POSITIVE),
+    Parameter("section.ei_flap", "number or span table", None, "N m^2",
+              "Bending stiffness out of the plane of rotation (flap, w), about the tension centre.", _POSITIVE),
+    Parameter("section.mass", "number or span table", None, "kg/m", "Mass per unit length.", _POSITIVE),
+    Parameter("section.inertia_lag", "number or span table", None, "kg m",
               "Mass moment per length of the section turning with lag bending (rho I_lag, about the flap axis).",
               _NON_NEGATIVE),
-    Parameter("section.inertia_flap", "float", None, "kg m",
+    Parameter("section.inertia_flap", "number or span table", None, "kg m",
               "Mass moment per length of the section turning with flap bending (rho I_flap, about the lag axis).",
               _NON_NEGATIVE),
-    Parameter("section.inertia_polar", "float", None, "kg m",
+    Parameter("section.inertia_polar", "number or span table", None, "kg m",
               "Polar mass moment per length of the section (rho (I_lag + I_flap), about the tangent).", _NON_NEGATIVE),
+    Parameter("section.tension_centre", "pair or span table", None, "m",
+              "Where EA acts: its offset [e2, e3] from the reference line in the section frame (e2 lag, e3 flap), "
+              "or a table [[s, e2, e3], ...]; it couples extension and bending (default: on the line)."),
+    Parameter("section.shear_centre", "pair or span table", None, "m",
+              "Where the shear acts: its offset [e2, e3] from the reference line, or a table [[s, e2, e3], ...]; "
+              "it couples shear and torsion (default: on the line)."),
     Parameter("solid.element", "str", "hex2", "",
               "Finite element of the solid path: 27-node (hex2) or 20-node (hexs2) hexahedra, 10-node "
               "tetrahedra (tetp2); the linear hex1 and tetp1 lock in bending and the run warns.",

@@ -55,6 +55,12 @@ _TYPES = {  # type -> (what is expected, test, conversion)
                    lambda v: isinstance(v, str) or (isinstance(v, (list, tuple)) and all(
                        isinstance(x, (list, tuple)) and len(x) == 4 and all(map(_is_number, x)) for x in v)),
                    lambda v: v if isinstance(v, str) else tuple(tuple(map(float, x)) for x in v)),
+    # the 3D beam's sections (b3sections): a property along the span, a constant or a table of [s, value...] rows
+    "number or span table": ("a number or a table [[s, value], ...] (s in m from the root)",
+                             lambda v: _is_number(v) or _span_rows(v, 2), lambda v: _span_cast(v)),
+    "pair or span table": ("a pair [e2, e3] or a table [[s, e2, e3], ...] (s in m from the root)",
+                           lambda v: (isinstance(v, (list, tuple)) and len(v) == 2 and all(map(_is_number, v)))
+                           or _span_rows(v, 3), lambda v: _span_cast(v)),
     "list of int": ("a list of integers",
                     lambda v: isinstance(v, (list, tuple)) and all(
                         isinstance(x, numbers.Integral) and not isinstance(x, bool) for x in v),
@@ -62,6 +68,19 @@ _TYPES = {  # type -> (what is expected, test, conversion)
 }
 
 
+
+
+def _span_rows(value, width):
+    """Whether ``value`` is a list of at least two rows of ``width`` numbers (a span table)."""
+    return isinstance(value, (list, tuple)) and len(value) >= 2 and all(
+        isinstance(row, (list, tuple)) and len(row) == width and all(map(_is_number, row)) for row in value)
+
+
+def _span_cast(value):
+    """A number as float, a pair or the rows of a span table as tuples of floats."""
+    if _is_number(value):
+        return float(value)
+    return tuple(tuple(map(float, row)) if isinstance(row, (list, tuple)) else float(row) for row in value)
 
 
 def _show(value):
@@ -175,6 +194,8 @@ def _convert(param, value):
         raise ValueError(f"expected {expected}, got {_show(value)}")
     value = cast(value)
     entries = value if isinstance(value, tuple) else (value,)
+    if entries and isinstance(entries[0], tuple):  # a span table: its values are checked, not the s column
+        entries = tuple(x for row in value for x in row[1:])
     if isinstance(value, dict):
         entries = tuple(x for vector in value.values() for x in vector)
     if any(isinstance(x, float) and not math.isfinite(x) for x in entries):
@@ -227,7 +248,8 @@ def validate(data, overrides, source, base_dir, needs_time=True):
     def fail(message, key):
         return SceneError(message + (_FROM_OVERRIDE if key in overridden else ""), source=source, key=key)
 
-    mesh_scene = bool(given.get("solid.mesh"))
+    # a meshed body, or a beam3d body with its own [section], takes no area and inertia (the beam paths check them)
+    mesh_scene = bool(given.get("solid.mesh")) or any(key.startswith("section.") for key in given)
 
     def resolve(param, key, value):
         if value is None:

@@ -40,7 +40,8 @@ def _cross(a, b, out):
 
 def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, mass, Jm, coriolis, on_d, on_r0, base,
              W, Wd, elastic, relative, rotary, out):
-    """The residual (k, 6) of one element (coordinates (k, 6), complex), added into ``out``."""
+    """The residual (k, 6) of one element (coordinates (k, 6), complex), added into ``out``; ``C`` (nq, 6, 6),
+    ``mass`` (nq,) and ``Jm`` (nq, 3, 3): its section at the quadrature points."""
     nq, k = N.shape
     u = np.zeros(3, np.complex128)
     du = np.zeros(3, np.complex128)
@@ -109,7 +110,7 @@ def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, mass, 
             for i in range(6):
                 F[i] = 0.0
                 for j in range(6):
-                    F[i] += C[i, j] * strain[j]
+                    F[i] += C[g, i, j] * strain[j]
             for c in range(3):
                 n[c] = Lam[c, 0] * F[0] + Lam[c, 1] * F[1] + Lam[c, 2] * F[2]
                 m[c] = Lam[c, 0] * F[3] + Lam[c, 1] * F[4] + Lam[c, 2] * F[5]
@@ -128,7 +129,7 @@ def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, mass, 
         if rotary:
             for i in range(3):
                 for j in range(3):
-                    JL[i, j] = Lam[i, 0] * Jm[0, j] + Lam[i, 1] * Jm[1, j] + Lam[i, 2] * Jm[2, j]
+                    JL[i, j] = Lam[i, 0] * Jm[g, 0, j] + Lam[i, 1] * Jm[g, 1, j] + Lam[i, 2] * Jm[g, 2, j]
             for i in range(3):
                 for j in range(3):
                     J[i, j] = JL[i, 0] * Lam[j, 0] + JL[i, 1] * Lam[j, 1] + JL[i, 2] * Lam[j, 2]
@@ -145,7 +146,7 @@ def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, mass, 
         for j in range(k):
             Nj = wg * N[g, j]
             for c in range(3):
-                out[j, c] += Nj * mass * f[c]
+                out[j, c] += Nj * mass[g] * f[c]
                 if rotary:
                     out[j, 3 + c] += Nj * moment[c]
 
@@ -153,7 +154,8 @@ def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, mass, 
 def _element_kernel(Q, V, A, cq, cv, ca, h, tangent, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, mass, Jm,
                     coriolis, on_d, on_r0, base, W, Wd, elastic, relative, rotary, R, Jac):
     """Element residuals ``R`` (ne, k, 6) and, with ``tangent``, their complex-step tangents ``Jac``
-    (ne, 6k, 6k), written in place; ``Q, V, A``: the element coordinates (ne, k, 6), real."""
+    (ne, 6k, 6k), written in place; ``Q, V, A``: the element coordinates (ne, k, 6), real; ``C, mass, Jm``
+    the sections at the quadrature points (ne, nq, 6, 6), (ne, nq), (ne, nq, 3, 3)."""
     ne, k, _ = Q.shape
     nd = 6 * k
     out = np.zeros((k, 6), np.complex128)
@@ -171,7 +173,7 @@ def _element_kernel(Q, V, A, cq, cv, ca, h, tangent, N, dN, w, ref, gamma_ref, k
                 Vc[jd, cd] += 1j * h * cv
                 Ac[jd, cd] += 1j * h * ca
             out[:, :] = 0.0
-            _element(Qc, Vc, Ac, N, dN, w[e], ref[e], gamma_ref[e], kappa_ref[e], dr0[e], r0[e], C, mass, Jm,
+            _element(Qc, Vc, Ac, N, dN, w[e], ref[e], gamma_ref[e], kappa_ref[e], dr0[e], r0[e], C[e], mass[e], Jm[e],
                      coriolis, on_d, on_r0, base, W, Wd, elastic, relative, rotary, out)
             if direction == 0:
                 for j in range(k):

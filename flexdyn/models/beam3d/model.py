@@ -139,6 +139,8 @@ class Beam3DModel(VectorSpaceDefaults):
         self._gamma_ref, self._kappa_ref = np.zeros_like(self._r0), np.zeros_like(self._r0)
         self._nodes_ref = self._node_frames.copy()  # Lambda_n at the nodes
         self._w = mesh.weights
+        # the section at the quadrature points: C (e, q, 6, 6), mass (e, q), mass moments J_m (e, q, 3, 3)
+        self._C, self._m, self._Jm = section.at(mesh.s_quadrature)
 
         # the element coordinates: (element, local node, 6) indices into the full vector of 6 nn
         self._edofs = (6 * conn[:, :, None] + np.arange(6)).reshape(len(conn), -1)
@@ -169,9 +171,8 @@ class Beam3DModel(VectorSpaceDefaults):
         """The 3D beam of a scene: ``[body]`` (``length``, or ``reference_line``), ``[material]``, the
         section of :meth:`BeamSection.from_scene`, ``[beam3d]``, ``[loads]``, ``[terms]``."""
         b = scene.body
-        missing = [f"body.{name}" for name in ("length", "area", "inertia") if getattr(b, name) is None]
-        if missing:
-            raise SceneError(f"the beam3d path needs {', '.join(missing)}", source=scene.source, key=missing[0])
+        if b.length is None:
+            raise SceneError("the beam3d path needs body.length", source=scene.source, key="body.length")
         if b.reference_line is not None:
             given = b.reference_line
             if isinstance(given, str):
@@ -186,15 +187,23 @@ class Beam3DModel(VectorSpaceDefaults):
             if abs(line.length - b.length) > 1e-3 * b.length:
                 raise SceneError(f"the reference line is {line.length:.6g} m long along its arc, body.length "
                                  f"says {b.length:g} m: give the arc length", source=scene.source, key="body.length")
-        else:
+        section = BeamSection.from_scene(scene, b.length)
+        if b.reference_line is None and section.twist is not None:  # an ElastoDyn blade's structural twist
+            line = ReferenceLine(np.column_stack([scene.root_x + section.stations, np.zeros((2, section.stations.size)).T]),
+                                 section.twist)
+        elif b.reference_line is None:
             line = ReferenceLine.straight(b.length, (scene.root_x, 0.0, 0.0))
+        elif section.twist is not None:
+            raise SceneError("the blade file's structural twist and body.reference_line's twist: give one (drop "
+                             "body.reference_line, or its twist column and use another section)", source=scene.source,
+                             key="body.reference_line")
         for name, at in scene.probes.items():
             if isinstance(at, tuple):
                 raise SceneError("a point probe needs the solid path; the beam3d path has probes at s",
                                  source=scene.source, key=f"probes.{name}.point")
         loads = scene.loads
         drop = tuple(t for t in scene.terms.drop if t != "shear")
-        return cls(line, BeamSection.from_scene(scene), motion, scene.beam3d.elements, scene.beam3d.degree,
+        return cls(line, section, motion, scene.beam3d.elements, scene.beam3d.degree,
                    scene.beam3d.quadrature or None, drop, scene.probes, _three(loads.tip_force),
                    _three(loads.line_load), loads.tip_moment, loads.frame == "inertial", loads.gravity, frame_terms)
 
@@ -258,7 +267,6 @@ class Beam3DModel(VectorSpaceDefaults):
         speeds and accelerations (..., elements, p + 1, 6), real or complex (the leading axes broadcast)."""
         N, dN, w = self.mesh.N, self.mesh.dN, self._w
         coriolis, on_d, on_r0, base, W, Wd = factors
-        s = self.section
         at = lambda M, X: np.einsum("qk,...ekc->...eqc", M, X)  # noqa: E731
         u, du, th, dth = at(N, Q[..., :3]), at(dN, Q[..., :3]), at(N, Q[..., 3:]), at(dN, Q[..., 3:])
         turn = exp_step(th)  # exp(theta) - I
@@ -271,7 +279,7 @@ class Beam3DModel(VectorSpaceDefaults):
             gamma = self._gamma_ref + np.einsum("eqji,...eqj->...eqi", self._ref,
                                                 du + np.einsum("...ji,...j->...i", turn, r1))
             kappa = self._curvature_at(th, dth)
-            F = np.einsum("ij,...j->...i", s.stiffness, np.concatenate([gamma, kappa], axis=-1))
+            F = np.einsum("eqij,...eqj->...eqi", self._C, np.concatenate([gamma, kappa], axis=-1))
             n = np.einsum("...ij,...j->...i", Lam, F[..., :3])
             m = np.einsum("...ij,...j->...i", Lam, F[..., 3:])
             out[..., :3] += np.einsum("eq,qk,...eqc->...ekc", w, dN, n)
@@ -281,10 +289,10 @@ class Beam3DModel(VectorSpaceDefaults):
         f = u @ on_d.T + ud @ coriolis.T + (self._r0 @ on_r0.T + base)
         if "relative_inertia" in self._on:
             f = f + udd
-        out[..., :3] += s.mass * np.einsum("eq,qk,...eqc->...ekc", w, N, f)
+        out[..., :3] += np.einsum("eq,qk,...eqc->...ekc", w * self._m, N, f)
         if "rotary_inertia" in self._on:
             om, al = at(N, V[..., 3:]), at(N, A[..., 3:])
-            J = Lam @ s.inertia @ np.swapaxes(Lam, -1, -2)
+            J = Lam @ self._Jm @ np.swapaxes(Lam, -1, -2)
             total = W + om
             moment = (np.einsum("...ij,...j->...i", J, Wd + al + np.cross(W, om))
                       + np.cross(total, np.einsum("...ij,...j->...i", J, total)))
@@ -300,10 +308,9 @@ class Beam3DModel(VectorSpaceDefaults):
             R = np.empty(Qe.shape)
             J = np.empty((ne, 6 * k, 6 * k) if tangent else (0, 0, 0))
             coriolis, on_d, on_r0, base, W, Wd = factors
-            s = self.section
             kernels.element_kernel(Qe, Ve, Ae, cq, cv, ca, STEP, tangent, self.mesh.N, self.mesh.dN, self._w,
-                                   self._ref, self._gamma_ref, self._kappa_ref, self._dr0, self._r0, s.stiffness,
-                                   s.mass, s.inertia, coriolis, on_d, on_r0, base, W.astype(complex),
+                                   self._ref, self._gamma_ref, self._kappa_ref, self._dr0, self._r0, self._C,
+                                   self._m, self._Jm, coriolis, on_d, on_r0, base, W.astype(complex),
                                    Wd.astype(complex), "elastic" in self._on, "relative_inertia" in self._on,
                                    "rotary_inertia" in self._on, R, J)
             return R, J
