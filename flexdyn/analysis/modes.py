@@ -94,6 +94,10 @@ class ModesResult:
     growth : (n, count) array
         Growth rate ``Re lambda`` (1/s) of each mode in ``frequencies``: 0 for a neutrally stable
         oscillation, ``-frequency`` for a divergent mode, positive with a positive frequency for flutter.
+    kinds : (n, count) array of str or None
+        What each mode in ``frequencies`` is, by the component holding most of its kinetic energy
+        (the model's ``mode_component_names``: the 3D beam's flap, lag, torsion, axial; ``mode_kinds.csv``);
+        None for a model that does not name them.
     """
 
     omegas: np.ndarray
@@ -106,6 +110,7 @@ class ModesResult:
     growth: np.ndarray = None
     out: Path = None
     title: str = ""
+    kinds: np.ndarray = None
 
     def __repr__(self):
         c = self.critical
@@ -268,21 +273,25 @@ class _Sweep:
             raise SolverError(f"stiffness eigenvalue failed at omega = {omega:g} rad/s: {exc}") from exc
         point = _Point(model, q, kappa, notes=notes)
         if with_spectrum:
+            names = model.mode_component_names
             try:
-                lam, X = eigen(K, C, M, count, lu, vectors, notes)
+                lam, X = eigen(K, C, M, count, lu, vectors or bool(names), notes)
             except (np.linalg.LinAlgError, RuntimeError, ValueError, SolverError) as exc:  # ArpackError: RuntimeError
                 raise SolverError(f"eigen solve failed at omega = {omega:g} rad/s: {exc}") from exc
             point.frequencies, point.growth, index = spectrum(lam, count)
             if vectors:
                 point.shapes = [X[:, i] if i >= 0 else None for i in index]
+            if names:  # each mode by the component that holds most of its kinetic energy
+                point.kinds = [names[int(np.argmax(model.mode_components(X[:, i])))] if i >= 0 else ""
+                               for i in index]
         point.static_s, point.eigen_s = t1 - t0, time.perf_counter() - t1
         return point
 
 
 @dataclass
 class _Point:
-    """The analysis at one speed: steady state ``q``, indicator ``kappa``, spectrum and mode shapes
-    (``system``: the model, for its VTK fields); ``notes``: the eigen solves' fallbacks
+    """The analysis at one speed: steady state ``q``, indicator ``kappa``, spectrum, mode shapes and
+    the modes' kinds (``system``: the model, for its VTK fields); ``notes``: the eigen solves' fallbacks
     (:func:`flexdyn.solvers.eigen.eigen_sparse`)."""
 
     system: object
@@ -291,6 +300,7 @@ class _Point:
     frequencies: np.ndarray = None
     growth: np.ndarray = None
     shapes: list = None
+    kinds: list = None
     static_s: float = 0.0
     eigen_s: float = 0.0
     notes: list = field(default_factory=list)
@@ -376,8 +386,11 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
         with owned_executor(executor, len(jobs)) as pool:
             points = [point for part in run_jobs(pool, _chunk_job, jobs, "modes", progress) for point in part]
     fallbacks = []
+    kinds = np.full((omegas.size, count), "", dtype=object) if points and points[0].kinds is not None else None
     for i, (w, point) in enumerate(zip(omegas, points)):
         kappa[i], freqs[i], growth[i] = point.kappa, point.frequencies, point.growth
+        if kinds is not None:
+            kinds[i] = point.kinds
         fallbacks += [{"omega": float(w), "note": note} for note in point.notes]
         static_s, eigen_s, dofs = static_s + point.static_s, eigen_s + point.eigen_s, point.q.size
         states.append(point.q)
@@ -434,7 +447,7 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     critical["dofs"] = dofs
     critical["wall_s"] = timings["total_s"]
     result = ModesResult(omegas, freqs, critical, model, dofs, timings, kappa, growth,
-                         title=f"{Path(str(scene.source)).name} ({model})")
+                         title=f"{Path(str(scene.source)).name} ({model})", kinds=kinds)
     if out is not None:
         result.out = write_outputs(result, out, title=result.title, plot=plot)
     return result

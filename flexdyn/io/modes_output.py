@@ -1,4 +1,5 @@
-"""The files of a modes sweep: ``modes.csv``, ``critical.json``, the mode shapes as a VTK series.
+"""The files of a modes sweep: ``modes.csv``, ``critical.json``, ``mode_kinds.csv`` (what each mode is, where
+the model names its modes' components), the mode shapes as a VTK series.
 
 The sweep itself is :func:`flexdyn.analysis.modes.modes`; the Campbell diagram ``campbell.png``
 is drawn by :func:`flexdyn.io.plots.plot_campbell`.
@@ -36,7 +37,8 @@ def write_shapes(series, omega, point):
 
 
 def write_outputs(result, out, title="", plot=True):
-    """``modes.csv``, ``critical.json`` and (with ``plot``) ``campbell.png`` in folder ``out``."""
+    """``modes.csv``, ``critical.json``, ``mode_kinds.csv`` (with kinds) and (with ``plot``) ``campbell.png`` in
+    folder ``out``."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     count = result.frequencies.shape[1]
@@ -44,6 +46,10 @@ def write_outputs(result, out, title="", plot=True):
     table = np.column_stack([result.omegas, result.frequencies, result.growth])
     np.savetxt(out / "modes.csv", table, delimiter=",", header=header, comments="", fmt="%.12g")
     write_json(out / "critical.json", result.critical)
+    if result.kinds is not None:  # what each mode of modes.csv is (flap, lag, torsion, axial)
+        rows = [",".join([f"{w:.12g}", *row]) for w, row in zip(result.omegas, result.kinds)]
+        header = ",".join(["omega", *(f"k{k + 1}" for k in range(count))])
+        (out / "mode_kinds.csv").write_text("\n".join([header, *rows]) + "\n")
     if plot:
         plot_campbell(out / "campbell.png", result, title)
     return out

@@ -131,7 +131,8 @@ def campbell_figure(result, title=""):
     fig = _figure(7, 7)
     top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     for k in range(result.frequencies.shape[1]):
-        top.plot(result.omegas, result.frequencies[:, k], "o-", ms=3, label=f"w{k + 1}")
+        kind = f" ({result.kinds[0, k]})" if result.kinds is not None and result.kinds[0, k] else ""
+        top.plot(result.omegas, result.frequencies[:, k], "o-", ms=3, label=f"w{k + 1}{kind}")
     flutter = (result.frequencies > 0) & (result.growth > 0)
     if flutter.any():
         rows, cols = np.nonzero(flutter)

@@ -83,6 +83,9 @@ class Model(Protocol):
     summary_facts : dict
         Entries the model adds to ``summary.json`` (the reduced model's ``reduction``); empty
         for most models.
+    mode_component_names : tuple of str
+        The components :meth:`mode_components` splits a mode shape into (the 3D beam's ``flap``,
+        ``lag``, ``torsion``, ``axial``); empty for a model that does not classify its modes.
     """
 
     ndof: int
@@ -97,6 +100,7 @@ class Model(Protocol):
     stress_measure: object
     frame_motion: object
     summary_facts: dict
+    mode_component_names: tuple
 
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual and combined tangent at time ``t`` (s).
@@ -189,6 +193,11 @@ class Model(Protocol):
         """The rotations of the model's nodes at ``q`` (a :class:`flexdyn.solvers.corotation.NodalFrames`),
         in which a kept tangent is applied (:class:`flexdyn.solvers.corotation.CorotatedTangent`), or
         None for a model without nodes that carry three displacement coordinates."""
+
+    def mode_components(self, shape):
+        """The shares (k,) of a mode shape's (complex coordinates, (n,)) kinetic energy in the components
+        :attr:`mode_component_names` (summing to 1): what the modes sweep classifies each mode by; None for
+        a model without them."""
 
     def rigid_body_modes(self):
         """The rigid-body displacement fields of the undeformed body on the coordinates, (ndof, k): the
@@ -294,6 +303,7 @@ class VectorSpaceDefaults:
     tables = ()
     stress_measure = None
     frame_motion = None
+    mode_component_names = ()
 
     @property
     def summary_facts(self):
@@ -361,6 +371,10 @@ class VectorSpaceDefaults:
 
     def nodal_frames(self, q):
         """No nodes with three displacement coordinates."""
+        return None
+
+    def mode_components(self, shape):
+        """No named components."""
         return None
 
     def rigid_body_modes(self):

@@ -141,6 +141,11 @@ class Beam3DModel(VectorSpaceDefaults):
         self._w = mesh.weights
         # the section at the quadrature points: C (e, q, 6, 6), mass (e, q), mass moments J_m (e, q, 3, 3)
         self._C, self._m, self._Jm = section.at(mesh.s_quadrature)
+        # the untwisted frames (tangent, lag, flap) at the quadrature points, and there the diagonal of the mass
+        # moments, for the classification of the modes (mode_components)
+        self._plane = _untwisted(self._ref)
+        turn = np.swapaxes(self._plane, -1, -2) @ self._ref
+        self._J_plane = np.einsum("eqii->eqi", turn @ self._Jm @ np.swapaxes(turn, -1, -2))
 
         # the element coordinates: (element, local node, 6) indices into the full vector of 6 nn
         self._edofs = (6 * conn[:, :, None] + np.arange(6)).reshape(len(conn), -1)
@@ -373,6 +378,28 @@ class Beam3DModel(VectorSpaceDefaults):
 
     # -- what runs report ------------------------------------------------------------------
 
+    mode_component_names = ("flap", "lag", "torsion", "axial")
+
+    def mode_components(self, shape):
+        """Shares of a mode shape's kinetic energy ``int m |u|^2 + theta^H J theta ds`` in the untwisted frame
+        of the reference line (tangent ``t``; lag ``l``, in the plane of rotation of a body-z spin; flap
+        ``f``, out of it): flap ``m |u.f|^2 + J_ll |theta.l|^2``, lag ``m |u.l|^2 + J_ff |theta.f|^2``,
+        torsion ``J_tt |theta.t|^2``, axial ``m |u.t|^2`` (``J`` in that frame, its diagonal)."""
+        X = self._full(np.asarray(shape))
+        at = lambda columns: np.einsum("qk,ekc->eqc", self.mesh.N, X[self.mesh.connectivity][..., columns])  # noqa: E731
+        u = np.abs(np.einsum("eqji,eqj->eqi", self._plane, at(slice(0, 3)))) ** 2
+        theta = np.abs(np.einsum("eqji,eqj->eqi", self._plane, at(slice(3, 6)))) ** 2
+        m, J, w = self._m, self._J_plane, self._w
+        energy = np.array([np.sum(w * (m * u[..., 2] + J[..., 1] * theta[..., 1])),
+                           np.sum(w * (m * u[..., 1] + J[..., 2] * theta[..., 2])),
+                           np.sum(w * J[..., 0] * theta[..., 0]), np.sum(w * m * u[..., 0])])
+        return energy / energy.sum()
+
+    @property
+    def summary_facts(self):
+        """``section``: where the section's numbers come from."""
+        return {"section": self.section.description}
+
     def _probe_rows(self, Q):
         conn = self.mesh.connectivity[self._probe_element]
         return np.einsum("pk,pkc->pc", self._probe_N, Q[conn])
@@ -431,6 +458,15 @@ class Beam3DModel(VectorSpaceDefaults):
     def compiled_kernel(self):
         """The Python loop: the sections' attitudes move after each step (accept)."""
         return f"{type(self).__name__} moves its sections' reference attitudes after each step (accept)"
+
+
+def _untwisted(frames):
+    """The section frames (..., 3, 3) with their twist taken out: ``e1`` the tangent, ``e3`` the body ``z`` made
+    normal to it (flap), ``e2 = e3 x e1`` (lag), as :class:`ReferenceLine` builds them before the twist."""
+    e1 = frames[..., :, 0]
+    e3 = np.array([0.0, 0.0, 1.0]) - e1[..., 2:3] * e1
+    e3 /= np.linalg.norm(e3, axis=-1, keepdims=True)
+    return np.stack([e1, np.cross(e3, e1), e3], axis=-1)
 
 
 def _three(components):

@@ -1,0 +1,166 @@
+"""The 3D beam's sections along the span and their classification of modes, against numbers from outside the code.
+
+* a span table: a cantilever whose EI falls linearly to half at the tip, its tip deflection under a tip
+  load against the integral ``int_0^L P (L - x)^2 / EI(x) dx`` (exact beam theory);
+* offsets: the tension centre off the line bends the beam under an axial tip force (``w = P t3 L^2 / 2 EI``),
+  the shear centre off it twists the beam under a transverse tip force (``phi = -a2 P L / GJ``);
+* mode classification: a uniform cantilever with distinct flap, lag, torsion and axial stiffnesses, each mode
+  labelled by its kinetic energy and its frequency the closed form of its family (Euler-Bernoulli bending
+  ``beta_n^2 sqrt(EI / m L^4)``, torsion and extension ``(2n - 1) pi / 2L sqrt(GJ / J)``, ``sqrt(EA / m)``);
+* the blade-file readers against openfast-io's (an independent reader of the same files);
+* bad input: exit 2 naming the key (a table not increasing in span, a stiffness that is not positive
+  definite, a missing blade file, a section key with section.file).
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+import flexdyn
+from flexdyn.cli import main
+from flexdyn.kinematics.motion import NoMotion
+from flexdyn.models.beam3d import Beam3DModel, BeamSection, ReferenceLine
+from flexdyn.models.beam3d.blade_files import read_blade_file
+from flexdyn.models.beam3d.section import offset_stiffness
+from flexdyn.solvers.equilibrium import stepped_equilibrium
+
+ROOT = Path(__file__).resolve().parents[1]
+EX1 = str(ROOT / "examples" / "weng1992_ex1.toml")
+BLADES = ROOT / "blades"
+UNIFORM = ["section.ea=4e4", "section.ga_lag=1e9", "section.ga_flap=1e9", "section.gj=30.0", "section.ei_lag=4e4",
+           "section.ei_flap=1e4", "section.mass=1.0", "section.inertia_lag=1e-6", "section.inertia_flap=1e-6",
+           "section.inertia_polar=1e-2"]
+
+
+def tip_static(section, length=1.0, **loads):
+    model = Beam3DModel(ReferenceLine.straight(length), section, NoMotion(), 4, 6, probes={"tip": length}, **loads)
+    q = stepped_equilibrium(model, 1)
+    return model.probe(q)[0], model.probe_rotations(q)[0]
+
+
+def test_tapered_cantilever_tip_deflection():
+    """EI(x) = EI0 (1 - x / 2L) from a two-row table: the tip flap under P is the integral of P (L - x)^2 / EI
+    to 2e-9 relative (measured 6.4e-10 with 4 elements of degree 6; the shear, GA = 1e12, adds 1e-12)."""
+    L, EI0, P = 2.0, 1e3, 1e-3
+    scene = flexdyn.load_scene(EX1, overrides=[o for o in UNIFORM if "ei_flap" not in o and "ga_flap" not in o]
+                               + [f"section.ei_flap=[[0.0, {EI0}], [{L}, {EI0 / 2}]]", "section.ga_flap=1e12",
+                                  f"body.length={L}", f"probes.tip.s={L}"])
+    section = BeamSection.from_scene(scene, L)
+    assert section.stations.tolist() == [0.0, L]
+    tip, _ = tip_static(section, L, tip_force=(0.0, 0.0, P))
+    expected = quad(lambda x: P * (L - x) ** 2 / (EI0 * (1 - x / (2 * L))), 0.0, L, epsabs=0, epsrel=1e-13)[0]
+    assert tip[2] / expected - 1 == pytest.approx(0.0, abs=2e-9)
+
+
+def test_tension_centre_offset_bends_under_an_axial_force():
+    """EA acting 0.1 m above the line (e3): an axial tip force P on the line bends the beam toward +z by
+    P t3 L^2 / (2 EI_flap) (N = P, M_2 = 0 at the line), to 1e-5 relative (measured -4.1e-6, the P-delta
+    effect of the bent line)."""
+    EA, EI, t3, P, L = 1e6, 1e3, 0.1, 1e-2, 1.0
+    section = BeamSection([0.0], offset_stiffness([EA, 1e9, 1e9, 1e3, EI, EI], tension_centre=(0.0, t3)), [1.0],
+                          [(2e-3, 1e-3, 1e-3)])
+    tip, _ = tip_static(section, L, tip_force=(P, 0.0, 0.0))
+    assert tip[2] / (P * t3 * L ** 2 / (2 * EI)) - 1 == pytest.approx(0.0, abs=1e-5)
+
+
+def test_shear_centre_offset_twists_under_a_transverse_force():
+    """The shear centre 0.05 m along e2: a flap force P on the line twists the tip by -a2 P L / GJ (the torque
+    about the shear centre -a2 P), to 1e-9 relative (measured 2e-13)."""
+    GJ, a2, P, L = 1e3, 0.05, 1e-2, 1.0
+    section = BeamSection([0.0], offset_stiffness([1e9, 1e9, 1e9, GJ, 1e4, 1e4], shear_centre=(a2, 0.0)), [1.0],
+                          [(2e-3, 1e-3, 1e-3)])
+    _, rotation = tip_static(section, L, tip_force=(0.0, 0.0, P))
+    assert rotation[0] / (-a2 * P * L / GJ) - 1 == pytest.approx(0.0, abs=1e-9)
+
+
+def test_modes_are_classified_by_their_dominant_component(tmp_path):
+    """L = 10 m, m = 1 kg/m, EI_flap = 1e4, EI_lag = 4e4, GJ = 30, J = 0.01, EA = 4e4: the first eight modes
+    are flap 1, lag 1, torsion 1, flap 2, torsion 2, axial 1, torsion 3, lag 2, each the closed form of its
+    kind to 1e-5 relative (measured 6.6e-6 on lag 2, the shear and rotary inertia Euler-Bernoulli leaves out),
+    and
+    mode_kinds.csv says so."""
+    scene = flexdyn.load_scene(EX1, overrides=UNIFORM + ["beam3d.degree=6"])
+    r = flexdyn.modes(scene, model="beam3d", omegas=[0.0], count=8, out=tmp_path, plot=False)
+    L, beta = 10.0, np.array([1.8751040687, 4.6940911330])
+    family = {"flap": beta ** 2 * np.sqrt(1e4 / L ** 4), "lag": beta ** 2 * np.sqrt(4e4 / L ** 4),
+              "torsion": np.array([1, 3, 5]) * np.pi / (2 * L) * np.sqrt(30.0 / 1e-2),
+              "axial": np.array([1, 3]) * np.pi / (2 * L) * np.sqrt(4e4)}
+    assert list(r.kinds[0]) == ["flap", "lag", "torsion", "flap", "torsion", "axial", "torsion", "lag"]
+    for kind in family:
+        found = r.frequencies[0][r.kinds[0] == kind]
+        assert np.abs(found / family[kind][:found.size] - 1).max() < 1e-5
+    assert (tmp_path / "mode_kinds.csv").read_text().splitlines()[1] == "0," + ",".join(r.kinds[0])
+
+
+@pytest.mark.parametrize("name,reader", [("NRELOffshrBsline5MW_BeamDyn_Blade.dat", "read_BeamDynBlade"),
+                                         ("NRELOffshrBsline5MW_Blade.dat", "read_ElastoDynBlade")])
+def test_blade_files_read_as_openfast_io_reads_them(name, reader):
+    """Every number of the two NREL 5MW blade files as openfast-io's line-by-line readers parse them."""
+    fast = pytest.importorskip("openfast_io.FAST_reader")
+    other = fast.InputReader_OpenFAST()
+    getattr(other, reader)(str(BLADES / name))
+    blade = read_blade_file(BLADES / name)
+    if "BeamDyn" in name:
+        theirs = other.fst_vt["BeamDynBlade"][0]
+        assert np.array_equal(blade.eta, theirs["radial_stations"])
+        assert np.array_equal(blade.stiffness, theirs["beam_stiff"]) and np.array_equal(blade.mass, theirs["beam_inertia"])
+    else:
+        theirs = other.fst_vt["ElastoDynBlade"][0]
+        for ours, key in ((blade.fraction, "BlFract"), (blade.twist_deg, "StrcTwst"), (blade.mass, "BMassDen"),
+                          (blade.flap_stiffness, "FlpStff"), (blade.edge_stiffness, "EdgStff")):
+            assert np.array_equal(ours, theirs[key])
+        assert blade.adjust_mass == theirs["AdjBlMs"] == 1.04536
+
+
+def test_the_two_nrel5mw_files_differ_in_mass_by_adjblms():
+    """The BeamDyn file's mass per length is ElastoDyn's BMassDen, station by station, without ElastoDyn's
+    AdjBlMs = 1.04536: by the trapezoid over the stations (61.5 m) 16,845 kg against 17,609 kg (ElastoDyn, on
+    its own 17 nodes, reports the design's 17,740 kg; Jonkman et al. 2009, Table 2-1)."""
+    beamdyn = read_blade_file(BLADES / "NRELOffshrBsline5MW_BeamDyn_Blade.dat")
+    elastodyn = read_blade_file(BLADES / "NRELOffshrBsline5MW_Blade.dat")
+    assert np.array_equal(beamdyn.mass[:, 0, 0], elastodyn.mass) and np.array_equal(beamdyn.eta, elastodyn.fraction)
+    assert elastodyn.adjust_mass == 1.04536
+    raw = np.trapezoid(elastodyn.mass, 61.5 * elastodyn.fraction)
+    assert (round(raw), round(elastodyn.adjust_mass * raw)) == (16845, 17609)
+
+
+def _input_error(capsys, tmp_path, *overrides):
+    args = [a for o in overrides for a in ("--set", o)]
+    code = main(["run", EX1, "--model", "beam3d", "--out", str(tmp_path), *args])
+    return code, capsys.readouterr().err
+
+
+def test_a_table_not_increasing_in_span_is_exit_2(tmp_path, capsys):
+    code, err = _input_error(capsys, tmp_path, *[o for o in UNIFORM if "section.mass" not in o],
+                             "section.mass=[[0.0, 1.0], [6.0, 1.0], [5.0, 1.0], [10.0, 1.0]]")
+    assert code == 2 and "section.mass" in err and "not increasing" in err
+
+
+def test_a_table_short_of_the_span_is_exit_2(tmp_path, capsys):
+    code, err = _input_error(capsys, tmp_path, *[o for o in UNIFORM if "section.ea" not in o],
+                             "section.ea=[[0.0, 1e4], [9.0, 1e4]]")
+    assert code == 2 and "section.ea" in err and "cover" in err
+
+
+def test_a_stiffness_not_positive_definite_names_the_station(tmp_path, capsys):
+    text = (BLADES / "NRELOffshrBsline5MW_BeamDyn_Blade.dat").read_text().splitlines()
+    station = [i for i, line in enumerate(text) if line.strip() == "0.019510"][0]  # the third station
+    row = text[station + 4].split()
+    row[3] = "-" + row[3]  # K44 < 0
+    text[station + 4] = "   " + "    ".join(row)
+    (tmp_path / "bad.dat").write_text("\n".join(text))
+    code, err = _input_error(capsys, tmp_path, f'section.file="{tmp_path / "bad.dat"}"', "body.length=61.5")
+    assert code == 2 and "section.file" in err and "station 3" in err and "positive definite" in err
+
+
+@pytest.mark.parametrize("overrides,key", [
+    (['section.file="no-such-blade.dat"'], "section.file"),
+    ([f'section.file="{BLADES / "NRELOffshrBsline5MW_BeamDyn_Blade.dat"}"', "section.gj=1e9"], "section.gj"),
+    ([f'section.file="{BLADES / "NRELOffshrBsline5MW_Blade.dat"}"', "section.mass=100.0"], "section.mass"),
+    ([f'section.file="{BLADES / "README.md"}"'], "section.file"),
+])
+def test_blade_file_input_errors(tmp_path, capsys, overrides, key):
+    code, err = _input_error(capsys, tmp_path, *overrides, "body.length=61.5")
+    assert code == 2 and key in err
