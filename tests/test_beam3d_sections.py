@@ -164,3 +164,41 @@ def test_a_stiffness_not_positive_definite_names_the_station(tmp_path, capsys):
 def test_blade_file_input_errors(tmp_path, capsys, overrides, key):
     code, err = _input_error(capsys, tmp_path, *overrides, "body.length=61.5")
     assert code == 2 and key in err
+
+
+# -- the NREL 5MW blade against pybmodes ---------------------------------------------------------------------
+
+
+def pybmodes_blade():
+    """pybmodes' RotatingBlade of its shipped NREL 5MW ElastoDyn deck, whose blade file is the one
+    examples/nrel5mw_blade_elastodyn.toml reads, with the structural twist kept (``elastodyn_compatible=False``)
+    and its mesh refined to 193 nodes (its 49-station mesh is 0.1-0.4 % stiffer)."""
+    pybmodes = pytest.importorskip("pybmodes")
+    from pybmodes.models import RotatingBlade
+
+    deck = Path(pybmodes.__file__).parent / "_examples" / "reference_decks" / "nrel5mw_land"
+    assert (deck / "NRELOffshrBsline5MW_Blade.dat").read_bytes() == (BLADES / "NRELOffshrBsline5MW_Blade.dat").read_bytes()
+    with pytest.warns(UserWarning):
+        blade = RotatingBlade.from_elastodyn(deck / "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat", elastodyn_compatible=False)
+    return blade.refine_mesh(193)
+
+
+@pytest.mark.slow
+def test_nrel5mw_elastodyn_blade_against_pybmodes():
+    """The ElastoDyn deck's first ten modes at 0 and 12.1 rpm: flexdyn (16 elements of degree 6) and pybmodes (193
+    nodes) on the same file agree to 1.2e-3 relative (measured at most 8e-4, the 10th mode), and the flap or lag
+    kind of each mode is the direction of pybmodes' larger displacement."""
+    import warnings
+
+    blade = pybmodes_blade()
+    scene = flexdyn.load_scene(ROOT / "examples" / "nrel5mw_blade_elastodyn.toml", needs_time=False)
+    ours = flexdyn.modes(scene, model="beam3d", omegas=[0.0, 12.1 * np.pi / 30], count=10, plot=False)
+    for row, rpm in enumerate((0.0, 12.1)):
+        blade._bmi.rot_rpm = rpm
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            theirs = blade.run(n_modes=10, check_model=False)
+        gap = ours.frequencies[row] / (2 * np.pi) / theirs.frequencies - 1
+        assert np.abs(gap).max() < 1.2e-3, gap
+        kinds = ["flap" if np.abs(s.flap_disp).max() > np.abs(s.lag_disp).max() else "lag" for s in theirs.shapes]
+        assert list(ours.kinds[row]) == kinds

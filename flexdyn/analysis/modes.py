@@ -50,7 +50,7 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 
-from ..solvers.eigen import eigen, spectrum, stiffness_indicator
+from ..solvers.eigen import DENSE_LIMIT, eigen, shapes_at, spectrum, stiffness_indicator
 from ..solvers.equilibrium import static_equilibrium
 from ..solvers.linear import factorize
 from ..kinematics.motion import ConstantSpin
@@ -264,6 +264,8 @@ class _Sweep:
             raise SolverError(f"no steady state at omega = {omega:g} rad/s: {exc}") from exc
         t1 = time.perf_counter()
         K, C, M = linearize(system, q, K)
+        if not sp.issparse(K) and K.shape[0] > DENSE_LIMIT:  # the dense QZ of all 2n roots grows as n^3: the
+            K, C, M = (sp.csr_matrix(A) for A in (K, C, M))  # lowest by shift-invert (576 unknowns: 8x faster)
         lu, notes = None, []
         try:
             if sp.issparse(K):
@@ -273,17 +275,19 @@ class _Sweep:
             raise SolverError(f"stiffness eigenvalue failed at omega = {omega:g} rad/s: {exc}") from exc
         point = _Point(model, q, kappa, notes=notes)
         if with_spectrum:
-            names = model.mode_component_names
             try:
-                lam, X = eigen(K, C, M, count, lu, vectors or bool(names), notes)
+                lam, X = eigen(K, C, M, count, lu, vectors, notes)
             except (np.linalg.LinAlgError, RuntimeError, ValueError, SolverError) as exc:  # ArpackError: RuntimeError
                 raise SolverError(f"eigen solve failed at omega = {omega:g} rad/s: {exc}") from exc
             point.frequencies, point.growth, index = spectrum(lam, count)
             if vectors:
                 point.shapes = [X[:, i] if i >= 0 else None for i in index]
+            names = model.mode_component_names
             if names:  # each mode by the component that holds most of its kinetic energy
-                point.kinds = [names[int(np.argmax(model.mode_components(X[:, i])))] if i >= 0 else ""
-                               for i in index]
+                found = index[index >= 0]
+                shapes = X[:, found] if vectors else shapes_at(K, C, M, lam[found])
+                kinds = iter(names[int(np.argmax(model.mode_components(x)))] for x in shapes.T)
+                point.kinds = [next(kinds) if i >= 0 else "" for i in index]
         point.static_s, point.eigen_s = t1 - t0, time.perf_counter() - t1
         return point
 

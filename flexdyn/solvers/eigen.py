@@ -27,7 +27,7 @@ import scipy.sparse as sp
 from ..errors import SolverError
 from .linear import factorize
 
-__all__ = ["eigen", "eigen_dense", "eigen_sparse", "spectrum", "stiffness_indicator", "ATTEMPTS", "DENSE_LIMIT"]
+__all__ = ["eigen", "eigen_dense", "eigen_sparse", "shapes_at", "spectrum", "stiffness_indicator", "ATTEMPTS", "DENSE_LIMIT"]
 
 #: ARPACK's attempts in turn, per problem: (relative tolerance on the Ritz residuals, factor on the number
 #: of Arnoldi vectors ``ncv``, most restarts).  ``"quadratic"``: the tolerance is relative to each Ritz
@@ -67,6 +67,26 @@ def eigen_dense(K, C, M, vectors=False):
     lam, X = (out[0], out[1][:n]) if vectors else (out, None)
     finite = np.isfinite(lam)
     return lam[finite], (X[:, finite] if vectors else None)
+
+
+def shapes_at(K, C, M, lam, sweeps=2):
+    """Displacement eigenvectors (n, len(lam)) of the quadratic problem at its roots ``lam`` (known), by inverse
+    iteration: ``X <- (lambda^2 M + lambda C + K)^-1 X`` from a fixed start, normalized, ``sweeps`` times
+    (Golub & Van Loan, Sec. 7.6.1): one complex factorization per root, in place of the eigenvectors of the
+    whole 2n x 2n pencil (a fifth of the QZ's time without them on 576 unknowns)."""
+    from scipy.linalg import lu_factor, lu_solve
+
+    dense = [A.toarray() if sp.issparse(A) else np.asarray(A) for A in (K, C, M)]
+    start = _start(dense[0].shape[0]).astype(complex)
+    out = np.empty((start.size, len(lam)), complex)
+    for j, root in enumerate(lam):
+        factors = lu_factor(root * root * dense[2] + root * dense[1] + dense[0], check_finite=False)
+        x = start
+        for _ in range(sweeps):
+            x = lu_solve(factors, x, check_finite=False)
+            x = x / np.linalg.norm(x)
+        out[:, j] = x
+    return out
 
 
 def _start(n):
