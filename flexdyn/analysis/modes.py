@@ -275,17 +275,17 @@ class _Sweep:
             raise SolverError(f"stiffness eigenvalue failed at omega = {omega:g} rad/s: {exc}") from exc
         point = _Point(model, q, kappa, notes=notes)
         if with_spectrum:
+            names = model.mode_component_names  # ARPACK's eigenvectors come free; the dense QZ's do not
             try:
-                lam, X = eigen(K, C, M, count, lu, vectors, notes)
+                lam, X = eigen(K, C, M, count, lu, vectors or (bool(names) and sp.issparse(K)), notes)
             except (np.linalg.LinAlgError, RuntimeError, ValueError, SolverError) as exc:  # ArpackError: RuntimeError
                 raise SolverError(f"eigen solve failed at omega = {omega:g} rad/s: {exc}") from exc
             point.frequencies, point.growth, index = spectrum(lam, count)
             if vectors:
                 point.shapes = [X[:, i] if i >= 0 else None for i in index]
-            names = model.mode_component_names
             if names:  # each mode by the component that holds most of its kinetic energy
                 found = index[index >= 0]
-                shapes = X[:, found] if vectors else shapes_at(K, C, M, lam[found])
+                shapes = X[:, found] if X is not None else shapes_at(K, C, M, lam[found])
                 kinds = iter(names[int(np.argmax(model.mode_components(x)))] for x in shapes.T)
                 point.kinds = [next(kinds) if i >= 0 else "" for i in index]
         point.static_s, point.eigen_s = t1 - t0, time.perf_counter() - t1
