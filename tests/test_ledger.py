@@ -82,7 +82,7 @@ def companions(kind, key, files):
         "loads.frame": ["loads.tip_force=[0.1, 0.2]"],
     }
     out = [item for start, items in extra.items() if key.startswith(start) for item in items]
-    if key.startswith("section."):  # a [section] takes all ten of its numbers (Example 1's, roughly)
+    if key.startswith("section.") and key != "section.file":  # a [section]: all ten numbers (Example 1's, roughly)
         out += [f"section.{name}={value}" for name, value in SECTION.items()]
     if kind in ("hub", "free") and key.startswith("motion."):  # the PD law's target: a gain and a spin
         out += ["hub.kp=100.0", "motion.omega=2.0"]
@@ -106,6 +106,8 @@ SPECIAL = {  # key -> the changed value (TOML), where the generic rule below doe
     "reduced.file": "'missing.reduced.npz'", "motion.table": "spin_b.csv", "base.table": "base_b.csv",
     "hub.torque_table": "torque_b.csv", "base.kind": "'harmonic'", "initial.shape": "'cantilever'",
     "body.reference_line": "[[0.0, 0.0, 0.0, 0.0], [10.0, 0.0, 0.0, 10.0]]",  # Example 1's line, twisted
+    "section.file": f"'{ROOT / 'blades' / 'NRELOffshrBsline5MW_Blade.dat'}'",  # an ElastoDyn blade on 10 m
+    "section.tension_centre": "[0.0, 0.01]", "section.shear_centre": "[0.01, 0.0]",
 }
 
 
@@ -122,7 +124,7 @@ def changed(param, current, files):
         return toml(not current)
     if param.type == "int":
         return toml(current + 1)
-    if param.type == "float":
+    if param.type in ("float", "number or span table"):
         value = 1.05 * current if current else 0.5
         return toml(value if param.check is None or param.check(value) else 0.95 * current)
     if param.type == "list of float":
