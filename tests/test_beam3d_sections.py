@@ -202,3 +202,54 @@ def test_nrel5mw_elastodyn_blade_against_pybmodes():
         assert np.abs(gap).max() < 1.2e-3, gap
         kinds = ["flap" if np.abs(s.flap_disp).max() > np.abs(s.lag_disp).max() else "lag" for s in theirs.shapes]
         assert list(ours.kinds[row]) == kinds
+
+
+@pytest.mark.slow
+def test_nrel5mw_beamdyn_blade_modes_1_to_3_at_rated_speed():
+    """The BeamDyn file at 12.1 rpm (0.73629 Hz flap, 1.08839 Hz lag, 2.00430 Hz flap; examples/nrel5mw_blade.toml's
+    gravity, edgewise, moves the third to 2.0041 Hz) against pybmodes' Euler-Bernoulli FEM on the same stations (mass, rotary inertia M44/M55, EI, GJ, EA, the key
+    points' twist; 193 nodes): with the file's shear stiffness (GA = EA / 10) made rigid, modes 1-3 agree to 1.5e-3
+    (measured -1.5e-4, -1.2e-3, -4.9e-4); the file's finite shear lowers them by 0.9 %, 2.6 % and 2.4 %."""
+    import warnings
+
+    import scipy.sparse as sparse
+
+    from flexdyn.analysis.modes import FrozenSpin, linearize, steady_state
+    from flexdyn.kinematics.motion import ConstantSpin
+    from flexdyn.models.beam3d.geometry import read_key_points
+    from flexdyn.models.beam3d.section import from_beamdyn
+    from flexdyn.solvers.eigen import eigen, spectrum
+
+    omega = 12.1 * np.pi / 30
+    blade = read_blade_file(BLADES / "NRELOffshrBsline5MW_BeamDyn_Blade.dat")
+    points, twist = read_key_points(str(BLADES / "NRELOffshrBsline5MW_BeamDyn_key_points.csv"))
+    line = ReferenceLine(points + [1.5, 0.0, 0.0], twist)
+
+    def lowest(section):
+        model = Beam3DModel(line, section, ConstantSpin(omega), 16, 6)
+        frozen = FrozenSpin(model, ConstantSpin(omega))
+        K, C, M = (sparse.csr_matrix(A) for A in linearize(frozen, steady_state(frozen)))  # as modes() does
+        return spectrum(eigen(K, C, M, 3)[0], 3)[0] / (2 * np.pi)
+
+    section = from_beamdyn(blade, 61.5)
+    finite = lowest(section)
+    section.stiffness[:, 1:3, 1:3] *= 1e3
+    rigid = lowest(section)
+
+    pybmodes_blade()  # the deck's file is ours
+    from pybmodes.models import RotatingBlade
+    import pybmodes
+
+    deck = Path(pybmodes.__file__).parent / "_examples" / "reference_decks" / "nrel5mw_land"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        other = RotatingBlade.from_elastodyn(deck / "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat", elastodyn_compatible=False)
+        sp, K, M = other._sp, blade.stiffness, blade.mass
+        sp.mass_den[:], sp.flp_iner[:], sp.edge_iner[:] = M[:, 0, 0], M[:, 4, 4], M[:, 3, 3]
+        sp.flp_stff[:], sp.edge_stff[:], sp.tor_stff[:], sp.axial_stff[:] = K[:, 4, 4], K[:, 3, 3], K[:, 5, 5], K[:, 2, 2]
+        sp.str_tw[:] = sp.tw_iner[:] = np.degrees(twist)
+        other.refine_mesh(193)._bmi.rot_rpm = 12.1
+        theirs = other.run(n_modes=3, check_model=False).frequencies
+    assert np.abs(rigid / theirs - 1).max() < 1.5e-3
+    assert finite == pytest.approx([0.73629, 1.08839, 2.00430], abs=1e-5)
+    assert np.round(1 - finite / rigid, 3).tolist() == [0.009, 0.026, 0.024]
