@@ -253,3 +253,83 @@ def test_nrel5mw_beamdyn_blade_modes_1_to_3_at_rated_speed():
     assert np.abs(rigid / theirs - 1).max() < 1.5e-3
     assert finite == pytest.approx([0.73629, 1.08839, 2.00430], abs=1e-5)
     assert np.round(1 - finite / rigid, 3).tolist() == [0.009, 0.026, 0.024]
+
+
+# -- sections from shapes (sectionproperties) -------------------------------------------------------------------
+
+
+def test_rectangle_and_square_torsion_from_the_warping_function():
+    """A 20 x 10 mm rectangle and the square the solid path meshes (section.from = "solid", Example 1): the
+    torsion constant from sectionproperties' warping function against Saint-Venant's series
+    ``a b^3 / 3 (1 - 192 b / (pi^5 a) sum tanh(n pi a / 2b) / n^5)`` to 1e-5 (measured 9.7e-7 and 7.9e-7 on
+    2000 triangles), the shear areas 5/6 A (to 1e-6, measured 3e-8), I = b h^3 / 12 to 1e-9 (the side's (12 I)^(1/4)
+    round-off: 3e-11)."""
+    pytest.importorskip("sectionproperties")
+    from flexdyn.models.beam3d.shapes import shape_properties
+
+    def series(a, b):
+        n = np.arange(1, 400, 2)
+        return a * b ** 3 / 3 * (1 - 192 / np.pi ** 5 * b / a * np.sum(np.tanh(n * np.pi * a / (2 * b)) / n ** 5))
+
+    p = shape_properties("rectangle", {"width": 0.02, "height": 0.01})
+    assert p["torsion"] / series(0.02, 0.01) - 1 == pytest.approx(0.0, abs=1e-5)
+    assert (p["i_flap"], p["i_lag"]) == pytest.approx((0.02 * 0.01 ** 3 / 12, 0.01 * 0.02 ** 3 / 12), rel=1e-12)
+    assert (p["shear_lag"], p["shear_flap"]) == pytest.approx((5 / 6 * 2e-4, 5 / 6 * 2e-4), rel=1e-6)
+    assert p["shear_centre"] == (0.0, 0.0)
+    scene = flexdyn.load_scene(EX1, overrides=['section.from="solid"'])
+    section = BeamSection.from_scene(scene, 10.0)
+    side = (12 * scene.body.inertia) ** 0.25  # the solid's square of the same EI
+    G = scene.shear_modulus
+    assert section.stiffness[0, 3, 3] / (G * series(side, side)) - 1 == pytest.approx(0.0, abs=1e-5)
+    assert section.stiffness[0, 4, 4] == pytest.approx(scene.material.young * scene.body.inertia, rel=1e-9)
+    assert section.mass[0] == pytest.approx(scene.material.density * scene.body.area, rel=1e-9)  # rho A kept
+
+
+def test_tube_and_i_section_against_closed_forms():
+    """A tube (D = 0.1 m, wall 0.01 m, meshed as a 128-gon): area, I and J = pi (D^4 - d^4) / 32 within 1e-3 of the
+    circle's (measured -4.0e-4, the inscribed polygon's area (n / 2 pi) sin(2 pi / n), and -8.1e-4 on I and J).
+    An I (0.1 x 0.2 m, flanges 10 mm, web 6 mm): area and I_flap exact (2e-15), J 2.9 % below the thin-walled
+    ``(2 b t_f^3 + h_w t_w^3) / 3``, which leaves out the junctions (measured -2.894 %)."""
+    pytest.importorskip("sectionproperties")
+    from flexdyn.models.beam3d.shapes import shape_properties
+
+    D, t = 0.1, 0.01
+    d = D - 2 * t
+    p = shape_properties("tube", {"outer_diameter": D, "wall": t})
+    assert abs(p["area"] / (np.pi * (D ** 2 - d ** 2) / 4) - 1) < 1e-3
+    assert abs(p["torsion"] / (np.pi * (D ** 4 - d ** 4) / 32) - 1) < 1e-3
+    assert abs(p["i_flap"] / (np.pi * (D ** 4 - d ** 4) / 64) - 1) < 1e-3
+    b, h, tf, tw = 0.1, 0.2, 0.01, 0.006
+    p = shape_properties("I", {"width": b, "height": h, "flange": tf, "web": tw})
+    assert p["area"] == pytest.approx(2 * b * tf + (h - 2 * tf) * tw, rel=1e-12)
+    assert p["i_flap"] == pytest.approx((b * h ** 3 - (b - tw) * (h - 2 * tf) ** 3) / 12, rel=1e-12)
+    assert p["torsion"] / ((2 * b * tf ** 3 + (h - 2 * tf) * tw ** 3) / 3) - 1 == pytest.approx(-0.02894, abs=2e-4)
+    assert p["shear_centre"] == (0.0, 0.0)
+
+
+@pytest.mark.parametrize("overrides,key", [
+    (['section.shape="rectangle"', "section.width=0.02"], "section.height"),
+    (['section.shape="tube"', "section.outer_diameter=0.1", "section.wall=0.01", "section.flange=0.01"],
+     "section.flange"),
+    (["section.width=0.02"], "section.width"),
+    (['section.shape="rectangle"', "section.width=0.02", "section.height=0.01", "section.ea=1e9"], "section.ea"),
+    (['section.from="solid"', f'section.file="{BLADES / "NRELOffshrBsline5MW_Blade.dat"}"'], "section.file"),
+])
+def test_shape_input_errors(tmp_path, capsys, overrides, key):
+    code, err = _input_error(capsys, tmp_path, *overrides)
+    assert code == 2 and key in err
+
+
+def test_the_default_square_warns_under_out_of_plane_loads():
+    """The solid's generated mesh: the default square of Example 1's EI stands in for its 0.0775 x 0.0052 m strip;
+    a tip force out of the plane of rotation warns (set solid.section = "rectangle"), the planar scene does not."""
+    import warnings
+
+    from flexdyn.models.solid.mesh import beam_mesh
+
+    with pytest.warns(UserWarning, match="solid.section = 'square'"):
+        beam_mesh(flexdyn.load_scene(EX1, overrides=["loads.tip_force=[0.0, 0.0, 1.0]"]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        beam_mesh(flexdyn.load_scene(EX1))
+        beam_mesh(flexdyn.load_scene(EX1, overrides=["loads.tip_force=[0.0, 0.0, 1.0]", 'solid.section="rectangle"']))

@@ -82,7 +82,14 @@ def companions(kind, key, files):
         "loads.frame": ["loads.tip_force=[0.1, 0.2]"],
     }
     out = [item for start, items in extra.items() if key.startswith(start) for item in items]
-    if key.startswith("section.") and key != "section.file":  # a [section]: all ten numbers (Example 1's, roughly)
+    rectangle = ["section.shape='rectangle'", "section.width=0.02", "section.height=0.01"]
+    tube = ["section.shape='tube'", "section.outer_diameter=0.1", "section.wall=0.01"]
+    i_beam = ["section.shape='I'", "section.width=0.1", "section.height=0.2", "section.flange=0.01", "section.web=0.006"]
+    shapes = {"section.shape": [], "section.width": rectangle, "section.height": rectangle,
+              "section.outer_diameter": tube, "section.wall": tube, "section.flange": i_beam, "section.web": i_beam}
+    if key in shapes:  # a shape with all its dimensions
+        out += shapes[key]
+    elif key.startswith("section.") and key not in ("section.file", "section.from"):  # all ten numbers (Example 1's)
         out += [f"section.{name}={value}" for name, value in SECTION.items()]
     if kind in ("hub", "free") and key.startswith("motion."):  # the PD law's target: a gain and a spin
         out += ["hub.kp=100.0", "motion.omega=2.0"]
@@ -107,7 +114,7 @@ SPECIAL = {  # key -> the changed value (TOML), where the generic rule below doe
     "hub.torque_table": "torque_b.csv", "base.kind": "'harmonic'", "initial.shape": "'cantilever'",
     "body.reference_line": "[[0.0, 0.0, 0.0, 0.0], [10.0, 0.0, 0.0, 10.0]]",  # Example 1's line, twisted
     "section.file": f"'{ROOT / 'blades' / 'NRELOffshrBsline5MW_Blade.dat'}'",  # an ElastoDyn blade on 10 m
-    "section.tension_centre": "[0.0, 0.01]", "section.shear_centre": "[0.01, 0.0]",
+    "section.tension_centre": "[0.0, 0.01]", "section.shear_centre": "[0.01, 0.0]", "section.shape": "'rectangle'",
 }
 
 

@@ -398,6 +398,25 @@ PARAMETERS = (
     Parameter("section.shear_centre", "pair or span table", None, "m",
               "Where the shear acts: its offset [e2, e3] from the reference line, or a table [[s, e2, e3], ...]; "
               "it couples shear and torsion (default: on the line)."),
+    Parameter("section.shape", "str", None, "",
+              "The 3D beam's section by its shape (sectionproperties: area, second moments, the torsion constant "
+              "from the warping function, shear areas and shear centre, with E, G and rho of [material]): "
+              "rectangle (section.width along the plane of rotation, section.height out of it), tube "
+              "(section.outer_diameter, section.wall) or I (section.width, section.height, section.flange, "
+              "section.web: the web out of the plane of rotation). Alone in [section].",
+              choices=("rectangle", "tube", "I")),
+    Parameter("section.from", "str", None, "",
+              "solid: the 3D beam's section is the solid path's generated one (solid.section: the square of the "
+              "same EI, density scaled, or the rectangle of body.area and body.inertia), by sectionproperties, "
+              "so that one scene gives both paths on the same geometry. Alone in [section].", choices=("solid",)),
+    Parameter("section.width", "float", None, "m",
+              "Width of a rectangle, or of an I's flanges, in the plane of rotation (lag direction).", _POSITIVE),
+    Parameter("section.height", "float", None, "m",
+              "Height of a rectangle, or overall of an I, out of the plane of rotation (flap direction).", _POSITIVE),
+    Parameter("section.outer_diameter", "float", None, "m", "Outer diameter of a tube.", _POSITIVE),
+    Parameter("section.wall", "float", None, "m", "Wall thickness of a tube.", _POSITIVE),
+    Parameter("section.flange", "float", None, "m", "Flange thickness of an I.", _POSITIVE),
+    Parameter("section.web", "float", None, "m", "Web thickness of an I.", _POSITIVE),
     Parameter("solid.element", "str", "hex2", "",
               "Finite element of the solid path: 27-node (hex2) or 20-node (hexs2) hexahedra, 10-node "
               "tetrahedra (tetp2); the linear hex1 and tetp1 lock in bending and the run warns.",

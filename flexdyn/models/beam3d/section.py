@@ -15,7 +15,10 @@ comes from:
   stiffness (:func:`offset_stiffness`);
 * ``section.file``: a BeamDyn blade file (6x6 stiffness and mass at each station) or an ElastoDyn
   one (flap and edge stiffness, mass and twist; EA and GJ from ``[section]`` or rigid);
-* without either, the isotropic rectangle of ``body.area``, ``body.inertia`` and ``[material]``.
+* ``section.shape`` (a rectangle, a tube, an I by their dimensions) or ``section.from = "solid"`` (the solid
+  path's generated section): sectionproperties' area, moments, warping torsion constant, shear areas and shear
+  centre (:mod:`flexdyn.models.beam3d.shapes`);
+* without any, the isotropic rectangle of ``body.area``, ``body.inertia`` and ``[material]``.
 """
 
 import math
@@ -141,6 +144,21 @@ class BeamSection:
         ``[section]`` (all of :data:`SECTION_KEYS`, numbers or span tables, and :data:`OFFSET_KEYS`), or
         without either the isotropic section of :meth:`from_body`."""
         given = {key: getattr(scene.section, key) for key in SECTION_KEYS + OFFSET_KEYS}
+        shaped = [key for key in ("shape", "from") if getattr(scene.section, key) is not None]
+        dimensions = [key for key in ("width", "height", "outer_diameter", "wall", "flange", "web")
+                      if getattr(scene.section, key) is not None]
+        if dimensions and scene.section.shape is None:
+            raise SceneError(f"section.{dimensions[0]} is a dimension of a section.shape, and none is given",
+                             source=scene.source, key=f"section.{dimensions[0]}")
+        if shaped:
+            other = [f"section.{key}" for key, value in given.items() if value is not None] + (
+                ["section.file"] if scene.section.file is not None else []) + [f"section.{key}" for key in shaped[1:]]
+            if other:
+                raise SceneError(f"section.{shaped[0]} gives the whole section: {other[0]} cannot go with it",
+                                 source=scene.source, key=other[0])
+            from .shapes import shape_section
+
+            return shape_section(scene, cls, offset_stiffness)
         if scene.section.file is not None:
             return cls.from_file(scene, length, given)
         if all(given[key] is None for key in SECTION_KEYS):

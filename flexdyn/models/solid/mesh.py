@@ -82,9 +82,34 @@ def section(scene):
     return depth, A / depth, rho
 
 
+def out_of_plane(scene):
+    """What in the scene loads the beam out of the plane of rotation of a body-z spin (a sentence), or None:
+    a z component of the tip force, line load, gravity or tractions, or a motion that turns about another axis."""
+    loads, motion = scene.loads, scene.motion
+    for name in ("tip_force", "line_load", "gravity"):
+        value = getattr(loads, name)
+        if value is not None and len(value) == 3 and value[2] != 0.0:
+            return f"loads.{name} has a z component"
+    if any(len(v) == 3 and v[2] != 0.0 for v in (loads.traction or {}).values()):
+        return "loads.traction has a z component"
+    if motion.kind in ("precession", "slew", "table3"):
+        return f"motion.kind = {motion.kind!r} turns the body about another axis than z"
+    if motion.axis is not None and (motion.axis[0] != 0.0 or motion.axis[1] != 0.0):
+        return "motion.axis is not the body z axis"
+    return None
+
+
 def beam_mesh(scene):
-    """A structured mesh of the beam of ``[body]``, with boundaries ``root`` and ``tip``."""
+    """A structured mesh of the beam of ``[body]``, with boundaries ``root`` and ``tip``; a warning when the
+    default square (solid.section) stands in for a section that is not square under out-of-plane loads."""
     depth, width, _ = section(scene)
+    literal = (12.0 * scene.body.inertia / scene.body.area) ** 0.5
+    why = out_of_plane(scene) if scene.solid.section == "square" else None
+    if why and abs(literal - scene.body.area / literal) > 1e-6 * literal:
+        warnings.warn(f"solid.section = 'square' (the default) stands in for the {literal:.4g} x "
+                      f"{scene.body.area / literal:.4g} m section of body.area and body.inertia, of the same EI in the "
+                      f"plane of rotation but not out of it, and {why}: set solid.section = 'rectangle'",
+                      stacklevel=3)
     L = scene.body.length
     x0 = scene.root_x
     n, m = scene.solid.elements, scene.solid.section_elements
