@@ -333,3 +333,21 @@ def test_the_default_square_warns_under_out_of_plane_loads():
         warnings.simplefilter("error")
         beam_mesh(flexdyn.load_scene(EX1))
         beam_mesh(flexdyn.load_scene(EX1, overrides=["loads.tip_force=[0.0, 0.0, 1.0]", 'solid.section="rectangle"']))
+
+
+def test_a_rectangle_by_its_dimensions_in_a_modes_run(tmp_path):
+    """A 2 m cantilever of a 50 x 20 mm rectangle (section.shape, no body.area or body.inertia): the first flap
+    and lag frequencies are Euler-Bernoulli's 1.8751^2 sqrt(E I / rho A L^4) with I = w h^3 / 12 out of the plane
+    and h w^3 / 12 in it, within 1.5e-4 and 7e-4 (measured -8.0e-5 and -5.0e-4: the shear and rotary inertia
+    Euler-Bernoulli leaves out, about (r / L)^2 beta^2 (1 + E / k G) / 2 with r the radius of gyration)."""
+    pytest.importorskip("sectionproperties")
+    scene_file = tmp_path / "rectangle.toml"
+    scene_file.write_text('[material]\ndensity = 1000.0\nyoung = 1e9\npoisson = 0.3\n[body]\nlength = 2.0\n'
+                          '[section]\nshape = "rectangle"\nwidth = 0.05\nheight = 0.02\n'
+                          '[motion]\nkind = "constant"\nomega = 1.0\n[time]\nend = 0.1\nstep = 0.01\n')
+    scene = flexdyn.load_scene(scene_file)
+    r = flexdyn.modes(scene, model="beam3d", omegas=[0.0], count=2, plot=False)
+    w, h, L, E, rho = 0.05, 0.02, 2.0, 1e9, 1000.0
+    closed = 1.8751040687 ** 2 * np.sqrt(E * np.array([w * h ** 3, h * w ** 3]) / 12 / (rho * w * h * L ** 4))
+    assert list(r.kinds[0]) == ["flap", "lag"]
+    assert np.all(np.abs(r.frequencies[0] / closed - 1) < [1.5e-4, 7e-4])

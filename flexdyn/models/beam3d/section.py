@@ -231,6 +231,10 @@ class BeamSection:
         depth ``d = sqrt(12 I / A)`` in the plane of rotation (lag) and width ``A / d`` (flap), with its
         torsion constant (:func:`rectangle_torsion`) and ``body.shear_coefficient`` for both shears."""
         b, m = scene.body, scene.material
+        missing = [f"body.{name}" for name in ("area", "inertia") if getattr(b, name) is None]
+        if missing:
+            raise SceneError(f"the beam3d path without a [section] needs {', '.join(missing)}", source=scene.source,
+                             key=missing[0])
         depth = math.sqrt(12.0 * b.inertia / b.area)
         width = b.area / depth
         return cls.isotropic(m.young, scene.shear_modulus, m.density, b.area, b.inertia, depth * width ** 3 / 12.0,
