@@ -351,3 +351,88 @@ def test_a_rectangle_by_its_dimensions_in_a_modes_run(tmp_path):
     closed = 1.8751040687 ** 2 * np.sqrt(E * np.array([w * h ** 3, h * w ** 3]) / 12 / (rho * w * h * L ** 4))
     assert list(r.kinds[0]) == ["flap", "lag"]
     assert np.all(np.abs(r.frequencies[0] / closed - 1) < [1.5e-4, 7e-4])
+
+
+def test_mass_centre_offset_twists_under_gravity():
+    """The mass centre 0.05 m along e2 and gravity along -z: the weight acts off the line, a torque -m g c2 per
+    length, and twists the tip by -m g c2 L^2 / (2 GJ) (to 1e-6 relative, measured -1.4e-9), while the tip sags by
+    Timoshenko's m g L^4 / (8 EI) + m g L^2 / (2 GA) as without the offset (to 1e-6)."""
+    from flexdyn.kinematics.motion import NoMotion
+
+    m, g, c2, L, GJ, EI = 2.0, 9.81, 0.05, 1.0, 1e4, 1e5
+    section = BeamSection([0.0], np.diag([1e9, 1e9, 1e9, GJ, EI, EI]), [m], [(1e-3, 5e-4, 5e-4)],
+                          mass_centre=[(c2, 0.0)])
+    model = Beam3DModel(ReferenceLine.straight(L), section, NoMotion(), 4, 6, probes={"tip": L},
+                        gravity=(0.0, 0.0, -g))
+    assert not model.compiled
+    q = stepped_equilibrium(model, 1)
+    tip, rotation = model.probe(q)[0], model.probe_rotations(q)[0]
+    assert rotation[0] / (-m * g * c2 * L ** 2 / (2 * GJ)) - 1 == pytest.approx(0.0, abs=1e-6)
+    assert tip[2] / (-m * g * L ** 4 / (8 * EI) - m * g * L ** 2 / (2 * 1e9)) - 1 == pytest.approx(0.0, abs=1e-6)
+
+
+def test_beamdyn_mass_coupling_gives_the_mass_centre():
+    """BeamDyn's mass matrix with the mass centre at (x_cm, y_cm): M[2, 3] = m y_cm, M[2, 4] = -m x_cm, M[0, 5] =
+    -m y_cm, M[1, 5] = m x_cm (BeamDyn user guide) is the offset (e2, e3) = (-y_cm, x_cm) in this frame; a
+    block of another form is refused."""
+    from flexdyn.models.beam3d.blade_files import BeamDynBlade
+    from flexdyn.models.beam3d.section import from_beamdyn
+
+    m, x_cm, y_cm = 3.0, 0.2, -0.1
+    M = np.diag([m, m, m, 5.0, 4.0, 9.0])
+    M[2, 3] = M[3, 2] = m * y_cm
+    M[2, 4] = M[4, 2] = -m * x_cm
+    M[0, 5] = M[5, 0] = -m * y_cm
+    M[1, 5] = M[5, 1] = m * x_cm
+    blade = BeamDynBlade(np.array([0.0, 1.0]), np.stack([np.eye(6)] * 2), np.stack([M, M]))
+    assert from_beamdyn(blade, 10.0).mass_centre == pytest.approx(np.array([[-y_cm, x_cm]] * 2), abs=1e-15)
+    M[0, 5] = M[5, 0] = 0.0
+    with pytest.raises(ValueError, match="station 1"):
+        from_beamdyn(BeamDynBlade(np.array([0.0, 1.0]), np.stack([np.eye(6)] * 2), np.stack([M, M])), 10.0)
+
+
+def test_tangent_with_the_mass_centre_off_the_line():
+    """The numpy form's complex-step tangent with a mass centre (0.1, -0.05) m off a prebent, twisted line, in a
+    frame that precesses, spins up and translates: cq dR/dq + cv dR/dv + ca dR/da against central differences
+    (step 1e-6) to 1e-7 of its largest entry, after one accept."""
+    from flexdyn.kinematics.moving_axis import Precession
+    from flexdyn.solvers.newton import State
+
+    motion = Precession(1.3, (0.2, 0.1, 1.0), (1.0, 0.0, 0.3), 0.4, spinup_time=2.0).with_base_acceleration(
+        (0.5, -0.2, 1.0))
+    a = np.radians(np.linspace(0.0, 30.0, 16))
+    points = np.column_stack([5 * np.sin(a), 5 * (1 - np.cos(a)), 0.4 * np.sin(a)])
+    section = BeamSection([0.0, 2.6], [np.diag([3e6, 1e6, 8e5, 2e3, 5e3, 2e4])] * 2, [7.0, 5.0],
+                          [(0.3, 0.1, 0.2)] * 2, mass_centre=[(0.1, -0.05), (0.05, 0.0)])
+    model = Beam3DModel(ReferenceLine(points, np.radians(np.linspace(0.0, 40.0, 16))), section, motion, 3, 4,
+                        gravity=(0.0, 0.0, -9.81))
+    rng = np.random.default_rng(3)
+    n = model.ndof
+    model.accept(State(0.0, 0.05 * rng.normal(size=n), np.zeros(n), np.zeros(n), np.zeros(n)))
+    q, v, acc = 0.05 * rng.normal(size=n), rng.normal(size=n), rng.normal(size=n)
+    c = (1.0, 2.0, 3.0)
+    J = model.evaluate(0.7, q, v, acc, *c)[1]
+    numeric = np.zeros((n, n))
+    for k in range(n):
+        d = np.zeros(n)
+        d[k] = 1e-6
+        numeric[:, k] = (model.residual(0.7, q + c[0] * d, v + c[1] * d, acc + c[2] * d)
+                         - model.residual(0.7, q - c[0] * d, v - c[1] * d, acc - c[2] * d)) / 2e-6
+    assert np.abs(J - numeric).max() < 1e-7 * np.abs(J).max()
+
+
+def test_mass_centre_offset_bends_a_beam_spinning_about_its_axis():
+    """A cantilever spinning at Omega about its own axis (x) with its mass centre c2 off it: the centrifugal
+    force m Omega^2 c2 per length, along e2, bends it in lag by m Omega^2 c2 L^4 / (8 EI) (+ the shear's
+    m Omega^2 c2 L^2 / 2 GA) to 1e-5 relative (measured 8.2e-8: the centrifugal softening of the deflection
+    itself, m Omega^2 L^4 / EI = 1e-6)."""
+    from flexdyn.kinematics.motion import ConstantSpin
+
+    m, W, c2, L, EI, GA = 1.0, 1.0, 0.05, 1.0, 1e6, 1e10
+    section = BeamSection([0.0], np.diag([1e10, GA, GA, 1e6, EI, EI]), [m], [(1e-4, 5e-5, 5e-5)],
+                          mass_centre=[(c2, 0.0)])
+    model = Beam3DModel(ReferenceLine.straight(L), section, ConstantSpin(W, (1.0, 0.0, 0.0)), 4, 6,
+                        probes={"tip": L})
+    tip = model.probe(stepped_equilibrium(model, 1))[0]
+    load = m * W ** 2 * c2
+    assert tip[1] / (load * L ** 4 / (8 * EI) + load * L ** 2 / (2 * GA)) - 1 == pytest.approx(0.0, abs=1e-5)

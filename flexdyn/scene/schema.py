@@ -398,6 +398,10 @@ PARAMETERS = (
     Parameter("section.shear_centre", "pair or span table", None, "m",
               "Where the shear acts: its offset [e2, e3] from the reference line, or a table [[s, e2, e3], ...]; "
               "it couples shear and torsion (default: on the line)."),
+    Parameter("section.mass_centre", "pair or span table", None, "m",
+              "Where the mass is: the mass centre's offset [e2, e3] from the reference line, or a table "
+              "[[s, e2, e3], ...]; the inertia forces act there (the mass moments are about the reference line). "
+              "Such a beam runs on the numpy form of the element kernel (default: on the line)."),
     Parameter("section.shape", "str", None, "",
               "The 3D beam's section by its shape (sectionproperties: area, second moments, the torsion constant "
               "from the warping function, shear areas and shear centre, with E, G and rho of [material]): "

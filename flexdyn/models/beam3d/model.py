@@ -116,7 +116,8 @@ class Beam3DModel(VectorSpaceDefaults):
         self._gravity_on = "gravity" in self._on
         self.gravity = np.asarray(gravity, float)
         self.dead_loads = bool(dead_loads)
-        self.compiled = kernels.available  #: the compiled element kernel; False: the numpy form
+        self.compiled = kernels.available and not np.any(section.mass_centre)  #: the compiled element kernel;
+        # False: the numpy form (which alone has the mass centre off the line)
 
         nn = mesh.nodes
         self.ndof = 6 * (nn - 1)
@@ -141,6 +142,13 @@ class Beam3DModel(VectorSpaceDefaults):
         self._w = mesh.weights
         # the section at the quadrature points: C (e, q, 6, 6), mass (e, q), mass moments J_m (e, q, 3, 3)
         self._C, self._m, self._Jm = section.at(mesh.s_quadrature)
+        # the mass centre's offset c (e, q, 3, section frame): the mass moments are about the reference line, the
+        # sections turn about their mass centre with J_m - m (|c|^2 I - c c^T) (the parallel axes)
+        self._c = section.mass_centre_at(mesh.s_quadrature)
+        self._offset = bool(np.any(self._c))
+        if self._offset:
+            cc = np.einsum("eqi,eqj->eqij", self._c, self._c)
+            self._Jm = self._Jm - self._m[..., None, None] * (np.einsum("eqii->eq", cc)[..., None, None] * np.eye(3) - cc)
         # the untwisted frames (tangent, lag, flap) at the quadrature points, and there the diagonal of the mass
         # moments, for the classification of the modes (mode_components)
         self._plane = _untwisted(self._ref)
@@ -294,6 +302,14 @@ class Beam3DModel(VectorSpaceDefaults):
         f = u @ on_d.T + ud @ coriolis.T + (self._r0 @ on_r0.T + base)
         if "relative_inertia" in self._on:
             f = f + udd
+        if self._offset:  # the mass centre x + Lambda c: its speed u' + w x Lambda c, its acceleration
+            om, al = at(N, V[..., 3:]), at(N, A[..., 3:])
+            Lc = np.einsum("...ij,...j->...i", Lam, self._c)
+            f = f + Lc @ on_d.T + np.cross(om, Lc) @ coriolis.T
+            if "relative_inertia" in self._on:
+                f = f + np.cross(al, Lc) + np.cross(om, np.cross(om, Lc))
+            # the inertia force acts at the mass centre: its moment about the line, Lambda c x m f
+            out[..., 3:] += np.einsum("eq,qk,...eqc->...ekc", w * self._m, N, np.cross(Lc, f))
         out[..., :3] += np.einsum("eq,qk,...eqc->...ekc", w * self._m, N, f)
         if "rotary_inertia" in self._on:
             om, al = at(N, V[..., 3:]), at(N, A[..., 3:])

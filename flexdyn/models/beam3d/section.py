@@ -36,7 +36,7 @@ __all__ = ["BeamSection", "rectangle_torsion", "offset_stiffness", "SECTION_KEYS
 SECTION_KEYS = ("ea", "ga_lag", "ga_flap", "gj", "ei_lag", "ei_flap", "mass", "inertia_lag", "inertia_flap",
                 "inertia_polar")
 #: The offsets ``[e2, e3]`` (m) from the reference line (or tables ``[[s, e2, e3], ...]``).
-OFFSET_KEYS = ("tension_centre", "shear_centre")
+OFFSET_KEYS = ("tension_centre", "shear_centre", "mass_centre")
 #: ``EA = GA = RIGID_AXIAL max(EI_flap, EI_lag)`` (1/m^2) for an ElastoDyn blade that states no EA:
 #: pybmodes' stand-in for the axial stiffness ElastoDyn does not have (its ``_EA_OVER_EI_PER_LEN_SQ``).
 RIGID_AXIAL = 1e3
@@ -96,9 +96,11 @@ class BeamSection:
     twist : (n,) array_like, optional
         Structural twist (rad) at the stations, which the reference line takes when it has none (an
         ElastoDyn blade's ``StrcTwst``).
+    mass_centre : (n, 2) array_like, optional
+        The mass centre's offset ``(e2, e3)`` (m) from the reference line; default on it.
     """
 
-    def __init__(self, stations, stiffness, mass, inertia, description="given", twist=None):
+    def __init__(self, stations, stiffness, mass, inertia, description="given", twist=None, mass_centre=None):
         self.stations = np.atleast_1d(np.asarray(stations, float))
         n = self.stations.size
         self.stiffness = np.asarray(stiffness, float).reshape(n, 6, 6)
@@ -108,6 +110,14 @@ class BeamSection:
             [np.diag(row) for row in inertia.reshape(n, 3)])
         self.description = description
         self.twist = None if twist is None else np.asarray(twist, float).reshape(n)
+        self.mass_centre = np.zeros((n, 2)) if mass_centre is None else np.asarray(mass_centre, float).reshape(n, 2)
+
+    def mass_centre_at(self, s):
+        """The mass centre's offset ``(0, e2, e3)`` (m, section frame) at arc lengths ``s``: (S, 3)."""
+        s = np.asarray(s, float)
+        columns = [np.interp(s.ravel(), self.stations, c) if self.stations.size > 1 else np.full(s.size, c[0])
+                   for c in self.mass_centre.T]
+        return np.stack([np.zeros(s.size), *columns], axis=-1).reshape(s.shape + (3,))
 
     def at(self, s):
         """``(C, m, J)`` at arc lengths ``s`` (any shape ``S``): (S, 6, 6), S and (S, 3, 3), linear between
@@ -177,11 +187,13 @@ class BeamSection:
         inertia = np.column_stack([g["inertia_polar"], g["inertia_flap"], g["inertia_lag"]])
         tabled = [key for key, table in tables.items() if table.s.size > 1]
         what = "uniform" if not tabled else f"tables over the span ({', '.join(tabled)}), linear between {s.size} stations"
-        offsets = [key for key in OFFSET_KEYS if key in tables]
+        offsets = [key for key in OFFSET_KEYS[:2] if key in tables]
         return cls(s, stiffness, g["mass"], inertia,
                    f"[section] of the scene, {what}: stiffness diag(ea, ga_lag, ga_flap, gj, ei_flap, ei_lag)"
                    + (f" about the {' and '.join(offsets)} (offset_stiffness)" if offsets else "")
-                   + ", mass and mass moments as given")
+                   + ", mass and mass moments (about the reference line) as given"
+                   + (", the mass centre off the line (mass_centre)" if "mass_centre" in tables else ""),
+                   mass_centre=g.get("mass_centre"))
 
     @classmethod
     def from_file(cls, scene, length, given):
@@ -246,24 +258,35 @@ class BeamSection:
 
 def from_beamdyn(blade, length, source="BeamDyn file"):
     """The section of a :class:`~flexdyn.models.beam3d.blade_files.BeamDynBlade` on a beam ``length`` (m) long:
-    ``C = P K P^T`` and the mass moments ``P_3 M_rr P_3^T`` in this module's order (``P`` the turn of the
-    frames).  ValueError for a mass matrix with a mass-centre offset (its coupling block) or unequal
-    translational masses, which this section does not represent."""
+    ``C = P K P^T``, the mass moments ``P_3 M_rr P_3^T`` (about the reference line) in this module's order (``P``
+    the turn of the frames), and the mass centre ``(x_cm, y_cm)`` of the coupling block (BeamDyn's
+    ``M[2, 3] = m y_cm``, ``M[2, 4] = -m x_cm``, the rest of the block the skew matrix of that offset).
+    ValueError for a mass matrix that is not of that form (unequal translational masses, an axial offset)."""
     M = blade.mass
     m = M[:, 0, 0]
-    coupling = np.abs(M[:, :3, 3:]).max(axis=(1, 2))
-    unequal = np.abs(M[:, :3, :3] - m[:, None, None] * np.eye(3)).max(axis=(1, 2))
-    for name, size in (("a mass-centre offset (the coupling block M[0:3, 3:6])", coupling),
-                       ("unequal translational masses", unequal)):
-        bad = np.flatnonzero(size > 1e-9 * np.maximum(m, 1e-300))
-        if bad.size:
-            raise ValueError(f"the mass matrix at station {bad[0] + 1} (eta = {blade.eta[bad[0]]:g}) has {name}: "
-                             "the beam3d path takes mass matrices diag(m, m, m) + the mass moments")
+    x_cm, y_cm = -M[:, 2, 4] / m, M[:, 2, 3] / m
+    xi = np.column_stack([x_cm, y_cm, np.zeros_like(m)])
+    skew = np.zeros((len(m), 3, 3))
+    skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -xi[:, 2], xi[:, 1], -xi[:, 0]
+    skew = skew - np.swapaxes(skew, 1, 2)  # S(xi): S(xi) v = xi x v
+    expected = np.zeros_like(M)
+    expected[:, :3, :3] = m[:, None, None] * np.eye(3)
+    expected[:, 3:, :3] = m[:, None, None] * skew
+    expected[:, :3, 3:] = np.swapaxes(expected[:, 3:, :3], 1, 2)
+    expected[:, 3:, 3:] = M[:, 3:, 3:]
+    error = np.abs(M - expected).max(axis=(1, 2))
+    bad = np.flatnonzero(error > 1e-9 * np.maximum(np.abs(M).max(axis=(1, 2)), 1e-300))
+    if bad.size:
+        raise ValueError(f"the mass matrix at station {bad[0] + 1} (eta = {blade.eta[bad[0]]:g}) is not "
+                         "[[m I, m S(xi)^T], [m S(xi), J]] with the mass centre xi in the section plane")
     stiffness = _BEAMDYN @ blade.stiffness @ _BEAMDYN.T
     inertia = _TURN @ M[:, 3:, 3:] @ _TURN.T
+    centre = xi @ _TURN.T  # (0, e2, e3) = (z, -y, x) of BeamDyn's offset
+    offset = bool(np.any(centre))
     return BeamSection(blade.eta * length, stiffness, m, inertia,
                        f"BeamDyn blade file {os.path.basename(str(source))}: {blade.eta.size} stations, 6x6 stiffness "
-                       "and mass from BeamDyn's frame (x flap, y edge, z span) to (e1 span, e2 = -y lag, e3 = x flap)")
+                       "and mass from BeamDyn's frame (x flap, y edge, z span) to (e1 span, e2 = -y lag, e3 = x flap)"
+                       + (", the mass centre off the line" if offset else ""), mass_centre=centre[:, 1:])
 
 
 def from_elastodyn(blade, length, source="ElastoDyn file", tables=None):
