@@ -60,7 +60,7 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 
-from ..solvers.eigen import eigen, spectrum, stiffness_indicator
+from ..solvers.eigen import DENSE_LIMIT, eigen, shapes_at, spectrum, stiffness_indicator
 from ..solvers.equilibrium import static_equilibrium
 from ..solvers.linear import factorize
 from ..kinematics.motion import ConstantSpin
@@ -105,6 +105,10 @@ class ModesResult:
     growth : (n, count) array
         Growth rate ``Re lambda`` (1/s) of each mode in ``frequencies``: 0 for a neutrally stable
         oscillation, ``-frequency`` for a divergent mode, positive with a positive frequency for flutter.
+    kinds : (n, count) array of str or None
+        What each mode in ``frequencies`` is, by the component holding most of its kinetic energy
+        (the model's ``mode_component_names``: the 3D beam's flap, lag, torsion, axial; ``mode_kinds.csv``);
+        None for a model that does not name them.
     """
 
     omegas: np.ndarray
@@ -117,6 +121,7 @@ class ModesResult:
     growth: np.ndarray = None
     out: Path = None
     title: str = ""
+    kinds: np.ndarray = None
 
     def __repr__(self):
         c = self.critical
@@ -272,6 +277,8 @@ class _Sweep:
             raise SolverError(f"no steady state at omega = {omega:g} rad/s: {exc}") from exc
         t1 = time.perf_counter()
         K, C, M = linearize(system, q, K)
+        if not sp.issparse(K) and K.shape[0] > DENSE_LIMIT:  # the dense QZ of all 2n roots grows as n^3: the
+            K, C, M = (sp.csr_matrix(A) for A in (K, C, M))  # lowest by shift-invert (576 unknowns: 8x faster)
         lu, notes = None, []
         try:
             if sp.issparse(K):
@@ -281,13 +288,19 @@ class _Sweep:
             raise SolverError(f"stiffness eigenvalue failed at omega = {omega:g} rad/s: {exc}") from exc
         point = _Point(model, q, kappa, notes=notes)
         if with_spectrum:
+            names = model.mode_component_names  # ARPACK's eigenvectors come free; the dense QZ's do not
             try:
-                lam, X = eigen(K, C, M, count, lu, vectors, notes)
+                lam, X = eigen(K, C, M, count, lu, vectors or (bool(names) and sp.issparse(K)), notes)
             except (np.linalg.LinAlgError, RuntimeError, ValueError, SolverError) as exc:  # ArpackError: RuntimeError
                 raise SolverError(f"eigen solve failed at omega = {omega:g} rad/s: {exc}") from exc
             point.frequencies, point.growth, index = spectrum(lam, count)
             if vectors:
                 point.shapes = [X[:, i] if i >= 0 else None for i in index]
+            if names:  # each mode by the component that holds most of its kinetic energy
+                found = index[index >= 0]
+                shapes = X[:, found] if X is not None else shapes_at(K, C, M, lam[found])
+                kinds = iter(names[int(np.argmax(model.mode_components(x)))] for x in shapes.T)
+                point.kinds = [next(kinds) if i >= 0 else "" for i in index]
         point.static_s, point.eigen_s = t1 - t0, time.perf_counter() - t1
         return point
 
@@ -342,8 +355,8 @@ def _system_point(system, omega, q, count, with_spectrum, vectors):
 
 @dataclass
 class _Point:
-    """The analysis at one speed: steady state ``q``, indicator ``kappa``, spectrum and mode shapes
-    (``system``: the model, for its VTK fields); ``notes``: the eigen solves' fallbacks
+    """The analysis at one speed: steady state ``q``, indicator ``kappa``, spectrum, mode shapes and
+    the modes' kinds (``system``: the model, for its VTK fields); ``notes``: the eigen solves' fallbacks
     (:func:`flexdyn.solvers.eigen.eigen_sparse`)."""
 
     system: object
@@ -352,6 +365,7 @@ class _Point:
     frequencies: np.ndarray = None
     growth: np.ndarray = None
     shapes: list = None
+    kinds: list = None
     static_s: float = 0.0
     eigen_s: float = 0.0
     notes: list = field(default_factory=list)
@@ -437,8 +451,11 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
         with owned_executor(executor, len(jobs)) as pool:
             points = [point for part in run_jobs(pool, _chunk_job, jobs, "modes", progress) for point in part]
     fallbacks = []
+    kinds = np.full((omegas.size, count), "", dtype=object) if points and points[0].kinds is not None else None
     for i, (w, point) in enumerate(zip(omegas, points)):
         kappa[i], freqs[i], growth[i] = point.kappa, point.frequencies, point.growth
+        if kinds is not None:
+            kinds[i] = point.kinds
         fallbacks += [{"omega": float(w), "note": note} for note in point.notes]
         static_s, eigen_s, dofs = static_s + point.static_s, eigen_s + point.eigen_s, point.q.size
         states.append(point.q)
@@ -497,7 +514,7 @@ def modes(scene, model="beam", omegas=None, count=DEFAULT_COUNT, out=None, xtol=
     critical["dofs"] = dofs
     critical["wall_s"] = timings["total_s"]
     result = ModesResult(omegas, freqs, critical, model, dofs, timings, kappa, growth,
-                         title=f"{Path(str(scene.source)).name} ({model})")
+                         title=f"{Path(str(scene.source)).name} ({model})", kinds=kinds)
     if out is not None:
         result.out = write_outputs(result, out, title=result.title, plot=plot)
     return result

@@ -144,7 +144,7 @@ class SectionOutputs:
     def section_forces(self, q):
         """(nodes, 6): the section forces and moments (N, N m, section frame; :data:`QUANTITIES`) at the nodes."""
         gamma, kappa = self.section_strains(q)
-        gauss = np.concatenate([gamma, kappa], axis=-1) @ self.section.stiffness.T
+        gauss = np.einsum("eqij,eqj->eqi", self._C, np.concatenate([gamma, kappa], axis=-1))
         return self.span_forces.at_nodes(gauss)
 
     def table_row(self, name, t, q, v):

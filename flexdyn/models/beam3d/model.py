@@ -123,7 +123,8 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         self._gravity_on = "gravity" in self._on
         self.gravity = np.asarray(gravity, float)
         self.dead_loads = bool(dead_loads)
-        self.compiled = kernels.available  #: the compiled element kernel; False: the numpy form
+        self.compiled = kernels.available and not np.any(section.mass_centre)  #: the compiled element kernel;
+        # False: the numpy form (which alone has the mass centre off the line)
 
         nn = mesh.nodes
         self.ndof = 6 * (nn - 1)
@@ -146,6 +147,20 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         self._gamma_ref, self._kappa_ref = np.zeros_like(self._r0), np.zeros_like(self._r0)
         self._nodes_ref = self._node_frames.copy()  # Lambda_n at the nodes
         self._w = mesh.weights
+        # the section at the quadrature points: C (e, q, 6, 6), mass (e, q), mass moments J_m (e, q, 3, 3)
+        self._C, self._m, self._Jm = section.at(mesh.s_quadrature)
+        # the mass centre's offset c (e, q, 3, section frame): the mass moments are about the reference line, the
+        # sections turn about their mass centre with J_m - m (|c|^2 I - c c^T) (the parallel axes)
+        self._c = section.mass_centre_at(mesh.s_quadrature)
+        self._offset = bool(np.any(self._c))
+        if self._offset:
+            cc = np.einsum("eqi,eqj->eqij", self._c, self._c)
+            self._Jm = self._Jm - self._m[..., None, None] * (np.einsum("eqii->eq", cc)[..., None, None] * np.eye(3) - cc)
+        # the untwisted frames (tangent, lag, flap) at the quadrature points, and there the diagonal of the mass
+        # moments, for the classification of the modes (mode_components)
+        self._plane = _untwisted(self._ref)
+        turn = np.swapaxes(self._plane, -1, -2) @ self._ref
+        self._J_plane = np.einsum("eqii->eqi", turn @ self._Jm @ np.swapaxes(turn, -1, -2))
 
         # the element coordinates: (element, local node, 6) indices into the full vector of 6 nn
         self._edofs = (6 * conn[:, :, None] + np.arange(6)).reshape(len(conn), -1)
@@ -176,9 +191,8 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         """The 3D beam of a scene: ``[body]`` (``length``, or ``reference_line``), ``[material]``, the
         section of :meth:`BeamSection.from_scene`, ``[beam3d]``, ``[loads]``, ``[terms]``."""
         b = scene.body
-        missing = [f"body.{name}" for name in ("length", "area", "inertia") if getattr(b, name) is None]
-        if missing:
-            raise SceneError(f"the beam3d path needs {', '.join(missing)}", source=scene.source, key=missing[0])
+        if b.length is None:
+            raise SceneError("the beam3d path needs body.length", source=scene.source, key="body.length")
         if b.reference_line is not None:
             given = b.reference_line
             if isinstance(given, str):
@@ -193,15 +207,23 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
             if abs(line.length - b.length) > 1e-3 * b.length:
                 raise SceneError(f"the reference line is {line.length:.6g} m long along its arc, body.length "
                                  f"says {b.length:g} m: give the arc length", source=scene.source, key="body.length")
-        else:
+        section = BeamSection.from_scene(scene, b.length)
+        if b.reference_line is None and section.twist is not None:  # an ElastoDyn blade's structural twist
+            line = ReferenceLine(np.column_stack([scene.root_x + section.stations, np.zeros((2, section.stations.size)).T]),
+                                 section.twist)
+        elif b.reference_line is None:
             line = ReferenceLine.straight(b.length, (scene.root_x, 0.0, 0.0))
+        elif section.twist is not None:
+            raise SceneError("the blade file's structural twist and body.reference_line's twist: give one (drop "
+                             "body.reference_line, or its twist column and use another section)", source=scene.source,
+                             key="body.reference_line")
         for name, at in scene.probes.items():
             if isinstance(at, tuple):
                 raise SceneError("a point probe needs the solid path; the beam3d path has probes at s",
                                  source=scene.source, key=f"probes.{name}.point")
         loads = scene.loads
         drop = tuple(t for t in scene.terms.drop if t != "shear")
-        model = cls(line, BeamSection.from_scene(scene), motion, scene.beam3d.elements, scene.beam3d.degree,
+        model = cls(line, section, motion, scene.beam3d.elements, scene.beam3d.degree,
                     scene.beam3d.quadrature or None, drop, scene.probes, _three(loads.tip_force),
                     _three(loads.line_load), loads.tip_moment, loads.frame == "inertial", loads.gravity, frame_terms,
                     body_rectangle(scene))
@@ -268,7 +290,6 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         speeds and accelerations (..., elements, p + 1, 6), real or complex (the leading axes broadcast)."""
         N, dN, w = self.mesh.N, self.mesh.dN, self._w
         coriolis, on_d, on_r0, base, W, Wd = factors
-        s = self.section
         at = lambda M, X: np.einsum("qk,...ekc->...eqc", M, X)  # noqa: E731
         u, du, th, dth = at(N, Q[..., :3]), at(dN, Q[..., :3]), at(N, Q[..., 3:]), at(dN, Q[..., 3:])
         turn = exp_step(th)  # exp(theta) - I
@@ -277,7 +298,7 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         out = np.zeros(np.broadcast_shapes(Q.shape, V.shape, A.shape), dtype=np.result_type(Q, V, A))
         if "elastic" in self._on:
             gamma, kappa = self._strains_at(du, th, dth, turn, r1)
-            F = np.einsum("ij,...j->...i", s.stiffness, np.concatenate([gamma, kappa], axis=-1))
+            F = np.einsum("eqij,...eqj->...eqi", self._C, np.concatenate([gamma, kappa], axis=-1))
             n = np.einsum("...ij,...j->...i", Lam, F[..., :3])
             m = np.einsum("...ij,...j->...i", Lam, F[..., 3:])
             out[..., :3] += np.einsum("eq,qk,...eqc->...ekc", w, dN, n)
@@ -287,10 +308,18 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         f = u @ on_d.T + ud @ coriolis.T + (self._r0 @ on_r0.T + base)
         if "relative_inertia" in self._on:
             f = f + udd
-        out[..., :3] += s.mass * np.einsum("eq,qk,...eqc->...ekc", w, N, f)
+        if self._offset:  # the mass centre x + Lambda c: its speed u' + w x Lambda c, its acceleration
+            om, al = at(N, V[..., 3:]), at(N, A[..., 3:])
+            Lc = np.einsum("...ij,...j->...i", Lam, self._c)
+            f = f + Lc @ on_d.T + np.cross(om, Lc) @ coriolis.T
+            if "relative_inertia" in self._on:
+                f = f + np.cross(al, Lc) + np.cross(om, np.cross(om, Lc))
+            # the inertia force acts at the mass centre: its moment about the line, Lambda c x m f
+            out[..., 3:] += np.einsum("eq,qk,...eqc->...ekc", w * self._m, N, np.cross(Lc, f))
+        out[..., :3] += np.einsum("eq,qk,...eqc->...ekc", w * self._m, N, f)
         if "rotary_inertia" in self._on:
             om, al = at(N, V[..., 3:]), at(N, A[..., 3:])
-            J = Lam @ s.inertia @ np.swapaxes(Lam, -1, -2)
+            J = Lam @ self._Jm @ np.swapaxes(Lam, -1, -2)
             total = W + om
             moment = (np.einsum("...ij,...j->...i", J, Wd + al + np.cross(W, om))
                       + np.cross(total, np.einsum("...ij,...j->...i", J, total)))
@@ -308,7 +337,7 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
     def section_strains(self, q):
         """``(gamma, kappa)``: extension and shears, torsion and curvatures (section frame) at the quadrature
         points of :attr:`mesh`, two (elements, points, 3) arrays, at the coordinates ``q`` of the accepted
-        state (:meth:`accept`); the section forces are ``section.stiffness`` times them
+        state (:meth:`accept`); the section forces are the quadrature points' stiffness ``_C`` times them
         (:mod:`flexdyn.models.beam3d.forces`)."""
         Q, conn, N, dN = self._full(q), self.mesh.connectivity, self.mesh.N, self.mesh.dN
         at = lambda M, X: np.einsum("qk,ekc->eqc", M, X)  # noqa: E731
@@ -324,10 +353,9 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
             R = np.empty(Qe.shape)
             J = np.empty((ne, 6 * k, 6 * k) if tangent else (0, 0, 0))
             coriolis, on_d, on_r0, base, W, Wd = factors
-            s = self.section
             kernels.element_kernel(Qe, Ve, Ae, cq, cv, ca, STEP, tangent, self.mesh.N, self.mesh.dN, self._w,
-                                   self._ref, self._gamma_ref, self._kappa_ref, self._dr0, self._r0, s.stiffness,
-                                   s.mass, s.inertia, coriolis, on_d, on_r0, base, W.astype(complex),
+                                   self._ref, self._gamma_ref, self._kappa_ref, self._dr0, self._r0, self._C,
+                                   self._m, self._Jm, coriolis, on_d, on_r0, base, W.astype(complex),
                                    Wd.astype(complex), "elastic" in self._on, "relative_inertia" in self._on,
                                    "rotary_inertia" in self._on, R, J)
             return R, J
@@ -392,6 +420,28 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
 
     # -- what runs report ------------------------------------------------------------------
 
+    mode_component_names = ("flap", "lag", "torsion", "axial")
+
+    def mode_components(self, shape):
+        """Shares of a mode shape's kinetic energy ``int m |u|^2 + theta^H J theta ds`` in the untwisted frame
+        of the reference line (tangent ``t``; lag ``l``, in the plane of rotation of a body-z spin; flap
+        ``f``, out of it): flap ``m |u.f|^2 + J_ll |theta.l|^2``, lag ``m |u.l|^2 + J_ff |theta.f|^2``,
+        torsion ``J_tt |theta.t|^2``, axial ``m |u.t|^2`` (``J`` in that frame, its diagonal)."""
+        X = self._full(np.asarray(shape))
+        at = lambda columns: np.einsum("qk,ekc->eqc", self.mesh.N, X[self.mesh.connectivity][..., columns])  # noqa: E731
+        u = np.abs(np.einsum("eqji,eqj->eqi", self._plane, at(slice(0, 3)))) ** 2
+        theta = np.abs(np.einsum("eqji,eqj->eqi", self._plane, at(slice(3, 6)))) ** 2
+        m, J, w = self._m, self._J_plane, self._w
+        energy = np.array([np.sum(w * (m * u[..., 2] + J[..., 1] * theta[..., 1])),
+                           np.sum(w * (m * u[..., 1] + J[..., 2] * theta[..., 2])),
+                           np.sum(w * J[..., 0] * theta[..., 0]), np.sum(w * m * u[..., 0])])
+        return energy / energy.sum()
+
+    @property
+    def summary_facts(self):
+        """``section``: where the section's numbers come from."""
+        return {"section": self.section.description}
+
     def _probe_rows(self, Q):
         conn = self.mesh.connectivity[self._probe_element]
         return np.einsum("pk,pkc->pc", self._probe_N, Q[conn])
@@ -451,6 +501,15 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
     def compiled_kernel(self):
         """The Python loop: the sections' attitudes move after each step (accept)."""
         return f"{type(self).__name__} moves its sections' reference attitudes after each step (accept)"
+
+
+def _untwisted(frames):
+    """The section frames (..., 3, 3) with their twist taken out: ``e1`` the tangent, ``e3`` the body ``z`` made
+    normal to it (flap), ``e2 = e3 x e1`` (lag), as :class:`ReferenceLine` builds them before the twist."""
+    e1 = frames[..., :, 0]
+    e3 = np.array([0.0, 0.0, 1.0]) - e1[..., 2:3] * e1
+    e3 /= np.linalg.norm(e3, axis=-1, keepdims=True)
+    return np.stack([e1, np.cross(e3, e1), e3], axis=-1)
 
 
 def _three(components):
