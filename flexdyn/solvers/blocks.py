@@ -20,6 +20,7 @@ import numpy as np
 
 from . import compiled
 from .integrator import Advance, StepStats, initial_acceleration
+from .kernel import keep
 from .linalg import _lu_factor as compiled_lu_factor
 from .linear import Dense
 from .newton import NewtonFailure, State, Tangent
@@ -140,7 +141,8 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
         When a step fails after all halvings (from :class:`flexdyn.solvers.integrator.Advance`).
     """
     stats = stats if stats is not None else StepStats()
-    kernel, data, header = model.compiled_kernel()
+    kernel, data, header, *accept = model.compiled_kernel()  # an accept when the model moves on accept
+    accept = accept[0] if accept else keep
     linear = Dense()  # the Python path's solves: the initial accelerations and the halved steps
     a0 = initial_acceleration(model, t0, q0, v0, linear)
     linear.refresh()
@@ -159,7 +161,7 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
         out_t, out_states = np.empty(m), np.empty((m, 4, n))
         out_iterations, out_factorizations = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
         start = time.perf_counter()
-        t = compiled.advance(kernel, data, header, constants, t0, h, t_end, k, t, state, tolerance, max_iterations,
+        t = compiled.advance(kernel, accept, data, header, constants, t0, h, t_end, k, t, state, tolerance, max_iterations,
                              weights, kept.factors, kept.pivots, kept.kept, out_t, out_states, out_iterations,
                              out_factorizations, residuals, counters)
         elapsed = time.perf_counter() - start

@@ -17,7 +17,9 @@ Python steppers in the same order, so both paths give the same states to round-o
 
 A model takes part through a compiled kernel of the signature
 :data:`flexdyn.solvers.kernel.KERNEL` (its residual and combined tangent at a
-time ``t``, from its own packed arrays).
+time ``t``, from its own packed arrays) and a compiled accept of the signature
+:data:`flexdyn.solvers.kernel.ACCEPT`, called on each accepted step (the 3D
+beam's sections turn there; :func:`flexdyn.solvers.kernel.keep` for the others).
 
 When Newton fails on a step, :func:`advance` stops before it and reports the
 residual history and the reason; the caller (:mod:`flexdyn.solvers.blocks`)
@@ -33,7 +35,7 @@ try:
 except ImportError:
     njit = None
 
-from .kernel import KERNEL
+from .kernel import ACCEPT, KERNEL
 from .avf import GAUSS
 from .linalg import _compiled as lu_solve, _lu_factor as lu_factor, _lu_substitute as lu_substitute
 from .newton import Tangent, ratio as _ratio, stop as _stop
@@ -165,15 +167,15 @@ def _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, J,
                 J[i, j] = 0.5 * (J[i, j] + J1[i, j])
 
 
-def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state, tolerance, max_iterations,
+def _advance(kernel, accept, data, header, constants, t_start, h, t_end, first, t, state, tolerance, max_iterations,
              weights, factors, pivots, kept, out_t, out_states, out_iterations, out_factorizations, residuals,
              counters):
     """Take the steps ``first, first + 1, ...`` of the grid ``t_start + k h`` (the last one ending at ``t_end``).
 
     Parameters
     ----------
-    kernel, data, header
-        The model's compiled kernel and its packed arrays (see the module docstring).
+    kernel, accept, data, header
+        The model's compiled kernel and accept, and its packed arrays (see the module docstring).
     constants : (6,) array
         ``scheme, alpha_m, alpha_f, beta, gamma, reuse``; ``scheme`` is :data:`ALPHA` or :data:`AVF`,
         ``reuse`` 1 to keep factorizations (:class:`flexdyn.solvers.newton.Tangent`), else 0.
@@ -252,6 +254,7 @@ def _advance(kernel, data, header, constants, t_start, h, t_end, first, t, state
                 q[i] = q[i] + step * v[i] + half * a_new[i]
                 v[i] = v[i] + step * a_new[i]
                 a[i] = x[i] = a_new[i]
+        accept(q, data, header)  # flexdyn.solvers.integrator.Advance: the model sees the accepted step
         t = t_next
         row = counters[STEPS]
         out_t[row] = t
@@ -272,7 +275,7 @@ if available:
     _same = njit(**_options)(_same)
     _residual = njit(**_options)(_residual)
     _newton = njit(**_options)(_newton)
-    advance = njit(types.float64(types.FunctionType(KERNEL), _vector, _int, _vector, types.float64, types.float64,
+    advance = njit(types.float64(types.FunctionType(KERNEL), types.FunctionType(ACCEPT), _vector, _int, _vector, types.float64, types.float64,
                                  types.float64, types.int64, types.float64, _matrix, types.float64, types.int64,
                                  _vector, _matrix, _int, _vector, _vector, types.float64[:, :, ::1], _int, _int,
                                  _vector, _int), **_options)(_advance)

@@ -34,7 +34,9 @@ Eq. (50) reads at node ``j``
 (``J_m`` the section's mass moments: the rotary inertia of the sections in the turning frame).
 The tangent is the complex-step derivative of the element residuals (Squire & Trapp 1998):
 exact to round-off, for any combination ``cq dR/dq + cv dR/dv + ca dR/da``, in one complex
-evaluation per element coordinate.
+evaluation per element coordinate.  With numba the residual, the tangent and :meth:`accept` are
+the compiled kernels of :mod:`flexdyn.models.beam3d.kernels` on the model's packed arrays, which
+also step on the compiled time loop (:meth:`Beam3DModel.compiled_kernel`).
 """
 
 import os
@@ -45,6 +47,8 @@ from scipy.spatial.transform import Rotation
 from ...errors import SceneError
 from ...kinematics.rotations import skew
 from ...solvers.equilibrium import deflected_equilibrium
+from ...kinematics.motion import AxisSpin
+from ...kinematics.translation import ConstantAcceleration
 from ..protocol import FRAME_TERMS, VectorSpaceDefaults, driven_terms
 from . import kernels
 from .elements import LineElements
@@ -57,7 +61,7 @@ __all__ = ["Beam3DModel", "TERMS"]
 #: Names of the generalized-force terms a 3D beam can assemble.
 TERMS = ("relative_inertia", "rotary_inertia", "coriolis", "centrifugal_r0", "centrifugal_d", "euler_r0",
          "euler_d", "base_translation", "gravity", "elastic", "applied_load")
-STEP = 1e-30  #: the complex step (any size below ~1e-20 gives the derivative to round-off)
+STEP = kernels.STEP  #: the complex step (any size below ~1e-20 gives the derivative to round-off)
 
 
 def _log(R):
@@ -116,7 +120,8 @@ class Beam3DModel(VectorSpaceDefaults):
         self._gravity_on = "gravity" in self._on
         self.gravity = np.asarray(gravity, float)
         self.dead_loads = bool(dead_loads)
-        self.compiled = kernels.available  #: the compiled element kernel; False: the numpy form
+        self.compiled = kernels.available  #: the compiled kernels; False: the numpy form
+        self._kernel_data = None  # (data, header) of the compiled kernels, packed at their first use
 
         nn = mesh.nodes
         self.ndof = 6 * (nn - 1)
@@ -209,28 +214,22 @@ class Beam3DModel(VectorSpaceDefaults):
     def accept(self, state):
         """Move the sections' reference attitudes by the step's rotations ``exp(theta)`` (nodes, quadrature
         points, probes), take the step's curvature as the reference one, and zero ``theta``."""
+        state.q = np.array(state.q, dtype=float)
+        if self.compiled:  # the same in the compiled time loop
+            kernels.accept(state.q, *self._packed())
+            return state
         Q = self._full(state.q)
         theta = Q[:, 3:]
         conn, N, dN = self.mesh.connectivity, self.mesh.N, self.mesh.dN
-        if self.compiled:
-            kernels.advance_kernel(np.ascontiguousarray(theta[conn]), N, dN, self._ref, self._gamma_ref,
-                                   self._kappa_ref, self._dr0)
-        else:
-            th_q = np.einsum("qk,ekc->eqc", N, theta[conn])
-            dth_q = np.einsum("qk,ekc->eqc", dN, theta[conn])
-            self._kappa_ref = self._curvature_at(th_q, dth_q)
-            turn = exp_step(th_q)  # exp(theta) - I
-            self._gamma_ref = self._gamma_ref + np.einsum("eqji,eqj->eqi", self._ref,
-                                                          np.einsum("eqji,eqj->eqi", turn, self._dr0))
-            self._ref = self._ref + turn @ self._ref
+        th_q = np.einsum("qk,ekc->eqc", N, theta[conn])
+        dth_q = np.einsum("qk,ekc->eqc", dN, theta[conn])
+        self._kappa_ref[:] = self._curvature_at(th_q, dth_q)  # in place: the compiled kernels' views
+        turn = exp_step(th_q)  # exp(theta) - I
+        self._gamma_ref += np.einsum("eqji,eqj->eqi", self._ref, np.einsum("eqji,eqj->eqi", turn, self._dr0))
+        self._ref += turn @ self._ref
         th_p = np.einsum("pk,pkc->pc", self._probe_N, theta[conn[self._probe_element]])
-        if self.compiled:
-            kernels.turn_kernel(np.ascontiguousarray(theta), self._nodes_ref)
-            kernels.turn_kernel(th_p, self._probe_ref)
-        else:
-            self._nodes_ref = exp_map(theta) @ self._nodes_ref
-            self._probe_ref = exp_map(th_p) @ self._probe_ref
-        state.q = state.q.copy()
+        self._nodes_ref[:] = exp_map(theta) @ self._nodes_ref
+        self._probe_ref[:] = exp_map(th_p) @ self._probe_ref
         state.q.reshape(-1, 6)[:, 3:] = 0.0
         return state
 
@@ -292,21 +291,8 @@ class Beam3DModel(VectorSpaceDefaults):
         return out
 
     def _element_terms(self, Qe, Ve, Ae, cq, cv, ca, tangent, factors):
-        """Element residuals (ne, k, 6) and, with ``tangent``, their complex-step tangents (ne, 6k, 6k):
-        by the compiled kernel (:mod:`flexdyn.models.beam3d.kernels`) when ``compiled``, else by
+        """Element residuals (ne, k, 6) and, with ``tangent``, their complex-step tangents (ne, 6k, 6k), by
         :meth:`element_residuals` on every complex direction at once."""
-        if self.compiled:
-            ne, k, _ = Qe.shape
-            R = np.empty(Qe.shape)
-            J = np.empty((ne, 6 * k, 6 * k) if tangent else (0, 0, 0))
-            coriolis, on_d, on_r0, base, W, Wd = factors
-            s = self.section
-            kernels.element_kernel(Qe, Ve, Ae, cq, cv, ca, STEP, tangent, self.mesh.N, self.mesh.dN, self._w,
-                                   self._ref, self._gamma_ref, self._kappa_ref, self._dr0, self._r0, s.stiffness,
-                                   s.mass, s.inertia, coriolis, on_d, on_r0, base, W.astype(complex),
-                                   Wd.astype(complex), "elastic" in self._on, "relative_inertia" in self._on,
-                                   "rotary_inertia" in self._on, R, J)
-            return R, J
         if not tangent:
             return self.element_residuals(Qe, Ve, Ae, factors), None
         d = self._directions
@@ -331,6 +317,8 @@ class Beam3DModel(VectorSpaceDefaults):
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a frame state given (:class:`flexdyn.kinematics.motion.FrameState`)."""
         factors = self.frame_factors(frame)
+        if self.compiled:
+            return self._evaluate_compiled(frame, factors[3], q, v, a, cq, cv, ca, tangent)
         Q, V, A = self._full(q), self._full(v), self._full(a)
         conn = self.mesh.connectivity
         Re, Je = self._element_terms(Q[conn], V[conn], A[conn], cq, cv, ca, tangent, factors)
@@ -342,10 +330,6 @@ class Beam3DModel(VectorSpaceDefaults):
         if tangent:
             J = np.bincount(self._positions, weights=Je.ravel()[self._keep], minlength=self.ndof ** 2)
             J = J.reshape(-1, 6, self.ndof)
-        if self.compiled:
-            r = np.empty((len(theta), 6))
-            kernels.nodal_kernel(theta, R[1:], J if tangent else np.zeros((0, 6, 0)), cq, STEP, tangent, r)
-            return r.ravel(), (J.reshape(self.ndof, self.ndof) if tangent else None)
         T = tangent_map(theta)
         r = R[1:].copy()
         r[:, 3:] = np.einsum("nij,nj->ni", T, R[1:, 3:])
@@ -359,6 +343,52 @@ class Beam3DModel(VectorSpaceDefaults):
             for i in range(3):
                 J[nodes, 3 + i, 6 * nodes + 3 + np.arange(3)] += cq * block[:, i, :]
         return r.ravel(), J.reshape(self.ndof, self.ndof)
+
+    def _evaluate_compiled(self, frame, base, q, v, a, cq, cv, ca, tangent):
+        """:meth:`evaluate_in_frame` by :func:`flexdyn.models.beam3d.kernels.evaluate_frame` (``base``: that of
+        :meth:`frame_factors`)."""
+        turn = np.asarray(frame.attitude, float) if self.dead_loads else np.eye(3)
+        state = np.concatenate([np.asarray(frame.omega, float), np.asarray(frame.omega_dot, float), base,
+                                turn.ravel()])
+        n, contiguous = self.ndof, np.ascontiguousarray
+        if not tangent:
+            cq = cv = ca = 0.0
+        r, J = np.empty(n), (np.empty if cq or cv or ca else np.zeros)((n, n) if tangent else (1, 1))
+        kernels.evaluate_frame(state, contiguous(q, float), contiguous(v, float), contiguous(a, float), cq, cv, ca,
+                               *self._packed(), r, J)
+        return r, (J if tangent else None)
+
+    def _packed(self):
+        """``(data, header)`` of :mod:`flexdyn.models.beam3d.kernels`, packed at the first call; the reference
+        attitudes and strains of the sections (quadrature points, nodes, probes) become views of ``data``, so
+        that the compiled time loop's accept and this model's move the same ones."""
+        if self._kernel_data is None:
+            C, M = self._point_sections()
+            conn = self.mesh.connectivity
+            loads = np.stack([self._line_load, self._tip_force, self._tip_moment])
+            arrays = {"N": self.mesh.N, "dN": self.mesh.dN, "w": self._w, "dr0": self._dr0, "r0": self._r0,
+                      "C": C, "M": M, "ref": self._ref, "gamma_ref": self._gamma_ref, "kappa_ref": self._kappa_ref,
+                      "nodes_ref": self._nodes_ref, "probe_ref": self._probe_ref, "probe_N": self._probe_N,
+                      "line_weights": self._line_weights, "loads": loads, "switches": self._switches,
+                      "gravity": self.gravity, "law": np.zeros(3), "axis": np.zeros(3), "path": np.zeros(3)}
+            dead = self.dead_loads and "applied_load" in self._on
+            flags = {"elastic": "elastic" in self._on, "relative": "relative_inertia" in self._on,
+                     "rotary": "rotary_inertia" in self._on, "applied": "applied_load" in self._on, "dead": dead,
+                     "gravity": self._gravity_on,
+                     "attitude": dead or self._gravity_on or "base_translation" in self._on}
+            data, header, views = kernels.pack(arrays, conn, self._probe_element, flags)
+            self._ref, self._gamma_ref, self._kappa_ref = views["ref"], views["gamma_ref"], views["kappa_ref"]
+            self._nodes_ref, self._probe_ref = views["nodes_ref"], views["probe_ref"]
+            self._kernel_data = (data, header, views)
+        return self._kernel_data[:2]
+
+    def _point_sections(self):
+        """The sections at the quadrature points: 6x6 stiffness ``C`` and 6x6 mass matrix ``M`` (section frame:
+        ``m I`` and the mass moments on the diagonal blocks), (elements, points, 6, 6) each."""
+        shape = self._w.shape + (6, 6)
+        M = np.zeros((6, 6))
+        M[:3, :3], M[3:, 3:] = self.section.mass * np.eye(3), self.section.inertia
+        return np.broadcast_to(self.section.stiffness, shape).copy(), np.broadcast_to(M, shape).copy()
 
     def residual(self, t, q, v, a):
         """Residual ``-(Q + Q* + Q^E)`` of Eq. (50)."""
@@ -422,8 +452,26 @@ class Beam3DModel(VectorSpaceDefaults):
                 "rotation": self.node_rotations(q)}, {}
 
     def compiled_kernel(self):
-        """The Python loop: the sections' attitudes move after each step (accept)."""
-        return f"{type(self).__name__} moves its sections' reference attitudes after each step (accept)"
+        """``(kernel, data, header, accept)`` of :mod:`flexdyn.models.beam3d.kernels` for the compiled time loop
+        (:data:`flexdyn.solvers.kernel.ACCEPT`: the sections turn after each step there as in :meth:`accept`),
+        or a sentence saying why this model steps on the Python loop: a motion without a compiled rate law
+        about a fixed axis (tables, callables, moving axes), or a base path other than a constant
+        acceleration."""
+        if not self.compiled:
+            return "numba is not installed" if not kernels.available else "the numpy form was asked for"
+        motion = self.motion
+        parameters = motion.spin_parameters() if isinstance(motion, AxisSpin) else None
+        if parameters is None:
+            return f"the motion {type(motion).__name__} has no compiled form"
+        path = np.zeros(3)
+        if "base_translation" in self._on:
+            if not isinstance(motion.path, ConstantAcceleration):
+                return f"the base motion {type(motion.path).__name__} has no compiled form"
+            path = motion.path.acceleration(0.0)
+        data, header = self._packed()
+        views = self._kernel_data[2]
+        views["law"][:], views["axis"][:], views["path"][:] = parameters, motion.axis, path
+        return kernels.evaluate_packed, data, header, kernels.accept
 
 
 def _three(components):
