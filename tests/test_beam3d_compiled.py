@@ -69,3 +69,16 @@ def test_motions_without_a_compiled_form_say_why(tmp_path):
     scene = flexdyn.load_scene(EX1, overrides=["output.plot=false", "time.end=0.05", 'motion.kind="table"',
                                                f'motion.table="{table}"'])
     assert "TabulatedSpin has no compiled form" in flexdyn.run(scene, model="beam3d", progress=False).summary["loop"]
+
+
+def test_histories_of_a_block_are_those_of_each_row():
+    """probe_history and max_displacement_history (the recorder's calls on a block of steps) equal probe and
+    max_displacement row by row, on a probe inside an element."""
+    from flexdyn.kinematics.motion import SpinUp
+    from flexdyn.models.beam3d import Beam3DModel
+
+    scene = flexdyn.load_scene(EX1, overrides=["beam3d.elements=3", "probes.mid.s=4.3"])
+    model = Beam3DModel.from_scene(scene, SpinUp(6.0, 15.0))
+    Q = np.random.default_rng(1).normal(size=(7, model.ndof))
+    assert np.array_equal(model.probe_history(Q), np.stack([model.probe(q) for q in Q]))
+    assert np.array_equal(model.max_displacement_history(Q), [model.max_displacement(q) for q in Q])

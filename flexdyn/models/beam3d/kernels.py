@@ -80,15 +80,39 @@ def _cross(a, b, out):
     out[2] = a[0] * b[1] - a[1] * b[0]
 
 
+def _maps(th, step, T):
+    """``exp(theta) - I`` and ``T(theta)`` of one rotation vector (real or complex), written into ``step`` and
+    ``T``: ``a K + b K^2`` and ``I - b K + d K^2`` with ``K = theta~``, ``K^2 = theta theta^T - x I``."""
+    x = th[0] * th[0] + th[1] * th[1] + th[2] * th[2]
+    a, b, d = _coefficients(x)
+    for i in range(3):
+        for j in range(3):
+            K2 = th[i] * th[j] - (x if i == j else 0.0)
+            step[i, j] = b * K2
+            T[i, j] = (1.0 if i == j else 0.0) + d * K2
+    step[0, 1] -= a * th[2]
+    step[0, 2] += a * th[1]
+    step[1, 2] -= a * th[0]
+    step[1, 0] += a * th[2]
+    step[2, 0] -= a * th[1]
+    step[2, 1] += a * th[0]
+    T[0, 1] += b * th[2]
+    T[0, 2] -= b * th[1]
+    T[1, 2] += b * th[0]
+    T[1, 0] -= b * th[2]
+    T[2, 0] += b * th[1]
+    T[2, 1] -= b * th[0]
+
+
 def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, M, coriolis, on_d, on_r0, base, W, Wd,
              elastic, relative, rotary, out, vec, mat, six):
     """The residual (k, 6) of one element (coordinates (k, 6)) added into ``out``: real, or complex for a
-    complex step.  ``C, M`` (nq, 6, 6): the sections at the quadrature points; ``vec`` (19, 3), ``mat``
-    (6, 3, 3) and ``six`` (2, 6): scratch of the arguments' type."""
+    complex step.  ``C, M`` (nq, 6, 6): the sections at the quadrature points; ``vec`` (16, 3), ``mat``
+    (5, 3, 3) and ``six`` (2, 6): scratch of the arguments' type."""
     nq, k = N.shape
     u, du, th, dth, ud, udd, om, al = vec[0], vec[1], vec[2], vec[3], vec[4], vec[5], vec[6], vec[7]
     r1, n, m, rn, f, moment, tmp, tmp2 = vec[8], vec[9], vec[10], vec[11], vec[12], vec[13], vec[14], vec[15]
-    K, K2, step, Lam, JL, J = mat[0], mat[1], mat[2], mat[3], mat[4], mat[5]
+    T, step, Lam, JL, J = mat[0], mat[1], mat[2], mat[3], mat[4]
     strain, F = six[0], six[1]
     for g in range(nq):
         for c in range(3):
@@ -104,16 +128,7 @@ def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, M, cor
                 udd[c] += Nj * Ae[j, c]
                 om[c] += Nj * Ve[j, 3 + c]
                 al[c] += Nj * Ae[j, 3 + c]
-        a, b, d = _coefficients(th[0] * th[0] + th[1] * th[1] + th[2] * th[2])
-        K[0, 0] = K[1, 1] = K[2, 2] = 0.0
-        K[0, 1], K[0, 2], K[1, 2] = -th[2], th[1], -th[0]
-        K[1, 0], K[2, 0], K[2, 1] = th[2], -th[1], th[0]
-        for i in range(3):
-            for j in range(3):
-                K2[i, j] = K[i, 0] * K[0, j] + K[i, 1] * K[1, j] + K[i, 2] * K[2, j]
-        for i in range(3):
-            for j in range(3):
-                step[i, j] = a * K[i, j] + b * K2[i, j]  # exp(theta) - I
+        _maps(th, step, T)  # exp(theta) - I and T(theta)
         R = ref[g]
         for i in range(3):
             for j in range(3):
@@ -124,9 +139,7 @@ def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, M, cor
         if elastic:
             for c in range(3):  # du + (exp(theta) - I)^T r1, and T(theta) theta'
                 tmp[c] = du[c] + step[0, c] * r1[0] + step[1, c] * r1[1] + step[2, c] * r1[2]
-                tmp2[c] = dth[c]
-                for j in range(3):
-                    tmp2[c] += (-b * K[c, j] + d * K2[c, j]) * dth[j]
+                tmp2[c] = T[c, 0] * dth[0] + T[c, 1] * dth[1] + T[c, 2] * dth[2]
             for c in range(3):
                 strain[c] = gamma_ref[g, c] + R[0, c] * tmp[0] + R[1, c] * tmp[1] + R[2, c] * tmp[2]
                 strain[3 + c] = kappa_ref[g, c] + R[0, c] * tmp2[0] + R[1, c] * tmp2[1] + R[2, c] * tmp2[2]
@@ -176,27 +189,13 @@ def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, M, cor
                     out[j, 3 + c] += Nj * moment[c]
 
 
-def _maps(th, step, T):
-    """``exp(theta) - I`` and ``T(theta)`` of one rotation vector (complex), written into ``step`` and ``T``."""
-    a, b, d = _coefficients(th[0] * th[0] + th[1] * th[1] + th[2] * th[2])
-    K = np.zeros((3, 3), np.complex128)
-    K[0, 1], K[0, 2], K[1, 2] = -th[2], th[1], -th[0]
-    K[1, 0], K[2, 0], K[2, 1] = th[2], -th[1], th[0]
-    for i in range(3):
-        for j in range(3):
-            K2 = K[i, 0] * K[0, j] + K[i, 1] * K[1, j] + K[i, 2] * K[2, j]
-            step[i, j] = a * K[i, j] + b * K2
-            T[i, j] = (1.0 if i == j else 0.0) - b * K[i, j] + d * K2
-
-
 def _nodal(theta, R, J, cq, tangent, r):
     """``R_theta,j = T(theta_j) R_phi,j`` of the free nodes into ``r`` (n, 6); with ``tangent``, the rows of
     ``J`` (n, 6, ndof) turned likewise and ``cq d(T(theta_j) R_phi,j) / d theta_j`` added (complex step)."""
     n = theta.shape[0]
     h = STEP
-    th = np.zeros(3, np.complex128)
-    step = np.zeros((3, 3), np.complex128)
-    T = np.zeros((3, 3), np.complex128)
+    th, step, T = np.empty(3), np.empty((3, 3)), np.empty((3, 3))
+    thc, stepc, Tc = np.empty(3, np.complex128), np.empty((3, 3), np.complex128), np.empty((3, 3), np.complex128)
     rows = np.zeros((3, J.shape[2]))
     for node in range(n):
         for c in range(3):
@@ -204,32 +203,29 @@ def _nodal(theta, R, J, cq, tangent, r):
         _maps(th, step, T)
         for c in range(3):
             r[node, c] = R[node, c]
-            r[node, 3 + c] = (T[c, 0] * R[node, 3] + T[c, 1] * R[node, 4] + T[c, 2] * R[node, 5]).real
+            r[node, 3 + c] = T[c, 0] * R[node, 3] + T[c, 1] * R[node, 4] + T[c, 2] * R[node, 5]
         if not tangent:
             continue
         for c in range(3):
             for col in range(J.shape[2]):
-                rows[c, col] = (T[c, 0].real * J[node, 3, col] + T[c, 1].real * J[node, 4, col]
-                                + T[c, 2].real * J[node, 5, col])
+                rows[c, col] = T[c, 0] * J[node, 3, col] + T[c, 1] * J[node, 4, col] + T[c, 2] * J[node, 5, col]
         for c in range(3):
             for col in range(J.shape[2]):
                 J[node, 3 + c, col] = rows[c, col]
         if cq != 0.0:
             for d in range(3):
-                th[d] += 1j * h
-                _maps(th, step, T)
                 for c in range(3):
-                    change = (T[c, 0] * R[node, 3] + T[c, 1] * R[node, 4] + T[c, 2] * R[node, 5]).imag / h
+                    thc[c] = th[c]
+                thc[d] += 1j * h
+                _maps(thc, stepc, Tc)
+                for c in range(3):
+                    change = (Tc[c, 0] * R[node, 3] + Tc[c, 1] * R[node, 4] + Tc[c, 2] * R[node, 5]).imag / h
                     J[node, 3 + c, 6 * node + 3 + d] += cq * change
-                th[d] = theta[node, d]
 
 
 def _turn(theta, frames):
     """``frames[i] <- exp(theta_i) frames[i]`` (n, 3, 3) in place."""
-    th = np.zeros(3, np.complex128)
-    step = np.zeros((3, 3), np.complex128)
-    T = np.zeros((3, 3), np.complex128)
-    new = np.zeros((3, 3))
+    th, step, T, new = np.zeros(3), np.zeros((3, 3)), np.zeros((3, 3)), np.zeros((3, 3))
     for i in range(theta.shape[0]):
         for c in range(3):
             th[c] = theta[i, c]
@@ -237,7 +233,7 @@ def _turn(theta, frames):
         R = frames[i]
         for a in range(3):
             for b in range(3):
-                new[a, b] = R[a, b] + (step[a, 0] * R[0, b] + step[a, 1] * R[1, b] + step[a, 2] * R[2, b]).real
+                new[a, b] = R[a, b] + step[a, 0] * R[0, b] + step[a, 1] * R[1, b] + step[a, 2] * R[2, b]
         for a in range(3):
             for b in range(3):
                 R[a, b] = new[a, b]
@@ -274,14 +270,17 @@ def _evaluate_frame(frame, q, v, a, cq, cv, ca, data, header, r, J):
     line, loads = _array(data, header, _LINE, (nn,)), _array(data, header, _LOADS, (3, 3))
     c = _array(data, header, _SWITCHES, (6,))
     elastic, relative, rotary = header[ELASTIC] != 0, header[RELATIVE] != 0, header[ROTARY] != 0
-    W, Wd, base, turn = frame[0:3], frame[3:6], np.empty(3), frame[9:18].reshape((3, 3))
-    S, Sd = np.empty((3, 3)), np.empty((3, 3))
-    _skew(W, S)
-    _skew(Wd, Sd)
-    S2 = S @ S
-    coriolis, on_d, on_r0 = (2.0 * c[0]) * S, c[1] * S2 + c[2] * Sd, c[3] * S2 + c[4] * Sd
+    W, Wd, base, turn = frame[0:3], frame[3:6], frame[6:9], frame[9:18].reshape((3, 3))
+    coriolis, on_d, on_r0 = np.empty((3, 3)), np.empty((3, 3)), np.empty((3, 3))
+    _skew(W, coriolis)  # [W~], then [W~]^2 = W W^T - |W|^2 I and [W'~]
+    _skew(Wd, on_r0)
+    square = W[0] * W[0] + W[1] * W[1] + W[2] * W[2]
     for i in range(3):
-        base[i] = frame[6 + i]
+        for j in range(3):
+            S2 = W[i] * W[j] - (square if i == j else 0.0)
+            on_d[i, j] = c[1] * S2 + c[2] * on_r0[i, j]
+            on_r0[i, j] = c[3] * S2 + c[4] * on_r0[i, j]
+            coriolis[i, j] *= 2.0 * c[0]
     # the element residuals, real, and with a tangent their complex-step derivatives
     R = np.zeros((nn, 6))
     if tangent:
@@ -289,11 +288,14 @@ def _evaluate_frame(frame, q, v, a, cq, cv, ca, data, header, r, J):
             for j in range(ndof):
                 J[i, j] = 0.0
     Qe, Ve, Ae, out = np.empty((k, 6)), np.empty((k, 6)), np.empty((k, 6)), np.empty((k, 6))
-    vec, mat, six = np.empty((16, 3)), np.empty((6, 3, 3)), np.empty((2, 6))
-    Qc, Vc, Ac, outc = (np.empty((k, 6), np.complex128), np.empty((k, 6), np.complex128),
-                        np.empty((k, 6), np.complex128), np.empty((k, 6), np.complex128))
-    vecc, matc, sixc = np.empty((16, 3), np.complex128), np.empty((6, 3, 3), np.complex128), np.empty((2, 6), np.complex128)
-    Wc, Wdc = W.astype(np.complex128), Wd.astype(np.complex128)
+    vec, mat, six = np.empty((16, 3)), np.empty((5, 3, 3)), np.empty((2, 6))
+    complex_size = k if tangent else 0  # the complex step's scratch
+    Qc, Vc = np.empty((complex_size, 6), np.complex128), np.empty((complex_size, 6), np.complex128)
+    Ac, outc = np.empty((complex_size, 6), np.complex128), np.empty((complex_size, 6), np.complex128)
+    vecc, matc = np.empty((16, 3), np.complex128), np.empty((5, 3, 3), np.complex128)
+    sixc, Wc, Wdc = np.empty((2, 6), np.complex128), np.empty(3, np.complex128), np.empty(3, np.complex128)
+    for i in range(3):
+        Wc[i], Wdc[i] = W[i], Wd[i]
     conn = header[CONNECTIVITY:CONNECTIVITY + ne * k].reshape((ne, k))
     h = STEP
     for e in range(ne):
@@ -369,11 +371,7 @@ def _advance(theta, N, dN, ref, gamma_ref, kappa_ref, dr0):
     and ``Lambda_n <- exp(theta) Lambda_n``, in place."""
     ne, k, _ = theta.shape
     nq = N.shape[0]
-    th = np.zeros(3, np.complex128)
-    dth = np.zeros(3)
-    step = np.zeros((3, 3), np.complex128)
-    T = np.zeros((3, 3), np.complex128)
-    new = np.zeros((3, 3))
+    th, dth, step, T, new = np.zeros(3), np.zeros(3), np.zeros((3, 3)), np.zeros((3, 3)), np.zeros((3, 3))
     spatial = np.zeros(3)
     turned = np.zeros(3)
     for e in range(ne):
@@ -387,14 +385,14 @@ def _advance(theta, N, dN, ref, gamma_ref, kappa_ref, dr0):
             _maps(th, step, T)
             R = ref[e, g]
             for c in range(3):
-                spatial[c] = (T[c, 0] * dth[0] + T[c, 1] * dth[1] + T[c, 2] * dth[2]).real
-                turned[c] = (step[0, c] * dr0[e, g, 0] + step[1, c] * dr0[e, g, 1] + step[2, c] * dr0[e, g, 2]).real
+                spatial[c] = T[c, 0] * dth[0] + T[c, 1] * dth[1] + T[c, 2] * dth[2]
+                turned[c] = step[0, c] * dr0[e, g, 0] + step[1, c] * dr0[e, g, 1] + step[2, c] * dr0[e, g, 2]
             for c in range(3):
                 kappa_ref[e, g, c] += R[0, c] * spatial[0] + R[1, c] * spatial[1] + R[2, c] * spatial[2]
                 gamma_ref[e, g, c] += R[0, c] * turned[0] + R[1, c] * turned[1] + R[2, c] * turned[2]
             for i in range(3):
                 for j in range(3):
-                    new[i, j] = R[i, j] + (step[i, 0] * R[0, j] + step[i, 1] * R[1, j] + step[i, 2] * R[2, j]).real
+                    new[i, j] = R[i, j] + step[i, 0] * R[0, j] + step[i, 1] * R[1, j] + step[i, 2] * R[2, j]
             for i in range(3):
                 for j in range(3):
                     R[i, j] = new[i, j]

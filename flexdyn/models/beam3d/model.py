@@ -404,6 +404,18 @@ class Beam3DModel(VectorSpaceDefaults):
         """Body-frame displacements ``(u, v, w)`` of the probes' points of the reference line, (n, 3), m."""
         return self._probe_rows(self._full(q))[:, :3]
 
+    def probe_history(self, Q):
+        """:meth:`probe` of each row of ``Q`` (m, ndof): (m, n_probes, 3), m."""
+        Q = np.asarray(Q, float)
+        U = np.zeros((len(Q), self.mesh.nodes, 3))
+        U[:, 1:] = Q.reshape(len(Q), -1, 6)[:, :, :3]
+        return np.einsum("pk,mpkc->mpc", self._probe_N, U[:, self.mesh.connectivity[self._probe_element]])
+
+    def max_displacement_history(self, Q):
+        """:meth:`max_displacement` of each row of ``Q`` (m, ndof): (m,), m."""
+        U = np.asarray(Q, float).reshape(len(Q), -1, 6)[:, :, :3]
+        return np.sqrt(np.max(np.einsum("mni,mni->mn", U, U), axis=1))
+
     def probe_rotations(self, q):
         """The probes' section rotations from the undeformed attitude: rotation vectors (n, 3), rad, body
         components (``Lambda = exp(rotation~) Lambda_0``)."""
