@@ -161,9 +161,9 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
         out_t, out_states = np.empty(m), np.empty((m, 4, n))
         out_iterations, out_factorizations = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
         start = time.perf_counter()
-        t = compiled.advance(kernel, accept, data, header, constants, t0, h, t_end, k, t, state, tolerance, max_iterations,
-                             weights, kept.factors, kept.pivots, kept.kept, out_t, out_states, out_iterations,
-                             out_factorizations, residuals, counters)
+        t = compiled.advance(kernel, accept, data, header, constants, t0, h, t_end, k, t, state, tolerance,
+                             max_iterations, weights, kept.factors, kept.pivots, kept.kept, out_t, out_states,
+                             out_iterations, out_factorizations, residuals, counters)
         elapsed = time.perf_counter() - start
         done = int(counters[compiled.STEPS])
         stats.steps += done

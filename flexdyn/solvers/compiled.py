@@ -275,9 +275,9 @@ if available:
     _same = njit(**_options)(_same)
     _residual = njit(**_options)(_residual)
     _newton = njit(**_options)(_newton)
-    advance = njit(types.float64(types.FunctionType(KERNEL), types.FunctionType(ACCEPT), _vector, _int, _vector, types.float64, types.float64,
-                                 types.float64, types.int64, types.float64, _matrix, types.float64, types.int64,
-                                 _vector, _matrix, _int, _vector, _vector, types.float64[:, :, ::1], _int, _int,
-                                 _vector, _int), **_options)(_advance)
+    advance = njit(types.float64(types.FunctionType(KERNEL), types.FunctionType(ACCEPT), _vector, _int, _vector,
+                                 types.float64, types.float64, types.float64, types.int64, types.float64, _matrix,
+                                 types.float64, types.int64, _vector, _matrix, _int, _vector, _vector,
+                                 types.float64[:, :, ::1], _int, _int, _vector, _int), **_options)(_advance)
 else:
     advance = None
