@@ -82,3 +82,12 @@ def test_histories_of_a_block_are_those_of_each_row():
     Q = np.random.default_rng(1).normal(size=(7, model.ndof))
     assert np.array_equal(model.probe_history(Q), np.stack([model.probe(q) for q in Q]))
     assert np.array_equal(model.max_displacement_history(Q), [model.max_displacement(q) for q in Q])
+
+
+def test_a_vtk_series_takes_the_python_loop(tmp_path):
+    """A VTK series shows each frame's section rotations, which the compiled loop holds for its blocks' last
+    steps only: with one the 3D beam steps on the Python loop, and the summary says why."""
+    scene = flexdyn.load_scene(EX1, overrides=["output.plot=false", "time.end=0.05", "output.vtk_every=2"])
+    loop = flexdyn.run(scene, model="beam3d", progress=False, out=tmp_path).summary["loop"]
+    assert loop.startswith("python") and "VTK series" in loop
+    assert flexdyn.run(scene, model="beam3d", progress=False).summary["loop"] == "compiled"  # no out, no VTK

@@ -197,11 +197,12 @@ def _step_check(scene):
     return [f"{steps}; take time.step <= spinup_time / 4 (then within 0.45 %)"]
 
 
-def _python_loop_reason(system, scene, scheme, compiled):
-    """Why a run steps on the Python loop (a sentence), or None for the compiled loop."""
+def _python_loop_reason(system, scene, scheme, compiled, vtk=False):
+    """Why a run steps on the Python loop (a sentence), or None for the compiled loop; ``vtk``: the run
+    writes a VTK series."""
     if not compiled:
         return "asked for (compiled=False)"
-    return unsupported(system, scheme, scene.integrator.line_search, scene.time.adaptive)
+    return unsupported(system, scheme, scene.integrator.line_search, scene.time.adaptive, vtk)
 
 
 class InadmissibleState(SolverError):
@@ -227,9 +228,9 @@ class _Build:
     summary: dict
 
 
-def _build(scene, model, motion, solver, compiled, warnings):
+def _build(scene, model, motion, solver, compiled, warnings, vtk=False):
     """The model, its initial state and the run's first ``summary.json`` (status ``running``);
-    ``warnings``: the run's own (:func:`_step_check`), after the model's."""
+    ``warnings``: the run's own (:func:`_step_check`), after the model's; ``vtk``: the run writes a VTK series."""
     start = time.perf_counter()
     motion = motion or build_motion(scene)
     system = build_model(scene, model, motion)
@@ -246,7 +247,7 @@ def _build(scene, model, motion, solver, compiled, warnings):
                          "plain kept factors (flexdyn.solvers.corotation)", source=scene.source,
                          key="integrator.corotate")
     setup_s = time.perf_counter() - start
-    python_loop = _python_loop_reason(system, scene, scheme, compiled)
+    python_loop = _python_loop_reason(system, scene, scheme, compiled, vtk)
     summary = {
         "scene": scene.source,
         "model": model,
@@ -406,7 +407,8 @@ def run(scene, model="beam", out=None, vtk=None, progress=None, motion=None, mon
     model_class(scene, model)  # imports the path's modules before the clock starts
     solver = linear_solver or linear_backend(scene)
     start = time.perf_counter()
-    build = _build(scene, model, motion, solver, compiled, warnings)
+    vtk_series = out is not None and bool(vtk or (vtk is not False and scene.output.vtk_every))  # open_outputs'
+    build = _build(scene, model, motion, solver, compiled, warnings, vtk_series)
     system, summary = build.system, build.summary
     outputs = []
     if out is not None:

@@ -112,8 +112,10 @@ class _CompiledTangent:
                 self.kept[:] = 1.0, key[0], key[1], *tangent.history
 
 
-def unsupported(model, scheme, line_search=False, adaptive=False):
-    """Why ``model`` cannot run on the compiled loop (a sentence), or None when it can."""
+def unsupported(model, scheme, line_search=False, adaptive=False, vtk=False):
+    """Why ``model`` cannot run on the compiled loop (a sentence), or None when it can; ``vtk``: the run writes
+    a VTK series, whose frames need a model that turns on accept (the 3D beam) at each step's attitudes,
+    while the model holds those of a block's last step only."""
     if not compiled.available:
         return "numba is not installed"
     if line_search:
@@ -121,7 +123,12 @@ def unsupported(model, scheme, line_search=False, adaptive=False):
     if adaptive:
         return "adaptive steps (time.adaptive) have no compiled form"
     found = model.compiled_kernel()
-    return found if isinstance(found, str) else None
+    if isinstance(found, str):
+        return found
+    if vtk and len(found) == 4:  # (kernel, data, header, accept): the sections turn after each step
+        return ("a VTK series of a model whose sections turn after each step (accept) needs each step's attitudes; "
+                "the compiled loop keeps those of its blocks' last steps")
+    return None
 
 
 def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
