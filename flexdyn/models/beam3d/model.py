@@ -364,6 +364,9 @@ class Beam3DModel(VectorSpaceDefaults):
         that the compiled time loop's accept and this model's move the same ones."""
         if self._kernel_data is None:
             C, M = self._point_sections()
+            if np.any(M[..., :3, 3:]) or np.any(M[..., 3:, :3]):  # the kernels read M[0, 0] and M[3:, 3:]
+                raise ValueError("the beam3d kernels take no coupling of the section's mass matrix (an offset "
+                                 "mass centre): its inertia terms are not written yet")
             conn = self.mesh.connectivity
             loads = np.stack([self._line_load, self._tip_force, self._tip_moment])
             arrays = {"N": self.mesh.N, "dN": self.mesh.dN, "w": self._w, "dr0": self._dr0, "r0": self._r0,
