@@ -52,8 +52,8 @@ def test_frame_loads_gravity_and_dead_loads_same_history():
 
 def test_above_the_small_lu_the_histories_agree_to_the_stop_tolerance():
     """4 elements of degree 4 (96 unknowns: LAPACK on the Python loop), 0-8 s: the tip history within
-    1e-9 m (measured 2.6e-9 m over 0-20 s, the Newton tolerance 1e-10 m per step accumulating) and the
-    Newton iterations within 10 % (measured 7015 and 6553 over 0-20 s)."""
+    1e-9 m (measured 4.4e-11 m; 2.8e-9 m over 0-20 s, the Newton tolerance 1e-10 m per step accumulating)
+    and the Newton iterations within 10 % (measured 2778 and 2779; 6665 and 6610 over 0-20 s)."""
     compiled, python = both(["time.end=8.0"])
     assert compiled.summary["loop"] == "compiled" and python.summary["loop"].startswith("python")
     assert compiled.summary["steps"] == python.summary["steps"] == 1000
