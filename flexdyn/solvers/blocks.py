@@ -20,6 +20,7 @@ import numpy as np
 
 from . import compiled
 from .integrator import Advance, StepStats, initial_acceleration
+from .kernel import keep
 from .linalg import _lu_factor as compiled_lu_factor
 from .linear import Dense
 from .newton import NewtonFailure, State, Tangent
@@ -120,7 +121,9 @@ def unsupported(model, scheme, line_search=False, adaptive=False):
     if adaptive:
         return "adaptive steps (time.adaptive) have no compiled form"
     found = model.compiled_kernel()
-    return found if isinstance(found, str) else None
+    if isinstance(found, str):
+        return found
+    return None
 
 
 def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
@@ -140,7 +143,11 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
         When a step fails after all halvings (from :class:`flexdyn.solvers.integrator.Advance`).
     """
     stats = stats if stats is not None else StepStats()
-    kernel, data, header = model.compiled_kernel()
+    kernel, data, header, *accept = model.compiled_kernel()  # an accept when the model moves on accept
+    # a model that moves on accept (the 3D beam's sections) holds the attitudes of its last accepted step, which
+    # its outputs of a recorded step read (section forces, stresses, VTK frames): its blocks are single steps
+    single = bool(accept)
+    accept = accept[0] if accept else keep
     linear = Dense()  # the Python path's solves: the initial accelerations and the halved steps
     a0 = initial_acceleration(model, t0, q0, v0, linear)
     linear.refresh()
@@ -155,13 +162,13 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
     n_steps = max(0, math.ceil((t_end - t0) / h - 1e-9))
     t, k, size, factorized, solves = float(t0), 1, FIRST_BLOCK, 0, 0
     while k <= n_steps:
-        m = min(size, n_steps - k + 1)
+        m = 1 if single else min(size, n_steps - k + 1)
         out_t, out_states = np.empty(m), np.empty((m, 4, n))
         out_iterations, out_factorizations = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
         start = time.perf_counter()
-        t = compiled.advance(kernel, data, header, constants, t0, h, t_end, k, t, state, tolerance, max_iterations,
-                             weights, kept.factors, kept.pivots, kept.kept, out_t, out_states, out_iterations,
-                             out_factorizations, residuals, counters)
+        t = compiled.advance(kernel, accept, data, header, constants, t0, h, t_end, k, t, state, tolerance,
+                             max_iterations, weights, kept.factors, kept.pivots, kept.kept, out_t, out_states,
+                             out_iterations, out_factorizations, residuals, counters)
         elapsed = time.perf_counter() - start
         done = int(counters[compiled.STEPS])
         stats.steps += done

@@ -34,7 +34,9 @@ Eq. (50) reads at node ``j``
 (``J_m`` the section's mass moments: the rotary inertia of the sections in the turning frame).
 The tangent is the complex-step derivative of the element residuals (Squire & Trapp 1998):
 exact to round-off, for any combination ``cq dR/dq + cv dR/dv + ca dR/da``, in one complex
-evaluation per element coordinate.
+evaluation per element coordinate.  With numba the residual, the tangent and :meth:`accept` are
+the compiled kernels of :mod:`flexdyn.models.beam3d.kernels` on the model's packed arrays, which
+also step on the compiled time loop (:meth:`Beam3DModel.compiled_kernel`).
 """
 
 import os
@@ -43,7 +45,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ...errors import SceneError
+from ...kinematics.motion import AxisSpin
 from ...kinematics.rotations import skew
+from ...kinematics.translation import ConstantAcceleration
 from ...solvers.equilibrium import deflected_equilibrium
 from ..damping import structural_damping
 from ..protocol import FRAME_TERMS, VectorSpaceDefaults, driven_terms
@@ -59,7 +63,7 @@ __all__ = ["Beam3DModel", "TERMS"]
 #: Names of the generalized-force terms a 3D beam can assemble.
 TERMS = ("relative_inertia", "rotary_inertia", "coriolis", "centrifugal_r0", "centrifugal_d", "euler_r0",
          "euler_d", "base_translation", "gravity", "elastic", "applied_load")
-STEP = 1e-30  #: the complex step (any size below ~1e-20 gives the derivative to round-off)
+STEP = kernels.STEP  #: the complex step (any size below ~1e-20 gives the derivative to round-off)
 
 
 def _log(R):
@@ -123,8 +127,9 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         self._gravity_on = "gravity" in self._on
         self.gravity = np.asarray(gravity, float)
         self.dead_loads = bool(dead_loads)
-        self.compiled = kernels.available and not np.any(section.mass_centre)  #: the compiled element kernel;
-        # False: the numpy form (which alone has the mass centre off the line)
+        #: the compiled kernels; False: the numpy form (which alone has the mass centre off the line)
+        self.compiled = kernels.available and not np.any(section.mass_centre)
+        self._kernel_data = None  # (data, header) of the compiled kernels, packed at their first use
 
         nn = mesh.nodes
         self.ndof = 6 * (nn - 1)
@@ -241,28 +246,22 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
     def accept(self, state):
         """Move the sections' reference attitudes by the step's rotations ``exp(theta)`` (nodes, quadrature
         points, probes), take the step's curvature as the reference one, and zero ``theta``."""
+        state.q = np.array(state.q, dtype=float)
+        if self.compiled:  # the same in the compiled time loop
+            kernels.accept(state.q, *self._packed())
+            return state
         Q = self._full(state.q)
         theta = Q[:, 3:]
         conn, N, dN = self.mesh.connectivity, self.mesh.N, self.mesh.dN
-        if self.compiled:
-            kernels.advance_kernel(np.ascontiguousarray(theta[conn]), N, dN, self._ref, self._gamma_ref,
-                                   self._kappa_ref, self._dr0)
-        else:
-            th_q = np.einsum("qk,ekc->eqc", N, theta[conn])
-            dth_q = np.einsum("qk,ekc->eqc", dN, theta[conn])
-            self._kappa_ref = self._curvature_at(th_q, dth_q)
-            turn = exp_step(th_q)  # exp(theta) - I
-            self._gamma_ref = self._gamma_ref + np.einsum("eqji,eqj->eqi", self._ref,
-                                                          np.einsum("eqji,eqj->eqi", turn, self._dr0))
-            self._ref = self._ref + turn @ self._ref
+        th_q = np.einsum("qk,ekc->eqc", N, theta[conn])
+        dth_q = np.einsum("qk,ekc->eqc", dN, theta[conn])
+        self._kappa_ref[:] = self._curvature_at(th_q, dth_q)  # in place: the compiled kernels' views
+        turn = exp_step(th_q)  # exp(theta) - I
+        self._gamma_ref += np.einsum("eqji,eqj->eqi", self._ref, np.einsum("eqji,eqj->eqi", turn, self._dr0))
+        self._ref += turn @ self._ref
         th_p = np.einsum("pk,pkc->pc", self._probe_N, theta[conn[self._probe_element]])
-        if self.compiled:
-            kernels.turn_kernel(np.ascontiguousarray(theta), self._nodes_ref)
-            kernels.turn_kernel(th_p, self._probe_ref)
-        else:
-            self._nodes_ref = exp_map(theta) @ self._nodes_ref
-            self._probe_ref = exp_map(th_p) @ self._probe_ref
-        state.q = state.q.copy()
+        self._nodes_ref[:] = exp_map(theta) @ self._nodes_ref
+        self._probe_ref[:] = exp_map(th_p) @ self._probe_ref
         state.q.reshape(-1, 6)[:, 3:] = 0.0
         return state
 
@@ -345,20 +344,8 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         return self._strains_at(du, th, dth, exp_step(th), self._dr0 + du)
 
     def _element_terms(self, Qe, Ve, Ae, cq, cv, ca, tangent, factors):
-        """Element residuals (ne, k, 6) and, with ``tangent``, their complex-step tangents (ne, 6k, 6k):
-        by the compiled kernel (:mod:`flexdyn.models.beam3d.kernels`) when ``compiled``, else by
+        """Element residuals (ne, k, 6) and, with ``tangent``, their complex-step tangents (ne, 6k, 6k), by
         :meth:`element_residuals` on every complex direction at once."""
-        if self.compiled:
-            ne, k, _ = Qe.shape
-            R = np.empty(Qe.shape)
-            J = np.empty((ne, 6 * k, 6 * k) if tangent else (0, 0, 0))
-            coriolis, on_d, on_r0, base, W, Wd = factors
-            kernels.element_kernel(Qe, Ve, Ae, cq, cv, ca, STEP, tangent, self.mesh.N, self.mesh.dN, self._w,
-                                   self._ref, self._gamma_ref, self._kappa_ref, self._dr0, self._r0, self._C,
-                                   self._m, self._Jm, coriolis, on_d, on_r0, base, W.astype(complex),
-                                   Wd.astype(complex), "elastic" in self._on, "relative_inertia" in self._on,
-                                   "rotary_inertia" in self._on, R, J)
-            return R, J
         if not tangent:
             return self.element_residuals(Qe, Ve, Ae, factors), None
         d = self._directions
@@ -385,6 +372,8 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
     def evaluate_in_frame(self, frame, q, v, a, cq, cv, ca, tangent=True):
         """:meth:`evaluate` in a frame state given (:class:`flexdyn.kinematics.motion.FrameState`)."""
         factors = self.frame_factors(frame)
+        if self.compiled:
+            return self._evaluate_compiled(frame, factors[3], q, v, a, cq, cv, ca, tangent)
         Q, V, A = self._full(q), self._full(v), self._full(a)
         conn = self.mesh.connectivity
         Re, Je = self._element_terms(Q[conn], V[conn], A[conn], cq, cv, ca, tangent, factors)
@@ -396,10 +385,6 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         if tangent:
             J = np.bincount(self._positions, weights=Je.ravel()[self._keep], minlength=self.ndof ** 2)
             J = J.reshape(-1, 6, self.ndof)
-        if self.compiled:
-            r = np.empty((len(theta), 6))
-            kernels.nodal_kernel(theta, R[1:], J if tangent else np.zeros((0, 6, 0)), cq, STEP, tangent, r)
-            return r.ravel(), (J.reshape(self.ndof, self.ndof) if tangent else None)
         T = tangent_map(theta)
         r = R[1:].copy()
         r[:, 3:] = np.einsum("nij,nj->ni", T, R[1:, 3:])
@@ -413,6 +398,55 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
             for i in range(3):
                 J[nodes, 3 + i, 6 * nodes + 3 + np.arange(3)] += cq * block[:, i, :]
         return r.ravel(), J.reshape(self.ndof, self.ndof)
+
+    def _evaluate_compiled(self, frame, base, q, v, a, cq, cv, ca, tangent):
+        """:meth:`evaluate_in_frame` by :func:`flexdyn.models.beam3d.kernels.evaluate_frame` (``base``: that of
+        :meth:`frame_factors`)."""
+        turn = np.asarray(frame.attitude, float) if self.dead_loads else np.eye(3)
+        state = np.concatenate([np.asarray(frame.omega, float), np.asarray(frame.omega_dot, float), base,
+                                turn.ravel()])
+        n, contiguous = self.ndof, np.ascontiguousarray
+        if not tangent:
+            cq = cv = ca = 0.0
+        r, J = np.empty(n), (np.empty if cq or cv or ca else np.zeros)((n, n) if tangent else (1, 1))
+        kernels.evaluate_frame(state, contiguous(q, float), contiguous(v, float), contiguous(a, float), cq, cv, ca,
+                               *self._packed(), r, J)
+        return r, (J if tangent else None)
+
+    def _packed(self):
+        """``(data, header)`` of :mod:`flexdyn.models.beam3d.kernels`, packed at the first call; the reference
+        attitudes and strains of the sections (quadrature points, nodes, probes) become views of ``data``, so
+        that the compiled time loop's accept and this model's move the same ones."""
+        if self._kernel_data is None:
+            C, M = self._point_sections()
+            if np.any(M[..., :3, 3:]) or np.any(M[..., 3:, :3]):  # the kernels read M[0, 0] and M[3:, 3:]
+                raise ValueError("the beam3d kernels take no coupling of the section's mass matrix (an offset "
+                                 "mass centre): its inertia terms are not written yet")
+            conn = self.mesh.connectivity
+            loads = np.stack([self._line_load, self._tip_force, self._tip_moment])
+            arrays = {"N": self.mesh.N, "dN": self.mesh.dN, "w": self._w, "dr0": self._dr0, "r0": self._r0,
+                      "C": C, "M": M, "ref": self._ref, "gamma_ref": self._gamma_ref, "kappa_ref": self._kappa_ref,
+                      "nodes_ref": self._nodes_ref, "probe_ref": self._probe_ref, "probe_N": self._probe_N,
+                      "line_weights": self._line_weights, "loads": loads, "switches": self._switches,
+                      "gravity": self.gravity, "law": np.zeros(3), "axis": np.zeros(3), "path": np.zeros(3)}
+            dead = self.dead_loads and "applied_load" in self._on
+            flags = {"elastic": "elastic" in self._on, "relative": "relative_inertia" in self._on,
+                     "rotary": "rotary_inertia" in self._on, "applied": "applied_load" in self._on, "dead": dead,
+                     "gravity": self._gravity_on,
+                     "attitude": dead or self._gravity_on or "base_translation" in self._on}
+            data, header, views = kernels.pack(arrays, conn, self._probe_element, flags)
+            self._ref, self._gamma_ref, self._kappa_ref = views["ref"], views["gamma_ref"], views["kappa_ref"]
+            self._nodes_ref, self._probe_ref = views["nodes_ref"], views["probe_ref"]
+            self._kernel_data = (data, header, views)
+        return self._kernel_data[:2]
+
+    def _point_sections(self):
+        """The sections at the quadrature points: 6x6 stiffness ``C`` and 6x6 mass matrix ``M`` (section frame:
+        ``m I`` and the mass moments on the diagonal blocks), (elements, points, 6, 6) each."""
+        M = np.zeros(self._w.shape + (6, 6))
+        M[..., :3, :3] = self._m[..., None, None] * np.eye(3)
+        M[..., 3:, 3:] = self._Jm
+        return np.ascontiguousarray(self._C), M
 
     def residual(self, t, q, v, a):
         """Residual ``-(Q + Q* + Q^E)`` of Eq. (50)."""
@@ -449,6 +483,18 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
     def probe(self, q):
         """Body-frame displacements ``(u, v, w)`` of the probes' points of the reference line, (n, 3), m."""
         return self._probe_rows(self._full(q))[:, :3]
+
+    def probe_history(self, Q):
+        """:meth:`probe` of each row of ``Q`` (m, ndof): (m, n_probes, 3), m."""
+        Q = np.asarray(Q, float)
+        U = np.zeros((len(Q), self.mesh.nodes, 3))
+        U[:, 1:] = Q.reshape(len(Q), -1, 6)[:, :, :3]
+        return np.einsum("pk,mpkc->mpc", self._probe_N, U[:, self.mesh.connectivity[self._probe_element]])
+
+    def max_displacement_history(self, Q):
+        """:meth:`max_displacement` of each row of ``Q`` (m, ndof): (m,), m."""
+        U = np.asarray(Q, float).reshape(len(Q), -1, 6)[:, :, :3]
+        return np.sqrt(np.max(np.einsum("mni,mni->mn", U, U), axis=1))
 
     def probe_rotations(self, q):
         """The probes' section rotations from the undeformed attitude: rotation vectors (n, 3), rad, body
@@ -499,8 +545,31 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
                 "rotation": self.node_rotations(q), **self.section_fields(q)}, {}
 
     def compiled_kernel(self):
-        """The Python loop: the sections' attitudes move after each step (accept)."""
-        return f"{type(self).__name__} moves its sections' reference attitudes after each step (accept)"
+        """``(kernel, data, header, accept)`` of :mod:`flexdyn.models.beam3d.kernels` for the compiled time loop
+        (:data:`flexdyn.solvers.kernel.ACCEPT`: the sections turn after each step there as in :meth:`accept`),
+        or a sentence saying why this model steps on the Python loop: a motion without a compiled rate law
+        about a fixed axis (tables, callables, moving axes), or a base path other than a constant
+        acceleration."""
+        if not kernels.available:
+            return "numba is not installed"
+        if not self.compiled:
+            return ("the section's mass centre is off the reference line: the compiled kernels have no such "
+                    "inertia terms" if np.any(self.section.mass_centre) else "the numpy form was asked for")
+        if self.damping is not None:
+            return "structural damping (damping.*) has no compiled form on the 3D beam"
+        motion = self.motion
+        parameters = motion.spin_parameters() if isinstance(motion, AxisSpin) else None
+        if parameters is None:
+            return f"the motion {type(motion).__name__} has no compiled form"
+        path = np.zeros(3)
+        if "base_translation" in self._on:
+            if not isinstance(motion.path, ConstantAcceleration):
+                return f"the base motion {type(motion.path).__name__} has no compiled form"
+            path = motion.path.acceleration(0.0)
+        data, header = self._packed()
+        views = self._kernel_data[2]
+        views["law"][:], views["axis"][:], views["path"][:] = parameters, motion.axis, path
+        return kernels.evaluate_packed, data, header, kernels.accept
 
 
 def _untwisted(frames):
