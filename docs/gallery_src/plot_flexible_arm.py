@@ -6,8 +6,8 @@ A two-link flexible arm on driven joints
 beam (``arm_link.toml``, 4 finite elements each). The shoulder, a revolute joint to the ground, turns by the spin-up law of
 Eq. (68) to 1 rad/s in 5 s; the elbow, a revolute joint on the first link's deformed tip (it moves with
 the link's ``u, v`` there and turns with its section), swings the other way by a second spin-up, to
--1.5 rad/s in 4 s. Each link's deflection is in its own frame. A system runs on the Python loop, so the
-page runs the first 3 s of the scene's 8 s.
+-1.5 rad/s in 4 s. Each link's deflection is in its own frame. A joint on a flexible parent's deformed
+point keeps a system on the Python loop, so the page runs the first 3 s of the scene's 8 s.
 """
 
 import tempfile

@@ -8,7 +8,7 @@ free joint (six coordinates: a floating base) and two solar panels, each the red
 the bus's +x and -x faces. A constant torque on the bus (``bodies.torque = [1, 0, 10]`` N m, bus
 components) slews it; the panels bend in the slew plane and feed back on the bus. ``system.csv``
 gives the total momenta: the linear one stays zero, the angular one grows by the torque's impulse.
-A system runs on the Python loop, so the page runs the first 1 s of the scene's 10 s.
+A free joint keeps a system on the Python loop, so the page runs the first 1 s of the scene's 10 s.
 """
 
 import tempfile

@@ -27,8 +27,11 @@ from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["Model", "FrameModel", "Body", "FrameRows", "Attachment", "BodyFrame", "VectorSpaceDefaults", "DisplacementCoordinates", "COORDINATE_KINDS", "FRAME_TERMS",
+__all__ = ["BEAM_FRAME", "REDUCED_FRAME", "RIGID_FRAME", "Model", "FrameModel", "Body", "FrameRows", "Attachment", "BodyFrame", "VectorSpaceDefaults", "DisplacementCoordinates", "COORDINATE_KINDS", "FRAME_TERMS",
            "ROTATION_TERMS", "driven_terms"]
+
+#: The body kinds of a system's compiled kernel: the first entry of :meth:`Body.frame_kernel`'s arrays.
+RIGID_FRAME, REDUCED_FRAME, BEAM_FRAME = 0, 1, 2
 
 #: What a coordinate is; its kind says in what unit :attr:`Model.coordinate_scales` measures it.
 COORDINATE_KINDS = (

@@ -47,9 +47,9 @@ exp(T(psi) dpsi)``) enters the derivatives with respect to ``psi``.
 import numpy as np
 
 from ..kinematics.rotations import rotation, skew, tangent_operator
-from .protocol import VectorSpaceDefaults
+from .protocol import RIGID_FRAME, VectorSpaceDefaults
 
-__all__ = ["RigidBody", "RigidPart", "eq59_wrench"]
+__all__ = ["RigidBody", "RigidPart", "eq59_wrench", "rigid_arrays"]
 
 _EYE = np.eye(3)
 
@@ -387,9 +387,7 @@ class RigidPart:
         return FrameRows(np.zeros(0), np.zeros((0, 0)), W, np.zeros((6, 0)), np.zeros((0, 9)), Ws)
 
     def frame_kernel(self):
-        """The compiled form of :meth:`frame_rows` (:func:`flexdyn.models.system.kernels.rigid_arrays`)."""
-        from .system.kernels import rigid_arrays
-
+        """The compiled form of :meth:`frame_rows` (:func:`rigid_arrays`)."""
         return rigid_arrays(self.mass, self.mass * self.center, self.inertia, self.torque)
 
     def attachment(self, at, source=None, key=None):
@@ -449,3 +447,10 @@ class RigidPart:
         both in body components."""
         return float(0.5 * self.mass * velocity @ velocity + self.mass * velocity @ np.cross(omega, self.center)
                      + 0.5 * omega @ self.inertia @ omega)
+
+
+def rigid_arrays(mass, first_moment, inertia, torque):
+    """``(RIGID_FRAME, data, header)`` of a rigid body: its mass (kg), first moment ``m c`` (kg m), inertia
+    dyadic about the frame origin (kg m^2) and constant torque (N m), body components."""
+    data = np.concatenate([[mass], first_moment, np.ravel(inertia), torque]).astype(float)
+    return RIGID_FRAME, data, np.zeros(0, dtype=np.int64)

@@ -9,12 +9,14 @@ with.
 
 import numpy as np
 
+from ..protocol import BEAM_FRAME
+
 try:
     from numba import njit
 except ImportError:  # the numpy path of BeamModel serves without numba
     njit = None
 
-__all__ = ["available", "evaluate", "evaluate_packed", "evaluate_spin", "pack", "largest_displacements"]
+__all__ = ["available", "beam_arrays", "evaluate", "evaluate_packed", "evaluate_spin", "pack", "largest_displacements"]
 
 available = njit is not None
 
@@ -178,3 +180,15 @@ if available:
                                  nogil=True)(_largest_displacements)
 else:
     evaluate_packed = evaluate_spin = largest_displacements = None
+
+
+def beam_arrays(packed, translation, mass, first_moment, inertia, load_resultant, load_moment):
+    """``(BEAM_FRAME, data, header)`` of a planar beam (:func:`_beam`): its kernel's arrays
+    (:func:`flexdyn.models.beam.kernels.pack` of ``BeamModel._packed``), the translation rows ``B`` (2, n),
+    ``m``, ``s0`` (body x, y), ``J_0`` and the loads' resultant (2) and moment ``(c, d)`` about ``z``."""
+    data, header = pack(packed, np.zeros(3))
+    moment, arm = load_moment
+    extra = [np.ravel(translation), [mass, first_moment[0], first_moment[1], inertia, *load_resultant, moment], arm]
+    offsets = [data.size, data.size + extra[0].size, data.size + extra[0].size + 7]
+    return (BEAM_FRAME, np.concatenate([data, *[np.asarray(x, dtype=float).ravel() for x in extra]]),
+            np.concatenate([header, offsets]).astype(np.int64))

@@ -344,15 +344,13 @@ class BeamModel(DisplacementCoordinates):
 
     def frame_kernel(self):
         """:meth:`frame_rows` compiled: ``(kind, data, header)`` of
-        :func:`flexdyn.models.system.kernels.beam_arrays`, or why not."""
-        from ..system import kernels as system_kernels
-
-        if not system_kernels.available:
+        :func:`flexdyn.models.beam.kernels.beam_arrays`, or why not."""
+        if not kernels.available:
             return "numba is not installed"
         if not self._frame_loads or self.gravity.any() and "gravity" in self.terms:
             return "a system's beam is built with base_translation and without gravity"
         m, s0, J0 = self._frame_constants
-        return system_kernels.beam_arrays(self._packed, self._translation, m, s0, J0, self.load_resultant,
+        return kernels.beam_arrays(self._packed, self._translation, m, s0, J0, self.load_resultant,
                                           self.load_moment)
 
     @property

@@ -30,12 +30,14 @@ pairs ``i <= j`` (``numpy.triu_indices`` order).  The readable numpy form,
 
 import numpy as np
 
+from ..protocol import REDUCED_FRAME
+
 try:
     from numba import njit
 except ImportError:  # the Python loop serves without numba
     njit = None
 
-__all__ = ["available", "evaluate", "pack", "largest_in_groups", "stresses", "von_mises"]
+__all__ = ["available", "evaluate", "pack", "largest_in_groups", "reduced_arrays", "stresses", "von_mises"]
 
 available = njit is not None
 
@@ -240,3 +242,20 @@ if available:
     von_mises = njit("void(float64[:, ::1], float64[::1])", cache=True, nogil=True)(_von_mises)
 else:
     evaluate = largest_in_groups = stresses = von_mises = _add_elastic = None
+
+
+def reduced_arrays(mass, first_moment, second_moment, load_force, load_moment, load_moments, b, h, G, mass_matrix,
+                   load, tensors, inertia=True):
+    """``(REDUCED_FRAME, data, header)`` of a reduced body (:func:`_reduced`): ``m``, ``s0`` (3), ``P0`` (3, 3),
+    ``F_load``, ``M0`` (3), ``M1`` (3, N), ``b`` (3, N), ``h`` (3, 3, N), ``G`` (3, 3, N, N), ``M`` (N, N), the
+    projected loads (N), the elastic tensors (:class:`flexdyn.models.reduced.tensors.ElasticTensors`, None
+    when the elastic term is off) and whether the relative inertia is on."""
+    n = np.shape(b)[1]
+    parts = [[mass], first_moment, second_moment, load_force, load_moment, load_moments, b, h, G, mass_matrix, load]
+    if tensors is not None:  # as flexdyn.models.reduced.kernels.pack
+        parts += [tensors.linear, tensors.quadratic, tensors._t]
+    parts = [np.ascontiguousarray(p, dtype=float).ravel() for p in parts]
+    offsets = list(np.cumsum([0] + [p.size for p in parts[:-1]]))
+    offsets += [-1] * (14 - len(offsets))
+    header = np.array([n, int(inertia), int(tensors is not None), n * (n + 1) // 2, *offsets], dtype=np.int64)
+    return REDUCED_FRAME, np.concatenate(parts), header

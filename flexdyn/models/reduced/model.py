@@ -225,17 +225,16 @@ class ReducedModel(VectorSpaceDefaults):
 
     def frame_kernel(self):
         """:meth:`frame_rows` compiled: ``(kind, data, header)`` of
-        :func:`flexdyn.models.system.kernels.reduced_arrays`, or why not."""
+        :func:`flexdyn.models.reduced.kernels.reduced_arrays`, or why not."""
         from ..protocol import FRAME_TERMS
-        from ..system import kernels as system_kernels
 
-        if not system_kernels.available:
+        if not kernels.available:
             return "numba is not installed"
         missing = [t for t in FRAME_TERMS if t not in self._on]
         if missing or "gravity" in self._on and np.any(self.solid.gravity) or self.dead is not None:
             return "a system's reduced body is built with every frame term, without gravity or dead loads"
         m, s0, P0, F_load, M0, M1, _ = self._wrench_constants()
-        return system_kernels.reduced_arrays(m, s0, P0, F_load, M0, M1, self.b, self.h, self.G, self.mass,
+        return kernels.reduced_arrays(m, s0, P0, F_load, M0, M1, self.b, self.h, self.G, self.mass,
                                              self.load, self.elastic if "elastic" in self._on else None,
                                              "relative_inertia" in self._on)
 

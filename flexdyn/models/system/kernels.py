@@ -21,8 +21,8 @@ with the bodies' :meth:`~flexdyn.models.protocol.Body.frame_rows`, which the tes
 :func:`pack` lays out ``(data, header)``: a header of :data:`GLOBAL` entries, one record of
 :data:`RECORD` entries per body (its kind and coordinates, its joint's), the kinematic coordinates, then
 each body's own header; in ``data`` the ground, the joints and the bodies' arrays.  A body's arrays come
-from its :meth:`~flexdyn.models.protocol.Body.frame_kernel` (:func:`rigid_arrays`, :func:`reduced_arrays`,
-:func:`beam_arrays`).
+from its :meth:`~flexdyn.models.protocol.Body.frame_kernel` (:func:`flexdyn.models.rigid.rigid_arrays`,
+:func:`flexdyn.models.reduced.kernels.reduced_arrays`, :func:`flexdyn.models.beam.kernels.beam_arrays`).
 """
 
 import numpy as np
@@ -30,20 +30,22 @@ import numpy as np
 from .. import hub_kernels
 from ..beam import kernels as beam_kernels
 from ..reduced import kernels as reduced_kernels
-from .model import STEP  # the central-difference step of the composition's derivatives, as the readable form's
+from ..protocol import BEAM_FRAME as BEAM, REDUCED_FRAME as REDUCED, RIGID_FRAME as RIGID
+from .kinematics import STEP  # the central-difference step of the composition's derivatives, as the readable form's
 
 try:
     from numba import njit
 except ImportError:  # the Python loop serves without numba
     njit = None
 
-__all__ = ["available", "evaluate", "pack", "rigid_arrays", "reduced_arrays", "beam_arrays", "RIGID", "REDUCED",
-           "BEAM", "FIXED", "REVOLUTE", "PRESCRIBED", "NO_DRIVE", "SPRING"]
-
+#: whether the kernel can run here (numba, and the bodies' own kernels)
 available = njit is not None and beam_kernels.available and reduced_kernels.available
 
+__all__ = ["available", "evaluate", "pack", "RIGID", "REDUCED",
+           "BEAM", "FIXED", "REVOLUTE", "PRESCRIBED", "NO_DRIVE", "SPRING"]
+
+
 #: Body kinds.
-RIGID, REDUCED, BEAM = 0, 1, 2
 #: Joint kinds: fixed, revolute on a coordinate, revolute on a prescribed angle law.
 FIXED, REVOLUTE, PRESCRIBED = 0, 1, 2
 #: Drives of a revolute joint: none, the hub's torque laws (:data:`flexdyn.models.hub_kernels.CONSTANT`,
@@ -579,42 +581,6 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
 
 
 # -- the packed arrays ----------------------------------------------------------------------------
-
-
-def rigid_arrays(mass, first_moment, inertia, torque):
-    """``(RIGID, data, header)`` of a rigid body: its mass (kg), first moment ``m c`` (kg m), inertia
-    dyadic about the frame origin (kg m^2) and constant torque (N m), body components."""
-    data = np.concatenate([[mass], first_moment, np.ravel(inertia), torque]).astype(float)
-    return RIGID, data, np.zeros(0, dtype=np.int64)
-
-
-def reduced_arrays(mass, first_moment, second_moment, load_force, load_moment, load_moments, b, h, G, mass_matrix,
-                   load, tensors, inertia=True):
-    """``(REDUCED, data, header)`` of a reduced body (:func:`_reduced`): ``m``, ``s0`` (3), ``P0`` (3, 3),
-    ``F_load``, ``M0`` (3), ``M1`` (3, N), ``b`` (3, N), ``h`` (3, 3, N), ``G`` (3, 3, N, N), ``M`` (N, N), the
-    projected loads (N), the elastic tensors (:class:`flexdyn.models.reduced.tensors.ElasticTensors`, None
-    when the elastic term is off) and whether the relative inertia is on."""
-    n = np.shape(b)[1]
-    parts = [[mass], first_moment, second_moment, load_force, load_moment, load_moments, b, h, G, mass_matrix, load]
-    if tensors is not None:  # as flexdyn.models.reduced.kernels.pack
-        parts += [tensors.linear, tensors.quadratic, tensors._t]
-    parts = [np.ascontiguousarray(p, dtype=float).ravel() for p in parts]
-    offsets = list(np.cumsum([0] + [p.size for p in parts[:-1]]))
-    offsets += [-1] * (14 - len(offsets))
-    header = np.array([n, int(inertia), int(tensors is not None), n * (n + 1) // 2, *offsets], dtype=np.int64)
-    return REDUCED, np.concatenate(parts), header
-
-
-def beam_arrays(packed, translation, mass, first_moment, inertia, load_resultant, load_moment):
-    """``(BEAM, data, header)`` of a planar beam (:func:`_beam`): its kernel's arrays
-    (:func:`flexdyn.models.beam.kernels.pack` of ``BeamModel._packed``), the translation rows ``B`` (2, n),
-    ``m``, ``s0`` (body x, y), ``J_0`` and the loads' resultant (2) and moment ``(c, d)`` about ``z``."""
-    data, header = beam_kernels.pack(packed, np.zeros(3))
-    moment, arm = load_moment
-    extra = [np.ravel(translation), [mass, first_moment[0], first_moment[1], inertia, *load_resultant, moment], arm]
-    offsets = [data.size, data.size + extra[0].size, data.size + extra[0].size + 7]
-    return (BEAM, np.concatenate([data, *[np.asarray(x, dtype=float).ravel() for x in extra]]),
-            np.concatenate([header, offsets]).astype(np.int64))
 
 
 def pack(ground_axis, ground_law, gravity, members, kinematic):

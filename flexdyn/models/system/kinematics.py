@@ -27,7 +27,11 @@ import numpy as np
 from ...kinematics.motion import FrameState
 from ...kinematics.rotations import cross, skews
 
-__all__ = ["Pose", "Relative", "compose", "ground_pose", "rotations", "axis_rotations"]
+__all__ = ["Pose", "Relative", "STEP", "compose", "ground_pose", "rotations", "axis_rotations"]
+
+#: Central-difference step (m, rad) of the composition's derivatives by the coordinates (the readable
+#: form's, :class:`flexdyn.models.system.SystemModel`, and the compiled kernel's).
+STEP = 1e-6
 
 
 class Pose(NamedTuple):

@@ -32,12 +32,10 @@ import scipy.sparse.linalg as spla
 from .. import hub_kernels
 from ..protocol import Attachment, VectorSpaceDefaults
 from .joints import attachment_relative
-from .kinematics import compose, ground_pose
+from .kinematics import STEP, compose, ground_pose
 
 __all__ = ["SystemModel", "STEP", "DENSE"]
 
-#: Central-difference step (m, rad) of the composition's derivatives by the coordinates.
-STEP = 1e-6
 #: Largest number of unknowns for which the tangent is a dense array.
 DENSE = 1500
 
