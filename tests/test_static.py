@@ -48,7 +48,8 @@ s = 5.0
 
 def test_static_rollup_writes_probes_and_rotations(tmp_path, capsys):
     """Tip at the root to 1e-9 m (measured 3e-12) with its rotation vector zero (a full turn), mid-span at
-    L / pi to 1e-6 m (measured 7e-8 m) turned by pi, in 10 load steps on 4 elements of degree 4."""
+    L / pi to 1e-6 m (measured 7e-8 m) turned by pi, in 10 load steps on 4 elements of degree 4; the VTK
+    frame's tip vertex, displaced, at the root too."""
     scene = tmp_path / "rollup.toml"
     scene.write_text(ROLLUP)
     out = tmp_path / "out"
@@ -58,6 +59,10 @@ def test_static_rollup_writes_probes_and_rotations(tmp_path, capsys):
     assert abs(tip["u"] + 10.0) < 1e-9 and abs(tip["w"]) < 1e-9 and np.abs(tip["rotation"]).max() < 1e-9
     assert middle["w"] == pytest.approx(10.0 / np.pi, abs=1e-6) and middle["u"] == pytest.approx(-5.0, abs=1e-6)
     assert np.linalg.norm(middle["rotation"]) == pytest.approx(np.pi, abs=1e-6)
+    import meshio  # the equilibrium as a one-frame VTK series: the tip vertex, displaced, at the root
+
+    frame = meshio.read(out / "vtk" / "frame_00000.vtu")
+    assert (out / "solution.pvd").exists() and np.abs(frame.points[-1] + frame.point_data["displacement"][-1]).max() < 1e-9
     summary = json.loads((out / "summary.json").read_text())
     assert summary["model"] == "beam3d" and summary["steps"] == 10
     assert "ok" in capsys.readouterr().out

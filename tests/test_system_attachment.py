@@ -77,7 +77,7 @@ def test_tree_on_a_reduced_parent_tangent_against_differences():
     q part against Richardson differences (step 1e-4), each column to its largest entry above the
     differences' round-off (1e-14 of the residual's largest row, 9e7 N of elastic force, over the step).
     Measured: 8.1e-7 (q), 1.2e-6 (v: a column of entries near 1e-2, at that round-off), 1.3e-8 (a)."""
-    scene = load_scene(EX1)
+    scene = load_scene(EX1, ["reduced.modes=4", "reduced.speed=0.0"])  # the 4-mode basis at rest it was measured on
     blade = ReducedModel.from_scene(scene, motions.NoMotion(), frame_terms=FRAME_TERMS)
     tip = blade.attachment({"boundary": "tip"})
     inside = blade.attachment([6.0, 0.005, 0.005])

@@ -13,8 +13,10 @@ are ``<body>.<probe>`` in each body's frame, and ``summary.json`` adds ``bodies`
 
 Outputs in ``out``: ``static.json`` (``probes.<name>.u, v, w`` in m, body frame, and, for a model whose
 probes carry a section, ``probes.<name>.rotation``, the section's rotation vector in rad),
-``summary.json`` (model, coordinates, steps, wall time) and the model's tables at equilibrium, one row at
-``t = 0`` (the 3D beam's ``sections.csv``: its section forces, :mod:`flexdyn.models.beam3d.forces`).
+``summary.json`` (model, coordinates, steps, wall time), the model's tables at equilibrium, one row at
+``t = 0`` (the 3D beam's ``sections.csv``: its section forces, :mod:`flexdyn.models.beam3d.forces`), and the
+equilibrium as a one-frame VTK series (``solution.pvd``, ``vtk/frame_00000.vtu``, body frame: the model's
+``vtk_fields`` at rest; a system's static run writes none).
 """
 
 import time
@@ -24,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io.history import write_json
+from ..io.vtk import VTKSeries
 from ..kinematics.scene_motion import build_motion
 from ..models.registry import build_model, model_class
 from ..solvers.equilibrium import stepped_equilibrium
@@ -100,4 +103,6 @@ def static(scene, model="beam", out=None, steps=None, progress=None):
         for name, columns in system.tables:
             row = [0.0, *system.table_row(name, 0.0, q, rest)]
             np.savetxt(out / name, [row], delimiter=",", header=",".join(["t", *columns]), comments="", fmt="%.12g")
+        if model != "system":
+            VTKSeries(out, *system.vtk_geometry()).write(0.0, *system.vtk_fields(q, rest))
     return StaticResult(q, probes, rotations, summary)

@@ -340,7 +340,10 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         (:mod:`flexdyn.models.beam3d.forces`)."""
         Q, conn, N, dN = self._full(q), self.mesh.connectivity, self.mesh.N, self.mesh.dN
         at = lambda M, X: np.einsum("qk,ekc->eqc", M, X)  # noqa: E731
-        du, th, dth = at(dN, Q[conn, :3]), at(N, Q[conn, 3:]), at(dN, Q[conn, 3:])
+        du = at(dN, Q[conn, :3])
+        if not np.any(Q[:, 3:]):  # an accepted state (accept zeroes theta): the curvature is the reference's
+            return self._gamma_ref + np.einsum("eqji,eqj->eqi", self._ref, du), self._kappa_ref.copy()
+        th, dth = at(N, Q[conn, 3:]), at(dN, Q[conn, 3:])
         return self._strains_at(du, th, dth, exp_step(th), self._dr0 + du)
 
     def _element_terms(self, Qe, Ve, Ae, cq, cv, ca, tangent, factors):
