@@ -115,13 +115,14 @@ def exudyn_3d(elements, dt, end=20.0):
 
     start = time.perf_counter()
     scene = flexdyn.load_scene(SCENE)
-    section, length = BeamSection.from_scene(scene), scene.body.length
+    length = scene.body.length
+    stiffness, mass, inertia = BeamSection.from_scene(scene, length).at(0.0)  # Example 1's uniform section
     omega_s, spinup = scene.motion.omega, scene.motion.spinup_time
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     data = exu.BeamSection()
-    data.stiffnessMatrix = section.stiffness
-    data.massPerLength, data.inertia = section.mass, section.inertia
+    data.stiffnessMatrix = stiffness
+    data.massPerLength, data.inertia = float(mass), inertia
     nodes = [mbs.AddNode(NodeRigidBodyEP(referenceCoordinates=[length * k / elements, 0, 0, 1, 0, 0, 0]))
              for k in range(elements + 1)]
     for k in range(elements):

@@ -103,8 +103,8 @@ def row(name, result, steps_s, setup_s, reference=None):
 
 def slow_rotor(folder, step):
     """examples/rotor3.toml with the motor's reference to SLOW rad/s (a file in ``folder``) at time step ``step``."""
-    blade = (ROOT / "examples" / "weng1992_ex1.toml").as_posix()
-    text = ROTOR.read_text().replace('scene = "weng1992_ex1.toml"', f'scene = "{blade}"')
+    blade = (ROOT / "examples" / "rotor_blade.toml").as_posix()
+    text = ROTOR.read_text().replace('scene = "rotor_blade.toml"', f'scene = "{blade}"')
     text = re.sub(r"reference = \{ kind = \"spinup\", omega = 6.0", f'reference = {{ kind = "spinup", omega = {SLOW}',
                   text)
     path = Path(folder) / "rotor3_slow.toml"

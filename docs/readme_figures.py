@@ -1,10 +1,11 @@
 """Draw the README's pictures of the examples: run their gallery pages and save each page's figures.
 
-    python docs/readme_figures.py rotor3 flexible_arm spacecraft_panels nrel5mw_blade
+    python docs/readme_figures.py rotor3 flexible_arm spacecraft_panels
 
 runs ``docs/gallery_src/plot_<name>.py`` for each name given (every page with a README picture when none
 is) under the Agg backend and writes its figures as ``docs/img/<name>-<k>.png``, k = 1, 2, ... in the
-page's order. The pages are the gallery's, so the README and the site show the same runs.
+page's order (the README shows ``rotor3-1``, ``flexible_arm-2`` and ``spacecraft_panels-1``). The pages are
+the gallery's, so the README and the site show the same runs.
 """
 
 import runpy
@@ -17,7 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 DOCS = Path(__file__).resolve().parent
-PAGES = ("rotor3", "flexible_arm", "spacecraft_panels", "nrel5mw_blade")  #: the pages with a README picture
+PAGES = ("rotor3", "flexible_arm", "spacecraft_panels")  #: the pages with a README picture
 
 
 def draw(name):

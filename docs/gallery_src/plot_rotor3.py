@@ -8,8 +8,8 @@ on a revolute joint about z, driven by a PD motor torque that tracks the spin-up
 solid on its reduced basis, :doc:`/guide/reduced`) clamped to the hub at 0.5 m, 120 degrees apart, each pitched by
 10 degrees about its span. The blades' inertia enters the motor joint's row (Eq. 51), so the torque is the
 whole rotor's. The three blades' tips, each in its own frame, coincide (their cyclic symmetry,
-``tests/test_system_scene.py``). A system runs on the Python loop, and the reduced bases are built first,
-so the page runs the first 1.5 s of the scene's 20 s.
+``tests/test_system_scene.py``). The rotor runs on the compiled loop (`flexdyn.models.system.kernels`): the
+page runs the scene's whole 20 s.
 """
 
 import tempfile
@@ -20,7 +20,7 @@ import numpy as np
 import flexdyn
 from flexdyn.kinematics.motion import SpinUp
 
-scene = flexdyn.load_scene("rotor3.toml", overrides=["time.end=1.5", "output.plot=false"])
+scene = flexdyn.load_scene("rotor3.toml", overrides=["output.plot=false"])
 rotor = flexdyn.run(scene, model="system", out=tempfile.mkdtemp(prefix="flexdyn-gallery-"), progress=False)
 print(rotor)
 motor = np.genfromtxt(rotor.out / "joints.csv", delimiter=",", names=True)
@@ -38,7 +38,7 @@ for k, style in zip((1, 2, 3), ("-", "--", ":")):
 tips.set_xlabel("t (s)")
 tips.set_ylabel("tip v, own frame (mm)")
 tips.legend()
-fig.suptitle("rotor3.toml, 0-1.5 s")
+fig.suptitle("rotor3.toml, 0-20 s")
 
 # %%
 # The rotor seen from above: each blade's tip in the inertial frame (history.csv's ``blade1.tip.X, Y``
@@ -53,4 +53,4 @@ ax.set_aspect("equal")
 ax.set_xlabel("X (m)")
 ax.set_ylabel("Y (m)")
 ax.legend()
-ax.set_title("tip tracks, 0-1.5 s, and the blades at 1.5 s (the hub has turned 0.8 degrees)")
+ax.set_title("tip tracks, 0-20 s, and the blades at 20 s")
