@@ -289,10 +289,12 @@ def compare(scene, out=None, progress=None, executor=None, models=DEFAULT_MODELS
     components = {f"{name}.{letter}": agreement(t, on_base[first][name][:, c], on_base[second][name][:, c],
                                                 t_free, scales[name], models)
                   for name in on_base[first] for c, letter in enumerate("uvw")}
+    beam_section = None  # the section a beam path was given, when it runs against a 3D one
     beam_paths = [m for m in models if m in BEAM_PATHS]
     if beam_paths and against_solid:
-        beam_scene = scenes[beam_paths[0]]
-        section = next(spec.scene for spec in beam_scene.bodies if spec.name == body) if system else beam_scene
+        section = scenes[beam_paths[0]]
+        section = next(spec.scene for spec in section.bodies if spec.name == body) if system else section
+        beam_section = {"area": section.body.area, "density": section.material.density}
     summary = {
         "scene": scene.source,
         "models": list(models),
@@ -301,8 +303,7 @@ def compare(scene, out=None, progress=None, executor=None, models=DEFAULT_MODELS
         "frequency_method": FREQUENCY_METHOD,
         "components": components,
         **({"body": body} if system else {}),
-        "beam_section": ({"area": section.body.area, "density": section.material.density}
-                         if beam_paths and against_solid else None),
+        "beam_section": beam_section,
         **{model: {key: r.summary[key] for key in ("status", "message", "wall_s", "dofs", "steps")}
            for model, r in runs.items()},
     }

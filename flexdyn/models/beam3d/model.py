@@ -127,8 +127,6 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         self._gravity_on = "gravity" in self._on
         self.gravity = np.asarray(gravity, float)
         self.dead_loads = bool(dead_loads)
-        #: the compiled kernels; False: the numpy form (which alone has the mass centre off the line)
-        self.compiled = kernels.available and not np.any(section.mass_centre)
         self._kernel_data = None  # (data, header) of the compiled kernels, packed at their first use
 
         nn = mesh.nodes
@@ -158,6 +156,8 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         # sections turn about their mass centre with J_m - m (|c|^2 I - c c^T) (the parallel axes)
         self._c = section.mass_centre_at(mesh.s_quadrature)
         self._offset = bool(np.any(self._c))
+        #: the compiled kernels; False: the numpy form (which alone has the mass centre off the line)
+        self.compiled = kernels.available and not self._offset
         if self._offset:
             cc = np.einsum("eqi,eqj->eqij", self._c, self._c)
             self._Jm = self._Jm - self._m[..., None, None] * (np.einsum("eqii->eq", cc)[..., None, None] * np.eye(3) - cc)
@@ -421,10 +421,7 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         attitudes and strains of the sections (quadrature points, nodes, probes) become views of ``data``, so
         that the compiled time loop's accept and this model's move the same ones."""
         if self._kernel_data is None:
-            C, M = self._point_sections()
-            if np.any(M[..., :3, 3:]) or np.any(M[..., 3:, :3]):  # the kernels read M[0, 0] and M[3:, 3:]
-                raise ValueError("the beam3d kernels take no coupling of the section's mass matrix (an offset "
-                                 "mass centre): its inertia terms are not written yet")
+            C, M = self._point_sections()  # the kernels read M[0, 0] and M[3:, 3:]: no offset mass centre (compiled)
             conn = self.mesh.connectivity
             loads = np.stack([self._line_load, self._tip_force, self._tip_moment])
             arrays = {"N": self.mesh.N, "dN": self.mesh.dN, "w": self._w, "dr0": self._dr0, "r0": self._r0,
@@ -557,7 +554,7 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
             return "numba is not installed"
         if not self.compiled:
             return ("the section's mass centre is off the reference line: the compiled kernels have no such "
-                    "inertia terms" if np.any(self.section.mass_centre) else "the numpy form was asked for")
+                    "inertia terms" if self._offset else "the numpy form was asked for")
         if self.damping is not None:
             return "structural damping (damping.*) has no compiled form on the 3D beam"
         motion = self.motion
