@@ -121,9 +121,7 @@ def unsupported(model, scheme, line_search=False, adaptive=False):
     if adaptive:
         return "adaptive steps (time.adaptive) have no compiled form"
     found = model.compiled_kernel()
-    if isinstance(found, str):
-        return found
-    return None
+    return found if isinstance(found, str) else None
 
 
 def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_iterations=10,
