@@ -303,7 +303,8 @@ def _compare(args):
     if result is not None and not args.quiet:
         s = result.summary
         for path in models:
-            print(f"{path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.2f} s")
+            unused = f"; did not read {', '.join(s[path]['unused'])}" if s[path]["unused"] else ""
+            print(f"{path}: {s[path]['status']}, {s[path]['dofs']} dofs, {s[path]['wall_s']:.2f} s{unused}")
         for name, c in s["components"].items():
             if c["rel_peak"] is not None:  # the reference's peak is a response, not round-off
                 print(headline(name, c, s["free_from"], models))

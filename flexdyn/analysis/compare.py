@@ -6,7 +6,11 @@ time base.  The first path is the reference, the second is measured against it (
 ``A`` the reference; default ``beam,solid``).  A beam path (``beam``, ``beam3d``) compared with a 3D
 one (``solid``, ``reduced``) is given the section the solid is meshed with (for a generated mesh: the
 square's or the rectangle's area and density, see :func:`flexdyn.models.solid.mesh.section`), so
-that the difference is the reduction's, not the section's.  Outputs: ``compare.csv`` (both
+that the difference is the reduction's, not the section's.  Each path runs on the keys it reads
+(:func:`flexdyn.scene.ledger.path_scene`): a key only the other path reads (the beam3d path's ``[section]``
+and ``body.reference_line``, the solid's ``[solid]``) is left out of its scene, and ``compare.json`` lists,
+per path, the keys of the scene it did not read (``<model>.unused``); a key neither path reads is exit 2
+naming it.  Outputs: ``compare.csv`` (both
 histories), ``compare.json`` and ``compare.png``.
 
 ``compare.json`` holds, per probe component (:func:`agreement`), the largest difference
@@ -16,7 +20,7 @@ user means by agreement: each path's peak magnitude and its time (``<model>_peak
 first) and ``peak_time_gap`` (s), the free vibration's frequency on each path after the spin-up
 (``<model>_frequency``, :func:`free_frequency`, from zero crossings), and which of the two
 differences, peak amplitude or phase drift of the free vibration, accounts for ``max_abs``
-(``dominant``).  Then ``models`` and each run's status, wall time and dofs (under its name).
+(``dominant``).  Then ``models`` and each run's status, wall time, dofs and unused keys (under its name).
 
 A system of bodies (``[[bodies]]``, ``[[joints]]``) is compared with one body, ``body``, run on each path and
 the others as declared (:func:`system_pair`): two systems that differ only in that body's model (one per
@@ -38,6 +42,7 @@ import numpy as np
 
 from ..io.history import write_json
 from ..io.paths import output_folder
+from ..scene import ledger
 from .executors import owned_executor, run_jobs
 from .peaks import resolved
 from ..io.plots import compare_figure, plot_compare
@@ -115,7 +120,8 @@ def beam_scene_for(scene):
 def system_pair(scene, body, models=DEFAULT_MODELS):
     """The systems of a system scene that differ only in the body named ``body``, one per path of
     ``models`` (a dict): the body's own scene on a 3D path, and on a beam path the scene
-    :func:`beam_scene_for` gives it when the other path is 3D; a SceneError (exit 2 naming ``--body``)
+    :func:`beam_scene_for` gives it when the other path is 3D, each without the keys only the other path
+    reads (:func:`flexdyn.scene.ledger.path_scene`); a SceneError (exit 2 naming ``--body``)
     when there is no such body or it has no scene of its own."""
     import dataclasses
 
@@ -132,6 +138,7 @@ def system_pair(scene, body, models=DEFAULT_MODELS):
 
     def swapped(model):
         body_scene = beam_scene_for(spec.scene) if model in BEAM_PATHS and against_solid else spec.scene
+        body_scene = ledger.path_scene(body_scene, model, models)
         bodies = [dataclasses.replace(s, model=model, scene=body_scene) if s is spec else s for s in scene.bodies]
         data = dict(scene._data, bodies=[dict(entry, model=model) if entry.get("name") == body else entry
                                          for entry in scene._data.get("bodies", [])])
@@ -275,7 +282,7 @@ def compare(scene, out=None, progress=None, executor=None, models=DEFAULT_MODELS
         jobs = [(scenes[m], "system", out / m if out else None) for m in models]
     else:
         beam_scene = beam_scene_for(scene) if against_solid else scene
-        scenes = {m: beam_scene if m in BEAM_PATHS else scene for m in models}
+        scenes = {m: ledger.path_scene(beam_scene if m in BEAM_PATHS else scene, m, models) for m in models}
         jobs = [(scenes[m], m, out / m if out else None) for m in models]
     with owned_executor(executor, len(jobs)) as pool:
         runs = dict(zip(models, run_jobs(pool, _run_path, jobs, "compare", progress)))
@@ -289,6 +296,7 @@ def compare(scene, out=None, progress=None, executor=None, models=DEFAULT_MODELS
     components = {f"{name}.{letter}": agreement(t, on_base[first][name][:, c], on_base[second][name][:, c],
                                                 t_free, scales[name], models)
                   for name in on_base[first] for c, letter in enumerate("uvw")}
+    own = next(spec.scene for spec in scene.bodies if spec.name == body) if system else scene  # the body's scene
     beam_section = None  # the section a beam path was given, when it runs against a 3D one
     beam_paths = [m for m in models if m in BEAM_PATHS]
     if beam_paths and against_solid:
@@ -304,7 +312,8 @@ def compare(scene, out=None, progress=None, executor=None, models=DEFAULT_MODELS
         "components": components,
         **({"body": body} if system else {}),
         "beam_section": beam_section,
-        **{model: {key: r.summary[key] for key in ("status", "message", "wall_s", "dofs", "steps")}
+        **{model: {**{key: r.summary[key] for key in ("status", "message", "wall_s", "dofs", "steps")},
+                   "unused": ledger.unused(own, model)}
            for model, r in runs.items()},
     }
     result = CompareResult(t, models, on_base, summary)

@@ -12,9 +12,17 @@ called once, before a model is built (`flexdyn.models.registry.build_model`):
   to a value other than its default, that the chosen kind does not read, is
   exit 2 naming the key, the model and the models that do read it;
 - unless the key is another kind's own (``[beam]`` and ``body.shear_coefficient``
-  on a solid run, ``[solid]`` on a beam run, ``[reduced]``, ``[rigid]``): that
-  is no error, and `unused` lists it for ``summary.json``, with every key set to
-  its default that the model does not read.
+  on a solid run, ``[solid]`` on a beam run, ``[reduced]``, ``[rigid]``), or it
+  describes the chosen kind's geometry another path's way (a `Description`:
+  ``[section]`` and ``body.reference_line``, the beam3d path's, on a 3D path
+  whose mesh comes from a file, which is that geometry): that is no error, and
+  `unused` lists it for ``summary.json``, with every key set to its default that
+  the model does not read.
+
+Two paths on one scene (``flexdyn compare --models A,B``) run each on the keys
+it reads (`path_scene`): a key one of them reads is no error on the other,
+whose scene goes without it, and ``compare.json`` lists, per path, the keys it
+did not read; a key neither reads is exit 2 naming it.
 
 Entry format
 ------------
@@ -28,7 +36,8 @@ Entry format
 are glob patterns on dotted keys (``"loads.tip_force"``, ``"beam.*"``;
 `fnmatch` rules), ``own`` the patterns only this path reads (its own tables),
 ``refusals`` the values it cannot represent, each a `Refusal` whose predicate
-takes the scene.  A new model kind is one new entry; its name is its
+takes the scene, and ``describes`` (optional) the `Description` of its geometry
+that another path's keys may give.  A new model kind is one new entry; its name is its
 ``--model`` name (the beam's hub variants, chosen by ``[hub]``, are the
 exception: `kind_of`), and `flexdyn.models.registry.CLASSES` names its class.
 """
@@ -42,8 +51,8 @@ from typing import Callable
 from ..errors import SceneError
 from .schema import BY_KEY, PLAIN
 
-__all__ = ["BODY_RUN_TABLES", "COMMON", "CONDITIONS", "KINDS", "MUST_GIVE", "Kind", "Refusal", "body_run_keys", "check",
-           "conditions", "kind_of", "readers", "unused"]
+__all__ = ["BODY_RUN_TABLES", "COMMON", "CONDITIONS", "KINDS", "MUST_GIVE", "Description", "Kind", "Refusal",
+           "body_run_keys", "check", "conditions", "kind_of", "path_scene", "readers", "unused"]
 
 
 @dataclass(frozen=True)
@@ -69,6 +78,28 @@ class Refusal:
 
 
 @dataclass(frozen=True)
+class Description:
+    """Keys another path reads that describe a kind's geometry its own way, when ``when(scene)`` holds: on
+    that kind they are no error, and `unused` lists them (the beam3d path's ``[section]`` and
+    ``body.reference_line`` on a solid meshed from a file: the file is the solid's geometry, and the keys
+    are the same geometry as the beam3d path reads it, so that one scene holds both).
+
+    Parameters
+    ----------
+    patterns : tuple of str
+        Glob patterns of the dotted keys.
+    when : callable
+        ``when(scene) -> bool``.
+    """
+
+    patterns: tuple
+    when: Callable
+
+    def covers(self, scene, key):
+        return any(fnmatchcase(key, pattern) for pattern in self.patterns) and self.when(scene)
+
+
+@dataclass(frozen=True)
 class Kind:
     """What one model kind reads of a scene.
 
@@ -87,6 +118,8 @@ class Kind:
         The values it cannot represent, checked in this order.
     conditions : dict, optional
         More keys read only under a choice, for this kind (as `CONDITIONS`).
+    describes : tuple of Description, optional
+        Other paths' keys that describe this kind's geometry (no error, listed by `unused`).
     """
 
     name: str
@@ -95,6 +128,7 @@ class Kind:
     own: tuple = ()
     refusals: tuple = ()
     conditions: dict = field(default_factory=dict)
+    describes: tuple = ()
 
     def reads_key(self, key):
         return any(fnmatchcase(key, pattern) for pattern in self.reads)
@@ -226,6 +260,9 @@ _BODY_BEAM = _BODY_3D + ("body.shear_coefficient",)
 _BEAM_OWN = ("beam.*", "body.shear_coefficient")
 _RIGID_COMMON = tuple(p for p in COMMON if p != "material.*") + ("material.density",)  # no elasticity
 _PD_TARGET = {"motion.*": ("hub.torque", ("pd",))}  # a torque-driven hub reads [motion] as the PD law's target
+# -- per-path keys: one scene for the beam3d path and a solid meshed from a file (issue 22, compare) --
+MESH_FILE_GEOMETRY = (Description(("section.*", "body.reference_line"), lambda s: bool(s.solid.mesh)),)
+"""The beam3d path's section and reference line on a 3D path whose mesh is a file: the same geometry, the beam's way."""
 
 KINDS = {
     "beam": Kind("beam", "--model beam", reads=COMMON + _BODY_BEAM + _FLEXIBLE + ("beam.*",), own=_BEAM_OWN,
@@ -237,21 +274,24 @@ KINDS = {
                  reads=COMMON + _BODY_BEAM + _FLEXIBLE + _HUB + ("hub.mass", "hub.initial_velocity", "beam.*"), own=_BEAM_OWN,
                  refusals=HUB + PLANAR + NO_DAMPING_ON_HUB, conditions=_PD_TARGET),
     "solid": Kind("solid", "--model solid", reads=COMMON + _BODY_3D + _FLEXIBLE + ("solid.*",),
-                  own=("solid.*",), refusals=PRESCRIBED_SPIN + QUIET_START + MODAL_DAMPING),
+                  own=("solid.*",), refusals=PRESCRIBED_SPIN + QUIET_START + MODAL_DAMPING,
+                  describes=MESH_FILE_GEOMETRY),
     "reduced": Kind("reduced", "--model reduced", reads=COMMON + _BODY_3D + _FLEXIBLE + ("solid.*", "reduced.*"),
-                    own=("reduced.*",), refusals=PRESCRIBED_SPIN + QUIET_START),
+                    own=("reduced.*",), refusals=PRESCRIBED_SPIN + QUIET_START, describes=MESH_FILE_GEOMETRY),
     "rigid": Kind("rigid", "--model rigid", reads=_RIGID_COMMON + _BODY_3D + _MESH + (
         "motion.kind", "motion.base_acceleration", "base.*", "hub.torque", *_LOADS, "rigid.*"),
                   own=("rigid.*",), conditions={"rigid.velocity": ("rigid.pinned", (False,))},
                   refusals=PRESCRIBED_SPIN + (
                       Refusal("motion.kind", lambda s: s.motion.kind != "none",
                               lambda s: f"the rigid path moves under its own inertia, got motion.kind = "
-                                        f"{s.motion.kind!r}: set it to 'none' and give rigid.angular_velocity"),)),
+                                        f"{s.motion.kind!r}: set it to 'none' and give rigid.angular_velocity"),),
+                  describes=MESH_FILE_GEOMETRY),
     "beam3d": Kind("beam3d", "--model beam3d", reads=COMMON + _BODY_BEAM + (
         "body.reference_line", *(k for k in _FLEXIBLE if k != "loads.traction"), "loads.tip_moment", "beam3d.*",
         "section.*"),
                    own=("beam3d.*",),
                    refusals=PRESCRIBED_SPIN + BEAM3D + QUIET_START),  # [section] is physics: refused elsewhere
+    # (but on a solid meshed from a file, MESH_FILE_GEOMETRY)
 }
 """Every model kind: what it reads, what only it reads, what it refuses."""
 _BEAM_VARIANTS = ("hub", "free")  # chosen by [hub] under --model beam
@@ -352,11 +392,42 @@ def check(scene, model, skip=()):
     for refusal in kind.refusals:
         if refusal.key.partition(".")[0] not in skip and refusal.when(scene):
             raise SceneError(refusal.message(scene), source=scene.source, key=refusal.key)
-    for key in scene.given:
-        if (kind.reads_key(key) or _owned_elsewhere(kind, key) or _set_to_default(scene, key) or key in MUST_GIVE
-                or key.partition(".")[0] in skip):
-            continue
-        raise SceneError(f"not read by {kind.label}; read by {readers(key)}", source=scene.source, key=key)
+    dropped = _dropped(scene, kind, skip)
+    if dropped:
+        raise SceneError(f"not read by {kind.label}; read by {readers(dropped[0])}", source=scene.source,
+                         key=dropped[0])
+
+
+def _dropped(scene, kind, skip=()):
+    """The keys the user set that ``kind`` would drop: not read, not another path's own, not describing its
+    geometry, not set to their default, not required of every scene, not in a table of ``skip``."""
+    return [key for key in scene.given
+            if not (kind.reads_key(key) or _owned_elsewhere(kind, key) or _described(scene, kind, key)
+                    or _set_to_default(scene, key) or key in MUST_GIVE or key.partition(".")[0] in skip)]
+
+
+def _described(scene, kind, key):
+    """Whether ``key`` describes ``kind``'s geometry another path's way (`Kind.describes`)."""
+    return any(description.covers(scene, key) for description in kind.describes)
+
+
+def path_scene(scene, model, models):
+    """The scene ``model`` runs on as one of the paths ``models`` of a comparison: ``scene`` without the keys
+    the user set that ``model`` does not read but another of ``models`` does, so that each path is built
+    from the keys it reads (``compare.json`` lists each path's `unused` keys of ``scene``).
+
+    Raises
+    ------
+    SceneError
+        Naming a key that none of ``models`` reads, and the models that do.
+    """
+    kinds = {name: KINDS[kind_of(scene, name)] for name in models}
+    dropped = _dropped(scene, kinds[model])
+    nowhere = [key for key in dropped if not any(other.reads_key(key) for other in kinds.values())]
+    if nowhere:
+        raise SceneError(f"not read by {' or '.join(kind.label for kind in kinds.values())}; read by "
+                         f"{readers(nowhere[0])}", source=scene.source, key=nowhere[0])
+    return scene.replace(**{key: None for key in dropped}) if dropped else scene
 
 
 def readers(key):
