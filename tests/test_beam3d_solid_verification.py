@@ -83,3 +83,26 @@ def test_yawing_blade_first_frequency():
     order, limit = observed_order(*solid)
     assert 1.7 < order < 2.3  # measured 2.00: the quadratic hexahedra's h^2 in the frequency
     assert abs(limit / beam - 1.0) < 1e-3  # measured -0.043 %: the solid's limit is beam3d's
+
+
+@pytest.mark.slow  # flexdyn compare (0.6 s of the spin-up) and a coarser solid run: 35 s on 2 shared cores
+def test_twisted_plate_spin_up_peaks(tmp_path, capsys):
+    sets = ["time.end=0.6", "output.plot=false"]  # the lag and flap peaks come at 0.48 s
+    args = [word for key in sets for word in ("--set", key)]
+    assert main(["compare", str(TWISTED), "--models", "beam3d,solid", *args, "--out", str(tmp_path)]) == 0
+    assert "did not read body.reference_line, section.shape, section.width, section.height" in capsys.readouterr().out
+    facts = json.loads((tmp_path / "compare.json").read_text())
+    assert facts["beam3d"]["unused"] == ["solid.element", "solid.mesh"]
+    entries = [facts["components"][f"tip.{c}"] for c in "uvw"]
+    gaps = np.array([e["peak_gap"] for e in entries])
+    scene = flexdyn.load_scene(TWISTED, sets + [f"solid.mesh='{twisted_mesh(tmp_path, (10, 2, 1))}'"])
+    coarse = flexdyn.run(scene, model="solid", progress=False).probes["tip"]
+    coarse = np.abs(coarse).max(axis=0) / np.array([e["beam3d_peak"] for e in entries]) - 1.0
+    # measured, u v w: -3.58 %, -1.44 %, -0.71 % on 10 x 2 x 1 hexahedra; -1.74 %, -0.60 %, -0.26 % on the
+    # shipped 20 x 4 x 1; and v, w -0.37 %, -0.19 % on 40 x 8 x 1 (bench_beam3d_solid.py, the whole 1.5 s):
+    # the lag and flap gaps fall at orders 1.9 and 2.7 toward -0.29 % and -0.18 %, the beam's residue
+    assert np.all(np.abs(gaps) < np.abs(coarse) / 2.0)
+    assert abs(gaps[1]) < 0.007 and abs(gaps[2]) < 0.003 and abs(gaps[0]) < 0.02
+    # (the stretch u is of the bar's rho Omega^2 L^3 / 3 E = 11.6 micrometres at 30 rad/s; after the spin-up its
+    # peak gap is +2.2 % and does not fall, +2.4 % on 40 x 8 x 1: the pretwisted strip's extension-twist
+    # coupling, which beam3d's section from the flat cross-section leaves out; on the untwisted plate it is -0.52 %)

@@ -10,8 +10,7 @@ that the difference is the reduction's, not the section's.  Each path runs on th
 (:func:`flexdyn.scene.ledger.path_scene`): a key only the other path reads (the beam3d path's ``[section]``
 and ``body.reference_line``, the solid's ``[solid]``) is left out of its scene, and ``compare.json`` lists,
 per path, the keys of the scene it did not read (``<model>.unused``); a key neither path reads is exit 2
-naming it.  Outputs: ``compare.csv`` (both
-histories), ``compare.json`` and ``compare.png``.
+naming it.  Outputs: ``compare.csv`` (both histories), ``compare.json`` and ``compare.png``.
 
 ``compare.json`` holds, per probe component (:func:`agreement`), the largest difference
 ``max_abs`` (m) and ``rel_peak``, that difference over the reference's peak magnitude; and what a
