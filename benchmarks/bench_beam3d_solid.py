@@ -18,6 +18,11 @@ frequency at rest of each path (``flexdyn modes --omega 0:0:1``) and its gap, an
 The independent number for the frequencies is the Euler-Bernoulli cantilever ``1.8751^2 sqrt(EI / (rho A
 L^4))``: for the square section exact in both directions; for the twisted plate that of the untwisted
 plate's flap (its twist couples flap and lag and raises it).
+
+Measured (2 shared cores): on the twisted plate the lag and flap peak gaps fall from -0.60 %, -0.26 % to
+-0.37 %, -0.19 % and the first frequency's from +1.15 % to +0.89 %; the stretch u's gap does not fall
+(+2.2 %, +2.4 %): the pretwisted strip's extension-twist coupling, absent from beam3d's section of the flat
+rectangle (-0.52 % on the same plate untwisted).  On the yawing blade every gap falls about 6-fold.
 """
 
 import argparse
