@@ -105,4 +105,6 @@ def test_twisted_plate_spin_up_peaks(tmp_path, capsys):
     assert abs(gaps[1]) < 0.007 and abs(gaps[2]) < 0.003 and abs(gaps[0]) < 0.02
     # (the stretch u is of the bar's rho Omega^2 L^3 / 3 E = 11.6 micrometres at 30 rad/s; after the spin-up its
     # peak gap is +2.2 % and does not fall, +2.4 % on 40 x 8 x 1: the pretwisted strip's extension-twist
-    # coupling, which beam3d's section from the flat cross-section leaves out; on the untwisted plate it is -0.52 %)
+    # coupling, which beam3d's section from the flat cross-section leaves out; on the untwisted plate it is -0.52 %,
+    # and the coupling's axial softening alone, (E k I_p)^2 / ((GJ + E k^2 int r^4 dA) EA) with k = pi / 6 per m
+    # (Rosen 1980), is 1.6 %)
