@@ -222,6 +222,20 @@ _BODY_3D = tuple(f"body.{name}" for name in ("length", "area", "inertia", "root_
 _MESH = ("solid.mesh", "solid.section", "solid.quadrature")
 """The keys of the solid's mesh that the rigid body's mass properties depend on (the element and the
 element counts change only the mesh it draws: the mass properties are exact on any of them)."""
+# -- section shapes on the solid's generated mesh (issue 22 item 2, solidshapes) --
+_SHAPE = ("section.shape", "section.width", "section.height", "section.outer_diameter", "section.wall",
+          "section.flange", "section.web")
+"""The keys of a section by its shape (flexdyn.models.beam3d.shapes), which the solid's generated mesh reads too."""
+SHAPED_MESH = (
+    Refusal("solid.section", lambda s: s.section.shape is not None and "solid.section" in s.given,
+            lambda s: f"section.shape = {s.section.shape!r} gives the generated mesh's section: solid.section (the "
+                      f"section of body.area and body.inertia) cannot go with it"),
+    Refusal("section.shape", lambda s: s.section.shape is not None and bool(s.solid.mesh),
+            lambda s: f"section.shape = {s.section.shape!r} is the section of a generated beam mesh: the mesh file "
+                      f"solid.mesh = {s.solid.mesh!r} has its own"),
+)
+"""A section by its shape and the section of body.area and body.inertia, both given to the solid's generated mesh."""
+# -- end of section shapes on the solid --
 _BODY_BEAM = _BODY_3D + ("body.shear_coefficient",)
 _BEAM_OWN = ("beam.*", "body.shear_coefficient")
 _RIGID_COMMON = tuple(p for p in COMMON if p != "material.*") + ("material.density",)  # no elasticity
@@ -236,14 +250,14 @@ KINDS = {
     "free": Kind("free", "--model beam with a free-floating hub (hub.free = true)",
                  reads=COMMON + _BODY_BEAM + _FLEXIBLE + _HUB + ("hub.mass", "hub.initial_velocity", "beam.*"), own=_BEAM_OWN,
                  refusals=HUB + PLANAR + NO_DAMPING_ON_HUB, conditions=_PD_TARGET),
-    "solid": Kind("solid", "--model solid", reads=COMMON + _BODY_3D + _FLEXIBLE + ("solid.*",),
-                  own=("solid.*",), refusals=PRESCRIBED_SPIN + QUIET_START + MODAL_DAMPING),
-    "reduced": Kind("reduced", "--model reduced", reads=COMMON + _BODY_3D + _FLEXIBLE + ("solid.*", "reduced.*"),
-                    own=("reduced.*",), refusals=PRESCRIBED_SPIN + QUIET_START),
-    "rigid": Kind("rigid", "--model rigid", reads=_RIGID_COMMON + _BODY_3D + _MESH + (
+    "solid": Kind("solid", "--model solid", reads=COMMON + _BODY_3D + _FLEXIBLE + _SHAPE + ("solid.*",),
+                  own=("solid.*",), refusals=PRESCRIBED_SPIN + QUIET_START + MODAL_DAMPING + SHAPED_MESH),
+    "reduced": Kind("reduced", "--model reduced", reads=COMMON + _BODY_3D + _FLEXIBLE + _SHAPE + ("solid.*", "reduced.*"),
+                    own=("reduced.*",), refusals=PRESCRIBED_SPIN + QUIET_START + SHAPED_MESH),
+    "rigid": Kind("rigid", "--model rigid", reads=_RIGID_COMMON + _BODY_3D + _MESH + _SHAPE + (
         "motion.kind", "motion.base_acceleration", "base.*", "hub.torque", *_LOADS, "rigid.*"),
                   own=("rigid.*",), conditions={"rigid.velocity": ("rigid.pinned", (False,))},
-                  refusals=PRESCRIBED_SPIN + (
+                  refusals=PRESCRIBED_SPIN + SHAPED_MESH + (
                       Refusal("motion.kind", lambda s: s.motion.kind != "none",
                               lambda s: f"the rigid path moves under its own inertia, got motion.kind = "
                                         f"{s.motion.kind!r}: set it to 'none' and give rigid.angular_velocity"),)),

@@ -23,7 +23,7 @@ import numpy as np
 
 from ...errors import SceneError
 
-__all__ = ["SHAPES", "DIMENSIONS", "shape_properties", "shape_section"]
+__all__ = ["SHAPES", "DIMENSIONS", "shape_dimensions", "shape_properties", "shape_section"]
 
 #: The shapes and the dimensions each needs.
 DIMENSIONS = {"rectangle": ("width", "height"), "tube": ("outer_diameter", "wall"),
@@ -41,6 +41,33 @@ def _geometry(shape, d):
     if shape == "tube":
         return circular_hollow_section(d=d["outer_diameter"], t=d["wall"], n=128)
     return i_section(d=d["height"], b=d["width"], t_f=d["flange"], t_w=d["web"], r=0.0, n_r=1)
+
+
+def shape_dimensions(scene):
+    """``(shape, {dimension: m})`` of ``section.shape`` (the beam3d path's section and the solid's generated mesh
+    read it alike); SceneError for a dimension missing or not the shape's, or dimensions that make no such shape
+    (a wall of half the diameter or more, a web as wide as the flanges, flanges that fill the height)."""
+    s = scene.section
+    shape = s.shape
+    missing = [name for name in DIMENSIONS[shape] if getattr(s, name) is None]
+    if missing:
+        raise SceneError(f"a {shape} needs {', '.join('section.' + m for m in DIMENSIONS[shape])}; missing "
+                         f"{', '.join('section.' + m for m in missing)}", source=scene.source, key="section.shape")
+    extra = [name for name in _ALL if name not in DIMENSIONS[shape] and getattr(s, name) is not None]
+    if extra:
+        raise SceneError(f"section.{extra[0]} is not a dimension of a {shape}", source=scene.source,
+                         key=f"section.{extra[0]}")
+    d = {name: getattr(s, name) for name in DIMENSIONS[shape]}
+    wrong = {"tube": [("wall", d.get("wall", 0.0) >= d.get("outer_diameter", 0.0) / 2, "less than half of "
+                                                                                        "section.outer_diameter")],
+             "I": [("web", d.get("web", 0.0) >= d.get("width", 0.0), "less than section.width"),
+                   ("flange", 2 * d.get("flange", 0.0) >= d.get("height", 0.0), "less than half of section.height")],
+             }.get(shape, [])
+    for name, bad, expected in wrong:
+        if bad:
+            raise SceneError(f"a {shape}'s section.{name} = {d[name]:g} m must be {expected}", source=scene.source,
+                             key=f"section.{name}")
+    return shape, d
 
 
 def shape_properties(shape, dimensions, elements=2000):
@@ -69,26 +96,18 @@ def shape_section(scene, section_class, offset_stiffness):
     density = scene.material.density
     solid = getattr(s, "from") is not None
     if solid:
-        from ..solid.mesh import section as solid_section
+        from ..solid.mesh import section as solid_section, square_warning
 
         missing = [f"body.{name}" for name in ("area", "inertia") if getattr(scene.body, name) is None]
         if missing:
             raise SceneError(f"section.from = 'solid' takes the solid's section of body.area and body.inertia: give "
                              f"{', '.join(missing)}", source=scene.source, key=missing[0])
+        square_warning(scene, stacklevel=4)
         depth, width, density = solid_section(scene)
         shape, dimensions = "rectangle", {"width": depth, "height": width}
         where = f"the solid path's {scene.solid.section} section (solid.section)"
     else:
-        shape = s.shape
-        missing = [name for name in DIMENSIONS[shape] if getattr(s, name) is None]
-        if missing:
-            raise SceneError(f"a {shape} needs {', '.join('section.' + m for m in DIMENSIONS[shape])}; missing "
-                             f"{', '.join('section.' + m for m in missing)}", source=scene.source, key="section.shape")
-        extra = [name for name in _ALL if name not in DIMENSIONS[shape] and getattr(s, name) is not None]
-        if extra:
-            raise SceneError(f"section.{extra[0]} is not a dimension of a {shape}", source=scene.source,
-                             key=f"section.{extra[0]}")
-        dimensions = {name: getattr(s, name) for name in DIMENSIONS[shape]}
+        shape, dimensions = shape_dimensions(scene)
         where = f"section.shape = {shape!r}"
     try:
         p = shape_properties(shape, dimensions)

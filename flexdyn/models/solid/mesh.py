@@ -23,9 +23,9 @@ from skfem import (ElementHex1, ElementHex2, ElementHexS2, ElementTetP1, Element
 
 from ...errors import SceneError
 
-__all__ = ["ELEMENTS", "REDUCED_ORDER", "boundary_area", "element_for", "section", "beam_mesh", "load_mesh",
-           "hex_grid", "disk_mesh",
-           "save_gmsh"]
+__all__ = ["ELEMENTS", "REDUCED_ORDER", "TUBE_SECTORS", "boundary_area", "element_for", "section",
+           "generated_section", "out_of_plane", "square_warning", "beam_mesh", "section_blocks", "block_mesh",
+           "tube_mesh", "section_points", "load_mesh", "hex_grid", "disk_mesh", "save_gmsh"]
 
 #: name -> (element class, default quadrature order, mesh family)
 ELEMENTS = {
@@ -68,18 +68,38 @@ def element_for(name, mesh):
 
 
 def section(scene):
-    """``(depth_y, width_z, density)`` of a generated beam section.
+    """``(depth_y, width_z, density)`` of a generated beam section of ``body.area`` and ``body.inertia``.
 
     ``square``: side ``(12 I)^(1/4)`` (the same ``EI``), density ``rho A / side^2``
     (the same ``rho A``); ``rectangle``: the literal section of ``A`` and ``I``,
     ``depth = sqrt(12 I / A)`` in the plane of rotation, ``width = A / depth``.
     """
     A, I, rho = scene.body.area, scene.body.inertia, scene.material.density
+    missing = [f"body.{name}" for name, value in (("area", A), ("inertia", I)) if value is None]
+    if missing:
+        raise SceneError(f"a generated beam mesh needs body.area and body.inertia, or a section.shape; missing "
+                         f"{', '.join(missing)}", source=scene.source, key=missing[0])
     if scene.solid.section == "square":
         side = (12.0 * I) ** 0.25
         return side, side, rho * A / side**2
     depth = (12.0 * I / A) ** 0.5
     return depth, A / depth, rho
+
+
+def generated_section(scene):
+    """``(shape, dimensions, density)`` of the section a generated beam mesh sweeps along the span.
+
+    ``section.shape`` by its dimensions (:func:`flexdyn.models.beam3d.shapes.shape_dimensions`, read as the
+    beam3d path reads them) with rho of ``[material]``; else the rectangle of :func:`section`
+    (``solid.section``), its ``width`` the depth in the plane of rotation (y), its ``height`` out of it (z).
+    """
+    if scene.section.shape is not None:
+        from ..beam3d.shapes import shape_dimensions
+
+        shape, dimensions = shape_dimensions(scene)
+        return shape, dimensions, scene.material.density
+    depth, width, density = section(scene)
+    return "rectangle", {"width": depth, "height": width}, density
 
 
 def out_of_plane(scene):
@@ -99,17 +119,39 @@ def out_of_plane(scene):
     return None
 
 
-def beam_mesh(scene):
-    """A structured mesh of the beam of ``[body]``, with boundaries ``root`` and ``tip``; a warning when the
-    default square (solid.section) stands in for a section that is not square under out-of-plane loads."""
-    depth, width, _ = section(scene)
+def square_warning(scene, stacklevel=3):
+    """Warn when the default square (``solid.section``) stands in for a section of ``body.area`` and
+    ``body.inertia`` that is not square, under loads out of the plane of rotation (:func:`out_of_plane`): the
+    square has the body's EI in the plane of rotation, not out of it.  The solid's generated mesh and the
+    beam3d path's ``section.from = "solid"`` take that square."""
+    if scene.section.shape is not None or scene.solid.section != "square" or None in (scene.body.area,
+                                                                                        scene.body.inertia):
+        return
     literal = (12.0 * scene.body.inertia / scene.body.area) ** 0.5
-    why = out_of_plane(scene) if scene.solid.section == "square" else None
+    why = out_of_plane(scene)
     if why and abs(literal - scene.body.area / literal) > 1e-6 * literal:
         warnings.warn(f"solid.section = 'square' (the default) stands in for the {literal:.4g} x "
                       f"{scene.body.area / literal:.4g} m section of body.area and body.inertia, of the same EI in the "
-                      f"plane of rotation but not out of it, and {why}: set solid.section = 'rectangle'",
-                      stacklevel=3)
+                      f"plane of rotation but not out of it, and {why}: set solid.section = 'rectangle', or give the "
+                      f"section by its dimensions (section.shape)", stacklevel=stacklevel + 1)
+
+
+#: Sectors of a generated tube's ring per element across its wall (solid.section_elements).
+TUBE_SECTORS = 16
+
+
+def beam_mesh(scene):
+    """A structured mesh of the beam of ``[body]`` and its section (:func:`generated_section`), with
+    boundaries ``root`` and ``tip``; :func:`square_warning` when the default square stands in for the section.
+
+    Across the section, ``m = solid.section_elements``: a rectangle has ``m x m`` cells; an I three blocks
+    (two flanges and the web between them) that share their nodes, ``m x m`` cells on each of the seven
+    rectangles the flanges' and web's edges cut it into; a tube a mapped ring of ``16 m`` sectors and ``m``
+    cells across the wall, its nodes on the circles (27-node geometry) for hex2 and hexs2, a polygon of 16 m
+    sides for hex1 and the tetrahedra (the hexahedra cut in six; its area 2.6 % small at m = 1, 0.16 % at m = 4).
+    """
+    square_warning(scene)
+    shape, d, _ = generated_section(scene)
     L = scene.body.length
     x0 = scene.root_x
     n, m = scene.solid.elements, scene.solid.section_elements
@@ -117,13 +159,103 @@ def beam_mesh(scene):
     cls = MeshHex if family == "hex" else MeshTet
     ratio = scene.solid.grading ** (1.0 / max(n - 1, 1))  # geometric growth from root to tip
     lengths = np.cumsum(np.r_[0.0, ratio ** np.arange(n)])
-    mesh = cls.init_tensor(x0 + L * lengths / lengths[-1], np.linspace(-depth / 2, depth / 2, m + 1),
-                           np.linspace(-width / 2, width / 2, m + 1))
+    xs = x0 + L * lengths / lengths[-1]
+    if shape == "tube":
+        mesh = tube_mesh(xs, d["outer_diameter"] / 2, d["outer_diameter"] / 2 - d["wall"], TUBE_SECTORS * m, m,
+                         family, quadratic=scene.solid.element in ("hex2", "hexs2"))
+    else:
+        ys, zs, material = section_blocks(shape, d)
+        mesh = block_mesh(cls, xs, ys, zs, material, m)
     tol = 1e-9 * L
     return mesh.with_boundaries({
         "root": lambda x: np.abs(x[0] - x0) < tol,
         "tip": lambda x: np.abs(x[0] - (x0 + L)) < tol,
     })
+
+
+def section_blocks(shape, d):
+    """``(ys, zs, material)`` of a rectangle or an I (dimensions ``d``, m), centred on the beam's axis: the
+    breakpoints in y (the plane of rotation) and in z, and which rectangles ``[ys[j], ys[j+1]] x [zs[k],
+    zs[k+1]]`` are material (a bool array): all of a rectangle's; an I's but the two beside its web."""
+    if shape == "rectangle":
+        w, h = d["width"] / 2, d["height"] / 2
+        return np.array([-w, w]), np.array([-h, h]), np.ones((1, 1), bool)
+    b, h, tf, tw = d["width"] / 2, d["height"] / 2, d["flange"], d["web"] / 2
+    material = np.ones((3, 3), bool)
+    material[[0, 2], 1] = False
+    return np.array([-b, -tw, tw, b]), np.array([-h, -h + tf, h - tf, h]), material
+
+
+def block_mesh(cls, xs, ys, zs, material, m):
+    """The ``cls`` (MeshHex or MeshTet) tensor mesh of nodes ``xs`` along the span and ``m`` equal cells on each
+    interval of the breakpoints ``ys``, ``zs`` across it, keeping the cells of the ``material`` rectangles
+    (:func:`section_blocks`): blocks that share the nodes of their common faces."""
+    def subdivided(breaks):
+        return np.concatenate([np.linspace(a, b, m + 1)[:-1] for a, b in zip(breaks[:-1], breaks[1:])] + [breaks[-1:]])
+
+    mesh = cls.init_tensor(xs, subdivided(ys), subdivided(zs))
+    if material.all():
+        return mesh
+    centre = mesh.p[:, mesh.t].mean(axis=1)
+    keep = material[np.searchsorted(ys, centre[1]) - 1, np.searchsorted(zs, centre[2]) - 1]
+    return cls(mesh.p, mesh.t[:, keep]).remove_unused_nodes()
+
+
+def tube_mesh(xs, outer, inner, sectors, across, family="hex", quadratic=True):
+    """A tube along x, centred on the x axis: nodes ``xs`` along it, a ring of ``sectors`` equal sectors (the first
+    starting on +y) and ``across`` equal cells through the wall from radius ``inner`` to ``outer`` (m).
+
+    ``family`` ``"hex"``: the mapped ring of hexahedra; ``"tet"``: each cut in six.  With ``quadratic`` (hexahedra
+    only: scikit-fem's point finder, which the probes use, fails on curved tetrahedra), the 27-node geometry with
+    every node on its circle (:func:`_on_circles`), else the polygon of the sectors' chords.
+    """
+    step = 2 * np.pi / sectors
+    R, T, X = np.meshgrid(np.linspace(inner, outer, across + 1), step * np.arange(sectors), xs, indexing="ij")
+    mesh = hex_grid(np.stack([X, R * np.cos(T), R * np.sin(T)], axis=-1), periodic=True)
+    mesh = mesh if family == "hex" else mesh.to_meshtet()
+    return _on_circles(mesh, step, (1, 2)) if quadratic else mesh
+
+
+def _on_circles(mesh, step, axes):
+    """The 27-node form (``MeshHex2``) of a trilinear ring of sectors ``step`` (rad) wide about the axis normal to
+    the coordinates ``axes``: the nodes half-way round a sector, at the chords' midpoints, moved out onto their
+    circles (by ``1 / cos(step / 2)``)."""
+    from skfem import MeshHex2
+
+    mesh = MeshHex2.from_mesh(mesh)
+    x = mesh.doflocs.copy()
+    a, b = axes
+    half = np.rint(np.arctan2(x[b], x[a]) / (step / 2)).astype(int) % 2 == 1
+    scale = np.where(half, 1.0 / np.cos(step / 2), 1.0)
+    x[a] *= scale
+    x[b] *= scale
+    return MeshHex2(x, mesh.t)
+
+
+def section_points(x, shape, d, points=4):
+    """``(points, weights)`` whose weighted mean is a probe's displacement at the span station ``x`` (m) of a
+    generated section (:func:`generated_section`): the section mean.
+
+    On a rectangle or an I, Gauss points (``points x points`` on each material rectangle of
+    :func:`section_blocks`, weighted by its area): the mean over the section's area.  A tube's centre is no
+    material point: its probe is the mean over the circle of the mid-wall radius (64 equally spaced points, an
+    eighth of a sector off the nodes' angles), which, as the area mean, is the centre's displacement for any
+    displacement linear over the section (the section's rigid motion).
+    """
+    if shape == "tube":
+        radius = (d["outer_diameter"] - d["wall"]) / 2
+        angle = 2 * np.pi * (np.arange(64) + 0.25) / 64
+        return np.column_stack([np.full(64, x), radius * np.cos(angle), radius * np.sin(angle)]), np.ones(64)
+    xi, wi = np.polynomial.legendre.leggauss(points)
+    ys, zs, material = section_blocks(shape, d)
+    pts, weights = [], []
+    for j, k in zip(*np.nonzero(material)):
+        (y0, y1), (z0, z1) = ys[j:j + 2], zs[k:k + 2]
+        y, z = np.meshgrid((y0 + y1) / 2 + xi * (y1 - y0) / 2 * (1 - 1e-12),
+                           (z0 + z1) / 2 + xi * (z1 - z0) / 2 * (1 - 1e-12), indexing="ij")
+        pts.append(np.column_stack([np.full(y.size, x), y.ravel(), z.ravel()]))
+        weights.append(np.outer(wi, wi).ravel() * (y1 - y0) * (z1 - z0) / 4)
+    return np.concatenate(pts), np.concatenate(weights)
 
 
 def load_mesh(path):
@@ -249,17 +381,7 @@ def disk_mesh(inner, outer, thickness, radial=8, circumferential=64, through=1, 
     R, T, Z = np.meshgrid(r, theta, z, indexing="ij")
     mesh = hex_grid(np.stack([R * np.cos(T), R * np.sin(T), Z], axis=-1), periodic=True)
     if quadratic:
-        from skfem import MeshHex2
-
-        mesh = MeshHex2.from_mesh(mesh)
-        x = mesh.doflocs.copy()
-        angle = np.arctan2(x[1], x[0])
-        # nodes half-way round an element are chords' midpoints: put them on the circle
-        half = np.rint(angle / (step / 2)).astype(int) % 2 == 1
-        scale = np.where(half, 1.0 / np.cos(step / 2), 1.0)
-        x[0] *= scale
-        x[1] *= scale
-        mesh = MeshHex2(x, mesh.t)
+        mesh = _on_circles(mesh, step, (0, 1))
     tol = 1e-9 * outer
     middle = 0.5 * (inner + outer)
 

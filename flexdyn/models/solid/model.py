@@ -34,7 +34,7 @@ from ..damping import structural_damping
 from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from .assembly import chunks, pattern, positions, scatter_add, scatter_blocks
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress, von_mises
-from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, load_mesh, section
+from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, generated_section, load_mesh, section_points
 from .prolongation import linear_prolongation, section_prolongation
 from .supports import FIXES, Supports, fixed_directions
 
@@ -310,10 +310,10 @@ class SolidModel(DisplacementCoordinates):
         ``frame_terms`` as in the constructor."""
         if scene.solid.mesh:
             mesh = load_mesh(scene.solid.mesh)
-            density, depth, width = scene.material.density, None, None
+            density, shape = scene.material.density, None
         else:
             mesh = beam_mesh(scene)
-            depth, width, density = section(scene)
+            shape, dimensions, density = generated_section(scene)
         x0 = scene.root_x
         fixed = {}
         for end in ("root", "tip"):
@@ -332,11 +332,11 @@ class SolidModel(DisplacementCoordinates):
         for name, at in scene.probes.items():
             if isinstance(at, tuple):
                 probes[name] = ([at], [1.0])
-            elif depth:
-                probes[name] = cls.section_probe(x0 + at, depth, width)
+            elif shape:
+                probes[name] = section_points(x0 + at, shape, dimensions)
             else:
                 probes[name] = ([(x0 + at, 0.0, 0.0)], [1.0])
-        tractions, body_force = cls.scene_loads(scene, mesh, depth, width)
+        tractions, body_force = cls.scene_loads(scene, mesh, generated=shape is not None)
         follower = scene.loads.frame == "body"
         none = ({}, (0.0, 0.0, 0.0))
         dead = none if follower else (tractions, body_force)
@@ -348,10 +348,10 @@ class SolidModel(DisplacementCoordinates):
         return model
 
     @staticmethod
-    def scene_loads(scene, mesh, depth, width):
+    def scene_loads(scene, mesh, generated):
         """``(tractions, body_force)`` of ``[loads]`` in the components of ``loads.frame`` (Pa, N/m^3):
-        ``tip_force`` spread evenly over the boundary ``tip``, ``line_load`` over a generated beam's
-        section, ``traction`` on its named boundaries."""
+        ``tip_force`` spread evenly over the boundary ``tip``, ``line_load`` over a ``generated`` beam mesh's
+        section (the area of its ``root`` face), ``traction`` on its named boundaries."""
         loads = scene.loads
         tractions = {}
         for name, traction in (loads.traction or {}).items():
@@ -364,19 +364,18 @@ class SolidModel(DisplacementCoordinates):
             tractions["tip"] = tractions.get("tip", 0.0) + _vector(loads.tip_force) / area
         body_force = (0.0, 0.0, 0.0)
         if any(loads.line_load):
-            if depth is None:
+            if not generated:
                 raise SceneError("loads.line_load (force per unit length of a beam) needs a generated beam "
                                  "mesh; on a mesh file give a body force through the Python API (SolidModel "
                                  "body_force, N/m^3)", key="loads.line_load")
-            body_force = tuple(_vector(loads.line_load) / (depth * width))
+            body_force = tuple(_vector(loads.line_load) / boundary_area(mesh, "root", "loads.line_load"))
         return tractions, body_force
 
     @staticmethod
     def section_probe(x, depth, width, points=4):
-        """Gauss points and weights over the rectangular section at ``x`` (a section mean)."""
-        xi, wi = np.polynomial.legendre.leggauss(points)
-        y, z = np.meshgrid(xi * depth / 2 * (1 - 1e-12), xi * width / 2 * (1 - 1e-12), indexing="ij")
-        return np.column_stack([np.full(y.size, x), y.ravel(), z.ravel()]), np.outer(wi, wi).ravel()
+        """Gauss points and weights over the rectangular section ``depth`` (y) x ``width`` (z) at ``x`` (a section
+        mean: :func:`~flexdyn.models.solid.mesh.section_points`)."""
+        return section_points(x, "rectangle", {"width": depth, "height": width}, points)
 
     # -- the model interface --------------------------------------------------------
 
