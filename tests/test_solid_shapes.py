@@ -258,3 +258,73 @@ def test_static_tip_deflection_against_timoshenko(tmp_path):
     for n, gap in ((8, (-4.0e-4, 1.16e-3)), (16, (9.1e-4, 1.90e-3))):
         tip = tip_deflection(tmp_path, I_BEAM, n, force, "sliding")
         assert tip[1:] / along - 1 == pytest.approx(gap, abs=5e-5), n
+
+
+def test_probes_on_a_hollow_section(tmp_path, capsys):
+    """A probe at a span station is the section mean (on a tube the mid-wall circle's, since its centre is no
+    material point): under a rigid translation of the body it reads that translation, and under a small rigid turn
+    about the tube's axis zero (the centre's displacement), to round-off; a probe at a point in the hole is exit 2
+    naming it, one on the wall is read."""
+    from flexdyn.cli import main
+    from flexdyn.models.solid.mesh import section_points
+
+    model = solid(load(tmp_path, TUBE, "solid.elements=2"))
+    points, weights = section_points(1.3, "tube", TUBE)
+    mean = weights @ model.basis.probes(points.T).toarray() / weights.sum()  # over the nodes
+    x = model.X
+    turn = np.column_stack([np.zeros(len(x)), -x[:, 2], x[:, 1]])  # (0, -z, y): about the x axis
+    for field, expected in ((np.tile([1e-3, 2e-3, -3e-3], (model.nodes, 1)), [1e-3, 2e-3, -3e-3]),
+                            (1e-3 * turn, [0.0, 0.0, 0.0])):
+        assert mean @ field == pytest.approx(expected, abs=1e-17)
+    wall = solid(load(tmp_path, TUBE, "solid.elements=2", "probes.wall.point=[2.0, 0.0, 0.045]"))
+    assert "wall" in wall.probe_names
+    load(tmp_path, TUBE)
+    path = tmp_path / "shape.toml"
+    path.write_text(path.read_text() + "[probes.centre]\npoint = [2.0, 0.0, 0.0]\n")
+    assert main(["run", str(path), "--model", "solid", "--set", "solid.elements=2", "--out", str(tmp_path / "o")]) == 2
+    assert "probes.centre" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("overrides,key", [
+    (["section.wall=0.05"], "section.wall"),  # half the diameter: no hole
+    (["solid.section='rectangle'"], "solid.section"),  # a second section
+    (["section.flange=0.01"], "section.flange"),  # not a tube's
+])
+def test_shape_input_errors_on_the_solid(tmp_path, capsys, overrides, key):
+    from flexdyn.cli import main
+
+    load(tmp_path, TUBE)
+    args = [a for o in ["solid.elements=2", *overrides] for a in ("--set", o)]
+    assert main(["run", str(tmp_path / "shape.toml"), "--model", "solid", "--out", str(tmp_path / "o"), *args]) == 2
+    assert key in capsys.readouterr().err
+
+
+def test_an_i_whose_web_fills_the_flanges_is_exit_2(tmp_path, capsys):
+    from flexdyn.cli import main
+
+    load(tmp_path, I_BEAM)
+    for model in ("solid", "beam3d"):
+        assert main(["run", str(tmp_path / "shape.toml"), "--model", model, "--set", "section.web=0.1",
+                     "--out", str(tmp_path / "o")]) == 2
+        assert "section.web" in capsys.readouterr().err
+
+
+def test_the_default_square_warns_on_beam3d_from_the_solid():
+    """beam3d's section.from = "solid" takes the solid's default square of Example 1's EI (for its 0.0775 x
+    0.0052 m strip): under a tip force out of the plane of rotation it warns, as the solid's generated mesh does;
+    a section by its shape, whose EI out of the plane is its own, does not."""
+    pytest.importorskip("sectionproperties")
+    from pathlib import Path
+
+    from flexdyn.models.beam3d.section import BeamSection
+    from flexdyn.models.solid.mesh import beam_mesh
+
+    ex1 = Path(__file__).resolve().parents[1] / "examples" / "weng1992_ex1.toml"
+    out_of_plane = "loads.tip_force=[0.0, 0.0, 1.0]"
+    with pytest.warns(UserWarning, match="solid.section = 'square'"):
+        BeamSection.from_scene(flexdyn.load_scene(ex1, overrides=[out_of_plane, 'section.from="solid"']), 10.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        BeamSection.from_scene(flexdyn.load_scene(ex1, overrides=['section.from="solid"']), 10.0)
+        beam_mesh(flexdyn.load_scene(ex1, overrides=[out_of_plane, 'section.shape="rectangle"', "section.width=0.0775",
+                                                     "section.height=0.0052", "solid.elements=2"]))
