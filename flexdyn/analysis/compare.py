@@ -103,8 +103,9 @@ def parse_models(text):
 
 
 def beam_scene_for(scene):
-    """The scene a beam path runs against a solid: the solid's generated section when the solid meshes one."""
-    if scene.solid.mesh:
+    """The scene a beam path runs against a solid: the solid's generated section when the solid meshes one of
+    body.area and body.inertia (a section.shape is both paths' own)."""
+    if scene.solid.mesh or scene.section.shape is not None:
         return scene
     from ..models.solid.mesh import section
 

@@ -423,7 +423,8 @@ PARAMETERS = (
               "from the warping function, shear areas and shear centre, with E, G and rho of [material]): "
               "rectangle (section.width along the plane of rotation, section.height out of it), tube "
               "(section.outer_diameter, section.wall) or I (section.width, section.height, section.flange, "
-              "section.web: the web out of the plane of rotation). Alone in [section].",
+              "section.web: the web out of the plane of rotation). Alone in [section]. The solid's generated mesh "
+              "(solid, reduced, rigid) meshes the same shape (body.area and body.inertia then not needed).",
               choices=("rectangle", "tube", "I")),
     Parameter("section.from", "str", None, "",
               "solid: the 3D beam's section is the solid path's generated one (solid.section: the square of the "
@@ -535,7 +536,8 @@ PARAMETERS = (
               '`[A-Za-z_][A-Za-z0-9_]*`. Without a `[probes]` table: a single probe "tip" at s = body.length.'),
     Parameter("probes.<name>.s", "float", None, "m",
               "Arc length of the probe from the root along the undeformed centre line, at most "
-              "body.length (the section mean on the solid path). Give s or point.", _NON_NEGATIVE),
+              "body.length (the section mean on the solid path; on a generated tube, whose centre is no material point, "
+              "the mean over its mid-wall circle). Give s or point.", _NON_NEGATIVE),
     Parameter("probes.<name>.point", "list of float", None, "m",
               "Body-frame position (x, y, z) of a material point of the undeformed solid (solid path "
               "only; it must lie in the mesh). Give s or point.", size=3),
