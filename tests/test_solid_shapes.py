@@ -287,7 +287,7 @@ def test_probes_on_a_hollow_section(tmp_path, capsys):
 
 @pytest.mark.parametrize("overrides,key", [
     (["section.wall=0.05"], "section.wall"),  # half the diameter: no hole
-    (["solid.section='rectangle'"], "solid.section"),  # a second section
+    (["solid.section='rectangle'"], "solid.section"),  # a second section (the message names both)
     (["section.flange=0.01"], "section.flange"),  # not a tube's
 ])
 def test_shape_input_errors_on_the_solid(tmp_path, capsys, overrides, key):

@@ -227,9 +227,9 @@ _SHAPE = ("section.shape", "section.width", "section.height", "section.outer_dia
           "section.flange", "section.web")
 """The keys of a section by its shape (flexdyn.models.beam3d.shapes), which the solid's generated mesh reads too."""
 SHAPED_MESH = (
-    Refusal("solid.section", lambda s: s.section.shape is not None and "solid.section" in s.given,
-            lambda s: f"section.shape = {s.section.shape!r} gives the generated mesh's section: solid.section (the "
-                      f"section of body.area and body.inertia) cannot go with it"),
+    Refusal("section.shape", lambda s: s.section.shape is not None and "solid.section" in s.given,
+            lambda s: f"section.shape = {s.section.shape!r} gives the generated mesh's section: solid.section = "
+                      f"{s.solid.section!r} (the section of body.area and body.inertia) cannot go with it"),
     Refusal("section.shape", lambda s: s.section.shape is not None and bool(s.solid.mesh),
             lambda s: f"section.shape = {s.section.shape!r} is the section of a generated beam mesh: the mesh file "
                       f"solid.mesh = {s.solid.mesh!r} has its own"),
