@@ -278,6 +278,10 @@ def test_probes_on_a_hollow_section(tmp_path, capsys):
         assert mean @ field == pytest.approx(expected, abs=1e-17)
     wall = solid(load(tmp_path, TUBE, "solid.elements=2", "probes.wall.point=[2.0, 0.0, 0.045]"))
     assert "wall" in wall.probe_names
+    # a 0.5 mm wall on the 16-gon of hex1: the mid-wall circle leaves the polygon between its corners (at 0.981 R)
+    thin = solid(load(tmp_path, {**TUBE, "wall": 0.0005}, "solid.elements=2", "solid.element='hex1'"))
+    translation = np.tile([1e-3, 2e-3, -3e-3], (thin.nodes, 1))  # the tip probe's element leaves the clamped root
+    assert thin.probe(thin.supports.restrict(translation))[0] == pytest.approx([1e-3, 2e-3, -3e-3], abs=1e-17)
     load(tmp_path, TUBE)
     path = tmp_path / "shape.toml"
     path.write_text(path.read_text() + "[probes.centre]\npoint = [2.0, 0.0, 0.0]\n")

@@ -1,5 +1,9 @@
 """Meshes of the solid path: beam meshes generated from a scene, or any mesh meshio reads.
 
+A generated beam sweeps its section along the span: the square or rectangle of ``body.area`` and
+``body.inertia`` (``solid.section``), or a section by its shape and dimensions (``section.shape``: a
+rectangle, a tube, an I, with the keys the beam3d path reads; :func:`beam_mesh`).
+
 The body frame has the rotation axis through the origin along ``z``; a beam
 runs along ``x`` from its root at ``x = c R`` (``c = +1`` outward, ``-1``
 inward) to ``x = c R + L``, with the plane of rotation ``x-y``.  A generated
@@ -136,7 +140,7 @@ def square_warning(scene, stacklevel=3):
                       f"section by its dimensions (section.shape)", stacklevel=stacklevel + 1)
 
 
-#: Sectors of a generated tube's ring per element across its wall (solid.section_elements).
+#: Sectors of a generated tube's ring for each cell through its wall: 16 m for m = solid.section_elements.
 TUBE_SECTORS = 16
 
 
@@ -232,20 +236,22 @@ def _on_circles(mesh, step, axes):
     return MeshHex2(x, mesh.t)
 
 
-def section_points(x, shape, d, points=4):
+def section_points(x, shape, d, points=4, sectors=TUBE_SECTORS):
     """``(points, weights)`` whose weighted mean is a probe's displacement at the span station ``x`` (m) of a
     generated section (:func:`generated_section`): the section mean.
 
     On a rectangle or an I, Gauss points (``points x points`` on each material rectangle of
     :func:`section_blocks`, weighted by its area): the mean over the section's area.  A tube's centre is no
-    material point: its probe is the mean over the circle of the mid-wall radius (64 equally spaced points, an
-    eighth of a sector off the nodes' angles), which, as the area mean, is the centre's displacement for any
-    displacement linear over the section (the section's rigid motion).
+    material point: its probe is the mean over the circle of the mid-wall radius, one point in each of the
+    ``sectors`` sectors of its mesh (:func:`tube_mesh`) a hundredth of the sector past its first edge, where
+    the circle's and the polygon's walls coincide but for 1e-3 of the radius.  Equally spaced, as the area mean
+    they give the centre's displacement for any displacement linear over the section (its rigid motion).
     """
     if shape == "tube":
         radius = (d["outer_diameter"] - d["wall"]) / 2
-        angle = 2 * np.pi * (np.arange(64) + 0.25) / 64
-        return np.column_stack([np.full(64, x), radius * np.cos(angle), radius * np.sin(angle)]), np.ones(64)
+        angle = 2 * np.pi * (np.arange(sectors) + 0.01) / sectors
+        return (np.column_stack([np.full(sectors, x), radius * np.cos(angle), radius * np.sin(angle)]),
+                np.ones(sectors))
     xi, wi = np.polynomial.legendre.leggauss(points)
     ys, zs, material = section_blocks(shape, d)
     pts, weights = [], []

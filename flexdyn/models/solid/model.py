@@ -34,7 +34,7 @@ from ..damping import structural_damping
 from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from .assembly import chunks, pattern, positions, scatter_add, scatter_blocks
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress, von_mises
-from .mesh import REDUCED_ORDER, beam_mesh, boundary_area, element_for, generated_section, load_mesh, section_points
+from .mesh import REDUCED_ORDER, TUBE_SECTORS, beam_mesh, boundary_area, element_for, generated_section, load_mesh, section_points
 from .prolongation import linear_prolongation, section_prolongation
 from .supports import FIXES, Supports, fixed_directions
 
@@ -333,7 +333,8 @@ class SolidModel(DisplacementCoordinates):
             if isinstance(at, tuple):
                 probes[name] = ([at], [1.0])
             elif shape:
-                probes[name] = section_points(x0 + at, shape, dimensions)
+                probes[name] = section_points(x0 + at, shape, dimensions,
+                                              sectors=TUBE_SECTORS * scene.solid.section_elements)
             else:
                 probes[name] = ([(x0 + at, 0.0, 0.0)], [1.0])
         tractions, body_force = cls.scene_loads(scene, mesh, generated=shape is not None)
