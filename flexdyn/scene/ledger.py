@@ -252,7 +252,8 @@ KINDS = {
                  refusals=HUB + PLANAR + NO_DAMPING_ON_HUB, conditions=_PD_TARGET),
     "solid": Kind("solid", "--model solid", reads=COMMON + _BODY_3D + _FLEXIBLE + _SHAPE + ("solid.*",),
                   own=("solid.*",), refusals=PRESCRIBED_SPIN + QUIET_START + MODAL_DAMPING + SHAPED_MESH),
-    "reduced": Kind("reduced", "--model reduced", reads=COMMON + _BODY_3D + _FLEXIBLE + _SHAPE + ("solid.*", "reduced.*"),
+    "reduced": Kind("reduced", "--model reduced",
+                    reads=COMMON + _BODY_3D + _FLEXIBLE + _SHAPE + ("solid.*", "reduced.*"),
                     own=("reduced.*",), refusals=PRESCRIBED_SPIN + QUIET_START + SHAPED_MESH),
     "rigid": Kind("rigid", "--model rigid", reads=_RIGID_COMMON + _BODY_3D + _MESH + _SHAPE + (
         "motion.kind", "motion.base_acceleration", "base.*", "hub.torque", *_LOADS, "rigid.*"),

@@ -536,8 +536,8 @@ PARAMETERS = (
               '`[A-Za-z_][A-Za-z0-9_]*`. Without a `[probes]` table: a single probe "tip" at s = body.length.'),
     Parameter("probes.<name>.s", "float", None, "m",
               "Arc length of the probe from the root along the undeformed centre line, at most "
-              "body.length (the section mean on the solid path; on a generated tube, whose centre is no material point, "
-              "the mean over its mid-wall circle). Give s or point.", _NON_NEGATIVE),
+              "body.length (the section mean on the solid path; on a generated tube, whose centre is no material "
+              "point, the mean over its mid-wall circle). Give s or point.", _NON_NEGATIVE),
     Parameter("probes.<name>.point", "list of float", None, "m",
               "Body-frame position (x, y, z) of a material point of the undeformed solid (solid path "
               "only; it must lie in the mesh). Give s or point.", size=3),

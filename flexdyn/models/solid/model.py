@@ -34,7 +34,8 @@ from ..damping import structural_damping
 from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from .assembly import chunks, pattern, positions, scatter_add, scatter_blocks
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress, von_mises
-from .mesh import REDUCED_ORDER, TUBE_SECTORS, beam_mesh, boundary_area, element_for, generated_section, load_mesh, section_points
+from .mesh import (REDUCED_ORDER, TUBE_SECTORS, beam_mesh, boundary_area, element_for, generated_section, load_mesh,
+                   section_points)
 from .prolongation import linear_prolongation, section_prolongation
 from .supports import FIXES, Supports, fixed_directions
 
