@@ -144,17 +144,14 @@ def test_mass_is_rho_a_l_of_the_mesh_geometry(tmp_path, element):
         return n / 2 * np.sin(2 * np.pi / n) * radius**2
 
     ring = arcs if element == "hex2" else polygon
-    cases = [(TUBE, ring(R) - ring(R - WALL)), (I_BEAM, I_AREA),
-             ({"shape": "rectangle", "width": 0.05, "height": 0.02}, 0.05 * 0.02)]
+    cases = [(TUBE, lambda m: ring(R, 16 * m) - ring(R - WALL, 16 * m)), (I_BEAM, lambda m: I_AREA),
+             ({"shape": "rectangle", "width": 0.05, "height": 0.02}, lambda m: 0.05 * 0.02)]
     for section, area in cases:
-        for m in (1, 2):
+        for m in (1, 2):  # the tube: 16 m sectors
             model = solid(load(tmp_path, section, f"solid.element='{element}'", "solid.elements=3",
                                f"solid.section_elements={m}"))
             mass = model.mass_properties()[0]
-            if section is TUBE and m == 2:  # 32 sectors
-                area = (arcs if element == "hex2" else polygon)(R, 32) - (arcs if element == "hex2" else polygon)(
-                    R - WALL, 32)
-            assert mass / (RHO * area * L) - 1 == pytest.approx(0.0, abs=1e-12), (section["shape"], m)
+            assert mass / (RHO * area(m) * L) - 1 == pytest.approx(0.0, abs=1e-12), (section["shape"], m)
     tube = solid(load(tmp_path, TUBE, f"solid.element='{element}'", "solid.elements=3")).mass_properties()[0]
     gap = tube / (RHO * TUBE_AREA * L) - 1
     assert gap == pytest.approx(-4.932e-5 if element == "hex2" else -2.5505e-2, rel=1e-3)
