@@ -129,13 +129,13 @@ def lowest(model, count, which):
     return [w for w, share, twist in out if which(share, twist)]
 
 
-@pytest.mark.parametrize("element", ["hex2", "hex1", "tetp2"])
+@pytest.mark.parametrize("element", ["hex2", "hexs2", "hex1", "tetp2"])
 def test_mass_is_rho_a_l_of_the_mesh_geometry(tmp_path, element):
     """The mass of the generated solid is rho A L with A the section's area in closed form, to 1e-12: the I's
-    2 b t_f + (h - 2 t_f) t_w and a rectangle's w h on every element; the tube's on the 27-node geometry (hex2)
-    the area inside 16 parabolic arcs through three points of each circle (Archimedes' quadrature: each arc adds
-    2/3 chord x sagitta to its triangle), 4.93e-5 below pi (R^2 - r^2); on the linear ones (hex1, tetrahedra) the
-    16-gon's n/2 sin(2 pi/n) (R^2 - r^2), 2.55 % below."""
+    2 b t_f + (h - 2 t_f) t_w and a rectangle's w h on every element; the tube's on the 27-node geometry (hex2,
+    hexs2) the area inside 16 parabolic arcs through three points of each circle (Archimedes' quadrature: each arc
+    adds 2/3 chord x sagitta to its triangle), 4.93e-5 below pi (R^2 - r^2); on the linear ones (hex1,
+    tetrahedra) the 16-gon's n/2 sin(2 pi/n) (R^2 - r^2), 2.55 % below."""
     def arcs(radius, n=16):
         step = 2 * np.pi / n
         return n * radius**2 * (np.sin(step) / 2 + 4 / 3 * np.sin(step / 2) * (1 - np.cos(step / 2)))
@@ -143,7 +143,7 @@ def test_mass_is_rho_a_l_of_the_mesh_geometry(tmp_path, element):
     def polygon(radius, n=16):
         return n / 2 * np.sin(2 * np.pi / n) * radius**2
 
-    ring = arcs if element == "hex2" else polygon
+    ring = arcs if element in ("hex2", "hexs2") else polygon
     cases = [(TUBE, lambda m: ring(R, 16 * m) - ring(R - WALL, 16 * m)), (I_BEAM, lambda m: I_AREA),
              ({"shape": "rectangle", "width": 0.05, "height": 0.02}, lambda m: 0.05 * 0.02)]
     for section, area in cases:
@@ -154,7 +154,7 @@ def test_mass_is_rho_a_l_of_the_mesh_geometry(tmp_path, element):
             assert mass / (RHO * area(m) * L) - 1 == pytest.approx(0.0, abs=1e-12), (section["shape"], m)
     tube = solid(load(tmp_path, TUBE, f"solid.element='{element}'", "solid.elements=3")).mass_properties()[0]
     gap = tube / (RHO * TUBE_AREA * L) - 1
-    assert gap == pytest.approx(-4.932e-5 if element == "hex2" else -2.5505e-2, rel=1e-3)
+    assert gap == pytest.approx(-4.932e-5 if ring is arcs else -2.5505e-2, rel=1e-3)
 
 
 @pytest.mark.slow  # 12 s
