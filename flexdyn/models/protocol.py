@@ -279,19 +279,25 @@ class FrameRows(NamedTuple):
 
 class Attachment(NamedTuple):
     """Where a joint sits on a body (:meth:`Body.attachment`): the point ``x0 + N q`` (m, body
-    components) and its section's rotation, in one of two forms (``N``, ``G``, ``S``: (3, n)):
+    components) and its section's rotation, in one of three forms (``N``, ``G``, ``S``: (3, n)):
 
     - planar (the beam's; rows x and y of ``G`` zero, rows of ``S`` other than x zero): the turn about
       ``z`` by the angle ``atan2(G_z q, 1 + S_x q)`` of the deformed section's direction ``(1 + S_x q, G_z q)``;
     - a rotation vector ``theta = G q`` (the solid's and the reduced body's: the field's ``curl u / 2`` at a
       material point, a face's least-squares rotation on a named boundary; ``S`` zero): the Cayley turn by
-      ``2 atan(|theta| / 2)`` about ``theta`` (:func:`flexdyn.models.system.joints.rotation_vector_relative`).
+      ``2 atan(|theta| / 2)`` about ``theta`` (:func:`flexdyn.models.system.joints.rotation_vector_relative`);
+    - on the rotation group (the 3D beam's, ``reference`` given; ``S`` zero): ``exp((G q)~) reference``, the
+      increment ``G q`` of the section's rotation on the turn ``reference`` (3, 3) of the last accepted step
+      from the undeformed section, which the body moves in place on :meth:`Model.accept`; ``G v`` and ``G a``
+      are the section's angular velocity and its rate relative to the body frame
+      (:func:`flexdyn.models.system.joints.rotation_group_relative`).
     """
 
     x0: np.ndarray
     N: np.ndarray
     G: np.ndarray
     S: np.ndarray
+    reference: object = None
 
 
 class BodyFrame(NamedTuple):

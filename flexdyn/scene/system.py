@@ -26,7 +26,7 @@ __all__ = ["SystemScene", "BodySpec", "JointSpec", "SYSTEM_PARAMETERS", "BODY_KE
 #: parameter table's columns (:data:`flexdyn.scene.scene.PARAMETERS` holds the single-body keys).
 SYSTEM_PARAMETERS = (
     ("bodies.name", "str", "required", "", "The body's name (no dots, not \"ground\"); its probes are <name>.<probe>."),
-    ("bodies.model", "str", "required", "", "rigid, beam (planar systems), reduced or solid (beam3d: not yet)."),
+    ("bodies.model", "str", "required", "", "rigid, beam (planar systems), reduced, solid or beam3d (the geometrically exact 3D beam)."),
     ("bodies.scene", "str", "required but for a rigid body given by mass", "",
      "A single-body scene file (relative to this file) the body takes its tables from; its [motion], [base] "
      "are not read (a warning), its [hub] or loads.gravity are refused."),
@@ -46,7 +46,7 @@ SYSTEM_PARAMETERS = (
     ("joints.at", "list of 3 floats or { boundary }", "[0, 0, 0]", "m",
      "The joint's place in the parent's frame; on a beam parent a centre-line point or { boundary = \"tip\" "
      "| \"root\" }, moving and turning with the deformed section; on a solid or reduced parent a material "
-     "point of its mesh or a named boundary of it (the face's mean displacement and least-squares rotation)."),
+     "point of its mesh or a named boundary of it (the face's mean displacement and least-squares rotation); on a beam3d parent a point of its reference line or { boundary = \"tip\" | \"root\" }, turning with the section."),
     ("joints.orientation", "{ axis, angle } or a list", "none", "deg",
      "The child frame's turn(s) in the parent's frame there, applied in order."),
     ("joints.axis", "list of 3 floats", "[0, 0, 1]", "", "A revolute joint's axis (parent frame)."),

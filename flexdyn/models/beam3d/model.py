@@ -51,7 +51,7 @@ from ...kinematics.translation import ConstantAcceleration
 from ...solvers.equilibrium import deflected_equilibrium
 from ..damping import structural_damping
 from ..protocol import FRAME_TERMS, VectorSpaceDefaults, driven_terms
-from . import kernels
+from . import frame as system_body, kernels
 from .elements import LineElements
 from .forces import SectionOutputs, body_rectangle
 from .geometry import ReferenceLine, read_key_points
@@ -128,6 +128,7 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         self.gravity = np.asarray(gravity, float)
         self.dead_loads = bool(dead_loads)
         self._kernel_data = None  # (data, header) of the compiled kernels, packed at their first use
+        self._attached = []  # (element, shape functions, reference turn) of the joints on it (frame.attachment)
 
         nn = mesh.nodes
         self.ndof = 6 * (nn - 1)
@@ -247,6 +248,8 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         """Move the sections' reference attitudes by the step's rotations ``exp(theta)`` (nodes, quadrature
         points, probes), take the step's curvature as the reference one, and zero ``theta``."""
         state.q = np.array(state.q, dtype=float)
+        if self._attached:  # the joints on this body of a system turn with their sections
+            system_body.turn_attachments(self, self._full(state.q))
         if self.compiled:  # the same in the compiled time loop
             kernels.accept(state.q, *self._packed())
             return state
@@ -286,7 +289,9 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
 
     def element_residuals(self, Q, V, A, factors):
         """``(R_u, R_phi)`` of every element's nodes, (..., elements, p + 1, 6), from element coordinates,
-        speeds and accelerations (..., elements, p + 1, 6), real or complex (the leading axes broadcast)."""
+        speeds and accelerations (..., elements, p + 1, 6), real or complex (the leading axes broadcast, with
+        those of the frame's ``factors`` (:meth:`frame_factors`): matrices (..., 1, 1, 3, 3) and vectors
+        (..., 1, 1, 3) for a batch of frame states)."""
         N, dN, w = self.mesh.N, self.mesh.dN, self._w
         coriolis, on_d, on_r0, base, W, Wd = factors
         at = lambda M, X: np.einsum("qk,...ekc->...eqc", M, X)  # noqa: E731
@@ -304,13 +309,13 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
             out[..., 3:] += np.einsum("eq,qk,...eqc->...ekc", w, dN, m) - np.einsum("eq,qk,...eqc->...ekc", w, N,
                                                                                   np.cross(r1, n))
         ud, udd = at(N, V[..., :3]), at(N, A[..., :3])
-        f = u @ on_d.T + ud @ coriolis.T + (self._r0 @ on_r0.T + base)
+        f = _times(on_d, u) + _times(coriolis, ud) + (_times(on_r0, self._r0) + base)
         if "relative_inertia" in self._on:
             f = f + udd
         if self._offset:  # the mass centre x + Lambda c: its speed u' + w x Lambda c, its acceleration
             om, al = at(N, V[..., 3:]), at(N, A[..., 3:])
             Lc = np.einsum("...ij,...j->...i", Lam, self._c)
-            f = f + Lc @ on_d.T + np.cross(om, Lc) @ coriolis.T
+            f = f + _times(on_d, Lc) + _times(coriolis, np.cross(om, Lc))
             if "relative_inertia" in self._on:
                 f = f + np.cross(al, Lc) + np.cross(om, np.cross(om, Lc))
             # the inertia force acts at the mass centre: its moment about the line, Lambda c x m f
@@ -452,6 +457,28 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         """Residual ``-(Q + Q* + Q^E)`` of Eq. (50)."""
         return self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
 
+    # -- a body of a system (flexdyn.models.protocol.Body) -------------------------------------
+
+    def frame_rows(self, frame, q, v, a, cq, cv, ca, tangent=True):
+        """The beam as a body of a system (:class:`flexdyn.models.protocol.FrameRows`), built with every frame
+        term and no gravity of its own: :func:`flexdyn.models.beam3d.frame.frame_rows`."""
+        return system_body.frame_rows(self, frame, q, v, a, cq, cv, ca, tangent)
+
+    def frame_kernel(self):
+        """No compiled :meth:`frame_rows` yet: a system with a 3D beam steps on the Python loop."""
+        return "a 3D beam body has no compiled form in a system yet"
+
+    def attachment(self, at, source=None, key=None):
+        """Where a joint sits on the beam: :func:`flexdyn.models.beam3d.frame.attachment` (a point of the
+        reference line or the root or tip section, turning with the deformed section)."""
+        return system_body.attachment(self, at, source, key)
+
+    def strain_energy(self, q):
+        """``U = 1/2 int (gamma, kappa) . C (gamma, kappa) ds`` (J) at the coordinates ``q`` (the strains of
+        :meth:`section_strains`)."""
+        eps = np.concatenate(self.section_strains(q), axis=-1)
+        return float(0.5 * np.einsum("eq,eqi,eqij,eqj->", self._w, eps, self._C, eps))
+
     # -- what runs report ------------------------------------------------------------------
 
     mode_component_names = ("flap", "lag", "torsion", "axial")
@@ -570,6 +597,11 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         views = self._kernel_data[2]
         views["law"][:], views["axis"][:], views["path"][:] = parameters, motion.axis, path
         return kernels.evaluate_packed, data, header, kernels.accept
+
+
+def _times(M, x):
+    """``M x`` on the last axes, ``M`` (..., 3, 3) and ``x`` (..., 3) broadcast."""
+    return np.einsum("...ij,...j->...i", M, x)
 
 
 def _untwisted(frames):

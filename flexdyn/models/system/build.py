@@ -4,9 +4,11 @@ Each body is built from its scene as the single-body path builds it, in a frame 
 system moves (every frame term on, gravity left to the system, which folds it into the frames'
 acceleration): ``beam`` (:class:`flexdyn.models.beam.BeamModel`), ``reduced``
 (:class:`flexdyn.models.reduced.ReducedModel`) and ``solid`` (:class:`flexdyn.models.solid.SolidModel`),
-on which a joint sits at a material point or a named boundary's section (their ``attachment``), and ``rigid`` (:class:`flexdyn.models.rigid.RigidPart`, from
-``mass``, ``center``, ``inertia`` or the mass properties of the body's solid mesh).  ``beam3d`` bodies
-are not built yet (exit 2 naming the body's model).  The planar beam turns about ``z`` only: every joint above a beam
+``beam3d`` (:class:`flexdyn.models.beam3d.Beam3DModel`, the geometrically exact 3D beam, on the rotation
+group: the system's accept moves its sections), on which a joint sits at a material point or a named
+boundary's section (their ``attachment``; the 3D beam's point is on its reference line, its boundaries
+``root`` and ``tip``), and ``rigid`` (:class:`flexdyn.models.rigid.RigidPart`, from
+``mass``, ``center``, ``inertia`` or the mass properties of the body's solid mesh).  The planar beam turns about ``z`` only: every joint above a beam
 turns about ``z`` (a fixed joint's orientation, a revolute joint's axis), no free joint is above it nor
 a joint on a 3D flexible body (a solid's or reduced body's section turns about any axis), the ground
 turns about ``z`` and gravity lies in the plane.
@@ -28,7 +30,9 @@ from .joints import Fixed, Free, Revolute, Spring
 
 __all__ = ["system_members"]
 
-_BUILT = ("beam", "rigid", "reduced", "solid")
+_BUILT = ("beam", "rigid", "reduced", "solid", "beam3d")
+#: The bodies that keep a state of the run (the 3D beam's accepted section attitudes): one object per body.
+_STATEFUL = ("beam3d",)
 #: What a body's scene has that the system replaces: the run's tables, and the motion its joints give it.
 _SKIPPED = ledger.BODY_RUN_TABLES + ("motion", "base")
 
@@ -88,6 +92,8 @@ def _body(spec, source):
         return _from_scene(lambda: _reduced(scene), spec, source)
     if spec.model == "solid":
         return _from_scene(lambda: _solid(scene), spec, source)
+    if spec.model == "beam3d":
+        return _from_scene(lambda: _beam3d(scene), spec, source)
     if spec.mass is not None:
         inertia = np.asarray(spec.inertia, dtype=float)
         return RigidPart(spec.mass, np.diag(inertia) if inertia.ndim == 1 else inertia, spec.center,
@@ -115,6 +121,12 @@ def _solid(scene):
     from ..solid import SolidModel
 
     return SolidModel.from_scene(scene, motions.NoMotion(), FRAME_TERMS)
+
+
+def _beam3d(scene):
+    from ..beam3d import Beam3DModel
+
+    return Beam3DModel.from_scene(scene, motions.NoMotion(), frame_terms=FRAME_TERMS)
 
 
 def _reduced(scene):
@@ -172,13 +184,13 @@ def _joint(spec, scene):
 def system_members(scene, motion):
     """``(members, warnings)`` of :class:`flexdyn.models.system.SystemModel` for a
     :class:`flexdyn.scene.system.SystemScene`; ``motion`` is the ground's.
-    Bodies of one model on equal scenes (three identical blades) share one body object, built once: a
-    body keeps no state of a run."""
+    Bodies of one model on equal scenes (three identical blades) share one body object, built once, unless
+    the body keeps a state of the run (:data:`_STATEFUL`: the 3D beam's accepted section attitudes)."""
     source = scene.source
     bodies, warnings, built = {}, [], {}
     for spec in scene.bodies:
-        same = None if spec.scene is None else (spec.model, json.dumps(spec.scene.to_dict(), sort_keys=True,
-                                                                       default=str))
+        same = None if spec.scene is None or spec.model in _STATEFUL else (
+            spec.model, json.dumps(spec.scene.to_dict(), sort_keys=True, default=str))
         warnings += _checked(spec, source)
         if same not in built or same is None:
             built[same] = _body(spec, source)

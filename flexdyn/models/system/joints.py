@@ -44,10 +44,13 @@ def attachment_relative(att, q, v, a):
     A planar attachment (the beam's: rows x and y of ``G`` zero) turns by ``theta = atan2(b, c)``,
     ``b = G_z q``, ``c = 1 + S_x q``: with ``d = b^2 + c^2``, ``theta' = (c b' - b c') / d`` and
     ``theta'' = (c b'' - b c'') / d - (c b' - b c') 2 (b b' + c c') / d^2``.  Any other turns by the
-    rotation vector ``G q`` (:func:`rotation_vector_relative`).
+    rotation vector ``G q`` (:func:`rotation_vector_relative`), or on the rotation group when ``att`` has a
+    ``reference`` (:func:`rotation_group_relative`).
     """
     if att.N.shape[1] == 0:
         return _still(np.eye(3), att.x0, q.shape[0])
+    if att.reference is not None:
+        return rotation_group_relative(att, q, v, a)
     if att.G[:2].any():
         return rotation_vector_relative(att, q, v, a)
     G, S = att.G[2], att.S[0]
@@ -84,6 +87,16 @@ def rotation_vector_relative(att, q, v, a):
     wd = (acc + 0.5 * cross(theta, acc)) / d[:, None] - w * (np.einsum("bi,bi->b", theta, rate) / (2.0 * d))[:, None]
     Dw = (np.eye(3) + K) @ G / d[:, None, None]
     return Relative(R, att.x0 + q @ att.N.T, v @ att.N.T, a @ att.N.T, w, wd, att.N, Dw)
+
+
+def rotation_group_relative(att, q, v, a):
+    """The :class:`Relative` of an attachment on the rotation group (the 3D beam's section,
+    :class:`flexdyn.models.protocol.Attachment` with a ``reference``): ``R = exp((G q)~) R_n``, its angular
+    velocity ``w = G q'`` and rate ``w' = G q''`` (parent components: the beam's speeds of its rotation
+    unknowns are the sections' spatial angular velocities), ``dw/dq' = G``."""
+    G = att.G
+    R = rotations(q @ G.T) @ att.reference
+    return Relative(R, att.x0 + q @ att.N.T, v @ att.N.T, a @ att.N.T, v @ G.T, a @ G.T, att.N, G)
 
 
 class Fixed:

@@ -25,12 +25,14 @@ then exact).  Dense below :data:`DENSE` unknowns, else scipy sparse (the linear-
 back end).
 """
 
+import dataclasses
+
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .. import hub_kernels
-from ..protocol import Attachment, VectorSpaceDefaults
+from ..protocol import VectorSpaceDefaults
 from .joints import attachment_relative
 from .kinematics import STEP, compose, ground_pose
 
@@ -83,7 +85,7 @@ class SystemModel(VectorSpaceDefaults):
             att, m.attach_index = m.attachment, np.zeros(0, dtype=int)
             if m.parent >= 0 and att.N.shape[1]:
                 used = np.flatnonzero(np.abs(att.N).sum(axis=0) + np.abs(att.G).sum(axis=0) + np.abs(att.S).sum(axis=0))
-                m.attachment = Attachment(att.x0, att.N[:, used], att.G[:, used], att.S[:, used])
+                m.attachment = att._replace(N=att.N[:, used], G=att.G[:, used], S=att.S[:, used])
                 m.attach_index = self.members[m.parent].body_slice.start + used
                 kin.update(m.attach_index.tolist())
         self.kinematic = np.array(sorted(kin), dtype=int)
@@ -242,14 +244,21 @@ class SystemModel(VectorSpaceDefaults):
         return q, v
 
     def accept(self, state):
-        """Each free joint rebases its attitude (:meth:`flexdyn.models.system.joints.Free.accept`)."""
-        q = state.q
+        """Each free joint rebases its attitude (:meth:`flexdyn.models.system.joints.Free.accept`), and each body
+        takes its own :meth:`~flexdyn.models.protocol.Model.accept` on its coordinates (the 3D beam moves its
+        sections' reference attitudes and zeroes the increments; the identity on a vector space)."""
+        parts = {k: np.array(getattr(state, k), dtype=float) for k in ("q", "v", "a", "x")}
+        q = parts["q"]
         for m in self.members:
             if m.joint.kind == "free":
-                q = q.copy() if q is state.q else q
                 q[m.joint_slice] = m.joint.accept(q[m.joint_slice])
-        state.q = q
-        return state
+            s = m.body_slice
+            if not m.body.ndof:  # a rigid part: nothing of its own to move
+                continue
+            own = m.body.accept(dataclasses.replace(state, **{k: x[s].copy() for k, x in parts.items()}))
+            for k, x in parts.items():
+                x[s] = getattr(own, k)
+        return dataclasses.replace(state, **parts)
 
     def probe(self, q):
         """Each body's probes (body-frame displacements, m), in :attr:`probe_names` order."""
