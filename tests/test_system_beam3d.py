@@ -183,3 +183,75 @@ def test_beam3d_split_at_its_deformed_tip_is_the_unsplit_beam():
     gap, delta = split_gap()
     assert delta > 1e-2
     assert gap < 1e-11
+
+
+ARM = f"""
+[motion]
+kind = "spinup"
+omega = 6.0
+spinup_time = 15.0
+
+[time]
+end = 0.05
+step = 0.01
+
+[[bodies]]
+name = "inner"
+model = "beam3d"
+scene = "{EX1.as_posix()}"
+set = ["body.length=5.0", "probes.tip.s=5.0", "beam3d.elements=1"]
+
+[[bodies]]
+name = "outer"
+model = "beam3d"
+scene = "{EX1.as_posix()}"
+set = ["body.length=5.0", "probes.tip.s=5.0", "beam3d.elements=1"]
+
+[[joints]]
+name = "root"
+kind = "fixed"
+parent = "ground"
+child = "inner"
+
+[[joints]]
+name = "elbow"
+kind = "revolute"
+parent = "inner"
+child = "outer"
+at = {{ boundary = "tip" }}
+axis = [0.0, 1.0, 0.0]
+drive = {{ kind = "spring", stiffness = 1.0e3, damping = 1.0 }}
+"""
+
+
+def test_system_scene_of_3d_beams_runs(tmp_path):
+    """`flexdyn run` on a scene of two 3D beam bodies, the second on a revolute joint at the first one's tip
+    section: exit 0, each body's probes in history.csv, the elbow in joints.csv, and summary.json says why the
+    run stepped on the Python loop."""
+    import json
+
+    path = tmp_path / "arm.toml"
+    path.write_text(ARM)
+    out = tmp_path / "o"
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 0
+    header = (out / "history.csv").read_text().splitlines()[0].split(",")
+    assert {"inner.tip.v", "outer.tip.w"} <= set(header)
+    assert "elbow.angle" in (out / "joints.csv").read_text().splitlines()[0]
+    assert "3D beam" in json.dumps(json.loads((out / "summary.json").read_text())["loop"])
+
+
+@pytest.mark.parametrize("old, new, key, words", [
+    ('at = { boundary = "tip" }', "at = [5.0, 0.1, 0.0]", "joints[1].at", "off the 3D beam's reference line"),
+    ('at = { boundary = "tip" }', 'at = { boundary = "middle" }', "joints[1].at", "'root' and 'tip'"),
+    ('"beam3d.elements=1"]\n\n[[bodies]]', '"beam3d.elements=1", "supports.root=\'pinned\'"]\n\n[[bodies]]',
+     "bodies[0].scene", "supports.root"),
+])
+def test_bad_3d_beam_body_input_is_exit_2_naming_the_key(tmp_path, capsys, old, new, key, words):
+    """A joint off the 3D beam's reference line, a boundary it has not, a body scene value the 3D beam cannot
+    represent (the ledger's refusal on the body's kind): exit 2 naming the key."""
+    assert old in ARM
+    path = tmp_path / "arm.toml"
+    path.write_text(ARM.replace(old, new, 1))
+    assert main(["run", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert key in err and words in err
