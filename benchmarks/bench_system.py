@@ -1,6 +1,6 @@
 """The system of bodies (flexdyn.models.system) side by side with its references, in one run (issue 21).
 
-    python benchmarks/bench_system.py [--python]
+    python benchmarks/bench_system.py [--python] [--beam3d]
 
 1. The general assembly's overhead on the hub scene (examples/hub_torque_spinup.toml, 0-20 s): today's hub
    model (HubBeamModel) and the same hub as a system (a rigid hub of J_zz = 10 kg m^2 on a revolute joint
@@ -16,6 +16,9 @@
    stiffness) fixed to a rigid hub turning on a revolute joint with the same PD torque, at h = 0.01 s
    (goal: flexdyn at least 10x faster at equal accuracy).  Both against flexdyn at h = 0.0025 s (the
    converged run): the largest tip deflection error of each blade over 0-20 s.
+4. examples/rotor3_beam3d.toml (three 3D beam blades of 48 coordinates on the same motor), 0-2 s: on the
+   Python loop, the only one a 3D beam body has in a system; against rotor3.toml over the same 2 s on both
+   loops.  ``--beam3d`` runs this section alone.
 
 Each row prints its wall time of steps (the run's wall time less its set-up: building the bodies, the
 reduced bases and the kernels) and the set-up, its steps and Newton iterations, and the ratio to the
@@ -39,6 +42,7 @@ from flexdyn.scene.scene import load_scene
 ROOT = Path(__file__).resolve().parents[1]
 HUB = ROOT / "examples" / "hub_torque_spinup.toml"
 ROTOR = ROOT / "examples" / "rotor3.toml"
+ROTOR_BEAM3D = ROOT / "examples" / "rotor3_beam3d.toml"
 SLOW = 0.3  #: the slow spin-up's final rate (rad/s)
 COARSE = 0.1  #: flexdyn's coarse step on the slow rotor (s): its error still below Exudyn's
 REPEAT = 3  #: runs of each compiled row (the fastest counts)
@@ -186,10 +190,26 @@ def exudyn_rotor(system, end, step):
     return seconds, np.stack([blade.probe_history(x)[:, 0] for x in modal], axis=1)
 
 
+def beam3d_rotor():
+    """Section 4: the rotor of 3D beams on the Python loop, and rotor3 over the same 2 s on both loops."""
+    two = ["time.end=2.0"]
+    reduced_c = timed(load_scene(ROTOR, two), "system", repeat=REPEAT)
+    reduced_p = timed(load_scene(ROTOR, two), "system", compiled=False)
+    beam3d = timed(load_scene(ROTOR_BEAM3D, two), "system")  # the Python loop, and summary.json says why
+    print("4. examples/rotor3_beam3d.toml, 0-2 s, h = 0.01 s (three 3D beams of 48 coordinates, 145 unknowns)")
+    row("rotor3 (reduced blades), compiled loop", *reduced_c)
+    row("rotor3 (reduced blades), Python loop  (x compiled)", *reduced_p, reference=reduced_c[1])
+    row("rotor3_beam3d, Python loop  (x rotor3 compiled)", *beam3d, reference=reduced_c[1])
+    print(f"   rotor3_beam3d's loop: {beam3d[0].summary['loop']}")
+
+
 def main():
     python = "--python" in sys.argv[1:]
     print(f"flexdyn {flexdyn.__version__}; wall times of steps (s), set-up (s) apart")
     print(f"{'run':58s} {'steps_s':>8s} {'setup_s':>7s} {'steps':>6s} {'newton':>7s} {'ratio':>8s}")
+    if "--beam3d" in sys.argv[1:]:
+        beam3d_rotor()
+        return
     with tempfile.TemporaryDirectory() as folder:
         # 1. the hub scene
         beam = Path(folder) / "hub_beam.toml"  # the hub scene's beam, its [hub] table left to the joint
@@ -240,6 +260,7 @@ def main():
             error = np.abs(tips - reference[::every][:len(tips)]).max(axis=(0, 2))
             print(f"   {name:17s} largest tip error per blade (m): " + ", ".join(f"{e:.2e}" for e in error)
                   + " on largest deflections of " + ", ".join(f"{s:.2e}" for s in size))
+    beam3d_rotor()
     print(f"goals: system <= 1.5x the hub model; rotor3 <= 1 s; flexdyn >= 10x faster than Exudyn at equal accuracy")
 
 
