@@ -255,3 +255,20 @@ def test_bad_3d_beam_body_input_is_exit_2_naming_the_key(tmp_path, capsys, old, 
     assert main(["run", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert key in err and words in err
+
+
+def test_rotor_of_3d_beams_at_rest_has_the_clamped_blades_frequencies(tmp_path):
+    """`flexdyn modes examples/rotor3_beam3d.toml` at rest: besides the collective lag mode on the motor's PD
+    spring, the two other lag modes and the three flap modes (EI_flap = EI_lag) are the clamped blade's first
+    bending mode, 1.8751^2 sqrt(EI / (m L^4)) = 3.79771 rad/s for Euler-Bernoulli; the 3D beam's shear and
+    rotary inertia lower it by 4.5e-5 (measured 3.797538 rad/s)."""
+    import csv
+
+    rotor = EX1.parent / "rotor3_beam3d.toml"
+    assert main(["modes", str(rotor), "--out", str(tmp_path), "--omega", "0:0:1", "--quiet"]) == 0
+    with open(tmp_path / "modes.csv", newline="") as f:
+        row = {k: float(v) for k, v in next(csv.DictReader(f)).items()}
+    clamped = 1.8751040687 ** 2 * np.sqrt(1.4e4 / (1.2 * 10.0 ** 4))
+    assert row["w1"] < 0.95 * clamped  # the collective lag mode, on the motor's spring
+    for k in range(2, 7):
+        assert -6e-5 < row[f"w{k}"] / clamped - 1.0 < -3e-5
