@@ -46,7 +46,9 @@ SYSTEM_PARAMETERS = (
     ("joints.at", "list of 3 floats or { boundary }", "[0, 0, 0]", "m",
      "The joint's place in the parent's frame; on a beam parent a centre-line point or { boundary = \"tip\" "
      "| \"root\" }, moving and turning with the deformed section; on a solid or reduced parent a material "
-     "point of its mesh or a named boundary of it (the face's mean displacement and least-squares rotation); on a beam3d parent a point of its reference line or { boundary = \"tip\" | \"root\" }, turning with the section."),
+     "point of its mesh or a named boundary of it (the face's mean displacement and least-squares rotation); "
+     "on a beam3d parent a point of its reference line or { boundary = \"tip\" | \"root\" }, turning with "
+     "the section."),
     ("joints.orientation", "{ axis, angle } or a list", "none", "deg",
      "The child frame's turn(s) in the parent's frame there, applied in order."),
     ("joints.axis", "list of 3 floats", "[0, 0, 1]", "", "A revolute joint's axis (parent frame)."),

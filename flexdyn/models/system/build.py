@@ -3,15 +3,15 @@
 Each body is built from its scene as the single-body path builds it, in a frame at rest that the
 system moves (every frame term on, gravity left to the system, which folds it into the frames'
 acceleration): ``beam`` (:class:`flexdyn.models.beam.BeamModel`), ``reduced``
-(:class:`flexdyn.models.reduced.ReducedModel`) and ``solid`` (:class:`flexdyn.models.solid.SolidModel`),
+(:class:`flexdyn.models.reduced.ReducedModel`), ``solid`` (:class:`flexdyn.models.solid.SolidModel`) and
 ``beam3d`` (:class:`flexdyn.models.beam3d.Beam3DModel`, the geometrically exact 3D beam, on the rotation
 group: the system's accept moves its sections), on which a joint sits at a material point or a named
 boundary's section (their ``attachment``; the 3D beam's point is on its reference line, its boundaries
-``root`` and ``tip``), and ``rigid`` (:class:`flexdyn.models.rigid.RigidPart`, from
-``mass``, ``center``, ``inertia`` or the mass properties of the body's solid mesh).  The planar beam turns about ``z`` only: every joint above a beam
-turns about ``z`` (a fixed joint's orientation, a revolute joint's axis), no free joint is above it nor
-a joint on a 3D flexible body (a solid's or reduced body's section turns about any axis), the ground
-turns about ``z`` and gravity lies in the plane.
+``root`` and ``tip``), and ``rigid`` (:class:`flexdyn.models.rigid.RigidPart`, from ``mass``, ``center``,
+``inertia`` or the mass properties of the body's solid mesh).  The planar beam turns about ``z`` only: every
+joint above a beam turns about ``z`` (a fixed joint's orientation, a revolute joint's axis), no free joint is
+above it nor a joint on a 3D flexible body (a solid's, a reduced body's or a 3D beam's section turns about any
+axis), the ground turns about ``z`` and gravity lies in the plane.
 """
 
 import json
