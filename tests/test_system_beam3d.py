@@ -49,6 +49,22 @@ def test_wrench_at_rest_is_the_rods_closed_form():
     assert np.abs(W - expected).max() < 1e-13 * np.abs(expected).max()
 
 
+def test_frame_rows_mass_partials_are_one_symmetric_mass_matrix():
+    """system.csv reads a body's mass matrix on the speeds (r_0', omega, q') from its frame rows at (cq, cv, ca) =
+    (0, 0, 1): the rows' partials by (omega', a0) must be the transposes of the wrench's by q'', and dr/dq''
+    symmetric, at an accepted state (theta = 0, a random deformation and a random frame state).  Measured largest
+    gaps relative to max |dr/dq''|: 1.0e-15 and 6.5e-17."""
+    body = body_beam3d(load_scene(EX1, ["beam3d.elements=2"]))
+    rng = np.random.default_rng(5)
+    q, v = rng.normal(size=(2, body.ndof)) * 1e-2
+    q.reshape(-1, 6)[:, 3:] = 0.0
+    w, wd, e = rng.normal(size=(3, 3))
+    fr = body.frame_rows(FrameState(0.0, w, wd, np.eye(3), e), q, v, np.zeros(body.ndof), 0.0, 0.0, 1.0)
+    scale = np.abs(fr.J).max()
+    assert np.abs(fr.r_frame[:, 3:9] - fr.wrench_J[[3, 4, 5, 0, 1, 2]].T).max() < 1e-14 * scale
+    assert np.abs(fr.J - fr.J.T).max() < 1e-15 * scale
+
+
 def test_tangent_of_a_tree_of_3d_beams_against_differences():
     """A hub on a spring revolute joint on a spinning, accelerating, translating ground under gravity; a coarse
     3D beam fixed to it turned by 0.4 rad about z and 0.2 rad about x; a second one on a revolute joint about
@@ -272,3 +288,31 @@ def test_rotor_of_3d_beams_at_rest_has_the_clamped_blades_frequencies(tmp_path):
     assert row["w1"] < 0.95 * clamped  # the collective lag mode, on the motor's spring
     for k in range(2, 7):
         assert -6e-5 < row[f"w{k}"] / clamped - 1.0 < -3e-5
+
+
+def hub_with_coned_beams():
+    """A hub free to turn (revolute, no drive) at 1 rad/s with two of Example 1's 3D beams (2 elements) clamped at
+    r = 0.5 m and coned by 0.1 rad, under gravity along the axis: they stretch, lag and flap, trading energy
+    and angular momentum with the hub (a new object per run: the 3D beams keep their accepted sections)."""
+    scene = load_scene(EX1, ["beam3d.elements=2"])
+    members = [("hub", RigidPart(50.0, np.diag([5.0, 5.0, 10.0])), Revolute([0, 0, 1], np.eye(3), "spin", rate=1.0),
+                -1, point([0, 0, 0]))]
+    coning = motions.axis_rotation([0, 1, 0], -0.1)
+    for k, phi in enumerate((0.0, np.pi)):
+        members.append((f"arm{k}", body_beam3d(scene), Fixed(motions.axis_rotation([0, 0, 1], phi) @ coning), 0,
+                        point([0.5 * np.cos(phi), 0.5 * np.sin(phi), 0.0])))
+    return SystemModel(members, motions.NoMotion(), gravity=[0, 0, -1.0])
+
+
+@pytest.mark.slow
+def test_hub_with_3d_beams_free_to_turn_keeps_its_angular_momentum():
+    """hub_with_coned_beams, 0-1 s, trapezoidal rule: system.csv's h_z (the bodies' momenta from their frame rows'
+    mass partials) stays constant at second order in the step: measured relative drifts 3.61e-8 and 9.11e-9 at
+    h = 0.02 and 0.01 s (ratio 3.96) on 927.4 N m s.  (The energy drifts 1.7e-5 and 1.9e-6 of 476 J.)"""
+    drifts = []
+    for step in (0.02, 0.01):
+        system = hub_with_coned_beams()
+        rows = np.array(run(system, 1.0, step, lambda t, q, v: system.system_history(t, q, v)))
+        drifts.append(np.abs(rows[:, 5] - rows[0, 5]).max() / rows[0, 5])
+    assert drifts[0] / drifts[1] == pytest.approx(4.0, rel=0.05)
+    assert drifts[1] < 1e-8
