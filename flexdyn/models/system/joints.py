@@ -2,8 +2,10 @@
 
 A joint's child frame is reached in two steps (:mod:`flexdyn.models.system.kinematics`): the
 attachment on the parent (a point of a rigid parent or the ground; on a flexible parent a material
-point that moves with the parent's deformation ``x0 + N q`` and turns with its section's rotation
-``G q`` about ``z``, :class:`flexdyn.models.protocol.Attachment`), then the joint's own motion:
+point that moves with the parent's deformation ``x0 + N q`` and turns with its section's rotation: about
+``z`` on the planar beam, by the rotation vector ``G q`` on a solid or reduced body, by ``exp((G q)~)`` on
+the accepted turn of a 3D beam's section, :class:`flexdyn.models.protocol.Attachment`), then the joint's own
+motion:
 
 ``fixed``
     the child frame turned by the joint's orientation ``R_o``; no coordinate.
