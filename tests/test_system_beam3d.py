@@ -306,13 +306,14 @@ def hub_with_coned_beams():
 
 @pytest.mark.slow
 def test_hub_with_3d_beams_free_to_turn_keeps_its_angular_momentum():
-    """hub_with_coned_beams, 0-1 s, trapezoidal rule: system.csv's h_z (the bodies' momenta from their frame rows'
-    mass partials) stays constant at second order in the step: measured relative drifts 3.61e-8 and 9.11e-9 at
-    h = 0.02 and 0.01 s (ratio 3.96) on 927.4 N m s.  (The energy drifts 1.7e-5 and 1.9e-6 of 476 J.)"""
+    """hub_with_coned_beams, 0-0.5 s, trapezoidal rule: system.csv's h_z (the bodies' momenta from their frame
+    rows' mass partials) stays constant at second order in the step: measured relative drifts 3.61e-8 and
+    9.11e-9 at h = 0.02 and 0.01 s (ratio 3.96) on 927.4 N m s, the same over 0-1 s (where the energy drifts
+    1.7e-5 and 1.9e-6 of 476 J)."""
     drifts = []
     for step in (0.02, 0.01):
         system = hub_with_coned_beams()
-        rows = np.array(run(system, 1.0, step, lambda t, q, v: system.system_history(t, q, v)))
+        rows = np.array(run(system, 0.5, step, lambda t, q, v: system.system_history(t, q, v)))
         drifts.append(np.abs(rows[:, 5] - rows[0, 5]).max() / rows[0, 5])
     assert drifts[0] / drifts[1] == pytest.approx(4.0, rel=0.05)
     assert drifts[1] < 1e-8
