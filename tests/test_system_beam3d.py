@@ -36,7 +36,7 @@ def body_beam3d(scene, *overrides):
 def test_wrench_at_rest_is_the_rods_closed_form():
     """Example 1's rod (rho A = 1.2 kg/m, L = 10 m, no rotary inertia), undeformed and at rest in a frame spinning
     at w about z with rate w' and origin acceleration a0: F = m a0 + m L/2 (w' e_y - w^2 e_x), M = m L/2 e_x x a0
-    + w' rho A L^3/3 e_z (measured 3e-16 relative: the quadrature is exact on these polynomials)."""
+    + w' rho A L^3/3 e_z (measured 1.1e-16 relative: the quadrature is exact on these polynomials)."""
     body = body_beam3d(load_scene(EX1), "terms.drop=['rotary_inertia']")
     w, wd, a0 = 1.7, -0.6, np.array([0.3, -0.4, 2.0])
     z = np.zeros(body.ndof)
@@ -46,7 +46,7 @@ def test_wrench_at_rest_is_the_rods_closed_form():
     F = m * a0 + m * L / 2 * np.array([-w * w, wd, 0.0])
     M = m * L / 2 * np.cross([1.0, 0, 0], a0) + np.array([0, 0, wd * 1.2 * L ** 3 / 3])
     expected = np.concatenate([F, M])
-    assert np.abs(W - expected).max() < 1e-13 * np.abs(expected).max()
+    assert np.abs(W - expected).max() < 1e-15 * np.abs(expected).max()
 
 
 def test_frame_rows_mass_partials_are_one_symmetric_mass_matrix():
