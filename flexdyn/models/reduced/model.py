@@ -45,6 +45,7 @@ from ..solid import SolidModel
 from . import kernels
 from .basis import FrameAxes, build_basis
 from .ecsw import ecsw_kernel, ecsw_warnings
+from .expansion import Expansion
 from .outputs import LargestDisplacement, PeakStress
 from .tensors import project
 
@@ -82,15 +83,19 @@ class ReducedModel(VectorSpaceDefaults):
         ``(G, h, b, load)`` of :func:`operators`; computed when omitted.
     warnings : list of str, optional
         Messages of the set-up (a rebuilt file ...), added to the solid's.
+    expansion : flexdyn.models.reduced.expansion.Expansion, optional
+        What the outputs read of the basis on the mesh; made from ``solid`` when omitted (a saved
+        model's file holds it).
     """
 
     #: the structural damping of a run (:mod:`flexdyn.models.damping`; set by ``from_scene``), or None
     damping = None
 
-    def __init__(self, solid, Phi, elastic=None, ops=None, warnings=()):
+    def __init__(self, solid, Phi, elastic=None, ops=None, warnings=(), expansion=None):
         self.solid, self.Phi, self.motion = solid, Phi, solid.motion
         self.ndof = Phi.shape[1]
-        self.fields = np.stack([solid.field(Phi[:, j]) for j in range(self.ndof)], axis=-1)  # (nnodes, 3, N)
+        self.expansion = Expansion.of(solid, Phi) if expansion is None else expansion
+        self.fields = self.expansion.fields  # (nnodes, 3, N)
         self.elastic = elastic or project(solid.kernel, np.moveaxis(self.fields, -1, 0))
         self.G, self.h, self.b, self.load = ops or operators(solid, Phi)
         # the dead load's projection D_cdj = X_c^T f_d (inertial component d on body axis c), or None
@@ -108,8 +113,7 @@ class ReducedModel(VectorSpaceDefaults):
         self.estimate = None  # the error estimate of a scene's run (flexdyn.models.reduced.estimate.RunEstimate)
         self._compiled = None  # (motion, compiled_kernel()'s result) of the last call
         self.warnings = list(solid.warnings) + list(warnings)
-        self._probe = np.column_stack([solid.probe(Phi[:, j]).ravel() for j in range(self.ndof)])
-        H = np.stack([solid.kernel.displacement_gradient(self.fields[..., j]) for j in range(self.ndof)], axis=-1)
+        self._probe, H = self.expansion.probe, self.expansion.gradients
         self._gradient_norms = np.sqrt((H**2).sum(axis=(2, 3))).reshape(-1, n).max(axis=0)  # max_points |H_j|_F
         self._stress = PeakStress(solid, H)  # the full-field outputs over blocks of states
         self._largest = LargestDisplacement(self.fields, solid.X)
@@ -364,10 +368,14 @@ class ReducedModel(VectorSpaceDefaults):
         (``elements`` kept ``of`` all, the training ``residual`` against its ``tolerance``) or None,
         the saved file it came from or None (built for the run), and the error estimate of the run or None
         (:func:`flexdyn.models.reduced.estimate.estimate`: ``error``, its ``static`` and ``dynamic`` parts,
-        relative to the largest displacement, against ``tolerance``)."""
-        return {"coordinates": self.ndof, "kinds": dict(Counter(self.basis.kinds)) if self.basis else None,
-                **(self.recipe or {}), "ecsw": self.hyper, "file": self.file,
-                "estimate": self.estimate.facts() if self.estimate else None}
+        relative to the largest displacement, against ``tolerance``), and ``full_solid``: ``"built"`` (the
+        model built for the run, or read from a file without its outputs' arrays), ``"not built"``, or what
+        first needed it (:class:`flexdyn.models.reduced.store.SavedSolid`)."""
+        facts = {"coordinates": self.ndof, "kinds": dict(Counter(self.basis.kinds)) if self.basis else None,
+                 **(self.recipe or {}), "ecsw": self.hyper, "file": self.file,
+                 "estimate": self.estimate.facts() if self.estimate else None}  # before full_solid: it may build it
+        built_for = getattr(self.solid, "built_for", "built")  # a SolidModel is built; a SavedSolid says
+        return {**facts, "full_solid": "not built" if built_for is None else built_for}
 
     def observe(self, t, Q, V):
         """The recorded states to the error estimate (:class:`flexdyn.models.reduced.estimate.RunEstimate`),

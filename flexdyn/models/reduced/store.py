@@ -5,18 +5,22 @@ tensors, the vibration frequencies, what each basis vector is, the scene it
 came from (its path and resolved parameters) with a reference to its mesh,
 and three checks:
 
-* a fingerprint of what the model is of: hashes of the mesh (node positions,
-  elements, quadrature), the material, the supports, the applied loads (follower and dead) and the
-  basis recipe (``reduced.modes``, ``derivatives``, ``speed``, ``quadrature``, the
-  directions of the frame's rotation it answers and whether the base translates);
+* a fingerprint of what the model is of, made without building the solid (:func:`fingerprint`):
+  the value of every scene key the reduced kind reads that changes what the file holds (the mesh
+  file and any other file a key names by the hash of its bytes, not its path), and the version of
+  the solid's code (:data:`SOLID_BUILDERS`);
 * the version of the code that built it: :data:`FORMAT` (the file layout) and
-  :data:`CODE`, a hash of the code of ``basis.py``, ``tensors.py`` and
-  ``ecsw.py`` (their syntax trees without docstrings, so that an edited comment
-  does not count and any change of what they compute does);
+  :data:`CODE`, a hash of the code of :data:`BUILDERS` (their syntax trees without
+  docstrings, so that an edited comment does not count and any change of what they
+  compute does; each file's hash kept in the user's cache by the hash of its bytes, so
+  that a run parses none of them);
 * a hash of its arrays (:func:`array_hash`), so that an edited file is not read
   as the one written.
 
-A file is reused when all three agree with the scene and the code.
+A file is reused when all three agree with the scene and the code.  It also holds what a run's
+outputs read of the full solid on a mesh whose recovery is kept dense (:data:`SAVED_FACTS`,
+:class:`~flexdyn.models.reduced.model.Expansion`): a run from it builds the solid only when an
+output needs more (:class:`SavedSolid`; ``summary.json`` names what, ``reduction.full_solid``).
 ``reduced.file`` empty means the default file in the user's cache
 (:func:`default_file`): reused when it matches, rebuilt in memory with a
 message saying why when it does not (or cannot be read).  A ``reduced.file``
@@ -28,49 +32,91 @@ import ast
 import hashlib
 import json
 import os
+from fnmatch import fnmatchcase
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
 from ...errors import SceneError
+from ...scene.ledger import KINDS
+from ...scene.paths import FILES
+from ...scene.schema import PLAIN
 from ..solid import SolidModel
-from .basis import Basis, FrameAxes, translates
+from .basis import Basis, FrameAxes
 from .ecsw import ecsw_warnings
 from .estimate import RunEstimate, chooser, excitation, scene_speed
+from .expansion import Expansion
 from .tensors import ElasticTensors
 
 __all__ = ["fingerprint", "save", "load", "default_file", "reduced_from_scene", "build_reduced", "array_hash",
-           "code_hash", "cache_folder", "FORMAT", "CODE"]
+           "code_hash", "cache_folder", "SavedSolid", "FORMAT", "CODE"]
 
-FORMAT = 3  #: version of the file layout (3: the first mode left out, for the error estimate)
+FORMAT = 4  #: version of the file layout (4: the fingerprint of the scene's inputs, the outputs' arrays)
 #: The modules whose code builds the basis and the projection (:func:`code_hash`).
-BUILDERS = ("basis.py", "tensors.py", "ecsw.py")
+BUILDERS = ("basis.py", "tensors.py", "ecsw.py", "estimate.py", "model.py")
+#: The modules of :mod:`flexdyn.models.solid` whose code makes what the projection is of (its mass, elasticity,
+#: mesh and supports): their version is part of the :func:`fingerprint`.
+SOLID_BUILDERS = ("model.py", "elasticity.py", "mesh.py", "supports.py", "assembly.py")
+#: Keys the reduced kind reads that do not change what a saved model holds: the run's step, integrator,
+#: solver, limits, outputs, initial state and damping (applied to the reduced model after it is read).
+RUN_ONLY = ("title", "time.step", "time.adaptive", "time.tolerance", "integrator.*", "solver.*", "limits.*",
+            "output.*", "study.*", "static.*", "initial.*", "damping.*", "reduced.file")
+
+
+def _tree_hash(text):
+    """The hash of a module's syntax tree with the docstrings removed (comments are not in the tree)."""
+    tree = ast.parse(text)
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
+                and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str)):
+            node.body = body[1:] or [ast.Pass()]
+    return hashlib.sha256(ast.dump(tree).encode()).hexdigest()
 
 
 def code_hash(folder=Path(__file__).parent, names=BUILDERS):
     """A hash of the code of the modules ``names`` in ``folder`` (this package's): their syntax trees
     with the docstrings removed (comments are not in the tree), so that only a change of what they
-    compute changes it."""
-    h = hashlib.sha256()
-    for name in names:
-        tree = ast.parse((Path(folder) / name).read_text())
-        for node in ast.walk(tree):
-            body = getattr(node, "body", None)
-            if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
-                    and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str)):
-                node.body = body[1:] or [ast.Pass()]
-        h.update(ast.dump(tree).encode())
-    return h.hexdigest()[:16]
+    compute changes it.  Parsing costs about 30 ms a module, so each module's tree hash is kept in the
+    user's cache (``code.json`` in :func:`cache_folder`) under the hash of its bytes: a module is parsed
+    once per edit, not once per run."""
+    texts = [(Path(folder) / name).read_bytes() for name in names]
+    keys = [hashlib.sha256(t).hexdigest() for t in texts]
+    memo_file = cache_folder() / "code.json"
+    try:
+        memo = json.loads(memo_file.read_text())
+    except (OSError, ValueError):
+        memo = {}
+    missing = {k: _tree_hash(t.decode()) for k, t in zip(keys, texts) if k not in memo}
+    if missing:
+        memo.update(missing)
+        try:  # a cache that cannot be written only costs the parse next time
+            memo_file.parent.mkdir(parents=True, exist_ok=True)
+            partial = memo_file.with_suffix(f".{os.getpid()}.tmp")
+            partial.write_text(json.dumps(memo))
+            os.replace(partial, memo_file)
+        except OSError:
+            pass
+    return hashlib.sha256("".join(memo[k] for k in keys).encode()).hexdigest()[:16]
 
 
-CODE = code_hash()  #: the version of the code that builds a saved model (:func:`code_hash`)
+def __getattr__(name):
+    """:data:`CODE`, the version of the code that builds a saved model (:func:`code_hash`), made at its
+    first use (a run that reads no saved model does not hash the code)."""
+    if name == "CODE":
+        return _code()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _hash(*arrays):
-    h = hashlib.sha256()
-    for a in arrays:
-        h.update(np.ascontiguousarray(np.asarray(a, dtype=float)).tobytes())
-    return h.hexdigest()[:16]
+@lru_cache(maxsize=1)
+def _code():
+    return code_hash()
+
+
+@lru_cache(maxsize=1)
+def _solid_code():
+    return code_hash(Path(__file__).parents[1] / "solid", SOLID_BUILDERS)
 
 
 def _end(scene):
@@ -85,21 +131,29 @@ def speed(scene, solid):
     return float(given) if given is not None else scene_speed(solid.motion, _end(scene), solid.terms)
 
 
-def fingerprint(scene, solid):
-    """What a saved model must share with the scene: part name -> hash."""
-    r = scene.reduced
-    kernel = solid.kernel
-    axes = FrameAxes.of(solid.motion, _end(scene)).describe()
-    modes = r.modes or ["chosen", r.tolerance, excitation(solid, _end(scene))]
-    recipe = json.dumps([modes, r.derivatives, speed(scene, solid), r.quadrature, axes, translates(solid)])
-    return {
-        "mesh": _hash(solid.X, kernel.nodes, kernel.w),
-        "material": _hash([solid.density, *solid.lame], [scene.terms.strain == "linear"],
-                          [type(kernel).__name__ == "SelectiveKernel"]),
-        "supports": _hash(solid.field(np.ones(solid.ndof))),
-        "loads": _hash(solid.load, *(() if solid.dead_load is None else (solid.dead_load,))),
-        "basis recipe": hashlib.sha256(recipe.encode()).hexdigest()[:16],
-    }
+def _file_hash(path):
+    """The hash of a file's bytes, or None when it cannot be read (its reader reports that)."""
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+    except OSError:
+        return None
+
+
+def fingerprint(scene):
+    """What a saved model must share with the scene, without building the solid: key -> value of every
+    key the reduced kind reads (:data:`flexdyn.scene.ledger.KINDS`) but the :data:`RUN_ONLY` ones, a
+    key naming a file (:data:`flexdyn.scene.paths.FILES`: the mesh, a motion table) by the hash of the
+    file's bytes, the probes, and ``solid code``: the version of :data:`SOLID_BUILDERS`."""
+    kind = KINDS["reduced"]
+    out = {}
+    for key in PLAIN:
+        if not kind.reads_key(key) or any(fnmatchcase(key, pattern) for pattern in RUN_ONLY):
+            continue
+        value = scene.value(key)
+        out[key] = {"file bytes": _file_hash(value)} if key in FILES and value else value
+    out["probes"] = scene.to_dict()["probes"]
+    out["solid code"] = _solid_code()
+    return json.loads(json.dumps(out))  # as a file holds it: lists, not tuples
 
 
 def cache_folder():
@@ -144,11 +198,11 @@ def save(model, scene, path):
     """Write ``model`` (a :class:`ReducedModel` built for ``scene``) to ``path`` (.npz)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    arrays = _arrays(model)
-    meta = {"format": FORMAT, "code": CODE, "arrays": array_hash(arrays), "scene": str(scene.source),
+    arrays = {**_arrays(model), **_saved_outputs(model)}
+    meta = {"format": FORMAT, "code": _code(), "arrays": array_hash(arrays), "scene": str(scene.source),
             "mesh": scene.solid.mesh or "generated beam mesh", "parameters": scene.to_dict(),
-            "fingerprint": fingerprint(scene, model.solid), "kinds": model.basis.kinds, "recipe": model.recipe,
-            "hyper": model.hyper, "next_frequency": model.basis.next_frequency}
+            "fingerprint": fingerprint(scene), "kinds": model.basis.kinds, "recipe": model.recipe,
+            "hyper": model.hyper, "next_frequency": model.basis.next_frequency, "solid": _solid_facts(model)}
     with open(path, "wb") as f:
         np.savez(f, **arrays, meta=np.array(json.dumps(meta)))
     return path
@@ -172,18 +226,97 @@ def stale(meta, arrays):
     if meta.get("format") != FORMAT:
         return [f"its format is {meta.get('format')}, this version reads {FORMAT}"]
     reasons = []
-    if meta.get("code") != CODE:
+    if meta.get("code") != _code():
         reasons.append(f"it was built by another version of the reduction code ({', '.join(BUILDERS)}: "
-                       f"{meta.get('code')}, this version's is {CODE})")
+                       f"{meta.get('code')}, this version's is {_code()})")
     if meta.get("arrays") != array_hash(arrays):
         reasons.append("its arrays are not those written (their hash differs: the file was edited or damaged)")
     return reasons
 
 
+#: The solid's facts a run reads that a file holds (:func:`_solid_facts`, :class:`SavedSolid`), besides the
+#: arrays of :func:`_saved_outputs`.
+SAVED_FACTS = ("terms", "probe_names", "strain", "lame", "gravity", "warnings", "nodes")
+
+
+def _saved_outputs(model):
+    """The arrays of the outputs (the model's :class:`~flexdyn.models.reduced.model.Expansion`, the node
+    positions, the quadrature points, the dense recovery and the dead load), by name; none when the
+    recovery is not kept dense (a large mesh: its run builds the solid, whose sparse recovery it needs)."""
+    stress, solid = model._stress, model.solid
+    if stress.recovery is None:
+        return {}
+    out = {f"expansion_{name}": value for name, value in model.expansion._asdict().items()}
+    out.update(solid_X=solid.X, solid_points=stress.positions[solid.nodes:], solid_recovery=stress.recovery)
+    if solid.dead_load is not None:
+        out["solid_dead_load"] = solid.dead_load
+    return out
+
+
+def _solid_facts(model):
+    """The plain facts of :data:`SAVED_FACTS` of the model's solid (for ``meta``)."""
+    solid = model.solid
+    facts = {name: getattr(solid, name) for name in SAVED_FACTS}
+    facts.update(terms=list(facts["terms"]), lame=[float(x) for x in facts["lame"]], gravity=solid.gravity.tolist(),
+                 nodes=int(facts["nodes"]))
+    return facts
+
+
+class SavedSolid:
+    """The full solid (:class:`~flexdyn.models.solid.SolidModel`) of a model read from its file, as a run reads it.
+
+    It answers from the file what a run's outputs read of the solid (:data:`SAVED_FACTS` and the arrays of
+    :func:`_saved_outputs`: the node positions, the quadrature points, the dense recovery's rows, the dead
+    load) and the frame factors (the solid's own methods, which read the terms and gravity only); anything
+    else builds the solid (``build()``, once) and is read from it.  :attr:`built_for` names what first
+    needed it (None while it is not built): ``summary.json``'s ``reduction.full_solid``.
+
+    Parameters
+    ----------
+    meta, arrays : dict
+        The file's (:func:`load`).
+    motion : flexdyn.kinematics.motion.RigidMotion
+        The run's motion.
+    build : callable
+        ``build()`` -> the :class:`~flexdyn.models.solid.SolidModel`.
+    """
+
+    frame_factors = SolidModel.frame_factors
+    factors_in = SolidModel.factors_in
+    _factors_of = SolidModel._factors_of
+    size = SolidModel.size
+    stress_measure = SolidModel.stress_measure
+
+    def __init__(self, meta, arrays, motion, build):
+        self.__dict__.update(meta["solid"], _built=None, _build=build, built_for=None, motion=motion)
+        self.terms, self.lame, self.gravity = tuple(self.terms), tuple(self.lame), np.asarray(self.gravity)
+        self._on = set(self.terms)
+        self.X, self._qp_positions = arrays["solid_X"], arrays["solid_points"]
+        self._recovery, self.dead_load = arrays["solid_recovery"], arrays.get("solid_dead_load")
+
+    def recovery_rows(self, nodes):
+        """The rows ``nodes`` of the solid's dense recovery (:meth:`SolidModel.recovery_rows`)."""
+        return np.ascontiguousarray(self._recovery[np.asarray(nodes, dtype=int)])
+
+    def __getattr__(self, name):  # only for what the file does not hold
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return getattr(self.solid(name), name)
+
+    def solid(self, what):
+        """The full solid, built at the first call (``what`` needed it: :attr:`built_for`)."""
+        if self._built is None:
+            self.built_for = what
+            self._built = self._build()
+        return self._built
+
+
 def _from_arrays(cls, solid, meta, arrays):
     elastic = ElasticTensors(arrays["linear"], arrays["quadratic"], arrays["cubic"])
+    expansion = Expansion(*(arrays[f"expansion_{name}"] for name in Expansion._fields)) \
+        if "expansion_fields" in arrays else None
     model = cls(solid, arrays["basis"], elastic, (arrays["G"], arrays["h"], arrays["b"], arrays["load"]),
-                warnings=ecsw_warnings(meta["hyper"]))
+                warnings=ecsw_warnings(meta["hyper"]), expansion=expansion)
     model.basis = Basis(arrays["basis"], arrays["frequencies"], meta["kinds"], arrays["steady"], meta["next_frequency"])
     model.recipe, model.hyper = meta["recipe"], meta["hyper"]
     return model
@@ -210,36 +343,41 @@ def reduced_from_scene(cls, scene, motion, frame_terms=None):
     """The reduced model (of class ``cls``) of a scene: its saved file when it matches, else built (see
     the module docstring), with its error estimate (:func:`with_estimate`).  The class is passed in by
     :meth:`ReducedModel.from_scene`, so that this module does not import the model's; ``frame_terms`` as
-    :meth:`SolidModel.from_scene`'s."""
-    return with_estimate(_saved_or_built(cls, scene, SolidModel.from_scene(scene, motion, frame_terms)), scene)
+    :meth:`SolidModel.from_scene`'s.  A file that holds the outputs' arrays (:func:`_saved_outputs`) gives
+    a :class:`SavedSolid` on a plain run (a system's body, ``frame_terms`` given, builds its solid)."""
+    def build():
+        return SolidModel.from_scene(scene, motion, frame_terms)
+
+    return with_estimate(_saved_or_built(cls, scene, motion, build, frame_terms is None), scene)
 
 
-def _saved_or_built(cls, scene, solid):
+def _saved_or_built(cls, scene, motion, build, plain):
     explicit = bool(scene.reduced.file)
     path = Path(scene.reduced.file) if explicit else default_file(scene)
     if not path.is_file():
         if explicit:
             raise SceneError(f"no such file: {path}", source=scene.source, key="reduced.file")
-        return build_reduced(cls, scene, solid)
+        return build_reduced(cls, scene, build())
     try:
         meta, arrays = load(path)
     except SceneError as exc:
         if explicit:
             raise SceneError(exc.message, source=scene.source, key="reduced.file") from exc
-        return build_reduced(cls, scene, solid, [exc.message + "; rebuilt it in memory (flexdyn reduce updates "
-                                                               "the file)"])
+        return build_reduced(cls, scene, build(), [exc.message + "; rebuilt it in memory (flexdyn reduce updates "
+                                                                 "the file)"])
     reasons = stale(meta, arrays)
     if not reasons:
-        want, have = fingerprint(scene, solid), meta["fingerprint"]
-        differ = [part for part in want if want[part] != have.get(part)]
+        want, have = fingerprint(scene), meta["fingerprint"]
+        differ = [key for key in sorted(set(want) | set(have)) if want.get(key) != have.get(key)]
         if differ:
             reasons = [f"it does not match this scene: its {', '.join(differ)} differ"]
     if not reasons:
-        model = _from_arrays(cls, solid, meta, arrays)
+        saved = plain and "solid_X" in arrays
+        model = _from_arrays(cls, SavedSolid(meta, arrays, motion, build) if saved else build(), meta, arrays)
         model.file = str(path)
         return model
     message = f"the reduced model {path} (from {meta.get('scene')}) cannot be used: {'; '.join(reasons)}"
     if explicit:
         raise SceneError(message + "; rebuild it with flexdyn reduce, or clear reduced.file",
                          source=scene.source, key="reduced.file")
-    return build_reduced(cls, scene, solid, [message + "; rebuilt it in memory (flexdyn reduce updates the file)"])
+    return build_reduced(cls, scene, build(), [message + "; rebuilt it in memory (flexdyn reduce updates the file)"])
