@@ -248,8 +248,8 @@ def test_a_file_that_does_not_match(scene_copy, tmp_path):
     default_file(flexdyn.load_scene(scene_copy)).write_bytes(other.read_bytes())
     scene = flexdyn.load_scene(scene_copy)
     model = build_model(scene, "reduced", build_motion(scene))
-    assert any("does not match this scene: its mesh" in w and "rebuilt" in w for w in model.warnings)
-    with pytest.raises(SceneError, match="reduced.file.*does not match.*mesh"):
+    assert any("does not match this scene: its solid.elements differ" in w and "rebuilt" in w for w in model.warnings)
+    with pytest.raises(SceneError, match="reduced.file.*does not match.*solid.elements"):
         build_model(scene.replace(f'reduced.file="{other}"'), "reduced", build_motion(scene))
     assert main(["run", str(scene_copy), "--model", "reduced", "--quiet", "--out", str(tmp_path / "o"),
                  "--set", f'reduced.file="{other}"']) == 2
@@ -295,7 +295,8 @@ def test_a_saved_model_is_the_built_one(scene_copy, tmp_path):
     built = build_model(scene, "reduced", build_motion(scene))
     loaded = build_model(scene.replace(f'reduced.file="{path}"'), "reduced", build_motion(scene))
     assert loaded.basis.kinds == built.basis.kinds
-    assert loaded.reduction == {**built.reduction, "file": str(path)}  # the recipe and ECSW choice kept
+    # the recipe and ECSW choice kept; the solid not built for the model read from its file
+    assert loaded.reduction == {**built.reduction, "file": str(path), "full_solid": "not built"}
     rng = np.random.default_rng(6)
     q, v, a = rng.standard_normal((3, built.ndof))
     for x, y in zip(built.evaluate(1.0, q, v, a, 0.2, 0.3, 1.0), loaded.evaluate(1.0, q, v, a, 0.2, 0.3, 1.0)):
@@ -329,18 +330,19 @@ def test_dead_loads_are_projected_as_the_solid_turns_them():
 
 
 def test_a_saved_model_without_the_dead_load_does_not_match_a_scene_with_it():
-    """The fingerprint's loads part holds the dead load: a file of the unloaded scene is not reused for
-    one with an inertial tip force (whose follower load is zero too)."""
+    """The fingerprint holds the loads and their frame: a file of the unloaded scene is not reused for
+    one with an inertial tip force (whose follower load is zero too); nor one of another mesh file (by its
+    bytes, not its path), while the run's step does not count."""
     from flexdyn.models.reduced.store import fingerprint
-    from flexdyn.models.solid import SolidModel
 
     def loads(**overrides):
-        scene = flexdyn.load_scene(EX1, **{"solid.elements": 2, **overrides})
-        return fingerprint(scene, SolidModel.from_scene(scene, build_motion(scene)))["loads"]
+        part = fingerprint(flexdyn.load_scene(EX1, **{"solid.elements": 2, **overrides}))
+        return part["loads.tip_force"], part["loads.frame"]
 
     dead = {"loads.tip_force": [0.0, 1.0, 0.0], "loads.frame": "inertial"}
     assert loads(**dead) != loads()
     assert loads(**{**dead, "loads.frame": "body"}) not in (loads(), loads(**dead))
+    assert fingerprint(flexdyn.load_scene(EX1, **{"time.step": 0.1})) == fingerprint(flexdyn.load_scene(EX1))
 
 
 def test_the_code_version_follows_what_the_builders_compute(tmp_path):
@@ -374,7 +376,7 @@ def _rewrite(path, edit):
 @pytest.mark.parametrize("edit, reason", [
     (lambda meta, arrays: meta.update(code="0123456789abcdef"), "another version of the reduction code"),
     (lambda meta, arrays: arrays["G"].flat.__setitem__(0, arrays["G"].flat[0] * (1 + 1e-9)), "arrays are not"),
-    (lambda meta, arrays: meta.update(format=1), "format is 1"),
+    (lambda meta, arrays: meta.update(format=3), "format is 3"),
 ])
 def test_a_stale_or_edited_file(scene_copy, tmp_path, edit, reason):
     """A file from another version of the code, or whose arrays were edited after it was written: the

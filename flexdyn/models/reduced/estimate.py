@@ -47,7 +47,6 @@ where it is off by 1.1e-4 of the peak).
 from functools import lru_cache
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from ...kinematics.motion import AxisSpin, FrameState
 from ...kinematics.moving_axis import Precession
@@ -99,6 +98,8 @@ def scene_speed(motion, end, terms):
     rate = w @ axis
     i = int(np.argmax(np.abs(rate)))
     if 0 < i < len(t) - 1:  # the peak between the samples
+        from scipy.optimize import minimize_scalar  # here: scipy.optimize takes 0.3 s to import
+
         peak = minimize_scalar(lambda s: -abs(motion.omega(s) @ axis), bounds=(t[i - 1], t[i + 1]), method="bounded",
                                options={"xatol": 1e-10 * max(float(end), 1.0)})
         return float(motion.omega(peak.x) @ axis) if -peak.fun > abs(rate[i]) else float(rate[i])

@@ -43,7 +43,7 @@ from ...scene.ledger import KINDS
 from ...scene.paths import FILES
 from ...scene.schema import PLAIN
 from ..solid import SolidModel
-from .basis import Basis, FrameAxes
+from .basis import Basis, FrameAxes, translates
 from .ecsw import ecsw_warnings
 from .estimate import RunEstimate, chooser, excitation, scene_speed
 from .expansion import Expansion
@@ -59,8 +59,9 @@ BUILDERS = ("basis.py", "tensors.py", "ecsw.py", "estimate.py", "model.py")
 #: mesh and supports): their version is part of the :func:`fingerprint`.
 SOLID_BUILDERS = ("model.py", "elasticity.py", "mesh.py", "supports.py", "assembly.py")
 #: Keys the reduced kind reads that do not change what a saved model holds: the run's step, integrator,
-#: solver, limits, outputs, initial state and damping (applied to the reduced model after it is read).
-RUN_ONLY = ("title", "time.step", "time.adaptive", "time.tolerance", "integrator.*", "solver.*", "limits.*",
+#: solver, limits, outputs, initial state and damping (applied to the reduced model after it is read); the run's
+#: length counts by what it changes of the basis (:func:`_recipe`: the speed, the frame's axes, the excitation).
+RUN_ONLY = ("title", "time.step", "time.adaptive", "time.tolerance", "time.end", "integrator.*", "solver.*", "limits.*",
             "output.*", "study.*", "static.*", "initial.*", "damping.*", "reduced.file")
 
 
@@ -139,6 +140,17 @@ def _file_hash(path):
         return None
 
 
+def _recipe(scene, solid):
+    """The basis's recipe as the scene and the run's length give it: ``reduced.modes`` (or the tolerance and
+    the excitation that choose them), ``derivatives``, the speed, ``quadrature``, the frame's axes and
+    whether the base translates; ``solid`` a :class:`~flexdyn.models.solid.SolidModel` or :class:`SavedSolid`
+    (its motion, terms, gravity and dead load)."""
+    r = scene.reduced
+    axes = FrameAxes.of(solid.motion, _end(scene)).describe()
+    modes = r.modes or ["chosen", r.tolerance, excitation(solid, _end(scene))]
+    return json.loads(json.dumps([modes, r.derivatives, speed(scene, solid), r.quadrature, axes, translates(solid)]))
+
+
 def fingerprint(scene):
     """What a saved model must share with the scene, without building the solid: key -> value of every
     key the reduced kind reads (:data:`flexdyn.scene.ledger.KINDS`) but the :data:`RUN_ONLY` ones, a
@@ -201,7 +213,7 @@ def save(model, scene, path):
     arrays = {**_arrays(model), **_saved_outputs(model)}
     meta = {"format": FORMAT, "code": _code(), "arrays": array_hash(arrays), "scene": str(scene.source),
             "mesh": scene.solid.mesh or "generated beam mesh", "parameters": scene.to_dict(),
-            "fingerprint": fingerprint(scene), "kinds": model.basis.kinds, "recipe": model.recipe,
+            "fingerprint": {**fingerprint(scene), "basis recipe": _recipe(scene, model.solid)}, "kinds": model.basis.kinds, "recipe": model.recipe,
             "hyper": model.hyper, "next_frequency": model.basis.next_frequency, "solid": _solid_facts(model)}
     with open(path, "wb") as f:
         np.savez(f, **arrays, meta=np.array(json.dumps(meta)))
@@ -236,7 +248,7 @@ def stale(meta, arrays):
 
 #: The solid's facts a run reads that a file holds (:func:`_solid_facts`, :class:`SavedSolid`), besides the
 #: arrays of :func:`_saved_outputs`.
-SAVED_FACTS = ("terms", "probe_names", "strain", "lame", "gravity", "warnings", "nodes")
+SAVED_FACTS = ("terms", "probe_names", "strain", "lame", "gravity", "warnings", "nodes", "ndof")
 
 
 def _saved_outputs(model):
@@ -244,12 +256,11 @@ def _saved_outputs(model):
     positions, the quadrature points, the dense recovery and the dead load), by name; none when the
     recovery is not kept dense (a large mesh: its run builds the solid, whose sparse recovery it needs)."""
     stress, solid = model._stress, model.solid
+    out = {} if solid.dead_load is None else {"solid_dead_load": solid.dead_load}  # the recipe's check reads it
     if stress.recovery is None:
-        return {}
-    out = {f"expansion_{name}": value for name, value in model.expansion._asdict().items()}
+        return out
+    out.update({f"expansion_{name}": value for name, value in model.expansion._asdict().items()})
     out.update(solid_X=solid.X, solid_points=stress.positions[solid.nodes:], solid_recovery=stress.recovery)
-    if solid.dead_load is not None:
-        out["solid_dead_load"] = solid.dead_load
     return out
 
 
@@ -258,7 +269,7 @@ def _solid_facts(model):
     solid = model.solid
     facts = {name: getattr(solid, name) for name in SAVED_FACTS}
     facts.update(terms=list(facts["terms"]), lame=[float(x) for x in facts["lame"]], gravity=solid.gravity.tolist(),
-                 nodes=int(facts["nodes"]))
+                 nodes=int(facts["nodes"]), ndof=int(facts["ndof"]))
     return facts
 
 
@@ -291,10 +302,13 @@ class SavedSolid:
         self.__dict__.update(meta["solid"], _built=None, _build=build, built_for=None, motion=motion)
         self.terms, self.lame, self.gravity = tuple(self.terms), tuple(self.lame), np.asarray(self.gravity)
         self._on = set(self.terms)
-        self.X, self._qp_positions = arrays["solid_X"], arrays["solid_points"]
-        self._recovery, self.dead_load = arrays["solid_recovery"], arrays.get("solid_dead_load")
+        self.dead_load = arrays.get("solid_dead_load")
+        if "solid_X" in arrays:  # else (a large mesh) the outputs read the solid
+            self.X, self._qp_positions = arrays["solid_X"], arrays["solid_points"]
+            self.recovery_rows = self._saved_rows
+            self._recovery = arrays["solid_recovery"]
 
-    def recovery_rows(self, nodes):
+    def _saved_rows(self, nodes):
         """The rows ``nodes`` of the solid's dense recovery (:meth:`SolidModel.recovery_rows`)."""
         return np.ascontiguousarray(self._recovery[np.asarray(nodes, dtype=int)])
 
@@ -365,15 +379,19 @@ def _saved_or_built(cls, scene, motion, build, plain):
             raise SceneError(exc.message, source=scene.source, key="reduced.file") from exc
         return build_reduced(cls, scene, build(), [exc.message + "; rebuilt it in memory (flexdyn reduce updates "
                                                                  "the file)"])
-    reasons = stale(meta, arrays)
+    reasons, solid = stale(meta, arrays), None
     if not reasons:
-        want, have = fingerprint(scene), meta["fingerprint"]
+        want, have = fingerprint(scene), dict(meta["fingerprint"])
+        recipe = have.pop("basis recipe", None)
         differ = [key for key in sorted(set(want) | set(have)) if want.get(key) != have.get(key)]
+        if not differ:  # the run's length by what it changes of the basis
+            solid = SavedSolid(meta, arrays, motion, build) if plain else build()
+            differ = [] if _recipe(scene, solid) == recipe else ["basis recipe (the speed, the frame's axes or "
+                                                                 "the excitation over time.end)"]
         if differ:
             reasons = [f"it does not match this scene: its {', '.join(differ)} differ"]
     if not reasons:
-        saved = plain and "solid_X" in arrays
-        model = _from_arrays(cls, SavedSolid(meta, arrays, motion, build) if saved else build(), meta, arrays)
+        model = _from_arrays(cls, solid, meta, arrays)
         model.file = str(path)
         return model
     message = f"the reduced model {path} (from {meta.get('scene')}) cannot be used: {'; '.join(reasons)}"
