@@ -77,6 +77,7 @@ def main_(argv=None):
         for model, (wall, summary) in rows.items():
             print(f"{model:<8} {wall:11.3f} {summary['wall_s']:15.3f} {summary['setup_s']:8.3f} {summary['steps']:6d}")
         print(f"ratio reduced / beam: {rows['reduced'][0] / rows['beam'][0]:.2f} (goal <= 2)")
+        print(f"the reduced run's full solid: {rows['reduced'][1]['reduction'].get('full_solid', 'built')}")
         first = {model: min(fresh(scene, model, folder / model) for _ in range(REPEATS)) for model in rows}
         print(f"in a fresh process (best of {REPEATS}): beam {first['beam']:.3f} s, reduced {first['reduced']:.3f} s, "
               f"ratio {first['reduced'] / first['beam']:.2f}")
