@@ -151,16 +151,20 @@ def _recipe(scene, solid):
     return json.loads(json.dumps([modes, r.derivatives, speed(scene, solid), r.quadrature, axes, translates(solid)]))
 
 
+@lru_cache(maxsize=1)
+def _fingerprint_keys():
+    """The keys of :func:`fingerprint`: those the reduced kind reads, but :data:`RUN_ONLY`."""
+    kind = KINDS["reduced"]
+    return tuple(key for key in PLAIN if kind.reads_key(key) and not any(fnmatchcase(key, p) for p in RUN_ONLY))
+
+
 def fingerprint(scene):
     """What a saved model must share with the scene, without building the solid: key -> value of every
     key the reduced kind reads (:data:`flexdyn.scene.ledger.KINDS`) but the :data:`RUN_ONLY` ones, a
     key naming a file (:data:`flexdyn.scene.paths.FILES`: the mesh, a motion table) by the hash of the
     file's bytes, the probes, and ``solid code``: the version of :data:`SOLID_BUILDERS`."""
-    kind = KINDS["reduced"]
     out = {}
-    for key in PLAIN:
-        if not kind.reads_key(key) or any(fnmatchcase(key, pattern) for pattern in RUN_ONLY):
-            continue
+    for key in _fingerprint_keys():
         value = scene.value(key)
         out[key] = {"file bytes": _file_hash(value)} if key in FILES and value else value
     out["probes"] = scene.to_dict()["probes"]
