@@ -374,9 +374,7 @@ class ReducedModel(VectorSpaceDefaults):
         facts = {"coordinates": self.ndof, "kinds": dict(Counter(self.basis.kinds)) if self.basis else None,
                  **(self.recipe or {}), "ecsw": self.hyper, "file": self.file,
                  "estimate": self.estimate.facts() if self.estimate else None}  # before full_solid: it may build it
-        built_for = getattr(self.solid, "built_for", "built")  # a SolidModel is built; a SavedSolid says
-        return {**facts, "full_solid": "not built" if built_for is None else
-                built_for if built_for == "built" else f"built, first for SolidModel.{built_for}"}
+        return {**facts, "full_solid": getattr(self.solid, "full_solid", "built")}  # a SavedSolid says
 
     def observe(self, t, Q, V):
         """The recorded states to the error estimate (:class:`flexdyn.models.reduced.estimate.RunEstimate`),

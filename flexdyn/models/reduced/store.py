@@ -284,7 +284,8 @@ class SavedSolid:
     :func:`_saved_outputs`: the node positions, the quadrature points, the dense recovery's rows, the dead
     load) and the frame factors (the solid's own methods, which read the terms and gravity only); anything
     else builds the solid (``build()``, once) and is read from it.  :attr:`built_for` names what first
-    needed it (None while it is not built): ``summary.json``'s ``reduction.full_solid``.
+    needed it (None while it is not built), :attr:`full_solid` says so for ``summary.json``'s
+    ``reduction.full_solid``.
 
     Parameters
     ----------
@@ -320,6 +321,11 @@ class SavedSolid:
         if name.startswith("__"):
             raise AttributeError(name)
         return getattr(self.solid(name), name)
+
+    @property
+    def full_solid(self):
+        """``"not built"``, or ``"built, first for SolidModel.<what>"`` (``reduction.full_solid``)."""
+        return "not built" if self.built_for is None else f"built, first for SolidModel.{self.built_for}"
 
     def solid(self, what):
         """The full solid, built at the first call (``what`` needed it: :attr:`built_for`)."""
