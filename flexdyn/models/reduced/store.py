@@ -54,7 +54,7 @@ __all__ = ["fingerprint", "save", "load", "default_file", "reduced_from_scene", 
 
 FORMAT = 4  #: version of the file layout (4: the fingerprint of the scene's inputs, the outputs' arrays)
 #: The modules whose code builds the basis and the projection (:func:`code_hash`).
-BUILDERS = ("basis.py", "tensors.py", "ecsw.py", "estimate.py", "model.py")
+BUILDERS = ("basis.py", "tensors.py", "ecsw.py", "estimate.py", "model.py", "expansion.py")
 #: The modules of :mod:`flexdyn.models.solid` whose code makes what the projection is of (its mass, elasticity,
 #: mesh and supports): their version is part of the :func:`fingerprint`.
 SOLID_BUILDERS = ("model.py", "elasticity.py", "mesh.py", "supports.py", "assembly.py")
