@@ -2,9 +2,10 @@
 
 * the run from the file gives the history and summary of the run whose model is built from the full
   solid (the same arithmetic: equal to round-off; measured: bit-identical on Example 1);
-* nothing assembles the full solid on a plain run but the a-posteriori error estimate (which evaluates
-  the full solid's residual), and with the estimate off (past its size limit) nothing at all: the
-  solid's constructor made to raise;
+* the error estimate's rows (flexdyn.models.reduced.probe_rows) are the full solid's Newton correction at
+  the probes, to the accuracy of a solve with its tangent;
+* nothing assembles the full solid on a plain run, its error estimate included: the solid's constructor
+  made to raise; VTK frames build it and the summary says so;
 * a file of the previous layout is refused (exit 2 naming the file and ``flexdyn reduce``).
 """
 
@@ -13,9 +14,13 @@ import json
 import numpy as np
 import pytest
 
+import flexdyn
 from flexdyn.cli import main
-from flexdyn.models.reduced import estimate
+from flexdyn.kinematics.scene_motion import build_motion
+from flexdyn.models.reduced import ReducedModel
+from flexdyn.models.reduced.probe_rows import ProbeRows, reference_tangent
 from flexdyn.models.solid import SolidModel
+from flexdyn.solvers.linear import factorize
 
 EX1 = "examples/weng1992_ex1.toml"
 SPAN = ["--set", "time.end=2", "--set", "time.step=0.02", "--set", "output.plot=false", "--set", "solid.elements=6"]
@@ -34,6 +39,25 @@ def _run(tmp_path, name, *extra):
     return np.loadtxt(out / "history.csv", delimiter=",", skiprows=1), json.loads((out / "summary.json").read_text())
 
 
+def test_the_probe_rows_are_the_full_solids_corrections():
+    """ProbeRows' ``Y^T R`` is the probes' part of the full solid's Newton correction ``P K^-1 R(Phi q, Phi v,
+    Phi a)`` at random states, with gravity, a dead load and Rayleigh damping: to the accuracy of a solve with
+    the tangent, whose condition number is 5e11 on this mesh (SuperLU's and LAPACK's solutions of the same system
+    differ by 1.6e-5 of the probes' largest value; the rows agree to 4e-6)."""
+    scene = flexdyn.load_scene(EX1, **{"solid.elements": 4, "loads.tip_force": [0.0, 1.0, 0.5], "reduced.speed": 0.0,
+                                       "loads.frame": "inertial", "loads.gravity": [0.0, 0.0, -1.0],
+                                       "damping.alpha": 0.3, "damping.beta": 1e-3, "reduced.modes": 4})
+    model = ReducedModel.from_scene(scene, build_motion(scene))
+    solid = model.solid
+    assert solid.dead_load is not None and "gravity" in model.terms and solid.damping is not None
+    rows, lu = ProbeRows.of(model), factorize(reference_tangent(model))
+    rng = np.random.default_rng(3)
+    for t in (2.0, 9.0):
+        q, v, a = 0.1 * rng.standard_normal((3, model.ndof))
+        full = solid.probe(lu.solve(solid.residual(t, model.expand(q), model.expand(v), model.expand(a)))).ravel()
+        np.testing.assert_allclose(rows(model, t, q, v, a, (0.3, 1e-3)), full, rtol=0, atol=2e-5 * np.abs(full).max())
+
+
 def test_a_run_from_the_file_is_the_run_built_from_the_solid(saved, tmp_path):
     built, built_summary = _run(tmp_path, "built")  # no default file in the test's cache: built in memory
     read, summary = _run(tmp_path, "read", "--set", f'reduced.file="{saved}"')
@@ -45,37 +69,29 @@ def test_a_run_from_the_file_is_the_run_built_from_the_solid(saved, tmp_path):
         assert summary[key] == pytest.approx(built_summary[key], rel=1e-12), key
     assert summary["max_von_mises_at"]["t"] == built_summary["max_von_mises_at"]["t"]
     np.testing.assert_allclose(summary["max_von_mises_at"]["position"], built_summary["max_von_mises_at"]["position"])
+    # the estimate's rows are solves with the tangent (condition number 5e11: two solvers agree to 1.6e-5,
+    # test_the_probe_rows_are_the_full_solids_corrections); the file's and the run's agree to 1.6e-6
     for key, value in built_summary["reduction"]["estimate"].items():
         if key == "probes":
             for name, errors in value.items():
-                np.testing.assert_allclose(summary["reduction"]["estimate"][key][name], errors, rtol=1e-9)
+                np.testing.assert_allclose(summary["reduction"]["estimate"][key][name], errors, rtol=2e-5)
+        elif value is None:  # the field's norm: not evaluated on a scene with probes
+            assert summary["reduction"]["estimate"][key] is None, key
         else:
-            assert summary["reduction"]["estimate"][key] == pytest.approx(value, rel=1e-9), key
+            assert summary["reduction"]["estimate"][key] == pytest.approx(value, rel=2e-5), key
 
 
-def test_only_the_error_estimate_builds_the_solid(saved, tmp_path, monkeypatch):
-    made = []
-    init = SolidModel.__init__
-
-    def counted(self, *args, **kwargs):
-        made.append(1)
-        init(self, *args, **kwargs)
-
-    monkeypatch.setattr(SolidModel, "__init__", counted)
-    _, summary = _run(tmp_path, "read", "--set", f'reduced.file="{saved}"')
-    assert len(made) == 1 and summary["reduction"]["estimate"]["samples"] > 0
-    assert summary["reduction"]["full_solid"] == "built, first for SolidModel.evaluate_in_frame"  # the estimate's
-
-
-def test_a_plain_run_without_the_estimate_assembles_no_solid(saved, tmp_path, monkeypatch):
+def test_a_plain_run_assembles_no_solid(saved, tmp_path, monkeypatch):
+    """The run from the file, its error estimate included, with the solid's constructor made to raise."""
     def refuse(self, *args, **kwargs):
         raise AssertionError("the full solid was built")
 
     monkeypatch.setattr(SolidModel, "__init__", refuse)
-    monkeypatch.setattr(estimate, "LARGEST", 0)  # the estimate's residual is skipped past this many unknowns
     history, summary = _run(tmp_path, "read", "--set", f'reduced.file="{saved}"')
     assert summary["status"] == "ok" and summary["reduction"]["full_solid"] == "not built"
     assert summary["max_von_mises"] > 0 and history.shape[0] == summary["steps"] + 1
+    estimate = summary["reduction"]["estimate"]
+    assert estimate["samples"] > 0 and 0 < estimate["residual"] in estimate["probes"]["tip"]
 
 
 def test_vtk_builds_the_solid_and_says_so(saved, tmp_path):

@@ -48,9 +48,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from ...kinematics.motion import AxisSpin, FrameState
+from ...kinematics.motion import AxisSpin
 from ...kinematics.moving_axis import Precession
 from ...solvers.linear import factorize
+from .probe_rows import ProbeRows, reference_tangent
 
 __all__ = ["scene_speed", "excitation", "dynamic_error", "chooser", "RunEstimate", "FEWEST_MODES", "SAMPLES",
            "DYNAMIC_SHARE", "LARGEST", "SMALLEST"]
@@ -167,10 +168,15 @@ class RunEstimate:
         ``w_e`` (rad/s) of the run (:func:`excitation`).
     tolerance : float
         ``reduced.tolerance``: the estimate above which the run warns.
+    damping : (float, float), optional
+        The full solid's Rayleigh ``(alpha, beta)`` (``damping.*``), which its residual holds.
+    rows : flexdyn.models.reduced.probe_rows.ProbeRows, optional
+        The probes' corrections without the full solid (a saved model's); made from it when needed.
     """
 
-    def __init__(self, model, excitation_rate, tolerance):
+    def __init__(self, model, excitation_rate, tolerance, damping=(0.0, 0.0), rows=None):
         self.model, self.excitation_rate, self.tolerance = model, excitation_rate, tolerance
+        self.damping, self.rows = damping, rows
         self.dynamic = dynamic_error(excitation_rate, model.basis.frequencies, model.basis.next_frequency,
                                      model.recipe["derivatives"])
         self._t, self._Q, self._V = [], [], []
@@ -219,32 +225,32 @@ class RunEstimate:
         if not self._t or solid.ndof > LARGEST:
             return facts
         t, Q, V = np.concatenate(self._t), np.concatenate(self._Q), np.concatenate(self._V)
-        rows = np.unique(np.r_[np.linspace(0, len(t) - 1, SAMPLES).round().astype(int),
-                               np.argmax(np.linalg.norm(Q, axis=1))])
-        z = np.zeros(solid.ndof)
-        frame = FrameState(0.0, model.recipe["speed"] * _spin_axis_or_zero(solid.motion), np.zeros(3), np.eye(3),
-                           np.zeros(3))
-        lu = factorize(solid.evaluate_in_frame(frame, model.basis.steady, z, z, 1.0, 0.0, 0.0)[1])
-        M = solid.evaluate(0.0, z, z, z, 0.0, 0.0, 1.0)[1]
-        inertia = "relative_inertia" in model.terms
-        corrections = []
-        for k in rows:
-            zero = np.zeros(model.ndof)
-            a = -np.linalg.solve(model.mass, model.evaluate(t[k], Q[k], V[k], zero, 0.0, 0.0, 0.0, False)[0]) \
-                if inertia else zero  # the reduced model's own acceleration
-            r = solid.residual(t[k], model.expand(Q[k]), model.expand(V[k]), model.expand(a))
-            corrections.append(lu.solve(r))  # the full solid's Newton correction: what the reduction leaves out
-        largest = np.linalg.norm(Q, axis=1).max()
-        field = max(float(np.sqrt(max(e @ (M @ e), 0.0))) for e in corrections) / largest if largest > 0 else 0.0
-        facts.update(field=field, samples=len(rows), residual=field)
-        if solid.probe_names:
+        samples = np.unique(np.r_[np.linspace(0, len(t) - 1, SAMPLES).round().astype(int),
+                                  np.argmax(np.linalg.norm(Q, axis=1))])
+        zero = np.zeros(model.ndof)
+        A = [-np.linalg.solve(model.mass, model.evaluate(t[k], Q[k], V[k], zero, 0.0, 0.0, 0.0, False)[0])
+             if "relative_inertia" in model.terms else zero for k in samples]  # the reduced model's own accelerations
+        facts["samples"] = len(samples)
+        if not model.probe_names:  # the field's norm: the full corrections
+            z = np.zeros(solid.ndof)
+            lu = factorize(reference_tangent(model))
+            M = solid.evaluate(0.0, z, z, z, 0.0, 0.0, 1.0)[1]
+            corrections = [lu.solve(solid.residual(t[k], model.expand(Q[k]), model.expand(V[k]), model.expand(a)))
+                           for k, a in zip(samples, A)]  # the full solid's Newton corrections
+            largest = np.linalg.norm(Q, axis=1).max()
+            field = max(float(np.sqrt(max(e @ (M @ e), 0.0))) for e in corrections) / largest if largest > 0 else 0.0
+            facts.update(field=field, residual=field)
+        else:  # the probes' corrections P K^-1 r, from the rows Y^T (flexdyn.models.reduced.probe_rows)
+            if self.rows is None:
+                self.rows = ProbeRows.of(model)
             peaks = np.abs(model.probe_history(Q)).max(axis=0)  # (n_probes, 3)
             rates = np.abs(model.probe_history(V)).max(axis=0)
             drift = 1.0 + 0.5 * (t[-1] - t[0]) * rates / np.where(peaks > 0, peaks, 1.0)
-            off = np.abs(np.array([solid.probe(e) for e in corrections])).max(axis=0) * drift
+            off = np.abs(np.array([self.rows(model, t[k], Q[k], V[k], a, self.damping).reshape(-1, 3)
+                                   for k, a in zip(samples, A)])).max(axis=0) * drift
             relative = np.where(peaks > 0, off / np.where(peaks > 0, peaks, 1.0), 0.0)
             counted = peaks >= SMALLEST * peaks.max() if peaks.max() > 0 else np.zeros_like(peaks, bool)
-            facts["probes"] = {name: [float(x) for x in relative[i]] for i, name in enumerate(solid.probe_names)}
-            facts["residual"] = float(relative[counted].max()) if counted.any() else field
+            facts["probes"] = {name: [float(x) for x in relative[i]] for i, name in enumerate(model.probe_names)}
+            facts["residual"] = float(relative[counted].max()) if counted.any() else 0.0
         facts["error"] = max(facts["error"], facts["residual"])
         return facts

@@ -45,7 +45,8 @@ from ...scene.schema import PLAIN
 from ..solid import SolidModel
 from .basis import Basis, FrameAxes, translates
 from .ecsw import ecsw_warnings
-from .estimate import RunEstimate, chooser, excitation, scene_speed
+from .estimate import LARGEST, RunEstimate, chooser, excitation, scene_speed
+from .probe_rows import ProbeRows
 from .expansion import Expansion
 from .tensors import ElasticTensors
 
@@ -261,6 +262,8 @@ def _saved_outputs(model):
     recovery is not kept dense (a large mesh: its run builds the solid, whose sparse recovery it needs)."""
     stress, solid = model._stress, model.solid
     out = {} if solid.dead_load is None else {"solid_dead_load": solid.dead_load}  # the recipe's check reads it
+    if solid.probe_names and solid.ndof <= LARGEST:  # the error estimate's rows
+        out.update({f"estimate_{name}": value for name, value in ProbeRows.of(model).arrays.items()})
     if stress.recovery is None:
         return out
     out.update({f"expansion_{name}": value for name, value in model.expansion._asdict().items()})
@@ -356,10 +359,12 @@ def build_reduced(cls, scene, solid, warnings=()):
                      FrameAxes.of(solid.motion, _end(scene)))
 
 
-def with_estimate(model, scene):
+def with_estimate(model, scene, rows=None):
     """``model`` with the a-posteriori estimate of its run (:class:`flexdyn.models.reduced.estimate.RunEstimate`)
-    in ``model.estimate``, for ``reduced.tolerance``."""
-    model.estimate = RunEstimate(model, excitation(model.solid, _end(scene)), scene.reduced.tolerance)
+    in ``model.estimate``, for ``reduced.tolerance`` and the full solid's damping (``damping.alpha``,
+    ``damping.beta``); ``rows``: its :class:`~flexdyn.models.reduced.probe_rows.ProbeRows`, a saved model's."""
+    damping = (float(scene.damping.alpha), float(scene.damping.beta))
+    model.estimate = RunEstimate(model, excitation(model.solid, _end(scene)), scene.reduced.tolerance, damping, rows)
     return model
 
 
@@ -372,23 +377,28 @@ def reduced_from_scene(cls, scene, motion, frame_terms=None):
     def build():
         return SolidModel.from_scene(scene, motion, frame_terms)
 
-    return with_estimate(_saved_or_built(cls, scene, motion, build, frame_terms is None), scene)
+    model, arrays = _saved_or_built(cls, scene, motion, build, frame_terms is None)
+    rows = ProbeRows({name: arrays[f"estimate_{name}"] for name in ProbeRows.NAMES}) \
+        if "estimate_G" in arrays else None
+    return with_estimate(model, scene, rows)
 
 
 def _saved_or_built(cls, scene, motion, build, plain):
+    """``(model, arrays)``: the model read from its file and the file's arrays, or built (``build()`` the
+    solid) and no arrays; ``plain``: a plain run's, which a :class:`SavedSolid` serves."""
     explicit = bool(scene.reduced.file)
     path = Path(scene.reduced.file) if explicit else default_file(scene)
     if not path.is_file():
         if explicit:
             raise SceneError(f"no such file: {path}", source=scene.source, key="reduced.file")
-        return build_reduced(cls, scene, build())
+        return build_reduced(cls, scene, build()), {}
     try:
         meta, arrays = load(path)
     except SceneError as exc:
         if explicit:
             raise SceneError(exc.message, source=scene.source, key="reduced.file") from exc
         return build_reduced(cls, scene, build(), [exc.message + "; rebuilt it in memory (flexdyn reduce updates "
-                                                                 "the file)"])
+                                                                 "the file)"]), {}
     reasons, solid = stale(meta, arrays), None
     if not reasons:
         want, have = fingerprint(scene), dict(meta["fingerprint"])
@@ -403,9 +413,10 @@ def _saved_or_built(cls, scene, motion, build, plain):
     if not reasons:
         model = _from_arrays(cls, solid, meta, arrays)
         model.file = str(path)
-        return model
+        return model, arrays
     message = f"the reduced model {path} (from {meta.get('scene')}) cannot be used: {'; '.join(reasons)}"
     if explicit:
         raise SceneError(message + "; rebuild it with flexdyn reduce, or clear reduced.file",
                          source=scene.source, key="reduced.file")
-    return build_reduced(cls, scene, build(), [message + "; rebuilt it in memory (flexdyn reduce updates the file)"])
+    rebuilt = message + "; rebuilt it in memory (flexdyn reduce updates the file)"
+    return build_reduced(cls, scene, build(), [rebuilt]), {}
