@@ -6,6 +6,8 @@ both the same), each once to warm the imports and numba's caches and then REPEAT
 and prints the best wall time of each whole ``flexdyn run`` (the command, not the summary's ``wall_s``), its
 ratio, the same for a run in a fresh process (imports of flexdyn.cli excluded, first calls included: the
 lazy imports, numba's cache loads), and the largest items of a cProfile of one reduced run (cumulative time; the CLI's frames left out).
+The CPU time of each (``time.process_time``) is printed beside the wall time: on a machine shared with other
+work it is the steadier figure.
 
 On a shared machine run it with OPENBLAS_NUM_THREADS=1: two BLAS threads fighting for busy cores make a
 3240 x 16 QR take 0.1-0.7 s instead of a millisecond.
@@ -34,28 +36,30 @@ SPAN = ["--set", "time.end=8", "--set", "time.step=0.02", "--set", "output.plot=
 
 
 def run(scene, model, out):
-    """Wall time (s) of one whole ``flexdyn run`` and its summary."""
-    start = time.perf_counter()
+    """Wall time (s) of one whole ``flexdyn run``, its summary and its CPU time (s)."""
+    start, cpu = time.perf_counter(), time.process_time()
     code = main(["run", str(scene), "--model", model, "--quiet", "--out", str(out), *SPAN])
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
     assert code == 0, f"{model}: exit {code}"
-    return wall, json.loads((out / "summary.json").read_text())
+    return wall, json.loads((out / "summary.json").read_text()), cpu
 
 
 FRESH = """
 import sys, time
 sys.path.insert(0, {root!r})
 from flexdyn.cli import main
-start = time.perf_counter()
+start, cpu = time.perf_counter(), time.process_time()
 code = main(["run", {scene!r}, "--model", {model!r}, "--quiet", "--out", {out!r}, *{span!r}])
-print(time.perf_counter() - start if code == 0 else "exit %d" % code)
+print(time.perf_counter() - start, time.process_time() - cpu) if code == 0 else print("exit %d" % code)
 """
 
 
 def fresh(scene, model, out):
-    """Wall time (s) of ``flexdyn run`` as the first call of a new process (its flexdyn.cli import excluded)."""
+    """Wall and CPU times (s) of ``flexdyn run`` as the first call of a new process (its flexdyn.cli import
+    excluded)."""
     code = FRESH.format(root=str(ROOT), scene=str(scene), model=model, out=str(out), span=SPAN)
-    return float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return tuple(float(x) for x in done.stdout.split())
 
 
 def main_(argv=None):
@@ -70,17 +74,21 @@ def main_(argv=None):
         rows = {}
         for model in ("beam", "reduced"):
             run(scene, model, folder / model)  # warm: imports, numba caches
-            best = min((run(scene, model, folder / model) for _ in range(REPEATS)), key=lambda r: r[0])
-            rows[model] = best
+            runs = [run(scene, model, folder / model) for _ in range(REPEATS)]
+            rows[model] = (*min(runs, key=lambda r: r[0])[:2], min(r[2] for r in runs))
         print(f"Example 1, 0-8 s, dt 0.02 s, best of {REPEATS} whole runs (plot off)")
-        print(f"{'model':<8} {'run wall s':>11} {'summary wall_s':>15} {'setup_s':>8} {'steps':>6}")
-        for model, (wall, summary) in rows.items():
-            print(f"{model:<8} {wall:11.3f} {summary['wall_s']:15.3f} {summary['setup_s']:8.3f} {summary['steps']:6d}")
-        print(f"ratio reduced / beam: {rows['reduced'][0] / rows['beam'][0]:.2f} (goal <= 2)")
+        print(f"{'model':<8} {'run wall s':>11} {'run cpu s':>10} {'summary wall_s':>15} {'setup_s':>8} {'steps':>6}")
+        for model, (wall, summary, cpu) in rows.items():
+            print(f"{model:<8} {wall:11.3f} {cpu:10.3f} {summary['wall_s']:15.3f} {summary['setup_s']:8.3f} "
+                  f"{summary['steps']:6d}")
+        print(f"ratio reduced / beam: wall {rows['reduced'][0] / rows['beam'][0]:.2f}, "
+              f"cpu {rows['reduced'][2] / rows['beam'][2]:.2f} (goal <= 2)")
         print(f"the reduced run's full solid: {rows['reduced'][1]['reduction'].get('full_solid', 'built')}")
-        first = {model: min(fresh(scene, model, folder / model) for _ in range(REPEATS)) for model in rows}
-        print(f"in a fresh process (best of {REPEATS}): beam {first['beam']:.3f} s, reduced {first['reduced']:.3f} s, "
-              f"ratio {first['reduced'] / first['beam']:.2f}")
+        first = {model: [fresh(scene, model, folder / model) for _ in range(REPEATS)] for model in rows}
+        first = {model: [min(t[i] for t in times) for i in (0, 1)] for model, times in first.items()}
+        print(f"in a fresh process (best of {REPEATS}, wall / cpu s): beam {first['beam'][0]:.3f} / "
+              f"{first['beam'][1]:.3f}, reduced {first['reduced'][0]:.3f} / {first['reduced'][1]:.3f}, ratio "
+              f"{first['reduced'][0] / first['beam'][0]:.2f} / {first['reduced'][1] / first['beam'][1]:.2f}")
         profile = cProfile.Profile()
         profile.enable()
         run(scene, "reduced", folder / "reduced")

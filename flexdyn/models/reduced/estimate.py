@@ -29,10 +29,10 @@ vectors ``K^-1 M K^-1 f``, and the static derivatives.  Two estimates:
   ``1 + w T / 2`` times, ``w`` the component's own rate (its peak velocity over its peak
   displacement).  Reported per probe, ``max_k |e_k(probe)| (1 + w T / 2)`` per body-frame
   component against that component's peak over the run (the measure of a history's drift), from
-  the rows ``Y^T r_k`` (``Y = K^-T P^T``, :mod:`flexdyn.models.reduced.probe_rows`: a few constant
-  arrays, which a saved model holds, so that the full solid is not assembled), and for a scene
-  without probes over the field, ``max_k |e_k|_M / max |u|_M`` (the full corrections).  (The bound ``|M^-1 r_k|_M / w_(m+1)^2`` would
-  need no factorization, but the residual of a solid lives in its stiff through-thickness
+  the rows ``Y^T r_k`` (``Y = K^-T P^T``, :mod:`flexdyn.models.reduced.probe_rows`: a few
+  constant arrays, which a saved model holds, so that the full solid is not assembled), and for a
+  scene without probes over the field, ``max_k |e_k|_M / max |u|_M`` (the full corrections).  (The
+  bound ``|M^-1 r_k|_M / w_(m+1)^2`` would need no factorization, but the residual of a solid lives in its stiff through-thickness
   directions, where it overstates the correction a thousandfold.)  It tracks the error but can
   understate it several-fold (``benchmarks/bench_reduced_defaults.py`` measures both);
 
@@ -200,9 +200,10 @@ class RunEstimate:
         """``reduction.estimate``: ``error``, the larger of ``residual`` and ``dynamic / DYNAMIC_SHARE``;
         ``residual``, the a-posteriori estimate (the largest of ``probes``, else ``field``); ``probes``
         (per probe, the estimated error of each body-frame component relative to its peak over the run);
-        ``field`` (``max_k |K^-1 r_k|_M / max |u|_M``, a scene without probes: None with probes); ``dynamic`` (the a-priori estimate the modes are
-        chosen by); ``tolerance``, ``excitation_rad_s``, ``next_frequency_rad_s``, ``samples``.  The
-        a-posteriori parts are None before any state is recorded or past :data:`LARGEST` unknowns."""
+        ``field`` (``max_k |K^-1 r_k|_M / max |u|_M``, a scene without probes: None with probes);
+        ``dynamic`` (the a-priori estimate the modes are chosen by); ``tolerance``, ``excitation_rad_s``,
+        ``next_frequency_rad_s``, ``samples``. The a-posteriori parts are None before any state is recorded or
+        past :data:`LARGEST` unknowns."""
         if self._facts is None:
             self._facts = self._estimate()
         return self._facts

@@ -219,7 +219,8 @@ def save(model, scene, path):
     meta = {"format": FORMAT, "code": _code(), "arrays": array_hash(arrays), "scene": str(scene.source),
             "mesh": scene.solid.mesh or "generated beam mesh", "parameters": scene.to_dict(),
             "fingerprint": {**fingerprint(scene), "basis recipe": _recipe(scene, model.solid)},
-            "kinds": model.basis.kinds, "recipe": model.recipe, "hyper": model.hyper, "next_frequency": model.basis.next_frequency, "solid": _solid_facts(model)}
+            "kinds": model.basis.kinds, "recipe": model.recipe, "hyper": model.hyper,
+            "next_frequency": model.basis.next_frequency, "solid": _solid_facts(model)}
     with open(path, "wb") as f:
         np.savez(f, **arrays, meta=np.array(json.dumps(meta)))
     return path
