@@ -111,3 +111,19 @@ def test_a_file_of_the_previous_layout_is_refused(saved, tmp_path, capsys):
                  "--set", f'reduced.file="{saved}"'])
     err = capsys.readouterr().err
     assert code == 2 and str(saved) in err and "format is 3" in err and "flexdyn reduce" in err
+
+
+def test_a_large_meshs_file_builds_the_solid_for_its_outputs(tmp_path, monkeypatch):
+    """Without the dense recovery (a large mesh: here forced) the file holds no outputs' arrays: the run
+    builds the solid for them, says so, and gives the built run's history."""
+    from flexdyn.models.reduced import outputs
+
+    monkeypatch.setattr(outputs, "DENSE", 0)
+    path = tmp_path / "large.npz"
+    assert main(["reduce", EX1, "--quiet", "--out", str(path), *SPAN[:4], *SPAN[-2:]]) == 0
+    with np.load(path) as data:
+        assert not any(name.startswith(("expansion_", "solid_X")) for name in data.files)
+    built, _ = _run(tmp_path, "built")
+    read, summary = _run(tmp_path, "read", "--set", f'reduced.file="{path}"')
+    assert summary["reduction"]["full_solid"] == "built, first for SolidModel.field"
+    np.testing.assert_allclose(read, built, rtol=0, atol=1e-12 * np.abs(built).max())
