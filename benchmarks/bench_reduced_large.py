@@ -23,11 +23,13 @@ Then Example 1 (0-20 s) runs on the saved file (``reduced.file``; the run's set-
 to check the fingerprint) twice: as the user gets it (the history, the largest nodal displacement of
 the full field and the solid's peak stress, quadrature points and L2-recovered nodes, at every
 output step; on these meshes :meth:`flexdyn.models.reduced.outputs.PeakStress._screened`: the states
-recovered in full and the states whose watched nodes were evaluated are counted), and without the peak
+recovered in full, the solves of the L2 recovery (``SolidModel.recovered``: none for the state at rest, whose
+stresses are zero) and the states whose watched nodes were evaluated are counted), and without the peak
 stress (``ReducedModel.stress_measure`` set to None; ``--no-stress`` runs only this one).  For each: the loop's wall time (summary wall_s - setup_s) and the run's CPU
 time.  Per state, timed apart (the best of three) on the run's states (the compiled loop's, 0-20 s): the
 quadrature-point stresses of one state (``PeakStress._qp_stresses``), the nodal recovery of one state
-(``PeakStress._nodal``, one sparse solve), the largest displacement of all the run's states per state
+(``PeakStress._nodal``, one sparse solve; the factorization of the scalar mass it solves with, made once
+in the run's loop, is timed apart), the largest displacement of all the run's states per state
 (``max_displacement_history``), and the same two outputs by the full solid on the expanded field
 (``SolidModel.peak_stress``, the node-by-node largest ``|u|``), what the run cost per step before; one
 state is the one farthest from rest.
@@ -129,6 +131,7 @@ def one(level, modes, file=None, stress=True, verify=False):
     from flexdyn.kinematics.scene_motion import build_motion
     from flexdyn.models.reduced import model as reduced_model, outputs
     from flexdyn.models.registry import build_model
+    from flexdyn.models.solid import SolidModel
     from flexdyn.solvers import newton
     from flexdyn.solvers.blocks import integrate_blocks
     from flexdyn.solvers.integrator import Scheme
@@ -137,7 +140,8 @@ def one(level, modes, file=None, stress=True, verify=False):
     assert a == b, "square sections: elements across x elements across"
     out = Path(file) if file else Path(tempfile.mkdtemp(prefix="bench_reduced_large_")) / "model.npz"
     overrides = [f"solid.elements={n}", f"solid.section_elements={a}", "output.plot=false",
-                 f"reduced.modes={modes}", 'reduced.derivatives="static"']
+                 f"reduced.modes={modes}", 'reduced.derivatives="static"',
+                 "reduced.speed=0.0"]  # the speed build() takes the basis at, so that the file's recipe says so
     row = build(level, modes, overrides, out) if not out.is_file() else {"stages": None}
     run_scene = flexdyn.load_scene(SCENE, overrides=overrides + [f'reduced.file="{out}"'])
     model = build_model(run_scene, "reduced", build_motion(run_scene))
@@ -153,6 +157,9 @@ def one(level, modes, file=None, stress=True, verify=False):
         brute = np.array([model.solid.peak_stress(model.expand(states[j]))[0] for j in checked])
         row["verified"] = {"states": len(checked), "first largest": int(checked[int(np.argmax(brute))]), "found": k,
                            "relative difference": float(value / brute.max() - 1.0)}
+    start = time.perf_counter()
+    model.solid._recovery()  # the recovery's factorization of the scalar mass, which a run's first peak stress makes
+    row["factor_s"] = time.perf_counter() - start
     sigma = model._stress._qp_stresses(eta)[0]
     block = states
     row.update(qp_s=best(lambda: model._stress._qp_stresses(eta)), recovery_s=best(lambda: model._stress._nodal(sigma)),
@@ -166,6 +173,12 @@ def one(level, modes, file=None, stress=True, verify=False):
             counts[name] = counts.get(name, 0) + (1 if q.ndim == 1 else len(q))
             return method(self, q)
         setattr(outputs.PeakStress if name == "recovered" else outputs._Watch, method.__name__, counted)
+    solid_recovered = SolidModel.recovered
+
+    def solved(self, values):  # the L2 recoveries solved for, one state's six stress components each
+        counts["solves"] = counts.get("solves", 0) + 1
+        return solid_recovered(self, values)
+    SolidModel.recovered = solved
     for with_stress in (True, False) if stress else (False,):
         if not with_stress:
             reduced_model.ReducedModel.stress_measure = None  # no peak stress in the run
@@ -240,8 +253,10 @@ def main():
               f"| {r['peak']:.5f} | {r['peak'] / BEAM_PEAK - 1:+.2%} "
               f"| {r['f1']:.5f} | {r['f1'] / r['f1_euler'] - 1:+.3%} | {r['status']} |")
     for r in rows:
-        print(f"# {r['level']}: the peak stress recovered {r['counts'].get('recovered', 0)} states in full and "
-              f"evaluated {r['counts'].get('watched', 0)} at the watched nodes")
+        print(f"# {r['level']}: the peak stress recovered {r['counts'].get('recovered', 0)} states in full "
+              f"({r['counts'].get('solves', 0)} solves) and "
+              f"evaluated {r['counts'].get('watched', 0)} at the watched nodes; the recovery's factorization of the "
+              f"scalar mass (made in the loop, at the first peak stress) takes {r['factor_s']:.2f} s")
         if "verified" in r:
             print(f"# {r['level']}: against the solid's peak_stress state by state: {r['verified']}")
     print(f"# load average at the end {os.getloadavg()[0]:.1f}")

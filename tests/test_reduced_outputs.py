@@ -16,7 +16,7 @@ import pytest
 
 import flexdyn
 from flexdyn.kinematics.scene_motion import build_motion
-from flexdyn.models.reduced.outputs import PeakStress, node_groups
+from flexdyn.models.reduced.outputs import BATCH, PeakStress, node_groups
 from flexdyn.models.solid.elasticity import pk2_stress, von_mises
 from flexdyn.models.registry import build_model
 
@@ -147,6 +147,25 @@ def test_screened_peak_stress_is_the_brute_force_one(overrides):
     if watch.where[-1] >= solid.nodes:  # a watched point
         brute = max(brute, von_mises(S.reshape(-1, 3, 3)[watch.where[-1] - solid.nodes]))
     assert watch.estimates(q[None])[0] == pytest.approx(brute, rel=1e-6)
+
+
+def test_the_state_at_rest_is_not_solved_for(monkeypatch):
+    """The zero state's stresses are zero, so is their recovery: its peak is the solid's (0 Pa at the first
+    node) without a solve, alone or in a block from rest, whose largest is still the brute-force one."""
+    _, model = reduced()
+    stress, solid = screened(model), model.solid
+    rest = np.zeros(model.ndof)
+    Q = np.vstack([rest, spin_up_states()[1:BATCH]])  # at most BATCH rows: every live state recovered
+    expected, brute = solid.peak_stress(model.expand(rest)), [solid.peak_stress(model.expand(q))[0] for q in Q]
+    solves, recovered = [], solid.recovered
+    monkeypatch.setattr(solid, "recovered", lambda values: solves.append(values.shape) or recovered(values))
+    value, position = stress(rest)
+    assert value == expected[0] == 0.0 and not solves
+    np.testing.assert_array_equal(position, expected[1])
+    assert stress.largest(rest[None], 0.0) is None and not solves
+    found = stress.largest(Q, 0.0)
+    assert len(solves) == len(Q) - 1
+    assert found[0] == int(np.argmax(brute)) and found[1] == pytest.approx(max(brute), rel=1e-12)
 
 
 def test_stress_bounds_hold():

@@ -184,15 +184,21 @@ class PeakStress:
         return sigma.reshape(m, self.points, 6), vm.reshape(m, self.points)
 
     def _nodal(self, sigma):
-        """Recovered nodal von Mises values (m, nnodes) of quadrature-point stresses ``sigma`` (m, points, 6)."""
-        m = len(sigma)
-        values = np.moveaxis(sigma, 0, 1).reshape(self.points, m * 6)
+        """Recovered nodal von Mises values (m, nnodes) of quadrature-point stresses ``sigma`` (m, points, 6); a
+        zero field (the state at rest) is not solved for, its recovery being zero."""
+        out = np.zeros((len(sigma), self.solid.nodes))
+        live = np.flatnonzero(sigma.reshape(len(sigma), -1).any(axis=1))  # a zero field recovers to zero: no solve
+        if live.size == 0:
+            return out
+        m = live.size
+        values = np.moveaxis(sigma[live], 0, 1).reshape(self.points, m * 6)
         if self.recovery is not None:
             nodal = self.recovery @ values
         else:  # a state a solve: SuperLU's many-column solve is slow
             nodal = np.hstack([self.solid.recovered(values[:, 6 * k:6 * k + 6].reshape(*self.shape, 6))
                                for k in range(m)])
-        return _von_mises(nodal.reshape(-1, m, 6)).T
+        out[live] = _von_mises(nodal.reshape(-1, m, 6)).T
+        return out
 
     def largest(self, Q, above):
         """``(k, value, position)`` of the first row of ``Q`` (m, N) whose peak stress (Pa) is the largest of
