@@ -329,3 +329,12 @@ def test_the_default_square_warns_on_beam3d_from_the_solid():
         BeamSection.from_scene(flexdyn.load_scene(ex1, overrides=['section.from="solid"']), 10.0)
         beam_mesh(flexdyn.load_scene(ex1, overrides=[out_of_plane, 'section.shape="rectangle"', "section.width=0.0775",
                                                      "section.height=0.0052", "solid.elements=2"]))
+
+
+@pytest.mark.parametrize("model", ["solid", "beam3d"])
+def test_a_shape_given_with_body_area_says_the_area_is_not_read(tmp_path, model):
+    """``body.area`` and ``body.inertia`` beside a ``section.shape`` are not read by either path: a warning
+    names them (an input is never dropped silently)."""
+    scene = load(tmp_path, TUBE, "body.area=1e-3", "body.inertia=1e-6")
+    with pytest.warns(UserWarning, match=r"body.area and body.inertia not read: section.shape gives the section"):
+        build_model(scene, model, build_motion(scene))

@@ -28,6 +28,7 @@ import numpy as np
 
 from ...errors import SceneError
 from .blade_files import BeamDynBlade, read_blade_file
+from .shapes import body_section_unread
 
 __all__ = ["BeamSection", "rectangle_torsion", "offset_stiffness", "SECTION_KEYS", "OFFSET_KEYS", "RIGID_AXIAL",
            "RIGID_TORSION", "ROTARY_FLOOR"]
@@ -168,11 +169,15 @@ class BeamSection:
                                  source=scene.source, key=other[0])
             from .shapes import shape_section
 
+            if scene.section.shape is not None:
+                body_section_unread(scene, "section.shape")
             return shape_section(scene, cls, offset_stiffness)
         if scene.section.file is not None:
+            body_section_unread(scene, "section.file")
             return cls.from_file(scene, length, given)
         if all(given[key] is None for key in SECTION_KEYS):
             return cls.from_body(scene)
+        body_section_unread(scene, "the [section]")
         missing = [key for key in SECTION_KEYS if given[key] is None]
         if missing:
             raise SceneError(f"a [section] needs all of {', '.join(SECTION_KEYS)}; missing {', '.join(missing)}",

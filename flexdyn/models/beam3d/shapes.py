@@ -19,6 +19,8 @@ same EI with its density scaled, or the rectangle of ``body.area`` and ``body.in
 gives both paths on the same geometry.
 """
 
+import warnings
+
 import numpy as np
 
 from ...errors import SceneError
@@ -41,6 +43,15 @@ def _geometry(shape, d):
     if shape == "tube":
         return circular_hollow_section(d=d["outer_diameter"], t=d["wall"], n=128)
     return i_section(d=d["height"], b=d["width"], t_f=d["flange"], t_w=d["web"], r=0.0, n_r=1)
+
+
+def body_section_unread(scene, by, stacklevel=3):
+    """Warn that ``body.area`` and ``body.inertia``, where the user gave them, are not read because ``by`` (a
+    phrase: "section.shape", "the [section]") gives the section: a section never replaces them silently."""
+    given = [key for key in ("body.area", "body.inertia") if key in scene.given]
+    if given:
+        warnings.warn(f"{scene.source or 'scene'}: {' and '.join(given)} not read: {by} gives the section",
+                      stacklevel=stacklevel)
 
 
 def shape_dimensions(scene):

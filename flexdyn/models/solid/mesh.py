@@ -98,8 +98,9 @@ def generated_section(scene):
     (``solid.section``), its ``width`` the depth in the plane of rotation (y), its ``height`` out of it (z).
     """
     if scene.section.shape is not None:
-        from ..beam3d.shapes import shape_dimensions
+        from ..beam3d.shapes import body_section_unread, shape_dimensions
 
+        body_section_unread(scene, "section.shape")
         shape, dimensions = shape_dimensions(scene)
         return shape, dimensions, scene.material.density
     depth, width, density = section(scene)
