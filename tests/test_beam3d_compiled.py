@@ -62,6 +62,14 @@ def test_above_the_small_lu_the_histories_agree_to_the_stop_tolerance():
     assert abs(its[0] - its[1]) < 0.1 * its[1]
 
 
+def test_a_run_that_stops_inside_a_compiled_call_counts_as_the_python_loop():
+    """The divergence bound passed at a step inside a compiled call (256 steps): the run keeps the steps up to it,
+    with the Python loop's counts (steps, Newton iterations, factorizations) and tip history to 1e-12 m."""
+    compiled, python = both(["beam3d.elements=2", "time.end=8.0", "limits.max_displacement=0.05"])
+    assert compiled.summary["status"] == "diverged" and 1 < compiled.summary["steps"] < 256
+    assert_same_runs(compiled, python, 1e-12)
+
+
 def test_motions_without_a_compiled_form_say_why(tmp_path):
     """A tabulated spin steps on the Python loop, and the summary says why."""
     table = tmp_path / "spin.csv"
@@ -86,8 +94,8 @@ def test_histories_of_a_block_are_those_of_each_row():
 
 def test_each_recorded_step_reads_its_own_attitudes(tmp_path):
     """The outputs that read the sections' attitudes (sections.csv's section forces, the VTK frames' rotation
-    field) on the compiled loop, which steps a model that moves on accept one step per call, equal the Python
-    loop's at every recorded step: Example 1 on 2 elements, 0-0.6 s (75 steps), a frame every 10 steps (each section force
+    field) on the compiled loop, which steps many steps per call and keeps each step's attitudes for its outputs
+    (flexdyn.solvers.blocks), equal the Python loop's at every recorded step: Example 1 on 2 elements, 0-0.6 s (75 steps), a frame every 10 steps (each section force
     to 1e-9 of its column's largest, measured at round-off)."""
     import meshio
 

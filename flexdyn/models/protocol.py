@@ -194,9 +194,9 @@ class Model(Protocol):
         :attr:`frame_motion`, or an unknown of its own)."""
 
     def compiled_kernel(self):
-        """``(kernel, data, header)`` for the compiled time loop (:mod:`flexdyn.solvers.blocks`), with a
-        fourth entry, a compiled accept, for a model that moves on accept (:mod:`flexdyn.solvers.kernel`),
-        or a sentence saying why the model steps on the Python loop."""
+        """``(kernel, data, header)`` for the compiled time loop (:mod:`flexdyn.solvers.blocks`), with two
+        more entries, a compiled accept and the slice of ``data`` it moves, for a model that moves on accept
+        (:mod:`flexdyn.solvers.kernel`), or a sentence saying why the model steps on the Python loop."""
 
     def accept(self, state):
         """See each accepted (sub)step's :class:`flexdyn.solvers.newton.State`; return the state to

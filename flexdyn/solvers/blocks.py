@@ -36,6 +36,7 @@ REASONS = {
 }
 FIRST_BLOCK = 256  #: steps of the first compiled call
 LARGEST_BLOCK = 1 << 14  #: steps of a compiled call at most (its states are kept)
+MOVING_BYTES = 1 << 25  #: the attitudes kept of a compiled call's steps at most (bytes)
 BLOCK_S = 0.1  #: wall time a block of steps aims at (s): the caller's progress and output cadence
 
 
@@ -44,9 +45,11 @@ class Block:
     """Consecutive steps: step numbers ``first, first + 1, ...``, their end times and states.
 
     ``states[i]`` holds ``q, v, a, x`` (:class:`flexdyn.solvers.newton.State`) after step ``first + i``;
-    ``iterations[i]`` and ``factorizations[i]`` its Newton iterations and fresh tangents; ``solves`` and
-    ``factorized`` the LU solves and factorizations of the block's compiled call, a failed attempt after
-    its steps included (zeros for a step the Python path took: those counts went to the stats directly).
+    ``iterations[i]`` and ``factorizations[i]`` its Newton iterations and fresh tangents, followed by those
+    of the compiled call's later steps that are not in the block (a block of one step of a call that moved
+    a model's attitudes); ``solves`` and ``factorized`` the LU solves and factorizations of the call from
+    the block's first step on, a failed attempt after its steps included (zeros for a step the Python path
+    took: those counts went to the stats directly).
     """
 
     first: int
@@ -66,7 +69,7 @@ class Block:
         """The caller stops after the block's ``i``-th step: take the later steps (and a failed attempt
         after them) out of the counts, as when :func:`flexdyn.solvers.integrator.integrate` is not
         iterated further."""
-        stats.steps -= self.t.size - 1 - i
+        stats.steps -= self.iterations.size - 1 - i
         stats.newton_iterations -= int(self.iterations[i + 1:].sum())
         solves = self.solves - int(self.iterations[:i + 1].sum())
         factorizations = self.factorized - int(self.factorizations[:i + 1].sum())
@@ -141,11 +144,13 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
         When a step fails after all halvings (from :class:`flexdyn.solvers.integrator.Advance`).
     """
     stats = stats if stats is not None else StepStats()
-    kernel, data, header, *accept = model.compiled_kernel()  # an accept when the model moves on accept
-    # a model that moves on accept (the 3D beam's sections) holds the attitudes of its last accepted step, which
-    # its outputs of a recorded step read (section forces, stresses, VTK frames): its blocks are single steps
-    single = bool(accept)
-    accept = accept[0] if accept else keep
+    kernel, data, header, *moves = model.compiled_kernel()  # an accept when the model moves on accept
+    # a model that moves on accept (the 3D beam's sections) holds the attitudes of its last accepted step in
+    # data[moving], which its outputs of a recorded step read (section forces, stresses, VTK frames): the call
+    # keeps them after each step, and its steps go to the caller one at a time, each with its own attitudes
+    accept, moving = moves if moves else (keep, slice(0, 0))
+    span = np.array([moving.start, moving.stop], dtype=np.int64)
+    width = moving.stop - moving.start
     linear = Dense()  # the Python path's solves: the initial accelerations and the halved steps
     a0 = initial_acceleration(model, t0, q0, v0, linear)
     linear.refresh()
@@ -160,13 +165,13 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
     n_steps = max(0, math.ceil((t_end - t0) / h - 1e-9))
     t, k, size, factorized, solves = float(t0), 1, FIRST_BLOCK, 0, 0
     while k <= n_steps:
-        m = 1 if single else min(size, n_steps - k + 1)
-        out_t, out_states = np.empty(m), np.empty((m, 4, n))
+        m = min(size, n_steps - k + 1, max(1, MOVING_BYTES // (8 * width)) if width else LARGEST_BLOCK)
+        out_t, out_states, out_moving = np.empty(m), np.empty((m, 4, n)), np.empty((m, width))
         out_iterations, out_factorizations = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
         start = time.perf_counter()
         t = compiled.advance(kernel, accept, data, header, constants, t0, h, t_end, k, t, state, tolerance,
                              max_iterations, weights, kept.factors, kept.pivots, kept.kept, out_t, out_states,
-                             out_iterations, out_factorizations, residuals, counters)
+                             out_iterations, out_factorizations, span, out_moving, residuals, counters)
         elapsed = time.perf_counter() - start
         done = int(counters[compiled.STEPS])
         stats.steps += done
@@ -176,10 +181,17 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
         factorized += int(counters[compiled.FACTORIZATIONS])
         solves += int(counters[compiled.SOLVES])
         stats.linear_solver = linear_solver(linear, factorized, solves)
-        if done:
+        solved, factorized_here = int(counters[compiled.SOLVES]), int(counters[compiled.FACTORIZATIONS])
+        if done and not width:
             yield Block(k, out_t[:done], out_states[:done], out_iterations[:done], out_factorizations[:done],
-                        int(counters[compiled.SOLVES]), int(counters[compiled.FACTORIZATIONS]))
-            k += done
+                        solved, factorized_here)
+        for i in range(done if width else 0):  # the model's attitudes those of step k + i while it is recorded
+            data[moving] = out_moving[i]
+            yield Block(k + i, out_t[i:i + 1], out_states[i:i + 1], out_iterations[i:done],
+                        out_factorizations[i:done], solved, factorized_here)
+            solved -= int(out_iterations[i])
+            factorized_here -= int(out_factorizations[i])
+        k += done
         status = int(counters[compiled.STATUS])
         if status != compiled.OK:
             t_next = min(t0 + k * h, t_end)
@@ -199,4 +211,4 @@ def integrate_blocks(model, scheme, q0, v0, t0, t_end, h, tolerance=1e-10, max_i
             yield Block(k, np.array([t]), state[None].copy(), np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64))
             k += 1
         elif elapsed > 0.0:
-            size = max(FIRST_BLOCK, min(LARGEST_BLOCK, int(size * BLOCK_S / elapsed)))
+            size = max(FIRST_BLOCK, min(LARGEST_BLOCK, int(m * BLOCK_S / elapsed)))

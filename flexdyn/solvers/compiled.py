@@ -19,7 +19,9 @@ A model takes part through a compiled kernel of the signature
 :data:`flexdyn.solvers.kernel.KERNEL` (its residual and combined tangent at a
 time ``t``, from its own packed arrays) and a compiled accept of the signature
 :data:`flexdyn.solvers.kernel.ACCEPT`, called on each accepted step (the 3D
-beam's sections turn there; :func:`flexdyn.solvers.kernel.keep` for the others).
+beam's sections turn there; :func:`flexdyn.solvers.kernel.keep` for the others);
+the entries of ``data`` that the accept moves are kept after each step, for
+that step's outputs.
 
 When Newton fails on a step, :func:`advance` stops before it and reports the
 residual history and the reason; the caller (:mod:`flexdyn.solvers.blocks`)
@@ -168,8 +170,8 @@ def _residual(kernel, data, header, t, q0, v0, cq, cv, scheme, h, a, q, v, r, J,
 
 
 def _advance(kernel, accept, data, header, constants, t_start, h, t_end, first, t, state, tolerance, max_iterations,
-             weights, factors, pivots, kept, out_t, out_states, out_iterations, out_factorizations, residuals,
-             counters):
+             weights, factors, pivots, kept, out_t, out_states, out_iterations, out_factorizations, moving,
+             out_moving, residuals, counters):
     """Take the steps ``first, first + 1, ...`` of the grid ``t_start + k h`` (the last one ending at ``t_end``).
 
     Parameters
@@ -193,6 +195,11 @@ def _advance(kernel, accept, data, header, constants, t_start, h, t_end, first, 
         Time and state (as ``state``) after each step; at most ``m`` steps are taken.
     out_iterations, out_factorizations : (m,) int arrays
         Newton iterations and factorizations of each step.
+    moving : (2,) int array
+        ``start, stop``: the entries of ``data`` that ``accept`` moves (the 3D beam's reference attitudes and
+        strains), ``0, 0`` for a model that moves nothing.
+    out_moving : (m, stop - start) array
+        Those entries of ``data`` after each step (what the step's outputs read).
     residuals : (max_iterations,) array
         The residual max-norms of a failed step.
     counters : (6,) int array
@@ -257,6 +264,8 @@ def _advance(kernel, accept, data, header, constants, t_start, h, t_end, first, 
         accept(q, data, header)  # flexdyn.solvers.integrator.Advance: the model sees the accepted step
         t = t_next
         row = counters[STEPS]
+        for i in range(moving[1] - moving[0]):
+            out_moving[row, i] = data[moving[0] + i]
         out_t[row] = t
         out_states[row] = state
         out_iterations[row] = iterations
@@ -278,6 +287,7 @@ if available:
     advance = njit(types.float64(types.FunctionType(KERNEL), types.FunctionType(ACCEPT), _vector, _int, _vector,
                                  types.float64, types.float64, types.float64, types.int64, types.float64, _matrix,
                                  types.float64, types.int64, _vector, _matrix, _int, _vector, _vector,
-                                 types.float64[:, :, ::1], _int, _int, _vector, _int), **_options)(_advance)
+                                 types.float64[:, :, ::1], _int, _int, _int, _matrix, _vector, _int),
+                  **_options)(_advance)
 else:
     advance = None

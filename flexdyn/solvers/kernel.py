@@ -14,15 +14,17 @@ returns ``(kernel, data, header)``, or a sentence saying why it has none (see
 
 A model on the rotation group, whose ``accept`` moves its reference attitudes
 after each step (:meth:`flexdyn.models.protocol.Model.accept`), returns
-``(kernel, data, header, accept)`` with a compiled accept of signature
+``(kernel, data, header, accept, moving)`` with a compiled accept of signature
 :data:`ACCEPT`,
 
     accept(q, data, header)
 
 which the loop calls on each accepted step's coordinates: it moves the
 reference attitudes held in ``data`` and zeroes the increments in ``q``
-(:meth:`flexdyn.models.beam3d.Beam3DModel.compiled_kernel`).  For the other
-models the loop calls :func:`keep`, which changes nothing.
+(:meth:`flexdyn.models.beam3d.Beam3DModel.compiled_kernel`); ``moving`` is the
+slice of ``data`` it moves, which the loop keeps after each step so that each
+step's outputs read that step's attitudes (:mod:`flexdyn.solvers.blocks`).  For
+the other models the loop calls :func:`keep`, which changes nothing.
 """
 
 try:

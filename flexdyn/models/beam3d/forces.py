@@ -129,6 +129,7 @@ class SectionOutputs:
     :meth:`section_strains` it reads; ``rectangle`` (a :class:`Rectangle` or None) is set there."""
 
     rectangle = None
+    _forces_of = None  #: (key, forces) of the last :meth:`section_forces`
 
     @cached_property
     def span_forces(self):
@@ -142,10 +143,18 @@ class SectionOutputs:
         return (("sections.csv", tuple(f"{quantity}@{s:.6g}" for s in ends for quantity in QUANTITIES)),)
 
     def section_forces(self, q):
-        """(nodes, 6): the section forces and moments (N, N m, section frame; :data:`QUANTITIES`) at the nodes."""
-        gamma, kappa = self.section_strains(q)
-        gauss = np.einsum("eqij,eqj->eqi", self._C, np.concatenate([gamma, kappa], axis=-1))
-        return self.span_forces.at_nodes(gauss)
+        """(nodes, 6): the section forces and moments (N, N m, section frame; :data:`QUANTITIES`) at the nodes,
+        read-only.  Computed once for a recorded step, whose ``sections.csv`` row, peak stress and VTK fields all
+        read them: the last result is kept for the same ``q`` and the same reference attitudes and strains."""
+        key = b"".join(np.ascontiguousarray(x, dtype=float).tobytes()
+                       for x in (q, self._ref, self._gamma_ref, self._kappa_ref))
+        if self._forces_of is None or self._forces_of[0] != key:
+            gamma, kappa = self.section_strains(q)
+            gauss = np.einsum("eqij,eqj->eqi", self._C, np.concatenate([gamma, kappa], axis=-1))
+            forces = self.span_forces.at_nodes(gauss)
+            forces.flags.writeable = False
+            self._forces_of = (key, forces)
+        return self._forces_of[1]
 
     def table_row(self, name, t, q, v):
         """A row of ``sections.csv``."""

@@ -29,7 +29,7 @@ try:
 except ImportError:  # the numpy form serves without numba
     njit = None
 
-__all__ = ["available", "pack", "evaluate_frame", "evaluate_packed", "accept", "STEP", "FRAME_SIZE"]
+__all__ = ["available", "pack", "moving", "evaluate_frame", "evaluate_packed", "accept", "STEP", "FRAME_SIZE"]
 
 available = njit is not None
 SERIES_BELOW = 1e-2  # as flexdyn.models.beam3d.so3
@@ -60,6 +60,12 @@ def pack(arrays, connectivity, probe_elements, flags):
                        *offsets, *np.ravel(connectivity), *np.ravel(probe_elements)], dtype=np.int64)
     views = {name: data[o:o + p.size].reshape(p.shape) for name, o, p in zip(ARRAYS, offsets, parts)}
     return data, header, views
+
+
+def moving(header):
+    """The slice of ``data`` that :func:`accept` moves: the reference attitudes and strains of the quadrature
+    points, the nodes' and the probes' attitudes (``ref`` to ``probe_ref`` of :data:`ARRAYS`, consecutive)."""
+    return slice(int(header[OFFSETS + _REF]), int(header[OFFSETS + _PROBE_N]))
 
 
 def _coefficients(x):

@@ -545,8 +545,9 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
                 "rotation": self.node_rotations(q), **self.section_fields(q)}, {}
 
     def compiled_kernel(self):
-        """``(kernel, data, header, accept)`` of :mod:`flexdyn.models.beam3d.kernels` for the compiled time loop
-        (:data:`flexdyn.solvers.kernel.ACCEPT`: the sections turn after each step there as in :meth:`accept`),
+        """``(kernel, data, header, accept, moving)`` of :mod:`flexdyn.models.beam3d.kernels` for the compiled time
+        loop (:data:`flexdyn.solvers.kernel.ACCEPT`: the sections turn after each step there as in :meth:`accept`;
+        ``moving`` the slice of ``data`` it moves, :func:`flexdyn.models.beam3d.kernels.moving`),
         or a sentence saying why this model steps on the Python loop: a motion without a compiled rate law
         about a fixed axis (tables, callables, moving axes), or a base path other than a constant
         acceleration."""
@@ -569,7 +570,7 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         data, header = self._packed()
         views = self._kernel_data[2]
         views["law"][:], views["axis"][:], views["path"][:] = parameters, motion.axis, path
-        return kernels.evaluate_packed, data, header, kernels.accept
+        return kernels.evaluate_packed, data, header, kernels.accept, kernels.moving(header)
 
 
 def _untwisted(frames):
