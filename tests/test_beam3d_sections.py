@@ -21,7 +21,7 @@ from scipy.integrate import quad
 import flexdyn
 from flexdyn.cli import main
 from flexdyn.kinematics.motion import NoMotion
-from flexdyn.models.beam3d import Beam3DModel, BeamSection, ReferenceLine
+from flexdyn.models.beam3d import Beam3DModel, BeamSection, ReferenceLine, kernels
 from flexdyn.models.beam3d.blade_files import read_blade_file
 from flexdyn.models.beam3d.section import offset_stiffness
 from flexdyn.solvers.equilibrium import stepped_equilibrium
@@ -364,7 +364,7 @@ def test_mass_centre_offset_twists_under_gravity():
                           mass_centre=[(c2, 0.0)])
     model = Beam3DModel(ReferenceLine.straight(L), section, NoMotion(), 4, 6, probes={"tip": L},
                         gravity=(0.0, 0.0, -g))
-    assert not model.compiled
+    assert model.compiled  # the compiled kernels
     q = stepped_equilibrium(model, 1)
     tip, rotation = model.probe(q)[0], model.probe_rotations(q)[0]
     assert rotation[0] / (-m * g * c2 * L ** 2 / (2 * GJ)) - 1 == pytest.approx(0.0, abs=1e-6)
@@ -406,6 +406,7 @@ def test_tangent_with_the_mass_centre_off_the_line():
                           [(0.3, 0.1, 0.2)] * 2, mass_centre=[(0.1, -0.05), (0.05, 0.0)])
     model = Beam3DModel(ReferenceLine(points, np.radians(np.linspace(0.0, 40.0, 16))), section, motion, 3, 4,
                         gravity=(0.0, 0.0, -9.81))
+    model.compiled = False
     rng = np.random.default_rng(3)
     n = model.ndof
     model.accept(State(0.0, 0.05 * rng.normal(size=n), np.zeros(n), np.zeros(n), np.zeros(n)))
@@ -419,6 +420,35 @@ def test_tangent_with_the_mass_centre_off_the_line():
         numeric[:, k] = (model.residual(0.7, q + c[0] * d, v + c[1] * d, acc + c[2] * d)
                          - model.residual(0.7, q - c[0] * d, v - c[1] * d, acc - c[2] * d)) / 2e-6
     assert np.abs(J - numeric).max() < 1e-7 * np.abs(J).max()
+
+
+@pytest.mark.skipif(not kernels.available, reason="numba is not installed")
+def test_compiled_kernels_with_the_mass_centre_off_the_line_equal_the_numpy_form():
+    """The compiled kernels (which step the compiled loop) against the numpy form with the mass centre of the
+    test above off the prebent, twisted line in the precessing, spinning-up, translating frame, after one
+    accept: the residual and cq dR/dq + cv dR/dv + ca dR/da to 1e-13 of their largest entries (measured
+    2e-16 and 1e-15)."""
+    from flexdyn.kinematics.moving_axis import Precession
+    from flexdyn.solvers.newton import State
+
+    motion = Precession(1.3, (0.2, 0.1, 1.0), (1.0, 0.0, 0.3), 0.4, spinup_time=2.0).with_base_acceleration(
+        (0.5, -0.2, 1.0))
+    a = np.radians(np.linspace(0.0, 30.0, 16))
+    points = np.column_stack([5 * np.sin(a), 5 * (1 - np.cos(a)), 0.4 * np.sin(a)])
+    section = BeamSection([0.0, 2.6], [np.diag([3e6, 1e6, 8e5, 2e3, 5e3, 2e4])] * 2, [7.0, 5.0],
+                          [(0.3, 0.1, 0.2)] * 2, mass_centre=[(0.1, -0.05), (0.05, 0.0)])
+    models = [Beam3DModel(ReferenceLine(points, np.radians(np.linspace(0.0, 40.0, 16))), section, motion, 3, 4,
+                          gravity=(0.0, 0.0, -9.81)) for _ in range(2)]
+    models[1].compiled = False
+    assert models[0].compiled
+    rng = np.random.default_rng(3)
+    n = models[0].ndof
+    step, (q, v, acc) = 0.05 * rng.normal(size=n), rng.normal(size=(3, n))
+    for model in models:
+        model.accept(State(0.0, step.copy(), np.zeros(n), np.zeros(n), np.zeros(n)))
+    (r0, J0), (r1, J1) = (model.evaluate(0.7, q, v, acc, 1.0, 2.0, 3.0) for model in models)
+    assert np.abs(r0 - r1).max() < 1e-13 * np.abs(r1).max()
+    assert np.abs(J0 - J1).max() < 1e-13 * np.abs(J1).max()
 
 
 def test_mass_centre_offset_bends_a_beam_spinning_about_its_axis():

@@ -10,9 +10,10 @@ element function serves both (numba compiles it for float and for complex argume
 Everything a kernel reads is one float array ``data`` with the index array ``header``
 (:func:`pack`): the element's shape functions and quadrature, the undeformed line, the sections at
 each quadrature point (a 6x6 stiffness ``C`` and a 6x6 mass matrix ``M`` per point, section frame:
-``M[0, 0]`` the mass per length, ``M[3:, 3:]`` the mass moments), the loads, the frame terms'
-switches, the motion's rate law, and the sections' reference attitudes and strains of the last
-accepted step, which :func:`accept` moves in place.  The model keeps its own reference arrays as
+``M[0, 0]`` the mass per length, ``M[3:, 3:]`` the mass moments about the mass centre, ``centre`` the
+mass centre's offset ``c`` from the line), the loads, the frame terms' switches, the motion's rate law,
+and the sections' reference attitudes and strains of the last accepted step, which :func:`accept`
+moves in place.  The model keeps its own reference arrays as
 views of ``data``, so that both time loops move the one state.
 
 - :func:`evaluate_frame`: the residual and tangent in a frame state given (angular velocity, its
@@ -38,25 +39,25 @@ FRAME_SIZE = 18  #: a frame state of evaluate_frame: omega, omega', base (body c
 
 #: The arrays of ``data``, in order (:func:`pack`).
 ARRAYS = ("N", "dN", "w", "dr0", "r0", "C", "M", "ref", "gamma_ref", "kappa_ref", "nodes_ref", "probe_ref",
-          "probe_N", "line_weights", "loads", "switches", "gravity", "law", "axis", "path")
+          "probe_N", "line_weights", "loads", "switches", "gravity", "law", "axis", "path", "centre")
 #: ``header``: sizes, flags, the arrays' offsets in ``data``, then the connectivity and the probes' elements.
-NE, K, NQ, NN, NP, ELASTIC, RELATIVE, ROTARY, APPLIED, DEAD, GRAVITY, ATTITUDE, OFFSETS = range(13)
+NE, K, NQ, NN, NP, ELASTIC, RELATIVE, ROTARY, APPLIED, DEAD, GRAVITY, ATTITUDE, OFFSET, OFFSETS = range(14)
 CONNECTIVITY = OFFSETS + len(ARRAYS)
 _N, _DN, _W, _DR0, _R0, _C, _M, _REF, _GAMMA, _KAPPA, _NODES, _PROBES, _PROBE_N, _LINE, _LOADS, _SWITCHES, \
-    _G, _LAW, _AXIS, _PATH = range(len(ARRAYS))
+    _G, _LAW, _AXIS, _PATH, _CENTRE = range(len(ARRAYS))
 
 
 def pack(arrays, connectivity, probe_elements, flags):
     """``(data, header, views)``: the float arrays ``arrays`` (a dict of :data:`ARRAYS`) in one array, the
     header of their sizes, ``flags`` (the dict of ``elastic, relative, rotary, applied, dead, gravity,
-    attitude``: booleans) and offsets, and the views of ``data`` shaped as the arrays given."""
+    attitude, offset``: booleans; ``offset``: the mass centre off the line) and offsets, and the views of ``data`` shaped as the arrays given."""
     parts = [np.ascontiguousarray(arrays[name], dtype=float) for name in ARRAYS]
     offsets = np.cumsum([0] + [p.size for p in parts[:-1]])
     data = np.concatenate([p.ravel() for p in parts])
     ne, k = connectivity.shape
     header = np.array([ne, k, parts[0].shape[0], parts[13].size, len(probe_elements),
                        *(int(bool(flags[f])) for f in ("elastic", "relative", "rotary", "applied", "dead",
-                                                        "gravity", "attitude")),
+                                                        "gravity", "attitude", "offset")),
                        *offsets, *np.ravel(connectivity), *np.ravel(probe_elements)], dtype=np.int64)
     views = {name: data[o:o + p.size].reshape(p.shape) for name, o, p in zip(ARRAYS, offsets, parts)}
     return data, header, views
@@ -110,14 +111,16 @@ def _maps(th, step, T):
     T[2, 1] -= b * th[0]
 
 
-def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, M, coriolis, on_d, on_r0, base, W, Wd,
-             elastic, relative, rotary, out, vec, mat, six):
+def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, M, centre, coriolis, on_d, on_r0, base, W,
+             Wd, elastic, relative, rotary, offset, out, vec, mat, six):
     """The residual (k, 6) of one element (coordinates (k, 6)) added into ``out``: real, or complex for a
-    complex step.  ``C, M`` (nq, 6, 6): the sections at the quadrature points; ``vec`` (16, 3), ``mat``
-    (5, 3, 3) and ``six`` (2, 6): scratch of the arguments' type."""
+    complex step.  ``C, M`` (nq, 6, 6): the sections at the quadrature points, ``centre`` (nq, 3) their mass
+    centres (read with ``offset``); ``vec`` (18, 3), ``mat`` (5, 3, 3) and ``six`` (2, 6): scratch of the
+    arguments' type."""
     nq, k = N.shape
     u, du, th, dth, ud, udd, om, al = vec[0], vec[1], vec[2], vec[3], vec[4], vec[5], vec[6], vec[7]
     r1, n, m, rn, f, moment, tmp, tmp2 = vec[8], vec[9], vec[10], vec[11], vec[12], vec[13], vec[14], vec[15]
+    Lc, Lcf = vec[16], vec[17]
     T, step, Lam, JL, J = mat[0], mat[1], mat[2], mat[3], mat[4]
     strain, F = six[0], six[1]
     for g in range(nq):
@@ -170,6 +173,19 @@ def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, M, cor
                 f[c] += udd[c]
             for j in range(3):
                 f[c] += on_d[c, j] * u[j] + coriolis[c, j] * ud[j] + on_r0[c, j] * r0[g, j]
+        if offset:  # the mass centre x + Lambda c: its acceleration's further terms, and the moment Lambda c x m f
+            for c in range(3):
+                Lc[c] = Lam[c, 0] * centre[g, 0] + Lam[c, 1] * centre[g, 1] + Lam[c, 2] * centre[g, 2]
+            _cross(om, Lc, tmp)
+            for c in range(3):
+                for j in range(3):
+                    f[c] += on_d[c, j] * Lc[j] + coriolis[c, j] * tmp[j]
+            if relative:
+                _cross(om, tmp, tmp2)
+                _cross(al, Lc, tmp)
+                for c in range(3):
+                    f[c] += tmp[c] + tmp2[c]
+            _cross(Lc, f, Lcf)
         if rotary:
             for i in range(3):
                 for j in range(3):
@@ -193,6 +209,8 @@ def _element(Qe, Ve, Ae, N, dN, w, ref, gamma_ref, kappa_ref, dr0, r0, C, M, cor
                 out[j, c] += Nj * mass * f[c]
                 if rotary:
                     out[j, 3 + c] += Nj * moment[c]
+                if offset:
+                    out[j, 3 + c] += Nj * mass * Lcf[c]
 
 
 def _nodal(theta, R, J, cq, tangent, r):
@@ -271,11 +289,13 @@ def _evaluate_frame(frame, q, v, a, cq, cv, ca, data, header, r, J):
     w = _array(data, header, _W, (ne, nq))
     dr0, r0 = _array(data, header, _DR0, (ne, nq, 3)), _array(data, header, _R0, (ne, nq, 3))
     C, M = _array(data, header, _C, (ne, nq, 6, 6)), _array(data, header, _M, (ne, nq, 6, 6))
+    centre = _array(data, header, _CENTRE, (ne, nq, 3))
     ref = _array(data, header, _REF, (ne, nq, 3, 3))
     gamma_ref, kappa_ref = _array(data, header, _GAMMA, (ne, nq, 3)), _array(data, header, _KAPPA, (ne, nq, 3))
     line, loads = _array(data, header, _LINE, (nn,)), _array(data, header, _LOADS, (3, 3))
     c = _array(data, header, _SWITCHES, (6,))
     elastic, relative, rotary = header[ELASTIC] != 0, header[RELATIVE] != 0, header[ROTARY] != 0
+    offset = header[OFFSET] != 0
     W, Wd, base, turn = frame[0:3], frame[3:6], frame[6:9], frame[9:18].reshape((3, 3))
     coriolis, on_d, on_r0 = np.empty((3, 3)), np.empty((3, 3)), np.empty((3, 3))
     _skew(W, coriolis)  # [W~], then [W~]^2 = W W^T - |W|^2 I and [W'~]
@@ -294,11 +314,11 @@ def _evaluate_frame(frame, q, v, a, cq, cv, ca, data, header, r, J):
             for j in range(ndof):
                 J[i, j] = 0.0
     Qe, Ve, Ae, out = np.empty((k, 6)), np.empty((k, 6)), np.empty((k, 6)), np.empty((k, 6))
-    vec, mat, six = np.empty((16, 3)), np.empty((5, 3, 3)), np.empty((2, 6))
+    vec, mat, six = np.empty((18, 3)), np.empty((5, 3, 3)), np.empty((2, 6))
     complex_size = k if tangent else 0  # the complex step's scratch
     Qc, Vc = np.empty((complex_size, 6), np.complex128), np.empty((complex_size, 6), np.complex128)
     Ac, outc = np.empty((complex_size, 6), np.complex128), np.empty((complex_size, 6), np.complex128)
-    vecc, matc = np.empty((16, 3), np.complex128), np.empty((5, 3, 3), np.complex128)
+    vecc, matc = np.empty((18, 3), np.complex128), np.empty((5, 3, 3), np.complex128)
     sixc, Wc, Wdc = np.empty((2, 6), np.complex128), np.empty(3, np.complex128), np.empty(3, np.complex128)
     for i in range(3):
         Wc[i], Wdc[i] = W[i], Wd[i]
@@ -313,8 +333,8 @@ def _evaluate_frame(frame, q, v, a, cq, cv, ca, data, header, r, J):
                 Ve[j, i] = v[x] if node > 0 else 0.0
                 Ae[j, i] = a[x] if node > 0 else 0.0
         out[:, :] = 0.0
-        _element(Qe, Ve, Ae, N, dN, w[e], ref[e], gamma_ref[e], kappa_ref[e], dr0[e], r0[e], C[e], M[e], coriolis,
-                 on_d, on_r0, base, W, Wd, elastic, relative, rotary, out, vec, mat, six)
+        _element(Qe, Ve, Ae, N, dN, w[e], ref[e], gamma_ref[e], kappa_ref[e], dr0[e], r0[e], C[e], M[e], centre[e],
+                 coriolis, on_d, on_r0, base, W, Wd, elastic, relative, rotary, offset, out, vec, mat, six)
         for j in range(k):
             for i in range(6):
                 R[conn[e, j], i] += out[j, i]
@@ -331,7 +351,8 @@ def _evaluate_frame(frame, q, v, a, cq, cv, ca, data, header, r, J):
                 Ac[jd, cd] += 1j * h * ca
                 outc[:, :] = 0.0
                 _element(Qc, Vc, Ac, N, dN, w[e], ref[e], gamma_ref[e], kappa_ref[e], dr0[e], r0[e], C[e], M[e],
-                         coriolis, on_d, on_r0, base, Wc, Wdc, elastic, relative, rotary, outc, vecc, matc, sixc)
+                         centre[e], coriolis, on_d, on_r0, base, Wc, Wdc, elastic, relative, rotary, offset, outc,
+                         vecc, matc, sixc)
                 for j in range(k):
                     node = conn[e, j]
                     if node > 0:

@@ -156,8 +156,8 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         # sections turn about their mass centre with J_m - m (|c|^2 I - c c^T) (the parallel axes)
         self._c = section.mass_centre_at(mesh.s_quadrature)
         self._offset = bool(np.any(self._c))
-        #: the compiled kernels; False: the numpy form (which alone has the mass centre off the line)
-        self.compiled = kernels.available and not self._offset
+        #: the compiled kernels; False: the numpy form
+        self.compiled = kernels.available
         if self._offset:
             cc = np.einsum("eqi,eqj->eqij", self._c, self._c)
             self._Jm = self._Jm - self._m[..., None, None] * (np.einsum("eqii->eq", cc)[..., None, None] * np.eye(3) - cc)
@@ -421,19 +421,20 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         attitudes and strains of the sections (quadrature points, nodes, probes) become views of ``data``, so
         that the compiled time loop's accept and this model's move the same ones."""
         if self._kernel_data is None:
-            C, M = self._point_sections()  # the kernels read M[0, 0] and M[3:, 3:]: no offset mass centre (compiled)
+            C, M = self._point_sections()  # the kernels read M[0, 0] and M[3:, 3:], the mass centre from "centre"
             conn = self.mesh.connectivity
             loads = np.stack([self._line_load, self._tip_force, self._tip_moment])
             arrays = {"N": self.mesh.N, "dN": self.mesh.dN, "w": self._w, "dr0": self._dr0, "r0": self._r0,
                       "C": C, "M": M, "ref": self._ref, "gamma_ref": self._gamma_ref, "kappa_ref": self._kappa_ref,
                       "nodes_ref": self._nodes_ref, "probe_ref": self._probe_ref, "probe_N": self._probe_N,
                       "line_weights": self._line_weights, "loads": loads, "switches": self._switches,
-                      "gravity": self.gravity, "law": np.zeros(3), "axis": np.zeros(3), "path": np.zeros(3)}
+                      "gravity": self.gravity, "law": np.zeros(3), "axis": np.zeros(3), "path": np.zeros(3),
+                      "centre": self._c}
             dead = self.dead_loads and "applied_load" in self._on
             flags = {"elastic": "elastic" in self._on, "relative": "relative_inertia" in self._on,
                      "rotary": "rotary_inertia" in self._on, "applied": "applied_load" in self._on, "dead": dead,
                      "gravity": self._gravity_on,
-                     "attitude": dead or self._gravity_on or "base_translation" in self._on}
+                     "attitude": dead or self._gravity_on or "base_translation" in self._on, "offset": self._offset}
             data, header, views = kernels.pack(arrays, conn, self._probe_element, flags)
             self._ref, self._gamma_ref, self._kappa_ref = views["ref"], views["gamma_ref"], views["kappa_ref"]
             self._nodes_ref, self._probe_ref = views["nodes_ref"], views["probe_ref"]
@@ -554,8 +555,7 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         if not kernels.available:
             return "numba is not installed"
         if not self.compiled:
-            return ("the section's mass centre is off the reference line: the compiled kernels have no such "
-                    "inertia terms" if self._offset else "the numpy form was asked for")
+            return "the numpy form was asked for"
         if self.damping is not None:
             return "structural damping (damping.*) has no compiled form on the 3D beam"
         motion = self.motion
