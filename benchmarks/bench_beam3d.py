@@ -16,8 +16,8 @@
    12.1 rpm in 10 s, gravity in the plane of rotation), 4 elements of degree 5 on 20 ms steps, on both
    loops: the stepping time (``wall_s - setup_s``).  Without ``--blade`` a constant section of the 5MW's
    rough mean values (288 kg/m, EI flap 5.9e9 and lag 1.5e10 N m^2: first flap and lag frequencies of
-   0.67 and 1.08 Hz as the 5MW blade's); ``--blade SCENE`` runs that scene (examples/nrel5mw_blade.toml)
-   with the same motion, gravity, time and discretization (the keys of :data:`BLADE_RUN`).
+   0.67 and 1.08 Hz as the 5MW blade's); ``--blade SCENE`` runs that scene as it is (examples/nrel5mw_blade.toml:
+   its own spin-up, gravity, time step, integrator and discretization, the goal's run).
 """
 
 import argparse
@@ -42,7 +42,7 @@ EXUDYN_RUNS = ((8, 0.008), (16, 0.008))
 BLADE_RUN = ['motion.kind="spinup"', f"motion.omega={12.1 * 2 * math.pi / 60:.6f}", "motion.spinup_time=10.0",
              "loads.gravity=[0.0, -9.81, 0.0]", "time.end=20.0", "time.step=0.02", 'integrator.kind="newmark"',
              "integrator.beta=0.25", "integrator.gamma=0.5", 'integrator.tangent="kept"', "beam3d.elements=4",
-             "beam3d.degree=5", "output.plot=false"]
+             "beam3d.degree=5"]
 BLADE = """title = "A blade of the NREL 5MW's size: 61.5 m, a constant section of its rough mean values"
 [material]
 density = 1000.0
@@ -154,10 +154,10 @@ def exudyn_3d(elements, dt, end=20.0):
     return position[:, 0], v, wall
 
 
-def blade(scene_path, compiled):
+def blade(scene_path, compiled, overrides=()):
     """``(stepping s, set-up s, dofs, steps, Newton iterations, factorizations, peak |tip| (u, v, w))`` of the
-    blade's spin-up (:data:`BLADE_RUN`) on the compiled loop or the Python loop."""
-    scene = flexdyn.load_scene(scene_path, overrides=BLADE_RUN)
+    blade's spin-up (the scene with ``overrides``) on the compiled loop or the Python loop."""
+    scene = flexdyn.load_scene(scene_path, overrides=[*overrides, "output.plot=false"])
     r = flexdyn.run(scene, model="beam3d", progress=False, compiled=compiled)
     s = r.summary
     assert s["status"] == "ok", s["message"]
@@ -204,17 +204,18 @@ def main():
             oe, ow, olabel = min(ok, key=lambda o: o[1])
             print(f"| {label} | {e:.2e} | {wall:.2f} | {olabel}, error {oe:.2e} | {ow:.3f} | {wall / ow:.0f} |")
     with tempfile.TemporaryDirectory() as folder:
-        path = args.blade
+        path, overrides = args.blade, ()
         if path is None:
-            path = Path(folder) / "blade.toml"
+            path, overrides = Path(folder) / "blade.toml", BLADE_RUN
             path.write_text(BLADE)
-        print(f"\nblade spin-up 0-20 s with gravity: {path if args.blade else 'the 5MW-sized constant section'}; "
-              f"{' '.join(BLADE_RUN[:4])}\n\n| loop | dofs | steps | Newton its | factorizations | set-up s | "
+        print(f"\nblade spin-up 0-20 s with gravity: "
+              f"{f'{path} as it is' if args.blade else 'the 5MW-sized constant section; ' + ' '.join(BLADE_RUN)}"
+              f"\n\n| loop | dofs | steps | Newton its | factorizations | set-up s | "
               f"stepping s | peak tip u, v, w (m) |\n|---|---|---|---|---|---|---|---|")
-        blade(path, True)  # warm-up
+        blade(path, True, overrides)  # warm-up
         times = {}
         for compiled in (True, False):
-            runs = [blade(path, compiled) for _ in range(args.repeat)]
+            runs = [blade(path, compiled, overrides) for _ in range(args.repeat)]
             stepping, setup, dofs, steps, its, factorizations, peak = min(runs, key=lambda r: r[0])
             times[compiled] = stepping
             print(f"| {'compiled' if compiled else 'python'} | {dofs} | {steps} | {its} | {factorizations} | "

@@ -41,18 +41,19 @@ class SpanForces:
 
     def __init__(self, mesh):
         gauss = np.polynomial.legendre.leggauss(mesh.points)[0]
-        self.to_nodes = lagrange(gauss, mesh.xi)[0]  # (p + 1, points): the polynomial through the points
-        self.connectivity = mesh.connectivity
-        self.count = np.bincount(mesh.connectivity.ravel(), minlength=mesh.nodes).astype(float)
+        to_nodes = lagrange(gauss, mesh.xi)[0]  # (p + 1, points): the polynomial through the points
+        count = np.bincount(mesh.connectivity.ravel(), minlength=mesh.nodes).astype(float)
+        #: (nodes, elements * points): the Gauss points' values to the nodes, averaged where elements meet
+        self.averaging = np.zeros((mesh.nodes, mesh.connectivity.shape[0], mesh.points))
+        for e, nodes in enumerate(mesh.connectivity):
+            self.averaging[nodes, e] += to_nodes / count[nodes, None]
+        self.averaging = self.averaging.reshape(mesh.nodes, -1)
         self.ends = mesh.connectivity[:, 0].tolist() + [int(mesh.connectivity[-1, -1])]  #: the element ends' nodes
         self.s_ends = mesh.s_nodes[self.ends]
 
     def at_nodes(self, gauss_forces):
         """(nodes, 6) section forces from their values (elements, points, 6) at the Gauss points."""
-        per_element = np.einsum("kq,eqc->ekc", self.to_nodes, gauss_forces)
-        out = np.zeros((self.count.size, gauss_forces.shape[-1]))
-        np.add.at(out, self.connectivity, per_element)
-        return out / self.count[:, None]
+        return self.averaging @ gauss_forces.reshape(-1, gauss_forces.shape[-1])
 
 
 class Rectangle:
@@ -150,7 +151,7 @@ class SectionOutputs:
                        for x in (q, self._ref, self._gamma_ref, self._kappa_ref))
         if self._forces_of is None or self._forces_of[0] != key:
             gamma, kappa = self.section_strains(q)
-            gauss = np.einsum("eqij,eqj->eqi", self._C, np.concatenate([gamma, kappa], axis=-1))
+            gauss = (self._C @ np.concatenate([gamma, kappa], axis=-1)[..., None])[..., 0]
             forces = self.span_forces.at_nodes(gauss)
             forces.flags.writeable = False
             self._forces_of = (key, forces)

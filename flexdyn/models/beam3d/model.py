@@ -339,10 +339,10 @@ class Beam3DModel(SectionOutputs, VectorSpaceDefaults):
         state (:meth:`accept`); the section forces are the quadrature points' stiffness ``_C`` times them
         (:mod:`flexdyn.models.beam3d.forces`)."""
         Q, conn, N, dN = self._full(q), self.mesh.connectivity, self.mesh.N, self.mesh.dN
-        at = lambda M, X: np.einsum("qk,ekc->eqc", M, X)  # noqa: E731
+        at = lambda M, X: M @ X  # noqa: E731  (points, k) @ (elements, k, c): (elements, points, c)
         du = at(dN, Q[conn, :3])
-        if not np.any(Q[:, 3:]):  # an accepted state (accept zeroes theta): the curvature is the reference's
-            return self._gamma_ref + np.einsum("eqji,eqj->eqi", self._ref, du), self._kappa_ref.copy()
+        if not Q[:, 3:].any():  # an accepted state (accept zeroes theta): the curvature is the reference's
+            return self._gamma_ref + (du[..., None, :] @ self._ref)[..., 0, :], self._kappa_ref.copy()
         th, dth = at(N, Q[conn, 3:]), at(dN, Q[conn, 3:])
         return self._strains_at(du, th, dth, exp_step(th), self._dr0 + du)
 
