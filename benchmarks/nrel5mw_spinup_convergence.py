@@ -9,7 +9,7 @@ the peak |tip v| (lag, in the plane of rotation) and |tip w| (flap) over 0-20 s,
 lag frequency at the rated 12.1 rpm (``flexdyn.modes``, the kinds by the modes' kinetic energy), the stepping
 time (``wall_s - setup_s``) and the loop.  The last columns are the largest relative difference from the
 finest mesh of the peaks and of the two frequencies; the shipped discretization is the coarsest whose
-peaks are within ``--tolerance`` (default 1e-3) of the finest's.  ``--python-finest`` steps the finest on
+peaks and frequencies are within ``--tolerance`` (default 1e-3) of the finest's.  ``--python-finest`` steps the finest on
 the Python loop (LAPACK's LU: faster than the compiled loop's at a thousand unknowns).  ``--steps``: then the
 scene's mesh at those time steps, the peaks' relative difference from the smallest step's.
 """
@@ -22,7 +22,8 @@ import numpy as np
 import flexdyn
 
 SCENE = "examples/nrel5mw_blade.toml"
-MESHES = "3x5,4x4,4x5,4x6,6x4,6x5,6x6,8x4,8x5,8x6,12x5,12x6,16x6,4x6q10,4x6q12,6x4q8,6x5q8,6x5q10,8x4q8,8x5q10"
+MESHES = ("3x5,4x4,4x5,4x6,6x4,6x5,6x6,8x4,8x5,8x6,12x5,12x6,16x6,"
+          "3x5q10,3x6q12,4x5q8,4x5q10,5x5q10,4x6q10,4x6q12,5x6q12,6x4q8,6x5q8,6x5q10,8x4q8,8x5q10")
 
 
 def parse(mesh):
@@ -77,9 +78,9 @@ def main():
         frequencies = max(abs(flap / reference[2] - 1), abs(lag / reference[3] - 1))
         print(f"| {label(*mesh)} | {dofs} | {v:.6f} | {w:.6f} | {flap:.6f} | {lag:.6f} | {stepping:.3f} | "
               f"{loop} | {peaks:.1e} | {frequencies:.1e} |", flush=True)
-        if peaks <= args.tolerance and (chosen is None or dofs < chosen[1]):
+        if max(peaks, frequencies) <= args.tolerance and (chosen is None or dofs < chosen[1]):
             chosen = (label(*mesh), dofs)
-    print(f"\nthe coarsest within {args.tolerance:g} of the finest on both peaks: "
+    print(f"\nthe coarsest within {args.tolerance:g} of the finest on the peaks and the frequencies: "
           f"{chosen[0] + f' ({chosen[1]} dofs)' if chosen else 'none'}")
 
 

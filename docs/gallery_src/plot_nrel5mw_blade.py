@@ -6,12 +6,12 @@ The NREL 5MW blade from its BeamDyn file
 BeamDyn blade file (``blades/NRELOffshrBsline5MW_BeamDyn_Blade.dat``, r-test, Apache-2.0): 49 stations, each
 a 6x6 stiffness and a 6x6 mass matrix, with the pretwist of BeamDyn's key points as ``body.reference_line``
 (:doc:`/guide/beam3d`). The page computes the first modes at rest and at the rated 12.1 rpm with ``--model
-beam3d`` (4 elements of degree 5 with 10 Gauss points each: the first six frequencies within 2e-3 of 16
+beam3d`` (3 elements of degree 6 with 12 Gauss points each: the first six frequencies within 3e-3 of 16
 elements of degree 6's), each classified by its kinetic energy, and draws the section's
 distributions. The BeamDyn file's mass is ElastoDyn's ``BMassDen`` without ``AdjBlMs = 1.04536``, and it has
 the blade's finite shear stiffness, rotary inertia and torsion (GJ), which the ElastoDyn deck has not: at rest
-its first flap mode is 0.6855 Hz against the deck's 0.6776 Hz (``plot_nrel5mw_blade_elastodyn.py``), and its
-first torsion mode 5.57 Hz.
+its first flap mode is 0.6850 Hz against the deck's 0.6776 Hz (``plot_nrel5mw_blade_elastodyn.py``), and its
+first torsion mode 5.56 Hz.
 """
 
 import matplotlib.pyplot as plt
