@@ -9,9 +9,10 @@ the peak |tip v| (lag, in the plane of rotation) and |tip w| (flap) over 0-20 s,
 lag frequency at the rated 12.1 rpm (``flexdyn.modes``, the kinds by the modes' kinetic energy), the stepping
 time (``wall_s - setup_s``) and the loop.  The last columns are the largest relative difference from the
 finest mesh of the peaks and of the two frequencies; the shipped discretization is the coarsest whose
-peaks and frequencies are within ``--tolerance`` (default 1e-3) of the finest's.  ``--python-finest`` steps the finest on
-the Python loop (LAPACK's LU: faster than the compiled loop's at a thousand unknowns).  ``--steps``: then the
-scene's mesh at those time steps, the peaks' relative difference from the smallest step's.
+peaks and frequencies are within ``--tolerance`` (default 1e-3) of the finest's.  ``--python-finest`` steps
+the finest on the Python loop (LAPACK's LU: faster than the compiled loop's at a thousand unknowns).
+``--steps``: then the scene's mesh at those time steps, the peaks' relative difference from the smallest
+step's.
 """
 
 import argparse

@@ -95,8 +95,9 @@ def test_histories_of_a_block_are_those_of_each_row():
 def test_each_recorded_step_reads_its_own_attitudes(tmp_path):
     """The outputs that read the sections' attitudes (sections.csv's section forces, the VTK frames' rotation
     field) on the compiled loop, which steps many steps per call and keeps each step's attitudes for its outputs
-    (flexdyn.solvers.blocks), equal the Python loop's at every recorded step: Example 1 on 2 elements, 0-0.6 s (75 steps), a frame every 10 steps (each section force
-    to 1e-9 of its column's largest, measured at round-off)."""
+    (flexdyn.solvers.blocks), equal the Python loop's at every recorded step: Example 1 on 2 elements, 0-0.6 s
+    (75 steps, one compiled call), a frame every 10 steps (each section force to 1e-9 of its column's largest,
+    measured at round-off)."""
     import meshio
 
     scene = flexdyn.load_scene(EX1, overrides=["output.plot=false", "time.end=0.6", "beam3d.elements=2",

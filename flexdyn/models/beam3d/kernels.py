@@ -50,7 +50,8 @@ _N, _DN, _W, _DR0, _R0, _C, _M, _REF, _GAMMA, _KAPPA, _NODES, _PROBES, _PROBE_N,
 def pack(arrays, connectivity, probe_elements, flags):
     """``(data, header, views)``: the float arrays ``arrays`` (a dict of :data:`ARRAYS`) in one array, the
     header of their sizes, ``flags`` (the dict of ``elastic, relative, rotary, applied, dead, gravity,
-    attitude, offset``: booleans; ``offset``: the mass centre off the line) and offsets, and the views of ``data`` shaped as the arrays given."""
+    attitude, offset``: booleans; ``offset``: the mass centre off the line) and offsets, and the views of
+    ``data`` shaped as the arrays given."""
     parts = [np.ascontiguousarray(arrays[name], dtype=float) for name in ARRAYS]
     offsets = np.cumsum([0] + [p.size for p in parts[:-1]])
     data = np.concatenate([p.ravel() for p in parts])
