@@ -69,6 +69,12 @@ class Rectangle:
                            np.linspace(-0.5, 0.5, self.GRID) * self.width, indexing="ij")
         self.y, self.z = y.ravel(), z.ravel()
         self.torsion_12, self.torsion_13 = torsion_stresses(self.depth, self.width, self.y, self.z)
+        # (6, 3 fibres): sigma, tau_12 and tau_13 at each fibre per unit of each section force (N, V2, V3, T, M2, M3)
+        fibres, zero = self.y.size, np.zeros(self.y.size)
+        sigma = [np.full(fibres, 1.0 / self.area), zero, zero, zero, self.z / self.i_flap, -self.y / self.i_lag]
+        tau12 = [zero, 1.5 / self.area * (1.0 - (2.0 * self.y / self.depth) ** 2), zero, self.torsion_12, zero, zero]
+        tau13 = [zero, zero, 1.5 / self.area * (1.0 - (2.0 * self.z / self.width) ** 2), self.torsion_13, zero, zero]
+        self.per_force = np.hstack([np.stack(sigma), np.stack(tau12), np.stack(tau13)])
 
     def describe(self):
         """What the stresses are (``summary.json``'s ``stress_measure``)."""
@@ -78,10 +84,7 @@ class Rectangle:
 
     def von_mises(self, forces):
         """(n, fibres) von Mises stresses (Pa) of the section forces ``forces`` (n, 6)."""
-        N, V2, V3, T, M2, M3 = (forces[:, [k]] for k in range(6))
-        sigma = N / self.area - M3 * self.y / self.i_lag + M2 * self.z / self.i_flap
-        tau12 = 1.5 * V2 / self.area * (1.0 - (2.0 * self.y / self.depth) ** 2) + T * self.torsion_12
-        tau13 = 1.5 * V3 / self.area * (1.0 - (2.0 * self.z / self.width) ** 2) + T * self.torsion_13
+        sigma, tau12, tau13 = np.split(forces @ self.per_force, 3, axis=1)
         return np.sqrt(sigma * sigma + 3.0 * (tau12 * tau12 + tau13 * tau13))
 
     def fibre(self, k):
