@@ -84,7 +84,8 @@ class Rectangle:
 
     def von_mises(self, forces):
         """(n, fibres) von Mises stresses (Pa) of the section forces ``forces`` (n, 6)."""
-        sigma, tau12, tau13 = np.split(forces @ self.per_force, 3, axis=1)
+        stresses, f = forces @ self.per_force, self.y.size
+        sigma, tau12, tau13 = stresses[:, :f], stresses[:, f:2 * f], stresses[:, 2 * f:]
         return np.sqrt(sigma * sigma + 3.0 * (tau12 * tau12 + tau13 * tau13))
 
     def fibre(self, k):
