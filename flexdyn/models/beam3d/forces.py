@@ -41,18 +41,19 @@ class SpanForces:
 
     def __init__(self, mesh):
         gauss = np.polynomial.legendre.leggauss(mesh.points)[0]
-        self.to_nodes = lagrange(gauss, mesh.xi)[0]  # (p + 1, points): the polynomial through the points
-        self.connectivity = mesh.connectivity
-        self.count = np.bincount(mesh.connectivity.ravel(), minlength=mesh.nodes).astype(float)
+        to_nodes = lagrange(gauss, mesh.xi)[0]  # (p + 1, points): the polynomial through the points
+        count = np.bincount(mesh.connectivity.ravel(), minlength=mesh.nodes).astype(float)
+        #: (nodes, elements * points): the Gauss points' values to the nodes, averaged where elements meet
+        self.averaging = np.zeros((mesh.nodes, mesh.connectivity.shape[0], mesh.points))
+        for e, nodes in enumerate(mesh.connectivity):
+            self.averaging[nodes, e] += to_nodes / count[nodes, None]
+        self.averaging = self.averaging.reshape(mesh.nodes, -1)
         self.ends = mesh.connectivity[:, 0].tolist() + [int(mesh.connectivity[-1, -1])]  #: the element ends' nodes
         self.s_ends = mesh.s_nodes[self.ends]
 
     def at_nodes(self, gauss_forces):
         """(nodes, 6) section forces from their values (elements, points, 6) at the Gauss points."""
-        per_element = np.einsum("kq,eqc->ekc", self.to_nodes, gauss_forces)
-        out = np.zeros((self.count.size, gauss_forces.shape[-1]))
-        np.add.at(out, self.connectivity, per_element)
-        return out / self.count[:, None]
+        return self.averaging @ gauss_forces.reshape(-1, gauss_forces.shape[-1])
 
 
 class Rectangle:
@@ -68,6 +69,12 @@ class Rectangle:
                            np.linspace(-0.5, 0.5, self.GRID) * self.width, indexing="ij")
         self.y, self.z = y.ravel(), z.ravel()
         self.torsion_12, self.torsion_13 = torsion_stresses(self.depth, self.width, self.y, self.z)
+        # (6, 3 fibres): sigma, tau_12 and tau_13 at each fibre per unit of each section force (N, V2, V3, T, M2, M3)
+        fibres, zero = self.y.size, np.zeros(self.y.size)
+        sigma = [np.full(fibres, 1.0 / self.area), zero, zero, zero, self.z / self.i_flap, -self.y / self.i_lag]
+        tau12 = [zero, 1.5 / self.area * (1.0 - (2.0 * self.y / self.depth) ** 2), zero, self.torsion_12, zero, zero]
+        tau13 = [zero, zero, 1.5 / self.area * (1.0 - (2.0 * self.z / self.width) ** 2), self.torsion_13, zero, zero]
+        self.per_force = np.hstack([np.stack(sigma), np.stack(tau12), np.stack(tau13)])
 
     def describe(self):
         """What the stresses are (``summary.json``'s ``stress_measure``)."""
@@ -77,10 +84,8 @@ class Rectangle:
 
     def von_mises(self, forces):
         """(n, fibres) von Mises stresses (Pa) of the section forces ``forces`` (n, 6)."""
-        N, V2, V3, T, M2, M3 = (forces[:, [k]] for k in range(6))
-        sigma = N / self.area - M3 * self.y / self.i_lag + M2 * self.z / self.i_flap
-        tau12 = 1.5 * V2 / self.area * (1.0 - (2.0 * self.y / self.depth) ** 2) + T * self.torsion_12
-        tau13 = 1.5 * V3 / self.area * (1.0 - (2.0 * self.z / self.width) ** 2) + T * self.torsion_13
+        stresses, f = forces @ self.per_force, self.y.size
+        sigma, tau12, tau13 = stresses[:, :f], stresses[:, f:2 * f], stresses[:, 2 * f:]
         return np.sqrt(sigma * sigma + 3.0 * (tau12 * tau12 + tau13 * tau13))
 
     def fibre(self, k):
@@ -129,6 +134,7 @@ class SectionOutputs:
     :meth:`section_strains` it reads; ``rectangle`` (a :class:`Rectangle` or None) is set there."""
 
     rectangle = None
+    _forces_of = None  #: (key, forces) of the last :meth:`section_forces`
 
     @cached_property
     def span_forces(self):
@@ -142,10 +148,18 @@ class SectionOutputs:
         return (("sections.csv", tuple(f"{quantity}@{s:.6g}" for s in ends for quantity in QUANTITIES)),)
 
     def section_forces(self, q):
-        """(nodes, 6): the section forces and moments (N, N m, section frame; :data:`QUANTITIES`) at the nodes."""
-        gamma, kappa = self.section_strains(q)
-        gauss = np.einsum("eqij,eqj->eqi", self._C, np.concatenate([gamma, kappa], axis=-1))
-        return self.span_forces.at_nodes(gauss)
+        """(nodes, 6): the section forces and moments (N, N m, section frame; :data:`QUANTITIES`) at the nodes,
+        read-only.  Computed once for a recorded step, whose ``sections.csv`` row, peak stress and VTK fields all
+        read them: the last result is kept for the same ``q`` and the same reference attitudes and strains."""
+        key = b"".join(np.ascontiguousarray(x, dtype=float).tobytes()
+                       for x in (q, self._ref, self._gamma_ref, self._kappa_ref))
+        if self._forces_of is None or self._forces_of[0] != key:
+            gamma, kappa = self.section_strains(q)
+            gauss = (self._C @ np.concatenate([gamma, kappa], axis=-1)[..., None])[..., 0]
+            forces = self.span_forces.at_nodes(gauss)
+            forces.flags.writeable = False
+            self._forces_of = (key, forces)
+        return self._forces_of[1]
 
     def table_row(self, name, t, q, v):
         """A row of ``sections.csv``."""
