@@ -136,7 +136,7 @@ def _parser():
     reduce.add_argument("--out", type=Path, help="file to write (default: SCENE-HASH.reduced.npz in the user cache, $XDG_CACHE_HOME/flexdyn or ~/.cache/flexdyn)")
     reduce.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                         help="override a scene entry by its dotted path, the value read as TOML (repeatable)")
-    reduce.add_argument("--quiet", action="store_true", help="no report")
+    reduce.add_argument("--quiet", action="store_true", help="no report and no progress lines")
     view = commands.add_parser("view", help="show a run's VTK series (needs pyvista: pip install flexdyn[viz])",
                                description="Show one frame of DIR/solution.pvd: the body deformed by its "
                                "displacement, coloured by a field.")
@@ -378,7 +378,8 @@ def _reduce(args):
         args.overrides.append(f"reduced.modes={args.modes}")
     scene = _scene(args)
     out = output_file(args.out or default_file(scene))
-    result, code = _guarded(lambda: reduce(scene, out), out)
+    progress = None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True))
+    result, code = _guarded(lambda: reduce(scene, out, progress), out)
     if result is not None and not args.quiet:
         kinds = ", ".join(f"{kind} {n}" for kind, n in result["kinds"].items())
         print(f"wrote {result['file']}: {result['coordinates']} coordinates ({kinds}) from {result['dofs']} dofs, "

@@ -499,6 +499,13 @@ PARAMETERS = (
               "6 n_points (N(N+1)/2)^2 flops) or ecsw (energy-conserving sampling and weighting: a few "
               "elements with non-negative weights fitted to training forces, for large meshes).",
               choices=("exact", "ecsw")),
+    # the reduction at 10^6 unknowns (issue 23, item 4): the basis' stiffness solves without factors
+    Parameter("reduced.solver", "str", "auto", "",
+              "How the reduced basis solves with the stiffness: direct (its factors: the modes by "
+              "shift-invert), iterative (conjugate gradients and LOBPCG preconditioned by the two-level "
+              "cycle on the section planes; memory in proportion to the stiffness, for meshes whose factors "
+              "do not fit) or auto (iterative from 300,000 free coordinates).",
+              choices=("auto", "direct", "iterative")),
     Parameter("reduced.file", "str", "", "",
               "A saved reduced model (flexdyn reduce) to use; it must match the scene's mesh, material, "
               "supports, loads and [reduced] keys. Empty: the file flexdyn reduce writes by default "

@@ -23,7 +23,7 @@ def _residual(model, t, q):
 
 
 def static_equilibrium(model, t=0.0, q=None, tolerance=1e-10, max_iterations=30, tangent=False,
-                       step_tolerance=1e-12, rest=None):
+                       step_tolerance=1e-12, rest=None, linear=None):
     """Coordinates with ``R(t, q, 0, 0) = rest`` (default 0) by Newton's method, from ``q`` (default zero).
 
     Converged when either test passes, since each fails where the other holds:
@@ -33,7 +33,9 @@ def static_equilibrium(model, t=0.0, q=None, tolerance=1e-10, max_iterations=30,
     singular buckling mode large; or the last correction,
     ``max|dq| <= step_tolerance max|q|``, which holds on an ill-conditioned solid
     (condition number 5e11) whose residual floor is 1e-6 of the load.  With
-    ``tangent``, returns ``(q, K)``, the tangent at the solution as well.
+    ``tangent``, returns ``(q, K)``, the tangent at the solution as well.  ``linear``: the
+    :class:`flexdyn.solvers.linear.LinearSolver` of the corrections (default a direct factorization,
+    :func:`flexdyn.solvers.linear.factorize`).
     """
     z = np.zeros(model.ndof)
     q = z.copy() if q is None else np.array(q, float)
@@ -48,7 +50,7 @@ def static_equilibrium(model, t=0.0, q=None, tolerance=1e-10, max_iterations=30,
             return (q, K) if tangent else q
         if not np.isfinite(size):
             break
-        dq = factorize(K).solve(r)
+        dq = factorize(K, linear).solve(r)
         step = float(np.abs(dq).max())
         q = q - dq
     raise SolverError(f"no static equilibrium at t = {t:g} s: residual norms "

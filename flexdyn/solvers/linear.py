@@ -490,7 +490,8 @@ class TwoLevel(LinearSolver):
         return estimate
 
     def _solve(self, b):
-        A, D = self.A, self.inverse_diagonal
+        A = self.A
+        D = self.inverse_diagonal if b.ndim == 1 else self.inverse_diagonal[:, None]  # a block: each column
         x = multigrid.chebyshev(A, D, b, None, self.degree, self.interval)
         x += self.P @ self.coarse.solve(self.P.T @ (b - A @ x))
         return multigrid.chebyshev(A, D, b, x, self.degree, self.interval)

@@ -62,18 +62,27 @@ from ...errors import SceneError
 from ...kinematics.motion import AxisSpin, FrameState
 from ...kinematics.moving_axis import Precession
 from ...kinematics.rotations import skew
+from ...solvers import iterative
 from ...solvers.eigen import lowest_modes
 from ...solvers.equilibrium import static_equilibrium
 from ...solvers.linear import factorize
 from .tensors import LARGEST
 
-__all__ = ["Basis", "FrameAxes", "build_basis", "translates", "skew", "DERIVATIVES", "DEFLATION", "MAX_MODES"]
+__all__ = ["Basis", "FrameAxes", "build_basis", "stiffness_solver", "translates", "skew", "DERIVATIVES", "DEFLATION",
+           "MAX_MODES", "SOLVERS", "ITERATIVE_FROM"]
 
 #: Most vibration modes a basis whose count is chosen (``reduced.modes = 0``) takes (fewer when its
 #: vectors would pass the tensors' :data:`~flexdyn.models.reduced.tensors.LARGEST`).
 MAX_MODES = 8
 #: Choices of ``reduced.derivatives``.
 DERIVATIVES = ("static", "loads", "none")
+#: Choices of ``reduced.solver``: how the basis solves with the stiffness (:func:`stiffness_solver`).
+SOLVERS = ("auto", "direct", "iterative")
+#: Free coordinates from which ``reduced.solver = "auto"`` solves without factors.  The direct
+#: factorization of Example 1's refined solid took 5.3 GB of a 163 s reduction at 162k unknowns
+#: and would take ~40 GB at 1.06M (the fill of a 3D mesh grows faster than its unknowns); the
+#: iterative solves take memory in proportion to the stiffness.
+ITERATIVE_FROM = 300_000
 #: Relative M-norm below which a basis vector is linearly dependent on the previous ones.
 DEFLATION = 1e-8
 #: Times sampled over a run for the directions of a motion's ``w`` and ``w'`` (:meth:`FrameAxes.of`).
@@ -230,7 +239,23 @@ def _orthonormal(vectors, M, kinds):
     return np.column_stack(kept), names
 
 
-def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None):
+def stiffness_solver(solid, solver="auto", progress=None):
+    """The solver of the basis' stiffness solves: None for a direct factorization (:func:`factorize`),
+    else a :class:`flexdyn.solvers.iterative.StiffnessCG` on the solid's section coarse space
+    (``solver`` "iterative", or "auto" from :data:`ITERATIVE_FROM` free coordinates)."""
+    if solver not in SOLVERS:
+        raise SceneError(f"expected one of {', '.join(SOLVERS)}, got {solver!r}", key="reduced.solver")
+    if solver == "iterative" or solver == "auto" and solid.ndof >= ITERATIVE_FROM:
+        return iterative.StiffnessCG(solid.coarse_prolongation, progress=progress)
+    return None
+
+
+def _solve_all(lu, vectors):
+    """``K^-1 x`` of each of ``vectors`` (a list), all in one block solve."""
+    return list(lu.solve(np.column_stack(vectors)).T) if vectors else []
+
+
+def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None, solver="auto", progress=None):
     """The reduction basis of ``solid`` (see the module docstring).
 
     Parameters
@@ -246,6 +271,11 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None):
         Constant spin (rad/s) about ``axes.spin`` of the reference state.
     axes : FrameAxes, optional
         The directions of the frame's ``w`` and ``w'`` (default: a spin about body z).
+    solver : {"auto", "direct", "iterative"}
+        How the stiffness is solved with (:func:`stiffness_solver`): its factors, or preconditioned
+        conjugate gradients and LOBPCG (:mod:`flexdyn.solvers.iterative`).
+    progress : callable, optional
+        ``progress(message)``, called after each long stage (the console of ``flexdyn reduce``).
 
     Returns
     -------
@@ -259,6 +289,8 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None):
     """
     axes = FrameAxes.about((0.0, 0.0, 1.0)) if axes is None else axes
     n = solid.ndof
+    say = progress or (lambda message: None)
+    linear = stiffness_solver(solid, solver, progress)
     choose = modes if callable(modes) else None
     if choose:
         modes = min(MAX_MODES, n - 2)
@@ -277,21 +309,25 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None):
     frame = FrameState(0.0, speed * spin, np.zeros(3), np.eye(3), np.zeros(3))
     frozen = _Frozen(solid, frame)
     z = np.zeros(n)
-    steady, K = static_equilibrium(frozen, 0.0, tangent=True) if speed else (z, None)
+    steady, K = static_equilibrium(frozen, 0.0, tangent=True, linear=linear) if speed else (z, None)
     if K is None:
         K = frozen.evaluate(0.0, z, z, z, 1.0, 0.0, 0.0)[1]
+    say(f"stiffness at the reference state ({speed:g} rad/s): {n} unknowns, {K.nnz} non-zeros")
     M = frozen.evaluate(0.0, z, z, z, 0.0, 0.0, 1.0)[1]
-    K, M = sp.csc_matrix(K), sp.csr_matrix(M)
-    lu = factorize(K)
+    K, M = sp.csr_matrix(K), sp.csr_matrix(M)
+    lu = factorize(K) if linear is None else linear.factorize(K)
     loads = []
     if derivatives != "none":
-        loads = [lu.solve(f) for f in _frame_loads(solid, axes)]
-        loads += [lu.solve(M @ x) for x in loads]  # the second Krylov vectors: softening and first dynamic correction
+        loads = _solve_all(lu, _frame_loads(solid, axes))
+        loads += _solve_all(lu, [M @ x for x in loads])  # the second Krylov vectors: softening and first dynamic correction
         loads += [steady] if speed else []
+        say(f"{len(loads)} load responses")
     if choose:  # at most the coordinates the tensors are built for (before deflation)
         while modes > 1 and modes + len(loads) + (derivatives == "static") * modes * (modes + 1) // 2 > LARGEST:
             modes -= 1
-    w2, phi = lowest_modes(K, M, min(modes + 1, n - 1), lu)  # one more: the first mode left out
+    count = min(modes + 1, n - 1)  # one more: the first mode left out
+    w2, phi = lowest_modes(K, M, count, lu) if linear is None else iterative.lowest_modes(K, M, count, linear)
+    say(f"{count} lowest modes: " + ", ".join(f"{np.sqrt(abs(k)):.6g}" for k in w2) + " rad/s")
     frequencies = np.sign(w2) * np.sqrt(np.abs(w2))
     if choose:
         modes = int(min(max(choose(frequencies), 1), modes))
@@ -300,12 +336,14 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None):
     vectors = list(phi.T) + loads
     kinds = ["mode"] * modes + ["load"] * (len(loads) - bool(speed)) + (["steady"] if speed else [])
     if derivatives == "static":
+        products = []  # dK/deta_j phi_i, i <= j: one tangent at a time in memory
         for j in range(modes):
             t = 0.01 * solid.size / np.abs(phi[:, j]).max()
-            dK = (frozen.evaluate(0.0, steady + t * phi[:, j], z, z, 1.0, 0.0, 0.0)[1]
-                  - frozen.evaluate(0.0, steady - t * phi[:, j], z, z, 1.0, 0.0, 0.0)[1]) / (2 * t)
-            for i in range(j + 1):
-                vectors.append(-lu.solve(dK @ phi[:, i]))
-                kinds.append("derivative")
+            sides = [frozen.evaluate(0.0, steady + s * t * phi[:, j], z, z, 1.0, 0.0, 0.0)[1] @ phi[:, :j + 1]
+                     for s in (1.0, -1.0)]
+            products += list(((sides[0] - sides[1]) / (2 * t)).T)
+            say(f"tangent derivative {j + 1} of {modes}")
+        vectors += [-x for x in _solve_all(lu, products)]
+        kinds += ["derivative"] * len(products)
     Phi, kinds = _orthonormal(vectors, M, kinds)
     return Basis(Phi, frequencies[:modes], kinds, steady, float(next_frequency))

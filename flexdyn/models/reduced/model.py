@@ -115,19 +115,24 @@ class ReducedModel(VectorSpaceDefaults):
         self._largest = LargestDisplacement(self.fields, solid.X)
 
     @classmethod
-    def build(cls, solid, modes, derivatives="static", speed=0.0, warnings=(), quadrature="exact", axes=None):
+    def build(cls, solid, modes, derivatives="static", speed=0.0, warnings=(), quadrature="exact", axes=None,
+              solver="auto", progress=None):
         """Basis and tensors from the full solid (:func:`flexdyn.models.reduced.basis.build_basis`);
         ``quadrature``: the tensors on every element ("exact") or on the elements and weights of
         :func:`flexdyn.models.reduced.ecsw.ecsw_kernel` ("ecsw"), whose choice is in ``model.hyper``;
         ``axes``: the directions of the frame's rotation the basis answers (default
-        :meth:`FrameAxes.of` the solid's motion, all three directions for a motion without a fixed axis)."""
+        :meth:`FrameAxes.of` the solid's motion, all three directions for a motion without a fixed axis);
+        ``solver``, ``progress``: as :func:`~flexdyn.models.reduced.basis.build_basis`'s."""
         axes = FrameAxes.of(solid.motion) if axes is None else axes
-        basis = build_basis(solid, modes, derivatives, speed, axes)
+        basis = build_basis(solid, modes, derivatives, speed, axes, solver, progress)
+        say = progress or (lambda message: None)
+        say(f"the basis: {basis.vectors.shape[1]} vectors")
         elastic, hyper = None, None
         if quadrature == "ecsw":
             fields = np.stack([solid.field(basis.vectors[:, j]) for j in range(basis.vectors.shape[1])])
             weighted, hyper = ecsw_kernel(solid.kernel, fields, solid.size)
             elastic = project(weighted, fields)
+            say(f"ECSW: {hyper['elements']} of {hyper['of']} elements, training residual {hyper['residual']:.2e}")
         model = cls(solid, basis.vectors, elastic, warnings=list(warnings) + ecsw_warnings(hyper))
         model.basis, model.hyper = basis, hyper
         model.recipe = {"modes": len(basis.frequencies), "derivatives": derivatives, "speed": float(speed),

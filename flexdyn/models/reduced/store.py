@@ -189,14 +189,14 @@ def _from_arrays(cls, solid, meta, arrays):
     return model
 
 
-def build_reduced(cls, scene, solid, warnings=()):
+def build_reduced(cls, scene, solid, warnings=(), progress=None):
     """A reduced model (of class ``cls``, :class:`~flexdyn.models.reduced.ReducedModel`) built anew from
     the full solid and the scene's ``[reduced]`` table, its basis answering the directions the frame's
-    rotation takes over ``[0, time.end]`` (:meth:`FrameAxes.of`)."""
+    rotation takes over ``[0, time.end]`` (:meth:`FrameAxes.of`); ``progress(message)`` after each long stage."""
     r = scene.reduced
     modes = r.modes or chooser(excitation(solid, _end(scene)), r.tolerance, r.derivatives)
     return cls.build(solid, modes, r.derivatives, speed(scene, solid), warnings, r.quadrature,
-                     FrameAxes.of(solid.motion, _end(scene)))
+                     FrameAxes.of(solid.motion, _end(scene)), r.solver, progress)
 
 
 def with_estimate(model, scene):

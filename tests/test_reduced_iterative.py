@@ -1,0 +1,102 @@
+"""The reduction basis without factors (issue 23, item 4; flexdyn.solvers.iterative) against the direct path.
+
+On Example 1's 40 x 1 x 1 Hex2 solid (2,172 unknowns at rest, elements of the aspect of the 400 x 10 x 10
+mesh's), the peer is the factorized path: shift-invert ARPACK on SuperLU's factors
+(flexdyn.solvers.eigen.lowest_modes) and SuperLU's solves:
+
+* the lowest modes by subspace iteration on the two-level cycle's CG solves: their frequencies and shapes;
+* the block CG solves of the load responses and the static derivatives' right-hand sides;
+* Example 1 run on the reduced model built either way: the peak tip v;
+* ``reduced.solver``: auto takes the factors below ITERATIVE_FROM unknowns, a bad value is exit 2.
+"""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+import flexdyn
+from flexdyn.errors import SceneError
+from flexdyn.kinematics.scene_motion import build_motion
+from flexdyn.models.reduced import basis
+from flexdyn.models.registry import build_model
+from flexdyn.solvers import eigen, iterative
+from flexdyn.solvers.linear import factorize
+
+EX1 = "examples/weng1992_ex1.toml"
+SMALL = {"solid.elements": 40, "solid.section_elements": 1, "output.plot": False, "reduced.modes": 4,
+         "time.step": 0.02}
+
+
+@pytest.fixture(scope="module")
+def solid():
+    scene = flexdyn.load_scene(EX1, **SMALL)
+    return build_model(scene, "solid", build_motion(scene))
+
+
+@pytest.fixture(scope="module")
+def pencil(solid):
+    z = np.zeros(solid.ndof)
+    K = sp.csr_matrix(solid.evaluate(0.0, z, z, z, 1.0, 0.0, 0.0)[1])
+    M = sp.csr_matrix(solid.evaluate(0.0, z, z, z, 0.0, 0.0, 1.0)[1])
+    return K, M, iterative.StiffnessCG(solid.coarse_prolongation).factorize(K)
+
+
+def test_the_lowest_modes_are_shift_inverts(pencil):
+    """Frequencies within 1e-6 of ARPACK's (measured 6.1e-7, the floor of the products with K: the
+    iteration's Ritz values wander by that much, see EIGEN_TOLERANCE); the two bending pairs span
+    ARPACK's planes to 4e-8 (the sine of the largest principal angle)."""
+    K, M, cg = pencil
+    kappa, X = iterative.lowest_modes(K, M, 5, cg)
+    direct, Xd = eigen.lowest_modes(K, M, 5)
+    assert np.abs(np.sqrt(kappa / direct) - 1).max() < 1e-6
+    assert np.abs(X.T @ (M @ X) - np.eye(5)).max() < 1e-12
+    for pair in (slice(0, 2), slice(2, 4)):
+        cosines = np.linalg.svd(Xd[:, pair].T @ (M @ X[:, pair]), compute_uv=False)
+        assert np.sqrt(np.clip(1 - cosines**2, 0, None)).max() < 1e-7
+
+
+def test_block_cg_solves_are_direct_solves(solid, pencil):
+    """K^-1 of a block of right-hand sides (mass times modes, as the second Krylov vectors; stiffness times
+    random vectors): within 3e-6 of SuperLU's in the energy norm (measured 1.6e-6; SuperLU's own residual
+    is 1e-6 of the right-hand side on this stiffness)."""
+    K, M, cg = pencil
+    rng = np.random.default_rng(0)
+    _, Xd = eigen.lowest_modes(K, M, 3)
+    B = np.column_stack([M @ Xd, K @ rng.standard_normal((solid.ndof, 2))])
+    Yd = factorize(K).solve(B)
+    assert _energy_error(K, cg.solve(B), Yd).max() < 3e-6
+    assert _energy_error(K, cg.solve(B[:, 1])[:, None], Yd[:, 1:2]).max() < 3e-6  # one column alone
+
+
+def _energy_error(K, Y, reference):
+    """The relative error of each column of ``Y`` in the energy norm of ``K``."""
+    E = Y - reference
+    return np.sqrt(np.einsum("ij,ij->j", E, K @ E) / np.einsum("ij,ij->j", reference, K @ reference))
+
+
+@pytest.mark.slow  # two reductions and two runs: 9 s
+def test_example1_on_the_iterative_basis(tmp_path, monkeypatch):
+    """Example 1 (0-20 s, the basis at 6 rad/s with its static derivatives, 19 coordinates): the peak tip v
+    on the basis built without factors within 5e-5 of the one built with them (measured 1.5e-5:
+    -0.572594 against -0.572585 m)."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    peaks = {}
+    for solver in ("direct", "iterative"):
+        scene = flexdyn.load_scene(EX1, **SMALL, **{"reduced.solver": solver})
+        peaks[solver] = flexdyn.run(scene, model="reduced").probes["tip"][:, 1].min()
+    assert abs(peaks["iterative"] / peaks["direct"] - 1) < 5e-5
+
+
+def test_auto_chooses_by_size(solid, monkeypatch):
+    assert basis.stiffness_solver(solid, "auto") is None and basis.stiffness_solver(solid, "direct") is None
+    assert isinstance(basis.stiffness_solver(solid, "iterative"), iterative.StiffnessCG)
+    monkeypatch.setattr(basis, "ITERATIVE_FROM", solid.ndof)
+    assert isinstance(basis.stiffness_solver(solid, "auto"), iterative.StiffnessCG)
+
+
+def test_a_bad_solver_is_exit_2():
+    with pytest.raises(SceneError, match="reduced.solver"):
+        flexdyn.load_scene(EX1, **{"reduced.solver": "cholesky"})
+    with pytest.raises(SceneError) as error:
+        basis.stiffness_solver(None, "cholesky")
+    assert error.value.key == "reduced.solver"
