@@ -116,6 +116,7 @@ SPECIAL = {  # key -> the changed value (TOML), where the generic rule below doe
     "hub.torque_table": "torque_b.csv", "base.kind": "'harmonic'", "initial.shape": "'cantilever'",
     "body.reference_line": "[[0.0, 0.0, 0.0, 0.0], [10.0, 0.0, 0.0, 10.0]]",  # Example 1's line, twisted
     "damping.ratios": "[0.05]",
+    "reduced.solver": "'iterative'",  # auto is direct on a small mesh: the other path, whose basis differs at round-off
     "section.file": f"'{ROOT / 'blades' / 'NRELOffshrBsline5MW_Blade.dat'}'",  # an ElastoDyn blade on 10 m
     "section.tension_centre": "[0.0, 0.01]", "section.shear_centre": "[0.01, 0.0]", "section.mass_centre": "[0.01, 0.02]", "section.shape": "'rectangle'",
 }
