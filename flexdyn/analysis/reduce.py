@@ -15,7 +15,7 @@ __all__ = ["reduce"]
 def reduce(scene, out=None, progress=None):
     """Build the reduced model of ``scene``'s solid and write it to ``out`` (default
     :func:`flexdyn.models.reduced.store.default_file`); ``progress(line)``, when given, takes a line
-    after each long stage (the seconds since the start, then what was done).
+    after each long stage (the wall and processor seconds since the start, then what was done).
 
     Returns
     -------
@@ -23,8 +23,9 @@ def reduce(scene, out=None, progress=None):
         ``file``, ``coordinates`` (reduced), ``dofs`` (the solid's), ``kinds`` (count of each kind of
         basis vector), ``frequencies`` (rad/s, of the modes at the reference state) and ``wall_s``.
     """
-    start = time.perf_counter()
-    say = (lambda message: progress(f"[{time.perf_counter() - start:7.1f} s] {message}")) if progress else None
+    start, cpu = time.perf_counter(), time.process_time()
+    say = (lambda message: progress(f"[{time.perf_counter() - start:7.1f} s, cpu {time.process_time() - cpu:7.1f} s] "
+                                    f"{message}")) if progress else None
     out = output_file(out or default_file(scene), "out")  # before the basis is built, not after
     solid = build_model(scene, "solid", build_motion(scene))
     if say:
