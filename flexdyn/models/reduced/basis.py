@@ -7,7 +7,9 @@ against the elastic force, with its geometric stiffness and the centrifugal
 softening ``[w~]^2`` in ``K``).  With ``K`` and ``M`` there, the basis is, in order:
 
 1. the ``modes`` lowest vibration modes, ``K phi = w^2 M phi`` (shift-invert about 0, with capped
-   restarts and a dense fallback: :func:`flexdyn.solvers.eigen.lowest_modes`);
+   restarts and a dense fallback: :func:`flexdyn.solvers.eigen.lowest_modes`; or, on a mesh whose
+   factors do not fit, ``reduced.solver``, subspace iteration on preconditioned conjugate gradients:
+   :func:`flexdyn.solvers.iterative.lowest_modes`, as are then every solve with ``K`` below);
 2. (``derivatives`` "static" or "loads") the static responses ``K^-1 f`` to the
    loads the frame puts on the undeformed body (Eq. 44's terms on ``r0``): the
    centrifugal loads ``m1 [w~]^2`` and the Euler loads ``m1 [w'~]`` over every
@@ -273,7 +275,7 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None, solver
         The directions of the frame's ``w`` and ``w'`` (default: a spin about body z).
     solver : {"auto", "direct", "iterative"}
         How the stiffness is solved with (:func:`stiffness_solver`): its factors, or preconditioned
-        conjugate gradients and LOBPCG (:mod:`flexdyn.solvers.iterative`).
+        conjugate gradients and subspace iteration (:mod:`flexdyn.solvers.iterative`).
     progress : callable, optional
         ``progress(message)``, called after each long stage (the console of ``flexdyn reduce``).
 
