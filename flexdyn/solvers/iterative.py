@@ -38,6 +38,10 @@ RTOL = 1e-10
 #: 1e-7 to 1.5e-6 from one iteration to the next there.  (The residual ``|K x - w^2 M x| / |K x|`` is no
 #: test for the same reason.)
 EIGEN_TOLERANCE = 3e-6
+#: Ratio of two successive largest changes of the Ritz values above which the subspace iteration has reached
+#: that floor and stops (converging, the changes fall by ``(kappa_count / kappa_(block+1))^2`` an iteration, a
+#: factor of ten or more on a beam's bending modes; at the floor they wander).
+STALLED = 0.5
 #: Extra vectors the subspace iteration carries beyond those asked for: the last wanted mode converges
 #: at the rate of its gap to the first one not in the block.
 GUARD = 4
@@ -120,7 +124,9 @@ def lowest_modes(K, M, count, solver, tolerance=EIGEN_TOLERANCE, max_iterations=
     """The ``count`` lowest eigenpairs of the symmetric positive definite ``K X = kappa M X`` by subspace
     iteration (Bathe & Wilson 1972; Bathe, Finite Element Procedures, Sec. 11.6): ``Y = K^-1 M X`` by
     ``solver`` (a :class:`StiffnessCG` that has factorized ``K``), then the Rayleigh-Ritz problem
-    ``Y^T K Y v = kappa Y^T M Y v`` (``K Y = M X``, so ``Y^T K Y = Y^T M X``), ``X = Y V``.
+    ``Y^T K Y v = kappa Y^T M Y v`` (``K Y = M X``, so ``Y^T K Y = Y^T M X``), ``X = Y V``, until the Ritz
+    values change by at most ``tolerance``, or by more than :data:`STALLED` times their last change (the
+    floor of the products with ``K``, which grows with the mesh's condition number).
 
     The block has :data:`GUARD` vectors more than asked for; the error of the ``i``-th Ritz value falls by
     ``(kappa_i / kappa_(block+1))^2`` an iteration.  The start is the lowest modes of the Galerkin coarse
@@ -144,7 +150,7 @@ def lowest_modes(K, M, count, solver, tolerance=EIGEN_TOLERANCE, max_iterations=
     block = min(count + GUARD, P.shape[1] - 1)
     Kc, Mc = multigrid.galerkin(K, P).tocsc(), multigrid.galerkin(M, P).tocsc()
     X = P @ eigsh(Kc, k=block, M=Mc, sigma=0.0, which="LM")[1]
-    previous = np.full(count, np.inf)
+    previous, last = np.full(count, np.inf), np.inf
     for iteration in range(1, max_iterations + 1):
         MX = M @ X
         Y = solver.solve(MX)
@@ -159,7 +165,8 @@ def lowest_modes(K, M, count, solver, tolerance=EIGEN_TOLERANCE, max_iterations=
         if solver.progress:
             solver.progress(f"subspace iteration {iteration}: largest relative change of the {count} lowest "
                             f"eigenvalues {change.max():.2e}")
-        if np.all(change <= tolerance):
+        if np.all(change <= tolerance) or change.max() > STALLED * last:  # converged, or at the floor
             return values[:count], X[:, :count]
+        last = change.max()
     raise SolverError(f"subspace iteration did not converge on the lowest {count} modes of the stiffness in "
                       f"{max_iterations} iterations: relative changes " + ", ".join(f"{r:.2e}" for r in change))
