@@ -77,8 +77,9 @@ def _energy_error(K, Y, reference):
 @pytest.mark.slow  # two reductions and two runs: 9 s
 def test_example1_on_the_iterative_basis(tmp_path, monkeypatch):
     """Example 1 (0-20 s, the basis at 6 rad/s with its static derivatives, 19 coordinates): the peak tip v
-    on the basis built without factors within 5e-5 of the one built with them (measured 1.5e-5:
-    -0.572594 against -0.572585 m)."""
+    on the basis built without factors within 5e-5 of the one built with them (measured 3.3e-5:
+    -0.572604 against -0.572585 m, the same on every run since the coarse start is deterministic; with
+    ARPACK's random start it scattered from 1.5e-5 to 6.6e-5)."""
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     peaks = {}
     for solver in ("direct", "iterative"):

@@ -149,7 +149,7 @@ def lowest_modes(K, M, count, solver, tolerance=EIGEN_TOLERANCE, max_iterations=
     P = solver.cycle.P
     block = min(count + GUARD, P.shape[1] - 1)
     Kc, Mc = multigrid.galerkin(K, P).tocsc(), multigrid.galerkin(M, P).tocsc()
-    X = P @ eigsh(Kc, k=block, M=Mc, sigma=0.0, which="LM")[1]
+    X = P @ eigsh(Kc, k=block, M=Mc, sigma=0.0, which="LM", v0=np.ones(Kc.shape[0]))[1]  # ARPACK's own start is random
     previous, last = np.full(count, np.inf), np.inf
     for iteration in range(1, max_iterations + 1):
         MX = M @ X
