@@ -95,7 +95,7 @@ def build(level, modes, overrides, out):
     scene = flexdyn.load_scene(SCENE, overrides=overrides)
     watch = Stopwatch()
     watch.wrap(basis, "factorize", "LU")
-    watch.wrap(basis, "eigsh", "eigen")
+    watch.wrap(basis, "lowest_modes", "eigen")
     watch.wrap(basis, "_orthonormal", "orthonormal")
     watch.wrap(reduced_model, "build_basis", "basis")
     watch.wrap(reduced_model, "project", "tensors")
