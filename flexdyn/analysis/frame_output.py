@@ -53,12 +53,13 @@ class InertialView:
         """Inertial positions (n_probes, 3), m, of the probes displaced by ``displacements`` (body, m)."""
         return self.motion.to_inertial(t, self.origins + displacements)
 
-    def row(self, t, displacements, q=None):
-        """One history row's values: the displacements, then (when active) the inertial positions (``q``, the
-        row's coordinates, is not needed here: :class:`flexdyn.analysis.system_output.SystemView` reads it)."""
+    def rows(self, T, displacements, Q):
+        """A block's history rows: per time of ``T`` (m,) the displacements (m, n_probes, 3), then (when active)
+        the inertial positions (``Q``, the rows' coordinates, is not needed here:
+        :class:`flexdyn.analysis.system_output.SystemView` reads it)."""
         if not self.active:
             return displacements
-        return np.concatenate([np.ravel(displacements), np.ravel(self.positions(t, displacements))])
+        return [np.concatenate([np.ravel(d), np.ravel(self.positions(t, d))]) for t, d in zip(T, displacements)]
 
     def vtk_fields(self, t, points, fields):
         """``(point_data, cell_data)`` with the displacement in the components of ``output.vtk_frame``."""

@@ -95,27 +95,27 @@ class HistoryFile:
         return kept
 
     def write(self, rows):
-        self.writer.write_rows(rows.t, [self.view.row(t, p, q) for t, p, q in zip(rows.t, rows.probes, rows.Q)])
+        self.writer.write_rows(rows.t, self.view.rows(rows.t, rows.probes, rows.Q))
 
     def close(self):
         self.writer.close()
 
 
 class TableFile:
-    """A CSV of one row per recorded step: ``t`` then ``columns``, each row ``row(t, q, v)``: ``rigid.csv``
-    (:meth:`~flexdyn.models.protocol.Model.rigid_history`: hub angle, speed, torque ...), and the model's
-    :attr:`~flexdyn.models.protocol.Model.tables` (a system's ``joints.csv`` and ``system.csv``,
-    :meth:`~flexdyn.models.protocol.Model.table_row`)."""
+    """A CSV of one row per recorded step: ``t`` then ``columns``, a block's rows ``rows(t, Q, V)``:
+    ``rigid.csv`` (:meth:`~flexdyn.models.protocol.Model.rigid_history` row by row: hub angle, speed,
+    torque ...), and the model's :attr:`~flexdyn.models.protocol.Model.tables` (a system's ``joints.csv`` and
+    ``system.csv``, :meth:`~flexdyn.models.protocol.Model.table_history`)."""
 
-    def __init__(self, path, columns, row):
-        self.row = row
+    def __init__(self, path, columns, rows):
+        self.rows = rows
         self.writer = HistoryWriter(path, (), columns=["t", *columns])
 
     def due(self, numbers, t, kept):
         return kept
 
     def write(self, rows):
-        self.writer.write_rows(rows.t, [self.row(*row) for row in zip(rows.t, rows.Q, rows.V)])
+        self.writer.write_rows(rows.t, self.rows(rows.t, rows.Q, rows.V))
 
     def close(self):
         self.writer.close()
@@ -146,15 +146,20 @@ class VTKFrames:
         pass
 
 
+def _row_by_row(row, T, Q, V):
+    """``row(t, q, v)`` of each recorded step."""
+    return [row(t, q, v) for t, q, v in zip(T.tolist(), Q, V)]
+
+
 def open_outputs(out, scene, system, view, vtk):
     """The output files of a run into the folder ``out`` (made here); ``vtk`` as for
     :func:`flexdyn.analysis.simulate.run` (True, False or None: as the scene says)."""
     out.mkdir(parents=True, exist_ok=True)
     outputs = [HistoryFile(out / "history.csv", system, view)]
     if system.rigid_columns:  # a model with rigid coordinates
-        outputs.append(TableFile(out / "rigid.csv", system.rigid_columns, system.rigid_history))
+        outputs.append(TableFile(out / "rigid.csv", system.rigid_columns, partial(_row_by_row, system.rigid_history)))
     for name, columns in system.tables:  # a system's joints.csv and system.csv
-        outputs.append(TableFile(out / name, columns, partial(system.table_row, name)))
+        outputs.append(TableFile(out / name, columns, partial(system.table_history, name)))
     every = 0 if vtk is False else scene.output.vtk_every
     if every or vtk:
         cadence = None if every else VTKCadence(scene.time.end, scene.output.vtk_frames, scene.time.step)

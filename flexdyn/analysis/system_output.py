@@ -69,28 +69,33 @@ class SystemView:
         """History columns after the displacements: ``<body>.<probe>.X, .Y, .Z`` per probe."""
         return [f"{name}.{c}" for name in self.names for c in "XYZ"]
 
-    def positions(self, t, q, displacements):
-        """Inertial positions (n_probes, 3), m, of the probes displaced by ``displacements`` (each body's
-        frame, in :attr:`names` order) at the state ``q``."""
+    def positions(self, T, Q, displacements):
+        """Inertial positions (m, n_probes, 3), m, of the probes displaced by ``displacements`` (m, n_probes, 3:
+        each body's frame, in :attr:`names` order) at the recorded rows ``T`` (m,), ``Q`` (m, ndof)."""
         out, k = [], 0
-        for frame, origins in zip(self.system.body_frames(t, q), self.origins):
+        for frame, origins in zip(self.system.body_frames(T, Q), self.origins):
             n = len(origins)
-            out.append(frame.origin + (origins + displacements[k:k + n]) @ frame.attitude)
+            local = origins + displacements[:, k:k + n]
+            out.append(frame.origin[:, None] + np.einsum("bpj,bji->bpi", local, frame.attitude))
             k += n
-        return np.vstack(out) if out else np.zeros((0, 3))
+        return np.concatenate(out, axis=1) if out else np.zeros((len(T), 0, 3))
 
-    def row(self, t, displacements, q=None):
-        """One history row's values: the displacements, then the inertial positions; follows the peaks."""
-        self._follow(t, q)
-        return np.concatenate([np.ravel(displacements), np.ravel(self.positions(t, q, displacements))])
+    def rows(self, T, displacements, Q):
+        """A block's history rows (m, columns): the displacements (m, n_probes, 3), then the inertial positions;
+        follows the peaks."""
+        self._follow(T, Q)
+        m = len(T)
+        return np.concatenate([np.reshape(displacements, (m, -1)),
+                               self.positions(T, Q, displacements).reshape(m, -1)], axis=1)
 
-    def _follow(self, t, q):
-        """Each body's largest displacement at the row ``q``; its stresses a block of :data:`BLOCK` rows at
+    def _follow(self, T, Q):
+        """Each body's largest displacement over the rows ``Q``; its stresses a block of :data:`BLOCK` rows at
         a time (:meth:`flexdyn.models.protocol.Model.largest_peak_stress`, which takes the rows at once)."""
         for name, body, coordinates in self.bodies:
             peak = self.peaks[name]
-            peak["max_displacement"] = max(peak["max_displacement"], float(body.max_displacement(q[coordinates])))
-        self._rows.append((float(t), np.array(q, dtype=float)))
+            largest = body.max_displacement_history(np.ascontiguousarray(Q[:, coordinates]))
+            peak["max_displacement"] = max(peak["max_displacement"], float(np.max(largest)))
+        self._rows += [(t, np.array(q, dtype=float)) for t, q in zip(np.asarray(T, dtype=float).tolist(), Q)]
         if len(self._rows) >= BLOCK:
             self._stresses()
 

@@ -180,6 +180,9 @@ class Model(Protocol):
     def table_row(self, name, t, q, v):
         """A row of the table ``name`` of :attr:`tables`: as many floats as its columns."""
 
+    def table_history(self, name, T, Q, V):
+        """:meth:`table_row` of each recorded step ``(T[k], Q[k], V[k])`` ((m,), (m, ndof)): m rows."""
+
     def peak_stress(self, q):
         """``(von Mises (Pa), undeformed body-frame position (m))`` of the largest stress at ``q``, or
         None for a model without stresses (``stress_measure`` None)."""
@@ -191,7 +194,8 @@ class Model(Protocol):
     def body_frames(self, t, q):
         """A system's bodies placed at ``(t, q)``: a list of :class:`BodyFrame` (the inertial outputs of a
         system run, :mod:`flexdyn.analysis.system_output`); empty for a model of one body (its frame is
-        :attr:`frame_motion`, or an unknown of its own)."""
+        :attr:`frame_motion`, or an unknown of its own).  At recorded rows (``t`` (m,), ``q`` (m, ndof)) each
+        frame's attitude is (m, 3, 3) and its origin (m, 3)."""
 
     def compiled_kernel(self):
         """``(kernel, data, header)`` for the compiled time loop (:mod:`flexdyn.solvers.blocks`), with a
@@ -385,6 +389,10 @@ class VectorSpaceDefaults:
     def table_row(self, name, t, q, v):
         """No further tables (:attr:`tables` is empty)."""
         raise KeyError(f"{type(self).__name__} writes no table {name!r}")
+
+    def table_history(self, name, T, Q, V):
+        """:meth:`table_row` row by row; a model may take the rows at once."""
+        return [self.table_row(name, t, q, v) for t, q, v in zip(T.tolist(), Q, V)]
 
     def peak_stress(self, q):
         """No stresses."""

@@ -81,10 +81,9 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
     _add_elastic(q, cq, K_, B_, T_, r, J)
 
 
-def _add_elastic(q, cq, linear, quadratic, cubic, r, J):
-    """``r += f(eta)`` and ``J += cq df/deta`` (``J`` untouched when ``cq`` is zero): the SVK force of the module docstring from the tensors
-    ``K`` (``linear``), ``B`` (``quadratic``, (pairs, N)) and ``T`` (``cubic``, (pairs, pairs)) as :func:`pack`
-    packs them (what a reduced body of a system adds too, :mod:`flexdyn.models.system.kernels`)."""
+def _elastic_parts(q, quadratic, cubic, b, c):
+    """``b = B eta`` and ``c = T eta eta`` (N, N), symmetric, from the tensors as :func:`pack` packs them
+    (:meth:`flexdyn.models.reduced.tensors.ElasticTensors._parts`)."""
     n, pairs = q.size, quadratic.shape[0]
     products = np.empty(pairs)  # eta_k eta_l, k <= l
     p = 0
@@ -93,13 +92,21 @@ def _add_elastic(q, cq, linear, quadratic, cubic, r, J):
             products[p] = q[k] * q[l]
             p += 1
     b_pairs, c_pairs = np.dot(quadratic, q), np.dot(cubic, products)  # BLAS, as ElasticTensors._parts
-    b, c = np.empty((n, n)), np.empty((n, n))  # B eta and T eta eta, symmetric
     p = 0
     for i in range(n):
         for j in range(i, n):
             b[i, j] = b[j, i] = b_pairs[p]
             c[i, j] = c[j, i] = c_pairs[p]
             p += 1
+
+
+def _add_elastic(q, cq, linear, quadratic, cubic, r, J):
+    """``r += f(eta)`` and ``J += cq df/deta`` (``J`` untouched when ``cq`` is zero): the SVK force of the module docstring from the tensors
+    ``K`` (``linear``), ``B`` (``quadratic``, (pairs, N)) and ``T`` (``cubic``, (pairs, pairs)) as :func:`pack`
+    packs them (what a reduced body of a system adds too, :mod:`flexdyn.models.system.kernels`)."""
+    n = q.size
+    b, c = np.empty((n, n)), np.empty((n, n))
+    _elastic_parts(q, quadratic, cubic, b, c)
     for i in range(n):
         fi = 0.0
         for j in range(n):
@@ -232,6 +239,7 @@ if available:
     from ...kinematics.compiled import angle, spin
     from ...solvers.kernel import KERNEL
 
+    _elastic_parts = njit(cache=True, nogil=True)(_elastic_parts)
     _add_elastic = njit(cache=True, nogil=True)(_add_elastic)
     evaluate = njit(KERNEL, cache=True, nogil=True)(_evaluate)
     _magnitude = njit(cache=True, nogil=True)(_magnitude)
@@ -241,7 +249,7 @@ if available:
                     nogil=True)(_stresses)
     von_mises = njit("void(float64[:, ::1], float64[::1])", cache=True, nogil=True)(_von_mises)
 else:
-    evaluate = largest_in_groups = stresses = von_mises = _add_elastic = None
+    evaluate = largest_in_groups = stresses = von_mises = _add_elastic = _elastic_parts = None
 
 
 def reduced_arrays(mass, first_moment, second_moment, load_force, load_moment, load_moments, b, h, G, mass_matrix,

@@ -144,9 +144,13 @@ class Revolute:
         self.columns = (f"{name}.angle", f"{name}.rate", f"{name}.torque")
 
     def _angles(self, t, q, v, a):
-        if self.law is not None:
-            return (np.full(len(q), x) for x in (self.law.angle(t), self.law.rate(t), self.law.acceleration(t)))
-        return q[:, 0], v[:, 0], a[:, 0]
+        """``theta, theta', theta''`` (B,) of the states ``q, v, a`` (B, ndof) at ``t`` (s; or (B,), a time a state)."""
+        if self.law is None:
+            return q[:, 0], v[:, 0], a[:, 0]
+        laws = (self.law.angle, self.law.rate, self.law.acceleration)
+        if np.ndim(t):
+            return (np.array([law(x) for x in t.tolist()]) for law in laws)
+        return (np.full(len(q), law(t)) for law in laws)
 
     def relative(self, t, q, v, a):
         theta, rate, acc = self._angles(t, q, v, a)

@@ -82,7 +82,13 @@ def axis_rotations(axis, angle):
 
 
 def ground_pose(frame, gravity, batch, k):
-    """The ground's pose from the scene motion's frame state (no partial velocities), ``batch`` copies."""
+    """The ground's pose from the scene motion's frame state (no partial velocities), ``batch`` copies; or
+    from a list of ``batch`` frame states, one a state (the recorded rows of a run, at their times)."""
+    if isinstance(frame, list):
+        A = np.array([f.attitude for f in frame])
+        return Pose(A, np.array([f.origin for f in frame]), np.array([f.origin_velocity for f in frame]),
+                    np.array([f.omega for f in frame]), np.array([f.omega_dot for f in frame]),
+                    np.array([f.base_acceleration for f in frame]) - A @ gravity, np.zeros((batch, 6, k)))
     a0 = frame.base_acceleration - frame.attitude @ gravity
 
     def rows(x):

@@ -31,6 +31,7 @@ import scipy.sparse.linalg as spla
 
 from .. import hub_kernels
 from ..protocol import Attachment, VectorSpaceDefaults
+from . import momenta
 from .joints import attachment_relative
 from .kinematics import STEP, compose, ground_pose
 
@@ -121,9 +122,11 @@ class SystemModel(VectorSpaceDefaults):
 
     def poses(self, t, q, v, a):
         """Each body's :class:`flexdyn.models.system.kinematics.Pose` (in :attr:`members` order) at the
-        states ``q, v, a``: (n,) arrays, or (B, n) for a batch."""
+        states ``q, v, a``: (n,) arrays, or (B, n) for a batch; at the time ``t`` (s), or at the times
+        ``t`` (B,) of the batch's states (recorded rows)."""
         q, v, a = np.atleast_2d(q), np.atleast_2d(v), np.atleast_2d(a)
-        ground = ground_pose(self.ground.frame(t), self.gravity, len(q), len(self.kinematic))
+        frame = [self.ground.frame(x) for x in t.tolist()] if np.ndim(t) else self.ground.frame(t)
+        ground = ground_pose(frame, self.gravity, len(q), len(self.kinematic))
         out = []
         for m in self.members:
             parent = ground if m.parent < 0 else out[m.parent]
@@ -300,6 +303,12 @@ class SystemModel(VectorSpaceDefaults):
         """A row of ``joints.csv`` or ``system.csv``."""
         return (self.joint_history if name == "joints.csv" else self.system_history)(t, q, v)
 
+    def table_history(self, name, T, Q, V):
+        """The rows of ``joints.csv`` (row by row) or ``system.csv`` (:meth:`system_rows`, the rows at once)."""
+        if name == "system.csv":
+            return self.system_rows(T, Q, V)
+        return [self.joint_history(t, q, v) for t, q, v in zip(T.tolist(), Q, V)]
+
     def _accelerations(self, t, q, v):
         """The accelerations of the state ``(q, v)``: Eq. (51) is linear in them, ``R(q, v, a) = R(q, v, 0) + M a``."""
         a = np.zeros(self.ndof)
@@ -343,36 +352,75 @@ class SystemModel(VectorSpaceDefaults):
         return [p.A[0] @ (M[i] - np.cross(p.r[0], F[i])) for i, p in enumerate(poses)]
 
     def system_history(self, t, q, v):
-        """A row of ``system.csv`` (:attr:`system_columns`): the total linear momentum (N s) and angular
-        momentum about the inertial origin (N m s), inertial components, and the energy (J): kinetic plus
-        elastic (the bodies' strain energy and the joints' springs) plus the potential of gravity.
+        """A row of ``system.csv`` (:attr:`system_columns`) at the state ``(t, q, v)`` (:meth:`system_rows`)."""
+        return self.system_rows(np.array([float(t)]), np.asarray(q, dtype=float)[None],
+                                np.asarray(v, dtype=float)[None])[0].tolist()
 
-        Each body's momenta come from its :meth:`~flexdyn.models.protocol.Body.frame_rows` with
-        ``(cq, cv, ca) = (0, 0, 1)``: the partials of its rows and wrench by the accelerations
-        ``(a0, omega', q'')`` are its mass matrix on the speeds ``u = (r_0' (body components), omega,
-        q')``, and the wrench's rows of ``M u`` are ``(p, h_0)`` (the momentum, and the angular momentum
-        about the frame origin, body components); ``T = u . M u / 2``.  Inertially ``P = A^T p``,
-        ``H = r x P + A^T h_0``; gravity's potential is ``-g . (m r + A^T s)``, the first moment ``s``
-        read from ``dM/da0 = s~``."""
-        poses = self.poses(t, q, v, np.zeros(self.ndof))
-        P, H, energy = np.zeros(3), np.zeros(3), 0.0
+    def system_rows(self, T, Q, V, compiled=True):
+        """Rows of ``system.csv`` (:attr:`system_columns`) at the states ``(T[k], Q[k], V[k])`` ((m,), (m, ndof)),
+        (m, 7): the total linear momentum (N s) and angular momentum about the inertial origin (N m s),
+        inertial components, and the energy (J): kinetic plus elastic (the bodies' strain energy and the
+        joints' springs) plus the potential of gravity.
+
+        Each body's momenta come from its mass matrix on the speeds ``u = (r_0' (body components), omega,
+        q')``: the partials of its rows and wrench by the accelerations ``(a0, omega', q'')``
+        (:meth:`~flexdyn.models.protocol.Body.frame_rows` with ``(cq, cv, ca) = (0, 0, 1)``), whose wrench rows
+        of ``M u`` are ``(p, h_0)`` (the momentum, and the angular momentum about the frame origin, body
+        components); ``T = u . M u / 2``.  Inertially ``P = A^T p``, ``H = r x P + A^T h_0``; gravity's
+        potential is ``-g . (m r + A^T s)``, the first moment ``s`` read from ``dM/da0 = s~``.  The tree is
+        composed once for all the rows, and a body with a compiled form takes them at once
+        (:func:`flexdyn.models.system.momenta.body_momenta`); another, or every body when ``compiled`` is
+        False (the readable form, the tests' oracle), row by row (:meth:`_frame_momenta`)."""
+        T, Q, V = np.asarray(T, dtype=float), np.asarray(Q, dtype=float), np.asarray(V, dtype=float)
+        poses = self.poses(T, Q, V, np.zeros_like(Q))
+        out = np.zeros((len(T), 7))
         for m, pose in zip(self.members, poses):
-            s = m.body_slice
-            qb, vb = q[s], v[s]
-            fr = m.body.frame_rows(pose.frame(t), qb, vb, np.zeros_like(vb), 0.0, 0.0, 1.0)
-            A, r = pose.A[0], pose.r[0]
-            speeds = np.concatenate([A @ pose.rd[0], pose.omega[0]])
-            ph = fr.wrench_frame[:, [6, 7, 8, 3, 4, 5]] @ speeds + fr.wrench_J @ vb
-            gq = fr.r_frame[:, [6, 7, 8, 3, 4, 5]] @ speeds + fr.J @ vb
+            s, A, r = m.body_slice, pose.A, pose.r
+            speeds = np.concatenate([np.einsum("bij,bj->bi", A, pose.rd), pose.omega], axis=1)
+            kernel = self.momenta_kernels()[m.name] if compiled else None
+            if kernel is None:
+                ph, kinetic, first, mass, strain = self._frame_momenta(m, T, pose, Q[:, s], V[:, s], speeds)
+            else:
+                ph, kinetic, first, mass, strain = momenta.body_momenta(kernel, Q[:, s], V[:, s], speeds)
+            p = np.einsum("bji,bj->bi", A, ph[:, :3])
+            out[:, :3] += p
+            out[:, 3:6] += np.cross(r, p) + np.einsum("bji,bj->bi", A, ph[:, 3:])
+            springs = [m.joint.potential(q) for q in Q[:, m.joint_slice]]
+            out[:, 6] += (kinetic + strain + springs
+                          - (mass[:, None] * r + np.einsum("bji,bj->bi", A, first)) @ self.gravity)
+        return out
+
+    @staticmethod
+    def _frame_momenta(m, T, pose, Q, V, speeds):
+        """:func:`flexdyn.models.system.momenta.body_momenta` of the member ``m``'s body row by row from its
+        :meth:`~flexdyn.models.protocol.Body.frame_rows` (the readable form, and the bodies without a
+        compiled one)."""
+        out = [np.zeros((len(T), x)) for x in (6, 1, 3, 1, 1)]
+        for k, (t, qb, vb) in enumerate(zip(T.tolist(), Q, V)):
+            fr = m.body.frame_rows(pose.frame(t, k), qb, vb, np.zeros_like(vb), 0.0, 0.0, 1.0)
+            u = speeds[k]
+            ph = fr.wrench_frame[:, [6, 7, 8, 3, 4, 5]] @ u + fr.wrench_J @ vb
+            gq = fr.r_frame[:, [6, 7, 8, 3, 4, 5]] @ u + fr.J @ vb
             Ya = fr.wrench_frame[3:, 6:]
-            first = np.array([Ya[2, 1], -Ya[2, 0], Ya[1, 0]])
-            mass = fr.wrench_frame[0, 6]
-            p = A.T @ ph[:3]
-            P += p
-            H += np.cross(r, p) + A.T @ ph[3:]
-            energy += (0.5 * (speeds @ ph + vb @ gq) + m.body.strain_energy(qb) + m.joint.potential(q[m.joint_slice])
-                       - self.gravity @ (mass * r + A.T @ first))
-        return [*P, *H, float(energy)]
+            for x, value in zip(out, (ph, 0.5 * (u @ ph + vb @ gq), [Ya[2, 1], -Ya[2, 0], Ya[1, 0]],
+                                      fr.wrench_frame[0, 6], m.body.strain_energy(qb))):
+                x[k] = value
+        ph, kinetic, first, mass, strain = out
+        return ph, kinetic[:, 0], first, mass[:, 0], strain[:, 0]
+
+    _momenta = None  # momenta_kernels()'s result, once
+
+    def momenta_kernels(self):
+        """Per body name, its compiled arrays (:meth:`~flexdyn.models.protocol.Body.frame_kernel`) when
+        :mod:`flexdyn.models.system.momenta` covers its kind, else None (its momenta row by row)."""
+        if self._momenta is None:
+            bodies = {}  # a body object that several members share, packed once
+            for m in self.members:
+                if id(m.body) not in bodies:
+                    found = m.body.frame_kernel() if momenta.available else "numba is not installed"
+                    bodies[id(m.body)] = found if not isinstance(found, str) and found[0] in momenta.KINDS else None
+            self._momenta = {m.name: bodies[id(m.body)] for m in self.members}
+        return self._momenta
 
     def peak_stress(self, q):
         return None
@@ -456,12 +504,15 @@ class SystemModel(VectorSpaceDefaults):
 
     def body_frames(self, t, q):
         """Each body placed at ``(t, q)`` (:class:`flexdyn.models.protocol.BodyFrame`, in :attr:`members`
-        order): its frame's attitude and origin composed down the tree (:meth:`poses`)."""
+        order): its frame's attitude and origin composed down the tree (:meth:`poses`).  At recorded rows,
+        ``t`` (m,) and ``q`` (m, ndof), the attitudes are (m, 3, 3) and the origins (m, 3)."""
         from ..protocol import BodyFrame
 
-        zero = np.zeros(self.ndof)
-        return [BodyFrame(m.name, m.body, m.body_slice, p.A[0], p.r[0])
-                for m, p in zip(self.members, self.poses(t, np.asarray(q, dtype=float), zero, zero))]
+        q = np.asarray(q, dtype=float)
+        zero = np.zeros_like(q)
+        rows = slice(None) if q.ndim == 2 else 0
+        return [BodyFrame(m.name, m.body, m.body_slice, p.A[rows], p.r[rows])
+                for m, p in zip(self.members, self.poses(t, q, zero, zero))]
 
     def vtk_geometry(self):
         """No one mesh: a system's run writes one series per body (:mod:`flexdyn.analysis.system_output`),
