@@ -1,6 +1,6 @@
 """The system of bodies (flexdyn.models.system) side by side with its references, in one run (issue 21).
 
-    python benchmarks/bench_system.py [--python]
+    python benchmarks/bench_system.py [--python] [--user] [--long]
 
 1. The general assembly's overhead on the hub scene (examples/hub_torque_spinup.toml, 0-20 s): today's hub
    model (HubBeamModel) and the same hub as a system (a rigid hub of J_zz = 10 kg m^2 on a revolute joint
@@ -16,13 +16,27 @@
    stiffness) fixed to a rigid hub turning on a revolute joint with the same PD torque, at h = 0.01 s
    (goal: flexdyn at least 10x faster at equal accuracy).  Both against flexdyn at h = 0.0025 s (the
    converged run): the largest tip deflection error of each blade over 0-20 s.
+4. "As a user runs it" (``--user``: this table alone): ``python -m flexdyn run SCENE --out DIR`` in a fresh
+   process with its default outputs (history.csv, joints.csv, system.csv, summary.json, history.png) for
+   examples/rotor3.toml and flexible_arm.toml (``--long``: and spacecraft_panels.toml, whose Python loop
+   takes minutes), with numba's cache warm (this tree's) and for the rotor also fresh (an empty
+   ``NUMBA_CACHE_DIR``: every kernel compiled).  Columns:
+   the process's wall and CPU time; its run's set-up and its stepping with the outputs (summary.json's
+   ``setup_s``, ``wall_s - setup_s``); the stepping alone (the same run through flexdyn.run without an
+   output folder, in this process, the fastest of REPEAT; the spacecraft's once); the outputs (the
+   difference); the rest of the process (imports, numba's cache loads, the scene, the plot).  Goal on the
+   rotor: the process within ~2x of its stepping, the outputs at most ~1.5 s.
 
 Each row prints its wall time of steps (the run's wall time less its set-up: building the bodies, the
 reduced bases and the kernels) and the set-up, its steps and Newton iterations, and the ratio to the
 row it is measured against.  Runs go through flexdyn.run without an output folder (no files written).
 """
 
+import json
+import os
 import re
+import resource
+import subprocess
 import sys
 import tempfile
 import time
@@ -186,8 +200,47 @@ def exudyn_rotor(system, end, step):
     return seconds, np.stack([blade.probe_history(x)[:, 0] for x in modal], axis=1)
 
 
+USER_SCENES = ("rotor3", "flexible_arm")  #: and with --long the spacecraft (its Python loop takes minutes)
+
+
+def as_a_user_runs_it(folder, scene, fresh=False):
+    """``(process wall, process CPU, set-up, run less set-up)`` (s) of ``python -m flexdyn run`` in a fresh
+    process (``fresh``: on an empty numba cache); the CPU time (user and system) stands when the machine is
+    shared."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    if fresh:
+        env["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(dir=folder)
+    out = Path(folder) / f"{scene}-{'fresh' if fresh else 'warm'}"
+    before, start = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
+    subprocess.run([sys.executable, "-m", "flexdyn", "run", str(ROOT / "examples" / f"{scene}.toml"), "--out",
+                    str(out)], check=True, env=env, capture_output=True)
+    wall, after = time.perf_counter() - start, resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+    s = json.loads((out / "summary.json").read_text())
+    return wall, cpu, s["setup_s"], s["wall_s"] - s["setup_s"]
+
+
+def user_table(folder, long=False):
+    print("4. as a user runs it: python -m flexdyn run SCENE --out DIR, default outputs, a fresh process (s)")
+    print(f"{'scene':36s} {'process':>8s} {'cpu':>7s} {'setup':>7s} {'run':>7s} {'steps':>7s} {'outputs':>8s} "
+          f"{'rest':>7s} {'x steps':>8s}")
+    for scene in USER_SCENES + (("spacecraft_panels",) if long else ()):
+        steps = timed(load_scene(ROOT / "examples" / f"{scene}.toml"), "system",
+                      repeat=1 if scene == "spacecraft_panels" else REPEAT)[1]
+        for fresh in ((False, True) if scene == "rotor3" else (False,)):
+            wall, cpu, setup, ran = as_a_user_runs_it(folder, scene, fresh)
+            name = f"{scene}, numba cache {'fresh' if fresh else 'warm'}"
+            print(f"{name:36s} {wall:8.2f} {cpu:7.2f} {setup:7.2f} {ran:7.2f} {steps:7.2f} {ran - steps:8.2f} "
+                  f"{wall - setup - ran:7.2f} {wall / steps:8.1f}")
+
+
 def main():
     python = "--python" in sys.argv[1:]
+    long = "--long" in sys.argv[1:]
+    if "--user" in sys.argv[1:]:
+        with tempfile.TemporaryDirectory() as folder:
+            user_table(folder, long)
+        return
     print(f"flexdyn {flexdyn.__version__}; wall times of steps (s), set-up (s) apart")
     print(f"{'run':58s} {'steps_s':>8s} {'setup_s':>7s} {'steps':>6s} {'newton':>7s} {'ratio':>8s}")
     with tempfile.TemporaryDirectory() as folder:
@@ -240,6 +293,7 @@ def main():
             error = np.abs(tips - reference[::every][:len(tips)]).max(axis=(0, 2))
             print(f"   {name:17s} largest tip error per blade (m): " + ", ".join(f"{e:.2e}" for e in error)
                   + " on largest deflections of " + ", ".join(f"{s:.2e}" for s in size))
+        user_table(folder, long)
     print(f"goals: system <= 1.5x the hub model; rotor3 <= 1 s; flexdyn >= 10x faster than Exudyn at equal accuracy")
 
 
