@@ -137,11 +137,12 @@ class SystemFrames(VTKFrames):
         self.series = PartsSeries(out, [(f.name, cells) for f, (_, cells) in zip(frames, geometry)], self.points)
 
     def write(self, rows):
-        for t, q, v in zip(rows.t.tolist(), rows.Q, rows.V):
+        frames = self.system.body_frames(rows.t, rows.Q)  # the tree composed once for the rows
+        for i, (t, q, v) in enumerate(zip(rows.t.tolist(), rows.Q, rows.V)):
             parts = []
-            for frame, points in zip(self.system.body_frames(t, q), self.points):
-                s, A = frame.coordinates, frame.attitude
+            for frame, points in zip(frames, self.points):
+                s, A = frame.coordinates, frame.attitude[i]
                 point_data, cell_data = frame.body.vtk_fields(q[s], v[s])
                 point_data = {k: (np.asarray(x) @ A if k in VECTORS else x) for k, x in point_data.items()}
-                parts.append((frame.origin + points @ A, point_data, cell_data))
+                parts.append((frame.origin[i] + points @ A, point_data, cell_data))
             self.series.write(t, parts)

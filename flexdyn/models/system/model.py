@@ -310,12 +310,12 @@ class SystemModel(VectorSpaceDefaults):
         return [self.joint_history(t, q, v) for t, q, v in zip(T.tolist(), Q, V)]
 
     def _accelerations(self, t, q, v):
-        """The accelerations of the state ``(q, v)``: Eq. (51) is linear in them, ``R(q, v, a) = R(q, v, 0) + M a``."""
+        """The accelerations of the state ``(q, v)``: Eq. (51) is linear in them, ``R(q, v, a) = R(q, v, 0) + M a``
+        (``R(q, v, 0)`` and ``M`` from one evaluation, ``(cq, cv, ca) = (0, 0, 1)``)."""
         a = np.zeros(self.ndof)
         if not self.ndof:
             return a
-        r0 = self.evaluate(t, q, v, a, 0.0, 0.0, 0.0, tangent=False)[0]
-        M = self.evaluate(t, q, v, a, 0.0, 0.0, 1.0)[1]
+        r0, M = self.evaluate(t, q, v, a, 0.0, 0.0, 1.0)
         return -(spla.spsolve(M.tocsc(), r0) if sp.issparse(M) else np.linalg.solve(M, r0))
 
     def joint_history(self, t, q, v):
