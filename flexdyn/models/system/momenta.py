@@ -90,17 +90,18 @@ def _body_momenta(kind, data, hb, Q, V, U, ph, T, first, mass, energy):
     origin's velocity and the angular velocity, body components): ``ph[k]`` = ``(p, h_0)``, ``T[k]``,
     ``first[k]`` = ``s``, ``mass[k]`` and ``energy[k]`` = ``U`` (the module's docstring)."""
     rows, n = Q.shape
+    tangent = rows > 0  # a boolean the compiler does not fold: a literal True would compile the body kernels twice
     zero3, a = np.zeros(3), np.zeros(n)
     r, J, W, WJ = np.empty(n), np.empty((n, n)), np.empty(6), np.empty((6, n))
     rs, Ws = np.empty((n, 9)), np.empty((6, 9))
     for k in range(rows):
         q, v, u = Q[k], V[k], U[k]
         if kind == RIGID:
-            rigid(data, zero3, zero3, zero3, W, Ws, True)
+            rigid(data, zero3, zero3, zero3, W, Ws, tangent)
         elif kind == REDUCED:
-            reduced(data, hb, q, v, a, 0.0, 0.0, 1.0, zero3, zero3, zero3, True, r, J, W, WJ, rs, Ws)
+            reduced(data, hb, q, v, a, 0.0, 0.0, 1.0, zero3, zero3, zero3, tangent, r, J, W, WJ, rs, Ws)
         else:
-            beam(data, hb, q, v, a, 0.0, 0.0, 1.0, zero3, zero3, zero3, True, r, J, W, WJ, rs, Ws)
+            beam(data, hb, q, v, a, 0.0, 0.0, 1.0, zero3, zero3, zero3, tangent, r, J, W, WJ, rs, Ws)
         twice = 0.0
         for i in range(6):  # the frame state's columns (omega, omega', a0): a0 takes r_0', omega' takes omega
             x = 0.0
