@@ -10,9 +10,9 @@ form; :class:`TabulatedRotation` and :class:`CallableMotion` integrate the attit
 
 import numpy as np
 
-from .motion import ConstantSpin, RigidMotion, SpinUp, axis_rotation, unit
+from .motion import AxisSpin, ConstantSpin, RigidMotion, SpinUp, axis_rotation, unit
 
-__all__ = ["Precession", "AttitudeIntegral", "TabulatedRotation", "CallableMotion"]
+__all__ = ["Precession", "AttitudeIntegral", "TabulatedRotation", "CallableMotion", "spin_axis"]
 
 #: Relative and absolute tolerance of the attitude integration (DOP853 on the unit quaternion).
 ATTITUDE_TOLERANCE = 1e-12
@@ -225,3 +225,9 @@ class CallableMotion(RigidMotion):
 
     def attitude(self, t):
         return np.asarray(self._attitude(t), dtype=float)
+
+
+def spin_axis(motion):
+    """The body axis ``motion`` spins about (an :class:`~flexdyn.kinematics.motion.AxisSpin` or a
+    :class:`Precession`'s), or None for a motion without one."""
+    return motion.axis if isinstance(motion, (AxisSpin, Precession)) else None

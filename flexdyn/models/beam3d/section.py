@@ -28,7 +28,7 @@ import numpy as np
 
 from ...errors import SceneError
 from .blade_files import BeamDynBlade, read_blade_file
-from .shapes import body_section_unread
+from ..section_shape import body_section_unread
 
 __all__ = ["BeamSection", "rectangle_torsion", "offset_stiffness", "SECTION_KEYS", "OFFSET_KEYS", "RIGID_AXIAL",
            "RIGID_TORSION", "ROTARY_FLOOR"]

@@ -51,7 +51,7 @@ from functools import lru_cache
 import numpy as np
 
 from ...kinematics.motion import AxisSpin
-from ...kinematics.moving_axis import Precession
+from ...kinematics.moving_axis import spin_axis
 from ...solvers.linear import factorize
 from .probe_rows import ProbeRows, reference_tangent
 
@@ -81,20 +81,11 @@ def _rates(motion, end):
     return t, np.array([motion.omega(s) for s in t]), np.array([motion.omega_dot(s) for s in t])
 
 
-def _spin_axis(motion):
-    return motion.axis if isinstance(motion, (AxisSpin, Precession)) else None
-
-
-def _spin_axis_or_zero(motion):
-    axis = _spin_axis(motion)
-    return np.zeros(3) if axis is None else np.asarray(axis, dtype=float)
-
-
 def scene_speed(motion, end, terms):
     """The speed (rad/s) the basis is taken at when ``reduced.speed`` is not given: the rate about the
     motion's spin axis of largest magnitude over ``[0, end]`` (the end of a spin-up, a slew's peak),
     signed; 0 for a motion without a spin axis, without the centrifugal terms, or without a run length."""
-    axis = _spin_axis(motion)
+    axis = spin_axis(motion)
     if axis is None or end is None or not set(terms) & {"centrifugal_r0", "centrifugal_d"}:
         return 0.0
     t, w, _ = _rates(motion, end)

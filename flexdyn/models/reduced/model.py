@@ -47,7 +47,7 @@ from .basis import FrameAxes, build_basis
 from .ecsw import ecsw_kernel, ecsw_warnings
 from .expansion import Expansion
 from .outputs import LargestDisplacement, PeakStress
-from .tensors import project
+from .tensors import operators, project
 
 __all__ = ["ReducedModel", "operators", "ORTHONORMAL"]
 
@@ -55,17 +55,6 @@ __all__ = ["ReducedModel", "operators", "ORTHONORMAL"]
 ORTHONORMAL = 1e-10
 #: The gradient bound ``s`` below which :meth:`ReducedModel.smallest_jacobian` returns ``(1 - s)^3``.
 PROVEN = 0.5
-
-
-def operators(solid, Phi):
-    """``(G, h, b, load)`` of the module docstring for the basis ``Phi`` (free coordinates, (ndof, N))."""
-    X = np.stack([solid.field(Phi[:, j]) for j in range(Phi.shape[1])], axis=-1)  # (nnodes, 3, N)
-    MX = np.stack([solid.scalar_mass @ X[:, c] for c in range(3)])  # (3, nnodes, N)
-    G = np.einsum("ncj,dnk->cdjk", X, MX)
-    h = np.einsum("ncj,nd->cdj", X, solid.m1)
-    b = np.einsum("ncj,n->cj", X, solid.m0)
-    load = np.einsum("ncj,nc->j", X, solid.load)
-    return G, h, b, load
 
 
 class ReducedModel(VectorSpaceDefaults):

@@ -8,7 +8,7 @@ probes' values of ``e``.  With ``P`` the probes' rows (3 n_probes, ndof),
     P e = P K^-1 r = Y^T r,    Y = K^-T P^T    (3 n_probes vectors),
 
 and ``Y^T R(Phi q, ...)`` is the ``Y`` rows of the residual projected on the basis ``[Phi, Y]`` at
-``[q, 0]``: the inertia operators of :func:`flexdyn.models.reduced.model.operators` and the elastic
+``[q, 0]``: the inertia operators of :func:`flexdyn.models.reduced.tensors.operators` and the elastic
 tensors of :func:`flexdyn.models.reduced.tensors.project` on that basis, both exact projections (to
 round-off), kept for those rows and the columns of ``Phi``.  They are a few small arrays, which a saved
 model's file holds: a run then estimates its error without assembling the full solid.
@@ -17,9 +17,9 @@ model's file holds: a run then estimates its error without assembling the full s
 import numpy as np
 
 from ...kinematics.motion import FrameState
+from ...kinematics.moving_axis import spin_axis
 from ...solvers.linear import factorize
-from .model import operators
-from .tensors import project
+from .tensors import operators, project
 
 __all__ = ["ProbeRows", "reference_tangent"]
 
@@ -27,12 +27,11 @@ __all__ = ["ProbeRows", "reference_tangent"]
 def reference_tangent(model):
     """The full solid's tangent ``dR/dq`` at the basis's reference state (its steady state at the basis's
     speed about the motion's spin axis), sparse: the ``K`` of the module docstring."""
-    from .estimate import _spin_axis_or_zero
-
     solid = model.solid
     z = np.zeros(solid.ndof)
-    frame = FrameState(0.0, model.recipe["speed"] * _spin_axis_or_zero(solid.motion), np.zeros(3), np.eye(3),
-                       np.zeros(3))
+    axis = spin_axis(solid.motion)
+    omega = np.zeros(3) if axis is None else model.recipe["speed"] * np.asarray(axis, dtype=float)
+    frame = FrameState(0.0, omega, np.zeros(3), np.eye(3), np.zeros(3))
     return solid.evaluate_in_frame(frame, model.basis.steady, z, z, 1.0, 0.0, 0.0)[1]
 
 
@@ -43,7 +42,7 @@ class ProbeRows:
     ----------
     arrays : dict
         :data:`NAMES` -> array: ``G`` (3, 3, r, N), ``h`` (3, 3, r), ``b`` (3, r), ``load`` (r,), ``dead``
-        (3, 3, r), the rows ``Y`` of :func:`~flexdyn.models.reduced.model.operators` and of the dead load's
+        (3, 3, r), the rows ``Y`` of :func:`~flexdyn.models.reduced.tensors.operators` and of the dead load's
         projection on the columns ``Phi``; ``linear`` (r, N), ``quadratic`` (r, N, N) and ``cubic`` (r, N, P)
         the elastic force's, ``f_y = linear q + sum_jk quadratic_yjk q_j q_k + sum_jp cubic_yjp q_j (q q)_p``
         over the pairs ``p = (k <= l)`` (``numpy.triu_indices`` order), ``r = 3 n_probes``.

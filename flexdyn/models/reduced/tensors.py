@@ -36,7 +36,7 @@ import numpy as np
 
 from ...errors import SceneError
 
-__all__ = ["ElasticTensors", "project", "LARGEST"]
+__all__ = ["ElasticTensors", "operators", "project", "LARGEST"]
 
 #: Largest number of reduced coordinates for the cubic tensor (1830^2 doubles: 27 MB).
 LARGEST = 60
@@ -151,3 +151,17 @@ def project(kernel, fields):
     Ic, Jc, Kc, Lc = I[:, None], J[:, None], I[None, :], J[None, :]
     T = (D + D[index[Ic, Kc], index[Jc, Lc]] + D[index[Ic, Lc], index[Jc, Kc]]) / 6.0
     return ElasticTensors(K, B, T)
+
+
+def operators(solid, Phi):
+    """``(G, h, b, load)``, the constant reduced inertia operators of :mod:`flexdyn.models.reduced.model` for the
+    basis ``Phi`` (free coordinates, (ndof, N)): ``G_cd = X_c^T M_s X_d``, ``h_cd = X_c^T m1[:, d]``,
+    ``b_c = X_c^T m0`` and the projected follower load ``load = Phi^T Q``, with ``X_c`` the basis's component-``c``
+    nodal fields, ``M_s`` the solid's scalar mass and ``m0, m1`` its moments."""
+    X = np.stack([solid.field(Phi[:, j]) for j in range(Phi.shape[1])], axis=-1)  # (nnodes, 3, N)
+    MX = np.stack([solid.scalar_mass @ X[:, c] for c in range(3)])  # (3, nnodes, N)
+    G = np.einsum("ncj,dnk->cdjk", X, MX)
+    h = np.einsum("ncj,nd->cdj", X, solid.m1)
+    b = np.einsum("ncj,n->cj", X, solid.m0)
+    load = np.einsum("ncj,nc->j", X, solid.load)
+    return G, h, b, load

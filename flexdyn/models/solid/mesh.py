@@ -93,12 +93,12 @@ def section(scene):
 def generated_section(scene):
     """``(shape, dimensions, density)`` of the section a generated beam mesh sweeps along the span.
 
-    ``section.shape`` by its dimensions (:func:`flexdyn.models.beam3d.shapes.shape_dimensions`, read as the
+    ``section.shape`` by its dimensions (:func:`flexdyn.models.section_shape.shape_dimensions`, read as the
     beam3d path reads them) with rho of ``[material]``; else the rectangle of :func:`section`
     (``solid.section``), its ``width`` the depth in the plane of rotation (y), its ``height`` out of it (z).
     """
     if scene.section.shape is not None:
-        from ..beam3d.shapes import body_section_unread, shape_dimensions
+        from ..section_shape import body_section_unread, shape_dimensions
 
         body_section_unread(scene, "section.shape")
         shape, dimensions = shape_dimensions(scene)
