@@ -324,11 +324,14 @@ def test_the_default_square_warns_on_beam3d_from_the_solid():
     out_of_plane = "loads.tip_force=[0.0, 0.0, 1.0]"
     with pytest.warns(UserWarning, match="solid.section = 'square'"):
         BeamSection.from_scene(flexdyn.load_scene(ex1, overrides=[out_of_plane, 'section.from="solid"']), 10.0)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         BeamSection.from_scene(flexdyn.load_scene(ex1, overrides=['section.from="solid"']), 10.0)
         beam_mesh(flexdyn.load_scene(ex1, overrides=[out_of_plane, 'section.shape="rectangle"', "section.width=0.0775",
                                                      "section.height=0.0052", "solid.elements=2"]))
+    # the shape warns only that Example 1's body.area and body.inertia are not read beside it
+    assert [str(w.message).split(": ", 1)[1] for w in caught] == [
+        "body.area and body.inertia not read: section.shape gives the section"]
 
 
 @pytest.mark.parametrize("model", ["solid", "beam3d"])
