@@ -371,6 +371,21 @@ def test_mass_centre_offset_twists_under_gravity():
     assert tip[2] / (-m * g * L ** 4 / (8 * EI) - m * g * L ** 2 / (2 * 1e9)) - 1 == pytest.approx(0.0, abs=1e-6)
 
 
+def _offset_beam():
+    """A beam with its mass centre (0.1, -0.05) m off a prebent, twisted line, in a frame that precesses,
+    spins up and translates, under gravity (the two tests below)."""
+    from flexdyn.kinematics.moving_axis import Precession
+
+    motion = Precession(1.3, (0.2, 0.1, 1.0), (1.0, 0.0, 0.3), 0.4, spinup_time=2.0).with_base_acceleration(
+        (0.5, -0.2, 1.0))
+    a = np.radians(np.linspace(0.0, 30.0, 16))
+    points = np.column_stack([5 * np.sin(a), 5 * (1 - np.cos(a)), 0.4 * np.sin(a)])
+    section = BeamSection([0.0, 2.6], [np.diag([3e6, 1e6, 8e5, 2e3, 5e3, 2e4])] * 2, [7.0, 5.0],
+                          [(0.3, 0.1, 0.2)] * 2, mass_centre=[(0.1, -0.05), (0.05, 0.0)])
+    return Beam3DModel(ReferenceLine(points, np.radians(np.linspace(0.0, 40.0, 16))), section, motion, 3, 4,
+                       gravity=(0.0, 0.0, -9.81))
+
+
 def test_beamdyn_mass_coupling_gives_the_mass_centre():
     """BeamDyn's mass matrix with the mass centre at (x_cm, y_cm): M[2, 3] = m y_cm, M[2, 4] = -m x_cm, M[0, 5] =
     -m y_cm, M[1, 5] = m x_cm (BeamDyn user guide) is the offset (e2, e3) = (-y_cm, x_cm) in this frame; a
@@ -395,17 +410,9 @@ def test_tangent_with_the_mass_centre_off_the_line():
     """The numpy form's complex-step tangent with a mass centre (0.1, -0.05) m off a prebent, twisted line, in a
     frame that precesses, spins up and translates: cq dR/dq + cv dR/dv + ca dR/da against central differences
     (step 1e-6) to 1e-7 of its largest entry, after one accept."""
-    from flexdyn.kinematics.moving_axis import Precession
     from flexdyn.solvers.newton import State
 
-    motion = Precession(1.3, (0.2, 0.1, 1.0), (1.0, 0.0, 0.3), 0.4, spinup_time=2.0).with_base_acceleration(
-        (0.5, -0.2, 1.0))
-    a = np.radians(np.linspace(0.0, 30.0, 16))
-    points = np.column_stack([5 * np.sin(a), 5 * (1 - np.cos(a)), 0.4 * np.sin(a)])
-    section = BeamSection([0.0, 2.6], [np.diag([3e6, 1e6, 8e5, 2e3, 5e3, 2e4])] * 2, [7.0, 5.0],
-                          [(0.3, 0.1, 0.2)] * 2, mass_centre=[(0.1, -0.05), (0.05, 0.0)])
-    model = Beam3DModel(ReferenceLine(points, np.radians(np.linspace(0.0, 40.0, 16))), section, motion, 3, 4,
-                        gravity=(0.0, 0.0, -9.81))
+    model = _offset_beam()
     model.compiled = False
     rng = np.random.default_rng(3)
     n = model.ndof
@@ -428,17 +435,9 @@ def test_compiled_kernels_with_the_mass_centre_off_the_line_equal_the_numpy_form
     test above off the prebent, twisted line in the precessing, spinning-up, translating frame, after one
     accept: the residual and cq dR/dq + cv dR/dv + ca dR/da to 1e-13 of their largest entries (measured
     2e-16 and 1e-15)."""
-    from flexdyn.kinematics.moving_axis import Precession
     from flexdyn.solvers.newton import State
 
-    motion = Precession(1.3, (0.2, 0.1, 1.0), (1.0, 0.0, 0.3), 0.4, spinup_time=2.0).with_base_acceleration(
-        (0.5, -0.2, 1.0))
-    a = np.radians(np.linspace(0.0, 30.0, 16))
-    points = np.column_stack([5 * np.sin(a), 5 * (1 - np.cos(a)), 0.4 * np.sin(a)])
-    section = BeamSection([0.0, 2.6], [np.diag([3e6, 1e6, 8e5, 2e3, 5e3, 2e4])] * 2, [7.0, 5.0],
-                          [(0.3, 0.1, 0.2)] * 2, mass_centre=[(0.1, -0.05), (0.05, 0.0)])
-    models = [Beam3DModel(ReferenceLine(points, np.radians(np.linspace(0.0, 40.0, 16))), section, motion, 3, 4,
-                          gravity=(0.0, 0.0, -9.81)) for _ in range(2)]
+    models = [_offset_beam() for _ in range(2)]
     models[1].compiled = False
     assert models[0].compiled
     rng = np.random.default_rng(3)
