@@ -42,13 +42,14 @@ def pencil(solid):
 
 
 def test_the_lowest_modes_are_shift_inverts(pencil):
-    """Frequencies within 1e-6 of ARPACK's (measured 6.1e-7, the floor of the products with K: the
-    iteration's Ritz values wander by that much, see EIGEN_TOLERANCE); the two bending pairs span
+    """Frequencies within 2e-6 of ARPACK's (measured 6.1e-7 with the test extras and PARDISO installed, 1.26e-6
+    with SuperLU alone, `.[test]`: the floor of the products with K, by which the iteration's Ritz values
+    wander, see EIGEN_TOLERANCE); the two bending pairs span
     ARPACK's planes to 4e-8 (the sine of the largest principal angle)."""
     K, M, cg = pencil
     kappa, X = iterative.lowest_modes(K, M, 5, cg)
     direct, Xd = eigen.lowest_modes(K, M, 5)
-    assert np.abs(np.sqrt(kappa / direct) - 1).max() < 1e-6
+    assert np.abs(np.sqrt(kappa / direct) - 1).max() < 2e-6
     assert np.abs(X.T @ (M @ X) - np.eye(5)).max() < 1e-12
     for pair in (slice(0, 2), slice(2, 4)):
         cosines = np.linalg.svd(Xd[:, pair].T @ (M @ X[:, pair]), compute_uv=False)
