@@ -47,6 +47,7 @@ from .basis import FrameAxes, build_basis
 from .ecsw import ecsw_kernel, ecsw_warnings
 from .expansion import Expansion
 from .outputs import LargestDisplacement, PeakStress
+from .residual import frame_operators, residual
 from .tensors import operators, project
 
 __all__ = ["ReducedModel", "operators", "ORTHONORMAL"]
@@ -287,25 +288,13 @@ class ReducedModel(VectorSpaceDefaults):
     def _frame_operators(self, factors, load=None):
         """The reduced Coriolis operator, the operator on ``eta`` and the constant forces of a frame;
         ``load``: the projected applied forces (:meth:`applied_load`), the follower loads when omitted."""
-        coriolis, on_d, on_r0, base = factors
-        constant = on_r0.ravel() @ self._h9 + base @ self.b - (self.load if load is None else load)
-        return self._operator(coriolis), self._operator(on_d), constant
+        return frame_operators(factors, self._G9, self._h9, self.b, self.load if load is None else load,
+                               (self.ndof, self.ndof))
 
     def _evaluate(self, frame, q, v, a, cq, cv, ca, tangent):
-        C, D, constant = frame
-        inertia = "relative_inertia" in self._on
-        r = C @ v + D @ q + constant
-        if inertia:
-            r += self.mass @ a
-        J = None
-        if "elastic" in self._on:
-            f, K = self.elastic.force(q, tangent)
-            r += f
-        if tangent:
-            J = cq * D + cv * C + (ca * self.mass if inertia else 0.0)
-            if "elastic" in self._on:
-                J += cq * K
-        return r, J
+        """:func:`flexdyn.models.reduced.residual.residual` of the frame's operators."""
+        return residual(frame, q, v, a, self.mass if "relative_inertia" in self._on else None,
+                        self.elastic.force if "elastic" in self._on else None, cq, cv, ca, tangent)
 
     def residual(self, t, q, v, a):
         """Residual ``-(Q + Q* + Q^E)`` of Eq. (50), projected."""

@@ -19,6 +19,7 @@ import numpy as np
 from ...kinematics.motion import FrameState
 from ...kinematics.moving_axis import spin_axis
 from ...solvers.linear import factorize
+from .residual import frame_operators, residual
 from .tensors import operators, project
 
 __all__ = ["ProbeRows", "reference_tangent"]
@@ -52,7 +53,9 @@ class ProbeRows:
 
     def __init__(self, arrays):
         self.arrays = {name: np.asarray(arrays[name], dtype=float) for name in self.NAMES}
-        self.mass = np.einsum("ccyj->yj", self.arrays["G"])
+        G = self.arrays["G"]
+        self.mass = np.einsum("ccyj->yj", G)
+        self._G9, self._h9 = G.reshape(9, -1), self.arrays["h"].reshape(9, -1)  # residual.frame_operators'
         self._pairs = np.triu_indices(self.arrays["linear"].shape[1])
 
     @classmethod
@@ -80,23 +83,25 @@ class ProbeRows:
                     "cubic": tensors._t[pairs][:, :, (I < n) & (J < n)]})
 
     def __call__(self, model, t, q, v, a, damping=(0.0, 0.0)):
-        """``Y^T R`` (r,) at time ``t`` and the reduced state ``q, v, a``; ``damping``: the full solid's
-        Rayleigh ``(alpha, beta)`` (its damping ``(alpha M + beta K) u'`` projected: ``K`` the linear stiffness)."""
+        """``Y^T R`` (r,) at time ``t`` and the reduced state ``q, v, a``: the residual of
+        :func:`flexdyn.models.reduced.residual.residual` on these rows; ``damping``: the full solid's Rayleigh
+        ``(alpha, beta)`` (its damping ``(alpha M + beta K) u'`` projected: ``K`` the linear stiffness)."""
         A = self.arrays
         frame = model.motion.frame(t)
-        coriolis, on_d, on_r0, base = model.solid.factors_in(frame)
-        r = (np.einsum("cd,cdyj,j->y", coriolis, A["G"], v) + np.einsum("cd,cdyj,j->y", on_d, A["G"], q)
-             + np.einsum("cd,cdy->y", on_r0, A["h"]) + base @ A["b"]
-             - A["load"] - np.einsum("cd,cdy->y", frame.attitude, A["dead"]))
+        applied = A["load"] + np.einsum("cd,cdy->y", frame.attitude, A["dead"])
+        operators = frame_operators(model.solid.factors_in(frame), self._G9, self._h9, A["b"], applied,
+                                    self.mass.shape)
         terms = model.terms
-        if "relative_inertia" in terms:
-            r += self.mass @ a
-        if "elastic" in terms:
-            qq = q[self._pairs[0]] * q[self._pairs[1]]
-            r += (A["linear"] @ q + np.einsum("yjk,j,k->y", A["quadratic"], q, q)
-                  + np.einsum("yjp,j,p->y", A["cubic"], q, qq))
+        inertia, elastic = "relative_inertia" in terms, "elastic" in terms
+        r = residual(operators, q, v, a, self.mass if inertia else None, self._force if elastic else None)[0]
         alpha, beta = damping
         if alpha or beta:
-            r += ((alpha * self.mass if "relative_inertia" in terms else 0.0)
-                  + (beta * A["linear"] if "elastic" in terms else 0.0)) @ v
+            r += ((alpha * self.mass if inertia else 0.0) + (beta * A["linear"] if elastic else 0.0)) @ v
         return r
+
+    def _force(self, q, tangent=False):
+        """``(f_y, None)``: the rows' elastic force of :attr:`arrays` (its tangent is not needed)."""
+        A = self.arrays
+        qq = q[self._pairs[0]] * q[self._pairs[1]]
+        return (A["linear"] @ q + np.einsum("yjk,j,k->y", A["quadratic"], q, q)
+                + np.einsum("yjp,j,p->y", A["cubic"], q, qq)), None
