@@ -5,7 +5,8 @@ Builds the saved model (``flexdyn reduce``) of examples/weng1992_ex1.toml in a t
 both the same), each once to warm the imports and numba's caches and then REPEATS times in this process,
 and prints the best wall time of each whole ``flexdyn run`` (the command, not the summary's ``wall_s``), its
 ratio, the same for a run in a fresh process (imports of flexdyn.cli excluded, first calls included: the
-lazy imports, numba's cache loads), and the largest items of a cProfile of one reduced run (cumulative time; the CLI's frames left out).
+lazy imports, numba's cache loads; Python's bytecode cached, as an installed package has it), and the largest
+items of a cProfile of one reduced run (cumulative time; the CLI's frames left out).
 The CPU time of each (``time.process_time``) is printed beside the wall time: on a machine shared with other
 work it is the steadier figure.
 
@@ -18,6 +19,7 @@ On a shared machine run it with OPENBLAS_NUM_THREADS=1: two BLAS threads fightin
 import argparse
 import cProfile
 import json
+import os
 import pstats
 import shutil
 import subprocess
@@ -54,11 +56,15 @@ print(time.perf_counter() - start, time.process_time() - cpu) if code == 0 else 
 """
 
 
-def fresh(scene, model, out):
+def fresh(scene, model, out, bytecode):
     """Wall and CPU times (s) of ``flexdyn run`` as the first call of a new process (its flexdyn.cli import
-    excluded)."""
+    excluded), with Python's bytecode cached in the folder ``bytecode`` (as an installed package has it: without
+    it, under PYTHONDONTWRITEBYTECODE, each new process compiles flexdyn's sources again, 0.1 s of the reduced
+    run's modules)."""
     code = FRESH.format(root=str(ROOT), scene=str(scene), model=model, out=str(out), span=SPAN)
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    env = {**os.environ, "PYTHONPYCACHEPREFIX": str(bytecode)}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
     return tuple(float(x) for x in done.stdout.split())
 
 
@@ -84,7 +90,10 @@ def main_(argv=None):
         print(f"ratio reduced / beam: wall {rows['reduced'][0] / rows['beam'][0]:.2f}, "
               f"cpu {rows['reduced'][2] / rows['beam'][2]:.2f} (goal <= 2)")
         print(f"the reduced run's full solid: {rows['reduced'][1]['reduction'].get('full_solid', 'built')}")
-        first = {model: [fresh(scene, model, folder / model) for _ in range(REPEATS)] for model in rows}
+        for model in rows:  # the bytecode written, numba's caches warm
+            fresh(scene, model, folder / model, folder / "bytecode")
+        first = {model: [fresh(scene, model, folder / model, folder / "bytecode") for _ in range(REPEATS)]
+                 for model in rows}
         first = {model: [min(t[i] for t in times) for i in (0, 1)] for model, times in first.items()}
         print(f"in a fresh process (best of {REPEATS}, wall / cpu s): beam {first['beam'][0]:.3f} / "
               f"{first['beam'][1]:.3f}, reduced {first['reduced'][0]:.3f} / {first['reduced'][1]:.3f}, ratio "
