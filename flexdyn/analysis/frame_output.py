@@ -54,12 +54,15 @@ class InertialView:
         return self.motion.to_inertial(t, self.origins + displacements)
 
     def rows(self, T, displacements, Q):
-        """A block's history rows: per time of ``T`` (m,) the displacements (m, n_probes, 3), then (when active)
-        the inertial positions (``Q``, the rows' coordinates, is not needed here:
+        """A block's history rows (m, columns): per time of ``T`` (m,) the displacements (m, n_probes, 3), then
+        (when active) the inertial positions, the block at once (``Q``, the rows' coordinates, is not needed here:
         :class:`flexdyn.analysis.system_output.SystemView` reads it)."""
         if not self.active:
             return displacements
-        return [np.concatenate([np.ravel(d), np.ravel(self.positions(t, d))]) for t, d in zip(T, displacements)]
+        m = len(T)
+        D = np.reshape(displacements, (m, -1, 3))
+        return np.concatenate([D.reshape(m, -1), self.motion.to_inertial_rows(T, self.origins + D).reshape(m, -1)],
+                              axis=1)
 
     def vtk_fields(self, t, points, fields):
         """``(point_data, cell_data)`` with the displacement in the components of ``output.vtk_frame``."""

@@ -134,6 +134,14 @@ class RigidMotion:
         r = self.path.position(t) if self.path is not None else np.zeros(3)
         return r + np.asarray(points) @ self.attitude(t)
 
+    def to_inertial_rows(self, T, points):
+        """:meth:`to_inertial` at each time of ``T`` (m,) of the body-frame positions ``points[k]`` (m, rows, 3):
+        a block of a run's output rows at once."""
+        T = np.asarray(T, dtype=float).tolist()
+        A = np.array([self.attitude(t) for t in T]).reshape(len(T), 3, 3)
+        r = np.zeros(3) if self.path is None else np.array([self.path.position(t) for t in T]).reshape(len(T), 1, 3)
+        return r + np.asarray(points) @ A
+
     def frame(self, t):
         """The frame's state at ``t`` (:class:`FrameState`)."""
         r, v, _ = self.origin(t)
