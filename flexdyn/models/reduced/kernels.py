@@ -24,7 +24,11 @@ and the residual and combined tangent are those of ``ReducedModel.evaluate``,
 with the SVK force of :class:`flexdyn.models.reduced.tensors.ElasticTensors` in
 its symmetric compact form: ``f = (K + B eta + T eta eta) eta`` and
 ``df/deta = K + 2 B eta + 3 T eta eta``, ``B eta`` and ``T eta eta`` from the
-pairs ``i <= j`` (``numpy.triu_indices`` order).  The readable numpy form,
+pairs ``i <= j`` (``numpy.triu_indices`` order).  The residual alone (the iterations on kept
+factors, ``cq = 0``) takes the cubic term ``T eta eta eta`` from the tensor's sorted index triples
+instead (:attr:`flexdyn.models.reduced.tensors.ElasticTensors.triples`: ``N x N(N+1)(N+2)/6``
+entries, 4960 x 30 at ``N = 30``, against the ``P x P = 465 x 465`` of ``T eta eta``; measured 50
+against 61 us a call on Example 1's 30 coordinates).  The readable numpy form,
 ``ReducedModel.evaluate``, is the oracle the tests compare the compiled loop with.
 """
 
@@ -42,7 +46,7 @@ __all__ = ["available", "evaluate", "pack", "largest_in_groups", "reduced_arrays
 available = njit is not None
 
 #: Entries of the header of :func:`pack`: sizes, switches, then the offsets of the arrays in ``data``.
-N, PAIRS, INERTIA, ELASTIC, TURNING, SPIN, MASS, C1, D2, D1, H2, H1, LOAD, DEAD, K, B, T = range(17)
+N, PAIRS, INERTIA, ELASTIC, TURNING, SPIN, MASS, C1, D2, D1, H2, H1, LOAD, DEAD, K, B, T, T3 = range(18)
 
 
 def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
@@ -77,6 +81,10 @@ def _evaluate(t, q, v, a, cq, cv, ca, data, header, r, J):
         return
     K_ = data[header[K]:header[K] + nn].reshape((n, n))
     B_ = data[header[B]:header[B] + pairs * n].reshape((pairs, n))
+    if cq == 0.0:  # the elastic part of J, cq df/deta, is zero: the force alone, its cubic term by triples
+        triples = n * (n + 1) * (n + 2) // 6
+        _add_force(q, K_, B_, data[header[T3]:header[T3] + n * triples].reshape((n, triples)), r)
+        return
     T_ = data[header[T]:header[T] + pairs * pairs].reshape((pairs, pairs))
     _add_elastic(q, cq, K_, B_, T_, r, J)
 
@@ -119,6 +127,34 @@ def _add_elastic(q, cq, linear, quadratic, cubic, r, J):
             J[i, j] += cq * (linear[i, j] + 2.0 * b[i, j] + 3.0 * c[i, j])
 
 
+def _add_force(q, linear, quadratic, triples, r):
+    """``r += f(eta)`` (:func:`_add_elastic` without the tangent), its cubic term ``triples @ z`` of the monomials
+    ``z = eta_a eta_b eta_c``, ``a <= b <= c`` in loop order (:attr:`ElasticTensors.triples`)."""
+    n = q.size
+    z = np.empty(triples.shape[1])
+    t = 0
+    for a in range(n):
+        for b in range(a, n):
+            ab = q[a] * q[b]
+            for c in range(b, n):
+                z[t] = ab * q[c]
+                t += 1
+    f = np.dot(triples, z)
+    b_pairs = np.dot(quadratic, q)  # B eta (pairs i <= j), as _elastic_parts
+    p = 0
+    for i in range(n):
+        for j in range(i, n):
+            f[i] += b_pairs[p] * q[j]
+            if j != i:
+                f[j] += b_pairs[p] * q[i]
+            p += 1
+    for i in range(n):
+        fi = f[i]
+        for j in range(n):
+            fi += linear[i, j] * q[j]
+        r[i] += fi
+
+
 def pack(spin_parameters, mass, coriolis, on_rate2, on_acceleration, h_rate2, h_acceleration, load, tensors,
          inertia=True, dead=None):
     """``(data, header)`` of :func:`evaluate`.
@@ -143,11 +179,11 @@ def pack(spin_parameters, mass, coriolis, on_rate2, on_acceleration, h_rate2, h_
     elastic = tensors is not None
     parts = [spin_parameters, mass, coriolis, on_rate2, on_acceleration, h_rate2, h_acceleration, load,
              np.zeros((3, n)) if dead is None else dead]
-    if elastic:  # the cubic tensor with the multiplicity of its column pairs (ElasticTensors._t)
-        parts += [tensors.linear, tensors.quadratic, tensors._t]
+    if elastic:  # the cubic tensor with the multiplicity of its column pairs (ElasticTensors._t), and by triples
+        parts += [tensors.linear, tensors.quadratic, tensors._t, tensors.triples]
     parts = [np.ascontiguousarray(p, dtype=float).ravel() for p in parts]
     offsets = list(np.cumsum([0] + [p.size for p in parts[:-1]]))
-    offsets += [-1] * (12 - len(offsets))
+    offsets += [-1] * (13 - len(offsets))
     header = np.array([n, pairs, int(inertia), int(elastic), int(dead is not None), *offsets], dtype=np.int64)
     return np.concatenate(parts), header
 
@@ -241,6 +277,7 @@ if available:
 
     _elastic_parts = njit(cache=True, nogil=True)(_elastic_parts)
     _add_elastic = njit(cache=True, nogil=True)(_add_elastic)
+    _add_force = njit(cache=True, nogil=True)(_add_force)
     evaluate = njit(KERNEL, cache=True, nogil=True)(_evaluate)
     _magnitude = njit(cache=True, nogil=True)(_magnitude)
     largest_in_groups = njit("void(float64[:, ::1], float64[:, :, ::1], int64[::1], int64[::1], float64[:, ::1], "
@@ -249,7 +286,7 @@ if available:
                     nogil=True)(_stresses)
     von_mises = njit("void(float64[:, ::1], float64[::1])", cache=True, nogil=True)(_von_mises)
 else:
-    evaluate = largest_in_groups = stresses = von_mises = _add_elastic = _elastic_parts = None
+    evaluate = largest_in_groups = stresses = von_mises = _add_elastic = _elastic_parts = _add_force = None
 
 
 def reduced_arrays(mass, first_moment, second_moment, load_force, load_moment, load_moments, b, h, G, mass_matrix,

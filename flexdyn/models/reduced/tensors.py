@@ -32,6 +32,8 @@ Cost: the cubic tensor has ``P^2 = (N(N+1)/2)^2`` distinct entries and takes
 which it is built.
 """
 
+from itertools import combinations_with_replacement
+
 import numpy as np
 
 from ...errors import SceneError
@@ -69,6 +71,23 @@ class ElasticTensors:
         twice = np.where(self._i == self._j, 1.0, 2.0)  # multiplicity of eta_k eta_l, k <= l
         self._t = np.ascontiguousarray(cubic * twice)
         self._n = n
+        self._triples = None
+
+    @property
+    def triples(self):
+        """``T`` by its sorted index triples, (N, N(N+1)(N+2)/6): ``T eta eta eta = triples @ z`` with ``z`` the
+        monomials ``eta_a eta_b eta_c``, ``a <= b <= c`` (``c`` fastest), each entry ``T_iabc`` times the number
+        of distinct orderings of ``(a, b, c)``: the residual alone without the ``P x P`` product of ``T eta eta``
+        (:mod:`flexdyn.models.reduced.kernels`; made at the first call)."""
+        if self._triples is None:
+            n = self._n
+            a, b, c = np.array(list(combinations_with_replacement(range(n), 3)), dtype=int).reshape(-1, 3).T
+            index = np.empty((n, n), dtype=int)
+            index[self._i, self._j] = index[self._j, self._i] = np.arange(self._i.size)
+            orderings = np.where((a < b) & (b < c), 6.0, np.where(a == c, 1.0, 3.0))
+            entries = self.cubic[index[a, b][None, :], index[np.arange(n)[:, None], c[None, :]]]  # T_(ab)(ic)
+            self._triples = np.ascontiguousarray(entries * orderings)
+        return self._triples
 
     def _parts(self, eta):
         """``B eta`` and ``T eta eta`` as (N, N) symmetric matrices."""
