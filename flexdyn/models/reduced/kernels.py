@@ -27,8 +27,8 @@ its symmetric compact form: ``f = (K + B eta + T eta eta) eta`` and
 pairs ``i <= j`` (``numpy.triu_indices`` order).  The residual alone (the iterations on kept
 factors, ``cq = 0``) takes the cubic term ``T eta eta eta`` from the tensor's sorted index triples
 instead (:attr:`flexdyn.models.reduced.tensors.ElasticTensors.triples`: ``N x N(N+1)(N+2)/6``
-entries, 4960 x 30 at ``N = 30``, against the ``P x P = 465 x 465`` of ``T eta eta``; measured 50
-against 61 us a call on Example 1's 30 coordinates).  The readable numpy form,
+entries, 30 x 4960 at ``N = 30``, against the ``P x P = 465 x 465`` of ``T eta eta``: a call 12-15 %
+shorter on Example 1's 30 coordinates, interleaved medians on a loaded machine).  The readable numpy form,
 ``ReducedModel.evaluate``, is the oracle the tests compare the compiled loop with.
 """
 

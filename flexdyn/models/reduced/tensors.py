@@ -32,8 +32,6 @@ Cost: the cubic tensor has ``P^2 = (N(N+1)/2)^2`` distinct entries and takes
 which it is built.
 """
 
-from itertools import combinations_with_replacement
-
 import numpy as np
 
 from ...errors import SceneError
@@ -81,7 +79,9 @@ class ElasticTensors:
         (:mod:`flexdyn.models.reduced.kernels`; made at the first call)."""
         if self._triples is None:
             n = self._n
-            a, b, c = np.array(list(combinations_with_replacement(range(n), 3)), dtype=int).reshape(-1, 3).T
+            a, b, c = np.indices((n, n, n)).reshape(3, -1)  # c fastest
+            sorted_ = (a <= b) & (b <= c)
+            a, b, c = a[sorted_], b[sorted_], c[sorted_]
             index = np.empty((n, n), dtype=int)
             index[self._i, self._j] = index[self._j, self._i] = np.arange(self._i.size)
             orderings = np.where((a < b) & (b < c), 6.0, np.where(a == c, 1.0, 3.0))
