@@ -13,7 +13,7 @@ work it is the steadier figure.
 On a shared machine run it with OPENBLAS_NUM_THREADS=1: two BLAS threads fighting for busy cores make a
 3240 x 16 QR take 0.1-0.7 s instead of a millisecond.
 
-    python benchmarks/bench_reduced_overhead.py [--top 15]
+    python benchmarks/bench_reduced_overhead.py [--top 15] [--tangent fresh]
 """
 
 import argparse
@@ -71,7 +71,11 @@ def fresh(scene, model, out, bytecode):
 def main_(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--top", type=int, default=15, help="profile items printed")
+    parser.add_argument("--tangent", choices=("fresh", "kept", "auto"),
+                        help="integrator.tangent for both runs (default: the scene's, kept)")
     args = parser.parse_args(argv)
+    if args.tangent:
+        SPAN.extend(["--set", f'integrator.tangent="{args.tangent}"'])
     folder = Path(tempfile.mkdtemp())
     try:
         scene = folder / "ex1.toml"
@@ -82,7 +86,11 @@ def main_(argv=None):
             run(scene, model, folder / model)  # warm: imports, numba caches
             runs = [run(scene, model, folder / model) for _ in range(REPEATS)]
             rows[model] = (*min(runs, key=lambda r: r[0])[:2], min(r[2] for r in runs))
-        print(f"Example 1, 0-8 s, dt 0.02 s, best of {REPEATS} whole runs (plot off)")
+        print(f"Example 1, 0-8 s, dt 0.02 s, best of {REPEATS} whole runs (plot off), integrator.tangent "
+              f"{args.tangent or 'of the scene'}")
+        print("newton iterations / factorizations: " + ", ".join(
+            f"{model} {summary['newton_iterations']} / {summary['factorizations']}" for model, (_, summary, _) in
+            rows.items()))
         print(f"{'model':<8} {'run wall s':>11} {'run cpu s':>10} {'summary wall_s':>15} {'setup_s':>8} {'steps':>6}")
         for model, (wall, summary, cpu) in rows.items():
             print(f"{model:<8} {wall:11.3f} {cpu:10.3f} {summary['wall_s']:15.3f} {summary['setup_s']:8.3f} "
