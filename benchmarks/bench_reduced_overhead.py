@@ -2,7 +2,7 @@
 
 Builds the saved model (``flexdyn reduce``) of examples/weng1992_ex1.toml in a temporary folder, then runs
 ``flexdyn run --model beam`` and ``--model reduced`` on it over 0-8 s at dt = 0.02 s (the plot off: it costs
-both the same), each once to warm the imports and numba's caches and then REPEATS times in this process,
+both the same), each once to warm the imports and numba's caches and then REPEATS times (--repeats) in this process,
 and prints the best wall time of each whole ``flexdyn run`` (the command, not the summary's ``wall_s``), its
 ratio, the same for a run in a fresh process (imports of flexdyn.cli excluded, first calls included: the
 lazy imports, numba's cache loads; Python's bytecode cached, as an installed package has it), and the largest
@@ -13,7 +13,7 @@ work it is the steadier figure.
 On a shared machine run it with OPENBLAS_NUM_THREADS=1: two BLAS threads fighting for busy cores make a
 3240 x 16 QR take 0.1-0.7 s instead of a millisecond.
 
-    python benchmarks/bench_reduced_overhead.py [--top 15] [--tangent fresh]
+    python benchmarks/bench_reduced_overhead.py [--top 15] [--repeats 3] [--tangent fresh]
 """
 
 import argparse
@@ -71,6 +71,7 @@ def fresh(scene, model, out, bytecode):
 def main_(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--top", type=int, default=15, help="profile items printed")
+    parser.add_argument("--repeats", type=int, default=REPEATS, help="runs of each kind, the best kept")
     parser.add_argument("--tangent", choices=("fresh", "kept", "auto"),
                         help="integrator.tangent for both runs (default: the scene's, kept)")
     args = parser.parse_args(argv)
@@ -84,9 +85,9 @@ def main_(argv=None):
         rows = {}
         for model in ("beam", "reduced"):
             run(scene, model, folder / model)  # warm: imports, numba caches
-            runs = [run(scene, model, folder / model) for _ in range(REPEATS)]
+            runs = [run(scene, model, folder / model) for _ in range(args.repeats)]
             rows[model] = (*min(runs, key=lambda r: r[0])[:2], min(r[2] for r in runs))
-        print(f"Example 1, 0-8 s, dt 0.02 s, best of {REPEATS} whole runs (plot off), integrator.tangent "
+        print(f"Example 1, 0-8 s, dt 0.02 s, best of {args.repeats} whole runs (plot off), integrator.tangent "
               f"{args.tangent or 'of the scene'}")
         print("newton iterations / factorizations: " + ", ".join(
             f"{model} {summary['newton_iterations']} / {summary['factorizations']}" for model, (_, summary, _) in
@@ -100,10 +101,10 @@ def main_(argv=None):
         print(f"the reduced run's full solid: {rows['reduced'][1]['reduction'].get('full_solid', 'built')}")
         for model in rows:  # the bytecode written, numba's caches warm
             fresh(scene, model, folder / model, folder / "bytecode")
-        first = {model: [fresh(scene, model, folder / model, folder / "bytecode") for _ in range(REPEATS)]
+        first = {model: [fresh(scene, model, folder / model, folder / "bytecode") for _ in range(args.repeats)]
                  for model in rows}
         first = {model: [min(t[i] for t in times) for i in (0, 1)] for model, times in first.items()}
-        print(f"in a fresh process (best of {REPEATS}, wall / cpu s): beam {first['beam'][0]:.3f} / "
+        print(f"in a fresh process (best of {args.repeats}, wall / cpu s): beam {first['beam'][0]:.3f} / "
               f"{first['beam'][1]:.3f}, reduced {first['reduced'][0]:.3f} / {first['reduced'][1]:.3f}, ratio "
               f"{first['reduced'][0] / first['beam'][0]:.2f} / {first['reduced'][1] / first['beam'][1]:.2f}")
         profile = cProfile.Profile()
