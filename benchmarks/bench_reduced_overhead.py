@@ -13,7 +13,7 @@ work it is the steadier figure.
 On a shared machine run it with OPENBLAS_NUM_THREADS=1: two BLAS threads fighting for busy cores make a
 3240 x 16 QR take 0.1-0.7 s instead of a millisecond.
 
-    python benchmarks/bench_reduced_overhead.py [--top 15] [--repeats 3] [--tangent fresh]
+    python benchmarks/bench_reduced_overhead.py [--top 15] [--repeats 3] [--set integrator.tangent=fresh ...]
 """
 
 import argparse
@@ -72,23 +72,23 @@ def main_(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--top", type=int, default=15, help="profile items printed")
     parser.add_argument("--repeats", type=int, default=REPEATS, help="runs of each kind, the best kept")
-    parser.add_argument("--tangent", choices=("fresh", "kept", "auto"),
-                        help="integrator.tangent for both runs (default: the scene's, kept)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="a scene override for the reduction and both runs (integrator.tangent=fresh, ...)")
     args = parser.parse_args(argv)
-    if args.tangent:
-        SPAN.extend(["--set", f'integrator.tangent="{args.tangent}"'])
+    overrides = [x for pair in args.set for x in ("--set", pair)]
+    SPAN[4:4] = overrides  # before output.plot: the reduction takes SPAN[:4 + len(overrides)]
     folder = Path(tempfile.mkdtemp())
     try:
         scene = folder / "ex1.toml"
         shutil.copy(ROOT / "examples" / "weng1992_ex1.toml", scene)
-        assert main(["reduce", str(scene), "--quiet", *SPAN[:4]]) == 0
+        assert main(["reduce", str(scene), "--quiet", *SPAN[:4 + len(overrides)]]) == 0
         rows = {}
         for model in ("beam", "reduced"):
             run(scene, model, folder / model)  # warm: imports, numba caches
             runs = [run(scene, model, folder / model) for _ in range(args.repeats)]
             rows[model] = (*min(runs, key=lambda r: r[0])[:2], min(r[2] for r in runs))
-        print(f"Example 1, 0-8 s, dt 0.02 s, best of {args.repeats} whole runs (plot off), integrator.tangent "
-              f"{args.tangent or 'of the scene'}")
+        print(f"Example 1, 0-8 s, dt 0.02 s, best of {args.repeats} whole runs (plot off), "
+              f"{', '.join(args.set) or 'the scene as shipped'}; reduced: {rows['reduced'][1]['dofs']} coordinates")
         print("newton iterations / factorizations: " + ", ".join(
             f"{model} {summary['newton_iterations']} / {summary['factorizations']}" for model, (_, summary, _) in
             rows.items()))
