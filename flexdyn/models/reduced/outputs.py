@@ -171,11 +171,18 @@ class PeakStress:
         self.chunk = max(1, CHUNK // self.gradients.shape[0])
         self.positions = np.concatenate([solid.X, solid._qp_positions.reshape(-1, 3)])  # nodes, then points
         self.recovery = self._watch = None
+        self.recovered_strain = None  # the recovered Green strain at every node (:meth:`use_recovered_strain`)
         # max over the points of |H_j|_F, basis vector by basis vector: |H| <= sum_j norms_j |eta_j|
         self._gradient_norms = np.sqrt((gradients.reshape(-1, 9, gradients.shape[-1]) ** 2).sum(axis=1)).max(axis=0)
         if int(solid.nodes) * self.points <= DENSE if dense is None else dense:  # P: every node's row
             self.recovery = solid.recovery_rows(np.arange(solid.nodes))
             self.norm = np.abs(self.recovery).sum(axis=1).max() * (1.0 + MARGIN)  # ||P||_inf
+
+    def use_recovered_strain(self, recovered):
+        """Check a state's peak at every node by the polynomial ``recovered``
+        (:class:`flexdyn.models.reduced.recovery.RecoveredStrain`) instead of recovering it in full
+        (:meth:`_peak`): a saved model's, so that a run on a large mesh solves no global system."""
+        self.recovered_strain = recovered
 
     def _qp_stresses(self, Q):
         """Cauchy stresses (m, points, 6) and their von Mises values (m, points) of the rows of ``Q``."""
@@ -210,7 +217,7 @@ class PeakStress:
         :data:`BATCH` rows, :meth:`_screened`."""
         Q = np.asarray(Q, dtype=float)
         with serial_blas():  # products of a few million operations: BLAS's threads only wait
-            if self.recovery is None and len(Q) > BATCH:
+            if self.recovery is None and (len(Q) > BATCH or self.recovered_strain is not None):
                 return self._screened(Q, above)
             return self._recovered(Q, above)
 
@@ -240,17 +247,52 @@ class PeakStress:
         return best[1], best[0], self.positions[best[2]].copy()
 
     def _peak(self, q):
-        """``(value, where, hot)`` of one state: its peak stress and where (an index into ``positions``: the
-        nodes' largest recovered value when it is at least the quadrature points', as
-        :meth:`SolidModel.peak_stress`), and the :data:`WATCHED` nodes of the largest values and the point of
-        the largest (indices into ``positions``)."""
+        """``(value, where, hot, off)`` of one state: its peak stress and where (an index into ``positions``:
+        the nodes' largest recovered value when it is at least the quadrature points', as
+        :meth:`SolidModel.peak_stress`), the :data:`WATCHED` nodes of the largest values and the point of
+        the largest (indices into ``positions``), and whether the peak may lie off the watch (then ``hot``
+        is to be watched).  Recovered in full (one sparse solve), or checked by the recovered strain
+        (:meth:`_checked`) when the model has it."""
+        if self.recovered_strain is not None:
+            return self._checked(q)
         sigma, at_qp = self._qp_stresses(q[None])
         at_nodes, at_qp = self._nodal(sigma)[0], at_qp[0]
         node, point = int(at_nodes.argmax()), int(at_qp.argmax())
         hot = [*np.argsort(-at_nodes, kind="stable")[:WATCHED], self.solid.nodes + point]
-        if at_nodes[node] >= at_qp[point]:
-            return float(at_nodes[node]), node, hot
-        return float(at_qp[point]), self.solid.nodes + point, hot
+        where = node if at_nodes[node] >= at_qp[point] else self.solid.nodes + point
+        off = self._watch is not None and where not in self._watch.where
+        return float(max(at_nodes[node], at_qp[point])), where, hot, off
+
+    def _checked(self, q):
+        """:meth:`_peak` of one state without its full recovery: the Cauchy values exactly at the watched
+        nodes (:meth:`_Watch.each`) and at every quadrature point, and at every other node the estimate of
+        :attr:`recovered_strain` (the PK2 stress of the recovered Green strain).  The peak may lie off the
+        watch (``off``) when a node's estimate times the largest ratio of value to estimate at the watched
+        nodes, with :data:`SLACK`, reaches the largest value found: then ``hot`` holds every such node.
+
+        This rests on the assumption stated in :meth:`_screened`: at every node the recovered Cauchy value
+        exceeds its estimate by at most :data:`SLACK` more than at the watched nodes (the two differ by the
+        strain's order, 6e-4 on Example 1, nearly the same at nearby nodes)."""
+        nnodes, watch = self.solid.nodes, self._watch
+        sigma, at_qp = self._qp_stresses(q[None])
+        at_qp = at_qp[0]
+        point = int(at_qp.argmax())
+        if not sigma.any():  # the state at rest: zero everywhere, the first node's (as the solid chooses)
+            return 0.0, 0, [nnodes + point], False
+        estimates = 2.0 * self.recovered_strain.shear * _von_mises(self.recovered_strain.strains(q[None])[0])
+        nodes = [w for w in watch.where if w < nnodes] if watch is not None else []
+        values = watch.each(q[None])[0, :len(nodes)] if nodes else np.zeros(0)
+        best_node = int(np.argmax(values)) if nodes else -1
+        best = max(float(values[best_node]) if nodes else -np.inf, float(at_qp[point]))
+        known = estimates[nodes] > 0.0 if nodes else np.zeros(0, dtype=bool)
+        ratio = max(1.0, float((values[known] / estimates[nodes][known]).max()) if known.any() else 1.0)
+        reach = estimates * (ratio * (1.0 + SLACK)) >= best
+        reach[nodes] = False
+        off = bool(reach.any())
+        hot = [*np.flatnonzero(reach), *np.argsort(-estimates, kind="stable")[:WATCHED], nnodes + point]
+        if nodes and values[best_node] >= at_qp[point]:
+            return float(values[best_node]), nodes[best_node], hot, off
+        return float(at_qp[point]), nnodes + point, hot, off
 
     def _screened(self, Q, above):
         """:meth:`largest` on a large mesh, recovering a few states: three tiers.
@@ -275,20 +317,23 @@ class PeakStress:
         was seen.  After :data:`RESTARTS` widenings every state is recovered."""
         m = len(Q)
         checks = sorted({int(k) for k in (np.arange(CHECKS) + 0.5) * m / CHECKS})
-        recovered = {}  # state: _peak's (value, where, hot)
+        recovered, made = {}, {}  # state: _peak's (value, where, hot, off), and the watch it was made with
+        checked = self.recovered_strain is not None  # then a state's peak is checked against the watch
         if self._watch is None:  # the state with the largest bound of |H| shows where to watch
             anchor = int(np.argmax(np.abs(Q) @ self._gradient_norms))
-            recovered[anchor] = self._peak(Q[anchor])
-            self._watch = _Watch(self, recovered[anchor][2])
+            self._watch = _Watch(self, self._peak(Q[anchor])[2])
 
         def recover(k):
-            if k not in recovered:
-                recovered[k] = self._peak(Q[k])
+            if k not in recovered or (checked and made[k] is not self._watch):
+                recovered[k], made[k] = self._peak(Q[k]), self._watch
             return recovered[k]
 
         for _ in range(RESTARTS):
+            if checked:  # what was checked against a narrower watch, again against this one
+                for k in [k for k in recovered if made[k] is not self._watch]:
+                    recover(k)
             watch = self._watch
-            missed = [recover(k)[2] for k in checks if recover(k)[1] not in watch.where]
+            missed = [recover(k)[2] for k in checks if recover(k)[3]]
             if missed:  # a sampled state's peak off the watch: watch its largest values too
                 self._watch = _Watch(self, [*watch.where, *np.concatenate(missed)])
                 continue
@@ -312,12 +357,14 @@ class PeakStress:
             for k in np.argsort(-watched, kind="stable"):
                 if watched[k] == -np.inf or watched[k] < max(r[0] for r in recovered.values()) * (1.0 - AGREE):
                     break
-                if recover(int(k))[1] not in watch.where:
+                if recover(int(k))[3]:
                     self._watch, widened = _Watch(self, [*watch.where, *recovered[int(k)][2]]), True
                     break
+            if not widened and checked and any(recover(k)[3] for k in list(recovered)):
+                continue  # a state checked before the last widening now reaches off the watch: widened again
             if not widened:
                 k = min(recovered, key=lambda k: (-recovered[k][0], k))  # the largest, the first state of equals
-                value, where, _ = recovered[k]
+                value, where, _, _ = recovered[k]
                 return (k, value, self.positions[where].copy()) if value > above else None
         return self._recovered(Q, above)  # every state
 
@@ -422,12 +469,16 @@ class _Watch:
 
     def values(self, Q):
         """The largest watched value (Pa) of each state (row of ``Q``), shape (m,): ``vm(P[i] sigma)``."""
+        return self.each(Q).max(axis=1)
+
+    def each(self, Q):
+        """The watched values (Pa) of each state (row of ``Q``), (m, watched rows: :attr:`where`'s order)."""
         chunk = max(1, CHUNK // self.gradients.shape[0])
-        out = np.empty(len(Q))
+        out = np.empty((len(Q), len(self.where)))
         for i in range(0, len(Q), chunk):
             q = Q[i:i + chunk]
             sigma = _stresses(self.solid, q @ self.gradients.T)[0].reshape(len(q), -1, 6)
-            out[i:i + chunk] = _von_mises(np.einsum("rs,msk->mrk", self.rows, sigma)).max(axis=1)
+            out[i:i + chunk] = _von_mises(np.einsum("rs,msk->mrk", self.rows, sigma))
         return out
 
 

@@ -48,12 +48,15 @@ from .ecsw import ecsw_warnings
 from .estimate import LARGEST, RunEstimate, chooser, excitation, scene_speed
 from .probe_rows import ProbeRows
 from .expansion import Expansion
+from .recovery import LocalRows, RecoveredStrain
 from .tensors import ElasticTensors
 
 __all__ = ["fingerprint", "save", "load", "default_file", "reduced_from_scene", "build_reduced", "array_hash",
            "code_hash", "cache_folder", "SavedSolid", "FORMAT", "CODE"]
 
-FORMAT = 4  #: version of the file layout (4: the fingerprint of the scene's inputs, the outputs' arrays)
+#: version of the file layout (4: the fingerprint of the scene's inputs, the outputs' arrays; 5: the outputs' arrays
+#: on every mesh, and on a large one the recovery's moments and the recovered strain, :func:`_saved_recovery`)
+FORMAT = 5
 #: The modules whose code builds the basis and the projection (:func:`code_hash`).
 BUILDERS = ("basis.py", "tensors.py", "ecsw.py", "estimate.py", "model.py", "expansion.py")
 #: The modules of :mod:`flexdyn.models.solid` whose code makes what the projection is of (its mass, elasticity,
@@ -259,17 +262,28 @@ SAVED_FACTS = ("terms", "probe_names", "strain", "lame", "gravity", "warnings", 
 
 def _saved_outputs(model):
     """The arrays of the outputs (the model's :class:`~flexdyn.models.reduced.model.Expansion`, the node
-    positions, the quadrature points, the dense recovery and the dead load), by name; none when the
-    recovery is not kept dense (a large mesh: its run builds the solid, whose sparse recovery it needs)."""
+    positions, the quadrature points, the recovery (:func:`_saved_recovery`) and the dead load), by name."""
     stress, solid = model._stress, model.solid
     out = {} if solid.dead_load is None else {"solid_dead_load": solid.dead_load}  # the recipe's check reads it
     if solid.probe_names and solid.ndof <= LARGEST:  # the error estimate's rows
         out.update({f"estimate_{name}": value for name, value in ProbeRows.of(model).arrays.items()})
-    if stress.recovery is None:
-        return out
     out.update({f"expansion_{name}": value for name, value in model.expansion._asdict().items()})
-    out.update(solid_X=solid.X, solid_points=stress.positions[solid.nodes:], solid_recovery=stress.recovery)
+    out.update(solid_X=solid.X, solid_points=stress.positions[solid.nodes:], **_saved_recovery(model))
     return out
+
+
+def _saved_recovery(model):
+    """The recovery's arrays: the dense ``P`` when the model keeps it (``solid_recovery``), else (a large mesh)
+    what a run's peak stress reads instead of the solid's factorization
+    (:mod:`flexdyn.models.reduced.recovery`): ``recovery_moments`` and ``recovery_connectivity``
+    (:class:`LocalRows`), ``recovered_strain_linear`` and ``recovered_strain_quadratic`` (float32,
+    :class:`RecoveredStrain`, made here with one factorization of the scalar mass)."""
+    stress, solid = model._stress, model.solid
+    if stress.recovery is not None:
+        return {"solid_recovery": stress.recovery}
+    strain = stress.recovered_strain or RecoveredStrain.of(solid, model.expansion.gradients)
+    return {"recovery_moments": solid.recovery_moments(), "recovery_connectivity": solid._elastic.nodes,
+            "recovered_strain_linear": strain.linear, "recovered_strain_quadratic": strain.quadratic}
 
 
 def _solid_facts(model):
@@ -312,10 +326,12 @@ class SavedSolid:
         self.terms, self.lame, self.gravity = tuple(self.terms), tuple(self.lame), np.asarray(self.gravity)
         self._on = set(self.terms)
         self.dead_load = arrays.get("solid_dead_load")
-        if "solid_X" in arrays:  # else (a large mesh) the outputs read the solid
-            self.X, self._qp_positions = arrays["solid_X"], arrays["solid_points"]
+        self.X, self._qp_positions = arrays["solid_X"], arrays["solid_points"]
+        if "solid_recovery" in arrays:  # the dense recovery
             self.recovery_rows = self._saved_rows
             self._recovery = arrays["solid_recovery"]
+        else:  # a large mesh: rows by patch solves
+            self.recovery_rows = LocalRows(arrays["recovery_moments"], arrays["recovery_connectivity"], self.nodes).rows
 
     def _saved_rows(self, nodes):
         """The rows ``nodes`` of the solid's dense recovery (:meth:`SolidModel.recovery_rows`)."""
@@ -341,10 +357,12 @@ class SavedSolid:
 
 def _from_arrays(cls, solid, meta, arrays):
     elastic = ElasticTensors(arrays["linear"], arrays["quadratic"], arrays["cubic"])
-    expansion = Expansion(*(arrays[f"expansion_{name}"] for name in Expansion._fields)) \
-        if "expansion_fields" in arrays else None
+    expansion = Expansion(*(arrays[f"expansion_{name}"] for name in Expansion._fields))
     model = cls(solid, arrays["basis"], elastic, (arrays["G"], arrays["h"], arrays["b"], arrays["load"]),
                 warnings=ecsw_warnings(meta["hyper"]), expansion=expansion)
+    if "recovered_strain_linear" in arrays:
+        model._stress.use_recovered_strain(RecoveredStrain(arrays["recovered_strain_linear"],
+                                                           arrays["recovered_strain_quadratic"], meta["solid"]["lame"][1]))
     model.basis = Basis(arrays["basis"], arrays["frequencies"], meta["kinds"], arrays["steady"], meta["next_frequency"])
     model.recipe, model.hyper = meta["recipe"], meta["hyper"]
     return model

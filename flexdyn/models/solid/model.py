@@ -745,12 +745,18 @@ class SolidModel(DisplacementCoordinates):
         unit[np.asarray(nodes, dtype=int), np.arange(len(nodes))] = 1.0
         return np.ascontiguousarray((moments.T @ lu.solve(unit)).T)
 
+    def recovery_moments(self):
+        """The moments ``B`` of :meth:`recovered` element by element, ``w_p N_a(x_p)`` (nel, nloc, nqp): of
+        the element's local node ``a`` (``self._elastic.nodes``) at its quadrature point ``p``."""
+        return np.ascontiguousarray(np.stack([np.asarray(b[0]) for b in self.basis.basis], axis=1)
+                                    * self._elastic.w[:, None, :])
+
     def _recovery(self):
         """``(factors of M, B)`` of :meth:`recovered`, made at the first call."""
         if not hasattr(self, "_projection"):
             from scipy.sparse.linalg import splu
 
-            weighted = self._elastic.w[:, :, None] * np.stack([np.asarray(b[0]) for b in self.basis.basis], axis=-1)
+            weighted = np.swapaxes(self.recovery_moments(), 1, 2)  # (nel, nqp, nloc)
             nel, nqp, nloc = weighted.shape
             rows = np.broadcast_to(self._elastic.nodes[:, None, :], weighted.shape).ravel()
             cols = np.broadcast_to(np.arange(nel * nqp).reshape(nel, nqp, 1), weighted.shape).ravel()
