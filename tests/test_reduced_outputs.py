@@ -17,6 +17,7 @@ import pytest
 import flexdyn
 from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.reduced.outputs import BATCH, PeakStress, node_groups
+from flexdyn.models.reduced.recovery import SYMMETRIC, LocalRows, RecoveredStrain
 from flexdyn.models.solid.elasticity import pk2_stress, von_mises
 from flexdyn.models.registry import build_model
 
@@ -231,3 +232,70 @@ def test_without_numba_the_same_outputs(monkeypatch):
     np.testing.assert_allclose(model.max_displacement_history(Q), largest, rtol=1e-13)
     for slow in (model.largest_peak_stress(Q, 0.0), screened(model).largest(Q, 0.0)):
         assert slow[0] == peak[0] and slow[1] == pytest.approx(peak[1], rel=1e-12)
+
+
+def long_beam():
+    """Example 1 on 40 elements along: the patch of a row of the recovery (LocalRows) is a part of the mesh."""
+    return reduced(**{"solid.elements": 40})
+
+
+def test_local_rows_are_the_recovery_rows():
+    """Rows of ``P = M^-1 B`` solved on patches of elements are the solid's rows (its factorization of the
+    whole mass), at the root, inside and at the tip: within 1e-14 of a row's absolute sum (measured
+    1.5e-15, the round-off of the solves)."""
+    _, model = long_beam()
+    solid = model.solid
+    rows = LocalRows(solid.recovery_moments(), solid._elastic.nodes, solid.nodes)
+    nodes = [0, 5, solid.nodes // 2, solid.nodes - 1]
+    local, exact = rows.rows(nodes), solid.recovery_rows(nodes)
+    assert np.all(np.abs(local - exact).sum(axis=1) <= 1e-14 * np.abs(exact).sum(axis=1))
+    assert rows.rows(nodes[::-1]).tolist() == local[::-1].tolist()  # from the cache, in the order asked
+
+
+def test_recovered_strain_is_the_solids():
+    """The polynomial in ``eta`` of the recovered Green strain is the solid's recovery of the strain of the
+    expanded field, at a state of the spin-up and at a random one: within 1e-5 of its largest entry (float32;
+    measured 2.5e-6)."""
+    _, model = long_beam()
+    solid = model.solid
+    strain = RecoveredStrain.of(solid, model.expansion.gradients)
+    for q in (spin_up_states(**{"solid.elements": 40})[400], random_states(model, 3, 5)[1]):
+        E = solid.kernel.strain(solid._elastic.displacement_gradient(solid.field(model.expand(q))))
+        brute = solid.recovered(E.reshape(*E.shape[:2], 9))[:, SYMMETRIC]
+        np.testing.assert_allclose(strain.strains(q[None])[0], brute, rtol=0, atol=1e-5 * np.abs(brute).max())
+
+
+@pytest.mark.parametrize("overrides", [{}, {"terms.strain": "linear"}])
+def test_checked_peak_stress_is_the_brute_force_one(overrides, monkeypatch):
+    """As a run from a large mesh's file computes it (no factorization: the rows by patches, every state's
+    peak checked by the recovered strain, the solid's recovery made to raise): the first state with the
+    largest peak stress of blocks of the spin-up's states, its value and position, as the solid finds them
+    state by state; None above the largest; the state at rest; random states one at a time."""
+    overrides = {"solid.elements": 40, **overrides}
+    _, model = reduced(**overrides)
+    solid = model.solid
+    Q = spin_up_states(**overrides)[::3]
+    peaks = [solid.peak_stress(model.expand(q)) for q in Q]
+    randoms = random_states(model, 6, 2)[:-1]
+    brute_randoms = [solid.peak_stress(model.expand(q)) for q in randoms]
+    rest = np.zeros(model.ndof)
+    at_rest = solid.peak_stress(model.expand(rest))
+    stress = screened(model)
+    stress.use_recovered_strain(RecoveredStrain.of(solid, model.expansion.gradients))
+    monkeypatch.setattr(solid, "recovery_rows", LocalRows(solid.recovery_moments(), solid._elastic.nodes,
+                                                          solid.nodes).rows)
+    monkeypatch.setattr(solid, "recovered", lambda values: pytest.fail("a full recovery"))
+    values = np.array([p[0] for p in peaks])
+    top = int(np.argmax(values))
+    for rows in (np.arange(len(Q)), np.arange(len(Q) // 2), np.delete(np.arange(len(Q)), top), np.arange(len(Q))[::-1],
+                 np.arange(BATCH)):
+        k = int(np.argmax(values[rows]))
+        found = stress.largest(Q[rows], 0.0)
+        assert found[0] == k and found[1] == pytest.approx(values[rows][k], rel=1e-12)
+        np.testing.assert_array_equal(found[2], peaks[rows[k]][1])
+        assert stress.largest(Q[rows], values[rows][k] * (1 + 1e-9)) is None
+    assert stress(rest)[0] == at_rest[0] == 0.0 and np.array_equal(stress(rest)[1], at_rest[1])
+    for q, (value, position) in zip(randoms, brute_randoms):
+        fast = stress(q)
+        assert fast[0] == pytest.approx(value, rel=1e-11)
+        np.testing.assert_array_equal(fast[1], position)

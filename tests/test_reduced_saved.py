@@ -6,7 +6,8 @@
   the probes, to the accuracy of a solve with its tangent;
 * nothing assembles the full solid on a plain run, its error estimate included: the solid's constructor
   made to raise; VTK frames build it and the summary says so;
-* a file of the previous layout is refused (exit 2 naming the file and ``flexdyn reduce``).
+* a file of the previous layout is refused (exit 2 naming the file and ``flexdyn reduce``);
+* a large mesh's file (no dense recovery) gives the run its peak stress without the solid.
 """
 
 import json
@@ -113,17 +114,27 @@ def test_a_file_of_the_previous_layout_is_refused(saved, tmp_path, capsys):
     assert code == 2 and str(saved) in err and "format is 3" in err and "flexdyn reduce" in err
 
 
-def test_a_large_meshs_file_builds_the_solid_for_its_outputs(tmp_path, monkeypatch):
-    """Without the dense recovery (a large mesh: here forced) the file holds no outputs' arrays: the run
-    builds the solid for them, says so, and gives the built run's history."""
+def test_a_large_meshs_file_needs_no_solid(tmp_path, monkeypatch):
+    """Without the dense recovery (a large mesh: here forced) the file holds the recovery's moments and the
+    recovered strain instead (format 5): the run builds neither the solid (its constructor made to raise) nor a
+    factorization, and gives the built run's history and peak stress, its value, time and place."""
     from flexdyn.models.reduced import outputs
 
     monkeypatch.setattr(outputs, "DENSE", 0)
     path = tmp_path / "large.npz"
     assert main(["reduce", EX1, "--quiet", "--out", str(path), *SPAN[:4], *SPAN[-2:]]) == 0
     with np.load(path) as data:
-        assert not any(name.startswith(("expansion_", "solid_X")) for name in data.files)
-    built, _ = _run(tmp_path, "built")
+        assert {"recovery_moments", "recovered_strain_linear", "expansion_gradients"} <= set(data.files)
+        assert "solid_recovery" not in data.files
+    built, built_summary = _run(tmp_path, "built")
+
+    def refuse(self, *args, **kwargs):
+        raise AssertionError("the full solid was built")
+
+    monkeypatch.setattr(SolidModel, "__init__", refuse)
     read, summary = _run(tmp_path, "read", "--set", f'reduced.file="{path}"')
-    assert summary["reduction"]["full_solid"] == "built, first for SolidModel.field"
+    assert summary["reduction"]["full_solid"] == "not built"
     np.testing.assert_allclose(read, built, rtol=0, atol=1e-12 * np.abs(built).max())
+    assert summary["max_von_mises"] == pytest.approx(built_summary["max_von_mises"], rel=1e-12)
+    assert summary["max_von_mises_at"]["t"] == built_summary["max_von_mises_at"]["t"]
+    np.testing.assert_allclose(summary["max_von_mises_at"]["position"], built_summary["max_von_mises_at"]["position"])

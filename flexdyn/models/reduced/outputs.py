@@ -268,7 +268,8 @@ class PeakStress:
         nodes (:meth:`_Watch.each`) and at every quadrature point, and at every other node the estimate of
         :attr:`recovered_strain` (the PK2 stress of the recovered Green strain).  The peak may lie off the
         watch (``off``) when a node's estimate times the largest ratio of value to estimate at the watched
-        nodes, with :data:`SLACK`, reaches the largest value found: then ``hot`` holds every such node.
+        nodes, with :data:`SLACK` and the spread of those ratios (largest over smallest, less one), reaches
+        the largest value found: then ``hot`` holds every such node.
 
         This rests on the assumption stated in :meth:`_screened`: at every node the recovered Cauchy value
         exceeds its estimate by at most :data:`SLACK` more than at the watched nodes (the two differ by the
@@ -285,8 +286,9 @@ class PeakStress:
         best_node = int(np.argmax(values)) if nodes else -1
         best = max(float(values[best_node]) if nodes else -np.inf, float(at_qp[point]))
         known = estimates[nodes] > 0.0 if nodes else np.zeros(0, dtype=bool)
-        ratio = max(1.0, float((values[known] / estimates[nodes][known]).max()) if known.any() else 1.0)
-        reach = estimates * (ratio * (1.0 + SLACK)) >= best
+        ratios = values[known] / estimates[nodes][known] if known.any() else np.ones(1)
+        high = max(1.0, float(ratios.max()))  # the spread of the ratios seen widens the slack
+        reach = estimates * (high * (1.0 + SLACK + high / max(float(ratios.min()), 1e-300) - 1.0)) >= best
         reach[nodes] = False
         off = bool(reach.any())
         hot = [*np.flatnonzero(reach), *np.argsort(-estimates, kind="stable")[:WATCHED], nnodes + point]

@@ -31,7 +31,8 @@ SYMMETRIC = [0, 4, 8, 5, 2, 1]
 #: largest value (the row's truncation then leaves out less than its own 1e-15 tail; measured on Example 1's
 #: Hex2 meshes: 4.9e-16 on the outer layer gave a row within 2.6e-16 of the exact one, in absolute sum).
 DECAYED = 1e-16
-#: Element layers of the first patch around the nodes, and the layers added while it is not wide enough.
+#: Element layers of the first patch around the nodes, and the layers added to the decay's geometric
+#: extrapolation while it is not wide enough.
 LAYERS, MORE = 16, 4
 
 
@@ -99,7 +100,9 @@ class LocalRows:
                 self.cache[missing[column]] = np.einsum("ea,eap->ep", self._gather(x[:, column], patch),
                                                         self.moments).ravel()
             missing = [i for i, d in zip(missing, done) if not d]
-            layers += MORE
+            if missing:  # the decay seen, extrapolated geometrically to DECAYED, and MORE layers
+                worst = float(share[~done].max())
+                layers = max(layers, int(np.ceil(layers * np.log(DECAYED) / np.log(worst))) if worst < 1.0 else 0) + MORE
         return np.array([self.cache[i] for i in nodes]).reshape(len(nodes), -1)
 
     def _gather(self, values, patch):

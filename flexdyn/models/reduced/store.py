@@ -205,12 +205,15 @@ def _arrays(model):
 
 
 def array_hash(arrays):
-    """A hash of the arrays (name -> array) of a saved model: names, shapes and values."""
+    """A hash of the arrays (name -> array) of a saved model: names, shapes, types (other than float64) and
+    values, read in place (the file of a large mesh holds some 0.5 GB: a copy would double the hash's time)."""
     h = hashlib.sha256()
     for name in sorted(arrays):
-        a = np.ascontiguousarray(np.asarray(arrays[name], dtype=float))
-        h.update(f"{name}{a.shape}".encode())
-        h.update(a.tobytes())
+        a = np.ascontiguousarray(arrays[name])
+        if a.dtype.kind not in "fiu":
+            a = np.ascontiguousarray(a, dtype=float)
+        h.update(f"{name}{a.shape}{'' if a.dtype == np.float64 else a.dtype}".encode())
+        h.update(memoryview(a.reshape(-1)))
     return h.hexdigest()[:16]
 
 
