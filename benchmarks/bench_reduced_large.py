@@ -1,6 +1,7 @@
 """The reduced solid on meshes of 10^5 unknowns and more (issue 14: offline <= 5 min, 0-20 s <= 5 s).
 
     python benchmarks/bench_reduced_large.py [--levels 160x6x6] [--modes 4] [--file F.npz] [--no-stress] [--verify]
+        [--against SRC --against-file G.npz]
 
 Each level is Example 1's beam refined (Hex2, the scene's sliding clamp): ``N x A x A`` is N elements along and
 A x A across the section.  For each level, in a fresh subprocess (so that its peak memory is its
@@ -19,12 +20,15 @@ own), the reduced model of Example 1's spin-up (``reduced.derivatives = "static"
 Each stage is given as wall seconds (CPU seconds of this process, all threads).  With ``--file`` (one
 level) a file that exists is reused (no build: the stages are not printed) and a new one is kept.
 
-Then Example 1 (0-20 s) runs on the saved file (``reduced.file``; the run's set-up rebuilds the solid
-to check the fingerprint) twice: as the user gets it (the history, the largest nodal displacement of
+Then Example 1 (0-20 s) runs on the saved file (``reduced.file``; the run's set-up reads the file, its
+arrays' hash and what the outputs read of the solid, and builds no solid) twice: as the user gets it (the history, the largest nodal displacement of
 the full field and the solid's peak stress, quadrature points and L2-recovered nodes, at every
 output step; on these meshes :meth:`flexdyn.models.reduced.outputs.PeakStress._screened`: the states
-recovered in full, the solves of the L2 recovery (``SolidModel.recovered``: none for the state at rest, whose
-stresses are zero) and the states whose watched nodes were evaluated are counted), and without the peak
+checked at every node by the recovered strain (``PeakStress._checked``, from a file of format 5) or recovered
+in full, the solves of the global L2 recovery (``SolidModel.recovered``: none for the state at rest, whose
+stresses are zero, none from a file of format 5), the patch solves of the watched rows
+(``recovery.LocalRows._solve``) and their seconds, and the states whose watched nodes were evaluated are
+counted; the seconds of reading the file (``store.load``) and of its arrays' hash (``store.array_hash``) too), and without the peak
 stress (``ReducedModel.stress_measure`` set to None; ``--no-stress`` runs only this one).  For each: the loop's wall time (summary wall_s - setup_s) and the run's CPU
 time.  Per state, timed apart (the best of three) on the run's states (the compiled loop's, 0-20 s): the
 quadrature-point stresses of one state (``PeakStress._qp_stresses``), the nodal recovery of one state
@@ -33,6 +37,10 @@ in the run's loop, is timed apart), the largest displacement of all the run's st
 (``max_displacement_history``), and the same two outputs by the full solid on the expanded field
 (``SolidModel.peak_stress``, the node-by-node largest ``|u|``), what the run cost per step before; one
 state is the one farthest from rest.
+
+With ``--against SRC --against-file G.npz`` the same level is run, in the same session, by another version
+of the code (``SRC``: a source tree, e.g. ``git archive 0c6f66c | tar -x -C SRC``, its own bench script) on
+its own saved file, and its row printed first: main's figures beside this version's.
 
 With ``--verify`` the peak stress of the run's states is checked against the solid's own
 ``SolidModel.peak_stress`` on the expanded field, state by state, on the 81 states around the one found
@@ -67,7 +75,7 @@ class Stopwatch:
     and ``self.cpu[label]``."""
 
     def __init__(self):
-        self.seconds, self.cpu = {}, {}
+        self.seconds, self.cpu, self.calls = {}, {}, {}
 
     def wrap(self, module, name, label):
         inner = getattr(module, name)
@@ -79,6 +87,7 @@ class Stopwatch:
             finally:
                 self.seconds[label] = self.seconds.get(label, 0.0) + time.perf_counter() - start
                 self.cpu[label] = self.cpu.get(label, 0.0) + time.process_time() - cpu
+                self.calls[label] = self.calls.get(label, 0) + 1
 
         setattr(module, name, timed)
 
@@ -168,11 +177,23 @@ def one(level, modes, file=None, stress=True, verify=False):
                solid_largest_s=best(lambda: np.linalg.norm(model.solid.field(model.expand(eta[0])), axis=1).max(), 5))
     del model
     runs, counts = {}, {}
-    for name, method in (("recovered", outputs.PeakStress._peak), ("watched", outputs._Watch.values)):
+    for name, method in (("recovered", outputs.PeakStress._peak), ("watched", outputs._Watch.values),
+                         ("checked", getattr(outputs.PeakStress, "_checked", None))):
+        if method is None:  # another version's code
+            continue
+
         def counted(self, q, method=method, name=name):
             counts[name] = counts.get(name, 0) + (1 if q.ndim == 1 else len(q))
             return method(self, q)
-        setattr(outputs.PeakStress if name == "recovered" else outputs._Watch, method.__name__, counted)
+        setattr(outputs._Watch if name == "watched" else outputs.PeakStress, method.__name__, counted)
+    seconds = Stopwatch()
+    try:
+        from flexdyn.models.reduced import recovery, store
+        seconds.wrap(recovery.LocalRows, "_solve", "patch_s")
+    except ImportError:  # another version's code
+        from flexdyn.models.reduced import store
+    seconds.wrap(store, "load", "load_s")
+    seconds.wrap(store, "array_hash", "hash_s")
     solid_recovered = SolidModel.recovered
 
     def solved(self, values):  # the L2 recoveries solved for, one state's six stress components each
@@ -185,6 +206,9 @@ def one(level, modes, file=None, stress=True, verify=False):
         cpu = time.process_time()
         result = flexdyn.run(run_scene, model="reduced", progress=False)
         runs[with_stress] = result, time.process_time() - cpu
+        if with_stress:
+            counts.update(seconds.seconds)
+            counts["patches"] = seconds.calls.get("patch_s", 0)
     result = runs[False][0]
     summary = result.summary
     v = result.probes["tip"][:, 1]
@@ -214,22 +238,30 @@ def main():
     parser.add_argument("--file", help="one level: reuse this saved model, or build and keep it here")
     parser.add_argument("--no-stress", action="store_true", help="only the run without the peak stress")
     parser.add_argument("--verify", action="store_true", help="check the peak stress against the solid's")
+    parser.add_argument("--against", help="a source tree of another version of the code, run first on --against-file")
+    parser.add_argument("--against-file", help="the other version's saved model (one level)")
     parser.add_argument("--one", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.one:
         print(json.dumps(one(args.one, args.modes, args.file, not args.no_stress, args.verify)))
         return
     assert not args.file or len(args.levels) == 1, "--file is for one level"
+    assert not args.against or (args.against_file and len(args.levels) == 1), "--against: one level, --against-file"
     print(f"# {SCENE} refined (Hex2, sliding clamp), reduced.modes = {args.modes}, derivatives static; "
           f"{platform.node()}, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the start")
     rows = []
+    here = str(Path(__file__).resolve().parents[1])
+    versions = ([(args.against, args.against_file, "against")] if args.against else []) + [(here, args.file, "this")]
     for level in args.levels:
-        command = [sys.executable, __file__, "--one", level, "--modes", str(args.modes)]
-        command += (["--file", args.file] if args.file else []) + (["--no-stress"] if args.no_stress else [])
-        command += ["--verify"] if args.verify else []
-        done = subprocess.run(command, capture_output=True, text=True, check=True)
-        rows.append(json.loads(done.stdout.strip().splitlines()[-1]))
-        print(f"# {level} done, load average {os.getloadavg()[0]:.1f}", flush=True)
+        for source, file, code in versions:
+            command = [sys.executable, str(Path(source) / "benchmarks" / Path(__file__).name), "--one", level,
+                       "--modes", str(args.modes)]
+            command += (["--file", file] if file else []) + (["--no-stress"] if args.no_stress else [])
+            command += ["--verify"] if args.verify else []
+            done = subprocess.run(command, capture_output=True, text=True, check=True, cwd=source,
+                                  env={**os.environ, "PYTHONPATH": source})
+            rows.append({**json.loads(done.stdout.strip().splitlines()[-1]), "code": code})
+            print(f"# {level} ({code}: {source}) done, load average {os.getloadavg()[0]:.1f}", flush=True)
     built = [r for r in rows if r["stages"]]
     if built:
         names = list(built[0]["stages"])
@@ -239,26 +271,30 @@ def main():
             stages = " | ".join("{:.1f} ({:.1f})".format(*r["stages"][k]) for k in names)
             print(f"| {r['level']} | {r['unknowns']} | {stages} | {r['build_s']:.0f} ({r['build_cpu_s']:.0f}) "
                   f"| {r['build_rss_gb']:.2f} |")
-    print("| mesh | unknowns | N | run set-up s | loop 0-20 s as run, wall s (run cpu s) | loop without the peak "
+    print("| code | mesh | unknowns | N | run set-up s | loop 0-20 s as run, wall s (run cpu s) | loop without the peak "
           "stress, wall s (cpu s) | per state: qp stresses ms, recovery ms, largest displacement ms | before, per "
           "state: solid peak_stress ms, largest displacement ms | max von Mises (Pa) at t | peak RSS GB "
           "| peak tip v (m) | vs beam | f1 (rad/s) | vs Euler-Bernoulli | status |")
-    print("|---" * 15 + "|")
+    print("|---" * 16 + "|")
     for r in rows:
         loops = {k: f"{wall:.2f} ({cpu:.1f})" for k, (wall, cpu) in r["loops"].items()}
         at = f"{r['max_von_mises']:.6e} at {r['at']['t']:g} s" if r["max_von_mises"] else "-"
-        print(f"| {r['level']} | {r['unknowns']} | {r['N']} | {r['run_setup_s']:.1f} | {loops.get('True', '-')} "
+        print(f"| {r['code']} | {r['level']} | {r['unknowns']} | {r['N']} | {r['run_setup_s']:.2f} | {loops.get('True', '-')} "
               f"| {loops['False']} | {1e3 * r['qp_s']:.1f}, {1e3 * r['recovery_s']:.1f}, {1e3 * r['largest_s']:.3f} "
               f"| {1e3 * r['solid_stress_s']:.0f}, {1e3 * r['solid_largest_s']:.2f} | {at} | {r['rss_gb']:.2f} "
               f"| {r['peak']:.5f} | {r['peak'] / BEAM_PEAK - 1:+.2%} "
               f"| {r['f1']:.5f} | {r['f1'] / r['f1_euler'] - 1:+.3%} | {r['status']} |")
     for r in rows:
-        print(f"# {r['level']}: the peak stress recovered {r['counts'].get('recovered', 0)} states in full "
-              f"({r['counts'].get('solves', 0)} solves) and "
-              f"evaluated {r['counts'].get('watched', 0)} at the watched nodes; the recovery's factorization of the "
-              f"scalar mass (made in the loop, at the first peak stress) takes {r['factor_s']:.2f} s")
+        c = r["counts"]
+        checked = c.get("checked", 0)
+        print(f"# {r['level']} ({r['code']}): the peak stress checked {checked} states at every node by the recovered "
+              f"strain, recovered {c.get('recovered', 0) - checked} in full ({c.get('solves', 0)} global solves), "
+              f"evaluated {c.get('watched', 0)} at the watched nodes, solved {c.get('patches', 0)} patches "
+              f"({c.get('patch_s', 0.0):.2f} s); reading the file {c.get('load_s', 0.0):.2f} s, its hash "
+              f"{c.get('hash_s', 0.0):.2f} s; the solid's factorization of the scalar mass (main's run made it in "
+              f"the loop) takes {r['factor_s']:.2f} s")
         if "verified" in r:
-            print(f"# {r['level']}: against the solid's peak_stress state by state: {r['verified']}")
+            print(f"# {r['level']} ({r['code']}): against the solid's peak_stress state by state: {r['verified']}")
     print(f"# load average at the end {os.getloadavg()[0]:.1f}")
 
 

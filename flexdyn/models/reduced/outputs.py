@@ -33,7 +33,14 @@ recovers, which it chooses on stated assumptions:
   largest are recovered in full (one sparse solve each); this rests on two stated
   assumptions (the peaks lie at the watched nodes, which each full recovery checks
   and widens, and the estimates' error varies little from state to state), not on
-  a bound.
+  a bound.  From a saved model of a large mesh (format 5) no global system is
+  solved: the watched rows of ``P`` come from solves on patches of elements around
+  their nodes (:class:`flexdyn.models.reduced.recovery.LocalRows`), and instead of
+  its full recovery a state is checked at every node by the recovered Green strain,
+  a polynomial in ``eta`` saved with the model
+  (:class:`flexdyn.models.reduced.recovery.RecoveredStrain`, :meth:`PeakStress._checked`),
+  on the second assumption (the ratio of the Cauchy value to its estimate varies
+  little from node to node) in place of the first.
 """
 
 import numpy as np
@@ -173,7 +180,8 @@ class PeakStress:
         self.recovery = self._watch = None
         self.recovered_strain = None  # the recovered Green strain at every node (:meth:`use_recovered_strain`)
         # max over the points of |H_j|_F, basis vector by basis vector: |H| <= sum_j norms_j |eta_j|
-        self._gradient_norms = np.sqrt((gradients.reshape(-1, 9, gradients.shape[-1]) ** 2).sum(axis=1)).max(axis=0)
+        by_point = gradients.reshape(-1, 9, gradients.shape[-1])
+        self._gradient_norms = np.sqrt(np.einsum("pcj,pcj->pj", by_point, by_point).max(axis=0))  # no squares kept
         if int(solid.nodes) * self.points <= DENSE if dense is None else dense:  # P: every node's row
             self.recovery = solid.recovery_rows(np.arange(solid.nodes))
             self.norm = np.abs(self.recovery).sum(axis=1).max() * (1.0 + MARGIN)  # ||P||_inf
@@ -316,7 +324,15 @@ class PeakStress:
         them.  What the tiers skip, they skip on the two assumptions stated: the block's peaks lie at the
         watched nodes (those of the largest values at the first state recovered, widened by every peak
         found elsewhere), and the ratio of value to estimate varies by less than :data:`SLACK` beyond what
-        was seen.  After :data:`RESTARTS` widenings every state is recovered."""
+        was seen.  After :data:`RESTARTS` widenings every state is recovered.
+
+        With the recovered strain (:meth:`use_recovered_strain`: a saved model of a large mesh) tier 3
+        checks its states (:meth:`_checked`) instead of recovering them: the exact values at the watched
+        nodes and points, the estimate at every other node; a node whose estimate can reach the largest
+        value is watched and the block starts again, and what was checked before is checked again against
+        the wider watch.  The first assumption is then replaced by the second, node by node: the ratio of a
+        node's Cauchy value to its estimate exceeds the largest ratio at the watched nodes by less than
+        :data:`SLACK` plus the spread of those ratios."""
         m = len(Q)
         checks = sorted({int(k) for k in (np.arange(CHECKS) + 0.5) * m / CHECKS})
         recovered, made = {}, {}  # state: _peak's (value, where, hot, off), and the watch it was made with

@@ -18,9 +18,11 @@ and three checks:
   as the one written.
 
 A file is reused when all three agree with the scene and the code.  It also holds what a run's
-outputs read of the full solid on a mesh whose recovery is kept dense (:data:`SAVED_FACTS`,
-:class:`~flexdyn.models.reduced.model.Expansion`): a run from it builds the solid only when an
-output needs more (:class:`SavedSolid`; ``summary.json`` names what, ``reduction.full_solid``).
+outputs read of the full solid (:data:`SAVED_FACTS`, :class:`~flexdyn.models.reduced.model.Expansion`,
+the recovery: :func:`_saved_recovery`, dense on a small mesh, on a large one the moments of the patch
+solves and the recovered strain): a run from it builds the solid only when an output needs more
+(:class:`SavedSolid`; ``summary.json`` names what, ``reduction.full_solid``), and on a large mesh
+solves no global system for the peak stress.
 ``reduced.file`` empty means the default file in the user's cache
 (:func:`default_file`): reused when it matches, rebuilt in memory with a
 message saying why when it does not (or cannot be read).  A ``reduced.file``
