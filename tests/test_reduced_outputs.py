@@ -270,7 +270,8 @@ def test_checked_peak_stress_is_the_brute_force_one(overrides, monkeypatch):
     """As a run from a large mesh's file computes it (no factorization: the rows by patches, every state's
     peak checked by the recovered strain, the solid's recovery made to raise): the first state with the
     largest peak stress of blocks of the spin-up's states, its value and position, as the solid finds them
-    state by state; None above the largest; the state at rest; random states one at a time."""
+    state by state; None above the largest; the state at rest; random states one at a time (strains up to
+    0.1, far beyond the assumption's: recovered in full where the checks cannot decide)."""
     overrides = {"solid.elements": 40, **overrides}
     _, model = reduced(**overrides)
     solid = model.solid
@@ -295,6 +296,7 @@ def test_checked_peak_stress_is_the_brute_force_one(overrides, monkeypatch):
         np.testing.assert_array_equal(found[2], peaks[rows[k]][1])
         assert stress.largest(Q[rows], values[rows][k] * (1 + 1e-9)) is None
     assert stress(rest)[0] == at_rest[0] == 0.0 and np.array_equal(stress(rest)[1], at_rest[1])
+    monkeypatch.undo()  # random states of strains up to 0.1: widening the watch may end in full recoveries
     for q, (value, position) in zip(randoms, brute_randoms):
         fast = stress(q)
         assert fast[0] == pytest.approx(value, rel=1e-11)

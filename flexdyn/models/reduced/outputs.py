@@ -82,6 +82,9 @@ AGREE = 1e-9
 #: States of a block :meth:`PeakStress._screened` recovers in full whatever their estimates, evenly spaced (the
 #: middle one): a peak off the watched nodes there widens the watch.
 CHECKS = 1
+#: Nodes off the watch whose estimates can reach the largest value that :meth:`PeakStress._checked` adds to the
+#: watch at once (those of the largest estimates): a row of the recovery is a dense vector over the points.
+WIDEN = 64
 #: Watches :meth:`PeakStress._screened` widens (a peak found off the watched nodes) before it recovers every state.
 RESTARTS = 4
 #: Relative margin on the bounds of :class:`LargestDisplacement` and :class:`PeakStress`: a group or a state is
@@ -179,6 +182,7 @@ class PeakStress:
         self.positions = np.concatenate([solid.X, solid._qp_positions.reshape(-1, 3)])  # nodes, then points
         self.recovery = self._watch = None
         self.recovered_strain = None  # the recovered Green strain at every node (:meth:`use_recovered_strain`)
+        self._row_parts = {}  # what the watches keep of a row of the recovery (_row_parts), by index into positions
         # max over the points of |H_j|_F, basis vector by basis vector: |H| <= sum_j norms_j |eta_j|
         by_point = gradients.reshape(-1, 9, gradients.shape[-1])
         self._gradient_norms = np.sqrt(np.einsum("pcj,pcj->pj", by_point, by_point).max(axis=0))  # no squares kept
@@ -277,7 +281,7 @@ class PeakStress:
         :attr:`recovered_strain` (the PK2 stress of the recovered Green strain).  The peak may lie off the
         watch (``off``) when a node's estimate times the largest ratio of value to estimate at the watched
         nodes, with :data:`SLACK` and the spread of those ratios (largest over smallest, less one), reaches
-        the largest value found: then ``hot`` holds every such node.
+        the largest value found: then ``hot`` holds such nodes (the :data:`WIDEN` of the largest estimates).
 
         This rests on the assumption stated in :meth:`_screened`: at every node the recovered Cauchy value
         exceeds its estimate by at most :data:`SLACK` more than at the watched nodes (the two differ by the
@@ -299,7 +303,9 @@ class PeakStress:
         reach = estimates * (high * (1.0 + SLACK + high / max(float(ratios.min()), 1e-300) - 1.0)) >= best
         reach[nodes] = False
         off = bool(reach.any())
-        hot = [*np.flatnonzero(reach), *np.argsort(-estimates, kind="stable")[:WATCHED], nnodes + point]
+        reaching = np.flatnonzero(reach)
+        reaching = reaching[np.argsort(-estimates[reaching], kind="stable")[:WIDEN]]
+        hot = [*reaching, *np.argsort(-estimates, kind="stable")[:WATCHED], nnodes + point]
         if nodes and values[best_node] >= at_qp[point]:
             return float(values[best_node]), nodes[best_node], hot, off
         return float(at_qp[point]), nnodes + point, hot, off
@@ -458,22 +464,24 @@ class _Watch:
         nodes = sorted({int(w) for w in where if w < solid.nodes})
         points = sorted({int(w) for w in where if w >= solid.nodes})
         self.where = nodes + points
-        rows = np.zeros((len(self.where), stress.points))
-        rows[:len(nodes)] = solid.recovery_rows(nodes) if nodes else 0.0
-        for r, w in enumerate(points, start=len(nodes)):
-            rows[r, w - solid.nodes] = 1.0
         G = stress.gradients.reshape(stress.points, 9, n)
-        supports = [_supports(row, TAIL, ESTIMATE_TAIL) for row in rows]
-        self.support = np.unique(np.concatenate([exact for exact, _ in supports]))
-        self.rows = np.ascontiguousarray(rows[:, self.support])
+        parts = stress._row_parts  # where -> (exact support, the row there, linear part, quadratic part)
+        new = [w for w in nodes if w not in parts]
+        for w, row in zip(new, solid.recovery_rows(new) if new else ()):
+            parts[w] = _row_parts(row, G)
+        for w in points:
+            if w not in parts:
+                unit = np.zeros(stress.points)
+                unit[w - solid.nodes] = 1.0
+                parts[w] = _row_parts(unit, G)
+        mine = [parts[w] for w in self.where]
+        self.support = np.unique(np.concatenate([exact for exact, *_ in mine]))
+        self.rows = np.zeros((len(self.where), self.support.size))
+        for r, (exact, values, _, _) in enumerate(mine):
+            self.rows[r, np.searchsorted(self.support, exact)] = values
         self.gradients = np.ascontiguousarray(G[self.support].reshape(-1, n))
-        self.linear_part, self.quadratic_part = np.empty((len(rows), 9, n)), np.zeros((len(rows), 9, n, n))
-        for r, (row, (_, kept)) in enumerate(zip(rows, supports)):
-            Gs, w = G[kept].reshape(-1, 3, 3, n), row[kept]
-            self.linear_part[r] = np.einsum("p,pcj->cj", w, G[kept])
-            X = Gs.reshape(-1, 3 * n)  # rows (p, a), columns (b, j)
-            Y = (X * np.repeat(w, 3)[:, None]).T @ X  # (b j, c k)
-            self.quadratic_part[r] = Y.reshape(3, n, 3, n).transpose(0, 2, 1, 3).reshape(9, n, n)
+        self.linear_part = np.array([linear for *_, linear, _ in mine]).reshape(len(mine), 9, n)
+        self.quadratic_part = np.array([quadratic for *_, quadratic in mine]).reshape(len(mine), 9, n, n)
         if solid.strain == "linear":
             self.quadratic_part[:] = 0.0
 
@@ -496,8 +504,21 @@ class _Watch:
         for i in range(0, len(Q), chunk):
             q = Q[i:i + chunk]
             sigma = _stresses(self.solid, q @ self.gradients.T)[0].reshape(len(q), -1, 6)
-            out[i:i + chunk] = _von_mises(np.einsum("rs,msk->mrk", self.rows, sigma))
+            out[i:i + chunk] = _von_mises(np.matmul(self.rows, sigma))  # (m, rows, 6)
         return out
+
+
+def _row_parts(row, G):
+    """What :class:`_Watch` keeps of a row of the recovery (points,): its exact support (:data:`TAIL`), the row
+    there, and the linear and quadratic parts of its estimate (:data:`ESTIMATE_TAIL`), with ``G`` (points, 9, N)
+    the basis's displacement gradients."""
+    exact, kept = _supports(row, TAIL, ESTIMATE_TAIL)
+    n = G.shape[-1]
+    w = row[kept]
+    X = G[kept].reshape(-1, 3, 3, n).reshape(-1, 3 * n)  # rows (p, a), columns (b, j)
+    Y = (X * np.repeat(w, 3)[:, None]).T @ X  # (b j, c k)
+    return (exact, row[exact], np.einsum("p,pcj->cj", w, G[kept]),
+            Y.reshape(3, n, 3, n).transpose(0, 2, 1, 3).reshape(9, n, n))
 
 
 def _von_mises(s):

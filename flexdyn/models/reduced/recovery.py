@@ -23,6 +23,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
+from ...solvers import linear
+
 __all__ = ["LocalRows", "RecoveredStrain", "SYMMETRIC"]
 
 #: The 6 components ``xx, yy, zz, yz, xz, xy`` of a symmetric 3 x 3 tensor in its row-major 9.
@@ -31,9 +33,9 @@ SYMMETRIC = [0, 4, 8, 5, 2, 1]
 #: largest value (the row's truncation then leaves out less than its own 1e-15 tail; measured on Example 1's
 #: Hex2 meshes: 4.9e-16 on the outer layer gave a row within 2.6e-16 of the exact one, in absolute sum).
 DECAYED = 1e-16
-#: Element layers of the first patch around the nodes, and the layers added to the decay's geometric
-#: extrapolation while it is not wide enough.
-LAYERS, MORE = 16, 4
+#: Element layers of the first patch around the nodes (Hex2 decays to 1.4e-17 in 22, measured), and the layers
+#: added to the decay's geometric extrapolation while it is not wide enough.
+LAYERS, MORE = 22, 4
 
 
 class LocalRows:
@@ -140,21 +142,27 @@ class RecoveredStrain:
 
     @classmethod
     def of(cls, solid, gradients, chunk=1 << 25):
-        """Made from the solid's recovery (:meth:`SolidModel.recovered`: its factorization) and the basis's
-        displacement gradients ``gradients`` (nel, nqp, 3, 3, N) at its quadrature points; ``chunk``: doubles
-        of the pairs' terms recovered at once."""
+        """Made from the solid's L2 recovery (:meth:`SolidModel.recovered`: its scalar mass and moments, one
+        factorization, :func:`mass_solver`'s) and the basis's displacement gradients ``gradients`` (nel,
+        nqp, 3, 3, N) at its quadrature points; ``chunk``: doubles of the pairs' terms recovered at once."""
         shape, n = gradients.shape[:2], gradients.shape[-1]
         G = gradients.reshape(-1, 3, 3, n)
         j, k = np.triu_indices(n)
         step = max(1, chunk // (9 * len(G)))  # pairs at once
-        linear = 0.5 * (G + np.swapaxes(G, 1, 2)).reshape(-1, 9, n)[:, SYMMETRIC]  # (points, 6, N)
-        out = [_recovered(solid, linear, shape)]
+        mass = mass_solver().factorize(sp.csr_matrix(solid.scalar_mass / solid.density))
+        moments = _moments_matrix(solid.recovery_moments(), solid._elastic.nodes, solid.nodes)
+
+        def recovered(terms):  # (points, 6, k) -> (nnodes, 6, k)
+            return mass.solve(moments @ terms.reshape(len(G), -1)).reshape(solid.nodes, 6, -1)
+
+        linear_terms = 0.5 * (G + np.swapaxes(G, 1, 2)).reshape(-1, 9, n)[:, SYMMETRIC]  # (points, 6, N)
+        out = [recovered(linear_terms)]
         if solid.strain != "linear":
             for start in range(0, j.size, step):
                 a, b = j[start:start + step], k[start:start + step]
                 product = np.einsum("pcan,pcbn->pabn", G[..., a], G[..., b])  # (H_j^T H_k)_ab = H_cj,a H_ck,b
                 term = np.where(a == b, 0.5, 1.0) * 0.5 * (product + np.swapaxes(product, 1, 2))
-                out.append(_recovered(solid, term.reshape(-1, 9, a.size)[:, SYMMETRIC], shape))
+                out.append(recovered(term.reshape(-1, 9, a.size)[:, SYMMETRIC]))
         quadratic = np.concatenate(out[1:], axis=2) if len(out) > 1 else np.zeros((solid.nodes, 6, j.size))
         return cls(out[0], quadratic, solid.lame[1])
 
@@ -177,7 +185,20 @@ class RecoveredStrain:
         return (monomials @ self.terms.T).astype(float).reshape(len(Q), self.nodes, 6)
 
 
-def _recovered(solid, terms, shape):
-    """The solid's recovery (nnodes, 6, k) of quadrature-point terms (points, 6, k)."""
-    points, six, k = terms.shape
-    return solid.recovered(terms.reshape(*shape, six * k)).reshape(-1, six, k)
+def mass_solver():
+    """The solver of :meth:`RecoveredStrain.of`'s 6 (N + N (N + 1) / 2) right-hand sides (1134 at N = 18):
+    PARDISO when it is installed, else SuperLU.  At 162k unknowns (54,249 nodes) SuperLU's solve took 91 ms a
+    right-hand side (1134: 100 s), PARDISO's 20 ms, with factorizations of 2.9 and 1.1 s (the machine loaded);
+    the scalar mass is well conditioned (15.6 Jacobi-scaled), so that either is accurate."""
+    try:
+        return linear.Pardiso()
+    except linear.NotInstalled:
+        return linear.SuperLU()
+
+
+def _moments_matrix(moments, connectivity, nodes):
+    """``B`` (nnodes, nel x nqp), sparse, of the element moments (nel, nloc, nqp)."""
+    nel, nloc, nqp = moments.shape
+    rows = np.broadcast_to(np.asarray(connectivity)[:, :, None], moments.shape).ravel()
+    cols = np.broadcast_to(np.arange(nel * nqp).reshape(nel, 1, nqp), moments.shape).ravel()
+    return sp.csr_matrix((moments.ravel(), (rows, cols)), shape=(nodes, nel * nqp))
