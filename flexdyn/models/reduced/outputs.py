@@ -432,7 +432,8 @@ def _stresses(solid, H):
 def _supports(row, *tails):
     """For each of ``tails``, the indices (sorted) of the largest ``|row|`` whose left-out rest sums to at most
     that share of ``sum |row|``."""
-    order = np.argsort(-np.abs(row), kind="stable")
+    nonzero = np.flatnonzero(row)  # a row solved on a patch is zero off it
+    order = nonzero[np.argsort(-np.abs(row[nonzero]), kind="stable")]
     rest = np.cumsum(np.abs(row[order])[::-1])[::-1]  # rest[k]: the sum from the k-th largest on
     return [np.sort(order[:max(1, int(np.searchsorted(-rest, -tail * rest[0], side="right")))]) for tail in tails]
 

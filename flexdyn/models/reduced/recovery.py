@@ -67,7 +67,8 @@ class LocalRows:
 
     def _solve(self, seeds, layers):
         """``M^-1 e_i`` for the nodes ``seeds`` on the patch of ``layers`` element layers around them:
-        ``(patch nodes, solutions (patch nodes, len(seeds)), decayed share on the outer layer per seed)``."""
+        ``(patch nodes, the elements touching them, solutions (patch nodes, len(seeds)), decayed share on the
+        outer layer per seed)``."""
         inner = np.unique(self._of_node[seeds].indices)
         for _ in range(layers - 1):
             inner = self._grow(inner)
@@ -87,8 +88,8 @@ class LocalRows:
         x = splu(M).solve(unit)
         edge = np.intersect1d(patch, self.connectivity[np.setdiff1d(outer, inner)])  # where the patch is cut
         if edge.size == 0:  # the whole mesh
-            return patch, x, np.zeros(len(seeds))
-        return patch, x, np.abs(x[index[edge]]).max(axis=0) / np.abs(x).max(axis=0)
+            return patch, outer, x, np.zeros(len(seeds))
+        return patch, outer, x, np.abs(x[index[edge]]).max(axis=0) / np.abs(x).max(axis=0)
 
     def rows(self, nodes):
         """The rows ``P[nodes]`` (len(nodes), nel x nqp), as :meth:`SolidModel.recovery_rows`."""
@@ -96,22 +97,19 @@ class LocalRows:
         missing = sorted({i for i in nodes if i not in self.cache})
         layers = LAYERS
         while missing:
-            patch, x, share = self._solve(np.array(missing), layers)
+            patch, outer, x, share = self._solve(np.array(missing), layers)
             done = share <= DECAYED
-            for column in np.flatnonzero(done):
-                self.cache[missing[column]] = np.einsum("ea,eap->ep", self._gather(x[:, column], patch),
-                                                        self.moments).ravel()
+            full, nqp = np.zeros(self.nodes), self.moments.shape[2]
+            for column in np.flatnonzero(done):  # P[i] = (M^-1 e_i)^T B: on the elements touching the patch
+                full[patch] = x[:, column]
+                row = np.zeros((self.connectivity.shape[0], nqp))
+                row[outer] = np.einsum("ea,eap->ep", full[self.connectivity[outer]], self.moments[outer])
+                self.cache[missing[column]] = row.ravel()
             missing = [i for i, d in zip(missing, done) if not d]
             if missing:  # the decay seen, extrapolated geometrically to DECAYED, and MORE layers
                 worst = float(share[~done].max())
                 layers = max(layers, int(np.ceil(layers * np.log(DECAYED) / np.log(worst))) if worst < 1.0 else 0) + MORE
         return np.array([self.cache[i] for i in nodes]).reshape(len(nodes), -1)
-
-    def _gather(self, values, patch):
-        """Nodal values on ``patch``, zero elsewhere, as (nel, nloc)."""
-        full = np.zeros(self.nodes)
-        full[patch] = values
-        return full[self.connectivity]
 
 
 class RecoveredStrain:
