@@ -293,8 +293,11 @@ class PeakStress:
         if not sigma.any():  # the state at rest: zero everywhere, the first node's (as the solid chooses)
             return 0.0, 0, [nnodes + point], False
         estimates = 2.0 * self.recovered_strain.shear * _von_mises(self.recovered_strain.strains(q[None])[0])
-        nodes = [w for w in watch.where if w < nnodes] if watch is not None else []
-        values = watch.each(q[None])[0, :len(nodes)] if nodes else np.zeros(0)
+        if watch is None:  # the first state: watch the nodes of its largest estimates
+            return float(at_qp[point]), nnodes + point, [*np.argsort(-estimates, kind="stable")[:WATCHED],
+                                                         nnodes + point], True
+        nodes = [w for w in watch.where if w < nnodes]
+        values = watch.each(q[None])[0, :len(nodes)] if nodes else np.zeros(0)  # a watch may hold only points
         best_node = int(np.argmax(values)) if nodes else -1
         best = max(float(values[best_node]) if nodes else -np.inf, float(at_qp[point]))
         known = estimates[nodes] > 0.0 if nodes else np.zeros(0, dtype=bool)
@@ -515,11 +518,11 @@ def _row_parts(row, G):
     the basis's displacement gradients."""
     exact, kept = _supports(row, TAIL, ESTIMATE_TAIL)
     n = G.shape[-1]
-    w = row[kept]
-    X = G[kept].reshape(-1, 3, 3, n).reshape(-1, 3 * n)  # rows (p, a), columns (b, j)
+    w, Gk = row[kept], G[kept]
+    X = Gk.reshape(-1, 3 * n)  # rows (p, a), columns (b, j)
     Y = (X * np.repeat(w, 3)[:, None]).T @ X  # (b j, c k)
-    return (exact, row[exact], np.einsum("p,pcj->cj", w, G[kept]),
-            Y.reshape(3, n, 3, n).transpose(0, 2, 1, 3).reshape(9, n, n))
+    return exact, row[exact], (w @ Gk.reshape(len(w), -1)).reshape(9, n), \
+        Y.reshape(3, n, 3, n).transpose(0, 2, 1, 3).reshape(9, n, n)
 
 
 def _von_mises(s):
