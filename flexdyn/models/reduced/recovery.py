@@ -132,11 +132,10 @@ class RecoveredStrain:
     """
 
     def __init__(self, linear, quadratic, shear):
-        nnodes, _, n = linear.shape
+        self.nodes, _, n = linear.shape
         self.pairs = np.triu_indices(n)
-        self.terms = np.ascontiguousarray(np.concatenate([linear, quadratic], axis=2).reshape(nnodes * 6, -1),
-                                          dtype=np.float32)
-        self.shear, self.nodes = float(shear), nnodes
+        self.linear, self.quadratic = (np.ascontiguousarray(a, dtype=np.float32) for a in (linear, quadratic))
+        self.shear = float(shear)
 
     @classmethod
     def of(cls, solid, gradients, chunk=1 << 25):
@@ -154,33 +153,22 @@ class RecoveredStrain:
             return mass.solve(moments @ terms.reshape(len(G), -1)).reshape(solid.nodes, 6, -1)
 
         linear_terms = 0.5 * (G + np.swapaxes(G, 1, 2)).reshape(-1, 9, n)[:, SYMMETRIC]  # (points, 6, N)
-        out = [recovered(linear_terms)]
+        quadratic = np.zeros((solid.nodes, 6, j.size), dtype=np.float32)  # filled a chunk at a time
         if solid.strain != "linear":
             for start in range(0, j.size, step):
                 a, b = j[start:start + step], k[start:start + step]
                 product = np.einsum("pcan,pcbn->pabn", G[..., a], G[..., b])  # (H_j^T H_k)_ab = H_cj,a H_ck,b
                 term = np.where(a == b, 0.5, 1.0) * 0.5 * (product + np.swapaxes(product, 1, 2))
-                out.append(recovered(term.reshape(-1, 9, a.size)[:, SYMMETRIC]))
-        quadratic = np.concatenate(out[1:], axis=2) if len(out) > 1 else np.zeros((solid.nodes, 6, j.size))
-        return cls(out[0], quadratic, solid.lame[1])
-
-    @property
-    def linear(self):
-        """``P sym(H_j)``, (nnodes, 6, N), float32."""
-        n = self.pairs[0].max() + 1
-        return self.terms.reshape(self.nodes, 6, -1)[..., :n]
-
-    @property
-    def quadratic(self):
-        """The pairs' terms (nnodes, 6, N (N + 1) / 2), float32."""
-        n = self.pairs[0].max() + 1
-        return self.terms.reshape(self.nodes, 6, -1)[..., n:]
+                quadratic[..., start:start + a.size] = recovered(term.reshape(-1, 9, a.size)[:, SYMMETRIC])
+        return cls(recovered(linear_terms), quadratic, solid.lame[1])
 
     def strains(self, Q):
         """``P E`` (m, nnodes, 6) of the states ``Q`` (m, N), evaluated in float32."""
         Q = np.asarray(Q, dtype=float)
-        monomials = np.concatenate([Q, Q[:, self.pairs[0]] * Q[:, self.pairs[1]]], axis=1).astype(np.float32)
-        return (monomials @ self.terms.T).astype(float).reshape(len(Q), self.nodes, 6)
+        pairs = (Q[:, self.pairs[0]] * Q[:, self.pairs[1]]).astype(np.float32)
+        E = self.linear.reshape(-1, self.linear.shape[2]) @ Q.astype(np.float32).T
+        E += self.quadratic.reshape(-1, pairs.shape[1]) @ pairs.T
+        return np.moveaxis(E.reshape(self.nodes, 6, len(Q)), 2, 0).astype(float)
 
 
 def mass_solver():
