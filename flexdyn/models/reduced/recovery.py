@@ -173,11 +173,13 @@ class RecoveredStrain:
 
 def mass_solver():
     """The solver of :meth:`RecoveredStrain.of`'s 6 (N + N (N + 1) / 2) right-hand sides (1134 at N = 18):
-    PARDISO when it is installed, else SuperLU.  At 162k unknowns (54,249 nodes) SuperLU's solve took 91 ms a
-    right-hand side (1134: 100 s), PARDISO's 20 ms, with factorizations of 2.9 and 1.1 s (the machine loaded);
-    the scalar mass is well conditioned (15.6 Jacobi-scaled), so that either is accurate."""
+    PARDISO's Cholesky factors when it is installed (:class:`~flexdyn.solvers.linear.SymmetricPart`: the
+    scalar mass is symmetric positive definite, its symmetric part itself), else SuperLU.  At 162k unknowns
+    (54,249 nodes) SuperLU's solve took 91 ms a right-hand side (1134: 100 s), PARDISO's Cholesky 20 ms, with
+    factorizations of 2.9 and 1.1 s (the machine loaded); the mass is well conditioned (15.6 Jacobi-scaled),
+    so that either is accurate."""
     try:
-        return linear.Pardiso()
+        return linear.SymmetricPart()
     except linear.NotInstalled:
         return linear.SuperLU()
 
