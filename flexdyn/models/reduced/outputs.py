@@ -194,7 +194,7 @@ class PeakStress:
         """Check a state's peak at every node by the polynomial ``recovered``
         (:class:`flexdyn.models.reduced.recovery.RecoveredStrain`) instead of recovering it in full
         (:meth:`_peak`): a saved model's, so that a run on a large mesh solves no global system."""
-        self.recovered_strain = recovered
+        self.recovered_strain, self._watch, self._row_parts = recovered, None, {}  # the watches' estimates change
 
     def _qp_stresses(self, Q):
         """Cauchy stresses (m, points, 6) and their von Mises values (m, points) of the rows of ``Q``."""
@@ -470,9 +470,10 @@ class _Watch:
         self.where = nodes + points
         G = stress.gradients.reshape(stress.points, 9, n)
         parts = stress._row_parts  # where -> (exact support, the row there, linear part, quadratic part)
+        strain = stress.recovered_strain  # when given, the nodes' estimates are its own
         new = [w for w in nodes if w not in parts]
         for w, row in zip(new, solid.recovery_rows(new) if new else ()):
-            parts[w] = _row_parts(row, G)
+            parts[w] = _row_parts(row, G, estimate=strain is None)
         for w in points:
             if w not in parts:
                 unit = np.zeros(stress.points)
@@ -484,18 +485,26 @@ class _Watch:
         for r, (exact, values, _, _) in enumerate(mine):
             self.rows[r, np.searchsorted(self.support, exact)] = values
         self.gradients = np.ascontiguousarray(G[self.support].reshape(-1, n))
-        self.linear_part = np.array([linear for *_, linear, _ in mine]).reshape(len(mine), 9, n)
-        self.quadratic_part = np.array([quadratic for *_, quadratic in mine]).reshape(len(mine), 9, n, n)
+        estimated = mine if strain is None else mine[len(nodes):]  # the rows whose estimate is made here
+        self.node_strain = strain.at(nodes) if strain is not None and nodes else None
+        self.linear_part = np.array([linear for *_, linear, _ in estimated]).reshape(len(estimated), 9, n)
+        self.quadratic_part = np.array([quadratic for *_, quadratic in estimated]).reshape(len(estimated), 9, n, n)
         if solid.strain == "linear":
             self.quadratic_part[:] = 0.0
 
     def estimates(self, Q):
-        """The largest estimate over the watched rows (Pa) of each state (row of ``Q``), shape (m,)."""
-        m, r, n = len(Q), len(self.where), Q.shape[1]
+        """The largest estimate over the watched rows (Pa) of each state (row of ``Q``), shape (m,): at the
+        nodes, the recovered strain's (:class:`~flexdyn.models.reduced.recovery.RecoveredStrain`) when the
+        model has it, else the parts made of their rows."""
+        m, r, n = len(Q), len(self.linear_part), Q.shape[1]
         H = np.einsum("rcj,mj->mrc", self.linear_part, Q).reshape(m, r, 3, 3)
         quadratic = np.einsum("mrck,mk->mrc", (Q @ self.quadratic_part.reshape(-1, n).T).reshape(m, r, 9, n), Q)
         E = 0.5 * (H + np.swapaxes(H, -1, -2)) + 0.5 * quadratic.reshape(m, r, 3, 3)
-        return 2.0 * self.lame[1] * _von_mises(E.reshape(m, r, 9)[..., SYMMETRIC]).max(axis=1)
+        if self.node_strain is not None:
+            E = np.concatenate([self.node_strain.strains(Q), E.reshape(m, r, 9)[..., SYMMETRIC]], axis=1)
+        else:
+            E = E.reshape(m, r, 9)[..., SYMMETRIC]
+        return 2.0 * self.lame[1] * _von_mises(E).max(axis=1)
 
     def values(self, Q):
         """The largest watched value (Pa) of each state (row of ``Q``), shape (m,): ``vm(P[i] sigma)``."""
@@ -512,11 +521,13 @@ class _Watch:
         return out
 
 
-def _row_parts(row, G):
+def _row_parts(row, G, estimate=True):
     """What :class:`_Watch` keeps of a row of the recovery (points,): its exact support (:data:`TAIL`), the row
-    there, and the linear and quadratic parts of its estimate (:data:`ESTIMATE_TAIL`), with ``G`` (points, 9, N)
-    the basis's displacement gradients."""
+    there, and the linear and quadratic parts of its estimate (:data:`ESTIMATE_TAIL`; None without ``estimate``),
+    with ``G`` (points, 9, N) the basis's displacement gradients."""
     exact, kept = _supports(row, TAIL, ESTIMATE_TAIL)
+    if not estimate:
+        return exact, row[exact], None, None
     n = G.shape[-1]
     w, Gk = row[kept], G[kept]
     X = Gk.reshape(-1, 3 * n)  # rows (p, a), columns (b, j)

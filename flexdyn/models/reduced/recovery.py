@@ -162,6 +162,10 @@ class RecoveredStrain:
                 quadratic[..., start:start + a.size] = recovered(term.reshape(-1, 9, a.size)[:, SYMMETRIC])
         return cls(recovered(linear_terms), quadratic, solid.lame[1])
 
+    def at(self, nodes):
+        """The recovered strain at the nodes ``nodes`` only."""
+        return RecoveredStrain(self.linear[nodes], self.quadratic[nodes], self.shear)
+
     def strains(self, Q):
         """``P E`` (m, nnodes, 6) of the states ``Q`` (m, N), evaluated in float32."""
         Q = np.asarray(Q, dtype=float)
