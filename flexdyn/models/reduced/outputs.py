@@ -293,14 +293,14 @@ class PeakStress:
         if not sigma.any():  # the state at rest: zero everywhere, the first node's (as the solid chooses)
             return 0.0, 0, [nnodes + point], False
         estimates = 2.0 * self.recovered_strain.shear * _von_mises(self.recovered_strain.strains(q[None])[0])
-        if watch is None:  # the first state: watch the nodes of its largest estimates
+        nodes = [w for w in watch.where if w < nnodes] if watch is not None else []
+        if not nodes:  # no node watched yet (the first state, or only the rest state's point): its largest estimates
             return float(at_qp[point]), nnodes + point, [*np.argsort(-estimates, kind="stable")[:WATCHED],
                                                          nnodes + point], True
-        nodes = [w for w in watch.where if w < nnodes]
-        values = watch.each(q[None])[0, :len(nodes)] if nodes else np.zeros(0)  # a watch may hold only points
-        best_node = int(np.argmax(values)) if nodes else -1
-        best = max(float(values[best_node]) if nodes else -np.inf, float(at_qp[point]))
-        known = estimates[nodes] > 0.0 if nodes else np.zeros(0, dtype=bool)
+        values = watch.each(q[None])[0, :len(nodes)]
+        best_node = int(np.argmax(values))
+        best = max(float(values[best_node]), float(at_qp[point]))
+        known = estimates[nodes] > 0.0
         ratios = values[known] / estimates[nodes][known] if known.any() else np.ones(1)
         high = max(1.0, float(ratios.max()))  # the spread of the ratios seen widens the slack
         reach = estimates * (high * (1.0 + SLACK + high / max(float(ratios.min()), 1e-300) - 1.0)) >= best
@@ -309,7 +309,7 @@ class PeakStress:
         reaching = np.flatnonzero(reach)
         reaching = reaching[np.argsort(-estimates[reaching], kind="stable")[:WIDEN]]
         hot = [*reaching, *np.argsort(-estimates, kind="stable")[:WATCHED], nnodes + point]
-        if nodes and values[best_node] >= at_qp[point]:
+        if values[best_node] >= at_qp[point]:
             return float(values[best_node]), nodes[best_node], hot, off
         return float(at_qp[point]), nnodes + point, hot, off
 

@@ -59,19 +59,39 @@ class LocalRows:
         self._of_node = sp.csr_matrix((np.ones(nel * nloc), (self.connectivity.ravel(), np.repeat(np.arange(nel), nloc))),
                                       shape=(self.nodes, nel))
         self.cache = {}  # node -> its row (nel x nqp,)
+        self._patch = None  # the last patch factored (_factored)
 
     def _grow(self, elements):
         """The elements sharing a node with ``elements`` (sorted), themselves included."""
         nodes = np.unique(self.connectivity[elements])
         return np.unique(self._of_node[nodes].indices)
 
-    def _solve(self, seeds, layers):
-        """``M^-1 e_i`` for the nodes ``seeds`` on the patch of ``layers`` element layers around them:
-        ``(patch nodes, the elements touching them, solutions (patch nodes, len(seeds)), decayed share on the
-        outer layer per seed)``."""
+    def _ball(self, seeds, layers):
+        """The elements within ``layers`` element layers of the nodes ``seeds`` (sorted)."""
         inner = np.unique(self._of_node[seeds].indices)
         for _ in range(layers - 1):
             inner = self._grow(inner)
+        return inner
+
+    def _solve(self, seeds, layers):
+        """``M^-1 e_i`` for the nodes ``seeds`` on a patch holding the ``layers`` element layers around them
+        (the last patch factored when it does, else one of ``layers + MORE`` layers, factored and kept):
+        ``(patch nodes, the elements touching them, solutions (patch nodes, len(seeds)), decayed share on the
+        outer layer per seed)``."""
+        ball = self._ball(seeds, layers)
+        if self._patch is None or not np.isin(ball, self._patch[0], assume_unique=True).all():
+            self._patch = self._factored(self._ball(seeds, layers + MORE))
+        inner, patch, outer, index, edge, lu = self._patch
+        unit = np.zeros((patch.size, len(seeds)))
+        unit[index[seeds], np.arange(len(seeds))] = 1.0
+        x = lu.solve(unit)
+        if edge.size == 0:  # the whole mesh
+            return patch, outer, x, np.zeros(len(seeds))
+        return patch, outer, x, np.abs(x[index[edge]]).max(axis=0) / np.abs(x).max(axis=0)
+
+    def _factored(self, inner):
+        """``(elements, patch nodes, the elements touching them, node -> patch index, the nodes where the patch
+        is cut, factors of M[patch, patch])`` of the patch of the elements ``inner``."""
         outer = self._grow(inner)  # every element touching a patch node: M[patch, patch] exactly
         patch = np.unique(self.connectivity[inner])
         B = self.moments[outer]
@@ -83,13 +103,8 @@ class LocalRows:
         index[patch] = np.arange(patch.size)
         keep = (index[rows] >= 0) & (index[cols] >= 0)
         M = sp.csc_matrix((local.ravel()[keep], (index[rows[keep]], index[cols[keep]])), shape=(patch.size,) * 2)
-        unit = np.zeros((patch.size, len(seeds)))
-        unit[index[seeds], np.arange(len(seeds))] = 1.0
-        x = splu(M).solve(unit)
         edge = np.intersect1d(patch, self.connectivity[np.setdiff1d(outer, inner)])  # where the patch is cut
-        if edge.size == 0:  # the whole mesh
-            return patch, outer, x, np.zeros(len(seeds))
-        return patch, outer, x, np.abs(x[index[edge]]).max(axis=0) / np.abs(x).max(axis=0)
+        return inner, patch, outer, index, edge, splu(M)
 
     def rows(self, nodes):
         """The rows ``P[nodes]`` (len(nodes), nel x nqp), as :meth:`SolidModel.recovery_rows`."""
