@@ -8,7 +8,8 @@ on a large mesh needs it in two forms (:class:`flexdyn.models.reduced.outputs.Pe
   from node ``i`` (a factor of about 6 an element layer for Hex2, measured), so it is solved on a patch of
   elements around the nodes, widened until the solution on the patch's outer layer is below
   :data:`DECAYED` of its largest value: the truncation leaves out less than the rows' own tail
-  (``outputs.TAIL``, 1e-15 of a row's absolute sum).
+  (``outputs.TAIL``, 1e-15 of a row's absolute sum).  The last patch's factors are kept, a few layers
+  wider than its rows need, for the next rows near them (a watch widened by nearby nodes).
 - :class:`RecoveredStrain`: the recovered Green strain ``P E(eta)`` at every node as a polynomial in the
   reduced coordinates, made once when the model is saved (one factorization of ``M`` there): with ``H = sum_j
   eta_j H_j`` at the points, ``E = sym(H) + 1/2 H^T H`` is ``sum_j eta_j sym(H_j) + sum_{j<=k} eta_j eta_k
