@@ -160,15 +160,17 @@ def one(level, modes, file=None, stress=True, verify=False):
                                                            run_scene.time.end, run_scene.time.step,
                                                            weights=newton.weights(model.coordinate_scales))])
     eta = states[np.argmax(np.abs(states).sum(axis=1))][None]  # the state farthest from rest
+    if hasattr(model.solid, "built_for"):  # a saved model's solid: built here, for the brute force and the timings
+        model.solid.solid("the benchmark's brute force")
+    start = time.perf_counter()
+    model.solid._recovery()  # the recovery's factorization of the scalar mass, which main's run made in its loop
+    row["factor_s"] = time.perf_counter() - start
     if verify:  # the screened peak against the solid's, state by state, around it and every 50th state
         k, value, _ = model.largest_peak_stress(states, 0.0)
         checked = sorted(set(range(max(0, k - 40), min(len(states), k + 41))) | set(range(0, len(states), 50)))
         brute = np.array([model.solid.peak_stress(model.expand(states[j]))[0] for j in checked])
         row["verified"] = {"states": len(checked), "first largest": int(checked[int(np.argmax(brute))]), "found": k,
                            "relative difference": float(value / brute.max() - 1.0)}
-    start = time.perf_counter()
-    model.solid._recovery()  # the recovery's factorization of the scalar mass, which a run's first peak stress makes
-    row["factor_s"] = time.perf_counter() - start
     sigma = model._stress._qp_stresses(eta)[0]
     block = states
     row.update(qp_s=best(lambda: model._stress._qp_stresses(eta)), recovery_s=best(lambda: model._stress._nodal(sigma)),
