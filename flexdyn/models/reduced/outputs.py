@@ -33,7 +33,14 @@ recovers, which it chooses on stated assumptions:
   largest are recovered in full (one sparse solve each); this rests on two stated
   assumptions (the peaks lie at the watched nodes, which each full recovery checks
   and widens, and the estimates' error varies little from state to state), not on
-  a bound.
+  a bound.  From a saved model of a large mesh (format 5) no global system is
+  solved: the watched rows of ``P`` come from solves on patches of elements around
+  their nodes (:class:`flexdyn.models.reduced.recovery.LocalRows`), and instead of
+  its full recovery a state is checked at every node by the recovered Green strain,
+  a polynomial in ``eta`` saved with the model
+  (:class:`flexdyn.models.reduced.recovery.RecoveredStrain`, :meth:`PeakStress._checked`),
+  on the second assumption (the ratio of the Cauchy value to its estimate varies
+  little from node to node) in place of the first.
 """
 
 import numpy as np
@@ -75,6 +82,9 @@ AGREE = 1e-9
 #: States of a block :meth:`PeakStress._screened` recovers in full whatever their estimates, evenly spaced (the
 #: middle one): a peak off the watched nodes there widens the watch.
 CHECKS = 1
+#: Nodes off the watch whose estimates can reach the largest value that :meth:`PeakStress._checked` adds to the
+#: watch at once (those of the largest estimates): a row of the recovery is a dense vector over the points.
+WIDEN = 64
 #: Watches :meth:`PeakStress._screened` widens (a peak found off the watched nodes) before it recovers every state.
 RESTARTS = 4
 #: Relative margin on the bounds of :class:`LargestDisplacement` and :class:`PeakStress`: a group or a state is
@@ -171,11 +181,20 @@ class PeakStress:
         self.chunk = max(1, CHUNK // self.gradients.shape[0])
         self.positions = np.concatenate([solid.X, solid._qp_positions.reshape(-1, 3)])  # nodes, then points
         self.recovery = self._watch = None
+        self.recovered_strain = None  # the recovered Green strain at every node (:meth:`use_recovered_strain`)
+        self._row_parts = {}  # what the watches keep of a row of the recovery (_row_parts), by index into positions
         # max over the points of |H_j|_F, basis vector by basis vector: |H| <= sum_j norms_j |eta_j|
-        self._gradient_norms = np.sqrt((gradients.reshape(-1, 9, gradients.shape[-1]) ** 2).sum(axis=1)).max(axis=0)
+        by_point = gradients.reshape(-1, 9, gradients.shape[-1])
+        self._gradient_norms = np.sqrt(np.einsum("pcj,pcj->pj", by_point, by_point).max(axis=0))  # no squares kept
         if int(solid.nodes) * self.points <= DENSE if dense is None else dense:  # P: every node's row
             self.recovery = solid.recovery_rows(np.arange(solid.nodes))
             self.norm = np.abs(self.recovery).sum(axis=1).max() * (1.0 + MARGIN)  # ||P||_inf
+
+    def use_recovered_strain(self, recovered):
+        """Check a state's peak at every node by the polynomial ``recovered``
+        (:class:`flexdyn.models.reduced.recovery.RecoveredStrain`) instead of recovering it in full
+        (:meth:`_peak`): a saved model's, so that a run on a large mesh solves no global system."""
+        self.recovered_strain, self._watch, self._row_parts = recovered, None, {}  # the watches' estimates change
 
     def _qp_stresses(self, Q):
         """Cauchy stresses (m, points, 6) and their von Mises values (m, points) of the rows of ``Q``."""
@@ -210,7 +229,7 @@ class PeakStress:
         :data:`BATCH` rows, :meth:`_screened`."""
         Q = np.asarray(Q, dtype=float)
         with serial_blas():  # products of a few million operations: BLAS's threads only wait
-            if self.recovery is None and len(Q) > BATCH:
+            if self.recovery is None and (len(Q) > BATCH or self.recovered_strain is not None):
                 return self._screened(Q, above)
             return self._recovered(Q, above)
 
@@ -240,17 +259,59 @@ class PeakStress:
         return best[1], best[0], self.positions[best[2]].copy()
 
     def _peak(self, q):
-        """``(value, where, hot)`` of one state: its peak stress and where (an index into ``positions``: the
-        nodes' largest recovered value when it is at least the quadrature points', as
-        :meth:`SolidModel.peak_stress`), and the :data:`WATCHED` nodes of the largest values and the point of
-        the largest (indices into ``positions``)."""
+        """``(value, where, hot, off)`` of one state: its peak stress and where (an index into ``positions``:
+        the nodes' largest recovered value when it is at least the quadrature points', as
+        :meth:`SolidModel.peak_stress`), the :data:`WATCHED` nodes of the largest values and the point of
+        the largest (indices into ``positions``), and whether the peak may lie off the watch (then ``hot``
+        is to be watched).  Recovered in full (one sparse solve), or checked by the recovered strain
+        (:meth:`_checked`) when the model has it."""
+        if self.recovered_strain is not None:
+            return self._checked(q)
         sigma, at_qp = self._qp_stresses(q[None])
         at_nodes, at_qp = self._nodal(sigma)[0], at_qp[0]
         node, point = int(at_nodes.argmax()), int(at_qp.argmax())
         hot = [*np.argsort(-at_nodes, kind="stable")[:WATCHED], self.solid.nodes + point]
-        if at_nodes[node] >= at_qp[point]:
-            return float(at_nodes[node]), node, hot
-        return float(at_qp[point]), self.solid.nodes + point, hot
+        where = node if at_nodes[node] >= at_qp[point] else self.solid.nodes + point
+        off = self._watch is not None and where not in self._watch.where
+        return float(max(at_nodes[node], at_qp[point])), where, hot, off
+
+    def _checked(self, q):
+        """:meth:`_peak` of one state without its full recovery: the Cauchy values exactly at the watched
+        nodes (:meth:`_Watch.each`) and at every quadrature point, and at every other node the estimate of
+        :attr:`recovered_strain` (the PK2 stress of the recovered Green strain).  The peak may lie off the
+        watch (``off``) when a node's estimate times the largest ratio of value to estimate at the watched
+        nodes, with :data:`SLACK` and the spread of those ratios (largest over smallest, less one), reaches
+        the largest value found: then ``hot`` holds such nodes (the :data:`WIDEN` of the largest estimates).
+
+        This rests on the assumption stated in :meth:`_screened`: at every node the recovered Cauchy value
+        exceeds its estimate by at most :data:`SLACK` more than at the watched nodes (the two differ by the
+        strain's order, 6e-4 on Example 1, nearly the same at nearby nodes)."""
+        nnodes, watch = self.solid.nodes, self._watch
+        sigma, at_qp = self._qp_stresses(q[None])
+        at_qp = at_qp[0]
+        point = int(at_qp.argmax())
+        if not sigma.any():  # the state at rest: zero everywhere, the first node's (as the solid chooses)
+            return 0.0, 0, [nnodes + point], False
+        estimates = 2.0 * self.recovered_strain.shear * _von_mises(self.recovered_strain.strains(q[None])[0])
+        nodes = [w for w in watch.where if w < nnodes] if watch is not None else []
+        if not nodes:  # no node watched yet (the first state, or only the rest state's point): its largest estimates
+            return float(at_qp[point]), nnodes + point, [*np.argsort(-estimates, kind="stable")[:WATCHED],
+                                                         nnodes + point], True
+        values = watch.each(q[None])[0, :len(nodes)]
+        best_node = int(np.argmax(values))
+        best = max(float(values[best_node]), float(at_qp[point]))
+        known = estimates[nodes] > 0.0
+        ratios = values[known] / estimates[nodes][known] if known.any() else np.ones(1)
+        high = max(1.0, float(ratios.max()))  # the spread of the ratios seen widens the slack
+        reach = estimates * (high * (1.0 + SLACK + high / max(float(ratios.min()), 1e-300) - 1.0)) >= best
+        reach[nodes] = False
+        off = bool(reach.any())
+        reaching = np.flatnonzero(reach)
+        reaching = reaching[np.argsort(-estimates[reaching], kind="stable")[:WIDEN]]
+        hot = [*reaching, *np.argsort(-estimates, kind="stable")[:WATCHED], nnodes + point]
+        if values[best_node] >= at_qp[point]:
+            return float(values[best_node]), nodes[best_node], hot, off
+        return float(at_qp[point]), nnodes + point, hot, off
 
     def _screened(self, Q, above):
         """:meth:`largest` on a large mesh, recovering a few states: three tiers.
@@ -272,23 +333,34 @@ class PeakStress:
         them.  What the tiers skip, they skip on the two assumptions stated: the block's peaks lie at the
         watched nodes (those of the largest values at the first state recovered, widened by every peak
         found elsewhere), and the ratio of value to estimate varies by less than :data:`SLACK` beyond what
-        was seen.  After :data:`RESTARTS` widenings every state is recovered."""
+        was seen.  After :data:`RESTARTS` widenings every state is recovered.
+
+        With the recovered strain (:meth:`use_recovered_strain`: a saved model of a large mesh) tier 3
+        checks its states (:meth:`_checked`) instead of recovering them: the exact values at the watched
+        nodes and points, the estimate at every other node; a node whose estimate can reach the largest
+        value is watched and the block starts again, and what was checked before is checked again against
+        the wider watch.  The first assumption is then replaced by the second, node by node: the ratio of a
+        node's Cauchy value to its estimate exceeds the largest ratio at the watched nodes by less than
+        :data:`SLACK` plus the spread of those ratios."""
         m = len(Q)
         checks = sorted({int(k) for k in (np.arange(CHECKS) + 0.5) * m / CHECKS})
-        recovered = {}  # state: _peak's (value, where, hot)
+        recovered, made = {}, {}  # state: _peak's (value, where, hot, off), and the watch it was made with
+        checked = self.recovered_strain is not None  # then a state's peak is checked against the watch
         if self._watch is None:  # the state with the largest bound of |H| shows where to watch
             anchor = int(np.argmax(np.abs(Q) @ self._gradient_norms))
-            recovered[anchor] = self._peak(Q[anchor])
-            self._watch = _Watch(self, recovered[anchor][2])
+            self._watch = _Watch(self, self._peak(Q[anchor])[2])
 
         def recover(k):
-            if k not in recovered:
-                recovered[k] = self._peak(Q[k])
+            if k not in recovered or (checked and made[k] is not self._watch):
+                recovered[k], made[k] = self._peak(Q[k]), self._watch
             return recovered[k]
 
         for _ in range(RESTARTS):
+            if checked:  # what was checked against a narrower watch, again against this one
+                for k in [k for k in recovered if made[k] is not self._watch]:
+                    recover(k)
             watch = self._watch
-            missed = [recover(k)[2] for k in checks if recover(k)[1] not in watch.where]
+            missed = [recover(k)[2] for k in checks if recover(k)[3]]
             if missed:  # a sampled state's peak off the watch: watch its largest values too
                 self._watch = _Watch(self, [*watch.where, *np.concatenate(missed)])
                 continue
@@ -312,12 +384,14 @@ class PeakStress:
             for k in np.argsort(-watched, kind="stable"):
                 if watched[k] == -np.inf or watched[k] < max(r[0] for r in recovered.values()) * (1.0 - AGREE):
                     break
-                if recover(int(k))[1] not in watch.where:
+                if recover(int(k))[3]:
                     self._watch, widened = _Watch(self, [*watch.where, *recovered[int(k)][2]]), True
                     break
+            if not widened and checked and any(recover(k)[3] for k in list(recovered)):
+                continue  # a state checked before the last widening now reaches off the watch: widened again
             if not widened:
                 k = min(recovered, key=lambda k: (-recovered[k][0], k))  # the largest, the first state of equals
-                value, where, _ = recovered[k]
+                value, where, _, _ = recovered[k]
                 return (k, value, self.positions[where].copy()) if value > above else None
         return self._recovered(Q, above)  # every state
 
@@ -361,7 +435,8 @@ def _stresses(solid, H):
 def _supports(row, *tails):
     """For each of ``tails``, the indices (sorted) of the largest ``|row|`` whose left-out rest sums to at most
     that share of ``sum |row|``."""
-    order = np.argsort(-np.abs(row), kind="stable")
+    nonzero = np.flatnonzero(row)  # a row solved on a patch is zero off it
+    order = nonzero[np.argsort(-np.abs(row[nonzero]), kind="stable")]
     rest = np.cumsum(np.abs(row[order])[::-1])[::-1]  # rest[k]: the sum from the k-th largest on
     return [np.sort(order[:max(1, int(np.searchsorted(-rest, -tail * rest[0], side="right")))]) for tail in tails]
 
@@ -393,42 +468,72 @@ class _Watch:
         nodes = sorted({int(w) for w in where if w < solid.nodes})
         points = sorted({int(w) for w in where if w >= solid.nodes})
         self.where = nodes + points
-        rows = np.zeros((len(self.where), stress.points))
-        rows[:len(nodes)] = solid.recovery_rows(nodes) if nodes else 0.0
-        for r, w in enumerate(points, start=len(nodes)):
-            rows[r, w - solid.nodes] = 1.0
         G = stress.gradients.reshape(stress.points, 9, n)
-        supports = [_supports(row, TAIL, ESTIMATE_TAIL) for row in rows]
-        self.support = np.unique(np.concatenate([exact for exact, _ in supports]))
-        self.rows = np.ascontiguousarray(rows[:, self.support])
+        parts = stress._row_parts  # where -> (exact support, the row there, linear part, quadratic part)
+        strain = stress.recovered_strain  # when given, the nodes' estimates are its own
+        new = [w for w in nodes if w not in parts]
+        for w, row in zip(new, solid.recovery_rows(new) if new else ()):
+            parts[w] = _row_parts(row, G, estimate=strain is None)
+        for w in points:
+            if w not in parts:
+                unit = np.zeros(stress.points)
+                unit[w - solid.nodes] = 1.0
+                parts[w] = _row_parts(unit, G)
+        mine = [parts[w] for w in self.where]
+        self.support = np.unique(np.concatenate([exact for exact, *_ in mine]))
+        self.rows = np.zeros((len(self.where), self.support.size))
+        for r, (exact, values, _, _) in enumerate(mine):
+            self.rows[r, np.searchsorted(self.support, exact)] = values
         self.gradients = np.ascontiguousarray(G[self.support].reshape(-1, n))
-        self.linear_part, self.quadratic_part = np.empty((len(rows), 9, n)), np.zeros((len(rows), 9, n, n))
-        for r, (row, (_, kept)) in enumerate(zip(rows, supports)):
-            Gs, w = G[kept].reshape(-1, 3, 3, n), row[kept]
-            self.linear_part[r] = np.einsum("p,pcj->cj", w, G[kept])
-            X = Gs.reshape(-1, 3 * n)  # rows (p, a), columns (b, j)
-            Y = (X * np.repeat(w, 3)[:, None]).T @ X  # (b j, c k)
-            self.quadratic_part[r] = Y.reshape(3, n, 3, n).transpose(0, 2, 1, 3).reshape(9, n, n)
+        estimated = mine if strain is None else mine[len(nodes):]  # the rows whose estimate is made here
+        self.node_strain = strain.at(nodes) if strain is not None and nodes else None
+        self.linear_part = np.array([linear for *_, linear, _ in estimated]).reshape(len(estimated), 9, n)
+        self.quadratic_part = np.array([quadratic for *_, quadratic in estimated]).reshape(len(estimated), 9, n, n)
         if solid.strain == "linear":
             self.quadratic_part[:] = 0.0
 
     def estimates(self, Q):
-        """The largest estimate over the watched rows (Pa) of each state (row of ``Q``), shape (m,)."""
-        m, r, n = len(Q), len(self.where), Q.shape[1]
+        """The largest estimate over the watched rows (Pa) of each state (row of ``Q``), shape (m,): at the
+        nodes, the recovered strain's (:class:`~flexdyn.models.reduced.recovery.RecoveredStrain`) when the
+        model has it, else the parts made of their rows."""
+        m, r, n = len(Q), len(self.linear_part), Q.shape[1]
         H = np.einsum("rcj,mj->mrc", self.linear_part, Q).reshape(m, r, 3, 3)
         quadratic = np.einsum("mrck,mk->mrc", (Q @ self.quadratic_part.reshape(-1, n).T).reshape(m, r, 9, n), Q)
         E = 0.5 * (H + np.swapaxes(H, -1, -2)) + 0.5 * quadratic.reshape(m, r, 3, 3)
-        return 2.0 * self.lame[1] * _von_mises(E.reshape(m, r, 9)[..., SYMMETRIC]).max(axis=1)
+        if self.node_strain is not None:
+            E = np.concatenate([self.node_strain.strains(Q), E.reshape(m, r, 9)[..., SYMMETRIC]], axis=1)
+        else:
+            E = E.reshape(m, r, 9)[..., SYMMETRIC]
+        return 2.0 * self.lame[1] * _von_mises(E).max(axis=1)
 
     def values(self, Q):
         """The largest watched value (Pa) of each state (row of ``Q``), shape (m,): ``vm(P[i] sigma)``."""
+        return self.each(Q).max(axis=1)
+
+    def each(self, Q):
+        """The watched values (Pa) of each state (row of ``Q``), (m, watched rows: :attr:`where`'s order)."""
         chunk = max(1, CHUNK // self.gradients.shape[0])
-        out = np.empty(len(Q))
+        out = np.empty((len(Q), len(self.where)))
         for i in range(0, len(Q), chunk):
             q = Q[i:i + chunk]
             sigma = _stresses(self.solid, q @ self.gradients.T)[0].reshape(len(q), -1, 6)
-            out[i:i + chunk] = _von_mises(np.einsum("rs,msk->mrk", self.rows, sigma)).max(axis=1)
+            out[i:i + chunk] = _von_mises(np.matmul(self.rows, sigma))  # (m, rows, 6)
         return out
+
+
+def _row_parts(row, G, estimate=True):
+    """What :class:`_Watch` keeps of a row of the recovery (points,): its exact support (:data:`TAIL`), the row
+    there, and the linear and quadratic parts of its estimate (:data:`ESTIMATE_TAIL`; None without ``estimate``),
+    with ``G`` (points, 9, N) the basis's displacement gradients."""
+    exact, kept = _supports(row, TAIL, ESTIMATE_TAIL)
+    if not estimate:
+        return exact, row[exact], None, None
+    n = G.shape[-1]
+    w, Gk = row[kept], G[kept]
+    X = Gk.reshape(-1, 3 * n)  # rows (p, a), columns (b, j)
+    Y = (X * np.repeat(w, 3)[:, None]).T @ X  # (b j, c k)
+    return exact, row[exact], (w @ Gk.reshape(len(w), -1)).reshape(9, n), \
+        Y.reshape(3, n, 3, n).transpose(0, 2, 1, 3).reshape(9, n, n)
 
 
 def _von_mises(s):
