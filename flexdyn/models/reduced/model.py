@@ -41,7 +41,7 @@ from ..protocol import VectorSpaceDefaults
 from ...kinematics.motion import AxisSpin, axis_attitude
 from ...kinematics.translation import ConstantAcceleration
 from ...kinematics.rotations import cross, skew
-from ..solid import SolidModel
+from ..solid.frame_factors import FrameFactors
 from . import kernels
 from .basis import FrameAxes, build_basis
 from .ecsw import ecsw_kernel, ecsw_warnings
@@ -397,7 +397,7 @@ class ReducedModel(VectorSpaceDefaults):
         return self._largest(Q)
 
     #: None, or the solid's message that an element has turned inside out, from :meth:`smallest_jacobian`.
-    check_state = SolidModel.check_state
+    check_state = FrameFactors.check_state
 
     def first_inadmissible(self, t, Q):
         """:meth:`VectorSpaceDefaults.first_inadmissible`, with the bound of :meth:`smallest_jacobian`

@@ -158,7 +158,7 @@ class RecoveredStrain:
         """Made from the solid's L2 recovery (:meth:`SolidModel.recovered`: its scalar mass and moments, one
         factorization, :func:`mass_solver`'s) and the basis's displacement gradients ``gradients`` (nel,
         nqp, 3, 3, N) at its quadrature points; ``chunk``: doubles of the pairs' terms recovered at once."""
-        shape, n = gradients.shape[:2], gradients.shape[-1]
+        n = gradients.shape[-1]
         G = gradients.reshape(-1, 3, 3, n)
         j, k = np.triu_indices(n)
         step = max(1, chunk // (9 * len(G)))  # pairs at once

@@ -44,7 +44,7 @@ from ...errors import SceneError
 from ...scene.ledger import KINDS
 from ...scene.paths import FILES
 from ...scene.schema import PLAIN
-from ..solid import SolidModel
+from ..solid.frame_factors import FrameFactors
 from .basis import Basis, FrameAxes, translates
 from .ecsw import ecsw_warnings
 from .estimate import LARGEST, RunEstimate, chooser, excitation, scene_speed
@@ -300,7 +300,7 @@ def _solid_facts(model):
     return facts
 
 
-class SavedSolid:
+class SavedSolid(FrameFactors):
     """The full solid (:class:`~flexdyn.models.solid.SolidModel`) of a model read from its file, as a run reads it.
 
     It answers from the file what a run's outputs read of the solid (:data:`SAVED_FACTS` and the arrays of
@@ -319,12 +319,6 @@ class SavedSolid:
     build : callable
         ``build()`` -> the :class:`~flexdyn.models.solid.SolidModel`.
     """
-
-    frame_factors = SolidModel.frame_factors
-    factors_in = SolidModel.factors_in
-    _factors_of = SolidModel._factors_of
-    size = SolidModel.size
-    stress_measure = SolidModel.stress_measure
 
     def __init__(self, meta, arrays, motion, build):
         self.__dict__.update(meta["solid"], _built=None, _build=build, built_for=None, motion=motion)
@@ -399,6 +393,8 @@ def reduced_from_scene(cls, scene, motion, frame_terms=None):
     :meth:`SolidModel.from_scene`'s.  A file that holds the outputs' arrays (:func:`_saved_outputs`) gives
     a :class:`SavedSolid` on a plain run (a system's body, ``frame_terms`` given, builds its solid)."""
     def build():
+        from ..solid import SolidModel
+
         return SolidModel.from_scene(scene, motion, frame_terms)
 
     model, arrays = _saved_or_built(cls, scene, motion, build, frame_terms is None)

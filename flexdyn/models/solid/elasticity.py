@@ -25,8 +25,6 @@ the tests compare the kernel with.
 """
 
 import numpy as np
-from skfem import BilinearForm, LinearForm
-from skfem.helpers import ddot, grad, mul, transpose
 
 __all__ = ["lame", "ElasticKernel", "SelectiveKernel", "internal_force_form", "tangent_form", "green_strain", "pk2_stress",
            "von_mises"]
@@ -162,6 +160,8 @@ class SelectiveKernel:
 
 def internal_force_form(lam, mu):
     """scikit-fem LinearForm of ``int P : grad v`` at the displacement ``w['d']`` (the oracle)."""
+    from skfem import LinearForm
+    from skfem.helpers import ddot, grad, mul, transpose
 
     @LinearForm
     def form(v, w):
@@ -175,6 +175,8 @@ def internal_force_form(lam, mu):
 
 def tangent_form(lam, mu):
     """scikit-fem BilinearForm of the consistent SVK tangent at ``w['d']`` (the oracle)."""
+    from skfem import BilinearForm
+    from skfem.helpers import ddot, grad, mul, transpose
 
     @BilinearForm
     def form(u, v, w):

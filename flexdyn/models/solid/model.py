@@ -33,6 +33,7 @@ from ...kinematics.rotations import skew
 from ..damping import structural_damping
 from ..protocol import FRAME_TERMS, DisplacementCoordinates, driven_terms
 from .assembly import chunks, pattern, positions, scatter_add, scatter_blocks
+from .frame_factors import FrameFactors
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress, von_mises
 from .mesh import (REDUCED_ORDER, TUBE_SECTORS, beam_mesh, boundary_area, element_for, generated_section, load_mesh,
                    section_points)
@@ -81,17 +82,7 @@ def _vector(components):
     return np.concatenate([np.asarray(components, dtype=float), np.zeros(3 - len(components))])
 
 
-def inverted_element(t, jacobian):
-    """None while the smallest ``det F`` (``jacobian``, None for the linear theory) is positive, else the
-    message of a run that fails at ``t`` (s) because an element turned inside out."""
-    if jacobian is None or jacobian > 0.0:
-        return None
-    return (f"an element turned inside out at t = {t:.6g} s (smallest det F = {jacobian:.3g}): "
-            "Saint Venant-Kirchhoff's stress falls past its compression limit (E/(3 sqrt 3) nominal), "
-            "so the solution from here on is not physical; the history ends at the step before")
-
-
-class SolidModel(DisplacementCoordinates):
+class SolidModel(FrameFactors, DisplacementCoordinates):
     """Residual and tangents of an SVK solid on a moving base.
 
     Parameters
@@ -151,9 +142,6 @@ class SolidModel(DisplacementCoordinates):
         What the set-up warned about (linear elements, volumetric locking); each is
         also issued as a Python warning and lands in a run's summary.
     """
-
-    #: What :meth:`peak_stress` and the VTK stress fields are (written into a run's summary).
-    stress_measure = "Cauchy stress sigma = F S F^T / det F (linear theory: S); nodal values by L2 projection"
 
     #: the structural damping of a run (:mod:`flexdyn.models.damping`; set by ``from_scene``), or None
     damping = None
@@ -399,24 +387,6 @@ class SolidModel(DisplacementCoordinates):
         m = self.motion
         return self._factors_of(m.omega(t), m.omega_dot(t), m.base_acceleration(t), m.attitude(t))
 
-    def _factors_of(self, omega, omega_dot, base_acceleration, attitude):
-        base = base_acceleration if "base_translation" in self._on else np.zeros(3)
-        if "gravity" in self._on:  # gravity acts as a base acceleration of -g
-            base = base - attitude @ self.gravity
-        return self.frame_factors(omega, omega_dot, base)
-
-    def frame_factors(self, omega, omega_dot, base):
-        """``(2 [w~], [w~'] + [w~]^2 on d, [w~'] + [w~]^2 on r0, base)`` of Eq. (44), inactive terms left out;
-        ``base`` (m/s^2, body components) is the frame origin's ``A r_G''`` less ``A g``."""
-        on = self._on
-        W = skew(omega)
-        W2, Wd = W @ W, skew(omega_dot)
-        zero = np.zeros((3, 3))
-        coriolis = 2.0 * W if "coriolis" in on else zero
-        on_d = (W2 if "centrifugal_d" in on else zero) + (Wd if "euler_d" in on else zero)
-        on_r0 = (W2 if "centrifugal_r0" in on else zero) + (Wd if "euler_r0" in on else zero)
-        return coriolis, on_d, on_r0, np.asarray(base, dtype=float)
-
     def evaluate(self, t, q, v, a, cq, cv, ca, tangent=True):
         """Residual (N per coordinate) and the sparse ``cq dR/dq + cv dR/dv + ca dR/da``, with the structural
         damping (:mod:`flexdyn.models.damping`) of a run."""
@@ -483,10 +453,6 @@ class SolidModel(DisplacementCoordinates):
             N, G = point_rows(self.basis, x0, source, key)
         return Attachment(x0, N[:, self._free], G[:, self._free], np.zeros((3, self.ndof)))
 
-    def factors_in(self, frame):
-        """:meth:`frame_factors` of a :class:`flexdyn.kinematics.motion.FrameState`, gravity included."""
-        return self._factors_of(frame.omega, frame.omega_dot, frame.base_acceleration, frame.attitude)
-
     def applied_load(self, attitude):
         """Nodal applied forces (nodes, 3), N, body components: the follower loads plus the dead loads
         turned by ``attitude`` (``A``: body components = ``A @`` inertial ones)."""
@@ -533,10 +499,6 @@ class SolidModel(DisplacementCoordinates):
     def probe(self, q):
         """Body-frame displacements ``(u, v, w)`` of each probe (section means), (n_probes, 3), m."""
         return (self._probe @ q).reshape(-1, 3)
-
-    def check_state(self, t, q):
-        """None, or the message that an element has turned inside out (:meth:`smallest_jacobian`)."""
-        return inverted_element(t, self.smallest_jacobian(q))
 
     def smallest_jacobian(self, q):
         """The smallest ``det F`` over the quadrature points: not positive once an element has turned
@@ -604,11 +566,6 @@ class SolidModel(DisplacementCoordinates):
     def frame_motion(self):
         """The prescribed motion: the body frame follows it."""
         return self.motion
-
-    @property
-    def size(self):
-        """The largest extent of the undeformed body (m): the default displacement bound."""
-        return float(np.ptp(self.X, axis=0).max())
 
     def max_displacement(self, q):
         """Largest nodal displacement magnitude (m)."""
