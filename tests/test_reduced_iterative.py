@@ -16,10 +16,12 @@ import scipy.sparse as sp
 
 import flexdyn
 from flexdyn.errors import SceneError
+from flexdyn.kinematics.motion import FrameState
 from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.reduced import basis
 from flexdyn.models.registry import build_model
 from flexdyn.solvers import eigen, iterative
+from flexdyn.solvers.equilibrium import static_equilibrium
 from flexdyn.solvers.linear import factorize
 
 EX1 = "examples/weng1992_ex1.toml"
@@ -67,6 +69,35 @@ def test_block_cg_solves_are_direct_solves(solid, pencil):
     Yd = factorize(K).solve(B)
     assert _energy_error(K, cg.solve(B), Yd).max() < 3e-6
     assert _energy_error(K, cg.solve(B[:, 1])[:, None], Yd[:, 1:2]).max() < 3e-6  # one column alone
+
+
+def test_a_warm_start_reaches_the_same_solve_sooner(solid, pencil):
+    """``solve_from`` (the subspace iteration's start ``X / kappa``): from ARPACK's modes over their eigenvalues,
+    the solves of ``K Y = M X`` within 3e-6 of SuperLU's in the energy norm, as from zero (measured 1.4e-6 and
+    1.3e-6), in fewer iterations (measured 7 against 11)."""
+    K, M, cg = pencil
+    kappa, Xd = eigen.lowest_modes(K, M, 3)
+    B = M @ (Xd + 1e-4 * np.random.default_rng(1).standard_normal(Xd.shape))  # not quite the modes
+    Yd = factorize(K).solve(B)
+    cold, warm = (iterative.StiffnessCG(solid.coarse_prolongation).factorize(K) for _ in range(2))
+    errors = [_energy_error(K, cold.solve(B), Yd), _energy_error(K, warm.solve_from(B, Xd / kappa), Yd)]
+    assert max(e.max() for e in errors) < 3e-6
+    assert warm.stats.iterations < cold.stats.iterations
+
+
+def test_the_inexact_newton_steady_state_is_the_direct_one(solid):
+    """The steady state at 6 rad/s by Newton with each correction solved by CG only to the forcing term
+    ``min(0.1, |R| / |R(0)|)`` (equilibrium.FORCING) against Newton on SuperLU's exact corrections: the same
+    displacements to 1e-10 of the largest (measured 3.3e-12) and both residuals within the tolerance 1e-10
+    of the load (measured 8.6e-12, 8.9e-12)."""
+    frozen = basis._Frozen(solid, FrameState(0.0, np.array([0.0, 0.0, 6.0]), np.zeros(3), np.eye(3), np.zeros(3)))
+    direct = static_equilibrium(frozen)
+    inexact = static_equilibrium(frozen, linear=iterative.StiffnessCG(solid.coarse_prolongation))
+    assert np.abs(inexact - direct).max() < 1e-10 * np.abs(direct).max()
+    z = np.zeros(solid.ndof)
+    load = np.linalg.norm(frozen.evaluate(0.0, z, z, z, 0.0, 0.0, 0.0, tangent=False)[0])
+    for q in (direct, inexact):
+        assert np.linalg.norm(frozen.evaluate(0.0, q, z, z, 1.0, 0.0, 0.0, tangent=False)[0]) <= 1e-10 * load
 
 
 def _energy_error(K, Y, reference):

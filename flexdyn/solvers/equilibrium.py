@@ -14,7 +14,12 @@ from ..errors import SolverError
 from .linear import factorize
 from .newton import State
 
-__all__ = ["static_equilibrium", "deflected_equilibrium", "stepped_equilibrium"]
+__all__ = ["static_equilibrium", "deflected_equilibrium", "stepped_equilibrium", "FORCING"]
+
+#: Largest forcing term of :func:`static_equilibrium`'s inexact Newton steps: an iterative ``linear`` solves each
+#: correction only to the relative residual ``min(FORCING, |R(q)| / |R(0)|)`` (Eisenstat & Walker 1996: a
+#: forcing term in proportion to the residual keeps Newton's quadratic convergence); a direct one exactly.
+FORCING = 0.1
 
 
 def _residual(model, t, q):
@@ -50,7 +55,7 @@ def static_equilibrium(model, t=0.0, q=None, tolerance=1e-10, max_iterations=30,
             return (q, K) if tangent else q
         if not np.isfinite(size):
             break
-        dq = factorize(K, linear).solve(r)
+        dq = factorize(K, linear).solve_to(r, min(FORCING, size / load) if load else 0.0)
         step = float(np.abs(dq).max())
         q = q - dq
     raise SolverError(f"no static equilibrium at t = {t:g} s: residual norms "

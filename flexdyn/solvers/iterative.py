@@ -83,21 +83,46 @@ class StiffnessCG(LinearSolver):
         B = b.reshape(b.shape[0], -1)
         return self._cg(B, self.rtol * np.linalg.norm(B, axis=0)).reshape(b.shape)
 
-    def _cg(self, B, target):
-        """Conjugate gradients from zero on every column of ``B`` until its residual is below ``target``."""
-        X, R = np.zeros_like(B), B.copy()
+    def solve_to(self, b, rtol):
+        """``K x = b`` to the relative residual ``max(rtol, self.rtol)`` (an inexact Newton step)."""
+        began = time.perf_counter()
+        b = np.asarray(b, dtype=float)
+        B = b.reshape(b.shape[0], -1)
+        x = self._cg(B, max(rtol, self.rtol) * np.linalg.norm(B, axis=0)).reshape(b.shape)
+        self.stats.solves += 1
+        self.stats.solve_s += time.perf_counter() - began
+        return x
+
+    def solve_from(self, b, start):
+        """``K x = b`` (as :meth:`solve`, to the same relative residual ``rtol |b|``) from ``start``, an
+        approximation of the solution of the shape of ``b``: a start whose residual ``|b - K start|`` is
+        ``10^-d |b|`` saves about ``d / 10`` of the iterations from zero (conjugate gradients reduce the
+        residual at a rate fixed by the preconditioned spectrum)."""
+        began = time.perf_counter()
+        b = np.asarray(b, dtype=float)
+        B = b.reshape(b.shape[0], -1)
+        X = np.array(start, dtype=float).reshape(B.shape)
+        x = self._cg(B, self.rtol * np.linalg.norm(B, axis=0), X).reshape(b.shape)
+        self.stats.solves += 1
+        self.stats.solve_s += time.perf_counter() - began
+        return x
+
+    def _cg(self, B, target, X=None):
+        """Conjugate gradients on every column of ``B`` from ``X`` (default zero; overwritten) until its
+        residual is below ``target``."""
+        X, R = (np.zeros_like(B), B.copy()) if X is None else (X, B - self.A @ X)
         active = np.flatnonzero(np.linalg.norm(R, axis=0) > target)
         Z = self.precondition(R[:, active])
         P = Z.copy()
         rz = np.einsum("ij,ij->j", R[:, active], Z)
-        start, iterations = time.perf_counter(), 0
+        start, iterations, products = time.perf_counter(), 0, 0
         while active.size:
             if iterations == self.max_iterations:
                 worst = float(np.max(np.linalg.norm(R[:, active], axis=0) / np.linalg.norm(B[:, active], axis=0)))
                 raise SolverError(f"conjugate gradients on the stiffness did not reach a relative residual of "
                                   f"{self.rtol:g} in {iterations} iterations ({active.size} of {B.shape[1]} "
                                   f"right-hand sides short, the worst at {worst:.3e})")
-            iterations += 1
+            iterations, products = iterations + 1, products + active.size
             AP = self.A @ P
             alpha = rz / np.einsum("ij,ij->j", P, AP)
             X[:, active] += alpha * P
@@ -112,8 +137,8 @@ class StiffnessCG(LinearSolver):
             rz = rz_next
         self.stats.iterations += iterations
         if self.progress:
-            self.progress(f"{B.shape[1]} stiffness solves by preconditioned CG: {iterations} iterations, "
-                          f"{time.perf_counter() - start:.1f} s")
+            self.progress(f"{B.shape[1]} stiffness solves by preconditioned CG: {iterations} iterations "
+                          f"({products} of single columns), {time.perf_counter() - start:.1f} s")
         return X
 
     def summary(self):
@@ -123,7 +148,9 @@ class StiffnessCG(LinearSolver):
 def lowest_modes(K, M, count, solver, tolerance=EIGEN_TOLERANCE, max_iterations=30):
     """The ``count`` lowest eigenpairs of the symmetric positive definite ``K X = kappa M X`` by subspace
     iteration (Bathe & Wilson 1972; Bathe, Finite Element Procedures, Sec. 11.6): ``Y = K^-1 M X`` by
-    ``solver`` (a :class:`StiffnessCG` that has factorized ``K``), then the Rayleigh-Ritz problem
+    ``solver`` (a :class:`StiffnessCG` that has factorized ``K``) from ``X / kappa`` (the current Ritz values:
+    the start's residual is then the eigen-residual ``M X - K X / kappa``, which falls as the block converges, so
+    each iteration's solve takes fewer conjugate-gradient iterations than the last), then the Rayleigh-Ritz problem
     ``Y^T K Y v = kappa Y^T M Y v`` (``K Y = M X``, so ``Y^T K Y = Y^T M X``), ``X = Y V``, until the Ritz
     values change by at most ``tolerance``, or by more than :data:`STALLED` times their last change (the
     floor of the products with ``K``, which grows with the mesh's condition number).
@@ -149,11 +176,12 @@ def lowest_modes(K, M, count, solver, tolerance=EIGEN_TOLERANCE, max_iterations=
     P = solver.cycle.P
     block = min(count + GUARD, P.shape[1] - 1)
     Kc, Mc = multigrid.galerkin(K, P).tocsc(), multigrid.galerkin(M, P).tocsc()
-    X = P @ eigsh(Kc, k=block, M=Mc, sigma=0.0, which="LM", v0=np.ones(Kc.shape[0]))[1]  # ARPACK's own start is random
+    values, X = eigsh(Kc, k=block, M=Mc, sigma=0.0, which="LM", v0=np.ones(Kc.shape[0]))  # ARPACK's own start is random
+    X = P @ X
     previous, last = np.full(count, np.inf), np.inf
     for iteration in range(1, max_iterations + 1):
         MX = M @ X
-        Y = solver.solve(MX)
+        Y = solver.solve_from(MX, X / values)  # K^-1 M x = x / kappa for an eigenpair: the residual starts at x's
         MY = M @ Y
         length = np.sqrt(np.einsum("ij,ij->j", Y, MY))  # unit columns: Y^T M Y well conditioned
         Y, MY, MX = Y / length, MY / length, MX / length

@@ -122,6 +122,12 @@ class LinearSolver(ABC):
         self.stats.solve_s += time.perf_counter() - start
         return x
 
+    def solve_to(self, b, rtol):
+        """Solution of ``A x = b`` whose relative residual ``|b - A x| / |b|`` need only be ``rtol`` (an inexact
+        Newton step's forcing term): an iterative solver stops there (or at its own, tighter, tolerance);
+        a direct one solves as :meth:`solve`."""
+        return self.solve(b)
+
     def refresh(self):
         """Forget what is kept beyond the last matrix; the next :meth:`factorize` starts afresh."""
 
