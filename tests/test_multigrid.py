@@ -12,7 +12,7 @@ from flexdyn.cli import main
 from flexdyn.kinematics.scene_motion import build_motion
 from flexdyn.models.registry import build_model
 from flexdyn.models.solid.prolongation import _scalar
-from flexdyn.solvers import linear
+from flexdyn.solvers import linear, multigrid
 
 EX1 = "examples/weng1992_ex1.toml"
 STEP = 0.01  #: Example 1's time step: the tangent's coefficients cq = h^2/4, cv = h/2 (Newmark)
@@ -132,3 +132,19 @@ def test_gmres_sections_on_a_beam_model_is_an_input_error(tmp_path, capsys):
                  "--set", 'solver.linear="gmres-sections"'])
     err = capsys.readouterr().err
     assert code == 2 and "solver.linear" in err and "solid" in err
+
+
+def test_the_column_by_column_product_is_scipys_block_product():
+    """multigrid.product (one product per column below BLOCK columns, a block above) against scipy's block
+    product on a tangent, every width from 1 to BLOCK + 1, C- and Fortran-ordered: equal to round-off (measured
+    0, the same sums in the same order)."""
+    _, _, J = _beam(4)
+    J = J.tocsr()
+    rng = np.random.default_rng(2)
+    for k in range(1, multigrid.BLOCK + 2):
+        X = rng.standard_normal((J.shape[0], k))
+        for block in (X, np.asfortranarray(X)):
+            reference = J @ block
+            assert np.abs(multigrid.product(J, block) - reference).max() <= 1e-14 * np.abs(reference).max()
+    x = X[:, 0]
+    np.testing.assert_array_equal(multigrid.product(J, x), J @ x)

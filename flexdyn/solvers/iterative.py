@@ -110,7 +110,7 @@ class StiffnessCG(LinearSolver):
     def _cg(self, B, target, X=None):
         """Conjugate gradients on every column of ``B`` from ``X`` (default zero; overwritten) until its
         residual is below ``target``."""
-        X, R = (np.zeros_like(B), B.copy()) if X is None else (X, B - self.A @ X)
+        X, R = (np.zeros_like(B), B.copy()) if X is None else (X, B - multigrid.product(self.A, X))
         active = np.flatnonzero(np.linalg.norm(R, axis=0) > target)
         Z = self.precondition(R[:, active])
         P = Z.copy()
@@ -123,7 +123,7 @@ class StiffnessCG(LinearSolver):
                                   f"{self.rtol:g} in {iterations} iterations ({active.size} of {B.shape[1]} "
                                   f"right-hand sides short, the worst at {worst:.3e})")
             iterations, products = iterations + 1, products + active.size
-            AP = self.A @ P
+            AP = multigrid.product(self.A, P)
             alpha = rz / np.einsum("ij,ij->j", P, AP)
             X[:, active] += alpha * P
             R[:, active] -= alpha * AP

@@ -499,7 +499,7 @@ class TwoLevel(LinearSolver):
         A = self.A
         D = self.inverse_diagonal if b.ndim == 1 else self.inverse_diagonal[:, None]  # a block: each column
         x = multigrid.chebyshev(A, D, b, None, self.degree, self.interval)
-        x += self.P @ self.coarse.solve(self.P.T @ (b - A @ x))
+        x += self.P @ self.coarse.solve(self.P.T @ (b - multigrid.product(A, x)))
         return multigrid.chebyshev(A, D, b, x, self.degree, self.interval)
 
     def summary(self):

@@ -32,7 +32,13 @@ converge on Example 1's beam, :class:`flexdyn.solvers.linear.AMG`).
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["galerkin", "chebyshev"]
+__all__ = ["galerkin", "chebyshev", "product", "BLOCK"]
+
+#: Columns from which scipy's product of a CSR matrix with a block beats one product per column.  Its block
+#: product (``csr_matvecs``) costs about the same for 2 to 6 columns, four single products, on Example 1's
+#: 80 x 4 x 4 stiffness (6.3 M non-zeros, one thread, ms of processor time: one column 5.8; blocks of 2, 3, 4, 6,
+#: 9 columns 24.9, 24.9, 25.4, 24.1, 28.7; column by column 12.1, 17.6, 23.1, 35.5, 52.1).
+BLOCK = 4
 
 
 def galerkin(A, P, rows=200_000):
@@ -58,6 +64,13 @@ def galerkin(A, P, rows=200_000):
     return coarse
 
 
+def product(A, X):
+    """``A @ X`` for a CSR matrix ``A`` and ``X`` (n,) or (n, k): column by column below :data:`BLOCK` columns."""
+    if X.ndim == 1 or X.shape[1] >= BLOCK:
+        return A @ X
+    return np.column_stack([A @ X[:, c] for c in range(X.shape[1])])
+
+
 def chebyshev(A, inverse_diagonal, b, x, degree, interval):
     """``degree`` steps of Chebyshev's iteration on ``D^-1 A x = D^-1 b`` from ``x`` (Saad, Iterative
     Methods for Sparse Linear Systems, 2nd ed., Algorithm 12.1), its polynomial smallest on
@@ -69,14 +82,14 @@ def chebyshev(A, inverse_diagonal, b, x, degree, interval):
     theta, delta = (high + low) / 2, (high - low) / 2
     sigma = theta / delta
     rho = 1 / sigma
-    r = b.copy() if x is None else b - A @ x
+    r = b.copy() if x is None else b - product(A, x)
     x = np.zeros_like(b) if x is None else x.copy()
     d = inverse_diagonal * r / theta
     for k in range(degree):
         x += d
         if k == degree - 1:
             break
-        r -= A @ d
+        r -= product(A, d)
         rho_next = 1 / (2 * sigma - rho)
         d = rho_next * rho * d + (2 * rho_next / delta) * (inverse_diagonal * r)
         rho = rho_next
