@@ -1,5 +1,5 @@
 """The basis of `flexdyn reduce` with ``reduced.solver = "iterative"`` stage by stage (issue 23 item 4):
-processor and wall seconds and conjugate-gradient iterations (summed over the columns of each block) of the
+processor and wall seconds and conjugate-gradient iterations (of each block, summed over the blocks) of the
 steady state, the load responses, the lowest modes and the static derivatives, for this tree and for a base
 commit side by side in one run (each build in its own process, one at a time, so that its peak RSS is its own).
 
@@ -47,8 +47,8 @@ def child(level):
 
     def progress(message):
         nonlocal name, last, began, iterations
-        if "of single columns" in message:  # a block CG solve: its iterations summed over the columns
-            iterations += int(message.split(" of single columns")[0].rsplit("(", 1)[1])
+        if "by preconditioned CG:" in message:  # a block CG solve: its iterations (the base: the block's)
+            iterations += int(message.split(" iterations")[0].rsplit(" ", 1)[1])
         if last is not None and last in message:
             now = clock()
             stages[name] = {**_stage(began, now), "cg": iterations}

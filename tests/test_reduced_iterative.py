@@ -45,9 +45,10 @@ def pencil(solid):
 
 def test_the_lowest_modes_are_shift_inverts(pencil):
     """Frequencies within 2e-6 of ARPACK's (measured 6.1e-7 with the test extras and PARDISO installed, 1.26e-6
-    with SuperLU alone, `.[test]`: the floor of the products with K, by which the iteration's Ritz values
-    wander, see EIGEN_TOLERANCE); the two bending pairs span
-    ARPACK's planes to 4e-8 (the sine of the largest principal angle)."""
+    with SuperLU alone, `.[test]`, with every solve to RTOL; 3.6e-7 with PARDISO and the solves stopped at
+    SOLVE_REDUCTION: the floor of the products with K, by which the iteration's Ritz values wander, see
+    EIGEN_TOLERANCE); the two bending pairs span ARPACK's planes to 1e-7 (the sine of the largest principal
+    angle: measured 3.7e-8, 2.1e-8 to RTOL)."""
     K, M, cg = pencil
     kappa, X = iterative.lowest_modes(K, M, 5, cg)
     direct, Xd = eigen.lowest_modes(K, M, 5)
@@ -109,9 +110,10 @@ def _energy_error(K, Y, reference):
 @pytest.mark.slow  # two reductions and two runs: 9 s
 def test_example1_on_the_iterative_basis(tmp_path, monkeypatch):
     """Example 1 (0-20 s, the basis at 6 rad/s with its static derivatives, 19 coordinates): the peak tip v
-    on the basis built without factors within 5e-5 of the one built with them (measured 3.3e-5:
-    -0.572604 against -0.572585 m, the same on every run since the coarse start is deterministic; with
-    ARPACK's random start it scattered from 1.5e-5 to 6.6e-5)."""
+    on the basis built without factors within 5e-5 of the one built with them (measured 1.3e-5 since the
+    subspace iteration's solves stop at SOLVE_REDUCTION of their eigen-residual and the steady state's Newton
+    is inexact: -0.572592 against -0.572585 m; 3.3e-5 with every solve to RTOL; the same on every run since the
+    coarse start is deterministic; with ARPACK's random start it scattered from 1.5e-5 to 6.6e-5)."""
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     peaks = {}
     for solver in ("direct", "iterative"):

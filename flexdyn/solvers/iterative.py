@@ -27,7 +27,7 @@ from ..errors import SolverError
 from . import multigrid
 from .linear import LinearSolver, TwoLevel
 
-__all__ = ["StiffnessCG", "lowest_modes", "RTOL", "EIGEN_TOLERANCE"]
+__all__ = ["StiffnessCG", "lowest_modes", "RTOL", "EIGEN_TOLERANCE", "SOLVE_REDUCTION"]
 
 #: Relative residual ``|b - K x| / |b|`` a column of :meth:`StiffnessCG.solve` reaches.
 RTOL = 1e-10
@@ -42,6 +42,13 @@ EIGEN_TOLERANCE = 3e-6
 #: that floor and stops (converging, the changes fall by ``(kappa_count / kappa_(block+1))^2`` an iteration, a
 #: factor of ten or more on a beam's bending modes; at the floor they wander).
 STALLED = 0.5
+#: Reduction of each column's residual, from its start ``X / kappa`` (the eigen-residual), at which the subspace
+#: iteration's solves stop (or at :data:`RTOL` of the right-hand side, whichever is larger): inexact inverse
+#: subspace iteration converges as the exact one when the solve error falls with the eigen-residual (Robbe,
+#: Sadkane & Spence 2009).  On Example 1's 40 x 1 x 1 and 80 x 4 x 4 solids, the frequencies against ARPACK's
+#: 3.6e-7 and 1.0e-5 (with solves to RTOL: 2.6e-7 and 1.1e-5), the bending planes 3.7e-8 and 2.0e-7
+#: (2.1e-8 and 1.5e-7), in half the conjugate-gradient iterations (8 against 16, 26 against 55).
+SOLVE_REDUCTION = 1e-4
 #: Extra vectors the subspace iteration carries beyond those asked for: the last wanted mode converges
 #: at the rate of its gap to the first one not in the block.
 GUARD = 4
@@ -93,24 +100,26 @@ class StiffnessCG(LinearSolver):
         self.stats.solve_s += time.perf_counter() - began
         return x
 
-    def solve_from(self, b, start):
+    def solve_from(self, b, start, reduction=0.0):
         """``K x = b`` (as :meth:`solve`, to the same relative residual ``rtol |b|``) from ``start``, an
         approximation of the solution of the shape of ``b``: a start whose residual ``|b - K start|`` is
         ``10^-d |b|`` saves about ``d / 10`` of the iterations from zero (conjugate gradients reduce the
-        residual at a rate fixed by the preconditioned spectrum)."""
+        residual at a rate fixed by the preconditioned spectrum).  With ``reduction``, a column stops as soon
+        as its residual is also below ``reduction`` times its start's (:data:`SOLVE_REDUCTION`)."""
         began = time.perf_counter()
         b = np.asarray(b, dtype=float)
         B = b.reshape(b.shape[0], -1)
         X = np.array(start, dtype=float).reshape(B.shape)
-        x = self._cg(B, self.rtol * np.linalg.norm(B, axis=0), X).reshape(b.shape)
+        x = self._cg(B, self.rtol * np.linalg.norm(B, axis=0), X, reduction).reshape(b.shape)
         self.stats.solves += 1
         self.stats.solve_s += time.perf_counter() - began
         return x
 
-    def _cg(self, B, target, X=None):
+    def _cg(self, B, target, X=None, reduction=0.0):
         """Conjugate gradients on every column of ``B`` from ``X`` (default zero; overwritten) until its
-        residual is below ``target``."""
+        residual is below ``target``, or ``reduction`` times its residual at the start."""
         X, R = (np.zeros_like(B), B.copy()) if X is None else (X, B - multigrid.product(self.A, X))
+        target = np.maximum(target, reduction * np.linalg.norm(R, axis=0))
         active = np.flatnonzero(np.linalg.norm(R, axis=0) > target)
         Z = self.precondition(R[:, active])
         P = Z.copy()
@@ -150,7 +159,8 @@ def lowest_modes(K, M, count, solver, tolerance=EIGEN_TOLERANCE, max_iterations=
     iteration (Bathe & Wilson 1972; Bathe, Finite Element Procedures, Sec. 11.6): ``Y = K^-1 M X`` by
     ``solver`` (a :class:`StiffnessCG` that has factorized ``K``) from ``X / kappa`` (the current Ritz values:
     the start's residual is then the eigen-residual ``M X - K X / kappa``, which falls as the block converges, so
-    each iteration's solve takes fewer conjugate-gradient iterations than the last), then the Rayleigh-Ritz problem
+    each iteration's solve takes fewer conjugate-gradient iterations than the last; it stops at
+    :data:`SOLVE_REDUCTION` of that residual), then the Rayleigh-Ritz problem
     ``Y^T K Y v = kappa Y^T M Y v`` (``K Y = M X``, so ``Y^T K Y = Y^T M X``), ``X = Y V``, until the Ritz
     values change by at most ``tolerance``, or by more than :data:`STALLED` times their last change (the
     floor of the products with ``K``, which grows with the mesh's condition number).
@@ -181,7 +191,7 @@ def lowest_modes(K, M, count, solver, tolerance=EIGEN_TOLERANCE, max_iterations=
     previous, last = np.full(count, np.inf), np.inf
     for iteration in range(1, max_iterations + 1):
         MX = M @ X
-        Y = solver.solve_from(MX, X / values)  # K^-1 M x = x / kappa for an eigenpair: the residual starts at x's
+        Y = solver.solve_from(MX, X / values, SOLVE_REDUCTION)  # K^-1 M x = x / kappa for an eigenpair: the residual starts at x's
         MY = M @ Y
         length = np.sqrt(np.einsum("ij,ij->j", Y, MY))  # unit columns: Y^T M Y well conditioned
         Y, MY, MX = Y / length, MY / length, MX / length
