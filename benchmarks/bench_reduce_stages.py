@@ -3,11 +3,12 @@ processor and wall seconds and conjugate-gradient iterations (of each block, sum
 steady state, the load responses, the lowest modes and the static derivatives, for this tree and for a base
 commit side by side in one run (each build in its own process, one at a time, so that its peak RSS is its own).
 
-    python benchmarks/bench_reduce_stages.py [--base COMMIT] [LEVEL ...]   # LEVEL: e.g. 80x4 (80 x 4 x 4)
+    python benchmarks/bench_reduce_stages.py [--base COMMIT] [--head COMMIT] [LEVEL ...]   # LEVEL: e.g. 80x4
 
-Default: the base ``main`` and the level 80x4.  The recipe is the 10^6 build's: Example 1, 4 modes, the
-basis at 6 rad/s with its static derivatives.  The base is checked out with ``git archive`` into a
-temporary folder.  Single-threaded BLAS in both, so the processor seconds compare.
+Default: the base ``main`` against ``HEAD``, the level 80x4 (80 x 4 x 4 elements).  The recipe is the 10^6
+build's: Example 1, 4 modes, the basis at 6 rad/s with its static derivatives.  Both commits are checked out
+with ``git archive`` into temporary folders (the work tree may change while it runs).  Single-threaded BLAS
+in both, so the processor seconds compare.
 """
 
 import json
@@ -69,7 +70,7 @@ def _stage(a, b):
 def build(tree, level):
     environment = {**os.environ, "PYTHONPATH": str(tree), "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
                    "MKL_NUM_THREADS": "1"}
-    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_reduce_stages.py"), "--child", level],
+    out = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--child", level],
                          cwd=tree, env=environment, check=True, capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
 
@@ -78,15 +79,23 @@ def main(argv):
     if argv[:1] == ["--child"]:
         return child(argv[1])
     base = argv[argv.index("--base") + 1] if "--base" in argv else "main"
-    levels = [a for a in argv if "x" in a and not a.startswith("--") and a != base] or ["80x4"]
+    head = argv[argv.index("--head") + 1] if "--head" in argv else "HEAD"
+    levels = [a for a in argv if "x" in a and not a.startswith("--") and a not in (base, head)] or ["80x4"]
     names = ["setup"] + [s for s, _ in STAGES] + ["total"]
     print(f"{'level':>6} {'tree':>8} {'unknowns':>9} {'RSS GB':>7} " + " ".join(f"{s + ' cpu/wall s (cg)':>27}"
                                                                             for s in names))
     with tempfile.TemporaryDirectory() as folder:
-        archive = subprocess.run(["git", "archive", base], cwd=ROOT, check=True, capture_output=True).stdout
-        subprocess.run(["tar", "-x", "-C", folder], input=archive, check=True)
+        trees = []
+        for commit in (base, head):
+            tree = Path(folder) / commit.replace("/", "_")
+            tree.mkdir()
+            archive = subprocess.run(["git", "archive", commit], cwd=ROOT, check=True, capture_output=True).stdout
+            subprocess.run(["tar", "-x", "-C", str(tree)], input=archive, check=True)
+            label = subprocess.run(["git", "rev-parse", "--short", commit], cwd=ROOT, check=True, capture_output=True,
+                                   text=True).stdout.strip()
+            trees.append((label, tree))
         for level in levels:
-            for label, tree in ((base[:8], Path(folder)), ("this", ROOT)):
+            for label, tree in trees:
                 result = build(tree, level)
                 cells = []
                 for s in names:
