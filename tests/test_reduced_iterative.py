@@ -110,10 +110,10 @@ def _energy_error(K, Y, reference):
 @pytest.mark.slow  # two reductions and two runs: 9 s
 def test_example1_on_the_iterative_basis(tmp_path, monkeypatch):
     """Example 1 (0-20 s, the basis at 6 rad/s with its static derivatives, 19 coordinates): the peak tip v
-    on the basis built without factors within 5e-5 of the one built with them (measured 1.3e-5 since the
-    subspace iteration's solves stop at SOLVE_REDUCTION of their eigen-residual and the steady state's Newton
-    is inexact: -0.572592 against -0.572585 m; 3.3e-5 with every solve to RTOL; the same on every run since the
-    coarse start is deterministic; with ARPACK's random start it scattered from 1.5e-5 to 6.6e-5)."""
+    on the basis built without factors within 5e-5 of the one built with them (measured 4.4e-6: -0.5725873
+    against -0.5725848 m; 1.3e-5 and 3.3e-5 with the same solves in other blocks and to other tolerances: the
+    round-off of vectors nearly in the span of the others, which Gram-Schmidt magnifies; the same on every
+    run since the coarse start is deterministic; with ARPACK's random start it scattered from 1.5e-5 to 6.6e-5)."""
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     peaks = {}
     for solver in ("direct", "iterative"):

@@ -318,14 +318,15 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None, solver
     M = frozen.evaluate(0.0, z, z, z, 0.0, 0.0, 1.0)[1]
     K, M = sp.csr_matrix(K), sp.csr_matrix(M)
     lu = factorize(K) if linear is None else linear.factorize(K)
-    loads = []
+    first, krylov = [], []
     if derivatives != "none":
-        loads = _solve_all(lu, _frame_loads(solid, axes))
-        loads += _solve_all(lu, [M @ x for x in loads])  # the second Krylov vectors: softening and first dynamic correction
-        loads += [steady] if speed else []
-        say(f"{len(loads)} load responses")
+        first = _solve_all(lu, _frame_loads(solid, axes))
+        krylov = [M @ x for x in first]  # the second Krylov vectors' right-hand sides: solved with the derivatives'
+        say(f"{len(first)} load responses")
+    steady_kept = bool(speed) and derivatives != "none"  # the steady state u_s follows the load responses
+    responses = 2 * len(first) + steady_kept  # the load responses, their second Krylov vectors, the steady state
     if choose:  # at most the coordinates the tensors are built for (before deflation)
-        while modes > 1 and modes + len(loads) + (derivatives == "static") * modes * (modes + 1) // 2 > LARGEST:
+        while modes > 1 and modes + responses + (derivatives == "static") * modes * (modes + 1) // 2 > LARGEST:
             modes -= 1
     count = min(modes + 1, n - 1)  # one more: the first mode left out
     w2, phi = lowest_modes(K, M, count, lu) if linear is None else iterative.lowest_modes(K, M, count, linear)
@@ -335,17 +336,18 @@ def build_basis(solid, modes, derivatives="static", speed=0.0, axes=None, solver
         modes = int(min(max(choose(frequencies), 1), modes))
     next_frequency = frequencies[modes] if modes < len(w2) else np.inf
     w2, phi = w2[:modes], phi[:, :modes]
-    vectors = list(phi.T) + loads
-    kinds = ["mode"] * modes + ["load"] * (len(loads) - bool(speed)) + (["steady"] if speed else [])
+    products = []  # dK/deta_j phi_i, i <= j: one tangent at a time in memory
     if derivatives == "static":
-        products = []  # dK/deta_j phi_i, i <= j: one tangent at a time in memory
         for j in range(modes):
             t = 0.01 * solid.size / np.abs(phi[:, j]).max()
             sides = [frozen.evaluate(0.0, steady + s * t * phi[:, j], z, z, 1.0, 0.0, 0.0)[1] @ phi[:, :j + 1]
                      for s in (1.0, -1.0)]
             products += list(((sides[0] - sides[1]) / (2 * t)).T)
             say(f"tangent derivative {j + 1} of {modes}")
-        vectors += [-x for x in _solve_all(lu, products)]
-        kinds += ["derivative"] * len(products)
+    solved = _solve_all(lu, krylov + products)  # one block: an iterative solver reads K once an iteration for all
+    loads = first + solved[:len(krylov)] + ([steady] if steady_kept else [])
+    vectors = list(phi.T) + loads + [-x for x in solved[len(krylov):]]
+    kinds = (["mode"] * modes + ["load"] * (len(loads) - steady_kept) + (["steady"] if steady_kept else [])
+             + ["derivative"] * len(products))
     Phi, kinds = _orthonormal(vectors, M, kinds)
     return Basis(Phi, frequencies[:modes], kinds, steady, float(next_frequency))
