@@ -11,8 +11,10 @@ a few dozen solves with ``K``; on a solid of 10^6 unknowns the factors of ``K`` 
 * :func:`lowest_modes` finds the lowest modes by subspace iteration on those block solves, from the
   modes of the Galerkin coarse problem ``P^T K P, P^T M P`` on the preconditioner's own coarse space,
   which for a slender body holds its beam motions at full resolution along the axis (so the start is
-  already close).  (scipy's LOBPCG with the same preconditioner and start broke down on Example 1's
-  20 x 2 x 2 solid: residuals of 5e-2 after 200 iterations.)
+  already close), each solve started from the current Ritz vectors over their Ritz values and stopped at a
+  fixed reduction of that start's residual (inexact inverse subspace iteration).  (scipy's LOBPCG with
+  the same preconditioner and start broke down on Example 1's 20 x 2 x 2 solid: residuals of 5e-2 after
+  200 iterations.)
 
 The preconditioner is one two-level cycle (Chebyshev smoothing, the coarse correction, Chebyshev again):
 symmetric and positive definite for a symmetric positive definite ``K``, as conjugate gradients need.
@@ -92,13 +94,7 @@ class StiffnessCG(LinearSolver):
 
     def solve_to(self, b, rtol):
         """``K x = b`` to the relative residual ``max(rtol, self.rtol)`` (an inexact Newton step)."""
-        began = time.perf_counter()
-        b = np.asarray(b, dtype=float)
-        B = b.reshape(b.shape[0], -1)
-        x = self._cg(B, max(rtol, self.rtol) * np.linalg.norm(B, axis=0)).reshape(b.shape)
-        self.stats.solves += 1
-        self.stats.solve_s += time.perf_counter() - began
-        return x
+        return self._counted(b, max(rtol, self.rtol))
 
     def solve_from(self, b, start, reduction=0.0):
         """``K x = b`` (as :meth:`solve`, to the same relative residual ``rtol |b|``) from ``start``, an
@@ -106,11 +102,15 @@ class StiffnessCG(LinearSolver):
         ``10^-d |b|`` saves about ``d / 10`` of the iterations from zero (conjugate gradients reduce the
         residual at a rate fixed by the preconditioned spectrum).  With ``reduction``, a column stops as soon
         as its residual is also below ``reduction`` times its start's (:data:`SOLVE_REDUCTION`)."""
+        return self._counted(b, self.rtol, start, reduction)
+
+    def _counted(self, b, rtol, start=None, reduction=0.0):
+        """:meth:`_cg` on ``b`` (n,) or (n, k) to ``rtol |b|``, counted and timed as :meth:`solve` is."""
         began = time.perf_counter()
         b = np.asarray(b, dtype=float)
         B = b.reshape(b.shape[0], -1)
-        X = np.array(start, dtype=float).reshape(B.shape)
-        x = self._cg(B, self.rtol * np.linalg.norm(B, axis=0), X, reduction).reshape(b.shape)
+        X = None if start is None else np.array(start, dtype=float).reshape(B.shape)
+        x = self._cg(B, rtol * np.linalg.norm(B, axis=0), X, reduction).reshape(b.shape)
         self.stats.solves += 1
         self.stats.solve_s += time.perf_counter() - began
         return x
@@ -186,12 +186,12 @@ def lowest_modes(K, M, count, solver, tolerance=EIGEN_TOLERANCE, max_iterations=
     P = solver.cycle.P
     block = min(count + GUARD, P.shape[1] - 1)
     Kc, Mc = multigrid.galerkin(K, P).tocsc(), multigrid.galerkin(M, P).tocsc()
-    values, X = eigsh(Kc, k=block, M=Mc, sigma=0.0, which="LM", v0=np.ones(Kc.shape[0]))  # ARPACK's own start is random
+    values, X = eigsh(Kc, k=block, M=Mc, sigma=0.0, which="LM", v0=np.ones(Kc.shape[0]))  # ARPACK's start: random
     X = P @ X
     previous, last = np.full(count, np.inf), np.inf
     for iteration in range(1, max_iterations + 1):
         MX = M @ X
-        Y = solver.solve_from(MX, X / values, SOLVE_REDUCTION)  # K^-1 M x = x / kappa for an eigenpair: the residual starts at x's
+        Y = solver.solve_from(MX, X / values, SOLVE_REDUCTION)  # K^-1 M x = x / kappa for an eigenpair
         MY = M @ Y
         length = np.sqrt(np.einsum("ij,ij->j", Y, MY))  # unit columns: Y^T M Y well conditioned
         Y, MY, MX = Y / length, MY / length, MX / length
