@@ -122,6 +122,12 @@ class LinearSolver(ABC):
         self.stats.solve_s += time.perf_counter() - start
         return x
 
+    def solve_to(self, b, rtol):
+        """Solution of ``A x = b`` whose relative residual ``|b - A x| / |b|`` need only be ``rtol`` (an inexact
+        Newton step's forcing term): an iterative solver stops there (or at its own, tighter, tolerance);
+        a direct one solves as :meth:`solve`."""
+        return self.solve(b)
+
     def refresh(self):
         """Forget what is kept beyond the last matrix; the next :meth:`factorize` starts afresh."""
 
@@ -493,7 +499,7 @@ class TwoLevel(LinearSolver):
         A = self.A
         D = self.inverse_diagonal if b.ndim == 1 else self.inverse_diagonal[:, None]  # a block: each column
         x = multigrid.chebyshev(A, D, b, None, self.degree, self.interval)
-        x += self.P @ self.coarse.solve(self.P.T @ (b - A @ x))
+        x += self.P @ self.coarse.solve(self.P.T @ (b - multigrid.product(A, x)))
         return multigrid.chebyshev(A, D, b, x, self.degree, self.interval)
 
     def summary(self):
