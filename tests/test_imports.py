@@ -8,6 +8,9 @@ integrator or analysis; solvers never import analysis; io never imports analysis
 """
 
 import ast
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -130,3 +133,27 @@ def test_each_folder_imports_only_the_folders_before_it():
 if __name__ == "__main__":
     for name, edges in sorted(folder_graph(module_imports()).items()):
         print(f"{name:10s} -> {', '.join(sorted(edges)) or '(nothing)'}")
+
+
+RUN_FROM_FILE = """
+import sys
+from flexdyn.cli import main
+code = main(["run", {scene!r}, "--model", "reduced", "--quiet", "--out", {out!r}, "--set", "time.end=0.2",
+             "--set", "output.plot=false", "--set", 'reduced.file="{file}"'])
+print(code, "skfem" in sys.modules, "flexdyn.models.solid.assembly" in sys.modules)
+"""
+
+
+@pytest.mark.slow
+def test_a_reduced_run_from_its_file_loads_no_mesh_code(tmp_path):
+    """A reduced run from its saved file builds no solid (``reduction.full_solid``), so it loads neither
+    scikit-fem nor the solid's assembly kernels (issue 23 item 1: 0.16 s of a 0.3 s process)."""
+    root = PACKAGE.parent
+    scene, model = str(root / "examples" / "weng1992_ex1.toml"), tmp_path / "m.npz"
+    env = {**os.environ, "PYTHONPATH": str(root)}
+    subprocess.run([sys.executable, "-m", "flexdyn", "reduce", scene, "--set", "time.end=0.2", "--out", str(model),
+                    "--quiet"], check=True, env=env, cwd=tmp_path, capture_output=True)
+    done = subprocess.run([sys.executable, "-c", RUN_FROM_FILE.format(scene=scene, out=str(tmp_path / "run"),
+                                                                       file=model)],
+                          check=True, env=env, cwd=tmp_path, capture_output=True, text=True)
+    assert done.stdout.split() == ["0", "False", "False"], done.stdout + done.stderr
