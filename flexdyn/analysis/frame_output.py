@@ -59,9 +59,9 @@ class InertialView:
         :class:`flexdyn.analysis.system_output.SystemView` reads it)."""
         if not self.active:
             return displacements
-        m = len(T)
-        D = np.reshape(displacements, (m, -1, 3))
-        return np.concatenate([D.reshape(m, -1), self.motion.to_inertial_rows(T, self.origins + D).reshape(m, -1)],
+        m, n = len(T), 3 * len(self.origins)  # n: explicit, for an empty block (m = 0) too
+        D = np.reshape(displacements, (m, n // 3, 3))
+        return np.concatenate([D.reshape(m, n), self.motion.to_inertial_rows(T, self.origins + D).reshape(m, n)],
                               axis=1)
 
     def vtk_fields(self, t, points, fields):
