@@ -229,8 +229,10 @@ def save(model, scene, path):
             "fingerprint": {**fingerprint(scene), "basis recipe": _recipe(scene, model.solid)},
             "kinds": model.basis.kinds, "recipe": model.recipe, "hyper": model.hyper,
             "next_frequency": model.basis.next_frequency, "solid": _solid_facts(model)}
-    with open(path, "wb") as f:
+    part = path.with_name(path.name + ".part")  # written aside, then renamed: an interrupted save leaves no
+    with open(part, "wb") as f:                 # half file, and a run reading the old one keeps it
         np.savez(f, **arrays, meta=np.array(json.dumps(meta)))
+    os.replace(part, path)
     return path
 
 
