@@ -88,13 +88,17 @@ class StiffnessCG(LinearSolver):
         """One two-level cycle on each column of ``R`` (n, k) (or on ``R`` (n,))."""
         return self.cycle.solve(R)
 
-    def _solve(self, b):
+    def _solve(self, b, rtol=None, start=None, reduction=0.0):
+        """``K x = b`` (b (n,) or (n, k)) to the relative residual ``rtol`` (default and floor :attr:`rtol`) from
+        ``start`` (default zero), each column stopping also at ``reduction`` times its start's residual."""
         B = b.reshape(b.shape[0], -1)
-        return self._cg(B, self.rtol * np.linalg.norm(B, axis=0)).reshape(b.shape)
+        X = None if start is None else np.array(start, dtype=float).reshape(B.shape)
+        tolerance = self.rtol if rtol is None else max(rtol, self.rtol)
+        return self._cg(B, tolerance * np.linalg.norm(B, axis=0), X, reduction).reshape(b.shape)
 
     def solve_to(self, b, rtol):
         """``K x = b`` to the relative residual ``max(rtol, self.rtol)`` (an inexact Newton step)."""
-        return self._counted(b, max(rtol, self.rtol))
+        return self.solve(b, rtol=rtol)
 
     def solve_from(self, b, start, reduction=0.0):
         """``K x = b`` (as :meth:`solve`, to the same relative residual ``rtol |b|``) from ``start``, an
@@ -102,18 +106,7 @@ class StiffnessCG(LinearSolver):
         ``10^-d |b|`` saves about ``d / 10`` of the iterations from zero (conjugate gradients reduce the
         residual at a rate fixed by the preconditioned spectrum).  With ``reduction``, a column stops as soon
         as its residual is also below ``reduction`` times its start's (:data:`SOLVE_REDUCTION`)."""
-        return self._counted(b, self.rtol, start, reduction)
-
-    def _counted(self, b, rtol, start=None, reduction=0.0):
-        """:meth:`_cg` on ``b`` (n,) or (n, k) to ``rtol |b|``, counted and timed as :meth:`solve` is."""
-        began = time.perf_counter()
-        b = np.asarray(b, dtype=float)
-        B = b.reshape(b.shape[0], -1)
-        X = None if start is None else np.array(start, dtype=float).reshape(B.shape)
-        x = self._cg(B, rtol * np.linalg.norm(B, axis=0), X, reduction).reshape(b.shape)
-        self.stats.solves += 1
-        self.stats.solve_s += time.perf_counter() - began
-        return x
+        return self.solve(b, start=start, reduction=reduction)
 
     def _cg(self, B, target, X=None, reduction=0.0):
         """Conjugate gradients on every column of ``B`` from ``X`` (default zero; overwritten) until its

@@ -114,10 +114,11 @@ class LinearSolver(ABC):
         self.stats.factorize_s += time.perf_counter() - start
         return self
 
-    def solve(self, b):
-        """Solution of ``A x = b`` with the last factorized ``A``."""
+    def solve(self, b, **options):
+        """Solution of ``A x = b`` with the last factorized ``A``; ``options``: a solver's own, passed to its
+        ``_solve`` (:class:`flexdyn.solvers.iterative.StiffnessCG`'s tolerance and start)."""
         start = time.perf_counter()
-        x = self._solve(np.asarray(b, dtype=float))
+        x = self._solve(np.asarray(b, dtype=float), **options)
         self.stats.solves += 1
         self.stats.solve_s += time.perf_counter() - start
         return x
