@@ -104,8 +104,8 @@ class ReducedModel(VectorSpaceDefaults):
         self._compiled = None  # (motion, compiled_kernel()'s result) of the last call
         self.warnings = list(solid.warnings) + list(warnings)
         self._probe, H = self.expansion.probe, self.expansion.gradients
-        self._gradient_norms = np.sqrt((H**2).sum(axis=(2, 3))).reshape(-1, n).max(axis=0)  # max_points |H_j|_F
         self._stress = PeakStress(solid, H)  # the full-field outputs over blocks of states
+        self._gradient_norms = self._stress.gradient_norms  # max over the points of |H_j|_F
         self._largest = LargestDisplacement(self.fields, solid.X)
 
     @classmethod

@@ -189,7 +189,7 @@ class PeakStress:
         self._row_parts = {}  # what the watches keep of a row of the recovery (_row_parts), by index into positions
         # max over the points of |H_j|_F, basis vector by basis vector: |H| <= sum_j norms_j |eta_j|
         by_point = gradients.reshape(-1, 9, gradients.shape[-1])
-        self._gradient_norms = np.sqrt(np.einsum("pcj,pcj->pj", by_point, by_point).max(axis=0))  # no squares kept
+        self.gradient_norms = np.sqrt(np.einsum("pcj,pcj->pj", by_point, by_point).max(axis=0))  # no squares kept
         if int(solid.nodes) * self.points <= DENSE if dense is None else dense:  # P: every node's row
             self.recovery = solid.recovery_rows(np.arange(solid.nodes))
             self.norm = np.abs(self.recovery).sum(axis=1).max() * (1.0 + MARGIN)  # ||P||_inf
@@ -351,7 +351,7 @@ class PeakStress:
         recovered, made = {}, {}  # state: _peak's (value, where, hot, off), and the watch it was made with
         checked = self.recovered_strain is not None  # then a state's peak is checked against the watch
         if self._watch is None:  # the state with the largest bound of |H| shows where to watch
-            anchor = int(np.argmax(np.abs(Q) @ self._gradient_norms))
+            anchor = int(np.argmax(np.abs(Q) @ self.gradient_norms))
             self._watch = _Watch(self, self._peak(Q[anchor])[2])
 
         def recover(k):
