@@ -503,11 +503,9 @@ class _Watch:
         m, r, n = len(Q), len(self.linear_part), Q.shape[1]
         H = np.einsum("rcj,mj->mrc", self.linear_part, Q).reshape(m, r, 3, 3)
         quadratic = np.einsum("mrck,mk->mrc", (Q @ self.quadratic_part.reshape(-1, n).T).reshape(m, r, 9, n), Q)
-        E = 0.5 * (H + np.swapaxes(H, -1, -2)) + 0.5 * quadratic.reshape(m, r, 3, 3)
+        E = (0.5 * (H + np.swapaxes(H, -1, -2)) + 0.5 * quadratic.reshape(m, r, 3, 3)).reshape(m, r, 9)[..., SYMMETRIC]
         if self.node_strain is not None:
-            E = np.concatenate([self.node_strain.strains(Q), E.reshape(m, r, 9)[..., SYMMETRIC]], axis=1)
-        else:
-            E = E.reshape(m, r, 9)[..., SYMMETRIC]
+            E = np.concatenate([self.node_strain.strains(Q), E], axis=1)
         return 2.0 * self.lame[1] * _von_mises(E).max(axis=1)
 
     def values(self, Q):
