@@ -28,8 +28,8 @@ checked at every node by the recovered strain (``PeakStress._checked``, from a f
 in full, the solves of the global L2 recovery (``SolidModel.recovered``: none for the state at rest, whose
 stresses are zero, none from a file of format 5), the patch solves of the watched rows
 (``recovery.LocalRows._solve``) and their seconds, and the states whose watched nodes were evaluated are
-counted; the seconds of reading the file (``store.load``) and of its arrays' hash (``store.array_hash``) too), and without the peak
-stress (``ReducedModel.stress_measure`` set to None; ``--no-stress`` runs only this one).  For each: the loop's wall time (summary wall_s - setup_s) and the run's CPU
+counted; the seconds of reading the file (``store.load``) and of checking its arrays (``store.changed``; before
+format 6 ``store.array_hash``) too), and without the peak stress (``ReducedModel.stress_measure`` set to None; ``--no-stress`` runs only this one).  For each: the loop's wall time (summary wall_s - setup_s) and the run's CPU
 time.  Per state, timed apart (the best of three) on the run's states (the compiled loop's, 0-20 s): the
 quadrature-point stresses of one state (``PeakStress._qp_stresses``), the nodal recovery of one state
 (``PeakStress._nodal``, one sparse solve; the factorization of the scalar mass it solves with, made once
@@ -184,9 +184,9 @@ def one(level, modes, file=None, stress=True, verify=False):
         if method is None:  # another version's code
             continue
 
-        def counted(self, q, method=method, name=name):
+        def counted(self, q, *memo, method=method, name=name):
             counts[name] = counts.get(name, 0) + (1 if q.ndim == 1 else len(q))
-            return method(self, q)
+            return method(self, q, *memo)
         setattr(outputs._Watch if name == "watched" else outputs.PeakStress, method.__name__, counted)
     seconds = Stopwatch()
     try:
@@ -195,7 +195,7 @@ def one(level, modes, file=None, stress=True, verify=False):
     except ImportError:  # another version's code
         from flexdyn.models.reduced import store
     seconds.wrap(store, "load", "load_s")
-    seconds.wrap(store, "array_hash", "hash_s")
+    seconds.wrap(store, "changed" if hasattr(store, "changed") else "array_hash", "check_s")  # main's: a hash
     solid_recovered = SolidModel.recovered
 
     def solved(self, values):  # the L2 recoveries solved for, one state's six stress components each
@@ -292,8 +292,8 @@ def main():
         print(f"# {r['level']} ({r['code']}): the peak stress checked {checked} states at every node by the recovered "
               f"strain, recovered {c.get('recovered', 0) - checked} in full ({c.get('solves', 0)} global solves), "
               f"evaluated {c.get('watched', 0)} at the watched nodes, solved {c.get('patches', 0)} patches "
-              f"({c.get('patch_s', 0.0):.2f} s); reading the file {c.get('load_s', 0.0):.2f} s, its hash "
-              f"{c.get('hash_s', 0.0):.2f} s; the solid's factorization of the scalar mass (main's run made it in "
+              f"({c.get('patch_s', 0.0):.2f} s); reading the file {c.get('load_s', 0.0):.2f} s, its check "
+              f"{c.get('check_s', 0.0):.2f} s; the solid's factorization of the scalar mass (main's run made it in "
               f"the loop) takes {r['factor_s']:.2f} s")
         if "verified" in r:
             print(f"# {r['level']} ({r['code']}): against the solid's peak_stress state by state: {r['verified']}")

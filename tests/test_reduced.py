@@ -395,6 +395,26 @@ def test_a_stale_or_edited_file(scene_copy, tmp_path, edit, reason):
                  "--set", f'reduced.file="{path}"']) == 2
 
 
+def test_a_damaged_file(scene_copy, tmp_path):
+    """A byte of an array's data changed in place (as a damaged disk would), the file's layout and its zip
+    directory untouched: the array's checksum names it, and an explicit reduced.file is exit 2."""
+    from flexdyn.io import npz
+
+    assert main(["reduce", str(scene_copy), "--quiet"]) == 0
+    scene = flexdyn.load_scene(scene_copy)
+    path = default_file(scene)
+    G = np.array(npz.load(path)["G"])
+    data = bytearray(path.read_bytes())
+    start = data.find(G.tobytes())  # where G's data lies in the file
+    assert start > 0 and start % npz.ALIGN == 0
+    data[start + 3] ^= 0x10
+    path.write_bytes(bytes(data))
+    with pytest.raises(SceneError, match=r"its arrays are not those written \(G: their checksums differ"):
+        build_model(scene.replace(f'reduced.file="{path}"'), "reduced", build_motion(scene))
+    assert main(["run", str(scene_copy), "--model", "reduced", "--quiet", "--out", str(tmp_path / "o"),
+                 "--set", f'reduced.file="{path}"']) == 2
+
+
 def test_sparse_nnls_is_capped():
     """The iteration cap stops the active set where it is: feasible, at most that many elements, and
     the residual it reached returned (here far above the tolerance) for the caller to check."""

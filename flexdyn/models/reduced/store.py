@@ -14,8 +14,11 @@ and three checks:
   docstrings, so that an edited comment does not count and any change of what they
   compute does; each file's hash kept in the user's cache by the hash of its bytes, so
   that a run parses none of them);
-* a hash of its arrays (:func:`array_hash`), so that an edited file is not read
-  as the one written.
+* each array's checksum (the CRC-32 of its data), type and shape (:func:`changed`), so that an
+  edited or damaged file is not read as the one written.
+
+Its arrays are aligned in the file and mapped, not read (:mod:`flexdyn.io.npz`): a run reads of them
+only what it uses, besides the checksums' one pass over the bytes (on two threads).
 
 A file is reused when all three agree with the scene and the code.  It also holds what a run's
 outputs read of the full solid (:data:`SAVED_FACTS`, :class:`~flexdyn.models.reduced.model.Expansion`,
@@ -34,6 +37,7 @@ import ast
 import hashlib
 import json
 import os
+import zipfile
 from fnmatch import fnmatchcase
 from functools import lru_cache
 from pathlib import Path
@@ -41,6 +45,7 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import SceneError
+from ...io import npz
 from ...scene.ledger import KINDS
 from ...scene.paths import FILES
 from ...scene.schema import PLAIN
@@ -53,12 +58,13 @@ from .expansion import Expansion
 from .recovery import LocalRows, RecoveredStrain
 from .tensors import ElasticTensors
 
-__all__ = ["fingerprint", "save", "load", "default_file", "reduced_from_scene", "build_reduced", "array_hash",
+__all__ = ["fingerprint", "save", "load", "default_file", "reduced_from_scene", "build_reduced", "changed",
            "code_hash", "cache_folder", "SavedSolid", "FORMAT", "CODE"]
 
 #: version of the file layout (4: the fingerprint of the scene's inputs, the outputs' arrays; 5: the outputs' arrays
-#: on every mesh, and on a large one the recovery's moments and the recovered strain, :func:`_saved_recovery`)
-FORMAT = 5
+#: on every mesh, and on a large one the recovery's moments and the recovered strain, :func:`_saved_recovery`;
+#: 6: the arrays' data aligned, to be mapped (:mod:`flexdyn.io.npz`), and each array's checksum, type and shape)
+FORMAT = 6
 #: The modules whose code builds the basis and the projection (:func:`code_hash`).
 BUILDERS = ("basis.py", "tensors.py", "ecsw.py", "estimate.py", "model.py", "expansion.py")
 #: The modules of :mod:`flexdyn.models.solid` whose code makes what the projection is of (its mass, elasticity,
@@ -206,17 +212,20 @@ def _arrays(model):
             "b": model.b, "load": model.load}
 
 
-def array_hash(arrays):
-    """A hash of the arrays (name -> array) of a saved model: names, shapes, types (other than float64) and
-    values, read in place (the file of a large mesh holds some 0.5 GB: a copy would double the hash's time)."""
-    h = hashlib.sha256()
-    for name in sorted(arrays):
-        a = np.ascontiguousarray(arrays[name])
-        if a.dtype.kind not in "fiu":
-            a = np.ascontiguousarray(a, dtype=float)
-        h.update(f"{name}{a.shape}{'' if a.dtype == np.float64 else a.dtype}".encode())
-        h.update(memoryview(a.reshape(-1)))
-    return h.hexdigest()[:16]
+def _layout(array):
+    """``[dtype, shape]`` of an array, as a file's ``meta`` records it beside its data's checksum."""
+    array = np.asarray(array)
+    return [array.dtype.str, list(array.shape)]
+
+
+def changed(meta, arrays):
+    """The names of the arrays read from a file (:func:`load`) that are not those written: their data's
+    CRC-32 (:func:`flexdyn.io.npz.checksums`, every byte read), type or shape differs from what ``meta``
+    records, or one is missing or added."""
+    written = meta.get("arrays") or {}
+    found = npz.checksums(arrays)
+    return sorted(name for name in set(written) | set(arrays)
+                  if name not in arrays or name not in written or written[name] != [found[name], *_layout(arrays[name])])
 
 
 def save(model, scene, path):
@@ -224,25 +233,26 @@ def save(model, scene, path):
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     arrays = {**_arrays(model), **_saved_outputs(model)}
-    meta = {"format": FORMAT, "code": _code(), "arrays": array_hash(arrays), "scene": str(scene.source),
+    meta = {"format": FORMAT, "code": _code(), "scene": str(scene.source),
             "mesh": scene.solid.mesh or "generated beam mesh", "parameters": scene.to_dict(),
             "fingerprint": {**fingerprint(scene), "basis recipe": _recipe(scene, model.solid)},
             "kinds": model.basis.kinds, "recipe": model.recipe, "hyper": model.hyper,
             "next_frequency": model.basis.next_frequency, "solid": _solid_facts(model)}
     part = path.with_name(path.name + ".part")  # written aside, then renamed: an interrupted save leaves no
-    with open(part, "wb") as f:                 # half file, and a run reading the old one keeps it
-        np.savez(f, **arrays, meta=np.array(json.dumps(meta)))
+    with npz.Writer(part) as out:                 # half file, and a run reading the old one keeps it
+        meta["arrays"] = {name: [out.add(name, value), *_layout(value)] for name, value in arrays.items()}
+        out.add("meta", np.array(json.dumps(meta)))
     os.replace(part, path)
     return path
 
 
 def load(path):
-    """``(meta, arrays)`` of a saved model; SceneError when it cannot be read."""
+    """``(meta, arrays)`` of a saved model, its arrays mapped from the file (:func:`flexdyn.io.npz.load`, read
+    only); SceneError when it cannot be read."""
     try:
-        with np.load(path) as data:
-            arrays = {k: data[k] for k in data.files}
+        arrays = npz.load(path)
         meta = json.loads(str(arrays.pop("meta")))
-    except (OSError, ValueError, KeyError, EOFError) as exc:
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
         raise SceneError(f"cannot read the reduced model {path}: {exc}", key="reduced.file") from exc
     return meta, arrays
 
@@ -250,16 +260,17 @@ def load(path):
 def stale(meta, arrays):
     """Why a file read by :func:`load` cannot be used whatever the scene (empty when it can): another
     layout, another version of the code that builds the basis and the projection, or arrays that are
-    not those written."""
+    not those written (:func:`changed`, checked last: it reads every byte)."""
     if meta.get("format") != FORMAT:
         return [f"its format is {meta.get('format')}, this version reads {FORMAT}"]
-    reasons = []
     if meta.get("code") != _code():
-        reasons.append(f"it was built by another version of the reduction code ({', '.join(BUILDERS)}: "
-                       f"{meta.get('code')}, this version's is {_code()})")
-    if meta.get("arrays") != array_hash(arrays):
-        reasons.append("its arrays are not those written (their hash differs: the file was edited or damaged)")
-    return reasons
+        return [f"it was built by another version of the reduction code ({', '.join(BUILDERS)}: "
+                f"{meta.get('code')}, this version's is {_code()})"]
+    edited = changed(meta, arrays)
+    if edited:
+        return [f"its arrays are not those written ({', '.join(edited)}: their checksums differ: the file was edited "
+                f"or damaged)"]
+    return []
 
 
 #: The solid's facts a run reads that a file holds (:func:`_solid_facts`, :class:`SavedSolid`), besides the
