@@ -262,15 +262,15 @@ class PeakStress:
             return None
         return best[1], best[0], self.positions[best[2]].copy()
 
-    def _peak(self, q):
+    def _peak(self, q, memo=None):
         """``(value, where, hot, off)`` of one state: its peak stress and where (an index into ``positions``:
         the nodes' largest recovered value when it is at least the quadrature points', as
         :meth:`SolidModel.peak_stress`), the :data:`WATCHED` nodes of the largest values and the point of
         the largest (indices into ``positions``), and whether the peak may lie off the watch (then ``hot``
         is to be watched).  Recovered in full (one sparse solve), or checked by the recovered strain
-        (:meth:`_checked`) when the model has it."""
+        (:meth:`_checked`, with ``memo``) when the model has it."""
         if self.recovered_strain is not None:
-            return self._checked(q)
+            return self._checked(q, {} if memo is None else memo)
         sigma, at_qp = self._qp_stresses(q[None])
         at_nodes, at_qp = self._nodal(sigma)[0], at_qp[0]
         node, point = int(at_nodes.argmax()), int(at_qp.argmax())
@@ -279,7 +279,7 @@ class PeakStress:
         off = self._watch is not None and where not in self._watch.where
         return float(max(at_nodes[node], at_qp[point])), where, hot, off
 
-    def _checked(self, q):
+    def _checked(self, q, memo):
         """:meth:`_peak` of one state without its full recovery: the Cauchy values exactly at the watched
         nodes (:meth:`_Watch.each`) and at every quadrature point, and at every other node the estimate of
         :attr:`recovered_strain` (the PK2 stress of the recovered Green strain).  The peak may lie off the
@@ -289,21 +289,26 @@ class PeakStress:
 
         This rests on the assumption stated in :meth:`_screened`: at every node the recovered Cauchy value
         exceeds its estimate by at most :data:`SLACK` more than at the watched nodes (the two differ by the
-        strain's order, 6e-4 on Example 1, nearly the same at nearby nodes)."""
+        strain's order, 6e-4 on Example 1, nearly the same at nearby nodes).
+
+        ``memo`` (a dict) keeps for the state what does not depend on the watch, its largest value over the
+        points and the nodes' estimates, for its next check against a wider watch."""
         nnodes, watch = self.solid.nodes, self._watch
-        sigma, at_qp = self._qp_stresses(q[None])
-        at_qp = at_qp[0]
-        point = int(at_qp.argmax())
-        if not sigma.any():  # the state at rest: zero everywhere, the first node's (as the solid chooses)
+        if not memo:
+            sigma, at_qp = self._qp_stresses(q[None])
+            memo["point"] = point = int(at_qp[0].argmax())
+            memo["at_point"] = float(at_qp[0, point])
+            memo["estimates"] = None if not sigma.any() else 2.0 * self.recovered_strain.shear * _von_mises(
+                self.recovered_strain.strains(q[None])[0])
+        point, at_point, estimates = memo["point"], memo["at_point"], memo["estimates"]
+        if estimates is None:  # the state at rest: zero everywhere, the first node's (as the solid chooses)
             return 0.0, 0, [nnodes + point], False
-        estimates = 2.0 * self.recovered_strain.shear * _von_mises(self.recovered_strain.strains(q[None])[0])
         nodes = [w for w in watch.where if w < nnodes] if watch is not None else []
         if not nodes:  # no node watched yet (the first state, or only the rest state's point): its largest estimates
-            return float(at_qp[point]), nnodes + point, [*np.argsort(-estimates, kind="stable")[:WATCHED],
-                                                         nnodes + point], True
+            return at_point, nnodes + point, [*np.argsort(-estimates, kind="stable")[:WATCHED], nnodes + point], True
         values = watch.each(q[None])[0, :len(nodes)]
         best_node = int(np.argmax(values))
-        best = max(float(values[best_node]), float(at_qp[point]))
+        best = max(float(values[best_node]), at_point)
         known = estimates[nodes] > 0.0
         ratios = values[known] / estimates[nodes][known] if known.any() else np.ones(1)
         high = max(1.0, float(ratios.max()))  # the spread of the ratios seen widens the slack
@@ -313,9 +318,9 @@ class PeakStress:
         reaching = np.flatnonzero(reach)
         reaching = reaching[np.argsort(-estimates[reaching], kind="stable")[:WIDEN]]
         hot = [*reaching, *np.argsort(-estimates, kind="stable")[:WATCHED], nnodes + point]
-        if values[best_node] >= at_qp[point]:
+        if values[best_node] >= at_point:
             return float(values[best_node]), nodes[best_node], hot, off
-        return float(at_qp[point]), nnodes + point, hot, off
+        return at_point, nnodes + point, hot, off
 
     def _screened(self, Q, above):
         """:meth:`largest` on a large mesh, recovering a few states: three tiers.
@@ -348,15 +353,16 @@ class PeakStress:
         :data:`SLACK` plus the spread of those ratios."""
         m = len(Q)
         checks = sorted({int(k) for k in (np.arange(CHECKS) + 0.5) * m / CHECKS})
-        recovered, made = {}, {}  # state: _peak's (value, where, hot, off), and the watch it was made with
+        recovered, made, memos = {}, {}, {}  # state: _peak's (value, where, hot, off), the watch it was made with,
+        # and what _checked keeps of it whatever the watch
         checked = self.recovered_strain is not None  # then a state's peak is checked against the watch
         if self._watch is None:  # the state with the largest bound of |H| shows where to watch
             anchor = int(np.argmax(np.abs(Q) @ self.gradient_norms))
-            self._watch = _Watch(self, self._peak(Q[anchor])[2])
+            self._watch = _Watch(self, self._peak(Q[anchor], memos.setdefault(anchor, {}))[2])
 
         def recover(k):
             if k not in recovered or (checked and made[k] is not self._watch):
-                recovered[k], made[k] = self._peak(Q[k]), self._watch
+                recovered[k], made[k] = self._peak(Q[k], memos.setdefault(k, {})), self._watch
             return recovered[k]
 
         for _ in range(RESTARTS):
