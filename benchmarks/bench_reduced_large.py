@@ -24,9 +24,9 @@ Then Example 1 (0-20 s) runs on the saved file (``reduced.file``; the run's set-
 arrays' hash and what the outputs read of the solid, and builds no solid) twice: as the user gets it (the history, the largest nodal displacement of
 the full field and the solid's peak stress, quadrature points and L2-recovered nodes, at every
 output step; on these meshes :meth:`flexdyn.models.reduced.outputs.PeakStress._screened`: the states
-checked at every node by the recovered strain (``PeakStress._checked``, from a file of format 5) or recovered
+checked at every node by the recovered strain (``PeakStress._checked``, from a file of format 5 on) or recovered
 in full, the solves of the global L2 recovery (``SolidModel.recovered``: none for the state at rest, whose
-stresses are zero, none from a file of format 5), the patch solves of the watched rows
+stresses are zero, none from a file of format 5 on), the patch solves of the watched rows
 (``recovery.LocalRows._solve``) and their seconds, and the states whose watched nodes were evaluated are
 counted; the seconds of reading the file (``store.load``) and of checking its arrays (``store.changed``; before
 format 6 ``store.array_hash``) too), and without the peak stress (``ReducedModel.stress_measure`` set to None; ``--no-stress`` runs only this one).  For each: the loop's wall time (summary wall_s - setup_s) and the run's CPU

@@ -116,7 +116,7 @@ def test_a_file_of_the_previous_layout_is_refused(saved, tmp_path, capsys):
 
 def test_a_large_meshs_file_needs_no_solid(tmp_path, monkeypatch):
     """Without the dense recovery (a large mesh: here forced) the file holds the recovery's moments and the
-    recovered strain instead (format 5): the run builds neither the solid (its constructor made to raise) nor a
+    recovered strain instead (format 5 on): the run builds neither the solid (its constructor made to raise) nor a
     factorization, and gives the built run's history and peak stress, its value, time and place."""
     from flexdyn.models.reduced import outputs
 

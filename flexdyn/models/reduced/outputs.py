@@ -33,7 +33,7 @@ recovers, which it chooses on stated assumptions:
   largest are recovered in full (one sparse solve each); this rests on two stated
   assumptions (the peaks lie at the watched nodes, which each full recovery checks
   and widens, and the estimates' error varies little from state to state), not on
-  a bound.  From a saved model of a large mesh (format 5) no global system is
+  a bound.  From a saved model of a large mesh (format 5 on) no global system is
   solved: the watched rows of ``P`` come from solves on patches of elements around
   their nodes (:class:`flexdyn.models.reduced.recovery.LocalRows`), and instead of
   its full recovery a state is checked at every node by the recovered Green strain,
