@@ -409,7 +409,7 @@ def test_a_damaged_file(scene_copy, tmp_path):
     assert start > 0 and start % npz.ALIGN == 0
     data[start + 3] ^= 0x10
     path.write_bytes(bytes(data))
-    with pytest.raises(SceneError, match=r"its arrays are not those written \(G: their checksums differ"):
+    with pytest.raises(SceneError, match=r"its arrays are not those written \(G: the checksum"):
         build_model(scene.replace(f'reduced.file="{path}"'), "reduced", build_motion(scene))
     assert main(["run", str(scene_copy), "--model", "reduced", "--quiet", "--out", str(tmp_path / "o"),
                  "--set", f'reduced.file="{path}"']) == 2

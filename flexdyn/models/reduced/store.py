@@ -239,7 +239,7 @@ def save(model, scene, path):
             "kinds": model.basis.kinds, "recipe": model.recipe, "hyper": model.hyper,
             "next_frequency": model.basis.next_frequency, "solid": _solid_facts(model)}
     part = path.with_name(path.name + ".part")  # written aside, then renamed: an interrupted save leaves no
-    with npz.Writer(part) as out:                 # half file, and a run reading the old one keeps it
+    with npz.Writer(part) as out:               # half file, and a run reading the old one keeps it
         meta["arrays"] = {name: [out.add(name, value), *_layout(value)] for name, value in arrays.items()}
         out.add("meta", np.array(json.dumps(meta)))
     os.replace(part, path)
@@ -268,8 +268,8 @@ def stale(meta, arrays):
                 f"{meta.get('code')}, this version's is {_code()})"]
     edited = changed(meta, arrays)
     if edited:
-        return [f"its arrays are not those written ({', '.join(edited)}: their checksums differ: the file was edited "
-                f"or damaged)"]
+        return [f"its arrays are not those written ({', '.join(edited)}: the checksum, type or shape recorded when it "
+                f"was written differs, or the array is missing or added: the file was edited or damaged)"]
     return []
 
 
