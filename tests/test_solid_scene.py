@@ -89,3 +89,23 @@ def test_mesh_scenes_need_no_beam_geometry():
     data.pop("probes")
     with pytest.raises(flexdyn.SceneError, match="needs a \\[probes\\] table"):
         scene_from_dict(data, base_dir=scene.base_dir)
+
+
+@pytest.mark.parametrize("overrides, section", [
+    # Example 1's A = 4e-4 m^2 (rho A = 1.2 kg/m), I = 2e-7 m^4: the square of the same I, side (12 I)^(1/4), its
+    # density rho A / side^2; the rectangle of the same A and I, depth sqrt(12 I / A), width A / depth
+    ([], f"rectangle: width {(12 * 2e-7) ** 0.25:.6g}, height {(12 * 2e-7) ** 0.25:.6g} m, density "
+         f"{3000 * 4e-4 / (12 * 2e-7) ** 0.5:.6g} kg/m^3 (from solid.section = 'square' of body.area and body.inertia)"),
+    (['solid.section="rectangle"'], f"rectangle: width {(12 * 2e-7 / 4e-4) ** 0.5:.6g}, height "
+                                    f"{4e-4 / (12 * 2e-7 / 4e-4) ** 0.5:.6g} m, density 3000 kg/m^3 (from solid.section = "
+                                    "'rectangle' of body.area and body.inertia)"),
+    (['section.shape="tube"', "section.outer_diameter=0.05", "section.wall=0.004"],
+     "tube: outer_diameter 0.05, wall 0.004 m, density 3000 kg/m^3 (from section.shape)"),
+    (['solid.mesh="../meshes/ex1_beam_hex.msh"'], "the mesh file's own (solid.mesh = "),
+])
+def test_summary_names_the_meshed_section(overrides, section):
+    """``summary.json``'s ``section`` says what the solid meshed and from which keys, with the numbers of the
+    closed forms of Example 1's A and I (the scene's own numbers, not the model's)."""
+    scene = flexdyn.load_scene(EX1, overrides=["solid.elements=2", *overrides])
+    text = build_model(scene, "solid", build_motion(scene)).summary_facts["section"]
+    assert text.startswith(section)

@@ -28,7 +28,7 @@ from skfem import (ElementHex1, ElementHex2, ElementHexS2, ElementTetP1, Element
 from ...errors import SceneError
 
 __all__ = ["ELEMENTS", "REDUCED_ORDER", "TUBE_SECTORS", "boundary_area", "element_for", "section",
-           "generated_section", "out_of_plane", "square_warning", "beam_mesh", "section_blocks", "block_mesh",
+           "generated_section", "section_description", "out_of_plane", "square_warning", "beam_mesh", "section_blocks", "block_mesh",
            "tube_mesh", "section_points", "load_mesh", "hex_grid", "disk_mesh", "save_gmsh"]
 
 #: name -> (element class, default quadrature order, mesh family)
@@ -105,6 +105,19 @@ def generated_section(scene):
         return shape, dimensions, scene.material.density
     depth, width, density = section(scene)
     return "rectangle", {"width": depth, "height": width}, density
+
+
+def section_description(scene, generated=None):
+    """What section the solid of ``scene`` meshes, a sentence for ``summary.json``'s ``section``: the mesh
+    file's own, or ``generated`` (:func:`generated_section`'s ``(shape, dimensions, density)``) by its shape,
+    dimensions (m) and density (kg/m^3), and the keys they come from."""
+    if generated is None:
+        return f"the mesh file's own (solid.mesh = {scene.solid.mesh})"
+    shape, dimensions, density = generated
+    sizes = ", ".join(f"{name} {value:.6g}" for name, value in dimensions.items())
+    source = ("section.shape" if scene.section.shape is not None else
+              f"solid.section = {scene.solid.section!r} of body.area and body.inertia")
+    return f"{shape}: {sizes} m, density {density:.6g} kg/m^3 (from {source})"
 
 
 def out_of_plane(scene):

@@ -36,7 +36,7 @@ from .assembly import chunks, pattern, positions, scatter_add, scatter_blocks
 from .frame_factors import FrameFactors
 from .elasticity import ElasticKernel, SelectiveKernel, lame, pk2_stress, von_mises
 from .mesh import (REDUCED_ORDER, TUBE_SECTORS, beam_mesh, boundary_area, element_for, generated_section, load_mesh,
-                   section_points)
+                   section_description, section_points)
 from .prolongation import linear_prolongation, section_prolongation
 from .supports import FIXES, Supports, fixed_directions
 
@@ -145,6 +145,9 @@ class SolidModel(FrameFactors, DisplacementCoordinates):
 
     #: the structural damping of a run (:mod:`flexdyn.models.damping`; set by ``from_scene``), or None
     damping = None
+    #: what section the mesh is of, a sentence (:func:`~flexdyn.models.solid.mesh.section_description`; set by
+    #: ``from_scene``), or None
+    meshed_section = None
 
     def __init__(self, mesh, element, density, young, poisson, motion, fixed, strain="green", drop=(),
                  probes=None, quadrature=None, tractions=None, body_force=(0.0, 0.0, 0.0),
@@ -299,10 +302,11 @@ class SolidModel(FrameFactors, DisplacementCoordinates):
         ``frame_terms`` as in the constructor."""
         if scene.solid.mesh:
             mesh = load_mesh(scene.solid.mesh)
-            density, shape = scene.material.density, None
+            density, shape, generated = scene.material.density, None, None
         else:
             mesh = beam_mesh(scene)
-            shape, dimensions, density = generated_section(scene)
+            generated = generated_section(scene)
+            shape, dimensions, density = generated
         x0 = scene.root_x
         fixed = {}
         for end in ("root", "tip"):
@@ -335,6 +339,7 @@ class SolidModel(FrameFactors, DisplacementCoordinates):
                     *((tractions, body_force) if follower else none), scene.loads.gravity, scene.solid.volumetric,
                     frame_terms, dead_tractions=dead[0], dead_body_force=dead[1])
         model.damping = structural_damping(model, scene.damping, scene.source, modal=False)  # ratios: refused
+        model.meshed_section = section_description(scene, generated)
         return model
 
     @staticmethod
@@ -566,6 +571,11 @@ class SolidModel(FrameFactors, DisplacementCoordinates):
     def frame_motion(self):
         """The prescribed motion: the body frame follows it."""
         return self.motion
+
+    @property
+    def summary_facts(self):
+        """``section``: what section the mesh is of (:attr:`meshed_section`), when the scene said."""
+        return {} if self.meshed_section is None else {"section": self.meshed_section}
 
     def max_displacement(self, q):
         """Largest nodal displacement magnitude (m)."""
