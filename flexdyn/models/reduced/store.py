@@ -223,9 +223,8 @@ def changed(meta, arrays):
     CRC-32 (:func:`flexdyn.io.npz.checksums`, every byte read), type or shape differs from what ``meta``
     records, or one is missing or added."""
     written = meta.get("arrays") or {}
-    found = npz.checksums(arrays)
-    return sorted(name for name in set(written) | set(arrays)
-                  if name not in arrays or name not in written or written[name] != [found[name], *_layout(arrays[name])])
+    now = {name: [crc, *_layout(arrays[name])] for name, crc in npz.checksums(arrays).items()}
+    return sorted(name for name in set(written) | set(now) if written.get(name) != now.get(name))
 
 
 def save(model, scene, path):
