@@ -88,8 +88,8 @@ WIDEN = 64
 #: Watches :meth:`PeakStress._screened` widens (a peak found off the watched nodes) before it recovers every state.
 #: A widening costs a few checked states; recovering every state is a sparse solve each, and on a saved model of
 #: a large mesh it builds the solid first: Example 1's 10^6-unknown model widened its first block 4 times
-#: (9 to 24 watched places; 16 allowed: 12.5 s of set-up and 13.3 s of loop, 5.6 GB, against more than
-#: 10 min and 18.9 GB when the fourth widening fell back to the full recovery).
+#: (9 to 24 watched places; 16 allowed: the whole 0-20 s run in 8.2 s and 4.7 GB, against more than 10 min and
+#: 18.9 GB when the fourth widening fell back to the full recovery).
 RESTARTS = 16
 #: Relative margin on the bounds of :class:`LargestDisplacement` and :class:`PeakStress`: a group or a state is
 #: skipped only when its bound is below the largest value found by more than the round-off of the two.

@@ -28,8 +28,9 @@ from skfem import (ElementHex1, ElementHex2, ElementHexS2, ElementTetP1, Element
 from ...errors import SceneError
 
 __all__ = ["ELEMENTS", "REDUCED_ORDER", "TUBE_SECTORS", "boundary_area", "element_for", "section",
-           "generated_section", "section_description", "out_of_plane", "square_warning", "beam_mesh", "section_blocks", "block_mesh",
-           "tube_mesh", "section_points", "load_mesh", "hex_grid", "disk_mesh", "save_gmsh"]
+           "generated_section", "section_description", "out_of_plane", "square_warning", "beam_mesh",
+           "section_blocks", "block_mesh", "tube_mesh", "section_points", "load_mesh", "hex_grid", "disk_mesh",
+           "save_gmsh"]
 
 #: name -> (element class, default quadrature order, mesh family)
 ELEMENTS = {
