@@ -22,7 +22,6 @@ Both are read from a saved model's file, so that a run builds neither the solid 
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import splu
 
 from ...solvers import linear
 
@@ -105,10 +104,10 @@ class LocalRows:
         keep = (index[rows] >= 0) & (index[cols] >= 0)
         M = sp.csc_matrix((local.ravel()[keep], (index[rows[keep]], index[cols[keep]])), shape=(patch.size,) * 2)
         edge = np.intersect1d(patch, self.connectivity[np.setdiff1d(outer, inner)])  # where the patch is cut
-        # the mass is symmetric positive definite: minimum degree on M + M^T, pivots on the diagonal (3.8x less
-        # fill than splu's default COLAMD on a 31k-node patch of Example 1's 10^6 mesh, 2.9 s against 13.8 s)
-        return inner, patch, outer, index, edge, splu(M, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                                                      options={"SymmetricMode": True})
+        # SuperLU's minimum degree ordering of M + M^T (linear.SuperLU's default; the mass is symmetric positive
+        # definite): 3.8x less fill than splu's own default, COLAMD, on a 31k-node patch of Example 1's 10^6 mesh,
+        # 2.9 s against 13.8 s
+        return inner, patch, outer, index, edge, linear.SuperLU().factorize(M)
 
     def rows(self, nodes):
         """The rows ``P[nodes]`` (len(nodes), nel x nqp), as :meth:`SolidModel.recovery_rows`."""
